@@ -22,7 +22,7 @@ NewmarkIntegrator::NewmarkIntegrator(const Eigen::SparseMatrix<double>& M, const
   effective_ = LdltFactor(K_eff, FillOrdering::amd, "Newmark: effective matrix K + M/(β dt²) + γC/(β dt)");
   inertia_damping_ = PermutedPairRows(M, C, effective_.permutation());
   const auto n = K.rows();
-  u_ = v_ = a_ = rhs_ = w_ = w2_ = u_new_ = Eigen::VectorXd::Zero(n);
+  u_ = v_ = a_ = rhs_ = w_ = w2_ = Eigen::VectorXd::Zero(n);
 }
 
 void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0, const Eigen::VectorXd& f0) {
@@ -41,27 +41,11 @@ void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::Vecto
 }
 
 void NewmarkIntegrator::step(const Eigen::VectorXd& f_next) {
-  effective_.solve_newmark(inertia_damping_, f_next, w_, w2_, u_new_);
-  // One pass: ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n; u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1};
-  // and the next step's w₁ = c0 u + c2 u̇ + c3 ü, w₂ = c1 u + c4 u̇ + c5 ü.
-  const Eigen::Index n = u_.size();
-  double* __restrict u = u_.data();
-  double* __restrict v = v_.data();
-  double* __restrict a = a_.data();
-  double* __restrict w1 = w_.data();
-  double* __restrict w2 = w2_.data();
-  const double* __restrict un = u_new_.data();
-  // The constants as locals: stores through the state pointers could otherwise alias the members.
-  const double c0 = c0_, c1 = c1_, c2 = c2_, c3 = c3_, c4 = c4_, c5 = c5_, c6 = c6_, c7 = c7_;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double an = c0 * (un[i] - u[i]) - c2 * v[i] - c3 * a[i];
-    const double vn = v[i] + c6 * a[i] + c7 * an;
-    u[i] = un[i];
-    v[i] = vn;
-    a[i] = an;
-    w1[i] = c0 * un[i] + c2 * vn + c3 * an;
-    w2[i] = c1 * un[i] + c4 * vn + c5 * an;
-  }
+  // Forward substitution with M w₁ + C w₂ taken row by row, then the backward one with the update of
+  // u, u̇, ü and of the next step's w₁, w₂ DOF by DOF: no pass of its own over the state.
+  effective_.forward_newmark(inertia_damping_, f_next, w_, w2_, rhs_);
+  max_abs_displacement_ = effective_.backward_newmark(rhs_, {c0_, c1_, c2_, c3_, c4_, c5_, c6_, c7_},
+                                                      {u_.data(), v_.data(), a_.data(), w_.data(), w2_.data()});
   t_ += p_.dt_s;
 }
 

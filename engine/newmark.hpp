@@ -35,6 +35,8 @@ class NewmarkIntegrator {
   const Eigen::VectorXd& velocity() const { return v_; }
   const Eigen::VectorXd& acceleration() const { return a_; }
   const NewmarkParameters& parameters() const { return p_; }
+  // max |u| over the DOFs after the last step, found during it; NaN if any entry is NaN.
+  double max_abs_displacement() const { return max_abs_displacement_; }
 
  private:
   const Eigen::SparseMatrix<double>& M_;
@@ -45,8 +47,9 @@ class NewmarkIntegrator {
   // K_eff = L D Lᵀ once (AMD: fewest entries, fastest solve); a step solves in place, allocating nothing.
   LdltFactor effective_;
   PermutedPairRows inertia_damping_;  // M w₁ + C w₂ of the right-hand side, taken inside the solve
-  Eigen::VectorXd u_, v_, a_, rhs_, w_, w2_, u_new_;
+  Eigen::VectorXd u_, v_, a_, rhs_, w_, w2_;
   double t_ = 0.0;
+  double max_abs_displacement_ = 0.0;
 };
 
 }  // namespace viaduct

@@ -144,8 +144,7 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
     f.setZero();
     add_axle_loads(model, in.axles, x0 + in.speed_m_per_s * step * in.solver.dt_s, f);
     integ.step(f);
-    if (!integ.displacement().allFinite() ||
-        integ.displacement().cwiseAbs().maxCoeff() > divergence_displacement_m)
+    if (!(integ.max_abs_displacement() <= divergence_displacement_m))  // also catches NaN
       throw DivergenceError("moving-force passage diverged (non-finite or unbounded displacement) at t = " +
                                 std::to_string(integ.time()) + " s, step " + std::to_string(step),
                             integ.time());

@@ -125,17 +125,17 @@ void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::Vect
   const int* perm = perm_.data();
   const double* a = w1.data();
   const double* b = w2.data();
-  const int* mp = rows.p_.data();
-  const int* mcol = rows.col_.data();
-  const double* mc = rows.mc_.data();
+  const int* mp = rows.mp_.data();
+  const int* mcol = rows.mcol_.data();
+  const double* mv = rows.mval_.data();
+  const int* cp = rows.cp_.data();
+  const int* ccol = rows.ccol_.data();
+  const double* cv = rows.cval_.data();
   for (int k = 0; k < n_; ++k) {
     // b_k = f + (M w₁ + C w₂) of original row perm[k]: independent of the substitution chain below.
     double r0 = f[perm[k]], r1 = 0.0;
-    for (int q = mp[k]; q < mp[k + 1]; ++q) {
-      const int c = mcol[q];
-      r0 += mc[2 * q] * a[c];
-      r1 += mc[2 * q + 1] * b[c];
-    }
+    for (int q = mp[k]; q < mp[k + 1]; ++q) r0 += mv[q] * a[mcol[q]];
+    for (int q = cp[k]; q < cp[k + 1]; ++q) r1 += cv[q] * b[ccol[q]];
     // Row k of L z = b: the last entry (the most recent z) is taken last, so that only one multiply-
     // subtract waits for the previous row; the rest of the row runs ahead.
     double s = r0 + r1;
@@ -149,20 +149,23 @@ void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::Vect
 PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
                                    const std::vector<int>& perm) {
   const int n = static_cast<int>(M.rows());
-  // Row i of a symmetric matrix is its column i.
-  Eigen::SparseMatrix<double> PM = M, PC = C;
-  Eigen::SparseMatrix<double> U = PM.cwiseAbs() + PC.cwiseAbs();  // union pattern
-  U.makeCompressed();
-  p_.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k) {
-    const int i = perm[k];
-    for (Eigen::SparseMatrix<double>::InnerIterator it(U, i); it; ++it) {
-      col_.push_back(static_cast<int>(it.row()));
-      mc_.push_back(PM.coeff(it.row(), i));
-      mc_.push_back(PC.coeff(it.row(), i));
+  // Row i of a symmetric matrix is its column i; explicit zeros are dropped.
+  auto rows_of = [&](const Eigen::SparseMatrix<double>& A, std::vector<int>& p, std::vector<int>& col,
+                     std::vector<double>& val) {
+    Eigen::SparseMatrix<double> S = A;
+    S.makeCompressed();
+    p.assign(n + 1, 0);
+    for (int k = 0; k < n; ++k) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(S, perm[k]); it; ++it)
+        if (it.value() != 0.0) {
+          col.push_back(static_cast<int>(it.row()));
+          val.push_back(it.value());
+        }
+      p[k + 1] = static_cast<int>(col.size());
     }
-    p_[k + 1] = static_cast<int>(col_.size());
-  }
+  };
+  rows_of(M, mp_, mcol_, mval_);
+  rows_of(C, cp_, ccol_, cval_);
 }
 
 void LdltFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
@@ -183,15 +186,44 @@ void LdltFactor::forward(const Eigen::VectorXd& b, Eigen::VectorXd& z) const {
 void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
   x.resize(n_);
   double* y = z.data();
-  for (int j = 0; j < n_; ++j) y[j] *= dinv_[j];
   for (int j = n_ - 1; j >= 0; --j) {  // the parent (first entry, finished last) is taken last
     const int first = Lp_[j];
-    double s = y[j];
+    double s = y[j] * dinv_[j];
     for (int q = first + 1; q < Lp_[j + 1]; ++q) s -= Lx_[q] * y[Li_[q]];
     if (first < Lp_[j + 1]) s -= Lx_[first] * y[Li_[first]];
     y[j] = s;
     x[perm_[j]] = s;
   }
+}
+
+double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& c, const NewmarkState& st) const {
+  double* y = z.data();
+  double* __restrict u = st.u;
+  double* __restrict v = st.v;
+  double* __restrict a = st.a;
+  double* __restrict w1 = st.w1;
+  double* __restrict w2 = st.w2;
+  const int* perm = perm_.data();
+  double worst = 0.0;
+  for (int j = n_ - 1; j >= 0; --j) {
+    const int first = Lp_[j];
+    double s = y[j] * dinv_[j];
+    for (int q = first + 1; q < Lp_[j + 1]; ++q) s -= Lx_[q] * y[Li_[q]];
+    if (first < Lp_[j + 1]) s -= Lx_[first] * y[Li_[first]];
+    y[j] = s;
+    // The update of DOF perm[j] does not feed the chain: it runs while the next row waits for s.
+    const int p = perm[j];
+    const double an = c.c0 * (s - u[p]) - c.c2 * v[p] - c.c3 * a[p];
+    const double vn = v[p] + c.c6 * a[p] + c.c7 * an;
+    u[p] = s;
+    v[p] = vn;
+    a[p] = an;
+    w1[p] = c.c0 * s + c.c2 * vn + c.c3 * an;
+    w2[p] = c.c1 * s + c.c4 * vn + c.c5 * an;
+    const double m = std::abs(s);
+    worst = (m > worst || m != m) ? m : worst;  // a NaN, once seen, stays
+  }
+  return worst;
 }
 
 int LdltFactor::inverse_path(int p, int* node, double* y, double* y_over_d) {

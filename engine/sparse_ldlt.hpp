@@ -40,6 +40,22 @@ class LdltFactor {
   // x = Pᵀ L⁻ᵀ D⁻¹ z (z is overwritten). Entries of A⁻¹ b are path sums of z: path_sum(…, z).
   void forward(const Eigen::VectorXd& b, Eigen::VectorXd& z) const;
   void backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const;
+  // backward() with the Newmark update of each DOF done as soon as its new displacement u' is known, in
+  // the shadow of the substitution's dependency chain instead of in a pass of its own (Bathe's a0 … a7):
+  //   ü' = c0 (u' − u) − c2 u̇ − c3 ü,  u̇' = u̇ + c6 ü + c7 ü',
+  //   and the next step's w₁ = c0 u' + c2 u̇' + c3 ü',  w₂ = c1 u' + c4 u̇' + c5 ü'.
+  // The state is in the original numbering; z is overwritten. Returns max |u'|, NaN if any u' is NaN.
+  struct NewmarkConstants {
+    double c0, c1, c2, c3, c4, c5, c6, c7;
+  };
+  struct NewmarkState {
+    double* u;
+    double* v;
+    double* a;
+    double* w1;
+    double* w2;
+  };
+  double backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& c, const NewmarkState& s) const;
   // Σ_d y_over_d[d] z[node[d]] = (A⁻¹ b)_p for the path of p and z = forward(b).
   static double path_sum(const int* node, const double* y_over_d, int depth, const Eigen::VectorXd& z) {
     double s = 0.0;
@@ -86,8 +102,10 @@ class PermutedPairRows {
 
  private:
   friend class LdltFactor;
-  std::vector<int> p_, col_;
-  std::vector<double> mc_;
+  // Each matrix keeps its own pattern: on a track C is the pads' and ballast's dashpots alone, a few
+  // entries on one rail row in three, where M has the rail's full consistent-mass band.
+  std::vector<int> mp_, mcol_, cp_, ccol_;
+  std::vector<double> mval_, cval_;
 };
 
 }  // namespace viaduct
