@@ -25,7 +25,8 @@ struct WheelPlace {
   ProfileValue r;
 };
 
-double dot4(const std::array<double, 4>& w, const std::array<int, 4>& dof, const Eigen::VectorXd& x) {
+template <class Vec>  // an Eigen vector or a raw array of the structure's state
+double dot4(const std::array<double, 4>& w, const std::array<int, 4>& dof, const Vec& x) {
   double s = 0.0;
   for (int i = 0; i < 4; ++i)
     if (dof[i] >= 0) s += w[i] * x[dof[i]];
@@ -164,19 +165,43 @@ class CoupledSolver {
   // Solves [A_SS A_SV; A_VS A_VV] [x_s; x_v] = [b_s; b_v] at speed v for the current places.
   void solve(double v, const Eigen::VectorXd& b_s, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s,
              Eigen::VectorXd& x_v) {
-    zero_s_.setZero(b_s.size());
-    solve(v, b_s, zero_s_, zero_s_, b_v, x_s, x_v);
-  }
-  // The same with b_s = f_s + M_S w₁ + C_S w₂ (the Newmark right-hand side), whose products are taken
-  // inside the forward substitution.
-  void solve(double v, const Eigen::VectorXd& f_s, const Eigen::VectorXd& w1, const Eigen::VectorXd& w2,
-             const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s, Eigen::VectorXd& x_v) {
-    compute_terms(v);
     if (naive_) {
-      Eigen::VectorXd b_s = f_s + s_.mass() * w1 + s_.damping() * w2;
+      compute_terms(v);
       return solve_rebuilding(b_s, b_v, x_s, x_v);
     }
-    x_s.resize(s_.n_dofs());
+    zero_s_.setZero(b_s.size());
+    const Eigen::Map<const Eigen::VectorXd> zero(zero_s_.data(), zero_s_.size());
+    solve_fast(v, b_s, zero, zero, b_v, &x_s, x_v, nullptr, nullptr);
+  }
+  // One Newmark step: the same with b_s = f_s + M_S w₁ + C_S w₂ (the Newmark right-hand side), whose
+  // products are taken inside the forward substitution, and the structure's state (u, u̇, ü and the next
+  // step's w₁, w₂ in `st`) advanced to the solution inside the backward one. Returns max |u_s| after the
+  // step, NaN if any entry is NaN.
+  double step(double v, const Eigen::VectorXd& f_s, const LdltFactor::NewmarkConstants& c,
+              const LdltFactor::NewmarkState& st, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_v) {
+    const int ns = s_.n_dofs();
+    const Eigen::Map<const Eigen::VectorXd> w1(st.w1, ns), w2(st.w2, ns);
+    if (naive_) {
+      compute_terms(v);
+      Eigen::VectorXd b_s = f_s + s_.mass() * w1 + s_.damping() * w2, x_s;
+      solve_rebuilding(b_s, b_v, x_s, x_v);
+      double worst = 0.0;
+      for (int p = 0; p < ns; ++p) {
+        LdltFactor::newmark_update(c, st, p, x_s[p]);
+        const double m = std::abs(x_s[p]);
+        worst = (m > worst || m != m) ? m : worst;
+      }
+      return worst;
+    }
+    return solve_fast(v, f_s, w1, w2, b_v, nullptr, x_v, &c, &st);
+  }
+
+ private:
+  // The factorised path of both: finishes into x_s (static solve) or into the Newmark state.
+  double solve_fast(double v, const Eigen::VectorXd& f_s, const Eigen::Map<const Eigen::VectorXd>& w1,
+                    const Eigen::Map<const Eigen::VectorXd>& w2, const Eigen::VectorXd& b_v, Eigen::VectorXd* x_s,
+                    Eigen::VectorXd& x_v, const LdltFactor::NewmarkConstants* c, const LdltFactor::NewmarkState* st) {
+    compute_terms(v);
     const int r = static_cast<int>(on_.size());
     // Condense the vehicles: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
     vehicle_.solve(b_v, y_);
@@ -246,12 +271,23 @@ class CoupledSolver {
         }
       }
     }
-    paths_.backward(z_, x_s);
+    double worst = 0.0;
+    const double* xs = nullptr;
+    if (st) {
+      worst = paths_.backward_newmark(z_, *c, *st);
+      xs = st->u;
+    } else {
+      paths_.backward(z_, *x_s);
+      xs = x_s->data();
+    }
     // Back-substitute the vehicles: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
     rhs_v_ = b_v;
-    for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, x_s), rhs_v_);
+    for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, xs), rhs_v_);
     vehicle_.solve(rhs_v_, x_v);
+    return worst;
   }
+
+ public:
 
  private:
   struct WheelTerms {
@@ -554,13 +590,16 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   };
   record(0, 0.0);
 
-  Eigen::VectorXd w1s(ns), w2s(ns), w1v(nv), w2v(nv), us_new(ns), uv_new(nv), tmp(ns), av_new(nv);
+  // The structure's w₁ = c0 u + c2 u̇ + c3 ü and w₂ = c1 u + c4 u̇ + c5 ü live with its state and are
+  // advanced inside the solve (LdltFactor::backward_newmark); us, vs, as keep their storage from here on.
+  Eigen::VectorXd w1s = c0 * us + c2 * vs + c3 * as, w2s = c1 * us + c4 * vs + c5 * as;
+  Eigen::VectorXd w1v(nv), w2v(nv), uv_new(nv), av_new(nv);
+  const LdltFactor::NewmarkConstants newmark{c0, c1, c2, c3, c4, c5, c6, c7};
+  const LdltFactor::NewmarkState structure_state{us.data(), vs.data(), as.data(), w1s.data(), w2s.data()};
   for (int step = 1; step <= res.steps; ++step) {
     const double t = step * dt;
     solver.place_wheels(x_start + v * t, in.irregularity);
     // Newmark: (K + c0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (c0 u + c2 u̇ + c3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
-    w1s = c0 * us + c2 * vs + c3 * as;
-    w2s = c1 * us + c4 * vs + c5 * as;
     w1v = c0 * uv + c2 * vv + c3 * av;
     w2v = c1 * uv + c4 * vv + c5 * av;
     bs.setZero();  // the wheels' terms; M w₁ + C w₂ are added inside the solve
@@ -585,15 +624,11 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       for (int i = 0; i < 4; ++i)
         if (p.dof[i] >= 0) bs[p.dof[i]] += p.N[i] * f;
     }
-    solver.solve(v, bs, w1s, w2s, bv, us_new, uv_new);
-    if (!us_new.allFinite() || !uv_new.allFinite() || us_new.cwiseAbs().maxCoeff() > divergence_displacement_m)
+    const double max_abs_us = solver.step(v, bs, newmark, structure_state, bv, uv_new);
+    if (!(max_abs_us <= divergence_displacement_m) || !uv_new.allFinite())  // the first also catches NaN
       throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " +
                                 std::to_string(t) + " s", t);
-    // ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n;  u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1}.
-    tmp = c0 * (us_new - us) - c2 * vs - c3 * as;
-    vs += c6 * as + c7 * tmp;
-    as = tmp;
-    us = us_new;
+    // The vehicles: ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n;  u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1}.
     av_new = c0 * (uv_new - uv) - c2 * vv - c3 * av;
     vv += c6 * av + c7 * av_new;
     av.swap(av_new);

@@ -118,8 +118,9 @@ void LdltFactor::solve_newmark(const PermutedPairRows& rows, const Eigen::Vector
   backward(work_, x);
 }
 
-void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f, const Eigen::VectorXd& w1,
-                                 const Eigen::VectorXd& w2, Eigen::VectorXd& z) const {
+void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f,
+                                 Eigen::Ref<const Eigen::VectorXd> w1, Eigen::Ref<const Eigen::VectorXd> w2,
+                                 Eigen::VectorXd& z) const {
   z.resize(n_);
   double* y = z.data();
   const int* perm = perm_.data();
@@ -198,11 +199,6 @@ void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
 
 double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& c, const NewmarkState& st) const {
   double* y = z.data();
-  double* __restrict u = st.u;
-  double* __restrict v = st.v;
-  double* __restrict a = st.a;
-  double* __restrict w1 = st.w1;
-  double* __restrict w2 = st.w2;
   const int* perm = perm_.data();
   double worst = 0.0;
   for (int j = n_ - 1; j >= 0; --j) {
@@ -212,14 +208,7 @@ double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& 
     if (first < Lp_[j + 1]) s -= Lx_[first] * y[Li_[first]];
     y[j] = s;
     // The update of DOF perm[j] does not feed the chain: it runs while the next row waits for s.
-    const int p = perm[j];
-    const double an = c.c0 * (s - u[p]) - c.c2 * v[p] - c.c3 * a[p];
-    const double vn = v[p] + c.c6 * a[p] + c.c7 * an;
-    u[p] = s;
-    v[p] = vn;
-    a[p] = an;
-    w1[p] = c.c0 * s + c.c2 * vn + c.c3 * an;
-    w2[p] = c.c1 * s + c.c4 * vn + c.c5 * an;
+    newmark_update(c, st, perm[j], s);
     const double m = std::abs(s);
     worst = (m > worst || m != m) ? m : worst;  // a NaN, once seen, stays
   }

@@ -33,8 +33,8 @@ class LdltFactor {
   void solve_newmark(const class PermutedPairRows& rows, const Eigen::VectorXd& f, const Eigen::VectorXd& w1,
                      const Eigen::VectorXd& w2, Eigen::VectorXd& x);
   // Its forward half alone: z = L⁻¹ P (f + M w₁ + C w₂), for backward().
-  void forward_newmark(const class PermutedPairRows& rows, const Eigen::VectorXd& f, const Eigen::VectorXd& w1,
-                       const Eigen::VectorXd& w2, Eigen::VectorXd& z) const;
+  void forward_newmark(const class PermutedPairRows& rows, const Eigen::VectorXd& f, Eigen::Ref<const Eigen::VectorXd> w1,
+                       Eigen::Ref<const Eigen::VectorXd> w2, Eigen::VectorXd& z) const;
   const std::vector<int>& permutation() const { return perm_; }
   // The two halves of solve, for updates between them: z = L⁻¹ P b (permuted, before D⁻¹), then
   // x = Pᵀ L⁻ᵀ D⁻¹ z (z is overwritten). Entries of A⁻¹ b are path sums of z: path_sum(…, z).
@@ -56,6 +56,16 @@ class LdltFactor {
     double* w2;
   };
   double backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& c, const NewmarkState& s) const;
+  // The update of one DOF p to its new displacement s, as backward_newmark does it.
+  static void newmark_update(const NewmarkConstants& c, const NewmarkState& st, int p, double s) {
+    const double an = c.c0 * (s - st.u[p]) - c.c2 * st.v[p] - c.c3 * st.a[p];
+    const double vn = st.v[p] + c.c6 * st.a[p] + c.c7 * an;
+    st.u[p] = s;
+    st.v[p] = vn;
+    st.a[p] = an;
+    st.w1[p] = c.c0 * s + c.c2 * vn + c.c3 * an;
+    st.w2[p] = c.c1 * s + c.c4 * vn + c.c5 * an;
+  }
   // Σ_d y_over_d[d] z[node[d]] = (A⁻¹ b)_p for the path of p and z = forward(b).
   static double path_sum(const int* node, const double* y_over_d, int depth, const Eigen::VectorXd& z) {
     double s = 0.0;
