@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 #include <map>
+#include <sys/resource.h>
 
 #include "campaigns/runner.hpp"
 
@@ -46,34 +47,49 @@ double status_mib(const std::string& field) {
     if (line.rfind(field + ":", 0) == 0) return std::stod(line.substr(field.size() + 1)) / 1024.0;  // kB
   return 0.0;
 }
+// User + system CPU seconds of the whole process so far (getrusage(2)).
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
 // Linux resets the peak RSS (VmHWM) to the current RSS on writing "5" to clear_refs (proc(5)).
 void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
-std::map<int, double> seconds_by_threads;
+std::map<int, double> seconds_by_threads, cpu_by_threads;
 
 void BM_campaign(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const auto dir = std::filesystem::temp_directory_path() / ("viaduct-bench-campaigns-" + std::to_string(threads));
   reset_peak_rss();
   const double rss_before = status_mib("VmRSS");
-  double seconds = 0.0;
+  double seconds = 0.0, cpu = 0.0;
   for (auto _ : state) {
     std::filesystem::remove_all(dir);
     viaduct::campaigns::RunOptions o;
     o.output_dir = dir.string();
     o.threads = threads;
     o.quiet = true;
+    const double cpu0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     const int status = viaduct::campaigns::run_campaign_cli(study(), o);
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu = cpu_seconds() - cpu0;
     if (status != 0 && status != 1) state.SkipWithError("campaign run failed");
   }
   const double n_cases = cases_of(3);
   seconds_by_threads[threads] = seconds;
+  cpu_by_threads[threads] = cpu;
   state.counters["cases"] = n_cases;
   state.counters["cases_per_min"] = n_cases / seconds * 60.0;
-  if (seconds_by_threads.count(1) && threads > 1)
+  // The efficiency splits into the threads' busy share (idle time: serial phases, the end of the loop)
+  // and the CPU time per case against one thread (a core slowed by the other: shared cache, memory, host).
+  state.counters["cpu_s"] = cpu;
+  state.counters["busy_share"] = cpu / (threads * seconds);
+  if (seconds_by_threads.count(1) && threads > 1) {
     state.counters["parallel_efficiency"] = seconds_by_threads[1] / (threads * seconds);
+    state.counters["cpu_per_case_vs_1_thread"] = cpu / cpu_by_threads[1];
+  }
   const double peak = status_mib("VmHWM");
   state.counters["peak_rss_MiB"] = peak;
   // The peak over the RSS before the run, per thread: the shared models once plus each thread's own

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/CholmodSupport>
+#include <ctime>
 #include <fstream>
 
 #include "engine/model_json.hpp"
@@ -21,18 +22,42 @@ PassageInput seed_model(double approach_m, double rail_element_m) {
   return in;
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// One passage, then — in the same iteration, so that both see the same machine — as many forward/back
+// solves with CHOLMOD's factor of the same effective matrix as the passage has steps: the step's floor.
 void moving_force_passage(benchmark::State& state, double approach_m, double rail_element_m) {
   const PassageInput in = seed_model(approach_m, rail_element_m);
   const StructureModel model = StructureModel::build(in.bridge, in.track);
+  const double dt = in.solver.dt_s, b = in.solver.newmark_beta, g = in.solver.newmark_gamma;
+  const SparseMatrix K_eff = model.stiffness() + (1 / (b * dt * dt)) * model.mass() + (g / (b * dt)) * model.damping();
+  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> chol(K_eff);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Ones(model.n_dofs()), x(model.n_dofs());
   PassageResult r;
+  double passage_cpu = 0.0, floor_cpu = 0.0;
   for (auto _ : state) {
+    const double t0 = cpu_seconds();
     r = run_moving_force_passage(model, in, false);
+    const double t1 = cpu_seconds();
+    for (int k = 0; k < r.steps; ++k) {
+      x = chol.solve(rhs);
+      benchmark::DoNotOptimize(x.data());
+    }
+    passage_cpu += t1 - t0;
+    floor_cpu += cpu_seconds() - t1;
     benchmark::DoNotOptimize(r.sections.data());
   }
+  const double steps = double(r.steps) * state.iterations();
   state.counters["dofs"] = r.dofs;
   state.counters["steps"] = r.steps;
-  state.counters["ns_per_dof_step"] = 1e9 * r.wall_time_s / (double(r.dofs) * r.steps);
-  state.counters["step_us"] = 1e6 * r.wall_time_s / r.steps;
+  state.counters["ns_per_dof_step"] = 1e9 * passage_cpu / (double(r.dofs) * steps);
+  state.counters["step_cpu_us"] = 1e6 * passage_cpu / steps;  // set-up (factorisation) included
+  state.counters["floor_cpu_us"] = 1e6 * floor_cpu / steps;
+  state.counters["step_over_floor"] = passage_cpu / floor_cpu;
 }
 
 // The floor of a moving-force step: one pair of triangular solves with the prefactorised effective matrix.

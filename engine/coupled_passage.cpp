@@ -171,36 +171,37 @@ class CoupledSolver {
     }
     zero_s_.setZero(b_s.size());
     const Eigen::Map<const Eigen::VectorXd> zero(zero_s_.data(), zero_s_.size());
-    solve_fast(v, b_s, zero, zero, b_v, &x_s, x_v, nullptr, nullptr);
+    solve_fast(v, b_s, zero, zero, b_v, &x_s, x_v, nullptr);
   }
   // One Newmark step: the same with b_s = f_s + M_S w₁ + C_S w₂ (the Newmark right-hand side), whose
   // products are taken inside the forward substitution, and the structure's state (u, u̇, ü and the next
   // step's w₁, w₂ in `st`) advanced to the solution inside the backward one. Returns max |u_s| after the
   // step, NaN if any entry is NaN.
-  double step(double v, const Eigen::VectorXd& f_s, const LdltFactor::NewmarkConstants& c,
-              const LdltFactor::NewmarkState& st, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_v) {
+  double step(double v, const Eigen::VectorXd& f_s, const NewmarkRecurrence& rec, double* u, double* w1_state,
+              double* w2_state, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_v) {
     const int ns = s_.n_dofs();
-    const Eigen::Map<const Eigen::VectorXd> w1(st.w1, ns), w2(st.w2, ns);
+    const Eigen::Map<const Eigen::VectorXd> w1(w1_state, ns), w2(w2_state, ns);
     if (naive_) {
       compute_terms(v);
       Eigen::VectorXd b_s = f_s + s_.mass() * w1 + s_.damping() * w2, x_s;
       solve_rebuilding(b_s, b_v, x_s, x_v);
       double worst = 0.0;
       for (int p = 0; p < ns; ++p) {
-        LdltFactor::newmark_update(c, st, p, x_s[p]);
+        LdltFactor::newmark_update(rec, u, w1_state, w2_state, p, x_s[p]);
         const double m = std::abs(x_s[p]);
         worst = (m > worst || m != m) ? m : worst;
       }
       return worst;
     }
-    return solve_fast(v, f_s, w1, w2, b_v, nullptr, x_v, &c, &st);
+    return solve_fast(v, f_s, w1, w2, b_v, nullptr, x_v, &rec, u, w1_state, w2_state);
   }
 
  private:
   // The factorised path of both: finishes into x_s (static solve) or into the Newmark state.
   double solve_fast(double v, const Eigen::VectorXd& f_s, const Eigen::Map<const Eigen::VectorXd>& w1,
                     const Eigen::Map<const Eigen::VectorXd>& w2, const Eigen::VectorXd& b_v, Eigen::VectorXd* x_s,
-                    Eigen::VectorXd& x_v, const LdltFactor::NewmarkConstants* c, const LdltFactor::NewmarkState* st) {
+                    Eigen::VectorXd& x_v, const NewmarkRecurrence* rec, double* u = nullptr, double* w1_state = nullptr,
+                    double* w2_state = nullptr) {
     compute_terms(v);
     const int r = static_cast<int>(on_.size());
     // Condense the vehicles: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
@@ -273,9 +274,9 @@ class CoupledSolver {
     }
     double worst = 0.0;
     const double* xs = nullptr;
-    if (st) {
-      worst = paths_.backward_newmark(z_, *c, *st);
-      xs = st->u;
+    if (rec) {
+      worst = paths_.backward_newmark(z_, *rec, u, w1_state, w2_state);
+      xs = u;
     } else {
       paths_.backward(z_, *x_s);
       xs = x_s->data();
@@ -456,8 +457,9 @@ void static_rhs(const TrainModel& t, const std::vector<WheelPlace>& places, Eige
 }
 
 // P_j = m (z̈_j + g) − [k (z_b − z_j) + c (ż_b − ż_j)].
-double contact_force(const Wheel& w, const WheelPlace& p, double v, const Eigen::VectorXd& us, const Eigen::VectorXd& vs,
-                     const Eigen::VectorXd& as, const Eigen::VectorXd& uv, const Eigen::VectorXd& vv) {
+template <class Velocities, class Accelerations>  // Eigen vectors or a NewmarkStateView's readers
+double contact_force(const Wheel& w, const WheelPlace& p, double v, const Eigen::VectorXd& us, const Velocities& vs,
+                     const Accelerations& as, const Eigen::VectorXd& uv, const Eigen::VectorXd& vv) {
   double z = p.r.z, dz = v * p.r.dz, ddz = v * v * p.r.ddz;
   if (p.on_beam) {
     z += dot4(p.N, p.dof, us);
@@ -528,10 +530,15 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   static_rhs(train, solver.places(), bs, bv);
   Eigen::VectorXd us, uv;
   solver.solve(0.0, bs, bv, us, uv);
-  Eigen::VectorXd vs = Eigen::VectorXd::Zero(ns), as = Eigen::VectorXd::Zero(ns);
+  Eigen::VectorXd vs = Eigen::VectorXd::Zero(ns);
   if (in.initial_structure_velocity.size() == ns) vs = in.initial_structure_velocity;
   else if (in.initial_structure_velocity.size() != 0)
     throw std::invalid_argument("initial_structure_velocity: expected one value per structure DOF");
+  // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
+  // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
+  const NewmarkRecurrence recurrence(dt, b, g);
+  Eigen::VectorXd w1s = recurrence.c0 * us + recurrence.c2 * vs, w2s = recurrence.c1 * us + recurrence.c4 * vs;
+  const NewmarkStateView structure_state{us.data(), w1s.data(), w2s.data(), &recurrence};
   Eigen::VectorXd vv = Eigen::VectorXd::Zero(nv), av = Eigen::VectorXd::Zero(nv);
   solver.set_coefficients(c0, c1);
 
@@ -560,7 +567,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   auto record = [&](int step, double t) {
     std::vector<double>* row = (keep_history && step % every == 0) ? &res.history.values : nullptr;
     if (row) row->push_back(t);
-    recorder.record(us, vs, as, row);
+    recorder.record(us, structure_state, row);
     for (std::size_t k = 0; k < train.vehicles().size(); ++k) {
       const VehicleDofs& vd = train.vehicles()[k];
       VehicleExtremes& e = res.vehicles[k];
@@ -569,7 +576,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     }
     for (std::size_t j = 0; j < wheels.size(); ++j) {
       const WheelPlace& p = solver.places()[j];
-      contact[j] = contact_force(wheels[j], p, v, us, vs, as, uv, vv);
+      contact[j] = contact_force(wheels[j], p, v, us, structure_state.velocity(), structure_state.acceleration(), uv, vv);
       // Contact extremes are those on the running beam outside its end transitions (numerical buffers).
       const double x = x_start + v * t - wheels[j].offset_m;
       if (!p.on_beam || x < measured_from || x > measured_to) continue;
@@ -590,12 +597,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   };
   record(0, 0.0);
 
-  // The structure's w₁ = c0 u + c2 u̇ + c3 ü and w₂ = c1 u + c4 u̇ + c5 ü live with its state and are
-  // advanced inside the solve (LdltFactor::backward_newmark); us, vs, as keep their storage from here on.
-  Eigen::VectorXd w1s = c0 * us + c2 * vs + c3 * as, w2s = c1 * us + c4 * vs + c5 * as;
   Eigen::VectorXd w1v(nv), w2v(nv), uv_new(nv), av_new(nv);
-  const LdltFactor::NewmarkConstants newmark{c0, c1, c2, c3, c4, c5, c6, c7};
-  const LdltFactor::NewmarkState structure_state{us.data(), vs.data(), as.data(), w1s.data(), w2s.data()};
   for (int step = 1; step <= res.steps; ++step) {
     const double t = step * dt;
     solver.place_wheels(x_start + v * t, in.irregularity);
@@ -624,7 +626,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       for (int i = 0; i < 4; ++i)
         if (p.dof[i] >= 0) bs[p.dof[i]] += p.N[i] * f;
     }
-    const double max_abs_us = solver.step(v, bs, newmark, structure_state, bv, uv_new);
+    const double max_abs_us = solver.step(v, bs, recurrence, us.data(), w1s.data(), w2s.data(), bv, uv_new);
     if (!(max_abs_us <= divergence_displacement_m) || !uv_new.allFinite())  // the first also catches NaN
       throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " +
                                 std::to_string(t) + " s", t);
@@ -634,7 +636,10 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     av.swap(av_new);
     uv = uv_new;
     record(step, t);
-    if (in.observer) in.observer(t, us, vs, uv, vv);
+    if (in.observer) {  // whole velocity vectors only for an observer
+      for (int i = 0; i < ns; ++i) vs[i] = structure_state.velocity()[i];
+      in.observer(t, us, vs, uv, vv);
+    }
   }
   for (auto& e : res.vehicles)
     if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;

@@ -32,8 +32,11 @@ class NewmarkIntegrator {
 
   double time() const { return t_; }
   const Eigen::VectorXd& displacement() const { return u_; }
-  const Eigen::VectorXd& velocity() const { return v_; }
-  const Eigen::VectorXd& acceleration() const { return a_; }
+  // The state is kept as (u, w₁, w₂) (engine/newmark_recurrence.hpp): velocity and acceleration are
+  // recovered from it, by DOF through state(), or as whole vectors (a pass each: not for every step).
+  NewmarkStateView state() const { return {u_.data(), w_.data(), w2_.data(), &recurrence_}; }
+  Eigen::VectorXd velocity() const;
+  Eigen::VectorXd acceleration() const;
   const NewmarkParameters& parameters() const { return p_; }
   // max |u| over the DOFs after the last step, found during it; NaN if any entry is NaN.
   double max_abs_displacement() const { return max_abs_displacement_; }
@@ -43,11 +46,11 @@ class NewmarkIntegrator {
   const Eigen::SparseMatrix<double>& C_;
   const Eigen::SparseMatrix<double>& K_;
   NewmarkParameters p_;
-  double c0_, c1_, c2_, c3_, c4_, c5_, c6_, c7_;  // Newmark constants (Bathe's a0 … a7)
+  NewmarkRecurrence recurrence_;
   // K_eff = L D Lᵀ once (AMD: fewest entries, fastest solve); a step solves in place, allocating nothing.
   LdltFactor effective_;
   PermutedPairRows inertia_damping_;  // M w₁ + C w₂ of the right-hand side, taken inside the solve
-  Eigen::VectorXd u_, v_, a_, rhs_, w_, w2_;
+  Eigen::VectorXd u_, w_, w2_, rhs_;
   double t_ = 0.0;
   double max_abs_displacement_ = 0.0;
 };

@@ -76,8 +76,9 @@ void SectionRecorder::add_columns(std::vector<std::string>& c) const {
   for (const auto& s : rail_) c.push_back("rail_w_m@x=" + format_number(s.x_m));
 }
 
-void SectionRecorder::record(const Eigen::VectorXd& u, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
-                             std::vector<double>* row) {
+void SectionRecorder::record(const Eigen::VectorXd& u, const NewmarkStateView& state, std::vector<double>* row) {
+  const auto v = state.velocity();
+  const auto a = state.acceleration();
   for (size_t k = 0; k < sections_.size(); ++k) {
     const double w = sections_[k].w.evaluate(u), vel = sections_[k].w.evaluate(v), acc = sections_[k].w.evaluate(a);
     const double m = model_.bridge_moment(u, sections_[k].x_m);
@@ -136,7 +137,7 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   auto record = [&](int step) {
     std::vector<double>* row = (keep_history && step % every == 0) ? &res.history.values : nullptr;
     if (row) row->push_back(integ.time());
-    recorder.record(integ.displacement(), integ.velocity(), integ.acceleration(), row);
+    recorder.record(integ.displacement(), integ.state(), row);
   };
 
   record(0);

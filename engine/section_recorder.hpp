@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include "engine/newmark_recurrence.hpp"
 #include "engine/passage.hpp"
 
 namespace viaduct {
@@ -15,8 +16,9 @@ class SectionRecorder {
 
   // Appends this recorder's column names (after t_s, which the caller adds first).
   void add_columns(std::vector<std::string>& columns) const;
-  // Updates the extremes from the structure state; appends the row's values when `row` is non-null.
-  void record(const Eigen::VectorXd& u, const Eigen::VectorXd& v, const Eigen::VectorXd& a, std::vector<double>* row);
+  // Updates the extremes from the structure state (u is the state's displacement vector); appends the
+  // row's values when `row` is non-null.
+  void record(const Eigen::VectorXd& u, const NewmarkStateView& state, std::vector<double>* row);
   void write_extremes(PassageResult& result) const;
 
  private:

@@ -197,7 +197,8 @@ void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
   }
 }
 
-double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& c, const NewmarkState& st) const {
+double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* __restrict u,
+                                    double* __restrict w1, double* __restrict w2) const {
   double* y = z.data();
   const int* perm = perm_.data();
   double worst = 0.0;
@@ -208,7 +209,7 @@ double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& 
     if (first < Lp_[j + 1]) s -= Lx_[first] * y[Li_[first]];
     y[j] = s;
     // The update of DOF perm[j] does not feed the chain: it runs while the next row waits for s.
-    newmark_update(c, st, perm[j], s);
+    newmark_update(r, u, w1, w2, perm[j], s);
     const double m = std::abs(s);
     worst = (m > worst || m != m) ? m : worst;  // a NaN, once seen, stays
   }

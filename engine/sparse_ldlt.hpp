@@ -10,6 +10,8 @@
 #include <Eigen/Sparse>
 #include <vector>
 
+#include "engine/newmark_recurrence.hpp"
+
 namespace viaduct {
 
 enum class FillOrdering {
@@ -41,30 +43,16 @@ class LdltFactor {
   void forward(const Eigen::VectorXd& b, Eigen::VectorXd& z) const;
   void backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const;
   // backward() with the Newmark update of each DOF done as soon as its new displacement u' is known, in
-  // the shadow of the substitution's dependency chain instead of in a pass of its own (Bathe's a0 … a7):
-  //   ü' = c0 (u' − u) − c2 u̇ − c3 ü,  u̇' = u̇ + c6 ü + c7 ü',
-  //   and the next step's w₁ = c0 u' + c2 u̇' + c3 ü',  w₂ = c1 u' + c4 u̇' + c5 ü'.
-  // The state is in the original numbering; z is overwritten. Returns max |u'|, NaN if any u' is NaN.
-  struct NewmarkConstants {
-    double c0, c1, c2, c3, c4, c5, c6, c7;
-  };
-  struct NewmarkState {
-    double* u;
-    double* v;
-    double* a;
-    double* w1;
-    double* w2;
-  };
-  double backward_newmark(Eigen::VectorXd& z, const NewmarkConstants& c, const NewmarkState& s) const;
+  // the shadow of the substitution's dependency chain instead of in a pass of its own: the state is
+  // (u, w₁, w₂) of engine/newmark_recurrence.hpp, in the original numbering; z is overwritten.
+  // Returns max |u'|, NaN if any u' is NaN.
+  double backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const;
   // The update of one DOF p to its new displacement s, as backward_newmark does it.
-  static void newmark_update(const NewmarkConstants& c, const NewmarkState& st, int p, double s) {
-    const double an = c.c0 * (s - st.u[p]) - c.c2 * st.v[p] - c.c3 * st.a[p];
-    const double vn = st.v[p] + c.c6 * st.a[p] + c.c7 * an;
-    st.u[p] = s;
-    st.v[p] = vn;
-    st.a[p] = an;
-    st.w1[p] = c.c0 * s + c.c2 * vn + c.c3 * an;
-    st.w2[p] = c.c1 * s + c.c4 * vn + c.c5 * an;
+  static void newmark_update(const NewmarkRecurrence& r, double* u, double* w1, double* w2, int p, double s) {
+    const double u_old = u[p], a = w1[p], b = w2[p];
+    u[p] = s;
+    w1[p] = r.k[0] * s + r.k[1] * u_old + r.k[2] * a + r.k[3] * b;
+    w2[p] = r.k[4] * s + r.k[5] * u_old + r.k[6] * a + r.k[7] * b;
   }
   // Σ_d y_over_d[d] z[node[d]] = (A⁻¹ b)_p for the path of p and z = forward(b).
   static double path_sum(const int* node, const double* y_over_d, int depth, const Eigen::VectorXd& z) {
