@@ -7,10 +7,12 @@
 // 14, a 100 m approach instead of 300 m, dt = 1 ms. German low, σ = 0.4 mm in D1, scale_exact.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <map>
 #include <sys/resource.h>
 
@@ -98,6 +100,40 @@ void BM_campaign(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
+// Parallel efficiency from interleaved pairs (1 thread, then 2) so that both see the same machine: on a
+// shared VM a lone run's speed drifts by ±20 % within minutes. Reports the median pair and its spread.
+void BM_campaign_efficiency_pairs(benchmark::State& state) {
+  const int pairs = static_cast<int>(state.range(0));
+  std::vector<double> efficiency, busy;
+  for (auto _ : state) {
+    for (int k = 0; k < pairs; ++k) {
+      double wall[3] = {0, 0, 0};
+      for (int threads : {1, 2}) {
+        const auto dir = std::filesystem::temp_directory_path() / ("viaduct-bench-pairs-" + std::to_string(threads));
+        std::filesystem::remove_all(dir);
+        viaduct::campaigns::RunOptions o;
+        o.output_dir = dir.string();
+        o.threads = threads;
+        o.quiet = true;
+        const double cpu0 = cpu_seconds();
+        const auto t0 = std::chrono::steady_clock::now();
+        const int status = viaduct::campaigns::run_campaign_cli(study(), o);
+        wall[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (threads == 2) busy.push_back((cpu_seconds() - cpu0) / (2 * wall[2]));
+        if (status != 0 && status != 1) state.SkipWithError("campaign run failed");
+        std::filesystem::remove_all(dir);
+      }
+      efficiency.push_back(wall[1] / (2 * wall[2]));
+    }
+  }
+  std::sort(efficiency.begin(), efficiency.end());
+  std::sort(busy.begin(), busy.end());
+  state.counters["efficiency_median"] = efficiency[efficiency.size() / 2];
+  state.counters["efficiency_min"] = efficiency.front();
+  state.counters["efficiency_max"] = efficiency.back();
+  state.counters["busy_share_median"] = busy[busy.size() / 2];
+}
+
 // Growth: campaign time against cases (1, 3, 6 realisations: 28, 70, 133 cases) on 2 threads.
 void BM_campaign_growth(benchmark::State& state) {
   const int realisations = static_cast<int>(state.range(0));
@@ -123,4 +159,5 @@ void BM_campaign_growth(benchmark::State& state) {
 
 BENCHMARK(BM_campaign_growth)->Arg(1)->Arg(3)->Arg(6)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_campaign)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_campaign_efficiency_pairs)->Arg(5)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_MAIN();

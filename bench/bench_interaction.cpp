@@ -120,18 +120,19 @@ void rebuild_every_step(benchmark::State& state) {
   double cpu_naive = 0.0, cpu_fast = 0.0;
   int steps = 0;
   for (auto _ : state) {
+    // Interleaved, summed over the iterations: both methods see the same machine.
     double t0 = cpu_seconds();
     const PassageResult a = run_interaction_passage(s, train, naive, false);
-    cpu_naive = cpu_seconds() - t0;
+    cpu_naive += cpu_seconds() - t0;
     t0 = cpu_seconds();
     const PassageResult b = run_interaction_passage(s, train, ii, false);
-    cpu_fast = cpu_seconds() - t0;
+    cpu_fast += cpu_seconds() - t0;
     steps = a.steps;
     benchmark::DoNotOptimize(b.sections.data());
   }
   state.counters["steps"] = steps;
-  state.counters["naive_step_cpu_us"] = 1e6 * cpu_naive / steps;
-  state.counters["fast_step_cpu_us"] = 1e6 * cpu_fast / steps;
+  state.counters["naive_step_cpu_us"] = 1e6 * cpu_naive / (double(steps) * state.iterations());
+  state.counters["fast_step_cpu_us"] = 1e6 * cpu_fast / (double(steps) * state.iterations());
   state.counters["speedup"] = cpu_naive / cpu_fast;
 }
 
@@ -164,7 +165,7 @@ void growth(benchmark::State& state, double approach_m, double rail_element_m, i
 }  // namespace
 
 BENCHMARK(interaction_passage)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(rebuild_every_step)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(rebuild_every_step)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(growth, approach_30m, 30.0, 0.2, 0)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(growth, approach_100m, 100.0, 0.2, 0)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(growth, approach_300m, 300.0, 0.2, 0)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -192,6 +192,11 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
   if (2.0 * s.newmark_beta < s.newmark_gamma - 1e-12)
     throw InputError(o.pointer("newmark_beta"), "found " + format_number(s.newmark_beta) + ", expected >= gamma/2 = " +
                                                     format_number(s.newmark_gamma / 2) + " (unconditional stability)");
+  // The solver keeps (u, w₁, w₂) and recovers u̇, ü by a 2 × 2 system whose determinant is
+  // (2γ − 1 − 2β)/(2β) (engine/newmark_recurrence.hpp): zero for β = γ − ½, possible only for γ ≥ 1.
+  if (std::abs(s.newmark_beta - (s.newmark_gamma - 0.5)) < 1e-9)
+    throw InputError(o.pointer("newmark_beta"), "found " + format_number(s.newmark_beta) + " = gamma - 1/2, expected any other value "
+                                                    "(the velocity is undetermined for it; gamma >= 1 is seldom wanted)");
   s.free_vibration_s = o.number_or("free_vibration_s", 0.0, NumberRule::non_negative, "s");
   // Bounds that keep the step count of any passage a sane integer (the engine casts it to int).
   if (s.dt_s < min_dt_s)

@@ -61,6 +61,8 @@ TEST_CASE("Bad MODEL.json input names the JSON pointer of the fault", "[engine][
   CHECK(pointer_of_error(with("/bridge/supports", json::array({json{{"x_m", 0.0}, {"vertical", "stiff"}}}))) ==
         "/bridge/supports/0/vertical");
   CHECK(pointer_of_error(with("/solver", json{{"newmark_gamma", 0.4}})) == "/solver/newmark_gamma");
+  // β = γ − ½ leaves the velocity undetermined by the solver's (u, w₁, w₂) state.
+  CHECK(pointer_of_error(with("/solver", json{{"newmark_gamma", 1.0}, {"newmark_beta", 0.5}})) == "/solver/newmark_beta");
   CHECK(pointer_of_error(with("/bridge/spam", 1.0)) == "/bridge/spam");  // unknown keys are errors
   CHECK(pointer_of_error(with("/speed_kph", 250.0)) == "/speed_kph");
 }

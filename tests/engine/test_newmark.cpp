@@ -65,3 +65,34 @@ TEST_CASE("Newmark average acceleration conserves the energy of an undamped beam
   CHECK(worst < 1e-9);
   CHECK(integ.velocity().norm() > 0);  // it did move
 }
+
+TEST_CASE("The (u, w1, w2) recurrence is the textbook Newmark update, and recovers velocity and acceleration",
+          "[engine][integrator]") {
+  // Bathe's form: ü' = c0 (u' − u) − c2 u̇ − c3 ü, u̇' = u̇ + c6 ü + c7 ü', w₁ = c0 u + c2 u̇ + c3 ü,
+  // w₂ = c1 u + c4 u̇ + c5 ü — against the eight constants of NewmarkRecurrence, for several schemes.
+  const double schemes[][2] = {{0.25, 0.5}, {1.0 / 6, 0.5}, {0.2525, 0.505}, {0.3025, 0.6}, {0.6, 0.9}};
+  for (const auto& [beta, gamma] : schemes) {
+    const double dt = 7e-4;
+    const NewmarkRecurrence r(dt, beta, gamma);
+    const double u = 1.3e-3, v = -0.042, a = 0.87, u_next = 1.1e-3;
+    const double w1 = r.w1(u, v, a), w2 = r.w2(u, v, a);
+    // Recovery: relative to the size of w₁ (c0 u dominates it), the round trip loses a few digits only.
+    CHECK(r.velocity(u, w1, w2) == Approx(v).epsilon(1e-9));
+    CHECK(r.acceleration(u, w1, w2) == Approx(a).epsilon(1e-7));
+    const double a_next = r.c0 * (u_next - u) - r.c2 * v - r.c3 * a;
+    const double v_next = v + r.c6 * a + r.c7 * a_next;
+    const double w1_next = r.k[0] * u_next + r.k[1] * u + r.k[2] * w1 + r.k[3] * w2;
+    const double w2_next = r.k[4] * u_next + r.k[5] * u + r.k[6] * w1 + r.k[7] * w2;
+    CHECK(w1_next == Approx(r.w1(u_next, v_next, a_next)).epsilon(1e-10));
+    CHECK(w2_next == Approx(r.w2(u_next, v_next, a_next)).epsilon(1e-10));
+    CHECK(r.velocity(u_next, w1_next, w2_next) == Approx(v_next).epsilon(1e-8));
+    CHECK(r.acceleration(u_next, w1_next, w2_next) == Approx(a_next).epsilon(1e-6));
+  }
+  // The trapezoidal rule needs no old displacement: w₂' = 2 c1 u' − w₂, w₁' = 16/dt² u' − c2 w₂ − w₁.
+  const NewmarkRecurrence t(1e-3, 0.25, 0.5);
+  CHECK(std::abs(t.k[1]) < 1e-6 * t.k[0]);
+  CHECK(t.k[0] == Approx(16e6));
+  CHECK(t.k[3] == Approx(-t.c2));
+  // β = γ − ½ leaves (u̇, ü) undetermined by (u, w₁, w₂): refused.
+  CHECK_THROWS_AS(NewmarkRecurrence(1e-3, 0.5, 1.0), std::invalid_argument);
+}
