@@ -60,24 +60,39 @@ void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 std::map<int, double> seconds_by_threads, cpu_by_threads;
 
+struct RunTimes {
+  double wall_s = 0.0, cpu_s = 0.0;
+  bool ok = false;
+};
+// One whole campaign run into a fresh folder (removed again afterwards).
+RunTimes run_study(const std::string& folder, int threads, int realisations = 3) {
+  const auto dir = std::filesystem::temp_directory_path() / folder;
+  std::filesystem::remove_all(dir);
+  viaduct::campaigns::RunOptions o;
+  o.output_dir = dir.string();
+  o.threads = threads;
+  o.quiet = true;
+  RunTimes t;
+  const double cpu0 = cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = viaduct::campaigns::run_campaign_cli(study(realisations), o);
+  t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.cpu_s = cpu_seconds() - cpu0;
+  t.ok = status == 0 || status == 1;
+  std::filesystem::remove_all(dir);
+  return t;
+}
+
 void BM_campaign(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  const auto dir = std::filesystem::temp_directory_path() / ("viaduct-bench-campaigns-" + std::to_string(threads));
   reset_peak_rss();
   const double rss_before = status_mib("VmRSS");
   double seconds = 0.0, cpu = 0.0;
   for (auto _ : state) {
-    std::filesystem::remove_all(dir);
-    viaduct::campaigns::RunOptions o;
-    o.output_dir = dir.string();
-    o.threads = threads;
-    o.quiet = true;
-    const double cpu0 = cpu_seconds();
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = viaduct::campaigns::run_campaign_cli(study(), o);
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    cpu = cpu_seconds() - cpu0;
-    if (status != 0 && status != 1) state.SkipWithError("campaign run failed");
+    const RunTimes t = run_study("viaduct-bench-campaigns-" + std::to_string(threads), threads);
+    seconds = t.wall_s;
+    cpu = t.cpu_s;
+    if (!t.ok) state.SkipWithError("campaign run failed");
   }
   const double n_cases = cases_of(3);
   seconds_by_threads[threads] = seconds;
@@ -97,7 +112,6 @@ void BM_campaign(benchmark::State& state) {
   // The peak over the RSS before the run, per thread: the shared models once plus each thread's own
   // state, profile and (for the filter) history — an upper bound on the memory one more thread needs.
   state.counters["peak_growth_per_thread_MiB"] = (peak - rss_before) / threads;
-  std::filesystem::remove_all(dir);
 }
 
 // Parallel efficiency from interleaved pairs (1 thread, then 2) so that both see the same machine: on a
@@ -107,23 +121,10 @@ void BM_campaign_efficiency_pairs(benchmark::State& state) {
   std::vector<double> efficiency, busy;
   for (auto _ : state) {
     for (int k = 0; k < pairs; ++k) {
-      double wall[3] = {0, 0, 0};
-      for (int threads : {1, 2}) {
-        const auto dir = std::filesystem::temp_directory_path() / ("viaduct-bench-pairs-" + std::to_string(threads));
-        std::filesystem::remove_all(dir);
-        viaduct::campaigns::RunOptions o;
-        o.output_dir = dir.string();
-        o.threads = threads;
-        o.quiet = true;
-        const double cpu0 = cpu_seconds();
-        const auto t0 = std::chrono::steady_clock::now();
-        const int status = viaduct::campaigns::run_campaign_cli(study(), o);
-        wall[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (threads == 2) busy.push_back((cpu_seconds() - cpu0) / (2 * wall[2]));
-        if (status != 0 && status != 1) state.SkipWithError("campaign run failed");
-        std::filesystem::remove_all(dir);
-      }
-      efficiency.push_back(wall[1] / (2 * wall[2]));
+      const RunTimes one = run_study("viaduct-bench-pairs-1", 1), two = run_study("viaduct-bench-pairs-2", 2);
+      if (!one.ok || !two.ok) state.SkipWithError("campaign run failed");
+      busy.push_back(two.cpu_s / (2 * two.wall_s));
+      efficiency.push_back(one.wall_s / (2 * two.wall_s));
     }
   }
   std::sort(efficiency.begin(), efficiency.end());
@@ -137,22 +138,14 @@ void BM_campaign_efficiency_pairs(benchmark::State& state) {
 // Growth: campaign time against cases (1, 3, 6 realisations: 28, 70, 133 cases) on 2 threads.
 void BM_campaign_growth(benchmark::State& state) {
   const int realisations = static_cast<int>(state.range(0));
-  const auto dir = std::filesystem::temp_directory_path() / ("viaduct-bench-growth-" + std::to_string(realisations));
   double seconds = 0.0;
   for (auto _ : state) {
-    std::filesystem::remove_all(dir);
-    viaduct::campaigns::RunOptions o;
-    o.output_dir = dir.string();
-    o.threads = 2;
-    o.quiet = true;
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = viaduct::campaigns::run_campaign_cli(study(realisations), o);
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (status != 0 && status != 1) state.SkipWithError("campaign run failed");
+    const RunTimes t = run_study("viaduct-bench-growth-" + std::to_string(realisations), 2, realisations);
+    seconds = t.wall_s;
+    if (!t.ok) state.SkipWithError("campaign run failed");
   }
   state.counters["cases"] = cases_of(realisations);
   state.counters["seconds_per_case"] = seconds / cases_of(realisations);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

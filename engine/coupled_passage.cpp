@@ -174,9 +174,9 @@ class CoupledSolver {
     solve_fast(v, b_s, zero, zero, b_v, &x_s, x_v, nullptr);
   }
   // One Newmark step: the same with b_s = f_s + M_S w₁ + C_S w₂ (the Newmark right-hand side), whose
-  // products are taken inside the forward substitution, and the structure's state (u, u̇, ü and the next
-  // step's w₁, w₂ in `st`) advanced to the solution inside the backward one. Returns max |u_s| after the
-  // step, NaN if any entry is NaN.
+  // products are taken inside the forward substitution, and the structure's state (u and the next
+  // step's w₁, w₂: engine/newmark_recurrence.hpp) advanced to the solution inside the backward one.
+  // Returns max |u_s| after the step, NaN if any entry is NaN.
   double step(double v, const Eigen::VectorXd& f_s, const NewmarkRecurrence& rec, double* u, double* w1_state,
               double* w2_state, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_v) {
     const int ns = s_.n_dofs();
@@ -287,8 +287,6 @@ class CoupledSolver {
     vehicle_.solve(rhs_v_, x_v);
     return worst;
   }
-
- public:
 
  private:
   struct WheelTerms {
@@ -517,9 +515,10 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
                                              : in.duration_s;
   res.steps = static_cast<int>(std::ceil(res.duration_s / st.dt_s - 1e-9));
 
-  const double dt = st.dt_s, b = st.newmark_beta, g = st.newmark_gamma;
-  const double c0 = 1 / (b * dt * dt), c1 = g / (b * dt), c2 = 1 / (b * dt), c3 = 1 / (2 * b) - 1, c4 = g / b - 1,
-               c5 = dt / 2 * (g / b - 2), c6 = dt * (1 - g), c7 = g * dt;
+  const double dt = st.dt_s;
+  const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma);
+  const double c0 = recurrence.c0, c1 = recurrence.c1, c2 = recurrence.c2, c3 = recurrence.c3, c4 = recurrence.c4,
+               c5 = recurrence.c5, c6 = recurrence.c6, c7 = recurrence.c7;
   const int ns = structure.n_dofs(), nv = train.n_dofs();
 
   // Start at rest in the static equilibrium of the coupled system (train on the approach).
@@ -536,8 +535,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     throw std::invalid_argument("initial_structure_velocity: expected one value per structure DOF");
   // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
   // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
-  const NewmarkRecurrence recurrence(dt, b, g);
-  Eigen::VectorXd w1s = recurrence.c0 * us + recurrence.c2 * vs, w2s = recurrence.c1 * us + recurrence.c4 * vs;
+  Eigen::VectorXd w1s = c0 * us + c2 * vs, w2s = c1 * us + c4 * vs;
   const NewmarkStateView structure_state{us.data(), w1s.data(), w2s.data(), &recurrence};
   Eigen::VectorXd vv = Eigen::VectorXd::Zero(nv), av = Eigen::VectorXd::Zero(nv);
   solver.set_coefficients(c0, c1);

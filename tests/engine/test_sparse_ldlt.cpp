@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "engine/sparse_ldlt.hpp"
@@ -76,6 +78,24 @@ TEST_CASE("The split solve, its path sums and the Newmark solve equal dense solu
   const Eigen::VectorXd xn_ref = dense.ldlt().solve(rhs);
   f.solve_newmark(rows, b, w1, w2, x);
   CHECK((x - xn_ref).lpNorm<Eigen::Infinity>() < 1e-10 * xn_ref.lpNorm<Eigen::Infinity>());
+  // The backward half with the Newmark update inside: u' = the same solution, w₁', w₂' the recurrence's
+  // (engine/newmark_recurrence.hpp) of every DOF, and max |u'|.
+  const NewmarkRecurrence rec(5e-4, 0.2525, 0.505);
+  Eigen::VectorXd u = random_vector(n, 4), w1s = w1, w2s = w2;
+  const Eigen::VectorXd u_old = u;
+  f.forward_newmark(rows, b, w1, w2, z);
+  const double worst = f.backward_newmark(z, rec, u.data(), w1s.data(), w2s.data());
+  CHECK((u - xn_ref).lpNorm<Eigen::Infinity>() < 1e-10 * xn_ref.lpNorm<Eigen::Infinity>());
+  CHECK(worst == Approx(u.cwiseAbs().maxCoeff()));
+  for (int p = 0; p < n; p += 7) {
+    CHECK(w1s[p] == Approx(rec.k[0] * u[p] + rec.k[1] * u_old[p] + rec.k[2] * w1[p] + rec.k[3] * w2[p]));
+    CHECK(w2s[p] == Approx(rec.k[4] * u[p] + rec.k[5] * u_old[p] + rec.k[6] * w1[p] + rec.k[7] * w2[p]));
+  }
+  // A NaN in the right-hand side shows in the returned maximum (the passages' divergence check).
+  Eigen::VectorXd b_nan = b;
+  b_nan[n / 2] = std::numeric_limits<double>::quiet_NaN();
+  f.forward_newmark(rows, b_nan, w1, w2, z);
+  CHECK(std::isnan(f.backward_newmark(z, rec, u.data(), w1s.data(), w2s.data())));
 }
 
 TEST_CASE("A matrix that is not positive definite is refused by name", "[engine][solver]") {
