@@ -212,8 +212,10 @@ TEST_CASE("A rigidly suspended mass parked at mid-span gives Frýba's concentrat
   CHECK(m.frequencies_hz[0] == Approx(b.f1() / std::sqrt(1 + 2 * M / (b.mu * b.L))).epsilon(0.002));
 }
 
+// [slow]: a speed sweep of whole ICE 2 passages, 76 s under the sanitizers (CI's "~[slow]" stage); the
+// default build runs it, and `viaduct verify` checks the same peak in CI.
 TEST_CASE("Seed §3: ICE 2 on the Skidträsk bridge resonates near 365 km/h, where moving forces overestimate interaction",
-          "[engine][interaction][seed]") {
+          "[engine][interaction][seed][slow]") {
   // Cantero et al. (2016) §3.2: "for the 36 m bridge traversed by the ICE 2 train, the resonant speed is
   // 365 km/h" (Figure 9), and the moving-load model gives larger deck accelerations than the interaction
   // model at resonance (§3.1). Coach pitch 26.4 m × n₀ 3.86 Hz = 367 km/h.
