@@ -1,5 +1,6 @@
 #include "campaigns/runner.hpp"
 
+#include <optional>
 #include <omp.h>
 #include <unistd.h>
 
@@ -321,6 +322,50 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
 
 namespace {
 
+}  // namespace
+
+void order_longest_first(std::vector<const Case*>& todo) {
+  std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
+}
+
+std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
+                          const std::function<void(const Case&, const CaseResult&)>& store) {
+  std::atomic<bool> abort_loop{false};
+  bool input_error = false;
+  std::string input_error_ptr, input_error_msg, store_error;
+  const int n_todo = static_cast<int>(todo.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
+  for (int i = 0; i < n_todo; ++i) {
+    if (stop_requested().load() || abort_loop.load()) continue;
+    CaseResult r;
+    try {
+      r = run_case(prepared, *todo[i]);
+    } catch (const InputError& e) {
+#pragma omp critical(viaduct_campaign_store)
+      {
+        input_error = true;
+        abort_loop.store(true);
+        input_error_ptr = e.pointer();
+        input_error_msg = std::string(e.what()).substr(e.pointer().size() + 2);
+      }
+      continue;
+    }
+#pragma omp critical(viaduct_campaign_store)
+    {
+      try {
+        store(*todo[i], r);
+      } catch (const std::exception& e) {
+        store_error = e.what();
+        abort_loop.store(true);
+      }
+    }
+  }
+  if (input_error) throw InputError(input_error_ptr, input_error_msg);
+  return store_error;
+}
+
+namespace {
+
 extern "C" void on_stop_signal(int) { stop_requested().store(true); }
 
 // Progress on stderr: a redrawn bar on a terminal, a plain line every 10 s (and at the end) otherwise.
@@ -392,9 +437,7 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     std::vector<const Case*> todo;
     for (const auto& c : cases)
       if (!done.count(c.key)) todo.push_back(&c);
-    // Longest first (the slowest speeds: the longest passages), so that no thread is left with a long
-    // case while the others idle at the end; results are stored by case, so the order changes nothing.
-    std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
+    order_longest_first(todo);
 
     const int n_threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
     if (!opt.quiet)
@@ -411,37 +454,18 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     Progress progress(cases.size(), cases.size() - todo.size(), opt.quiet);
     std::string store_error;
     const auto t0 = std::chrono::steady_clock::now();
-    if (opt.case_loop)
-      opt.case_loop(*prepared, todo, [&](const Case& c, const CaseResult& r) { store.insert(c, campaign, r); progress.tick(); });
-    const int n_todo = opt.case_loop ? 0 : static_cast<int>(todo.size());  // the scale-out hook ran them
-    std::atomic<bool> abort_loop{false};
-    bool input_error = false;
-    std::string input_error_ptr, input_error_msg;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
-    for (int i = 0; i < n_todo; ++i) {
-      if (stop_requested().load() || abort_loop.load()) continue;
-      CaseResult r;
+    const auto store_result = [&](const Case& c, const CaseResult& r) {
+      store.insert(c, campaign, r);
+      progress.tick();
+    };
+    std::optional<InputError> case_input_error;  // rethrown once the signal handlers are restored
+    if (opt.case_loop) {
+      opt.case_loop(*prepared, todo, store_result);  // the scale-out hook (campaigns/mpi_runner.cpp)
+    } else {
       try {
-        r = run_case(*prepared, *todo[i]);
+        store_error = run_case_loop(*prepared, todo, n_threads, store_result);
       } catch (const InputError& e) {
-#pragma omp critical(viaduct_campaign_store)
-        {
-          input_error = true;
-          abort_loop.store(true);
-          input_error_ptr = e.pointer();
-          input_error_msg = std::string(e.what()).substr(e.pointer().size() + 2);
-        }
-        continue;
-      }
-#pragma omp critical(viaduct_campaign_store)
-      {
-        try {
-          store.insert(*todo[i], campaign, r);
-          progress.tick();
-        } catch (const std::exception& e) {
-          store_error = e.what();
-          abort_loop.store(true);
-        }
+        case_input_error = e;
       }
     }
     progress.finish();
@@ -453,7 +477,7 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
         sigaction(SIGTERM, &t, nullptr);
       }
     } restore_signals{old_int, old_term};
-    if (input_error) throw InputError(input_error_ptr, input_error_msg);
+    if (case_input_error) throw *case_input_error;
     if (!store_error.empty())
       throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with --resume)");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

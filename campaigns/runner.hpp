@@ -97,4 +97,15 @@ int run_campaign_cli(const nlohmann::json& campaign, const RunOptions& options);
 // Set by SIGINT/SIGTERM during run_campaign_cli: no new case starts; finished cases are kept.
 std::atomic<bool>& stop_requested();
 
+// Orders cases longest first (the slowest speeds: the longest passages), so that no thread is left with
+// a long case while the others idle at the end; results are stored by case, so the order changes nothing.
+void order_longest_first(std::vector<const Case*>& todo);
+
+// The case loop of a whole run and of a shard: the cases on n_threads OpenMP threads (dynamic, one at a
+// time), each result handed to `store` inside one critical section (the SQLite store is not shared
+// between threads). Stops early at stop_requested(), at the first InputError of a case (rethrown after
+// the loop) or at the first exception from `store` (its message is returned; "" when none).
+std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
+                          const std::function<void(const Case&, const CaseResult&)>& store);
+
 }  // namespace viaduct::campaigns

@@ -1,5 +1,6 @@
 #include "campaigns/shard.hpp"
 
+#include <optional>
 #include <omp.h>
 #include <sqlite3.h>
 
@@ -169,8 +170,7 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
     std::vector<const Case*> todo;
     for (const Case* c : mine)
       if (!done.count(c->key)) todo.push_back(c);
-    // Longest first, as the whole run does (campaigns/runner.cpp): the slowest speeds, the longest passages.
-    std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
+    order_longest_first(todo);  // as the whole run does
 
     const int n_threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
     if (!opt.quiet)
@@ -189,45 +189,24 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
     const auto t0 = std::chrono::steady_clock::now();
     auto last_line = t0;
     std::size_t n_done = mine.size() - todo.size();
-    std::string store_error, input_error_ptr, input_error_msg;
-    bool input_error = false;
-    std::atomic<bool> abort_loop{false};
-    const int n_todo = static_cast<int>(todo.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
-    for (int i = 0; i < n_todo; ++i) {
-      if (stop_requested().load() || abort_loop.load()) continue;
-      CaseResult r;
-      try {
-        r = run_case(*prepared, *todo[i]);
-      } catch (const InputError& e) {
-#pragma omp critical(viaduct_shard_store)
-        {
-          input_error = true;
-          abort_loop.store(true);
-          input_error_ptr = e.pointer();
-          input_error_msg = std::string(e.what()).substr(e.pointer().size() + 2);
+    std::string store_error;
+    std::optional<InputError> case_input_error;  // rethrown once the signal handlers are restored
+    try {
+      store_error = run_case_loop(*prepared, todo, n_threads, [&](const Case& c, const CaseResult& r) {
+        store.insert(c, campaign, r);
+        ++n_done;
+        const auto now = std::chrono::steady_clock::now();
+        if (!opt.quiet && (now - last_line > std::chrono::seconds(10) || n_done == mine.size())) {
+          last_line = now;
+          std::fprintf(stderr, "viaduct run: shard %s: %zu/%zu cases\n", shard.label().c_str(), n_done, mine.size());
         }
-        continue;
-      }
-#pragma omp critical(viaduct_shard_store)
-      {
-        try {
-          store.insert(*todo[i], campaign, r);
-          ++n_done;
-          const auto now = std::chrono::steady_clock::now();
-          if (!opt.quiet && (now - last_line > std::chrono::seconds(10) || n_done == mine.size())) {
-            last_line = now;
-            std::fprintf(stderr, "viaduct run: shard %s: %zu/%zu cases\n", shard.label().c_str(), n_done, mine.size());
-          }
-        } catch (const std::exception& e) {
-          store_error = e.what();
-          abort_loop.store(true);
-        }
-      }
+      });
+    } catch (const InputError& e) {
+      case_input_error = e;
     }
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
-    if (input_error) throw InputError(input_error_ptr, input_error_msg);
+    if (case_input_error) throw *case_input_error;
     if (!store_error.empty()) throw std::runtime_error("results.sqlite: " + store_error);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
