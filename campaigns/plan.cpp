@@ -18,10 +18,11 @@
 namespace viaduct::campaigns {
 namespace {
 
-// Costs measured in bench/RESULTS.md on the 2-core reference machine, rounded up: a moving-force step
-// 15–23 ns per DOF, an interaction step 20–32 ns per (structure + vehicle) DOF (x86-64-v2 build, machine
-// shared or not); a modal step a few ns per mode and axle; the per-case set-up (filter, store, profile)
-// a few milliseconds.
+// Costs measured in bench/RESULTS.md on the 2-core reference machine, rounded up to about twice the
+// measurement (the machine drifts by ±20 %, and a plan must not promise less than it takes): a
+// moving-force step 10–16 ns per DOF, an interaction step 14–25 ns per (structure + vehicle) DOF
+// (x86-64-v2 build, issue 8's figures); a modal step a few ns per mode and axle; the per-case set-up
+// (filter, store, profile) a few milliseconds.
 constexpr double moving_force_s_per_dof_step = 25e-9;
 constexpr double interaction_s_per_dof_step = 40e-9;
 constexpr double modal_s_per_mode_axle_step = 5e-9;
