@@ -177,19 +177,8 @@ int merge_cli(const std::vector<std::string>& dirs, const MergeOptions& opt) {
       std::fprintf(stderr, "viaduct merge: %d shard%s of %s (hash %s) → %s\n", n, n == 1 ? "" : "s", campaign.name.c_str(),
                    hash.c_str(), opt.output_dir.c_str());
     return run_campaign_cli(normalised, ro);
-  } catch (const InputError& e) {
-    std::cerr << "viaduct: input error at " << (e.pointer().empty() ? "/" : e.pointer()) << ": "
-              << std::string(e.what()).substr(e.pointer().size() + 2) << "\n";
-    return 2;
-  } catch (const StoreConflict& e) {
-    std::cerr << "viaduct: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "viaduct: input error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "viaduct: merge failed: " << e.what() << "\n";
-    return 3;
+  } catch (...) {
+    return exit_status_of_current_error("merge");
   }
 }
 

@@ -408,12 +408,26 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-void print_input_error(const InputError& e) {
-  std::cerr << "viaduct: input error at " << (e.pointer().empty() ? "/" : e.pointer()) << ": "
-            << std::string(e.what()).substr(e.pointer().size() + 2) << "\n";
-}
-
 }  // namespace
+
+int exit_status_of_current_error(const char* activity) {
+  try {
+    throw;
+  } catch (const InputError& e) {
+    std::cerr << "viaduct: input error at " << (e.pointer().empty() ? "/" : e.pointer()) << ": "
+              << std::string(e.what()).substr(e.pointer().size() + 2) << "\n";
+    return 2;
+  } catch (const StoreConflict& e) {
+    std::cerr << "viaduct: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "viaduct: input error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "viaduct: " << activity << " failed: " << e.what() << "\n";
+    return 3;
+  }
+}
 
 int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
   try {
@@ -522,18 +536,8 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
       return 3;
     }
     return summary.any_check_failed() ? 1 : 0;
-  } catch (const InputError& e) {
-    print_input_error(e);
-    return 2;
-  } catch (const StoreConflict& e) {
-    std::cerr << "viaduct: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "viaduct: input error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "viaduct: run failed: " << e.what() << "\n";
-    return 3;
+  } catch (...) {
+    return exit_status_of_current_error("run");
   }
 }
 

@@ -94,6 +94,11 @@ struct RunOptions {
 // (a case failed, the store could not be written, or the run was stopped by SIGINT/SIGTERM).
 int run_campaign_cli(const nlohmann::json& campaign, const RunOptions& options);
 
+// The exit status of `viaduct run`, a shard run or a merge for the exception being handled (call it
+// inside a catch block): 2 with `viaduct: input error at <pointer>: …` for bad input or a conflicting
+// store, 3 with `viaduct: <activity> failed: …` for anything else derived from std::exception.
+int exit_status_of_current_error(const char* activity);
+
 // Set by SIGINT/SIGTERM during run_campaign_cli: no new case starts; finished cases are kept.
 std::atomic<bool>& stop_requested();
 

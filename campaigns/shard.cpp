@@ -245,19 +245,8 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
       return 3;
     }
     return 0;
-  } catch (const InputError& e) {
-    std::cerr << "viaduct: input error at " << (e.pointer().empty() ? "/" : e.pointer()) << ": "
-              << std::string(e.what()).substr(e.pointer().size() + 2) << "\n";
-    return 2;
-  } catch (const StoreConflict& e) {
-    std::cerr << "viaduct: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "viaduct: input error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "viaduct: run failed: " << e.what() << "\n";
-    return 3;
+  } catch (...) {
+    return exit_status_of_current_error("run");
   }
 }
 
