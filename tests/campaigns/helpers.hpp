@@ -1,9 +1,11 @@
 #pragma once
 // Shared by the campaign tests: a small, fast campaign with every kind of group, temporary folders,
 // file reading, a CSV reader and running the built `viaduct` program.
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -84,14 +86,21 @@ inline Csv read_csv(const std::filesystem::path& p) {
   return c;
 }
 
-// Starts the built viaduct with args; stdout and stderr to `log`. Returns the child's pid.
-inline pid_t spawn_viaduct(const std::vector<std::string>& args, const std::filesystem::path& log) {
+// Starts the built viaduct with args; stdout and stderr to `log`. Returns the child's pid. A non-zero
+// file_size_limit sets RLIMIT_FSIZE to that many bytes (SIGXFSZ ignored, so a write fails with EFBIG).
+inline pid_t spawn_viaduct(const std::vector<std::string>& args, const std::filesystem::path& log,
+                           rlim_t file_size_limit = 0) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* f = std::fopen(log.c_str(), "w");
     if (f) {
       dup2(fileno(f), 1);
       dup2(fileno(f), 2);
+    }
+    if (file_size_limit > 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit r{file_size_limit, file_size_limit};
+      setrlimit(RLIMIT_FSIZE, &r);
     }
     std::vector<char*> argv;
     std::string exe = VIADUCT_EXE;

@@ -71,30 +71,6 @@ std::vector<std::string> run_args(const fs::path& file, const fs::path& out, boo
   return a;
 }
 
-// Starts viaduct with RLIMIT_FSIZE = bytes (SIGXFSZ ignored, so the write fails with EFBIG instead).
-pid_t spawn_with_file_limit(const std::vector<std::string>& args, const fs::path& log, rlim_t bytes) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    signal(SIGXFSZ, SIG_IGN);
-    const rlimit r{bytes, bytes};
-    setrlimit(RLIMIT_FSIZE, &r);
-    std::vector<std::string> copy = args;
-    copy.push_back("--no-report");
-    std::string exe = VIADUCT_EXE;
-    std::vector<char*> argv = {exe.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 struct Whole {
   fs::path dir;
   int status = -1;
@@ -178,7 +154,7 @@ TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writ
   const Whole& whole = uninterrupted(file, dir / "whole");
   const fs::path out = dir / "out";
   // 64 kB: the store's schema and a few cases fit in results.sqlite and its WAL, then every write fails.
-  const int status = campaign_test::wait_exit(spawn_with_file_limit(run_args(file, out, false), dir / "full.log", 64 * 1024));
+  const int status = campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 64 * 1024));
   CHECK(status == 3);
   const std::string msg = campaign_test::read_file(dir / "full.log");
   CHECK(msg.find("viaduct: run failed: results.sqlite: ") != std::string::npos);
