@@ -88,6 +88,13 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
                                    {"warning", "tensile wheel-rail force: rigid contact would have separated; "
                                                "results after this time are physically suspect"}}
                             : json{{"occurred", false}};
+    // The passage's energy balance (engine/energy_balance.hpp): numerical_J > 0 is numerical dissipation.
+    const EnergyBalance& e = r.energy;
+    s["energy"] = {{"input_J", e.input_J},           {"gravity_J", e.gravity_J},
+                   {"kinetic_J", e.kinetic_J},       {"strain_J", e.strain_J},
+                   {"dissipated_J", e.dissipated_J}, {"numerical_J", e.numerical_J},
+                   {"relative_error", e.relative_error}, {"max_created_J", e.max_created_J},
+                   {"max_created_t_s", e.max_created_t_s}};
   }
   return s;
 }

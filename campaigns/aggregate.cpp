@@ -305,6 +305,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     for (auto& v : out.verdicts)
       if (seen[v.id] > 1 && v.governing && v.governing->x_m) v.id += "@x=" + label(*v.governing->x_m);
   }
+  // A verdict over a case set with holes is no verdict: with any failed or diverged case each check that
+  // would pass or fail is "incomplete" (its value over the finished cases kept for information).
+  if (out.n_failed > 0)
+    for (auto& v : out.verdicts)
+      if (v.status == eurocode::CheckStatus::pass || v.status == eurocode::CheckStatus::fail)
+        v.status = eurocode::CheckStatus::incomplete;
   j["verdicts"] = eurocode::to_json(out.verdicts);
   j["passed"] = out.complete && out.n_failed == 0 && !out.any_check_failed();
   return out;
@@ -341,6 +347,8 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
     const std::string what = v.quantity + " = " + label(v.value) + " " + v.unit + ", limit " + label(v.limit) + " (" +
                              v.clause + ")";
     if (v.status == eurocode::CheckStatus::fail) s << "<failure message=\"" << xml_escape(what) << "\"/>";
+    else if (v.status == eurocode::CheckStatus::incomplete)
+      s << "<error message=\"" << xml_escape("incomplete: cases failed or diverged; " + what + " over the finished cases") << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checkable_in_planar_model)
       s << "<skipped message=\"" << xml_escape("not checkable in a planar model: " + v.clause) << "\"/>";
     s << "</testcase>\n";

@@ -527,7 +527,9 @@ json track_json(const std::optional<TrackInput>& t) {
 }
 
 json solver_json(const SolverSettings& s) {
-  return {{"dt_s", s.dt_s}, {"newmark_beta", s.newmark_beta}, {"newmark_gamma", s.newmark_gamma}, {"free_vibration_s", s.free_vibration_s}};
+  json j = {{"dt_s", s.dt_s}, {"newmark_beta", s.newmark_beta}, {"newmark_gamma", s.newmark_gamma}, {"free_vibration_s", s.free_vibration_s}};
+  if (s.force) j["force"] = true;
+  return j;
 }
 
 }  // namespace
@@ -764,6 +766,12 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   // before the key existed stays what it was (their results folders resume).
   if (c.convergence) norm["convergence"] = true;
   o.reject_unknown_keys(keys(""));
+  // Last, once the file is otherwise valid: the interaction step against the fastest interaction case
+  // (engine/model_json.hpp, docs/interaction.md).
+  for (const TrainGroup& g : c.groups)
+    if (g.solver == GroupSolver::interaction && !g.speeds_m_per_s.empty())
+      check_interaction_scheme(*c.interaction_solver, interaction_element_m(c.bridge, c.track),
+                               *std::max_element(g.speeds_m_per_s.begin(), g.speeds_m_per_s.end()), std::string("/") + isec);
   c.normalised = norm;
   c.hash = campaign_hash(norm);
   return c;

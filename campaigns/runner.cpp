@@ -80,11 +80,6 @@ std::string history_csv(const History& h) {
   return s.str();
 }
 
-std::vector<double> column(const History& h, std::size_t col) {
-  std::vector<double> v(h.n_rows());
-  for (std::size_t r = 0; r < v.size(); ++r) v[r] = h.values[r * h.columns.size() + col];
-  return v;
-}
 
 }  // namespace
 
@@ -274,28 +269,11 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
           values.push_back(res.vehicles[v].max_abs_body_acceleration_ms2);
           if (!mb.vehicles()[v].bogie_z.empty()) values.push_back(res.vehicles[v].max_abs_bogie_acceleration_ms2);
         }
-        // Contact extremes while the wheel is strictly inside the running beam, as the engine's own
-        // VehicleExtremes: off the beam the wheel rolls on rigid ground, and the step at which it leaves
-        // the beam carries a spurious jump of the constraint (seen as −194 kN on a smooth rail at dt = 1 ms).
-        const BeamMesh& beam = p.fe->running_beam();
-        std::size_t tcol = 0;
-        while (tcol < res.history.columns.size() && res.history.columns[tcol] != "t_s") ++tcol;
-        const std::vector<double> t = column(res.history, tcol);
+        // Contact extremes: the engine's own (PassageResult::wheels), over the zone simulate reports —
+        // on the running beam outside its end transitions, which are numerical buffers.
         for (int w : c.outputs.wheels) {
-          std::size_t col = 0;
-          const std::string name = "contact_N@wheel=" + std::to_string(w);
-          while (col < res.history.columns.size() && res.history.columns[col] != name) ++col;
-          const std::vector<double> f = column(res.history, col);
-          const double offset = mb.wheels()[w].offset_m;
-          double fmin = std::numeric_limits<double>::infinity(), fmax = -fmin;
-          for (std::size_t k = 0; k < f.size(); ++k) {
-            const double x = beam.x_begin() + cs.speed_m_per_s * t[k] - offset;  // leading wheel starts at x_begin
-            if (x <= beam.x_begin() || x >= beam.x_end()) continue;
-            fmin = std::min(fmin, f[k]);
-            fmax = std::max(fmax, f[k]);
-          }
-          values.push_back(fmin);
-          values.push_back(fmax);
+          values.push_back(res.wheels[w].min_contact_force_N);
+          values.push_back(res.wheels[w].max_contact_force_N);
         }
         values.push_back(res.contact_loss.occurred ? 1.0 : 0.0);
       }

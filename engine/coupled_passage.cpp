@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "engine/divergence.hpp"
+#include "engine/energy_balance.hpp"
+#include "engine/json_input.hpp"  // format_number
 #include "engine/modes.hpp"
 #include "engine/section_recorder.hpp"
 #include "engine/sparse_ldlt.hpp"
@@ -454,6 +456,23 @@ void static_rhs(const TrainModel& t, const std::vector<WheelPlace>& places, Eige
   }
 }
 
+// A wheel's vertical motion by the chain rule (z = N·q + r): ż = N·q̇ + v N'·q + v r',
+// z̈ = N·q̈ + 2v N'·q̇ + v² N''·q + v² r''.
+struct WheelMotion {
+  double z = 0.0, dz = 0.0, ddz = 0.0;
+};
+template <class Velocities, class Accelerations>  // Eigen vectors or a NewmarkStateView's readers
+WheelMotion chain_rule_motion(const WheelPlace& p, double v, const Eigen::VectorXd& us, const Velocities& vs,
+                              const Accelerations& as) {
+  WheelMotion m{p.r.z, v * p.r.dz, v * v * p.r.ddz};
+  if (p.on_beam) {
+    m.z += dot4(p.N, p.dof, us);
+    m.dz += dot4(p.N, p.dof, vs) + v * dot4(p.dN, p.dof, us);
+    m.ddz += dot4(p.N, p.dof, as) + 2 * v * dot4(p.dN, p.dof, vs) + v * v * dot4(p.ddN, p.dof, us);
+  }
+  return m;
+}
+
 // P_j = m (z̈_j + g) − [k (z_b − z_j) + c (ż_b − ż_j)].
 template <class Velocities, class Accelerations>  // Eigen vectors or a NewmarkStateView's readers
 double contact_force(const Wheel& w, const WheelPlace& p, double v, const Eigen::VectorXd& us, const Velocities& vs,
@@ -548,6 +567,8 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     res.vehicles[k].min_contact_force_N = std::numeric_limits<double>::infinity();
     res.vehicles[k].max_contact_force_N = -std::numeric_limits<double>::infinity();
   }
+  res.wheels.assign(train.wheels().size(), WheelExtremes{std::numeric_limits<double>::infinity(),
+                                                          -std::numeric_limits<double>::infinity()});
   const int every = std::max(1, in.outputs.history_every);
   if (keep_history) {
     auto& cols = res.history.columns;
@@ -578,6 +599,9 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       // Contact extremes are those on the running beam outside its end transitions (numerical buffers).
       const double x = x_start + v * t - wheels[j].offset_m;
       if (!p.on_beam || x < measured_from || x > measured_to) continue;
+      WheelExtremes& we = res.wheels[j];
+      we.min_contact_force_N = std::min(we.min_contact_force_N, contact[j]);
+      we.max_contact_force_N = std::max(we.max_contact_force_N, contact[j]);
       VehicleExtremes& e = res.vehicles[wheels[j].vehicle];
       e.min_contact_force_N = std::min(e.min_contact_force_N, contact[j]);
       e.max_contact_force_N = std::max(e.max_contact_force_N, contact[j]);
@@ -595,9 +619,85 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   };
   record(0, 0.0);
 
+  // The energy balance (engine/energy_balance.hpp), kept step by step and checked every few steps: a
+  // passage whose discretisation creates energy has left the physics and ends as diverged.
+  const int nw = static_cast<int>(wheels.size());
+  Eigen::VectorXd us_prev(ns), dq(ns), tmp_s(ns), vs_now(ns), dv(nv), tmp_v(nv);
+  std::vector<double> z_prev(nw), contact_prev(nw);
+  std::vector<std::array<double, 4>> prev_N(nw);
+  std::vector<std::array<int, 4>> prev_dof(nw);
+  std::vector<char> prev_on(nw);
+  double work_gravity = 0.0, work_contact = 0.0, dissipated = 0.0, weight = 0.0;
+  for (const Wheel& w : wheels) weight += std::abs(w.static_load_N);
+  const double energy_floor_J = weight * 1e-3;  // the train's weight over 1 mm: below it, start-up transients
+  auto wheel_z = [&](int j) { const WheelPlace& p = solver.places()[j]; return p.r.z + (p.on_beam ? dot4(p.N, p.dof, us) : 0.0); };
+  // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs.
+  auto energies = [&](double& kinetic, double& strain) {
+    for (int i = 0; i < ns; ++i) vs_now[i] = structure_state.velocity()[i];
+    tmp_s.noalias() = structure.mass() * vs_now;
+    kinetic = 0.5 * vs_now.dot(tmp_s);
+    tmp_s.noalias() = structure.stiffness() * us;
+    strain = 0.5 * us.dot(tmp_s);
+    tmp_v.noalias() = train.mass() * vv;
+    kinetic += 0.5 * vv.dot(tmp_v);
+    tmp_v.noalias() = train.stiffness() * uv;  // primary springs with the wheel end held: ½ k z_b² each
+    strain += 0.5 * uv.dot(tmp_v);
+    for (int j = 0; j < nw; ++j) {
+      const Wheel& w = wheels[j];
+      const WheelMotion m = chain_rule_motion(solver.places()[j], v, us, vs_now, vs_now);  // ż needs no ü
+      kinetic += 0.5 * w.mass_kg * m.dz * m.dz;
+      strain += w.primary_stiffness_N_per_m * m.z * (0.5 * m.z - point_value(w.attachment, uv));
+    }
+  };
+  double kinetic0 = 0.0, strain0 = 0.0;
+  energies(kinetic0, strain0);
+  auto balance = [&](double t) {
+    EnergyBalance& e = res.energy;
+    double kinetic = 0.0, strain = 0.0;
+    energies(kinetic, strain);
+    e.computed = true;
+    e.gravity_J = work_gravity;
+    e.input_J = work_gravity + work_contact;
+    e.kinetic_J = kinetic - kinetic0;
+    e.strain_J = strain - strain0;
+    e.dissipated_J = dissipated;
+    e.numerical_J = e.input_J - e.kinetic_J - e.strain_J - e.dissipated_J;
+    e.scale_J = std::max({std::abs(e.input_J), e.dissipated_J, std::abs(e.kinetic_J), std::abs(e.strain_J), energy_floor_J});
+    e.relative_error = std::abs(e.numerical_J) / e.scale_J;
+    if (-e.numerical_J > e.max_created_J) {
+      e.max_created_J = -e.numerical_J;
+      e.max_created_t_s = t;
+    }
+    if (!(e.numerical_J == e.numerical_J) || (-e.numerical_J > energy_creation_limit * e.scale_J && -e.numerical_J > energy_floor_J)) {
+      int worst = -1;  // name the wheel whose contact force is furthest from its static value
+      double dev = -1.0;
+      for (int j = 0; j < nw; ++j)
+        if (std::abs(contact[j] - wheels[j].static_load_N) > dev) {
+          dev = std::abs(contact[j] - wheels[j].static_load_N);
+          worst = j;
+        }
+      throw DivergenceError("interaction passage diverged at t = " + format_number(t) + " s: the discretisation created " +
+                                format_number(-e.numerical_J) + " J, " + format_number(100 * -e.numerical_J / e.scale_J) +
+                                " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) +
+                                " %); wheel " + std::to_string(worst) + " is furthest from its static load (contact " +
+                                format_number(worst >= 0 ? contact[worst] : 0.0) + " N)",
+                            t);
+    }
+  };
+  constexpr int balance_every = 64;  // steps between checks of the energy bound (each costs a few matvecs)
+
   Eigen::VectorXd w1v(nv), w2v(nv), uv_new(nv), av_new(nv);
   for (int step = 1; step <= res.steps; ++step) {
     const double t = step * dt;
+    for (int j = 0; j < nw; ++j) {  // the state at t_n for the step's energy increments
+      const WheelPlace& p = solver.places()[j];
+      prev_N[j] = p.N;
+      prev_dof[j] = p.dof;
+      prev_on[j] = p.on_beam;
+      z_prev[j] = wheel_z(j);
+      contact_prev[j] = contact[j];
+    }
+    us_prev = us;
     solver.place_wheels(x_start + v * t, in.irregularity);
     // Newmark: (K + c0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (c0 u + c2 u̇ + c3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
     w1v = c0 * uv + c2 * vv + c3 * av;
@@ -632,14 +732,37 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     av_new = c0 * (uv_new - uv) - c2 * vv - c3 * av;
     vv += c6 * av + c7 * av_new;
     av.swap(av_new);
+    dv = uv_new - uv;
     uv = uv_new;
     record(step, t);
+    // Energy increments with the trapezoidal quadrature: dashpots (ΔuᵀCΔu/dt; the primary dashpot
+    // c (Δz_b − Δz_w)²/dt, of which C_V holds c Δz_b²), gravity f_gᵀΔu, the moving contact
+    // ½ [P_n (Δz − N_n·Δq) + P_{n+1} (Δz − N_{n+1}·Δq)] per wheel (0 for a contact point at rest).
+    dq = us - us_prev;
+    tmp_s.noalias() = structure.damping() * dq;
+    dissipated += dq.dot(tmp_s) / dt;
+    tmp_v.noalias() = train.damping() * dv;
+    dissipated += dv.dot(tmp_v) / dt;
+    work_gravity += train.gravity_force().dot(dv);
+    for (int j = 0; j < nw; ++j) {
+      const Wheel& w = wheels[j];
+      const WheelPlace& p = solver.places()[j];
+      const double dz = wheel_z(j) - z_prev[j], dzb = point_value(w.attachment, dv);
+      dissipated += w.primary_damping_Ns_per_m * (dz * dz - 2 * dzb * dz) / dt;
+      work_gravity -= w.mass_kg * standard_gravity * dz;
+      const double dq_prev = prev_on[j] ? dot4(prev_N[j], prev_dof[j], dq) : 0.0;
+      const double dq_now = p.on_beam ? dot4(p.N, p.dof, dq) : 0.0;
+      work_contact += 0.5 * (contact_prev[j] * (dz - dq_prev) + contact[j] * (dz - dq_now));
+    }
+    if (step % balance_every == 0 || step == res.steps) balance(t);
     if (in.observer) {  // whole velocity vectors only for an observer
       for (int i = 0; i < ns; ++i) vs[i] = structure_state.velocity()[i];
       in.observer(t, us, vs, uv, vv);
     }
   }
   for (auto& e : res.vehicles)
+    if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
+  for (auto& e : res.wheels)
     if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
   recorder.write_extremes(res);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

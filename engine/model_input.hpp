@@ -83,13 +83,15 @@ struct Axle {
 
 struct SolverSettings {
   double dt_s = 1e-3;
-  // Interaction passages default to γ = 0.505, β = (γ + ½)²/4 = 0.2525 instead: the undamped trapezoidal
-  // rule lets high-frequency wheel–track modes grow without bound under the parametric excitation of
-  // wheels crossing elements and sleepers (seen from ≈2 s of an ICE 2 passage at 300 km/h); this small
-  // numerical dissipation removes it and changes the bridge response by < 0.2 % (docs/interaction.md).
+  // Interaction passages default to γ = 0.505, β = (γ + ½)²/4 = 0.2525 instead, and refuse less: the
+  // undamped trapezoidal rule creates energy through the moving contact (the passage's energy balance,
+  // docs/interaction.md), and its unresolved wheel–rail modes grow without bound at any dt and mesh.
   double newmark_beta = 0.25;   // average acceleration (trapezoidal rule): unconditionally stable,
   double newmark_gamma = 0.5;   // second order, no numerical damping
   double free_vibration_s = 0.0;  // after the last axle has left the model
+  // Run an interaction passage whose step or scheme check_interaction_scheme refuses (the energy guard of
+  // the passage still applies: a run that creates energy ends as diverged).
+  bool force = false;
 };
 
 struct OutputRequest {

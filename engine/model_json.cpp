@@ -204,8 +204,37 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
   if (s.free_vibration_s > max_free_vibration_s)
     throw InputError(o.pointer("free_vibration_s"), "found " + format_number(s.free_vibration_s) + ", expected at most " +
                                                         format_number(max_free_vibration_s) + " s");
-  o.reject_unknown_keys({"dt_s", "newmark_beta", "newmark_gamma", "free_vibration_s"});
+  s.force = o.boolean_or("force", false);
+  o.reject_unknown_keys({"dt_s", "newmark_beta", "newmark_gamma", "free_vibration_s", "force"});
   return s;
+}
+
+double interaction_element_m(const BridgeInput& bridge, const std::optional<TrackInput>& track) {
+  return track ? track->sleeper_spacing_m / track->rail_elements_per_sleeper : bridge.element_m;
+}
+
+void check_interaction_scheme(const SolverSettings& s, double element_m, double max_speed_m_per_s,
+                              const std::string& solver_pointer) {
+  if (s.force) return;
+  const std::string why = " (docs/interaction.md; \"force\": true in the solver runs it anyway, under the energy guard)";
+  // The average-acceleration rule creates energy through the moving rigid contact (measured with the
+  // passage's energy balance: docs/interaction.md); γ ≥ 0.505 with β = (γ + ½)²/4 dissipates it.
+  if (s.newmark_gamma < min_interaction_gamma - 1e-12)
+    throw InputError(solver_pointer + "/newmark_gamma",
+                     "found " + format_number(s.newmark_gamma) + ", expected >= " + format_number(min_interaction_gamma) +
+                         " for an interaction passage: with less numerical dissipation the wheel-rail modes grow under "
+                         "the moving contact" + why);
+  // Wheels cross rail nodes at v/h Hz. Measured over 4 trains × 100–400 km/h × 0.1–0.3 m rail elements
+  // (docs/interaction.md): ν = 0.2 is within 0.3 % of the converged displacement and creates < 0.1 % of
+  // the energy; ν = 0.25 is off by up to 4.6 % and creates up to 14 %; ν ≥ 0.4 diverges.
+  const double nu = max_speed_m_per_s * s.dt_s / element_m;
+  if (nu > max_element_courant * (1 + 1e-9))
+    throw InputError(solver_pointer + "/dt_s",
+                     "found " + format_number(s.dt_s) + " s, expected <= " +
+                         format_number(max_element_courant * element_m / max_speed_m_per_s) + " s: at " +
+                         format_number(max_speed_m_per_s * 3.6) + " km/h the wheels cross a " + format_number(element_m) +
+                         " m rail element in " + format_number(nu > 0 ? 1 / nu : 0) + " steps, at least " +
+                         format_number(1 / max_element_courant) + " are needed" + why);
 }
 
 OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer, const BridgeInput& bridge,
@@ -405,6 +434,7 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
     p.solver.newmark_gamma = 0.505;  // see SolverSettings
     p.solver.newmark_beta = 0.25 * (p.solver.newmark_gamma + 0.5) * (p.solver.newmark_gamma + 0.5);
   }
+  if (p.interaction) check_interaction_scheme(p.solver, interaction_element_m(p.bridge, p.track), p.speed_m_per_s, "/solver");
   p.outputs = o.has("outputs") ? parse_outputs(o.at("outputs"), o.pointer("outputs"), p.bridge, p.track)
                                : parse_outputs(nlohmann::json::object(), "/outputs", p.bridge, p.track);
   (void)o.string_or("name", "");

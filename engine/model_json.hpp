@@ -16,6 +16,15 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer);
 std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string& pointer);
 std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointer);
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer);
+// The step and scheme an interaction passage needs (docs/interaction.md, "Step, mesh and scheme"), checked
+// before any run: at least 5 steps per rail element the wheels cross, ν = v·dt/h ≤ max_element_courant,
+// and a scheme that dissipates above the resolved band (γ ≥ min_interaction_gamma). InputError at
+// solver_pointer + "/dt_s" or "/newmark_gamma" naming the value needed, unless the solver is forced.
+inline constexpr double max_element_courant = 0.2;
+inline constexpr double min_interaction_gamma = 0.505;
+double interaction_element_m(const BridgeInput& bridge, const std::optional<TrackInput>& track);
+void check_interaction_scheme(const SolverSettings& s, double element_m, double max_speed_m_per_s,
+                              const std::string& solver_pointer);
 // Sections are checked against the bridge length, rail points against the track extent.
 OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer, const BridgeInput& bridge,
                             const std::optional<TrackInput>& track);

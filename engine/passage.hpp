@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/energy_balance.hpp"
 #include "engine/model_input.hpp"
 #include "engine/structure.hpp"
 
@@ -40,6 +41,13 @@ struct VehicleExtremes {
 };
 
 // Rigid contact cannot lose contact: a tensile contact force means the result is physically suspect.
+// One wheel's contact-force extremes over the measured zone (on the running beam, outside its end
+// transitions: the same zone as VehicleExtremes). 0, 0 if the wheel never entered it.
+struct WheelExtremes {
+  double min_contact_force_N = 0.0;
+  double max_contact_force_N = 0.0;
+};
+
 struct ContactLoss {
   bool occurred = false;
   double t_s = 0.0;
@@ -58,7 +66,9 @@ struct PassageResult {
   std::vector<SectionExtremes> sections;
   std::vector<SectionExtremes> rail_sections;  // displacement fields only
   std::vector<VehicleExtremes> vehicles;  // interaction passages only
+  std::vector<WheelExtremes> wheels;      // interaction passages only, in running order
   ContactLoss contact_loss;
+  EnergyBalance energy;  // interaction passages only (engine/energy_balance.hpp)
   // Numerical guards (simulate.hpp): dt too coarse, mesh too coarse, approach too short, tensile contact.
   std::vector<std::string> warnings;
   History history;

@@ -30,6 +30,7 @@ const char* to_string(CheckStatus s) {
     case CheckStatus::pass: return "pass";
     case CheckStatus::fail: return "fail";
     case CheckStatus::not_checkable_in_planar_model: return "not_checkable_in_planar_model";
+    case CheckStatus::incomplete: return "incomplete";
   }
   return "?";
 }

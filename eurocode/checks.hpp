@@ -13,7 +13,8 @@
 
 namespace viaduct::eurocode {
 
-enum class CheckStatus { pass, fail, not_checkable_in_planar_model };
+// incomplete: a campaign with failed or diverged cases cannot pass or fail a check (issue 16).
+enum class CheckStatus { pass, fail, not_checkable_in_planar_model, incomplete };
 const char* to_string(CheckStatus s);
 
 struct GoverningCase {

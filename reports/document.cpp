@@ -94,11 +94,12 @@ std::string status_word(const std::string& s) {
   if (s == "pass") return "PASS";
   if (s == "fail") return "FAIL";
   if (s == "not_checkable_in_planar_model") return "not checkable (planar model)";
+  if (s == "incomplete") return "INCOMPLETE (cases failed or diverged)";
   return s.empty() ? "—" : s;
 }
 std::string status_class(const std::string& s) {
   if (s == "pass") return "pass";
-  if (s == "fail") return "fail";
+  if (s == "fail" || s == "incomplete") return "fail";
   return "na";
 }
 

@@ -283,7 +283,7 @@ TEST_CASE("The constant-factor Woodbury solver equals rebuilding and factorising
   const TrainModel t = TrainModel::build(ti);
   InteractionInput fast;
   fast.speed_m_per_s = 250 / 3.6;
-  fast.solver = {1e-3, 0.2525, 0.505, 0.0};
+  fast.solver = {0.2 * 0.2 / fast.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per rail element
   fast.outputs.sections_m = {6.0};
   fast.irregularity = IrregularityProfile::sample(
       [](double xm) { return 1e-3 * std::sin(1.4 * xm) * std::sin(0.1 * xm); }, -80.0, 120.0, 0.1);
