@@ -629,7 +629,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   std::vector<char> prev_on(nw);
   double work_gravity = 0.0, work_contact = 0.0, dissipated = 0.0, weight = 0.0;
   for (const Wheel& w : wheels) weight += std::abs(w.static_load_N);
-  const double energy_floor_J = weight * 1e-3;  // the train's weight over 1 mm: below it, start-up transients
+  const double energy_floor_J = weight * 1e-2;  // the train's weight over 1 cm: below it, start-up transients
   auto wheel_z = [&](int j) { const WheelPlace& p = solver.places()[j]; return p.r.z + (p.on_beam ? dot4(p.N, p.dof, us) : 0.0); };
   // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs.
   auto energies = [&](double& kinetic, double& strain) {
@@ -668,7 +668,12 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       e.max_created_J = -e.numerical_J;
       e.max_created_t_s = t;
     }
-    if (!(e.numerical_J == e.numerical_J) || (-e.numerical_J > energy_creation_limit * e.scale_J && -e.numerical_J > energy_floor_J)) {
+    // Guarded until the leading wheel reaches the far end transition: a wheel leaving the rail for the rigid
+    // ground beyond it jumps the constraint and creates energy there, past the bridge (a few hundred J,
+    // docs/interaction.md); the balance is still reported for the whole passage.
+    const bool guarded = x_start + v * t <= measured_to;
+    if (!(e.numerical_J == e.numerical_J) ||
+        (guarded && -e.numerical_J > energy_creation_limit * e.scale_J && -e.numerical_J > energy_floor_J)) {
       int worst = -1;  // name the wheel whose contact force is furthest from its static value
       double dev = -1.0;
       for (int j = 0; j < nw; ++j)

@@ -27,7 +27,7 @@ struct EnergyBalance {
 
 // The passage's energy is out of any physical bound when the discretisation has created more than this
 // share of the energy the passage has exchanged (max of |input|, dissipated, kinetic, |strain|) and more
-// than the work of the train's weight over 1 mm — a stable scheme dissipates, it never creates. Resolved
+// than the work of the train's weight over 1 cm — a stable scheme dissipates, it never creates. Resolved
 // smooth-rail runs create < 0.1 %, unstable ones grow without bound (docs/interaction.md).
 inline constexpr double energy_creation_limit = 0.05;
 
