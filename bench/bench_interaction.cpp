@@ -1,5 +1,5 @@
 // Interaction passage (performance issue, targets 1, 2 and 6): the seed's §3 case, ICE 2 on the 36 m
-// Skidträsk bridge with the Zhai track, 0.2 m rail elements, 0.6 m bridge elements, dt = 0.5 ms, 30 m
+// Skidträsk bridge with the Zhai track, 0.2 m rail elements, 0.6 m bridge elements, dt = 0.45 ms, 30 m
 // approach, 300 km/h.
 //   interaction_passage      the production solver; its step beside the floor of a direct method on the
 //                            same system, timed in the same run: one KLU numeric refactorisation

@@ -3,6 +3,7 @@
 add_library(viaduct_engine STATIC
   beam.cpp
   coupled_passage.cpp
+  energy_balance.cpp
   irregularity.cpp
   json_input.cpp
   model_json.cpp

@@ -473,19 +473,11 @@ WheelMotion chain_rule_motion(const WheelPlace& p, double v, const Eigen::Vector
   return m;
 }
 
-// P_j = m (z̈_j + g) − [k (z_b − z_j) + c (ż_b − ż_j)].
-template <class Velocities, class Accelerations>  // Eigen vectors or a NewmarkStateView's readers
-double contact_force(const Wheel& w, const WheelPlace& p, double v, const Eigen::VectorXd& us, const Velocities& vs,
-                     const Accelerations& as, const Eigen::VectorXd& uv, const Eigen::VectorXd& vv) {
-  double z = p.r.z, dz = v * p.r.dz, ddz = v * v * p.r.ddz;
-  if (p.on_beam) {
-    z += dot4(p.N, p.dof, us);
-    dz += dot4(p.N, p.dof, vs) + v * dot4(p.dN, p.dof, us);
-    ddz += dot4(p.N, p.dof, as) + 2 * v * dot4(p.dN, p.dof, vs) + v * v * dot4(p.ddN, p.dof, us);
-  }
-  const double f = w.primary_stiffness_N_per_m * (point_value(w.attachment, uv) - z) +
-                   w.primary_damping_Ns_per_m * (point_value(w.attachment, vv) - dz);
-  return w.mass_kg * (ddz + standard_gravity) - f;
+// P_j = m (z̈_j + g) − [k (z_b − z_j) + c (ż_b − ż_j)]  (upwards on the wheel).
+double contact_force(const Wheel& w, const WheelMotion& m, const Eigen::VectorXd& uv, const Eigen::VectorXd& vv) {
+  const double f = w.primary_stiffness_N_per_m * (point_value(w.attachment, uv) - m.z) +
+                   w.primary_damping_Ns_per_m * (point_value(w.attachment, vv) - m.dz);
+  return w.mass_kg * (m.ddz + standard_gravity) - f;
 }
 
 }  // namespace
@@ -502,7 +494,7 @@ CoupledStatics coupled_static_equilibrium(const StructureModel& structure, const
   const Eigen::VectorXd zs = Eigen::VectorXd::Zero(structure.n_dofs()), zv = Eigen::VectorXd::Zero(train.n_dofs());
   for (std::size_t j = 0; j < train.wheels().size(); ++j)
     out.contact_force_N.push_back(
-        contact_force(train.wheels()[j], solver.places()[j], 0.0, out.structure, zs, zs, out.vehicles, zv));
+        contact_force(train.wheels()[j], chain_rule_motion(solver.places()[j], 0.0, out.structure, zs, zs), out.vehicles, zv));
   return out;
 }
 
@@ -581,6 +573,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     for (int j : in.outputs.wheel_histories) cols.push_back("contact_N@wheel=" + std::to_string(j));
   }
   std::vector<double> contact(wheels.size(), 0.0);
+  std::vector<WheelMotion> motion(wheels.size());
   const double measured_from = beam.x_begin() + structure.end_transition_m();
   const double measured_to = beam.x_end() - structure.end_transition_m();
   auto record = [&](int step, double t) {
@@ -595,7 +588,8 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     }
     for (std::size_t j = 0; j < wheels.size(); ++j) {
       const WheelPlace& p = solver.places()[j];
-      contact[j] = contact_force(wheels[j], p, v, us, structure_state.velocity(), structure_state.acceleration(), uv, vv);
+      motion[j] = chain_rule_motion(p, v, us, structure_state.velocity(), structure_state.acceleration());
+      contact[j] = contact_force(wheels[j], motion[j], uv, vv);
       // Contact extremes are those on the running beam outside its end transitions (numerical buffers).
       const double x = x_start + v * t - wheels[j].offset_m;
       if (!p.on_beam || x < measured_from || x > measured_to) continue;
@@ -620,18 +614,11 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   record(0, 0.0);
 
   // The energy balance (engine/energy_balance.hpp), kept step by step and checked every few steps: a
-  // passage whose discretisation creates energy has left the physics and ends as diverged.
+  // passage whose moving contact creates energy has left the physics and ends as diverged.
   const int nw = static_cast<int>(wheels.size());
-  Eigen::VectorXd us_prev(ns), dq(ns), tmp_s(ns), vs_now(ns), dv(nv), tmp_v(nv);
-  std::vector<double> z_prev(nw), contact_prev(nw);
-  std::vector<std::array<double, 4>> prev_N(nw);
-  std::vector<std::array<int, 4>> prev_dof(nw);
-  std::vector<char> prev_on(nw);
-  double work_gravity = 0.0, work_contact = 0.0, dissipated = 0.0, weight = 0.0;
-  for (const Wheel& w : wheels) weight += std::abs(w.static_load_N);
-  const double energy_floor_J = weight * 1e-2;  // the train's weight over 1 cm: below it, start-up transients
-  auto wheel_z = [&](int j) { const WheelPlace& p = solver.places()[j]; return p.r.z + (p.on_beam ? dot4(p.N, p.dof, us) : 0.0); };
-  // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs.
+  Eigen::VectorXd vs_now(ns), tmp_s(ns), dv(nv), tmp_v(nv);
+  // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs
+  // (K_V holds ½ k z_b² of each; the rest of ½ k (z_b − z_w)² is added per wheel).
   auto energies = [&](double& kinetic, double& strain) {
     for (int i = 0; i < ns; ++i) vs_now[i] = structure_state.velocity()[i];
     tmp_s.noalias() = structure.mass() * vs_now;
@@ -640,70 +627,55 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     strain = 0.5 * us.dot(tmp_s);
     tmp_v.noalias() = train.mass() * vv;
     kinetic += 0.5 * vv.dot(tmp_v);
-    tmp_v.noalias() = train.stiffness() * uv;  // primary springs with the wheel end held: ½ k z_b² each
+    tmp_v.noalias() = train.stiffness() * uv;
     strain += 0.5 * uv.dot(tmp_v);
     for (int j = 0; j < nw; ++j) {
       const Wheel& w = wheels[j];
-      const WheelMotion m = chain_rule_motion(solver.places()[j], v, us, vs_now, vs_now);  // ż needs no ü
-      kinetic += 0.5 * w.mass_kg * m.dz * m.dz;
-      strain += w.primary_stiffness_N_per_m * m.z * (0.5 * m.z - point_value(w.attachment, uv));
+      kinetic += 0.5 * w.mass_kg * motion[j].dz * motion[j].dz;
+      strain += w.primary_stiffness_N_per_m * motion[j].z * (0.5 * motion[j].z - point_value(w.attachment, uv));
     }
   };
-  double kinetic0 = 0.0, strain0 = 0.0;
-  energies(kinetic0, strain0);
-  auto balance = [&](double t) {
-    EnergyBalance& e = res.energy;
-    double kinetic = 0.0, strain = 0.0;
+  double weight = 0.0, kinetic = 0.0, strain = 0.0;
+  for (const Wheel& w : wheels) weight += std::abs(w.static_load_N);
+  energies(kinetic, strain);
+  EnergyAccount energy(nw, dt, weight, kinetic, strain);
+  auto check_energy = [&](double t) {
     energies(kinetic, strain);
-    e.computed = true;
-    e.gravity_J = work_gravity;
-    e.input_J = work_gravity + work_contact;
-    e.kinetic_J = kinetic - kinetic0;
-    e.strain_J = strain - strain0;
-    e.dissipated_J = dissipated;
-    e.numerical_J = e.input_J - e.kinetic_J - e.strain_J - e.dissipated_J;
-    e.scale_J = std::max({std::abs(e.input_J), e.dissipated_J, std::abs(e.kinetic_J), std::abs(e.strain_J), energy_floor_J});
-    e.relative_error = std::abs(e.numerical_J) / e.scale_J;
-    if (-e.numerical_J > e.max_created_J) {
-      e.max_created_J = -e.numerical_J;
-      e.max_created_t_s = t;
-    }
-    // Guarded until the leading wheel reaches the far end transition: a wheel leaving the rail for the rigid
-    // ground beyond it jumps the constraint and creates energy there, past the bridge (a few hundred J,
-    // docs/interaction.md); the balance is still reported for the whole passage.
-    const bool guarded = x_start + v * t <= measured_to;
-    if (!(e.numerical_J == e.numerical_J) ||
-        (guarded && -e.numerical_J > energy_creation_limit * e.scale_J && -e.numerical_J > energy_floor_J)) {
-      int worst = -1;  // name the wheel whose contact force is furthest from its static value
-      double dev = -1.0;
-      for (int j = 0; j < nw; ++j)
-        if (std::abs(contact[j] - wheels[j].static_load_N) > dev) {
-          dev = std::abs(contact[j] - wheels[j].static_load_N);
-          worst = j;
-        }
-      throw DivergenceError("interaction passage diverged at t = " + format_number(t) + " s: the discretisation created " +
-                                format_number(-e.numerical_J) + " J, " + format_number(100 * -e.numerical_J / e.scale_J) +
-                                " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) +
-                                " %); wheel " + std::to_string(worst) + " is furthest from its static load (contact " +
-                                format_number(worst >= 0 ? contact[worst] : 0.0) + " N)",
-                            t);
-    }
+    if (!energy.checkpoint(t, kinetic, strain)) return;
+    const int j = energy.worst_wheel();
+    throw DivergenceError("interaction passage diverged at t = " + format_number(t) + " s: the moving contact created " +
+                              format_number(energy.created_J()) + " J, " +
+                              format_number(100 * energy.created_J() / energy.balance().scale_J) +
+                              " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) +
+                              " %), most of it at wheel " + std::to_string(j) + " (" +
+                              format_number(j >= 0 ? energy.created_by_J(j) : 0.0) + " J; contact force now " +
+                              format_number(j >= 0 ? contact[j] : 0.0) + " N)",
+                          t);
   };
-  constexpr int balance_every = 64;  // steps between checks of the energy bound (each costs a few matvecs)
+  constexpr int balance_every = 64;  // steps between checks of the bound (each costs four matrix products)
+  // A wheel's state at t_n for the step's increments: its element and shape functions, N_n·q_n, and
+  // N_{n+1}·q_n once the wheels are placed at t_{n+1}.
+  struct WheelBefore {
+    std::array<double, 4> N{};
+    std::array<int, 4> dof{-1, -1, -1, -1};
+    bool on_beam = false;
+    double rail_then = 0.0, rail_new_place = 0.0, contact = 0.0;
+    WheelMotion motion;
+  };
+  std::vector<WheelBefore> before(static_cast<std::size_t>(nw));
 
   Eigen::VectorXd w1v(nv), w2v(nv), uv_new(nv), av_new(nv);
   for (int step = 1; step <= res.steps; ++step) {
     const double t = step * dt;
-    for (int j = 0; j < nw; ++j) {  // the state at t_n for the step's energy increments
+    for (int j = 0; j < nw; ++j) {
       const WheelPlace& p = solver.places()[j];
-      prev_N[j] = p.N;
-      prev_dof[j] = p.dof;
-      prev_on[j] = p.on_beam;
-      z_prev[j] = wheel_z(j);
-      contact_prev[j] = contact[j];
+      before[j] = {p.N, p.dof, p.on_beam, p.on_beam ? dot4(p.N, p.dof, us) : 0.0, 0.0, contact[j], motion[j]};
     }
-    us_prev = us;
     solver.place_wheels(x_start + v * t, in.irregularity);
+    for (int j = 0; j < nw; ++j) {
+      const WheelPlace& p = solver.places()[j];
+      if (p.on_beam) before[j].rail_new_place = dot4(p.N, p.dof, us);
+    }
     // Newmark: (K + c0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (c0 u + c2 u̇ + c3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
     w1v = c0 * uv + c2 * vv + c3 * av;
     w2v = c1 * uv + c4 * vv + c5 * av;
@@ -740,26 +712,29 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     dv = uv_new - uv;
     uv = uv_new;
     record(step, t);
-    // Energy increments with the trapezoidal quadrature: dashpots (ΔuᵀCΔu/dt; the primary dashpot
-    // c (Δz_b − Δz_w)²/dt, of which C_V holds c Δz_b²), gravity f_gᵀΔu, the moving contact
-    // ½ [P_n (Δz − N_n·Δq) + P_{n+1} (Δz − N_{n+1}·Δq)] per wheel (0 for a contact point at rest).
-    dq = us - us_prev;
-    tmp_s.noalias() = structure.damping() * dq;
-    dissipated += dq.dot(tmp_s) / dt;
-    tmp_v.noalias() = train.damping() * dv;
-    dissipated += dv.dot(tmp_v) / dt;
-    work_gravity += train.gravity_force().dot(dv);
+    // The step's energy increments (engine/energy_balance.hpp): gravity on the bodies, and per wheel
+    // its motion, contact force and rail increments N_n·Δq, N_{n+1}·Δq at both ends of the step.
+    energy.add_gravity_work(train.gravity_force().dot(dv));
     for (int j = 0; j < nw; ++j) {
       const Wheel& w = wheels[j];
       const WheelPlace& p = solver.places()[j];
-      const double dz = wheel_z(j) - z_prev[j], dzb = point_value(w.attachment, dv);
-      dissipated += w.primary_damping_Ns_per_m * (dz * dz - 2 * dzb * dz) / dt;
-      work_gravity -= w.mass_kg * standard_gravity * dz;
-      const double dq_prev = prev_on[j] ? dot4(prev_N[j], prev_dof[j], dq) : 0.0;
-      const double dq_now = p.on_beam ? dot4(p.N, p.dof, dq) : 0.0;
-      work_contact += 0.5 * (contact_prev[j] * (dz - dq_prev) + contact[j] * (dz - dq_now));
+      const WheelBefore& b = before[j];
+      WheelStep ws;
+      ws.mass_kg = w.mass_kg;
+      ws.damping_Ns_per_m = w.primary_damping_Ns_per_m;
+      ws.z0 = b.motion.z, ws.dz0 = b.motion.dz, ws.ddz0 = b.motion.ddz;
+      ws.z1 = motion[j].z, ws.dz1 = motion[j].dz, ws.ddz1 = motion[j].ddz;
+      ws.contact0_N = b.contact;
+      ws.contact1_N = contact[j];
+      ws.rail_increment0_m = b.on_beam ? dot4(b.N, b.dof, us) - b.rail_then : 0.0;
+      ws.rail_increment1_m = p.on_beam ? dot4(p.N, p.dof, us) - b.rail_new_place : 0.0;
+      ws.bogie_increment_m = point_value(w.attachment, dv);
+      const double x1 = x_start + v * t - w.offset_m, x0 = x1 - v * dt;
+      ws.measured = b.on_beam && p.on_beam && x0 >= measured_from && x1 <= measured_to;
+      energy.add_wheel_step(j, ws);
     }
-    if (step % balance_every == 0 || step == res.steps) balance(t);
+    if (step % balance_every == 0 || step == res.steps) check_energy(t);
+
     if (in.observer) {  // whole velocity vectors only for an observer
       for (int i = 0; i < ns; ++i) vs[i] = structure_state.velocity()[i];
       in.observer(t, us, vs, uv, vv);
@@ -769,6 +744,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
   for (auto& e : res.wheels)
     if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
+  res.energy = energy.balance();
   recorder.write_extremes(res);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;

@@ -98,7 +98,7 @@ CaseResult s3_interaction() {
     const double am = run_moving_force_passage(s, in, false).sections[0].max_abs_acceleration_ms2;
     InteractionInput vbi;
     vbi.speed_m_per_s = in.speed_m_per_s;
-    vbi.solver = {5e-4, 0.2525, 0.505, 0.0};
+    vbi.solver = {0.2 * 0.2 / vbi.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per 0.2 m rail element (docs/interaction.md)
     vbi.outputs.sections_m = {18.0};
     const PassageResult ri = run_interaction_passage(s, ice2, vbi, false);
     contact = contact && !ri.contact_loss.occurred;
@@ -191,7 +191,7 @@ WavelengthStudy run_wavelength_study(int realisations) {
   auto run = [&](const IrregularityProfile& prof) {
     InteractionInput in;
     in.speed_m_per_s = 300 / 3.6;
-    in.solver = {5e-4, 0.2525, 0.505, 0.0};
+    in.solver = {4.5e-4, 0.2525, 0.505, 0.0};  // 5.3 steps per 0.2 m rail element at 300 km/h (docs/interaction.md)
     in.outputs.sections_m = {18.0};
     in.irregularity = prof;
     const PassageResult pr = run_interaction_passage(s, coach, in, false);

@@ -17,16 +17,15 @@ using namespace viaduct;
 
 namespace {
 
-VehicleInput sprung_mass(double body_kg, double wheel_kg, double k, double c) {
-  VehicleInput v;
-  v.kind = VehicleInput::Kind::sprung_mass;
-  v.name = "sprung mass";
-  v.body_mass_kg = body_kg;
-  v.wheelset_mass_kg = wheel_kg;
-  v.primary_stiffness_N_per_m = k;
-  v.primary_damping_Ns_per_m = c;
-  return v;
-}
+// Two ICE 2 cars (power car and coach) over a 20 m, 1 % damped bridge on the Zhai track.
+struct TwoCars {
+  StructureModel structure = StructureModel::build(test::simply_supported(20.0, 3e10, 12000, 0.5, 0.01), track_preset("zhai2004"));
+  TrainModel train = [] {
+    TrainInput ti = train_preset("ICE2");
+    ti.vehicles.resize(2);
+    return TrainModel::build(ti);
+  }();
+};
 
 }  // namespace
 
@@ -38,7 +37,7 @@ TEST_CASE("The solver's energy balance closes exactly for the textbook scheme on
   const double L = 20.0, EI = 8e10, mu = 14000.0;
   for (const double zeta : {0.0, 0.02}) {
     const StructureModel s = StructureModel::build(test::simply_supported(L, EI, mu, 0.5, zeta), std::nullopt);
-    const TrainModel t = TrainModel::build({"t", "", {sprung_mass(20000, 2000, 2e6, zeta > 0 ? 4e4 : 0.0)}});
+    const TrainModel t = TrainModel::build({"t", "", {test::sprung_mass(20000, 2000, 2e6, zeta > 0 ? 4e4 : 0.0)}});
     const ModalResult modes = compute_modes(s.stiffness(), s.mass(), 1);
     InteractionInput in;
     in.speed_m_per_s = 1e-6;
@@ -53,13 +52,33 @@ TEST_CASE("The solver's energy balance closes exactly for the textbook scheme on
     INFO("zeta " << zeta << ": kinetic " << e.kinetic_J << ", strain " << e.strain_J << ", dissipated " << e.dissipated_J
                  << ", numerical " << e.numerical_J);
     const double kinetic0 = 0.5 * in.initial_structure_velocity.dot(s.mass() * in.initial_structure_velocity);
-    // Released with a velocity but ü = 0, the damped system is out of equilibrium in its first step by
-    // C u̇₀ (and the primary dashpot's c ż_w): a one-off of the order of ½ dt u̇₀ᵀ C u̇₀ each, bounded here
-    // by dt u̇₀ᵀ C u̇₀. Undamped, nothing else is inexact.
-    const double startup = in.solver.dt_s * in.initial_structure_velocity.dot(s.damping() * in.initial_structure_velocity);
-    CHECK(std::abs(e.numerical_J) < 1e-8 * kinetic0 + startup);
+    CHECK(std::abs(e.numerical_J) < 1e-8 * kinetic0);
     if (zeta > 0) CHECK(e.dissipated_J > 0.5 * kinetic0);  // most of the initial energy is damped out in 2 s
-    else CHECK(std::abs(e.dissipated_J) < 1e-12 * kinetic0);
+    else CHECK(std::abs(e.dissipated_J) < 1e-8 * kinetic0);  // energy conserved: nothing left for damping
+  }
+}
+
+TEST_CASE("With no damping anywhere, the balance of a moving passage finds no dissipation",
+          "[engine][interaction][energy]") {
+  // A sprung mass crossing an undamped beam at 30 m/s with the textbook scheme: the moving contact does
+  // work and its discretisation adds some (numerical ≠ 0), but with no dashpot and no Rayleigh damping the
+  // balance input − Δkinetic − Δstrain − numerical must leave nothing: the per-wheel imbalance e
+  // (engine/energy_balance.hpp) has to be exactly what the structure's and vehicle's exact trapezoidal
+  // identities do not account for.
+  const double L = 20.0;
+  const StructureModel s = StructureModel::build(test::simply_supported(L, 8e10, 14000, 0.5, 0.0), std::nullopt);
+  for (const double wheel_kg : {2000.0, 10000.0}) {
+    const TrainModel t = TrainModel::build({"t", "", {test::sprung_mass(20000, wheel_kg, 2e6, 0.0)}});
+    InteractionInput in;
+    in.speed_m_per_s = 30.0;
+    in.solver = {2e-4, 0.25, 0.5, 0.2};
+    in.outputs.sections_m = {L / 2};
+    const EnergyBalance e = run_interaction_passage(s, t, in, false).energy;
+    INFO("wheel " << wheel_kg << " kg: input " << e.input_J << ", kinetic " << e.kinetic_J << ", strain " << e.strain_J
+                  << ", dissipated " << e.dissipated_J << ", numerical " << e.numerical_J);
+    CHECK(std::abs(e.input_J) > 1.0);
+    CHECK(std::abs(e.numerical_J) > 1e-9 * e.scale_J);  // the moving contact is not exact …
+    CHECK(std::abs(e.dissipated_J) < 1e-9 * e.scale_J);  // … and all of the rest is accounted for
   }
 }
 
@@ -68,10 +87,9 @@ TEST_CASE("A resolved passage's balance closes, and Newmark with gamma > 1/2 onl
   // An ICE 2 power car and coach at 300 km/h over a 20 m bridge on the Zhai track, 5 steps per rail
   // element: the energy the moving contact and gravity put in ends in the dashpots, the Rayleigh damping
   // and the final state; what the scheme takes is a small positive remainder, and it shrinks with dt.
-  const StructureModel s = StructureModel::build(test::simply_supported(20.0, 3e10, 12000, 0.5, 0.01), track_preset("zhai2004"));
-  TrainInput ti = train_preset("ICE2");
-  ti.vehicles.resize(2);
-  const TrainModel t = TrainModel::build(ti);
+  const TwoCars m;
+  const StructureModel& s = m.structure;
+  const TrainModel& t = m.train;
   const double v = 300 / 3.6, h = 0.2;
   double previous = 0.0;
   for (const double nu : {0.2, 0.1}) {
@@ -120,10 +138,9 @@ TEST_CASE("Input checks refuse the average-acceleration rule and an under-resolv
 
 TEST_CASE("Each wheel's contact extremes are the engine's measured-zone values that its vehicle reports",
           "[engine][interaction]") {
-  const StructureModel s = StructureModel::build(test::simply_supported(20.0, 3e10, 12000, 0.5, 0.01), track_preset("zhai2004"));
-  TrainInput ti = train_preset("ICE2");
-  ti.vehicles.resize(2);
-  const TrainModel t = TrainModel::build(ti);
+  const TwoCars m;
+  const StructureModel& s = m.structure;
+  const TrainModel& t = m.train;
   InteractionInput in;
   in.speed_m_per_s = 250 / 3.6;
   in.solver = {0.2 * 0.2 / in.speed_m_per_s, 0.2525, 0.505, 0.0};

@@ -19,17 +19,6 @@ struct Beam {
   double f1() const { return M_PI / (2 * L * L) * std::sqrt(EI / mu); }
 };
 
-VehicleInput sprung_mass(double body_kg, double wheel_kg, double k, double c) {
-  VehicleInput v;
-  v.kind = VehicleInput::Kind::sprung_mass;
-  v.name = "sprung mass";
-  v.body_mass_kg = body_kg;
-  v.wheelset_mass_kg = wheel_kg;
-  v.primary_stiffness_N_per_m = k;
-  v.primary_damping_Ns_per_m = c;
-  return v;
-}
-
 // Independent modal solution of a sprung mass (body m_b on k, c) over a wheel m_w in rigid contact with a
 // simply supported, undamped beam: φₙ = sin(nπx/L), modal mass μL/2. With z_w = Σ qₙφₙ(vt),
 //   (μL/2) q̈ₙ + m_w φₙ Σ q̈ₘφₘ = −(μL/2)ωₙ² qₙ − φₙ [m_w (2v Σ q̇ₘφₘ' + v² Σ qₘφₘ'' + g) − f],
@@ -107,14 +96,14 @@ TEST_CASE("A sprung mass crossing a simply supported beam matches an independent
   const Beam b;
   const double mb = 20000, mw = 2000, k = 2e6, c = 2e4, v = 30.0;
   const ModalResponse ref = modal_sprung_mass(b, mb, mw, k, c, v, 12);
-  const PassageResult fe = fe_interaction(b, sprung_mass(mb, mw, k, c), v, 2e-4, 0.5);
+  const PassageResult fe = fe_interaction(b, test::sprung_mass(mb, mw, k, c), v, 2e-4, 0.5);
   // The FE passage runs until the wheel leaves the beam, as the modal solution does.
   CHECK(fe.sections[0].max_abs_displacement_m == Approx(ref.max_abs_midspan_w).epsilon(0.01));
   CHECK(fe.vehicles[0].max_abs_body_acceleration_ms2 == Approx(ref.max_abs_body_a).epsilon(0.01));
   CHECK_FALSE(fe.contact_loss.occurred);
   // Heavier interaction: a wheel mass of 10 t also matches (inertia, Coriolis and centripetal terms).
   const ModalResponse heavy = modal_sprung_mass(b, mb, 10000, k, c, 60.0, 12);
-  const PassageResult fe_heavy = fe_interaction(b, sprung_mass(mb, 10000, k, c), 60.0, 1e-4, 0.5);
+  const PassageResult fe_heavy = fe_interaction(b, test::sprung_mass(mb, 10000, k, c), 60.0, 1e-4, 0.5);
   CHECK(fe_heavy.sections[0].max_abs_displacement_m == Approx(heavy.max_abs_midspan_w).epsilon(0.01));
 }
 
@@ -123,7 +112,7 @@ TEST_CASE("Interaction tends to the moving force as the suspension softens and t
   // A body on a very soft spring keeps its height: the contact force stays its weight, a moving force.
   const Beam b;
   const double mb = 20000, v = 40.0;
-  const PassageResult soft = fe_interaction(b, sprung_mass(mb, 1e-3, 2e3, 0.0), v, 2e-4, 0.5);
+  const PassageResult soft = fe_interaction(b, test::sprung_mass(mb, 1e-3, 2e3, 0.0), v, 2e-4, 0.5);
   PassageInput mf;
   mf.bridge = test::simply_supported(b.L, b.EI, b.mu, 0.5);
   mf.axles = {{0.0, (mb + 1e-3) * standard_gravity}};
@@ -140,7 +129,7 @@ TEST_CASE("Interaction tends to the moving mass as the suspension stiffens and t
   const Beam b;
   const double mw = 15000, v = 50.0;
   const ModalResponse moving_mass = modal_sprung_mass(b, 1e-6, mw, 1e3, 0.0, v, 12);  // body decoupled and weightless
-  const PassageResult fe = fe_interaction(b, sprung_mass(1.0, mw, 1e6, 0.0), v, 1e-4, 0.5);
+  const PassageResult fe = fe_interaction(b, test::sprung_mass(1.0, mw, 1e6, 0.0), v, 1e-4, 0.5);
   CHECK(fe.sections[0].max_abs_displacement_m == Approx(moving_mass.max_abs_midspan_w).epsilon(0.01));
 }
 
@@ -153,7 +142,7 @@ TEST_CASE("Undamped coupled Newmark conserves the energy of a slowly moving trai
   const Beam b;
   const StructureModel s = StructureModel::build(test::simply_supported(b.L, b.EI, b.mu, 0.5), std::nullopt);
   const double mb = 20000, mw = 2000, k = 2e6, g = standard_gravity;
-  const TrainModel t = TrainModel::build({"t", "", {sprung_mass(mb, mw, k, 0.0)}});
+  const TrainModel t = TrainModel::build({"t", "", {test::sprung_mass(mb, mw, k, 0.0)}});
   const ModalResult modes = compute_modes(s.stiffness(), s.mass(), 1);
   InteractionInput in;
   in.speed_m_per_s = 1e-6;
@@ -206,7 +195,7 @@ TEST_CASE("A rigidly suspended mass parked at mid-span gives Frýba's concentrat
   const Beam b;
   const double M = 0.05 * b.mu * b.L;  // a light mass: Rayleigh's estimate is then accurate
   const StructureModel s = StructureModel::build(test::simply_supported(b.L, b.EI, b.mu, 0.25), std::nullopt);
-  const TrainModel t = TrainModel::build({"t", "", {sprung_mass(M / 2, M / 2, 1e12, 0.0)}});
+  const TrainModel t = TrainModel::build({"t", "", {test::sprung_mass(M / 2, M / 2, 1e12, 0.0)}});
   const ParkedModes m = parked_train_modes(s, t, b.L / 2, 3);
   REQUIRE(m.first_bridge_mode == 0);
   CHECK(m.frequencies_hz[0] == Approx(b.f1() / std::sqrt(1 + 2 * M / (b.mu * b.L))).epsilon(0.002));
@@ -238,7 +227,7 @@ TEST_CASE("Seed §3: ICE 2 on the Skidträsk bridge resonates near 365 km/h, whe
 
   InteractionInput vbi;
   vbi.speed_m_per_s = best_kmh / 3.6;
-  vbi.solver = {5e-4, 0.2525, 0.505, 0.0};
+  vbi.solver = {0.2 * 0.2 / vbi.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per 0.2 m rail element
   vbi.outputs.sections_m = {18.0};
   const PassageResult r = run_interaction_passage(s, ice2, vbi, false);
   CHECK(r.sections[0].max_abs_acceleration_ms2 < best_a);
@@ -256,7 +245,7 @@ TEST_CASE("Entering the track from the rigid ground leaves the vehicle almost un
   const TrainModel coach = TrainModel::build({"coach", "", {vehicle_preset("ICE2_coach")}});
   InteractionInput in;
   in.speed_m_per_s = 300 / 3.6;
-  in.solver = {5e-4, 0.2525, 0.505, 0.0};
+  in.solver = {4.5e-4, 0.2525, 0.505, 0.0};  // 5.3 steps per 0.2 m rail element at 300 km/h
   in.outputs.sections_m = {18.0};
   const PassageResult r = run_interaction_passage(s, coach, in, false);
   CHECK(r.vehicles[0].max_abs_body_acceleration_ms2 < 0.05);
