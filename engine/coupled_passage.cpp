@@ -576,6 +576,10 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   std::vector<WheelMotion> motion(wheels.size());
   const double measured_from = beam.x_begin() + structure.end_transition_m();
   const double measured_to = beam.x_end() - structure.end_transition_m();
+  // Wheel j's position at t, and whether it is in the measured zone (on the rail, outside its end
+  // transitions, which are numerical buffers): contact extremes and the energy bound are taken there.
+  auto wheel_x = [&](int j, double t) { return x_start + v * t - wheels[j].offset_m; };
+  auto measured = [&](double x) { return x >= measured_from && x <= measured_to; };
   auto record = [&](int step, double t) {
     std::vector<double>* row = (keep_history && step % every == 0) ? &res.history.values : nullptr;
     if (row) row->push_back(t);
@@ -590,9 +594,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       const WheelPlace& p = solver.places()[j];
       motion[j] = chain_rule_motion(p, v, us, structure_state.velocity(), structure_state.acceleration());
       contact[j] = contact_force(wheels[j], motion[j], uv, vv);
-      // Contact extremes are those on the running beam outside its end transitions (numerical buffers).
-      const double x = x_start + v * t - wheels[j].offset_m;
-      if (!p.on_beam || x < measured_from || x > measured_to) continue;
+      if (!p.on_beam || !measured(wheel_x(static_cast<int>(j), t))) continue;
       WheelExtremes& we = res.wheels[j];
       we.min_contact_force_N = std::min(we.min_contact_force_N, contact[j]);
       we.max_contact_force_N = std::max(we.max_contact_force_N, contact[j]);
@@ -616,13 +618,13 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   // The energy balance (engine/energy_balance.hpp), kept step by step and checked every few steps: a
   // passage whose moving contact creates energy has left the physics and ends as diverged.
   const int nw = static_cast<int>(wheels.size());
-  Eigen::VectorXd vs_now(ns), tmp_s(ns), dv(nv), tmp_v(nv);
+  Eigen::VectorXd tmp_s(ns), dv(nv), tmp_v(nv);
   // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs
   // (K_V holds ½ k z_b² of each; the rest of ½ k (z_b − z_w)² is added per wheel).
   auto energies = [&](double& kinetic, double& strain) {
-    for (int i = 0; i < ns; ++i) vs_now[i] = structure_state.velocity()[i];
-    tmp_s.noalias() = structure.mass() * vs_now;
-    kinetic = 0.5 * vs_now.dot(tmp_s);
+    for (int i = 0; i < ns; ++i) vs[i] = structure_state.velocity()[i];
+    tmp_s.noalias() = structure.mass() * vs;
+    kinetic = 0.5 * vs.dot(tmp_s);
     tmp_s.noalias() = structure.stiffness() * us;
     strain = 0.5 * us.dot(tmp_s);
     tmp_v.noalias() = train.mass() * vv;
@@ -729,8 +731,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       ws.rail_increment0_m = b.on_beam ? dot4(b.N, b.dof, us) - b.rail_then : 0.0;
       ws.rail_increment1_m = p.on_beam ? dot4(p.N, p.dof, us) - b.rail_new_place : 0.0;
       ws.bogie_increment_m = point_value(w.attachment, dv);
-      const double x1 = x_start + v * t - w.offset_m, x0 = x1 - v * dt;
-      ws.measured = b.on_beam && p.on_beam && x0 >= measured_from && x1 <= measured_to;
+      ws.measured = b.on_beam && p.on_beam && measured(wheel_x(j, t - dt)) && measured(wheel_x(j, t));
       energy.add_wheel_step(j, ws);
     }
     if (step % balance_every == 0 || step == res.steps) check_energy(t);
