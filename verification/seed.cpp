@@ -8,11 +8,15 @@
 #include <stdexcept>
 
 #include "engine/coupled_passage.hpp"
+#include "engine/divergence.hpp"
+#include "engine/json_input.hpp"
+#include "engine/model_json.hpp"
 #include "engine/modes.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"
 #include "engine/train_model.hpp"
+#include "eurocode/filter.hpp"
 #include "psd/bands.hpp"
 #include "psd/realisation.hpp"
 #include "psd/spectrum.hpp"
@@ -112,6 +116,109 @@ CaseResult s3_interaction() {
   Plot p{"ICE 2 on the Skidträsk bridge around resonance", "speed [km/h]", "max |a(L/2)| [m/s²]"};
   p.curves = {cm, ci};
   r.plots.push_back(p);
+  return r;
+}
+
+// Issue 16: ICE 2 over the seed §3 model at 300 km/h with rail elements of h metres and a step of dt; the
+// deck's mid-span displacement and its acceleration low-passed at 30 Hz (EN 1990 A2.4.4.2.1(4)P's lower
+// cut-off), or nothing if the energy guard stopped the passage.
+struct S3Response {
+  bool stopped = false;
+  std::string message;
+  double w_m = 0.0, a30_ms2 = 0.0;
+};
+constexpr double s3_speed_m_per_s = 300 / 3.6;
+S3Response s3_passage(double dt, double h, double beta, double gamma) {
+  TrackInput t = track_preset("zhai2004");
+  t.rail_elements_per_sleeper = static_cast<int>(std::lround(t.sleeper_spacing_m / h));
+  const StructureModel s = StructureModel::build(skidtrask(), t);
+  const TrainModel ice2 = TrainModel::build(train_preset("ICE2"));
+  InteractionInput in;
+  in.speed_m_per_s = s3_speed_m_per_s;
+  in.solver = {dt, beta, gamma, 0.5};
+  in.outputs.sections_m = {18.0};
+  S3Response out;
+  try {
+    const PassageResult r = run_interaction_passage(s, ice2, in, true);
+    out.w_m = r.sections[0].max_abs_displacement_m;
+    out.a30_ms2 = eurocode::filtered_peak(r.history, "a_ms2@x=18", 30.0);
+  } catch (const DivergenceError& e) {
+    out.stopped = true;
+    out.message = e.what();
+  }
+  return out;
+}
+// The converged reference of both cases below: dt = 62.5 µs on 0.1 m elements (ν = 0.05), default scheme.
+const S3Response& s3_converged() {
+  static const S3Response ref = s3_passage(62.5e-6, 0.1, 0.2525, 0.505);
+  return ref;
+}
+bool refused(const SolverSettings& s, double h) {
+  try {
+    check_interaction_scheme(s, h, s3_speed_m_per_s, "/solver");
+  } catch (const InputError&) {
+    return true;
+  }
+  return false;
+}
+
+CaseResult s3_step_mesh_convergence() {
+  CaseResult r;
+  r.purpose = "Issue 16: the coupled solver with its default scheme (Newmark γ = 0.505) converges in step and rail mesh on "
+              "the seed §3 model: every (dt, rail element) the input check accepts is within 1 % of the converged "
+              "displacement and 3 % of the converged 30 Hz-filtered deck acceleration.";
+  r.reference = "The same model converged: dt = 62.5 µs on 0.1 m rail elements (ν = v·dt/h = 0.05).";
+  r.source = "Convergence study (docs/interaction.md, \"Energy balance and stability\"); grid of issue 16: dt 1 → 0.125 ms, "
+             "rail 0.3 → 0.1 m";
+  const S3Response& ref = s3_converged();
+  if (ref.stopped) throw std::runtime_error("the converged reference was stopped: " + ref.message);
+  Plot p{"ICE 2, seed §3 model, 300 km/h: error against the converged solution", "ν = v·dt/h", "error [%]"};
+  Curve cw{"mid-span displacement"}, ca{"30 Hz-filtered deck acceleration"};
+  cw.scatter = ca.scatter = true;
+  std::string refused_points;
+  for (const double dt : {1e-3, 5e-4, 2.5e-4, 1.25e-4})
+    for (const double h : {0.3, 0.2, 0.1}) {
+      const SolverSettings st{dt, 0.2525, 0.505, 0.5};
+      char point[48];
+      std::snprintf(point, sizeof point, "dt %.4g ms, rail %.1f m", dt * 1e3, h);
+      const std::string tag = std::string(" (") + point + ")";
+      if (refused(st, h)) {
+        refused_points += std::string(refused_points.empty() ? "" : "; ") + point;
+        continue;
+      }
+      const S3Response x = s3_passage(dt, h, st.newmark_beta, st.newmark_gamma);
+      add_check(r, std::string("ran without a stop (1 = yes)") + tag, x.stopped ? 0.0 : 1.0, 1.0, 0.0, Criterion::absolute);
+      if (x.stopped) continue;
+      add_check(r, std::string("max |w(L/2)| [mm]") + tag, 1e3 * x.w_m, 1e3 * ref.w_m, 0.01);
+      add_check(r, std::string("max |a(L/2)| ≤ 30 Hz [m/s²]") + tag, x.a30_ms2, ref.a30_ms2, 0.03);
+      const double nu = s3_speed_m_per_s * dt / h;
+      cw.x.push_back(nu), cw.y.push_back(100 * (x.w_m / ref.w_m - 1));
+      ca.x.push_back(nu), ca.y.push_back(100 * (x.a30_ms2 / ref.a30_ms2 - 1));
+    }
+  r.note = "Refused by the input check (fewer than 5 steps per rail element at 300 km/h): " + refused_points + ".";
+  p.curves = {cw, ca};
+  r.plots.push_back(p);
+  return r;
+}
+
+CaseResult s3_textbook_scheme() {
+  CaseResult r;
+  r.purpose = "Issue 16: the textbook average-acceleration scheme (β = ¼, γ = ½) with the seed's own step and mesh (0.5 ms, "
+              "0.2 m) never gives a wrong answer: the input check refuses it for interaction, and forced, the passage is "
+              "either stopped by the energy guard or within 1 % of the converged displacement.";
+  r.reference = "The converged solution (default scheme, dt = 62.5 µs, 0.1 m rail elements) and the rule that a stopped "
+                "passage is a status, never a result.";
+  r.source = "docs/interaction.md (the moving contact creates energy under the trapezoidal rule)";
+  SolverSettings st{5e-4, 0.25, 0.5, 0.5};
+  add_check(r, "refused by the input check (1 = yes)", refused(st, 0.2) ? 1.0 : 0.0, 1.0, 0.0, Criterion::absolute);
+  const S3Response& ref = s3_converged();
+  const S3Response x = s3_passage(st.dt_s, 0.2, st.newmark_beta, st.newmark_gamma);
+  const bool right = !x.stopped && std::abs(x.w_m / ref.w_m - 1) <= 0.01;
+  add_check(r, "forced: stopped by the energy guard, or within 1 % of the converged displacement (1 = yes)",
+            x.stopped || right ? 1.0 : 0.0, 1.0, 0.0, Criterion::absolute);
+  r.note = x.stopped ? "Forced, the passage was stopped: " + x.message
+                     : "Forced, the passage ran: max |w(L/2)| = " + format_number(1e3 * x.w_m) + " mm against " +
+                           format_number(1e3 * ref.w_m) + " mm converged.";
   return r;
 }
 
@@ -307,6 +414,10 @@ std::vector<VerificationCase> seed_cases() {
   return {
       {"seed.s3_ice2_resonance", "Seed §3: ICE 2 resonance speed on the Skidträsk bridge", "Seed paper", false, s3_resonance},
       {"seed.s3_interaction_below_moving_forces", "Seed §3: interaction below moving forces at resonance", "Seed paper", false, s3_interaction},
+      {"seed.s3_step_mesh_convergence", "Seed §3 model: the default scheme converges in dt and rail mesh", "Seed paper", false,
+       s3_step_mesh_convergence},
+      {"seed.s3_textbook_scheme", "Seed §3 model: the average-acceleration scheme is refused, or stopped when forced", "Seed paper",
+       false, s3_textbook_scheme},
       {"seed.s41_frequency_drop", "Seed §4.1: frequency drop with a parked locomotive", "Seed paper", false, s41_frequency_drop},
       {"seed.s42_d1_contact_forces", "Seed §4.2: D1 governs the contact forces", "Seed paper", false, s42_contact},
       {"seed.s42_d3_carbody", "Seed §4.2: D3 governs the car-body acceleration", "Seed paper", false, s42_carbody},

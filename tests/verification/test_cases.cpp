@@ -52,6 +52,8 @@ VERIFICATION_CASE("psd.band_variance", "")
 VERIFICATION_CASE("psd.welch_spectrum", "")
 VERIFICATION_CASE("seed.s3_ice2_resonance", "[seed]")
 VERIFICATION_CASE("seed.s3_interaction_below_moving_forces", "[seed][slow]")
+VERIFICATION_CASE("seed.s3_step_mesh_convergence", "[seed][slow]")
+VERIFICATION_CASE("seed.s3_textbook_scheme", "[seed][slow]")
 VERIFICATION_CASE("seed.s41_frequency_drop", "[seed]")
 VERIFICATION_CASE("seed.s42_d1_contact_forces", "[seed][slow]")
 VERIFICATION_CASE("seed.s42_d3_carbody", "[seed][slow]")
@@ -61,7 +63,8 @@ TEST_CASE("Every case of the suite has its test above, and ids are unique", "[ve
       "beam.simply_supported", "beam.fixed_fixed", "beam.continuous_two_span", "beam.elastic_supports",
       "moving_force.fryba_daf", "moving_force.cancellation", "moving_force.train_resonance", "interaction.sprung_mass",
       "vehicle.manchester_frequencies", "modal.vs_fe_bare_bridge", "modal.hslm_envelope_independent", "psd.band_variance",
-      "psd.welch_spectrum", "seed.s3_ice2_resonance", "seed.s3_interaction_below_moving_forces", "seed.s41_frequency_drop",
+      "psd.welch_spectrum", "seed.s3_ice2_resonance", "seed.s3_interaction_below_moving_forces", "seed.s3_step_mesh_convergence",
+      "seed.s3_textbook_scheme", "seed.s41_frequency_drop",
       "seed.s42_d1_contact_forces", "seed.s42_d3_carbody"};
   std::set<std::string> ids;
   for (const auto& c : all_cases()) {
