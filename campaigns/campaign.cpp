@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/coupled_passage.hpp"
 #include "engine/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/structure.hpp"
@@ -552,7 +553,7 @@ bool IrregularitySpec::has_random() const {
 const std::map<std::string, std::vector<std::string>>& campaign_keys() {
   static const std::map<std::string, std::vector<std::string>> k = {
       {"", {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
-            "irregularities", "checks", "max_cases", "convergence"}},
+            "irregularities", "checks", "max_cases", "convergence", "start"}},
       {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal"}},
       {"/trains/*/trains/*", {"name", "train", "axles"}},
       {"/trains/*/modal", {"damping_ratio", "cutoff_hz", "n_modes", "load_distribution", "steps_per_period", "free_vibration_s"}},
@@ -765,6 +766,18 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   // Only when asked: the check changes summary.json, not a case, and the hash of every campaign written
   // before the key existed stays what it was (their results folders resume).
   if (c.convergence) norm["convergence"] = true;
+  // "start": only when not the default, so that the hash of every campaign written before the key stays.
+  bool any_interaction = false;
+  for (const TrainGroup& g : c.groups) any_interaction = any_interaction || g.solver == GroupSolver::interaction;
+  c.start_on_track = parse_start(o, any_interaction, c.track.has_value());
+  if (c.start_on_track) {
+    norm["start"] = "on_track";
+    double longest = 0.0;  // the approach holds the longest interaction train
+    for (const TrainGroup& g : c.groups)
+      if (g.solver == GroupSolver::interaction)
+        for (const TrainEntry& e : g.trains) longest = std::max(longest, TrainModel::build(*e.multibody).length_m());
+    c.track->approach_m = on_track_approach_m(*c.track, longest);  // derived: normalised keeps the given one
+  }
   o.reject_unknown_keys(keys(""));
   // Last, once the file is otherwise valid: the interaction step against the fastest interaction case
   // (engine/model_json.hpp, docs/interaction.md).

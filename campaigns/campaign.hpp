@@ -124,6 +124,7 @@ struct Campaign {
   IrregularitySpec irregularities;
   CheckSpec checks;
   int max_cases = 2000;
+  bool start_on_track = false;  // "start": "on_track": interaction trains stand on the rail at t = 0
   bool convergence = false;  // rerun the governing case with dt/2 and a finer mesh (campaigns/guards.hpp)
   // Derived: bare-bridge frequencies used by Eurocode speed ranges and the filter cut-off.
   double n0_hz = 0.0, n3_hz = 0.0;

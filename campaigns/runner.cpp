@@ -246,6 +246,7 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
         out.wheel_histories = c.outputs.wheels;
         in.outputs = out;
         in.irregularity = case_profile(p, cs);
+        if (c.start_on_track) in.start_x_m = on_track_start_x_m(*p.fe, *p.multibody[cs.group][cs.train]);
         res = run_interaction_passage(*p.fe, *p.multibody[cs.group][cs.train], in, true);
       }
       // Deck acceleration: raw, and zero-phase low-passed at the EN 1990 A2.4.4.2.1(4)P cut-off

@@ -751,6 +751,22 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   return res;
 }
 
+double on_track_approach_m(const TrackInput& track, double train_length_m) {
+  // The leading wheel starts approach_m before the bridge, the train behind it on the rail, the last wheel
+  // where the transition ends. With the approach that long its default transition is min(12 m, after/2)
+  // (StructureModel::build).
+  const double transition = track.end_transition_m >= 0 ? track.end_transition_m : std::min(12.0, track.after_m / 2);
+  return track.approach_m + train_length_m + transition;
+}
+
+double on_track_start_x_m(const StructureModel& structure, const TrainModel& train) {
+  const double x = structure.running_beam().x_begin() + structure.end_transition_m() + train.length_m();
+  if (x > structure.running_beam().x_end())
+    throw std::invalid_argument("start on_track: the train (" + format_number(train.length_m()) +
+                                " m) does not fit on the running beam before its end transition");
+  return x;
+}
+
 SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead,
                                  double speed_m_per_s, const SolverSettings& solver) {
   const double dt = solver.dt_s, b = solver.newmark_beta, g = solver.newmark_gamma;

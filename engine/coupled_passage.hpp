@@ -48,6 +48,13 @@ struct InteractionInput {
 PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train,
                                       const InteractionInput& input, bool keep_history = true);
 
+// "start": "on_track" (docs/interaction.md): the whole train stands on the rail at t = 0, as the published
+// TTB models start, its leading wheel approach_m before the bridge and its last wheel where the
+// approach's end transition ends; no wheel enters during the passage. The rail before the bridge that
+// needs (approach_m + train length + transition), and the leading wheel's start on it.
+double on_track_approach_m(const TrackInput& track, double train_length_m);
+double on_track_start_x_m(const StructureModel& structure, const TrainModel& train);
+
 // Static equilibrium of the coupled system with the leading wheel at x_lead (v = 0): structure and
 // vehicle displacements. Also the wheels' contact forces.
 struct CoupledStatics {

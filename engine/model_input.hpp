@@ -110,6 +110,7 @@ struct PassageInput {
   std::vector<Axle> axles;          // moving forces; empty when a train is given
   std::optional<TrainInput> train;  // multibody train
   bool interaction = false;         // with a train: solve the coupled system (else its static axle loads)
+  bool start_on_track = false;      // interaction: the whole train on the rail at t = 0 ("start": "on_track")
   std::string irregularity_csv;     // empty: smooth rail; else a CSV x_m,z_m (uniform grid)
   double speed_m_per_s = 0.0;
   SolverSettings solver;

@@ -6,9 +6,11 @@
 #include <set>
 #include <sstream>
 
+#include "engine/coupled_passage.hpp"
 #include "engine/json_input.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"
+#include "engine/train_model.hpp"
 #include "engine/vehicle.hpp"
 
 namespace viaduct {
@@ -207,6 +209,17 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
   s.force = o.boolean_or("force", false);
   o.reject_unknown_keys({"dt_s", "newmark_beta", "newmark_gamma", "free_vibration_s", "force"});
   return s;
+}
+
+bool parse_start(const JsonObject& o, bool interaction, bool has_track) {
+  const std::string start = o.string_or("start", "entering");
+  if (start != "entering" && start != "on_track")
+    throw InputError(o.pointer("start"), "found \"" + start + "\", expected \"entering\" or \"on_track\"");
+  if (start == "on_track" && !interaction)
+    throw InputError(o.pointer("start"), "found \"on_track\" without interaction, expected it only for multibody trains");
+  if (start == "on_track" && !has_track)
+    throw InputError(o.pointer("start"), "found \"on_track\" on a bare bridge, expected a \"track\" to stand the train on");
+  return start == "on_track";
 }
 
 double interaction_element_m(const BridgeInput& bridge, const std::optional<TrackInput>& track) {
@@ -435,12 +448,14 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
     p.solver.newmark_beta = 0.25 * (p.solver.newmark_gamma + 0.5) * (p.solver.newmark_gamma + 0.5);
   }
   if (p.interaction) check_interaction_scheme(p.solver, interaction_element_m(p.bridge, p.track), p.speed_m_per_s, "/solver");
+  p.start_on_track = parse_start(o, p.interaction, p.track.has_value());
+  if (p.start_on_track) p.track->approach_m = on_track_approach_m(*p.track, TrainModel::build(*p.train).length_m());
   p.outputs = o.has("outputs") ? parse_outputs(o.at("outputs"), o.pointer("outputs"), p.bridge, p.track)
                                : parse_outputs(nlohmann::json::object(), "/outputs", p.bridge, p.track);
   (void)o.string_or("name", "");
   (void)o.string_or("description", "");
   o.reject_unknown_keys({"name", "description", "bridge", "track", "axles", "train", "interaction", "irregularity",
-                         "speed_kmh", "solver", "outputs"});
+                         "speed_kmh", "solver", "outputs", "start"});
   return p;
 }
 

@@ -23,6 +23,10 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
 inline constexpr double max_element_courant = 0.2;
 inline constexpr double min_interaction_gamma = 0.505;
 double interaction_element_m(const BridgeInput& bridge, const std::optional<TrackInput>& track);
+// The optional "start" of MODEL.json and campaigns: "entering" (default, the train enters the rail from the
+// ground behind it) or "on_track" (the whole train on the rail at t = 0; interaction with a track only).
+class JsonObject;
+bool parse_start(const JsonObject& o, bool interaction, bool has_track);
 void check_interaction_scheme(const SolverSettings& s, double element_m, double max_speed_m_per_s,
                               const std::string& solver_pointer);
 // Sections are checked against the bridge length, rail points against the track extent.

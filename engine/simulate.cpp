@@ -23,6 +23,7 @@ PassageResult run(const StructureModel& structure, const PassageInput& input, bo
   in.speed_m_per_s = input.speed_m_per_s;
   in.solver = input.solver;
   in.outputs = input.outputs;
+  if (input.start_on_track) in.start_x_m = on_track_start_x_m(structure, train);
   if (!input.irregularity_csv.empty()) in.irregularity = IrregularityProfile::from_csv(input.irregularity_csv);
   return run_interaction_passage(structure, train, in, keep_history);
 }
@@ -59,7 +60,7 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
                   std::to_string(s + 1) + ": its modes up to " + format_number(f_cut) + " Hz have " + std::to_string(k) +
                   " half-waves; use at most " + format_number(L / (2.0 * k)) + " m (two elements per half-wave)");
   }
-  if (input.train && input.interaction && structure.has_track()) {
+  if (input.train && input.interaction && structure.has_track() && !input.start_on_track) {
     const TrainModel train = TrainModel::build(*input.train);
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(train.stiffness()),
                                                                  Eigen::MatrixXd(train.mass()));

@@ -207,3 +207,28 @@ TEST_CASE("Every example campaign validates", "[campaigns][examples]") {
   }
   CHECK(n >= 4);  // smoke, §3 speed sweep, §4.2 wavelength study, HSLM design check
 }
+
+TEST_CASE("\"start\": \"on_track\" lengthens the approach for the longest interaction train and re-parses to itself",
+          "[campaigns][normalise]") {
+  json r = campaign_test::small_campaign();
+  const Campaign entering = parse_campaign(r);
+  CHECK_FALSE(entering.start_on_track);
+  CHECK_FALSE(entering.normalised.contains("start"));  // the default leaves the hash of older campaigns alone
+  r["start"] = "on_track";
+  const Campaign a = parse_campaign(r);
+  CHECK(a.start_on_track);
+  CHECK(a.hash != entering.hash);
+  // The Manchester coach (21.56 m between its first and last wheel) behind a leading wheel 10 m before the
+  // bridge, and the default end transition min(12 m, after/2 = 5 m).
+  CHECK(a.track->approach_m == Approx(10.0 + 21.56 + 5.0).epsilon(1e-3));
+  const Campaign b = parse_campaign(a.normalised);
+  CHECK(b.hash == a.hash);
+  CHECK(b.track->approach_m == Approx(a.track->approach_m));
+  r["start"] = 1;
+  try {
+    (void)parse_campaign(r);
+    FAIL("a numeric start was accepted");
+  } catch (const InputError& e) {
+    CHECK(e.pointer() == "/start");
+  }
+}

@@ -212,3 +212,31 @@ TEST_CASE("No coupled passage gives a result from a grown response: every (schem
       }
   CHECK(results >= 3);  // the resolved default-scheme points run
 }
+
+TEST_CASE("Started on the track, the bridge response does not depend on the approach (24 m against 200 m)",
+          "[engine][interaction][slow]") {
+  // Issue 16 item 5: AVE S103 (193 m) standing on the rail at t = 0 with its leading wheel 24 m or 200 m
+  // before the seed bridge; no wheel enters during the passage. Mid-span displacement and deck
+  // acceleration agree within 1 %, and no passage creates energy beyond rounding.
+  const TrainModel t = TrainModel::build(train_preset("AVE_S103"));
+  const double v = 300 / 3.6;
+  std::vector<SectionExtremes> out;
+  for (const double approach : {24.0, 200.0}) {
+    TrackInput track = track_preset("zhai2004");
+    track.approach_m = approach;
+    track.after_m = 36.5;
+    track.approach_m = on_track_approach_m(track, t.length_m());
+    const StructureModel s = StructureModel::build(test::simply_supported(36.0, 1.722e11, 15575, 0.6, 0.005), track);
+    InteractionInput in;
+    in.speed_m_per_s = v;
+    in.solver = {0.2 * 0.2 / v, 0.2525, 0.505, 0.5};
+    in.outputs.sections_m = {18.0};
+    in.start_x_m = on_track_start_x_m(s, t);
+    CHECK(in.start_x_m == Approx(-approach));
+    const PassageResult r = run_interaction_passage(s, t, in, false);
+    CHECK(r.energy.max_created_J < 1e-3 * r.energy.scale_J);
+    out.push_back(r.sections[0]);
+  }
+  CHECK(out[0].max_abs_displacement_m == Approx(out[1].max_abs_displacement_m).epsilon(0.01));
+  CHECK(out[0].max_abs_acceleration_ms2 == Approx(out[1].max_abs_acceleration_ms2).epsilon(0.01));
+}

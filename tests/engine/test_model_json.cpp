@@ -3,6 +3,7 @@
 
 #include "engine/json_input.hpp"
 #include "engine/model_json.hpp"
+#include "engine/train_model.hpp"
 
 using namespace viaduct;
 using nlohmann::json;
@@ -97,4 +98,28 @@ TEST_CASE("The example models parse", "[engine][input]") {
   CHECK(vbi.train->vehicles.size() == 14);
   CHECK(vbi.interaction);
   CHECK(vbi.solver.newmark_gamma == Approx(0.505));  // the interaction default (SolverSettings)
+}
+
+TEST_CASE("\"start\": \"on_track\" is for interaction on a track, and lengthens the approach to hold the train",
+          "[engine][input]") {
+  json m = read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/skidtrask_ice2_interaction.json");
+  const PassageInput entering = parse_model(m);
+  CHECK_FALSE(entering.start_on_track);
+  m["start"] = "on_track";
+  const PassageInput on_track = parse_model(m);
+  CHECK(on_track.start_on_track);
+  // The leading wheel starts approach_m before the bridge: the rail holds the train (350.5 m) and the
+  // 12 m end transition behind it.
+  const double length = TrainModel::build(*on_track.train).length_m();
+  CHECK(on_track.track->approach_m == Approx(entering.track->approach_m + length + 12.0));
+  m["start"] = "standing";
+  CHECK(pointer_of_error(m) == "/start");
+  json forces = valid_model();
+  forces["start"] = "on_track";
+  CHECK(pointer_of_error(forces) == "/start");  // moving forces have no start
+  m["start"] = "on_track";
+  m.erase("track");
+  m["bridge"]["element_m"] = 0.3;
+  m["solver"]["dt_s"] = 2e-4;
+  CHECK(pointer_of_error(m) == "/start");  // a bare bridge has no approach to stand on
 }
