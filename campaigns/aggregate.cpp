@@ -1,6 +1,7 @@
 #include "campaigns/aggregate.hpp"
 
 #include "campaigns/guards.hpp"
+#include "eurocode/speed_range.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,9 +58,17 @@ Stats stats_of(const std::vector<double>& v, const std::vector<int>& idx, const 
 struct Governing {
   double value = -std::numeric_limits<double>::infinity();
   int group = -1, train = -1, band = -1, speed = -1, case_index = -1;
+  int contact_loss_cases = 0;  // realisations of the governing cell that lost contact
   std::string metric;
   bool found() const { return group >= 0; }
 };
+
+// "body_a_ms2@vehicle=3" → 3; −1 for any other metric.
+int metric_vehicle(const std::string& name) {
+  const std::string tag = "body_a_ms2@vehicle=";
+  if (name.rfind(tag, 0) != 0) return -1;
+  return std::stoi(name.substr(tag.size()));
+}
 
 double metric_x(const std::string& name) {
   const auto at = name.find("@x=");
@@ -130,7 +139,15 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       "characteristic values as 95 % fractiles, the max over R realisations grows with R and the mean is exceeded half "
       "the time";
   j["percentiles"] = c.checks.percentiles;
-  j["bridge"] = {{"n0_hz", c.n0_hz}, {"n3_hz", c.n3_hz}, {"acceleration_cutoff_hz", p.acceleration_cutoff_hz}};
+  j["bridge"] = {{"n0_hz", c.n0_hz},
+                 {"n3_hz", c.n3_hz},
+                 {"acceleration_cutoff_hz", p.acceleration_cutoff_hz},
+                 {"bare_deck_n0_hz", c.bare_n0_hz},
+                 {"track_mass_on_deck_kg_per_m", c.track_mass_on_deck_kg_per_m},
+                 {"mass_note", c.track ? "n0, n3 and the modal groups use the deck's mass plus the track's (rails, sleepers, ballast on the "
+                                         "deck); the FE and interaction groups carry the same track mass as their track model's DOFs"
+                                       : "bare deck: no track model"}};
+  j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
   j["groups"] = json::array();
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
     const TrainGroup& g = c.groups[gi];
@@ -138,10 +155,25 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     gj["trains"] = json::array();
     for (const auto& t : g.trains) gj["trains"].push_back(t.name);
     gj["speeds_kmh"] = json::array();
-    for (double v : g.speeds_m_per_s) gj["speeds_kmh"].push_back(v * 3.6);
+    for (double v : g.speeds_m_per_s) gj["speeds_kmh"].push_back(eurocode::speed_kmh(v));
     gj["band_sets"] = json::array();
     for (int b : group_band_sets(c, g)) gj["band_sets"].push_back(b < 0 ? "smooth" : c.irregularities.band_sets[b].name);
-    if (p.modal[gi]) gj["modal_frequencies_hz"] = p.modal[gi]->frequencies_hz;
+    if (p.modal[gi]) {
+      gj["modal_frequencies_hz"] = p.modal[gi]->frequencies_hz;
+      gj["n0_hz"] = p.modal[gi]->n0_hz;
+      gj["mass_kg_per_m"] = modal_bridge(c.bridge, c.track).mass_kg_per_m;
+    } else {
+      gj["n0_hz"] = c.n0_hz;  // the FE model's deck with the track's mass (the track model's DOFs)
+    }
+    if (g.solver == GroupSolver::interaction) {
+      gj["vehicle_roles"] = json::array();
+      for (const auto& mb : p.multibody[gi]) {
+        json roles = json::array();
+        if (mb)
+          for (const auto& vd : mb->vehicles()) roles.push_back(to_string(vd.role));
+        gj["vehicle_roles"].push_back(roles);
+      }
+    }
     j["groups"].push_back(gj);
   }
 
@@ -152,6 +184,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   std::vector<std::vector<Governing>> gov_train(c.groups.size());
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) gov_train[gi].resize(c.groups[gi].trains.size());
   Governing gov_all, comfort;
+  bool comfort_columns = false;  // car-body accelerations exist (interaction), passenger or not
   std::vector<std::string> contact_loss;
   for (std::size_t first = 0; first < cases.size();) {
     std::size_t last = first;
@@ -162,7 +195,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     const TrainGroup& g = c.groups[c0.group];
     const std::string band = c0.band < 0 ? "smooth" : c.irregularities.band_sets[c0.band].name;
     json cell = {{"group", g.name}, {"train", g.trains[c0.train].name}, {"band", band},
-                 {"speed_kmh", c0.speed_m_per_s * 3.6}, {"n_expected", last - first + 1}};
+                 {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)}, {"n_expected", last - first + 1}};
     const auto ekey = std::make_tuple(c0.group, c0.train, c0.band);
     if (!envelopes.count(ekey)) {
       envelopes[ekey] = json::object();
@@ -171,6 +204,13 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     json& env = envelopes[ekey];
     json metrics = json::object();
     int n = 0;
+    int cell_contact_loss = 0;  // realisations of this cell that lost contact
+    for (std::size_t k = first; k <= last; ++k) {
+      const CaseResult* r = by_index[k];
+      if (!r || r->status != "ok") continue;
+      for (const auto& [name, value] : r->metrics)
+        if (name == "contact_loss" && value > 0) ++cell_contact_loss;
+    }
     for (const auto& col : p.case_columns[c0.group][c0.train]) {
       std::vector<double> v;
       std::vector<int> idx;
@@ -195,7 +235,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       }
       metrics[col] = mj;
       if (!env.contains(col) || s.statistic > env[col]["statistic"].get<double>())  // ties keep the lower speed
-        env[col] = {{"statistic", s.statistic}, {"speed_kmh", c0.speed_m_per_s * 3.6}};
+        env[col] = {{"statistic", s.statistic}, {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)}};
       auto consider = [&](Governing& gv) {
         if (s.statistic > gv.value) {
           gv.value = s.statistic;
@@ -204,6 +244,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
           gv.band = c0.band;
           gv.speed = c0.speed;
           gv.case_index = s.argmax;
+          gv.contact_loss_cases = cell_contact_loss;
           gv.metric = col;
         }
       };
@@ -211,7 +252,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         consider(gov_train[c0.group][c0.train]);
         consider(gov_all);
       }
-      if (col.rfind("body_a_ms2@vehicle=", 0) == 0) consider(comfort);
+      // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
+      if (const int veh = metric_vehicle(col); veh >= 0) {
+        comfort_columns = true;
+        const TrainModel* mb = p.multibody[c0.group][c0.train].get();
+        if (mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger) consider(comfort);
+      }
       if (col == "contact_loss")
         for (std::size_t q = 0; q < v.size(); ++q)
           if (v[q] > 0) contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
@@ -235,7 +281,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     return {{"group", g.name},
             {"train", g.trains[gv.train].name},
             {"band", gv.band < 0 ? "smooth" : c.irregularities.band_sets[gv.band].name},
-            {"speed_kmh", g.speeds_m_per_s[gv.speed] * 3.6},
+            {"speed_kmh", eurocode::speed_kmh(g.speeds_m_per_s[gv.speed])},
             {"metric", gv.metric},
             {"statistic", gv.value},
             {"case", cases[static_cast<std::size_t>(gv.case_index)].key}};
@@ -258,18 +304,50 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                  (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
       gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
       if (gv.metric.find("@x=") != std::string::npos) gc.x_m = metric_x(gv.metric);
+      if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
+        gc.vehicle = veh;
+        const TrainModel* mb = p.multibody[gv.group][gv.train].get();
+        if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
+      }
+      gc.contact_loss_cases = gv.contact_loss_cases;
       return gc;
     };
+    // A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
+    // model then carries a tensile force the real wheel cannot, docs/interaction.md).
+    auto flag_contact_loss = [](eurocode::Verdict& v) {
+      if (v.governing && v.governing->contact_loss_cases > 0)
+        v.note += "; WARNING: " + std::to_string(v.governing->contact_loss_cases) +
+                  " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
+    };
     if (gov_all.found()) {
-      eurocode::Verdict v = eurocode::check_deck_acceleration(gov_all.value, c.checks.deck, governing_case(gov_all));
+      eurocode::Verdict v = eurocode::check_deck_acceleration(gov_all.value, c.checks.deck, governing_case(gov_all),
+                                                              c.checks.limits);
       v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
-                " over realisations; FE accelerations low-passed at " + label(p.acceleration_cutoff_hz) +
+                " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " + label(p.acceleration_cutoff_hz) +
                 " Hz, modal ones truncated at the modal cut-off";
+      flag_contact_loss(v);
       out.verdicts.push_back(v);
     }
     if (comfort.found()) {
-      eurocode::Verdict v = eurocode::check_passenger_comfort(comfort.value, c.checks.comfort, governing_case(comfort));
-      v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + comfort.metric;
+      eurocode::Verdict v = eurocode::check_passenger_comfort(comfort.value, c.checks.comfort, governing_case(comfort),
+                                                              c.checks.limits);
+      v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + comfort.metric +
+                " (passenger vehicles only)";
+      flag_contact_loss(v);
+      out.verdicts.push_back(v);
+    } else if (comfort_columns) {
+      // Configured (an interaction group) but no passenger vehicle among the recorded ones: said, not dropped.
+      eurocode::Verdict v;
+      v.id = "passenger_comfort";
+      v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
+      v.unit = "m/s^2";
+      v.clause = "EN 1990 A2.4.4.3, Table A2.9";
+      v.status = eurocode::CheckStatus::info;
+      v.has_value = false;
+      v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
+      v.limit_unverified = false;
+      v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
+      v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
       out.verdicts.push_back(v);
     }
     for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
@@ -290,6 +368,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       ci.determinant_length_m = c.checks.determinant_length_m;
       ci.maintenance = c.checks.maintenance;
       ci.lm71_alpha = c.checks.lm71_alpha;
+      ci.limits = c.checks.limits;
       for (auto v : eurocode::design_checks(*p.modal[gi], env, ci)) {
         // Deck acceleration is checked above over every group; the planar-model entries come once below.
         if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
@@ -351,6 +430,8 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
       s << "<error message=\"" << xml_escape("incomplete: cases failed or diverged; " + what + " over the finished cases") << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checkable_in_planar_model)
       s << "<skipped message=\"" << xml_escape("not checkable in a planar model: " + v.clause) << "\"/>";
+    else if (v.status == eurocode::CheckStatus::info)  // no limit: what governs, for the record
+      s << "<system-out>" << xml_escape("info (no pass/fail): " + (v.has_value ? what + "; " : std::string()) + v.note) << "</system-out>";
     s << "</testcase>\n";
   }
   s << "  </testsuite>\n</testsuites>\n";

@@ -119,7 +119,7 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
     if (!arr.is_array() || arr.empty())
       throw InputError(o.pointer("kmh"), "found " + describe_json(arr) + ", expected a non-empty array of speeds > 0 (km/h)");
     for (std::size_t k = 0; k < arr.size(); ++k)
-      v.push_back(checked_number(arr[k], json_pointer_append(o.pointer("kmh"), k), NumberRule::positive, "km/h") / 3.6);
+      v.push_back(eurocode::round_kmh(checked_number(arr[k], json_pointer_append(o.pointer("kmh"), k), NumberRule::positive, "km/h")) / 3.6);
     normalised["kmh"] = arr;
   } else if (o.has("eurocode")) {
     const JsonObject e = o.object("eurocode");
@@ -178,19 +178,19 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
                                                    " km/h, expected a step giving at most " + std::to_string(max_speeds) + " speeds");
     // Speeds from + i·step up to `to` (inclusive to a relative 1e-9, so 100…400 step 5 includes 400).
     const int n = static_cast<int>(std::floor((to - from) / step + 1e-9)) + 1;
-    for (int i = 0; i < n; ++i) v.push_back((from + i * step) / 3.6);
+    for (int i = 0; i < n; ++i) v.push_back(eurocode::round_kmh(from + i * step) / 3.6);  // exact decimals in km/h
     normalised = {{"from_kmh", from}, {"to_kmh", to}, {"step_kmh", step}};
   }
   o.reject_unknown_keys(keys("/speeds"));
   for (std::size_t k = 0; k < v.size(); ++k)
     if (v[k] * 3.6 > max_speed_kmh)
       throw InputError(o.has("kmh") ? json_pointer_append(o.pointer("kmh"), k) : ptr,
-                       "found " + fmt(v[k] * 3.6) + " km/h, expected train speeds <= " + fmt(max_speed_kmh) + " km/h");
+                       "found " + fmt(eurocode::speed_kmh(v[k])) + " km/h, expected train speeds <= " + fmt(max_speed_kmh) + " km/h");
   if (v.size() > max_speeds)
     throw InputError(ptr, "found " + std::to_string(v.size()) + " speeds, expected at most " + std::to_string(max_speeds));
   std::sort(v.begin(), v.end());
   for (std::size_t k = 1; k < v.size(); ++k)
-    if (v[k] == v[k - 1]) throw InputError(ptr, "found the speed " + fmt(v[k] * 3.6) + " km/h twice, expected distinct speeds");
+    if (v[k] == v[k - 1]) throw InputError(ptr, "found the speed " + fmt(eurocode::speed_kmh(v[k])) + " km/h twice, expected distinct speeds");
   return v;
 }
 
@@ -389,6 +389,57 @@ Statistic parse_statistic(const std::string& s, const std::string& ptr) {
   return st;
 }
 
+// One "limits" object: {key: {"value", "source"}} over the recommended values. Each override needs its
+// source (a National Annex clause, a railway's rule, a project's decision): it is printed on the verdict.
+void read_limit_overrides(const json& j, const std::string& ptr, eurocode::DesignLimits& limits, json& norm,
+                          bool allow_file) {
+  const JsonObject o(j, ptr);
+  std::vector<std::string> allowed;
+  if (allow_file) {
+    allowed.push_back("file");
+    if (o.has("file")) (void)o.string("file");  // read by parse_limits; marks the key as known here
+  }
+  for (const auto& [key, member] : eurocode::DesignLimits::keys()) {
+    allowed.push_back(key);
+    if (!o.has(key)) continue;
+    const JsonObject l = o.object(key);
+    eurocode::Limit& lim = limits.*member;
+    const NumberRule rule = NumberRule::positive;
+    const bool ms2 = key.size() > 4 && key.compare(key.size() - 4, 4, "_ms2") == 0;
+    const bool rad = key.size() > 4 && key.compare(key.size() - 4, 4, "_rad") == 0;
+    lim.value = l.number("value", rule, ms2 ? "m/s^2" : rad ? "rad" : "(span / deflection)");
+    lim.source = l.string("source");
+    if (lim.source.empty()) throw InputError(l.pointer("source"), "found \"\", expected the source of the value (annex, rule or project)");
+    lim.unverified = false;
+    lim.overridden = true;
+    l.reject_unknown_keys({"value", "source"});
+    norm[key] = {{"value", lim.value}, {"source", lim.source}};
+  }
+  o.reject_unknown_keys(allowed);
+}
+
+// "limits": a National Annex or project file ("file", relative to the campaign) and inline overrides on
+// top of it. The normalised form lists the values used, so the hash follows the file's content.
+eurocode::DesignLimits parse_limits(const json& j, const std::string& ptr, const std::string& base_dir, json& norm) {
+  eurocode::DesignLimits limits = eurocode::DesignLimits::recommended();
+  norm = json::object();
+  const JsonObject o(j, ptr);
+  if (o.has("file")) {
+    const std::string name = o.string("file");
+    const std::string path = base_dir.empty() || name.empty() || name[0] == '/' ? name : base_dir + "/" + name;
+    json file;
+    try {
+      file = read_json_file(path);
+    } catch (const InputError& e) {
+      throw InputError(o.pointer("file"), e.pointer().empty() ? std::string(e.what()).substr(2) : std::string(e.what()));
+    }
+    if (!file.is_object()) throw InputError(o.pointer("file"), "found " + describe_json(file) + " in \"" + name + "\", expected an object of limits");
+    read_limit_overrides(file, path + "#", limits, norm, false);
+  }
+  read_limit_overrides(j, ptr, limits, norm, true);
+  return limits;
+}
+
 CheckSpec parse_checks(const json& j, const std::string& ptr, const Campaign& c, json& norm) {
   CheckSpec k;
   const JsonObject o(j, ptr);
@@ -553,7 +604,7 @@ bool IrregularitySpec::has_random() const {
 const std::map<std::string, std::vector<std::string>>& campaign_keys() {
   static const std::map<std::string, std::vector<std::string>> k = {
       {"", {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
-            "irregularities", "checks", "max_cases", "convergence", "start"}},
+            "irregularities", "checks", "max_cases", "convergence", "start", "limits"}},
       {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal"}},
       {"/trains/*/trains/*", {"name", "train", "axles"}},
       {"/trains/*/modal", {"damping_ratio", "cutoff_hz", "n_modes", "load_distribution", "steps_per_period", "free_vibration_s"}},
@@ -571,7 +622,17 @@ const std::map<std::string, std::vector<std::string>>& campaign_keys() {
       {"/checks",
        {"deck", "line_speed_kmh", "comfort", "statistic", "percentiles", "determinant_length_m", "maintenance", "lm71_alpha"}},
   };
-  return k;
+  static const std::map<std::string, std::vector<std::string>> with_limits = [] {
+    auto m = k;
+    std::vector<std::string> top = {"file"};
+    for (const auto& [key, member] : eurocode::DesignLimits::keys()) {
+      top.push_back(key);
+      m["/limits/" + key] = {"value", "source"};
+    }
+    m["/limits"] = top;
+    return m;
+  }();
+  return with_limits;
 }
 
 std::string band_set_name(const std::vector<psd::Band>& bands) {
@@ -584,8 +645,14 @@ std::string band_set_name(const std::vector<psd::Band>& bands) {
   return s;
 }
 
+// Bumped whenever the same normalised campaign expands to other cases or other physics (speed grid,
+// bridge mass of the modal groups …): a folder of an older expansion is then refused as "another
+// campaign" instead of being resumed into a mixed or conflicting store.
+constexpr const char* expansion_revision = "expansion/2 (issue 17: decimal speed grid, modal track mass, band limit)";
+
 std::string campaign_hash(const json& normalised) {
-  const std::string s = normalised.dump();  // nlohmann's object is a std::map: keys sorted, canonical
+  // nlohmann's object is a std::map: keys sorted, canonical.
+  const std::string s = normalised.dump() + "\n" + expansion_revision;
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64-bit offset basis
   for (unsigned char ch : s) {
     h ^= ch;
@@ -594,6 +661,17 @@ std::string campaign_hash(const json& normalised) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+double track_mass_on_deck_kg_per_m(const std::optional<TrackInput>& t) {
+  if (!t) return 0.0;
+  return t->rail_mass_kg_per_m + (t->sleeper_mass_kg + (t->ballast_on_bridge ? t->ballast_mass_kg : 0.0)) / t->sleeper_spacing_m;
+}
+
+BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track) {
+  BridgeInput b = bridge;
+  for (double& m : b.mass_kg_per_m) m += track_mass_on_deck_kg_per_m(track);
+  return b;
 }
 
 Campaign parse_campaign(const json& root, const std::string& base_dir) {
@@ -630,14 +708,17 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   norm["solver"] = solver_json(c.solver);
   norm["interaction_solver"] = solver_json(*c.interaction_solver);
 
-  // The bare bridge's n0 and n3: Eurocode speed ranges (v = n0·D/i) and the acceleration cut-off.
+  // n0 and n3 of the bridge with the track's mass (every group's bridge): Eurocode speed ranges
+  // (v = n0·D/i) and the acceleration cut-off; the bare deck's n0 for the record.
+  c.track_mass_on_deck_kg_per_m = track_mass_on_deck_kg_per_m(c.track);
   try {
-    const StructureModel bare = StructureModel::build(c.bridge, std::nullopt);
     eurocode::ModalBasisOptions bo;
     bo.damping_ratio = 0.0;
-    const eurocode::ModalBasis basis = eurocode::build_modal_basis(bare, bo);
+    const eurocode::ModalBasis basis =
+        eurocode::build_modal_basis(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt), bo);
     c.n0_hz = basis.n0_hz;
     c.n3_hz = basis.n3_hz;
+    c.bare_n0_hz = c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : c.n0_hz;
   } catch (const std::invalid_argument& e) {
     throw InputError("/bridge", std::string("found a bridge the FE model rejects: ") + e.what());
   }
@@ -652,6 +733,9 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   json checks_norm, out_norm, irr_norm;
   c.checks = parse_checks(o.has("checks") ? o.at("checks") : json::object(), "/checks", c, checks_norm);
   norm["checks"] = checks_norm;
+  json limits_norm;
+  c.checks.limits = parse_limits(o.has("limits") ? o.at("limits") : json::object(), "/limits", base_dir, limits_norm);
+  if (!limits_norm.empty()) norm["limits"] = limits_norm;
   c.outputs = parse_output_spec(o.has("outputs") ? o.at("outputs") : json::object(), "/outputs", c.bridge, out_norm);
   norm["outputs"] = out_norm;
   c.irregularities = parse_irregularities(o.has("irregularities") ? o.at("irregularities") : json::object(), "/irregularities", c, irr_norm);

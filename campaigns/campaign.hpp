@@ -103,6 +103,7 @@ struct CheckSpec {
   double determinant_length_m = 0.0;  // LΦ for Eq. 6.15 (modal groups); default the longest span
   eurocode::TrackMaintenance maintenance = eurocode::TrackMaintenance::careful;
   double lm71_alpha = 1.0;
+  eurocode::DesignLimits limits = eurocode::DesignLimits::recommended();  // "limits": annex / project values
 };
 
 struct OutputSpec {
@@ -126,12 +127,23 @@ struct Campaign {
   int max_cases = 2000;
   bool start_on_track = false;  // "start": "on_track": interaction trains stand on the rail at t = 0
   bool convergence = false;  // rerun the governing case with dt/2 and a finer mesh (campaigns/guards.hpp)
-  // Derived: bare-bridge frequencies used by Eurocode speed ranges and the filter cut-off.
+  // Derived: the frequencies of the bridge as every group sees it (the deck's mass plus the track's
+  // mass on it, see modal_bridge), used by Eurocode speed ranges and the filter cut-off; and the bare deck's.
   double n0_hz = 0.0, n3_hz = 0.0;
+  double bare_n0_hz = 0.0;
+  double track_mass_on_deck_kg_per_m = 0.0;
 
   nlohmann::json normalised;  // every default filled in; re-parses to the same campaign
   std::string hash;           // of normalised (see campaign_hash)
 };
+
+// The track's mass carried by the deck per metre: both rails, the sleepers and (ballasted) the ballast
+// (sleeper and ballast masses per sleeper over the spacing). 0 without a track.
+double track_mass_on_deck_kg_per_m(const std::optional<TrackInput>& track);
+// The bridge of the modal (HSLM) groups: the deck with the track's mass as superimposed mass, so that
+// the modal groups analyse the same mass as the FE and interaction groups, whose track model carries it
+// as its own DOFs (EN 1991-2 6.4.6.3.2: the mass includes ballast and track). Counted once either way.
+BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track);
 
 // Parses and validates a campaign. base_dir resolves relative file names (train libraries).
 // Throws InputError naming the JSON pointer.

@@ -16,6 +16,7 @@
 
 #include "campaigns/aggregate.hpp"
 #include "campaigns/guards.hpp"
+#include "eurocode/speed_range.hpp"
 #include "campaigns/output_lock.hpp"
 #include "campaigns/plan.hpp"
 #include "campaigns/store.hpp"
@@ -100,7 +101,8 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   p->campaign = &c;
   try {
     p->fe = std::make_unique<StructureModel>(StructureModel::build(c.bridge, c.track));
-    p->bare = std::make_unique<StructureModel>(StructureModel::build(c.bridge, std::nullopt));
+    // The modal groups' bridge: the deck plus the track's mass (modal_bridge), the mass the FE groups carry.
+    p->bare = std::make_unique<StructureModel>(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt));
   } catch (const std::invalid_argument& e) {
     throw InputError(c.track ? "/track" : "/bridge", std::string("found a model the FE engine rejects: ") + e.what());
   }
@@ -229,7 +231,7 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
       PassageResult res;
       OutputRequest out;
       out.sections_m = c.outputs.sections_m;
-      out.history_every = 1;  // the low-pass filter needs every step
+      out.history_every = 1;  // the band limit needs every step
       if (g.solver == GroupSolver::moving_forces) {
         PassageInput in;
         in.bridge = c.bridge;
@@ -249,7 +251,7 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
         if (c.start_on_track) in.start_x_m = on_track_start_x_m(*p.fe, *p.multibody[cs.group][cs.train]);
         res = run_interaction_passage(*p.fe, *p.multibody[cs.group][cs.train], in, true);
       }
-      // Deck acceleration: raw, and zero-phase low-passed at the EN 1990 A2.4.4.2.1(4)P cut-off
+      // Deck acceleration: raw, and band-limited at the EN 1990 A2.4.4.2.1(4)P cut-off
       // (eurocode/filter.hpp), so FE peaks are held against the limit as the modal truncation is.
       std::vector<std::size_t> acc_cols;
       for (std::size_t k = 0; k < res.history.columns.size(); ++k)
@@ -502,7 +504,7 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
         // Static load models (LM71) have no speed.
         std::string governing;
         if (v.governing)
-          governing = v.governing->speed_m_per_s > 0 ? v.governing->train + " @ " + label(v.governing->speed_m_per_s * 3.6) + " km/h"
+          governing = v.governing->speed_m_per_s > 0 ? v.governing->train + " @ " + label(eurocode::speed_kmh(v.governing->speed_m_per_s)) + " km/h"
                                                      : v.governing->train + " (static)";
         std::printf("  %-44s %-30s %10.4g %-6s limit %8.4g  %s\n", v.id.c_str(), status.c_str(), v.value, v.unit.c_str(),
                     v.limit, governing.c_str());

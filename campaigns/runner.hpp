@@ -41,7 +41,7 @@ struct CaseResult {
 struct Prepared {
   const Campaign* campaign = nullptr;
   std::unique_ptr<StructureModel> fe;    // track + bridge as given (bare when track is null)
-  std::unique_ptr<StructureModel> bare;  // bare bridge: modal groups
+  std::unique_ptr<StructureModel> bare;  // the deck with the track mass, no track DOFs: modal groups (modal_bridge)
   std::vector<std::unique_ptr<eurocode::ModalBasis>> modal;          // per group; null unless modal
   std::vector<std::vector<std::unique_ptr<TrainModel>>> multibody;   // [group][train]; null unless interaction
   std::vector<std::unique_ptr<psd::SynthesisPlan>> plans;            // per band set; null for smooth

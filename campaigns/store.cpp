@@ -1,5 +1,7 @@
 #include "campaigns/store.hpp"
 
+#include "eurocode/speed_range.hpp"
+
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -140,7 +142,7 @@ void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r)
     ins.text(3, g.name);
     ins.text(4, g.trains[c.train].name);
     ins.text(5, c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name);
-    sqlite3_bind_double(ins.s, 6, c.speed_m_per_s * 3.6);
+    sqlite3_bind_double(ins.s, 6, eurocode::speed_kmh(c.speed_m_per_s));
     sqlite3_bind_int(ins.s, 7, c.realisation);
     sqlite3_bind_int64(ins.s, 8, static_cast<sqlite3_int64>(c.seed));
     ins.text(9, r.status);
@@ -194,7 +196,7 @@ std::string cases_csv(const Campaign& campaign, const std::vector<Case>& cases, 
     const Case& c = cases.at(static_cast<std::size_t>(r.index));
     const TrainGroup& g = campaign.groups[c.group];
     s << c.index << "," << csv_field(c.key) << "," << csv_field(g.name) << "," << csv_field(g.trains[c.train].name) << ","
-      << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << "," << num(c.speed_m_per_s * 3.6)
+      << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << "," << num(eurocode::speed_kmh(c.speed_m_per_s))
       << "," << c.realisation << "," << c.seed << "," << r.status;
     std::map<std::string, double> m(r.metrics.begin(), r.metrics.end());
     for (const auto& col : columns) {

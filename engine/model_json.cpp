@@ -323,7 +323,12 @@ VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, 
     else if (k == "sprung_mass") v.kind = VehicleInput::Kind::sprung_mass;
     else throw InputError(o.pointer("kind"), "found \"" + k + "\", expected \"bogie_car\" or \"sprung_mass\"");
   }
-  std::vector<std::string> allowed = {"preset", "repeat", "name", "source", "kind", "axles_per_bogie", "front_bogie_shared"};
+  if (o.has("role")) {
+    const std::string r = o.string("role");
+    if (!parse_vehicle_role(r, v.role))
+      throw InputError(o.pointer("role"), "found \"" + r + "\", expected \"passenger\", \"power_car\", \"locomotive\" or \"freight\"");
+  }
+  std::vector<std::string> allowed = {"preset", "repeat", "name", "source", "kind", "role", "axles_per_bogie", "front_bogie_shared"};
   o.read_numbers({
       {"body_mass_kg", &v.body_mass_kg, NumberRule::positive, "kg"},
       {"body_pitch_inertia_kgm2", &v.body_pitch_inertia_kgm2, NumberRule::positive, "kg·m²"},

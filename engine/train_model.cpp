@@ -62,6 +62,7 @@ TrainModel TrainModel::build(const TrainInput& train) {
     const VehicleInput& v = train.vehicles[k];
     VehicleDofs vd;
     vd.name = v.name;
+    vd.role = v.role;
     require_positive(v, v.body_mass_kg, "body_mass_kg");
     require_positive(v, v.wheelset_mass_kg, "wheelset_mass_kg");
     require_positive(v, v.primary_stiffness_N_per_m, "primary_stiffness_N_per_m");

@@ -31,6 +31,7 @@ struct Wheel {
 
 struct VehicleDofs {
   std::string name;
+  VehicleRole role = VehicleRole::passenger;
   int body_z = -1, body_pitch = -1;  // body_pitch −1 for a sprung mass
   std::vector<int> bogie_z;          // bogies this vehicle owns (a shared Jacobs bogie belongs to the front car)
   std::vector<int> bogie_pitch;

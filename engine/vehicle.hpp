@@ -9,10 +9,18 @@
 
 namespace viaduct {
 
+// What a vehicle carries: passenger comfort (EN 1990 A2.4.4.3, b_v "in the coaches") is checked on
+// passenger vehicles only. Default passenger: a vehicle not said to be otherwise is checked.
+enum class VehicleRole { passenger, power_car, locomotive, freight };
+const char* to_string(VehicleRole r);
+// "passenger", "power_car", "locomotive", "freight"; false for anything else.
+bool parse_vehicle_role(const std::string& s, VehicleRole& out);
+
 struct VehicleInput {
   enum class Kind { bogie_car, sprung_mass };
   std::string name;
   Kind kind = Kind::bogie_car;
+  VehicleRole role = VehicleRole::passenger;
   std::string source;  // where the values come from, with their uncertainty
 
   // Car body. pitch inertia about its centre of mass; the centre of mass lies body_cg_from_front_bogie_m

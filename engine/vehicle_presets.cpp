@@ -7,6 +7,26 @@
 #include "engine/vehicle.hpp"
 
 namespace viaduct {
+
+const char* to_string(VehicleRole r) {
+  switch (r) {
+    case VehicleRole::passenger: return "passenger";
+    case VehicleRole::power_car: return "power_car";
+    case VehicleRole::locomotive: return "locomotive";
+    case VehicleRole::freight: return "freight";
+  }
+  return "?";
+}
+
+bool parse_vehicle_role(const std::string& s, VehicleRole& out) {
+  for (VehicleRole r : {VehicleRole::passenger, VehicleRole::power_car, VehicleRole::locomotive, VehicleRole::freight})
+    if (s == to_string(r)) {
+      out = r;
+      return true;
+    }
+  return false;
+}
+
 namespace {
 
 VehicleInput bogie_car(const std::string& name, double body_m, double body_I, double bogie_dist, double front_oh,
@@ -65,6 +85,8 @@ std::map<std::string, VehicleInput> make_vehicles() {
   const std::string es = "Doménech 2014 PhD (UPV), via TTB-2D; trailer secondary damping flagged uncertain in source";
   m["eurostar_power_car"] = bogie_car("eurostar_power_car", 51500, 1.05e6, 14.0, 6.275, 6.275, 2200, 1900, 3.0, 1700,
                                       2.6e6, 12e3, 3.26e6, 90e3, es);
+  m["ICE2_power_car"].role = VehicleRole::power_car;
+  m["eurostar_power_car"].role = VehicleRole::power_car;
   m["eurostar_EC1"] =
       bogie_car("eurostar_EC1", 35860, 1.658e6, 18.7, 3.8, 0.0, 2200, 1900, 3.0, 1700, 2.6e6, 12e3, 90e3, 20e3, es);
   m["eurostar_EC1"].body_cg_from_front_bogie_m = 5.448;

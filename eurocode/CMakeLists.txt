@@ -6,6 +6,7 @@ add_library(viaduct_eurocode STATIC
   damping.cpp
   filter.cpp
   frequency_limits.cpp
+  limits.cpp
   modal_solver.cpp
   screening.cpp
   speed_range.cpp

@@ -1,13 +1,26 @@
 #include "eurocode/checks.hpp"
 
+#include "eurocode/speed_range.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace viaduct::eurocode {
 namespace {
-Verdict compare(std::string id, std::string quantity, std::string unit, double value, double limit,
-                std::string clause, std::optional<GoverningCase> g, bool unverified = true) {
+std::string format_ratio(double r) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", r);
+  return buf;
+}
+
+// A value against a limit; the clause names the check, `src` the limit's source and status (the limit
+// is src.value, or derived from it as L/ratio for the deflection).
+Verdict compare(std::string id, std::string quantity, std::string unit, double value, const Limit& src,
+                std::string clause, std::optional<GoverningCase> g, std::optional<double> derived_limit = {}) {
+  const Limit& limit_ = src;
+  const double limit = derived_limit ? *derived_limit : src.value;
   if (!(limit > 0)) throw std::invalid_argument(id + ": limit must be > 0");
   if (!std::isfinite(value)) throw std::invalid_argument(id + ": value must be finite");
   Verdict v;
@@ -20,7 +33,9 @@ Verdict compare(std::string id, std::string quantity, std::string unit, double v
   v.governing = std::move(g);
   v.clause = std::move(clause);
   v.status = value <= limit ? CheckStatus::pass : CheckStatus::fail;
-  v.limit_unverified = unverified;
+  v.limit_unverified = limit_.unverified;
+  v.limit_source = limit_.source;
+  v.limit_overridden = limit_.overridden;
   return v;
 }
 }  // namespace
@@ -31,6 +46,7 @@ const char* to_string(CheckStatus s) {
     case CheckStatus::fail: return "fail";
     case CheckStatus::not_checkable_in_planar_model: return "not_checkable_in_planar_model";
     case CheckStatus::incomplete: return "incomplete";
+    case CheckStatus::info: return "info";
   }
   return "?";
 }
@@ -43,9 +59,15 @@ nlohmann::json to_json(const Verdict& v) {
   j["status"] = to_string(v.status);
   j["clause"] = v.clause;
   j["limit_unverified"] = v.limit_unverified;
+  if (!v.limit_source.empty()) j["limit_source"] = v.limit_source;
+  if (v.limit_overridden) j["limit_overridden"] = true;
   if (v.status == CheckStatus::not_checkable_in_planar_model) {
     j["value"] = nullptr;
     j["limit"] = nullptr;
+    j["utilisation"] = nullptr;
+  } else if (!v.has_value) {
+    j["value"] = nullptr;
+    j["limit"] = v.limit;
     j["utilisation"] = nullptr;
   } else {
     j["value"] = v.value;
@@ -56,8 +78,14 @@ nlohmann::json to_json(const Verdict& v) {
     nlohmann::json g;
     g["train"] = v.governing->train;
     g["speed_m_per_s"] = v.governing->speed_m_per_s;
-    g["speed_kmh"] = v.governing->speed_m_per_s * 3.6;
+    g["speed_kmh"] = speed_kmh(v.governing->speed_m_per_s);
     g["x_m"] = v.governing->x_m ? nlohmann::json(*v.governing->x_m) : nlohmann::json(nullptr);
+    if (v.governing->vehicle) {
+      g["vehicle"] = *v.governing->vehicle;
+      g["vehicle_role"] = v.governing->vehicle_role;
+    }
+    if (!v.governing->variant.empty()) g["variant"] = v.governing->variant;
+    g["contact_loss_cases"] = v.governing->contact_loss_cases;
     j["governing"] = g;
   } else {
     j["governing"] = nullptr;
@@ -72,22 +100,23 @@ nlohmann::json to_json(const std::vector<Verdict>& vs) {
   return a;
 }
 
-double deck_acceleration_limit_ms2(TrackForm t) {
-  // EN 1990 A2.4.4.2.1(4)P recommended values [M]: γ_bt = 3.5 m/s² (ballasted), γ_df = 5 m/s² (direct fastening).
-  // The ballasted value is consistent with "0.35 g" in Zacher & Baeßler, "Dynamic behaviour of ballast on
-  // railway bridges" (abstract, taylorfrancis.com); γ_df not confirmed.
-  return t == TrackForm::ballasted ? 3.5 : 5.0;
+const Limit& deck_acceleration_limit(TrackForm t, const DesignLimits& l) {
+  return t == TrackForm::ballasted ? l.deck_acceleration_ballasted_ms2 : l.deck_acceleration_direct_fastening_ms2;
 }
 
-Verdict check_deck_acceleration(double peak, TrackForm track, std::optional<GoverningCase> g) {
-  Verdict v = compare("deck_acceleration", "peak vertical deck acceleration (modes up to max(30 Hz, 1.5 n0, n3))",
-                      "m/s^2", peak, deck_acceleration_limit_ms2(track),
-                      "EN 1990 A2.4.4.2.1(4)P (unverified: from memory in the fact sheet [M])", std::move(g));
+double deck_acceleration_limit_ms2(TrackForm t) {
+  // EN 1990 A2.4.4.2.1(4)P recommended values [Vs]: γ_bt = 3.5 m/s² (ballasted), γ_df = 5 m/s² (direct fastening).
+  return deck_acceleration_limit(t, DesignLimits::recommended()).value;
+}
+
+Verdict check_deck_acceleration(double peak, TrackForm track, std::optional<GoverningCase> g, const DesignLimits& l) {
+  Verdict v = compare("deck_acceleration", "peak vertical deck acceleration (frequencies up to max(30 Hz, 1.5 n0, n3))",
+                      "m/s^2", peak, deck_acceleration_limit(track, l), "EN 1990 A2.4.4.2.1(4)P", std::move(g));
   v.note = track == TrackForm::ballasted ? "ballasted track (gamma_bt)" : "direct-fastened track (gamma_df)";
   return v;
 }
 
-Verdict check_deck_acceleration(const EnvelopeResult& env, TrackForm track) {
+Verdict check_deck_acceleration(const EnvelopeResult& env, TrackForm track, const DesignLimits& l) {
   if (env.sections.empty()) throw std::invalid_argument("check_deck_acceleration: empty envelope");
   const SectionEnvelope* best = &env.sections.front();
   for (const SectionEnvelope& s : env.sections)
@@ -95,7 +124,7 @@ Verdict check_deck_acceleration(const EnvelopeResult& env, TrackForm track) {
   const EnvelopeValue& a = best->acceleration_ms2;
   return check_deck_acceleration(
       a.value, track,
-      GoverningCase{env.train_names.at(static_cast<std::size_t>(a.train)), a.speed_m_per_s, best->x_m});
+      GoverningCase{env.train_names.at(static_cast<std::size_t>(a.train)), a.speed_m_per_s, best->x_m}, l);
 }
 
 double phi_2(double L) {
@@ -126,46 +155,57 @@ Verdict check_dynamic_factor(const DynamicFactorInput& in) {
   const bool careful = in.maintenance == TrackMaintenance::careful;
   const double Phi = careful ? phi_2(in.determinant_length_m) : phi_3(in.determinant_length_m);
   const double factor = 1.0 + in.phi_dyn_prime + 0.5 * in.phi_double_prime;
+  // The "limit" is the other candidate design effect, Φ·S_LM71: a comparison, not a serviceability limit.
+  const Limit lm71{Phi * in.lm71_static_effect,
+                   "EN 1991-2 6.4.6.5 Eq. (6.15): the more unfavourable effect governs (confirmed: Belgian extract of EN 1991-2 §6)",
+                   false, false};
   Verdict v = compare("dynamic_factor_eq_6_15", in.quantity + ": (1 + phi'dyn + phi''/2) x train static vs Phi x LM71",
-                      in.unit, factor * in.train_static_effect, Phi * in.lm71_static_effect,
-                      std::string("EN 1991-2 6.4.6.5 Eq. (6.15), 6.4.5.2 Eq. (") + (careful ? "6.4) Phi2" : "6.5) Phi3") +
-                          " (unverified: from memory in the fact sheet [M])",
+                      in.unit, factor * in.train_static_effect, lm71,
+                      std::string("EN 1991-2 6.4.6.5 Eq. (6.15), 6.4.5.2 Eq. (") + (careful ? "6.4) Phi2" : "6.5) Phi3"),
                       in.governing);
-  v.note = "factor 1 + phi'dyn + phi''/2 = " + std::to_string(factor) + ", Phi = " + std::to_string(Phi) +
-           "; fail means the dynamic-analysis effect governs the design instead of Phi x LM71";
+  v.status = CheckStatus::info;
+  v.note = std::string(v.utilisation > 1.0 ? "the dynamic-analysis effect governs the design"
+                                           : "Phi x LM71 governs the design") +
+           " (design effect = the more unfavourable of the two; no pass/fail); factor 1 + phi'dyn + phi''/2 = " +
+           std::to_string(factor) + ", Phi = " + std::to_string(Phi) + " (Eq. 6.4/6.5 unverified: from memory [M])";
   return v;
 }
 
-Verdict check_vertical_deflection(double d, double L, std::optional<GoverningCase> g) {
+Verdict check_vertical_deflection(double d, double L, std::optional<GoverningCase> g, const DesignLimits& l) {
   if (!(L > 0)) throw std::invalid_argument("check_vertical_deflection: span must be > 0");
+  if (!(l.deflection_span_ratio.value > 0)) throw std::invalid_argument("check_vertical_deflection: L/delta ratio must be > 0");
   return compare("vertical_deflection", "max vertical deck deflection under LM71 x Phi (x alpha)", "m", std::abs(d),
-                 L / 600.0, "EN 1990 A2.4.4.2.3(1): L/600 (unverified: from memory in the fact sheet [M])", std::move(g));
+                 l.deflection_span_ratio, "EN 1990 A2.4.4.2.3(1): L/" + format_ratio(l.deflection_span_ratio.value),
+                 std::move(g), L / l.deflection_span_ratio.value);
 }
 
-Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCase> g) {
+Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCase> g, const DesignLimits& l) {
   const bool abut = end == DeckEnd::abutment;
   Verdict v = compare(abut ? "end_rotation_abutment" : "end_rotation_between_decks",
                       abut ? "deck end rotation at the embankment transition" : "theta1 + theta2 between two decks",
-                      "rad", std::abs(theta), abut ? 6.5e-3 : 10e-3,
-                      "EN 1990 A2.4.4.2.3 ballasted track (unverified: [M?] uncertain in the fact sheet)", std::move(g));
+                      "rad", std::abs(theta), abut ? l.end_rotation_abutment_rad : l.end_rotation_between_decks_rad,
+                      "EN 1990 A2.4.4.2.3 ballasted track", std::move(g));
   v.note = "ballasted track only; for non-ballasted track the limits are set by the relevant authority";
   return v;
 }
 
-double comfort_limit_ms2(ComfortLevel c) {
-  // EN 1990 Table A2.9 [M]: very good 1.0, good 1.3, acceptable 2.0 m/s².
+const Limit& comfort_limit(ComfortLevel c, const DesignLimits& l) {
   switch (c) {
-    case ComfortLevel::very_good: return 1.0;
-    case ComfortLevel::good: return 1.3;
-    case ComfortLevel::acceptable: return 2.0;
+    case ComfortLevel::very_good: return l.comfort_very_good_ms2;
+    case ComfortLevel::good: return l.comfort_good_ms2;
+    case ComfortLevel::acceptable: return l.comfort_acceptable_ms2;
   }
-  return 1.0;
+  return l.comfort_very_good_ms2;
 }
 
-Verdict check_passenger_comfort(double b, ComfortLevel level, std::optional<GoverningCase> g) {
-  Verdict v = compare("passenger_comfort", "peak vertical car-body acceleration b_v", "m/s^2", std::abs(b),
-                      comfort_limit_ms2(level),
-                      "EN 1990 A2.4.4.3, Table A2.9 (unverified: from memory in the fact sheet [M])", std::move(g));
+double comfort_limit_ms2(ComfortLevel c) {
+  // EN 1990 Table A2.9 [Vs]: very good 1.0, good 1.3, acceptable 2.0 m/s².
+  return comfort_limit(c, DesignLimits::recommended()).value;
+}
+
+Verdict check_passenger_comfort(double b, ComfortLevel level, std::optional<GoverningCase> g, const DesignLimits& l) {
+  Verdict v = compare("passenger_comfort", "peak vertical car-body acceleration b_v (passenger vehicles)", "m/s^2",
+                      std::abs(b), comfort_limit(level, l), "EN 1990 A2.4.4.3, Table A2.9", std::move(g));
   v.note = level == ComfortLevel::very_good ? "comfort level: very good"
            : level == ComfortLevel::good    ? "comfort level: good"
                                             : "comfort level: acceptable";
@@ -186,7 +226,7 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
   const int nv = static_cast<int>(env.speeds_m_per_s.size()), n_cases = static_cast<int>(env.cases.size());
 
   std::vector<Verdict> out;
-  out.push_back(check_deck_acceleration(env, in.track));
+  out.push_back(check_deck_acceleration(env, in.track, in.limits));
 
   // Eq. (6.15): per case, (1 + φ'dyn + φ''/2)·S_train = max|y_dyn| + (φ''/2)·S_train; the verdict is the
   // section and case of highest utilisation against Φ·S_LM71.
@@ -235,7 +275,7 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
         start += Ls;
       }
       Verdict vd = check_vertical_deflection(Phi * lm71[s].max_abs_displacement_m, span,
-                                             GoverningCase{"LM71", 0.0, env.sections[s].x_m});
+                                             GoverningCase{"LM71", 0.0, env.sections[s].x_m}, in.limits);
       if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
     }
     best->note = "LM71 x alpha = " + std::to_string(in.lm71_alpha) + " x Phi = " + std::to_string(Phi) + ", static";
@@ -243,7 +283,7 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
   }
   for (double x_end : {basis.beam.x_begin(), basis.beam.x_end()}) {
     Verdict vd = check_end_rotation(Phi * lm71_static_rotation_rad(basis, x_end, in.lm71_alpha, in.static_step_m),
-                                    DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end});
+                                    DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end}, in.limits);
     vd.note += "; LM71 x alpha x Phi, static; assumes the deck end meets an embankment";
     out.push_back(std::move(vd));
   }
@@ -252,8 +292,10 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
 }
 
 std::vector<Verdict> not_checkable_in_planar_model() {
-  auto nc = [](std::string id, std::string q, std::string unit, std::string clause, std::string note) {
+  auto nc = [](std::string id, std::string q, std::string unit, std::string clause, std::string note,
+               bool unverified = true) {
     Verdict v;
+    v.limit_unverified = unverified;
     v.id = std::move(id);
     v.quantity = std::move(q);
     v.unit = std::move(unit);
@@ -264,12 +306,15 @@ std::vector<Verdict> not_checkable_in_planar_model() {
   };
   return {
       nc("deck_twist", "deck twist t over 3 m", "mm/3m",
-         "EN 1990 A2.4.4.2.2: t1 4.5 / t2 3.0 / t3 1.5 mm/3m by speed, total 7.5 mm/3m (unverified: [M])",
-         "needs the transverse (torsional) response of the deck: a planar beam model has none"),
+         "EN 1990 A2.4.4.2.2: t1 4.5 / t2 3.0 / t3 1.5 mm/3m by speed, total 7.5 mm/3m (confirmed: NBN EN 1990 ANB:2021, "
+         "French railway-bridge code, Infrabel PTR CE01)",
+         "needs the transverse (torsional) response of the deck: a planar beam model has none", false),
       nc("transverse_deflection", "horizontal angular change and radius of curvature of the deck", "rad, m",
-         "EN 1990 A2.4.4.2.4, Table A2.8 (unverified: [M?])", "lateral response is outside a vertical planar model"),
+         "EN 1990 A2.4.4.2.4, Table A2.8 (unverified: [M?], not in the fact sheet's verification table)",
+         "lateral response is outside a vertical planar model"),
       nc("lateral_frequency", "first lateral natural frequency of the span >= 1.2 Hz", "Hz",
-         "EN 1990 A2.4.4.2.4(3) (unverified: [M?])", "lateral modes are outside a vertical planar model"),
+         "EN 1990 A2.4.4.2.4(3) (unverified: [M?], not in the fact sheet's verification table)",
+         "lateral modes are outside a vertical planar model"),
   };
 }
 

@@ -1,26 +1,36 @@
 #pragma once
 // Dynamic design checks of EN 1990 Annex A2 (A2.4.4) and EN 1991-2 §6.4.6 as structured verdicts.
-// Every limit carries its clause; all limits are [M] in the fact sheet (unverified: from memory) unless
-// noted, and the verdict says so (`limit_unverified`). JSON first: to_json() gives the record the
-// report formats; nothing here formats text for people.
+// Every limit comes from DesignLimits (eurocode/limits.hpp) with its source; `limit_unverified` is true only
+// where the fact sheet's verification-status table does not confirm the value. JSON first: to_json() gives
+// the record the report formats; nothing here formats text for people.
 
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "eurocode/limits.hpp"
 #include "eurocode/modal_solver.hpp"
 
 namespace viaduct::eurocode {
 
 // incomplete: a campaign with failed or diverged cases cannot pass or fail a check (issue 16).
-enum class CheckStatus { pass, fail, not_checkable_in_planar_model, incomplete };
+// info: a comparison that selects between design effects and is no limit (EN 1991-2 Eq. 6.15): outside
+// pass/fail and the exit status.
+enum class CheckStatus { pass, fail, not_checkable_in_planar_model, incomplete, info };
 const char* to_string(CheckStatus s);
 
 struct GoverningCase {
+  GoverningCase() = default;
+  GoverningCase(std::string train_, double speed, std::optional<double> x = {})
+      : train(std::move(train_)), speed_m_per_s(speed), x_m(x) {}
   std::string train;
   double speed_m_per_s = 0.0;
   std::optional<double> x_m;  // deck section
+  std::optional<int> vehicle;  // car body (comfort), 0-based in the train
+  std::string vehicle_role;    // "passenger", … (comfort)
+  std::string variant;         // bridge variant (mass / stiffness bound) the value comes from, "" = nominal
+  int contact_loss_cases = 0;  // realisations of the governing cell that lost wheel–rail contact
 };
 
 struct Verdict {
@@ -28,12 +38,15 @@ struct Verdict {
   std::string quantity;  // what was compared, with its unit in `unit`
   std::string unit;
   double value = 0.0;
+  bool has_value = true;  // false: nothing was compared (value and utilisation null in JSON)
   double limit = 0.0;
   double utilisation = 0.0;  // value / limit (0 when not checkable)
   std::optional<GoverningCase> governing;
   std::string clause;
   CheckStatus status = CheckStatus::pass;
   bool limit_unverified = true;  // the limit is from memory in the fact sheet ([M]/[M?])
+  std::string limit_source;      // clause and confirming source, or the override's source
+  bool limit_overridden = false; // from a campaign's "limits" (National Annex / project values)
   std::string note;
 };
 
@@ -42,12 +55,15 @@ nlohmann::json to_json(const std::vector<Verdict>& v);
 
 // ---- Deck acceleration, EN 1990 A2.4.4.2.1(4)P [M] ----
 enum class TrackForm { ballasted, direct_fastening };
-double deck_acceleration_limit_ms2(TrackForm t);  // γ_bt = 3.5, γ_df = 5.0 m/s²
-// `peak` from the modal solver (modes up to max(30 Hz, 1.5 n₀, n₃)) or a low-pass filtered FE history.
-Verdict check_deck_acceleration(double peak_ms2, TrackForm track, std::optional<GoverningCase> governing = {});
+const Limit& deck_acceleration_limit(TrackForm t, const DesignLimits& limits);
+double deck_acceleration_limit_ms2(TrackForm t);  // recommended: γ_bt = 3.5, γ_df = 5.0 m/s²
+// `peak` from the modal solver (modes up to max(30 Hz, 1.5 n₀, n₃)) or a band-limited FE history.
+Verdict check_deck_acceleration(double peak_ms2, TrackForm track, std::optional<GoverningCase> governing = {},
+                                const DesignLimits& limits = DesignLimits::recommended());
 
 // The envelope's largest deck acceleration over all sections, with its train, speed and section.
-Verdict check_deck_acceleration(const EnvelopeResult& envelope, TrackForm track);
+Verdict check_deck_acceleration(const EnvelopeResult& envelope, TrackForm track,
+                                const DesignLimits& limits = DesignLimits::recommended());
 
 // ---- Dynamic factors, EN 1991-2 6.4.5 / 6.4.6.5 / Annex C [M] ----
 double phi_2(double determinant_length_m);  // Φ₂ = 1.44/(√LΦ − 0.2) + 0.82, 1.00 <= Φ₂ <= 1.67 (Eq. 6.4)
@@ -70,22 +86,28 @@ struct DynamicFactorInput {
   std::string unit = "N·m";
   std::optional<GoverningCase> governing;
 };
-// EN 1991-2 Eq. (6.15) [M]: value = (1 + φ'dyn + φ''/2)·S_train vs limit = Φ·S_LM71 ("pass" means the
-// static LM71 × Φ design envelops the dynamic effect; "fail" means the dynamic value governs the design).
+// EN 1991-2 6.4.6.5 Eq. (6.15) [Vs, S5]: the design effect is the more unfavourable of
+// (1 + φ'dyn + φ''/2)·S_train (value) and Φ·S_LM71 (limit). It selects the governing load effect and is no
+// serviceability limit: status `info`, utilisation > 1 meaning the dynamic-analysis effect governs.
 Verdict check_dynamic_factor(const DynamicFactorInput& in);
 
-// ---- Deformation, EN 1990 A2.4.4.2.3(1) [M]: δ <= L/600 under LM71 × Φ (× α) ----
-Verdict check_vertical_deflection(double max_deflection_m, double span_m, std::optional<GoverningCase> g = {});
-// End rotation, ballasted track, EN 1990 A2.4.4.2.3 [M?]: θ <= 6.5e-3 rad at a deck end next to an
-// embankment; θ₁ + θ₂ <= 10e-3 rad between two decks.
+// ---- Deformation, EN 1990 A2.4.4.2.3(1) [Vs]: δ <= L/600 under LM71 × Φ (× α) ----
+Verdict check_vertical_deflection(double max_deflection_m, double span_m, std::optional<GoverningCase> g = {},
+                                  const DesignLimits& limits = DesignLimits::recommended());
+// End rotation, ballasted track [Vs as a railway's rule]: θ <= 6.5e-3 rad at a deck end next to an
+// embankment; θ₁ + θ₂ <= 10e-3 rad between two decks (EN 1990 A2.4.4.2.3 leaves them to the authority).
 enum class DeckEnd { abutment, between_decks };
-Verdict check_end_rotation(double rotation_rad, DeckEnd end, std::optional<GoverningCase> g = {});
+Verdict check_end_rotation(double rotation_rad, DeckEnd end, std::optional<GoverningCase> g = {},
+                           const DesignLimits& limits = DesignLimits::recommended());
 
-// ---- Passenger comfort, EN 1990 A2.4.4.3, Table A2.9 [M]: car-body vertical acceleration b_v ----
+// ---- Passenger comfort, EN 1990 A2.4.4.3, Table A2.9 [Vs]: car-body vertical acceleration b_v ----
+// b_v is measured in the passenger vehicles: callers pass the largest over passenger vehicles only.
 enum class ComfortLevel { very_good, good, acceptable };
-double comfort_limit_ms2(ComfortLevel c);  // 1.0 / 1.3 / 2.0 m/s²
+const Limit& comfort_limit(ComfortLevel c, const DesignLimits& limits);
+double comfort_limit_ms2(ComfortLevel c);  // recommended: 1.0 / 1.3 / 2.0 m/s²
 Verdict check_passenger_comfort(double car_body_acceleration_ms2, ComfortLevel level,
-                                std::optional<GoverningCase> g = {});
+                                std::optional<GoverningCase> g = {},
+                                const DesignLimits& limits = DesignLimits::recommended());
 
 // ---- All checks from one modal HSLM / real-train envelope ----
 struct DesignCheckInput {
@@ -94,6 +116,7 @@ struct DesignCheckInput {
   TrackMaintenance maintenance = TrackMaintenance::careful;
   double lm71_alpha = 1.0;            // classification factor α (EN 1991-2 6.3.2(3) [M]), > 0
   double static_step_m = 0.05;        // LM71 placement step
+  DesignLimits limits = DesignLimits::recommended();
 };
 // Deck acceleration (max over sections), Eq. 6.15 from displacements and from bending moments (the
 // section of highest utilisation; φ'' of Annex C at the governing speed with n₀ of the basis),

@@ -16,8 +16,7 @@ const char* to_string(BridgeType t) {
 
 double table_6_6_damping_ratio(BridgeType type, double L) {
   if (!(L > 0)) throw std::invalid_argument("table_6_6_damping_ratio: span must be > 0");
-  // EN 1991-2 Table 6.6 [M] (unverified: from memory in the fact sheet; matches a public Julia
-  // implementation `ec1damping`), ζ in %: L < 20 m | L >= 20 m.
+  // EN 1991-2 Table 6.6 [Vs] (fact sheet, verification status: S1, S2, S6, S7), ζ in %: L < 20 m | L >= 20 m.
   const double short_span = std::max(0.0, 20.0 - L);
   double pct = 0.0;
   switch (type) {
@@ -30,7 +29,7 @@ double table_6_6_damping_ratio(BridgeType type, double L) {
 
 double additional_damping_ratio(double L) {
   if (!(L > 0)) throw std::invalid_argument("additional_damping_ratio: span must be > 0");
-  if (L >= 30.0) return 0.0;  // Eq. (6.13) applies for L < 30 m [M]
+  if (L >= 30.0) return 0.0;  // Eq. (6.13) applies for L < 30 m [Vs] (S2, S6)
   const double pct = (0.0187 * L - 0.00064 * L * L) / (1 - 0.0441 * L - 0.0044 * L * L + 0.000255 * L * L * L);
   return std::max(0.0, pct) / 100.0;
 }
@@ -41,15 +40,15 @@ DesignDamping design_damping(BridgeType type, double L, AnalysisKind analysis) {
   d.additional_ratio = analysis == AnalysisKind::moving_force ? additional_damping_ratio(L) : 0.0;
   d.total_ratio = d.structural_ratio + d.additional_ratio;
   d.clause = analysis == AnalysisKind::moving_force
-                 ? "EN 1991-2 Table 6.6 + Eq. (6.13) (unverified: from memory in the fact sheet [M])"
-                 : "EN 1991-2 Table 6.6 (unverified: from memory in the fact sheet [M]); Δζ not applied with "
+                 ? "EN 1991-2 Table 6.6 + Eq. (6.13) (confirmed: fact sheet [Vs])"
+                 : "EN 1991-2 Table 6.6 (confirmed: fact sheet [Vs]); Δζ not applied with "
                    "vehicle–bridge interaction";
   return d;
 }
 
 nlohmann::json to_json(const DesignDamping& d) {
   return {{"structural_ratio", d.structural_ratio}, {"additional_ratio", d.additional_ratio},
-          {"total_ratio", d.total_ratio}, {"clause", d.clause}, {"unverified", true}};
+          {"total_ratio", d.total_ratio}, {"clause", d.clause}, {"unverified", false}};
 }
 
 }  // namespace viaduct::eurocode

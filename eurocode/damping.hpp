@@ -2,8 +2,8 @@
 // Structural damping for dynamic analysis: EN 1991-2 §6.4.6.3.1, Table 6.6 (lower-bound ζ by bridge type
 // and span) and the additional damping Δζ of Eq. (6.13) / Figure 6.15 for spans under 30 m, which stands
 // for vehicle–bridge interaction and is therefore applied to moving-force analyses only.
-// All values are [M] in the fact sheet (§2.4, §2.5): "unverified: from memory in the fact sheet"; Table 6.6
-// agrees with one public implementation found by search (see docs/eurocode.md). Ratios here are fractions
+// Table 6.6 and Eq. (6.13) are confirmed against published sources in the fact sheet's verification-status
+// table ([Vs]: S1, S2, S6, S7; see docs/eurocode.md). Ratios here are fractions
 // of critical (0.005 = 0.5 %), not percent.
 
 #include <nlohmann/json.hpp>

@@ -7,71 +7,97 @@
 namespace viaduct::eurocode {
 namespace {
 
-struct Section {
-  double b0, b1, b2, a1, a2;  // y = b0 x + b1 x₁ + b2 x₂ − a1 y₁ − a2 y₂
-};
-
-void check(const LowPassDesign& d) {
-  if (d.order < 1) throw std::invalid_argument("low-pass filter: order must be >= 1");
-  if (!(d.sample_rate_hz > 0)) throw std::invalid_argument("low-pass filter: sample rate must be > 0");
-  if (!(d.cutoff_hz > 0 && d.cutoff_hz < 0.5 * d.sample_rate_hz))
-    throw std::invalid_argument("low-pass filter: cut-off must be in (0, sample_rate/2)");
+void check(const BandLimit& d) {
+  if (!(d.sample_rate_hz > 0) || !std::isfinite(d.sample_rate_hz))
+    throw std::invalid_argument("band limit: sample rate must be > 0");
+  if (!(d.cutoff_hz > 0) || !std::isfinite(d.cutoff_hz)) throw std::invalid_argument("band limit: cut-off must be > 0");
+  if (!(d.transition_ratio > 1.0) || !(d.transition_ratio <= 4.0))
+    throw std::invalid_argument("band limit: transition ratio must be in (1, 4]");
+  if (!(d.attenuation_db >= 21.0 && d.attenuation_db <= 80.0))
+    throw std::invalid_argument("band limit: attenuation must be in [21, 80] dB");
 }
 
-std::vector<Section> butterworth_sections(const LowPassDesign& d) {
-  const double K = std::tan(M_PI * d.cutoff_hz / d.sample_rate_hz);  // pre-warped
-  std::vector<Section> s;
-  const int n = d.order;
-  for (int k = 1; k <= n / 2; ++k) {
-    // Pole pair of the analogue prototype: −sin θ ± j cos θ, θ = π(2k − 1)/(2n); Q = 1/(2 sin θ).
-    const double Q = 1.0 / (2.0 * std::sin(M_PI * (2 * k - 1) / (2.0 * n)));
-    const double norm = 1.0 / (1.0 + K / Q + K * K);
-    const double b0 = K * K * norm;
-    s.push_back({b0, 2 * b0, b0, 2 * (K * K - 1) * norm, (1 - K / Q + K * K) * norm});
+// Modified Bessel function I₀ by its power series (converges for every x; terms positive).
+double bessel_i0(double x) {
+  double sum = 1.0, term = 1.0;
+  const double q = 0.25 * x * x;
+  for (int k = 1; k < 500 && term > 1e-17 * sum; ++k) {
+    term *= q / (static_cast<double>(k) * k);
+    sum += term;
   }
-  if (n % 2 == 1) {
-    const double norm = 1.0 / (1.0 + K);
-    s.push_back({K * norm, K * norm, 0.0, (K - 1) * norm, 0.0});
-  }
-  return s;
+  return sum;
 }
 
-void run(const std::vector<Section>& secs, std::vector<double>& x) {
-  for (const Section& c : secs) {
-    double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
-    for (double& v : x) {
-      const double y = c.b0 * v + c.b1 * x1 + c.b2 * x2 - c.a1 * y1 - c.a2 * y2;
-      x2 = x1, x1 = v, y2 = y1, y1 = y;
-      v = y;
-    }
-  }
-}
+// Taps beyond this would mean a history sampled thousands of times above its cut-off: refuse rather than
+// spend minutes (a 0.01 ms step at f_cut = 30 Hz needs about 8 000).
+constexpr std::size_t max_half_length = 200000;
 
 }  // namespace
 
-double zero_phase_lowpass_gain(const LowPassDesign& d, double f) {
+std::vector<double> band_limit_taps(const BandLimit& d) {
   check(d);
-  const double r = std::tan(M_PI * f / d.sample_rate_hz) / std::tan(M_PI * d.cutoff_hz / d.sample_rate_hz);
-  return 1.0 / (1.0 + std::pow(r, 2 * d.order));
+  const double nyquist = 0.5 * d.sample_rate_hz;
+  if (d.cutoff_hz >= nyquist) return {};
+  const double f_stop = std::min(d.transition_ratio * d.cutoff_hz, nyquist);
+  const double A = d.attenuation_db;
+  const double dw = 2.0 * M_PI * (f_stop - d.cutoff_hz) / d.sample_rate_hz;  // transition width, rad/sample
+  // Kaiser's window parameter and length (Oppenheim & Schafer, Discrete-Time Signal Processing, Eq. 7.62–7.63).
+  const double beta = A > 50 ? 0.1102 * (A - 8.7) : 0.5842 * std::pow(A - 21, 0.4) + 0.07886 * (A - 21);
+  const double half = std::ceil((A - 8.0) / (2.285 * dw) / 2.0);
+  if (!(half <= static_cast<double>(max_half_length)))
+    throw std::invalid_argument("band limit: the history is sampled too finely for its cut-off (more than 400 000 taps)");
+  const std::size_t M = std::max<std::size_t>(1, static_cast<std::size_t>(half));
+  const double fc = 0.5 * (d.cutoff_hz + f_stop) / d.sample_rate_hz;  // ideal cut-off, cycles/sample
+  std::vector<double> h(M + 1);
+  const double i0b = bessel_i0(beta);
+  for (std::size_t k = 0; k <= M; ++k) {
+    const double x = static_cast<double>(k);
+    const double sinc = k == 0 ? 2.0 * fc : std::sin(2.0 * M_PI * fc * x) / (M_PI * x);
+    const double r = x / static_cast<double>(M);
+    h[k] = sinc * bessel_i0(beta * std::sqrt(std::max(0.0, 1.0 - r * r))) / i0b;
+  }
+  double sum = h[0];
+  for (std::size_t k = 1; k <= M; ++k) sum += 2.0 * h[k];
+  for (double& v : h) v /= sum;  // DC gain exactly 1
+  return h;
 }
 
-std::vector<double> zero_phase_lowpass(const std::vector<double>& x, const LowPassDesign& d, int pad) {
-  check(d);
-  const int n = static_cast<int>(x.size());
-  if (n < 2) return x;
-  if (pad < 0) pad = 3 * (d.order + 1) * static_cast<int>(std::ceil(d.sample_rate_hz / d.cutoff_hz));
-  pad = std::min(pad, n - 1);
-  std::vector<double> y;
-  y.reserve(static_cast<std::size_t>(n + 2 * pad));
-  for (int i = pad; i >= 1; --i) y.push_back(2 * x[0] - x[i]);          // odd reflection, left
-  y.insert(y.end(), x.begin(), x.end());
-  for (int i = 1; i <= pad; ++i) y.push_back(2 * x[n - 1] - x[n - 1 - i]);  // odd reflection, right
-  const auto secs = butterworth_sections(d);
-  run(secs, y);
-  std::reverse(y.begin(), y.end());
-  run(secs, y);
-  std::reverse(y.begin(), y.end());
-  return std::vector<double>(y.begin() + pad, y.begin() + pad + n);
+double band_limit_gain(const BandLimit& d, double f) {
+  const auto h = band_limit_taps(d);
+  if (h.empty()) return 1.0;
+  double g = h[0];
+  for (std::size_t k = 1; k < h.size(); ++k) g += 2.0 * h[k] * std::cos(2.0 * M_PI * f * static_cast<double>(k) / d.sample_rate_hz);
+  return g;
+}
+
+std::vector<double> band_limited(const std::vector<double>& x, const BandLimit& d) {
+  const auto h = band_limit_taps(d);
+  const std::size_t n = x.size();
+  if (h.empty() || n < 2) return x;
+  const std::size_t M = h.size() - 1;
+  // Odd reflection about each end sample; beyond the signal's own length the reflection repeats.
+  std::vector<double> y(n + 2 * M);
+  auto at = [&](long i) {  // x extended by odd reflection, for any i
+    const long N = static_cast<long>(n);
+    if (i < 0) {
+      const long j = std::min(-i, N - 1);
+      return 2.0 * x[0] - x[static_cast<std::size_t>(j)];
+    }
+    if (i >= N) {
+      const long j = std::max(2 * (N - 1) - i, 0L);
+      return 2.0 * x[n - 1] - x[static_cast<std::size_t>(j)];
+    }
+    return x[static_cast<std::size_t>(i)];
+  };
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = at(static_cast<long>(i) - static_cast<long>(M));
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* c = y.data() + i + M;  // the sample x[i]
+    double s = h[0] * c[0];
+    for (std::size_t k = 1; k <= M; ++k) s += h[k] * (c[-static_cast<long>(k)] + c[k]);
+    out[i] = s;
+  }
+  return out;
 }
 
 double max_abs(const std::vector<double>& v) {
@@ -80,7 +106,7 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-double filtered_peak(const History& h, const std::string& column, double cutoff_hz, int order) {
+double filtered_peak(const History& h, const std::string& column, double cutoff_hz) {
   const std::size_t nc = h.columns.size(), nr = h.n_rows();
   std::size_t it = nc, ic = nc;
   for (std::size_t c = 0; c < nc; ++c) {
@@ -93,7 +119,10 @@ double filtered_peak(const History& h, const std::string& column, double cutoff_
   if (!(dt > 0)) throw std::invalid_argument("filtered_peak: t_s must increase");
   std::vector<double> x(nr);
   for (std::size_t r = 0; r < nr; ++r) x[r] = h.values[r * nc + ic];
-  return max_abs(zero_phase_lowpass(x, {cutoff_hz, 1.0 / dt, order}));
+  BandLimit d;
+  d.cutoff_hz = cutoff_hz;
+  d.sample_rate_hz = 1.0 / dt;
+  return max_abs(band_limited(x, d));
 }
 
 }  // namespace viaduct::eurocode

@@ -1,15 +1,22 @@
 #pragma once
-// Zero-phase low-pass filter for FE deck-acceleration histories, so that an FE result can be held against
-// the EN 1990 A2.4.4.2.1(4)P frequency limit max(30 Hz, 1.5·n₀, n₃) the way the modal solver's truncation
-// is. (The standard names the frequency range, not a filter: the filter is our documented choice.)
+// Band limit for FE deck-acceleration histories, so that an FE result is held against the EN 1990
+// A2.4.4.2.1(4)P requirement the way the modal solver's truncation is: every frequency up to
+// f_cut = max(30 Hz, 1.5·n₀, n₃) *included* (fact sheet, verification status [Vs]: no attenuation below it)
+// and what lies above removed. The standard names the frequency range, not a filter: this is our
+// documented choice (docs/eurocode.md, "Deck-acceleration band limit").
 //
-// Design: digital Butterworth low-pass of order n by the bilinear transform with pre-warping, as cascaded
-// second-order sections (one first-order section for odd n), run forward and then backward (zero phase).
-// With K = tan(π f_c/f_s), one pass has |H(f)|² = 1 / (1 + (tan(π f/f_s)/K)^(2n)), so the forward–backward
-// magnitude is exactly
-//     G(f) = 1 / (1 + (tan(π f/f_s) / tan(π f_c/f_s))^(2n)),    G(f_c) = 1/2 (−6 dB).
-// Ends: the signal is extended by odd reflection about each end sample (as in MATLAB/SciPy filtfilt) over
-// `pad` samples, the filter runs from rest, and the extension is dropped.
+// Design: a linear-phase FIR low-pass (windowed sinc, Kaiser window), applied centred, so zero phase:
+//   pass band  [0, f_cut]            gain within 1 ± δ,
+//   transition (f_cut, r·f_cut)      falls from 1 to δ (r = transition_ratio, default 1.2),
+//   stop band  [r·f_cut, f_s/2]      gain ≤ δ,            δ = 10^(−A/20), A = 46 dB → δ = 0.5 %.
+// Kaiser (1974) / Oppenheim & Schafer §7.6: β = 0.5842(A−21)^0.4 + 0.07886(A−21) for 21 ≤ A ≤ 50,
+// N = ⌈(A − 8)/(2.285·Δω)⌉ taps − 1, Δω = 2π(r − 1)f_cut/f_s; ideal cut-off at the transition's middle.
+// (The previous zero-phase Butterworth had gain ½ at f_cut and halved n₃: issue 17.)
+// Ends: the signal is extended by odd reflection about each end sample (as MATLAB/SciPy filtfilt) over the
+// half-length of the filter, so the first and last samples are filtered like the others.
+// When r·f_cut reaches the Nyquist frequency, the stop edge moves to f_s/2 (a narrower transition, more
+// taps); when f_cut itself is at or above f_s/2, the sampled history holds nothing above f_cut and is
+// returned unchanged.
 
 #include <string>
 #include <vector>
@@ -18,25 +25,29 @@
 
 namespace viaduct::eurocode {
 
-struct LowPassDesign {
-  double cutoff_hz = 30.0;
-  double sample_rate_hz = 1000.0;
-  int order = 4;  // per pass; the zero-phase filter has 2·order poles in effect
+struct BandLimit {
+  double cutoff_hz = 30.0;         // f_cut: the highest frequency kept (pass-band edge)
+  double sample_rate_hz = 1000.0;  // f_s of the history
+  double transition_ratio = 1.2;   // stop-band edge / f_cut, > 1
+  double attenuation_db = 46.0;    // A: pass-band ripple and stop-band gain δ = 10^(−A/20)
 };
 
-// G(f) above: the designed forward–backward gain. Throws std::invalid_argument for a bad design
-// (order < 1, f_c not in (0, f_s/2)).
-double zero_phase_lowpass_gain(const LowPassDesign& design, double frequency_hz);
+// The symmetric taps h[0..M] (h[−k] = h[k]), sum normalised to 1 (DC gain exactly 1). Empty when
+// f_cut >= f_s/2 (nothing to remove). Throws std::invalid_argument for a bad design.
+std::vector<double> band_limit_taps(const BandLimit& design);
 
-// The filtered signal, same length. pad < 0: 3·(order + 1)·⌈f_s/f_c⌉ samples (capped at the length − 1).
-std::vector<double> zero_phase_lowpass(const std::vector<double>& signal, const LowPassDesign& design, int pad = -1);
+// The designed gain H(f) = h₀ + 2 Σ h_k cos(2π f k / f_s) (real: zero phase).
+double band_limit_gain(const BandLimit& design, double frequency_hz);
+
+// The band-limited signal, same length.
+std::vector<double> band_limited(const std::vector<double>& signal, const BandLimit& design);
 
 // Peak absolute value of a history.
 double max_abs(const std::vector<double>& v);
 
 // Peak |a| of one column of an FE passage history (engine run_moving_force_passage, e.g. "a_ms2@x=10")
-// after the zero-phase low-pass at cutoff_hz; the sample rate comes from the t_s column, which must be
-// uniform (history_every constant). Throws std::invalid_argument for an unknown column or < 2 rows.
-double filtered_peak(const History& history, const std::string& column, double cutoff_hz, int order = 4);
+// band-limited at cutoff_hz; the sample rate comes from the t_s column, which must be uniform
+// (history_every constant). Throws std::invalid_argument for an unknown column or < 2 rows.
+double filtered_peak(const History& history, const std::string& column, double cutoff_hz);
 
 }  // namespace viaduct::eurocode

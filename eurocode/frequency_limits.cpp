@@ -39,7 +39,7 @@ nlohmann::json to_json(const FrequencyAssessment& a) {
   return {{"span_m", a.limits.span_m},         {"n0_hz", a.n0_hz},
           {"lower_limit_hz", a.limits.lower_hz}, {"upper_limit_hz", a.limits.upper_hz},
           {"position", to_string(a.position)}, {"within_validity", a.limits.within_validity},
-          {"clause", a.clause},                {"unverified", true}};
+          {"clause", a.clause},                {"unverified", false}};
 }
 
 }  // namespace viaduct::eurocode

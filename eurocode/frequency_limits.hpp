@@ -24,7 +24,7 @@ struct FrequencyAssessment {
   FrequencyLimits limits;
   double n0_hz = 0.0;
   FrequencyPosition position = FrequencyPosition::within;
-  std::string clause = "EN 1991-2 Figure 6.10 (unverified: from memory in the fact sheet [M])";
+  std::string clause = "EN 1991-2 Figure 6.10 (confirmed: fact sheet [Vs], S1, S2)";
 };
 FrequencyAssessment assess_first_frequency(double span_m, double n0_hz);
 nlohmann::json to_json(const FrequencyAssessment& a);

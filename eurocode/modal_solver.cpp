@@ -1,5 +1,7 @@
 #include "eurocode/modal_solver.hpp"
 
+#include "eurocode/speed_range.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -532,7 +534,7 @@ EnvelopeResult run_modal_envelope(const ModalBasis& basis, const EnvelopeOptions
 
 nlohmann::json to_json(const EnvelopeResult& r) {
   auto value = [&](const EnvelopeValue& v) {
-    nlohmann::json j = {{"value", v.value}, {"speed_m_per_s", v.speed_m_per_s}, {"speed_kmh", v.speed_m_per_s * 3.6}};
+    nlohmann::json j = {{"value", v.value}, {"speed_m_per_s", v.speed_m_per_s}, {"speed_kmh", speed_kmh(v.speed_m_per_s)}};
     j["train"] = v.train >= 0 ? nlohmann::json(r.train_names[static_cast<std::size_t>(v.train)]) : nlohmann::json(nullptr);
     return j;
   };

@@ -14,6 +14,10 @@ std::vector<double> hslm_a_wavelengths_m() {
   return d;
 }
 
+double round_kmh(double kmh) { return std::round(kmh * 1e6) / 1e6; }
+
+double speed_kmh(double v) { return round_kmh(v * 3.6); }
+
 SpeedRange design_speed_range(const SpeedRangeOptions& o) {
   if (!(o.max_line_speed_m_per_s > 0)) throw std::invalid_argument("speed range: max line speed must be > 0");
   if (!(o.step_m_per_s > 0)) throw std::invalid_argument("speed range: step must be > 0");
@@ -26,13 +30,18 @@ SpeedRange design_speed_range(const SpeedRangeOptions& o) {
   if (r.max_m_per_s < r.min_m_per_s)
     throw std::invalid_argument("speed range: 1.2 × max line speed is below the minimum speed");
 
-  std::vector<double>& v = r.speeds_m_per_s;
-  const double span = r.max_m_per_s - r.min_m_per_s;
-  const long n = static_cast<long>(std::floor(span / o.step_m_per_s + 1e-9));
-  for (long k = 0; k <= n; ++k) v.push_back(r.min_m_per_s + k * o.step_m_per_s);
-  v.push_back(r.max_m_per_s);
+  // The grid in km/h: exact decimals (round_kmh), then m/s.
+  const double step_kmh = round_kmh(o.step_m_per_s * 3.6), min_kmh = round_kmh(r.min_m_per_s * 3.6);
+  const double max_kmh = round_kmh(r.max_m_per_s * 3.6);
+  std::vector<double> kmh;
+  const long n = static_cast<long>(std::floor((max_kmh - min_kmh) / step_kmh + 1e-9));
+  for (long k = 0; k <= n; ++k) kmh.push_back(round_kmh(min_kmh + static_cast<double>(k) * step_kmh));
+  kmh.push_back(max_kmh);
 
   const bool refine = o.refine_step_m_per_s > 0 && o.refine_halfwidth_m_per_s > 0;
+  const double rstep_kmh = refine ? round_kmh(o.refine_step_m_per_s * 3.6) : 0.0;
+  const double finest_kmh = refine ? std::min(step_kmh, rstep_kmh) : step_kmh;
+  std::vector<double> resonant_kmh;
   for (double f : o.frequencies_hz) {
     if (!(f > 0)) throw std::invalid_argument("speed range: frequencies must be > 0");
     for (double lambda : o.wavelengths_m) {
@@ -42,23 +51,37 @@ SpeedRange design_speed_range(const SpeedRangeOptions& o) {
         rs.in_range = rs.speed_m_per_s >= r.min_m_per_s && rs.speed_m_per_s <= r.max_m_per_s;
         r.resonances.push_back(rs);
         if (!rs.in_range) continue;
-        v.push_back(rs.speed_m_per_s);
+        const double res_kmh = rs.speed_m_per_s * 3.6;
+        resonant_kmh.push_back(std::round(res_kmh * 10.0) / 10.0);  // 0.1 km/h
         if (!refine) continue;
-        const long m = static_cast<long>(std::floor(o.refine_halfwidth_m_per_s / o.refine_step_m_per_s + 1e-9));
-        for (long k = -m; k <= m; ++k) {
-          const double s = rs.speed_m_per_s + k * o.refine_step_m_per_s;
-          if (s >= r.min_m_per_s && s <= r.max_m_per_s) v.push_back(s);
+        // Window: the multiples of the refine step within ± halfwidth of the resonance.
+        const double half = o.refine_halfwidth_m_per_s * 3.6;
+        const long k0 = static_cast<long>(std::ceil((res_kmh - half) / rstep_kmh - 1e-9));
+        const long k1 = static_cast<long>(std::floor((res_kmh + half) / rstep_kmh + 1e-9));
+        for (long k = k0; k <= k1; ++k) {
+          const double s = round_kmh(static_cast<double>(k) * rstep_kmh);
+          if (s >= min_kmh && s <= max_kmh) kmh.push_back(s);
         }
       }
     }
   }
-  std::sort(v.begin(), v.end());
-  // Merge speeds closer than a small fraction of the finest step (duplicates from overlapping windows).
-  const double finest = refine ? std::min(o.step_m_per_s, o.refine_step_m_per_s) : o.step_m_per_s;
-  std::vector<double> u;
-  for (double s : v)
-    if (u.empty() || s - u.back() > 1e-3 * finest) u.push_back(s);
-  v = std::move(u);
+  std::sort(kmh.begin(), kmh.end());
+  kmh.erase(std::unique(kmh.begin(), kmh.end()), kmh.end());
+  // A resonant speed joins the grid unless a grid speed lies within a quarter of the finest step (at
+  // most 0.25 km/h: without refinement the resonance itself must stay).
+  const double tol = std::min(0.25 * finest_kmh, 0.25);
+  std::vector<double> extra;
+  for (double s : resonant_kmh) {
+    if (s < min_kmh || s > max_kmh) continue;
+    const auto it = std::lower_bound(kmh.begin(), kmh.end(), s);
+    const bool near = (it != kmh.end() && *it - s < tol) || (it != kmh.begin() && s - *(it - 1) < tol);
+    const bool dup = std::any_of(extra.begin(), extra.end(), [&](double e) { return std::abs(e - s) < tol; });
+    if (!near && !dup) extra.push_back(s);
+  }
+  kmh.insert(kmh.end(), extra.begin(), extra.end());
+  std::sort(kmh.begin(), kmh.end());
+  r.speeds_m_per_s.clear();
+  for (double s : kmh) r.speeds_m_per_s.push_back(s / 3.6);
   std::stable_sort(r.resonances.begin(), r.resonances.end(),
                    [](const ResonantSpeed& a, const ResonantSpeed& b) { return a.speed_m_per_s < b.speed_m_per_s; });
   return r;
@@ -70,15 +93,16 @@ nlohmann::json to_json(const SpeedRange& r) {
   j["max_m_per_s"] = r.max_m_per_s;
   j["speeds_m_per_s"] = r.speeds_m_per_s;
   std::vector<double> kmh;
-  for (double v : r.speeds_m_per_s) kmh.push_back(v * 3.6);
+  for (double v : r.speeds_m_per_s) kmh.push_back(speed_kmh(v));
   j["speeds_kmh"] = kmh;
   nlohmann::json res = nlohmann::json::array();
   for (const ResonantSpeed& s : r.resonances)
-    res.push_back({{"speed_m_per_s", s.speed_m_per_s}, {"speed_kmh", s.speed_m_per_s * 3.6},
+    res.push_back({{"speed_m_per_s", s.speed_m_per_s}, {"speed_kmh", speed_kmh(s.speed_m_per_s)},
                    {"frequency_hz", s.frequency_hz}, {"wavelength_m", s.wavelength_m}, {"i", s.order},
                    {"in_range", s.in_range}});
   j["resonances"] = res;
-  j["clause"] = "EN 1991-2 6.4.6.2 (unverified: from memory in the fact sheet [M]); step is our choice";
+  j["clause"] = "EN 1991-2 6.4.6.2: up to 1.2 x the maximum line speed (confirmed in part, fact sheet [Vs]); the 40 m/s "
+                "lower bound unverified; steps are our choice";
   return j;
 }
 

@@ -37,10 +37,21 @@ struct SpeedRange {
   std::vector<ResonantSpeed> resonances;  // every predicted v = n·λ/i, sorted by speed
 };
 
+// Speeds live on an exact decimal grid in km/h (the unit engineers read): the uniform grid is
+// min + k·step, the refinement windows are multiples of refine_step (not offsets from an irrational
+// resonant speed), and each resonant speed itself is rounded to 0.1 km/h; a speed within a quarter of
+// the finest step of one already present is merged into it (issue 17: no 144.00156 or 240.00000000000003,
+// no near-duplicates 0.002 km/h apart).
 // Throws std::invalid_argument on a non-positive line speed or step, or an empty range.
 SpeedRange design_speed_range(const SpeedRangeOptions& options);
 // Speeds in m/s and, at this edge, km/h; the resonances with (n, λ, i, in_range).
 nlohmann::json to_json(const SpeedRange& r);
+
+// km/h at the edges: v·3.6 rounded to 1e-6 km/h, so a speed given or generated as a decimal in km/h is
+// printed as that decimal (240, not 240.00000000000003).
+double speed_kmh(double speed_m_per_s);
+// A km/h value on the 1e-6 km/h grid (the same rounding), for grids built in km/h.
+double round_kmh(double kmh);
 
 // The λ = D of HSLM-A1 … A10 (Table 6.3), for SpeedRangeOptions::wavelengths_m.
 std::vector<double> hslm_a_wavelengths_m();

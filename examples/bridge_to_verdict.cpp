@@ -156,10 +156,12 @@ int main() {
       std::printf("        %-38s not checkable in a planar model\n", v.id.c_str());
       continue;
     }
+    // Eq. 6.15 is information (which design effect governs), never pass/fail (EN 1991-2 6.4.6.5).
+    const bool info = v.status == eurocode::CheckStatus::info;
     const bool pass = v.status == eurocode::CheckStatus::pass;
-    all_pass = all_pass && pass;
+    all_pass = all_pass && (pass || info);
     std::printf("        %-38s %10.4g %s vs %.4g%s  (%5.1f %%)  %s", v.id.c_str(), v.value, v.unit.c_str(), v.limit,
-                v.limit_unverified ? "*" : "", 100 * v.utilisation, pass ? "pass" : "FAIL");
+                v.limit_unverified ? "*" : "", 100 * v.utilisation, info ? "info" : pass ? "pass" : "FAIL");
     if (v.governing) std::printf("  [%s at %.0f km/h]", v.governing->train.c_str(), 3.6 * v.governing->speed_m_per_s);
     std::printf("\n");
   }
@@ -191,9 +193,11 @@ int main() {
               eurocode::to_string(eurocode::assess_first_frequency(L, basis2.n0_hz).position));
   for (const auto& v : verdicts2) {
     if (v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
-    all_pass2 = all_pass2 && v.status == eurocode::CheckStatus::pass;
+    const bool info = v.status == eurocode::CheckStatus::info;
+    all_pass2 = all_pass2 && (info || v.status == eurocode::CheckStatus::pass);
     std::printf("        %-38s %10.4g %s vs %.4g%s  (%5.1f %%)  %s\n", v.id.c_str(), v.value, v.unit.c_str(), v.limit,
-                v.limit_unverified ? "*" : "", 100 * v.utilisation, v.status == eurocode::CheckStatus::pass ? "pass" : "FAIL");
+                v.limit_unverified ? "*" : "", 100 * v.utilisation,
+                info ? "info" : v.status == eurocode::CheckStatus::pass ? "pass" : "FAIL");
   }
   std::printf("Verdict with the deeper deck: the bridge %s the dynamic checks that a planar model can make.\n",
               all_pass2 ? "PASSES" : "FAILS");

@@ -95,6 +95,7 @@ std::string status_word(const std::string& s) {
   if (s == "fail") return "FAIL";
   if (s == "not_checkable_in_planar_model") return "not checkable (planar model)";
   if (s == "incomplete") return "INCOMPLETE (cases failed or diverged)";
+  if (s == "info") return "info (no pass/fail)";
   return s.empty() ? "—" : s;
 }
 std::string status_class(const std::string& s) {
@@ -111,6 +112,11 @@ std::string governing_text(const json& g) {
     s += " @ " + fmt_sig(get(g, "speed_kmh").get<double>(), 5) + " km/h";
   else if (get(g, "speed_kmh").is_number()) s += " (static)";
   if (get(g, "x_m").is_number()) s += ", x = " + fmt(get(g, "x_m")) + " m";
+  if (get(g, "vehicle").is_number())
+    s += ", vehicle " + fmt(get(g, "vehicle")) + (get(g, "vehicle_role").is_string() ? " (" + get(g, "vehicle_role").get<std::string>() + ")" : "");
+  if (get(g, "variant").is_string()) s += ", variant " + get(g, "variant").get<std::string>();
+  if (get(g, "contact_loss_cases").is_number() && get(g, "contact_loss_cases").get<double>() > 0)
+    s += "; CONTACT LOSS in " + fmt(get(g, "contact_loss_cases")) + " realisation(s)";
   return s;
 }
 
@@ -312,7 +318,11 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
     for (auto it = br.begin(); it != br.end(); ++it) bt.rows.push_back({it.key(), short_text(it.value())});
   const json& sb = get(f.summary, "bridge");
   if (sb.is_object()) {
-    bt.rows.push_back({"n0 (first bending frequency, bare bridge)", fmt(get(sb, "n0_hz")) + " Hz"});
+    bt.rows.push_back({"n0 (first bending frequency, deck + track mass)", fmt(get(sb, "n0_hz")) + " Hz"});
+    if (get(sb, "bare_deck_n0_hz").is_number())
+      bt.rows.push_back({"n0 of the bare deck (for the record)", fmt(get(sb, "bare_deck_n0_hz")) + " Hz"});
+    if (get(sb, "track_mass_on_deck_kg_per_m").is_number())
+      bt.rows.push_back({"track mass on the deck (rails, sleepers, ballast)", fmt(get(sb, "track_mass_on_deck_kg_per_m")) + " kg/m"});
     bt.rows.push_back({"n3", fmt(get(sb, "n3_hz")) + " Hz"});
     bt.rows.push_back({"deck-acceleration cut-off", fmt(get(sb, "acceleration_cutoff_hz")) + " Hz"});
   }
@@ -457,7 +467,7 @@ void campaign_screening(Builder& b, const RunFolder& f) {
                                         {{"style", "dashed"}, {"x", lo_x}, {"y", lo_y}, {"label", "lower limit 80/L, 23.58 L^-0.592"}, {"color", "#2ca02c"}},
                                         {{"style", "point"}, {"x", {span}}, {"y", {n0}}, {"label", "this bridge"},
                                          {"texts", {"n0 = " + fmt(n0) + " Hz, L = " + fmt(span) + " m"}}}})}};
-  b.figure("fig-screening", "The bridge's n0 (summary.json) on the frequency limits of EN 1991-2 Figure 6.10 (unverified: from memory in the fact sheet [M]).",
+  b.figure("fig-screening", "The bridge's n0 (summary.json) on the frequency limits of EN 1991-2 Figure 6.10 (confirmed against published sources: fact sheet [Vs]).",
            {{"panels", json::array({panel})}, {"height_in", 3.6}});
   auto& t = b.table("screening", "", {"item", "value"});
   t.rows.push_back({"span L, n0", fmt(span) + " m, " + fmt(n0) + " Hz"});
@@ -710,13 +720,17 @@ void verdict_table(Builder& b, const RunFolder& f) {
     return;
   }
   b.para("The values, limits and utilisations of summary.json verdicts, printed to 4 significant digits, never recomputed. "
-         "* marks a limit that is unverified (from memory in the fact sheet).");
+         "* marks a limit that is unverified (from memory in the fact sheet); † a limit replaced by the campaign's \"limits\" "
+         "(National Annex or project value). Rows marked info (EN 1991-2 Eq. 6.15) name the governing design effect and "
+         "are no pass/fail check.");
   auto& t = b.table("verdicts", "", {"check", "value", "limit", "unit", "utilisation", "governing train and speed", "clause", "result"});
   t.widths = {16, 10, 10, 6, 12, 17, 19, 10};
   for (const auto& v : verdicts) {
     const std::string st = str(get(v, "status"), "");
     const bool unverified = get(v, "limit_unverified").is_boolean() && get(v, "limit_unverified").get<bool>();
-    t.rows.push_back({str(get(v, "id")), fmt(get(v, "value")), fmt(get(v, "limit")) + (unverified && get(v, "limit").is_number() ? " *" : ""),
+    const bool overridden = get(v, "limit_overridden").is_boolean() && get(v, "limit_overridden").get<bool>();
+    t.rows.push_back({str(get(v, "id")), fmt(get(v, "value")),
+                      fmt(get(v, "limit")) + (unverified && get(v, "limit").is_number() ? " *" : "") + (overridden ? " †" : ""),
                       pretty_unit(str(get(v, "unit"), "")),
                       get(v, "utilisation").is_number() ? fmt_percent(get(v, "utilisation").get<double>()) : "—",
                       governing_text(get(v, "governing")), str(get(v, "clause")), status_word(st)});
@@ -724,6 +738,20 @@ void verdict_table(Builder& b, const RunFolder& f) {
   }
   auto& n = b.table("verdict-notes", "What each check compares (summary.json quantity and note)", {"check", "quantity", "note"});
   for (const auto& v : verdicts) n.rows.push_back({str(get(v, "id")), str(get(v, "quantity")), str(get(v, "note"), "")});
+  // Every limit the run used, with its source (summary.json limits): EN recommended values unless the
+  // campaign's "limits" replaced them.
+  const json& lim = get(f.summary, "limits");
+  if (lim.is_object() && !lim.empty()) {
+    auto& l = b.table("limits", "Limits used and their sources (summary.json limits)", {"limit", "value", "source", "status"});
+    l.widths = {26, 10, 50, 14};
+    for (auto it = lim.begin(); it != lim.end(); ++it) {
+      const json& e = it.value();
+      const bool ov = get(e, "overridden").is_boolean() && get(e, "overridden").get<bool>();
+      const bool un = get(e, "unverified").is_boolean() && get(e, "unverified").get<bool>();
+      l.rows.push_back({it.key(), fmt(get(e, "value")), str(get(e, "source")),
+                        ov ? "project / annex" : un ? "unverified" : "EN recommended"});
+    }
+  }
 }
 
 void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {

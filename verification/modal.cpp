@@ -69,8 +69,8 @@ CaseResult modal_vs_fe() {
     o.keep_history = true;
     const auto md = run_modal_passage(b3, axles, v, o);
     const auto ma = run_modal_passage(b150, axles, v, o);
-    const eurocode::LowPassDesign lp{30.0, 1.0 / dt, 4};
-    const auto fa = eurocode::zero_phase_lowpass(fe_a, lp), mfa = eurocode::zero_phase_lowpass(ma.history.acceleration_ms2[0], lp);
+    const eurocode::BandLimit lp{30.0, 1.0 / dt};
+    const auto fa = eurocode::band_limited(fe_a, lp), mfa = eurocode::band_limited(ma.history.acceleration_ms2[0], lp);
     const std::string tag = " at " + std::to_string(static_cast<int>(v)) + " m/s";
     add_check(r, "max |w(L/2)| [mm]" + tag, 1e3 * md.sections[0].max_abs_displacement_m, 1e3 * fe.sections[0].max_abs_displacement_m, 0.01);
     add_check(r, "max |a(L/2)| ≤ 30 Hz [m/s²]" + tag, eurocode::max_abs(mfa), eurocode::max_abs(fa), 0.01);

@@ -1,4 +1,5 @@
-// The zero-phase low-pass filter: measured gain and phase of sinusoids against the design formula.
+// The deck-acceleration band limit: designed gain in the pass band, at f_cut, in the transition and
+// the stop band, and measured gain and phase of sinusoids against it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -22,27 +23,61 @@ void fit(const std::vector<double>& y, double f, double fs, int i0, int i1, doub
 }
 }  // namespace
 
-TEST_CASE("Zero-phase Butterworth passes, halves and stops as designed", "[eurocode][filter]") {
-  const double fs = 1000.0;
-  for (int order : {2, 3, 4}) {
-    const LowPassDesign d{30.0, fs, order};
-    CHECK(zero_phase_lowpass_gain(d, 30.0) == Approx(0.5));
-    for (double f : {5.0, 20.0, 30.0, 45.0, 90.0}) {
-      INFO("order " << order << ", f = " << f << " Hz");
-      const int n = 8000;
-      std::vector<double> x(n);
-      for (int i = 0; i < n; ++i) x[i] = std::sin(2 * M_PI * f * i / fs + 0.3);
-      const auto y = zero_phase_lowpass(x, d);
-      double amp = 0, ph = 0, amp0 = 0, ph0 = 0;
-      fit(y, f, fs, 2000, 6000, amp, ph);
-      fit(x, f, fs, 2000, 6000, amp0, ph0);
-      const double design = zero_phase_lowpass_gain(d, f);
-      CHECK(amp / amp0 == Approx(design).epsilon(1e-3).margin(1e-6));
-      if (design > 1e-3) CHECK(std::abs(ph - ph0) < 1e-3);  // zero phase
+TEST_CASE("Band limit keeps every frequency up to f_cut within 1 % and removes what is above", "[eurocode][filter]") {
+  // EN 1990 A2.4.4.2.1(4)P: every frequency up to f_cut included. f_cut = 30 Hz and the seed bridge's
+  // n3 = 36.3 Hz (as f_cut), at the sample rates of dt = 1, 0.35 and 0.25 ms.
+  for (double fs : {1000.0, 2857.0, 4000.0}) {
+    for (double f_cut : {30.0, 36.3}) {
+      const BandLimit d{f_cut, fs};
+      INFO("fs " << fs << ", f_cut " << f_cut);
+      // Pass band, sampled finely, and exactly at f_cut: within 1 % (designed 0.5 %).
+      double lo = 2, hi = 0;
+      for (double f = 0; f <= f_cut; f += f_cut / 400) {
+        lo = std::min(lo, band_limit_gain(d, f));
+        hi = std::max(hi, band_limit_gain(d, f));
+      }
+      CHECK(lo >= 0.99);
+      CHECK(hi <= 1.01);
+      CHECK(band_limit_gain(d, f_cut) >= 0.99);
+      CHECK(band_limit_gain(d, 0.0) == Approx(1.0).margin(1e-12));
+      // Transition: falls monotonically enough to be at the half-way point about ½.
+      CHECK(band_limit_gain(d, 1.1 * f_cut) == Approx(0.5).margin(0.05));
+      // Stop band, from 1.2 f_cut to Nyquist: at most 1 % (designed 0.5 %).
+      double stop = 0;
+      for (double f = 1.2 * f_cut; f <= fs / 2; f += 0.25) stop = std::max(stop, std::abs(band_limit_gain(d, f)));
+      CHECK(stop <= 0.01);
     }
   }
-  // Gain well below the cut-off is ~1, far above ~0 (order 4, 2 × 4 poles).
-  CHECK(zero_phase_lowpass_gain({30.0, fs, 4}, 5.0) == Approx(1.0).margin(1e-5));
-  CHECK(zero_phase_lowpass_gain({30.0, fs, 4}, 120.0) < 1e-4);
-  CHECK_THROWS(zero_phase_lowpass_gain({600.0, fs, 4}, 10.0));
+}
+
+TEST_CASE("Band limit: sinusoids come out with the designed gain and zero phase", "[eurocode][filter]") {
+  const double fs = 1000.0;
+  const BandLimit d{30.0, fs};
+  // In band, at the edge, inside the transition, in the stop band; the mode 4 of the seed bridge
+  // (1.78 f_cut) is removed.
+  for (double f : {5.0, 20.0, 30.0, 33.0, 36.0, 45.0, 53.4, 90.0}) {
+    INFO("f = " << f << " Hz");
+    const int n = 8000;
+    std::vector<double> x(n);
+    for (int i = 0; i < n; ++i) x[i] = std::sin(2 * M_PI * f * i / fs + 0.3);
+    const auto y = band_limited(x, d);
+    double amp = 0, ph = 0, amp0 = 0, ph0 = 0;
+    fit(y, f, fs, 2000, 6000, amp, ph);
+    fit(x, f, fs, 2000, 6000, amp0, ph0);
+    const double design = band_limit_gain(d, f);
+    CHECK(amp / amp0 == Approx(std::abs(design)).epsilon(1e-3).margin(1e-5));
+    if (design > 1e-2) CHECK(std::abs(ph - ph0) < 1e-3);  // zero phase
+    if (f <= 30.0) CHECK(amp / amp0 >= 0.99);
+    if (f >= 36.0) CHECK(amp / amp0 <= 0.01);
+  }
+  // The ends: a constant and a ramp pass unchanged (odd reflection keeps both, DC gain 1).
+  std::vector<double> ramp(3000);
+  for (int i = 0; i < 3000; ++i) ramp[i] = 2.0 + 1e-3 * i;
+  const auto r = band_limited(ramp, d);
+  for (int i : {0, 1, 100, 1500, 2999}) CHECK(r[i] == Approx(ramp[i]).epsilon(1e-9));
+  // A history sampled at or below 2 f_cut holds nothing above f_cut: unchanged.
+  CHECK(band_limited(ramp, BandLimit{30.0, 50.0}) == ramp);
+  CHECK(band_limit_gain({30.0, 50.0}, 20.0) == 1.0);
+  CHECK_THROWS(band_limit_taps({-1.0, fs}));
+  CHECK_THROWS(band_limit_taps({30.0, fs, 1.0}));
 }

@@ -178,10 +178,10 @@ TEST_CASE("Modal solver matches the FE moving-force solver on the same bare brid
     const ModalBasis b150 = build_modal_basis(m, bo150);
     REQUIRE(b150.n_modes() >= 5);
     const ModalPassageResult ma = run_modal_passage(b150, axles, v, o);
-    const LowPassDesign lp{30.0, 1.0 / dt, 4};
-    const double a_fe = max_abs(zero_phase_lowpass(fe_a, lp));
-    CHECK(filtered_peak(fe.history, cols[ia], 30.0, 4) == a_fe);
-    const double a_md = max_abs(zero_phase_lowpass(ma.history.acceleration_ms2[0], lp));
+    const BandLimit lp{30.0, 1.0 / dt};
+    const double a_fe = max_abs(band_limited(fe_a, lp));
+    CHECK(filtered_peak(fe.history, cols[ia], 30.0) == a_fe);
+    const double a_md = max_abs(band_limited(ma.history.acceleration_ms2[0], lp));
     CHECK(a_md == Approx(a_fe).epsilon(0.01));
     // Unfiltered, the kept-mode acceleration of the cut-off basis is what the modal solver reports.
     CHECK(md.sections[0].max_abs_acceleration_ms2 > 0.0);

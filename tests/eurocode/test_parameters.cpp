@@ -169,7 +169,13 @@ TEST_CASE("Checks give structured verdicts with limits, utilisation and clause",
   const Verdict f = check_dynamic_factor(d);
   CHECK(f.value == Approx(1.6 * 3000));
   CHECK(f.limit == Approx(1.198947 * 4000).epsilon(1e-6));
-  CHECK(f.status == CheckStatus::fail);
+  // Eq. 6.15 selects the governing design effect (fact sheet [Vs], S5): information, never pass/fail.
+  CHECK(f.status == CheckStatus::info);
+  CHECK(to_json(f)["status"] == "info");
+  CHECK(f.note.find("dynamic-analysis effect governs") != std::string::npos);  // 4800 > 4796
+  d.phi_dyn_prime = 0.1;  // 1.2 × 3000 = 3600 < 4796: Φ × LM71 governs
+  CHECK(check_dynamic_factor(d).status == CheckStatus::info);
+  CHECK(check_dynamic_factor(d).note.find("Phi x LM71 governs") != std::string::npos);
 
   const auto nc = not_checkable_in_planar_model();
   REQUIRE(nc.size() == 3);
@@ -178,4 +184,69 @@ TEST_CASE("Checks give structured verdicts with limits, utilisation and clause",
     CHECK(to_json(v)["value"].is_null());
   }
   CHECK(nc[0].id == "deck_twist");
+}
+
+TEST_CASE("Limits: confirmed values are not flagged, overrides carry their source", "[eurocode][checks][limits]") {
+  // The fact sheet's verification-status table confirms these ([Vs]): no "unverified" on them.
+  const auto j = to_json(check_deck_acceleration(3.0, TrackForm::ballasted));
+  CHECK(j["limit_unverified"] == false);
+  CHECK(j["limit_source"].get<std::string>().find("NBN EN 1990 ANB") != std::string::npos);
+  CHECK_FALSE(check_deck_acceleration(3.0, TrackForm::direct_fastening).limit_unverified);
+  CHECK_FALSE(check_vertical_deflection(0.01, 20).limit_unverified);
+  CHECK_FALSE(check_passenger_comfort(0.5, ComfortLevel::good).limit_unverified);
+  CHECK_FALSE(check_end_rotation(1e-3, DeckEnd::abutment).limit_unverified);
+  CHECK(check_end_rotation(1e-3, DeckEnd::abutment).limit_source.find("Infrabel") != std::string::npos);
+  // Not in the table: kept unverified.
+  const auto nc = not_checkable_in_planar_model();
+  CHECK_FALSE(nc[0].limit_unverified);  // deck twist [Vs]
+  CHECK(nc[1].limit_unverified);        // Table A2.8
+  CHECK(nc[2].limit_unverified);        // 1.2 Hz lateral
+  const DesignLimits rec = DesignLimits::recommended();
+  for (const auto& [key, member] : DesignLimits::keys()) {
+    INFO(key);
+    const Limit& l = rec.*member;
+    CHECK(l.value > 0);
+    CHECK_FALSE(l.source.empty());
+    CHECK_FALSE(l.overridden);
+  }
+
+  // A National Annex value replaces the recommended one and the verdict says whose it is.
+  DesignLimits na = DesignLimits::recommended();
+  na.deck_acceleration_ballasted_ms2 = {3.0, "NA test annex, clause 9", false, true};
+  na.deflection_span_ratio = {800.0, "railway rule R-1", false, true};
+  const Verdict a = check_deck_acceleration(3.2, TrackForm::ballasted, {}, na);
+  CHECK(a.limit == 3.0);
+  CHECK(a.status == CheckStatus::fail);  // passes at 3.5, fails at 3.0
+  CHECK(check_deck_acceleration(3.2, TrackForm::ballasted).status == CheckStatus::pass);
+  CHECK(a.limit_overridden);
+  CHECK(to_json(a)["limit_source"] == "NA test annex, clause 9");
+  CHECK(check_vertical_deflection(0.03, 24, {}, na).limit == Approx(24.0 / 800));
+  CHECK(to_json(na)["deflection_span_ratio"]["overridden"] == true);
+}
+
+TEST_CASE("Speeds lie on an exact decimal grid in km/h without near-duplicates", "[eurocode][speeds]") {
+  SpeedRangeOptions o;
+  o.max_line_speed_m_per_s = 200 / 3.6;  // up to 240 km/h
+  o.min_speed_m_per_s = 144 / 3.6;
+  o.frequencies_hz = {4.03, 5.0};       // two frequencies: overlapping refinement windows
+  o.wavelengths_m = hslm_a_wavelengths_m();
+  const SpeedRange r = design_speed_range(o);
+  const auto j = to_json(r);
+  std::vector<double> kmh = j["speeds_kmh"].get<std::vector<double>>();
+  CHECK(kmh.front() == 144.0);
+  CHECK(kmh.back() == 240.0);  // not 240.00000000000003
+  for (std::size_t k = 0; k < kmh.size(); ++k) {
+    INFO(kmh[k]);
+    // Every speed a decimal with at most one digit after the point, exactly as a double prints it.
+    CHECK(std::abs(kmh[k] * 10 - std::round(kmh[k] * 10)) < 1e-9);
+    CHECK(speed_kmh(r.speeds_m_per_s[k]) == kmh[k]);
+    if (k > 0) CHECK(kmh[k] - kmh[k - 1] >= 0.25 - 1e-9);  // merged: nothing 0.002 km/h apart
+  }
+  // Every resonant speed in range is represented within a quarter of the refine step.
+  for (const auto& rs : r.resonances) {
+    if (!rs.in_range) continue;
+    double nearest = 1e9;
+    for (double s : kmh) nearest = std::min(nearest, std::abs(s - rs.speed_m_per_s * 3.6));
+    CHECK(nearest <= 0.3);
+  }
 }

@@ -1,0 +1,39 @@
+#pragma once
+// The limits the dynamic checks compare against, each with its source, so that a National Annex, a
+// railway's rules or a project's values can replace any of them and the verdict says whose value it used.
+// Defaults are the EN recommended values; `unverified` follows the verification-status table of
+// ../shared/reference/eurocode-and-data.md ([Vs] there → false here, with the confirming source named).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace viaduct::eurocode {
+
+struct Limit {
+  double value = 0.0;
+  std::string source;       // the clause and who confirms the value, or the user's source of an override
+  bool unverified = false;  // the value is not confirmed by a published source (fact sheet [M]/[M?])
+  bool overridden = false;  // replaced by a campaign's "limits" section or annex file
+};
+
+struct DesignLimits {
+  Limit deck_acceleration_ballasted_ms2;          // γ_bt, EN 1990 A2.4.4.2.1(4)P
+  Limit deck_acceleration_direct_fastening_ms2;   // γ_df
+  Limit deflection_span_ratio;                    // L/δ ≥ this under LM71 × Φ, A2.4.4.2.3(1)
+  Limit end_rotation_abutment_rad;                // deck end ↔ embankment, ballasted
+  Limit end_rotation_between_decks_rad;           // θ₁ + θ₂ between two decks, ballasted
+  Limit comfort_very_good_ms2;                    // b_v, EN 1990 Table A2.9
+  Limit comfort_good_ms2;
+  Limit comfort_acceptable_ms2;
+
+  // The EN recommended values with their confirming sources (fact sheet, verification status).
+  static DesignLimits recommended();
+  // The keys of a "limits" section, in a fixed order, with the member each names.
+  static const std::vector<std::pair<std::string, Limit DesignLimits::*>>& keys();
+};
+
+// {"key": {"value", "source", "unverified", "overridden"}, …} for summary.json.
+nlohmann::json to_json(const DesignLimits& limits);
+
+}  // namespace viaduct::eurocode

@@ -1,0 +1,211 @@
+// The EN 1990 A2 / EN 1991-2 §6.4 procedure of a campaign (issue 17): limits with their sources, comfort on
+// passenger vehicles only, Eq. 6.15 as information, one bridge mass for every group, contact loss on the
+// verdict it touches, speeds on a decimal grid.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "campaigns/aggregate.hpp"
+#include "campaigns/campaign.hpp"
+#include "campaigns/runner.hpp"
+#include "engine/json_input.hpp"
+#include "helpers.hpp"
+
+using namespace viaduct;
+using namespace viaduct::campaigns;
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string pointer_of(const json& root) {
+  try {
+    (void)parse_campaign(root);
+  } catch (const InputError& e) {
+    return e.pointer();
+  }
+  return "(accepted)";
+}
+
+json run(const json& campaign, const std::string& name, int* status = nullptr) {
+  RunOptions o;
+  o.output_dir = (campaign_test::temp_dir(name) / "out").string();
+  o.quiet = true;
+  const int st = run_campaign_cli(campaign, o);
+  if (status) *status = st;
+  return json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json"));
+}
+
+const json* verdict(const json& s, const std::string& id) {
+  for (const auto& v : s["verdicts"])
+    if (v["id"] == id) return &v;
+  return nullptr;
+}
+
+// The small campaign's modal group alone (fast).
+json modal_only() {
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][0]});
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("limits: a National Annex file and inline values replace the recommended limits, with their source",
+          "[campaigns][limits]") {
+  const fs::path dir = campaign_test::temp_dir("limits");
+  campaign_test::write_file(dir / "annex.json", R"({"deck_acceleration_ballasted_ms2": {"value": 0.5, "source": "test annex 4.2"},
+ "deflection_span_ratio": {"value": 1000, "source": "test annex 4.3"}})");
+  json r = modal_only();
+  r["limits"] = {{"file", "annex.json"}, {"deflection_span_ratio", {{"value", 900}, {"source", "project decision 7"}}}};
+  const Campaign c = parse_campaign(r, dir.string());
+  CHECK(c.checks.limits.deck_acceleration_ballasted_ms2.value == 0.5);
+  CHECK(c.checks.limits.deflection_span_ratio.value == 900);  // inline over the file
+  CHECK(c.checks.limits.deflection_span_ratio.source == "project decision 7");
+  CHECK(c.checks.limits.comfort_good_ms2.value == 1.3);      // untouched
+  // The normalised campaign carries the values (not the file name): it re-parses to the same hash.
+  CHECK_FALSE(c.normalised["limits"].contains("file"));
+  CHECK(parse_campaign(c.normalised).hash == c.hash);
+  json plain = modal_only();
+  CHECK(parse_campaign(plain).hash != c.hash);
+
+  // Run: the deck-acceleration verdict uses 0.5 m/s² and names the annex; summary.json lists every limit.
+  r["limits"]["file"] = (dir / "annex.json").string();
+  int status = -1;
+  const json s = run(r, "limits-run", &status);
+  const json* a = verdict(s, "deck_acceleration");
+  REQUIRE(a);
+  CHECK((*a)["limit"] == 0.5);
+  CHECK((*a)["limit_source"] == "test annex 4.2");
+  CHECK((*a)["limit_overridden"] == true);
+  CHECK((*a)["limit_unverified"] == false);
+  CHECK((*a)["status"] == "fail");  // the HSLM peak is above 0.5 m/s²
+  CHECK(status == 1);
+  CHECK(s["limits"]["deck_acceleration_ballasted_ms2"]["source"] == "test annex 4.2");
+  CHECK(s["limits"]["comfort_very_good_ms2"]["overridden"] == false);
+  const json* d = verdict(s, "hslm/vertical_deflection");
+  REQUIRE(d);
+  CHECK((*d)["limit"].get<double>() == Approx(20.0 / 900));
+
+  // Bad input names the pointer.
+  json bad = modal_only();
+  bad["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", 3.0}}}};
+  CHECK(pointer_of(bad) == "/limits/deck_acceleration_ballasted_ms2/source");
+  bad["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", -3.0}, {"source", "x"}}}};
+  CHECK(pointer_of(bad) == "/limits/deck_acceleration_ballasted_ms2/value");
+  bad["limits"] = {{"deck_acceleration_ms2", {{"value", 3.0}, {"source", "x"}}}};
+  CHECK(pointer_of(bad) == "/limits/deck_acceleration_ms2");
+  bad["limits"] = {{"file", (dir / "missing.json").string()}};
+  CHECK(pointer_of(bad) == "/limits/file");
+}
+
+TEST_CASE("Eq. 6.15 is information: it names the governing design effect and never fails a campaign",
+          "[campaigns][checks]") {
+  int status = -1;
+  const json s = run(modal_only(), "eq615", &status);
+  int n = 0;
+  bool any_fail = false;
+  for (const auto& v : s["verdicts"]) {
+    const std::string id = v["id"];
+    if (id.find("dynamic_factor_eq_6_15") != std::string::npos) {
+      ++n;
+      CHECK(v["status"] == "info");
+      CHECK(v["note"].get<std::string>().find("governs the design") != std::string::npos);
+    }
+    any_fail = any_fail || v["status"] == "fail";
+  }
+  CHECK(n == 2);
+  CHECK(s["passed"] == !any_fail);
+  CHECK(status == (any_fail ? 1 : 0));
+}
+
+TEST_CASE("The modal group analyses the deck with the track's mass, as the FE groups do", "[campaigns][mass]") {
+  const Campaign c = parse_campaign(campaign_test::small_campaign());
+  REQUIRE(c.track);
+  const double mt = track_mass_on_deck_kg_per_m(c.track);
+  CHECK(mt == Approx(c.track->rail_mass_kg_per_m + (c.track->sleeper_mass_kg + c.track->ballast_mass_kg) / c.track->sleeper_spacing_m));
+  // n0 ∝ 1/√m for a uniform simple span: the modal groups' n0 follows the added mass exactly.
+  CHECK(c.n0_hz == Approx(c.bare_n0_hz * std::sqrt(15000.0 / (15000.0 + mt))).epsilon(1e-6));
+  const auto p = prepare(c);
+  CHECK(p->modal[0]->n0_hz == Approx(c.n0_hz).epsilon(1e-12));
+  // The FE model with the track carries the same mass as DOFs: its first bridge mode agrees within 2 %.
+  // (Rail bending and the track springs make the difference.)
+  json bare = campaign_test::small_campaign();
+  bare.erase("track");
+  bare["trains"] = json::array({bare["trains"][0], bare["trains"][1]});
+  CHECK(parse_campaign(bare).n0_hz == Approx(c.bare_n0_hz).epsilon(1e-12));
+}
+
+TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the vehicle", "[campaigns][comfort]") {
+  json r = campaign_test::small_campaign();
+  json ia = r["trains"][2];
+  ia["trains"] = json::array({{{"name", "mixed"},
+                               {"train", {{"name", "mixed"},
+                                          {"vehicles", json::array({{{"preset", "manchester"}, {"role", "locomotive"}},
+                                                                    "manchester"})}}}}});
+  ia["speeds"] = {{"kmh", {250}}};
+  r["trains"] = json::array({ia});
+  r["irregularities"]["bands"] = json::array({"D1"});
+  r["irregularities"]["realisations"] = 2;
+  r["outputs"]["wheels"] = json::array({0});
+  const json s = run(r, "comfort");
+  const json* v = verdict(s, "passenger_comfort");
+  REQUIRE(v);
+  CHECK((*v)["governing"]["vehicle"] == 1);
+  CHECK((*v)["governing"]["vehicle_role"] == "passenger");
+  CHECK(s["groups"][0]["vehicle_roles"][0] == json::array({"locomotive", "passenger"}));
+  // The value is the checked statistic of vehicle 1's car body, not vehicle 0's.
+  double v1 = 0;
+  for (const auto& cell : s["cells"])
+    v1 = std::max(v1, cell["metrics"]["body_a_ms2@vehicle=1"]["statistic"].get<double>());
+  CHECK((*v)["value"].get<double>() == v1);
+
+  // Only locomotives: comfort is reported as not checked (info, no value), never silently dropped.
+  r["trains"][0]["trains"][0]["train"]["vehicles"][1] = {{"preset", "manchester"}, {"role", "power_car"}};
+  const json s2 = run(r, "comfort-none");
+  const json* n = verdict(s2, "passenger_comfort");
+  REQUIRE(n);
+  CHECK((*n)["status"] == "info");
+  CHECK((*n)["value"].is_null());
+  // Roles are checked.
+  r["trains"][0]["trains"][0]["train"]["vehicles"][1] = {{"preset", "manchester"}, {"role", "coach"}};
+  CHECK(pointer_of(r) == "/trains/0/trains/0/train/vehicles/1/role");
+}
+
+TEST_CASE("A governing case with contact loss says so on its verdict", "[campaigns][contact]") {
+  json r = campaign_test::small_campaign();
+  json ia = r["trains"][2];
+  ia["speeds"] = {{"kmh", {250}}};
+  r["trains"] = json::array({ia});
+  r["irregularities"]["smooth"] = false;
+  r["irregularities"]["bands"] = json::array({"D1"});
+  r["irregularities"]["realisations"] = 2;
+  // A 25 mm dip over 1 m at mid-span: the wheels leave the rail.
+  r["irregularities"]["defects"] = json::array({{{"type", "dip"}, {"x_m", 10.0}, {"length_m", 1.0}, {"depth_mm", 25.0}}});
+  r["outputs"]["wheels"] = json::array({0});
+  const json s = run(r, "contact");
+  REQUIRE(s["contact_loss_cases"].size() == 2);
+  const json* a = verdict(s, "deck_acceleration");
+  REQUIRE(a);
+  CHECK((*a)["governing"]["contact_loss_cases"] == 2);
+  CHECK((*a)["note"].get<std::string>().find("lost wheel-rail contact") != std::string::npos);
+}
+
+TEST_CASE("Campaign speeds are exact decimals in km/h everywhere they are printed", "[campaigns][speeds]") {
+  json r = modal_only();
+  r["trains"][0]["speeds"] = {{"from_kmh", 150}, {"to_kmh", 151}, {"step_kmh", 0.1}};
+  const json s = run(r, "speeds");
+  const auto kmh = s["groups"][0]["speeds_kmh"].get<std::vector<double>>();
+  REQUIRE(kmh.size() == 11);
+  for (std::size_t k = 0; k < kmh.size(); ++k) {
+    // The double nearest the decimal 150.k, as the user would write it (150 + 0.1·3 is not: 150.30000000000001).
+    char dec[32];
+    std::snprintf(dec, sizeof dec, "%.1f", 150.0 + 0.1 * static_cast<double>(k));
+    CHECK(kmh[k] == std::stod(dec));
+  }
+  // Refinement windows of the Eurocode range: no two speeds closer than a quarter of the refine step.
+  r["trains"][0]["speeds"] = {{"eurocode", {{"max_line_speed_kmh", 250}, {"min_kmh", 144}}}};
+  const Campaign c = parse_campaign(r);
+  const auto& v = c.groups[0].speeds_m_per_s;
+  for (std::size_t k = 1; k < v.size(); ++k) CHECK((v[k] - v[k - 1]) * 3.6 >= 0.25 - 1e-9);
+}
