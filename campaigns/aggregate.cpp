@@ -148,10 +148,25 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                                          "deck); the FE and interaction groups carry the same track mass as their track model's DOFs"
                                        : "bare deck: no track model"}};
   j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
+  if (c.variants.size() > 1) {
+    j["bounds"] = json::array();
+    for (std::size_t v = 0; v < c.variants.size(); ++v) {
+      const BridgeVariant& bv = c.variants[v];
+      j["bounds"].push_back({{"name", bv.name},
+                             {"mass_factor", bv.mass_factor},
+                             {"ballast_mass_factor", bv.ballast_mass_factor},
+                             {"EI_factor", bv.EI_factor},
+                             {"source", bv.source},
+                             {"n0_hz", c.variant_n0_hz[v]},
+                             {"n3_hz", c.variant_n3_hz[v]},
+                             {"acceleration_cutoff_hz", p.cutoff_of(static_cast<int>(v))}});
+    }
+  }
   j["groups"] = json::array();
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
     const TrainGroup& g = c.groups[gi];
     json gj = {{"name", g.name}, {"solver", to_string(g.solver)}};
+    if (c.variants.size() > 1) gj["variant"] = c.variants[static_cast<std::size_t>(g.variant)].name;
     gj["trains"] = json::array();
     for (const auto& t : g.trains) gj["trains"].push_back(t.name);
     gj["speeds_kmh"] = json::array();
@@ -310,6 +325,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
       }
       gc.contact_loss_cases = gv.contact_loss_cases;
+      if (c.variants.size() > 1) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
       return gc;
     };
     // A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
@@ -324,7 +340,8 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                                                               c.checks.limits);
       v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
                 " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " + label(p.acceleration_cutoff_hz) +
-                " Hz, modal ones truncated at the modal cut-off";
+                " Hz" + (c.variants.size() > 1 ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
+                ", modal ones truncated at the modal cut-off";
       flag_contact_loss(v);
       out.verdicts.push_back(v);
     }

@@ -154,7 +154,7 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
                                                           " speeds per resonance");
     e.reject_unknown_keys(keys("/speeds/eurocode"));
     // Resonance v = n0·λ/i with λ the coach lengths D of HSLM-A1…A10 (EN 1991-2 6.4.6.3 practice).
-    so.frequencies_hz = {c.n0_hz};
+    so.frequencies_hz = c.variant_n0_hz;  // every bound's resonances (the upper mass gives the lowest)
     so.wavelengths_m = eurocode::hslm_a_wavelengths_m();
     try {
       v = eurocode::design_speed_range(so).speeds_m_per_s;
@@ -604,7 +604,9 @@ bool IrregularitySpec::has_random() const {
 const std::map<std::string, std::vector<std::string>>& campaign_keys() {
   static const std::map<std::string, std::vector<std::string>> k = {
       {"", {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
-            "irregularities", "checks", "max_cases", "convergence", "start", "limits"}},
+            "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds"}},
+      {"/bounds", {"preset", "variants"}},
+      {"/bounds/variants/*", {"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"}},
       {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal"}},
       {"/trains/*/trains/*", {"name", "train", "axles"}},
       {"/trains/*/modal", {"damping_ratio", "cutoff_hz", "n_modes", "load_distribution", "steps_per_period", "free_vibration_s"}},
@@ -674,6 +676,81 @@ BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInp
   return b;
 }
 
+BridgeInput variant_bridge(const Campaign& c, int v) {
+  const BridgeVariant& bv = c.variants.at(static_cast<std::size_t>(v));
+  BridgeInput b = c.bridge;
+  for (double& m : b.mass_kg_per_m) m *= bv.mass_factor;
+  for (double& ei : b.EI_Nm2) ei *= bv.EI_factor;
+  return b;
+}
+
+std::optional<TrackInput> variant_track(const Campaign& c, int v) {
+  std::optional<TrackInput> t = c.track;
+  if (t) t->ballast_mass_kg *= c.variants.at(static_cast<std::size_t>(v)).ballast_mass_factor;
+  return t;
+}
+
+namespace {
+// "bounds": {"preset": "en1991-2"} and/or {"variants": [{name, mass_factor, ballast_mass_factor,
+// EI_factor, source}]}. The normalised form lists every variant with every factor (preset expanded).
+std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, bool has_track, json& norm) {
+  std::vector<BridgeVariant> out = {BridgeVariant{}};
+  const JsonObject o(j, ptr);
+  if (o.has("preset")) {
+    const std::string preset = o.string("preset");
+    if (preset != "en1991-2")
+      throw InputError(o.pointer("preset"), "found \"" + preset + "\", expected \"en1991-2\"");
+    if (!has_track)
+      throw InputError(o.pointer("preset"), "found the en1991-2 ballast bound on a bridge without a track model, "
+                                            "expected a \"track\" (its ballast mass is bounded) or explicit \"variants\" with mass_factor");
+    BridgeVariant up;
+    up.name = "upper_mass";
+    up.ballast_mass_factor = 1.3;  // EN 1991-2 6.4.6.3.2: +30 % ballast depth [M] (fact sheet: no source found)
+    up.source = "EN 1991-2 6.4.6.3.2 upper mass: ballast depth + 30 % (unverified: [M] in the fact sheet; saturated "
+                "density not included - give it as a variant)";
+    out.push_back(up);
+  }
+  if (o.has("variants")) {
+    const json& arr = o.at("variants");
+    if (!arr.is_array() || arr.empty())
+      throw InputError(o.pointer("variants"), "found " + describe_json(arr) + ", expected a non-empty array of bridge variants");
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+      const JsonObject v(arr[k], json_pointer_append(o.pointer("variants"), k));
+      BridgeVariant bv;
+      bv.name = v.string("name");
+      if (bv.name.empty() || bv.name == "nominal" || bv.name.find_first_of("/@ ") != std::string::npos)
+        throw InputError(v.pointer("name"), "found \"" + bv.name + "\", expected a name other than \"nominal\" without '/', '@' or spaces");
+      for (auto [key, field] : {std::pair<const char*, double*>{"mass_factor", &bv.mass_factor},
+                                {"ballast_mass_factor", &bv.ballast_mass_factor},
+                                {"EI_factor", &bv.EI_factor}}) {
+        *field = v.number_or(key, 1.0, NumberRule::positive, "factor");
+        if (*field < 0.1 || *field > 10.0)
+          throw InputError(v.pointer(key), "found " + fmt(*field) + ", expected a factor in [0.1, 10]");
+      }
+      if (bv.ballast_mass_factor != 1.0 && !has_track)
+        throw InputError(v.pointer("ballast_mass_factor"), "found a ballast factor without a track model, expected mass_factor "
+                                                           "(the bare deck's mass holds its ballast)");
+      bv.source = v.string_or("source", "");
+      v.reject_unknown_keys({"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"});
+      out.push_back(bv);
+    }
+  }
+  o.reject_unknown_keys({"preset", "variants"});
+  for (std::size_t a = 1; a < out.size(); ++a)
+    for (std::size_t b = a + 1; b < out.size(); ++b)
+      if (out[a].name == out[b].name) throw InputError(o.pointer("variants"), "found the variant \"" + out[a].name + "\" twice, expected unique names");
+  if (out.size() > 9) throw InputError(o.pointer("variants"), "found " + std::to_string(out.size() - 1) + " variants, expected at most 8");
+  norm = {{"variants", json::array()}};
+  for (std::size_t k = 1; k < out.size(); ++k)
+    norm["variants"].push_back({{"name", out[k].name},
+                                {"mass_factor", out[k].mass_factor},
+                                {"ballast_mass_factor", out[k].ballast_mass_factor},
+                                {"EI_factor", out[k].EI_factor},
+                                {"source", out[k].source}});
+  return out;
+}
+}  // namespace
+
 Campaign parse_campaign(const json& root, const std::string& base_dir) {
   Campaign c;
   const JsonObject o(root, "");
@@ -711,17 +788,27 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   // n0 and n3 of the bridge with the track's mass (every group's bridge): Eurocode speed ranges
   // (v = n0·D/i) and the acceleration cut-off; the bare deck's n0 for the record.
   c.track_mass_on_deck_kg_per_m = track_mass_on_deck_kg_per_m(c.track);
-  try {
-    eurocode::ModalBasisOptions bo;
-    bo.damping_ratio = 0.0;
-    const eurocode::ModalBasis basis =
-        eurocode::build_modal_basis(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt), bo);
-    c.n0_hz = basis.n0_hz;
-    c.n3_hz = basis.n3_hz;
-    c.bare_n0_hz = c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : c.n0_hz;
-  } catch (const std::invalid_argument& e) {
-    throw InputError("/bridge", std::string("found a bridge the FE model rejects: ") + e.what());
+  if (o.has("bounds")) {
+    json bounds_norm;
+    c.variants = parse_bounds(o.at("bounds"), "/bounds", c.track.has_value(), bounds_norm);
+    norm["bounds"] = bounds_norm;
   }
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    try {
+      eurocode::ModalBasisOptions bo;
+      bo.damping_ratio = 0.0;
+      const eurocode::ModalBasis basis = eurocode::build_modal_basis(
+          StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt), bo);
+      c.variant_n0_hz.push_back(basis.n0_hz);
+      c.variant_n3_hz.push_back(basis.n3_hz);
+      if (v == 0)
+        c.bare_n0_hz = c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
+    } catch (const std::invalid_argument& e) {
+      throw InputError(v == 0 ? "/bridge" : "/bounds", std::string("found a bridge the FE model rejects: ") + e.what());
+    }
+  }
+  c.n0_hz = c.variant_n0_hz[0];
+  c.n3_hz = c.variant_n3_hz[0];
   if (c.track) {
     try {
       (void)StructureModel::build(c.bridge, c.track);
@@ -758,6 +845,10 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
     const JsonObject g(groups[gi], gp);
     TrainGroup grp;
     grp.name = g.string("name");
+    grp.base_name = grp.name;
+    grp.source_index = static_cast<int>(gi);
+    if (c.variants.size() > 1 && grp.name.find('@') != std::string::npos)
+      throw InputError(g.pointer("name"), "found \"" + grp.name + "\", expected a name without '@' (it names the bridge variant of a group)");
     if (grp.name.empty() || grp.name.find('/') != std::string::npos)
       throw InputError(g.pointer("name"), "found \"" + grp.name + "\", expected a non-empty name without '/'");
     if (!group_names.insert(grp.name).second)
@@ -842,7 +933,14 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
     }
     g.reject_unknown_keys(keys("/trains/*"));
     norm["trains"].push_back(gnorm);
-    c.groups.push_back(std::move(grp));
+    // Every group on every bridge variant: a group of its own per bound, "<group>@<variant>".
+    for (int v = 1; v < static_cast<int>(c.variants.size()); ++v) {
+      TrainGroup rep = grp;
+      rep.name = grp.name + "@" + c.variants[static_cast<std::size_t>(v)].name;
+      rep.variant = v;
+      c.groups.push_back(std::move(rep));
+    }
+    c.groups.insert(c.groups.end() - static_cast<long>(c.variants.size() - 1), std::move(grp));
   }
   c.max_cases = o.integer_or("max_cases", 2000, 1);
   norm["max_cases"] = c.max_cases;

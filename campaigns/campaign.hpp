@@ -55,8 +55,22 @@ struct ModalSpec {
   double free_vibration_s = 0.0;
 };
 
+// A mass or stiffness bound of the bridge (EN 1991-2 6.4.6.3.1–.3 [M]: the maximum deck acceleration
+// needs the lower mass estimate, the lowest resonant speed the upper one — ballast density, +30 % ballast
+// depth — and stiffness bounds). Variant 0 is the campaign's bridge as given ("nominal").
+struct BridgeVariant {
+  std::string name = "nominal";      // part of the group name "<group>@<name>" (and so of case keys)
+  double mass_factor = 1.0;          // × the deck's mass_kg_per_m (structure and what the deck mass holds)
+  double ballast_mass_factor = 1.0;  // × the track's ballast mass (per sleeper), in the FE track and the modal mass
+  double EI_factor = 1.0;            // × the deck's EI
+  std::string source;                // why these factors (standard clause, survey, judgement)
+};
+
 struct TrainGroup {
-  std::string name;  // unique in the campaign: part of the case key
+  std::string name;  // unique in the campaign: part of the case key ("<group>@<variant>" for a bound)
+  std::string base_name;  // the name in the campaign file (without "@<variant>")
+  int variant = 0;        // index into Campaign::variants
+  int source_index = 0;   // its index in the campaign file's "trains" (JSON pointers /trains/<i>)
   GroupSolver solver = GroupSolver::moving_forces;
   std::vector<TrainEntry> trains;
   std::vector<double> speeds_m_per_s;  // resolved, ascending
@@ -127,6 +141,10 @@ struct Campaign {
   int max_cases = 2000;
   bool start_on_track = false;  // "start": "on_track": interaction trains stand on the rail at t = 0
   bool convergence = false;  // rerun the governing case with dt/2 and a finer mesh (campaigns/guards.hpp)
+  // Bridge variants (mass and stiffness bounds, "bounds"): [0] is the bridge as given; every group runs
+  // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
+  std::vector<BridgeVariant> variants = {BridgeVariant{}};
+  std::vector<double> variant_n0_hz, variant_n3_hz;  // per variant, with the track's mass
   // Derived: the frequencies of the bridge as every group sees it (the deck's mass plus the track's
   // mass on it, see modal_bridge), used by Eurocode speed ranges and the filter cut-off; and the bare deck's.
   double n0_hz = 0.0, n3_hz = 0.0;
@@ -144,6 +162,10 @@ double track_mass_on_deck_kg_per_m(const std::optional<TrackInput>& track);
 // the modal groups analyse the same mass as the FE and interaction groups, whose track model carries it
 // as its own DOFs (EN 1991-2 6.4.6.3.2: the mass includes ballast and track). Counted once either way.
 BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track);
+
+// The bridge and track of variant v (factors applied), as the FE and interaction groups model them.
+BridgeInput variant_bridge(const Campaign& c, int v);
+std::optional<TrackInput> variant_track(const Campaign& c, int v);
 
 // Parses and validates a campaign. base_dir resolves relative file names (train libraries).
 // Throws InputError naming the JSON pointer.

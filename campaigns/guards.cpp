@@ -22,8 +22,8 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
     if (g.solver == GroupSolver::modal || g.speeds_m_per_s.empty()) continue;  // no FE time step or mesh
     for (const auto& t : g.trains) {
       PassageInput in;
-      in.bridge = c.bridge;
-      in.track = c.track;
+      in.bridge = variant_bridge(c, g.variant);
+      in.track = variant_track(c, g.variant);
       in.axles = t.axles;
       in.speed_m_per_s = g.speeds_m_per_s.back();
       const bool ia = g.solver == GroupSolver::interaction;
@@ -33,7 +33,7 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
         in.interaction = true;
       }
       const PassageResult none;  // tensile contact is read from the cases below
-      for (const auto& w : passage_warnings(*p.fe, in, none))
+      for (const auto& w : passage_warnings(p.fe_of(g.variant), in, none))
         add(g.name + "/" + t.name + (ia ? " at " + format_number(in.speed_m_per_s * 3.6) + " km/h" : ""), w);
     }
   }

@@ -109,6 +109,22 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   p->acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0
                                   ? c.outputs.acceleration_cutoff_hz
                                   : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
+  // Bounds: each variant's FE model, modal bridge and cut-off (its own n0 and n3).
+  const int nv = static_cast<int>(c.variants.size());
+  p->variant_fe.resize(static_cast<std::size_t>(nv));
+  p->variant_bare.resize(static_cast<std::size_t>(nv));
+  p->variant_cutoff_hz.assign(static_cast<std::size_t>(nv), p->acceleration_cutoff_hz);
+  for (int v = 1; v < nv; ++v) {
+    try {
+      p->variant_fe[v] = std::make_unique<StructureModel>(StructureModel::build(variant_bridge(c, v), variant_track(c, v)));
+      p->variant_bare[v] =
+          std::make_unique<StructureModel>(StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt));
+    } catch (const std::invalid_argument& e) {
+      throw InputError("/bounds", std::string("found a bridge variant the FE engine rejects: ") + e.what());
+    }
+    if (!(c.outputs.acceleration_cutoff_hz > 0))
+      p->variant_cutoff_hz[v] = eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]);
+  }
   const BeamMesh& run = p->fe->running_beam();
   p->profile_x0_m = run.x_begin();
   const double profile_length = run.x_end() - run.x_begin();
@@ -118,7 +134,7 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   p->case_columns.resize(c.groups.size());
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
     const TrainGroup& g = c.groups[gi];
-    const std::string gp = "/trains/" + std::to_string(gi);
+    const std::string gp = "/trains/" + std::to_string(g.source_index);
     if (g.solver == GroupSolver::modal) {
       eurocode::ModalBasisOptions bo;
       bo.cutoff_hz = g.modal.cutoff_hz;
@@ -126,7 +142,7 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
       bo.damping = eurocode::ModalDamping::uniform;
       bo.damping_ratio = g.modal.damping_ratio;
       try {
-        p->modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_modal_basis(*p->bare, bo));
+        p->modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_modal_basis(p->bare_of(g.variant), bo));
       } catch (const std::invalid_argument& e) {
         throw InputError(gp + "/modal", std::string("found options the modal solver rejects: ") + e.what());
       }
@@ -234,13 +250,13 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
       out.history_every = 1;  // the band limit needs every step
       if (g.solver == GroupSolver::moving_forces) {
         PassageInput in;
-        in.bridge = c.bridge;
-        in.track = c.track;
+        in.bridge = variant_bridge(c, g.variant);
+        in.track = variant_track(c, g.variant);
         in.axles = train.axles;
         in.speed_m_per_s = cs.speed_m_per_s;
         in.solver = c.solver;
         in.outputs = out;
-        res = run_moving_force_passage(*p.fe, in, true);
+        res = run_moving_force_passage(p.fe_of(g.variant), in, true);
       } else {
         InteractionInput in;
         in.speed_m_per_s = cs.speed_m_per_s;
@@ -248,8 +264,9 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
         out.wheel_histories = c.outputs.wheels;
         in.outputs = out;
         in.irregularity = case_profile(p, cs);
-        if (c.start_on_track) in.start_x_m = on_track_start_x_m(*p.fe, *p.multibody[cs.group][cs.train]);
-        res = run_interaction_passage(*p.fe, *p.multibody[cs.group][cs.train], in, true);
+        const StructureModel& fe = p.fe_of(g.variant);
+        if (c.start_on_track) in.start_x_m = on_track_start_x_m(fe, *p.multibody[cs.group][cs.train]);
+        res = run_interaction_passage(fe, *p.multibody[cs.group][cs.train], in, true);
       }
       // Deck acceleration: raw, and band-limited at the EN 1990 A2.4.4.2.1(4)P cut-off
       // (eurocode/filter.hpp), so FE peaks are held against the limit as the modal truncation is.
@@ -258,7 +275,7 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
         if (res.history.columns[k].rfind("a_ms2@x=", 0) == 0) acc_cols.push_back(k);
       for (std::size_t s = 0; s < res.sections.size(); ++s) {
         values.push_back(res.sections[s].max_abs_acceleration_ms2);
-        values.push_back(eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.acceleration_cutoff_hz));
+        values.push_back(eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant)));
         values.push_back(res.sections[s].max_abs_displacement_m);
         values.push_back(res.sections[s].max_abs_bending_moment_Nm);
       }

@@ -46,7 +46,13 @@ struct Prepared {
   std::vector<std::vector<std::unique_ptr<TrainModel>>> multibody;   // [group][train]; null unless interaction
   std::vector<std::unique_ptr<psd::SynthesisPlan>> plans;            // per band set; null for smooth
   double profile_x0_m = 0.0;      // the rail's start (x of profile sample 0)
-  double acceleration_cutoff_hz = 0.0;  // low-pass of FE deck accelerations (EN 1990 A2.4.4.2.1(4)P)
+  double acceleration_cutoff_hz = 0.0;  // band limit of FE deck accelerations (EN 1990 A2.4.4.2.1(4)P), nominal bridge
+  // Bridge variants v >= 1 (Campaign::variants): their models and cut-offs; [0] of each is unused.
+  std::vector<std::unique_ptr<StructureModel>> variant_fe, variant_bare;
+  std::vector<double> variant_cutoff_hz;
+  const StructureModel& fe_of(int v) const { return v == 0 ? *fe : *variant_fe.at(static_cast<std::size_t>(v)); }
+  const StructureModel& bare_of(int v) const { return v == 0 ? *bare : *variant_bare.at(static_cast<std::size_t>(v)); }
+  double cutoff_of(int v) const { return v == 0 ? acceleration_cutoff_hz : variant_cutoff_hz.at(static_cast<std::size_t>(v)); }
   std::vector<std::string> columns;     // every metric column of the campaign, first-appearance order
   std::vector<std::vector<std::vector<std::string>>> case_columns;  // [group][train]: that case's metrics
   Prepared() = default;

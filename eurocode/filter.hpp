@@ -8,8 +8,8 @@
 // Design: a linear-phase FIR low-pass (windowed sinc, Kaiser window), applied centred, so zero phase:
 //   pass band  [0, f_cut]            gain within 1 ± δ,
 //   transition (f_cut, r·f_cut)      falls from 1 to δ (r = transition_ratio, default 1.2),
-//   stop band  [r·f_cut, f_s/2]      gain ≤ δ,            δ = 10^(−A/20), A = 46 dB → δ = 0.5 %.
-// Kaiser (1974) / Oppenheim & Schafer §7.6: β = 0.5842(A−21)^0.4 + 0.07886(A−21) for 21 ≤ A ≤ 50,
+//   stop band  [r·f_cut, f_s/2]      gain ≤ δ,            δ = 10^(−A/20), A = 60 dB → δ = 0.1 %.
+// Kaiser (1974) / Oppenheim & Schafer §7.6: β = 0.1102(A − 8.7) for A > 50 (0.5842(A−21)^0.4 + 0.07886(A−21) for 21 ≤ A ≤ 50),
 // N = ⌈(A − 8)/(2.285·Δω)⌉ taps − 1, Δω = 2π(r − 1)f_cut/f_s; ideal cut-off at the transition's middle.
 // (The previous zero-phase Butterworth had gain ½ at f_cut and halved n₃: issue 17.)
 // Ends: the signal is extended by odd reflection about each end sample (as MATLAB/SciPy filtfilt) over the
@@ -29,7 +29,7 @@ struct BandLimit {
   double cutoff_hz = 30.0;         // f_cut: the highest frequency kept (pass-band edge)
   double sample_rate_hz = 1000.0;  // f_s of the history
   double transition_ratio = 1.2;   // stop-band edge / f_cut, > 1
-  double attenuation_db = 46.0;    // A: pass-band ripple and stop-band gain δ = 10^(−A/20)
+  double attenuation_db = 60.0;    // A: pass-band ripple and stop-band gain δ = 10^(−A/20)
 };
 
 // The symmetric taps h[0..M] (h[−k] = h[k]), sum normalised to 1 (DC gain exactly 1). Empty when

@@ -11,4 +11,5 @@ std::vector<VerificationCase> interaction_cases();   // interaction.cpp
 std::vector<VerificationCase> psd_cases();           // psd_cases.cpp
 std::vector<VerificationCase> seed_cases();          // seed.cpp
 std::vector<VerificationCase> modal_cases();         // modal.cpp
+std::vector<VerificationCase> procedure_cases();     // procedure.cpp
 }  // namespace viaduct::verification

@@ -209,3 +209,57 @@ TEST_CASE("Campaign speeds are exact decimals in km/h everywhere they are printe
   const auto& v = c.groups[0].speeds_m_per_s;
   for (std::size_t k = 1; k < v.size(); ++k) CHECK((v[k] - v[k - 1]) * 3.6 >= 0.25 - 1e-9);
 }
+
+TEST_CASE("bounds: every group runs on every bridge variant and the verdicts name the governing one", "[campaigns][bounds]") {
+  json r = modal_only();
+  r["bounds"] = {{"preset", "en1991-2"},
+                 {"variants", json::array({{{"name", "soft"}, {"EI_factor", 0.8}, {"source", "cracked section, project note 3"}}})}};
+  const Campaign c = parse_campaign(r);
+  REQUIRE(c.variants.size() == 3);
+  REQUIRE(c.groups.size() == 3);
+  CHECK(c.groups[0].name == "hslm");
+  CHECK(c.groups[1].name == "hslm@upper_mass");
+  CHECK(c.groups[2].name == "hslm@soft");
+  // n0 ∝ √(EI/m): the upper mass lowers it by √(m/(m + 0.3·m_ballast)), the softer deck by √0.8.
+  const double mt = track_mass_on_deck_kg_per_m(c.track), mb = c.track->ballast_mass_kg / c.track->sleeper_spacing_m;
+  CHECK(c.variant_n0_hz[1] == Approx(c.n0_hz * std::sqrt((15000 + mt) / (15000 + mt + 0.3 * mb))).epsilon(1e-6));
+  CHECK(c.variant_n0_hz[2] == Approx(c.n0_hz * std::sqrt(0.8)).epsilon(1e-6));
+  // The nominal cases keep their keys; the normalised campaign re-parses to itself.
+  CHECK(parse_campaign(c.normalised).hash == c.hash);
+  CHECK(parse_campaign(c.normalised).groups.size() == 3);
+  const auto prepared = prepare(c);
+  CHECK(prepared->modal[1]->n0_hz == Approx(c.variant_n0_hz[1]).epsilon(1e-12));
+  CHECK(prepared->cutoff_of(2) == Approx(std::max({30.0, 1.5 * c.variant_n0_hz[2], c.variant_n3_hz[2]})));
+
+  const json s = run(r, "bounds");
+  REQUIRE(s["bounds"].size() == 3);
+  CHECK(s["bounds"][2]["source"] == "cracked section, project note 3");
+  const json* a = verdict(s, "deck_acceleration");
+  REQUIRE(a);
+  CHECK((*a)["governing"].contains("variant"));
+  // The verdict is the envelope over the variants: no group's own maximum exceeds it.
+  double worst = 0;
+  std::string worst_variant;
+  for (const auto& cell : s["cells"])
+    for (auto it = cell["metrics"].begin(); it != cell["metrics"].end(); ++it)
+      if (it.key().rfind("a_filtered_ms2@", 0) == 0 && it.value()["statistic"].get<double>() > worst) {
+        worst = it.value()["statistic"].get<double>();
+        const std::string g = cell["group"];
+        worst_variant = g.find('@') == std::string::npos ? "nominal" : g.substr(g.find('@') + 1);
+      }
+  CHECK((*a)["value"].get<double>() == worst);
+  CHECK((*a)["governing"]["variant"] == worst_variant);
+  CHECK(verdict(s, "hslm@soft/vertical_deflection"));
+
+  // Bad input names the pointer.
+  json bad = modal_only();
+  bad["bounds"] = {{"variants", json::array({{{"name", "nominal"}}})}};
+  CHECK(pointer_of(bad) == "/bounds/variants/0/name");
+  bad["bounds"] = {{"variants", json::array({{{"name", "x"}, {"EI_factor", 20}}})}};
+  CHECK(pointer_of(bad) == "/bounds/variants/0/EI_factor");
+  bad["bounds"] = {{"preset", "en1991"}};
+  CHECK(pointer_of(bad) == "/bounds/preset");
+  bad.erase("track");
+  bad["bounds"] = {{"preset", "en1991-2"}};
+  CHECK(pointer_of(bad) == "/bounds/preset");
+}

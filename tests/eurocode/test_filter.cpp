@@ -30,7 +30,7 @@ TEST_CASE("Band limit keeps every frequency up to f_cut within 1 % and removes w
     for (double f_cut : {30.0, 36.3}) {
       const BandLimit d{f_cut, fs};
       INFO("fs " << fs << ", f_cut " << f_cut);
-      // Pass band, sampled finely, and exactly at f_cut: within 1 % (designed 0.5 %).
+      // Pass band, sampled finely, and exactly at f_cut: within 1 % (designed 0.1 %).
       double lo = 2, hi = 0;
       for (double f = 0; f <= f_cut; f += f_cut / 400) {
         lo = std::min(lo, band_limit_gain(d, f));
@@ -42,7 +42,7 @@ TEST_CASE("Band limit keeps every frequency up to f_cut within 1 % and removes w
       CHECK(band_limit_gain(d, 0.0) == Approx(1.0).margin(1e-12));
       // Transition: falls monotonically enough to be at the half-way point about ½.
       CHECK(band_limit_gain(d, 1.1 * f_cut) == Approx(0.5).margin(0.05));
-      // Stop band, from 1.2 f_cut to Nyquist: at most 1 % (designed 0.5 %).
+      // Stop band, from 1.2 f_cut to Nyquist: at most 1 % (designed 0.1 %).
       double stop = 0;
       for (double f = 1.2 * f_cut; f <= fs / 2; f += 0.25) stop = std::max(stop, std::abs(band_limit_gain(d, f)));
       CHECK(stop <= 0.01);

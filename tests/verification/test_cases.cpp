@@ -48,6 +48,8 @@ VERIFICATION_CASE("interaction.sprung_mass", "")
 VERIFICATION_CASE("vehicle.manchester_frequencies", "")
 VERIFICATION_CASE("modal.vs_fe_bare_bridge", "")
 VERIFICATION_CASE("modal.hslm_envelope_independent", "")
+VERIFICATION_CASE("procedure.band_limit_keeps_n3", "")
+VERIFICATION_CASE("procedure.modal_track_mass", "")
 VERIFICATION_CASE("psd.band_variance", "")
 VERIFICATION_CASE("psd.welch_spectrum", "")
 VERIFICATION_CASE("seed.s3_ice2_resonance", "[seed]")
@@ -62,7 +64,8 @@ TEST_CASE("Every case of the suite has its test above, and ids are unique", "[ve
   const std::set<std::string> listed = {
       "beam.simply_supported", "beam.fixed_fixed", "beam.continuous_two_span", "beam.elastic_supports",
       "moving_force.fryba_daf", "moving_force.cancellation", "moving_force.train_resonance", "interaction.sprung_mass",
-      "vehicle.manchester_frequencies", "modal.vs_fe_bare_bridge", "modal.hslm_envelope_independent", "psd.band_variance",
+      "vehicle.manchester_frequencies", "modal.vs_fe_bare_bridge", "modal.hslm_envelope_independent", "procedure.band_limit_keeps_n3",
+      "procedure.modal_track_mass", "psd.band_variance",
       "psd.welch_spectrum", "seed.s3_ice2_resonance", "seed.s3_interaction_below_moving_forces", "seed.s3_step_mesh_convergence",
       "seed.s3_textbook_scheme", "seed.s41_frequency_drop",
       "seed.s42_d1_contact_forces", "seed.s42_d3_carbody"};
