@@ -10,6 +10,22 @@ namespace {
 const char* const default_campaign_json =
 #include "demo_campaign.inc"
     ;
+const char* const default_limits_json =
+#include "demo_limits.inc"
+    ;
+
+// The embedded campaign with its limits file inlined (inline keys win, as in parse_limits): the same
+// normalised campaign, and so the same hash, as `viaduct run examples/smoke.json`.
+nlohmann::json default_campaign() {
+  nlohmann::json c = nlohmann::json::parse(default_campaign_json);
+  if (c.contains("limits") && c["limits"].contains("file")) {
+    nlohmann::json merged = nlohmann::json::parse(default_limits_json);
+    for (auto it = c["limits"].begin(); it != c["limits"].end(); ++it)
+      if (it.key() != "file") merged[it.key()] = it.value();
+    c["limits"] = merged;
+  }
+  return c;
+}
 }
 
 void add_demo_command(CLI::App& app) {
@@ -24,7 +40,7 @@ void add_demo_command(CLI::App& app) {
       options.output_dir = out_dir;
       options.threads = threads;
       options.resume = true;  // running the demo twice continues (or re-exports) instead of refusing
-      const int status = campaigns::run_campaign_cli(nlohmann::json::parse(default_campaign_json), options);
+      const int status = campaigns::run_campaign_cli(default_campaign(), options);
       return finish_with_report(out_dir, status, false);
     });
   });

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 
+#include "campaigns/campaign.hpp"
 #include "commands.hpp"
 #include "engine/coupled_passage.hpp"
 #include "engine/json_input.hpp"
@@ -72,6 +73,11 @@ void add_modes_command(CLI::App& app) {
         const StructureModel bare = StructureModel::build(bridge, std::nullopt);
         const int nb = std::min(n_modes, bare.n_dofs() - 1);
         out["bridge_alone_frequencies_hz"] = compute_modes(bare.stiffness(), bare.mass(), nb).frequencies_hz;
+        // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
+        // (campaigns/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
+        const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
+        out["modal_groups_frequencies_hz"] = compute_modes(lumped.stiffness(), lumped.mass(), std::min(n_modes, lumped.n_dofs() - 1)).frequencies_hz;
+        out["track_mass_on_deck_kg_per_m"] = campaigns::track_mass_on_deck_kg_per_m(track);
       }
       out["rayleigh"] = {{"alpha_per_s", model.rayleigh().alpha_per_s}, {"beta_s", model.rayleigh().beta_s},
                          {"fitted_at_hz", {model.rayleigh().frequency_i_hz, model.rayleigh().frequency_j_hz}}};

@@ -95,7 +95,7 @@ std::string status_word(const std::string& s) {
   if (s == "fail") return "FAIL";
   if (s == "not_checkable_in_planar_model") return "not checkable (planar model)";
   if (s == "incomplete") return "INCOMPLETE (cases failed or diverged)";
-  if (s == "info") return "info (no pass/fail)";
+  if (s == "info") return "INFO";  // no pass/fail: the paragraph above the table says so
   return s.empty() ? "—" : s;
 }
 std::string status_class(const std::string& s) {
@@ -297,7 +297,10 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
                         status_word(vs)});
       g.status.push_back(status_class(vs));
     }
-    g.widths = {30, 16, 12, 12, 18};
+    // The check column holds the longest id on one line ("hslm@upper_mass/dynamic_factor_eq_6_15_displacement").
+    double longest = 30;
+    for (const auto& row : g.rows) longest = std::max(longest, static_cast<double>(row[0].size()));
+    g.widths = {longest, 16, 12, 12, 14};
   }
 }
 

@@ -129,6 +129,9 @@ TEST_CASE("viaduct modes prints frequencies as JSON, with a parked train and a s
   REQUIRE(j["frequencies_hz"].size() == 3);
   CHECK(j["frequencies_hz"][0].get<double>() == Approx(3.86).margin(0.01));  // seed §3
   CHECK(j["bridge_alone_frequencies_hz"][0].get<double>() > j["frequencies_hz"][0].get<double>());
+  // The modal groups' bridge (deck + track mass) has the track model's n0 (issue 17).
+  CHECK(j["modal_groups_frequencies_hz"][0].get<double>() == Approx(j["frequencies_hz"][0].get<double>()).epsilon(0.005));
+  CHECK(j["track_mass_on_deck_kg_per_m"].get<double>() > 0);
   const double parked = j["parked"]["first_bridge_frequency_hz"].get<double>();
   CHECK(parked < j["frequencies_hz"][0].get<double>());
   CHECK(parked > j["parked"]["fryba_concentrated_mass_hz"].get<double>());

@@ -155,8 +155,9 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
 }
 
 TEST_CASE("The normalised campaign fills every default and re-parses to itself", "[campaigns][normalise]") {
+  const std::string examples = (source_dir / "examples").string();  // the smoke campaign's limits file
   for (const json& root : {campaign_test::small_campaign(), read_json_file((source_dir / "examples/smoke.json").string())}) {
-    const Campaign a = parse_campaign(root);
+    const Campaign a = parse_campaign(root, examples);
     const Campaign b = parse_campaign(a.normalised);
     CHECK(b.normalised == a.normalised);
     CHECK(b.hash == a.hash);
