@@ -408,6 +408,8 @@ void read_limit_overrides(const json& j, const std::string& ptr, eurocode::Desig
     const bool ms2 = key.size() > 4 && key.compare(key.size() - 4, 4, "_ms2") == 0;
     const bool rad = key.size() > 4 && key.compare(key.size() - 4, 4, "_rad") == 0;
     lim.value = l.number("value", rule, ms2 ? "m/s^2" : rad ? "rad" : "(span / deflection)");
+    if (!l.has("source"))
+      throw InputError(l.pointer("source"), "missing, expected the source of the value (a National Annex clause, a railway's rule or a project decision)");
     lim.source = l.string("source");
     if (lim.source.empty()) throw InputError(l.pointer("source"), "found \"\", expected the source of the value (annex, rule or project)");
     lim.unverified = false;

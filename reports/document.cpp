@@ -336,6 +336,16 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
     dz += longest >= 30 ? "for L >= 30 m EN 1991-2 Eq. (6.13) gives Δζ = 0" : "EN 1991-2 Eq. (6.13) Δζ applies to moving forces for L < 30 m";
   }
   bt.rows.push_back({"Δζ (additional damping)", dz});
+  // Mass and stiffness bounds (EN 1991-2 6.4.6.3): every group also ran on each variant.
+  const json& bounds = get(f.summary, "bounds");
+  if (bounds.is_array() && !bounds.empty()) {
+    auto& vt = b.table("bounds", "Bridge variants (summary.json bounds): every train group ran on each, as <group>@<variant>",
+                       {"variant", "deck mass ×", "ballast mass ×", "EI ×", "n0", "cut-off", "source"});
+    vt.widths = {14, 9, 10, 7, 9, 9, 42};
+    for (const auto& v : bounds)
+      vt.rows.push_back({str(get(v, "name")), fmt(get(v, "mass_factor")), fmt(get(v, "ballast_mass_factor")), fmt(get(v, "EI_factor")),
+                         fmt(get(v, "n0_hz")) + " Hz", fmt(get(v, "acceleration_cutoff_hz")) + " Hz", str(get(v, "source"), "")});
+  }
   // Track
   b.heading("1.2 Track", 3);
   const json& tr = get(c, "track");

@@ -31,7 +31,7 @@ CaseResult modal_vs_fe() {
               "Newmark solver on the same 20 m bare bridge (n₀ = 5 Hz, Rayleigh 1 % at modes 1–2) under HSLM-A1, "
               "off resonance (70 m/s) and at resonance v = n₀·D (90 m/s).";
   r.reference = "The engine's FE Newmark solver (engine/passage.hpp): an independent discretisation in time and space. "
-                "Accelerations of both low-passed at 30 Hz with the same zero-phase filter (the modal basis then keeps "
+                "Accelerations of both band-limited at 30 Hz with the same zero-phase filter (the modal basis then keeps "
                 "modes up to 150 Hz).";
   r.source = "Independent computation (two solvers of this code base); HSLM-A1: EN 1991-2 Table 6.3 [V2]";
   constexpr double L = 20.0, mu = 15000.0;

@@ -66,7 +66,7 @@ CaseResult s3_resonance() {
   }
   // 3 %: the peak of a finite train's response sits off n₀·D by the slope of the span's single-axle signature, which
   // has a cancellation at 2n₀L/3 = 333 km/h just below (moving_force.cancellation); the seed gives neither its speed
-  // step nor a tolerance. The same peak low-passed at 30 Hz is at the same speed.
+  // step nor a tolerance. The same peak band-limited at 30 Hz is at the same speed.
   add_check(r, "speed of the peak deck acceleration [km/h] (2.5 km/h steps)", best_kmh, 365.0, 0.03);
   add_check(r, "first bridge frequency with the track [Hz]", n0, 3.86, 0.01, Criterion::absolute);
   add_check(r, "predicted resonance n₀ × 26.40 m coach pitch [km/h]", 3.6 * n0 * 26.40, 365.0, 0.03);
@@ -120,7 +120,7 @@ CaseResult s3_interaction() {
 }
 
 // Issue 16: ICE 2 over the seed §3 model at 300 km/h with rail elements of h metres and a step of dt; the
-// deck's mid-span displacement and its acceleration low-passed at 30 Hz (EN 1990 A2.4.4.2.1(4)P's lower
+// deck's mid-span displacement and its acceleration band-limited at 30 Hz (EN 1990 A2.4.4.2.1(4)P's lower
 // cut-off), or nothing if the energy guard stopped the passage.
 struct S3Response {
   bool stopped = false;

@@ -172,7 +172,7 @@ TEST_CASE("Modal solver matches the FE moving-force solver on the same bare brid
           Approx(fe.sections[0].max_abs_displacement_m).epsilon(0.01));
 
     // Acceleration: the FE history has every mode of the model; keep the modes up to 150 Hz in the modal
-    // solver and low-pass both at 30 Hz with the same zero-phase filter, so both keep the same content.
+    // solver and band-limit both at 30 Hz with the same zero-phase filter, so both keep the same content.
     ModalBasisOptions bo150 = bo;
     bo150.cutoff_hz = 150.0;
     const ModalBasis b150 = build_modal_basis(m, bo150);
