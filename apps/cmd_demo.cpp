@@ -33,7 +33,7 @@ void add_demo_command(CLI::App& app) {
   static std::string out_dir = "viaduct-demo";
   static int threads = 0;
   cmd->add_option("-o,--output", out_dir, "output folder")->capture_default_str();
-  cmd->add_option("--threads", threads, "OpenMP threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", threads, "OpenMP threads (0: all cores)")->check(viaduct::cli::thread_range(0));
   cmd->callback([] {
     run_guarded([] {
       campaigns::RunOptions options;

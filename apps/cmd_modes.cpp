@@ -97,6 +97,9 @@ void add_modes_command(CLI::App& app) {
         if (!sweep.empty()) {
           if (!(sweep[2] > 0) || sweep[1] < sweep[0])
             throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected FROM <= TO and STEP > 0");
+          if (!((sweep[1] - sweep[0]) / sweep[2] <= 10000.0))  // 0,20,1e-9 hung (issue 18)
+            throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected at most 10000 positions, found " +
+                                        format_number(std::floor((sweep[1] - sweep[0]) / sweep[2]) + 1));
           nlohmann::json rows = nlohmann::json::array();
           const int m = std::min(train.n_dofs() + 6, model.n_dofs() + train.n_dofs() - 1);
           for (double x = sweep[0]; x <= sweep[1] + 1e-9 * sweep[2]; x += sweep[2]) {

@@ -15,7 +15,7 @@ void add_plan_command(CLI::App& app) {
   static int threads = 0;
   static bool as_json = false;
   cmd->add_option("campaign", file, "CAMPAIGN.json")->required();
-  cmd->add_option("--threads", threads, "threads of the run (default: all)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", threads, "threads of the run (default: all)")->check(viaduct::cli::thread_range(1));
   cmd->add_option("-o,--output", out_dir, "output folder of the run (for its free disk space)");
   cmd->add_flag("--json", as_json, "print the plan as JSON");
   cmd->callback([] {

@@ -26,6 +26,8 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "engine/json_input.hpp"
+#include "engine/model_json.hpp"
 
 #include "psd/bands.hpp"
 #include "psd/defects.hpp"
@@ -344,13 +346,13 @@ json stats_json(const Spec& s, const psd::SynthesisPlan& plan, const psd::Profil
 }
 
 int run(const std::string& spec_path, const std::string& out_path, bool stats, bool derivatives) {
-  std::ifstream in(spec_path);
-  if (!in) throw SpecError(spec_path + ": cannot open the SPEC file");
+  // The one strict reader (engine/model_json.hpp): a regular file of bounded size, no NUL, no duplicate
+  // key, no 1e999 (issue 18: a folder gave "basic_filebuf::underflow", a FIFO hung).
   json j;
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw SpecError(spec_path + ": not valid JSON: " + e.what());
+    j = viaduct::read_json_file(spec_path);
+  } catch (const viaduct::InputError& e) {
+    throw SpecError(spec_path + ": " + (e.pointer().empty() ? std::string(e.what()).substr(2) : std::string(e.what())));
   }
   Spec s = parse_spec(j);
   s.options.derivatives = derivatives;

@@ -23,7 +23,7 @@ void add_run_command(CLI::App& app) {
   static viaduct::campaigns::RunOptions opt;
   cmd->add_option("campaign", file, "CAMPAIGN.json")->required();
   cmd->add_option("-o,--output", opt.output_dir, "output folder (results.sqlite, cases.csv, summary.json)")->required();
-  cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(viaduct::cli::thread_range(1));
   cmd->add_flag("--resume", opt.resume, "continue a stopped run of the same campaign in the folder");
   cmd->add_flag("--force", opt.force, "run even if the campaign expands to more than max_cases cases");
   cmd->add_option("--junit", opt.junit_path, "also write the checks as JUnit XML");

@@ -2,8 +2,10 @@
 // Each sub-command of `viaduct` registers itself on the CLI11 app; main.cpp calls these in order.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <functional>
 #include <string>
+#include <thread>
 
 namespace viaduct::cli {
 // The status main() returns: set by the sub-command that ran.
@@ -11,6 +13,13 @@ int& command_exit_status();
 // Runs a command body and maps failures to exit statuses with a one-line message on stderr:
 // viaduct::InputError and std::invalid_argument → 2 (bad input), anything else → 3 (run failed).
 void run_guarded(const std::function<int()>& body);
+
+// --threads: at most 4 per core of this machine and never fewer than 64 allowed — more only
+// oversubscribes, and 100 000 crashed the OpenMP runtime (issue 18). A usage error (exit 2) above it.
+inline int max_threads_option() { return std::max(64, 4 * static_cast<int>(std::thread::hardware_concurrency())); }
+inline CLI::Range thread_range(int min_threads) {
+  return CLI::Range(min_threads, max_threads_option(), "threads of this machine (at most 4 per core)");
+}
 
 // The command line as typed (set by main), for reports' title blocks.
 std::string& invoked_command();

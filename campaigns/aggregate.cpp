@@ -78,8 +78,9 @@ double metric_x(const std::string& name) {
 }  // namespace
 
 bool Summary::any_check_failed() const {
+  // A check that could not be made (incomplete) is no pass either.
   for (const auto& v : verdicts)
-    if (v.status == eurocode::CheckStatus::fail) return true;
+    if (v.status == eurocode::CheckStatus::fail || v.status == eurocode::CheckStatus::incomplete) return true;
   return false;
 }
 
@@ -176,9 +177,9 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     if (p.modal[gi]) {
       gj["modal_frequencies_hz"] = p.modal[gi]->frequencies_hz;
       gj["n0_hz"] = p.modal[gi]->n0_hz;
-      gj["mass_kg_per_m"] = modal_bridge(c.bridge, c.track).mass_kg_per_m;
+      gj["mass_kg_per_m"] = modal_bridge(variant_bridge(c, g.variant), variant_track(c, g.variant)).mass_kg_per_m;
     } else {
-      gj["n0_hz"] = c.n0_hz;  // the FE model's deck with the track's mass (the track model's DOFs)
+      gj["n0_hz"] = c.variant_n0_hz[static_cast<std::size_t>(g.variant)];  // deck + track mass, as the track model carries it
     }
     if (g.solver == GroupSolver::interaction) {
       gj["vehicle_roles"] = json::array();
@@ -344,6 +345,14 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                 ", modal ones truncated at the modal cut-off";
       flag_contact_loss(v);
       out.verdicts.push_back(v);
+    } else {
+      // Every campaign records deck accelerations: no governing value means none was finite — said, not
+      // dropped (a "mean+infstd" statistic once removed the verdict silently, issue 18).
+      eurocode::Verdict v = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
+      v.status = eurocode::CheckStatus::incomplete;
+      v.has_value = false;
+      v.note = "no finite deck acceleration statistic among the cases: the check could not be made";
+      out.verdicts.push_back(v);
     }
     if (comfort.found()) {
       eurocode::Verdict v = eurocode::check_passenger_comfort(comfort.value, c.checks.comfort, governing_case(comfort),
@@ -359,12 +368,13 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
       v.unit = "m/s^2";
       v.clause = "EN 1990 A2.4.4.3, Table A2.9";
-      v.status = eurocode::CheckStatus::info;
+      v.status = eurocode::CheckStatus::not_checked;
       v.has_value = false;
       v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
       v.limit_unverified = false;
       v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
       v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
+      j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
       out.verdicts.push_back(v);
     }
     for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
@@ -390,6 +400,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         // Deck acceleration is checked above over every group; the planar-model entries come once below.
         if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
         v.id = g.name + "/" + v.id;
+        if (c.variants.size() > 1 && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
         out.verdicts.push_back(v);
       }
     }
@@ -432,7 +443,7 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
   int failures = 0, skipped = 0;
   for (const auto& v : verdicts) {
     failures += v.status == eurocode::CheckStatus::fail;
-    skipped += v.status == eurocode::CheckStatus::not_checkable_in_planar_model;
+    skipped += v.status == eurocode::CheckStatus::not_checkable_in_planar_model || v.status == eurocode::CheckStatus::not_checked;
   }
   std::ostringstream s;
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"viaduct checks: "
@@ -447,6 +458,8 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
       s << "<error message=\"" << xml_escape("incomplete: cases failed or diverged; " + what + " over the finished cases") << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checkable_in_planar_model)
       s << "<skipped message=\"" << xml_escape("not checkable in a planar model: " + v.clause) << "\"/>";
+    else if (v.status == eurocode::CheckStatus::not_checked)
+      s << "<skipped message=\"" << xml_escape("not checked: " + v.note) << "\"/>";
     else if (v.status == eurocode::CheckStatus::info)  // no limit: what governs, for the record
       s << "<system-out>" << xml_escape("info (no pass/fail): " + (v.has_value ? what + "; " : std::string()) + v.note) << "</system-out>";
     s << "</testcase>\n";

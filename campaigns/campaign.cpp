@@ -380,7 +380,9 @@ Statistic parse_statistic(const std::string& s, const std::string& ptr) {
     char* end = nullptr;
     const std::string k = s.substr(5, s.size() - 8);
     const double kv = std::strtod(k.c_str(), &end);
-    if (k.empty() || *end != '\0' || !(kv >= 0.0)) throw InputError(ptr, "found \"" + s + "\"" + expected);
+    // Finite K only: "mean+infstd" gave an infinite statistic and a silently missing verdict (issue 18).
+    if (k.empty() || *end != '\0' || !(kv >= 0.0 && kv <= 10.0))
+      throw InputError(ptr, "found \"" + s + "\"" + expected + " with 0 <= K <= 10");
     st.kind = Statistic::Kind::mean_plus_k_std;
     st.value = kv;
   } else {
@@ -524,6 +526,9 @@ OutputSpec parse_output_spec(const json& j, const std::string& ptr, const Bridge
   }
   s.keep_histories = o.boolean_or("keep_histories", false);
   s.acceleration_cutoff_hz = o.number_or("acceleration_cutoff_hz", 0.0, NumberRule::non_negative, "Hz (0 = EN 1990 cut-off)");
+  if (s.acceleration_cutoff_hz != 0.0 && !(s.acceleration_cutoff_hz >= 1.0 && s.acceleration_cutoff_hz <= 1000.0))
+    throw InputError(o.pointer("acceleration_cutoff_hz"), "found " + fmt(s.acceleration_cutoff_hz) +
+                                                              " Hz, expected 0 (the EN 1990 cut-off) or a frequency in [1, 1000] Hz");
   o.reject_unknown_keys(keys("/outputs"));
   norm = {{"sections_m", s.sections_m},
           {"wheels", s.wheels},
@@ -695,16 +700,21 @@ std::optional<TrackInput> variant_track(const Campaign& c, int v) {
 namespace {
 // "bounds": {"preset": "en1991-2"} and/or {"variants": [{name, mass_factor, ballast_mass_factor,
 // EI_factor, source}]}. The normalised form lists every variant with every factor (preset expanded).
-std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, bool has_track, json& norm) {
+std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, const std::optional<TrackInput>& track, json& norm) {
   std::vector<BridgeVariant> out = {BridgeVariant{}};
   const JsonObject o(j, ptr);
+  const bool has_track = track.has_value();
+  // The ballast bound needs ballast on the deck: with direct fastening it would change only the approach.
+  const bool ballast_on_deck = track && track->ballast_on_bridge;
+  if (!o.has("preset") && !o.has("variants"))
+    throw InputError(ptr, "found " + describe_json(j) + ", expected {\"preset\": \"en1991-2\"} and/or {\"variants\": [...]}");
   if (o.has("preset")) {
     const std::string preset = o.string("preset");
     if (preset != "en1991-2")
       throw InputError(o.pointer("preset"), "found \"" + preset + "\", expected \"en1991-2\"");
-    if (!has_track)
-      throw InputError(o.pointer("preset"), "found the en1991-2 ballast bound on a bridge without a track model, "
-                                            "expected a \"track\" (its ballast mass is bounded) or explicit \"variants\" with mass_factor");
+    if (!ballast_on_deck)
+      throw InputError(o.pointer("preset"), "found the en1991-2 ballast bound on a bridge without ballast on the deck, "
+                                            "expected a ballasted \"track\" (its ballast mass is bounded) or explicit \"variants\" with mass_factor");
     BridgeVariant up;
     up.name = "upper_mass";
     up.ballast_mass_factor = 1.3;  // EN 1991-2 6.4.6.3.2: +30 % ballast depth [M] (fact sheet: no source found)
@@ -729,18 +739,23 @@ std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, b
         if (*field < 0.1 || *field > 10.0)
           throw InputError(v.pointer(key), "found " + fmt(*field) + ", expected a factor in [0.1, 10]");
       }
-      if (bv.ballast_mass_factor != 1.0 && !has_track)
-        throw InputError(v.pointer("ballast_mass_factor"), "found a ballast factor without a track model, expected mass_factor "
-                                                           "(the bare deck's mass holds its ballast)");
+      if (bv.ballast_mass_factor != 1.0 && !ballast_on_deck)
+        throw InputError(v.pointer("ballast_mass_factor"), std::string("found a ballast factor ") +
+                                                               (has_track ? "with no ballast on the deck (ballast_on_bridge false)"
+                                                                          : "without a track model") +
+                                                               ", expected mass_factor (the deck's mass holds what it carries)");
       bv.source = v.string_or("source", "");
       v.reject_unknown_keys({"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"});
       out.push_back(bv);
     }
   }
   o.reject_unknown_keys({"preset", "variants"});
+  const std::size_t first_user = out.size() - (o.has("variants") ? o.at("variants").size() : 0);
   for (std::size_t a = 1; a < out.size(); ++a)
     for (std::size_t b = a + 1; b < out.size(); ++b)
-      if (out[a].name == out[b].name) throw InputError(o.pointer("variants"), "found the variant \"" + out[a].name + "\" twice, expected unique names");
+      if (out[a].name == out[b].name)
+        throw InputError(json_pointer_append(json_pointer_append(o.pointer("variants"), b - first_user), "name"),
+                         "found the variant \"" + out[a].name + "\" twice, expected unique names");
   if (out.size() > 9) throw InputError(o.pointer("variants"), "found " + std::to_string(out.size() - 1) + " variants, expected at most 8");
   norm = {{"variants", json::array()}};
   for (std::size_t k = 1; k < out.size(); ++k)
@@ -750,6 +765,48 @@ std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, b
                                 {"EI_factor", out[k].EI_factor},
                                 {"source", out[k].source}});
   return out;
+}
+}  // namespace
+
+namespace {
+// Issue 18: what every case costs, from the inputs, before anything is built — the slowest speed of each
+// group over the longest path (rail and train) in steps and recorded values, and a step that resolves
+// the bridge's first mode (at least 4 steps per period of the highest n0 of any variant).
+void check_campaign_extent(const Campaign& c, const json& root, const std::string& isec) {
+  const double n0_max = *std::max_element(c.variant_n0_hz.begin(), c.variant_n0_hz.end());
+  const double rail = c.bridge.length_m() + (c.track ? c.track->approach_m + c.track->after_m : 0.0);
+  for (const TrainGroup& g : c.groups) {
+    if (g.speeds_m_per_s.empty() || g.variant != 0) continue;  // variants share the nominal geometry
+    const std::string gp = "/trains/" + std::to_string(g.source_index);
+    const std::string speeds_ptr = root.at("trains").at(static_cast<std::size_t>(g.source_index)).contains("speeds") ? gp + "/speeds" : "/speeds";
+    double train_length = 0.0;
+    for (const TrainEntry& t : g.trains) {
+      for (const Axle& a : t.axles) train_length = std::max(train_length, a.offset_m);
+      if (t.multibody) train_length = std::max(train_length, TrainModel::build(*t.multibody).length_m());
+    }
+    const double v_min = g.speeds_m_per_s.front();
+    if (g.solver == GroupSolver::modal) {
+      // Steps of the modal solver: steps_per_period per period of the highest mode kept.
+      const double f_max = g.modal.cutoff_hz ? *g.modal.cutoff_hz : std::max({30.0, 1.5 * n0_max, 9.0 * n0_max});  // n3 ≈ 9 n0
+      const double steps = ((c.bridge.length_m() + train_length) / v_min + g.modal.free_vibration_s) * f_max * g.modal.steps_per_period;
+      if (!(steps <= max_passage_steps))
+        throw InputError(speeds_ptr, "found " + fmt(v_min * 3.6) + " km/h: about " + fmt(std::ceil(steps)) + " modal steps, expected at most " +
+                                         fmt(max_passage_steps) + " (a higher speed)");
+      continue;
+    }
+    const bool ia = g.solver == GroupSolver::interaction;
+    const SolverSettings& st = ia ? *c.interaction_solver : c.solver;
+    const std::string dt_ptr = std::string("/") + (ia ? isec : std::string("solver")) + "/dt_s";
+    const double sections = static_cast<double>(c.outputs.sections_m.size());
+    double columns = 1.0 + 4.0 * sections;
+    if (ia) columns += 3.0 * static_cast<double>(c.outputs.wheels.size()) + 2.0 * (c.outputs.vehicles ? c.outputs.vehicles->size() : 30.0);
+    check_passage_extent(rail + train_length, v_min, st, columns, speeds_ptr, dt_ptr);
+    // A step of more than a quarter period of n0 resolves no dynamics at all (dt 0.5 s gave 2 steps and
+    // zero response, issue 18); finer rules (1/(10 f_cut)) are warnings.
+    if (st.dt_s > 0.25 / n0_max)
+      throw InputError(dt_ptr, "found " + fmt(st.dt_s) + " s, expected at most " + fmt(0.25 / n0_max) +
+                                   " s: 4 steps per period of the bridge's first mode (n0 = " + fmt(n0_max) + " Hz)");
+  }
 }
 }  // namespace
 
@@ -764,6 +821,12 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   norm["schema"] = campaign_schema;
   c.name = o.string_or("name", "");
   c.description = o.string_or("description", "");
+  // A 40 000-character name took 55 s to run (it is in every key and report line, issue 18).
+  if (c.name.size() > max_name_chars)
+    throw InputError("/name", "found " + std::to_string(c.name.size()) + " characters, expected at most " + std::to_string(max_name_chars));
+  if (c.description.size() > 100 * max_name_chars)
+    throw InputError("/description", "found " + std::to_string(c.description.size()) + " characters, expected at most " +
+                                         std::to_string(100 * max_name_chars));
   norm["name"] = c.name;
   norm["description"] = c.description;
 
@@ -792,7 +855,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   c.track_mass_on_deck_kg_per_m = track_mass_on_deck_kg_per_m(c.track);
   if (o.has("bounds")) {
     json bounds_norm;
-    c.variants = parse_bounds(o.at("bounds"), "/bounds", c.track.has_value(), bounds_norm);
+    c.variants = parse_bounds(o.at("bounds"), "/bounds", c.track, bounds_norm);
     norm["bounds"] = bounds_norm;
   }
   for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
@@ -963,6 +1026,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
     c.track->approach_m = on_track_approach_m(*c.track, longest);  // derived: normalised keeps the given one
   }
   o.reject_unknown_keys(keys(""));
+  check_campaign_extent(c, root, isec);
   // Last, once the file is otherwise valid: the interaction step against the fastest interaction case
   // (engine/model_json.hpp, docs/interaction.md).
   for (const TrainGroup& g : c.groups)

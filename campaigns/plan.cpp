@@ -102,9 +102,15 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
       double per_step = 0.0, dt = 0.0, distance = 0.0, free_s = 0.0;
       double columns = 1.0 + 4.0 * n_sections;
       if (g.solver == GroupSolver::modal) {
-        const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff;
+        // The group's own bridge variant (a lower n0 keeps more modes up to the same cut-off).
+        const std::size_t v = static_cast<std::size_t>(g.variant);
+        const double n0_v = c.variant_n0_hz.size() > v ? c.variant_n0_hz[v] : c.n0_hz;
+        const double cutoff_v = c.outputs.acceleration_cutoff_hz > 0 || c.variant_n3_hz.size() <= v
+                                    ? cutoff
+                                    : eurocode::acceleration_cutoff_hz(n0_v, c.variant_n3_hz[v]);
+        const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_v;
         const double modes = g.modal.n_modes ? *g.modal.n_modes
-                                             : std::max(3.0, c.bridge.spans_m.size() * std::ceil(std::sqrt(f_top / std::max(c.n0_hz, 1e-3))));
+                                             : std::max(3.0, c.bridge.spans_m.size() * std::ceil(std::sqrt(f_top / std::max(n0_v, 1e-3))));
         gp.dofs = static_cast<int>(modes);
         dt = 1.0 / (g.modal.steps_per_period * f_top);
         per_step = modal_s_per_mode_axle_step * modes * (static_cast<double>(axles.size()) + n_sections);

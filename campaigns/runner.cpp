@@ -201,6 +201,7 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
     } catch (const psd::InvalidInput& e) {
       std::string field = e.field;
       if (field == "length_m" || field == "period_m") field = "dx_m";
+      if (field == "wavelength_m") field = "bands";
       throw InputError("/irregularities/" + field, e.what());
     }
   }
@@ -248,19 +249,28 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
       OutputRequest out;
       out.sections_m = c.outputs.sections_m;
       out.history_every = 1;  // the band limit needs every step
+      // The band limit reaches half its length past the last sample: run at least that much free
+      // vibration so that the passage's end is filtered like its middle (eurocode/filter.hpp).
+      auto with_tail = [&](SolverSettings s) {
+        eurocode::BandLimit bl;
+        bl.cutoff_hz = p.cutoff_of(g.variant);
+        bl.sample_rate_hz = 1.0 / s.dt_s;
+        s.free_vibration_s = std::max(s.free_vibration_s, eurocode::band_limit_half_length_s(bl));
+        return s;
+      };
       if (g.solver == GroupSolver::moving_forces) {
         PassageInput in;
         in.bridge = variant_bridge(c, g.variant);
         in.track = variant_track(c, g.variant);
         in.axles = train.axles;
         in.speed_m_per_s = cs.speed_m_per_s;
-        in.solver = c.solver;
+        in.solver = with_tail(c.solver);
         in.outputs = out;
         res = run_moving_force_passage(p.fe_of(g.variant), in, true);
       } else {
         InteractionInput in;
         in.speed_m_per_s = cs.speed_m_per_s;
-        in.solver = *c.interaction_solver;
+        in.solver = with_tail(*c.interaction_solver);
         out.wheel_histories = c.outputs.wheels;
         in.outputs = out;
         in.irregularity = case_profile(p, cs);
@@ -523,6 +533,14 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
         if (v.governing)
           governing = v.governing->speed_m_per_s > 0 ? v.governing->train + " @ " + label(eurocode::speed_kmh(v.governing->speed_m_per_s)) + " km/h"
                                                      : v.governing->train + " (static)";
+        if (v.governing && !v.governing->variant.empty()) governing += " [" + v.governing->variant + "]";
+        if (v.governing && v.governing->contact_loss_cases > 0)
+          governing += " CONTACT LOSS in " + std::to_string(v.governing->contact_loss_cases);
+        if (!v.has_value) {
+          std::printf("  %-44s %-30s %10s %-6s limit %8.4g  %s\n", v.id.c_str(), status.c_str(), "-", v.unit.c_str(), v.limit,
+                      v.note.c_str());
+          continue;
+        }
         std::printf("  %-44s %-30s %10.4g %-6s limit %8.4g  %s\n", v.id.c_str(), status.c_str(), v.value, v.unit.c_str(),
                     v.limit, governing.c_str());
       }

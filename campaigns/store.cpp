@@ -81,6 +81,24 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
     }
   } close_on_throw{db_};
   sqlite3_busy_timeout(db_, 10000);
+  // An existing store is checked before anything reads or writes it (8 KB of random bytes in a finished
+  // store used to end in "UNIQUE constraint failed" on every --resume, issue 18).
+  if (existed) {
+    std::string verdict;
+    char* err = nullptr;
+    const int rc = sqlite3_exec(
+        db_, "PRAGMA quick_check;",
+        [](void* out, int n, char** values, char**) {
+          if (n > 0 && values[0]) *static_cast<std::string*>(out) += std::string(values[0]) + " ";
+          return 0;
+        },
+        &verdict, &err);
+    const std::string msg = rc != SQLITE_OK ? (err ? err : "unknown error") : verdict;
+    sqlite3_free(err);
+    if (rc != SQLITE_OK || verdict != "ok ")
+      throw StoreConflict(file.string() + " is damaged (SQLite quick_check: " + msg.substr(0, 200) +
+                          "): its results cannot be trusted; start afresh in another folder (or move this one away) and rerun");
+  }
   // WAL with synchronous=NORMAL: a committed case survives the process being killed (only an OS crash
   // can lose the last commits); one fsync per checkpoint instead of one per case.
   exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");

@@ -524,7 +524,14 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   res.rayleigh = structure.rayleigh();
   res.duration_s = std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s
                                              : in.duration_s;
-  res.steps = static_cast<int>(std::ceil(res.duration_s / st.dt_s - 1e-9));
+  {
+    // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
+    const double steps = std::ceil(res.duration_s / st.dt_s - 1e-9);
+    if (!(steps >= 1 && steps <= 2.0e8))
+      throw std::invalid_argument("passage of " + std::to_string(res.duration_s) + " s at dt = " + std::to_string(st.dt_s) +
+                                  " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
+    res.steps = static_cast<int>(steps);
+  }
 
   const double dt = st.dt_s;
   const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma);

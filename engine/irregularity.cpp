@@ -1,8 +1,6 @@
 #include "engine/irregularity.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace viaduct {
@@ -40,35 +38,6 @@ ProfileValue IrregularityProfile::at(double x) const {
   v.dz = (z_[i + 1] - z_[i]) / h + (-(3 * a * a - 1) * m_[i] + (3 * b * b - 1) * m_[i + 1]) * h / 6.0;
   v.ddz = a * m_[i] + b * m_[i + 1];
   return v;
-}
-
-IrregularityProfile IrregularityProfile::from_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("irregularity: cannot open \"" + path + "\"");
-  std::string line;
-  std::getline(in, line);  // header
-  if (line.rfind("x_m,z_m", 0) != 0)
-    throw std::invalid_argument("irregularity: \"" + path + "\" must start with the header x_m,z_m");
-  std::vector<double> x, z;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    std::istringstream s(line);
-    double a, b;
-    char comma;
-    if (!(s >> a >> comma >> b) || comma != ',')
-      throw std::invalid_argument("irregularity: \"" + path + "\" line " + std::to_string(row) + ": expected x_m,z_m");
-    x.push_back(a);
-    z.push_back(b);
-  }
-  if (x.size() < 4) throw std::invalid_argument("irregularity: \"" + path + "\" has fewer than 4 samples");
-  const double dx = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::abs(x[i] - (x.front() + static_cast<double>(i) * dx)) > 1e-6 * dx)
-      throw std::invalid_argument("irregularity: \"" + path + "\" is not on a uniform x grid (line " +
-                                  std::to_string(i + 2) + ")");
-  return IrregularityProfile(x.front(), dx, std::move(z));
 }
 
 }  // namespace viaduct

@@ -26,10 +26,12 @@ class IrregularityProfile {
     for (int i = 0; i < n; ++i) z.push_back(f(x0 + i * dx));
     return IrregularityProfile(x0, dx, std::move(z));
   }
-  // Reads a CSV with a header row and columns x_m, z_m on a uniform grid.
-  static IrregularityProfile from_csv(const std::string& path);
+  // (CSV files are read by the input layer: engine/model_json.hpp read_irregularity_csv.)
 
   bool smooth() const { return z_.empty(); }
+  // The sampled range [x_begin, x_end]; both 0 for a smooth rail.
+  double x_begin() const { return z_.empty() ? 0.0 : x0_; }
+  double x_end() const { return z_.empty() ? 0.0 : x0_ + dx_ * static_cast<double>(z_.size() - 1); }
   ProfileValue at(double x_m) const;
 
  private:

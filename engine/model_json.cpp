@@ -1,6 +1,7 @@
 #include "engine/model_json.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -96,7 +97,35 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
     }
   }
   o.reject_unknown_keys({"spans_m", "EI_Nm2", "mass_kg_per_m", "damping_ratio", "rayleigh_modes", "element_m", "supports"});
+  check_bridge_meaning(b, pointer);
   return b;
+}
+
+void check_bridge_meaning(const BridgeInput& b, const std::string& pointer) {
+  // Magnitudes beyond any railway bridge (issue 18: EI 1e300 or 1e-300 kg/m ended in an eigensolver's
+  // message); the ranges are generous by orders of magnitude.
+  auto range = [&](const std::vector<double>& v, const char* key, double lo, double hi, const char* unit) {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!(v[k] >= lo && v[k] <= hi))
+        throw InputError(json_pointer_append(json_pointer_append(pointer, key), k),
+                         "found " + format_number(v[k]) + " " + unit + ", expected a value in [" + format_number(lo) + ", " +
+                             format_number(hi) + "] " + unit + " (beyond any railway bridge otherwise)");
+  };
+  range(b.spans_m, "spans_m", 0.5, 1000.0, "m");
+  range(b.EI_Nm2, "EI_Nm2", 1e5, 1e15, "N·m²");
+  range(b.mass_kg_per_m, "mass_kg_per_m", 10.0, 1e6, "kg/m");
+  // A structure, not a mechanism: at least two vertical restraints, or one with a rotational restraint
+  // (a cantilever). Both ends "free" drifted as a rigid body with Rayleigh α = β = 0 (issue 18).
+  if (b.supports.empty()) return;  // default: rigid vertical at every span end
+  int vertical = 0, rotational = 0;
+  for (const auto& s : b.supports) {
+    vertical += s.vertical.kind != SupportStiffness::Kind::free;
+    rotational += s.rotational.kind != SupportStiffness::Kind::free;
+  }
+  if (vertical >= 2 || (vertical >= 1 && rotational >= 1)) return;
+  throw InputError(json_pointer_append(pointer, "supports"),
+                   "found " + std::to_string(vertical) + " vertical and " + std::to_string(rotational) +
+                       " rotational restraint(s): a mechanism, expected at least two vertical supports or one clamped support");
 }
 
 std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string& pointer) {
@@ -175,7 +204,12 @@ std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointe
     const JsonObject a(j[k], json_pointer_append(pointer, k));
     Axle ax;
     ax.offset_m = a.number("offset_m", NumberRule::non_negative, "m behind the leading axle");
+    if (ax.offset_m > max_train_length_m)
+      throw InputError(a.pointer("offset_m"), "found " + format_number(ax.offset_m) + " m, expected a train at most " +
+                                                  format_number(max_train_length_m) + " m long");
     ax.load_N = a.number("load_N", NumberRule::positive, "N");
+    if (ax.load_N > 2e6)  // 200 t on one axle: beyond any railway vehicle (LM71 has 250 kN)
+      throw InputError(a.pointer("load_N"), "found " + format_number(ax.load_N) + " N, expected an axle load of at most 2e6 N");
     a.reject_unknown_keys({"offset_m", "load_N"});
     axles.push_back(ax);
   }
@@ -250,6 +284,20 @@ void check_interaction_scheme(const SolverSettings& s, double element_m, double 
                          format_number(1 / max_element_courant) + " are needed" + why);
 }
 
+void check_passage_extent(double path_m, double speed_m_per_s, const SolverSettings& s, double values_per_step,
+                          const std::string& speed_pointer, const std::string& dt_pointer) {
+  const double duration = path_m / speed_m_per_s + s.free_vibration_s;
+  const double steps = std::ceil(duration / s.dt_s);
+  const std::string what = format_number(speed_m_per_s * 3.6) + " km/h over " + format_number(path_m) + " m (rail and train) with dt = " +
+                           format_number(s.dt_s) + " s: " + format_number(steps) + " steps";
+  if (!(steps <= max_passage_steps))
+    throw InputError(speed_pointer, "found " + what + ", expected at most " + format_number(max_passage_steps) +
+                                        " steps (a higher speed, a coarser " + dt_pointer + " or a shorter free vibration)");
+  if (!(steps * values_per_step <= max_history_values))
+    throw InputError(dt_pointer, "found " + what + " recording " + format_number(values_per_step) + " values each, expected at most " +
+                                     format_number(max_history_values) + " recorded values (fewer sections or outputs.history_every)");
+}
+
 OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer, const BridgeInput& bridge,
                             const std::optional<TrackInput>& track) {
   const JsonObject o(j, pointer);
@@ -257,6 +305,9 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
   const double L = bridge.length_m();
   if (o.has("sections_m")) {
     out.sections_m = o.numbers("sections_m", NumberRule::any, "m");
+    if (out.sections_m.size() > max_output_sections)
+      throw InputError(o.pointer("sections_m"), "found " + std::to_string(out.sections_m.size()) + " sections, expected at most " +
+                                                    std::to_string(max_output_sections));
     for (std::size_t k = 0; k < out.sections_m.size(); ++k)
       if (out.sections_m[k] < 0 || out.sections_m[k] > L)
         throw InputError(json_pointer_append(o.pointer("sections_m"), k),
@@ -268,6 +319,9 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
   if (o.has("rail_sections_m")) {
     if (!track) throw InputError(o.pointer("rail_sections_m"), "found rail points, expected none: the model has no track");
     out.rail_sections_m = o.numbers("rail_sections_m", NumberRule::any, "m");
+    if (out.rail_sections_m.size() > max_output_sections)
+      throw InputError(o.pointer("rail_sections_m"), "found " + std::to_string(out.rail_sections_m.size()) + " sections, expected at most " +
+                                                         std::to_string(max_output_sections));
     for (std::size_t k = 0; k < out.rail_sections_m.size(); ++k) {
       const double x = out.rail_sections_m[k];
       if (x < -track->approach_m || x > L + track->after_m)
@@ -316,6 +370,9 @@ VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, 
     throw InputError(o.pointer("repeat"), "found " + std::to_string(*repeat) + ", expected at most " +
                                               std::to_string(max_train_vehicles) + " vehicles");
   v.name = o.string_or("name", v.name.empty() ? "vehicle" : v.name);
+  if (v.name.size() > max_name_chars)
+    throw InputError(o.pointer("name"), "found a name of " + std::to_string(v.name.size()) + " characters, expected at most " +
+                                            std::to_string(max_name_chars));
   v.source = o.string_or("source", v.source);
   if (o.has("kind")) {
     const std::string k = o.string("kind");
@@ -347,6 +404,18 @@ VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, 
       {"gap_m", &v.gap_m, NumberRule::non_negative, "m"},
   }, allowed);
   v.axles_per_bogie = o.integer_or("axles_per_bogie", v.axles_per_bogie, 1);
+  if (v.axles_per_bogie > max_axles_per_bogie)
+    throw InputError(o.pointer("axles_per_bogie"), "found " + std::to_string(v.axles_per_bogie) + ", expected at most " +
+                                                       std::to_string(max_axles_per_bogie) + " axles per bogie");
+  // Lengths beyond any vehicle (a 1e9 m bogie distance overflowed the step count, issue 18).
+  for (auto [key, value] : {std::pair<const char*, double>{"bogie_centre_distance_m", v.bogie_centre_distance_m},
+                            {"wheelbase_m", v.wheelbase_m},
+                            {"front_overhang_m", v.front_overhang_m},
+                            {"rear_overhang_m", v.rear_overhang_m},
+                            {"gap_m", v.gap_m},
+                            {"body_cg_from_front_bogie_m", v.body_cg_from_front_bogie_m}})
+    if (value > 100.0)
+      throw InputError(o.pointer(key), "found " + format_number(value) + " m, expected at most 100 m (one vehicle)");
   v.front_bogie_shared = o.boolean_or("front_bogie_shared", v.front_bogie_shared);
   o.reject_unknown_keys(allowed);
   return v;
@@ -436,7 +505,9 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   }
   if (o.has("irregularity") && !o.is_null("irregularity")) {
     const JsonObject irr = o.object("irregularity");
-    p.irregularity_csv = resolve(base_dir, irr.string("csv"));
+    const std::string csv = irr.string("csv");
+    if (csv.empty()) throw InputError(irr.pointer("csv"), "found \"\", expected the path of an irregularity CSV (or no \"irregularity\" for a smooth rail)");
+    p.irregularity_csv = resolve(base_dir, csv);
     irr.reject_unknown_keys({"csv"});
   } else if (o.has("irregularity")) {
     (void)o.at("irregularity");
@@ -457,8 +528,20 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   if (p.start_on_track) p.track->approach_m = on_track_approach_m(*p.track, TrainModel::build(*p.train).length_m());
   p.outputs = o.has("outputs") ? parse_outputs(o.at("outputs"), o.pointer("outputs"), p.bridge, p.track)
                                : parse_outputs(nlohmann::json::object(), "/outputs", p.bridge, p.track);
-  (void)o.string_or("name", "");
-  (void)o.string_or("description", "");
+  for (auto [key, limit] : {std::pair<const char*, std::size_t>{"name", max_name_chars}, {"description", 100 * max_name_chars}})
+    if (o.string_or(key, "").size() > limit)
+      throw InputError(o.pointer(key), "found " + std::to_string(o.string_or(key, "").size()) + " characters, expected at most " +
+                                           std::to_string(limit));
+  // What the passage costs, from its inputs (issue 18): steps and recorded values bounded before the run.
+  {
+    double train_length = 0.0;
+    if (p.train) train_length = TrainModel::build(*p.train).length_m();
+    for (const Axle& a : p.axles) train_length = std::max(train_length, a.offset_m);
+    const double path = p.bridge.length_m() + (p.track ? p.track->approach_m + p.track->after_m : 0.0) + train_length;
+    const double columns = 1.0 + 4.0 * static_cast<double>(p.outputs.sections_m.size() + p.outputs.rail_sections_m.size()) +
+                           3.0 * static_cast<double>(p.outputs.vehicle_histories.size() + p.outputs.wheel_histories.size());
+    check_passage_extent(path, p.speed_m_per_s, p.solver, columns / std::max(1, p.outputs.history_every), "/speed_kmh", "/solver/dt_s");
+  }
   o.reject_unknown_keys({"name", "description", "bridge", "track", "axles", "train", "interaction", "irregularity",
                          "speed_kmh", "solver", "outputs", "start"});
   return p;
@@ -529,22 +612,75 @@ nlohmann::json parse_json_text(const std::string& text) {
   }
 }
 
-nlohmann::json read_json_file(const std::string& path) {
-  // Only regular files of sane size: a library path such as /dev/zero or a FIFO must not hang the parser.
+std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what) {
+  // Only regular files of sane size: a path such as /dev/zero or a FIFO must not hang the reader.
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
+  if (path.empty()) throw InputError("", "found an empty file name, expected " + what);
   if (ec || !std::filesystem::exists(st)) throw InputError("", "cannot open \"" + path + "\"");
   if (!std::filesystem::is_regular_file(st))
-    throw InputError("", "\"" + path + "\" is not a regular file, expected a JSON file");
+    throw InputError("", "\"" + path + "\" is not a regular file, expected " + what);
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > max_json_file_bytes)
-    throw InputError("", "\"" + path + "\" holds " + std::to_string(size) + " bytes, expected a JSON file of at most " +
-                             std::to_string(max_json_file_bytes) + " bytes");
+  if (ec || size > max_bytes)
+    throw InputError("", "\"" + path + "\" holds " + std::to_string(size) + " bytes, expected " + what + " of at most " +
+                             std::to_string(max_bytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("", "cannot open \"" + path + "\"");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_json_text(text.str());
+  std::string s = text.str();
+  if (const auto nul = s.find('\0'); nul != std::string::npos)
+    throw InputError("", "\"" + path + "\" holds a NUL byte at offset " + std::to_string(nul) + ", expected " + what + " (text)");
+  return s;
+}
+
+nlohmann::json read_json_file(const std::string& path) { return parse_json_text(read_input_file(path, max_json_file_bytes, "a JSON file")); }
+
+IrregularityCsv read_irregularity_csv(const std::string& path, const std::string& pointer) {
+  std::string text;
+  try {
+    text = read_input_file(path, max_csv_file_bytes, "a CSV file");
+  } catch (const InputError& e) {
+    throw InputError(pointer, std::string(e.what()).substr(2));
+  }
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "x_m,z_m") throw InputError(pointer, "\"" + path + "\" starts with \"" + line.substr(0, 40) + "\", expected the header x_m,z_m");
+  IrregularityCsv out;
+  std::vector<double> x;
+  int row = 1;
+  // One field: a whole finite number, nothing before or after it.
+  auto field = [&](const std::string& f, int r, const char* name) {
+    char* end = nullptr;
+    const double v = std::strtod(f.c_str(), &end);
+    if (f.empty() || end != f.c_str() + f.size() || !std::isfinite(v))
+      throw InputError(pointer, "\"" + path + "\" line " + std::to_string(r) + ": found \"" + f.substr(0, 40) + "\" as " + name +
+                                    ", expected a finite number");
+    return v;
+  };
+  while (std::getline(in, line)) {
+    ++row;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto comma = line.find(',');
+    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos)
+      throw InputError(pointer, "\"" + path + "\" line " + std::to_string(row) + ": found \"" + line.substr(0, 40) +
+                                    "\", expected exactly two columns x_m,z_m");
+    x.push_back(field(line.substr(0, comma), row, "x_m"));
+    out.z_m.push_back(field(line.substr(comma + 1), row, "z_m"));
+  }
+  if (x.size() < 4) throw InputError(pointer, "\"" + path + "\" has " + std::to_string(x.size()) + " samples, expected at least 4");
+  const double dx = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
+  if (!(dx > 0)) throw InputError(pointer, "\"" + path + "\": x_m must increase");
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::abs(x[i] - (x.front() + static_cast<double>(i) * dx)) > 1e-6 * dx)
+      throw InputError(pointer, "\"" + path + "\" line " + std::to_string(i + 2) + ": x_m = " + format_number(x[i]) +
+                                    ", expected a uniform grid (step " + format_number(dx) + " m)");
+  out.x0_m = x.front();
+  out.dx_m = dx;
+  return out;
 }
 
 }  // namespace viaduct

@@ -37,13 +37,36 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
 // {"name", "source", "vehicles": [preset name | {"preset"?, "repeat"?, …vehicle keys}]} (docs/trains.md).
 // base_dir resolves relative library paths.
 TrainInput parse_train(const nlohmann::json& j, const std::string& pointer, const std::string& base_dir = "");
+// Refuses a bridge that cannot be right (issue 18): spans, EI and mass beyond any railway bridge, and a
+// mechanism (too few supports). Called by parse_bridge; InputError under `pointer`.
+void check_bridge_meaning(const BridgeInput& bridge, const std::string& pointer);
+
+// The passage's cost from its inputs (issue 18): ⌈(path/v + free vibration)/dt⌉ steps at most
+// max_passage_steps (InputError at speed_pointer) and steps × values_per_step recorded values at most
+// max_history_values (at dt_pointer). path_m: the running length plus the train's length.
+void check_passage_extent(double path_m, double speed_m_per_s, const SolverSettings& solver, double values_per_step,
+                          const std::string& speed_pointer, const std::string& dt_pointer);
+
 VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, int* repeat);
 
 // base_dir: the folder relative file names in the model (irregularity CSV, train library) refer to.
 PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir = "");
+// Every input file goes through here (JSON, irregularity CSV, profile SPEC): refuses what is not a
+// regular file (a FIFO, /dev/zero, a folder), more than max_bytes, or text holding a NUL byte
+// (everything after it used to be ignored). Errors are InputError at "" naming the path; `what` says
+// what kind of file was expected ("a JSON file").
+std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what);
 // Reads and parses a file; a JSON syntax error becomes an InputError at "/" with the parser's position.
 // Refuses what is not a regular file of at most max_json_file_bytes (see parse_json_text for the rest).
 nlohmann::json read_json_file(const std::string& path);
+// An irregularity CSV read strictly: header "x_m,z_m", then rows of exactly two finite numbers (no
+// trailing text, no third column), at least 4 rows on a uniform x grid. InputError at `pointer`.
+struct IrregularityCsv {
+  double x0_m = 0.0, dx_m = 0.0;
+  std::vector<double> z_m;
+};
+IrregularityCsv read_irregularity_csv(const std::string& path, const std::string& pointer);
+inline constexpr std::size_t max_csv_file_bytes = 256u << 20;
 // Parses JSON text strictly: a syntax error (also NaN, Infinity, a truncated file) is an InputError at
 // "/" with the parser's position; a key given twice in one object, or nesting deeper than
 // max_json_depth, is an InputError at its pointer.
@@ -59,6 +82,13 @@ inline constexpr std::size_t max_train_vehicles = 1000;
 inline constexpr double min_dt_s = 1e-6;
 inline constexpr double max_free_vibration_s = 3600.0;
 inline constexpr double max_speed_kmh = 1000.0;
+// Issue 18: bounds on what a passage may cost, from its inputs, checked before anything is assembled.
+inline constexpr double max_passage_steps = 2.0e7;        // time steps of one passage
+inline constexpr double max_history_values = 2.5e8;       // recorded doubles (2 GB)
+inline constexpr std::size_t max_output_sections = 1000;  // deck or rail sections recorded
+inline constexpr int max_axles_per_bogie = 8;
+inline constexpr double max_train_length_m = 10000.0;     // first to last axle
+inline constexpr std::size_t max_name_chars = 1000;       // names and descriptions
 inline constexpr std::size_t max_json_file_bytes = 64u << 20;
 
 }  // namespace viaduct

@@ -120,7 +120,14 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   res.rayleigh = model.rayleigh();
   const double crossing = passage_duration_s(model, in.axles, in.speed_m_per_s);
   res.duration_s = crossing + in.solver.free_vibration_s;
-  res.steps = static_cast<int>(std::ceil(res.duration_s / in.solver.dt_s - 1e-9));
+  {
+    // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
+    const double steps = std::ceil(res.duration_s / in.solver.dt_s - 1e-9);
+    if (!(steps >= 1 && steps <= 2.0e8))
+      throw std::invalid_argument("passage of " + std::to_string(res.duration_s) + " s at dt = " + std::to_string(in.solver.dt_s) +
+                                  " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
+    res.steps = static_cast<int>(steps);
+  }
 
   NewmarkIntegrator integ(model.mass(), model.damping(), model.stiffness(),
                           {in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma});

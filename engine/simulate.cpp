@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/json_input.hpp"
+#include "engine/model_json.hpp"
 #include "engine/modes.hpp"
 #include "engine/train_model.hpp"
 
@@ -24,12 +25,33 @@ PassageResult run(const StructureModel& structure, const PassageInput& input, bo
   in.solver = input.solver;
   in.outputs = input.outputs;
   if (input.start_on_track) in.start_x_m = on_track_start_x_m(structure, train);
-  if (!input.irregularity_csv.empty()) in.irregularity = IrregularityProfile::from_csv(input.irregularity_csv);
+  if (!input.irregularity_csv.empty()) {
+    const IrregularityCsv csv = read_irregularity_csv(input.irregularity_csv, "/irregularity/csv");
+    in.irregularity = IrregularityProfile(csv.x0_m, csv.dx_m, csv.z_m);
+    // Every wheel runs the whole rail: a profile that does not cover it would be a smooth rail in part.
+    const BeamMesh& rail = structure.running_beam();
+    const double tol = 1e-6 * std::max(1.0, rail.x_end() - rail.x_begin());
+    if (in.irregularity.x_begin() > rail.x_begin() + tol || in.irregularity.x_end() < rail.x_end() - tol)
+      throw InputError("/irregularity/csv", "\"" + input.irregularity_csv + "\" covers x = [" + format_number(in.irregularity.x_begin()) +
+                                                ", " + format_number(in.irregularity.x_end()) + "] m, expected the whole rail [" +
+                                                format_number(rail.x_begin()) + ", " + format_number(rail.x_end()) + "] m");
+  }
   return run_interaction_passage(structure, train, in, keep_history);
 }
 }  // namespace
 
 PassageResult simulate_passage(const StructureModel& structure, const PassageInput& input, bool keep_history) {
+  // A step of more than a quarter period of the deck's first mode resolves no dynamics at all (dt 0.5 s
+  // gave 2 steps and a zero response with exit 0, issue 18). The bare deck's n0 (the highest).
+  {
+    BridgeInput bare_in = structure.bridge_input();
+    bare_in.damping_ratio = 0.0;
+    const StructureModel bare = StructureModel::build(bare_in, std::nullopt);
+    const double n0 = compute_modes(bare.stiffness(), bare.mass(), 1).frequencies_hz.front();
+    if (input.solver.dt_s > 0.25 / n0)
+      throw InputError("/solver/dt_s", "found " + format_number(input.solver.dt_s) + " s, expected at most " + format_number(0.25 / n0) +
+                                           " s: 4 steps per period of the bridge's first mode (n0 = " + format_number(n0) + " Hz)");
+  }
   PassageResult r = run(structure, input, keep_history);
   r.warnings = passage_warnings(structure, input, r);
   return r;

@@ -47,6 +47,7 @@ const char* to_string(CheckStatus s) {
     case CheckStatus::not_checkable_in_planar_model: return "not_checkable_in_planar_model";
     case CheckStatus::incomplete: return "incomplete";
     case CheckStatus::info: return "info";
+    case CheckStatus::not_checked: return "not_checked";
   }
   return "?";
 }

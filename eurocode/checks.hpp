@@ -17,7 +17,8 @@ namespace viaduct::eurocode {
 // incomplete: a campaign with failed or diverged cases cannot pass or fail a check (issue 16).
 // info: a comparison that selects between design effects and is no limit (EN 1991-2 Eq. 6.15): outside
 // pass/fail and the exit status.
-enum class CheckStatus { pass, fail, not_checkable_in_planar_model, incomplete, info };
+// not_checked: configured, but the campaign holds nothing to check (comfort with no passenger vehicle).
+enum class CheckStatus { pass, fail, not_checkable_in_planar_model, incomplete, info, not_checked };
 const char* to_string(CheckStatus s);
 
 struct GoverningCase {

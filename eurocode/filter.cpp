@@ -28,8 +28,9 @@ double bessel_i0(double x) {
   return sum;
 }
 
-// Taps beyond this would mean a history sampled thousands of times above its cut-off: refuse rather than
-// spend minutes (a 0.01 ms step at f_cut = 30 Hz needs about 8 000).
+// A half-length beyond this means a transition band too narrow for the sampling (a history sampled tens of
+// thousands of times above its cut-off, or a cut-off just below Nyquist): refuse rather than spend
+// minutes. (A 0.01 ms step at f_cut = 30 Hz needs a half-length of about 30 000.)
 constexpr std::size_t max_half_length = 200000;
 
 }  // namespace
@@ -45,7 +46,8 @@ std::vector<double> band_limit_taps(const BandLimit& d) {
   const double beta = A > 50 ? 0.1102 * (A - 8.7) : 0.5842 * std::pow(A - 21, 0.4) + 0.07886 * (A - 21);
   const double half = std::ceil((A - 8.0) / (2.285 * dw) / 2.0);
   if (!(half <= static_cast<double>(max_half_length)))
-    throw std::invalid_argument("band limit: the history is sampled too finely for its cut-off (more than 400 000 taps)");
+    throw std::invalid_argument("band limit: transition band too narrow for the sample rate (more than 400 000 taps): "
+                                "a history sampled far above its cut-off, or a cut-off just below Nyquist");
   const std::size_t M = std::max<std::size_t>(1, static_cast<std::size_t>(half));
   const double fc = 0.5 * (d.cutoff_hz + f_stop) / d.sample_rate_hz;  // ideal cut-off, cycles/sample
   std::vector<double> h(M + 1);
@@ -60,6 +62,11 @@ std::vector<double> band_limit_taps(const BandLimit& d) {
   for (std::size_t k = 1; k <= M; ++k) sum += 2.0 * h[k];
   for (double& v : h) v /= sum;  // DC gain exactly 1
   return h;
+}
+
+double band_limit_half_length_s(const BandLimit& d) {
+  const auto h = band_limit_taps(d);
+  return h.empty() ? 0.0 : static_cast<double>(h.size() - 1) / d.sample_rate_hz;
 }
 
 double band_limit_gain(const BandLimit& d, double f) {

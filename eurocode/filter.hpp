@@ -13,7 +13,9 @@
 // N = ⌈(A − 8)/(2.285·Δω)⌉ taps − 1, Δω = 2π(r − 1)f_cut/f_s; ideal cut-off at the transition's middle.
 // (The previous zero-phase Butterworth had gain ½ at f_cut and halved n₃: issue 17.)
 // Ends: the signal is extended by odd reflection about each end sample (as MATLAB/SciPy filtfilt) over the
-// half-length of the filter, so the first and last samples are filtered like the others.
+// half-length of the filter. With symmetric taps summing to 1 the end samples themselves come out
+// unchanged, so a history should hold at least band_limit_half_length_s of free vibration after what is
+// checked (campaigns run FE cases so).
 // When r·f_cut reaches the Nyquist frequency, the stop edge moves to f_s/2 (a narrower transition, more
 // taps); when f_cut itself is at or above f_s/2, the sampled history holds nothing above f_cut and is
 // returned unchanged.
@@ -35,6 +37,9 @@ struct BandLimit {
 // The symmetric taps h[0..M] (h[−k] = h[k]), sum normalised to 1 (DC gain exactly 1). Empty when
 // f_cut >= f_s/2 (nothing to remove). Throws std::invalid_argument for a bad design.
 std::vector<double> band_limit_taps(const BandLimit& design);
+
+// M / f_s: the filter's half-length in time (the taps reach this far either side of a sample).
+double band_limit_half_length_s(const BandLimit& design);
 
 // The designed gain H(f) = h₀ + 2 Σ h_k cos(2π f k / f_s) (real: zero phase).
 double band_limit_gain(const BandLimit& design, double frequency_hz);

@@ -226,7 +226,10 @@ ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, c
   const double x0 = basis.beam.x_begin(), x1 = basis.beam.x_end();
   const double last = pts.back().offset_m;
   const double crossing = (x1 - x0 + last) / v;
-  const int steps = static_cast<int>(std::ceil((crossing + std::max(0.0, o.free_vibration_s)) / dt - 1e-9));
+  const double steps_d = std::ceil((crossing + std::max(0.0, o.free_vibration_s)) / dt - 1e-9);
+  if (!(steps_d >= 1 && steps_d <= 2.0e8))  // bounded before the cast (issue 18)
+    throw std::invalid_argument("modal passage: " + std::to_string(steps_d) + " steps, expected 1 to 2e8 (speed too low?)");
+  const int steps = static_cast<int>(steps_d);
 
   std::vector<Recurrence> rec(nm);
   for (int k = 0; k < nm; ++k) rec[k] = make_recurrence(basis.omega_rad_s[k], basis.damping_ratios[k], dt);

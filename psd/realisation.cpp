@@ -143,6 +143,11 @@ SynthesisPlan make_plan(const ProfileOptions& o) {
   if (o.period_m > 0.0 && o.period_m < lambda_max)
     throw InvalidInput("period_m", num(o.period_m) + " m: must be >= the longest synthesised wavelength " +
                                        num(lambda_max) + " m (or 0 = automatic)");
+  // Bounded before anything is allocated: a period of 1e15 m or a wavelength of 1e12 m asked for
+  // gigabytes in seconds (issue 18). 2^25 samples = 1 678 km at 5 cm.
+  if (!(P / o.dx_m <= static_cast<double>(std::size_t{1} << 25)))
+    throw InvalidInput(o.period_m > 0.0 ? "period_m" : "wavelength_m",
+                       num(P) + " m period at dx " + num(o.dx_m) + " m: more than 2^25 samples (a shorter period or longest wavelength)");
   const std::size_t n_min = static_cast<std::size_t>(std::ceil(P / o.dx_m - 1e-9));
   if (n_min < p.n_out)
     throw InvalidInput("period_m", num(o.period_m) + " m: must be >= length_m + dx_m = " +

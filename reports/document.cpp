@@ -95,7 +95,8 @@ std::string status_word(const std::string& s) {
   if (s == "fail") return "FAIL";
   if (s == "not_checkable_in_planar_model") return "not checkable (planar model)";
   if (s == "incomplete") return "INCOMPLETE (cases failed or diverged)";
-  if (s == "info") return "INFO";  // no pass/fail: the paragraph above the table says so
+  if (s == "info") return "INFO";
+  if (s == "not_checked") return "NOT CHECKED";  // no pass/fail: the paragraph above the table says so
   return s.empty() ? "—" : s;
 }
 std::string status_class(const std::string& s) {
@@ -634,9 +635,12 @@ void campaign_results(Builder& b, const RunFolder& f) {
     band_panel("a_filtered_ms2", "deck acceleration (m/s²)", 1.0, json::array(), false);
     band_panel("w_m", "deck displacement (mm)", 1e3, json::array(), false);
     json comfort = json::array();
-    for (auto [lvl, name] : {std::pair{eurocode::ComfortLevel::very_good, "very good"}, {eurocode::ComfortLevel::good, "good"},
-                             {eurocode::ComfortLevel::acceptable, "acceptable"}}) {
-      const double lim = eurocode::comfort_limit_ms2(lvl);
+    // The campaign's comfort limits (summary.json limits: a National Annex may change them), else EN's.
+    const json& lims = get(f.summary, "limits");
+    for (auto [lvl, name, key] : {std::tuple{eurocode::ComfortLevel::very_good, "very good", "comfort_very_good_ms2"},
+                                  {eurocode::ComfortLevel::good, "good", "comfort_good_ms2"},
+                                  {eurocode::ComfortLevel::acceptable, "acceptable", "comfort_acceptable_ms2"}}) {
+      const double lim = number_or(get(get(lims, key), "value"), eurocode::comfort_limit_ms2(lvl));
       json h = limit_line(lim, std::string("comfort ") + name + " " + fmt(lim) + " m/s²");
       h["color"] = std::isfinite(comfort_limit) && std::abs(lim - comfort_limit) < 1e-12 ? "#d62728" : "#999999";
       comfort.push_back(h);
@@ -715,7 +719,7 @@ void campaign_results(Builder& b, const RunFolder& f) {
     }
     if (!panels.empty())
       b.figure("fig-governing-history", "Time histories of the governing case " + f.history_case +
-                                            " (results.sqlite histories; raw FE accelerations, the check holds the low-passed peak).",
+                                            " (results.sqlite histories; raw FE accelerations, the check holds the band-limited peak).",
                {{"panels", panels}, {"columns", 2}});
   } else {
     b.missing("the governing case's time histories: the run did not keep histories (set outputs.keep_histories, or replay "

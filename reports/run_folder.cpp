@@ -182,6 +182,16 @@ RunFolder read_run_folder(const fs::path& dir) {
   if (f.files.count("results.sqlite")) {
     try {
       Sqlite db(dir / "results.sqlite");
+      // A damaged store is named in the report, not read (issue 18).
+      std::vector<std::pair<std::string, std::string>> check;
+      try {
+        check = db.query("PRAGMA quick_check");
+      } catch (const std::exception& e) {
+        check = {{e.what(), ""}};
+      }
+      if (check.size() != 1 || check[0].first != "ok")
+        throw std::runtime_error("the store is damaged (SQLite quick_check: " + (check.empty() ? std::string("no answer") : check[0].first.substr(0, 200)) +
+                                 "); start the campaign afresh in another folder");
       for (const auto& [k, v] : db.query("SELECT key, value FROM meta")) {
         if (k == "campaign") {
           if (f.campaign.is_null()) {

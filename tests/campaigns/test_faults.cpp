@@ -11,6 +11,8 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdint>
+#include <fstream>
 #include <random>
 #include <thread>
 
@@ -214,4 +216,46 @@ TEST_CASE("A read-only output folder gives a clear error and leaves the store as
   CHECK(campaign_test::run_viaduct(run_args(file, out, true), dir / "resume.log") == whole.status);
   same_as_uninterrupted(out, whole);
   (void)before;
+}
+
+TEST_CASE("A damaged store is named on --resume and in the report, never resumed into", "[campaigns][faults][store]") {
+  const fs::path dir = campaign_test::temp_dir("damaged");
+  const fs::path file = dir / "campaign.json";
+  campaign_test::write_file(file, faults_campaign().dump(1));
+  const fs::path out = dir / "out";
+  const int first = campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
+  REQUIRE((first == 0 || first == 1));
+  // 8 KB of noise in the middle of the finished store (issue 18's probe).
+  {
+    std::fstream f(out / "results.sqlite", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(out / "results.sqlite") / 2));
+    std::string noise(8192, '\0');
+    std::uint64_t x = 88172645463325252ull;  // xorshift64
+    for (char& ch : noise) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      ch = static_cast<char>(x & 0xff);
+    }
+    f.write(noise.data(), static_cast<std::streamsize>(noise.size()));
+  }
+  const fs::path log = dir / "resume.log";
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--resume", "-q"}, log) == 2);
+  const std::string msg = campaign_test::read_file(log);
+  INFO(msg);
+  CHECK(msg.find("is damaged (SQLite quick_check") != std::string::npos);
+  CHECK(msg.find("start afresh") != std::string::npos);
+  CHECK(campaign_test::run_viaduct({"report", out.string()}, dir / "report.log") == 0);
+  CHECK(campaign_test::read_file(out / "report.html").find("the store is damaged") != std::string::npos);
+}
+
+TEST_CASE("A thread count beyond the machine is a usage error, not a crash", "[campaigns][faults][threads]") {
+  const fs::path dir = campaign_test::temp_dir("threads-range");
+  const fs::path file = dir / "campaign.json";
+  campaign_test::write_file(file, faults_campaign().dump(1));
+  for (const char* cmd : {"run", "plan"}) {
+    std::vector<std::string> args = {cmd, file.string(), "--threads", "100000"};
+    if (std::string(cmd) == "run") args.insert(args.end(), {"-o", (dir / "out").string()});
+    CHECK(campaign_test::run_viaduct(args, dir / "log") == 2);
+    CHECK(campaign_test::read_file(dir / "log").find("not in range") != std::string::npos);
+  }
+  CHECK(!fs::exists(dir / "out" / "results.sqlite"));
 }

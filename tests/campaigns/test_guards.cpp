@@ -31,8 +31,11 @@ json bare_campaign() {
 
 TEST_CASE("A diverged case gets the status diverged with its time, no metric, and the run exits 3", "[campaigns][guards]") {
   json c = bare_campaign();
-  // 10¹⁵ N on a 20 m deck: metres of deflection, past engine/divergence.hpp's bound.
-  c["trains"].push_back(json::parse(R"({"name": "absurd", "trains": [{"name": "heavy", "axles": [{"offset_m": 0, "load_N": 1e15}]}], "speeds": {"kmh": [200]}})"));
+  // 1000 axles of 2 MN (the largest axle load the input accepts) within 5 m on a 20 m deck: 2·10⁹ N,
+  // about 17 m of static deflection, past engine/divergence.hpp's 10 m bound.
+  json heavy = json::parse(R"({"name": "absurd", "trains": [{"name": "heavy", "axles": []}], "speeds": {"kmh": [200]}})");
+  for (int k = 0; k < 1000; ++k) heavy["trains"][0]["axles"].push_back({{"offset_m", 0.005 * k}, {"load_N", 2e6}});
+  c["trains"].push_back(heavy);
   const fs::path dir = campaign_test::temp_dir("diverged");
   campaign_test::write_file(dir / "c.json", c.dump(1));
   CHECK(campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log") == 3);

@@ -36,7 +36,10 @@ TEST_CASE("Every malformed MODEL.json is refused by viaduct simulate with its ex
     INFO(file);
     const fs::path log = out / (file + ".log");
     CHECK(campaign_test::run_viaduct({"simulate", (bad / file).string(), "-o", (out / file).string()}, log) == 2);
-    CHECK(first_line(log) == message.get<std::string>());
+    // "{dir}" stands for the corpus folder in messages that name a file (the path is the test's own).
+    std::string want = message.get<std::string>();
+    for (auto at = want.find("{dir}"); at != std::string::npos; at = want.find("{dir}")) want.replace(at, 5, bad.string());
+    CHECK(first_line(log) == want);
     CHECK(!fs::exists(out / file));
   }
 }

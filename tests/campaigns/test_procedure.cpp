@@ -165,8 +165,11 @@ TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the
   const json s2 = run(r, "comfort-none");
   const json* n = verdict(s2, "passenger_comfort");
   REQUIRE(n);
-  CHECK((*n)["status"] == "info");
+  CHECK((*n)["status"] == "not_checked");
   CHECK((*n)["value"].is_null());
+  bool warned = false;
+  for (const auto& w : s2["warnings"]) warned = warned || w["scope"] == "passenger_comfort";
+  CHECK(warned);
   // Roles are checked.
   r["trains"][0]["trains"][0]["train"]["vehicles"][1] = {{"preset", "manchester"}, {"role", "coach"}};
   CHECK(pointer_of(r) == "/trains/0/trains/0/train/vehicles/1/role");
