@@ -782,7 +782,13 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
     double train_length = 0.0;
     for (const TrainEntry& t : g.trains) {
       for (const Axle& a : t.axles) train_length = std::max(train_length, a.offset_m);
-      if (t.multibody) train_length = std::max(train_length, TrainModel::build(*t.multibody).length_m());
+      if (t.multibody) {
+        try {
+          train_length = std::max(train_length, TrainModel::build(*t.multibody).length_m());
+        } catch (const std::invalid_argument& e) {
+          throw InputError(gp + "/trains", std::string("found a train the vehicle model rejects: ") + e.what());
+        }
+      }
     }
     const double v_min = g.speeds_m_per_s.front();
     if (g.solver == GroupSolver::modal) {

@@ -535,7 +535,13 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   // What the passage costs, from its inputs (issue 18): steps and recorded values bounded before the run.
   {
     double train_length = 0.0;
-    if (p.train) train_length = TrainModel::build(*p.train).length_m();
+    if (p.train) {
+      try {
+        train_length = TrainModel::build(*p.train).length_m();
+      } catch (const std::invalid_argument& e) {
+        throw InputError("/train", std::string("found a train the vehicle model rejects: ") + e.what());
+      }
+    }
     for (const Axle& a : p.axles) train_length = std::max(train_length, a.offset_m);
     const double path = p.bridge.length_m() + (p.track ? p.track->approach_m + p.track->after_m : 0.0) + train_length;
     const double columns = 1.0 + 4.0 * static_cast<double>(p.outputs.sections_m.size() + p.outputs.rail_sections_m.size()) +
