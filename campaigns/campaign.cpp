@@ -774,6 +774,9 @@ namespace {
 // the bridge's first mode (at least 4 steps per period of the highest n0 of any variant).
 void check_campaign_extent(const Campaign& c, const json& root, const std::string& isec) {
   const double n0_max = *std::max_element(c.variant_n0_hz.begin(), c.variant_n0_hz.end());
+  double cutoff_max = 0.0;  // the highest EN cut-off of any variant: the modal solver's top frequency
+  for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v)
+    cutoff_max = std::max(cutoff_max, eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]));
   const double rail = c.bridge.length_m() + (c.track ? c.track->approach_m + c.track->after_m : 0.0);
   for (const TrainGroup& g : c.groups) {
     if (g.speeds_m_per_s.empty() || g.variant != 0) continue;  // variants share the nominal geometry
@@ -793,7 +796,7 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
     const double v_min = g.speeds_m_per_s.front();
     if (g.solver == GroupSolver::modal) {
       // Steps of the modal solver: steps_per_period per period of the highest mode kept.
-      const double f_max = g.modal.cutoff_hz ? *g.modal.cutoff_hz : std::max({30.0, 1.5 * n0_max, 9.0 * n0_max});  // n3 ≈ 9 n0
+      const double f_max = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_max;
       const double steps = ((c.bridge.length_m() + train_length) / v_min + g.modal.free_vibration_s) * f_max * g.modal.steps_per_period;
       if (!(steps <= max_passage_steps))
         throw InputError(speeds_ptr, "found " + fmt(v_min * 3.6) + " km/h: about " + fmt(std::ceil(steps)) + " modal steps, expected at most " +

@@ -12,6 +12,14 @@
 namespace viaduct {
 
 namespace {
+// The deck alone (no track, no damping), as EN 1991-2 §6.4.6 reads n₀ and n₃: its n lowest frequencies.
+std::vector<double> bare_deck_frequencies_hz(const StructureModel& structure, int n) {
+  BridgeInput bare_in = structure.bridge_input();
+  bare_in.damping_ratio = 0.0;
+  const StructureModel bare = StructureModel::build(bare_in, std::nullopt);
+  return compute_modes(bare.stiffness(), bare.mass(), std::min(n, bare.n_dofs() - 1)).frequencies_hz;
+}
+
 PassageResult run(const StructureModel& structure, const PassageInput& input, bool keep_history) {
   if (!input.train) return run_moving_force_passage(structure, input, keep_history);
   const TrainModel train = TrainModel::build(*input.train);
@@ -44,10 +52,7 @@ PassageResult simulate_passage(const StructureModel& structure, const PassageInp
   // A step of more than a quarter period of the deck's first mode resolves no dynamics at all (dt 0.5 s
   // gave 2 steps and a zero response with exit 0, issue 18). The bare deck's n0 (the highest).
   {
-    BridgeInput bare_in = structure.bridge_input();
-    bare_in.damping_ratio = 0.0;
-    const StructureModel bare = StructureModel::build(bare_in, std::nullopt);
-    const double n0 = compute_modes(bare.stiffness(), bare.mass(), 1).frequencies_hz.front();
+    const double n0 = bare_deck_frequencies_hz(structure, 1).front();
     if (input.solver.dt_s > 0.25 / n0)
       throw InputError("/solver/dt_s", "found " + format_number(input.solver.dt_s) + " s, expected at most " + format_number(0.25 / n0) +
                                            " s: 4 steps per period of the bridge's first mode (n0 = " + format_number(n0) + " Hz)");
@@ -61,12 +66,9 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
                                           const PassageResult& result) {
   std::vector<std::string> w;
   // Bare-bridge frequencies n₀ and n₃ (the deck alone, as EN 1991-2 §6.4.6 reads them).
-  BridgeInput bare_in = structure.bridge_input();
-  bare_in.damping_ratio = 0.0;
-  const StructureModel bare = StructureModel::build(bare_in, std::nullopt);
-  const int n_modes = std::min(3, bare.n_dofs() - 1);
-  const ModalResult modes = compute_modes(bare.stiffness(), bare.mass(), n_modes);
-  const double n0 = modes.frequencies_hz.front(), n3 = modes.frequencies_hz.back();
+  const BridgeInput& bare_in = structure.bridge_input();
+  const std::vector<double> f = bare_deck_frequencies_hz(structure, 3);
+  const double n0 = f.front(), n3 = f.back();
   const double f_cut = std::max({30.0, 1.5 * n0, n3});  // EN 1990 A2.4.4.2.1(4)P
   if (input.solver.dt_s > 1.0 / (10.0 * f_cut))
     w.push_back("dt_s = " + format_number(input.solver.dt_s) + " s is coarser than 1/(10·f_cut) = " +
