@@ -42,6 +42,14 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
   s["dofs"] = r.dofs;
   s["steps"] = r.steps;
   s["dt_s"] = r.dt_s;
+  // The time integrator the passage ran with (docs/interaction.md): Newmark β, γ, or Bossak from ρ∞.
+  json ti = {{"scheme", r.solver.bossak ? "bossak" : "newmark"}, {"newmark_beta", r.solver.newmark_beta},
+             {"newmark_gamma", r.solver.newmark_gamma}};
+  if (r.solver.bossak) {
+    ti["rho_infinity"] = r.solver.rho_infinity;
+    ti["alpha_m"] = r.solver.alpha_m;
+  }
+  s["time_integration"] = ti;
   s["duration_s"] = r.duration_s;
   s["speed_kmh"] = r.speed_m_per_s * 3.6;
   s["wall_time_s"] = r.wall_time_s;

@@ -586,7 +586,14 @@ json track_json(const std::optional<TrackInput>& t) {
 }
 
 json solver_json(const SolverSettings& s) {
-  json j = {{"dt_s", s.dt_s}, {"newmark_beta", s.newmark_beta}, {"newmark_gamma", s.newmark_gamma}, {"free_vibration_s", s.free_vibration_s}};
+  json j = {{"dt_s", s.dt_s}, {"free_vibration_s", s.free_vibration_s}};
+  if (s.bossak) {
+    j["scheme"] = "bossak";
+    j["rho_infinity"] = s.rho_infinity;
+  } else {
+    j["newmark_beta"] = s.newmark_beta;
+    j["newmark_gamma"] = s.newmark_gamma;
+  }
   if (s.force) j["force"] = true;
   return j;
 }
@@ -844,17 +851,12 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   norm["bridge"] = bridge_json(c.bridge);
   norm["track"] = track_json(c.track);
   c.solver = o.has("solver") ? parse_solver(o.at("solver"), o.pointer("solver")) : SolverSettings{};
-  // As MODEL.json (engine/model_json.cpp): interaction passages default to γ = 0.505, β = (γ + ½)²/4
+  // As MODEL.json (engine/model_json.cpp): interaction passages default to the Bossak scheme (ρ∞ = 0.9)
   // unless their solver section names them (SolverSettings explains the numerical dissipation). The
   // interaction solver is `interaction_solver` if given, else `solver`.
   const char* isec = o.has("interaction_solver") ? "interaction_solver" : "solver";
   SolverSettings is = o.has(isec) ? parse_solver(o.at(isec), o.pointer(isec)) : SolverSettings{};
-  const bool named = o.has(isec) && root[isec].is_object() &&
-                     (root[isec].contains("newmark_gamma") || root[isec].contains("newmark_beta"));
-  if (!named) {
-    is.newmark_gamma = 0.505;
-    is.newmark_beta = 0.25 * (is.newmark_gamma + 0.5) * (is.newmark_gamma + 0.5);
-  }
+  if (!(o.has(isec) && names_scheme(root[isec]))) default_interaction_scheme(is);
   c.interaction_solver = is;
   norm["solver"] = solver_json(c.solver);
   norm["interaction_solver"] = solver_json(*c.interaction_solver);

@@ -108,10 +108,12 @@ class CoupledSolver {
     rhs_v_.resize(nv);
   }
 
-  // Newmark constants of the step matrix K + a0 M + a1 C (0, 0 for statics).
-  void set_coefficients(double a0, double a1) {
+  // Newmark constants of the step matrix K + a0 M + a1 C (0, 0 for statics); `inertia` = 1 − α_m scales
+  // the wheels' Coriolis and centripetal terms with their inertia (engine/newmark_recurrence.hpp).
+  void set_coefficients(double a0, double a1, double inertia = 1.0) {
     a0_ = a0;
     a1_ = a1;
+    inertia_ = inertia;
     A0_ = s_.stiffness() + a0 * s_.mass() + a1 * s_.damping();
     A0_.makeCompressed();
     Avv_ = t_.stiffness() + a0 * t_.mass() + a1 * t_.damping();
@@ -303,9 +305,9 @@ class CoupledSolver {
     out.alpha = k + a1_ * c;
     for (int i = 0; i < 4; ++i) {
       // Wheel inertia with its Coriolis (2v N') and centripetal (v² N'') terms, and the primary suspension
-      // seen from the wheel: m (a₀N + 2v a₁N' + v²N'') + c (a₁N + vN') + k N.
-      out.q[i] = m * (a0_ * p.N[i] + 2 * v * a1_ * p.dN[i] + v * v * p.ddN[i]) + c * (a1_ * p.N[i] + v * p.dN[i]) +
-                 k * p.N[i];
+      // seen from the wheel: m (a₀N + (1 − α_m)(2v a₁N' + v²N'')) + c (a₁N + vN') + k N (a₀ holds its 1 − α_m).
+      out.q[i] = m * (a0_ * p.N[i] + 2 * v * (inertia_ * a1_) * p.dN[i] + v * v * inertia_ * p.ddN[i]) +
+                 c * (a1_ * p.N[i] + v * p.dN[i]) + k * p.N[i];
       out.R[i] = out.alpha * p.N[i] + c * v * p.dN[i];
     }
     return out;
@@ -423,7 +425,7 @@ class CoupledSolver {
   const StructureModel& s_;
   const TrainModel& t_;
   bool naive_ = false;
-  double a0_ = 0.0, a1_ = 0.0;
+  double a0_ = 0.0, a1_ = 0.0, inertia_ = 1.0;
   SparseMatrix A0_, Avv_;
   LdltFactor paths_, vehicle_;
   PermutedPairRows inertia_damping_;  // M_S, C_S by rows in paths_' order
@@ -520,6 +522,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   res.analysis = "interaction";
   res.dofs = structure.n_dofs() + train.n_dofs();
   res.dt_s = st.dt_s;
+  res.solver = st;
   res.speed_m_per_s = v;
   res.rayleigh = structure.rayleigh();
   res.duration_s = std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s
@@ -534,7 +537,9 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   }
 
   const double dt = st.dt_s;
-  const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma);
+  const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma, st.alpha_m);
+  // Inertia constants (w₁ = m0 u + m2 u̇ + m3 ü; plain Newmark: c0, c2, c3) and the Bossak α_m.
+  const double m0 = recurrence.m0, m2 = recurrence.m2, m3 = recurrence.m3, am = recurrence.alpha_m;
   const double c0 = recurrence.c0, c1 = recurrence.c1, c2 = recurrence.c2, c3 = recurrence.c3, c4 = recurrence.c4,
                c5 = recurrence.c5, c6 = recurrence.c6, c7 = recurrence.c7;
   const int ns = structure.n_dofs(), nv = train.n_dofs();
@@ -553,10 +558,10 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     throw std::invalid_argument("initial_structure_velocity: expected one value per structure DOF");
   // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
   // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
-  Eigen::VectorXd w1s = c0 * us + c2 * vs, w2s = c1 * us + c4 * vs;
+  Eigen::VectorXd w1s = m0 * us + m2 * vs, w2s = c1 * us + c4 * vs;
   const NewmarkStateView structure_state{us.data(), w1s.data(), w2s.data(), &recurrence};
   Eigen::VectorXd vv = Eigen::VectorXd::Zero(nv), av = Eigen::VectorXd::Zero(nv);
-  solver.set_coefficients(c0, c1);
+  solver.set_coefficients(m0, c1, 1 - am);
 
   // Outputs.
   const auto& wheels = train.wheels();
@@ -685,8 +690,8 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       const WheelPlace& p = solver.places()[j];
       if (p.on_beam) before[j].rail_new_place = dot4(p.N, p.dof, us);
     }
-    // Newmark: (K + c0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (c0 u + c2 u̇ + c3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
-    w1v = c0 * uv + c2 * vv + c3 * av;
+    // Newmark: (K + m0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (m0 u + m2 u̇ + m3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
+    w1v = m0 * uv + m2 * vv + m3 * av;
     w2v = c1 * uv + c4 * vv + c5 * av;
     bs.setZero();  // the wheels' terms; M w₁ + C w₂ are added inside the solve
     bv = train.gravity_force();
@@ -704,9 +709,16 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
       if (!p.on_beam) continue;
       // Structure side: wheel mass and damping terms of M_{n+1}, C_{n+1}, and the external forces
       // −N [m (g + v² r'') + k r + c v r'].
-      const double f = m * dot4(p.N, p.dof, w1s) + 2 * v * m * dot4(p.dN, p.dof, w2s) + c * dot4(p.N, p.dof, w2s) -
-                       c * point_value(w.attachment, w2v) -
-                       (m * (standard_gravity + v * v * p.r.ddz) + k * p.r.z + c * v * p.r.dz);
+      double f = m * dot4(p.N, p.dof, w1s) + 2 * v * m * dot4(p.dN, p.dof, w2s) + c * dot4(p.N, p.dof, w2s) -
+                 c * point_value(w.attachment, w2v) -
+                 (m * (standard_gravity + v * v * p.r.ddz) + k * p.r.z + c * v * p.r.dz);
+      if (am != 0.0) {
+        // Bossak: the wheel's inertia m [(1 − α_m) z̈_{n+1} + α_m z̈_n]. The state's w₁ holds (1 − α_m) w₁ −
+        // α_m ü_n of plain Newmark, so N·ü_n returns; the Coriolis and r'' terms scale by 1 − α_m, and the
+        // wheel's own acceleration at t_n (its chain-rule z̈_n) enters with α_m.
+        f += am * (m * dot4(p.N, p.dof, structure_state.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s) +
+                   m * v * v * p.r.ddz - m * before[j].motion.ddz);
+      }
       for (int i = 0; i < 4; ++i)
         if (p.dof[i] >= 0) bs[p.dof[i]] += p.N[i] * f;
     }
@@ -776,9 +788,9 @@ double on_track_start_x_m(const StructureModel& structure, const TrainModel& tra
 
 SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead,
                                  double speed_m_per_s, const SolverSettings& solver) {
-  const double dt = solver.dt_s, b = solver.newmark_beta, g = solver.newmark_gamma;
+  const NewmarkRecurrence r(solver.dt_s, solver.newmark_beta, solver.newmark_gamma, solver.alpha_m);
   CoupledSolver s(structure, train, /*naive_reference=*/true);
-  s.set_coefficients(1 / (b * dt * dt), g / (b * dt));
+  s.set_coefficients(r.m0, r.c1, 1 - r.alpha_m);
   s.place_wheels(x_lead, IrregularityProfile{});
   s.compute_terms(speed_m_per_s);
   return s.assemble_whole();

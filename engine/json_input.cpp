@@ -5,9 +5,9 @@
 
 namespace viaduct {
 
-std::string format_number(double v) {
+std::string format_number(double v, int significant_digits) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(significant_digits);
   s << v;
   return s.str();
 }

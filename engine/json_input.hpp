@@ -26,7 +26,7 @@ class InputError : public std::runtime_error {
 enum class NumberRule { any, positive, non_negative };
 
 // A number for messages: up to 10 significant digits, no trailing zeros ("0.6", "1.722e+11").
-std::string format_number(double v);
+std::string format_number(double v, int significant_digits = 10);
 
 // A numeric key of an input struct, for tables of fields read the same way.
 struct NumberField {

@@ -83,15 +83,21 @@ struct Axle {
 
 struct SolverSettings {
   double dt_s = 1e-3;
-  // Interaction passages default to γ = 0.505, β = (γ + ½)²/4 = 0.2525 instead, and refuse less: the
-  // undamped trapezoidal rule creates energy through the moving contact (the passage's energy balance,
-  // docs/interaction.md), and its unresolved wheel–rail modes grow without bound at any dt and mesh.
+  // Interaction passages default to the Bossak scheme with ρ∞ = 0.9 instead (α_m = −1/19, γ = 0.5526,
+  // β = 0.2770), and refuse undamped schemes: the trapezoidal rule creates energy through the moving
+  // contact (the passage's energy balance, docs/interaction.md), and its unresolved wheel–rail modes grow
+  // without bound at any dt and mesh.
   double newmark_beta = 0.25;   // average acceleration (trapezoidal rule): unconditionally stable,
   double newmark_gamma = 0.5;   // second order, no numerical damping
   double free_vibration_s = 0.0;  // after the last axle has left the model
   // Run an interaction passage whose step or scheme check_interaction_scheme refuses (the energy guard of
   // the passage still applies: a run that creates energy ends as diverged).
   bool force = false;
+  // Wood–Bossak–Zienkiewicz α (engine/newmark_recurrence.hpp): 0 = plain Newmark; < 0 balances the
+  // inertia at (1 − α_m) ü_{n+1} + α_m ü_n ("scheme": "bossak" sets it and β, γ from rho_infinity).
+  double alpha_m = 0.0;
+  bool bossak = false;        // "scheme": "bossak" (else "newmark")
+  double rho_infinity = 1.0;  // its high-frequency spectral radius, as given
 };
 
 struct OutputRequest {

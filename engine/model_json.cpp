@@ -216,12 +216,49 @@ std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointe
   return axles;
 }
 
+// "scheme": "newmark" (β, γ as given) or "bossak": the Wood–Bossak–Zienkiewicz α-method with its
+// high-frequency spectral radius ρ∞ (engine/newmark_recurrence.hpp): α_m = (ρ∞ − 1)/(ρ∞ + 1),
+// γ = ½ − α_m, β = (1 − α_m)²/4 (Wood, Bossak & Zienkiewicz 1980): second order, dissipative near Nyquist.
+void parse_scheme(const JsonObject& o, SolverSettings& s) {
+  const std::string scheme = o.string_or("scheme", "newmark");
+  if (scheme != "newmark" && scheme != "bossak")
+    throw InputError(o.pointer("scheme"), "found \"" + scheme + "\", expected \"newmark\" or \"bossak\"");
+  if (scheme == "newmark") {
+    if (o.has("rho_infinity"))
+      throw InputError(o.pointer("rho_infinity"), "found it with the scheme \"newmark\", expected it only with \"scheme\": \"bossak\"");
+    return;
+  }
+  for (const char* k : {"newmark_beta", "newmark_gamma"})
+    if (o.has(k))
+      throw InputError(o.pointer(k), "found it with the scheme \"bossak\", expected none: rho_infinity sets beta and gamma");
+  const double rho = o.number_or("rho_infinity", default_rho_infinity, NumberRule::positive, "");
+  if (rho < min_rho_infinity || rho > 1.0)
+    throw InputError(o.pointer("rho_infinity"), "found " + format_number(rho) + ", expected " + format_number(min_rho_infinity) +
+                                                    " to 1 (1: the trapezoidal rule, no numerical damping)");
+  set_bossak(s, rho);
+}
+
+bool names_scheme(const nlohmann::json& j) {
+  return j.is_object() && (j.contains("scheme") || j.contains("newmark_gamma") || j.contains("newmark_beta"));
+}
+
+void default_interaction_scheme(SolverSettings& s) { set_bossak(s, default_rho_infinity); }
+
+void set_bossak(SolverSettings& s, double rho_infinity) {
+  s.bossak = true;
+  s.rho_infinity = rho_infinity;
+  s.alpha_m = (rho_infinity - 1) / (rho_infinity + 1);
+  s.newmark_gamma = 0.5 - s.alpha_m;
+  s.newmark_beta = 0.25 * (1 - s.alpha_m) * (1 - s.alpha_m);
+}
+
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer) {
   const JsonObject o(j, pointer);
   SolverSettings s;
   s.dt_s = o.number_or("dt_s", s.dt_s, NumberRule::positive, "s");
   s.newmark_beta = o.number_or("newmark_beta", s.newmark_beta, NumberRule::positive, "");
   s.newmark_gamma = o.number_or("newmark_gamma", s.newmark_gamma, NumberRule::positive, "");
+  parse_scheme(o, s);
   // Unconditional stability of Newmark needs 2β ≥ γ ≥ 1/2.
   if (s.newmark_gamma < 0.5)
     throw InputError(o.pointer("newmark_gamma"), "found " + format_number(s.newmark_gamma) + ", expected >= 0.5 (stability)");
@@ -241,7 +278,7 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
     throw InputError(o.pointer("free_vibration_s"), "found " + format_number(s.free_vibration_s) + ", expected at most " +
                                                         format_number(max_free_vibration_s) + " s");
   s.force = o.boolean_or("force", false);
-  o.reject_unknown_keys({"dt_s", "newmark_beta", "newmark_gamma", "free_vibration_s", "force"});
+  o.reject_unknown_keys({"dt_s", "scheme", "rho_infinity", "newmark_beta", "newmark_gamma", "free_vibration_s", "force"});
   return s;
 }
 
@@ -264,24 +301,37 @@ void check_interaction_scheme(const SolverSettings& s, double element_m, double 
                               const std::string& solver_pointer) {
   if (s.force) return;
   const std::string why = " (docs/interaction.md; \"force\": true in the solver runs it anyway, under the energy guard)";
-  // The average-acceleration rule creates energy through the moving rigid contact (measured with the
-  // passage's energy balance: docs/interaction.md); γ ≥ 0.505 with β = (γ + ½)²/4 dissipates it.
-  if (s.newmark_gamma < min_interaction_gamma - 1e-12)
+  // Bossak (the default): second order, damps near Nyquist; measured over 4 trains × 100–400 km/h ×
+  // 0.1–0.3 m rail elements against the converged solution (docs/interaction.md).
+  if (s.bossak) {
+    if (s.rho_infinity > max_interaction_rho_infinity + 1e-12 || s.rho_infinity < min_interaction_rho_infinity - 1e-12)
+      throw InputError(solver_pointer + "/rho_infinity",
+                       "found " + format_number(s.rho_infinity) + ", expected " + format_number(min_interaction_rho_infinity) +
+                           " to " + format_number(max_interaction_rho_infinity) +
+                           " for an interaction passage: with less damping near the Nyquist frequency the wheel-rail modes "
+                           "grow under the moving contact, with more the bridge's own modes are damped" + why);
+  } else if (s.newmark_gamma < min_interaction_gamma - 1e-12) {
+    // The average-acceleration rule creates energy through the moving rigid contact (measured with the
+    // passage's energy balance: docs/interaction.md); γ ≥ 0.505 with β = (γ + ½)²/4 dissipates it.
     throw InputError(solver_pointer + "/newmark_gamma",
                      "found " + format_number(s.newmark_gamma) + ", expected >= " + format_number(min_interaction_gamma) +
                          " for an interaction passage: with less numerical dissipation the wheel-rail modes grow under "
                          "the moving contact" + why);
+  }
   // Wheels cross rail nodes at v/h Hz. Measured over 4 trains × 100–400 km/h × 0.1–0.3 m rail elements
-  // (docs/interaction.md): ν = 0.2 is within 0.3 % of the converged displacement and creates < 0.1 % of
-  // the energy; ν = 0.25 is off by up to 4.6 % and creates up to 14 %; ν ≥ 0.4 diverges.
-  const double nu = max_speed_m_per_s * s.dt_s / element_m;
-  if (nu > max_element_courant * (1 + 1e-9))
+  // (docs/interaction.md): ν = 0.2 is within 0.35 % of the converged displacement and 0.45 % of the 30 Hz
+  // acceleration with either scheme. Above it the node-passing harmonics k·v/h alias into the deck's band
+  // (ν = 0.3–0.35: up to 15 % in acceleration) and Newmark γ = 0.505 starts to diverge (4 of 48 at 0.3,
+  // 27 at 0.5); Bossak stays bounded to ν = 0.75 but loses accuracy the same way.
+  const double nu = max_speed_m_per_s * s.dt_s / element_m, nu_max = max_element_courant;
+  if (nu > nu_max * (1 + 1e-9))
     throw InputError(solver_pointer + "/dt_s",
                      "found " + format_number(s.dt_s) + " s, expected <= " +
-                         format_number(max_element_courant * element_m / max_speed_m_per_s) + " s: at " +
+                         format_number(nu_max * element_m / max_speed_m_per_s) + " s: at " +
                          format_number(max_speed_m_per_s * 3.6) + " km/h the wheels cross a " + format_number(element_m) +
-                         " m rail element in " + format_number(nu > 0 ? 1 / nu : 0) + " steps, at least " +
-                         format_number(1 / max_element_courant) + " are needed" + why);
+                         " m rail element in " + format_number(nu > 0 ? 1 / nu : 0, 3) + " steps (nu = v dt/h = " + format_number(nu, 3) +
+                         "), at least " + format_number(1 / nu_max, 3) + " are needed (nu <= " + format_number(nu_max, 3) + ") with the " +
+                         (s.bossak ? "Bossak" : "Newmark") + " scheme" + why);
 }
 
 void check_passage_extent(double path_m, double speed_m_per_s, const SolverSettings& s, double values_per_step,
@@ -517,12 +567,7 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
     throw InputError(o.pointer("speed_kmh"), "found " + format_number(p.speed_m_per_s * 3.6) + ", expected a train speed <= " +
                                                  format_number(max_speed_kmh) + " km/h");
   p.solver = o.has("solver") ? parse_solver(o.at("solver"), o.pointer("solver")) : SolverSettings{};
-  const bool gamma_given = o.has("solver") && root["solver"].is_object() && root["solver"].contains("newmark_gamma");
-  const bool beta_given = o.has("solver") && root["solver"].is_object() && root["solver"].contains("newmark_beta");
-  if (p.interaction && !gamma_given && !beta_given) {
-    p.solver.newmark_gamma = 0.505;  // see SolverSettings
-    p.solver.newmark_beta = 0.25 * (p.solver.newmark_gamma + 0.5) * (p.solver.newmark_gamma + 0.5);
-  }
+  if (p.interaction && !(o.has("solver") && names_scheme(root["solver"]))) default_interaction_scheme(p.solver);
   if (p.interaction) check_interaction_scheme(p.solver, interaction_element_m(p.bridge, p.track), p.speed_m_per_s, "/solver");
   p.start_on_track = parse_start(o, p.interaction, p.track.has_value());
   if (p.start_on_track) p.track->approach_m = on_track_approach_m(*p.track, TrainModel::build(*p.train).length_m());

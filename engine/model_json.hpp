@@ -18,9 +18,21 @@ std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointe
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer);
 // The step and scheme an interaction passage needs (docs/interaction.md, "Step, mesh and scheme"), checked
 // before any run: at least 5 steps per rail element the wheels cross, ν = v·dt/h ≤ max_element_courant,
-// and a scheme that dissipates above the resolved band (γ ≥ min_interaction_gamma). InputError at
-// solver_pointer + "/dt_s" or "/newmark_gamma" naming the value needed, unless the solver is forced.
+// and a scheme that dissipates above the resolved band (Bossak with ρ∞ in [0.8, 0.9], or Newmark with
+// γ ≥ min_interaction_gamma). InputError at solver_pointer + "/dt_s", "/rho_infinity" or "/newmark_gamma"
+// naming the value needed, unless the solver is forced.
 inline constexpr double max_element_courant = 0.2;
+// Bossak's ρ∞ for interaction passages: measured accurate and bounded from 0.8 to 0.9 (docs/interaction.md).
+inline constexpr double min_interaction_rho_infinity = 0.8;
+inline constexpr double max_interaction_rho_infinity = 0.9;
+// "scheme": "bossak" (engine/model_json.cpp parse_scheme): ρ∞ from 0.5 (strong damping near Nyquist) to 1.
+inline constexpr double default_rho_infinity = 0.9;
+inline constexpr double min_rho_infinity = 0.5;
+void set_bossak(SolverSettings& s, double rho_infinity);
+// Whether a solver section names its scheme (scheme, newmark_beta or newmark_gamma): if not, interaction
+// passages take default_interaction_scheme: Bossak with ρ∞ = default_rho_infinity (docs/interaction.md).
+bool names_scheme(const nlohmann::json& solver_section);
+void default_interaction_scheme(SolverSettings& s);
 inline constexpr double min_interaction_gamma = 0.505;
 double interaction_element_m(const BridgeInput& bridge, const std::optional<TrackInput>& track);
 // The optional "start" of MODEL.json and campaigns: "entering" (default, the train enters the rail from the

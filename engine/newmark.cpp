@@ -6,9 +6,9 @@ namespace viaduct {
 
 NewmarkIntegrator::NewmarkIntegrator(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
                                      const Eigen::SparseMatrix<double>& K, NewmarkParameters p)
-    : M_(M), C_(C), K_(K), p_(p), recurrence_(p.dt_s, p.beta, p.gamma) {
+    : M_(M), C_(C), K_(K), p_(p), recurrence_(p.dt_s, p.beta, p.gamma, p.alpha_m) {
   const NewmarkRecurrence& r = recurrence_;
-  Eigen::SparseMatrix<double> K_eff = K + r.c0 * M + r.c1 * C;
+  Eigen::SparseMatrix<double> K_eff = K + r.m0 * M + r.c1 * C;
   effective_ = LdltFactor(K_eff, FillOrdering::amd, "Newmark: effective matrix K + M/(β dt²) + γC/(β dt)");
   inertia_damping_ = PermutedPairRows(M, C, effective_.permutation());
   const auto n = K.rows();
@@ -25,7 +25,7 @@ void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::Vecto
     mass.solve(r, a0);
   }
   const NewmarkRecurrence& c = recurrence_;
-  w_ = c.c0 * u_ + c.c2 * v0 + c.c3 * a0;
+  w_ = c.m0 * u_ + c.m2 * v0 + c.m3 * a0;
   w2_ = c.c1 * u_ + c.c4 * v0 + c.c5 * a0;
 }
 

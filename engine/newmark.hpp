@@ -14,6 +14,7 @@ struct NewmarkParameters {
   double dt_s = 1e-3;
   double beta = 0.25;
   double gamma = 0.5;
+  double alpha_m = 0.0;  // Wood–Bossak–Zienkiewicz α (engine/newmark_recurrence.hpp); 0: plain Newmark
 };
 
 class NewmarkIntegrator {

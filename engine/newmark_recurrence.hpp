@@ -16,15 +16,24 @@
 namespace viaduct {
 
 struct NewmarkRecurrence {
+  // Bathe's constants of the Newmark rule: ü' = c0 (u' − u) − c2 u̇ − c3 ü, u̇' = u̇ + c6 ü + c7 ü'.
   double c0, c1, c2, c3, c4, c5, c6, c7;
+  // The inertia's constants: w₁ = m0 u + m2 u̇ + m3 ü, and the step matrix is K + m0 M + c1 C. Plain
+  // Newmark: (m0, m2, m3) = (c0, c2, c3). The Wood–Bossak–Zienkiewicz α-method (alpha_m < 0) balances
+  // the inertia at (1 − α_m) ü' + α_m ü (Wood, Bossak & Zienkiewicz 1980, Int. J. Numer. Meth. Eng. 15:
+  // 1562–1566): m0 = (1 − α_m) c0, m2 = (1 − α_m) c2, m3 = (1 − α_m) c3 − α_m. With γ = ½ − α_m and
+  // β = (1 − α_m)²/4 it is second-order accurate and damps only near the Nyquist frequency
+  // (spectral radius ρ∞ = (1 + α_m)/(1 − α_m) as ω dt → ∞).
+  double alpha_m = 0.0, m0, m2, m3;
   // w₁' = k[0] u' + k[1] u + k[2] w₁ + k[3] w₂;  w₂' = k[4] u' + k[5] u + k[6] w₁ + k[7] w₂.
   double k[8];
-  // u̇ = (c5 d₁ − c3 d₂)/det, ü = (c2 d₂ − c4 d₁)/det with d₁ = w₁ − c0 u, d₂ = w₂ − c1 u.
+  // u̇ = (c5 d₁ − m3 d₂)/det, ü = (m2 d₂ − c4 d₁)/det with d₁ = w₁ − m0 u, d₂ = w₂ − c1 u.
   double inv_det;
 
-  NewmarkRecurrence(double dt, double beta, double gamma) {
+  NewmarkRecurrence(double dt, double beta, double gamma, double alpha_bossak = 0.0) {
     if (!(dt > 0)) throw std::invalid_argument("Newmark: dt must be > 0");
     if (!(beta > 0) || !(gamma > 0)) throw std::invalid_argument("Newmark: beta and gamma must be > 0");
+    if (!(alpha_bossak <= 0 && alpha_bossak > -1)) throw std::invalid_argument("Newmark: alpha_m must be in (-1, 0]");
     c0 = 1.0 / (beta * dt * dt);
     c1 = gamma / (beta * dt);
     c2 = 1.0 / (beta * dt);
@@ -33,30 +42,38 @@ struct NewmarkRecurrence {
     c5 = dt / 2.0 * (gamma / beta - 2.0);
     c6 = dt * (1.0 - gamma);
     c7 = gamma * dt;
-    const double det = c2 * c5 - c3 * c4;
+    alpha_m = alpha_bossak;
+    const bool plain = alpha_m == 0.0;  // plain Newmark keeps its exact arithmetic (results bit for bit)
+    m0 = plain ? c0 : (1 - alpha_m) * c0;
+    m2 = plain ? c2 : (1 - alpha_m) * c2;
+    m3 = plain ? c3 : (1 - alpha_m) * c3 - alpha_m;
+    const double det = m2 * c5 - m3 * c4;
     if (!(std::abs(det * beta) > 1e-9))
       throw std::invalid_argument("Newmark: beta = gamma - 1/2 (gamma >= 1) leaves the velocity undetermined");
     inv_det = 1.0 / det;
-    // u̇ + c6 ü = e1 d₁ + e2 d₂, so u̇' = c7 c0 u' − (e1 c0 + e2 c1) u + (e1 − c7) w₁ + e2 w₂ and ü' = c0 u' − w₁.
-    const double e1 = (c5 - c6 * c4) * inv_det, e2 = (c6 * c2 - c3) * inv_det;
-    const double vu1 = c7 * c0, vu = -(e1 * c0 + e2 * c1), vw1 = e1 - c7, vw2 = e2;
-    k[0] = c0 + c2 * vu1 + c3 * c0;
-    k[1] = c2 * vu;
-    k[2] = c2 * vw1 - c3;
-    k[3] = c2 * vw2;
-    k[4] = c1 + c4 * vu1 + c5 * c0;
-    k[5] = c4 * vu;
-    k[6] = c4 * vw1 - c5;
-    k[7] = c4 * vw2;
+    // c2 u̇ + c3 ü = f1 d₁ + f2 d₂ (f1 = 1, f2 = 0 for plain Newmark), so
+    // ü' = c0 u' + (f1 m0 + f2 c1 − c0) u − f1 w₁ − f2 w₂;  u̇ + c6 ü = e1 d₁ + e2 d₂, u̇' = that + c7 ü'.
+    const double f1 = plain ? 1.0 : (c2 * c5 - c3 * c4) * inv_det, f2 = plain ? 0.0 : (c3 * m2 - c2 * m3) * inv_det;
+    const double e1 = (c5 - c6 * c4) * inv_det, e2 = (c6 * m2 - m3) * inv_det;
+    const double au1 = c0, au = plain ? 0.0 : f1 * m0 + f2 * c1 - c0, aw1 = -f1, aw2 = -f2;
+    const double vu1 = c7 * au1, vu = -(e1 * m0 + e2 * c1) + c7 * au, vw1 = e1 + c7 * aw1, vw2 = e2 + c7 * aw2;
+    k[0] = m0 + m2 * vu1 + m3 * au1;
+    k[1] = m2 * vu + m3 * au;
+    k[2] = m2 * vw1 + m3 * aw1;
+    k[3] = m2 * vw2 + m3 * aw2;
+    k[4] = c1 + c4 * vu1 + c5 * au1;
+    k[5] = c4 * vu + c5 * au;
+    k[6] = c4 * vw1 + c5 * aw1;
+    k[7] = c4 * vw2 + c5 * aw2;
   }
 
-  double w1(double u, double v, double a) const { return c0 * u + c2 * v + c3 * a; }
+  double w1(double u, double v, double a) const { return m0 * u + m2 * v + m3 * a; }
   double w2(double u, double v, double a) const { return c1 * u + c4 * v + c5 * a; }
   double velocity(double u, double w1, double w2) const {
-    return (c5 * (w1 - c0 * u) - c3 * (w2 - c1 * u)) * inv_det;
+    return (c5 * (w1 - m0 * u) - m3 * (w2 - c1 * u)) * inv_det;
   }
   double acceleration(double u, double w1, double w2) const {
-    return (c2 * (w2 - c1 * u) - c4 * (w1 - c0 * u)) * inv_det;
+    return (m2 * (w2 - c1 * u) - c4 * (w1 - m0 * u)) * inv_det;
   }
 };
 

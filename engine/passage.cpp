@@ -118,6 +118,7 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   res.dt_s = in.solver.dt_s;
   res.speed_m_per_s = in.speed_m_per_s;
   res.rayleigh = model.rayleigh();
+  res.solver = in.solver;
   const double crossing = passage_duration_s(model, in.axles, in.speed_m_per_s);
   res.duration_s = crossing + in.solver.free_vibration_s;
   {
@@ -130,7 +131,7 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   }
 
   NewmarkIntegrator integ(model.mass(), model.damping(), model.stiffness(),
-                          {in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma});
+                          {in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma, in.solver.alpha_m});
   const int n = model.n_dofs();
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   const double x0 = model.running_beam().x_begin();

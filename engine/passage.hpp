@@ -60,6 +60,7 @@ struct PassageResult {
   int dofs = 0;
   int steps = 0;
   double dt_s = 0.0;
+  SolverSettings solver;  // the scheme the passage ran with (summary.json "time_integration")
   double duration_s = 0.0;
   double speed_m_per_s = 0.0;
   RayleighFit rayleigh;

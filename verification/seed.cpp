@@ -102,7 +102,8 @@ CaseResult s3_interaction() {
     const double am = run_moving_force_passage(s, in, false).sections[0].max_abs_acceleration_ms2;
     InteractionInput vbi;
     vbi.speed_m_per_s = in.speed_m_per_s;
-    vbi.solver = {0.2 * 0.2 / vbi.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per 0.2 m rail element (docs/interaction.md)
+    vbi.solver = {0.2 * 0.2 / vbi.speed_m_per_s};  // 5 steps per 0.2 m rail element (docs/interaction.md)
+    default_interaction_scheme(vbi.solver);
     vbi.outputs.sections_m = {18.0};
     const PassageResult ri = run_interaction_passage(s, ice2, vbi, false);
     contact = contact && !ri.contact_loss.occurred;
@@ -128,14 +129,15 @@ struct S3Response {
   double w_m = 0.0, a30_ms2 = 0.0;
 };
 constexpr double s3_speed_m_per_s = 300 / 3.6;
-S3Response s3_passage(double dt, double h, double beta, double gamma) {
+S3Response s3_passage(double h, const SolverSettings& solver) {
   TrackInput t = track_preset("zhai2004");
   t.rail_elements_per_sleeper = static_cast<int>(std::lround(t.sleeper_spacing_m / h));
   const StructureModel s = StructureModel::build(skidtrask(), t);
   const TrainModel ice2 = TrainModel::build(train_preset("ICE2"));
   InteractionInput in;
   in.speed_m_per_s = s3_speed_m_per_s;
-  in.solver = {dt, beta, gamma, 0.5};
+  in.solver = solver;
+  in.solver.free_vibration_s = 0.5;
   in.outputs.sections_m = {18.0};
   S3Response out;
   try {
@@ -148,9 +150,15 @@ S3Response s3_passage(double dt, double h, double beta, double gamma) {
   }
   return out;
 }
-// The converged reference of both cases below: dt = 62.5 µs on 0.1 m elements (ν = 0.05), default scheme.
+// The interaction default (Bossak, ρ∞ = 0.9) or Newmark γ = 0.505, β = (γ + ½)²/4, with a step dt.
+SolverSettings s3_scheme(double dt, bool bossak) {
+  SolverSettings s{dt, 0.2525, 0.505};
+  if (bossak) default_interaction_scheme(s);
+  return s;
+}
+// The converged reference of the cases below: dt = 62.5 µs on 0.1 m elements (ν = 0.05), default scheme.
 const S3Response& s3_converged() {
-  static const S3Response ref = s3_passage(62.5e-6, 0.1, 0.2525, 0.505);
+  static const S3Response ref = s3_passage(0.1, s3_scheme(62.5e-6, true));
   return ref;
 }
 bool refused(const SolverSettings& s, double h) {
@@ -162,12 +170,13 @@ bool refused(const SolverSettings& s, double h) {
   return false;
 }
 
-CaseResult s3_step_mesh_convergence() {
+CaseResult s3_step_mesh_convergence(bool bossak) {
   CaseResult r;
-  r.purpose = "Issue 16: the coupled solver with its default scheme (Newmark γ = 0.505) converges in step and rail mesh on "
-              "the seed §3 model: every (dt, rail element) the input check accepts is within 1 % of the converged "
-              "displacement and 3 % of the converged 30 Hz-filtered deck acceleration.";
-  r.reference = "The same model converged: dt = 62.5 µs on 0.1 m rail elements (ν = v·dt/h = 0.05).";
+  r.purpose = std::string("Issue 16: the coupled solver with ") +
+              (bossak ? "its default scheme (Bossak, ρ∞ = 0.9)" : "Newmark γ = 0.505, β = 0.2525") +
+              " converges in step and rail mesh on the seed §3 model: every (dt, rail element) the input check accepts is "
+              "within 1 % of the converged displacement and 3 % of the converged 30 Hz-filtered deck acceleration.";
+  r.reference = "The same model converged with the default scheme: dt = 62.5 µs on 0.1 m rail elements (ν = v·dt/h = 0.05).";
   r.source = "Convergence study (docs/interaction.md, \"Energy balance and stability\"); grid of issue 16: dt 1 → 0.125 ms, "
              "rail 0.3 → 0.1 m";
   const S3Response& ref = s3_converged();
@@ -178,7 +187,7 @@ CaseResult s3_step_mesh_convergence() {
   std::string refused_points;
   for (const double dt : {1e-3, 5e-4, 2.5e-4, 1.25e-4})
     for (const double h : {0.3, 0.2, 0.1}) {
-      const SolverSettings st{dt, 0.2525, 0.505, 0.5};
+      const SolverSettings st = s3_scheme(dt, bossak);
       char point[48];
       std::snprintf(point, sizeof point, "dt %.4g ms, rail %.1f m", dt * 1e3, h);
       const std::string tag = std::string(" (") + point + ")";
@@ -186,7 +195,7 @@ CaseResult s3_step_mesh_convergence() {
         refused_points += std::string(refused_points.empty() ? "" : "; ") + point;
         continue;
       }
-      const S3Response x = s3_passage(dt, h, st.newmark_beta, st.newmark_gamma);
+      const S3Response x = s3_passage(h, st);
       add_check(r, std::string("ran without a stop (1 = yes)") + tag, x.stopped ? 0.0 : 1.0, 1.0, 0.0, Criterion::absolute);
       if (x.stopped) continue;
       add_check(r, std::string("max |w(L/2)| [mm]") + tag, 1e3 * x.w_m, 1e3 * ref.w_m, 0.01);
@@ -209,10 +218,10 @@ CaseResult s3_textbook_scheme() {
   r.reference = "The converged solution (default scheme, dt = 62.5 µs, 0.1 m rail elements) and the rule that a stopped "
                 "passage is a status, never a result.";
   r.source = "docs/interaction.md (the moving contact creates energy under the trapezoidal rule)";
-  SolverSettings st{5e-4, 0.25, 0.5, 0.5};
+  SolverSettings st{5e-4, 0.25, 0.5};
   add_check(r, "refused by the input check (1 = yes)", refused(st, 0.2) ? 1.0 : 0.0, 1.0, 0.0, Criterion::absolute);
   const S3Response& ref = s3_converged();
-  const S3Response x = s3_passage(st.dt_s, 0.2, st.newmark_beta, st.newmark_gamma);
+  const S3Response x = s3_passage(0.2, st);
   const bool right = !x.stopped && std::abs(x.w_m / ref.w_m - 1) <= 0.01;
   add_check(r, "forced: stopped by the energy guard, or within 1 % of the converged displacement (1 = yes)",
             x.stopped || right ? 1.0 : 0.0, 1.0, 0.0, Criterion::absolute);
@@ -298,7 +307,8 @@ WavelengthStudy run_wavelength_study(int realisations) {
   auto run = [&](const IrregularityProfile& prof) {
     InteractionInput in;
     in.speed_m_per_s = 300 / 3.6;
-    in.solver = {4.5e-4, 0.2525, 0.505, 0.0};  // 5.3 steps per 0.2 m rail element at 300 km/h (docs/interaction.md)
+    in.solver = {4.5e-4};  // 5.3 steps per 0.2 m rail element at 300 km/h (docs/interaction.md)
+    default_interaction_scheme(in.solver);
     in.outputs.sections_m = {18.0};
     in.irregularity = prof;
     const PassageResult pr = run_interaction_passage(s, coach, in, false);
@@ -414,8 +424,10 @@ std::vector<VerificationCase> seed_cases() {
   return {
       {"seed.s3_ice2_resonance", "Seed §3: ICE 2 resonance speed on the Skidträsk bridge", "Seed paper", false, s3_resonance},
       {"seed.s3_interaction_below_moving_forces", "Seed §3: interaction below moving forces at resonance", "Seed paper", false, s3_interaction},
-      {"seed.s3_step_mesh_convergence", "Seed §3 model: the default scheme converges in dt and rail mesh", "Seed paper", false,
-       s3_step_mesh_convergence},
+      {"seed.s3_step_mesh_convergence", "Seed §3 model: the default scheme (Bossak) converges in dt and rail mesh", "Seed paper",
+       false, [] { return s3_step_mesh_convergence(true); }},
+      {"seed.s3_step_mesh_convergence_newmark", "Seed §3 model: Newmark γ = 0.505 converges in dt and rail mesh", "Seed paper",
+       false, [] { return s3_step_mesh_convergence(false); }},
       {"seed.s3_textbook_scheme", "Seed §3 model: the average-acceleration scheme is refused, or stopped when forced", "Seed paper",
        false, s3_textbook_scheme},
       {"seed.s41_frequency_drop", "Seed §4.1: frequency drop with a parked locomotive", "Seed paper", false, s41_frequency_drop},

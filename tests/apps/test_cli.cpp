@@ -62,6 +62,8 @@ TEST_CASE("viaduct simulate writes summary.json and history.csv with the contrac
   REQUIRE(r.status == 0);
   const json s = json::parse(slurp(out / "summary.json"));
   for (const char* key : {"dofs", "steps", "dt_s", "sections"}) CHECK(s.contains(key));
+  CHECK(s["time_integration"]["scheme"] == "newmark");  // moving forces: the trapezoidal rule by default
+  CHECK(s["time_integration"]["newmark_gamma"] == 0.5);
   REQUIRE(s["sections"].size() == 1);
   for (const char* key : {"x_m", "max_abs_displacement_m", "max_abs_acceleration_ms2", "max_abs_bending_moment_Nm"})
     CHECK(s["sections"][0].contains(key));
@@ -93,6 +95,10 @@ TEST_CASE("viaduct simulate with a multibody train reports the vehicles", "[apps
   CHECK(s["vehicles"][0]["min_contact_force_N"].get<double>() < 112e3);
   CHECK(s["vehicles"][0]["max_contact_force_N"].get<double>() > 110e3);
   CHECK(s["contact_loss"]["occurred"] == false);
+  // The scheme it ran with: the interaction default, Bossak with ρ∞ = 0.9 (docs/interaction.md).
+  CHECK(s["time_integration"]["scheme"] == "bossak");
+  CHECK(s["time_integration"]["rho_infinity"] == 0.9);
+  CHECK(s["time_integration"]["newmark_gamma"].get<double>() == Approx(0.5 + 1.0 / 19));
   std::ifstream h(dir / "out" / "history.csv");
   std::string header;
   std::getline(h, header);

@@ -164,7 +164,9 @@ TEST_CASE("The normalised campaign fills every default and re-parses to itself",
     CHECK(a.hash.size() == 16);
     CHECK(a.normalised["checks"]["statistic"] == "p95");  // the documented default
     CHECK(a.normalised["solver"].contains("newmark_beta"));
-    CHECK(a.normalised["interaction_solver"]["newmark_gamma"] == 0.505);
+    CHECK(a.normalised["interaction_solver"]["scheme"] == "bossak");  // the interaction default
+    CHECK(a.normalised["interaction_solver"]["rho_infinity"] == 0.9);
+    CHECK(!a.normalised["interaction_solver"].contains("newmark_gamma"));
     const auto ka = expand_cases(a), kb = expand_cases(b);
     REQUIRE(ka.size() == kb.size());
     for (std::size_t k = 0; k < ka.size(); ++k) CHECK(ka[k].key == kb[k].key);

@@ -82,7 +82,7 @@ TEST_CASE("With no damping anywhere, the balance of a moving passage finds no di
   }
 }
 
-TEST_CASE("A resolved passage's balance closes, and Newmark with gamma > 1/2 only dissipates",
+TEST_CASE("A resolved passage's balance closes, and Newmark with gamma > 1/2 and Bossak only dissipate",
           "[engine][interaction][energy]") {
   // An ICE 2 power car and coach at 300 km/h over a 20 m bridge on the Zhai track, 5 steps per rail
   // element: the energy the moving contact and gravity put in ends in the dashpots, the Rayleigh damping
@@ -91,14 +91,17 @@ TEST_CASE("A resolved passage's balance closes, and Newmark with gamma > 1/2 onl
   const StructureModel& s = m.structure;
   const TrainModel& t = m.train;
   const double v = 300 / 3.6, h = 0.2;
+  for (const bool bossak : {false, true}) {
   double previous = 0.0;
   for (const double nu : {0.2, 0.1}) {
     InteractionInput in;
     in.speed_m_per_s = v;
     in.solver = {nu * h / v, 0.2525, 0.505, 0.2};
+    if (bossak) set_bossak(in.solver, 0.9);
     in.outputs.sections_m = {10.0};
     const EnergyBalance e = run_interaction_passage(s, t, in, false).energy;
-    INFO("nu " << nu << ": input " << e.input_J << ", dissipated " << e.dissipated_J << ", numerical " << e.numerical_J);
+    INFO(std::string(bossak ? "Bossak" : "Newmark") << " nu " << nu << ": input " << e.input_J << ", dissipated " << e.dissipated_J
+                                         << ", numerical " << e.numerical_J);
     CHECK(e.input_J > 0);
     CHECK(e.dissipated_J > 0.5 * e.input_J);
     CHECK(e.numerical_J > -1e-4 * e.scale_J);  // never created beyond rounding
@@ -106,6 +109,7 @@ TEST_CASE("A resolved passage's balance closes, and Newmark with gamma > 1/2 onl
     CHECK(e.max_created_J < 1e-3 * e.scale_J);
     if (nu < 0.2) CHECK(std::abs(e.numerical_J) < std::abs(previous));
     previous = e.numerical_J;
+  }
   }
 }
 
@@ -134,6 +138,22 @@ TEST_CASE("Input checks refuse the average-acceleration rule and an under-resolv
   CHECK(pointer_of(s, 0.2) == "/solver/dt_s");
   s.force = true;
   CHECK(pointer_of(s, 0.2) == "");
+  // Bossak: ρ∞ from 0.8 to 0.9 (measured, docs/interaction.md), the same step rule.
+  SolverSettings b;
+  b.dt_s = 0.2 * 0.2 / v;
+  set_bossak(b, 0.9);
+  CHECK(pointer_of(b, 0.2) == "");
+  set_bossak(b, 0.8);
+  CHECK(pointer_of(b, 0.2) == "");
+  set_bossak(b, 0.95);
+  CHECK(pointer_of(b, 0.2) == "/solver/rho_infinity");
+  set_bossak(b, 1.0);  // the trapezoidal rule
+  CHECK(pointer_of(b, 0.2) == "/solver/rho_infinity");
+  set_bossak(b, 0.7);
+  CHECK(pointer_of(b, 0.2) == "/solver/rho_infinity");
+  set_bossak(b, 0.9);
+  b.dt_s *= 1.01;
+  CHECK(pointer_of(b, 0.2) == "/solver/dt_s");
 }
 
 TEST_CASE("Each wheel's contact extremes are the engine's measured-zone values that its vehicle reports",
@@ -163,8 +183,9 @@ TEST_CASE("Each wheel's contact extremes are the engine's measured-zone values t
 TEST_CASE("No coupled passage gives a result from a grown response: every (scheme, dt, mesh) either is refused, "
           "diverges as a status, or matches the converged reference",
           "[engine][interaction][energy][slow]") {
-  // The grid of issue 16 on three AVE S103 cars at 300 km/h over the seed bridge: β = ¼, γ = ½ and the
-  // default γ = 0.505, dt ∈ {1, 0.5, 0.25} ms × rail elements {0.3, 0.2, 0.1} m. The input check refuses
+  // The grid of issue 16 on three AVE S103 cars at 300 km/h over the seed bridge: β = ¼, γ = ½, Newmark
+  // γ = 0.505 and the default Bossak ρ∞ = 0.9 (and 0.8), dt ∈ {1, 0.5, 0.25} ms × rail elements
+  // {0.3, 0.2, 0.1} m. The input check refuses
   // what it knows to be unstable or under-resolved; the energy guard stops what grows; whatever returns
   // a result must be within 1 % of the converged displacement (dt 0.06 ms, 0.1 m) and within 3 % in
   // deck acceleration.
@@ -174,7 +195,8 @@ TEST_CASE("No coupled passage gives a result from a grown response: every (schem
   ti.vehicles.resize(3);
   const TrainModel t = TrainModel::build(ti);
   const double v = 300 / 3.6;
-  auto run = [&](double h, double dt, double gamma, bool check) -> std::optional<SectionExtremes> {
+  // A scheme: γ (Newmark, β = (γ + ½)²/4) or, negative, −ρ∞ of Bossak.
+  auto run = [&](double h, double dt, double scheme, bool check) -> std::optional<SectionExtremes> {
     std::optional<TrackInput> track = track_preset("zhai2004");
     track->approach_m = 24;
     track->after_m = 36.5;
@@ -182,7 +204,8 @@ TEST_CASE("No coupled passage gives a result from a grown response: every (schem
     const StructureModel s = StructureModel::build(base.bridge, track);
     InteractionInput in;
     in.speed_m_per_s = v;
-    in.solver = {dt, 0.25 * (gamma + 0.5) * (gamma + 0.5), gamma, 0.3};
+    in.solver = {dt, 0.25 * (scheme + 0.5) * (scheme + 0.5), scheme, 0.3};
+    if (scheme < 0) set_bossak(in.solver, -scheme);
     in.outputs.sections_m = {18.0};
     if (check) {
       try {
@@ -199,18 +222,25 @@ TEST_CASE("No coupled passage gives a result from a grown response: every (schem
   };
   const auto ref = run(0.1, 0.1 * 0.1 / v, 0.505, false);
   REQUIRE(ref);
-  int results = 0;
-  for (const double gamma : {0.5, 0.505})
+  // The same converged solution from the second-order scheme: the references agree.
+  const auto ref_bossak = run(0.1, 0.1 * 0.1 / v, -0.9, false);
+  REQUIRE(ref_bossak);
+  CHECK(ref_bossak->max_abs_displacement_m == Approx(ref->max_abs_displacement_m).epsilon(1e-3));
+  CHECK(ref_bossak->max_abs_acceleration_ms2 == Approx(ref->max_abs_acceleration_ms2).epsilon(3e-3));
+  int results = 0, bossak_results = 0;
+  for (const double scheme : {0.5, 0.505, -0.9, -0.8})
     for (const double dt : {1e-3, 5e-4, 2.5e-4})
       for (const double h : {0.3, 0.2, 0.1}) {
-        const auto r = run(h, dt, gamma, true);
+        const auto r = run(h, dt, scheme, true);
         if (!r) continue;
         ++results;
-        INFO("gamma " << gamma << ", dt " << dt << ", h " << h);
+        if (scheme < 0) ++bossak_results;
+        INFO("scheme " << scheme << ", dt " << dt << ", h " << h);
         CHECK(r->max_abs_displacement_m == Approx(ref->max_abs_displacement_m).epsilon(0.01));
         CHECK(r->max_abs_acceleration_ms2 == Approx(ref->max_abs_acceleration_ms2).epsilon(0.03));
       }
-  CHECK(results >= 3);  // the resolved default-scheme points run
+  CHECK(results >= 6);  // the resolved points of both dissipative schemes run
+  CHECK(bossak_results >= 4);
 }
 
 TEST_CASE("Started on the track, the bridge response does not depend on the approach (24 m against 200 m)",

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/coupled_passage.hpp"
+#include "engine/model_json.hpp"  // set_bossak
 #include "engine/modes.hpp"
 #include "engine/passage.hpp"
 #include "engine/track_presets.hpp"
@@ -13,6 +14,19 @@
 using namespace viaduct;
 
 namespace {
+
+// A 12 m bridge (EI 1.722e10 N·m², 15 575 kg/m, ζ 1 %) on the Zhai track with `track_m` of rail each side.
+StructureModel short_bridge_on_track(double element_m, double track_m) {
+  std::optional<TrackInput> track = track_preset("zhai2004");
+  track->approach_m = track->after_m = track_m;
+  return StructureModel::build(test::simply_supported(12.0, 1.722e10, 15575, element_m, 0.01), track);
+}
+// ICE 2's first three vehicles: the power car and two coaches.
+TrainModel three_ice2_vehicles() {
+  TrainInput ti = train_preset("ICE2");
+  ti.vehicles.resize(3);
+  return TrainModel::build(ti);
+}
 
 struct Beam {
   double L = 20.0, EI = 8e10, mu = 14000.0;
@@ -261,18 +275,14 @@ TEST_CASE("The constant-factor Woodbury solver equals rebuilding and factorising
   // [A_SS A_SV; A_VS A_VV] from triplets and solving it with KLU (analysis and factorisation) every step.
   // Three ICE 2 vehicles (power car, Jacobs-free coaches) enter, cross and leave a short bridge on an
   // irregular track, so wheels come on and off the model and change elements throughout.
-  PassageInput in;
-  in.bridge = test::simply_supported(12.0, 1.722e10, 15575, 0.6, 0.01);
-  in.track = track_preset("zhai2004");
-  in.track->approach_m = 6.0;
-  in.track->after_m = 6.0;
-  const StructureModel s = StructureModel::build(in.bridge, in.track);
-  TrainInput ti = train_preset("ICE2");
-  ti.vehicles.resize(3);
-  const TrainModel t = TrainModel::build(ti);
+  const StructureModel s = short_bridge_on_track(0.6, 6.0);
+  const TrainModel t = three_ice2_vehicles();
+  for (const bool bossak : {false, true}) {
+  INFO((bossak ? "Bossak rho_inf 0.9" : "Newmark gamma 0.505"));
   InteractionInput fast;
   fast.speed_m_per_s = 250 / 3.6;
   fast.solver = {0.2 * 0.2 / fast.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per rail element
+  if (bossak) set_bossak(fast.solver, 0.9);
   fast.outputs.sections_m = {6.0};
   fast.irregularity = IrregularityProfile::sample(
       [](double xm) { return 1e-3 * std::sin(1.4 * xm) * std::sin(0.1 * xm); }, -80.0, 120.0, 0.1);
@@ -304,4 +314,38 @@ TEST_CASE("The constant-factor Woodbury solver equals rebuilding and factorising
   CHECK(worst < 1e-9 * scale);
   CHECK(a.sections[0].max_abs_acceleration_ms2 == Approx(b.sections[0].max_abs_acceleration_ms2).epsilon(1e-8));
   CHECK(a.vehicles[1].max_contact_force_N == Approx(b.vehicles[1].max_contact_force_N).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("Bossak's wheel inertia: the second-order default converges to the Newmark solution on an irregular rail",
+          "[engine][interaction][solver]") {
+  // The Bossak step balances each wheel's inertia at (1 − α_m) z̈_{n+1} + α_m z̈_n, with terms of its own
+  // (N·ü_n, the Coriolis and r'' parts, the wheel's z̈_n) that plain Newmark does not have. Three ICE 2
+  // vehicles over a short bridge on a rail with 2 m and 7 m waves (wheel accelerations of several m/s²):
+  // Bossak at 10 steps per rail element against Newmark γ = 0.505 at 20 (both converge to the same
+  // solution; a wrong α_m term shifts the wheels' inertia by 5 % of its dynamic part).
+  const StructureModel s = short_bridge_on_track(0.3, 12.0);
+  const TrainModel t = three_ice2_vehicles();
+  auto run = [&](double nu, bool bossak) {
+    InteractionInput x;
+    x.speed_m_per_s = 250 / 3.6;
+    x.solver = {nu * 0.2 / x.speed_m_per_s, 0.2525, 0.505, 0.0};
+    if (bossak) set_bossak(x.solver, 0.9);
+    x.outputs.sections_m = {6.0};
+    x.irregularity = IrregularityProfile::sample(
+        [](double xm) { return 1e-4 * std::sin(2 * M_PI * xm / 2.0) + 5e-4 * std::sin(2 * M_PI * xm / 7.0); }, -80.0, 120.0, 0.02);
+    return run_interaction_passage(s, t, x, false);
+  };
+  const PassageResult b = run(0.1, true), n = run(0.05, false);
+  for (std::size_t k = 0; k < b.vehicles.size(); ++k) {
+    INFO("vehicle " << k);
+    double q0 = 0.0;
+    for (const Wheel& w : t.wheels())
+      if (w.vehicle == static_cast<int>(k)) q0 = std::max(q0, w.static_load_N);
+    CHECK(b.vehicles[k].max_contact_force_N - q0 > 0.05 * q0);  // a dynamic contact
+    CHECK(b.vehicles[k].max_contact_force_N == Approx(n.vehicles[k].max_contact_force_N).epsilon(0.003));
+    // The leading vehicle's minimum is set by its entry into the measured zone (it moves by 5 % at ν = 0.025).
+    if (k > 0) CHECK(b.vehicles[k].min_contact_force_N == Approx(n.vehicles[k].min_contact_force_N).epsilon(0.005));
+  }
+  CHECK(b.sections[0].max_abs_displacement_m == Approx(n.sections[0].max_abs_displacement_m).epsilon(0.003));
 }

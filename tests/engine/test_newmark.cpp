@@ -18,10 +18,10 @@ Eigen::SparseMatrix<double> scalar(double v) {
 }
 
 // Error at t = 1 s of the free vibration u = cos ωt of a unit-mass oscillator.
-double oscillator_error(double dt, double beta, double gamma) {
+double oscillator_error(double dt, double beta, double gamma, double alpha_m = 0.0) {
   const double omega = 2 * M_PI * 2.2;  // t = 1 s is not at an extremum of cos ωt
   const auto M = scalar(1.0), C = scalar(0.0), K = scalar(omega * omega);
-  NewmarkIntegrator integ(M, C, K, {dt, beta, gamma});
+  NewmarkIntegrator integ(M, C, K, {dt, beta, gamma, alpha_m});
   Eigen::VectorXd u0(1), zero = Eigen::VectorXd::Zero(1);
   u0 << 1.0;
   integ.initialise(u0, zero, zero);
@@ -95,4 +95,62 @@ TEST_CASE("The (u, w1, w2) recurrence is the textbook Newmark update, and recove
   CHECK(t.k[3] == Approx(-t.c2));
   // β = γ − ½ leaves (u̇, ü) undetermined by (u, w₁, w₂): refused.
   CHECK_THROWS_AS(NewmarkRecurrence(1e-3, 0.5, 1.0), std::invalid_argument);
+}
+
+namespace {
+// The Wood–Bossak–Zienkiewicz α-method's parameters for a spectral radius ρ∞ (Wood, Bossak & Zienkiewicz
+// 1980): α_m = (ρ∞ − 1)/(ρ∞ + 1), γ = ½ − α_m, β = (1 − α_m)²/4.
+struct Bossak {
+  double alpha_m, gamma, beta;
+  explicit Bossak(double rho) : alpha_m((rho - 1) / (rho + 1)), gamma(0.5 - alpha_m), beta(0.25 * (1 - alpha_m) * (1 - alpha_m)) {}
+};
+}  // namespace
+
+TEST_CASE("Bossak: the integrator is the textbook Wood-Bossak-Zienkiewicz update, second order, with spectral radius rho_inf",
+          "[engine][integrator]") {
+  // Textbook form on (u, u̇, ü): (1 − α_m) m ü' + α_m m ü + c u̇' + k u' = f', with Newmark's u', u̇'.
+  const double m = 2.0, c = 0.3, k = 900.0, dt = 4e-3;
+  for (const double rho : {0.9, 0.8, 0.5}) {
+    const Bossak b(rho);
+    const auto M = scalar(m), C = scalar(c), K = scalar(k);  // the integrator keeps references
+    NewmarkIntegrator integ(M, C, K, {dt, b.beta, b.gamma, b.alpha_m});
+    Eigen::VectorXd u0(1), v0(1), f(1);
+    u0 << 1e-3;
+    v0 << -0.05;
+    f << 0.0;
+    integ.initialise(u0, v0, f);
+    double u = u0[0], v = v0[0], a = (0.0 - c * v - k * u) / m;
+    for (int n = 1; n <= 400; ++n) {
+      const double t = n * dt, load = 0.7 * std::sin(31.0 * t);
+      const double up = u + dt * v + dt * dt * (0.5 - b.beta) * a, vp = v + dt * (1 - b.gamma) * a;
+      const double a1 = (load - b.alpha_m * m * a - c * vp - k * up) / ((1 - b.alpha_m) * m + b.gamma * dt * c + b.beta * dt * dt * k);
+      u = up + b.beta * dt * dt * a1;
+      v = vp + b.gamma * dt * a1;
+      a = a1;
+      f << load;
+      integ.step(f);
+    }
+    INFO("rho_inf " << rho);
+    CHECK(integ.displacement()[0] == Approx(u).epsilon(1e-9));
+    CHECK(integ.velocity()[0] == Approx(v).epsilon(1e-7));
+    CHECK(integ.acceleration()[0] == Approx(a).epsilon(1e-6));
+    // Second order: the free-vibration error falls 4-fold when dt halves (Newmark γ = 0.6 above: 2-fold).
+    CHECK(std::log2(oscillator_error(2e-3, b.beta, b.gamma, b.alpha_m) / oscillator_error(1e-3, b.beta, b.gamma, b.alpha_m)) ==
+          Approx(2.0).margin(0.1));
+    // ω dt → ∞: each step multiplies the amplitude by ρ∞ (the double root of the amplification matrix).
+    const auto M1 = scalar(1.0), C0 = scalar(0.0), K1 = scalar(1e10);
+    NewmarkIntegrator stiff(M1, C0, K1, {1e-2, b.beta, b.gamma, b.alpha_m});  // ω dt = 1000
+    Eigen::VectorXd one(1), zero = Eigen::VectorXd::Zero(1);
+    one << 1.0;
+    stiff.initialise(one, zero, zero);
+    for (int n = 0; n < 300; ++n) stiff.step(zero);
+    const double u300 = std::abs(stiff.displacement()[0]);
+    for (int n = 0; n < 100; ++n) stiff.step(zero);
+    CHECK(std::pow(std::abs(stiff.displacement()[0]) / u300, 1.0 / 100) == Approx(rho).epsilon(0.01));
+  }
+  // α_m = 0 is plain Newmark: the same constants bit for bit.
+  const NewmarkRecurrence plain(1e-3, 0.2525, 0.505), zero_alpha(1e-3, 0.2525, 0.505, 0.0);
+  for (int i = 0; i < 8; ++i) CHECK(plain.k[i] == zero_alpha.k[i]);
+  CHECK(plain.m0 == plain.c0);
+  CHECK_THROWS_AS(NewmarkRecurrence(1e-3, 0.25, 0.5, 0.1), std::invalid_argument);  // α_m > 0 is not Bossak
 }

@@ -55,6 +55,7 @@ VERIFICATION_CASE("psd.welch_spectrum", "")
 VERIFICATION_CASE("seed.s3_ice2_resonance", "[seed]")
 VERIFICATION_CASE("seed.s3_interaction_below_moving_forces", "[seed][slow]")
 VERIFICATION_CASE("seed.s3_step_mesh_convergence", "[seed][slow]")
+VERIFICATION_CASE("seed.s3_step_mesh_convergence_newmark", "[seed][slow]")
 VERIFICATION_CASE("seed.s3_textbook_scheme", "[seed][slow]")
 VERIFICATION_CASE("seed.s41_frequency_drop", "[seed]")
 VERIFICATION_CASE("seed.s42_d1_contact_forces", "[seed][slow]")
@@ -67,7 +68,7 @@ TEST_CASE("Every case of the suite has its test above, and ids are unique", "[ve
       "vehicle.manchester_frequencies", "modal.vs_fe_bare_bridge", "modal.hslm_envelope_independent", "procedure.band_limit_keeps_n3",
       "procedure.modal_track_mass", "psd.band_variance",
       "psd.welch_spectrum", "seed.s3_ice2_resonance", "seed.s3_interaction_below_moving_forces", "seed.s3_step_mesh_convergence",
-      "seed.s3_textbook_scheme", "seed.s41_frequency_drop",
+      "seed.s3_step_mesh_convergence_newmark", "seed.s3_textbook_scheme", "seed.s41_frequency_drop",
       "seed.s42_d1_contact_forces", "seed.s42_d3_carbody"};
   std::set<std::string> ids;
   for (const auto& c : all_cases()) {
