@@ -694,6 +694,10 @@ IrregularityCsv read_irregularity_csv(const std::string& path, const std::string
   } catch (const InputError& e) {
     throw InputError(pointer, std::string(e.what()).substr(2));
   }
+  return parse_irregularity_csv(text, path, pointer);
+}
+
+IrregularityCsv parse_irregularity_csv(const std::string& text, const std::string& path, const std::string& pointer) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
@@ -721,6 +725,12 @@ IrregularityCsv read_irregularity_csv(const std::string& path, const std::string
                                     "\", expected exactly two columns x_m,z_m");
     x.push_back(field(line.substr(0, comma), row, "x_m"));
     out.z_m.push_back(field(line.substr(comma + 1), row, "z_m"));
+    // A rail profile: positions within ±max_profile_x_m, heights within ±max_profile_z_m (a grid of
+    // ±1e308 gave an infinite step that passed the uniformity test).
+    if (std::abs(x.back()) > max_profile_x_m || std::abs(out.z_m.back()) > max_profile_z_m)
+      throw InputError(pointer, "\"" + path + "\" line " + std::to_string(row) + ": found x_m = " + format_number(x.back()) +
+                                    ", z_m = " + format_number(out.z_m.back()) + ", expected |x_m| <= " + format_number(max_profile_x_m) +
+                                    " m and |z_m| <= " + format_number(max_profile_z_m) + " m (metres)");
   }
   if (x.size() < 4) throw InputError(pointer, "\"" + path + "\" has " + std::to_string(x.size()) + " samples, expected at least 4");
   const double dx = (x.back() - x.front()) / static_cast<double>(x.size() - 1);

@@ -78,6 +78,10 @@ struct IrregularityCsv {
   std::vector<double> z_m;
 };
 IrregularityCsv read_irregularity_csv(const std::string& path, const std::string& pointer);
+// The same from the file's text (`path` names it in messages): what the fuzzer feeds.
+IrregularityCsv parse_irregularity_csv(const std::string& text, const std::string& path, const std::string& pointer);
+inline constexpr double max_profile_x_m = 1e6;  // 1 000 km of line
+inline constexpr double max_profile_z_m = 1.0;  // a rail height of a metre is not an irregularity
 inline constexpr std::size_t max_csv_file_bytes = 256u << 20;
 // Parses JSON text strictly: a syntax error (also NaN, Infinity, a truncated file) is an InputError at
 // "/" with the parser's position; a key given twice in one object, or nesting deeper than

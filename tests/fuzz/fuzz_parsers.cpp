@@ -1,7 +1,8 @@
-// libFuzzer target: the strict JSON reader, the MODEL.json parser and the campaign parser on arbitrary
-// bytes. Bad input must end in viaduct::InputError (exit 2 with a JSON pointer); any other exception,
+// libFuzzer target: the irregularity CSV reader, the strict JSON reader, the MODEL.json parser and the
+// campaign parser on arbitrary bytes. Bad input must end in viaduct::InputError (exit 2 with a JSON pointer); any other exception,
 // a crash, a hang or a sanitizer report is a finding. A parsed campaign must also re-parse from its
 // normalised form to the same hash (docs/campaign.md), and count its cases.
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +25,17 @@ namespace {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  // The irregularity CSV reader on the same bytes (seeded with the corpora's CSV files).
+  try {
+    const viaduct::IrregularityCsv csv = viaduct::parse_irregularity_csv(text, "fuzz.csv", "/irregularity/csv");
+    if (!(csv.dx_m > 0 && std::isfinite(csv.dx_m) && std::isfinite(csv.x0_m))) {
+      std::fprintf(stderr, "fuzz finding: the CSV reader accepted a grid x0 = %g, dx = %g\n", csv.x0_m, csv.dx_m);
+      std::abort();
+    }
+  } catch (const viaduct::InputError&) {
+  } catch (const std::exception& e) {
+    finding("irregularity CSV reader", e);
+  }
   nlohmann::json root;
   try {
     root = viaduct::parse_json_text(text);

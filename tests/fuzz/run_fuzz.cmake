@@ -1,8 +1,10 @@
-# Runs the parser fuzzer for SECONDS on a corpus seeded from the examples and the bad-input corpora;
+# Runs the parser fuzzer for SECONDS on a corpus seeded from the examples and the bad-input corpora (JSON
+# and irregularity CSV files);
 # fails on any finding (libFuzzer's exit status is non-zero on a crash, timeout, leak or sanitizer report).
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR}/corpus)
-file(GLOB seeds ${SOURCE_DIR}/examples/*.json ${SOURCE_DIR}/tests/campaigns/bad/*.json ${SOURCE_DIR}/tests/models/bad/*.json)
+file(GLOB seeds ${SOURCE_DIR}/examples/*.json ${SOURCE_DIR}/tests/campaigns/bad/*.json ${SOURCE_DIR}/tests/models/bad/*.json
+     ${SOURCE_DIR}/tests/models/bad/*.csv)
 file(COPY ${seeds} DESTINATION ${WORK_DIR}/corpus)
 execute_process(COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=120 -rss_limit_mb=2048 -max_len=65536
                         -print_final_stats=1 -artifact_prefix=${WORK_DIR}/ -dict=${SOURCE_DIR}/tests/fuzz/json.dict
