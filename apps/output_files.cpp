@@ -47,7 +47,7 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
              {"newmark_gamma", r.solver.newmark_gamma}};
   if (r.solver.bossak) {
     ti["rho_infinity"] = r.solver.rho_infinity;
-    ti["alpha_m"] = r.solver.alpha_m;
+    ti["alpha_m"] = r.solver.alpha_m();
   }
   s["time_integration"] = ti;
   s["duration_s"] = r.duration_s;

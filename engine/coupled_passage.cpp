@@ -537,7 +537,7 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
   }
 
   const double dt = st.dt_s;
-  const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma, st.alpha_m);
+  const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma, st.alpha_m());
   // Inertia constants (w₁ = m0 u + m2 u̇ + m3 ü; plain Newmark: c0, c2, c3) and the Bossak α_m.
   const double m0 = recurrence.m0, m2 = recurrence.m2, m3 = recurrence.m3, am = recurrence.alpha_m;
   const double c0 = recurrence.c0, c1 = recurrence.c1, c2 = recurrence.c2, c3 = recurrence.c3, c4 = recurrence.c4,
@@ -788,7 +788,7 @@ double on_track_start_x_m(const StructureModel& structure, const TrainModel& tra
 
 SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead,
                                  double speed_m_per_s, const SolverSettings& solver) {
-  const NewmarkRecurrence r(solver.dt_s, solver.newmark_beta, solver.newmark_gamma, solver.alpha_m);
+  const NewmarkRecurrence r(solver.dt_s, solver.newmark_beta, solver.newmark_gamma, solver.alpha_m());
   CoupledSolver s(structure, train, /*naive_reference=*/true);
   s.set_coefficients(r.m0, r.c1, 1 - r.alpha_m);
   s.place_wheels(x_lead, IrregularityProfile{});

@@ -93,11 +93,13 @@ struct SolverSettings {
   // Run an interaction passage whose step or scheme check_interaction_scheme refuses (the energy guard of
   // the passage still applies: a run that creates energy ends as diverged).
   bool force = false;
-  // Wood–Bossak–Zienkiewicz α (engine/newmark_recurrence.hpp): 0 = plain Newmark; < 0 balances the
-  // inertia at (1 − α_m) ü_{n+1} + α_m ü_n ("scheme": "bossak" sets it and β, γ from rho_infinity).
-  double alpha_m = 0.0;
-  bool bossak = false;        // "scheme": "bossak" (else "newmark")
-  double rho_infinity = 1.0;  // its high-frequency spectral radius, as given
+  // "scheme": "bossak" (else "newmark"): the Wood–Bossak–Zienkiewicz α-method with the high-frequency
+  // spectral radius ρ∞ as given; set_bossak (engine/model_json.hpp) sets β and γ from it.
+  bool bossak = false;
+  double rho_infinity = 1.0;
+  // Its α_m (engine/newmark_recurrence.hpp): 0 = plain Newmark; < 0 balances the inertia at
+  // (1 − α_m) ü_{n+1} + α_m ü_n.
+  double alpha_m() const { return bossak ? (rho_infinity - 1) / (rho_infinity + 1) : 0.0; }
 };
 
 struct OutputRequest {

@@ -247,9 +247,9 @@ void default_interaction_scheme(SolverSettings& s) { set_bossak(s, default_rho_i
 void set_bossak(SolverSettings& s, double rho_infinity) {
   s.bossak = true;
   s.rho_infinity = rho_infinity;
-  s.alpha_m = (rho_infinity - 1) / (rho_infinity + 1);
-  s.newmark_gamma = 0.5 - s.alpha_m;
-  s.newmark_beta = 0.25 * (1 - s.alpha_m) * (1 - s.alpha_m);
+  const double alpha_m = s.alpha_m();
+  s.newmark_gamma = 0.5 - alpha_m;
+  s.newmark_beta = 0.25 * (1 - alpha_m) * (1 - alpha_m);
 }
 
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer) {

@@ -131,7 +131,7 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   }
 
   NewmarkIntegrator integ(model.mass(), model.damping(), model.stiffness(),
-                          {in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma, in.solver.alpha_m});
+                          {in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma, in.solver.alpha_m()});
   const int n = model.n_dofs();
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   const double x0 = model.running_beam().x_begin();
