@@ -1,4 +1,4 @@
-// `viaduct run CAMPAIGN.json -o DIR [--threads N] [--resume] [--force] [--junit FILE] [--shard i/N]` and
+// `viaduct run CAMPAIGN.json -o DIR [--threads N] [--resume [--repair]] [--force] [--junit FILE] [--shard i/N]` and
 // `viaduct validate FILE`: the campaign pipeline of campaigns/runner.hpp (docs/campaign.md).
 // Exit status: 0 all checks pass, 1 a check fails, 2 bad input or usage, 3 the run failed.
 #include <CLI/CLI.hpp>
@@ -25,6 +25,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt.output_dir, "output folder (results.sqlite, cases.csv, summary.json)")->required();
   cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(viaduct::cli::thread_range(1));
   cmd->add_flag("--resume", opt.resume, "continue a stopped run of the same campaign in the folder");
+  cmd->add_flag("--repair", opt.repair,
+                "with --resume: rebuild a damaged results.sqlite from its sound cases (the damaged file is kept) and "
+                "run the others again");
   cmd->add_flag("--force", opt.force, "run even if the campaign expands to more than max_cases cases");
   cmd->add_option("--junit", opt.junit_path, "also write the checks as JUnit XML");
   cmd->add_flag("-q,--quiet", opt.quiet, "no progress and no summary");

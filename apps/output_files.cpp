@@ -1,5 +1,7 @@
 #include "output_files.hpp"
 
+#include "engine/build_info.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -126,7 +128,9 @@ std::string history_csv(const History& h) {
 void write_passage_outputs(const std::filesystem::path& dir, const StructureModel& model, const PassageResult& r) {
   ensure_output_folder(dir);
   write_file_atomically(dir / "history.csv", history_csv(r.history));
-  write_file_atomically(dir / "summary.json", passage_summary_json(model, r).dump(2) + "\n");
+  nlohmann::json s = passage_summary_json(model, r);
+  s["provenance"] = run_provenance(1, 1);  // what produced it (issue 19); a passage runs on one thread
+  write_file_atomically(dir / "summary.json", s.dump(2) + "\n");
 }
 
 }  // namespace viaduct::cli

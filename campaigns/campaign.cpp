@@ -817,11 +817,7 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
     double columns = 1.0 + 4.0 * sections;
     if (ia) columns += 3.0 * static_cast<double>(c.outputs.wheels.size()) + 2.0 * (c.outputs.vehicles ? c.outputs.vehicles->size() : 30.0);
     check_passage_extent(rail + train_length, v_min, st, columns, speeds_ptr, dt_ptr);
-    // A step of more than a quarter period of n0 resolves no dynamics at all (dt 0.5 s gave 2 steps and
-    // zero response, issue 18); finer rules (1/(10 f_cut)) are warnings.
-    if (st.dt_s > 0.25 / n0_max)
-      throw InputError(dt_ptr, "found " + fmt(st.dt_s) + " s, expected at most " + fmt(0.25 / n0_max) +
-                                   " s: 4 steps per period of the bridge's first mode (n0 = " + fmt(n0_max) + " Hz)");
+    check_step_resolves_bridge(st.dt_s, n0_max, dt_ptr);  // the stiffest variant's n0
   }
 }
 }  // namespace

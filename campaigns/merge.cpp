@@ -27,46 +27,6 @@ struct ShardStore {
   std::vector<CaseResult> rows;  // ordered by case index, histories included
 };
 
-// Every row of a shard's store, read-only (the shard's folder is never written).
-std::vector<CaseResult> read_rows(const fs::path& file) {
-  sqlite3* db = nullptr;
-  auto fail = [&] {
-    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
-    sqlite3_close(db);
-    throw std::runtime_error("cannot read " + file.string() + ": " + msg);
-  };
-  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) fail();
-  sqlite3_busy_timeout(db, 10000);
-  auto text = [](sqlite3_stmt* s, int i) {
-    const unsigned char* t = sqlite3_column_text(s, i);
-    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  };
-  std::vector<CaseResult> rows;
-  std::map<std::string, std::size_t> by_key;
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db, "SELECT idx, key, status, message, metrics, wall_time_s FROM cases ORDER BY idx", -1, &s,
-                         nullptr) != SQLITE_OK)
-    fail();
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    CaseResult r;
-    r.index = sqlite3_column_int(s, 0);
-    r.key = text(s, 1);
-    r.status = text(s, 2);
-    r.message = text(s, 3);
-    for (const auto& e : nlohmann::json::parse(text(s, 4))) r.metrics.emplace_back(e[0].get<std::string>(), e[1].get<double>());
-    r.wall_time_s = sqlite3_column_double(s, 5);
-    by_key[r.key] = rows.size();
-    rows.push_back(std::move(r));
-  }
-  sqlite3_finalize(s);
-  if (sqlite3_prepare_v2(db, "SELECT key, csv FROM histories", -1, &s, nullptr) != SQLITE_OK) fail();
-  while (sqlite3_step(s) == SQLITE_ROW)
-    if (const auto it = by_key.find(text(s, 0)); it != by_key.end()) rows[it->second].history_csv = text(s, 1);
-  sqlite3_finalize(s);
-  sqlite3_close(db);
-  return rows;
-}
-
 ShardStore read_shard(const std::string& dir) {
   ShardStore st;
   st.dir = dir;
@@ -78,7 +38,7 @@ ShardStore read_shard(const std::string& dir) {
   if (!st.meta.count("shard"))
     throw InputError(dir, "found the store of a whole run, expected a shard's (`viaduct run … --shard i/N`)");
   st.shard = parse_shard(st.meta.at("shard"), dir + "/results.sqlite meta shard");
-  st.rows = read_rows(fs::path(dir) / "results.sqlite");
+  st.rows = read_store_rows(fs::path(dir) / "results.sqlite");  // every checksum verified
   return st;
 }
 
@@ -173,6 +133,7 @@ int merge_cli(const std::vector<std::string>& dirs, const MergeOptions& opt) {
     ro.force = true;  // the shards ran it: max_cases was settled then
     ro.junit_path = opt.junit_path;
     ro.quiet = opt.quiet;
+    ro.shards = n;
     if (!opt.quiet)
       std::fprintf(stderr, "viaduct merge: %d shard%s of %s (hash %s) → %s\n", n, n == 1 ? "" : "s", campaign.name.c_str(),
                    hash.c_str(), opt.output_dir.c_str());

@@ -10,6 +10,7 @@
 #include <mpi.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -311,6 +312,7 @@ int run_root(const nlohmann::json& root, const RunOptions& opt, int n_ranks) {
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   bool served = false;
   RunOptions o = opt;
+  o.ranks = n_ranks;
   o.case_loop = [&](const Prepared& p, const std::vector<const Case*>& todo,
                     const std::function<void(const Case&, const CaseResult&)>& store) {
     served = true;
@@ -486,15 +488,45 @@ int run_campaign_mpi(const nlohmann::json& root, const RunOptions& opt, bool& is
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   is_root = rank == 0;
   int status = 0;
+  // The ranks on one host share its cores (issue 18): by default each takes its share; an explicit
+  // --threads beyond the command line's bound per host, max(64, 4 × cores), is refused on every rank alike
+  // (decided from the busiest host, so that no rank waits for one that stopped).
+  RunOptions o = opt;
+  {
+    MPI_Comm host;
+    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &host);
+    int local = 1;
+    MPI_Comm_size(host, &local);
+    MPI_Comm_free(&host);
+    const int cores = std::max(1, omp_get_num_procs());
+    const int bound = std::max(64, 4 * cores);
+    const bool refuse = o.threads > 0 && static_cast<long>(o.threads) * local > bound;
+    int mine = refuse ? rank : size, first_refusing = size;  // one message: the lowest refusing rank's
+    MPI_Allreduce(&mine, &first_refusing, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (first_refusing < size) {
+      if (rank == first_refusing)
+        std::fprintf(stderr, "viaduct: input error at --threads: found %d threads × %d ranks on this host = %ld, expected at "
+                             "most %d (max(64, 4 × %d cores)): fewer ranks per host or fewer threads\n",
+                     o.threads, local, static_cast<long>(o.threads) * local, bound, cores);
+      MPI_Finalize();
+      return 2;
+    }
+    if (o.threads == 0 && local > 1) {
+      o.threads = std::max(1, cores / local);
+      if (rank == 0 && !o.quiet)
+        std::fprintf(stderr, "viaduct run: MPI: %d ranks share this host's %d cores: %d thread%s each (--threads overrides)\n",
+                     local, cores, o.threads, o.threads == 1 ? "" : "s");
+    }
+  }
   if (provided < MPI_THREAD_FUNNELED) {
     if (rank == 0) std::fprintf(stderr, "viaduct: run failed: the MPI library offers no thread support (MPI_THREAD_FUNNELED)\n");
     status = 3;
   } else if (size == 1) {
-    status = run_whole_campaign_cli(root, opt);
+    status = run_whole_campaign_cli(root, o);
   } else if (rank == 0) {
-    status = run_root(root, opt, size);
+    status = run_root(root, o, size);
   } else {
-    RunOptions quiet = opt;
+    RunOptions quiet = o;
     quiet.quiet = true;
     status = run_worker(root, quiet);
   }

@@ -1,5 +1,7 @@
 #include "campaigns/runner.hpp"
 
+#include "engine/build_info.hpp"
+
 #include <optional>
 #include <omp.h>
 #include <unistd.h>
@@ -437,9 +439,33 @@ int exit_status_of_current_error(const char* activity) {
   }
 }
 
+static nlohmann::json run_provenance_of(const Campaign& campaign, const Summary& summary, int threads, const RunOptions& opt) {
+  nlohmann::json p = run_provenance(threads, opt.ranks);
+  if (opt.shards > 0) p["shards"] = opt.shards;
+  p["input_hash"] = campaign.hash;
+  const nlohmann::json& s = summary.json;
+  p["n_warnings"] = s.contains("warnings") && s["warnings"].is_array() ? s["warnings"].size() : 0;
+  p["n_failed"] = s.value("n_failed", 0);
+  p["n_diverged"] = s.value("n_diverged", 0);
+  return p;
+}
+
+void refuse_repair_without_resume(const RunOptions& opt) {
+  if (opt.repair && !opt.resume)
+    throw InputError("--repair", "found --repair without --resume, expected --resume --repair (a repair keeps the "
+                                 "store's sound cases and runs the others again)");
+}
+
+void report_repair(const std::string& dir, const std::string& what) {
+  // Printed even with --quiet: the store was rebuilt, the damaged file set aside.
+  std::fprintf(stderr, "viaduct run: %s\n",
+               what.empty() ? (dir + "/results.sqlite: nothing to repair (no store, or a sound one)").c_str() : what.c_str());
+}
+
 int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
   try {
     if (opt.output_dir.empty()) throw InputError("", "no output folder given, expected -o DIR");
+    refuse_repair_without_resume(opt);
     const Campaign campaign = parse_campaign(root, opt.base_dir);
     const std::size_t n_cases = count_cases(campaign);
     if (n_cases > static_cast<std::size_t>(campaign.max_cases) && !opt.force)
@@ -454,6 +480,11 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
 
     std::filesystem::create_directories(opt.output_dir);
     const OutputLock lock(opt.output_dir);  // a second runner on this folder is refused, never interleaved
+    if (opt.repair) {
+      std::vector<const Case*> all;
+      for (const auto& c : cases) all.push_back(&c);
+      report_repair(opt.output_dir, repair_store(opt.output_dir, campaign, all, cases.size()));
+    }
     Store store(opt.output_dir, campaign, cases.size(), opt.resume);
     const std::set<std::string> done = store.finished_keys();
     std::vector<const Case*> todo;
@@ -507,9 +538,14 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     const std::vector<CaseResult> results = store.load();
     const std::filesystem::path dir(opt.output_dir);
     write_file_atomically(dir / "cases.csv", cases_csv(campaign, cases, prepared->columns, results));
+    write_file_atomically(dir / "metrics.csv", metrics_csv(campaign, cases, results));
     write_file_atomically(dir / "campaign.json", campaign.normalised.dump(1) + "\n");
     Summary summary = summarise(*prepared, cases, results, n_threads);
     if (campaign.convergence && summary.complete) summary.json["convergence"] = convergence_check(*prepared, cases, summary.json);
+    // What produced these results (issue 19). The one block of summary.json that differs between runs of
+    // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.
+    summary.json["provenance"] = run_provenance_of(campaign, summary, n_threads, opt);
+    store.record_export(summary.json["provenance"], summary.json.contains("verdicts") ? summary.json["verdicts"] : nlohmann::json());
     write_file_atomically(dir / "summary.json", summary.json.dump(1) + "\n");
     if (!opt.junit_path.empty()) write_file_atomically(opt.junit_path, junit_xml(campaign, summary.verdicts));
 

@@ -78,14 +78,22 @@ CaseResult run_case(const Prepared& prepared, const Case& c);
 
 // ---- The whole run ----
 
+struct RunOptions;
+// --repair needs --resume (InputError at "--repair"); the line printed after a repair_store.
+void refuse_repair_without_resume(const RunOptions& opt);
+void report_repair(const std::string& dir, const std::string& what);
+
 struct RunOptions {
   std::string output_dir;      // required
   std::string base_dir;        // relative file names in the campaign (train libraries)
   int threads = 0;             // 0: OpenMP default
   bool resume = false;         // continue a stopped run of the same campaign in output_dir
+  bool repair = false;         // with resume: a damaged store is rebuilt from its sound rows (repair_store)
   bool force = false;          // run even when the expansion exceeds max_cases
   std::string junit_path;      // optional JUnit XML of the checks
   bool quiet = false;          // no progress and no summary on stdout/stderr
+  int ranks = 1;               // MPI ranks of the run (summary.json provenance)
+  int shards = 0;              // shards a merge combined (0: not a merge)
   // Scale-out (campaigns/mpi_runner.cpp): runs the cases still to do in place of the OpenMP loop, handing
   // each finished one to `store` (written to the store, progress ticked); may throw. Empty: the loop.
   std::function<void(const Prepared&, const std::vector<const Case*>& todo,

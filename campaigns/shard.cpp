@@ -146,6 +146,7 @@ int run_whole_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
 int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const ShardSpec& shard) {
   try {
     if (opt.output_dir.empty()) throw InputError("", "no output folder given, expected -o DIR");
+    refuse_repair_without_resume(opt);
     const Campaign campaign = parse_campaign(root, opt.base_dir);
     const std::size_t n_cases = count_cases(campaign);
     if (n_cases > static_cast<std::size_t>(campaign.max_cases) && !opt.force)
@@ -162,6 +163,7 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
     std::filesystem::create_directories(dir);
     const OutputLock lock(dir);
     refuse_shard_mismatch(dir, shard);
+    if (opt.repair) report_repair(dir.string(), repair_store(dir, campaign, mine, mine.size()));
     Store store(dir, campaign, mine.size(), opt.resume);
     // The merge re-parses the stored campaign: relative train files resolve against this folder.
     write_meta(dir, {{"shard", shard.label()},

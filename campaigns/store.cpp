@@ -1,11 +1,15 @@
 #include "campaigns/store.hpp"
 
+#include "engine/build_info.hpp"
 #include "eurocode/speed_range.hpp"
 
 #include <sqlite3.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -16,7 +20,7 @@
 namespace viaduct::campaigns {
 namespace {
 
-constexpr const char* results_schema = "viaduct-results/1";
+constexpr const char* results_schema = "viaduct-results/2";  // /2: row checksums (issue 18)
 
 // A prepared statement, finalised on scope exit.
 struct Statement {
@@ -48,6 +52,172 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
+// 64-bit FNV-1a over a row's values, each field closed by a unit separator (0x1f): a changed byte in any
+// field, or a byte moved from one field into the next, changes the sum. Not a defence against a forger,
+// against random damage (the probe's 8 KB of noise; a flipped bit in a digit).
+class Checksum {
+ public:
+  Checksum& add(const std::string& field) {
+    for (unsigned char ch : field) mix(ch);
+    mix(0x1f);
+    return *this;
+  }
+  Checksum& add(double v) { return add(num(v)); }
+  Checksum& add(long long v) { return add(std::to_string(v)); }
+  std::string hex() const {
+    char buf[20];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+    return buf;
+  }
+
+ private:
+  std::uint64_t h_ = 14695981039346656037ull;  // FNV offset basis
+  void mix(unsigned char ch) { h_ = (h_ ^ ch) * 1099511628211ull; }  // FNV prime
+};
+
+// The columns of a case row in the order the checksum covers them.
+constexpr const char* row_columns =
+    "idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, message, metrics, wall_time_s, checksum";
+
+// The tables and views (issue 19: one name per concept — "group" as in cases.csv and summary.json).
+// cases.metrics (JSON [[name, value], …]) is the checksummed record; metrics is the same numbers in tidy
+// form (one row per case, metric and location, with its unit), written in the case's transaction.
+constexpr const char* schema_sql = R"sql(
+CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS cases(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, "group" TEXT NOT NULL,
+  train TEXT NOT NULL, band TEXT NOT NULL, speed_kmh REAL NOT NULL, realisation INTEGER NOT NULL,
+  seed INTEGER NOT NULL, status TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL,
+  wall_time_s REAL NOT NULL, checksum TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS histories(key TEXT PRIMARY KEY, csv TEXT NOT NULL, checksum TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS metrics(case_id INTEGER NOT NULL REFERENCES cases(idx), metric TEXT NOT NULL,
+  location TEXT NOT NULL, value REAL, unit TEXT NOT NULL, PRIMARY KEY(case_id, metric, location)) WITHOUT ROWID;
+CREATE INDEX IF NOT EXISTS metrics_by_name ON metrics(metric, location, value);
+CREATE TABLE IF NOT EXISTS verdicts(id TEXT PRIMARY KEY, status TEXT NOT NULL, value REAL, limit_value REAL,
+  unit TEXT NOT NULL, utilisation REAL, clause TEXT NOT NULL, limit_source TEXT NOT NULL, governing_cell TEXT,
+  governing_speed_kmh REAL, governing_variant TEXT, governing_x_m REAL, governing_vehicle INTEGER, note TEXT NOT NULL);
+CREATE VIEW IF NOT EXISTS case_metrics AS
+  SELECT c.idx AS case_id, c.key, c."group", c.train, c.band, c.speed_kmh, c.realisation, c.status,
+         m.metric, m.location, m.value, m.unit
+  FROM metrics m JOIN cases c ON c.idx = m.case_id;
+CREATE VIEW IF NOT EXISTS envelope AS
+  SELECT "group", train, band, metric, location, unit, MAX(value) AS max_value, key AS max_case,
+         speed_kmh AS max_speed_kmh, COUNT(*) AS n_cases
+  FROM case_metrics WHERE value IS NOT NULL GROUP BY "group", train, band, metric, location;
+CREATE VIEW IF NOT EXISTS governing_cases AS
+  SELECT v.id AS check_id, v.status, v.value, v.limit_value, v.unit, v.utilisation, c.key, c.realisation, c.seed
+  FROM verdicts v JOIN cases c
+    ON c."group" || '/' || c.train || '/' || c.band = v.governing_cell
+   AND abs(c.speed_kmh - v.governing_speed_kmh) < 1e-9;
+)sql";
+
+// "a_filtered_ms2@x=18" → metric "a_filtered_ms2", location "x=18", unit "m/s2" (from the name's unit suffix).
+struct MetricName {
+  std::string metric, location, unit;
+};
+MetricName split_metric(const std::string& name) {
+  MetricName m;
+  const std::size_t at = name.find('@');
+  m.metric = name.substr(0, at);
+  m.location = at == std::string::npos ? "" : name.substr(at + 1);
+  auto ends = [&](const char* suffix) {
+    const std::string s(suffix);
+    return m.metric.size() > s.size() && m.metric.compare(m.metric.size() - s.size(), s.size(), s) == 0;
+  };
+  if (ends("_ms2")) m.unit = "m/s2";
+  else if (ends("_Nm")) m.unit = "N·m";
+  else if (ends("_N")) m.unit = "N";
+  else if (ends("_rad")) m.unit = "rad";
+  else if (ends("_m")) m.unit = "m";
+  else if (ends("_J")) m.unit = "J";
+  else if (ends("_s")) m.unit = "s";
+  else if (ends("_hz")) m.unit = "Hz";
+  else m.unit = "1";  // a count or a ratio (contact_loss, dynamic factors)
+  return m;
+}
+
+struct StoredRow {
+  CaseResult result;
+  bool checksum_ok = false;
+};
+
+StoredRow row_of(const Statement& q) {
+  StoredRow row;
+  CaseResult& r = row.result;
+  sqlite3_stmt* s = q.s;
+  r.index = sqlite3_column_int(s, 0);
+  r.key = q.column_text(1);
+  r.status = q.column_text(8);
+  r.message = q.column_text(9);
+  const std::string metrics = q.column_text(10);
+  r.wall_time_s = sqlite3_column_double(s, 11);
+  const std::string sum = Checksum()
+                              .add(static_cast<long long>(sqlite3_column_int64(s, 0)))
+                              .add(r.key)
+                              .add(q.column_text(2))
+                              .add(q.column_text(3))
+                              .add(q.column_text(4))
+                              .add(sqlite3_column_double(s, 5))
+                              .add(static_cast<long long>(sqlite3_column_int64(s, 6)))
+                              .add(static_cast<long long>(sqlite3_column_int64(s, 7)))
+                              .add(r.status)
+                              .add(r.message)
+                              .add(metrics)
+                              .add(r.wall_time_s)
+                              .hex();
+  row.checksum_ok = sum == q.column_text(12);
+  if (!row.checksum_ok) return row;
+  try {
+    for (const auto& e : nlohmann::json::parse(metrics)) r.metrics.emplace_back(e.at(0).get<std::string>(), e.at(1).get<double>());
+  } catch (const nlohmann::json::exception&) {
+    row.checksum_ok = false;  // cannot happen to a row this code wrote with a matching sum
+  }
+  return row;
+}
+
+// "" for a sound store, else what is wrong: SQLite's structure check, then every row's checksum.
+std::string damage_of(sqlite3* db) {
+  std::string verdict;
+  char* err = nullptr;
+  const int rc = sqlite3_exec(
+      db, "PRAGMA quick_check;",
+      [](void* out, int n, char** values, char**) {
+        if (n > 0 && values[0]) *static_cast<std::string*>(out) += std::string(values[0]) + " ";
+        return 0;
+      },
+      &verdict, &err);
+  const std::string msg = rc != SQLITE_OK ? (err ? err : "unknown error") : verdict;
+  sqlite3_free(err);
+  if (rc != SQLITE_OK || verdict != "ok ") return "SQLite quick_check: " + msg.substr(0, 200);
+  try {
+    std::size_t bad = 0;
+    std::string first;
+    {
+      Statement q(db, std::string("SELECT ") + row_columns + " FROM cases ORDER BY idx");
+      int rc_step;
+      while ((rc_step = sqlite3_step(q.s)) == SQLITE_ROW)
+        if (!row_of(q).checksum_ok && bad++ == 0) first = q.column_text(1);
+      if (rc_step != SQLITE_DONE) return std::string("reading the cases: ") + sqlite3_errmsg(db);
+    }
+    {
+      Statement q(db, "SELECT key, csv, checksum FROM histories");
+      while (sqlite3_step(q.s) == SQLITE_ROW)
+        if (Checksum().add(q.column_text(0)).add(q.column_text(1)).hex() != q.column_text(2) && bad++ == 0)
+          first = "history of " + q.column_text(0);
+    }
+    if (bad > 0)
+      return std::to_string(bad) + " row" + (bad == 1 ? "" : "s") + " with a wrong checksum, the first " + first;
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string damaged_message(const std::filesystem::path& file, const std::string& damage) {
+  return file.string() + " is damaged (" + damage +
+         "): its results cannot be trusted; run `viaduct run CAMPAIGN.json -o DIR --resume --repair` to keep the "
+         "sound cases and run the damaged ones again, or start afresh in another folder";
+}
+
 }  // namespace
 
 void Store::exec(const std::string& sql) const {
@@ -60,7 +230,7 @@ void Store::exec(const std::string& sql) const {
 }
 
 Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::size_t n_cases, bool resume) {
-  const std::filesystem::path file = dir / "results.sqlite";
+  const std::filesystem::path file = file_ = dir / "results.sqlite";
   const bool existed = std::filesystem::exists(file);
   if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
@@ -84,30 +254,21 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
   // An existing store is checked before anything reads or writes it (8 KB of random bytes in a finished
   // store used to end in "UNIQUE constraint failed" on every --resume, issue 18).
   if (existed) {
-    std::string verdict;
-    char* err = nullptr;
-    const int rc = sqlite3_exec(
-        db_, "PRAGMA quick_check;",
-        [](void* out, int n, char** values, char**) {
-          if (n > 0 && values[0]) *static_cast<std::string*>(out) += std::string(values[0]) + " ";
-          return 0;
-        },
-        &verdict, &err);
-    const std::string msg = rc != SQLITE_OK ? (err ? err : "unknown error") : verdict;
-    sqlite3_free(err);
-    if (rc != SQLITE_OK || verdict != "ok ")
-      throw StoreConflict(file.string() + " is damaged (SQLite quick_check: " + msg.substr(0, 200) +
-                          "): its results cannot be trusted; start afresh in another folder (or move this one away) and rerun");
+    std::string schema;
+    try {
+      Statement q(db_, "SELECT value FROM meta WHERE key = 'schema'");
+      if (sqlite3_step(q.s) == SQLITE_ROW) schema = q.column_text(0);
+    } catch (const std::exception&) {
+    }
+    if (!schema.empty() && schema != results_schema)
+      throw StoreConflict(file.string() + " was written by another version of Viaduct (" + schema + ", this one writes " +
+                          results_schema + "): use another output folder");
+    if (const std::string damage = damage_of(db_); !damage.empty()) throw StoreDamaged(damaged_message(file, damage));
   }
   // WAL with synchronous=NORMAL: a committed case survives the process being killed (only an OS crash
   // can lose the last commits); one fsync per checkpoint instead of one per case.
   exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-  exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-       "CREATE TABLE IF NOT EXISTS cases(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, grp TEXT NOT NULL,"
-       " train TEXT NOT NULL, band TEXT NOT NULL, speed_kmh REAL NOT NULL, realisation INTEGER NOT NULL,"
-       " seed INTEGER NOT NULL, status TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL,"
-       " wall_time_s REAL NOT NULL);"
-       "CREATE TABLE IF NOT EXISTS histories(key TEXT PRIMARY KEY, csv TEXT NOT NULL);");
+  exec(schema_sql);
   std::string hash;
   {
     Statement q(db_, "SELECT value FROM meta WHERE key = 'campaign_hash'");
@@ -119,7 +280,10 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
     for (const auto& [k, v] : std::map<std::string, std::string>{{"schema", results_schema},
                                                                   {"campaign_hash", campaign.hash},
                                                                   {"campaign", campaign.normalised.dump()},
-                                                                  {"n_cases", std::to_string(n_cases)}}) {
+                                                                  {"n_cases", std::to_string(n_cases)},
+                                                                  {"viaduct_version", build_info().version},
+                                                                  {"git_revision", build_info().git_revision},
+                                                                  {"created_utc", utc_now()}}) {
       sqlite3_reset(ins.s);
       ins.text(1, k);
       ins.text(2, v);
@@ -152,26 +316,60 @@ void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r)
   for (const auto& [name, value] : r.metrics) m.push_back({name, value});  // ordered; doubles round-trip exactly
   exec("BEGIN IMMEDIATE");
   try {
-    Statement ins(db_,
-                  "INSERT INTO cases(idx, key, grp, train, band, speed_kmh, realisation, seed, status, message, metrics,"
-                  " wall_time_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    const std::string group = g.name, train = g.trains[c.train].name;
+    const std::string band = c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name;
+    const double speed = eurocode::speed_kmh(c.speed_m_per_s);
+    const std::string metrics = m.dump();
+    const std::string sum = Checksum()
+                                .add(static_cast<long long>(c.index))
+                                .add(c.key)
+                                .add(group)
+                                .add(train)
+                                .add(band)
+                                .add(speed)
+                                .add(static_cast<long long>(c.realisation))
+                                .add(static_cast<long long>(static_cast<sqlite3_int64>(c.seed)))
+                                .add(r.status)
+                                .add(r.message)
+                                .add(metrics)
+                                .add(r.wall_time_s)
+                                .hex();
+    Statement ins(db_, std::string("INSERT INTO cases(") + row_columns + ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     sqlite3_bind_int(ins.s, 1, c.index);
     ins.text(2, c.key);
-    ins.text(3, g.name);
-    ins.text(4, g.trains[c.train].name);
-    ins.text(5, c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name);
-    sqlite3_bind_double(ins.s, 6, eurocode::speed_kmh(c.speed_m_per_s));
+    ins.text(3, group);
+    ins.text(4, train);
+    ins.text(5, band);
+    sqlite3_bind_double(ins.s, 6, speed);
     sqlite3_bind_int(ins.s, 7, c.realisation);
     sqlite3_bind_int64(ins.s, 8, static_cast<sqlite3_int64>(c.seed));
     ins.text(9, r.status);
     ins.text(10, r.message);
-    ins.text(11, m.dump());
+    ins.text(11, metrics);
     sqlite3_bind_double(ins.s, 12, r.wall_time_s);
+    ins.text(13, sum);
     if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    // The tidy rows are derived from the case's: any left by a row removed by hand are replaced.
+    Statement stale(db_, "DELETE FROM metrics WHERE case_id = ?");
+    sqlite3_bind_int(stale.s, 1, c.index);
+    if (sqlite3_step(stale.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    Statement tidy(db_, "INSERT INTO metrics(case_id, metric, location, value, unit) VALUES (?, ?, ?, ?, ?)");
+    for (const auto& [name, value] : r.metrics) {
+      const MetricName mn = split_metric(name);
+      sqlite3_reset(tidy.s);
+      sqlite3_bind_int(tidy.s, 1, c.index);
+      tidy.text(2, mn.metric);
+      tidy.text(3, mn.location);
+      if (std::isfinite(value)) sqlite3_bind_double(tidy.s, 4, value);
+      else sqlite3_bind_null(tidy.s, 4);
+      tidy.text(5, mn.unit);
+      if (sqlite3_step(tidy.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    }
     if (!r.history_csv.empty()) {
-      Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv) VALUES (?, ?)");
+      Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv, checksum) VALUES (?, ?, ?)");
       h.text(1, c.key);
       h.text(2, r.history_csv);
+      h.text(3, Checksum().add(c.key).add(r.history_csv).hex());
       if (sqlite3_step(h.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
     }
     exec("COMMIT");
@@ -183,20 +381,189 @@ void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r)
   }
 }
 
-std::vector<CaseResult> Store::load() const {
+namespace {
+// Every case row of an open store with its history, in case order; a row with a wrong checksum, or a
+// read SQLite cannot finish, is StoreDamaged naming the file.
+std::vector<CaseResult> rows_of(sqlite3* db, const std::filesystem::path& file, bool with_histories) {
   std::vector<CaseResult> out;
-  Statement q(db_, "SELECT idx, key, status, message, metrics, wall_time_s FROM cases ORDER BY idx");
+  std::map<std::string, std::size_t> by_key;
+  {
+    Statement q(db, std::string("SELECT ") + row_columns + " FROM cases ORDER BY idx");
+    int rc;
+    while ((rc = sqlite3_step(q.s)) == SQLITE_ROW) {
+      StoredRow row = row_of(q);
+      if (!row.checksum_ok) throw StoreDamaged(damaged_message(file, "case " + row.result.key + ": wrong checksum"));
+      by_key[row.result.key] = out.size();
+      out.push_back(std::move(row.result));
+    }
+    if (rc != SQLITE_DONE) throw StoreDamaged(damaged_message(file, std::string("reading the cases: ") + sqlite3_errmsg(db)));
+  }
+  if (!with_histories) return out;
+  Statement q(db, "SELECT key, csv, checksum FROM histories");
   while (sqlite3_step(q.s) == SQLITE_ROW) {
-    CaseResult r;
-    r.index = sqlite3_column_int(q.s, 0);
-    r.key = q.column_text(1);
-    r.status = q.column_text(2);
-    r.message = q.column_text(3);
-    for (const auto& e : nlohmann::json::parse(q.column_text(4))) r.metrics.emplace_back(e[0].get<std::string>(), e[1].get<double>());
-    r.wall_time_s = sqlite3_column_double(q.s, 5);
-    out.push_back(std::move(r));
+    const std::string key = q.column_text(0), csv = q.column_text(1);
+    if (Checksum().add(key).add(csv).hex() != q.column_text(2))
+      throw StoreDamaged(damaged_message(file, "history of " + key + ": wrong checksum"));
+    if (const auto it = by_key.find(key); it != by_key.end()) out[it->second].history_csv = csv;
   }
   return out;
+}
+
+// A store file opened read-only, closed on scope exit.
+struct ReadOnlyStore {
+  sqlite3* db = nullptr;
+  explicit ReadOnlyStore(const std::filesystem::path& file) {
+    if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+      sqlite3_close(db);
+      throw std::runtime_error("cannot read " + file.string() + ": " + msg);
+    }
+    sqlite3_busy_timeout(db, 10000);
+  }
+  ~ReadOnlyStore() { sqlite3_close(db); }
+  ReadOnlyStore(const ReadOnlyStore&) = delete;
+  ReadOnlyStore& operator=(const ReadOnlyStore&) = delete;
+  std::string meta(const std::string& key) const {
+    try {
+      Statement q(db, "SELECT value FROM meta WHERE key = ?");
+      q.text(1, key);
+      return sqlite3_step(q.s) == SQLITE_ROW ? q.column_text(0) : "";
+    } catch (const std::exception&) {
+      return "";
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<CaseResult> Store::load() const {
+  return rows_of(db_, file_, false);
+}
+
+std::string store_damage(const std::filesystem::path& file) {
+  try {
+    const ReadOnlyStore st(file);
+    return damage_of(st.db);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+std::vector<CaseResult> read_store_rows(const std::filesystem::path& file) {
+  const ReadOnlyStore st(file);
+  return rows_of(st.db, file, true);
+}
+
+std::string repair_store(const std::filesystem::path& dir, const Campaign& campaign,
+                         const std::vector<const Case*>& expected, std::size_t n_cases) {
+  const std::filesystem::path file = dir / "results.sqlite";
+  if (!std::filesystem::exists(file)) return "";
+  std::vector<std::pair<const Case*, CaseResult>> kept;
+  std::size_t n_rows = 0;
+  std::string damage;
+  {
+    const ReadOnlyStore st(file);
+    damage = damage_of(st.db);
+    if (damage.empty()) return "";
+    const std::string hash = st.meta("campaign_hash"), schema = st.meta("schema");
+    if (!hash.empty() && hash != campaign.hash)
+      throw StoreConflict(file.string() + " holds the results of another campaign (hash " + hash + ", this one " +
+                          campaign.hash + "): use another output folder, results are never mixed");
+    if (!schema.empty() && schema != results_schema)
+      throw StoreConflict(file.string() + " was written by another version of Viaduct (" + schema + ", this one writes " +
+                          results_schema + "): use another output folder");
+    // Without a readable hash the rows cannot be shown to be this campaign's: every case runs again.
+    if (!hash.empty()) {
+      // One lookup per expected case: a broken page loses the rows on it, not the rows after it.
+      for (const Case* c : expected) {
+        try {
+          Statement q(st.db, std::string("SELECT ") + row_columns + " FROM cases WHERE idx = ?");
+          sqlite3_bind_int(q.s, 1, c->index);
+          if (sqlite3_step(q.s) != SQLITE_ROW) continue;
+          ++n_rows;
+          StoredRow row = row_of(q);
+          if (!row.checksum_ok || row.result.key != c->key) continue;
+          Statement h(st.db, "SELECT csv, checksum FROM histories WHERE key = ?");
+          h.text(1, c->key);
+          if (sqlite3_step(h.s) == SQLITE_ROW) {
+            const std::string csv = h.column_text(0);
+            if (Checksum().add(c->key).add(csv).hex() != h.column_text(1)) continue;  // its history is damaged: rerun
+            row.result.history_csv = csv;
+          }
+          kept.emplace_back(c, std::move(row.result));
+        } catch (const std::exception&) {
+          // an unreadable row: the case runs again
+        }
+      }
+    }
+  }
+  // Set the damaged file aside (with its journal), then build the new store from the kept rows.
+  const std::string aside = "results.damaged-" + utc_now("%Y%m%dT%H%M%SZ") + ".sqlite";
+  for (const char* suffix : {"", "-wal", "-shm"}) {
+    const std::filesystem::path from = file.string() + suffix;
+    if (std::filesystem::exists(from)) std::filesystem::rename(from, dir / (aside + suffix));
+  }
+  Store fresh(dir, campaign, n_cases, true);
+  for (const auto& [c, r] : kept) fresh.insert(*c, campaign, r);
+  return "repaired " + file.string() + " (" + damage + "): kept " + std::to_string(kept.size()) + " of " +
+         std::to_string(expected.size()) + " cases" + (n_rows > kept.size() ? " (" + std::to_string(n_rows - kept.size()) + " stored row" +
+         (n_rows - kept.size() == 1 ? "" : "s") + " damaged)" : "") + ", the others run again; the damaged file is kept as " +
+         (dir / aside).string();
+}
+
+void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts) {
+  using json = nlohmann::json;
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+    for (const auto& [k, v] : std::map<std::string, std::string>{{"last_run", provenance.dump()},
+                                                                  {"last_run_utc", provenance.value("date_utc", "")}}) {
+      sqlite3_reset(ins.s);
+      ins.text(1, k);
+      ins.text(2, v);
+      if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    }
+    // The verdicts of this export, as summary.json has them (one row per check).
+    exec("DELETE FROM verdicts");
+    Statement v(db_,
+                "INSERT INTO verdicts(id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_cell,"
+                " governing_speed_kmh, governing_variant, governing_x_m, governing_vehicle, note)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    auto text_of = [](const json& o, const char* k) {
+      return o.is_object() && o.contains(k) && o[k].is_string() ? o[k].get<std::string>() : std::string();
+    };
+    auto number = [&](int i, const json& o, const char* k) {
+      if (o.is_object() && o.contains(k) && o[k].is_number()) sqlite3_bind_double(v.s, i, o[k].get<double>());
+      else sqlite3_bind_null(v.s, i);
+    };
+    auto text_or_null = [&](int i, const json& o, const char* k) {
+      if (o.is_object() && o.contains(k) && o[k].is_string()) v.text(i, o[k].get<std::string>());
+      else sqlite3_bind_null(v.s, i);
+    };
+    for (const json& d : verdicts.is_array() ? verdicts : json::array()) {
+      const json& g = d.contains("governing") ? d["governing"] : json();
+      sqlite3_reset(v.s);
+      v.text(1, text_of(d, "id"));
+      v.text(2, text_of(d, "status"));
+      number(3, d, "value");
+      number(4, d, "limit");
+      v.text(5, text_of(d, "unit"));
+      number(6, d, "utilisation");
+      v.text(7, text_of(d, "clause"));
+      v.text(8, text_of(d, "limit_source"));
+      text_or_null(9, g, "train");
+      number(10, g, "speed_kmh");
+      text_or_null(11, g, "variant");
+      number(12, g, "x_m");
+      number(13, g, "vehicle");
+      v.text(14, text_of(d, "note"));
+      if (sqlite3_step(v.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    }
+    exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
 }
 
 std::string Store::stored_campaign() const {
@@ -222,6 +589,26 @@ std::string cases_csv(const Campaign& campaign, const std::vector<Case>& cases, 
       if (auto it = m.find(col); it != m.end()) s << num(it->second);
     }
     s << "\n";
+  }
+  return s.str();
+}
+
+std::string metrics_csv(const Campaign& campaign, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
+  std::ostringstream s;
+  s << "case_id,key,group,train,band,speed_kmh,realisation,metric,location,value,unit\n";
+  for (const auto& r : results) {
+    const Case& c = cases.at(static_cast<std::size_t>(r.index));
+    const TrainGroup& g = campaign.groups[c.group];
+    std::ostringstream lead;
+    lead << c.index << "," << csv_field(c.key) << "," << csv_field(g.name) << "," << csv_field(g.trains[c.train].name) << ","
+         << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << ","
+         << num(eurocode::speed_kmh(c.speed_m_per_s)) << "," << c.realisation << ",";
+    const std::string l = lead.str();
+    for (const auto& [name, value] : r.metrics) {
+      const MetricName m = split_metric(name);
+      s << l << csv_field(m.metric) << "," << csv_field(m.location) << "," << (std::isfinite(value) ? num(value) : "") << ","
+        << csv_field(m.unit) << "\n";
+    }
   }
   return s.str();
 }

@@ -1,11 +1,23 @@
 #pragma once
 // The results store: DIR/results.sqlite (SQLite 3). Tables
-//   meta(key, value)         schema "viaduct-results/1", campaign_hash, campaign (normalised JSON)
-//   cases(idx, key, grp, train, band, speed_kmh, realisation, seed, status, message, metrics, wall_time_s)
-//   histories(key, csv)      only with outputs.keep_histories
+//   meta(key, value)         schema "viaduct-results/2", campaign_hash, campaign (normalised JSON), n_cases,
+//                            viaduct_version, git_revision, created_utc (when the store was created),
+//                            last_run (provenance JSON of the last export), last_run_utc
+//   cases(idx, key, "group", train, band, speed_kmh, realisation, seed, status, message, metrics,
+//         wall_time_s, checksum)     metrics: JSON [[name, value], …], the checksummed record
+//   metrics(case_id, metric, location, value, unit)   the same numbers, tidy (issue 19), indexed by name
+//   verdicts(id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_cell,
+//            governing_speed_kmh, governing_variant, governing_x_m, governing_vehicle, note)   at export
+//   histories(key, csv, checksum)   only with outputs.keep_histories
+//   views case_metrics (metrics with their case), envelope (max per group, train, band, metric,
+//   location, with its case and speed), governing_cases (each verdict's governing cell's cases)
 // Each finished case is committed in its own transaction (WAL journal), so a killed run loses at most
 // the cases in flight. A folder holding another campaign (different hash) is refused, never mixed.
 // Exports (cases.csv, summary.json) are written to a temporary file and renamed.
+// Damage (issue 18): every row carries a 64-bit FNV-1a checksum of its values, so a changed byte that
+// SQLite's structure check cannot see (a digit inside a metric) is found as well as a broken page. An
+// existing store is checked (PRAGMA quick_check and every row's checksum) before it is resumed, and every
+// read verifies the rows it returns; damage is named with the recovery, `viaduct run --resume --repair`.
 
 #include <filesystem>
 #include <memory>
@@ -26,6 +38,10 @@ namespace viaduct::campaigns {
 struct StoreConflict : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// The store is damaged (structure or a row's checksum): named with the recovery, exit 2.
+struct StoreDamaged : StoreConflict {
+  using StoreConflict::StoreConflict;
+};
 
 class Store {
  public:
@@ -43,16 +59,40 @@ class Store {
   // All stored cases, ordered by case index.
   std::vector<CaseResult> load() const;
   std::string stored_campaign() const;  // the normalised campaign as stored
+  // At every export (issue 19): meta last_run (the provenance JSON) and last_run_utc, and the verdicts
+  // table replaced by summary.json's verdicts.
+  void record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts);
 
  private:
   sqlite3* db_ = nullptr;
+  std::filesystem::path file_;
   void exec(const std::string& sql) const;
 };
+
+// "" for a sound store file, else what is damaged (SQLite's quick_check, or the rows with a wrong checksum).
+std::string store_damage(const std::filesystem::path& file);
+
+// Every case row of a store file (and its history), read-only, ordered by case index; each row's checksum
+// verified (StoreDamaged names the first bad row). For merge, which reads the shards' stores.
+std::vector<CaseResult> read_store_rows(const std::filesystem::path& file);
+
+// `viaduct run --resume --repair`: when DIR/results.sqlite is damaged, sets it aside as
+// results.damaged-<UTC time>.sqlite (nothing is deleted) and writes a new store holding every row that
+// still reads, carries a valid checksum and belongs to one of `expected` (same index and key); the other
+// cases are then run again by the resume. A store of another campaign is refused (StoreConflict) and a
+// sound one is left as it is. Returns what was done, in a sentence ("" when there was nothing to repair).
+std::string repair_store(const std::filesystem::path& dir, const Campaign& campaign,
+                         const std::vector<const Case*>& expected, std::size_t n_cases);
 
 // cases.csv: index,key,group,train,band,speed_kmh,realisation,seed,status, then every metric column;
 // numbers with 17 significant digits (exact round trip), blank where a case has no such metric.
 std::string cases_csv(const Campaign& campaign, const std::vector<Case>& cases, const std::vector<std::string>& columns,
                       const std::vector<CaseResult>& results);
+
+// metrics.csv (issue 19): the long form of cases.csv, one row per case, metric and location —
+// case_id,key,group,train,band,speed_kmh,realisation,metric,location,value,unit — in case order, the
+// metric's order within a case; value with 17 significant digits, blank when not finite.
+std::string metrics_csv(const Campaign& campaign, const std::vector<Case>& cases, const std::vector<CaseResult>& results);
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 

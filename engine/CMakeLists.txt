@@ -6,10 +6,12 @@ add_library(viaduct_engine STATIC
   energy_balance.cpp
   irregularity.cpp
   json_input.cpp
+  model_checks.cpp
   model_json.cpp
   modes.cpp
   newmark.cpp
   passage.cpp
+  provenance.cpp
   simulate.cpp
   sparse_ldlt.cpp
   structure.cpp
@@ -19,3 +21,21 @@ add_library(viaduct_engine STATIC
 target_include_directories(viaduct_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(viaduct_engine PUBLIC Eigen3::Eigen Spectra::Spectra viaduct_suitesparse
                                             nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+# The build's identity (engine/build_info.hpp): the git revision is read on every build, the generated
+# source rewritten only when it changes.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" viaduct_build_type_upper)
+set(viaduct_build "${CMAKE_BUILD_TYPE}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, flags: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${viaduct_build_type_upper}}")
+if(VIADUCT_ARCH)
+  string(APPEND viaduct_build " -march=${VIADUCT_ARCH}")
+endif()
+string(REGEX REPLACE "  +" " " viaduct_build "${viaduct_build}")
+string(REPLACE "\"" "'" viaduct_build "${viaduct_build}")
+set(viaduct_build_info_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(viaduct_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${viaduct_build_info_cpp}
+          -DVERSION=${PROJECT_VERSION} "-DBUILD=${viaduct_build}" -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${viaduct_build_info_cpp}
+  COMMENT "build info (git revision)" VERBATIM)
+target_sources(viaduct_engine PRIVATE ${viaduct_build_info_cpp})
+add_dependencies(viaduct_engine viaduct_build_info)

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/model_checks.hpp"
 #include "engine/model_input.hpp"
 
 namespace viaduct {
@@ -16,15 +17,6 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer);
 std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string& pointer);
 std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointer);
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer);
-// The step and scheme an interaction passage needs (docs/interaction.md, "Step, mesh and scheme"), checked
-// before any run: at least 5 steps per rail element the wheels cross, ν = v·dt/h ≤ max_element_courant,
-// and a scheme that dissipates above the resolved band (Bossak with ρ∞ in [0.8, 0.9], or Newmark with
-// γ ≥ min_interaction_gamma). InputError at solver_pointer + "/dt_s", "/rho_infinity" or "/newmark_gamma"
-// naming the value needed, unless the solver is forced.
-inline constexpr double max_element_courant = 0.2;
-// Bossak's ρ∞ for interaction passages: measured accurate and bounded from 0.8 to 0.9 (docs/interaction.md).
-inline constexpr double min_interaction_rho_infinity = 0.8;
-inline constexpr double max_interaction_rho_infinity = 0.9;
 // "scheme": "bossak" (engine/model_json.cpp parse_scheme): ρ∞ from 0.5 (strong damping near Nyquist) to 1.
 inline constexpr double default_rho_infinity = 0.9;
 inline constexpr double min_rho_infinity = 0.5;
@@ -33,14 +25,11 @@ void set_bossak(SolverSettings& s, double rho_infinity);
 // passages take default_interaction_scheme: Bossak with ρ∞ = default_rho_infinity (docs/interaction.md).
 bool names_scheme(const nlohmann::json& solver_section);
 void default_interaction_scheme(SolverSettings& s);
-inline constexpr double min_interaction_gamma = 0.505;
 double interaction_element_m(const BridgeInput& bridge, const std::optional<TrackInput>& track);
 // The optional "start" of MODEL.json and campaigns: "entering" (default, the train enters the rail from the
 // ground behind it) or "on_track" (the whole train on the rail at t = 0; interaction with a track only).
 class JsonObject;
 bool parse_start(const JsonObject& o, bool interaction, bool has_track);
-void check_interaction_scheme(const SolverSettings& s, double element_m, double max_speed_m_per_s,
-                              const std::string& solver_pointer);
 // Sections are checked against the bridge length, rail points against the track extent.
 OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer, const BridgeInput& bridge,
                             const std::optional<TrackInput>& track);
@@ -49,15 +38,7 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
 // {"name", "source", "vehicles": [preset name | {"preset"?, "repeat"?, …vehicle keys}]} (docs/trains.md).
 // base_dir resolves relative library paths.
 TrainInput parse_train(const nlohmann::json& j, const std::string& pointer, const std::string& base_dir = "");
-// Refuses a bridge that cannot be right (issue 18): spans, EI and mass beyond any railway bridge, and a
-// mechanism (too few supports). Called by parse_bridge; InputError under `pointer`.
-void check_bridge_meaning(const BridgeInput& bridge, const std::string& pointer);
 
-// The passage's cost from its inputs (issue 18): ⌈(path/v + free vibration)/dt⌉ steps at most
-// max_passage_steps (InputError at speed_pointer) and steps × values_per_step recorded values at most
-// max_history_values (at dt_pointer). path_m: the running length plus the train's length.
-void check_passage_extent(double path_m, double speed_m_per_s, const SolverSettings& solver, double values_per_step,
-                          const std::string& speed_pointer, const std::string& dt_pointer);
 
 VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, int* repeat);
 
@@ -89,22 +70,6 @@ inline constexpr std::size_t max_csv_file_bytes = 256u << 20;
 nlohmann::json parse_json_text(const std::string& text);
 inline constexpr std::size_t max_json_depth = 64;
 
-// Size limits of a model, far beyond any real bridge, that keep hostile input from exhausting memory or
-// time before a run starts (docs/reliability.md): bridge elements, rail elements off the bridge,
-// vehicles per train, the smallest time step, the longest free vibration, the highest speed.
-inline constexpr std::size_t max_bridge_elements = 20000;
-inline constexpr std::size_t max_track_elements = 50000;
-inline constexpr std::size_t max_train_vehicles = 1000;
-inline constexpr double min_dt_s = 1e-6;
-inline constexpr double max_free_vibration_s = 3600.0;
-inline constexpr double max_speed_kmh = 1000.0;
-// Issue 18: bounds on what a passage may cost, from its inputs, checked before anything is assembled.
-inline constexpr double max_passage_steps = 2.0e7;        // time steps of one passage
-inline constexpr double max_history_values = 2.5e8;       // recorded doubles (2 GB)
-inline constexpr std::size_t max_output_sections = 1000;  // deck or rail sections recorded
-inline constexpr int max_axles_per_bogie = 8;
-inline constexpr double max_train_length_m = 10000.0;     // first to last axle
-inline constexpr std::size_t max_name_chars = 1000;       // names and descriptions
 inline constexpr std::size_t max_json_file_bytes = 64u << 20;
 
 }  // namespace viaduct

@@ -38,11 +38,8 @@ PassageResult run(const StructureModel& structure, const PassageInput& input, bo
     in.irregularity = IrregularityProfile(csv.x0_m, csv.dx_m, csv.z_m);
     // Every wheel runs the whole rail: a profile that does not cover it would be a smooth rail in part.
     const BeamMesh& rail = structure.running_beam();
-    const double tol = 1e-6 * std::max(1.0, rail.x_end() - rail.x_begin());
-    if (in.irregularity.x_begin() > rail.x_begin() + tol || in.irregularity.x_end() < rail.x_end() - tol)
-      throw InputError("/irregularity/csv", "\"" + input.irregularity_csv + "\" covers x = [" + format_number(in.irregularity.x_begin()) +
-                                                ", " + format_number(in.irregularity.x_end()) + "] m, expected the whole rail [" +
-                                                format_number(rail.x_begin()) + ", " + format_number(rail.x_end()) + "] m");
+    check_profile_covers_rail(in.irregularity.x_begin(), in.irregularity.x_end(), rail.x_begin(), rail.x_end(),
+                              input.irregularity_csv, "/irregularity/csv");
   }
   return run_interaction_passage(structure, train, in, keep_history);
 }
@@ -51,12 +48,7 @@ PassageResult run(const StructureModel& structure, const PassageInput& input, bo
 PassageResult simulate_passage(const StructureModel& structure, const PassageInput& input, bool keep_history) {
   // A step of more than a quarter period of the deck's first mode resolves no dynamics at all (dt 0.5 s
   // gave 2 steps and a zero response with exit 0, issue 18). The bare deck's n0 (the highest).
-  {
-    const double n0 = bare_deck_frequencies_hz(structure, 1).front();
-    if (input.solver.dt_s > 0.25 / n0)
-      throw InputError("/solver/dt_s", "found " + format_number(input.solver.dt_s) + " s, expected at most " + format_number(0.25 / n0) +
-                                           " s: 4 steps per period of the bridge's first mode (n0 = " + format_number(n0) + " Hz)");
-  }
+  check_step_resolves_bridge(input.solver.dt_s, bare_deck_frequencies_hz(structure, 1).front(), "/solver/dt_s");
   PassageResult r = run(structure, input, keep_history);
   r.warnings = passage_warnings(structure, input, r);
   return r;

@@ -17,6 +17,6 @@ add_library(viaduct_reports STATIC run_folder.cpp document.cpp format.cpp html.c
 target_include_directories(viaduct_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(viaduct_reports PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(viaduct_reports PUBLIC viaduct_eurocode viaduct_engine nlohmann_json::nlohmann_json
-                                      PRIVATE SQLite::SQLite3)
+                                      PRIVATE viaduct_campaigns SQLite::SQLite3)
 target_compile_definitions(viaduct_reports PRIVATE VIADUCT_REPORT_PYTHON="${VIADUCT_REPORT_PYTHON}"
                                                    VIADUCT_VERSION="${PROJECT_VERSION}")

@@ -83,6 +83,33 @@ std::string str(const json& j, const std::string& fallback = "—") {
   return fmt(j);
 }
 
+// "0.1.0 (git 1a2b3c4d5e6f)" from summary.json's provenance (issue 19).
+std::string run_identity(const json& summary) {
+  const json& p = summary.is_object() && summary.contains("provenance") ? summary["provenance"] : json();
+  if (!p.is_object() || !p.contains("version") || !p["version"].is_string())
+    return "not recorded in summary.json (a run before provenance was recorded)";
+  std::string id = p["version"].get<std::string>();
+  if (p.contains("git_revision") && p["git_revision"].is_string()) {
+    const std::string rev = p["git_revision"].get<std::string>();
+    const bool dirty = rev.size() > 6 && rev.compare(rev.size() - 6, 6, "-dirty") == 0;
+    id += " (git " + (rev.size() >= 40 ? rev.substr(0, 12) + (dirty ? "-dirty" : "") : rev) + ")";
+  }
+  return id;
+}
+
+// The run's identity on every page: version and revision, date, host, warnings and failed cases.
+std::string run_footer(const json& summary) {
+  const json& p = summary.is_object() && summary.contains("provenance") ? summary["provenance"] : json();
+  if (!p.is_object()) return "provenance not recorded";
+  auto count = [&](const char* k) { return p.contains(k) && p[k].is_number() ? std::to_string(p[k].get<long long>()) : std::string("?"); };
+  std::string f = "Viaduct " + run_identity(summary) + " · run " + (p.contains("date_utc") && p["date_utc"].is_string() ? p["date_utc"].get<std::string>() : "?") +
+                  " on " + (p.contains("host") && p["host"].is_string() ? p["host"].get<std::string>() : "?");
+  if (p.contains("n_warnings"))
+    f += " · " + count("n_warnings") + (count("n_warnings") == "1" ? " warning, " : " warnings, ") + count("n_failed") + " failed, " +
+         count("n_diverged") + " diverged cases";
+  return f;
+}
+
 // "a_filtered_ms2@x=18" -> ("a_filtered_ms2", "x=18")
 std::pair<std::string, std::string> split_metric(const std::string& m) {
   const auto at = m.find('@');
@@ -250,13 +277,19 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     t.rows.push_back({"bridge", "spans " + spans + " m, EI " + short_text(get(br, "EI_Nm2")) + " N·m², mass " +
                                     short_text(get(br, "mass_kg_per_m")) + " kg/m, ζ " + fmt(get(br, "damping_ratio"))});
   }
-  std::string date = str(get(s, "created_utc"), "");
-  if (date.empty()) date = str(get(s, "date"), "");
-  t.rows.push_back({"date of the run", date.empty() ? "not recorded in summary.json" : date});
+  const json& prov = get(s, "provenance");
+  const std::string date = str(get(prov, "date_utc"), "");
+  t.rows.push_back({"date of the run", date.empty() ? "not recorded in summary.json (a run before provenance was recorded)" : date});
   t.rows.push_back({"report written", o.generated_utc});
-  const std::string run_version = str(get(s, "viaduct_version"), "");
-  t.rows.push_back({"Viaduct version", (run_version.empty() ? std::string("run: not recorded in summary.json") : "run: " + run_version) +
-                                           "; report: " + o.report_version});
+  t.rows.push_back({"Viaduct version", "run: " + run_identity(s) + "; report: " + o.report_version});
+  if (prov.is_object()) {
+    t.rows.push_back({"build", str(get(prov, "build"))});
+    const double threads = number_or(get(prov, "threads"), NAN), ranks = number_or(get(prov, "ranks"), NAN);
+    std::string where = str(get(prov, "host")) + ", " + fmt_sig(threads, 6) + " thread" + (threads == 1 ? "" : "s");
+    if (ranks > 1) where += " × " + fmt_sig(ranks, 6) + " MPI ranks";
+    if (get(prov, "shards").is_number()) where += ", merged from " + fmt_sig(number_or(get(prov, "shards"), NAN), 6) + " shards";
+    t.rows.push_back({"host", where});
+  }
   std::string hash = str(get(s, "campaign_hash"), "not recorded in summary.json");
   if (f.store_meta.count("campaign_hash") && f.store_meta.at("campaign_hash") != hash)
     hash += " (results.sqlite says " + f.store_meta.at("campaign_hash") + ": the folder holds mixed outputs)";
@@ -280,6 +313,11 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     const bool passed = get(s, "passed").get<bool>();
     overall = passed ? "PASS: every check that a planar model can make passes" : "FAIL: at least one check fails or a case failed";
     st = passed ? "pass" : "fail";
+    // A pass with warnings says so on the title page (issue 19); the list is in the numerical guards.
+    const std::size_t n_warnings = get(s, "warnings").is_array() ? get(s, "warnings").size() : 0;
+    if (n_warnings > 0)
+      overall += " — with " + std::to_string(n_warnings) + " warning" + (n_warnings == 1 ? "" : "s") +
+                 " (listed under numerical guards)";
   } else {
     overall = "not recorded in summary.json";
   }
@@ -775,7 +813,9 @@ void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   b.heading("Appendix: reproducibility", 2, true);
   auto& t = b.table("versions", "Versions", {"item", "value"});
   t.rows.push_back({"Viaduct (report)", o.report_version});
-  t.rows.push_back({"Viaduct (run)", str(get(f.summary, "viaduct_version"), "not recorded in summary.json")});
+  t.rows.push_back({"Viaduct (run)", run_identity(f.summary)});
+  if (const json& prov = get(f.summary, "provenance"); prov.is_object())
+    for (const auto& [k, v] : prov.items()) t.rows.push_back({"summary.json provenance " + k, v.is_string() ? v.get<std::string>() : v.dump()});
   t.rows.push_back({"libraries (report build)", versions_line()});
   t.rows.push_back({"plotting", o.matplotlib.empty() ? "matplotlib not available: no figures, no PDF" : o.matplotlib});
   for (const auto& [k, v] : f.store_meta) t.rows.push_back({"results.sqlite meta " + k, v});
@@ -896,12 +936,12 @@ Document build_document(const RunFolder& f, const DocumentOptions& o) {
   Builder b{d};
   if (f.kind == FolderKind::passage) {
     d.title = "Viaduct passage report: " + str(get(f.model, "name"), f.dir.filename().string());
-    d.footer = d.title;
+    d.footer = d.title + " · " + run_footer(f.summary);
     passage_report(b, f, o);
   } else {
     const std::string name = str(get(f.summary, "campaign"), str(get(f.campaign, "name"), f.dir.filename().string()));
     d.title = "Viaduct Eurocode report: " + name;
-    d.footer = "Viaduct report · " + name + " · hash " + str(get(f.summary, "campaign_hash"), "?");
+    d.footer = "Viaduct report · " + name + " · hash " + str(get(f.summary, "campaign_hash"), "?") + " · " + run_footer(f.summary);
     campaign_title(b, f, o);
     for (const auto& m : f.missing) b.missing(m);
     campaign_inputs(b, f);

@@ -173,7 +173,13 @@ class Layout:
         self.y = MARGIN_TOP
 
     def finish_page(self):
-        self.fig.text(MARGIN_X / PAGE_W, 0.3 / PAGE_H, self.title, fontsize=6.5, color="#666666")
+        # The footer names the run on every page (issue 19); a long one breaks at its separators into
+        # two lines, so that it never runs into the page number.
+        footer, parts = self.title, self.title.split(" · ")
+        if len(footer) > 110 and len(parts) > 1:
+            half = max(1, len(parts) // 2)
+            footer = " · ".join(parts[:half]) + "\n" + " · ".join(parts[half:])
+        self.fig.text(MARGIN_X / PAGE_W, 0.3 / PAGE_H, footer, fontsize=6.5, color="#666666", va="bottom")
         self.fig.text(1 - MARGIN_X / PAGE_W, 0.3 / PAGE_H, "page %d" % self.page_no, fontsize=6.5,
                       color="#666666", ha="right")
         self.pdf.savefig(self.fig)

@@ -1,5 +1,7 @@
 #include "reports/report.hpp"
 
+#include "engine/build_info.hpp"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -31,15 +33,6 @@ void write_atomically(const fs::path& path, const std::string& content) {
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
   fs::rename(tmp, path);
-}
-
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 struct TempDir {
@@ -95,7 +88,7 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& opt) {
     DocumentOptions dopt;
     dopt.command = opt.command;
     dopt.report_version = VIADUCT_VERSION;
-    dopt.generated_utc = utc_now();
+    dopt.generated_utc = viaduct::utc_now();
     dopt.matplotlib = mpl.value_or("");
     const Document doc = build_document(folder, dopt);
     res.missing = doc.missing;

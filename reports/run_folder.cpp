@@ -1,5 +1,7 @@
 #include "reports/run_folder.hpp"
 
+#include "campaigns/store.hpp"
+
 #include <sqlite3.h>
 
 #include <cmath>
@@ -182,16 +184,11 @@ RunFolder read_run_folder(const fs::path& dir) {
   if (f.files.count("results.sqlite")) {
     try {
       Sqlite db(dir / "results.sqlite");
-      // A damaged store is named in the report, not read (issue 18).
-      std::vector<std::pair<std::string, std::string>> check;
-      try {
-        check = db.query("PRAGMA quick_check");
-      } catch (const std::exception& e) {
-        check = {{e.what(), ""}};
-      }
-      if (check.size() != 1 || check[0].first != "ok")
-        throw std::runtime_error("the store is damaged (SQLite quick_check: " + (check.empty() ? std::string("no answer") : check[0].first.substr(0, 200)) +
-                                 "); start the campaign afresh in another folder");
+      // A damaged store (structure or a row's checksum) is named in the report, not read (issue 18).
+      if (const std::string damage = campaigns::store_damage(dir / "results.sqlite"); !damage.empty())
+        throw std::runtime_error("the store is damaged (" + damage.substr(0, 300) +
+                                 "); repair it with `viaduct run CAMPAIGN.json -o DIR --resume --repair`, or start the "
+                                 "campaign afresh in another folder");
       for (const auto& [k, v] : db.query("SELECT key, value FROM meta")) {
         if (k == "campaign") {
           if (f.campaign.is_null()) {

@@ -1,5 +1,7 @@
 #include "verification/suite.hpp"
 
+#include "engine/build_info.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -29,14 +31,7 @@ void set_full_run(bool full) { g_full.store(full); }
 
 std::string viaduct_version() { return VIADUCT_VERSION; }
 
-std::string utc_now_iso() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string utc_now_iso() { return utc_now(); }
 
 std::vector<VerificationCase> all_cases() {
   std::vector<VerificationCase> all;

@@ -157,7 +157,12 @@ TEST_CASE("viaduct demo runs the embedded default campaign end to end", "[apps][
   CHECK(r.out.find("deck_acceleration") != std::string::npos);
   // Running it again continues the same campaign: nothing to do, the same summary.
   REQUIRE(viaduct("demo -o " + out.string() + " --threads 1").status == 0);
-  CHECK(json::parse(slurp(out / "summary.json")) == s);
+  json again = json::parse(slurp(out / "summary.json")), first = s;
+  REQUIRE(again.contains("provenance"));
+  CHECK(again["provenance"]["threads"] == 1);  // the second run's own provenance
+  again.erase("provenance");
+  first.erase("provenance");
+  CHECK(again == first);
 }
 
 TEST_CASE("viaduct trains lists the HSLM-A trains and the multibody presets", "[apps][cli][trains]") {

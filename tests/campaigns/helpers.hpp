@@ -53,6 +53,16 @@ inline std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
+// summary.json without its provenance block (issue 19: date, host, threads, ranks differ between runs of
+// one campaign); every other byte is a result and must be identical across threads, ranks, shards and
+// resumes. An absent provenance is a finding: the block must be there.
+inline std::string summary_results(const std::filesystem::path& p) {
+  nlohmann::json j = nlohmann::json::parse(read_file(p));
+  if (!j.contains("provenance")) return "summary.json without provenance: " + p.string();
+  j.erase("provenance");
+  return j.dump(1);
+}
+
 inline void write_file(const std::filesystem::path& p, const std::string& s) {
   std::ofstream out(p, std::ios::binary);
   out << s;

@@ -92,7 +92,7 @@ void same_as_uninterrupted(const fs::path& out, const Whole& whole) {
   CHECK(rows(out) == n_fault_cases);
   CHECK(integrity(out) == "ok");
   CHECK(campaign_test::read_file(out / "cases.csv") == campaign_test::read_file(whole.dir / "cases.csv"));
-  CHECK(campaign_test::read_file(out / "summary.json") == campaign_test::read_file(whole.dir / "summary.json"));
+  CHECK(campaign_test::summary_results(out / "summary.json") == campaign_test::summary_results(whole.dir / "summary.json"));
   CHECK(temporaries(out).empty());
 }
 
@@ -155,8 +155,9 @@ TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writ
   campaign_test::write_file(file, faults_campaign().dump(1));
   const Whole& whole = uninterrupted(file, dir / "whole");
   const fs::path out = dir / "out";
-  // 64 kB: the store's schema and a few cases fit in results.sqlite and its WAL, then every write fails.
-  const int status = campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 64 * 1024));
+  // 160 kB: the store's WAL holds its schema (five tables, an index, three views, the meta rows) and
+  // about four cases (measured: 96 kB holds none, 128 kB two, 200 kB seven), then every write fails.
+  const int status = campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 160 * 1024));
   CHECK(status == 3);
   const std::string msg = campaign_test::read_file(dir / "full.log");
   CHECK(msg.find("viaduct: run failed: results.sqlite: ") != std::string::npos);
@@ -218,13 +219,35 @@ TEST_CASE("A read-only output folder gives a clear error and leaves the store as
   (void)before;
 }
 
-TEST_CASE("A damaged store is named on --resume and in the report, never resumed into", "[campaigns][faults][store]") {
+namespace {
+void exec_sql(const fs::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err);
+  const std::string msg = err ? err : "";
+  sqlite3_free(err);
+  sqlite3_close(h);
+  INFO(msg);
+  REQUIRE(rc == SQLITE_OK);
+}
+std::vector<fs::path> set_aside(const fs::path& out) {
+  std::vector<fs::path> d;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename().string().rfind("results.damaged-", 0) == 0 && e.path().extension() == ".sqlite") d.push_back(e.path());
+  return d;
+}
+}  // namespace
+
+TEST_CASE("A damaged store is named on --resume and in the report, and --repair reruns only what was lost",
+          "[campaigns][faults][store]") {
   const fs::path dir = campaign_test::temp_dir("damaged");
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, faults_campaign().dump(1));
   const fs::path out = dir / "out";
   const int first = campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
   REQUIRE((first == 0 || first == 1));
+  const std::string csv = campaign_test::read_file(out / "cases.csv"), summary = campaign_test::summary_results(out / "summary.json");
   // 8 KB of noise in the middle of the finished store (issue 18's probe).
   {
     std::fstream f(out / "results.sqlite", std::ios::in | std::ios::out | std::ios::binary);
@@ -242,9 +265,69 @@ TEST_CASE("A damaged store is named on --resume and in the report, never resumed
   const std::string msg = campaign_test::read_file(log);
   INFO(msg);
   CHECK(msg.find("is damaged (SQLite quick_check") != std::string::npos);
+  CHECK(msg.find("--resume --repair") != std::string::npos);
   CHECK(msg.find("start afresh") != std::string::npos);
   CHECK(campaign_test::run_viaduct({"report", out.string()}, dir / "report.log") == 0);
   CHECK(campaign_test::read_file(out / "report.html").find("the store is damaged") != std::string::npos);
+
+  // --repair alone is a usage error; with --resume the sound rows are kept, the lost cases run again,
+  // and the exports equal the undamaged run's byte for byte. The damaged file is kept.
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--repair", "-q"}, dir / "alone.log") == 2);
+  CHECK(campaign_test::read_file(dir / "alone.log").find("input error at --repair: found --repair without --resume") !=
+        std::string::npos);
+  const fs::path repair_log = dir / "repair.log";
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--resume", "--repair", "-q", "--no-report"},
+                                   repair_log) == first);
+  const std::string said = campaign_test::read_file(repair_log);
+  INFO(said);
+  CHECK(said.find("viaduct run: repaired " + (out / "results.sqlite").string()) != std::string::npos);
+  CHECK(said.find("the others run again") != std::string::npos);
+  CHECK(set_aside(out).size() == 1);
+  CHECK(rows(out) == n_fault_cases);
+  CHECK(integrity(out) == "ok");
+  CHECK(campaign_test::read_file(out / "cases.csv") == csv);
+  CHECK(campaign_test::summary_results(out / "summary.json") == summary);
+  // A second repair of the sound store does nothing.
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--resume", "--repair", "-q", "--no-report"},
+                                   dir / "again.log") == first);
+  CHECK(campaign_test::read_file(dir / "again.log").find("nothing to repair") != std::string::npos);
+  CHECK(set_aside(out).size() == 1);
+}
+
+TEST_CASE("A changed value that SQLite's structure check cannot see is found by the row checksum",
+          "[campaigns][faults][store]") {
+  const fs::path dir = campaign_test::temp_dir("checksum");
+  const fs::path file = dir / "campaign.json";
+  campaign_test::write_file(file, faults_campaign().dump(1));
+  const fs::path out = dir / "out";
+  const int first = campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
+  REQUIRE((first == 0 || first == 1));
+  const std::string csv = campaign_test::read_file(out / "cases.csv");
+  // One digit of one metric, written through SQLite: the file stays structurally sound.
+  const std::string metrics = query(out / "results.sqlite", "SELECT metrics FROM cases WHERE idx = 7");
+  const auto digit = metrics.find_first_of("123456789", metrics.find(','));
+  REQUIRE(digit != std::string::npos);
+  std::string changed = metrics;
+  changed[digit] = changed[digit] == '9' ? '8' : static_cast<char>(changed[digit] + 1);
+  exec_sql(out / "results.sqlite", "UPDATE cases SET metrics = '" + changed + "' WHERE idx = 7");
+  REQUIRE(integrity(out) == "ok");
+  const std::string key = query(out / "results.sqlite", "SELECT key FROM cases WHERE idx = 7");
+
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--resume", "-q"}, dir / "resume.log") == 2);
+  const std::string msg = campaign_test::read_file(dir / "resume.log");
+  INFO(msg);
+  CHECK(msg.find("is damaged (1 row with a wrong checksum, the first " + key + ")") != std::string::npos);
+  CHECK(campaign_test::run_viaduct({"report", out.string()}, dir / "report.log") == 0);
+  CHECK(campaign_test::read_file(out / "report.html").find("wrong checksum") != std::string::npos);
+
+  const fs::path repair_log = dir / "repair.log";
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--resume", "--repair", "-q", "--no-report"},
+                                   repair_log) == first);
+  const std::string said = campaign_test::read_file(repair_log);
+  INFO(said);
+  CHECK(said.find("kept " + std::to_string(n_fault_cases - 1) + " of " + std::to_string(n_fault_cases) +
+                  " cases (1 stored row damaged)") != std::string::npos);
+  CHECK(campaign_test::read_file(out / "cases.csv") == csv);
 }
 
 TEST_CASE("A thread count beyond the machine is a usage error, not a crash", "[campaigns][faults][threads]") {

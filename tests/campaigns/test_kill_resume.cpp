@@ -79,7 +79,7 @@ TEST_CASE("SIGKILL mid-campaign then --resume gives the store and exports of an 
         status);
   CHECK(stored_rows(killed / "results.sqlite") == n_cases);
   CHECK(campaign_test::read_file(killed / "cases.csv") == campaign_test::read_file(whole / "cases.csv"));
-  CHECK(campaign_test::read_file(killed / "summary.json") == campaign_test::read_file(whole / "summary.json"));
+  CHECK(campaign_test::summary_results(killed / "summary.json") == campaign_test::summary_results(whole / "summary.json"));
 }
 
 TEST_CASE("SIGTERM stops the run cleanly and keeps the finished cases", "[campaigns][store][resume][slow]") {

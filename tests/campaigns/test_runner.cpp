@@ -1,6 +1,8 @@
 // The runner, the store and the aggregates against invariants and direct computations.
 #include <catch2/catch.hpp>
 
+#include <sqlite3.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -10,6 +12,7 @@
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
 #include "campaigns/store.hpp"
+#include "engine/build_info.hpp"
 #include "eurocode/modal_solver.hpp"
 #include "helpers.hpp"
 #include "psd/realisation.hpp"
@@ -37,6 +40,34 @@ const fs::path& run_dir(int threads) {
   return dirs[threads];
 }
 
+std::string sqlite_text(const fs::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  std::string out;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) {
+      const unsigned char* t = sqlite3_column_text(st, 0);
+      out = t ? reinterpret_cast<const char*>(t) : "";
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(h);
+  return out;
+}
+
+// The first column of the first row as a double, read as SQLite stores it (its printf is not exact).
+double sqlite_double(const fs::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  double out = std::nan("");
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) out = sqlite3_column_double(st, 0);
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(h);
+  return out;
+}
+
 bool close(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max({1.0, std::abs(a), std::abs(b)}); }
 
 }  // namespace
@@ -47,11 +78,92 @@ TEST_CASE("One and two threads give byte-identical cases.csv and summary.json", 
   const std::string ca = campaign_test::read_file(a / "cases.csv");
   CHECK(campaign_test::read_csv(a / "cases.csv").rows.size() == 34);
   CHECK(ca == campaign_test::read_file(b / "cases.csv"));
-  CHECK(campaign_test::read_file(a / "summary.json") == campaign_test::read_file(b / "summary.json"));
+  CHECK(campaign_test::summary_results(a / "summary.json") == campaign_test::summary_results(b / "summary.json"));
   CHECK(campaign_test::read_file(a / "campaign.json") == campaign_test::read_file(b / "campaign.json"));
   const json s = json::parse(campaign_test::read_file(a / "summary.json"));
   CHECK(s["complete"] == true);
   CHECK(s["n_failed"] == 0);
+}
+
+TEST_CASE("summary.json and the store name what produced the results (provenance)", "[campaigns][runner][provenance]") {
+  for (int threads : {1, 2}) {
+    const json s = json::parse(campaign_test::read_file(run_dir(threads) / "summary.json"));
+    REQUIRE(s.contains("provenance"));
+    const json& p = s["provenance"];
+    for (const char* k : {"version", "git_revision", "build", "date_utc", "host", "threads", "ranks", "input_hash", "n_warnings",
+                          "n_failed", "n_diverged"})
+      CHECK(p.contains(k));
+    CHECK(p["version"] == build_info().version);
+    CHECK(!p["git_revision"].get<std::string>().empty());
+    CHECK(p["build"].get<std::string>().find("flags") != std::string::npos);
+    const std::string date = p["date_utc"];
+    CHECK(date.size() == 20);
+    CHECK(date.substr(0, 2) == "20");
+    CHECK(date.back() == 'Z');
+    CHECK(p["threads"] == threads);
+    CHECK(p["ranks"] == 1);
+    CHECK(p["input_hash"] == s["campaign_hash"]);
+    CHECK(p["n_warnings"] == s["warnings"].size());
+    CHECK(p["n_failed"] == s["n_failed"]);
+    // The store: created by this version, the last run's provenance.
+    const fs::path db = run_dir(threads) / "results.sqlite";
+    CHECK(sqlite_text(db, "SELECT value FROM meta WHERE key = 'viaduct_version'") == build_info().version);
+    CHECK(sqlite_text(db, "SELECT value FROM meta WHERE key = 'created_utc'").size() == 20);
+    CHECK(json::parse(sqlite_text(db, "SELECT value FROM meta WHERE key = 'last_run'")) == p);
+  }
+}
+
+TEST_CASE("The store's tidy metrics, envelope and verdicts equal cases.csv and summary.json", "[campaigns][runner][tidy]") {
+  const fs::path& dir = run_dir(2);
+  const fs::path db = dir / "results.sqlite";
+  const campaign_test::Csv wide = campaign_test::read_csv(dir / "cases.csv");
+  const campaign_test::Csv tidy = campaign_test::read_csv(dir / "metrics.csv");
+  REQUIRE(!wide.rows.empty());
+  // Every non-blank cell of the wide table is one tidy row (file and table), in case order.
+  std::size_t cells = 0;
+  for (const auto& r : wide.rows)
+    for (std::size_t k = 9; k < r.size(); ++k) cells += !r[k].empty();
+  CHECK(tidy.rows.size() == cells);
+  CHECK(sqlite_text(db, "SELECT COUNT(*) FROM metrics") == std::to_string(cells));
+  CHECK(tidy.header == std::vector<std::string>{"case_id", "key", "group", "train", "band", "speed_kmh", "realisation", "metric",
+                                                "location", "value", "unit"});
+  // One value through all three: the wide column, the tidy file, the table (17 digits: exact).
+  const int col = 9;  // the first metric column: the deck acceleration at the first section
+  const std::string name = wide.header.at(9);
+  REQUIRE(name.rfind("a_filtered_ms2@", 0) == 0);
+  const std::string location = name.substr(name.find('@') + 1);
+  std::size_t checked = 0;
+  for (const auto& r : wide.rows) {
+    if (r[static_cast<std::size_t>(col)].empty()) continue;
+    const double in_table = sqlite_double(db, "SELECT value FROM metrics WHERE case_id = " + r[0] +
+                                                     " AND metric = 'a_filtered_ms2' AND location = '" + location + "'");
+    CHECK(in_table == std::stod(r[static_cast<std::size_t>(col)]));
+    ++checked;
+  }
+  CHECK(checked > 0);
+  CHECK(sqlite_text(db, "SELECT DISTINCT unit FROM metrics WHERE metric = 'a_filtered_ms2'") == "m/s2");
+  // The envelope view's maximum of one metric over a group equals the maximum over cases.csv's rows.
+  const std::string group = wide.rows.front()[static_cast<std::size_t>(wide.col("group"))];
+  const std::string train = wide.rows.front()[static_cast<std::size_t>(wide.col("train"))];
+  const std::string band = wide.rows.front()[static_cast<std::size_t>(wide.col("band"))];
+  double max_csv = -1;
+  for (const auto& r : wide.rows)
+    if (r[1].size() && r[static_cast<std::size_t>(wide.col("group"))] == group && r[static_cast<std::size_t>(wide.col("train"))] == train &&
+        r[static_cast<std::size_t>(wide.col("band"))] == band && !r[static_cast<std::size_t>(col)].empty())
+      max_csv = std::max(max_csv, std::stod(r[static_cast<std::size_t>(col)]));
+  REQUIRE(max_csv > 0);
+  CHECK(sqlite_double(db, "SELECT max_value FROM envelope WHERE \"group\" = '" + group + "' AND train = '" +
+                                      train + "' AND band = '" + band + "' AND metric = 'a_filtered_ms2' AND location = '" + location + "'") ==
+        max_csv);
+  // The verdicts table is summary.json's.
+  const json s = json::parse(campaign_test::read_file(dir / "summary.json"));
+  CHECK(sqlite_text(db, "SELECT COUNT(*) FROM verdicts") == std::to_string(s["verdicts"].size()));
+  for (const auto& v : s["verdicts"]) {
+    INFO(v["id"]);
+    CHECK(sqlite_text(db, "SELECT status FROM verdicts WHERE id = '" + v["id"].get<std::string>() + "'") == v["status"]);
+    if (v["value"].is_number())
+      CHECK(sqlite_double(db, "SELECT value FROM verdicts WHERE id = '" + v["id"].get<std::string>() + "'") == v["value"].get<double>());
+  }
 }
 
 TEST_CASE("Any single case re-run alone gives the stored metrics bit for bit", "[campaigns][runner][replay]") {

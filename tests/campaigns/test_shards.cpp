@@ -11,6 +11,7 @@
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using campaign_test::read_file;
+using campaign_test::summary_results;
 using campaign_test::run_viaduct;
 
 namespace {
@@ -73,13 +74,13 @@ TEST_CASE("Two shards of the smoke campaign merged give the single-process run's
   REQUIRE(run_viaduct({"merge", s2.string(), s1.string(), "-o", merged.string(), "--no-report", "--junit",
                        (dir / "merged.xml").string()}, dir / "merge.log") == status);
   CHECK(read_file(merged / "cases.csv") == read_file(whole / "cases.csv"));
-  CHECK(read_file(merged / "summary.json") == read_file(whole / "summary.json"));
+  CHECK(summary_results(merged / "summary.json") == summary_results(whole / "summary.json"));
   CHECK(read_file(merged / "campaign.json") == read_file(whole / "campaign.json"));
   CHECK(read_file(dir / "merged.xml") == read_file(dir / "whole.xml"));
   // The merged store is a whole run's: resuming it runs nothing and exports the same bytes.
   CHECK(run_viaduct({"run", smoke, "-o", merged.string(), "--resume"}, dir / "reexport.log") == status);
   CHECK(read_file(dir / "reexport.log").find("(0 to run)") != std::string::npos);
-  CHECK(read_file(merged / "summary.json") == read_file(whole / "summary.json"));
+  CHECK(summary_results(merged / "summary.json") == summary_results(whole / "summary.json"));
 }
 
 TEST_CASE("merge refuses a missing, repeated, foreign or unfinished shard and writes nothing", "[campaigns][shard][merge]") {
@@ -128,7 +129,7 @@ TEST_CASE("merge refuses a missing, repeated, foreign or unfinished shard and wr
   CHECK(run_viaduct({"merge", (dir / "a3").string(), (dir / "a1").string(), (dir / "a2").string(), "-o", merged.string(),
                      "--no-report"}, dir / "merge.log") == whole);
   CHECK(read_file(merged / "cases.csv") == read_file(dir / "whole" / "cases.csv"));
-  CHECK(read_file(merged / "summary.json") == read_file(dir / "whole" / "summary.json"));
+  CHECK(summary_results(merged / "summary.json") == summary_results(dir / "whole" / "summary.json"));
   // … and a merged folder is not merged into again.
   CHECK(run_viaduct({"merge", (dir / "a1").string(), (dir / "a2").string(), (dir / "a3").string(), "-o", merged.string(),
                      "--no-report"}, dir / "again.log") == 2);

@@ -1,7 +1,9 @@
-// libFuzzer target: the irregularity CSV reader, the strict JSON reader, the MODEL.json parser and the
-// campaign parser on arbitrary bytes. Bad input must end in viaduct::InputError (exit 2 with a JSON pointer); any other exception,
+// libFuzzer target: the irregularity CSV reader, the strict JSON reader, the MODEL.json parser, the
+// profile SPEC parser (with the synthesis plan it asks for, when small) and the campaign parser (its checks
+// section included) on arbitrary bytes. Bad input must end in viaduct::InputError (exit 2 with a JSON pointer); any other exception,
 // a crash, a hang or a sanitizer report is a finding. A parsed campaign must also re-parse from its
 // normalised form to the same hash (docs/campaign.md), and count its cases.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "campaigns/expansion.hpp"
 #include "engine/json_input.hpp"
 #include "engine/model_json.hpp"
+#include "psd/profile_spec.hpp"
 
 namespace {
 
@@ -49,6 +52,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const viaduct::InputError&) {
   } catch (const std::exception& e) {
     finding("MODEL.json parser", e);
+  }
+  // The SPEC of `viaduct profile`: SpecError or the library's InvalidInput are its input errors.
+  try {
+    const viaduct::psd::ProfileSpec spec = viaduct::psd::parse_profile_spec(root);
+    const auto& o = spec.options;
+    double longest = 0.0;
+    for (const auto& b : o.bands) longest = std::max(longest, b.lambda_max_m);
+    // Plan only what a fuzzing run can hold (the plan itself refuses more than 2^25 samples).
+    if ((o.length_m + 2.0 * longest + o.period_m) / o.dx_m < 65536.0) (void)viaduct::psd::make_plan(o);
+  } catch (const viaduct::psd::SpecError&) {
+  } catch (const viaduct::psd::InvalidInput&) {
+  } catch (const std::exception& e) {
+    finding("profile SPEC parser", e);
   }
   try {
     const viaduct::campaigns::Campaign c = viaduct::campaigns::parse_campaign(root);

@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -14,6 +15,7 @@
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using campaign_test::read_file;
+using campaign_test::summary_results;
 
 namespace {
 
@@ -52,8 +54,11 @@ std::vector<std::string> stored_rows(const fs::path& db) {
   if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
     sqlite3_busy_timeout(h, 2000);
     sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(h, "SELECT idx, key, grp, train, band, speed_kmh, realisation, seed, status, message, metrics "
-                              "FROM cases ORDER BY idx", -1, &s, nullptr) == SQLITE_OK)
+    const int rc = sqlite3_prepare_v2(h, "SELECT idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, message, "
+                                         "metrics FROM cases ORDER BY idx", -1, &s, nullptr);
+    INFO(sqlite3_errmsg(h));
+    CHECK(rc == SQLITE_OK);  // a query that no longer fits the schema must not compare two empty lists
+    if (rc == SQLITE_OK)
       while (sqlite3_step(s) == SQLITE_ROW) {
         std::string row;
         for (int c = 0; c < 11; ++c) {
@@ -120,7 +125,7 @@ TEST_CASE("mpirun -np 2 on the smoke campaign gives the single-process run's cas
   CHECK(mpirun(2, {"run", smoke, "-o", ranks.string(), "--threads", "1"}, dir / "ranks.log") == status);
   INFO(read_file(dir / "ranks.log"));
   CHECK(read_file(ranks / "cases.csv") == read_file(single / "cases.csv"));
-  CHECK(read_file(ranks / "summary.json") == read_file(single / "summary.json"));
+  CHECK(summary_results(ranks / "summary.json") == summary_results(single / "summary.json"));
   CHECK(read_file(ranks / "campaign.json") == read_file(single / "campaign.json"));
   CHECK(stored_rows(ranks / "results.sqlite") == stored_rows(single / "results.sqlite"));
   CHECK(read_file(dir / "ranks.log").find("MPI, 2 ranks") != std::string::npos);
@@ -136,7 +141,7 @@ TEST_CASE("Three ranks of two threads each give the single-process bytes on the 
   CHECK(mpirun(3, {"run", file.string(), "-o", ranks.string(), "--threads", "2"}, dir / "ranks.log") == status);
   INFO(read_file(dir / "ranks.log"));
   CHECK(read_file(ranks / "cases.csv") == read_file(single / "cases.csv"));
-  CHECK(read_file(ranks / "summary.json") == read_file(single / "summary.json"));
+  CHECK(summary_results(ranks / "summary.json") == summary_results(single / "summary.json"));
   CHECK(stored_rows(ranks / "results.sqlite") == stored_rows(single / "results.sqlite"));
 }
 
@@ -152,6 +157,21 @@ TEST_CASE("Bad input under mpirun exits 2 on every rank with one message and no 
   const std::string needle = "input error at /solver/dt_s";
   REQUIRE(log.find(needle) != std::string::npos);
   CHECK(log.find(needle, log.find(needle) + 1) == std::string::npos);  // rank 0 alone reports
+  CHECK(!fs::exists(dir / "out" / "results.sqlite"));
+}
+
+TEST_CASE("Threads beyond the host under mpirun are refused on every rank with one message", "[mpi][campaigns][input]") {
+  const fs::path dir = campaign_test::temp_dir("mpi-threads");
+  const fs::path file = dir / "campaign.json";
+  campaign_test::write_file(file, slow_campaign().dump(1));
+  // 2 ranks × 64 threads on one host: beyond max(64, 4 × cores) on any machine with fewer than 32 cores.
+  const int threads = std::max(64, 4 * static_cast<int>(std::thread::hardware_concurrency()));
+  CHECK(mpirun(2, {"run", file.string(), "-o", (dir / "out").string(), "--threads", std::to_string(threads)}, dir / "log") == 2);
+  const std::string log = read_file(dir / "log");
+  INFO(log);
+  const std::string needle = "input error at --threads: found " + std::to_string(threads) + " threads × 2 ranks on this host";
+  REQUIRE(log.find(needle) != std::string::npos);
+  CHECK(log.find(needle, log.find(needle) + 1) == std::string::npos);
   CHECK(!fs::exists(dir / "out" / "results.sqlite"));
 }
 
@@ -189,6 +209,6 @@ TEST_CASE("A rank killed mid-run, then --resume under mpirun, gives the uninterr
     INFO(read_file(out.string() + "-resume.log"));
     CHECK(stored_rows(out / "results.sqlite") == stored_rows(whole / "results.sqlite"));
     CHECK(read_file(out / "cases.csv") == read_file(whole / "cases.csv"));
-    CHECK(read_file(out / "summary.json") == read_file(whole / "summary.json"));
+    CHECK(summary_results(out / "summary.json") == summary_results(whole / "summary.json"));
   }
 }

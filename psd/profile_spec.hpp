@@ -1,0 +1,38 @@
+#pragma once
+// The profile SPEC of `viaduct profile` (format in docs/psd.md): one JSON object naming the PSD, the
+// length and step, the bands or wavelength range, the σ target, the seed and realisation, the defects.
+// Parsed here, beside the library it configures, so that the command and the fuzzer share one parser
+// (issue 18). The text itself comes through the strict JSON reader (engine/json_input.hpp).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <vector>
+
+#include "psd/defects.hpp"
+#include "psd/errors.hpp"
+#include "psd/realisation.hpp"
+
+namespace viaduct::psd {
+
+// Bad user input in the SPEC: message = "<pointer> = <value>: <expected>".
+struct SpecError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ProfileSpec {
+  ProfileOptions options;
+  std::uint64_t seed = 0;
+  std::uint64_t realisation = 0;
+  std::vector<Defect> defects;
+  bool target_from_quality = false;
+};
+
+// Every key checked (unknown keys, types, ranges, the combinations that exclude each other); SpecError
+// names the JSON pointer, the value found and what was expected.
+ProfileSpec parse_profile_spec(const nlohmann::json& spec);
+
+// A library InvalidInput raised while planning or realising `s` (its field is the SPEC's key path),
+// rethrown as a SpecError with the pointer and the value found in `spec`.
+[[noreturn]] void rethrow_spec_error(const InvalidInput& e, const nlohmann::json& spec, const ProfileSpec& s);
+
+}  // namespace viaduct::psd
