@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,6 +14,15 @@
 #include "eurocode/trains.hpp"
 
 namespace {
+
+// A preset's source status in plain words (issue 19), from the verification tags of
+// ../shared/reference/eurocode-and-data.md that the source strings carry: [V2] two independent
+// implementations agree, [V] one does; otherwise the values are as published, not cross-checked here.
+std::string source_status(const std::string& source) {
+  if (source.find("[V2") != std::string::npos) return "confirmed by two independent sources";
+  if (source.find("[V]") != std::string::npos || source.find("[Vs]") != std::string::npos) return "confirmed by one independent source";
+  return "as published in the source named, not cross-checked";
+}
 
 nlohmann::json library_json() {
   using namespace viaduct::eurocode;
@@ -27,6 +37,7 @@ nlohmann::json library_json() {
     j["has_multibody"] = t.multibody == MultibodyModel::available;
     j["multibody_model"] = to_string(t.multibody);  // "none", "planned" or "available" (a multibody preset in engine/vehicle_presets.cpp)
     j["source"] = t.source;
+    j["source_status"] = source_status(t.source);
     if (!t.note.empty()) j["note"] = t.note;
     trains.push_back(j);
   }
@@ -43,7 +54,7 @@ nlohmann::json library_json() {
     for (const auto& w : t.wheels()) load += w.static_load_N;
     multibody.push_back({{"name", name}, {"vehicles", in.vehicles.size()}, {"axles", t.wheels().size()},
                          {"length_m", t.length_m()}, {"total_load_kN", load / 1e3}, {"dofs", t.n_dofs()},
-                         {"source", in.source}});
+                         {"source", in.source}, {"source_status", source_status(in.source)}});
   }
   out["multibody_trains"] = multibody;
   out["hslm_b"] = "HSLM-B (EN 1991-2 Figure 6.13): N forces of 170 kN at spacing d; N and d must be given "
@@ -51,19 +62,34 @@ nlohmann::json library_json() {
   return out;
 }
 
+// One row per train name (ICE2 is both an axle list and a multibody model: one row, both models).
 void print_table(const nlohmann::json& lib) {
-  std::printf("%-10s %6s %10s %14s %9s  %s\n", "name", "axles", "length_m", "total_load_kN", "multibody", "source");
+  std::map<std::string, const nlohmann::json*> multibody;
+  for (const auto& t : lib["multibody_trains"]) multibody[t["name"].get<std::string>()] = &t;
+  std::printf("%-10s %6s %10s %14s %-18s  %s\n", "name", "axles", "length_m", "total_load_kN", "models", "source (status)");
+  auto row = [](const nlohmann::json& t, const std::string& models, const std::string& source) {
+    std::printf("%-10s %6d %10.3f %14.1f %-18s  %s\n", t["name"].get<std::string>().c_str(), t["axles"].get<int>(),
+                t["length_m"].get<double>(), t["total_load_kN"].get<double>(), models.c_str(), source.c_str());
+  };
+  auto with_status = [](const nlohmann::json& t) {
+    return t["source"].get<std::string>() + " (" + t["source_status"].get<std::string>() + ")";
+  };
   for (const auto& t : lib["trains"]) {
-    std::printf("%-10s %6d %10.3f %14.1f %9s  %s\n", t["name"].get<std::string>().c_str(), t["axles"].get<int>(),
-                t["length_m"].get<double>(), t["total_load_kN"].get<double>(),
-                t["multibody_model"].get<std::string>().c_str(), t["source"].get<std::string>().c_str());
+    const auto mb = multibody.find(t["name"].get<std::string>());
+    if (mb == multibody.end()) {
+      row(t, "axles", with_status(t));
+      continue;
+    }
+    const nlohmann::json& m = *mb->second;
+    row(t, "axles + multibody", "axles: " + with_status(t) + "; multibody (" + std::to_string(m["vehicles"].get<int>()) +
+                                    " vehicles): " + with_status(m));
+    multibody.erase(mb);
   }
-  std::printf("\nmultibody trains (interaction; axles from their geometry):\n");
-  std::printf("%-10s %6s %10s %14s %9s  %s\n", "name", "axles", "length_m", "total_load_kN", "vehicles", "source");
   for (const auto& t : lib["multibody_trains"])
-    std::printf("%-10s %6d %10.3f %14.1f %9d  %s\n", t["name"].get<std::string>().c_str(), t["axles"].get<int>(),
-                t["length_m"].get<double>(), t["total_load_kN"].get<double>(), t["vehicles"].get<int>(),
-                t["source"].get<std::string>().c_str());
+    if (multibody.count(t["name"].get<std::string>()))
+      row(t, "multibody (" + std::to_string(t["vehicles"].get<int>()) + " veh.)", with_status(t));
+  std::printf("\nmodels: \"axles\" = moving forces and modal groups; \"multibody\" = interaction groups (axles from "
+              "the vehicles' geometry)\n");
   std::printf("\nnot available as axle lists:\n");
   for (const auto& u : lib["not_available"])
     std::printf("  %-20s %s\n", u["name"].get<std::string>().c_str(), u["reason"].get<std::string>().c_str());

@@ -36,6 +36,19 @@ int main(int argc, char** argv) {
 #endif
   void add_verify_command(CLI::App&);    // apps/cmd_verify.cpp (verification)
   add_verify_command(app);
+  // A first word that is no command is named as such (CLI11 would say "A subcommand is required").
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "viaduct: unknown command \"" << argv[1] << "\", expected one of: " << names << " (viaduct --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -83,6 +83,16 @@ std::string str(const json& j, const std::string& fallback = "—") {
   return fmt(j);
 }
 
+// A vehicle role's colour, a shade per band set (passenger blues, power cars oranges, …).
+std::string role_colour(const std::string& label, std::size_t band_index) {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> palette = {
+      {"passenger", {"#1f4e99", "#4a90d9", "#9cc3eb"}}, {"power_car", {"#c25b00", "#ff9632", "#ffc48a"}},
+      {"locomotive", {"#1e7b1e", "#4fbf4f", "#a3dea3"}}, {"freight", {"#555555", "#8c8c8c", "#c0c0c0"}}};
+  for (const auto& [role, shades] : palette)
+    if (label.rfind(role, 0) == 0) return shades[band_index % shades.size()];
+  return std::vector<std::string>{"#7b3f9e", "#b07cd0", "#dcc3ea"}[band_index % 3];
+}
+
 // "0.1.0 (git 1a2b3c4d5e6f)" from summary.json's provenance (issue 19).
 std::string run_identity(const json& summary) {
   const json& p = summary.is_object() && summary.contains("provenance") ? summary["provenance"] : json();
@@ -515,6 +525,9 @@ void campaign_screening(Builder& b, const RunFolder& f) {
                 {"ylabel", "n0 (Hz)"},
                 {"xscale", "log"},
                 {"yscale", "log"},
+                // Labelled ticks on the log axes (issue 19: only 10¹ and 10² were labelled).
+                {"xticks", {4, 5, 7, 10, 15, 20, 30, 40, 60, 100}},
+                {"yticks", {1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50, 100, 150}},
                 {"series", json::array({{{"style", "line"}, {"x", lo_x}, {"y", up_y}, {"label", "upper limit 94.76 L^-0.748"}, {"color", "#1f77b4"}},
                                         {{"style", "dashed"}, {"x", lo_x}, {"y", lo_y}, {"label", "lower limit 80/L, 23.58 L^-0.592"}, {"color", "#2ca02c"}},
                                         {{"style", "point"}, {"x", {span}}, {"y", {n0}}, {"label", "this bridge"},
@@ -647,23 +660,45 @@ void campaign_results(Builder& b, const RunFolder& f) {
     if (bands.size() < 2 && !(bands.size() == 1 && bands[0] != "smooth")) continue;
     any_mc = true;
     json panels = json::array();
-    auto band_panel = [&](const std::string& prefix, const std::string& ylabel, double scale, json hlines, bool per_metric) {
+    // Per metric (one curve per wheel), or, for the car bodies, one curve per vehicle role: the largest
+    // over that role's vehicles at each speed, coloured by role (issue 19: a legend of 28 vehicles).
+    const json& roles_of_trains = get(g, "vehicle_roles");
+    auto band_panel = [&](const std::string& prefix, const std::string& ylabel, double scale, json hlines, bool per_metric,
+                          bool by_role = false) {
       json series = json::array();
-      for (const auto& t : string_list(get(g, "trains"))) {
+      const auto trains = string_list(get(g, "trains"));
+      for (std::size_t ti = 0; ti < trains.size(); ++ti) {
+        const std::string& t = trains[ti];
         const auto ms = metrics_with_prefix(cells, gname, prefix);
-        std::vector<std::vector<std::string>> sets;
-        if (per_metric)
-          for (const auto& m : ms) sets.push_back({m});
-        else sets.push_back(ms);
-        for (const auto& set : sets)
-          for (const auto& band : bands) {
+        std::vector<std::pair<std::string, std::vector<std::string>>> sets;  // label, metrics
+        if (by_role) {
+          std::map<std::string, std::vector<std::string>> by;
+          const json& roles = roles_of_trains.is_array() && ti < roles_of_trains.size() ? roles_of_trains[ti] : json();
+          for (const auto& m : ms) {
+            const std::string loc = split_metric(m).second;  // "vehicle=3"
+            const std::size_t eq = loc.find('=');
+            const std::size_t k = eq == std::string::npos ? 0 : static_cast<std::size_t>(std::atoi(loc.c_str() + eq + 1));
+            by[roles.is_array() && k < roles.size() && roles[k].is_string() ? roles[k].get<std::string>() : "vehicle"].push_back(m);
+          }
+          for (auto& [role, set] : by)
+            sets.push_back({role + (set.size() > 1 ? " (max of " + std::to_string(set.size()) + ")" : " (" + split_metric(set[0]).second + ")"), set});
+        } else if (per_metric) {
+          for (const auto& m : ms) sets.push_back({split_metric(m).second, {m}});
+        } else {
+          sets.push_back({"", ms});
+        }
+        for (const auto& [what, set] : sets)
+          for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+            const std::string& band = bands[bi];
             const SpeedSeries sr = speed_series(cells, gname, t, band, set, scale);
             if (sr.speed.empty()) continue;
             // (appended, not "a" + b: GCC 12 warns -Wrestrict falsely on that, PR 105329)
             std::string label = band;
-            if (per_metric) label.append(" ").append(split_metric(set[0]).second);
-            if (band == "smooth") series.push_back({{"style", "dashed"}, {"x", sr.speed}, {"y", sr.mean}, {"label", label}});
-            else series.push_back({{"style", "band"}, {"x", sr.speed}, {"y", sr.mean}, {"lo", sr.lo}, {"hi", sr.hi}, {"label", label}});
+            if (!what.empty()) label.append(" ").append(what);
+            json entry = band == "smooth" ? json{{"style", "dashed"}, {"x", sr.speed}, {"y", sr.mean}, {"label", label}}
+                                          : json{{"style", "band"}, {"x", sr.speed}, {"y", sr.mean}, {"lo", sr.lo}, {"hi", sr.hi}, {"label", label}};
+            if (by_role) entry["color"] = role_colour(what, bi);
+            series.push_back(entry);
           }
       }
       if (!series.empty())
@@ -683,7 +718,7 @@ void campaign_results(Builder& b, const RunFolder& f) {
       h["color"] = std::isfinite(comfort_limit) && std::abs(lim - comfort_limit) < 1e-12 ? "#d62728" : "#999999";
       comfort.push_back(h);
     }
-    band_panel("body_a_ms2", "car-body acceleration (m/s²)", 1.0, comfort, true);
+    band_panel("body_a_ms2", "car-body acceleration (m/s²)", 1.0, comfort, false, true);
     band_panel("contact_min_N", "minimum wheel–rail contact force (kN)", 1e-3, json::array(), true);
     band_panel("contact_max_N", "maximum wheel–rail contact force (kN)", 1e-3, json::array(), true);
     if (!panels.empty())
@@ -845,7 +880,10 @@ void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     }
   }
   b.heading("The normalised campaign", 3);
-  if (!f.campaign.is_null()) b.pre(f.campaign.dump(1));
+  if (!f.campaign.is_null()) {
+    b.para("Numbers to 12 significant digits; campaign.json holds them exactly.");
+    b.pre(rounded_numbers(f.campaign).dump(1));
+  }
   else b.missing("the normalised campaign");
 }
 
@@ -864,7 +902,7 @@ void passage_report(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   for (const auto& m : f.missing) b.missing(m);
   if (!f.model.is_null()) {
     b.heading("Inputs (model.json)", 2);
-    b.pre(f.model.dump(1));
+    b.pre(rounded_numbers(f.model).dump(1));
   }
   b.heading("Results", 2);
   const json& sec = get(s, "sections");

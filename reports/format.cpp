@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace viaduct::reports {
 
@@ -76,5 +77,21 @@ const nlohmann::json& get(const nlohmann::json& j, const std::string& key) {
 }
 
 double number_or(const nlohmann::json& j, double fallback) { return j.is_number() ? j.get<double>() : fallback; }
+
+nlohmann::json rounded_numbers(const nlohmann::json& value, int digits) {
+  if (value.is_number_float()) {
+    const double v = value.get<double>();
+    if (!std::isfinite(v)) return value;
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return std::strtod(buf, nullptr);
+  }
+  if (value.is_array() || value.is_object()) {
+    nlohmann::json out = value;
+    for (auto it = out.begin(); it != out.end(); ++it) *it = rounded_numbers(*it, digits);
+    return out;
+  }
+  return value;
+}
 
 }  // namespace viaduct::reports

@@ -20,6 +20,9 @@ std::string pretty_unit(const std::string& unit);
 // A JSON value as short text for the inputs (numbers to 10 significant digits, i.e. as given; arrays
 // joined by ", ", objects compact), cut at max_chars.
 std::string short_text(const nlohmann::json& value, std::size_t max_chars = 120);
+// A copy of a JSON value with every floating-point number rounded to `digits` significant digits, for
+// printing (issue 19: 0.19999999999999998 in the appendix prints 0.2); the files keep the exact values.
+nlohmann::json rounded_numbers(const nlohmann::json& value, int digits = 12);
 // Safe lookup: j[key] when j is an object that holds it, else null. Never throws.
 const nlohmann::json& get(const nlohmann::json& j, const std::string& key);
 double number_or(const nlohmann::json& j, double fallback);

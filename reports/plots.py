@@ -19,6 +19,7 @@ import textwrap
 try:
     import matplotlib
     import matplotlib.lines
+    import matplotlib.ticker
     import matplotlib.patches
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
@@ -97,6 +98,12 @@ def draw_panel(ax, p):
         ax.set_xscale(p["xscale"])
     if p.get("yscale"):
         ax.set_yscale(p["yscale"])
+    # Explicit ticks, labelled as plain numbers, without the log axis's minor labels.
+    for axis, key in ((ax.xaxis, "xticks"), (ax.yaxis, "yticks")):
+        if p.get(key):
+            axis.set_ticks(p[key])
+            axis.set_ticklabels(["%g" % t for t in p[key]])
+            axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     if p.get("xlim"):
         ax.set_xlim(*p["xlim"])
     if p.get("ylim"):
@@ -153,6 +160,52 @@ STATUS_COLORS = {"fail": "#f8d0d0", "pass": "#dff2df", "na": "#eeeeee", "warn": 
 
 def chars_for(width_in, size, mono=False):
     return max(4, int(width_in * 72.0 / (size * (0.61 if mono else 0.58))))
+
+
+def wrap_cell(text, n):
+    """Lines of at most n characters broken between words; a longer word (a check id such as
+    hslm@upper_mass/dynamic_factor_eq_6_15_moment) after a '/' or '_', never inside a plain word
+    if it fits."""
+    out = []
+    for line in textwrap.wrap(text, n, break_long_words=False, break_on_hyphens=False) or [""]:
+        while len(line) > n:
+            cut = max(line.rfind("/", 0, n), line.rfind("_", 0, n))
+            cut = cut + 1 if cut > 0 else n
+            out.append(line[:cut])
+            line = line[cut:]
+        out.append(line)
+    return out
+
+
+def word_width_in(chars, size):
+    """The width a word of `chars` characters needs in a table cell (bold headers included)."""
+    return chars * size * 1.12 * 0.58 / 72.0 + 0.1
+
+
+def column_widths(lens, longest_word, size):
+    """Column widths in inches proportional to the cells' lengths, none narrower than its longest word;
+    when the words alone do not fit the page, the font shrinks (down to 5.5 pt) until they do."""
+    while True:
+        need = [word_width_in(w, size) for w in longest_word]
+        if sum(need) <= USABLE_W or size <= 5.5:
+            break
+        size -= 0.3
+    total = float(sum(lens))
+    widths = [USABLE_W * l / total for l in lens]
+    for _ in range(len(widths)):  # give the narrow columns what they need, taken from the wide ones
+        short = [k for k in range(len(widths)) if widths[k] < need[k] - 1e-9]
+        if not short:
+            break
+        for k in short:
+            widths[k] = need[k]
+        spare = [k for k in range(len(widths)) if k not in short and widths[k] > need[k]]
+        excess = sum(widths) - USABLE_W
+        room = sum(widths[k] - need[k] for k in spare)
+        if excess <= 0 or room <= 0:
+            break
+        for k in spare:
+            widths[k] -= excess * (widths[k] - need[k]) / room
+    return widths, size
 
 
 class Layout:
@@ -220,20 +273,20 @@ class Layout:
             return
         size = b.get("font_size", 7.2 if ncol > 5 else 8.5)
         lens = [1] * ncol
+        longest_word = [1] * ncol  # a column is never narrower than its longest word (issue 19: "smoot/h")
         for r in [header] + rows:
             for k, c in enumerate(r):
                 lens[k] = max(lens[k], min(len(str(c)), 48))
+                longest_word[k] = max([longest_word[k]] + [min(len(w), 40) for w in str(c).replace("/", "/ ").split()])
         if b.get("widths"):
             lens = [float(w) for w in b["widths"]]
-        total = float(sum(lens))
-        widths = [USABLE_W * l / total for l in lens]
+        widths, size = column_widths(lens, longest_word, size)
         if b.get("caption"):
             self.lines(b["caption"], 8.5, style="italic")
         line_h = size * 1.3 / 72.0
 
         def row(cells, bold=False, bg=None):
-            wrapped = [textwrap.wrap(str(c), chars_for(widths[k] - 0.08, size * (1.12 if bold else 1.0))) or [""]
-                       for k, c in enumerate(cells)]
+            wrapped = [wrap_cell(str(c), chars_for(widths[k] - 0.08, size * (1.12 if bold else 1.0))) for k, c in enumerate(cells)]
             nlines = max(len(w) for w in wrapped)
             h = nlines * line_h + 0.05
             self.room(h)
@@ -258,10 +311,23 @@ class Layout:
             row(list(r) + [""] * (ncol - len(r)), bold=(st == "fail"), bg=STATUS_COLORS.get(st))
         self.y += 0.12
 
+    def caption_height(self, text, size=8):
+        n = chars_for(USABLE_W, size)
+        return sum(max(1, len(textwrap.wrap(p, n))) for p in text.split("\n")) * size * 1.35 / 72.0 if text else 0.0
+
     def figure(self, b, png_dir):
         spec = b.get("spec", {})
         h = figure_height_in(spec)
-        self.room(h + 0.4)
+        cap = self.caption_height(b.get("caption", ""))  # a caption stays with its figure
+        remaining = PAGE_H - MARGIN_BOTTOM - self.y
+        full = PAGE_H - MARGIN_BOTTOM - MARGIN_TOP
+        if h + 0.15 + cap > remaining:
+            # Shrunk by up to a quarter to fit the rest of this page; else on a new page, at most a page high.
+            if 0.75 * h + 0.15 + cap <= remaining:
+                h = remaining - 0.15 - cap
+            else:
+                self.new_page()
+                h = min(h, full - 0.15 - cap)
         top = int(round(self.y / PAGE_H * 1000))
         bottom = int(round((self.y + h) / PAGE_H * 1000))
         sub = self.fig.add_subfigure(self.grid[top:bottom, 0])
@@ -278,11 +344,22 @@ def write_pdf(doc, path, png_dir):
     tmp = path + ".tmp"
     with PdfPages(tmp, metadata={"Title": doc.get("title", "Viaduct report"), "Creator": "Viaduct reports/plots.py"}) as pdf:
         lay = Layout(pdf, doc.get("footer", doc.get("title", "")))
-        for b in doc.get("blocks", []):
+        blocks = doc.get("blocks", [])
+        for i, b in enumerate(blocks):
             t = b.get("type")
             if t == "heading":
-                if b.get("page_break"):
+                # A section starts a page, unless this page holds only the last lines of the one before
+                # (a table's last row spilled over): then it follows them instead of leaving a blank page.
+                if b.get("page_break") and lay.y > MARGIN_TOP + 0.3 * (PAGE_H - MARGIN_TOP - MARGIN_BOTTOM):
                     lay.new_page()
+                # A heading goes with the start of what follows: a figure whole (issue 19: a heading
+                # alone on a nearly blank page, its figure on the next), else about an inch.
+                nxt = blocks[i + 1] if i + 1 < len(blocks) else {}
+                follow = 1.0
+                if nxt.get("type") == "figure":  # as much of it as figure() may shrink it to
+                    follow = min(0.75 * figure_height_in(nxt.get("spec", {})) + 0.15 + lay.caption_height(nxt.get("caption", "")),
+                                 PAGE_H - MARGIN_TOP - MARGIN_BOTTOM - 0.8)
+                lay.room(follow + 0.5)
                 lay.heading(b.get("text", ""), b.get("level", 2))
             elif t == "paragraph":
                 lay.lines(b.get("text", ""), 9)

@@ -176,6 +176,21 @@ TEST_CASE("viaduct trains lists the HSLM-A trains and the multibody presets", "[
   bool ice2 = false;
   for (const auto& t : j["multibody_trains"]) ice2 = ice2 || (t["name"] == "ICE2" && t["axles"] == 56);
   CHECK(ice2);
+  for (const auto& t : j["trains"]) CHECK(t.contains("source_status"));
+  // The table lists ICE2 once, with both its models, and says each source's status in words.
+  const Run table = viaduct("trains");
+  REQUIRE(table.status == 0);
+  std::size_t n_ice2 = 0;
+  for (std::size_t at = table.out.find("\nICE2 "); at != std::string::npos; at = table.out.find("\nICE2 ", at + 1)) ++n_ice2;
+  CHECK(n_ice2 == 1);
+  CHECK(table.out.find("axles + multibody") != std::string::npos);
+  CHECK(table.out.find("confirmed by two independent sources") != std::string::npos);
+}
+
+TEST_CASE("An unknown command is named as such, exit 2", "[apps][cli]") {
+  const Run r = viaduct("frobnicate x");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("viaduct: unknown command \"frobnicate\", expected one of: simulate") != std::string::npos);
 }
 
 TEST_CASE("viaduct profile writes a reproducible profile and refuses bad specs", "[apps][cli][psd]") {

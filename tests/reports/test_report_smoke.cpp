@@ -227,3 +227,56 @@ TEST_CASE("A run that keeps histories shows the governing case's time histories"
   CHECK(html.find("Time histories of the governing case " + s["governing"]["overall"]["case"].get<std::string>()) !=
         std::string::npos);
 }
+
+namespace {
+// The share of a page's rows, above its footer, that hold anything darker than near-white: read from
+// pdftoppm's greyscale PGM (P5, 8 bit).
+double page_fill(const fs::path& pgm) {
+  std::ifstream in(pgm, std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0, maxval = 0;
+  in >> magic >> w >> h >> maxval;
+  in.get();
+  REQUIRE(magic == "P5");
+  REQUIRE((w > 0 && h > 0 && maxval == 255));
+  std::vector<unsigned char> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  in.read(reinterpret_cast<char*>(px.data()), static_cast<std::streamsize>(px.size()));
+  const int body = static_cast<int>(h * 0.93);  // the footer's lines below
+  int used = 0;
+  for (int r = 0; r < body; ++r)
+    for (int c = 0; c < w; ++c)
+      if (px[static_cast<std::size_t>(r) * static_cast<std::size_t>(w) + static_cast<std::size_t>(c)] < 242) {
+        ++used;
+        break;
+      }
+  return static_cast<double>(used) / h;
+}
+}  // namespace
+
+TEST_CASE("No page of the smoke report is nearly blank, and every footer names the run", "[reports][slow]") {
+  const fs::path d = copy_of_smoke("fill");  // its own folder: the other tests rewrite the smoke folder's report
+  REQUIRE(report(d) == 0);
+  const fs::path dir = d / "pages";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  REQUIRE(sh("pdftoppm -gray -r 20 " + (d / "report.pdf").string() + " " + (dir / "p").string()) == 0);
+  std::vector<fs::path> pages;
+  for (const auto& e : fs::directory_iterator(dir)) pages.push_back(e.path());
+  std::sort(pages.begin(), pages.end());
+  REQUIRE(pages.size() >= 8);
+  // A heading alone on a page, its figure on the next, measured 0.01–0.08 before issue 19's layout rules;
+  // a section's last page may be short, but not empty. The last page is the appendix's end.
+  for (std::size_t k = 0; k + 1 < pages.size(); ++k) {
+    INFO(pages[k].filename().string());
+    CHECK(page_fill(pages[k]) > 0.15);
+  }
+  // The footer: campaign hash, Viaduct version and revision, date and host, warnings and failed cases.
+  const json s = json::parse(slurp(d / "summary.json"));
+  const std::string text = pdf_text(d / "report.pdf");
+  const std::string version = "Viaduct " + s["provenance"]["version"].get<std::string>() + " (git ";
+  std::size_t n = 0;
+  for (std::size_t at = text.find(version); at != std::string::npos; at = text.find(version, at + 1)) ++n;
+  CHECK(n >= pages.size());  // every page's footer (and the title block's)
+  CHECK(squeeze(text).find(squeeze(s["provenance"]["date_utc"].get<std::string>() + " on " + s["provenance"]["host"].get<std::string>())) !=
+        std::string::npos);
+}
