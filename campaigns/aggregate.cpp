@@ -115,6 +115,32 @@ double statistic_of(const std::vector<double>& values, const Statistic& s) {
   return mean;
 }
 
+// φ'dyn = max|y_dyn|/y_stat − 1 (EN 1991-2 6.4.6.5(3)) against speed, per train and section, from the
+// modal envelope's peaks and each train's static peaks (issue 19: the report's dynamic factor curves).
+static nlohmann::json dynamic_factors_json(const std::string& group, const eurocode::EnvelopeResult& env) {
+  nlohmann::json speeds = nlohmann::json::array();
+  for (double v : env.speeds_m_per_s) speeds.push_back(eurocode::speed_kmh(v));
+  nlohmann::json trains = nlohmann::json::array();
+  for (std::size_t t = 0; t < env.train_names.size(); ++t) {
+    nlohmann::json sections = nlohmann::json::array();
+    const auto& stat = env.static_peaks.at(t);
+    for (std::size_t k = 0; k < stat.size(); ++k) {
+      nlohmann::json w = nlohmann::json::array(), m = nlohmann::json::array();
+      for (std::size_t v = 0; v < env.speeds_m_per_s.size(); ++v) {
+        const eurocode::ModalSectionPeaks& pk = env.at(static_cast<int>(t), static_cast<int>(v), static_cast<int>(k));
+        w.push_back(stat[k].max_abs_displacement_m > 0 ? nlohmann::json(pk.max_abs_displacement_m / stat[k].max_abs_displacement_m - 1.0)
+                                                        : nlohmann::json());
+        m.push_back(stat[k].max_abs_moment_Nm > 0 ? nlohmann::json(pk.max_abs_moment_Nm / stat[k].max_abs_moment_Nm - 1.0)
+                                                   : nlohmann::json());
+      }
+      sections.push_back({{"x_m", stat[k].x_m}, {"static_w_m", stat[k].max_abs_displacement_m},
+                          {"static_M_Nm", stat[k].max_abs_moment_Nm}, {"phi_dyn_w", w}, {"phi_dyn_M", m}});
+    }
+    trains.push_back({{"train", env.train_names[t]}, {"sections", sections}});
+  }
+  return {{"group", group}, {"speeds_kmh", speeds}, {"trains", trains}};
+}
+
 Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results, int n_threads) {
   const Campaign& c = *p.campaign;
   Summary out;
@@ -390,6 +416,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
       eo.n_threads = n_threads;
       const eurocode::EnvelopeResult env = eurocode::run_modal_envelope(*p.modal[gi], eo);
+      j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
       eurocode::DesignCheckInput ci;
       ci.track = c.checks.deck;
       ci.determinant_length_m = c.checks.determinant_length_m;

@@ -1016,10 +1016,10 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   }
   c.max_cases = o.integer_or("max_cases", 2000, 1);
   norm["max_cases"] = c.max_cases;
-  c.convergence = o.boolean_or("convergence", false);
+  c.convergence = o.boolean_or("convergence", true);  // issue 19: on by default
   // Only when asked: the check changes summary.json, not a case, and the hash of every campaign written
   // before the key existed stays what it was (their results folders resume).
-  if (c.convergence) norm["convergence"] = true;
+  if (!c.convergence) norm["convergence"] = false;
   // "start": only when not the default, so that the hash of every campaign written before the key stays.
   bool any_interaction = false;
   for (const TrainGroup& g : c.groups) any_interaction = any_interaction || g.solver == GroupSolver::interaction;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "engine/json_input.hpp"
@@ -59,12 +60,40 @@ json failed_cases(const std::vector<CaseResult>& results) {
   return out;
 }
 
-json convergence_check(const Prepared& p, const std::vector<Case>& cases, const json& summary) {
+namespace {
+// A check whose value is one case's metric, and that case (the governing cell's largest realisation).
+struct ConvergenceTarget {
+  std::string check, key, metric;
+};
+
+// The verdicts whose value is a case's metric: the deck acceleration (summary governing.overall) and the
+// car-body comfort (its governing cell's largest realisation of the vehicle's acceleration). The LM71
+// deflection and rotation checks are static, the Eq. 6.15 factors information: nothing to rerun.
+std::vector<ConvergenceTarget> convergence_targets(const json& summary) {
+  std::vector<ConvergenceTarget> out;
   const json& gov = summary.at("governing").at("overall");
-  if (gov.is_null()) return nullptr;
-  const std::string key = gov.at("case").get<std::string>(), metric = gov.at("metric").get<std::string>();
-  const auto it = std::find_if(cases.begin(), cases.end(), [&](const Case& cs) { return cs.key == key; });
-  if (it == cases.end()) return nullptr;
+  if (gov.is_object() && gov.contains("case")) out.push_back({"deck_acceleration", gov.at("case"), gov.at("metric")});
+  for (const auto& v : summary.value("verdicts", json::array())) {
+    if (v.value("id", "") != "passenger_comfort" || !v.contains("governing") || !v["governing"].is_object()) continue;
+    const json& g = v["governing"];
+    if (!g.contains("vehicle") || !g["vehicle"].is_number() || !g.contains("train") || !g["train"].is_string()) continue;
+    const std::string cell = g["train"];  // "<group>/<train>/<band>"
+    const std::string metric = "body_a_ms2@vehicle=" + std::to_string(g["vehicle"].get<int>());
+    for (const auto& c : summary.value("cells", json::array())) {
+      if (c.value("group", "") + "/" + c.value("train", "") + "/" + c.value("band", "") != cell) continue;
+      if (std::abs(c.value("speed_kmh", -1.0) - g.value("speed_kmh", -2.0)) > 1e-9) continue;
+      const json& m = c.contains("metrics") ? c["metrics"] : json();
+      if (m.is_object() && m.contains(metric) && m[metric].contains("max_case"))
+        out.push_back({"passenger_comfort", m[metric]["max_case"], metric});
+    }
+  }
+  return out;
+}
+}  // namespace
+
+json convergence_check(const Prepared& p, const std::vector<Case>& cases, const json& summary) {
+  const std::vector<ConvergenceTarget> targets = convergence_targets(summary);
+  if (targets.empty()) return nullptr;
 
   // The refined campaign: every time step halved, bridge and rail elements halved (a halved element
   // still divides every span and the sleeper spacing into whole elements).
@@ -75,19 +104,7 @@ json convergence_check(const Prepared& p, const std::vector<Case>& cases, const 
   if (fine.track) fine.track->rail_elements_per_sleeper *= 2;
   for (auto& g : fine.groups) g.modal.steps_per_period *= 2;
   const std::unique_ptr<Prepared> refined = prepare(fine);
-  const CaseResult base = [&] {
-    CaseResult r = run_case(p, *it);  // the stored row is the same, bit for bit; rerun for independence of the store
-    return r;
-  }();
-  const CaseResult r = run_case(*refined, *it);
-  auto value_of = [&](const CaseResult& res) -> std::optional<double> {
-    for (const auto& [name, v] : res.metrics)
-      if (name == metric) return v;
-    return std::nullopt;
-  };
-  json j = {{"case", key},
-            {"metric", metric},
-            {"dt_s", p.campaign->solver.dt_s},
+  json j = {{"dt_s", p.campaign->solver.dt_s},
             {"refined_dt_s", fine.solver.dt_s},
             {"element_m", p.campaign->bridge.element_m},
             {"refined_element_m", fine.bridge.element_m},
@@ -100,19 +117,41 @@ json convergence_check(const Prepared& p, const std::vector<Case>& cases, const 
     j["rail_element_m"] = p.campaign->track->sleeper_spacing_m / p.campaign->track->rail_elements_per_sleeper;
     j["refined_rail_element_m"] = fine.track->sleeper_spacing_m / fine.track->rail_elements_per_sleeper;
   }
-  const auto v0 = value_of(base), v1 = value_of(r);
-  if (r.status != "ok" || !v0 || !v1) {
-    j["status"] = r.status;
-    j["message"] = r.message;
-    j["converged"] = false;
-    return j;
+  json checks = json::array();
+  bool all_converged = true;
+  for (const ConvergenceTarget& t : targets) {
+    const auto it = std::find_if(cases.begin(), cases.end(), [&](const Case& cs) { return cs.key == t.key; });
+    if (it == cases.end()) continue;
+    const CaseResult base = run_case(p, *it);  // the stored row, bit for bit; rerun for independence of the store
+    const CaseResult r = run_case(*refined, *it);
+    auto value_of = [&](const CaseResult& res) -> std::optional<double> {
+      for (const auto& [name, v] : res.metrics)
+        if (name == t.metric) return v;
+      return std::nullopt;
+    };
+    json c = {{"check", t.check}, {"case", t.key}, {"metric", t.metric}};
+    const auto v0 = value_of(base), v1 = value_of(r);
+    if (r.status != "ok" || !v0 || !v1) {
+      c["status"] = r.status;
+      c["message"] = r.message;
+      c["converged"] = false;
+    } else {
+      c["status"] = "ok";
+      c["value"] = *v0;
+      c["refined_value"] = *v1;
+      const double change = *v0 != 0 ? (*v1 - *v0) / std::abs(*v0) : (*v1 == 0 ? 0.0 : INFINITY);
+      c["relative_change"] = change;
+      c["converged"] = std::abs(change) <= convergence_tolerance;
+    }
+    all_converged = all_converged && c["converged"].get<bool>();
+    checks.push_back(c);
   }
-  j["status"] = "ok";
-  j["value"] = *v0;
-  j["refined_value"] = *v1;
-  const double change = *v0 != 0 ? (*v1 - *v0) / std::abs(*v0) : (*v1 == 0 ? 0.0 : INFINITY);
-  j["relative_change"] = change;
-  j["converged"] = std::abs(change) <= convergence_tolerance;
+  if (checks.empty()) return nullptr;
+  // The first (the deck acceleration's) at the top level, as before issue 19; every check in "checks".
+  for (const char* k : {"case", "metric", "status", "message", "value", "refined_value", "relative_change"})
+    if (checks[0].contains(k)) j[k] = checks[0][k];
+  j["converged"] = all_converged;
+  j["checks"] = checks;
   return j;
 }
 

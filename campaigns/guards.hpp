@@ -24,11 +24,14 @@ nlohmann::json failed_cases(const std::vector<CaseResult>& results);
 // Relative change of the governing deck acceleration (above this the summary warns).
 inline constexpr double convergence_tolerance = 0.05;
 
-// Reruns the governing case (summary["governing"]["overall"]) with every time step halved (solver,
+// On by default ("convergence": false turns it off, issue 19): reruns the governing case of every
+// verdict whose value is a case's metric — the deck acceleration (summary["governing"]["overall"]) and the
+// passenger comfort (its governing cell's largest realisation) — with every time step halved (solver,
 // interaction_solver, modal steps_per_period doubled) and bridge and rail elements halved, the filter
 // cut-off of the deck acceleration kept (it defines the checked quantity); returns
-// {"case", "metric", "value", "refined_value", "relative_change", "converged", "dt_s", "element_m", …}.
-// null when there is no governing case.
+// {"dt_s", "refined_dt_s", "element_m", …, "tolerance", "converged" (every check within it),
+//  "checks": [{"check", "case", "metric", "status", "value", "refined_value", "relative_change", "converged"}],
+//  and the first check's keys at the top level}. null when no verdict has a governing case.
 nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Case>& cases, const nlohmann::json& summary);
 
 }  // namespace viaduct::campaigns

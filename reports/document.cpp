@@ -83,6 +83,21 @@ std::string str(const json& j, const std::string& fallback = "—") {
   return fmt(j);
 }
 
+// Shade k of n, light to dark blue: one curve per train without a legend entry per train.
+std::string shade(std::size_t k, std::size_t n) {
+  const double f = n > 1 ? static_cast<double>(k) / static_cast<double>(n - 1) : 1.0;
+  auto mix = [&](int a, int b) { return static_cast<int>(std::lround(a + f * (b - a))); };
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", mix(0x9e, 0x08), mix(0xca, 0x30), mix(0xe1, 0x6b));
+  return buf;
+}
+
+// "x=18" → "x = 18 m" (a metric's location in a title).
+std::string section_words(const std::string& location) {
+  if (location.rfind("x=", 0) == 0) return "x = " + location.substr(2) + " m";
+  return location;
+}
+
 // A vehicle role's colour, a shade per band set (passenger blues, power cars oranges, …).
 std::string role_colour(const std::string& label, std::size_t band_index) {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> palette = {
@@ -594,60 +609,105 @@ void campaign_results(Builder& b, const RunFolder& f) {
   if (const json* v = find_verdict(verdicts, "deck_acceleration")) acc_limit = number_or(get(*v, "limit"), NAN);
   const json& gov = get(get(s, "governing"), "overall");
 
+  // One panel per group and deck section (issue 19: the plots took the maximum over sections). With many
+  // trains (the ten HSLM-A) each has its own curve in a shade from light to dark, labelled at both ends,
+  // so the legend stays short: first and last train, envelope, governing case, limit.
   json acc_panels = json::array(), disp_panels = json::array();
   for (const auto& g : groups) {
     const std::string gname = str(get(g, "name"));
     const auto trains = string_list(get(g, "trains"));
     const auto bands = string_list(get(g, "band_sets"));
-    const auto acc = metrics_with_prefix(cells, gname, "a_filtered_ms2");
-    const auto disp = metrics_with_prefix(cells, gname, "w_m");
-    json acc_series = json::array(), disp_series = json::array();
-    std::map<double, double> envelope;
     const bool many = trains.size() > 2;
-    for (const auto& t : trains)
-      for (const auto& band : bands) {
-        const std::string label = t + (bands.size() > 1 ? " / " + band : "");
-        const SpeedSeries a = speed_series(cells, gname, t, band, acc, 1.0);
-        if (!a.speed.empty()) acc_series.push_back({{"style", many ? "thin" : "marker"}, {"x", a.speed}, {"y", a.value}, {"label", label}});
-        for (std::size_t k = 0; k < a.speed.size(); ++k) envelope[a.speed[k]] = std::max(envelope[a.speed[k]], a.value[k]);
-        const SpeedSeries w = speed_series(cells, gname, t, band, disp, 1e3);
-        if (!w.speed.empty()) disp_series.push_back({{"style", many ? "thin" : "marker"}, {"x", w.speed}, {"y", w.value}, {"label", label}});
+    auto panels_for = [&](const std::string& prefix, double scale, const std::string& ylabel, bool acceleration) {
+      json out = json::array();
+      for (const std::string& metric : metrics_with_prefix(cells, gname, prefix)) {
+        json series = json::array();
+        std::map<double, double> envelope;
+        std::size_t k = 0, n = trains.size() * bands.size();
+        for (const auto& t : trains)
+          for (const auto& band : bands) {
+            const bool ends = k == 0 || k + 1 == n;
+            const std::string label = t + (bands.size() > 1 ? " / " + band : "") +
+                                      (many ? (k == 0 ? " (lightest)" : " (darkest)") : "");
+            const SpeedSeries sr = speed_series(cells, gname, t, band, {metric}, scale);
+            if (!sr.speed.empty()) {
+              json e = {{"style", many ? "thin" : "marker"}, {"x", sr.speed}, {"y", sr.value}};
+              if (!many || ends) e["label"] = label;
+              if (many) e["color"] = shade(k, n);
+              series.push_back(e);
+            }
+            for (std::size_t q = 0; q < sr.speed.size(); ++q) envelope[sr.speed[q]] = std::max(envelope[sr.speed[q]], sr.value[q]);
+            ++k;
+          }
+        if (many && !envelope.empty()) {
+          json x = json::array(), y = json::array();
+          for (const auto& [v, a] : envelope) {
+            x.push_back(v);
+            y.push_back(a);
+          }
+          series.push_back({{"style", "thick"}, {"x", x}, {"y", y}, {"label", "envelope of " + gname}});
+        }
+        json hl = json::array();
+        if (acceleration) {
+          if (str(get(gov, "group")) == gname && str(get(gov, "metric")) == metric && get(gov, "speed_kmh").is_number())
+            series.push_back({{"style", "point"}, {"x", {get(gov, "speed_kmh")}}, {"y", {get(gov, "statistic")}}, {"label", "governing case"},
+                              {"texts", {str(get(gov, "train")) + " @ " + fmt_sig(get(gov, "speed_kmh").get<double>(), 5) + " km/h"}}});
+          if (std::isfinite(acc_limit)) hl.push_back(limit_line(acc_limit, "limit " + fmt(acc_limit) + " m/s² (EN 1990 A2.4.4.2.1)"));
+        }
+        if (series.empty()) continue;
+        out.push_back({{"title", gname + " (" + str(get(g, "solver")) + "), " + section_words(split_metric(metric).second)},
+                       {"xlabel", "speed (km/h)"}, {"ylabel", ylabel}, {"series", series}, {"hlines", hl}, {"ymin_zero", true},
+                       {"legend_loc", "upper left"}});
       }
-    if (many && !envelope.empty()) {
-      json x = json::array(), y = json::array();
-      for (const auto& [v, a] : envelope) {
-        x.push_back(v);
-        y.push_back(a);
-      }
-      acc_series.push_back({{"style", "thick"}, {"x", x}, {"y", y}, {"label", "envelope of " + gname}});
-    }
-    if (str(get(gov, "group")) == gname && get(gov, "speed_kmh").is_number())
-      acc_series.push_back({{"style", "point"}, {"x", {get(gov, "speed_kmh")}}, {"y", {get(gov, "statistic")}}, {"label", "governing case"},
-                            {"texts", {str(get(gov, "train")) + " @ " + fmt_sig(get(gov, "speed_kmh").get<double>(), 5) + " km/h"}}});
-    json hl = json::array();
-    if (std::isfinite(acc_limit)) hl.push_back(limit_line(acc_limit, "limit " + fmt(acc_limit) + " m/s² (EN 1990 A2.4.4.2.1)"));
-    if (!acc_series.empty())
-      acc_panels.push_back({{"title", gname + " (" + str(get(g, "solver")) + ")"}, {"xlabel", "speed (km/h)"},
-                            {"ylabel", "peak deck acceleration (m/s²)"}, {"series", acc_series}, {"hlines", hl},
-                            {"ymin_zero", true}, {"legend_ncol", many ? 3 : 1}, {"legend_loc", "upper left"}});
-    if (!disp_series.empty())
-      disp_panels.push_back({{"title", gname + " (" + str(get(g, "solver")) + ")"}, {"xlabel", "speed (km/h)"},
-                             {"ylabel", "peak deck displacement (mm)"}, {"series", disp_series}, {"ymin_zero", true},
-                             {"legend_ncol", many ? 3 : 1}, {"legend_loc", "upper left"}});
+      return out;
+    };
+    for (auto& p : panels_for("a_filtered_ms2", 1.0, "peak deck acceleration (m/s²)", true)) acc_panels.push_back(p);
+    for (auto& p : panels_for("w_m", 1e3, "peak deck displacement (mm)", false)) disp_panels.push_back(p);
   }
   b.heading("3.1 Deck acceleration", 3);
   if (!acc_panels.empty())
-    b.figure("fig-acceleration", "Peak vertical deck acceleration (filtered at the EN cut-off) against speed, each train and the envelope, with the limit" +
+    b.figure("fig-acceleration", "Peak vertical deck acceleration (filtered at the EN cut-off) against speed, per group and deck section: "
+                                 "each train and the envelope, with the limit" +
                                      std::string(std::isfinite(acc_limit) ? "" : " (no deck_acceleration verdict in summary.json: no limit line)") + ".",
-             {{"panels", acc_panels}});
+             {{"panels", acc_panels}, {"columns", acc_panels.size() > 2 ? 2 : 1}});
   else b.missing("deck accelerations (a_filtered_ms2) in summary.json cells");
   if (!std::isfinite(acc_limit)) b.missing("the deck-acceleration limit (verdict deck_acceleration in summary.json)");
   b.heading("3.2 Displacement and dynamic factor", 3);
   if (!disp_panels.empty())
-    b.figure("fig-displacement", "Peak vertical deck displacement against speed.", {{"panels", disp_panels}});
+    b.figure("fig-displacement", "Peak vertical deck displacement against speed, per group and deck section.",
+             {{"panels", disp_panels}, {"columns", disp_panels.size() > 2 ? 2 : 1}});
   else b.missing("deck displacements (w_m) in summary.json cells");
-  b.missing("the dynamic factor against speed: summary.json records the governing factor only, in the Eq. (6.15) verdicts below "
-            "(φ'dyn per speed needs the static response, which the report does not compute)");
+  // φ'dyn = max|w_dyn|/w_stat − 1 against speed (EN 1991-2 6.4.6.5(3)), per modal group and section, from
+  // summary.json dynamic_factors (the modal envelope's peaks over each train's static peak).
+  json phi_panels = json::array();
+  for (const auto& d : get(s, "dynamic_factors")) {
+    const json& speeds = get(d, "speeds_kmh");
+    const json& trains = get(d, "trains");
+    if (!trains.is_array() || trains.empty()) continue;
+    const std::size_t n_sections = get(trains[0], "sections").size();
+    for (std::size_t k = 0; k < n_sections; ++k) {
+      json series = json::array();
+      const std::size_t n = trains.size();
+      for (std::size_t t = 0; t < n; ++t) {
+        const json& sec = get(trains[t], "sections")[k];
+        json e = {{"style", n > 2 ? "thin" : "marker"}, {"x", speeds}, {"y", get(sec, "phi_dyn_w")}};
+        if (n <= 2 || t == 0 || t + 1 == n) e["label"] = str(get(trains[t], "train")) + (n > 2 ? (t == 0 ? " (lightest)" : " (darkest)") : "");
+        if (n > 2) e["color"] = shade(t, n);
+        series.push_back(e);
+      }
+      const json& sec0 = get(trains[0], "sections")[k];
+      phi_panels.push_back({{"title", str(get(d, "group")) + ", x = " + fmt(get(sec0, "x_m")) + " m (from displacement)"},
+                            {"xlabel", "speed (km/h)"}, {"ylabel", "φ'dyn = w_dyn / w_stat − 1"}, {"series", series},
+                            {"legend_loc", "upper left"}});
+    }
+  }
+  if (!phi_panels.empty())
+    b.figure("fig-dynamic-factor", "Dynamic factor φ'dyn against speed (EN 1991-2 6.4.6.5(3)): each train's peak dynamic displacement "
+                                   "over its static peak (summary.json dynamic_factors; the Eq. (6.15) verdicts in section 4 take the largest).",
+             {{"panels", phi_panels}, {"columns", phi_panels.size() > 2 ? 2 : 1}});
+  else
+    b.missing("the dynamic factor against speed: computed for modal groups only (summary.json dynamic_factors); "
+              "FE and interaction groups have no static reference run");
 
   // ---- Monte Carlo: mean ± 1σ against speed per band (the seed's Figures 13 and 14) ----
   b.heading("3.3 Track irregularities: mean ± one standard deviation per band", 3);
@@ -747,9 +807,28 @@ void campaign_results(Builder& b, const RunFolder& f) {
     for (const auto& c : failed) ft.rows.push_back({str(get(c, "key")), str(get(c, "status")), str(get(c, "message"))});
   }
   const json& conv = get(s, "convergence");
-  if (conv.is_object()) {
+  if (conv.is_object() && get(conv, "checks").is_array()) {
+    // One row per verdict taken from a case (issue 19: on by default).
+    auto& ct = b.table("convergence", "Convergence: each verdict's governing case rerun with every time step halved (dt " +
+                                          fmt(get(conv, "dt_s")) + " → " + fmt(get(conv, "refined_dt_s")) + " s" +
+                                          (get(conv, "interaction_dt_s").is_number() ? ", interaction " + fmt(get(conv, "interaction_dt_s")) + " → " +
+                                                                                           fmt(get(conv, "refined_interaction_dt_s")) + " s" : std::string()) +
+                                          ") and bridge and rail elements halved (bridge " + fmt(get(conv, "element_m")) + " → " +
+                                          fmt(get(conv, "refined_element_m")) + " m); tolerance " +
+                                          fmt_sig(100.0 * number_or(get(conv, "tolerance"), NAN), 3) + " %",
+                       {"check", "case", "metric", "value", "refined", "change", "result"});
+    for (const auto& c : get(conv, "checks")) {
+      const bool ok = str(get(c, "status")) == "ok";
+      const bool converged = get(c, "converged").is_boolean() && get(c, "converged").get<bool>();
+      ct.rows.push_back({str(get(c, "check")), str(get(c, "case")), str(get(c, "metric")), ok ? fmt_sig(number_or(get(c, "value"), NAN), 6) : "—",
+                         ok ? fmt_sig(number_or(get(c, "refined_value"), NAN), 6) : "—",
+                         ok ? fmt_sig(100.0 * number_or(get(c, "relative_change"), NAN), 3) + " %" : str(get(c, "status")) + ": " + str(get(c, "message")),
+                         converged ? "converged" : "NOT converged"});
+      ct.status.push_back(converged ? "pass" : "warn");
+    }
+  } else if (conv.is_object()) {
     if (get(conv, "status").is_string() && str(get(conv, "status")) == "ok")
-      b.para("Convergence check (\"convergence\": true): the governing case " + str(get(conv, "case")) + " rerun with dt/2 and "
+      b.para("Convergence check: the governing case " + str(get(conv, "case")) + " rerun with dt/2 and "
              "elements halved changes " + str(get(conv, "metric")) + " from " + fmt_sig(number_or(get(conv, "value"), NAN), 6) +
              " to " + fmt_sig(number_or(get(conv, "refined_value"), NAN), 6) + " (" +
              fmt_sig(100.0 * number_or(get(conv, "relative_change"), NAN), 3) + " %; " +
@@ -758,6 +837,8 @@ void campaign_results(Builder& b, const RunFolder& f) {
     else
       b.para("Convergence check: the refined rerun of " + str(get(conv, "case")) + " gave no result (" + str(get(conv, "status")) +
              ": " + str(get(conv, "message")) + ").");
+  } else if (get(f.campaign, "convergence").is_boolean() && !get(f.campaign, "convergence").get<bool>()) {
+    b.note("No convergence check: the campaign turns it off (\"convergence\": false).");
   }
 
   // ---- Governing cases ----

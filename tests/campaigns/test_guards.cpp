@@ -97,8 +97,7 @@ TEST_CASE("Passage warnings reach summary.json and the report, word for word as 
 }
 
 TEST_CASE("The convergence check reruns the governing case with dt/2 and halved elements", "[campaigns][guards]") {
-  json c = bare_campaign();
-  c["convergence"] = true;
+  json c = bare_campaign();  // on by default (issue 19)
   const fs::path dir = campaign_test::temp_dir("convergence");
   campaign_test::write_file(dir / "c.json", c.dump(1));
   const int status = campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log");
@@ -107,6 +106,9 @@ TEST_CASE("The convergence check reruns the governing case with dt/2 and halved 
   REQUIRE(s.contains("convergence"));
   const json& k = s["convergence"];
   CHECK(k["case"] == s["governing"]["overall"]["case"]);
+  REQUIRE(k["checks"].size() >= 1);
+  CHECK(k["checks"][0]["check"] == "deck_acceleration");
+  CHECK(k["checks"][0]["case"] == k["case"]);
   CHECK(k["dt_s"] == 0.002);
   CHECK(k["refined_dt_s"] == 0.001);
   CHECK(k["refined_element_m"] == 0.5);
@@ -137,5 +139,5 @@ TEST_CASE("The convergence check reruns the governing case with dt/2 and halved 
   CHECK(k["converged"] == (std::abs((f - v) / v) <= 0.05));
   // The report says so.
   REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report.log") == 0);
-  CHECK(campaign_test::read_file(dir / "out/report.html").find("Convergence check") != std::string::npos);
+  CHECK(campaign_test::read_file(dir / "out/report.html").find("Convergence: each verdict's governing case rerun") != std::string::npos);
 }

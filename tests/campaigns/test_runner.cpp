@@ -166,6 +166,79 @@ TEST_CASE("The store's tidy metrics, envelope and verdicts equal cases.csv and s
   }
 }
 
+TEST_CASE("By default the governing case of every verdict taken from a case is rerun refined", "[campaigns][runner][convergence]") {
+  const json s = json::parse(campaign_test::read_file(run_dir(2) / "summary.json"));
+  REQUIRE(s.contains("convergence"));
+  const json& k = s["convergence"];
+  std::set<std::string> checks;
+  for (const auto& c : k["checks"]) {
+    INFO(c.dump());
+    checks.insert(c["check"].get<std::string>());
+    CHECK(c["status"] == "ok");
+    CHECK(std::abs(c["relative_change"].get<double>()) < 0.5);  // a refinement, not another model
+    // The unrefined value is the stored metric of that case (cases.csv, 17 digits).
+    const auto csv = campaign_test::read_csv(run_dir(2) / "cases.csv");
+    for (const auto& row : csv.rows)
+      if (row[static_cast<std::size_t>(csv.col("key"))] == c["case"].get<std::string>())
+        CHECK(std::stod(row[static_cast<std::size_t>(csv.col(c["metric"].get<std::string>()))]) == c["value"].get<double>());
+  }
+  CHECK(checks.count("deck_acceleration") == 1);
+  bool comfort_checked = false;
+  for (const auto& v : s["verdicts"])
+    comfort_checked = comfort_checked || (v["id"] == "passenger_comfort" && (v["status"] == "pass" || v["status"] == "fail"));
+  CHECK(checks.count("passenger_comfort") == (comfort_checked ? 1u : 0u));
+  // "convergence": false turns it off (and is what the normalised campaign then says).
+  json off = campaign_test::small_campaign();
+  off["convergence"] = false;
+  CHECK(parse_campaign(off).normalised["convergence"] == false);
+  CHECK(!parse_campaign(campaign_test::small_campaign()).normalised.contains("convergence"));
+}
+
+TEST_CASE("The dynamic factor against speed is the cells' peak over the static peak, the static peak the beam's",
+          "[campaigns][runner][dynamic_factor]") {
+  const json s = json::parse(campaign_test::read_file(run_dir(2) / "summary.json"));
+  REQUIRE(s.contains("dynamic_factors"));
+  REQUIRE(s["dynamic_factors"].size() == 1);  // the one modal group
+  const json& d = s["dynamic_factors"][0];
+  CHECK(d["group"] == "hslm");
+  const Campaign c = parse_campaign(campaign_test::small_campaign());
+  const TrainGroup& g = c.groups.at(0);
+  const double L = 20.0, EI = 2.0e10;
+  std::size_t compared = 0;
+  for (std::size_t t = 0; t < d["trains"].size(); ++t) {
+    const json& tr = d["trains"][t];
+    REQUIRE(tr["train"] == g.trains.at(t).name);
+    for (const auto& sec : tr["sections"]) {
+      const double xs = sec["x_m"];
+      // The static peak: the train crept over a simply supported beam, w(x_s) = Σ P δ(x_s, a)/EI with the
+      // point-load influence line δ = b x (L² − b² − x²)/(6 L) for x ≤ a (b = L − a), by symmetry beyond.
+      double best = 0;
+      for (double lead = 0; lead <= L + 400.0; lead += 0.01) {
+        double w = 0;
+        for (const Axle& a : g.trains.at(t).axles) {
+          const double pos = lead - a.offset_m;
+          if (pos <= 0 || pos >= L) continue;
+          const double x = std::min(xs, pos), far = std::max(xs, pos);  // x ≤ the load's position, then mirrored
+          const double bb = L - far;
+          w += a.load_N * bb * x * (L * L - bb * bb - x * x) / (6 * L * EI);
+        }
+        best = std::max(best, w);
+      }
+      INFO(tr["train"] << " x = " << xs);
+      CHECK(sec["static_w_m"].get<double>() == Approx(best).epsilon(5e-3));  // the modal basis's truncation
+      // φ'dyn(v) = the cell's peak displacement / the static peak − 1, speed by speed.
+      for (std::size_t v = 0; v < d["speeds_kmh"].size(); ++v)
+        for (const auto& cell : s["cells"])
+          if (cell["group"] == "hslm" && cell["train"] == tr["train"] && cell["speed_kmh"] == d["speeds_kmh"][v]) {
+            const double w = cell["metrics"]["w_m@x=" + std::string(xs == 10.0 ? "10" : "5")]["statistic"];
+            CHECK(sec["phi_dyn_w"][v].get<double>() == Approx(w / sec["static_w_m"].get<double>() - 1.0).epsilon(1e-12));
+            ++compared;
+          }
+    }
+  }
+  CHECK(compared == 2 * 2 * 7);  // 2 trains × 2 sections × 7 speeds
+}
+
 TEST_CASE("Any single case re-run alone gives the stored metrics bit for bit", "[campaigns][runner][replay]") {
   const fs::path& dir = run_dir(2);
   const Campaign c = parse_campaign(campaign_test::small_campaign());

@@ -93,6 +93,9 @@ TEST_CASE("The smoke campaign's PDF prints the verdict table of summary.json", "
     }
   }
   CHECK(text.find(s["campaign_hash"].get<std::string>()) != std::string::npos);
+  // Issue 19: a panel per deck section (the PDF's figures are vector: their titles are text).
+  CHECK(text.find("hslm(modal),x=18m") != std::string::npos);
+  CHECK(text.find("hslm(modal),x=9m") != std::string::npos);
   // The first pages as PNG, kept for a person to look at (CI artefacts).
   REQUIRE(sh("pdftoppm -r 70 -png -f 1 -l 12 " + (d / "report.pdf").string() + " " + (d / "page").string()) == 0);
   int pages = 0;
@@ -124,7 +127,7 @@ TEST_CASE("Each figure of the smoke report exists, is a PNG and is embedded", "[
   const fs::path d = copy_of_smoke("figures");
   REQUIRE(report(d, "--no-pdf") == 0);
   const std::string html = slurp(d / "report.html");
-  for (const char* id : {"fig-axles", "fig-screening", "fig-acceleration", "fig-displacement", "fig-mc-ice2"}) {
+  for (const char* id : {"fig-axles", "fig-screening", "fig-acceleration", "fig-displacement", "fig-dynamic-factor", "fig-mc-ice2"}) {
     INFO(id);
     const fs::path png = d / "report-figures" / (std::string(id) + ".png");
     REQUIRE(fs::exists(png));
@@ -132,6 +135,14 @@ TEST_CASE("Each figure of the smoke report exists, is a PNG and is embedded", "[
     CHECK(slurp(png).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
     CHECK(html.find("<figure id=\"" + std::string(id) + "\">\n<img") != std::string::npos);
   }
+  // Issue 19's sections: per-section panels, the dynamic factor, the convergence table, provenance.
+  const json s = json::parse(slurp(d / "summary.json"));
+  CHECK(html.find("Dynamic factor φ&#39;dyn against speed") == std::string::npos);  // (not escaped: ' stays ')
+  CHECK(html.find("Dynamic factor φ'dyn against speed") != std::string::npos);
+  REQUIRE(s.contains("convergence"));
+  CHECK(html.find("Convergence: each verdict's governing case rerun") != std::string::npos);
+  for (const auto& c : s["convergence"]["checks"]) CHECK(html.find(c["case"].get<std::string>()) != std::string::npos);
+  CHECK(html.find(s["provenance"]["git_revision"].get<std::string>().substr(0, 12)) != std::string::npos);
 }
 
 TEST_CASE("A failing check shows as failing in the PDF and the HTML", "[reports][slow]") {
