@@ -91,6 +91,20 @@ std::vector<ConvergenceTarget> convergence_targets(const json& summary) {
 }
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> governing_histories(const Prepared& p, const std::vector<Case>& cases,
+                                                                      const json& summary) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::set<std::string> done;
+  for (const ConvergenceTarget& t : convergence_targets(summary)) {
+    if (!done.insert(t.key).second) continue;
+    const auto it = std::find_if(cases.begin(), cases.end(), [&](const Case& cs) { return cs.key == t.key; });
+    if (it == cases.end()) continue;
+    CaseResult r = run_case(p, *it, true);
+    if (r.status == "ok" && !r.history_csv.empty()) out.emplace_back(t.key, std::move(r.history_csv));
+  }
+  return out;
+}
+
 json convergence_check(const Prepared& p, const std::vector<Case>& cases, const json& summary) {
   const std::vector<ConvergenceTarget> targets = convergence_targets(summary);
   if (targets.empty()) return nullptr;

@@ -5,6 +5,8 @@
 // check on request ("convergence": true): the governing case rerun with dt/2 and a mesh twice as fine.
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "campaigns/expansion.hpp"
@@ -32,6 +34,11 @@ inline constexpr double convergence_tolerance = 0.05;
 // {"dt_s", "refined_dt_s", "element_m", …, "tolerance", "converged" (every check within it),
 //  "checks": [{"check", "case", "metric", "status", "value", "refined_value", "relative_change", "converged"}],
 //  and the first check's keys at the top level}. null when no verdict has a governing case.
+// The time histories of the verdicts' governing cases (the convergence check's cases: deck acceleration,
+// passenger comfort), rerun with histories whatever outputs.keep_histories says (issue 19): [(key, csv)].
+std::vector<std::pair<std::string, std::string>> governing_histories(const Prepared& prepared, const std::vector<Case>& cases,
+                                                                      const nlohmann::json& summary);
+
 nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Case>& cases, const nlohmann::json& summary);
 
 }  // namespace viaduct::campaigns

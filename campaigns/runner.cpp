@@ -83,6 +83,27 @@ std::string history_csv(const History& h) {
   return s.str();
 }
 
+// A modal passage's histories in the FE history's column names, so that the report reads both alike.
+std::string modal_history_csv(const eurocode::ModalPassageResult& res, const std::vector<double>& sections_m) {
+  std::ostringstream s;
+  s << "t_s";
+  for (const char* q : {"w_m@x=", "a_ms2@x=", "M_Nm@x="})
+    for (double x : sections_m) s << "," << q << label(x);
+  s << "\n";
+  char buf[40];
+  const auto& h = res.history;
+  for (std::size_t r = 0; r < h.t_s.size(); ++r) {
+    std::snprintf(buf, sizeof buf, "%.17g", h.t_s[r]);
+    s << buf;
+    for (const auto* q : {&h.displacement_m, &h.acceleration_ms2, &h.moment_Nm})
+      for (std::size_t k = 0; k < sections_m.size(); ++k) {
+        std::snprintf(buf, sizeof buf, ",%.17g", (*q)[k][r]);
+        s << buf;
+      }
+    s << "\n";
+  }
+  return s.str();
+}
 
 }  // namespace
 
@@ -222,7 +243,7 @@ IrregularityProfile case_profile(const Prepared& p, const Case& c, psd::Profile*
   return IrregularityProfile(p.profile_x0_m, prof.dx_m, prof.z_m);
 }
 
-CaseResult run_case(const Prepared& p, const Case& cs) {
+CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   const Campaign& c = *p.campaign;
   const TrainGroup& g = c.groups[cs.group];
   const TrainEntry& train = g.trains[cs.train];
@@ -240,12 +261,14 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
       mo.free_vibration_s = g.modal.free_vibration_s;
       mo.distribution = g.modal.distribution;
       mo.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+      mo.keep_history = keep_history;
       const auto res = eurocode::run_modal_passage(*p.modal[cs.group], train.axles, cs.speed_m_per_s, mo);
       for (const auto& s : res.sections) {
         values.push_back(s.max_abs_acceleration_ms2);
         values.push_back(s.max_abs_displacement_m);
         values.push_back(s.max_abs_moment_Nm);
       }
+      if (keep_history) r.history_csv = modal_history_csv(res, c.outputs.sections_m);
     } else {
       PassageResult res;
       OutputRequest out;
@@ -309,7 +332,7 @@ CaseResult run_case(const Prepared& p, const Case& cs) {
         }
         values.push_back(res.contact_loss.occurred ? 1.0 : 0.0);
       }
-      if (c.outputs.keep_histories) r.history_csv = history_csv(res.history);
+      if (c.outputs.keep_histories || keep_history) r.history_csv = history_csv(res.history);
     }
     if (values.size() != cols.size()) throw std::logic_error("metric count does not match the columns");
     for (std::size_t k = 0; k < cols.size(); ++k) r.metrics.emplace_back(cols[k], values[k]);
@@ -542,6 +565,9 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     write_file_atomically(dir / "campaign.json", campaign.normalised.dump(1) + "\n");
     Summary summary = summarise(*prepared, cases, results, n_threads);
     if (campaign.convergence && summary.complete) summary.json["convergence"] = convergence_check(*prepared, cases, summary.json);
+    // The governing cases' time histories, kept for the report whatever keep_histories says (issue 19).
+    if (summary.complete)
+      for (const auto& [key, csv] : governing_histories(*prepared, cases, summary.json)) store.insert_history(key, csv);
     // What produced these results (issue 19). The one block of summary.json that differs between runs of
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.
     summary.json["provenance"] = run_provenance_of(campaign, summary, n_threads, opt);

@@ -73,8 +73,10 @@ double common_period_m(const Campaign& campaign, double profile_length_m);
 // rail's x axis. Smooth for the smooth set.
 IrregularityProfile case_profile(const Prepared& prepared, const Case& c, psd::Profile* scratch = nullptr);
 
-// Runs one case. Numerical failures become status "failed" with the message; bad input throws.
-CaseResult run_case(const Prepared& prepared, const Case& c);
+// Runs one case. Numerical failures become status "failed" with the message; bad input throws. With
+// keep_history (or outputs.keep_histories) the case's time histories come back in history_csv — FE
+// histories as recorded, modal ones as t_s, w_m@x=…, a_ms2@x=…, M_Nm@x=… per step.
+CaseResult run_case(const Prepared& prepared, const Case& c, bool keep_history = false);
 
 // ---- The whole run ----
 

@@ -511,6 +511,21 @@ std::string repair_store(const std::filesystem::path& dir, const Campaign& campa
          (dir / aside).string();
 }
 
+void Store::insert_history(const std::string& key, const std::string& csv) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv, checksum) VALUES (?, ?, ?)");
+    h.text(1, key);
+    h.text(2, csv);
+    h.text(3, Checksum().add(key).add(csv).hex());
+    if (sqlite3_step(h.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
 void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts) {
   using json = nlohmann::json;
   exec("BEGIN IMMEDIATE");

@@ -8,7 +8,7 @@
 //   metrics(case_id, metric, location, value, unit)   the same numbers, tidy (issue 19), indexed by name
 //   verdicts(id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_cell,
 //            governing_speed_kmh, governing_variant, governing_x_m, governing_vehicle, note)   at export
-//   histories(key, csv, checksum)   only with outputs.keep_histories
+//   histories(key, csv, checksum)   the verdicts' governing cases always; every FE case with outputs.keep_histories
 //   views case_metrics (metrics with their case), envelope (max per group, train, band, metric,
 //   location, with its case and speed), governing_cases (each verdict's governing cell's cases)
 // Each finished case is committed in its own transaction (WAL journal), so a killed run loses at most
@@ -59,6 +59,8 @@ class Store {
   // All stored cases, ordered by case index.
   std::vector<CaseResult> load() const;
   std::string stored_campaign() const;  // the normalised campaign as stored
+  // A case's time histories (with its checksum), replacing any stored: the governing cases' (issue 19).
+  void insert_history(const std::string& key, const std::string& csv);
   // At every export (issue 19): meta last_run (the provenance JSON) and last_run_utc, and the verdicts
   // table replaced by summary.json's verdicts.
   void record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts);

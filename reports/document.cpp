@@ -11,6 +11,7 @@
 #include <set>
 
 #include "eurocode/checks.hpp"
+#include "eurocode/damping.hpp"
 #include "eurocode/frequency_limits.hpp"
 #include "eurocode/screening.hpp"
 #include "eurocode/trains.hpp"
@@ -393,13 +394,25 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
     bt.rows.push_back({"n3", fmt(get(sb, "n3_hz")) + " Hz"});
     bt.rows.push_back({"deck-acceleration cut-off", fmt(get(sb, "acceleration_cutoff_hz")) + " Hz"});
   }
-  std::string dz = "not recorded: the campaign applies damping_ratio as given; ";
+  // The damping used and why (issue 19): the campaign's ζ is applied as given; beside it the lower bounds
+  // of EN 1991-2 Table 6.6 for each bridge type at the longest span, and Eq. (6.13)'s Δζ (moving forces,
+  // L < 30 m), so that a checker sees whether ζ is within the code's values.
+  std::string dz = "the campaign applies damping_ratio as given (" + fmt_percent(number_or(get(br, "damping_ratio"), NAN)) + ")";
   if (br.is_object() && get(br, "spans_m").is_array() && !get(br, "spans_m").empty()) {
     double longest = 0;
     for (const auto& x : get(br, "spans_m")) longest = std::max(longest, number_or(x, 0));
-    dz += longest >= 30 ? "for L >= 30 m EN 1991-2 Eq. (6.13) gives Δζ = 0" : "EN 1991-2 Eq. (6.13) Δζ applies to moving forces for L < 30 m";
+    if (longest > 0) {
+      using eurocode::BridgeType;
+      dz += "; EN 1991-2 Table 6.6 lower bounds at L = " + fmt(longest) + " m: steel or composite " +
+            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::steel_or_composite, longest)) + ", prestressed concrete " +
+            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::prestressed_concrete, longest)) + ", filler beam or reinforced concrete " +
+            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::filler_beam_or_reinforced_concrete, longest)) +
+            "; Eq. (6.13) Δζ = " + fmt_percent(eurocode::additional_damping_ratio(longest)) +
+            (longest >= 30 ? " (L ≥ 30 m)" : " for moving-force groups (L < 30 m; not with interaction, where the vehicles' suspension "
+                                             "provides it) — add it to damping_ratio where it applies");
+    }
   }
-  bt.rows.push_back({"Δζ (additional damping)", dz});
+  bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", dz});
   // Mass and stiffness bounds (EN 1991-2 6.4.6.3): every group also ran on each variant.
   const json& bounds = get(f.summary, "bounds");
   if (bounds.is_array() && !bounds.empty()) {

@@ -187,6 +187,16 @@ TEST_CASE("By default the governing case of every verdict taken from a case is r
   for (const auto& v : s["verdicts"])
     comfort_checked = comfort_checked || (v["id"] == "passenger_comfort" && (v["status"] == "pass" || v["status"] == "fail"));
   CHECK(checks.count("passenger_comfort") == (comfort_checked ? 1u : 0u));
+  // The governing cases' histories are kept without outputs.keep_histories (the small campaign has none).
+  const fs::path db = run_dir(2) / "results.sqlite";
+  for (const auto& c : k["checks"]) {
+    INFO(c["case"]);
+    CHECK(sqlite_text(db, "SELECT COUNT(*) FROM histories WHERE key = '" + c["case"].get<std::string>() + "'") == "1");
+    const std::string csv = sqlite_text(db, "SELECT csv FROM histories WHERE key = '" + c["case"].get<std::string>() + "'");
+    CHECK(csv.rfind("t_s,", 0) == 0);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') > 100);  // every step
+  }
+  CHECK(sqlite_text(db, "SELECT COUNT(*) FROM histories") == std::to_string(k["checks"].size()));
   // "convergence": false turns it off (and is what the normalised campaign then says).
   json off = campaign_test::small_campaign();
   off["convergence"] = false;

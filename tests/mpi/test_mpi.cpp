@@ -54,10 +54,18 @@ std::vector<std::string> stored_rows(const fs::path& db) {
   if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
     sqlite3_busy_timeout(h, 2000);
     sqlite3_stmt* s = nullptr;
-    const int rc = sqlite3_prepare_v2(h, "SELECT idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, message, "
-                                         "metrics FROM cases ORDER BY idx", -1, &s, nullptr);
+    // A store killed before its tables were created has no rows; one with a cases table must answer the
+    // query (a query that no longer fits the schema must not compare two empty lists).
+    bool has_cases = false;
+    if (sqlite3_prepare_v2(h, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'cases'", -1, &s, nullptr) == SQLITE_OK)
+      has_cases = sqlite3_step(s) == SQLITE_ROW;
+    sqlite3_finalize(s);
+    s = nullptr;
+    const int rc = has_cases ? sqlite3_prepare_v2(h, "SELECT idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, "
+                                                     "message, metrics FROM cases ORDER BY idx", -1, &s, nullptr)
+                             : SQLITE_DONE;
     INFO(sqlite3_errmsg(h));
-    CHECK(rc == SQLITE_OK);  // a query that no longer fits the schema must not compare two empty lists
+    CHECK((rc == SQLITE_OK || !has_cases));
     if (rc == SQLITE_OK)
       while (sqlite3_step(s) == SQLITE_ROW) {
         std::string row;
