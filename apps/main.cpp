@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   void add_report_command(CLI::App&);    // apps/cmd_report.cpp (reports)
   add_report_command(app);
 #endif
+#ifdef VIADUCT_HAS_RUN
+  void add_init_command(CLI::App&);      // apps/cmd_init.cpp (a starter campaign)
+  add_init_command(app);
+#endif
   void add_verify_command(CLI::App&);    // apps/cmd_verify.cpp (verification)
   add_verify_command(app);
   // A first word that is no command is named as such (CLI11 would say "A subcommand is required").

@@ -48,6 +48,11 @@ if(app_test_sources)
                                                 VIADUCT_EXE="$<TARGET_FILE:viaduct>")
   add_dependencies(tests_apps viaduct)
   catch_discover_tests(tests_apps TEST_PREFIX "apps: " PROPERTIES TIMEOUT 600)
+  # docs/tutorial.md's commands, run as written (issue 19): the newcomer's path cannot drift.
+  add_test(NAME "apps: the tutorial's commands run as docs/tutorial.md says"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/tutorial.sh $<TARGET_FILE:viaduct> ${PROJECT_SOURCE_DIR}/docs/tutorial.md
+                   ${CMAKE_BINARY_DIR}/test-output/tutorial)
+  set_tests_properties("apps: the tutorial's commands run as docs/tutorial.md says" PROPERTIES TIMEOUT 600)
 endif()
 
 # Verification suite (issue 11): every case of `viaduct verify` is a test; [slow] cases are not in the default

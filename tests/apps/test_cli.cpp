@@ -2,6 +2,8 @@
 // exit statuses, and bad input refused with the JSON pointer, nothing half-written.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -206,4 +208,33 @@ TEST_CASE("viaduct profile writes a reproducible profile and refuses bad specs",
   CHECK(r.status == 2);
   CHECK(r.err.find("/length_m") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "c.csv"));
+}
+
+TEST_CASE("viaduct init writes a valid starter campaign and refuses bad options with exit 2", "[apps][cli][init]") {
+  const fs::path dir = scratch("init");
+  const std::string file = (dir / "bridge.json").string();
+  fs::remove(file);
+  const std::string base = "init -o " + file + " --spans 20,22.5 --mass 18000 --bridge-type prestressed_concrete --line-speed 250";
+  const Run ok = viaduct(base + " --n0 5.2");
+  INFO(ok.out + ok.err);
+  REQUIRE(ok.status == 0);
+  const json c = json::parse(slurp(file));
+  CHECK(c["bridge"]["damping_ratio"] == 0.01);  // EN 1991-2 Table 6.6, prestressed, L >= 20 m
+  CHECK(c["bridge"]["element_m"] == 0.5);       // the largest of at most 1 m dividing 20 and 22.5 m
+  // EI from n0 = π/(2L²)·√(EI/m) of the longest span.
+  const double L = 22.5, m = 18000, n0 = 5.2;
+  CHECK(c["bridge"]["EI_Nm2"].get<double>() == Approx(m * std::pow(2 * n0 * L * L / M_PI, 2)).epsilon(1e-12));
+  CHECK(viaduct("validate " + file).status == 0);
+  // An existing file, both EI and n0, an unknown bridge type: refused, the file unchanged.
+  const std::string before = slurp(file);
+  const Run exists = viaduct(base + " --n0 5.2");
+  CHECK(exists.status == 2);
+  CHECK(exists.err.find("input error at -o: found an existing") != std::string::npos);
+  const Run both = viaduct(base + " --n0 5.2 --EI 1e10 --force");
+  CHECK(both.status == 2);
+  CHECK(both.err.find("input error at --EI: expected exactly one of --EI") != std::string::npos);
+  const Run type = viaduct("init -o " + file + " --spans 20 --mass 18000 --n0 5 --bridge-type timber --line-speed 250 --force");
+  CHECK(type.status == 2);
+  CHECK(type.err.find("input error at --bridge-type") != std::string::npos);
+  CHECK(slurp(file) == before);
 }
