@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -91,21 +92,18 @@ std::vector<ConvergenceTarget> convergence_targets(const json& summary) {
 }
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> governing_histories(const Prepared& p, const std::vector<Case>& cases,
-                                                                      const json& summary) {
-  std::vector<std::pair<std::string, std::string>> out;
-  std::set<std::string> done;
+std::map<std::string, CaseResult> rerun_governing_cases(const Prepared& p, const std::vector<Case>& cases, const json& summary) {
+  std::map<std::string, CaseResult> out;
   for (const ConvergenceTarget& t : convergence_targets(summary)) {
-    if (!done.insert(t.key).second) continue;
+    if (out.count(t.key)) continue;
     const auto it = std::find_if(cases.begin(), cases.end(), [&](const Case& cs) { return cs.key == t.key; });
-    if (it == cases.end()) continue;
-    CaseResult r = run_case(p, *it, true);
-    if (r.status == "ok" && !r.history_csv.empty()) out.emplace_back(t.key, std::move(r.history_csv));
+    if (it != cases.end()) out.emplace(t.key, run_case(p, *it, true));
   }
   return out;
 }
 
-json convergence_check(const Prepared& p, const std::vector<Case>& cases, const json& summary) {
+json convergence_check(const Prepared& p, const std::vector<Case>& cases, const json& summary,
+                       const std::map<std::string, CaseResult>& governing) {
   const std::vector<ConvergenceTarget> targets = convergence_targets(summary);
   if (targets.empty()) return nullptr;
 
@@ -136,7 +134,9 @@ json convergence_check(const Prepared& p, const std::vector<Case>& cases, const 
   for (const ConvergenceTarget& t : targets) {
     const auto it = std::find_if(cases.begin(), cases.end(), [&](const Case& cs) { return cs.key == t.key; });
     if (it == cases.end()) continue;
-    const CaseResult base = run_case(p, *it);  // the stored row, bit for bit; rerun for independence of the store
+    // The unrefined run: the governing rerun (the stored row, bit for bit, independent of the store).
+    const auto g = governing.find(t.key);
+    const CaseResult base = g != governing.end() ? g->second : run_case(p, *it);
     const CaseResult r = run_case(*refined, *it);
     auto value_of = [&](const CaseResult& res) -> std::optional<double> {
       for (const auto& [name, v] : res.metrics)

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -34,11 +35,13 @@ inline constexpr double convergence_tolerance = 0.05;
 // {"dt_s", "refined_dt_s", "element_m", …, "tolerance", "converged" (every check within it),
 //  "checks": [{"check", "case", "metric", "status", "value", "refined_value", "relative_change", "converged"}],
 //  and the first check's keys at the top level}. null when no verdict has a governing case.
-// The time histories of the verdicts' governing cases (the convergence check's cases: deck acceleration,
-// passenger comfort), rerun with histories whatever outputs.keep_histories says (issue 19): [(key, csv)].
-std::vector<std::pair<std::string, std::string>> governing_histories(const Prepared& prepared, const std::vector<Case>& cases,
-                                                                      const nlohmann::json& summary);
+// The verdicts' governing cases (the deck acceleration's and the passenger comfort's) rerun with their
+// time histories, whatever outputs.keep_histories says (issue 19): key → result, history_csv filled. The
+// report plots them; convergence_check compares its refined runs with them.
+std::map<std::string, CaseResult> rerun_governing_cases(const Prepared& prepared, const std::vector<Case>& cases,
+                                                        const nlohmann::json& summary);
 
-nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Case>& cases, const nlohmann::json& summary);
+nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Case>& cases, const nlohmann::json& summary,
+                                 const std::map<std::string, CaseResult>& governing);
 
 }  // namespace viaduct::campaigns

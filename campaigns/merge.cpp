@@ -1,6 +1,5 @@
 #include "campaigns/merge.hpp"
 
-#include <sqlite3.h>
 #include <unistd.h>
 
 #include <filesystem>

@@ -2,6 +2,7 @@
 
 #include "engine/build_info.hpp"
 
+#include <map>
 #include <optional>
 #include <omp.h>
 #include <unistd.h>
@@ -462,6 +463,24 @@ int exit_status_of_current_error(const char* activity) {
   }
 }
 
+// summary.json convergence, and a warning for each check its refinement changed by more than the
+// tolerance: the run is then not resolved for that check, and the title page says so.
+static void add_convergence(nlohmann::json& summary, const nlohmann::json& check) {
+  summary["convergence"] = check;
+  if (!check.is_object() || !check.contains("checks")) return;
+  for (const auto& c : check["checks"]) {
+    if (c.value("converged", false)) continue;
+    const std::string what = c.value("status", "") == "ok"
+                                 ? "changes by " + format_number(100.0 * c.value("relative_change", 0.0), 3) + " % (more than " +
+                                       format_number(100.0 * convergence_tolerance, 3) + " %)"
+                                 : "gave no result (" + c.value("status", "") + ": " + c.value("message", "") + ")";
+    summary["warnings"].push_back(
+        {{"scope", "convergence/" + c.value("check", "")},
+         {"message", "the governing case " + c.value("case", "") + " of " + c.value("check", "") + " rerun with dt/2 and halved "
+                     "elements " + what + ": the time step or the mesh does not resolve it; refine solver.dt_s or the elements"}});
+  }
+}
+
 static nlohmann::json run_provenance_of(const Campaign& campaign, const Summary& summary, int threads, const RunOptions& opt) {
   nlohmann::json p = run_provenance(threads, opt.ranks);
   if (opt.shards > 0) p["shards"] = opt.shards;
@@ -564,10 +583,14 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     write_file_atomically(dir / "metrics.csv", metrics_csv(campaign, cases, results));
     write_file_atomically(dir / "campaign.json", campaign.normalised.dump(1) + "\n");
     Summary summary = summarise(*prepared, cases, results, n_threads);
-    if (campaign.convergence && summary.complete) summary.json["convergence"] = convergence_check(*prepared, cases, summary.json);
-    // The governing cases' time histories, kept for the report whatever keep_histories says (issue 19).
-    if (summary.complete)
-      for (const auto& [key, csv] : governing_histories(*prepared, cases, summary.json)) store.insert_history(key, csv);
+    if (summary.complete) {
+      // The verdicts' governing cases rerun with their histories, kept for the report whatever
+      // keep_histories says, and compared with their refined reruns (issue 19).
+      const std::map<std::string, CaseResult> governing = rerun_governing_cases(*prepared, cases, summary.json);
+      for (const auto& [key, r] : governing)
+        if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
+      if (campaign.convergence) add_convergence(summary.json, convergence_check(*prepared, cases, summary.json, governing));
+    }
     // What produced these results (issue 19). The one block of summary.json that differs between runs of
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.
     summary.json["provenance"] = run_provenance_of(campaign, summary, n_threads, opt);

@@ -75,6 +75,28 @@ class Checksum {
   void mix(unsigned char ch) { h_ = (h_ ^ ch) * 1099511628211ull; }  // FNV prime
 };
 
+// A case row's checksum over its values in row_columns order (everything but the checksum itself).
+std::string row_checksum(long long index, const std::string& key, const std::string& group, const std::string& train,
+                         const std::string& band, double speed_kmh, long long realisation, long long seed,
+                         const std::string& status, const std::string& message, const std::string& metrics,
+                         double wall_time_s) {
+  return Checksum()
+      .add(index)
+      .add(key)
+      .add(group)
+      .add(train)
+      .add(band)
+      .add(speed_kmh)
+      .add(realisation)
+      .add(seed)
+      .add(status)
+      .add(message)
+      .add(metrics)
+      .add(wall_time_s)
+      .hex();
+}
+std::string history_checksum(const std::string& key, const std::string& csv) { return Checksum().add(key).add(csv).hex(); }
+
 // The columns of a case row in the order the checksum covers them.
 constexpr const char* row_columns =
     "idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, message, metrics, wall_time_s, checksum";
@@ -150,20 +172,9 @@ StoredRow row_of(const Statement& q) {
   r.message = q.column_text(9);
   const std::string metrics = q.column_text(10);
   r.wall_time_s = sqlite3_column_double(s, 11);
-  const std::string sum = Checksum()
-                              .add(static_cast<long long>(sqlite3_column_int64(s, 0)))
-                              .add(r.key)
-                              .add(q.column_text(2))
-                              .add(q.column_text(3))
-                              .add(q.column_text(4))
-                              .add(sqlite3_column_double(s, 5))
-                              .add(static_cast<long long>(sqlite3_column_int64(s, 6)))
-                              .add(static_cast<long long>(sqlite3_column_int64(s, 7)))
-                              .add(r.status)
-                              .add(r.message)
-                              .add(metrics)
-                              .add(r.wall_time_s)
-                              .hex();
+  const std::string sum = row_checksum(sqlite3_column_int64(s, 0), r.key, q.column_text(2), q.column_text(3), q.column_text(4),
+                                       sqlite3_column_double(s, 5), sqlite3_column_int64(s, 6), sqlite3_column_int64(s, 7),
+                                       r.status, r.message, metrics, r.wall_time_s);
   row.checksum_ok = sum == q.column_text(12);
   if (!row.checksum_ok) return row;
   try {
@@ -201,7 +212,7 @@ std::string damage_of(sqlite3* db) {
     {
       Statement q(db, "SELECT key, csv, checksum FROM histories");
       while (sqlite3_step(q.s) == SQLITE_ROW)
-        if (Checksum().add(q.column_text(0)).add(q.column_text(1)).hex() != q.column_text(2) && bad++ == 0)
+        if (history_checksum(q.column_text(0), q.column_text(1)) != q.column_text(2) && bad++ == 0)
           first = "history of " + q.column_text(0);
     }
     if (bad > 0)
@@ -210,6 +221,16 @@ std::string damage_of(sqlite3* db) {
     return e.what();
   }
   return "";
+}
+
+// A store of another campaign, or of another schema, is refused (StoreConflict); "" (unreadable) passes.
+void refuse_foreign(const std::filesystem::path& file, const std::string& hash, const std::string& schema, const Campaign& campaign) {
+  if (!schema.empty() && schema != results_schema)
+    throw StoreConflict(file.string() + " was written by another version of Viaduct (" + schema + ", this one writes " +
+                        results_schema + "): use another output folder");
+  if (!hash.empty() && hash != campaign.hash)
+    throw StoreConflict(file.string() + " holds the results of another campaign (hash " + hash + ", this one " +
+                        campaign.hash + "): use another output folder, results are never mixed");
 }
 
 std::string damaged_message(const std::filesystem::path& file, const std::string& damage) {
@@ -260,9 +281,7 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
       if (sqlite3_step(q.s) == SQLITE_ROW) schema = q.column_text(0);
     } catch (const std::exception&) {
     }
-    if (!schema.empty() && schema != results_schema)
-      throw StoreConflict(file.string() + " was written by another version of Viaduct (" + schema + ", this one writes " +
-                          results_schema + "): use another output folder");
+    refuse_foreign(file, "", schema, campaign);
     if (const std::string damage = damage_of(db_); !damage.empty()) throw StoreDamaged(damaged_message(file, damage));
   }
   // WAL with synchronous=NORMAL: a committed case survives the process being killed (only an OS crash
@@ -292,9 +311,7 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
     exec("COMMIT");
     return;
   }
-  if (hash != campaign.hash)
-    throw StoreConflict(file.string() + " holds the results of another campaign (hash " + hash + ", this one " +
-                        campaign.hash + "): use another output folder, results are never mixed");
+  refuse_foreign(file, hash, "", campaign);
   const std::size_t n_done = finished_keys().size();
   if (existed && n_done < n_cases && n_done > 0 && !resume)
     throw StoreConflict(file.string() + " holds a stopped run of this campaign (" + std::to_string(n_done) + " of " +
@@ -314,26 +331,13 @@ void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r)
   const TrainGroup& g = campaign.groups[c.group];
   nlohmann::json m = nlohmann::json::array();
   for (const auto& [name, value] : r.metrics) m.push_back({name, value});  // ordered; doubles round-trip exactly
-  exec("BEGIN IMMEDIATE");
-  try {
+  in_transaction([&] {
     const std::string group = g.name, train = g.trains[c.train].name;
     const std::string band = c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name;
     const double speed = eurocode::speed_kmh(c.speed_m_per_s);
     const std::string metrics = m.dump();
-    const std::string sum = Checksum()
-                                .add(static_cast<long long>(c.index))
-                                .add(c.key)
-                                .add(group)
-                                .add(train)
-                                .add(band)
-                                .add(speed)
-                                .add(static_cast<long long>(c.realisation))
-                                .add(static_cast<long long>(static_cast<sqlite3_int64>(c.seed)))
-                                .add(r.status)
-                                .add(r.message)
-                                .add(metrics)
-                                .add(r.wall_time_s)
-                                .hex();
+    const std::string sum = row_checksum(c.index, c.key, group, train, band, speed, c.realisation,
+                                         static_cast<sqlite3_int64>(c.seed), r.status, r.message, metrics, r.wall_time_s);
     Statement ins(db_, std::string("INSERT INTO cases(") + row_columns + ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     sqlite3_bind_int(ins.s, 1, c.index);
     ins.text(2, c.key);
@@ -365,13 +369,14 @@ void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r)
       tidy.text(5, mn.unit);
       if (sqlite3_step(tidy.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
     }
-    if (!r.history_csv.empty()) {
-      Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv, checksum) VALUES (?, ?, ?)");
-      h.text(1, c.key);
-      h.text(2, r.history_csv);
-      h.text(3, Checksum().add(c.key).add(r.history_csv).hex());
-      if (sqlite3_step(h.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
-    }
+    if (!r.history_csv.empty()) write_history(c.key, r.history_csv);
+  });
+}
+
+void Store::in_transaction(const std::function<void()>& body) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    body();
     exec("COMMIT");
   } catch (...) {
     // Not exec(): after SQLITE_FULL SQLite may have rolled back already, and the error of a second
@@ -379,6 +384,14 @@ void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r)
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+}
+
+void Store::write_history(const std::string& key, const std::string& csv) {
+  Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv, checksum) VALUES (?, ?, ?)");
+  h.text(1, key);
+  h.text(2, csv);
+  h.text(3, history_checksum(key, csv));
+  if (sqlite3_step(h.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
 }
 
 namespace {
@@ -402,7 +415,7 @@ std::vector<CaseResult> rows_of(sqlite3* db, const std::filesystem::path& file, 
   Statement q(db, "SELECT key, csv, checksum FROM histories");
   while (sqlite3_step(q.s) == SQLITE_ROW) {
     const std::string key = q.column_text(0), csv = q.column_text(1);
-    if (Checksum().add(key).add(csv).hex() != q.column_text(2))
+    if (history_checksum(key, csv) != q.column_text(2))
       throw StoreDamaged(damaged_message(file, "history of " + key + ": wrong checksum"));
     if (const auto it = by_key.find(key); it != by_key.end()) out[it->second].history_csv = csv;
   }
@@ -434,6 +447,39 @@ struct ReadOnlyStore {
   }
 };
 
+// The rows of a damaged store that still read, carry a valid checksum (their histories too) and belong
+// to one of `expected` (same index and key); n_rows counts the rows found. One lookup per expected case:
+// a broken page loses the rows on it, not the rows after it.
+std::vector<std::pair<const Case*, CaseResult>> sound_rows(sqlite3* db, const std::vector<const Case*>& expected,
+                                                           std::size_t& n_rows) {
+  std::vector<std::pair<const Case*, CaseResult>> kept;
+  try {
+    Statement q(db, std::string("SELECT ") + row_columns + " FROM cases WHERE idx = ?");
+    Statement h(db, "SELECT csv, checksum FROM histories WHERE key = ?");
+    for (const Case* c : expected) {
+      sqlite3_reset(q.s);
+      sqlite3_reset(h.s);
+      sqlite3_bind_int(q.s, 1, c->index);
+      if (sqlite3_step(q.s) != SQLITE_ROW) continue;  // not stored, or unreadable: the case runs again
+      ++n_rows;
+      StoredRow row = row_of(q);
+      if (!row.checksum_ok || row.result.key != c->key) continue;
+      h.text(1, c->key);
+      const int hrc = sqlite3_step(h.s);
+      if (hrc == SQLITE_ROW) {
+        const std::string csv = h.column_text(0);
+        if (history_checksum(c->key, csv) != h.column_text(1)) continue;  // its history is damaged: rerun
+        row.result.history_csv = csv;
+      } else if (hrc != SQLITE_DONE) {
+        continue;  // its history is unreadable: rerun
+      }
+      kept.emplace_back(c, std::move(row.result));
+    }
+  } catch (const std::exception&) {
+    // the tables cannot be read at all: the cases not kept so far run again
+  }
+  return kept;
+}
 }  // namespace
 
 std::vector<CaseResult> Store::load() const {
@@ -466,36 +512,9 @@ std::string repair_store(const std::filesystem::path& dir, const Campaign& campa
     damage = damage_of(st.db);
     if (damage.empty()) return "";
     const std::string hash = st.meta("campaign_hash"), schema = st.meta("schema");
-    if (!hash.empty() && hash != campaign.hash)
-      throw StoreConflict(file.string() + " holds the results of another campaign (hash " + hash + ", this one " +
-                          campaign.hash + "): use another output folder, results are never mixed");
-    if (!schema.empty() && schema != results_schema)
-      throw StoreConflict(file.string() + " was written by another version of Viaduct (" + schema + ", this one writes " +
-                          results_schema + "): use another output folder");
+    refuse_foreign(file, hash, schema, campaign);
     // Without a readable hash the rows cannot be shown to be this campaign's: every case runs again.
-    if (!hash.empty()) {
-      // One lookup per expected case: a broken page loses the rows on it, not the rows after it.
-      for (const Case* c : expected) {
-        try {
-          Statement q(st.db, std::string("SELECT ") + row_columns + " FROM cases WHERE idx = ?");
-          sqlite3_bind_int(q.s, 1, c->index);
-          if (sqlite3_step(q.s) != SQLITE_ROW) continue;
-          ++n_rows;
-          StoredRow row = row_of(q);
-          if (!row.checksum_ok || row.result.key != c->key) continue;
-          Statement h(st.db, "SELECT csv, checksum FROM histories WHERE key = ?");
-          h.text(1, c->key);
-          if (sqlite3_step(h.s) == SQLITE_ROW) {
-            const std::string csv = h.column_text(0);
-            if (Checksum().add(c->key).add(csv).hex() != h.column_text(1)) continue;  // its history is damaged: rerun
-            row.result.history_csv = csv;
-          }
-          kept.emplace_back(c, std::move(row.result));
-        } catch (const std::exception&) {
-          // an unreadable row: the case runs again
-        }
-      }
-    }
+    if (!hash.empty()) kept = sound_rows(st.db, expected, n_rows);
   }
   // Set the damaged file aside (with its journal), then build the new store from the kept rows.
   const std::string aside = "results.damaged-" + utc_now("%Y%m%dT%H%M%SZ") + ".sqlite";
@@ -512,24 +531,12 @@ std::string repair_store(const std::filesystem::path& dir, const Campaign& campa
 }
 
 void Store::insert_history(const std::string& key, const std::string& csv) {
-  exec("BEGIN IMMEDIATE");
-  try {
-    Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv, checksum) VALUES (?, ?, ?)");
-    h.text(1, key);
-    h.text(2, csv);
-    h.text(3, Checksum().add(key).add(csv).hex());
-    if (sqlite3_step(h.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
-    exec("COMMIT");
-  } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+  in_transaction([&] { write_history(key, csv); });
 }
 
 void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts) {
   using json = nlohmann::json;
-  exec("BEGIN IMMEDIATE");
-  try {
+  in_transaction([&] {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     for (const auto& [k, v] : std::map<std::string, std::string>{{"last_run", provenance.dump()},
                                                                   {"last_run_utc", provenance.value("date_utc", "")}}) {
@@ -574,11 +581,7 @@ void Store::record_export(const nlohmann::json& provenance, const nlohmann::json
       v.text(14, text_of(d, "note"));
       if (sqlite3_step(v.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
     }
-    exec("COMMIT");
-  } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+  });
 }
 
 std::string Store::stored_campaign() const {

@@ -20,6 +20,7 @@
 // read verifies the rows it returns; damage is named with the recovery, `viaduct run --resume --repair`.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -69,6 +70,8 @@ class Store {
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
   void exec(const std::string& sql) const;
+  void in_transaction(const std::function<void()>& body);  // BEGIN IMMEDIATE … COMMIT, rolled back on a throw
+  void write_history(const std::string& key, const std::string& csv);
 };
 
 // "" for a sound store file, else what is damaged (SQLite's quick_check, or the rows with a wrong checksum).

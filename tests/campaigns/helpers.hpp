@@ -1,10 +1,12 @@
 #pragma once
 // Shared by the campaign tests: a small, fast campaign with every kind of group, temporary folders,
 // file reading, a CSV reader and running the built `viaduct` program.
+#include <sqlite3.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +53,50 @@ inline std::string read_file(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The first column of the first row of a query on a store, read-only: as text ("" when nothing), or as
+// the double SQLite stores (its printf does not round-trip: read numbers with this).
+inline std::string sqlite_text(const std::filesystem::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  std::string out;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(h, 2000);
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) {
+      const unsigned char* t = sqlite3_column_text(st, 0);
+      out = t ? reinterpret_cast<const char*>(t) : "";
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(h);
+  return out;
+}
+// Runs SQL on a store (read-write, to damage or trim it in a test); "" on success, else SQLite's message.
+inline std::string exec_sql(const std::filesystem::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    sqlite3_close(h);
+    return "cannot open " + db.string();
+  }
+  sqlite3_busy_timeout(h, 5000);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err);
+  const std::string msg = rc == SQLITE_OK ? "" : (err ? err : "error");
+  sqlite3_free(err);
+  sqlite3_close(h);
+  return msg;
+}
+inline double sqlite_double(const std::filesystem::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  double out = std::nan("");
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) out = sqlite3_column_double(st, 0);
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(h);
+  return out;
 }
 
 // summary.json without its provenance block (issue 19: date, host, threads, ranks differ between runs of

@@ -37,27 +37,12 @@ json faults_campaign() {
 }
 constexpr int n_fault_cases = 21;
 
-std::string query(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  std::string out;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_busy_timeout(h, 2000);
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW) {
-      const unsigned char* t = sqlite3_column_text(s, 0);
-      out = t ? reinterpret_cast<const char*>(t) : "";
-    }
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(h);
-  return out;
-}
 int rows(const fs::path& dir) {
   if (!fs::exists(dir / "results.sqlite")) return 0;
-  const std::string n = query(dir / "results.sqlite", "SELECT COUNT(*) FROM cases");
+  const std::string n = campaign_test::sqlite_text(dir / "results.sqlite", "SELECT COUNT(*) FROM cases");
   return n.empty() ? 0 : std::stoi(n);
 }
-std::string integrity(const fs::path& dir) { return query(dir / "results.sqlite", "PRAGMA integrity_check"); }
+std::string integrity(const fs::path& dir) { return campaign_test::sqlite_text(dir / "results.sqlite", "PRAGMA integrity_check"); }
 
 std::vector<std::string> temporaries(const fs::path& dir) {
   std::vector<std::string> t;
@@ -220,17 +205,6 @@ TEST_CASE("A read-only output folder gives a clear error and leaves the store as
 }
 
 namespace {
-void exec_sql(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
-  char* err = nullptr;
-  const int rc = sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err);
-  const std::string msg = err ? err : "";
-  sqlite3_free(err);
-  sqlite3_close(h);
-  INFO(msg);
-  REQUIRE(rc == SQLITE_OK);
-}
 std::vector<fs::path> set_aside(const fs::path& out) {
   std::vector<fs::path> d;
   for (const auto& e : fs::directory_iterator(out))
@@ -304,14 +278,14 @@ TEST_CASE("A changed value that SQLite's structure check cannot see is found by 
   REQUIRE((first == 0 || first == 1));
   const std::string csv = campaign_test::read_file(out / "cases.csv");
   // One digit of one metric, written through SQLite: the file stays structurally sound.
-  const std::string metrics = query(out / "results.sqlite", "SELECT metrics FROM cases WHERE idx = 7");
+  const std::string metrics = campaign_test::sqlite_text(out / "results.sqlite", "SELECT metrics FROM cases WHERE idx = 7");
   const auto digit = metrics.find_first_of("123456789", metrics.find(','));
   REQUIRE(digit != std::string::npos);
   std::string changed = metrics;
   changed[digit] = changed[digit] == '9' ? '8' : static_cast<char>(changed[digit] + 1);
-  exec_sql(out / "results.sqlite", "UPDATE cases SET metrics = '" + changed + "' WHERE idx = 7");
+  REQUIRE(campaign_test::exec_sql(out / "results.sqlite", "UPDATE cases SET metrics = '" + changed + "' WHERE idx = 7") == "");
   REQUIRE(integrity(out) == "ok");
-  const std::string key = query(out / "results.sqlite", "SELECT key FROM cases WHERE idx = 7");
+  const std::string key = campaign_test::sqlite_text(out / "results.sqlite", "SELECT key FROM cases WHERE idx = 7");
 
   CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "--resume", "-q"}, dir / "resume.log") == 2);
   const std::string msg = campaign_test::read_file(dir / "resume.log");

@@ -85,10 +85,14 @@ TEST_CASE("Passage warnings reach summary.json and the report, word for word as 
   const StructureModel model = StructureModel::build(camp.bridge, std::nullopt);
   const std::vector<std::string> expected = passage_warnings(model, in, PassageResult{});
   REQUIRE(expected.size() == 2);  // dt and mesh
-  REQUIRE(s["warnings"].size() == expected.size());
+  // The passage warnings first; this coarse model also fails its convergence check (a warning of its own).
+  json passage = json::array();
+  for (const auto& w : s["warnings"])
+    if (w["scope"].get<std::string>().rfind("convergence/", 0) != 0) passage.push_back(w);
+  REQUIRE(passage.size() == expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) {
-    CHECK(s["warnings"][k]["message"] == expected[k]);
-    CHECK(s["warnings"][k]["scope"] == "forces/two");
+    CHECK(passage[k]["message"] == expected[k]);
+    CHECK(passage[k]["scope"] == "forces/two");
   }
   REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report.log") == 0);
   const std::string html = campaign_test::read_file(dir / "out/report.html");
@@ -140,4 +144,29 @@ TEST_CASE("The convergence check reruns the governing case with dt/2 and halved 
   // The report says so.
   REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report.log") == 0);
   CHECK(campaign_test::read_file(dir / "out/report.html").find("Convergence: each verdict's governing case rerun") != std::string::npos);
+}
+
+TEST_CASE("A governing case that its refinement changes beyond the tolerance is a warning on the title page",
+          "[campaigns][guards]") {
+  // dt = 0.03 s: inside the dt <= 1/(4 n0) refusal (n0 ≈ 2.9 Hz here: 0.086 s) but about 11 steps per
+  // period of n0 and far from the 30 Hz band: halving it moves the peak acceleration by more than 5 %.
+  json c = bare_campaign();
+  c["solver"]["dt_s"] = 0.03;
+  const fs::path dir = campaign_test::temp_dir("not-converged");
+  campaign_test::write_file(dir / "c.json", c.dump(1));
+  const int status = campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log");
+  INFO(campaign_test::read_file(dir / "log"));
+  REQUIRE((status == 0 || status == 1));
+  const json s = json::parse(campaign_test::read_file(dir / "out/summary.json"));
+  const json& k = s["convergence"]["checks"][0];
+  INFO(k.dump());
+  REQUIRE(k["converged"] == false);  // the premise: this step does not resolve the check
+  bool warned = false;
+  for (const auto& w : s["warnings"])
+    warned = warned || (w["scope"] == "convergence/deck_acceleration" &&
+                        w["message"].get<std::string>().find("does not resolve it") != std::string::npos);
+  CHECK(warned);
+  CHECK(s["provenance"]["n_warnings"] == s["warnings"].size());
+  REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report.log") == 0);
+  CHECK(campaign_test::read_file(dir / "out/report.html").find("NOT converged") != std::string::npos);
 }

@@ -1,8 +1,6 @@
 // The runner, the store and the aggregates against invariants and direct computations.
 #include <catch2/catch.hpp>
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -40,33 +38,8 @@ const fs::path& run_dir(int threads) {
   return dirs[threads];
 }
 
-std::string sqlite_text(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  std::string out;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) {
-      const unsigned char* t = sqlite3_column_text(st, 0);
-      out = t ? reinterpret_cast<const char*>(t) : "";
-    }
-    sqlite3_finalize(st);
-  }
-  sqlite3_close(h);
-  return out;
-}
-
-// The first column of the first row as a double, read as SQLite stores it (its printf is not exact).
-double sqlite_double(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  double out = std::nan("");
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) out = sqlite3_column_double(st, 0);
-    sqlite3_finalize(st);
-  }
-  sqlite3_close(h);
-  return out;
-}
+using campaign_test::sqlite_double;
+using campaign_test::sqlite_text;
 
 bool close(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max({1.0, std::abs(a), std::abs(b)}); }
 

@@ -34,16 +34,6 @@ std::set<std::string> csv_column(const fs::path& file, const std::string& name) 
   return v;
 }
 
-void exec_sql(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  REQUIRE(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK);
-  sqlite3_busy_timeout(h, 5000);
-  char* err = nullptr;
-  const int rc = sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err);
-  sqlite3_free(err);
-  sqlite3_close(h);
-  REQUIRE(rc == SQLITE_OK);
-}
 
 }  // namespace
 
@@ -121,7 +111,7 @@ TEST_CASE("merge refuses a missing, repeated, foreign or unfinished shard and wr
   refused({"a1", "a2", "nowhere"}, "no results.sqlite");
 
   // An unfinished shard (a case lost, as after a kill) is refused until it is resumed.
-  exec_sql(dir / "a2" / "results.sqlite", "DELETE FROM cases WHERE idx = (SELECT MAX(idx) FROM cases)");
+  REQUIRE(campaign_test::exec_sql(dir / "a2" / "results.sqlite", "DELETE FROM cases WHERE idx = (SELECT MAX(idx) FROM cases)") == "");
   refused({"a1", "a2", "a3"}, "--resume");
   CHECK(run(a, "2/3", "a2") == 2);  // a stopped shard is not continued by accident …
   CHECK(run_viaduct({"run", a.string(), "--shard", "2/3", "-o", (dir / "a2").string(), "--resume"}, dir / "a2r.log") == 0);
