@@ -25,10 +25,11 @@ using json = nlohmann::json;
 // ---- block builders ----
 struct Builder {
   Document& d;
-  void heading(const std::string& t, int level = 2, bool page_break = false) {
+  void heading(const std::string& t, int level = 2, bool page_break = false, const std::string& id = "") {
     Block b;
     b.type = Block::Type::heading;
     b.text = t;
+    b.id = id;
     b.level = level;
     b.page_break = page_break;
     d.blocks.push_back(std::move(b));
@@ -801,9 +802,16 @@ void campaign_results(Builder& b, const RunFolder& f) {
                {{"panels", panels}, {"columns", 2}});
   }
   if (!any_mc) b.para("No group of this campaign runs random irregularities: no Monte Carlo bands.");
+  if (find_verdict(verdicts, "passenger_comfort"))
+    // EN 1990 A2.4.4.3.2 allows Fig. A2.3's L/δ limits as a simplified route; A2.4.4.3.3's interaction
+    // analysis is the route this program takes. The figure's curves are known here only at a few
+    // digitised points (fact sheet, S1), too few to draw or check a curve.
+    b.para("Passenger comfort is checked on the car-body acceleration b_v computed by the vehicle–bridge interaction "
+           "analysis (EN 1990 A2.4.4.3.3), not through the deflection limits of Fig. A2.3 (A2.4.4.3.2), which the "
+           "interaction analysis replaces; Fig. A2.3 is not drawn.");
 
   // ---- Numerical guards: warnings, failed or diverged cases, the convergence check (summary.json) ----
-  b.heading("3.4 Numerical guards", 3);
+  b.heading("3.4 Numerical guards", 3, false, "numerical-guards");
   const json& warns = get(s, "warnings");
   if (warns.is_array() && !warns.empty()) {
     auto& wt = b.table("numerical-warnings", "Numerical warnings (summary.json warnings): the results may not mean what the "
@@ -1074,6 +1082,13 @@ Document build_document(const RunFolder& f, const DocumentOptions& o) {
     const std::string name = str(get(f.summary, "campaign"), str(get(f.campaign, "name"), f.dir.filename().string()));
     d.title = "Viaduct Eurocode report: " + name;
     d.footer = "Viaduct report · " + name + " · hash " + str(get(f.summary, "campaign_hash"), "?") + " · " + run_footer(f.summary);
+    // Issue 19: the counts link to their list (a page reference in the PDF, an anchor in the HTML).
+    const json& p = get(f.summary, "provenance");
+    const double listed = number_or(get(p, "n_warnings"), 0) + number_or(get(p, "n_failed"), 0) + number_or(get(p, "n_diverged"), 0);
+    if (listed > 0) {
+      d.footer += " (listed in §3.4 Numerical guards)";
+      d.footer_anchor = "numerical-guards";
+    }
     campaign_title(b, f, o);
     for (const auto& m : f.missing) b.missing(m);
     campaign_inputs(b, f);

@@ -21,7 +21,7 @@ struct Block {
   int level = 2;                 // heading
   bool page_break = false;       // heading: start a new PDF page
   std::string text;              // heading, paragraph, note, pre
-  std::string id;                // figure: file stem of its PNG; table: an anchor
+  std::string id;                // figure: file stem of its PNG; table, heading: an anchor
   std::string caption;           // table, figure
   std::vector<std::string> header;               // table
   std::vector<std::vector<std::string>> rows;    // table
@@ -32,6 +32,7 @@ struct Block {
 
 struct Document {
   std::string title, footer;
+  std::string footer_anchor;  // the heading the footer's counts point to ("" when nothing to point to)
   std::vector<Block> blocks;
   std::vector<std::string> missing;  // every "not available" note, also as note blocks in place
   std::vector<std::string> figure_ids() const;

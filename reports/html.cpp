@@ -81,7 +81,9 @@ std::string render_html(const Document& doc, const std::map<std::string, std::st
     switch (b.type) {
       case Block::Type::heading: {
         const int l = b.level < 1 ? 1 : (b.level > 4 ? 4 : b.level);
-        h << "<h" << l << ">" << html_escape(b.text) << "</h" << l << ">\n";
+        h << "<h" << l;
+        if (!b.id.empty()) h << " id=\"" << html_escape(b.id) << "\"";
+        h << ">" << html_escape(b.text) << "</h" << l << ">\n";
         break;
       }
       case Block::Type::paragraph: h << "<p>" << html_escape(b.text) << "</p>\n"; break;
@@ -118,7 +120,9 @@ std::string render_html(const Document& doc, const std::map<std::string, std::st
       }
     }
   }
-  h << "<hr><p style=\"font-size:11px;color:#666\">" << html_escape(doc.footer) << "</p>\n</body>\n</html>\n";
+  h << "<hr><p style=\"font-size:11px;color:#666\">" << html_escape(doc.footer);
+  if (!doc.footer_anchor.empty()) h << " <a href=\"#" << html_escape(doc.footer_anchor) << "\">the list</a>";
+  h << "</p>\n</body>\n</html>\n";
   return h.str();
 }
 

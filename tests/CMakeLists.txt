@@ -36,6 +36,7 @@ if(TARGET tests_reports)
   # its figures and the PDF's first pages as PNG in VIADUCT_REPORT_TEST_DIR (CI artefacts).
   target_compile_definitions(tests_reports PRIVATE VIADUCT_EXE="$<TARGET_FILE:viaduct>"
                                                    VIADUCT_REPORT_TEST_DIR="${CMAKE_BINARY_DIR}/test-output/reports")
+  target_link_libraries(tests_reports PRIVATE SQLite::SQLite3)  # the report-against-store test reads the store
   add_dependencies(tests_reports viaduct)
 endif()
 

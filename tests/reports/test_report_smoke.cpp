@@ -3,6 +3,7 @@
 // report-figures/, and the PDF's first pages as page-N.png) so a person can look at them.
 #include <catch2/catch.hpp>
 
+#include <sqlite3.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -73,7 +74,71 @@ fs::path copy_of_smoke(const std::string& name) {
   return d;
 }
 
+// Every row of a query on the store, each column as text (numbers as SQLite's round-trip double).
+std::vector<std::vector<std::string>> store_rows(const fs::path& db, const std::string& sql) {
+  std::vector<std::vector<std::string>> rows;
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  INFO(sql);
+  REQUIRE(sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK);
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    std::vector<std::string> r;
+    for (int c = 0; c < sqlite3_column_count(st); ++c) {
+      if (sqlite3_column_type(st, c) == SQLITE_FLOAT) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.17g", sqlite3_column_double(st, c));
+        r.emplace_back(buf);
+      } else {
+        const unsigned char* t = sqlite3_column_text(st, c);
+        r.emplace_back(t ? reinterpret_cast<const char*>(t) : "");
+      }
+    }
+    rows.push_back(std::move(r));
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return rows;
+}
+
 }  // namespace
+
+TEST_CASE("The report's numbers are the store's: verdicts, governing cases and envelopes", "[reports][slow]") {
+  // Issue 19: a reader who queries results.sqlite finds the numbers the report prints. The report reads
+  // summary.json; this reads the store's views (docs/reports.md) and looks for each number in the HTML.
+  const fs::path d = copy_of_smoke("store");
+  REQUIRE(report(d) == 0);
+  const std::string html = slurp(d / "report.html");
+  const fs::path db = d / "results.sqlite";
+  using viaduct::reports::fmt;
+  const auto verdicts = store_rows(db, "SELECT check_id, value, limit_value, key FROM governing_cases WHERE value IS NOT NULL");
+  REQUIRE(verdicts.size() >= 2);
+  bool deck_seen = false;
+  for (const auto& v : verdicts) {
+    INFO(v[0] << " " << v[1] << " " << v[3]);
+    CHECK(html.find("<td>" + fmt(std::stod(v[1])) + "</td>") != std::string::npos);
+    CHECK(html.find("<td>" + fmt(std::stod(v[2])) + "</td>") != std::string::npos);
+    if (v[0] == "deck_acceleration") {
+      deck_seen = true;
+      // The governing case's own metric row holds the verdict's value, and the report names the case.
+      const auto m = store_rows(db, "SELECT MAX(value) FROM case_metrics WHERE key = '" + v[3] + "' AND metric = 'a_filtered_ms2'");
+      REQUIRE(m.size() == 1);
+      CHECK(m[0][0] == v[1]);
+      CHECK(html.find(v[3]) != std::string::npos);
+    }
+  }
+  CHECK(deck_seen);
+  // The governing-cases table (one row per train): the envelope view's maximum over the train's smooth
+  // rail cases, the largest section first.
+  const auto env = store_rows(db, "SELECT train, MAX(max_value) FROM envelope WHERE band = 'smooth' AND \"group\" = 'hslm' "
+                                  "AND metric = 'a_filtered_ms2' GROUP BY train");
+  REQUIRE(env.size() >= 10);
+  for (const auto& e : env) {
+    INFO(e[0] << " " << e[1]);
+    CHECK(html.find("<td>" + e[0] + "</td><td>smooth</td>") != std::string::npos);
+    CHECK(html.find("<td>" + fmt(std::stod(e[1])) + "</td>") != std::string::npos);
+  }
+}
 
 TEST_CASE("The smoke campaign's PDF prints the verdict table of summary.json", "[reports][slow]") {
   const fs::path d = smoke_dir();
@@ -110,7 +175,8 @@ TEST_CASE("The smoke campaign's HTML references nothing outside itself", "[repor
   const std::string html = slurp(d / "report.html");
   CHECK(html.find("<script") == std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
-  CHECK(html.find("href=") == std::string::npos);
+  // Links only inside the page (the footer's counts point to §3.4).
+  for (std::size_t at = html.find("href="); at != std::string::npos; at = html.find("href=", at + 1)) CHECK(html.compare(at, 7, "href=\"#") == 0);
   CHECK(html.find("url(") == std::string::npos);
   CHECK(html.find("@import") == std::string::npos);
   // Every src= is a data URI.
@@ -290,4 +356,12 @@ TEST_CASE("No page of the smoke report is nearly blank, and every footer names t
   CHECK(n >= pages.size());  // every page's footer (and the title block's)
   CHECK(squeeze(text).find(squeeze(s["provenance"]["date_utc"].get<std::string>() + " on " + s["provenance"]["host"].get<std::string>())) !=
         std::string::npos);
+  // The counts point to their list: §3.4 in the PDF, an anchor in the HTML.
+  const auto& p = s["provenance"];
+  if (p["n_warnings"].get<int>() + p["n_failed"].get<int>() + p["n_diverged"].get<int>() > 0) {
+    CHECK(squeeze(text).find("(listedin§3.4Numericalguards)") != std::string::npos);
+    const std::string html = slurp(d / "report.html");
+    CHECK(html.find("<h3 id=\"numerical-guards\">3.4 Numerical guards</h3>") != std::string::npos);
+    CHECK(html.find("<a href=\"#numerical-guards\">") != std::string::npos);
+  }
 }
