@@ -1,4 +1,4 @@
-// `viaduct run CAMPAIGN.json -o DIR [--threads N] [--resume [--repair]] [--force] [--junit FILE] [--shard i/N]` and
+// `viaduct run CAMPAIGN.json -o DIR [--threads N] [--block K] [--resume [--repair]] [--force] [--junit FILE] [--shard i/N]` and
 // `viaduct validate FILE`: the campaign pipeline of campaigns/runner.hpp (docs/campaign.md).
 // Exit status: 0 all checks pass, 1 a check fails, 2 bad input or usage, 3 the run failed.
 #include <CLI/CLI.hpp>
@@ -24,6 +24,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("campaign", file, "CAMPAIGN.json")->required();
   cmd->add_option("-o,--output", opt.output_dir, "output folder (results.sqlite, cases.csv, summary.json)")->required();
   cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(viaduct::cli::thread_range(1));
+  cmd->add_option("--block", opt.block,
+                  "interaction cases of one train and speed solved together, K at a time (default " +
+                      std::to_string(viaduct::campaigns::default_block_size) + "; 1: one case at a time; results are the same)")
+      ->check(CLI::Range(1, 16));
   cmd->add_flag("--resume", opt.resume, "continue a stopped run of the same campaign in the folder");
   cmd->add_flag("--repair", opt.repair,
                 "with --resume: rebuild a damaged results.sqlite from its sound cases (the damaged file is kept) and "

@@ -9,10 +9,16 @@
 //                            solve the whole coupled system each step), over the first 0.25 s, beside
 //                            the production solver over the same 0.25 s; speedup = their ratio.
 //   growth_*                 passage time against DOFs (approach length, rail mesh) and vehicles.
+//   block/<approach>/<k>     issue 20: k cases of one train and speed on k different rails (the first
+//                            smooth) advanced together, beside the same k cases run one at a time in the
+//                            same iteration; per-case time, ns per DOF-step per case and the speed-up.
+//                            Approach 30 m: the seed model (1 484 DOFs); 180 m: about 5 000 DOFs.
 #include <benchmark/benchmark.h>
 #include <klu.h>
 
 #include <chrono>
+#include <cmath>
+#include <vector>
 #include <fstream>
 #include <string>
 
@@ -162,6 +168,51 @@ void growth(benchmark::State& state, double approach_m, double rail_element_m, i
   state.counters["step_cpu_us"] = 1e6 * cpu / r.steps;
   state.counters["ns_per_dof_step"] = 1e9 * cpu / r.steps / r.dofs;
 }
+// Rail c: smooth for c = 0, else two waves of its own (the block's cases differ only there).
+IrregularityProfile bench_rail(int c, double x0, double x1) {
+  if (c == 0) return {};
+  return IrregularityProfile::sample(
+      [c](double x) { return 2e-4 * std::sin(2 * M_PI * x / (3.0 + 0.37 * c) + c) + 1e-3 * std::sin(2 * M_PI * x / 25.0 + 0.5 * c); },
+      x0, x1, 0.05);
+}
+
+void block(benchmark::State& state) {
+  const double approach_m = static_cast<double>(state.range(0));
+  const int k = static_cast<int>(state.range(1));
+  PassageInput in = seed_case();
+  in.track->approach_m = approach_m;
+  in.track->after_m = approach_m;
+  const StructureModel s = StructureModel::build(in.bridge, in.track);
+  const TrainModel train = TrainModel::build(*in.train);
+  InteractionInput ii = interaction_input(in);
+  ii.duration_s = 1.0;
+  std::vector<InteractionInput> cases(static_cast<std::size_t>(k), ii);
+  const double x0 = s.running_beam().x_begin() - train.length_m() - 10, x1 = s.running_beam().x_end() + 10;
+  for (int c = 0; c < k; ++c) cases[c].irregularity = bench_rail(c, x0, x1);
+  double cpu_alone = 0.0, cpu_block = 0.0;
+  int steps = 0, dofs = 0;
+  for (auto _ : state) {
+    // Interleaved: the k cases one at a time, then the same k together.
+    double t0 = cpu_seconds();
+    for (int c = 0; c < k; ++c) {
+      const PassageResult r = run_interaction_passage(s, train, cases[c], false);
+      steps = r.steps;
+      dofs = r.dofs;
+    }
+    cpu_alone += cpu_seconds() - t0;
+    t0 = cpu_seconds();
+    const auto b = run_interaction_passages(s, train, cases, false);
+    cpu_block += cpu_seconds() - t0;
+    benchmark::DoNotOptimize(b.data());
+  }
+  const double n = static_cast<double>(state.iterations()) * k;
+  state.counters["dofs"] = dofs;
+  state.counters["alone_case_ms"] = 1e3 * cpu_alone / n;
+  state.counters["block_case_ms"] = 1e3 * cpu_block / n;
+  state.counters["block_ns_per_dof_step_per_case"] = 1e9 * cpu_block / n / steps / dofs;
+  state.counters["alone_ns_per_dof_step"] = 1e9 * cpu_alone / n / steps / dofs;
+  state.counters["speedup"] = cpu_alone / cpu_block;
+}
 }  // namespace
 
 BENCHMARK(interaction_passage)->Unit(benchmark::kMillisecond)->Iterations(2);
@@ -175,4 +226,5 @@ BENCHMARK_CAPTURE(growth, rail_0p05m, 30.0, 0.05, 0)->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(growth, vehicles_3_approach_300m, 300.0, 0.2, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(growth, vehicles_7_approach_300m, 300.0, 0.2, 7)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(growth, vehicles_14_approach_300m, 300.0, 0.2, 14)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(block)->ArgsProduct({{30, 180}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

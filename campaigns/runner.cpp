@@ -244,6 +244,101 @@ IrregularityProfile case_profile(const Prepared& p, const Case& c, psd::Profile*
   return IrregularityProfile(p.profile_x0_m, prof.dx_m, prof.z_m);
 }
 
+namespace {
+
+// The band limit reaches half its length past the last sample: run at least that much free vibration
+// so that the passage's end is filtered like its middle (eurocode/filter.hpp).
+SolverSettings with_filter_tail(const Prepared& p, const TrainGroup& g, SolverSettings s) {
+  eurocode::BandLimit bl;
+  bl.cutoff_hz = p.cutoff_of(g.variant);
+  bl.sample_rate_hz = 1.0 / s.dt_s;
+  s.free_vibration_s = std::max(s.free_vibration_s, eurocode::band_limit_half_length_s(bl));
+  return s;
+}
+
+OutputRequest fe_outputs(const Campaign& c) {
+  OutputRequest out;
+  out.sections_m = c.outputs.sections_m;
+  out.history_every = 1;  // the band limit needs every step
+  return out;
+}
+
+InteractionInput interaction_input(const Prepared& p, const Case& cs) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  InteractionInput in;
+  in.speed_m_per_s = cs.speed_m_per_s;
+  in.solver = with_filter_tail(p, g, *c.interaction_solver);
+  in.outputs = fe_outputs(c);
+  in.outputs.wheel_histories = c.outputs.wheels;
+  in.irregularity = case_profile(p, cs);
+  if (c.start_on_track) in.start_x_m = on_track_start_x_m(p.fe_of(g.variant), *p.multibody[cs.group][cs.train]);
+  return in;
+}
+
+// A finite-element passage's metrics in the case's column order (case_columns).
+std::vector<double> passage_metrics(const Prepared& p, const Case& cs, const PassageResult& res) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  std::vector<double> values;
+  // Deck acceleration: raw, and band-limited at the EN 1990 A2.4.4.2.1(4)P cut-off
+  // (eurocode/filter.hpp), so FE peaks are held against the limit as the modal truncation is.
+  std::vector<std::size_t> acc_cols;
+  for (std::size_t k = 0; k < res.history.columns.size(); ++k)
+    if (res.history.columns[k].rfind("a_ms2@x=", 0) == 0) acc_cols.push_back(k);
+  for (std::size_t s = 0; s < res.sections.size(); ++s) {
+    values.push_back(res.sections[s].max_abs_acceleration_ms2);
+    values.push_back(eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant)));
+    values.push_back(res.sections[s].max_abs_displacement_m);
+    values.push_back(res.sections[s].max_abs_bending_moment_Nm);
+  }
+  if (g.solver == GroupSolver::interaction) {
+    const TrainModel& mb = *p.multibody[cs.group][cs.train];
+    std::vector<int> vehicles;
+    if (c.outputs.vehicles) vehicles = *c.outputs.vehicles;
+    else
+      for (int k = 0; k < static_cast<int>(mb.vehicles().size()); ++k) vehicles.push_back(k);
+    for (int v : vehicles) {
+      values.push_back(res.vehicles[v].max_abs_body_acceleration_ms2);
+      if (!mb.vehicles()[v].bogie_z.empty()) values.push_back(res.vehicles[v].max_abs_bogie_acceleration_ms2);
+    }
+    // Contact extremes: the engine's own (PassageResult::wheels), over the zone simulate reports —
+    // on the running beam outside its end transitions, which are numerical buffers.
+    for (int w : c.outputs.wheels) {
+      values.push_back(res.wheels[w].min_contact_force_N);
+      values.push_back(res.wheels[w].max_contact_force_N);
+    }
+    values.push_back(res.contact_loss.occurred ? 1.0 : 0.0);
+  }
+  return values;
+}
+
+// The case's metrics from its values, or the exception being handled as its status: bad input
+// rethrown; a non-finite or unbounded state "diverged" with the time, never a number
+// (docs/reliability.md); other numerical outcomes (singular matrix, …) "failed" (style.md rule 9).
+void set_metrics(const Prepared& p, const Case& cs, const std::vector<double>& values, CaseResult& r) {
+  const auto& cols = p.case_columns[cs.group][cs.train];
+  if (values.size() != cols.size()) throw std::logic_error("metric count does not match the columns");
+  for (std::size_t k = 0; k < cols.size(); ++k) r.metrics.emplace_back(cols[k], values[k]);
+}
+void set_error(CaseResult& r) {
+  try {
+    throw;
+  } catch (const InputError&) {
+    throw;
+  } catch (const DivergenceError& e) {
+    r.status = "diverged";
+    r.message = e.what();
+    r.metrics.clear();
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.message = e.what();
+    r.metrics.clear();
+  }
+}
+
+}  // namespace
+
 CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   const Campaign& c = *p.campaign;
   const TrainGroup& g = c.groups[cs.group];
@@ -252,9 +347,8 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   r.index = cs.index;
   r.key = cs.key;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto& cols = p.case_columns[cs.group][cs.train];
-  std::vector<double> values;
   try {
+    std::vector<double> values;
     if (g.solver == GroupSolver::modal) {
       eurocode::ModalRunOptions mo;
       mo.sections_m = c.outputs.sections_m;
@@ -272,108 +366,107 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
       if (keep_history) r.history_csv = modal_history_csv(res, c.outputs.sections_m);
     } else {
       PassageResult res;
-      OutputRequest out;
-      out.sections_m = c.outputs.sections_m;
-      out.history_every = 1;  // the band limit needs every step
-      // The band limit reaches half its length past the last sample: run at least that much free
-      // vibration so that the passage's end is filtered like its middle (eurocode/filter.hpp).
-      auto with_tail = [&](SolverSettings s) {
-        eurocode::BandLimit bl;
-        bl.cutoff_hz = p.cutoff_of(g.variant);
-        bl.sample_rate_hz = 1.0 / s.dt_s;
-        s.free_vibration_s = std::max(s.free_vibration_s, eurocode::band_limit_half_length_s(bl));
-        return s;
-      };
       if (g.solver == GroupSolver::moving_forces) {
         PassageInput in;
         in.bridge = variant_bridge(c, g.variant);
         in.track = variant_track(c, g.variant);
         in.axles = train.axles;
         in.speed_m_per_s = cs.speed_m_per_s;
-        in.solver = with_tail(c.solver);
-        in.outputs = out;
+        in.solver = with_filter_tail(p, g, c.solver);
+        in.outputs = fe_outputs(c);
         res = run_moving_force_passage(p.fe_of(g.variant), in, true);
       } else {
-        InteractionInput in;
-        in.speed_m_per_s = cs.speed_m_per_s;
-        in.solver = with_tail(*c.interaction_solver);
-        out.wheel_histories = c.outputs.wheels;
-        in.outputs = out;
-        in.irregularity = case_profile(p, cs);
-        const StructureModel& fe = p.fe_of(g.variant);
-        if (c.start_on_track) in.start_x_m = on_track_start_x_m(fe, *p.multibody[cs.group][cs.train]);
-        res = run_interaction_passage(fe, *p.multibody[cs.group][cs.train], in, true);
+        res = run_interaction_passage(p.fe_of(g.variant), *p.multibody[cs.group][cs.train], interaction_input(p, cs), true);
       }
-      // Deck acceleration: raw, and band-limited at the EN 1990 A2.4.4.2.1(4)P cut-off
-      // (eurocode/filter.hpp), so FE peaks are held against the limit as the modal truncation is.
-      std::vector<std::size_t> acc_cols;
-      for (std::size_t k = 0; k < res.history.columns.size(); ++k)
-        if (res.history.columns[k].rfind("a_ms2@x=", 0) == 0) acc_cols.push_back(k);
-      for (std::size_t s = 0; s < res.sections.size(); ++s) {
-        values.push_back(res.sections[s].max_abs_acceleration_ms2);
-        values.push_back(eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant)));
-        values.push_back(res.sections[s].max_abs_displacement_m);
-        values.push_back(res.sections[s].max_abs_bending_moment_Nm);
-      }
-      if (g.solver == GroupSolver::interaction) {
-        const TrainModel& mb = *p.multibody[cs.group][cs.train];
-        std::vector<int> vehicles;
-        if (c.outputs.vehicles) vehicles = *c.outputs.vehicles;
-        else
-          for (int k = 0; k < static_cast<int>(mb.vehicles().size()); ++k) vehicles.push_back(k);
-        for (int v : vehicles) {
-          values.push_back(res.vehicles[v].max_abs_body_acceleration_ms2);
-          if (!mb.vehicles()[v].bogie_z.empty()) values.push_back(res.vehicles[v].max_abs_bogie_acceleration_ms2);
-        }
-        // Contact extremes: the engine's own (PassageResult::wheels), over the zone simulate reports —
-        // on the running beam outside its end transitions, which are numerical buffers.
-        for (int w : c.outputs.wheels) {
-          values.push_back(res.wheels[w].min_contact_force_N);
-          values.push_back(res.wheels[w].max_contact_force_N);
-        }
-        values.push_back(res.contact_loss.occurred ? 1.0 : 0.0);
-      }
+      values = passage_metrics(p, cs, res);
       if (c.outputs.keep_histories || keep_history) r.history_csv = history_csv(res.history);
     }
-    if (values.size() != cols.size()) throw std::logic_error("metric count does not match the columns");
-    for (std::size_t k = 0; k < cols.size(); ++k) r.metrics.emplace_back(cols[k], values[k]);
-  } catch (const InputError&) {
-    throw;
-  } catch (const DivergenceError& e) {
-    // A non-finite or unbounded state: a status with the time, never a number (docs/reliability.md).
-    r.status = "diverged";
-    r.message = e.what();
-    r.metrics.clear();
-  } catch (const std::exception& e) {
-    // Numerical outcomes (singular matrix, divergence, …) are part of the result (style.md rule 9).
-    r.status = "failed";
-    r.message = e.what();
-    r.metrics.clear();
+    set_metrics(p, cs, values, r);
+  } catch (...) {
+    set_error(r);
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
-namespace {
+bool blockable(const Prepared& p, const Case& a, const Case& b) {
+  return p.campaign->groups[a.group].solver == GroupSolver::interaction && a.group == b.group && a.train == b.train &&
+         a.speed_m_per_s == b.speed_m_per_s;
+}
 
-}  // namespace
+std::vector<CaseResult> run_case_block(const Prepared& p, const std::vector<const Case*>& block) {
+  std::vector<CaseResult> out(block.size());
+  if (block.size() == 1 || p.campaign->groups[block[0]->group].solver != GroupSolver::interaction) {
+    for (std::size_t k = 0; k < block.size(); ++k) out[k] = run_case(p, *block[k]);
+    return out;
+  }
+  for (const Case* c : block)
+    if (!blockable(p, *block[0], *c)) throw std::logic_error("run_case_block: cases that do not share a step matrix");
+  const Case& first = *block[0];
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<InteractionInput> in;
+  for (std::size_t k = 0; k < block.size(); ++k) {
+    out[k].index = block[k]->index;
+    out[k].key = block[k]->key;
+    in.push_back(interaction_input(p, *block[k]));
+  }
+  const bool keep = p.campaign->outputs.keep_histories;
+  std::vector<InteractionOutcome> res;
+  try {
+    res = run_interaction_passages(p.fe_of(p.campaign->groups[first.group].variant), *p.multibody[first.group][first.train], in, true);
+  } catch (...) {
+    for (auto& r : out) set_error(r);  // the block's own failure (rethrows bad input)
+    return out;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (std::size_t k = 0; k < block.size(); ++k) {
+    CaseResult& r = out[k];
+    try {
+      if (res[k].error) std::rethrow_exception(res[k].error);
+      set_metrics(p, *block[k], passage_metrics(p, *block[k], res[k].result), r);
+      if (keep) r.history_csv = history_csv(res[k].result.history);
+    } catch (...) {
+      set_error(r);
+    }
+    r.wall_time_s = wall / static_cast<double>(block.size());
+  }
+  return out;
+}
+
+std::vector<std::vector<const Case*>> form_blocks(const Prepared& p, const std::vector<const Case*>& todo, int block_size) {
+  std::vector<std::vector<const Case*>> blocks;
+  std::vector<bool> taken(todo.size(), false);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    if (taken[i]) continue;
+    std::vector<const Case*> b{todo[i]};
+    taken[i] = true;
+    for (std::size_t j = i + 1; j < todo.size() && static_cast<int>(b.size()) < block_size; ++j)
+      if (!taken[j] && blockable(p, *todo[i], *todo[j])) {
+        b.push_back(todo[j]);
+        taken[j] = true;
+      }
+    blocks.push_back(std::move(b));
+  }
+  return blocks;
+}
 
 void order_longest_first(std::vector<const Case*>& todo) {
   std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
 }
 
 std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
-                          const std::function<void(const Case&, const CaseResult&)>& store) {
+                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size) {
   std::atomic<bool> abort_loop{false};
   bool input_error = false;
   std::string input_error_ptr, input_error_msg, store_error;
-  const int n_todo = static_cast<int>(todo.size());
+  const auto blocks = form_blocks(prepared, todo, block_size < 1 ? default_block_size : block_size);
+  const int n_blocks = static_cast<int>(blocks.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
-  for (int i = 0; i < n_todo; ++i) {
+  for (int i = 0; i < n_blocks; ++i) {
     if (stop_requested().load() || abort_loop.load()) continue;
-    CaseResult r;
+    std::vector<CaseResult> r;
     try {
-      r = run_case(prepared, *todo[i]);
+      r = run_case_block(prepared, blocks[i]);
     } catch (const InputError& e) {
 #pragma omp critical(viaduct_campaign_store)
       {
@@ -384,10 +477,11 @@ std::string run_case_loop(const Prepared& prepared, const std::vector<const Case
       }
       continue;
     }
+    // A block's cases are stored together, in the block's order.
 #pragma omp critical(viaduct_campaign_store)
     {
       try {
-        store(*todo[i], r);
+        for (std::size_t k = 0; k < r.size() && store_error.empty(); ++k) store(*blocks[i][k], r[k]);
       } catch (const std::exception& e) {
         store_error = e.what();
         abort_loop.store(true);
@@ -558,7 +652,7 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
       opt.case_loop(*prepared, todo, store_result);  // the scale-out hook (campaigns/mpi_runner.cpp)
     } else {
       try {
-        store_error = run_case_loop(*prepared, todo, n_threads, store_result);
+        store_error = run_case_loop(*prepared, todo, n_threads, store_result, opt.block);
       } catch (const InputError& e) {
         case_input_error = e;
       }

@@ -96,6 +96,7 @@ struct RunOptions {
   bool quiet = false;          // no progress and no summary on stdout/stderr
   int ranks = 1;               // MPI ranks of the run (summary.json provenance)
   int shards = 0;              // shards a merge combined (0: not a merge)
+  int block = 0;               // cases per block (run_case_loop); 0: default_block_size, 1: one at a time
   // Scale-out (campaigns/mpi_runner.cpp): runs the cases still to do in place of the OpenMP loop, handing
   // each finished one to `store` (written to the store, progress ticked); may throw. Empty: the loop.
   std::function<void(const Prepared&, const std::vector<const Case*>& todo,
@@ -126,7 +127,22 @@ void order_longest_first(std::vector<const Case*>& todo);
 // time), each result handed to `store` inside one critical section (the SQLite store is not shared
 // between threads). Stops early at stop_requested(), at the first InputError of a case (rethrown after
 // the loop) or at the first exception from `store` (its message is returned; "" when none).
+//
+// Blocks (issue 20): interaction cases of one group, train and speed — the realisations and bands, which
+// differ only in their rail — run block_size at a time through one time loop (run_case_block), each
+// bit-identical to the case run alone; a block's results are stored together. block_size 1 runs one
+// case at a time; 0 takes default_block_size (bench/RESULTS.md: the per-case time stops falling there).
+inline constexpr int default_block_size = 4;
 std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
-                          const std::function<void(const Case&, const CaseResult&)>& store);
+                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size = 0);
+
+// Cases that can share one time loop: interaction cases of the same group, train and speed.
+bool blockable(const Prepared& prepared, const Case& a, const Case& b);
+// The cases in todo's order as blocks of at most block_size blockable cases (a block keeps the place of
+// its first case, so longest-first scheduling holds).
+std::vector<std::vector<const Case*>> form_blocks(const Prepared& prepared, const std::vector<const Case*>& todo,
+                                                  int block_size);
+// Runs a block's cases (run_case for a single case or a non-interaction block); results in its order.
+std::vector<CaseResult> run_case_block(const Prepared& prepared, const std::vector<const Case*>& block);
 
 }  // namespace viaduct::campaigns

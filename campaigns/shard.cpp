@@ -202,7 +202,7 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
           last_line = now;
           std::fprintf(stderr, "viaduct run: shard %s: %zu/%zu cases\n", shard.label().c_str(), n_done, mine.size());
         }
-      });
+      }, opt.block);
     } catch (const InputError& e) {
       case_input_error = e;
     }

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/divergence.hpp"
@@ -43,8 +45,10 @@ double point_value(const VehiclePoint& p, const Eigen::VectorXd& q) {
 }
 
 // Dense r × r Gaussian elimination with partial pivoting in place (row-major, leading dimension ld),
-// then one solve: the Woodbury capacitance system, a few dozen unknowns (wheels on the model).
-bool solve_small_in_place(double* S, int r, int ld, double* rhs) {
+// then the solve of m right-hand sides (rhs row-major r × m): the Woodbury capacitance system, a few dozen
+// unknowns (wheels on the model). The pivots depend on S alone, so each column takes the operations of
+// a one-column solve.
+bool solve_small_in_place(double* S, int r, int ld, double* rhs, int m) {
   for (int k = 0; k < r; ++k) {
     int piv = k;
     for (int i = k + 1; i < r; ++i)
@@ -52,21 +56,22 @@ bool solve_small_in_place(double* S, int r, int ld, double* rhs) {
     if (S[piv * ld + k] == 0.0) return false;
     if (piv != k) {
       for (int c = 0; c < r; ++c) std::swap(S[k * ld + c], S[piv * ld + c]);
-      std::swap(rhs[k], rhs[piv]);
+      for (int c = 0; c < m; ++c) std::swap(rhs[k * m + c], rhs[piv * m + c]);
     }
     const double inv = 1.0 / S[k * ld + k];
     for (int i = k + 1; i < r; ++i) {
       const double f = S[i * ld + k] * inv;
       if (f == 0.0) continue;
       for (int c = k + 1; c < r; ++c) S[i * ld + c] -= f * S[k * ld + c];
-      rhs[i] -= f * rhs[k];
+      for (int c = 0; c < m; ++c) rhs[i * m + c] -= f * rhs[k * m + c];
     }
   }
-  for (int k = r - 1; k >= 0; --k) {
-    double s = rhs[k];
-    for (int c = k + 1; c < r; ++c) s -= S[k * ld + c] * rhs[c];
-    rhs[k] = s / S[k * ld + k];
-  }
+  for (int k = r - 1; k >= 0; --k)
+    for (int col = 0; col < m; ++col) {
+      double s = rhs[k * m + col];
+      for (int c = k + 1; c < r; ++c) s -= S[k * ld + c] * rhs[c * m + col];
+      rhs[k * m + col] = s / S[k * ld + k];
+    }
   return true;
 }
 
@@ -94,16 +99,16 @@ class CoupledSolver {
     wheel_terms_.resize(nw);
     small_.resize(static_cast<std::size_t>(nw) * nw);
     phi_r_.resize(static_cast<std::size_t>(nw) * nw);
-    small_rhs_.resize(nw);
-    r_dot_x0_.resize(nw);
+    small_rhs_.resize(static_cast<std::size_t>(nw) * LdltFactor::max_block);
+    r_dot_x0_.resize(static_cast<std::size_t>(nw) * LdltFactor::max_block);
     blocks_.assign(static_cast<std::size_t>(nw) * nw * 16, 0.0);
     block_stamp_.assign(static_cast<std::size_t>(nw) * nw, -1);
     path_element_.assign(nw, -1);
     partners_.resize(nw);
     position_in_on_.assign(nw, -1);
     const int ns = s.n_dofs(), nv = t.n_dofs();
-    z_.resize(ns);
-    rhs_s_.resize(ns);
+    z_.resize(static_cast<std::size_t>(ns) * LdltFactor::max_block);
+    rhs_s_.assign(LdltFactor::max_block, Eigen::VectorXd(ns));
     y_.resize(nv);
     rhs_v_.resize(nv);
   }
@@ -166,6 +171,19 @@ class CoupledSolver {
   }
   const std::vector<WheelPlace>& places() const { return places_; }
 
+  // One case's vectors in a block solve (issue 20): the cases share the wheel places and the speed, so
+  // the step matrix, its factor and the Woodbury system; each brings its own right-hand side and state.
+  struct Column {
+    const Eigen::VectorXd* f_s = nullptr;  // the structure's loads (the wheels' terms)
+    const Eigen::VectorXd* b_v = nullptr;  // the vehicles' right-hand side
+    Eigen::VectorXd* x_v = nullptr;        // the vehicles' solution
+    Eigen::VectorXd* x_s = nullptr;        // static solve: the structure's solution
+    double* u = nullptr;                   // Newmark step: the structure's state (u, w₁, w₂), advanced
+    double* w1 = nullptr;
+    double* w2 = nullptr;
+    double max_abs_u = 0.0;                // Newmark step: max |u_s| after it, NaN if any entry is NaN
+  };
+
   // Solves [A_SS A_SV; A_VS A_VV] [x_s; x_v] = [b_s; b_v] at speed v for the current places.
   void solve(double v, const Eigen::VectorXd& b_s, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s,
              Eigen::VectorXd& x_v) {
@@ -173,9 +191,12 @@ class CoupledSolver {
       compute_terms(v);
       return solve_rebuilding(b_s, b_v, x_s, x_v);
     }
-    zero_s_.setZero(b_s.size());
-    const Eigen::Map<const Eigen::VectorXd> zero(zero_s_.data(), zero_s_.size());
-    solve_fast(v, b_s, zero, zero, b_v, &x_s, x_v, nullptr);
+    Column c;
+    c.f_s = &b_s;
+    c.b_v = &b_v;
+    c.x_v = &x_v;
+    c.x_s = &x_s;
+    solve_block(v, &c, 1, nullptr);
   }
   // One Newmark step: the same with b_s = f_s + M_S w₁ + C_S w₂ (the Newmark right-hand side), whose
   // products are taken inside the forward substitution, and the structure's state (u and the next
@@ -183,113 +204,155 @@ class CoupledSolver {
   // Returns max |u_s| after the step, NaN if any entry is NaN.
   double step(double v, const Eigen::VectorXd& f_s, const NewmarkRecurrence& rec, double* u, double* w1_state,
               double* w2_state, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_v) {
+    Column c;
+    c.f_s = &f_s;
+    c.b_v = &b_v;
+    c.x_v = &x_v;
+    c.u = u;
+    c.w1 = w1_state;
+    c.w2 = w2_state;
+    step_block(v, rec, &c, 1);
+    return c.max_abs_u;
+  }
+  // k ≤ LdltFactor::max_block Newmark steps at once, one per column; each column's arithmetic is that of
+  // step() alone (the shared parts are computed once, the rest column by column in the same order).
+  void step_block(double v, const NewmarkRecurrence& rec, Column* cols, int k) {
+    if (!naive_) return solve_block(v, cols, k, &rec);
+    if (k != 1) throw std::logic_error("interaction: the reference solver runs one case at a time");
     const int ns = s_.n_dofs();
-    const Eigen::Map<const Eigen::VectorXd> w1(w1_state, ns), w2(w2_state, ns);
-    if (naive_) {
-      compute_terms(v);
-      Eigen::VectorXd b_s = f_s + s_.mass() * w1 + s_.damping() * w2, x_s;
-      solve_rebuilding(b_s, b_v, x_s, x_v);
-      double worst = 0.0;
-      for (int p = 0; p < ns; ++p) {
-        LdltFactor::newmark_update(rec, u, w1_state, w2_state, p, x_s[p]);
-        const double m = std::abs(x_s[p]);
-        worst = (m > worst || m != m) ? m : worst;
-      }
-      return worst;
+    Column& c = cols[0];
+    const Eigen::Map<const Eigen::VectorXd> w1(c.w1, ns), w2(c.w2, ns);
+    compute_terms(v);
+    Eigen::VectorXd b_s = *c.f_s + s_.mass() * w1 + s_.damping() * w2, x_s;
+    solve_rebuilding(b_s, *c.b_v, x_s, *c.x_v);
+    double worst = 0.0;
+    for (int p = 0; p < ns; ++p) {
+      LdltFactor::newmark_update(rec, c.u, c.w1, c.w2, p, x_s[p]);
+      const double m = std::abs(x_s[p]);
+      worst = (m > worst || m != m) ? m : worst;
     }
-    return solve_fast(v, f_s, w1, w2, b_v, nullptr, x_v, &rec, u, w1_state, w2_state);
+    c.max_abs_u = worst;
   }
 
  private:
-  // The factorised path of both: finishes into x_s (static solve) or into the Newmark state.
-  double solve_fast(double v, const Eigen::VectorXd& f_s, const Eigen::Map<const Eigen::VectorXd>& w1,
-                    const Eigen::Map<const Eigen::VectorXd>& w2, const Eigen::VectorXd& b_v, Eigen::VectorXd* x_s,
-                    Eigen::VectorXd& x_v, const NewmarkRecurrence* rec, double* u = nullptr, double* w1_state = nullptr,
-                    double* w2_state = nullptr) {
+  // The factorised path: a static solve into x_s (rec null, w₁ = w₂ = 0) or a Newmark step into the state.
+  void solve_block(double v, Column* cols, int k, const NewmarkRecurrence* rec) {
+    if (k < 1 || k > LdltFactor::max_block) throw std::logic_error("interaction: block of " + std::to_string(k) + " cases");
     compute_terms(v);
-    const int r = static_cast<int>(on_.size());
-    // Condense the vehicles: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
-    vehicle_.solve(b_v, y_);
-    rhs_s_ = f_s;
-    for (int j : on_) {
-      const WheelPlace& p = places_[j];
-      const double f = wheel_terms_[j].alpha * point_value(t_.wheels()[j].attachment, y_);
-      for (int i = 0; i < 4; ++i)
-        if (p.dof[i] >= 0) rhs_s_[p.dof[i]] += p.N[i] * f;
+    const int r = static_cast<int>(on_.size()), ns = s_.n_dofs();
+    if (zero_s_.size() != ns) zero_s_.setZero(ns);
+    const double* f[LdltFactor::max_block];
+    const double* w1[LdltFactor::max_block];
+    const double* w2[LdltFactor::max_block];
+    for (int c = 0; c < k; ++c) {
+      // Condense the vehicles: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
+      vehicle_.solve(*cols[c].b_v, y_);
+      Eigen::VectorXd& rhs = rhs_s_[c];
+      rhs = *cols[c].f_s;
+      for (int j : on_) {
+        const WheelPlace& p = places_[j];
+        const double fj = wheel_terms_[j].alpha * point_value(t_.wheels()[j].attachment, y_);
+        for (int i = 0; i < 4; ++i)
+          if (p.dof[i] >= 0) rhs[p.dof[i]] += p.N[i] * fj;
+      }
+      f[c] = rhs.data();
+      w1[c] = rec ? cols[c].w1 : zero_s_.data();
+      w2[c] = rec ? cols[c].w2 : zero_s_.data();
     }
     // One solve with the constant factor, split: z = L⁻¹ P b; the entries of x₀ = A₀⁻¹ b under the wheels
     // from z along their paths; the Woodbury correction −A₀⁻¹ U t enters z along the same paths (L⁻¹ P U
-    // lives on them); then the backward half.
-    paths_.forward_newmark(inertia_damping_, rhs_s_, w1, w2, z_);
-    if (r > 0) {
-      for (int j : on_) update_paths(j);
-      for (int a = 0; a < r; ++a) {
-        const int ja = on_[a];
-        const WheelTerms& wa = wheel_terms_[ja];
+    // lives on them); then the backward half. z holds the k columns interleaved.
+    double* z = z_.data();
+    paths_.forward_newmark_block(k, inertia_damping_, f, w1, w2, z);
+    if (r > 0) woodbury(z, k);
+    if (rec) {
+      double* u[LdltFactor::max_block];
+      double* a[LdltFactor::max_block];
+      double* b[LdltFactor::max_block];
+      double worst[LdltFactor::max_block];
+      for (int c = 0; c < k; ++c) u[c] = cols[c].u, a[c] = cols[c].w1, b[c] = cols[c].w2;
+      paths_.backward_newmark_block(k, z, *rec, u, a, b, worst);
+      for (int c = 0; c < k; ++c) cols[c].max_abs_u = worst[c];
+    } else {
+      double* x[LdltFactor::max_block];
+      for (int c = 0; c < k; ++c) {
+        cols[c].x_s->resize(ns);
+        x[c] = cols[c].x_s->data();
+      }
+      paths_.backward_block(k, z, x);
+    }
+    // Back-substitute the vehicles: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
+    for (int c = 0; c < k; ++c) {
+      const double* xs = rec ? cols[c].u : cols[c].x_s->data();
+      rhs_v_ = *cols[c].b_v;
+      for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, xs), rhs_v_);
+      vehicle_.solve(rhs_v_, *cols[c].x_v);
+    }
+  }
+
+  // The Woodbury correction of k interleaved columns z (forward half done): the r × r system is built
+  // and eliminated once; its right-hand sides and the correction are per column.
+  void woodbury(double* z, int k) {
+    const int r = static_cast<int>(on_.size());
+    for (int j : on_) update_paths(j);
+    for (int a = 0; a < r; ++a) {
+      const int ja = on_[a];
+      const WheelTerms& wa = wheel_terms_[ja];
+      for (int c = 0; c < k; ++c) {
         double x0[4];
         for (int i = 0; i < 4; ++i) {
           const int dp = path_depth_[4 * ja + i];
           const std::size_t at = (static_cast<std::size_t>(ja) * 4 + i) * depth_cap_;
-          x0[i] = dp < 0 ? 0.0 : LdltFactor::path_sum(&path_node_[at], &path_yd_[at], dp, z_);
+          double sum = 0.0;  // LdltFactor::path_sum on column c
+          for (int d = 0; d <= dp; ++d) sum += path_yd_[at + d] * z[static_cast<std::size_t>(path_node_[at + d]) * k + c];
+          x0[i] = dp < 0 ? 0.0 : sum;
         }
-        r_dot_x0_[a] = wa.R[0] * x0[0] + wa.R[1] * x0[1] + wa.R[2] * x0[2] + wa.R[3] * x0[3];
-        small_rhs_[a] = wa.q[0] * x0[0] + wa.q[1] * x0[1] + wa.q[2] * x0[2] + wa.q[3] * x0[3];
-        // Φ_R(a, b) = R_aᵀ A₀⁻¹ N_b; S(a, b) = δ_ab + q_aᵀ A₀⁻¹ N_b − α_a Σ_c G_ac Φ_R(c, b).
-        for (int b = 0; b < r; ++b) {
-          const double* B = block(ja, on_[b]);
-          const auto& Nb = places_[on_[b]].N;
-          double q_bn = 0.0, r_bn = 0.0;
-          for (int i = 0; i < 4; ++i) {
-            const double bn = B[4 * i] * Nb[0] + B[4 * i + 1] * Nb[1] + B[4 * i + 2] * Nb[2] + B[4 * i + 3] * Nb[3];
-            q_bn += wa.q[i] * bn;
-            r_bn += wa.R[i] * bn;
-          }
-          small_[a * r + b] = (a == b ? 1.0 : 0.0) + q_bn;
-          phi_r_[a * r + b] = r_bn;
-        }
+        r_dot_x0_[a * k + c] = wa.R[0] * x0[0] + wa.R[1] * x0[1] + wa.R[2] * x0[2] + wa.R[3] * x0[3];
+        small_rhs_[a * k + c] = wa.q[0] * x0[0] + wa.q[1] * x0[1] + wa.q[2] * x0[2] + wa.q[3] * x0[3];
       }
-      for (int a = 0; a < r; ++a) position_in_on_[on_[a]] = a;
-      for (int a = 0; a < r; ++a) {
-        const int ja = on_[a];
-        const double alpha = wheel_terms_[ja].alpha;
-        for (int jc : partners_[ja]) {  // wheels of the same vehicle (or articulated set)
-          const int c = position_in_on_[jc];
-          if (c < 0) continue;
-          const double g = G_(ja, jc);
-          for (int b = 0; b < r; ++b) small_[a * r + b] -= alpha * g * phi_r_[c * r + b];
-          small_rhs_[a] -= alpha * g * r_dot_x0_[c];
-        }
-      }
-      for (int a = 0; a < r; ++a) position_in_on_[on_[a]] = -1;
-      if (!solve_small_in_place(small_.data(), r, r, small_rhs_.data()))
-        throw std::runtime_error("interaction: the coupled step matrix is singular");
-      // z ← z − L⁻¹ P (Σ_b N_b t_b).
+      // Φ_R(a, b) = R_aᵀ A₀⁻¹ N_b; S(a, b) = δ_ab + q_aᵀ A₀⁻¹ N_b − α_a Σ_c G_ac Φ_R(c, b).
       for (int b = 0; b < r; ++b) {
-        const int jb = on_[b];
-        const WheelPlace& p = places_[jb];
+        const double* B = block(ja, on_[b]);
+        const auto& Nb = places_[on_[b]].N;
+        double q_bn = 0.0, r_bn = 0.0;
         for (int i = 0; i < 4; ++i) {
-          const int dp = path_depth_[4 * jb + i];
-          if (dp < 0) continue;
-          const double f = p.N[i] * small_rhs_[b];
-          const std::size_t at = (static_cast<std::size_t>(jb) * 4 + i) * depth_cap_;
-          for (int d = 0; d <= dp; ++d) z_[path_node_[at + d]] -= f * path_y_[at + d];
+          const double bn = B[4 * i] * Nb[0] + B[4 * i + 1] * Nb[1] + B[4 * i + 2] * Nb[2] + B[4 * i + 3] * Nb[3];
+          q_bn += wa.q[i] * bn;
+          r_bn += wa.R[i] * bn;
+        }
+        small_[a * r + b] = (a == b ? 1.0 : 0.0) + q_bn;
+        phi_r_[a * r + b] = r_bn;
+      }
+    }
+    for (int a = 0; a < r; ++a) position_in_on_[on_[a]] = a;
+    for (int a = 0; a < r; ++a) {
+      const int ja = on_[a];
+      const double alpha = wheel_terms_[ja].alpha;
+      for (int jc : partners_[ja]) {  // wheels of the same vehicle (or articulated set)
+        const int c = position_in_on_[jc];
+        if (c < 0) continue;
+        const double g = G_(ja, jc);
+        for (int b = 0; b < r; ++b) small_[a * r + b] -= alpha * g * phi_r_[c * r + b];
+        for (int col = 0; col < k; ++col) small_rhs_[a * k + col] -= alpha * g * r_dot_x0_[c * k + col];
+      }
+    }
+    for (int a = 0; a < r; ++a) position_in_on_[on_[a]] = -1;
+    if (!solve_small_in_place(small_.data(), r, r, small_rhs_.data(), k))
+      throw std::runtime_error("interaction: the coupled step matrix is singular");
+    // z ← z − L⁻¹ P (Σ_b N_b t_b).
+    for (int b = 0; b < r; ++b) {
+      const int jb = on_[b];
+      const WheelPlace& p = places_[jb];
+      for (int i = 0; i < 4; ++i) {
+        const int dp = path_depth_[4 * jb + i];
+        if (dp < 0) continue;
+        const std::size_t at = (static_cast<std::size_t>(jb) * 4 + i) * depth_cap_;
+        for (int c = 0; c < k; ++c) {
+          const double f = p.N[i] * small_rhs_[b * k + c];
+          for (int d = 0; d <= dp; ++d) z[static_cast<std::size_t>(path_node_[at + d]) * k + c] -= f * path_y_[at + d];
         }
       }
     }
-    double worst = 0.0;
-    const double* xs = nullptr;
-    if (rec) {
-      worst = paths_.backward_newmark(z_, *rec, u, w1_state, w2_state);
-      xs = u;
-    } else {
-      paths_.backward(z_, *x_s);
-      xs = x_s->data();
-    }
-    // Back-substitute the vehicles: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
-    rhs_v_ = b_v;
-    for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, xs), rhs_v_);
-    vehicle_.solve(rhs_v_, x_v);
-    return worst;
   }
 
  private:
@@ -440,7 +503,9 @@ class CoupledSolver {
   std::vector<double> blocks_;
   std::vector<long> block_stamp_;
   std::vector<double> small_, phi_r_, small_rhs_, r_dot_x0_;
-  Eigen::VectorXd z_, rhs_s_, y_, rhs_v_, zero_s_;
+  std::vector<double> z_;                // k columns interleaved
+  std::vector<Eigen::VectorXd> rhs_s_;   // per column
+  Eigen::VectorXd y_, rhs_v_, zero_s_;
 };
 
 // Right-hand side of the static problem (v = 0): gravity and the irregularity under each wheel.
@@ -500,173 +565,209 @@ CoupledStatics coupled_static_equilibrium(const StructureModel& structure, const
   return out;
 }
 
-PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train,
-                                      const InteractionInput& in, bool keep_history) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double v = in.speed_m_per_s;
-  if (!(v > 0)) throw std::invalid_argument("speed must be > 0");
-  const SolverSettings& st = in.solver;
-  for (int k : in.outputs.vehicle_histories)
-    if (k < 0 || k >= static_cast<int>(train.vehicles().size()))
-      throw std::invalid_argument("outputs.vehicles: vehicle " + std::to_string(k) + " does not exist (train has " +
-                                  std::to_string(train.vehicles().size()) + ")");
-  for (int j : in.outputs.wheel_histories)
-    if (j < 0 || j >= static_cast<int>(train.wheels().size()))
-      throw std::invalid_argument("outputs.wheels: wheel " + std::to_string(j) + " does not exist (train has " +
-                                  std::to_string(train.wheels().size()) + ")");
-  SectionRecorder recorder(structure, in.outputs);
-  const BeamMesh& beam = structure.running_beam();
-  const double x_start = std::isnan(in.start_x_m) ? beam.x_begin() : in.start_x_m;
+namespace {
 
-  PassageResult res;
-  res.analysis = "interaction";
-  res.dofs = structure.n_dofs() + train.n_dofs();
-  res.dt_s = st.dt_s;
-  res.solver = st;
-  res.speed_m_per_s = v;
-  res.rayleigh = structure.rayleigh();
-  res.duration_s = std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s
-                                             : in.duration_s;
-  {
-    // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
-    const double steps = std::ceil(res.duration_s / st.dt_s - 1e-9);
-    if (!(steps >= 1 && steps <= 2.0e8))
-      throw std::invalid_argument("passage of " + std::to_string(res.duration_s) + " s at dt = " + std::to_string(st.dt_s) +
-                                  " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
-    res.steps = static_cast<int>(steps);
+// What the cases of one block share: the models, the speed, the step and the start (issue 20).
+struct PassageFrame {
+  const StructureModel& structure;
+  const TrainModel& train;
+  const NewmarkRecurrence& recurrence;
+  double v, dt, x_start, measured_from, measured_to;
+  int steps;
+};
+
+// One interaction passage's own state and outputs, stepped by run_interaction_passages: the loads and
+// right-hand sides before each step (prepare), the vehicles, outputs and guards after it (finish_step).
+class InteractionCase {
+ public:
+  InteractionCase(const PassageFrame& f, const InteractionInput& in, bool keep_history)
+      : f_(f), in_(in), keep_history_(keep_history), recorder_(f.structure, in.outputs),
+        wheels_(f.train.wheels()), nw_(static_cast<int>(f.train.wheels().size())) {
+    for (int k : in.outputs.vehicle_histories)
+      if (k < 0 || k >= static_cast<int>(f.train.vehicles().size()))
+        throw std::invalid_argument("outputs.vehicles: vehicle " + std::to_string(k) + " does not exist (train has " +
+                                    std::to_string(f.train.vehicles().size()) + ")");
+    for (int j : in.outputs.wheel_histories)
+      if (j < 0 || j >= nw_)
+        throw std::invalid_argument("outputs.wheels: wheel " + std::to_string(j) + " does not exist (train has " +
+                                    std::to_string(nw_) + ")");
+    const int ns = f.structure.n_dofs(), nv = f.train.n_dofs();
+    contact_.assign(nw_, 0.0);
+    motion_.resize(nw_);
+    before_.resize(nw_);
+    tmp_s_.resize(ns);
+    vs_ = Eigen::VectorXd::Zero(ns);
+    for (Eigen::VectorXd* x : {&dv_, &tmp_v_, &w1v_, &w2v_, &uv_new_, &av_new_}) x->resize(nv);
   }
 
-  const double dt = st.dt_s;
-  const NewmarkRecurrence recurrence(dt, st.newmark_beta, st.newmark_gamma, st.alpha_m());
-  // Inertia constants (w₁ = m0 u + m2 u̇ + m3 ü; plain Newmark: c0, c2, c3) and the Bossak α_m.
-  const double m0 = recurrence.m0, m2 = recurrence.m2, m3 = recurrence.m3, am = recurrence.alpha_m;
-  const double c0 = recurrence.c0, c1 = recurrence.c1, c2 = recurrence.c2, c3 = recurrence.c3, c4 = recurrence.c4,
-               c5 = recurrence.c5, c6 = recurrence.c6, c7 = recurrence.c7;
-  const int ns = structure.n_dofs(), nv = train.n_dofs();
-
-  // Start at rest in the static equilibrium of the coupled system (train on the approach).
-  CoupledSolver solver(structure, train, in.reference_rebuild_every_step);
-  solver.set_coefficients(0.0, 0.0);
-  solver.place_wheels(x_start, in.irregularity);
-  Eigen::VectorXd bs = Eigen::VectorXd::Zero(ns), bv;
-  static_rhs(train, solver.places(), bs, bv);
-  Eigen::VectorXd us, uv;
-  solver.solve(0.0, bs, bv, us, uv);
-  Eigen::VectorXd vs = Eigen::VectorXd::Zero(ns);
-  if (in.initial_structure_velocity.size() == ns) vs = in.initial_structure_velocity;
-  else if (in.initial_structure_velocity.size() != 0)
-    throw std::invalid_argument("initial_structure_velocity: expected one value per structure DOF");
-  // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
-  // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
-  Eigen::VectorXd w1s = m0 * us + m2 * vs, w2s = c1 * us + c4 * vs;
-  const NewmarkStateView structure_state{us.data(), w1s.data(), w2s.data(), &recurrence};
-  Eigen::VectorXd vv = Eigen::VectorXd::Zero(nv), av = Eigen::VectorXd::Zero(nv);
-  solver.set_coefficients(m0, c1, 1 - am);
-
-  // Outputs.
-  const auto& wheels = train.wheels();
-  res.vehicles.resize(train.vehicles().size());
-  for (std::size_t k = 0; k < res.vehicles.size(); ++k) {
-    res.vehicles[k].name = train.vehicles()[k].name;
-    res.vehicles[k].min_contact_force_N = std::numeric_limits<double>::infinity();
-    res.vehicles[k].max_contact_force_N = -std::numeric_limits<double>::infinity();
-  }
-  res.wheels.assign(train.wheels().size(), WheelExtremes{std::numeric_limits<double>::infinity(),
-                                                          -std::numeric_limits<double>::infinity()});
-  const int every = std::max(1, in.outputs.history_every);
-  if (keep_history) {
-    auto& cols = res.history.columns;
-    cols.push_back("t_s");
-    recorder.add_columns(cols);
-    for (int k : in.outputs.vehicle_histories) {
-      cols.push_back("body_a_ms2@vehicle=" + std::to_string(k));
-      if (!train.vehicles()[k].bogie_z.empty()) cols.push_back("bogie_a_ms2@vehicle=" + std::to_string(k));
+  // The static equilibrium of the coupled system (train on the approach) as the state at rest, with the
+  // solver's coefficients (0, 0); then the outputs' set-up and the first record.
+  void start(CoupledSolver& solver, PassageResult& res) {
+    const int ns = f_.structure.n_dofs(), nv = f_.train.n_dofs();
+    res_ = &res;
+    solver.place_wheels(f_.x_start, in_.irregularity);
+    places_ = solver.places();
+    Eigen::VectorXd bs = Eigen::VectorXd::Zero(ns);
+    static_rhs(f_.train, places_, bs, bv_);
+    solver.solve(0.0, bs, bv_, us_, uv_);
+    if (in_.initial_structure_velocity.size() == ns) vs_ = in_.initial_structure_velocity;
+    else if (in_.initial_structure_velocity.size() != 0)
+      throw std::invalid_argument("initial_structure_velocity: expected one value per structure DOF");
+    // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
+    // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
+    const NewmarkRecurrence& rc = f_.recurrence;
+    w1s_ = rc.m0 * us_ + rc.m2 * vs_;
+    w2s_ = rc.c1 * us_ + rc.c4 * vs_;
+    state_ = NewmarkStateView{us_.data(), w1s_.data(), w2s_.data(), &f_.recurrence};
+    vv_ = Eigen::VectorXd::Zero(nv);
+    av_ = Eigen::VectorXd::Zero(nv);
+    bs_.resize(ns);
+    res.vehicles.resize(f_.train.vehicles().size());
+    for (std::size_t k = 0; k < res.vehicles.size(); ++k) {
+      res.vehicles[k].name = f_.train.vehicles()[k].name;
+      res.vehicles[k].min_contact_force_N = std::numeric_limits<double>::infinity();
+      res.vehicles[k].max_contact_force_N = -std::numeric_limits<double>::infinity();
     }
-    for (int j : in.outputs.wheel_histories) cols.push_back("contact_N@wheel=" + std::to_string(j));
-  }
-  std::vector<double> contact(wheels.size(), 0.0);
-  std::vector<WheelMotion> motion(wheels.size());
-  const double measured_from = beam.x_begin() + structure.end_transition_m();
-  const double measured_to = beam.x_end() - structure.end_transition_m();
-  // Wheel j's position at t, and whether it is in the measured zone (on the rail, outside its end
-  // transitions, which are numerical buffers): contact extremes and the energy bound are taken there.
-  auto wheel_x = [&](int j, double t) { return x_start + v * t - wheels[j].offset_m; };
-  auto measured = [&](double x) { return x >= measured_from && x <= measured_to; };
-  auto record = [&](int step, double t) {
-    std::vector<double>* row = (keep_history && step % every == 0) ? &res.history.values : nullptr;
-    if (row) row->push_back(t);
-    recorder.record(us, structure_state, row);
-    for (std::size_t k = 0; k < train.vehicles().size(); ++k) {
-      const VehicleDofs& vd = train.vehicles()[k];
-      VehicleExtremes& e = res.vehicles[k];
-      e.max_abs_body_acceleration_ms2 = std::max(e.max_abs_body_acceleration_ms2, std::abs(av[vd.body_z]));
-      for (int z : vd.bogie_z) e.max_abs_bogie_acceleration_ms2 = std::max(e.max_abs_bogie_acceleration_ms2, std::abs(av[z]));
-    }
-    for (std::size_t j = 0; j < wheels.size(); ++j) {
-      const WheelPlace& p = solver.places()[j];
-      motion[j] = chain_rule_motion(p, v, us, structure_state.velocity(), structure_state.acceleration());
-      contact[j] = contact_force(wheels[j], motion[j], uv, vv);
-      if (!p.on_beam || !measured(wheel_x(static_cast<int>(j), t))) continue;
-      WheelExtremes& we = res.wheels[j];
-      we.min_contact_force_N = std::min(we.min_contact_force_N, contact[j]);
-      we.max_contact_force_N = std::max(we.max_contact_force_N, contact[j]);
-      VehicleExtremes& e = res.vehicles[wheels[j].vehicle];
-      e.min_contact_force_N = std::min(e.min_contact_force_N, contact[j]);
-      e.max_contact_force_N = std::max(e.max_contact_force_N, contact[j]);
-      e.max_unloading_ratio = std::max(e.max_unloading_ratio, (wheels[j].static_load_N - contact[j]) / wheels[j].static_load_N);
-      if (contact[j] < 0 && !res.contact_loss.occurred) res.contact_loss = {true, t, static_cast<int>(j), contact[j]};
-    }
-    if (row) {
-      for (int k : in.outputs.vehicle_histories) {
-        const VehicleDofs& vd = train.vehicles()[k];
-        row->push_back(av[vd.body_z]);
-        if (!vd.bogie_z.empty()) row->push_back(av[vd.bogie_z.front()]);
+    res.wheels.assign(wheels_.size(), WheelExtremes{std::numeric_limits<double>::infinity(),
+                                                    -std::numeric_limits<double>::infinity()});
+    every_ = std::max(1, in_.outputs.history_every);
+    if (keep_history_) {
+      auto& cols = res.history.columns;
+      cols.push_back("t_s");
+      recorder_.add_columns(cols);
+      for (int k : in_.outputs.vehicle_histories) {
+        cols.push_back("body_a_ms2@vehicle=" + std::to_string(k));
+        if (!f_.train.vehicles()[k].bogie_z.empty()) cols.push_back("bogie_a_ms2@vehicle=" + std::to_string(k));
       }
-      for (int j : in.outputs.wheel_histories) row->push_back(contact[j]);
+      for (int j : in_.outputs.wheel_histories) cols.push_back("contact_N@wheel=" + std::to_string(j));
     }
-  };
-  record(0, 0.0);
-
-  // The energy balance (engine/energy_balance.hpp), kept step by step and checked every few steps: a
-  // passage whose moving contact creates energy has left the physics and ends as diverged.
-  const int nw = static_cast<int>(wheels.size());
-  Eigen::VectorXd tmp_s(ns), dv(nv), tmp_v(nv);
-  // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs
-  // (K_V holds ½ k z_b² of each; the rest of ½ k (z_b − z_w)² is added per wheel).
-  auto energies = [&](double& kinetic, double& strain) {
-    for (int i = 0; i < ns; ++i) vs[i] = structure_state.velocity()[i];
-    tmp_s.noalias() = structure.mass() * vs;
-    kinetic = 0.5 * vs.dot(tmp_s);
-    tmp_s.noalias() = structure.stiffness() * us;
-    strain = 0.5 * us.dot(tmp_s);
-    tmp_v.noalias() = train.mass() * vv;
-    kinetic += 0.5 * vv.dot(tmp_v);
-    tmp_v.noalias() = train.stiffness() * uv;
-    strain += 0.5 * uv.dot(tmp_v);
-    for (int j = 0; j < nw; ++j) {
-      const Wheel& w = wheels[j];
-      kinetic += 0.5 * w.mass_kg * motion[j].dz * motion[j].dz;
-      strain += w.primary_stiffness_N_per_m * motion[j].z * (0.5 * motion[j].z - point_value(w.attachment, uv));
-    }
-  };
-  double weight = 0.0, kinetic = 0.0, strain = 0.0;
-  for (const Wheel& w : wheels) weight += std::abs(w.static_load_N);
-  energies(kinetic, strain);
-  EnergyAccount energy(nw, dt, weight, kinetic, strain);
-  auto check_energy = [&](double t) {
+    record(0, 0.0);
+    // The energy balance (engine/energy_balance.hpp), kept step by step and checked every few steps: a
+    // passage whose moving contact creates energy has left the physics and ends as diverged.
+    double weight = 0.0, kinetic = 0.0, strain = 0.0;
+    for (const Wheel& w : wheels_) weight += std::abs(w.static_load_N);
     energies(kinetic, strain);
-    if (!energy.checkpoint(t, kinetic, strain)) return;
-    const int j = energy.worst_wheel();
-    throw DivergenceError("interaction passage diverged at t = " + format_number(t) + " s: the moving contact created " +
-                              format_number(energy.created_J()) + " J, " +
-                              format_number(100 * energy.created_J() / energy.balance().scale_J) +
-                              " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) +
-                              " %), most of it at wheel " + std::to_string(j) + " (" +
-                              format_number(j >= 0 ? energy.created_by_J(j) : 0.0) + " J; contact force now " +
-                              format_number(j >= 0 ? contact[j] : 0.0) + " N)",
-                          t);
-  };
-  constexpr int balance_every = 64;  // steps between checks of the bound (each costs four matrix products)
+    energy_.emplace(nw_, f_.dt, weight, kinetic, strain);
+  }
+
+  // Before step `step` (t = step dt), the solver's wheels already placed at t: this case's rail under
+  // them, and its right-hand sides.
+  void prepare(const CoupledSolver& solver, int step) {
+    const double v = f_.v, t = step * f_.dt;
+    const double m0 = f_.recurrence.m0, m2 = f_.recurrence.m2, m3 = f_.recurrence.m3, am = f_.recurrence.alpha_m;
+    const double c1 = f_.recurrence.c1, c4 = f_.recurrence.c4, c5 = f_.recurrence.c5;
+    for (int j = 0; j < nw_; ++j) {
+      const WheelPlace& p = places_[j];
+      before_[j] = {p.N, p.dof, p.on_beam, p.on_beam ? dot4(p.N, p.dof, us_) : 0.0, 0.0, contact_[j], motion_[j]};
+    }
+    // The places are the solver's (the same for every case of the block); the rail is this case's.
+    const std::vector<WheelPlace>& now = solver.places();
+    const double x_lead = f_.x_start + v * t;
+    for (int j = 0; j < nw_; ++j) {
+      WheelPlace& p = places_[j];
+      p = now[j];
+      p.r = in_.irregularity.at(x_lead - wheels_[j].offset_m);
+      if (p.on_beam) before_[j].rail_new_place = dot4(p.N, p.dof, us_);
+    }
+    // Newmark: (K + m0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (m0 u + m2 u̇ + m3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
+    w1v_ = m0 * uv_ + m2 * vv_ + m3 * av_;
+    w2v_ = c1 * uv_ + c4 * vv_ + c5 * av_;
+    bs_.setZero();  // the wheels' terms; M w₁ + C w₂ are added inside the solve
+    bv_ = f_.train.gravity_force();
+    bv_.noalias() += f_.train.mass() * w1v_;
+    bv_.noalias() += f_.train.damping() * w2v_;
+    for (int j = 0; j < nw_; ++j) {
+      const Wheel& w = wheels_[j];
+      const WheelPlace& p = places_[j];
+      const double m = w.mass_kg, k = w.primary_stiffness_N_per_m, c = w.primary_damping_Ns_per_m;
+      // Vehicle side: the irregularity lifts the wheel end of the primary suspension; C_VS = −c T Nᵀ.
+      double lift = k * p.r.z + c * v * p.r.dz;
+      if (p.on_beam) lift -= c * dot4(p.N, p.dof, w2s_);
+      for (int i = 0; i < 2; ++i)
+        if (w.attachment.dof[i] >= 0) bv_[w.attachment.dof[i]] += w.attachment.weight[i] * lift;
+      if (!p.on_beam) continue;
+      // Structure side: wheel mass and damping terms of M_{n+1}, C_{n+1}, and the external forces
+      // −N [m (g + v² r'') + k r + c v r'].
+      double fw = m * dot4(p.N, p.dof, w1s_) + 2 * v * m * dot4(p.dN, p.dof, w2s_) + c * dot4(p.N, p.dof, w2s_) -
+                  c * point_value(w.attachment, w2v_) - (m * (standard_gravity + v * v * p.r.ddz) + k * p.r.z + c * v * p.r.dz);
+      if (am != 0.0) {
+        // Bossak: the wheel's inertia m [(1 − α_m) z̈_{n+1} + α_m z̈_n]. The state's w₁ holds (1 − α_m) w₁ −
+        // α_m ü_n of plain Newmark, so N·ü_n returns; the Coriolis and r'' terms scale by 1 − α_m, and the
+        // wheel's own acceleration at t_n (its chain-rule z̈_n) enters with α_m.
+        fw += am * (m * dot4(p.N, p.dof, state_.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s_) +
+                    m * v * v * p.r.ddz - m * before_[j].motion.ddz);
+      }
+      for (int i = 0; i < 4; ++i)
+        if (p.dof[i] >= 0) bs_[p.dof[i]] += p.N[i] * fw;
+    }
+  }
+
+  // This case's column of the block solve.
+  CoupledSolver::Column column() {
+    CoupledSolver::Column c;
+    c.f_s = &bs_;
+    c.b_v = &bv_;
+    c.x_v = &uv_new_;
+    c.u = us_.data();
+    c.w1 = w1s_.data();
+    c.w2 = w2s_.data();
+    return c;
+  }
+
+  // After the solve of step `step`: the divergence guard, the vehicles' Newmark update, the outputs, the
+  // energy increments and (every balance_every steps) the energy bound.
+  void finish_step(int step, double max_abs_us) {
+    const double t = step * f_.dt;
+    const NewmarkRecurrence& rc = f_.recurrence;
+    if (!(max_abs_us <= divergence_displacement_m) || !uv_new_.allFinite())  // the first also catches NaN
+      throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " +
+                                std::to_string(t) + " s", t);
+    // The vehicles: ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n;  u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1}.
+    av_new_ = rc.c0 * (uv_new_ - uv_) - rc.c2 * vv_ - rc.c3 * av_;
+    vv_ += rc.c6 * av_ + rc.c7 * av_new_;
+    av_.swap(av_new_);
+    dv_ = uv_new_ - uv_;
+    uv_ = uv_new_;
+    record(step, t);
+    // The step's energy increments (engine/energy_balance.hpp): gravity on the bodies, and per wheel
+    // its motion, contact force and rail increments N_n·Δq, N_{n+1}·Δq at both ends of the step.
+    energy_->add_gravity_work(f_.train.gravity_force().dot(dv_));
+    for (int j = 0; j < nw_; ++j) {
+      const Wheel& w = wheels_[j];
+      const WheelPlace& p = places_[j];
+      const WheelBefore& b = before_[j];
+      WheelStep ws;
+      ws.mass_kg = w.mass_kg;
+      ws.damping_Ns_per_m = w.primary_damping_Ns_per_m;
+      ws.z0 = b.motion.z, ws.dz0 = b.motion.dz, ws.ddz0 = b.motion.ddz;
+      ws.z1 = motion_[j].z, ws.dz1 = motion_[j].dz, ws.ddz1 = motion_[j].ddz;
+      ws.contact0_N = b.contact;
+      ws.contact1_N = contact_[j];
+      ws.rail_increment0_m = b.on_beam ? dot4(b.N, b.dof, us_) - b.rail_then : 0.0;
+      ws.rail_increment1_m = p.on_beam ? dot4(p.N, p.dof, us_) - b.rail_new_place : 0.0;
+      ws.bogie_increment_m = point_value(w.attachment, dv_);
+      ws.measured = b.on_beam && p.on_beam && measured(wheel_x(j, t - f_.dt)) && measured(wheel_x(j, t));
+      energy_->add_wheel_step(j, ws);
+    }
+    if (step % balance_every == 0 || step == f_.steps) check_energy(t);
+    if (in_.observer) {  // whole velocity vectors only for an observer
+      for (int i = 0; i < us_.size(); ++i) vs_[i] = state_.velocity()[i];
+      in_.observer(t, us_, vs_, uv_, vv_);
+    }
+  }
+
+  void finish() {
+    PassageResult& res = *res_;
+    for (auto& e : res.vehicles)
+      if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
+    for (auto& e : res.wheels)
+      if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
+    res.energy = energy_->balance();
+    recorder_.write_extremes(res);
+  }
+
+ private:
+  static constexpr int balance_every = 64;  // steps between checks of the bound (each costs four matrix products)
   // A wheel's state at t_n for the step's increments: its element and shape functions, N_n·q_n, and
   // N_{n+1}·q_n once the wheels are placed at t_{n+1}.
   struct WheelBefore {
@@ -676,98 +777,229 @@ PassageResult run_interaction_passage(const StructureModel& structure, const Tra
     double rail_then = 0.0, rail_new_place = 0.0, contact = 0.0;
     WheelMotion motion;
   };
-  std::vector<WheelBefore> before(static_cast<std::size_t>(nw));
 
-  Eigen::VectorXd w1v(nv), w2v(nv), uv_new(nv), av_new(nv);
-  for (int step = 1; step <= res.steps; ++step) {
-    const double t = step * dt;
-    for (int j = 0; j < nw; ++j) {
-      const WheelPlace& p = solver.places()[j];
-      before[j] = {p.N, p.dof, p.on_beam, p.on_beam ? dot4(p.N, p.dof, us) : 0.0, 0.0, contact[j], motion[j]};
+  // Wheel j's position at t, and whether it is in the measured zone (on the rail, outside its end
+  // transitions, which are numerical buffers): contact extremes and the energy bound are taken there.
+  double wheel_x(int j, double t) const { return f_.x_start + f_.v * t - wheels_[j].offset_m; }
+  bool measured(double x) const { return x >= f_.measured_from && x <= f_.measured_to; }
+
+  void record(int step, double t) {
+    PassageResult& res = *res_;
+    const TrainModel& train = f_.train;
+    std::vector<double>* row = (keep_history_ && step % every_ == 0) ? &res.history.values : nullptr;
+    if (row) row->push_back(t);
+    recorder_.record(us_, state_, row);
+    for (std::size_t k = 0; k < train.vehicles().size(); ++k) {
+      const VehicleDofs& vd = train.vehicles()[k];
+      VehicleExtremes& e = res.vehicles[k];
+      e.max_abs_body_acceleration_ms2 = std::max(e.max_abs_body_acceleration_ms2, std::abs(av_[vd.body_z]));
+      for (int z : vd.bogie_z) e.max_abs_bogie_acceleration_ms2 = std::max(e.max_abs_bogie_acceleration_ms2, std::abs(av_[z]));
     }
-    solver.place_wheels(x_start + v * t, in.irregularity);
-    for (int j = 0; j < nw; ++j) {
-      const WheelPlace& p = solver.places()[j];
-      if (p.on_beam) before[j].rail_new_place = dot4(p.N, p.dof, us);
+    for (int j = 0; j < nw_; ++j) {
+      const WheelPlace& p = places_[j];
+      motion_[j] = chain_rule_motion(p, f_.v, us_, state_.velocity(), state_.acceleration());
+      contact_[j] = contact_force(wheels_[j], motion_[j], uv_, vv_);
+      if (!p.on_beam || !measured(wheel_x(j, t))) continue;
+      WheelExtremes& we = res.wheels[j];
+      we.min_contact_force_N = std::min(we.min_contact_force_N, contact_[j]);
+      we.max_contact_force_N = std::max(we.max_contact_force_N, contact_[j]);
+      VehicleExtremes& e = res.vehicles[wheels_[j].vehicle];
+      e.min_contact_force_N = std::min(e.min_contact_force_N, contact_[j]);
+      e.max_contact_force_N = std::max(e.max_contact_force_N, contact_[j]);
+      e.max_unloading_ratio = std::max(e.max_unloading_ratio, (wheels_[j].static_load_N - contact_[j]) / wheels_[j].static_load_N);
+      if (contact_[j] < 0 && !res.contact_loss.occurred) res.contact_loss = {true, t, j, contact_[j]};
     }
-    // Newmark: (K + m0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (m0 u + m2 u̇ + m3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
-    w1v = m0 * uv + m2 * vv + m3 * av;
-    w2v = c1 * uv + c4 * vv + c5 * av;
-    bs.setZero();  // the wheels' terms; M w₁ + C w₂ are added inside the solve
-    bv = train.gravity_force();
-    bv.noalias() += train.mass() * w1v;
-    bv.noalias() += train.damping() * w2v;
-    for (std::size_t j = 0; j < wheels.size(); ++j) {
-      const Wheel& w = wheels[j];
-      const WheelPlace& p = solver.places()[j];
-      const double m = w.mass_kg, k = w.primary_stiffness_N_per_m, c = w.primary_damping_Ns_per_m;
-      // Vehicle side: the irregularity lifts the wheel end of the primary suspension; C_VS = −c T Nᵀ.
-      double lift = k * p.r.z + c * v * p.r.dz;
-      if (p.on_beam) lift -= c * dot4(p.N, p.dof, w2s);
-      for (int i = 0; i < 2; ++i)
-        if (w.attachment.dof[i] >= 0) bv[w.attachment.dof[i]] += w.attachment.weight[i] * lift;
-      if (!p.on_beam) continue;
-      // Structure side: wheel mass and damping terms of M_{n+1}, C_{n+1}, and the external forces
-      // −N [m (g + v² r'') + k r + c v r'].
-      double f = m * dot4(p.N, p.dof, w1s) + 2 * v * m * dot4(p.dN, p.dof, w2s) + c * dot4(p.N, p.dof, w2s) -
-                 c * point_value(w.attachment, w2v) -
-                 (m * (standard_gravity + v * v * p.r.ddz) + k * p.r.z + c * v * p.r.dz);
-      if (am != 0.0) {
-        // Bossak: the wheel's inertia m [(1 − α_m) z̈_{n+1} + α_m z̈_n]. The state's w₁ holds (1 − α_m) w₁ −
-        // α_m ü_n of plain Newmark, so N·ü_n returns; the Coriolis and r'' terms scale by 1 − α_m, and the
-        // wheel's own acceleration at t_n (its chain-rule z̈_n) enters with α_m.
-        f += am * (m * dot4(p.N, p.dof, structure_state.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s) +
-                   m * v * v * p.r.ddz - m * before[j].motion.ddz);
+    if (row) {
+      for (int k : in_.outputs.vehicle_histories) {
+        const VehicleDofs& vd = train.vehicles()[k];
+        row->push_back(av_[vd.body_z]);
+        if (!vd.bogie_z.empty()) row->push_back(av_[vd.bogie_z.front()]);
       }
-      for (int i = 0; i < 4; ++i)
-        if (p.dof[i] >= 0) bs[p.dof[i]] += p.N[i] * f;
-    }
-    const double max_abs_us = solver.step(v, bs, recurrence, us.data(), w1s.data(), w2s.data(), bv, uv_new);
-    if (!(max_abs_us <= divergence_displacement_m) || !uv_new.allFinite())  // the first also catches NaN
-      throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " +
-                                std::to_string(t) + " s", t);
-    // The vehicles: ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n;  u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1}.
-    av_new = c0 * (uv_new - uv) - c2 * vv - c3 * av;
-    vv += c6 * av + c7 * av_new;
-    av.swap(av_new);
-    dv = uv_new - uv;
-    uv = uv_new;
-    record(step, t);
-    // The step's energy increments (engine/energy_balance.hpp): gravity on the bodies, and per wheel
-    // its motion, contact force and rail increments N_n·Δq, N_{n+1}·Δq at both ends of the step.
-    energy.add_gravity_work(train.gravity_force().dot(dv));
-    for (int j = 0; j < nw; ++j) {
-      const Wheel& w = wheels[j];
-      const WheelPlace& p = solver.places()[j];
-      const WheelBefore& b = before[j];
-      WheelStep ws;
-      ws.mass_kg = w.mass_kg;
-      ws.damping_Ns_per_m = w.primary_damping_Ns_per_m;
-      ws.z0 = b.motion.z, ws.dz0 = b.motion.dz, ws.ddz0 = b.motion.ddz;
-      ws.z1 = motion[j].z, ws.dz1 = motion[j].dz, ws.ddz1 = motion[j].ddz;
-      ws.contact0_N = b.contact;
-      ws.contact1_N = contact[j];
-      ws.rail_increment0_m = b.on_beam ? dot4(b.N, b.dof, us) - b.rail_then : 0.0;
-      ws.rail_increment1_m = p.on_beam ? dot4(p.N, p.dof, us) - b.rail_new_place : 0.0;
-      ws.bogie_increment_m = point_value(w.attachment, dv);
-      ws.measured = b.on_beam && p.on_beam && measured(wheel_x(j, t - dt)) && measured(wheel_x(j, t));
-      energy.add_wheel_step(j, ws);
-    }
-    if (step % balance_every == 0 || step == res.steps) check_energy(t);
-
-    if (in.observer) {  // whole velocity vectors only for an observer
-      for (int i = 0; i < ns; ++i) vs[i] = structure_state.velocity()[i];
-      in.observer(t, us, vs, uv, vv);
+      for (int j : in_.outputs.wheel_histories) row->push_back(contact_[j]);
     }
   }
-  for (auto& e : res.vehicles)
-    if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
-  for (auto& e : res.wheels)
-    if (!std::isfinite(e.min_contact_force_N)) e.min_contact_force_N = e.max_contact_force_N = 0.0;
-  res.energy = energy.balance();
-  recorder.write_extremes(res);
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return res;
+
+  // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs
+  // (K_V holds ½ k z_b² of each; the rest of ½ k (z_b − z_w)² is added per wheel).
+  void energies(double& kinetic, double& strain) {
+    const StructureModel& structure = f_.structure;
+    const TrainModel& train = f_.train;
+    for (int i = 0; i < us_.size(); ++i) vs_[i] = state_.velocity()[i];
+    tmp_s_.noalias() = structure.mass() * vs_;
+    kinetic = 0.5 * vs_.dot(tmp_s_);
+    tmp_s_.noalias() = structure.stiffness() * us_;
+    strain = 0.5 * us_.dot(tmp_s_);
+    tmp_v_.noalias() = train.mass() * vv_;
+    kinetic += 0.5 * vv_.dot(tmp_v_);
+    tmp_v_.noalias() = train.stiffness() * uv_;
+    strain += 0.5 * uv_.dot(tmp_v_);
+    for (int j = 0; j < nw_; ++j) {
+      const Wheel& w = wheels_[j];
+      kinetic += 0.5 * w.mass_kg * motion_[j].dz * motion_[j].dz;
+      strain += w.primary_stiffness_N_per_m * motion_[j].z * (0.5 * motion_[j].z - point_value(w.attachment, uv_));
+    }
+  }
+  void check_energy(double t) {
+    double kinetic = 0.0, strain = 0.0;
+    energies(kinetic, strain);
+    EnergyAccount& energy = *energy_;
+    if (!energy.checkpoint(t, kinetic, strain)) return;
+    const int j = energy.worst_wheel();
+    throw DivergenceError("interaction passage diverged at t = " + format_number(t) + " s: the moving contact created " +
+                              format_number(energy.created_J()) + " J, " +
+                              format_number(100 * energy.created_J() / energy.balance().scale_J) +
+                              " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) +
+                              " %), most of it at wheel " + std::to_string(j) + " (" +
+                              format_number(j >= 0 ? energy.created_by_J(j) : 0.0) + " J; contact force now " +
+                              format_number(j >= 0 ? contact_[j] : 0.0) + " N)",
+                          t);
+  }
+
+  const PassageFrame& f_;
+  const InteractionInput& in_;
+  bool keep_history_;
+  SectionRecorder recorder_;
+  const std::vector<Wheel>& wheels_;
+  int nw_;
+  PassageResult* res_ = nullptr;
+  int every_ = 1;
+  std::vector<WheelPlace> places_;
+  Eigen::VectorXd us_, uv_, vs_, w1s_, w2s_, vv_, av_, bs_, bv_;
+  Eigen::VectorXd tmp_s_, dv_, tmp_v_, w1v_, w2v_, uv_new_, av_new_;
+  NewmarkStateView state_{nullptr, nullptr, nullptr, nullptr};
+  std::vector<double> contact_;
+  std::vector<WheelMotion> motion_;
+  std::vector<WheelBefore> before_;
+  std::optional<EnergyAccount> energy_;
+};
+
+// The cases of one block must differ only in what each column carries (issue 20).
+void check_block(const std::vector<InteractionInput>& in) {
+  auto same_solver = [](const SolverSettings& a, const SolverSettings& b) {
+    return a.dt_s == b.dt_s && a.newmark_beta == b.newmark_beta && a.newmark_gamma == b.newmark_gamma &&
+           a.alpha_m() == b.alpha_m() && a.free_vibration_s == b.free_vibration_s;
+  };
+  auto same_or_nan = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  for (const InteractionInput& x : in)
+    if (x.speed_m_per_s != in[0].speed_m_per_s || !same_solver(x.solver, in[0].solver) ||
+        !same_or_nan(x.start_x_m, in[0].start_x_m) || !same_or_nan(x.duration_s, in[0].duration_s) ||
+        x.reference_rebuild_every_step != in[0].reference_rebuild_every_step)
+      throw std::invalid_argument("interaction block: its cases must share speed, solver, start and duration");
+  if (in[0].reference_rebuild_every_step && in.size() > 1)
+    throw std::invalid_argument("interaction block: the reference solver runs one case at a time");
+}
+
+}  // namespace
+
+std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& structure, const TrainModel& train,
+                                                         const std::vector<InteractionInput>& inputs, bool keep_history) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<InteractionOutcome> out(inputs.size());
+  if (inputs.empty()) return out;
+  if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block)) {  // blocks of at most max_block, in order
+    for (std::size_t at = 0; at < inputs.size(); at += LdltFactor::max_block) {
+      const std::vector<InteractionInput> part(inputs.begin() + static_cast<long>(at),
+                                               inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
+      auto r = run_interaction_passages(structure, train, part, keep_history);
+      std::move(r.begin(), r.end(), out.begin() + static_cast<long>(at));
+    }
+    return out;
+  }
+  check_block(inputs);
+  const InteractionInput& in = inputs[0];
+  const double v = in.speed_m_per_s;
+  if (!(v > 0)) throw std::invalid_argument("speed must be > 0");
+  const SolverSettings& st = in.solver;
+  const BeamMesh& beam = structure.running_beam();
+  const double x_start = std::isnan(in.start_x_m) ? beam.x_begin() : in.start_x_m;
+
+  PassageResult base;
+  base.analysis = "interaction";
+  base.dofs = structure.n_dofs() + train.n_dofs();
+  base.dt_s = st.dt_s;
+  base.solver = st;
+  base.speed_m_per_s = v;
+  base.rayleigh = structure.rayleigh();
+  base.duration_s = std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s
+                                              : in.duration_s;
+  {
+    // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
+    const double steps = std::ceil(base.duration_s / st.dt_s - 1e-9);
+    if (!(steps >= 1 && steps <= 2.0e8))
+      throw std::invalid_argument("passage of " + std::to_string(base.duration_s) + " s at dt = " + std::to_string(st.dt_s) +
+                                  " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
+    base.steps = static_cast<int>(steps);
+  }
+  const NewmarkRecurrence recurrence(st.dt_s, st.newmark_beta, st.newmark_gamma, st.alpha_m());
+  const PassageFrame frame{structure, train, recurrence, v, st.dt_s, x_start,
+                           beam.x_begin() + structure.end_transition_m(), beam.x_end() - structure.end_transition_m(),
+                           base.steps};
+
+  // Each case starts at rest in its own static equilibrium (its rail under the wheels), solved with
+  // the solver's static coefficients; then the step matrix is factorised once for the block.
+  const int k = static_cast<int>(inputs.size());
+  CoupledSolver solver(structure, train, in.reference_rebuild_every_step);
+  solver.set_coefficients(0.0, 0.0);
+  std::vector<std::unique_ptr<InteractionCase>> cases;
+  std::vector<int> active;
+  for (int c = 0; c < k; ++c) {
+    out[c].result = base;
+    cases.push_back(std::make_unique<InteractionCase>(frame, inputs[c], keep_history));
+  }
+  for (int c = 0; c < k; ++c) {
+    try {
+      cases[c]->start(solver, out[c].result);
+      active.push_back(c);
+    } catch (const std::invalid_argument&) {
+      throw;  // an input error is the block's (the same for all its cases)
+    } catch (...) {
+      out[c].error = std::current_exception();
+    }
+  }
+  solver.set_coefficients(recurrence.m0, recurrence.c1, 1 - recurrence.alpha_m);
+
+  // The time loop: the wheels placed once per step, each case's right-hand side, one solve of the
+  // active columns, each case's update. A case that fails leaves the block; the others go on unchanged.
+  const IrregularityProfile smooth;
+  std::vector<CoupledSolver::Column> cols(static_cast<std::size_t>(k));
+  std::vector<int> next;
+  next.reserve(static_cast<std::size_t>(k));
+  auto fail = [&](int c) { out[c].error = std::current_exception(); };
+  for (int step = 1; step <= base.steps && !active.empty(); ++step) {
+    solver.place_wheels(x_start + v * (step * st.dt_s), smooth);
+    next.clear();
+    for (int c : active) try {
+        cases[c]->prepare(solver, step);
+        next.push_back(c);
+      } catch (...) { fail(c); }
+    active.swap(next);
+    for (std::size_t a = 0; a < active.size(); ++a) cols[a] = cases[active[a]]->column();
+    try {
+      if (!active.empty()) solver.step_block(v, recurrence, cols.data(), static_cast<int>(active.size()));
+    } catch (...) {
+      for (int c : active) fail(c);
+      active.clear();
+    }
+    next.clear();
+    for (std::size_t a = 0; a < active.size(); ++a) try {
+        cases[active[a]]->finish_step(step, cols[a].max_abs_u);
+        next.push_back(active[a]);
+      } catch (...) { fail(active[a]); }
+    active.swap(next);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  for (int c = 0; c < k; ++c) {
+    if (!out[c].error) cases[c]->finish();
+    out[c].result.wall_time_s = wall / k;  // the block's time, shared
+  }
+  return out;
+}
+
+PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train,
+                                      const InteractionInput& in, bool keep_history) {
+  std::vector<InteractionOutcome> r = run_interaction_passages(structure, train, {in}, keep_history);
+  if (r[0].error) std::rethrow_exception(r[0].error);
+  return std::move(r[0].result);
 }
 
 double on_track_approach_m(const TrackInput& track, double train_length_m) {

@@ -15,7 +15,9 @@
 // factor and an r × r system per step, whose entries of A₀⁻¹ come from elimination-tree paths.
 // Details and the choice against re-analysing the whole system: docs/interaction.md.
 
+#include <exception>
 #include <functional>
+#include <vector>
 #include <limits>
 
 #include "engine/irregularity.hpp"
@@ -47,6 +49,20 @@ struct InteractionInput {
 
 PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train,
                                       const InteractionInput& input, bool keep_history = true);
+
+// k passages of one train at one speed that differ only in their irregularity (and observer or initial
+// velocity) advanced together (issue 20): the wheel places, the step matrix, its factor and the Woodbury
+// system are computed once per step for all of them, the substitutions run with k right-hand sides.
+// Each case comes out bit for bit as run_interaction_passage gives it alone. A case that fails or
+// diverges gets its exception in `error` and leaves the block; the others go on. An input error of the
+// block (speeds, solvers, starts or durations that differ; outputs that do not exist) is thrown.
+struct InteractionOutcome {
+  PassageResult result;
+  std::exception_ptr error;  // null: result holds the passage
+};
+std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& structure, const TrainModel& train,
+                                                         const std::vector<InteractionInput>& inputs,
+                                                         bool keep_history = true);
 
 // "start": "on_track" (docs/interaction.md): the whole train stands on the rail at t = 0, as the published
 // TTB models start, its leading wheel approach_m before the bridge and its last wheel where the

@@ -121,30 +121,12 @@ void LdltFactor::solve_newmark(const PermutedPairRows& rows, const Eigen::Vector
 void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f,
                                  Eigen::Ref<const Eigen::VectorXd> w1, Eigen::Ref<const Eigen::VectorXd> w2,
                                  Eigen::VectorXd& z) const {
+  // One column of the block kernel below (its arithmetic is the one-column substitution's).
   z.resize(n_);
-  double* y = z.data();
-  const int* perm = perm_.data();
-  const double* a = w1.data();
-  const double* b = w2.data();
-  const int* mp = rows.mp_.data();
-  const int* mcol = rows.mcol_.data();
-  const double* mv = rows.mval_.data();
-  const int* cp = rows.cp_.data();
-  const int* ccol = rows.ccol_.data();
-  const double* cv = rows.cval_.data();
-  for (int k = 0; k < n_; ++k) {
-    // b_k = f + (M w₁ + C w₂) of original row perm[k]: independent of the substitution chain below.
-    double r0 = f[perm[k]], r1 = 0.0;
-    for (int q = mp[k]; q < mp[k + 1]; ++q) r0 += mv[q] * a[mcol[q]];
-    for (int q = cp[k]; q < cp[k + 1]; ++q) r1 += cv[q] * b[ccol[q]];
-    // Row k of L z = b: the last entry (the most recent z) is taken last, so that only one multiply-
-    // subtract waits for the previous row; the rest of the row runs ahead.
-    double s = r0 + r1;
-    const int last = Rp_[k + 1] - 1;
-    for (int q = Rp_[k]; q < last; ++q) s -= Rx_[q] * y[Rj_[q]];
-    if (last >= Rp_[k]) s -= Rx_[last] * y[Rj_[last]];
-    y[k] = s;
-  }
+  const double* fp = f.data();
+  const double* ap = w1.data();
+  const double* bp = w2.data();
+  forward_newmark_k<1>(rows, &fp, &ap, &bp, z.data());
 }
 
 PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
@@ -186,35 +168,145 @@ void LdltFactor::forward(const Eigen::VectorXd& b, Eigen::VectorXd& z) const {
 
 void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
   x.resize(n_);
-  double* y = z.data();
-  for (int j = n_ - 1; j >= 0; --j) {  // the parent (first entry, finished last) is taken last
-    const int first = Lp_[j];
-    double s = y[j] * dinv_[j];
-    for (int q = first + 1; q < Lp_[j + 1]; ++q) s -= Lx_[q] * y[Li_[q]];
-    if (first < Lp_[j + 1]) s -= Lx_[first] * y[Li_[first]];
-    y[j] = s;
-    x[perm_[j]] = s;
+  double* xp = x.data();
+  backward_k<1>(z.data(), &xp);
+}
+
+double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const {
+  double worst = 0.0;
+  backward_newmark_k<1>(z.data(), r, &u, &w1, &w2, &worst);
+  return worst;
+}
+
+// ---- k right-hand sides (issue 20). Column c of each kernel is the one-column function's arithmetic,
+// statement for statement: the inner loops over c are what the columns share.
+
+template <int K>
+void LdltFactor::forward_newmark_k(const PermutedPairRows& rows, const double* const* f, const double* const* w1,
+                                   const double* const* w2, double* __restrict Z) const {
+  const int* perm = perm_.data();
+  const int* mp = rows.mp_.data();
+  const int* mcol = rows.mcol_.data();
+  const double* mv = rows.mval_.data();
+  const int* cp = rows.cp_.data();
+  const int* ccol = rows.ccol_.data();
+  const double* cv = rows.cval_.data();
+  const double* a[K];
+  const double* b[K];
+  for (int c = 0; c < K; ++c) a[c] = w1[c], b[c] = w2[c];
+  for (int k = 0; k < n_; ++k) {
+    double r0[K], r1[K], s[K];
+    const int pk = perm[k];
+    for (int c = 0; c < K; ++c) r0[c] = f[c][pk], r1[c] = 0.0;
+    for (int q = mp[k]; q < mp[k + 1]; ++q) {
+      const double m = mv[q];
+      const int j = mcol[q];
+      for (int c = 0; c < K; ++c) r0[c] += m * a[c][j];
+    }
+    for (int q = cp[k]; q < cp[k + 1]; ++q) {
+      const double d = cv[q];
+      const int j = ccol[q];
+      for (int c = 0; c < K; ++c) r1[c] += d * b[c][j];
+    }
+    for (int c = 0; c < K; ++c) s[c] = r0[c] + r1[c];
+    const int last = Rp_[k + 1] - 1;
+    for (int q = Rp_[k]; q < last; ++q) {
+      const double l = Rx_[q];
+      const double* y = Z + static_cast<std::size_t>(Rj_[q]) * K;
+      for (int c = 0; c < K; ++c) s[c] -= l * y[c];
+    }
+    if (last >= Rp_[k]) {
+      const double l = Rx_[last];
+      const double* y = Z + static_cast<std::size_t>(Rj_[last]) * K;
+      for (int c = 0; c < K; ++c) s[c] -= l * y[c];
+    }
+    double* out = Z + static_cast<std::size_t>(k) * K;
+    for (int c = 0; c < K; ++c) out[c] = s[c];
   }
 }
 
-double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* __restrict u,
-                                    double* __restrict w1, double* __restrict w2) const {
-  double* y = z.data();
+// Row j of the backward substitution for K columns: s = Z_j D_j⁻¹ − Σ L_ij Z_i, the parent last.
+#define VIADUCT_BACKWARD_ROW(K)                                                   \
+  const int first = Lp_[j];                                                       \
+  const double dj = dinv_[j];                                                     \
+  double s[K];                                                                    \
+  double* zj = Z + static_cast<std::size_t>(j) * K;                               \
+  for (int c = 0; c < K; ++c) s[c] = zj[c] * dj;                                  \
+  for (int q = first + 1; q < Lp_[j + 1]; ++q) {                                  \
+    const double l = Lx_[q];                                                      \
+    const double* y = Z + static_cast<std::size_t>(Li_[q]) * K;                   \
+    for (int c = 0; c < K; ++c) s[c] -= l * y[c];                                 \
+  }                                                                               \
+  if (first < Lp_[j + 1]) {                                                       \
+    const double l = Lx_[first];                                                  \
+    const double* y = Z + static_cast<std::size_t>(Li_[first]) * K;               \
+    for (int c = 0; c < K; ++c) s[c] -= l * y[c];                                 \
+  }                                                                               \
+  for (int c = 0; c < K; ++c) zj[c] = s[c];
+
+template <int K>
+void LdltFactor::backward_newmark_k(double* __restrict Z, const NewmarkRecurrence& r, double* const* u, double* const* w1s,
+                                    double* const* w2s, double* worst) const {
   const int* perm = perm_.data();
-  double worst = 0.0;
+  double* uc[K];
+  double* ac[K];
+  double* bc[K];
+  double wc[K];
+  for (int c = 0; c < K; ++c) uc[c] = u[c], ac[c] = w1s[c], bc[c] = w2s[c], wc[c] = 0.0;
   for (int j = n_ - 1; j >= 0; --j) {
-    const int first = Lp_[j];
-    double s = y[j] * dinv_[j];
-    for (int q = first + 1; q < Lp_[j + 1]; ++q) s -= Lx_[q] * y[Li_[q]];
-    if (first < Lp_[j + 1]) s -= Lx_[first] * y[Li_[first]];
-    y[j] = s;
-    // The update of DOF perm[j] does not feed the chain: it runs while the next row waits for s.
-    newmark_update(r, u, w1, w2, perm[j], s);
-    const double m = std::abs(s);
-    worst = (m > worst || m != m) ? m : worst;  // a NaN, once seen, stays
+    VIADUCT_BACKWARD_ROW(K)
+    const int p = perm[j];
+    for (int c = 0; c < K; ++c) {
+      newmark_update(r, uc[c], ac[c], bc[c], p, s[c]);
+      const double m = std::abs(s[c]);
+      wc[c] = (m > wc[c] || m != m) ? m : wc[c];  // a NaN, once seen, stays
+    }
   }
-  return worst;
+  for (int c = 0; c < K; ++c) worst[c] = wc[c];
 }
+
+template <int K>
+void LdltFactor::backward_k(double* __restrict Z, double* const* x) const {
+  const int* perm = perm_.data();
+  for (int j = n_ - 1; j >= 0; --j) {
+    VIADUCT_BACKWARD_ROW(K)
+    for (int c = 0; c < K; ++c) x[c][perm[j]] = s[c];
+  }
+}
+#undef VIADUCT_BACKWARD_ROW
+
+// k as a template argument: the column loops unroll (and vectorise) with a known trip count.
+#define VIADUCT_BLOCK_DISPATCH(call)                                                      \
+  switch (k) {                                                                             \
+    case 1: call(1); break;   case 2: call(2); break;   case 3: call(3); break;             \
+    case 4: call(4); break;   case 5: call(5); break;   case 6: call(6); break;             \
+    case 7: call(7); break;   case 8: call(8); break;   case 9: call(9); break;             \
+    case 10: call(10); break; case 11: call(11); break; case 12: call(12); break;           \
+    case 13: call(13); break; case 14: call(14); break; case 15: call(15); break;           \
+    case 16: call(16); break;                                                              \
+    default: throw std::invalid_argument("LdltFactor: block of " + std::to_string(k) + " columns, expected 1 to 16"); \
+  }
+
+void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* const* f,
+                                       const double* const* w1, const double* const* w2, double* Z) const {
+#define CALL(K) forward_newmark_k<K>(rows, f, w1, w2, Z)
+  VIADUCT_BLOCK_DISPATCH(CALL)
+#undef CALL
+}
+
+void LdltFactor::backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* const* u,
+                                        double* const* w1s, double* const* w2s, double* worst) const {
+#define CALL(K) backward_newmark_k<K>(Z, r, u, w1s, w2s, worst)
+  VIADUCT_BLOCK_DISPATCH(CALL)
+#undef CALL
+}
+
+void LdltFactor::backward_block(int k, double* Z, double* const* x) const {
+#define CALL(K) backward_k<K>(Z, x)
+  VIADUCT_BLOCK_DISPATCH(CALL)
+#undef CALL
+}
+#undef VIADUCT_BLOCK_DISPATCH
 
 int LdltFactor::inverse_path(int p, int* node, double* y, double* y_over_d) {
   const int j0 = iperm_[p];

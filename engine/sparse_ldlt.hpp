@@ -47,6 +47,17 @@ class LdltFactor {
   // (u, w₁, w₂) of engine/newmark_recurrence.hpp, in the original numbering; z is overwritten.
   // Returns max |u'|, NaN if any u' is NaN.
   double backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const;
+  // The same three for k right-hand sides at once (issue 20: cases that share the step matrix), 1 ≤ k ≤
+  // max_block. Z is n × k interleaved (Z[i k + c]); column c reads f[c], w1[c], w2[c] and advances u[c],
+  // w1s[c], w2s[c] (or writes x[c]). Each column takes exactly the operations, in the same order, of the
+  // one-column functions above, so it comes out bit for bit as if solved alone; the columns only fill
+  // each other's waits in the substitution's dependency chain (and SIMD lanes where -march has them).
+  static constexpr int max_block = 16;
+  void forward_newmark_block(int k, const PermutedPairRows& rows, const double* const* f, const double* const* w1,
+                             const double* const* w2, double* Z) const;
+  void backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* const* u, double* const* w1s,
+                              double* const* w2s, double* worst) const;
+  void backward_block(int k, double* Z, double* const* x) const;
   // The update of one DOF p to its new displacement s, as backward_newmark does it.
   static void newmark_update(const NewmarkRecurrence& r, double* u, double* w1, double* w2, int p, double s) {
     const double u_old = u[p], a = w1[p], b = w2[p];
@@ -66,6 +77,18 @@ class LdltFactor {
   // Returns the depth of p's node.
   int inverse_path(int p, int* node, double* y, double* y_over_d);
   int max_depth() const { return max_depth_; }
+
+ private:
+  template <int K>
+  void forward_newmark_k(const PermutedPairRows& rows, const double* const* f, const double* const* w1,
+                         const double* const* w2, double* Z) const;
+  template <int K>
+  void backward_newmark_k(double* Z, const NewmarkRecurrence& r, double* const* u, double* const* w1s,
+                          double* const* w2s, double* worst) const;
+  template <int K>
+  void backward_k(double* Z, double* const* x) const;
+
+ public:
 
   // Σ over the common part of two paths from inverse_path: (A⁻¹)_pq.
   static double inverse_entry(const int* node_p, const double* y_over_d_p, int depth_p, const int* node_q,

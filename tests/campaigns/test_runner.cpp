@@ -58,6 +58,45 @@ TEST_CASE("One and two threads give byte-identical cases.csv and summary.json", 
   CHECK(s["n_failed"] == 0);
 }
 
+TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics of one case at a time", "[campaigns][runner][block]") {
+  // Issue 20: the interaction group's bands × realisations at one speed share a time loop; each case
+  // must come out as run alone. Blocks of 1 (one at a time), 3 (blocks that cut across bands) and 16
+  // (everything at a speed in one block) against the default (run_dir, 4).
+  const fs::path& base = run_dir(1);
+  const Campaign c = parse_campaign(campaign_test::small_campaign());
+  const auto prepared = prepare(c);
+  const std::vector<Case> cases = expand_cases(c);
+  std::vector<const Case*> todo;
+  for (const Case& k : cases) todo.push_back(&k);
+  order_longest_first(todo);
+  for (int block : {1, 3, 16}) {
+    INFO("block " << block);
+    // The blocks: interaction cases of one train and speed, at most `block` of them, every case once.
+    const auto blocks = form_blocks(*prepared, todo, block);
+    std::size_t n = 0, largest = 0;
+    for (const auto& b : blocks) {
+      n += b.size();
+      largest = std::max(largest, b.size());
+      if (b.size() > 1)
+        for (const Case* k : b) CHECK(blockable(*prepared, *b[0], *k));
+    }
+    CHECK(n == todo.size());
+    CHECK(largest == static_cast<std::size_t>(std::min(block, 9)));  // the smooth rail + 2 bands × 4 realisations per speed
+    RunOptions o;
+    o.output_dir = campaign_test::temp_dir("block" + std::to_string(block)).string();
+    o.threads = 2;
+    o.block = block;
+    o.quiet = true;
+    const int status = run_campaign_cli(campaign_test::small_campaign(), o);
+    REQUIRE((status == 0 || status == 1));
+    CHECK(campaign_test::read_file(fs::path(o.output_dir) / "cases.csv") == campaign_test::read_file(base / "cases.csv"));
+    CHECK(campaign_test::summary_results(fs::path(o.output_dir) / "summary.json") == campaign_test::summary_results(base / "summary.json"));
+    const std::string q = "SELECT group_concat(printf('%d %s %s %!.17g', case_id, metric, location, value), ';') FROM "
+                          "(SELECT * FROM metrics ORDER BY case_id, metric, location)";
+    CHECK(sqlite_text(fs::path(o.output_dir) / "results.sqlite", q) == sqlite_text(base / "results.sqlite", q));
+  }
+}
+
 TEST_CASE("summary.json and the store name what produced the results (provenance)", "[campaigns][runner][provenance]") {
   for (int threads : {1, 2}) {
     const json s = json::parse(campaign_test::read_file(run_dir(threads) / "summary.json"));

@@ -4,6 +4,8 @@
 // shared libraries too — CHOLMOD, KLU — and Eigen allocates through malloc; operator new ends there too).
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <atomic>
 #include <cstdlib>
 
@@ -80,4 +82,14 @@ TEST_CASE("An interaction passage does not allocate per time step", "[engine][al
   in.duration_s = 1.1;
   const long longer = count_allocations([&] { (void)run_interaction_passage(s, t, in, false); });
   CHECK(longer == shorter);
+  // A block of four cases on four rails (issue 20): its memory is set up before the loop too.
+  std::vector<InteractionInput> block(4, in);
+  for (int c = 1; c < 4; ++c)
+    block[c].irregularity = IrregularityProfile::sample([c](double x) { return 1e-4 * c * std::sin(0.7 * x); }, -150.0, 150.0, 0.1);
+  for (auto& b : block) b.duration_s = 0.7;
+  const long block_shorter = count_allocations([&] { (void)run_interaction_passages(s, t, block, false); });
+  for (auto& b : block) b.duration_s = 1.1;
+  const long block_longer = count_allocations([&] { (void)run_interaction_passages(s, t, block, false); });
+  CHECK(block_longer == block_shorter);
+  CHECK(block_shorter > shorter);  // the block did set up four cases
 }
