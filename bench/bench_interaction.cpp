@@ -213,6 +213,19 @@ void block(benchmark::State& state) {
   state.counters["alone_ns_per_dof_step"] = 1e9 * cpu_alone / n / steps / dofs;
   state.counters["speedup"] = cpu_alone / cpu_block;
 }
+// The block alone (for profiles: perf record … --benchmark_filter=block_only).
+void block_only(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const PassageInput in = seed_case();
+  const StructureModel s = StructureModel::build(in.bridge, in.track);
+  const TrainModel train = TrainModel::build(*in.train);
+  InteractionInput ii = interaction_input(in);
+  ii.duration_s = 1.0;
+  std::vector<InteractionInput> cases(static_cast<std::size_t>(k), ii);
+  const double x0 = s.running_beam().x_begin() - train.length_m() - 10, x1 = s.running_beam().x_end() + 10;
+  for (int c = 0; c < k; ++c) cases[c].irregularity = bench_rail(c, x0, x1);
+  for (auto _ : state) benchmark::DoNotOptimize(run_interaction_passages(s, train, cases, false).data());
+}
 }  // namespace
 
 BENCHMARK(interaction_passage)->Unit(benchmark::kMillisecond)->Iterations(2);
@@ -227,4 +240,5 @@ BENCHMARK_CAPTURE(growth, vehicles_3_approach_300m, 300.0, 0.2, 3)->Unit(benchma
 BENCHMARK_CAPTURE(growth, vehicles_7_approach_300m, 300.0, 0.2, 7)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(growth, vehicles_14_approach_300m, 300.0, 0.2, 14)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(block)->ArgsProduct({{30, 180}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(block_only)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

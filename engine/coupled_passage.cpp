@@ -108,7 +108,6 @@ class CoupledSolver {
     position_in_on_.assign(nw, -1);
     const int ns = s.n_dofs(), nv = t.n_dofs();
     z_.resize(static_cast<std::size_t>(ns) * LdltFactor::max_block);
-    rhs_s_.assign(LdltFactor::max_block, Eigen::VectorXd(ns));
     y_.resize(nv);
     rhs_v_.resize(nv);
   }
@@ -171,17 +170,20 @@ class CoupledSolver {
   }
   const std::vector<WheelPlace>& places() const { return places_; }
 
-  // One case's vectors in a block solve (issue 20): the cases share the wheel places and the speed, so
-  // the step matrix, its factor and the Woodbury system; each brings its own right-hand side and state.
-  struct Column {
-    const Eigen::VectorXd* f_s = nullptr;  // the structure's loads (the wheels' terms)
-    const Eigen::VectorXd* b_v = nullptr;  // the vehicles' right-hand side
-    Eigen::VectorXd* x_v = nullptr;        // the vehicles' solution
-    Eigen::VectorXd* x_s = nullptr;        // static solve: the structure's solution
-    double* u = nullptr;                   // Newmark step: the structure's state (u, w₁, w₂), advanced
-    double* w1 = nullptr;
-    double* w2 = nullptr;
-    double max_abs_u = 0.0;                // Newmark step: max |u_s| after it, NaN if any entry is NaN
+  // The k cases of a block solve (issue 20): they share the wheel places and the speed, so the step
+  // matrix, its factor and the Woodbury system; each brings its own right-hand side and state. The
+  // structure's vectors are n × k interleaved (entry p of case c at [p k + c]).
+  struct Block {
+    int k = 1;
+    double* F = nullptr;   // the structure's loads (the wheels' terms); the vehicles' condensation is added in place
+    double* U = nullptr;   // Newmark step: the structure's state (u, w₁, w₂), advanced
+    double* W1 = nullptr;
+    double* W2 = nullptr;
+    double* X = nullptr;   // static solve: the structure's solution
+    const Eigen::VectorXd* const* b_v = nullptr;  // per case: the vehicles' right-hand side
+    Eigen::VectorXd* const* x_v = nullptr;        // per case: the vehicles' solution
+    const char* active = nullptr;                 // per case (non-zero: active); an inactive case's F and state are zero
+    double* max_abs_u = nullptr;                  // per case after a step: max |u_s|, NaN if any entry is NaN
   };
 
   // Solves [A_SS A_SV; A_VS A_VV] [x_s; x_v] = [b_s; b_v] at speed v for the current places.
@@ -191,102 +193,74 @@ class CoupledSolver {
       compute_terms(v);
       return solve_rebuilding(b_s, b_v, x_s, x_v);
     }
-    Column c;
-    c.f_s = &b_s;
-    c.b_v = &b_v;
-    c.x_v = &x_v;
-    c.x_s = &x_s;
-    solve_block(v, &c, 1, nullptr);
+    f_static_ = b_s;
+    x_s.resize(s_.n_dofs());
+    const Eigen::VectorXd* bv = &b_v;
+    Eigen::VectorXd* xv = &x_v;
+    Block b;
+    b.F = f_static_.data();
+    b.X = x_s.data();
+    b.b_v = &bv;
+    b.x_v = &xv;
+    solve_block(v, b, nullptr);
   }
-  // One Newmark step: the same with b_s = f_s + M_S w₁ + C_S w₂ (the Newmark right-hand side), whose
-  // products are taken inside the forward substitution, and the structure's state (u and the next
-  // step's w₁, w₂: engine/newmark_recurrence.hpp) advanced to the solution inside the backward one.
-  // Returns max |u_s| after the step, NaN if any entry is NaN.
-  double step(double v, const Eigen::VectorXd& f_s, const NewmarkRecurrence& rec, double* u, double* w1_state,
-              double* w2_state, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_v) {
-    Column c;
-    c.f_s = &f_s;
-    c.b_v = &b_v;
-    c.x_v = &x_v;
-    c.u = u;
-    c.w1 = w1_state;
-    c.w2 = w2_state;
-    step_block(v, rec, &c, 1);
-    return c.max_abs_u;
-  }
-  // k ≤ LdltFactor::max_block Newmark steps at once, one per column; each column's arithmetic is that of
-  // step() alone (the shared parts are computed once, the rest column by column in the same order).
-  void step_block(double v, const NewmarkRecurrence& rec, Column* cols, int k) {
-    if (!naive_) return solve_block(v, cols, k, &rec);
-    if (k != 1) throw std::logic_error("interaction: the reference solver runs one case at a time");
+  // One Newmark step of k ≤ LdltFactor::max_block cases: b_s = F + M_S w₁ + C_S w₂ (the Newmark right-hand
+  // side), whose products are taken inside the forward substitution, and the structure's state (u and
+  // the next step's w₁, w₂: engine/newmark_recurrence.hpp) advanced to the solution inside the backward
+  // one. Each case's arithmetic is that of a block of one (the shared parts are computed once, the rest
+  // case by case in the same order).
+  void step_block(double v, const NewmarkRecurrence& rec, const Block& b) {
+    if (!naive_) return solve_block(v, b, &rec);
+    if (b.k != 1) throw std::logic_error("interaction: the reference solver runs one case at a time");
     const int ns = s_.n_dofs();
-    Column& c = cols[0];
-    const Eigen::Map<const Eigen::VectorXd> w1(c.w1, ns), w2(c.w2, ns);
+    const Eigen::Map<const Eigen::VectorXd> f(b.F, ns), w1(b.W1, ns), w2(b.W2, ns);
     compute_terms(v);
-    Eigen::VectorXd b_s = *c.f_s + s_.mass() * w1 + s_.damping() * w2, x_s;
-    solve_rebuilding(b_s, *c.b_v, x_s, *c.x_v);
+    Eigen::VectorXd b_s = f + s_.mass() * w1 + s_.damping() * w2, x_s;
+    solve_rebuilding(b_s, *b.b_v[0], x_s, *b.x_v[0]);
     double worst = 0.0;
     for (int p = 0; p < ns; ++p) {
-      LdltFactor::newmark_update(rec, c.u, c.w1, c.w2, p, x_s[p]);
+      LdltFactor::newmark_update(rec, b.U, b.W1, b.W2, p, x_s[p]);
       const double m = std::abs(x_s[p]);
       worst = (m > worst || m != m) ? m : worst;
     }
-    c.max_abs_u = worst;
+    b.max_abs_u[0] = worst;
   }
 
  private:
-  // The factorised path: a static solve into x_s (rec null, w₁ = w₂ = 0) or a Newmark step into the state.
-  void solve_block(double v, Column* cols, int k, const NewmarkRecurrence* rec) {
+  // The factorised path: a static solve into X (rec null, w₁ = w₂ = 0) or a Newmark step into the state.
+  void solve_block(double v, const Block& blk, const NewmarkRecurrence* rec) {
+    const int k = blk.k;
     if (k < 1 || k > LdltFactor::max_block) throw std::logic_error("interaction: block of " + std::to_string(k) + " cases");
     compute_terms(v);
     const int r = static_cast<int>(on_.size()), ns = s_.n_dofs();
-    if (zero_s_.size() != ns) zero_s_.setZero(ns);
-    const double* f[LdltFactor::max_block];
-    const double* w1[LdltFactor::max_block];
-    const double* w2[LdltFactor::max_block];
+    auto active = [&](int c) { return !blk.active || blk.active[c]; };
     for (int c = 0; c < k; ++c) {
+      if (!active(c)) continue;
       // Condense the vehicles: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
-      vehicle_.solve(*cols[c].b_v, y_);
-      Eigen::VectorXd& rhs = rhs_s_[c];
-      rhs = *cols[c].f_s;
+      vehicle_.solve(*blk.b_v[c], y_);
       for (int j : on_) {
         const WheelPlace& p = places_[j];
         const double fj = wheel_terms_[j].alpha * point_value(t_.wheels()[j].attachment, y_);
         for (int i = 0; i < 4; ++i)
-          if (p.dof[i] >= 0) rhs[p.dof[i]] += p.N[i] * fj;
+          if (p.dof[i] >= 0) blk.F[static_cast<std::size_t>(p.dof[i]) * k + c] += p.N[i] * fj;
       }
-      f[c] = rhs.data();
-      w1[c] = rec ? cols[c].w1 : zero_s_.data();
-      w2[c] = rec ? cols[c].w2 : zero_s_.data();
     }
     // One solve with the constant factor, split: z = L⁻¹ P b; the entries of x₀ = A₀⁻¹ b under the wheels
     // from z along their paths; the Woodbury correction −A₀⁻¹ U t enters z along the same paths (L⁻¹ P U
-    // lives on them); then the backward half. z holds the k columns interleaved.
+    // lives on them); then the backward half.
     double* z = z_.data();
-    paths_.forward_newmark_block(k, inertia_damping_, f, w1, w2, z);
+    if (!rec && zero_s_.size() != ns) zero_s_.setZero(ns);
+    paths_.forward_newmark_block(k, inertia_damping_, blk.F, rec ? blk.W1 : zero_s_.data(), rec ? blk.W2 : zero_s_.data(), z);
     if (r > 0) woodbury(z, k);
-    if (rec) {
-      double* u[LdltFactor::max_block];
-      double* a[LdltFactor::max_block];
-      double* b[LdltFactor::max_block];
-      double worst[LdltFactor::max_block];
-      for (int c = 0; c < k; ++c) u[c] = cols[c].u, a[c] = cols[c].w1, b[c] = cols[c].w2;
-      paths_.backward_newmark_block(k, z, *rec, u, a, b, worst);
-      for (int c = 0; c < k; ++c) cols[c].max_abs_u = worst[c];
-    } else {
-      double* x[LdltFactor::max_block];
-      for (int c = 0; c < k; ++c) {
-        cols[c].x_s->resize(ns);
-        x[c] = cols[c].x_s->data();
-      }
-      paths_.backward_block(k, z, x);
-    }
+    if (rec) paths_.backward_newmark_block(k, z, *rec, blk.U, blk.W1, blk.W2, blk.max_abs_u);
+    else paths_.backward_block(k, z, blk.X);
     // Back-substitute the vehicles: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
     for (int c = 0; c < k; ++c) {
-      const double* xs = rec ? cols[c].u : cols[c].x_s->data();
-      rhs_v_ = *cols[c].b_v;
+      if (!active(c)) continue;
+      const NewmarkStateView::Strided xs{(rec ? blk.U : blk.X) + c, k};
+      rhs_v_ = *blk.b_v[c];
       for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, xs), rhs_v_);
-      vehicle_.solve(rhs_v_, *cols[c].x_v);
+      vehicle_.solve(rhs_v_, *blk.x_v[c]);
     }
   }
 
@@ -298,17 +272,21 @@ class CoupledSolver {
     for (int a = 0; a < r; ++a) {
       const int ja = on_[a];
       const WheelTerms& wa = wheel_terms_[ja];
-      for (int c = 0; c < k; ++c) {
-        double x0[4];
-        for (int i = 0; i < 4; ++i) {
-          const int dp = path_depth_[4 * ja + i];
-          const std::size_t at = (static_cast<std::size_t>(ja) * 4 + i) * depth_cap_;
-          double sum = 0.0;  // LdltFactor::path_sum on column c
-          for (int d = 0; d <= dp; ++d) sum += path_yd_[at + d] * z[static_cast<std::size_t>(path_node_[at + d]) * k + c];
-          x0[i] = dp < 0 ? 0.0 : sum;
+      // x₀ under wheel a: path sums (LdltFactor::path_sum) of each column, the columns innermost.
+      double x0[4][LdltFactor::max_block];
+      for (int i = 0; i < 4; ++i) {
+        const int dp = path_depth_[4 * ja + i];
+        const std::size_t at = (static_cast<std::size_t>(ja) * 4 + i) * depth_cap_;
+        for (int c = 0; c < k; ++c) x0[i][c] = 0.0;
+        for (int d = 0; d <= dp; ++d) {
+          const double yd = path_yd_[at + d];
+          const double* zc = z + static_cast<std::size_t>(path_node_[at + d]) * k;
+          for (int c = 0; c < k; ++c) x0[i][c] += yd * zc[c];
         }
-        r_dot_x0_[a * k + c] = wa.R[0] * x0[0] + wa.R[1] * x0[1] + wa.R[2] * x0[2] + wa.R[3] * x0[3];
-        small_rhs_[a * k + c] = wa.q[0] * x0[0] + wa.q[1] * x0[1] + wa.q[2] * x0[2] + wa.q[3] * x0[3];
+      }
+      for (int c = 0; c < k; ++c) {
+        r_dot_x0_[a * k + c] = wa.R[0] * x0[0][c] + wa.R[1] * x0[1][c] + wa.R[2] * x0[2][c] + wa.R[3] * x0[3][c];
+        small_rhs_[a * k + c] = wa.q[0] * x0[0][c] + wa.q[1] * x0[1][c] + wa.q[2] * x0[2][c] + wa.q[3] * x0[3][c];
       }
       // Φ_R(a, b) = R_aᵀ A₀⁻¹ N_b; S(a, b) = δ_ab + q_aᵀ A₀⁻¹ N_b − α_a Σ_c G_ac Φ_R(c, b).
       for (int b = 0; b < r; ++b) {
@@ -347,9 +325,12 @@ class CoupledSolver {
         const int dp = path_depth_[4 * jb + i];
         if (dp < 0) continue;
         const std::size_t at = (static_cast<std::size_t>(jb) * 4 + i) * depth_cap_;
-        for (int c = 0; c < k; ++c) {
-          const double f = p.N[i] * small_rhs_[b * k + c];
-          for (int d = 0; d <= dp; ++d) z[static_cast<std::size_t>(path_node_[at + d]) * k + c] -= f * path_y_[at + d];
+        double f[LdltFactor::max_block];
+        for (int c = 0; c < k; ++c) f[c] = p.N[i] * small_rhs_[b * k + c];
+        for (int d = 0; d <= dp; ++d) {
+          const double y = path_y_[at + d];
+          double* zc = z + static_cast<std::size_t>(path_node_[at + d]) * k;
+          for (int c = 0; c < k; ++c) zc[c] -= f[c] * y;
         }
       }
     }
@@ -503,9 +484,8 @@ class CoupledSolver {
   std::vector<double> blocks_;
   std::vector<long> block_stamp_;
   std::vector<double> small_, phi_r_, small_rhs_, r_dot_x0_;
-  std::vector<double> z_;                // k columns interleaved
-  std::vector<Eigen::VectorXd> rhs_s_;   // per column
-  Eigen::VectorXd y_, rhs_v_, zero_s_;
+  std::vector<double> z_;  // k columns interleaved
+  Eigen::VectorXd y_, rhs_v_, zero_s_, f_static_;
 };
 
 // Right-hand side of the static problem (v = 0): gravity and the irregularity under each wheel.
@@ -528,8 +508,8 @@ void static_rhs(const TrainModel& t, const std::vector<WheelPlace>& places, Eige
 struct WheelMotion {
   double z = 0.0, dz = 0.0, ddz = 0.0;
 };
-template <class Velocities, class Accelerations>  // Eigen vectors or a NewmarkStateView's readers
-WheelMotion chain_rule_motion(const WheelPlace& p, double v, const Eigen::VectorXd& us, const Velocities& vs,
+template <class Displacements, class Velocities, class Accelerations>  // Eigen vectors or a NewmarkStateView's readers
+WheelMotion chain_rule_motion(const WheelPlace& p, double v, const Displacements& us, const Velocities& vs,
                               const Accelerations& as) {
   WheelMotion m{p.r.z, v * p.r.dz, v * v * p.r.ddz};
   if (p.on_beam) {
@@ -602,7 +582,8 @@ class InteractionCase {
 
   // The static equilibrium of the coupled system (train on the approach) as the state at rest, with the
   // solver's coefficients (0, 0); then the outputs' set-up and the first record.
-  void start(CoupledSolver& solver, PassageResult& res) {
+  // The block's interleaved vectors (n × k): this case is column c; F is zeroed by the driver each step.
+  void start(CoupledSolver& solver, PassageResult& res, double* U, double* W1, double* W2, double* F, int k, int c) {
     const int ns = f_.structure.n_dofs(), nv = f_.train.n_dofs();
     res_ = &res;
     solver.place_wheels(f_.x_start, in_.irregularity);
@@ -616,12 +597,18 @@ class InteractionCase {
     // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
     // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
     const NewmarkRecurrence& rc = f_.recurrence;
-    w1s_ = rc.m0 * us_ + rc.m2 * vs_;
-    w2s_ = rc.c1 * us_ + rc.c4 * vs_;
-    state_ = NewmarkStateView{us_.data(), w1s_.data(), w2s_.data(), &f_.recurrence};
+    const Eigen::VectorXd w1 = rc.m0 * us_ + rc.m2 * vs_, w2 = rc.c1 * us_ + rc.c4 * vs_;
+    for (int i = 0; i < ns; ++i) {
+      const std::size_t at = static_cast<std::size_t>(i) * k + c;
+      U[at] = us_[i];
+      W1[at] = w1[i];
+      W2[at] = w2[i];
+    }
+    state_ = NewmarkStateView{U + c, W1 + c, W2 + c, &f_.recurrence, k};
+    F_ = F + c;
+    k_ = k;
     vv_ = Eigen::VectorXd::Zero(nv);
     av_ = Eigen::VectorXd::Zero(nv);
-    bs_.resize(ns);
     res.vehicles.resize(f_.train.vehicles().size());
     for (std::size_t k = 0; k < res.vehicles.size(); ++k) {
       res.vehicles[k].name = f_.train.vehicles()[k].name;
@@ -656,9 +643,10 @@ class InteractionCase {
     const double v = f_.v, t = step * f_.dt;
     const double m0 = f_.recurrence.m0, m2 = f_.recurrence.m2, m3 = f_.recurrence.m3, am = f_.recurrence.alpha_m;
     const double c1 = f_.recurrence.c1, c4 = f_.recurrence.c4, c5 = f_.recurrence.c5;
+    const auto u = state_.displacement(), w1s = state_.w1_state(), w2s = state_.w2_state();
     for (int j = 0; j < nw_; ++j) {
       const WheelPlace& p = places_[j];
-      before_[j] = {p.N, p.dof, p.on_beam, p.on_beam ? dot4(p.N, p.dof, us_) : 0.0, 0.0, contact_[j], motion_[j]};
+      before_[j] = {p.N, p.dof, p.on_beam, p.on_beam ? dot4(p.N, p.dof, u) : 0.0, 0.0, contact_[j], motion_[j]};
     }
     // The places are the solver's (the same for every case of the block); the rail is this case's.
     const std::vector<WheelPlace>& now = solver.places();
@@ -667,12 +655,13 @@ class InteractionCase {
       WheelPlace& p = places_[j];
       p = now[j];
       p.r = in_.irregularity.at(x_lead - wheels_[j].offset_m);
-      if (p.on_beam) before_[j].rail_new_place = dot4(p.N, p.dof, us_);
+      if (p.on_beam) before_[j].rail_new_place = dot4(p.N, p.dof, u);
     }
     // Newmark: (K + m0 M + c1 C)_{n+1} u_{n+1} = F_{n+1} + M_{n+1} (m0 u + m2 u̇ + m3 ü) + C_{n+1} (c1 u + c4 u̇ + c5 ü).
     w1v_ = m0 * uv_ + m2 * vv_ + m3 * av_;
     w2v_ = c1 * uv_ + c4 * vv_ + c5 * av_;
-    bs_.setZero();  // the wheels' terms; M w₁ + C w₂ are added inside the solve
+    // The wheels' terms into this case's column of F (zeroed by the driver); M w₁ + C w₂ are added
+    // inside the solve.
     bv_ = f_.train.gravity_force();
     bv_.noalias() += f_.train.mass() * w1v_;
     bv_.noalias() += f_.train.damping() * w2v_;
@@ -682,38 +671,29 @@ class InteractionCase {
       const double m = w.mass_kg, k = w.primary_stiffness_N_per_m, c = w.primary_damping_Ns_per_m;
       // Vehicle side: the irregularity lifts the wheel end of the primary suspension; C_VS = −c T Nᵀ.
       double lift = k * p.r.z + c * v * p.r.dz;
-      if (p.on_beam) lift -= c * dot4(p.N, p.dof, w2s_);
+      if (p.on_beam) lift -= c * dot4(p.N, p.dof, w2s);
       for (int i = 0; i < 2; ++i)
         if (w.attachment.dof[i] >= 0) bv_[w.attachment.dof[i]] += w.attachment.weight[i] * lift;
       if (!p.on_beam) continue;
       // Structure side: wheel mass and damping terms of M_{n+1}, C_{n+1}, and the external forces
       // −N [m (g + v² r'') + k r + c v r'].
-      double fw = m * dot4(p.N, p.dof, w1s_) + 2 * v * m * dot4(p.dN, p.dof, w2s_) + c * dot4(p.N, p.dof, w2s_) -
+      double fw = m * dot4(p.N, p.dof, w1s) + 2 * v * m * dot4(p.dN, p.dof, w2s) + c * dot4(p.N, p.dof, w2s) -
                   c * point_value(w.attachment, w2v_) - (m * (standard_gravity + v * v * p.r.ddz) + k * p.r.z + c * v * p.r.dz);
       if (am != 0.0) {
         // Bossak: the wheel's inertia m [(1 − α_m) z̈_{n+1} + α_m z̈_n]. The state's w₁ holds (1 − α_m) w₁ −
         // α_m ü_n of plain Newmark, so N·ü_n returns; the Coriolis and r'' terms scale by 1 − α_m, and the
         // wheel's own acceleration at t_n (its chain-rule z̈_n) enters with α_m.
-        fw += am * (m * dot4(p.N, p.dof, state_.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s_) +
+        fw += am * (m * dot4(p.N, p.dof, state_.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s) +
                     m * v * v * p.r.ddz - m * before_[j].motion.ddz);
       }
       for (int i = 0; i < 4; ++i)
-        if (p.dof[i] >= 0) bs_[p.dof[i]] += p.N[i] * fw;
+        if (p.dof[i] >= 0) F_[static_cast<std::size_t>(p.dof[i]) * k_] += p.N[i] * fw;
     }
   }
 
-  // This case's column of the block solve.
-  CoupledSolver::Column column() {
-    CoupledSolver::Column c;
-    c.f_s = &bs_;
-    c.b_v = &bv_;
-    c.x_v = &uv_new_;
-    c.u = us_.data();
-    c.w1 = w1s_.data();
-    c.w2 = w2s_.data();
-    return c;
-  }
-
+  // The vehicles' vectors of this case in the block solve.
+  const Eigen::VectorXd* vehicle_rhs() const { return &bv_; }
+  Eigen::VectorXd* vehicle_solution() { return &uv_new_; }
   // After the solve of step `step`: the divergence guard, the vehicles' Newmark update, the outputs, the
   // energy increments and (every balance_every steps) the energy bound.
   void finish_step(int step, double max_abs_us) {
@@ -743,15 +723,15 @@ class InteractionCase {
       ws.z1 = motion_[j].z, ws.dz1 = motion_[j].dz, ws.ddz1 = motion_[j].ddz;
       ws.contact0_N = b.contact;
       ws.contact1_N = contact_[j];
-      ws.rail_increment0_m = b.on_beam ? dot4(b.N, b.dof, us_) - b.rail_then : 0.0;
-      ws.rail_increment1_m = p.on_beam ? dot4(p.N, p.dof, us_) - b.rail_new_place : 0.0;
+      ws.rail_increment0_m = b.on_beam ? dot4(b.N, b.dof, state_.displacement()) - b.rail_then : 0.0;
+      ws.rail_increment1_m = p.on_beam ? dot4(p.N, p.dof, state_.displacement()) - b.rail_new_place : 0.0;
       ws.bogie_increment_m = point_value(w.attachment, dv_);
       ws.measured = b.on_beam && p.on_beam && measured(wheel_x(j, t - f_.dt)) && measured(wheel_x(j, t));
       energy_->add_wheel_step(j, ws);
     }
     if (step % balance_every == 0 || step == f_.steps) check_energy(t);
     if (in_.observer) {  // whole velocity vectors only for an observer
-      for (int i = 0; i < us_.size(); ++i) vs_[i] = state_.velocity()[i];
+      copy_state();
       in_.observer(t, us_, vs_, uv_, vv_);
     }
   }
@@ -788,7 +768,7 @@ class InteractionCase {
     const TrainModel& train = f_.train;
     std::vector<double>* row = (keep_history_ && step % every_ == 0) ? &res.history.values : nullptr;
     if (row) row->push_back(t);
-    recorder_.record(us_, state_, row);
+    recorder_.record(state_, row);
     for (std::size_t k = 0; k < train.vehicles().size(); ++k) {
       const VehicleDofs& vd = train.vehicles()[k];
       VehicleExtremes& e = res.vehicles[k];
@@ -797,7 +777,7 @@ class InteractionCase {
     }
     for (int j = 0; j < nw_; ++j) {
       const WheelPlace& p = places_[j];
-      motion_[j] = chain_rule_motion(p, f_.v, us_, state_.velocity(), state_.acceleration());
+      motion_[j] = chain_rule_motion(p, f_.v, state_.displacement(), state_.velocity(), state_.acceleration());
       contact_[j] = contact_force(wheels_[j], motion_[j], uv_, vv_);
       if (!p.on_beam || !measured(wheel_x(j, t))) continue;
       WheelExtremes& we = res.wheels[j];
@@ -824,7 +804,7 @@ class InteractionCase {
   void energies(double& kinetic, double& strain) {
     const StructureModel& structure = f_.structure;
     const TrainModel& train = f_.train;
-    for (int i = 0; i < us_.size(); ++i) vs_[i] = state_.velocity()[i];
+    copy_state();
     tmp_s_.noalias() = structure.mass() * vs_;
     kinetic = 0.5 * vs_.dot(tmp_s_);
     tmp_s_.noalias() = structure.stiffness() * us_;
@@ -837,6 +817,15 @@ class InteractionCase {
       const Wheel& w = wheels_[j];
       kinetic += 0.5 * w.mass_kg * motion_[j].dz * motion_[j].dz;
       strain += w.primary_stiffness_N_per_m * motion_[j].z * (0.5 * motion_[j].z - point_value(w.attachment, uv_));
+    }
+  }
+  // The structure's displacement and velocity as whole vectors (us_, vs_), for products with K and M.
+  void copy_state() {
+    const auto u = state_.displacement();
+    const auto v = state_.velocity();
+    for (int i = 0; i < us_.size(); ++i) {
+      us_[i] = u[i];
+      vs_[i] = v[i];
     }
   }
   void check_energy(double t) {
@@ -864,7 +853,9 @@ class InteractionCase {
   PassageResult* res_ = nullptr;
   int every_ = 1;
   std::vector<WheelPlace> places_;
-  Eigen::VectorXd us_, uv_, vs_, w1s_, w2s_, vv_, av_, bs_, bv_;
+  Eigen::VectorXd us_, uv_, vs_, vv_, av_, bv_;  // us_, vs_: copies of the state column (copy_state)
+  double* F_ = nullptr;  // this case's column of the block's structure loads
+  int k_ = 1;
   Eigen::VectorXd tmp_s_, dv_, tmp_v_, w1v_, w2v_, uv_new_, av_new_;
   NewmarkStateView state_{nullptr, nullptr, nullptr, nullptr};
   std::vector<double> contact_;
@@ -941,51 +932,69 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
   CoupledSolver solver(structure, train, in.reference_rebuild_every_step);
   solver.set_coefficients(0.0, 0.0);
   std::vector<std::unique_ptr<InteractionCase>> cases;
-  std::vector<int> active;
   for (int c = 0; c < k; ++c) {
     out[c].result = base;
     cases.push_back(std::make_unique<InteractionCase>(frame, inputs[c], keep_history));
   }
+  // The block's structure vectors, n × k interleaved (engine/sparse_ldlt.hpp): state and loads.
+  const std::size_t nk = static_cast<std::size_t>(structure.n_dofs()) * k;
+  std::vector<double> U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), F(nk, 0.0);
+  std::vector<char> active(static_cast<std::size_t>(k), 0);  // not std::vector<bool>: Block reads its data()
+  // A case that leaves the block: its column is zeroed and stays zero (arithmetic on zeros, which the
+  // other columns never read).
+  auto leave = [&](int c) {
+    out[c].error = std::current_exception();
+    active[c] = 0;
+    for (std::size_t at = static_cast<std::size_t>(c); at < nk; at += k) U[at] = W1[at] = W2[at] = 0.0;
+  };
   for (int c = 0; c < k; ++c) {
     try {
-      cases[c]->start(solver, out[c].result);
-      active.push_back(c);
+      cases[c]->start(solver, out[c].result, U.data(), W1.data(), W2.data(), F.data(), k, c);
+      active[c] = 1;
     } catch (const std::invalid_argument&) {
       throw;  // an input error is the block's (the same for all its cases)
     } catch (...) {
-      out[c].error = std::current_exception();
+      leave(c);
     }
   }
   solver.set_coefficients(recurrence.m0, recurrence.c1, 1 - recurrence.alpha_m);
 
-  // The time loop: the wheels placed once per step, each case's right-hand side, one solve of the
-  // active columns, each case's update. A case that fails leaves the block; the others go on unchanged.
+  // The time loop: the wheels placed once per step, each case's right-hand side, one solve of the k
+  // columns, each case's update. A case that fails leaves the block; the others go on unchanged.
   const IrregularityProfile smooth;
-  std::vector<CoupledSolver::Column> cols(static_cast<std::size_t>(k));
-  std::vector<int> next;
-  next.reserve(static_cast<std::size_t>(k));
-  auto fail = [&](int c) { out[c].error = std::current_exception(); };
-  for (int step = 1; step <= base.steps && !active.empty(); ++step) {
+  std::vector<const Eigen::VectorXd*> b_v(static_cast<std::size_t>(k));
+  std::vector<Eigen::VectorXd*> x_v(static_cast<std::size_t>(k));
+  std::vector<double> max_abs_u(static_cast<std::size_t>(k), 0.0);
+  for (int c = 0; c < k; ++c) {
+    b_v[c] = cases[c]->vehicle_rhs();
+    x_v[c] = cases[c]->vehicle_solution();
+  }
+  CoupledSolver::Block blk;
+  blk.k = k;
+  blk.F = F.data();
+  blk.U = U.data();
+  blk.W1 = W1.data();
+  blk.W2 = W2.data();
+  blk.b_v = b_v.data();
+  blk.x_v = x_v.data();
+  blk.active = active.data();
+  blk.max_abs_u = max_abs_u.data();
+  auto any_active = [&] { return std::find(active.begin(), active.end(), char(1)) != active.end(); };
+  for (int step = 1; step <= base.steps && any_active(); ++step) {
     solver.place_wheels(x_start + v * (step * st.dt_s), smooth);
-    next.clear();
-    for (int c : active) try {
-        cases[c]->prepare(solver, step);
-        next.push_back(c);
-      } catch (...) { fail(c); }
-    active.swap(next);
-    for (std::size_t a = 0; a < active.size(); ++a) cols[a] = cases[active[a]]->column();
+    std::fill(F.begin(), F.end(), 0.0);
+    for (int c = 0; c < k; ++c) try {
+        if (active[c]) cases[c]->prepare(solver, step);
+      } catch (...) { leave(c); }
     try {
-      if (!active.empty()) solver.step_block(v, recurrence, cols.data(), static_cast<int>(active.size()));
+      solver.step_block(v, recurrence, blk);
     } catch (...) {
-      for (int c : active) fail(c);
-      active.clear();
+      for (int c = 0; c < k; ++c)
+        if (active[c]) leave(c);
     }
-    next.clear();
-    for (std::size_t a = 0; a < active.size(); ++a) try {
-        cases[active[a]]->finish_step(step, cols[a].max_abs_u);
-        next.push_back(active[a]);
-      } catch (...) { fail(active[a]); }
-    active.swap(next);
+    for (int c = 0; c < k; ++c) try {
+        if (active[c]) cases[c]->finish_step(step, max_abs_u[c]);
+      } catch (...) { leave(c); }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   for (int c = 0; c < k; ++c) {

@@ -11,6 +11,7 @@
 // which with the stability bound 2β ≥ γ needs γ ≥ 1; the constructor refuses it.
 
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 namespace viaduct {
@@ -78,21 +79,37 @@ struct NewmarkRecurrence {
 };
 
 // A state stored as (u, w₁, w₂), read as displacement, velocity and acceleration by DOF: each of the
-// three members has operator[] so that DofCombination::evaluate reads it like a vector.
+// readers has operator[] so that DofCombination::evaluate reads it like a vector. stride > 1: one column
+// of k interleaved states (entry p at [p · stride], issue 20's blocks).
 struct NewmarkStateView {
   const double* u;
   const double* w1;
   const double* w2;
   const NewmarkRecurrence* r;
+  int stride = 1;
 
+  struct Strided {
+    const double* x;
+    int stride;
+    double operator[](int p) const { return x[static_cast<std::ptrdiff_t>(p) * stride]; }
+  };
   struct Velocity {
     const NewmarkStateView* s;
-    double operator[](int p) const { return s->r->velocity(s->u[p], s->w1[p], s->w2[p]); }
+    double operator[](int p) const {
+      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(p) * s->stride;
+      return s->r->velocity(s->u[i], s->w1[i], s->w2[i]);
+    }
   };
   struct Acceleration {
     const NewmarkStateView* s;
-    double operator[](int p) const { return s->r->acceleration(s->u[p], s->w1[p], s->w2[p]); }
+    double operator[](int p) const {
+      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(p) * s->stride;
+      return s->r->acceleration(s->u[i], s->w1[i], s->w2[i]);
+    }
   };
+  Strided displacement() const { return {u, stride}; }
+  Strided w1_state() const { return {w1, stride}; }
+  Strided w2_state() const { return {w2, stride}; }
   Velocity velocity() const { return {this}; }
   Acceleration acceleration() const { return {this}; }
 };

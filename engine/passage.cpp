@@ -76,12 +76,13 @@ void SectionRecorder::add_columns(std::vector<std::string>& c) const {
   for (const auto& s : rail_) c.push_back("rail_w_m@x=" + format_number(s.x_m));
 }
 
-void SectionRecorder::record(const Eigen::VectorXd& u, const NewmarkStateView& state, std::vector<double>* row) {
+void SectionRecorder::record(const NewmarkStateView& state, std::vector<double>* row) {
+  const auto u = state.displacement();
   const auto v = state.velocity();
   const auto a = state.acceleration();
   for (size_t k = 0; k < sections_.size(); ++k) {
     const double w = sections_[k].w.evaluate(u), vel = sections_[k].w.evaluate(v), acc = sections_[k].w.evaluate(a);
-    const double m = model_.bridge_moment(u, sections_[k].x_m);
+    const double m = model_.bridge_moment(state.u, state.stride, sections_[k].x_m);
     SectionExtremes& e = section_extremes_[k];
     e.max_abs_displacement_m = std::max(e.max_abs_displacement_m, std::abs(w));
     e.min_displacement_m = std::min(e.min_displacement_m, w);
@@ -145,7 +146,7 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   auto record = [&](int step) {
     std::vector<double>* row = (keep_history && step % every == 0) ? &res.history.values : nullptr;
     if (row) row->push_back(integ.time());
-    recorder.record(integ.displacement(), integ.state(), row);
+    recorder.record(integ.state(), row);
   };
 
   record(0);

@@ -16,9 +16,8 @@ class SectionRecorder {
 
   // Appends this recorder's column names (after t_s, which the caller adds first).
   void add_columns(std::vector<std::string>& columns) const;
-  // Updates the extremes from the structure state (u is the state's displacement vector); appends the
-  // row's values when `row` is non-null.
-  void record(const Eigen::VectorXd& u, const NewmarkStateView& state, std::vector<double>* row);
+  // Updates the extremes from the structure state; appends the row's values when `row` is non-null.
+  void record(const NewmarkStateView& state, std::vector<double>* row);
   void write_extremes(PassageResult& result) const;
 
  private:

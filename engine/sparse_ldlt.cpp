@@ -123,10 +123,7 @@ void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::Vect
                                  Eigen::VectorXd& z) const {
   // One column of the block kernel below (its arithmetic is the one-column substitution's).
   z.resize(n_);
-  const double* fp = f.data();
-  const double* ap = w1.data();
-  const double* bp = w2.data();
-  forward_newmark_k<1>(rows, &fp, &ap, &bp, z.data());
+  forward_newmark_k<1>(rows, f.data(), w1.data(), w2.data(), z.data());
 }
 
 PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
@@ -168,22 +165,22 @@ void LdltFactor::forward(const Eigen::VectorXd& b, Eigen::VectorXd& z) const {
 
 void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
   x.resize(n_);
-  double* xp = x.data();
-  backward_k<1>(z.data(), &xp);
+  backward_k<1>(z.data(), x.data());
 }
 
 double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const {
   double worst = 0.0;
-  backward_newmark_k<1>(z.data(), r, &u, &w1, &w2, &worst);
+  backward_newmark_k<1>(z.data(), r, u, w1, w2, &worst);
   return worst;
 }
 
-// ---- k right-hand sides (issue 20). Column c of each kernel is the one-column function's arithmetic,
-// statement for statement: the inner loops over c are what the columns share.
+// ---- k right-hand sides (issue 20), every vector n × k interleaved (x[i k + c]); k = 1 is the one-column
+// case. Column c of each kernel is the one-column arithmetic, statement for statement: the inner loops
+// over c are what the columns share (contiguous, so SIMD lanes where -march has them).
 
 template <int K>
-void LdltFactor::forward_newmark_k(const PermutedPairRows& rows, const double* const* f, const double* const* w1,
-                                   const double* const* w2, double* __restrict Z) const {
+void LdltFactor::forward_newmark_k(const PermutedPairRows& rows, const double* __restrict F, const double* __restrict W1,
+                                   const double* __restrict W2, double* __restrict Z) const {
   const int* perm = perm_.data();
   const int* mp = rows.mp_.data();
   const int* mcol = rows.mcol_.data();
@@ -191,24 +188,24 @@ void LdltFactor::forward_newmark_k(const PermutedPairRows& rows, const double* c
   const int* cp = rows.cp_.data();
   const int* ccol = rows.ccol_.data();
   const double* cv = rows.cval_.data();
-  const double* a[K];
-  const double* b[K];
-  for (int c = 0; c < K; ++c) a[c] = w1[c], b[c] = w2[c];
   for (int k = 0; k < n_; ++k) {
+    // b_k = f + (M w₁ + C w₂) of original row perm[k]: independent of the substitution chain below.
     double r0[K], r1[K], s[K];
-    const int pk = perm[k];
-    for (int c = 0; c < K; ++c) r0[c] = f[c][pk], r1[c] = 0.0;
+    const double* fk = F + static_cast<std::size_t>(perm[k]) * K;
+    for (int c = 0; c < K; ++c) r0[c] = fk[c], r1[c] = 0.0;
     for (int q = mp[k]; q < mp[k + 1]; ++q) {
       const double m = mv[q];
-      const int j = mcol[q];
-      for (int c = 0; c < K; ++c) r0[c] += m * a[c][j];
+      const double* a = W1 + static_cast<std::size_t>(mcol[q]) * K;
+      for (int c = 0; c < K; ++c) r0[c] += m * a[c];
     }
     for (int q = cp[k]; q < cp[k + 1]; ++q) {
       const double d = cv[q];
-      const int j = ccol[q];
-      for (int c = 0; c < K; ++c) r1[c] += d * b[c][j];
+      const double* b = W2 + static_cast<std::size_t>(ccol[q]) * K;
+      for (int c = 0; c < K; ++c) r1[c] += d * b[c];
     }
     for (int c = 0; c < K; ++c) s[c] = r0[c] + r1[c];
+    // Row k of L z = b: the last entry (the most recent z) is taken last, so that only one multiply-
+    // subtract waits for the previous row; the rest of the row runs ahead.
     const int last = Rp_[k + 1] - 1;
     for (int q = Rp_[k]; q < last; ++q) {
       const double l = Rx_[q];
@@ -245,19 +242,17 @@ void LdltFactor::forward_newmark_k(const PermutedPairRows& rows, const double* c
   for (int c = 0; c < K; ++c) zj[c] = s[c];
 
 template <int K>
-void LdltFactor::backward_newmark_k(double* __restrict Z, const NewmarkRecurrence& r, double* const* u, double* const* w1s,
-                                    double* const* w2s, double* worst) const {
+void LdltFactor::backward_newmark_k(double* __restrict Z, const NewmarkRecurrence& r, double* __restrict U,
+                                    double* __restrict W1, double* __restrict W2, double* worst) const {
   const int* perm = perm_.data();
-  double* uc[K];
-  double* ac[K];
-  double* bc[K];
   double wc[K];
-  for (int c = 0; c < K; ++c) uc[c] = u[c], ac[c] = w1s[c], bc[c] = w2s[c], wc[c] = 0.0;
+  for (int c = 0; c < K; ++c) wc[c] = 0.0;
   for (int j = n_ - 1; j >= 0; --j) {
     VIADUCT_BACKWARD_ROW(K)
-    const int p = perm[j];
+    // The update of DOF perm[j] does not feed the chain: it runs while the next row waits for s.
+    const int p = perm[j] * K;
     for (int c = 0; c < K; ++c) {
-      newmark_update(r, uc[c], ac[c], bc[c], p, s[c]);
+      newmark_update(r, U, W1, W2, p + c, s[c]);
       const double m = std::abs(s[c]);
       wc[c] = (m > wc[c] || m != m) ? m : wc[c];  // a NaN, once seen, stays
     }
@@ -266,11 +261,12 @@ void LdltFactor::backward_newmark_k(double* __restrict Z, const NewmarkRecurrenc
 }
 
 template <int K>
-void LdltFactor::backward_k(double* __restrict Z, double* const* x) const {
+void LdltFactor::backward_k(double* __restrict Z, double* __restrict X) const {
   const int* perm = perm_.data();
   for (int j = n_ - 1; j >= 0; --j) {
     VIADUCT_BACKWARD_ROW(K)
-    for (int c = 0; c < K; ++c) x[c][perm[j]] = s[c];
+    double* x = X + static_cast<std::size_t>(perm[j]) * K;
+    for (int c = 0; c < K; ++c) x[c] = s[c];
   }
 }
 #undef VIADUCT_BACKWARD_ROW
@@ -287,22 +283,22 @@ void LdltFactor::backward_k(double* __restrict Z, double* const* x) const {
     default: throw std::invalid_argument("LdltFactor: block of " + std::to_string(k) + " columns, expected 1 to 16"); \
   }
 
-void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* const* f,
-                                       const double* const* w1, const double* const* w2, double* Z) const {
-#define CALL(K) forward_newmark_k<K>(rows, f, w1, w2, Z)
+void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* F, const double* W1,
+                                       const double* W2, double* Z) const {
+#define CALL(K) forward_newmark_k<K>(rows, F, W1, W2, Z)
   VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL
 }
 
-void LdltFactor::backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* const* u,
-                                        double* const* w1s, double* const* w2s, double* worst) const {
-#define CALL(K) backward_newmark_k<K>(Z, r, u, w1s, w2s, worst)
+void LdltFactor::backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
+                                        double* worst) const {
+#define CALL(K) backward_newmark_k<K>(Z, r, U, W1, W2, worst)
   VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL
 }
 
-void LdltFactor::backward_block(int k, double* Z, double* const* x) const {
-#define CALL(K) backward_k<K>(Z, x)
+void LdltFactor::backward_block(int k, double* Z, double* X) const {
+#define CALL(K) backward_k<K>(Z, X)
   VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL
 }

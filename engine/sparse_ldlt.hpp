@@ -48,16 +48,16 @@ class LdltFactor {
   // Returns max |u'|, NaN if any u' is NaN.
   double backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const;
   // The same three for k right-hand sides at once (issue 20: cases that share the step matrix), 1 ≤ k ≤
-  // max_block. Z is n × k interleaved (Z[i k + c]); column c reads f[c], w1[c], w2[c] and advances u[c],
-  // w1s[c], w2s[c] (or writes x[c]). Each column takes exactly the operations, in the same order, of the
-  // one-column functions above, so it comes out bit for bit as if solved alone; the columns only fill
-  // each other's waits in the substitution's dependency chain (and SIMD lanes where -march has them).
+  // max_block, every vector n × k interleaved (x[i k + c]: F, the state U, W1, W2 and X in the original
+  // numbering, Z permuted). Each column takes exactly the operations, in the same order, of the
+  // one-column functions above (which are these at k = 1), so it comes out bit for bit as if solved
+  // alone; the columns fill each other's waits in the substitution's dependency chain and SIMD lanes.
   static constexpr int max_block = 16;
-  void forward_newmark_block(int k, const PermutedPairRows& rows, const double* const* f, const double* const* w1,
-                             const double* const* w2, double* Z) const;
-  void backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* const* u, double* const* w1s,
-                              double* const* w2s, double* worst) const;
-  void backward_block(int k, double* Z, double* const* x) const;
+  void forward_newmark_block(int k, const PermutedPairRows& rows, const double* F, const double* W1, const double* W2,
+                             double* Z) const;
+  void backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
+                              double* worst) const;
+  void backward_block(int k, double* Z, double* X) const;
   // The update of one DOF p to its new displacement s, as backward_newmark does it.
   static void newmark_update(const NewmarkRecurrence& r, double* u, double* w1, double* w2, int p, double s) {
     const double u_old = u[p], a = w1[p], b = w2[p];
@@ -80,13 +80,11 @@ class LdltFactor {
 
  private:
   template <int K>
-  void forward_newmark_k(const PermutedPairRows& rows, const double* const* f, const double* const* w1,
-                         const double* const* w2, double* Z) const;
+  void forward_newmark_k(const PermutedPairRows& rows, const double* F, const double* W1, const double* W2, double* Z) const;
   template <int K>
-  void backward_newmark_k(double* Z, const NewmarkRecurrence& r, double* const* u, double* const* w1s,
-                          double* const* w2s, double* worst) const;
+  void backward_newmark_k(double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2, double* worst) const;
   template <int K>
-  void backward_k(double* Z, double* const* x) const;
+  void backward_k(double* Z, double* X) const;
 
  public:
 

@@ -289,7 +289,7 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   return s;
 }
 
-double StructureModel::bridge_moment(const Vector& q, double x_m) const {
+double StructureModel::bridge_moment(const double* q, int stride, double x_m) const {
   const double tol = 1e-9 * std::max(1.0, bridge_.x_end());
   const int node = bridge_.node_at(x_m, tol);
   auto element_curvature = [&](int e, double xi) {
@@ -298,7 +298,7 @@ double StructureModel::bridge_moment(const Vector& q, double x_m) const {
     const auto dofs = bridge_.element_dofs(e);
     double c = 0.0;
     for (int i = 0; i < 4; ++i)
-      if (dofs[i] >= 0) c += sh.ddN[i] * q[dofs[i]];
+      if (dofs[i] >= 0) c += sh.ddN[i] * q[static_cast<std::ptrdiff_t>(dofs[i]) * stride];
     return bridge_.EI[e] * c;
   };
   if (node > 0 && node < bridge_.n_nodes() - 1)

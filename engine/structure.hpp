@@ -60,7 +60,9 @@ class StructureModel {
   const SparseMatrix& bridge_mass() const { return M_bridge_; }
 
   // Bending moment M = EI·w'' at a bridge section (sagging positive); at a node the mean of both sides.
-  double bridge_moment(const Vector& q, double x_m) const;
+  double bridge_moment(const Vector& q, double x_m) const { return bridge_moment(q.data(), 1, x_m); }
+  // The same of a state whose entry p is q[p · stride] (one column of interleaved states).
+  double bridge_moment(const double* q, int stride, double x_m) const;
 
  private:
   int n_dofs_ = 0;
