@@ -12,7 +12,7 @@
 //   block/<approach>/<k>     issue 20: k cases of one train and speed on k different rails (the first
 //                            smooth) advanced together, beside the same k cases run one at a time in the
 //                            same iteration; per-case time, ns per DOF-step per case and the speed-up.
-//                            Approach 30 m: the seed model (1 484 DOFs); 180 m: about 5 000 DOFs.
+//                            Approach 30 m: the seed model (1 484 DOFs); 180 m: 5 484 DOFs.
 #include <benchmark/benchmark.h>
 #include <klu.h>
 
