@@ -26,7 +26,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(viaduct::cli::thread_range(1));
   cmd->add_option("--block", opt.block,
                   "interaction cases of one train and speed solved together, K at a time (default " +
-                      std::to_string(viaduct::campaigns::default_block_size) + "; 1: one case at a time; results are the same)")
+                      std::to_string(viaduct::campaigns::default_block_size) + ", halved until there are two blocks per thread; 1: one case at a time; results are the same)")
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--resume", opt.resume, "continue a stopped run of the same campaign in the folder");
   cmd->add_flag("--repair", opt.repair,

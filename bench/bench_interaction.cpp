@@ -24,6 +24,7 @@
 
 #include "engine/coupled_passage.hpp"
 #include "engine/model_json.hpp"
+#include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"
 
@@ -213,6 +214,42 @@ void block(benchmark::State& state) {
   state.counters["alone_ns_per_dof_step"] = 1e9 * cpu_alone / n / steps / dofs;
   state.counters["speedup"] = cpu_alone / cpu_block;
 }
+// The substitution kernels alone on the seed model's track–bridge step matrix: one Newmark step's forward
+// and backward substitutions for k columns, the build's instruction set and AVX2 interleaved (200 steps
+// each, alternating, 5 rounds): ns per DOF-step per column, and the ratio.
+void kernels_sets(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const PassageInput in = seed_case();
+  const StructureModel s = StructureModel::build(in.bridge, in.track);
+  const NewmarkRecurrence r(in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma);
+  const LdltFactor f(s.stiffness() + r.m0 * s.mass() + r.c1 * s.damping(), FillOrdering::metis);
+  const PermutedPairRows rows(s.mass(), s.damping(), f.permutation());
+  const kernels::FactorArrays a = f.arrays(&rows);
+  const std::size_t nk = static_cast<std::size_t>(f.size()) * k;
+  std::vector<double> F(nk, 1e-3), U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), Z(nk), worst(static_cast<std::size_t>(k));
+  const kernels::KernelSet* sets[2] = {&kernels::build_kernels(), kernels::avx2_kernels()};
+  double cpu[2] = {0.0, 0.0};
+  constexpr int steps = 200;
+  for (auto _ : state)
+    for (int round = 0; round < 5; ++round)
+      for (int m = 0; m < 2; ++m) {
+        if (!sets[m]) continue;
+        const double t0 = cpu_seconds();
+        for (int i = 0; i < steps; ++i) {
+          sets[m]->forward_newmark(k, a, F.data(), W1.data(), W2.data(), Z.data());
+          sets[m]->backward_newmark(k, a, Z.data(), r, U.data(), W1.data(), W2.data(), worst.data());
+        }
+        cpu[m] += cpu_seconds() - t0;
+        benchmark::DoNotOptimize(U.data());
+      }
+  const double per = 1e9 / (static_cast<double>(state.iterations()) * 5 * steps * k * f.size());
+  state.counters["build_ns_per_dof_step_per_column"] = cpu[0] * per;
+  if (sets[1]) {
+    state.counters["avx2_ns_per_dof_step_per_column"] = cpu[1] * per;
+    state.counters["build_over_avx2"] = cpu[0] / cpu[1];
+  }
+}
+
 // The block alone (for profiles: perf record … --benchmark_filter=block_only).
 void block_only(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0));
@@ -240,5 +277,6 @@ BENCHMARK_CAPTURE(growth, vehicles_3_approach_300m, 300.0, 0.2, 3)->Unit(benchma
 BENCHMARK_CAPTURE(growth, vehicles_7_approach_300m, 300.0, 0.2, 7)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(growth, vehicles_14_approach_300m, 300.0, 0.2, 14)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(block)->ArgsProduct({{30, 180}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(kernels_sets)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(block_only)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

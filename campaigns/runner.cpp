@@ -459,7 +459,15 @@ std::string run_case_loop(const Prepared& prepared, const std::vector<const Case
   std::atomic<bool> abort_loop{false};
   bool input_error = false;
   std::string input_error_ptr, input_error_msg, store_error;
-  const auto blocks = form_blocks(prepared, todo, block_size < 1 ? default_block_size : block_size);
+  // The default block size shrinks (halving) until there are at least two blocks per thread, so that a
+  // small campaign still keeps every thread busy; an explicit size is taken as given. Results do not
+  // depend on it (each case is bit-identical to it alone).
+  int k = block_size < 1 ? default_block_size : block_size;
+  auto blocks = form_blocks(prepared, todo, k);
+  while (block_size < 1 && k > 1 && blocks.size() < 2 * static_cast<std::size_t>(std::max(1, n_threads))) {
+    k = (k + 1) / 2;
+    blocks = form_blocks(prepared, todo, k);
+  }
   const int n_blocks = static_cast<int>(blocks.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
   for (int i = 0; i < n_blocks; ++i) {

@@ -131,9 +131,9 @@ void order_longest_first(std::vector<const Case*>& todo);
 // Blocks (issue 20): interaction cases of one group, train and speed — the realisations and bands, which
 // differ only in their rail — run block_size at a time through one time loop (run_case_block), each
 // bit-identical to the case run alone; a block's results are stored together. block_size 1 runs one
-// case at a time; 0 takes default_block_size (bench/RESULTS.md: per case, 16 is within noise of 8, and
-// smaller blocks balance the threads better).
-inline constexpr int default_block_size = 8;
+// case at a time; 0 takes default_block_size, halved until there are at least two blocks per thread
+// (bench/RESULTS.md: with AVX2, 16 columns per step cost least per case).
+inline constexpr int default_block_size = 16;
 std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
                           const std::function<void(const Case&, const CaseResult&)>& store, int block_size = 0);
 

@@ -15,10 +15,20 @@ add_library(viaduct_engine STATIC
   simulate.cpp
   sparse_ldlt.cpp
   structure.cpp
+  substitution_kernels.cpp
   track_presets.cpp
   train_model.cpp
   vehicle_presets.cpp)
 target_include_directories(viaduct_engine PUBLIC ${PROJECT_SOURCE_DIR})
+# The substitution kernels once more with AVX2 (no FMA: the same bits), chosen at run time on CPUs that
+# have it (engine/substitution_kernels.hpp); the build's own -march stays the portable default.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mavx2 VIADUCT_HAVE_MAVX2)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND VIADUCT_HAVE_MAVX2)
+  target_sources(viaduct_engine PRIVATE substitution_kernels_avx2.cpp)
+  set_source_files_properties(substitution_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
+  set_source_files_properties(substitution_kernels.cpp PROPERTIES COMPILE_DEFINITIONS VIADUCT_AVX2_KERNELS)
+endif()
 target_link_libraries(viaduct_engine PUBLIC Eigen3::Eigen Spectra::Spectra viaduct_suitesparse
                                             nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 

@@ -1,5 +1,7 @@
 #include "engine/sparse_ldlt.hpp"
 
+#include "engine/substitution_kernels.hpp"
+
 #include <cholmod.h>
 
 #include <algorithm>
@@ -121,9 +123,30 @@ void LdltFactor::solve_newmark(const PermutedPairRows& rows, const Eigen::Vector
 void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f,
                                  Eigen::Ref<const Eigen::VectorXd> w1, Eigen::Ref<const Eigen::VectorXd> w2,
                                  Eigen::VectorXd& z) const {
-  // One column of the block kernel below (its arithmetic is the one-column substitution's).
   z.resize(n_);
-  forward_newmark_k<1>(rows, f.data(), w1.data(), w2.data(), z.data());
+  forward_newmark_block(1, rows, f.data(), w1.data(), w2.data(), z.data());
+}
+
+kernels::FactorArrays LdltFactor::arrays(const PermutedPairRows* rows) const {
+  kernels::FactorArrays a{};
+  a.n = n_;
+  a.perm = perm_.data();
+  a.Lp = Lp_.data();
+  a.Li = Li_.data();
+  a.Lx = Lx_.data();
+  a.dinv = dinv_.data();
+  a.Rp = Rp_.data();
+  a.Rj = Rj_.data();
+  a.Rx = Rx_.data();
+  if (rows) {
+    a.mp = rows->mp_.data();
+    a.mcol = rows->mcol_.data();
+    a.mval = rows->mval_.data();
+    a.cp = rows->cp_.data();
+    a.ccol = rows->ccol_.data();
+    a.cval = rows->cval_.data();
+  }
+  return a;
 }
 
 PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
@@ -165,144 +188,39 @@ void LdltFactor::forward(const Eigen::VectorXd& b, Eigen::VectorXd& z) const {
 
 void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
   x.resize(n_);
-  backward_k<1>(z.data(), x.data());
+  backward_block(1, z.data(), x.data());
 }
 
 double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const {
   double worst = 0.0;
-  backward_newmark_k<1>(z.data(), r, u, w1, w2, &worst);
+  backward_newmark_block(1, z.data(), r, u, w1, w2, &worst);
   return worst;
 }
 
-// ---- k right-hand sides (issue 20), every vector n × k interleaved (x[i k + c]); k = 1 is the one-column
-// case. Column c of each kernel is the one-column arithmetic, statement for statement: the inner loops
-// over c are what the columns share (contiguous, so SIMD lanes where -march has them).
+// ---- k right-hand sides (issue 20): engine/substitution_kernels.hpp, the AVX2 set where the CPU has it.
 
-template <int K>
-void LdltFactor::forward_newmark_k(const PermutedPairRows& rows, const double* __restrict F, const double* __restrict W1,
-                                   const double* __restrict W2, double* __restrict Z) const {
-  const int* perm = perm_.data();
-  const int* mp = rows.mp_.data();
-  const int* mcol = rows.mcol_.data();
-  const double* mv = rows.mval_.data();
-  const int* cp = rows.cp_.data();
-  const int* ccol = rows.ccol_.data();
-  const double* cv = rows.cval_.data();
-  for (int k = 0; k < n_; ++k) {
-    // b_k = f + (M w₁ + C w₂) of original row perm[k]: independent of the substitution chain below.
-    double r0[K], r1[K], s[K];
-    const double* fk = F + static_cast<std::size_t>(perm[k]) * K;
-    for (int c = 0; c < K; ++c) r0[c] = fk[c], r1[c] = 0.0;
-    for (int q = mp[k]; q < mp[k + 1]; ++q) {
-      const double m = mv[q];
-      const double* a = W1 + static_cast<std::size_t>(mcol[q]) * K;
-      for (int c = 0; c < K; ++c) r0[c] += m * a[c];
-    }
-    for (int q = cp[k]; q < cp[k + 1]; ++q) {
-      const double d = cv[q];
-      const double* b = W2 + static_cast<std::size_t>(ccol[q]) * K;
-      for (int c = 0; c < K; ++c) r1[c] += d * b[c];
-    }
-    for (int c = 0; c < K; ++c) s[c] = r0[c] + r1[c];
-    // Row k of L z = b: the last entry (the most recent z) is taken last, so that only one multiply-
-    // subtract waits for the previous row; the rest of the row runs ahead.
-    const int last = Rp_[k + 1] - 1;
-    for (int q = Rp_[k]; q < last; ++q) {
-      const double l = Rx_[q];
-      const double* y = Z + static_cast<std::size_t>(Rj_[q]) * K;
-      for (int c = 0; c < K; ++c) s[c] -= l * y[c];
-    }
-    if (last >= Rp_[k]) {
-      const double l = Rx_[last];
-      const double* y = Z + static_cast<std::size_t>(Rj_[last]) * K;
-      for (int c = 0; c < K; ++c) s[c] -= l * y[c];
-    }
-    double* out = Z + static_cast<std::size_t>(k) * K;
-    for (int c = 0; c < K; ++c) out[c] = s[c];
-  }
+static void check_block(int k) {
+  if (k < 1 || k > LdltFactor::max_block)
+    throw std::invalid_argument("LdltFactor: block of " + std::to_string(k) + " columns, expected 1 to " +
+                                std::to_string(LdltFactor::max_block));
 }
-
-// Row j of the backward substitution for K columns: s = Z_j D_j⁻¹ − Σ L_ij Z_i, the parent last.
-#define VIADUCT_BACKWARD_ROW(K)                                                   \
-  const int first = Lp_[j];                                                       \
-  const double dj = dinv_[j];                                                     \
-  double s[K];                                                                    \
-  double* zj = Z + static_cast<std::size_t>(j) * K;                               \
-  for (int c = 0; c < K; ++c) s[c] = zj[c] * dj;                                  \
-  for (int q = first + 1; q < Lp_[j + 1]; ++q) {                                  \
-    const double l = Lx_[q];                                                      \
-    const double* y = Z + static_cast<std::size_t>(Li_[q]) * K;                   \
-    for (int c = 0; c < K; ++c) s[c] -= l * y[c];                                 \
-  }                                                                               \
-  if (first < Lp_[j + 1]) {                                                       \
-    const double l = Lx_[first];                                                  \
-    const double* y = Z + static_cast<std::size_t>(Li_[first]) * K;               \
-    for (int c = 0; c < K; ++c) s[c] -= l * y[c];                                 \
-  }                                                                               \
-  for (int c = 0; c < K; ++c) zj[c] = s[c];
-
-template <int K>
-void LdltFactor::backward_newmark_k(double* __restrict Z, const NewmarkRecurrence& r, double* __restrict U,
-                                    double* __restrict W1, double* __restrict W2, double* worst) const {
-  const int* perm = perm_.data();
-  double wc[K];
-  for (int c = 0; c < K; ++c) wc[c] = 0.0;
-  for (int j = n_ - 1; j >= 0; --j) {
-    VIADUCT_BACKWARD_ROW(K)
-    // The update of DOF perm[j] does not feed the chain: it runs while the next row waits for s.
-    const int p = perm[j] * K;
-    for (int c = 0; c < K; ++c) {
-      newmark_update(r, U, W1, W2, p + c, s[c]);
-      const double m = std::abs(s[c]);
-      wc[c] = (m > wc[c] || m != m) ? m : wc[c];  // a NaN, once seen, stays
-    }
-  }
-  for (int c = 0; c < K; ++c) worst[c] = wc[c];
-}
-
-template <int K>
-void LdltFactor::backward_k(double* __restrict Z, double* __restrict X) const {
-  const int* perm = perm_.data();
-  for (int j = n_ - 1; j >= 0; --j) {
-    VIADUCT_BACKWARD_ROW(K)
-    double* x = X + static_cast<std::size_t>(perm[j]) * K;
-    for (int c = 0; c < K; ++c) x[c] = s[c];
-  }
-}
-#undef VIADUCT_BACKWARD_ROW
-
-// k as a template argument: the column loops unroll (and vectorise) with a known trip count.
-#define VIADUCT_BLOCK_DISPATCH(call)                                                      \
-  switch (k) {                                                                             \
-    case 1: call(1); break;   case 2: call(2); break;   case 3: call(3); break;             \
-    case 4: call(4); break;   case 5: call(5); break;   case 6: call(6); break;             \
-    case 7: call(7); break;   case 8: call(8); break;   case 9: call(9); break;             \
-    case 10: call(10); break; case 11: call(11); break; case 12: call(12); break;           \
-    case 13: call(13); break; case 14: call(14); break; case 15: call(15); break;           \
-    case 16: call(16); break;                                                              \
-    default: throw std::invalid_argument("LdltFactor: block of " + std::to_string(k) + " columns, expected 1 to 16"); \
-  }
 
 void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* F, const double* W1,
                                        const double* W2, double* Z) const {
-#define CALL(K) forward_newmark_k<K>(rows, F, W1, W2, Z)
-  VIADUCT_BLOCK_DISPATCH(CALL)
-#undef CALL
+  check_block(k);
+  kernels::kernels().forward_newmark(k, arrays(&rows), F, W1, W2, Z);
 }
 
 void LdltFactor::backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
                                         double* worst) const {
-#define CALL(K) backward_newmark_k<K>(Z, r, U, W1, W2, worst)
-  VIADUCT_BLOCK_DISPATCH(CALL)
-#undef CALL
+  check_block(k);
+  kernels::kernels().backward_newmark(k, arrays(nullptr), Z, r, U, W1, W2, worst);
 }
 
 void LdltFactor::backward_block(int k, double* Z, double* X) const {
-#define CALL(K) backward_k<K>(Z, X)
-  VIADUCT_BLOCK_DISPATCH(CALL)
-#undef CALL
+  check_block(k);
+  kernels::kernels().backward(k, arrays(nullptr), Z, X);
 }
-#undef VIADUCT_BLOCK_DISPATCH
 
 int LdltFactor::inverse_path(int p, int* node, double* y, double* y_over_d) {
   const int j0 = iperm_[p];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/newmark_recurrence.hpp"
+#include "engine/substitution_kernels.hpp"
 
 namespace viaduct {
 
@@ -78,15 +79,9 @@ class LdltFactor {
   int inverse_path(int p, int* node, double* y, double* y_over_d);
   int max_depth() const { return max_depth_; }
 
- private:
-  template <int K>
-  void forward_newmark_k(const PermutedPairRows& rows, const double* F, const double* W1, const double* W2, double* Z) const;
-  template <int K>
-  void backward_newmark_k(double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2, double* worst) const;
-  template <int K>
-  void backward_k(double* Z, double* X) const;
+  // The factor as the kernels read it (engine/substitution_kernels.hpp); rows may be null (backward only).
+  kernels::FactorArrays arrays(const PermutedPairRows* rows) const;
 
- public:
 
   // Σ over the common part of two paths from inverse_path: (A⁻¹)_pq.
   static double inverse_entry(const int* node_p, const double* y_over_d_p, int depth_p, const int* node_q,

@@ -61,7 +61,7 @@ TEST_CASE("One and two threads give byte-identical cases.csv and summary.json", 
 TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics of one case at a time", "[campaigns][runner][block]") {
   // Issue 20: the interaction group's bands × realisations at one speed share a time loop; each case
   // must come out as run alone. Blocks of 1 (one at a time), 3 (blocks that cut across bands) and 16
-  // (everything at a speed in one block) against the default (run_dir, 8).
+  // (everything at a speed in one block) against the default (run_dir, 16 halved for 2 threads).
   const fs::path& base = run_dir(1);
   const Campaign c = parse_campaign(campaign_test::small_campaign());
   const auto prepared = prepare(c);
