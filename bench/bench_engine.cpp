@@ -61,6 +61,30 @@ void moving_force_passage(benchmark::State& state, double approach_m, double rai
 }
 
 // The floor of a moving-force step: one pair of triangular solves with the prefactorised effective matrix.
+// Issue 20: k moving-force passages on one model (the seed track, 1 404 DOFs), speeds 200, 210, … km/h
+// (so different lengths), one at a time and then as one block in the same iteration.
+void moving_force_block(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const PassageInput in = seed_model(30.0, 0.2);
+  const StructureModel model = StructureModel::build(in.bridge, in.track);
+  std::vector<PassageInput> cases(static_cast<std::size_t>(k), in);
+  for (int c = 0; c < k; ++c) cases[c].speed_m_per_s = (200.0 + 10.0 * c) / 3.6;
+  double alone = 0.0, block = 0.0, case_steps = 0.0;
+  for (auto _ : state) {
+    double t0 = cpu_seconds();
+    case_steps = 0.0;
+    for (const PassageInput& c : cases) case_steps += run_moving_force_passage(model, c, false).steps;
+    alone += cpu_seconds() - t0;
+    t0 = cpu_seconds();
+    benchmark::DoNotOptimize(run_moving_force_passages(model, cases, false).data());
+    block += cpu_seconds() - t0;
+  }
+  const double per = 1e9 / (static_cast<double>(state.iterations()) * case_steps * model.n_dofs());
+  state.counters["alone_ns_per_dof_step"] = alone * per;
+  state.counters["block_ns_per_dof_step_per_case"] = block * per;
+  state.counters["speedup"] = alone / block;
+}
+
 void triangular_solves_floor(benchmark::State& state, double approach_m, double rail_element_m) {
   const PassageInput in = seed_model(approach_m, rail_element_m);
   const StructureModel m = StructureModel::build(in.bridge, in.track);
@@ -97,4 +121,5 @@ BENCHMARK_CAPTURE(triangular_solves_floor, about_6000_dofs_105m_approach_0p1m_ra
 BENCHMARK_CAPTURE(triangular_solves_floor, about_12000_dofs_300m_approach_0p1m_rail, 300.0, 0.1)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(assembly)->Unit(benchmark::kMillisecond);
+BENCHMARK(moving_force_block)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

@@ -263,6 +263,19 @@ OutputRequest fe_outputs(const Campaign& c) {
   return out;
 }
 
+PassageInput moving_force_input(const Prepared& p, const Case& cs) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  PassageInput in;
+  in.bridge = variant_bridge(c, g.variant);
+  in.track = variant_track(c, g.variant);
+  in.axles = g.trains[cs.train].axles;
+  in.speed_m_per_s = cs.speed_m_per_s;
+  in.solver = with_filter_tail(p, g, c.solver);
+  in.outputs = fe_outputs(c);
+  return in;
+}
+
 InteractionInput interaction_input(const Prepared& p, const Case& cs) {
   const Campaign& c = *p.campaign;
   const TrainGroup& g = c.groups[cs.group];
@@ -367,14 +380,7 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
     } else {
       PassageResult res;
       if (g.solver == GroupSolver::moving_forces) {
-        PassageInput in;
-        in.bridge = variant_bridge(c, g.variant);
-        in.track = variant_track(c, g.variant);
-        in.axles = train.axles;
-        in.speed_m_per_s = cs.speed_m_per_s;
-        in.solver = with_filter_tail(p, g, c.solver);
-        in.outputs = fe_outputs(c);
-        res = run_moving_force_passage(p.fe_of(g.variant), in, true);
+        res = run_moving_force_passage(p.fe_of(g.variant), moving_force_input(p, cs), true);
       } else {
         res = run_interaction_passage(p.fe_of(g.variant), *p.multibody[cs.group][cs.train], interaction_input(p, cs), true);
       }
@@ -390,41 +396,56 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
 }
 
 bool blockable(const Prepared& p, const Case& a, const Case& b) {
-  return p.campaign->groups[a.group].solver == GroupSolver::interaction && a.group == b.group && a.train == b.train &&
-         a.speed_m_per_s == b.speed_m_per_s;
+  if (a.group != b.group) return false;
+  switch (p.campaign->groups[a.group].solver) {
+    case GroupSolver::interaction: return a.train == b.train && a.speed_m_per_s == b.speed_m_per_s;
+    case GroupSolver::moving_forces: return true;  // one model and time step: any train and speed
+    default: return false;
+  }
 }
 
 std::vector<CaseResult> run_case_block(const Prepared& p, const std::vector<const Case*>& block) {
   std::vector<CaseResult> out(block.size());
-  if (block.size() == 1 || p.campaign->groups[block[0]->group].solver != GroupSolver::interaction) {
+  const GroupSolver solver = p.campaign->groups[block[0]->group].solver;
+  if (block.size() == 1 || (solver != GroupSolver::interaction && solver != GroupSolver::moving_forces)) {
     for (std::size_t k = 0; k < block.size(); ++k) out[k] = run_case(p, *block[k]);
     return out;
   }
   for (const Case* c : block)
     if (!blockable(p, *block[0], *c)) throw std::logic_error("run_case_block: cases that do not share a step matrix");
   const Case& first = *block[0];
+  const StructureModel& model = p.fe_of(p.campaign->groups[first.group].variant);
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<InteractionInput> in;
   for (std::size_t k = 0; k < block.size(); ++k) {
     out[k].index = block[k]->index;
     out[k].key = block[k]->key;
-    in.push_back(interaction_input(p, *block[k]));
   }
-  const bool keep = p.campaign->outputs.keep_histories;
-  std::vector<InteractionOutcome> res;
+  // Each case's passage, or the exception it ended with.
+  std::vector<std::pair<PassageResult, std::exception_ptr>> res(block.size());
   try {
-    res = run_interaction_passages(p.fe_of(p.campaign->groups[first.group].variant), *p.multibody[first.group][first.train], in, true);
+    if (solver == GroupSolver::interaction) {
+      std::vector<InteractionInput> in;
+      for (const Case* c : block) in.push_back(interaction_input(p, *c));
+      auto r = run_interaction_passages(model, *p.multibody[first.group][first.train], in, true);
+      for (std::size_t k = 0; k < r.size(); ++k) res[k] = {std::move(r[k].result), r[k].error};
+    } else {
+      std::vector<PassageInput> in;
+      for (const Case* c : block) in.push_back(moving_force_input(p, *c));
+      auto r = run_moving_force_passages(model, in, true);
+      for (std::size_t k = 0; k < r.size(); ++k) res[k] = {std::move(r[k].result), r[k].error};
+    }
   } catch (...) {
     for (auto& r : out) set_error(r);  // the block's own failure (rethrows bad input)
     return out;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool keep = p.campaign->outputs.keep_histories;
   for (std::size_t k = 0; k < block.size(); ++k) {
     CaseResult& r = out[k];
     try {
-      if (res[k].error) std::rethrow_exception(res[k].error);
-      set_metrics(p, *block[k], passage_metrics(p, *block[k], res[k].result), r);
-      if (keep) r.history_csv = history_csv(res[k].result.history);
+      if (res[k].second) std::rethrow_exception(res[k].second);
+      set_metrics(p, *block[k], passage_metrics(p, *block[k], res[k].first), r);
+      if (keep) r.history_csv = history_csv(res[k].first.history);
     } catch (...) {
       set_error(r);
     }

@@ -129,7 +129,8 @@ void order_longest_first(std::vector<const Case*>& todo);
 // the loop) or at the first exception from `store` (its message is returned; "" when none).
 //
 // Blocks (issue 20): interaction cases of one group, train and speed — the realisations and bands, which
-// differ only in their rail — run block_size at a time through one time loop (run_case_block), each
+// differ only in their rail — and moving-force cases of one group run block_size at a time through one
+// time loop (run_case_block), each
 // bit-identical to the case run alone; a block's results are stored together. block_size 1 runs one
 // case at a time; 0 takes default_block_size, halved until there are at least two blocks per thread
 // (bench/RESULTS.md: with AVX2, 16 columns per step cost least per case).
@@ -137,13 +138,14 @@ inline constexpr int default_block_size = 16;
 std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
                           const std::function<void(const Case&, const CaseResult&)>& store, int block_size = 0);
 
-// Cases that can share one time loop: interaction cases of the same group, train and speed.
+// Cases that can share one time loop: interaction cases of the same group, train and speed; moving-force
+// cases of the same group (one model and time step), whatever their train and speed.
 bool blockable(const Prepared& prepared, const Case& a, const Case& b);
 // The cases in todo's order as blocks of at most block_size blockable cases (a block keeps the place of
 // its first case, so longest-first scheduling holds).
 std::vector<std::vector<const Case*>> form_blocks(const Prepared& prepared, const std::vector<const Case*>& todo,
                                                   int block_size);
-// Runs a block's cases (run_case for a single case or a non-interaction block); results in its order.
+// Runs a block's cases (run_case for a single case or a modal block); results in its order.
 std::vector<CaseResult> run_case_block(const Prepared& prepared, const std::vector<const Case*>& block);
 
 }  // namespace viaduct::campaigns

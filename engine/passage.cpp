@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/divergence.hpp"
@@ -20,13 +22,17 @@ double passage_duration_s(const StructureModel& model, const std::vector<Axle>& 
 }
 
 void add_axle_loads(const StructureModel& model, const std::vector<Axle>& axles, double x_lead, Eigen::VectorXd& f) {
+  add_axle_loads(model, axles, x_lead, f.data(), 1);
+}
+
+void add_axle_loads(const StructureModel& model, const std::vector<Axle>& axles, double x_lead, double* f, int stride) {
   const BeamMesh& beam = model.running_beam();
   for (const Axle& a : axles) {
     const double x = x_lead - a.offset_m;
     if (x < beam.x_begin() || x > beam.x_end()) continue;
     const DofCombination n = beam_field_at(beam, x, BeamField::displacement);
     for (int i = 0; i < 4; ++i)
-      if (n.dof[i] >= 0) f[n.dof[i]] -= a.load_N * n.weight[i];
+      if (n.dof[i] >= 0) f[static_cast<std::ptrdiff_t>(n.dof[i]) * stride] -= a.load_N * n.weight[i];
   }
 }
 
@@ -107,13 +113,21 @@ void SectionRecorder::write_extremes(PassageResult& r) const {
   r.rail_sections = rail_extremes_;
 }
 
-PassageResult run_moving_force_passage(const StructureModel& model, const PassageInput& in, bool keep_history) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  if (!(in.speed_m_per_s > 0)) throw std::invalid_argument("speed must be > 0");
-  if (in.axles.empty()) throw std::invalid_argument("axles: at least one axle is needed");
-  SectionRecorder recorder(model, in.outputs);
-  const int every = std::max(1, in.outputs.history_every);
+namespace {
 
+// One moving-force passage's own part of a block: its loads, its clock, its outputs.
+struct MovingForceCase {
+  const PassageInput& in;
+  SectionRecorder recorder;
+  PassageResult res;
+  Eigen::VectorXd f;
+  double t = 0.0;  // accumulated as NewmarkIntegrator::time() does
+  int every = 1;
+  bool active = true;
+};
+
+// The passage's fixed part (its step count bounded); the speed and axles are checked by the caller.
+PassageResult passage_frame(const StructureModel& model, const PassageInput& in) {
   PassageResult res;
   res.dofs = model.n_dofs();
   res.dt_s = in.solver.dt_s;
@@ -122,47 +136,130 @@ PassageResult run_moving_force_passage(const StructureModel& model, const Passag
   res.solver = in.solver;
   const double crossing = passage_duration_s(model, in.axles, in.speed_m_per_s);
   res.duration_s = crossing + in.solver.free_vibration_s;
-  {
-    // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
-    const double steps = std::ceil(res.duration_s / in.solver.dt_s - 1e-9);
-    if (!(steps >= 1 && steps <= 2.0e8))
-      throw std::invalid_argument("passage of " + std::to_string(res.duration_s) + " s at dt = " + std::to_string(in.solver.dt_s) +
-                                  " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
-    res.steps = static_cast<int>(steps);
-  }
-
-  NewmarkIntegrator integ(model.mass(), model.damping(), model.stiffness(),
-                          {in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma, in.solver.alpha_m()});
-  const int n = model.n_dofs();
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
-  const double x0 = model.running_beam().x_begin();
-  add_axle_loads(model, in.axles, x0, f);
-  integ.initialise(Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), f);
-
-  if (keep_history) {
-    res.history.columns.push_back("t_s");
-    recorder.add_columns(res.history.columns);
-  }
-  auto record = [&](int step) {
-    std::vector<double>* row = (keep_history && step % every == 0) ? &res.history.values : nullptr;
-    if (row) row->push_back(integ.time());
-    recorder.record(integ.state(), row);
-  };
-
-  record(0);
-  for (int step = 1; step <= res.steps; ++step) {
-    f.setZero();
-    add_axle_loads(model, in.axles, x0 + in.speed_m_per_s * step * in.solver.dt_s, f);
-    integ.step(f);
-    if (!(integ.max_abs_displacement() <= divergence_displacement_m))  // also catches NaN
-      throw DivergenceError("moving-force passage diverged (non-finite or unbounded displacement) at t = " +
-                                std::to_string(integ.time()) + " s, step " + std::to_string(step),
-                            integ.time());
-    record(step);
-  }
-  recorder.write_extremes(res);
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
+  const double steps = std::ceil(res.duration_s / in.solver.dt_s - 1e-9);
+  if (!(steps >= 1 && steps <= 2.0e8))
+    throw std::invalid_argument("passage of " + std::to_string(res.duration_s) + " s at dt = " + std::to_string(in.solver.dt_s) +
+                                " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
+  res.steps = static_cast<int>(steps);
   return res;
+}
+
+}  // namespace
+
+std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& model, const std::vector<PassageInput>& inputs,
+                                                          bool keep_history) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<MovingForceOutcome> out(inputs.size());
+  if (inputs.empty()) return out;
+  if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block)) {  // blocks of at most max_block, in order
+    for (std::size_t at = 0; at < inputs.size(); at += LdltFactor::max_block) {
+      const std::vector<PassageInput> part(inputs.begin() + static_cast<long>(at),
+                                           inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
+      auto r = run_moving_force_passages(model, part, keep_history);
+      std::move(r.begin(), r.end(), out.begin() + static_cast<long>(at));
+    }
+    return out;
+  }
+  const SolverSettings& st = inputs[0].solver;
+  for (const PassageInput& in : inputs)
+    if (in.solver.dt_s != st.dt_s || in.solver.newmark_beta != st.newmark_beta || in.solver.newmark_gamma != st.newmark_gamma ||
+        in.solver.alpha_m() != st.alpha_m())
+      throw std::invalid_argument("moving-force block: its cases must share the time step and the Newmark scheme");
+  const int k = static_cast<int>(inputs.size()), n = model.n_dofs();
+  std::vector<std::unique_ptr<MovingForceCase>> cases;
+  int steps = 0;
+  for (int c = 0; c < k; ++c) {
+    const PassageInput& in = inputs[c];
+    if (!(in.speed_m_per_s > 0)) throw std::invalid_argument("speed must be > 0");
+    if (in.axles.empty()) throw std::invalid_argument("axles: at least one axle is needed");
+    SectionRecorder recorder(model, in.outputs);
+    cases.push_back(std::make_unique<MovingForceCase>(MovingForceCase{in, std::move(recorder), passage_frame(model, in),
+                                                                      Eigen::VectorXd::Zero(n), 0.0, std::max(1, in.outputs.history_every), true}));
+    steps = std::max(steps, cases.back()->res.steps);
+  }
+
+  // One effective matrix for the block, as NewmarkIntegrator factorises it (AMD: fewest entries).
+  const NewmarkRecurrence rc(st.dt_s, st.newmark_beta, st.newmark_gamma, st.alpha_m());
+  const SparseMatrix K_eff = model.stiffness() + rc.m0 * model.mass() + rc.c1 * model.damping();
+  const LdltFactor effective(K_eff, FillOrdering::amd, "Newmark: effective matrix K + M/(β dt²) + γC/(β dt)");
+  const PermutedPairRows inertia_damping(model.mass(), model.damping(), effective.permutation());
+  std::optional<LdltFactor> mass;  // for the initial accelerations, once
+
+  // The state, loads and work vector n × k interleaved (engine/sparse_ldlt.hpp).
+  const std::size_t nk = static_cast<std::size_t>(n) * k;
+  std::vector<double> U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), F(nk, 0.0), Z(nk, 0.0), worst(static_cast<std::size_t>(k), 0.0);
+  const double x0 = model.running_beam().x_begin();
+  auto column_state = [&](int c) { return NewmarkStateView{U.data() + c, W1.data() + c, W2.data() + c, &rc, k}; };
+  auto record = [&](MovingForceCase& m, int c, int step) {
+    std::vector<double>* row = (keep_history && step % m.every == 0) ? &m.res.history.values : nullptr;
+    if (row) row->push_back(m.t);
+    m.recorder.record(column_state(c), row);
+  };
+  // Each case at rest, its initial acceleration from M ü₀ = f₀ (NewmarkIntegrator::initialise).
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  for (int c = 0; c < k; ++c) {
+    MovingForceCase& m = *cases[c];
+    add_axle_loads(model, m.in.axles, x0, m.f);
+    const Eigen::VectorXd r = m.f - model.damping() * zero - model.stiffness() * zero;
+    Eigen::VectorXd a0 = Eigen::VectorXd::Zero(n);
+    if (r.squaredNorm() != 0.0) {
+      if (!mass) mass.emplace(model.mass(), FillOrdering::amd, "Newmark: mass matrix");
+      mass->solve(r, a0);
+    }
+    const Eigen::VectorXd w1 = rc.m0 * zero + rc.m2 * zero + rc.m3 * a0, w2 = rc.c1 * zero + rc.c4 * zero + rc.c5 * a0;
+    for (int i = 0; i < n; ++i) {
+      W1[static_cast<std::size_t>(i) * k + c] = w1[i];
+      W2[static_cast<std::size_t>(i) * k + c] = w2[i];
+    }
+    if (keep_history) {
+      m.res.history.columns.push_back("t_s");
+      m.recorder.add_columns(m.res.history.columns);
+    }
+    record(m, c, 0);
+  }
+  // The time loop: each case's loads into its column, one solve of the k columns, each case's guard and
+  // records. A case that has ended or failed keeps a zero column.
+  for (int step = 1; step <= steps; ++step) {
+    std::fill(F.begin(), F.end(), 0.0);
+    for (int c = 0; c < k; ++c) {
+      MovingForceCase& m = *cases[c];
+      if (m.active) add_axle_loads(model, m.in.axles, x0 + m.in.speed_m_per_s * step * m.in.solver.dt_s, F.data() + c, k);
+    }
+    effective.forward_newmark_block(k, inertia_damping, F.data(), W1.data(), W2.data(), Z.data());
+    effective.backward_newmark_block(k, Z.data(), rc, U.data(), W1.data(), W2.data(), worst.data());
+    for (int c = 0; c < k; ++c) {
+      MovingForceCase& m = *cases[c];
+      if (!m.active) continue;
+      m.t += m.in.solver.dt_s;
+      try {
+        if (!(worst[c] <= divergence_displacement_m))  // also catches NaN
+          throw DivergenceError("moving-force passage diverged (non-finite or unbounded displacement) at t = " +
+                                    std::to_string(m.t) + " s, step " + std::to_string(step),
+                                m.t);
+        record(m, c, step);
+      } catch (...) {
+        out[c].error = std::current_exception();
+        m.active = false;
+      }
+      if (step == m.res.steps) m.active = false;
+      if (!m.active)
+        for (std::size_t at = static_cast<std::size_t>(c); at < nk; at += k) U[at] = W1[at] = W2[at] = 0.0;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  for (int c = 0; c < k; ++c) {
+    cases[c]->recorder.write_extremes(cases[c]->res);
+    cases[c]->res.wall_time_s = wall / k;  // the block's time, shared
+    out[c].result = std::move(cases[c]->res);
+  }
+  return out;
+}
+
+PassageResult run_moving_force_passage(const StructureModel& model, const PassageInput& in, bool keep_history) {
+  std::vector<MovingForceOutcome> r = run_moving_force_passages(model, {in}, keep_history);
+  if (r[0].error) std::rethrow_exception(r[0].error);
+  return std::move(r[0].result);
 }
 
 }  // namespace viaduct

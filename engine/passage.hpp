@@ -1,4 +1,6 @@
 #pragma once
+
+#include <exception>
 // One train passage over the structure as moving forces (no vehicle–structure interaction): each axle's
 // static load enters through the Hermite shape functions of the running-beam element it stands on, and
 // nothing while it is off the model. Newmark-β with the effective matrix factorised once.
@@ -82,6 +84,8 @@ double passage_duration_s(const StructureModel& model, const std::vector<Axle>& 
 
 // Adds −P·N(x) for every axle on the running beam when the leading axle is at x_lead.
 void add_axle_loads(const StructureModel& model, const std::vector<Axle>& axles, double x_lead, Eigen::VectorXd& f);
+// The same into one column of interleaved vectors: entry p at f[p · stride].
+void add_axle_loads(const StructureModel& model, const std::vector<Axle>& axles, double x_lead, double* f, int stride);
 
 // Static displacement K u = f (CHOLMOD).
 Eigen::VectorXd static_displacement(const StructureModel& model, const Eigen::VectorXd& f);
@@ -89,5 +93,17 @@ Eigen::VectorXd static_displacement(const StructureModel& model, const Eigen::Ve
 // Validates the request against the model (sections on the bridge, speed > 0, …): std::invalid_argument.
 PassageResult run_moving_force_passage(const StructureModel& model, const PassageInput& input,
                                        bool keep_history = true);
+
+// k moving-force passages on one model with one time step and scheme, whatever their trains and
+// speeds, advanced together (issue 20): one factor, the substitutions with k interleaved right-hand
+// sides; a case that ends earlier stops contributing. Each case is bit for bit what
+// run_moving_force_passage gives it alone. A case that diverges gets its exception in `error`; input
+// errors (a speed ≤ 0, no axle, outputs outside the model, schemes that differ) are thrown.
+struct MovingForceOutcome {
+  PassageResult result;
+  std::exception_ptr error;  // null: result holds the passage
+};
+std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& model, const std::vector<PassageInput>& inputs,
+                                                          bool keep_history = true);
 
 }  // namespace viaduct

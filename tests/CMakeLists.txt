@@ -1,4 +1,5 @@
 find_package(Catch2 2 REQUIRED)
+find_package(SQLite3 REQUIRED)  # tests that read a run's store directly
 include(Catch)
 
 # One test program per library folder: tests/<lib>/*.cpp -> tests_<lib>.
@@ -73,7 +74,6 @@ endif()
 # MPI (issue 9): `mpirun -np N viaduct run` against the single-process run. Only in an MPI build
 # (-DVIADUCT_WITH_MPI=ON); the shard and merge tests are in tests/campaigns and run in every build.
 if(VIADUCT_WITH_MPI)
-  find_package(SQLite3 REQUIRED)
   add_executable(tests_mpi mpi/test_mpi.cpp $<TARGET_OBJECTS:viaduct_catch_main>)
   target_link_libraries(tests_mpi PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json SQLite::SQLite3)
   target_compile_definitions(tests_mpi PRIVATE VIADUCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIADUCT_EXE="$<TARGET_FILE:viaduct>"

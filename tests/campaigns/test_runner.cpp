@@ -81,6 +81,11 @@ TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics o
         for (const Case* k : b) CHECK(blockable(*prepared, *b[0], *k));
     }
     CHECK(n == todo.size());
+    // The moving-force group's two speeds share one time loop (one model and step) from blocks of 2.
+    std::size_t forces_together = 0;
+    for (const auto& b : blocks)
+      if (c.groups[b[0]->group].name == "forces") forces_together = std::max(forces_together, b.size());
+    CHECK(forces_together == static_cast<std::size_t>(std::min(block, 2)));
     CHECK(largest == static_cast<std::size_t>(std::min(block, 9)));  // the smooth rail + 2 bands × 4 realisations per speed
     RunOptions o;
     o.output_dir = campaign_test::temp_dir("block" + std::to_string(block)).string();
