@@ -1,6 +1,8 @@
 #include "campaigns/aggregate.hpp"
 
 #include "campaigns/guards.hpp"
+#include "engine/passage.hpp"
+#include "engine/sparse_ldlt.hpp"
 #include "eurocode/speed_range.hpp"
 
 #include <algorithm>
@@ -139,6 +141,78 @@ static nlohmann::json dynamic_factors_json(const std::string& group, const euroc
     trains.push_back({{"train", env.train_names[t]}, {"sections", sections}});
   }
   return {{"group", group}, {"speeds_kmh", speeds}, {"trains", trains}};
+}
+
+// The static peaks of a train's axle loads crept over an FE model (K u = f at lead positions 0.1 m apart,
+// every position with an axle on the running beam): max |w| and max |M| of the deck at each section.
+struct StaticPeak {
+  double w_m = 0.0, M_Nm = 0.0;
+};
+static std::vector<StaticPeak> fe_static_peaks(const StructureModel& model, const std::vector<Axle>& axles,
+                                               const std::vector<double>& sections_m) {
+  LdltFactor stiffness(model.stiffness(), FillOrdering::amd, "static peaks: K");
+  std::vector<DofCombination> w;
+  for (double x : sections_m) w.push_back(beam_field_at(model.bridge_beam(), x, BeamField::displacement));
+  std::vector<StaticPeak> peak(sections_m.size());
+  double last = 0.0;
+  for (const Axle& a : axles) last = std::max(last, a.offset_m);
+  const BeamMesh& rail = model.running_beam();
+  constexpr double step_m = 0.1;  // the peak of a piecewise-cubic influence sum: (0.1 m / L)² off at most
+  Eigen::VectorXd f(model.n_dofs()), u(model.n_dofs());
+  const int n = static_cast<int>(std::ceil((rail.x_end() - rail.x_begin() + last) / step_m));
+  for (int i = 0; i <= n; ++i) {
+    f.setZero();
+    add_axle_loads(model, axles, rail.x_begin() + i * step_m, f);
+    stiffness.solve(f, u);
+    for (std::size_t k = 0; k < sections_m.size(); ++k) {
+      peak[k].w_m = std::max(peak[k].w_m, std::abs(w[k].evaluate(u)));
+      peak[k].M_Nm = std::max(peak[k].M_Nm, std::abs(model.bridge_moment(u, sections_m[k])));
+    }
+  }
+  return peak;
+}
+
+// φ'dyn against speed for an FE group (moving forces or interaction): each train's static FE peaks and
+// the cells' peak statistic per speed, from the smooth rail's cells when the group has them, else the
+// group's first band (issue 19: the dynamic factor for every group, not the modal ones only).
+static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const json& cells) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[gi];
+  std::string band;
+  for (const auto& cell : cells)
+    if (cell["group"] == g.name && (band.empty() || cell["band"] == "smooth")) band = cell["band"].get<std::string>();
+  json speeds = json::array();
+  for (double v : g.speeds_m_per_s) speeds.push_back(eurocode::speed_kmh(v));
+  json trains = json::array();
+  for (std::size_t ti = 0; ti < g.trains.size(); ++ti) {
+    const TrainEntry& t = g.trains[ti];
+    // An interaction train's static loads are its wheels' (the multibody model's static contact forces).
+    std::vector<Axle> axles = t.axles;
+    if (const TrainModel* mb = p.multibody[gi][ti].get(); axles.empty() && mb)
+      for (const Wheel& w : mb->wheels()) axles.push_back({w.offset_m, w.static_load_N});
+    const std::vector<StaticPeak> stat = fe_static_peaks(p.fe_of(g.variant), axles, c.outputs.sections_m);
+    json sections = json::array();
+    for (std::size_t k = 0; k < stat.size(); ++k) {
+      const std::string at = "@x=" + label(c.outputs.sections_m[k]);
+      json w = json::array(), m = json::array();
+      for (const auto& v : speeds) {
+        json dw, dm;  // null where the cell is missing (a failed case)
+        for (const auto& cell : cells)
+          if (cell["group"] == g.name && cell["train"] == t.name && cell["band"] == band && cell["speed_kmh"] == v) {
+            const json& mt = cell["metrics"];
+            if (mt.contains("w_m" + at) && stat[k].w_m > 0) dw = mt["w_m" + at]["statistic"].get<double>() / stat[k].w_m - 1.0;
+            if (mt.contains("M_Nm" + at) && stat[k].M_Nm > 0) dm = mt["M_Nm" + at]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
+          }
+        w.push_back(dw);
+        m.push_back(dm);
+      }
+      sections.push_back({{"x_m", c.outputs.sections_m[k]}, {"static_w_m", stat[k].w_m}, {"static_M_Nm", stat[k].M_Nm},
+                          {"phi_dyn_w", w}, {"phi_dyn_M", m}});
+    }
+    trains.push_back({{"train", t.name}, {"sections", sections}});
+  }
+  return {{"group", g.name}, {"band", band}, {"static", "the train's axle loads crept over the FE model, 0.1 m apart"},
+          {"speeds_kmh", speeds}, {"trains", trains}};
 }
 
 Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results, int n_threads) {
@@ -431,6 +505,9 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         out.verdicts.push_back(v);
       }
     }
+    for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
+      if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty())
+        j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
     for (const auto& v : eurocode::not_checkable_in_planar_model()) out.verdicts.push_back(v);
     // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a
     // repeated id gets the section it was checked at.

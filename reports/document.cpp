@@ -691,8 +691,9 @@ void campaign_results(Builder& b, const RunFolder& f) {
     b.figure("fig-displacement", "Peak vertical deck displacement against speed, per group and deck section.",
              {{"panels", disp_panels}, {"columns", disp_panels.size() > 2 ? 2 : 1}});
   else b.missing("deck displacements (w_m) in summary.json cells");
-  // φ'dyn = max|w_dyn|/w_stat − 1 against speed (EN 1991-2 6.4.6.5(3)), per modal group and section, from
-  // summary.json dynamic_factors (the modal envelope's peaks over each train's static peak).
+  // φ'dyn = max|w_dyn|/w_stat − 1 against speed (EN 1991-2 6.4.6.5(3)), per group and section, from
+  // summary.json dynamic_factors (modal: the envelope's peaks over the beam's static peak; FE groups: the
+  // cells' statistic over the train crept statically over the FE model).
   json phi_panels = json::array();
   for (const auto& d : get(s, "dynamic_factors")) {
     const json& speeds = get(d, "speeds_kmh");
@@ -717,11 +718,12 @@ void campaign_results(Builder& b, const RunFolder& f) {
   }
   if (!phi_panels.empty())
     b.figure("fig-dynamic-factor", "Dynamic factor φ'dyn against speed (EN 1991-2 6.4.6.5(3)): each train's peak dynamic displacement "
-                                   "over its static peak (summary.json dynamic_factors; the Eq. (6.15) verdicts in section 4 take the largest).",
+                                   "over its static peak (summary.json dynamic_factors: modal groups against the beam's static peak, FE "
+                                   "groups against the train crept over the FE model, on the smooth rail where the group has it; the "
+                                   "Eq. (6.15) verdicts in section 4 take the modal groups' largest).",
              {{"panels", phi_panels}, {"columns", phi_panels.size() > 2 ? 2 : 1}});
   else
-    b.missing("the dynamic factor against speed: computed for modal groups only (summary.json dynamic_factors); "
-              "FE and interaction groups have no static reference run");
+    b.missing("the dynamic factor against speed (summary.json dynamic_factors): no group with deck sections");
 
   // ---- Monte Carlo: mean ± 1σ against speed per band (the seed's Figures 13 and 14) ----
   b.heading("3.3 Track irregularities: mean ± one standard deviation per band", 3);

@@ -11,6 +11,7 @@
 #include "campaigns/runner.hpp"
 #include "campaigns/store.hpp"
 #include "engine/build_info.hpp"
+#include "engine/train_model.hpp"
 #include "eurocode/modal_solver.hpp"
 #include "helpers.hpp"
 #include "psd/realisation.hpp"
@@ -225,7 +226,7 @@ TEST_CASE("The dynamic factor against speed is the cells' peak over the static p
           "[campaigns][runner][dynamic_factor]") {
   const json s = json::parse(campaign_test::read_file(run_dir(2) / "summary.json"));
   REQUIRE(s.contains("dynamic_factors"));
-  REQUIRE(s["dynamic_factors"].size() == 1);  // the one modal group
+  REQUIRE(s["dynamic_factors"].size() == 3);  // every group: the modal one first, then the FE ones
   const json& d = s["dynamic_factors"][0];
   CHECK(d["group"] == "hslm");
   const Campaign c = parse_campaign(campaign_test::small_campaign());
@@ -264,6 +265,65 @@ TEST_CASE("The dynamic factor against speed is the cells' peak over the static p
     }
   }
   CHECK(compared == 2 * 2 * 7);  // 2 trains × 2 sections × 7 speeds
+}
+
+TEST_CASE("FE groups have a dynamic factor too: the cells' peak over the train crept statically over the FE model",
+          "[campaigns][runner][dynamic_factor]") {
+  // Issue 19: φ'dyn for the moving-force and interaction groups. The static peak is the FE model's
+  // (track and deck), checked against the deck alone as a beam under the same axle loads: the track
+  // spreads each load over a few sleepers, which lowers the deck's peak by a little (< 2 % here).
+  const json s = json::parse(campaign_test::read_file(run_dir(2) / "summary.json"));
+  const Campaign c = parse_campaign(campaign_test::small_campaign());
+  const double L = 20.0, EI = 2.0e10;
+  std::size_t compared = 0;
+  for (const auto& d : s["dynamic_factors"]) {
+    if (d["group"] == "hslm") continue;
+    INFO(d["group"]);
+    CHECK(d["band"] == "smooth");
+    const TrainGroup* g = nullptr;
+    for (const auto& gg : c.groups)
+      if (gg.name == d["group"]) g = &gg;
+    REQUIRE(g);
+    for (std::size_t t = 0; t < d["trains"].size(); ++t) {
+      const json& tr = d["trains"][t];
+      // The moving-force group's axle loads; the interaction group's are its wheels' static loads (the
+      // coach's weight over its wheels: the same numbers here).
+      std::vector<Axle> axles = g->trains.at(t).axles;
+      if (axles.empty())
+        for (const Wheel& wh : TrainModel::build(*g->trains.at(t).multibody).wheels()) axles.push_back({wh.offset_m, wh.static_load_N});
+      REQUIRE(!axles.empty());
+      for (const auto& sec : tr["sections"]) {
+        const double xs = sec["x_m"];
+        double best = 0;
+        for (double lead = 0; lead <= L + 100.0; lead += 0.01) {
+          double w = 0;
+          for (const Axle& a : axles) {
+            const double pos = lead - a.offset_m;
+            if (pos <= 0 || pos >= L) continue;
+            const double x = std::min(xs, pos), far = std::max(xs, pos);
+            const double bb = L - far;
+            w += a.load_N * bb * x * (L * L - bb * bb - x * x) / (6 * L * EI);
+          }
+          best = std::max(best, w);
+        }
+        INFO(tr["train"] << " x = " << xs);
+        const double stat = sec["static_w_m"];
+        CHECK(stat < best);
+        CHECK(stat > 0.98 * best);
+        CHECK(sec["static_M_Nm"].get<double>() > 0);
+        for (std::size_t v = 0; v < d["speeds_kmh"].size(); ++v)
+          for (const auto& cell : s["cells"])
+            if (cell["group"] == d["group"] && cell["band"] == "smooth" && cell["train"] == tr["train"] &&
+                cell["speed_kmh"] == d["speeds_kmh"][v]) {
+              const double w = cell["metrics"]["w_m@x=" + std::string(xs == 10.0 ? "10" : "5")]["statistic"];
+              CHECK(sec["phi_dyn_w"][v].get<double>() == Approx(w / stat - 1.0).epsilon(1e-12));
+              CHECK(sec["phi_dyn_w"][v].get<double>() > -0.2);  // a dynamic peak near the static one at these speeds
+              ++compared;
+            }
+      }
+    }
+  }
+  CHECK(compared == 2 * 2 * 2);  // two FE groups × 2 sections × 2 speeds
 }
 
 TEST_CASE("Any single case re-run alone gives the stored metrics bit for bit", "[campaigns][runner][replay]") {
