@@ -289,8 +289,10 @@ TEST_CASE("FE groups have a dynamic factor too: the cells' peak over the train c
       // The moving-force group's axle loads; the interaction group's are its wheels' static loads (the
       // coach's weight over its wheels: the same numbers here).
       std::vector<Axle> axles = g->trains.at(t).axles;
-      if (axles.empty())
-        for (const Wheel& wh : TrainModel::build(*g->trains.at(t).multibody).wheels()) axles.push_back({wh.offset_m, wh.static_load_N});
+      if (axles.empty()) {
+        const TrainModel model = TrainModel::build(*g->trains.at(t).multibody);  // (a range over a temporary's member dangles)
+        for (const Wheel& wh : model.wheels()) axles.push_back({wh.offset_m, wh.static_load_N});
+      }
       REQUIRE(!axles.empty());
       for (const auto& sec : tr["sections"]) {
         const double xs = sec["x_m"];
