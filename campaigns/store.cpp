@@ -185,7 +185,15 @@ StoredRow row_of(const Statement& q) {
   return row;
 }
 
-// "" for a sound store, else what is wrong: SQLite's structure check, then every row's checksum.
+bool has_table(sqlite3* db, const char* name) {
+  Statement q(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
+  q.text(1, name);
+  return sqlite3_step(q.s) == SQLITE_ROW;
+}
+
+// "" for a sound store, else what is wrong: SQLite's structure check, then every row's checksum. A file
+// without the cases table holds no result (a run killed while it created the store, before its first
+// commit): nothing in it to distrust, the schema is created in it as in a new one.
 std::string damage_of(sqlite3* db) {
   std::string verdict;
   char* err = nullptr;
@@ -200,6 +208,7 @@ std::string damage_of(sqlite3* db) {
   sqlite3_free(err);
   if (rc != SQLITE_OK || verdict != "ok ") return "SQLite quick_check: " + msg.substr(0, 200);
   try {
+    if (!has_table(db, "cases")) return "";
     std::size_t bad = 0;
     std::string first;
     {
@@ -209,7 +218,7 @@ std::string damage_of(sqlite3* db) {
         if (!row_of(q).checksum_ok && bad++ == 0) first = q.column_text(1);
       if (rc_step != SQLITE_DONE) return std::string("reading the cases: ") + sqlite3_errmsg(db);
     }
-    {
+    if (has_table(db, "histories")) {
       Statement q(db, "SELECT key, csv, checksum FROM histories");
       while (sqlite3_step(q.s) == SQLITE_ROW)
         if (history_checksum(q.column_text(0), q.column_text(1)) != q.column_text(2) && bad++ == 0)
@@ -287,14 +296,17 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
   // WAL with synchronous=NORMAL: a committed case survives the process being killed (only an OS crash
   // can lose the last commits); one fsync per checkpoint instead of one per case.
   exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  // The schema and the meta rows in one transaction: a run killed while it creates the store leaves a
+  // file without tables (taken as new by the next run), never half a schema.
+  exec("BEGIN IMMEDIATE");
   exec(schema_sql);
   std::string hash;
   {
     Statement q(db_, "SELECT value FROM meta WHERE key = 'campaign_hash'");
     if (sqlite3_step(q.s) == SQLITE_ROW) hash = q.column_text(0);
   }
-  if (hash.empty()) {
-    exec("BEGIN");
+  const bool fresh = hash.empty();
+  if (fresh) {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     for (const auto& [k, v] : std::map<std::string, std::string>{{"schema", results_schema},
                                                                   {"campaign_hash", campaign.hash},
@@ -308,9 +320,9 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
       ins.text(2, v);
       if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
     }
-    exec("COMMIT");
-    return;
   }
+  exec("COMMIT");
+  if (fresh) return;
   refuse_foreign(file, hash, "", campaign);
   const std::size_t n_done = finished_keys().size();
   if (existed && n_done < n_cases && n_done > 0 && !resume)

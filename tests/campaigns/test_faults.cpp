@@ -316,3 +316,42 @@ TEST_CASE("A thread count beyond the machine is a usage error, not a crash", "[c
   }
   CHECK(!fs::exists(dir / "out" / "results.sqlite"));
 }
+
+// A run killed while it creates its store (before the first commit) leaves results.sqlite with no table,
+// or, written by older versions, half a schema and no row: the next run, with or without --resume, takes it
+// as new and gives the uninterrupted result (CI found the first: SIGTERM 0.1 s into a run, then --resume
+// refused "damaged (no such table: cases)").
+TEST_CASE("A store left by a run killed while creating it is taken as new, with or without --resume",
+          "[campaigns][faults][store]") {
+  const fs::path dir = campaign_test::temp_dir("killed-at-birth");
+  const fs::path file = dir / "campaign.json";
+  campaign_test::write_file(file, faults_campaign().dump(1));
+  const fs::path whole = dir / "whole";
+  const int first = campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "-q", "--no-report"}, dir / "whole.log");
+  REQUIRE((first == 0 || first == 1));
+  const std::string csv = campaign_test::read_file(whole / "cases.csv");
+  const std::map<std::string, std::string> left = {
+      {"empty-file", ""},
+      {"wal-only", "PRAGMA journal_mode=WAL;"},
+      {"half-schema", "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+                      "CREATE TABLE cases(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, \"group\" TEXT NOT NULL,"
+                      " train TEXT NOT NULL, band TEXT NOT NULL, speed_kmh REAL NOT NULL, realisation INTEGER NOT NULL,"
+                      " seed INTEGER NOT NULL, status TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL,"
+                      " wall_time_s REAL NOT NULL, checksum TEXT NOT NULL);"}};
+  for (const auto& [name, sql] : left)
+    for (const bool resume : {true, false}) {
+      const fs::path out = dir / (name + (resume ? "-resume" : "-fresh"));
+      fs::create_directories(out);
+      { std::ofstream(out / "results.sqlite"); }  // what sqlite3_open_v2 leaves: an empty file
+      if (!sql.empty()) REQUIRE(campaign_test::exec_sql(out / "results.sqlite", sql) == "");
+      std::vector<std::string> args = {"run", file.string(), "-o", out.string(), "-q", "--no-report"};
+      if (resume) args.push_back("--resume");
+      const fs::path log = dir / (out.filename().string() + ".log");
+      const int status = campaign_test::run_viaduct(args, log);
+      INFO(name << (resume ? " --resume: " : ": ") << campaign_test::read_file(log));
+      CHECK(status == first);
+      CHECK(rows(out) == n_fault_cases);
+      CHECK(integrity(out) == "ok");
+      CHECK(campaign_test::read_file(out / "cases.csv") == csv);
+    }
+}
