@@ -1,4 +1,4 @@
-// `viaduct plan CAMPAIGN.json [--threads N] [-o DIR] [--json]`: cases, time, memory and disk of a
+// `viaduct plan CAMPAIGN.json [--threads N] [--block K] [-o DIR] [--json]`: cases, time, memory and disk of a
 // campaign before it runs (campaigns/plan.hpp), and whether `viaduct run` would start it.
 #include <CLI/CLI.hpp>
 
@@ -12,16 +12,18 @@
 void add_plan_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("plan", "Estimate a campaign's cases, time, memory and disk before running it");
   static std::string file, out_dir;
-  static int threads = 0;
+  static int threads = 0, block = 0;
   static bool as_json = false;
   cmd->add_option("campaign", file, "CAMPAIGN.json")->required();
   cmd->add_option("--threads", threads, "threads of the run (default: all)")->check(viaduct::cli::thread_range(1));
   cmd->add_option("-o,--output", out_dir, "output folder of the run (for its free disk space)");
+  cmd->add_option("--block", block, "cases per time loop, as viaduct run --block (default: the run's rule)")
+      ->check(CLI::Range(1, 16));
   cmd->add_flag("--json", as_json, "print the plan as JSON");
   cmd->callback([] {
     viaduct::cli::run_guarded([] {
       const viaduct::campaigns::Campaign c = viaduct::campaigns::read_campaign_file(file);
-      const viaduct::campaigns::CampaignPlan p = viaduct::campaigns::plan_campaign(c, threads, out_dir);
+      const viaduct::campaigns::CampaignPlan p = viaduct::campaigns::plan_campaign(c, threads, out_dir, block);
       if (as_json) std::printf("%s\n", p.to_json().dump(1).c_str());
       else std::printf("%s", viaduct::campaigns::plan_text(c, p).c_str());
       return 0;

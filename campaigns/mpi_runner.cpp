@@ -65,9 +65,11 @@ bool built_with_mpi() { return true; }
 
 namespace {
 
-// Message tags. WORK (worker → rank 0): a slot (one compute thread of a worker) asks for a case, with
-// the result of its last one if any. ASSIGN (rank 0 → worker): a case index for the slot, −1 for none
-// left. BYE (worker → rank 0): the worker has no slot left waiting; the last message it sends.
+// Message tags. WORK (worker → rank 0): a slot (one compute thread of a worker) asks for a block of
+// cases, with the results of its last one if any. ASSIGN (rank 0 → worker): a block's case indices for
+// the slot, none when none is left. BYE (worker → rank 0): the worker has no slot left waiting; the last
+// message it sends. A block (issue 20: cases that share a step matrix, run through one time loop) is the
+// unit handed out, so a rank's columns come out bit-identical to the case run alone, as on one process.
 constexpr int tag_work = 1, tag_assign = 2, tag_bye = 3;
 constexpr std::uint8_t has_result = 1, wants_more = 2, has_error = 4;
 
@@ -166,19 +168,21 @@ struct Nap {
 
 extern "C" void on_worker_stop_signal(int) { stop_requested().store(true); }
 
-// ---- Rank 0: hands out the cases, to the workers' slots and to its own threads, stores the results ----
+// ---- Rank 0: hands out the blocks, to the workers' slots and to its own threads, stores the results ----
+
+using Block = std::vector<const Case*>;
 
 struct Dispatch {
   std::mutex m;
-  std::vector<const Case*> todo;
+  std::vector<Block> todo;  // longest first, as the cases were ordered
   std::size_t next = 0;
   bool failed = false;
   std::optional<InputError> input_error;
   std::string error;  // other failures (the store)
-  const Case* take() {
+  const Block* take() {
     std::lock_guard<std::mutex> lock(m);
     if (failed || stop_requested().load() || next >= todo.size()) return nullptr;
-    return todo[next++];
+    return &todo[next++];
   }
   void fail(const std::exception& e) {
     std::lock_guard<std::mutex> lock(m);
@@ -190,13 +194,20 @@ struct Dispatch {
   }
 };
 
-// Serves every worker until each has said BYE; with a Prepared, also runs cases on `threads` local
+// Serves every worker until each has said BYE; with a Prepared, also runs blocks on `threads` local
 // threads and stores every result through `store`. Without one (rank 0 stopped before its loop: bad
 // input, a store conflict) it only answers "none left", so the workers end. Throws the first error.
-void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, bool quiet,
-           const std::function<void(const Case&, const CaseResult&)>& store) {
+// The blocks are sized as on one process for every thread of the job (threads × ranks: the workers
+// run as many as rank 0, run_campaign_mpi).
+void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, int block_size,
+           bool quiet, const std::function<void(const Case&, const CaseResult&)>& store) {
   Dispatch d;
-  if (prepared) d.todo = todo;
+  if (prepared) {
+    d.todo = blocks_for_threads(*prepared, todo, threads * n_ranks, block_size);
+    if (!quiet)
+      std::fprintf(stderr, "viaduct run: MPI: %zu cases in %zu blocks (cases that share a step matrix run together)\n",
+                   todo.size(), d.todo.size());
+  }
   std::vector<const Case*> by_index;
   for (const Case* c : todo) {
     if (static_cast<std::size_t>(c->index) >= by_index.size()) by_index.resize(c->index + 1, nullptr);
@@ -210,11 +221,11 @@ void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>
     for (int t = 0; t < threads; ++t) {
       ++running;
       pool.emplace_back([&] {
-        while (const Case* c = d.take()) {
+        while (const Block* b = d.take()) {
           try {
-            CaseResult r = run_case(*prepared, *c);
+            std::vector<CaseResult> r = run_case_block(*prepared, *b);
             std::lock_guard<std::mutex> lock(results_m);
-            local_results.emplace_back(c, std::move(r));
+            for (std::size_t k = 0; k < r.size(); ++k) local_results.emplace_back((*b)[k], std::move(r[k]));
           } catch (const std::exception& e) {
             d.fail(e);
           }
@@ -264,26 +275,29 @@ void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>
       } else if (st.MPI_TAG == tag_work) {
         const std::int32_t slot = rd.i32();
         const std::uint8_t flags = rd.u8();
-        std::optional<CaseResult> r;
-        if (flags & has_result) r = get_result(rd);
+        std::vector<CaseResult> results;
+        if (flags & has_result)
+          for (std::int32_t k = 0, n = rd.i32(); k < n; ++k) results.push_back(get_result(rd));
         if (flags & has_error) {
           const std::string pointer = rd.str(), message = rd.str();
           d.fail(InputError(pointer, message));
         }
-        // The next case first, then the store's commit: the worker computes meanwhile.
+        // The next block first, then the store's commits: the worker computes meanwhile.
         if (flags & wants_more) {
-          const Case* c = d.take();
+          const Block* b = d.take();
           Writer w;
           w.i32(slot);
-          w.i32(c ? c->index : -1);
+          w.i32(b ? static_cast<std::int32_t>(b->size()) : 0);
+          if (b)
+            for (const Case* c : *b) w.i32(c->index);
           send(w, st.MPI_SOURCE, tag_assign);
         }
-        if (r) {
-          const Case* c = static_cast<std::size_t>(r->index) < by_index.size() ? by_index[r->index] : nullptr;
-          if (!c || c->key != r->key)
-            d.fail(std::runtime_error("MPI: rank " + std::to_string(st.MPI_SOURCE) + " returned case " + r->key +
+        for (const CaseResult& r : results) {
+          const Case* c = static_cast<std::size_t>(r.index) < by_index.size() ? by_index[r.index] : nullptr;
+          if (!c || c->key != r.key)
+            d.fail(std::runtime_error("MPI: rank " + std::to_string(st.MPI_SOURCE) + " returned case " + r.key +
                                       ", which was not handed out"));
-          else store_one(*c, *r);
+          else store_one(*c, r);
         }
       }
     }
@@ -298,10 +312,10 @@ void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>
   if (prepared && !quiet) {
     for (const auto& n : worker_notes)
       std::fprintf(stderr, "viaduct run: %s (its share ran on the other ranks)\n", n.c_str());
-    // The scheduler's overhead as a worker sees it: the round trip to rank 0 for its next case.
+    // The scheduler's overhead as a worker sees it: the round trip to rank 0 for its next block.
     if (n_waits > 0)
-      std::fprintf(stderr, "viaduct run: MPI: %ld hand-outs to %d worker rank%s, %.3f ms wait per case on average "
-                           "(a worker's thread between handing in a case and receiving the next)\n",
+      std::fprintf(stderr, "viaduct run: MPI: %ld hand-outs to %d worker rank%s, %.3f ms wait per block on average "
+                           "(a worker's thread between handing in a block and receiving the next)\n",
                    n_waits, n_ranks - 1, n_ranks == 2 ? "" : "s", wait_s / n_waits * 1e3);
   }
   if (d.input_error) throw *d.input_error;
@@ -316,13 +330,13 @@ int run_root(const nlohmann::json& root, const RunOptions& opt, int n_ranks) {
   o.case_loop = [&](const Prepared& p, const std::vector<const Case*>& todo,
                     const std::function<void(const Case&, const CaseResult&)>& store) {
     served = true;
-    serve(n_ranks, &p, todo, threads, opt.quiet, store);
+    serve(n_ranks, &p, todo, threads, opt.block, opt.quiet, store);
   };
   if (!opt.quiet)
     std::fprintf(stderr, "viaduct run: MPI, %d ranks × %d thread%s (rank 0 hands out the cases and writes the store)\n",
                  n_ranks, threads, threads == 1 ? "" : "s");
   const int status = run_whole_campaign_cli(root, o);
-  if (!served) serve(n_ranks, nullptr, {}, 0, true, {});  // release the workers
+  if (!served) serve(n_ranks, nullptr, {}, 0, opt.block, true, {});  // release the workers
   return status;
 }
 
@@ -367,9 +381,9 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
   // One slot per compute thread; this (the main) thread alone talks MPI (MPI_THREAD_FUNNELED).
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   struct Slot {
-    int assigned = -1;  // a case index to run, −1 none
-    bool done = false;  // rank 0 has no more for this slot
-    std::optional<CaseResult> result;
+    std::vector<int> assigned;  // the case indices of a block to run, empty: none
+    bool done = false;          // rank 0 has no more for this slot
+    std::optional<std::vector<CaseResult>> result;
     std::optional<InputError> error;
     clock::time_point idle_since;  // handed in its last case (the first wait, rank 0 starting up, is not counted)
     bool counted = false;
@@ -382,15 +396,16 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
     pool.emplace_back([&, t] {
       std::unique_lock<std::mutex> lock(m);
       while (true) {
-        work_cv.wait(lock, [&] { return slots[t].done || slots[t].assigned >= 0; });
+        work_cv.wait(lock, [&] { return slots[t].done || !slots[t].assigned.empty(); });
         if (slots[t].done) return;
-        const int index = slots[t].assigned;
-        slots[t].assigned = -1;
+        std::vector<const Case*> block;
+        for (const int index : slots[t].assigned) block.push_back(&cases.at(static_cast<std::size_t>(index)));
+        slots[t].assigned.clear();
         lock.unlock();
-        std::optional<CaseResult> r;
+        std::optional<std::vector<CaseResult>> r;
         std::optional<InputError> err;
         try {
-          r = run_case(*prepared, cases.at(static_cast<std::size_t>(index)));
+          r = run_case_block(*prepared, block);
         } catch (const InputError& e) {
           err = e;
         } catch (const std::exception& e) {
@@ -405,11 +420,14 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
       }
     });
 
-  auto ask = [&](int slot, const CaseResult* r, const InputError* err, bool more) {
+  auto ask = [&](int slot, const std::vector<CaseResult>* r, const InputError* err, bool more) {
     Writer w;
     w.i32(slot);
     w.u8(static_cast<std::uint8_t>((r ? has_result : 0) | (more ? wants_more : 0) | (err ? has_error : 0)));
-    if (r) put_result(w, *r);
+    if (r) {
+      w.i32(static_cast<std::int32_t>(r->size()));
+      for (const CaseResult& c : *r) put_result(w, c);
+    }
     if (err) {
       w.str(err->pointer());
       w.str(std::string(err->what()).substr(err->pointer().size() + 2));
@@ -422,7 +440,7 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
   while (finished < threads) {
     bool busy = false;
     for (int t = 0; t < threads; ++t) {
-      std::optional<CaseResult> r;
+      std::optional<std::vector<CaseResult>> r;
       std::optional<InputError> err;
       {
         std::lock_guard<std::mutex> lock(m);
@@ -446,13 +464,15 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
     if (auto msg = poll(0, tag_assign, st)) {
       busy = true;
       Reader rd{*msg};
-      const int slot = rd.i32(), index = rd.i32();
+      const int slot = rd.i32(), n = rd.i32();
+      std::vector<int> block;
+      for (int k = 0; k < n; ++k) block.push_back(rd.i32());
       std::lock_guard<std::mutex> lock(m);
-      if (index < 0) {
+      if (block.empty()) {
         slots[slot].done = true;
         ++finished;
       } else {
-        slots[slot].assigned = index;
+        slots[slot].assigned = std::move(block);
         if (slots[slot].counted) {
           wait_s += std::chrono::duration<double>(clock::now() - slots[slot].idle_since).count();
           ++n_waits;

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "campaigns/expansion.hpp"
+#include "campaigns/runner.hpp"
 #include "engine/json_input.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"
@@ -27,6 +28,27 @@ constexpr double moving_force_s_per_dof_step = 25e-9;
 constexpr double interaction_s_per_dof_step = 40e-9;
 constexpr double modal_s_per_mode_axle_step = 5e-9;
 constexpr double per_case_overhead_s = 5e-3;
+
+// Cases advanced together share the step's substitutions (issue 20). The throughput per case against one
+// at a time, rounded down from the lower of bench/RESULTS.md's issue 20 figures (interaction on the seed
+// model: 1.57, 2.02, 2.45, 2.65 at k = 2, 4, 8, 16; moving forces: 1.63, 2.26, 2.14, 3.42).
+double block_speedup(int k) {
+  if (k >= 16) return 2.6;
+  if (k >= 8) return 2.1;
+  if (k >= 4) return 2.0;
+  if (k >= 2) return 1.5;
+  return 1.0;
+}
+
+// The block size the runner would take for a group (runner.hpp blocks_for_threads: the default halved
+// until at least two blocks per thread), from the group's own counts: `per_matrix` cases share a step
+// matrix, `n_matrices` times over. An estimate: the runner halves over the whole campaign.
+int expected_block(int block_size, int threads, std::size_t per_matrix, std::size_t n_matrices) {
+  const auto blocks = [&](int k) { return n_matrices * ((per_matrix + k - 1) / static_cast<std::size_t>(k)); };
+  int k = block_size < 1 ? default_block_size : block_size;
+  while (block_size < 1 && k > 1 && blocks(k) < 2 * static_cast<std::size_t>(std::max(1, threads))) k = (k + 1) / 2;
+  return std::max(1, std::min<int>(k, static_cast<int>(std::max<std::size_t>(1, per_matrix))));
+}
 
 std::string human_time(double s) {
   char b[64];
@@ -68,7 +90,7 @@ double free_disk_bytes(const std::string& dir) {
 
 }  // namespace
 
-CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& output_dir) {
+CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& output_dir, int block_size) {
   CampaignPlan p;
   p.n_cases = count_cases(c);
   p.threads = threads > 0 ? threads : omp_get_max_threads();
@@ -122,7 +144,11 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
         const SolverSettings& s = ia ? *c.interaction_solver : c.solver;
         gp.dofs = fe.n_dofs() + (ia ? vehicle_dofs : 0);
         dt = s.dt_s;
-        per_step = (ia ? interaction_s_per_dof_step : moving_force_s_per_dof_step) * gp.dofs;
+        // Interaction cases share a step matrix per train and speed (the rail differs); moving-force cases
+        // one per group (runner.hpp blockable).
+        gp.block = ia ? expected_block(block_size, p.threads, n_band_cases, g.trains.size() * g.speeds_m_per_s.size())
+                      : expected_block(block_size, p.threads, gp.cases, 1);
+        per_step = (ia ? interaction_s_per_dof_step : moving_force_s_per_dof_step) * gp.dofs / block_speedup(gp.block);
         distance = run_length + len;
         free_s = s.free_vibration_s;
         if (ia) columns += 2.0 * static_cast<double>(c.outputs.wheels.size());
@@ -198,7 +224,7 @@ nlohmann::json CampaignPlan::to_json() const {
                       {"groups", nlohmann::json::array()}};
   for (const auto& g : groups)
     j["groups"].push_back({{"name", g.name}, {"solver", g.solver}, {"cases", g.cases}, {"dofs", g.dofs},
-                           {"max_steps_per_case", g.max_steps}, {"cpu_time_s", g.cpu_s}});
+                           {"max_steps_per_case", g.max_steps}, {"cpu_time_s", g.cpu_s}, {"block", g.block}});
   return j;
 }
 
@@ -206,9 +232,10 @@ std::string plan_text(const Campaign& c, const CampaignPlan& p) {
   std::string s = c.name + ": " + std::to_string(p.n_cases) + " cases (max_cases " + std::to_string(c.max_cases) + ")\n";
   char line[256];
   for (const auto& g : p.groups) {
-    std::snprintf(line, sizeof line, "  %-20s %-14s %9zu cases  %7d %s  %10.3g steps/case max  %s CPU\n", g.name.c_str(),
+    std::snprintf(line, sizeof line, "  %-20s %-14s %9zu cases  %7d %s  %10.3g steps/case max  %s CPU", g.name.c_str(),
                   g.solver.c_str(), g.cases, g.dofs, g.solver == "modal" ? "modes" : "DOFs ", g.max_steps, human_time(g.cpu_s).c_str());
     s += line;
+    s += g.block > 1 ? "  (blocks of " + std::to_string(g.block) + ")\n" : "\n";
   }
   s += "  estimated: " + human_time(p.wall_s) + " on " + std::to_string(p.threads) + " thread(s) (" + human_time(p.cpu_s) +
        " CPU), " + human_bytes(p.memory_bytes) + " of memory, " + human_bytes(p.disk_bytes) + " on disk\n";

@@ -18,6 +18,7 @@ struct GroupPlan {
   int dofs = 0;               // structure (+ vehicles) for FE groups; modes for modal groups
   double max_steps = 0.0;     // time steps of the longest case (the lowest speed)
   double cpu_s = 0.0;         // all its cases on one thread
+  int block = 1;              // cases per time loop (runner.hpp, issue 20) the estimate assumes
 };
 
 struct CampaignPlan {
@@ -39,8 +40,9 @@ inline constexpr double plan_max_wall_hours = 24.0;
 inline constexpr double plan_max_steps_per_case = 1e9;
 
 // threads: as `viaduct run --threads` (0: all cores). output_dir: for the free disk space (may not exist
-// yet: its nearest existing parent is asked); empty skips the disk check.
-CampaignPlan plan_campaign(const Campaign& campaign, int threads, const std::string& output_dir);
+// yet: its nearest existing parent is asked); empty skips the disk check. block_size: as `viaduct run
+// --block` (0: the runner's default rule).
+CampaignPlan plan_campaign(const Campaign& campaign, int threads, const std::string& output_dir, int block_size = 0);
 
 // Throws InputError (pointer "/", the estimate and the limit) when the plan cannot run, or is absurd
 // and force is false.

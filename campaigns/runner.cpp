@@ -475,11 +475,8 @@ void order_longest_first(std::vector<const Case*>& todo) {
   std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
 }
 
-std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
-                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size) {
-  std::atomic<bool> abort_loop{false};
-  bool input_error = false;
-  std::string input_error_ptr, input_error_msg, store_error;
+std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepared, const std::vector<const Case*>& todo,
+                                                         int n_threads, int block_size) {
   // The default block size shrinks (halving) until there are at least two blocks per thread, so that a
   // small campaign still keeps every thread busy; an explicit size is taken as given. Results do not
   // depend on it (each case is bit-identical to it alone).
@@ -489,6 +486,15 @@ std::string run_case_loop(const Prepared& prepared, const std::vector<const Case
     k = (k + 1) / 2;
     blocks = form_blocks(prepared, todo, k);
   }
+  return blocks;
+}
+
+std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
+                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size) {
+  std::atomic<bool> abort_loop{false};
+  bool input_error = false;
+  std::string input_error_ptr, input_error_msg, store_error;
+  const auto blocks = blocks_for_threads(prepared, todo, n_threads, block_size);
   const int n_blocks = static_cast<int>(blocks.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
   for (int i = 0; i < n_blocks; ++i) {
@@ -639,7 +645,7 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
                                          " cases, expected at least that many (raise max_cases or pass --force)");
     // Cases, time, memory and disk before anything is built (campaigns/plan.hpp): an absurd campaign
     // needs --force, one this machine cannot hold is refused.
-    refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir), opt.force);
+    refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir, opt.block), opt.force);
     const std::vector<Case> cases = expand_cases(campaign);
     const std::unique_ptr<Prepared> prepared = prepare(campaign);
 

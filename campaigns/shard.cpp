@@ -154,7 +154,7 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
                                          std::to_string(n_cases) +
                                          " cases, expected at least that many (raise max_cases or pass --force)");
     // The whole run's guards (campaigns/runner.cpp): the plan's refusal, and one runner per folder.
-    refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir), opt.force);
+    refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir, opt.block), opt.force);
     const std::vector<Case> cases = expand_cases(campaign);
     const std::vector<const Case*> mine = shard_cases(cases, shard);
     const std::unique_ptr<Prepared> prepared = prepare(campaign);

@@ -6,6 +6,7 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/expansion.hpp"
 #include "campaigns/plan.hpp"
+#include "campaigns/runner.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;
@@ -100,4 +101,31 @@ TEST_CASE("viaduct plan counts the cases exactly and scales its estimates with t
   CHECK(b["memory_bytes"].get<double>() > a["memory_bytes"].get<double>());
   CHECK(b["disk_bytes"].get<double>() > a["disk_bytes"].get<double>());
   CHECK(a["wall_time_s"].get<double>() > 0);
+}
+
+TEST_CASE("viaduct plan prices the blocks the run will form, and --block 1 one case at a time", "[campaigns][plan]") {
+  const fs::path dir = campaign_test::temp_dir("plan-blocks");
+  campaign_test::write_file(dir / "small.json", campaign_test::small_campaign().dump(1));
+  CHECK(campaign_test::run_viaduct({"plan", (dir / "small.json").string(), "--json", "--threads", "1"}, dir / "blocks.log") == 0);
+  CHECK(campaign_test::run_viaduct({"plan", (dir / "small.json").string(), "--json", "--threads", "1", "--block", "1"},
+                                   dir / "single.log") == 0);
+  const json blocks = json::parse(campaign_test::read_file(dir / "blocks.log"));
+  const json single = json::parse(campaign_test::read_file(dir / "single.log"));
+  int blocked_groups = 0;
+  for (std::size_t g = 0; g < blocks["groups"].size(); ++g) {
+    INFO(blocks["groups"][g].dump());
+    CHECK(single["groups"][g]["block"] == 1);
+    const int k = blocks["groups"][g]["block"].get<int>();
+    CHECK(k >= 1);
+    CHECK(k <= viaduct::campaigns::default_block_size);
+    if (k > 1) {
+      ++blocked_groups;
+      CHECK(blocks["groups"][g]["cpu_time_s"].get<double>() < single["groups"][g]["cpu_time_s"].get<double>());
+    } else {
+      CHECK(blocks["groups"][g]["cpu_time_s"] == single["groups"][g]["cpu_time_s"]);
+    }
+  }
+  CHECK(blocked_groups >= 1);  // the small campaign has FE groups of several cases per matrix
+  CHECK(blocks["wall_time_s"].get<double>() < single["wall_time_s"].get<double>());
+  CHECK(campaign_test::run_viaduct({"plan", (dir / "small.json").string(), "--block", "17"}, dir / "bad.log") == 2);
 }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include "../campaigns/helpers.hpp"
@@ -139,18 +140,33 @@ TEST_CASE("mpirun -np 2 on the smoke campaign gives the single-process run's cas
   CHECK(read_file(dir / "ranks.log").find("MPI, 2 ranks") != std::string::npos);
 }
 
-TEST_CASE("Three ranks of two threads each give the single-process bytes on the mixed campaign", "[mpi][campaigns]") {
+TEST_CASE("Three ranks of two threads each, handed blocks, give the single-process bytes on the mixed campaign", "[mpi][campaigns]") {
   const fs::path dir = campaign_test::temp_dir("mpi-mixed");
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, campaign_test::small_campaign().dump(1));
   const fs::path single = dir / "single", ranks = dir / "ranks";
-  const int status = campaign_test::run_viaduct({"run", file.string(), "-o", single.string(), "--threads", "1"}, dir / "single.log");
+  // One process one case at a time against the ranks' blocks (issue 20): the default rule, and 3 cases a
+  // block on two ranks of one thread; every column bit-identical to its case alone.
+  const int status = campaign_test::run_viaduct({"run", file.string(), "-o", single.string(), "--threads", "1", "--block", "1"},
+                                                dir / "single.log");
   REQUIRE((status == 0 || status == 1));
   CHECK(mpirun(3, {"run", file.string(), "-o", ranks.string(), "--threads", "2"}, dir / "ranks.log") == status);
-  INFO(read_file(dir / "ranks.log"));
+  const std::string log = read_file(dir / "ranks.log");
+  INFO(log);
   CHECK(read_file(ranks / "cases.csv") == read_file(single / "cases.csv"));
   CHECK(summary_results(ranks / "summary.json") == summary_results(single / "summary.json"));
   CHECK(stored_rows(ranks / "results.sqlite") == stored_rows(single / "results.sqlite"));
+  // Blocks were handed out: fewer blocks than cases.
+  const auto at = log.find("viaduct run: MPI: ");
+  REQUIRE(at != std::string::npos);
+  std::size_t n_cases = 0, n_blocks = 0;
+  REQUIRE(std::sscanf(log.c_str() + at, "viaduct run: MPI: %zu cases in %zu blocks", &n_cases, &n_blocks) == 2);
+  CHECK(n_blocks < n_cases);
+  const fs::path three = dir / "block3";
+  CHECK(mpirun(2, {"run", file.string(), "-o", three.string(), "--threads", "1", "--block", "3"}, dir / "block3.log") == status);
+  INFO(read_file(dir / "block3.log"));
+  CHECK(read_file(three / "cases.csv") == read_file(single / "cases.csv"));
+  CHECK(stored_rows(three / "results.sqlite") == stored_rows(single / "results.sqlite"));
 }
 
 TEST_CASE("Bad input under mpirun exits 2 on every rank with one message and no store", "[mpi][campaigns][input]") {
