@@ -2,8 +2,6 @@
 
 #include "engine/build_info.hpp"
 
-#include <map>
-#include <optional>
 #include <omp.h>
 #include <unistd.h>
 
@@ -15,6 +13,9 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <optional>
+#include <set>
 #include <sstream>
 
 #include "campaigns/aggregate.hpp"
@@ -534,9 +535,10 @@ extern "C" void on_stop_signal(int) { stop_requested().store(true); }
 // Progress on stderr: a redrawn bar on a terminal, a plain line every 10 s (and at the end) otherwise.
 class Progress {
  public:
-  Progress(std::size_t total, std::size_t already, bool quiet)
+  // what: "" for a whole run, "shard 1/3" for a shard (its lines say so).
+  Progress(std::size_t total, std::size_t already, bool quiet, const std::string& what = "")
       : total_(total), done_(already), start_done_(already), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0),
-        start_(std::chrono::steady_clock::now()), last_(start_) {}
+        what_(what.empty() ? "" : what + ": "), start_(std::chrono::steady_clock::now()), last_(start_) {}
   void tick() {
     ++done_;
     const auto now = std::chrono::steady_clock::now();
@@ -559,15 +561,16 @@ class Progress {
     const int m = static_cast<int>(eta / 60), s = static_cast<int>(eta) % 60;
     if (tty_) {
       const int width = 30, fill = total_ ? static_cast<int>(width * done_ / total_) : width;
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu cases  %.1f/min  ETA %d:%02d ", std::string(fill, '#').c_str(),
+      std::fprintf(stderr, "\r%s[%s%s] %zu/%zu cases  %.1f/min  ETA %d:%02d ", what_.c_str(), std::string(fill, '#').c_str(),
                    std::string(width - fill, '.').c_str(), done_, total_, rate, m, s);
     } else {
-      std::fprintf(stderr, "viaduct run: %zu/%zu cases, %.1f cases/min, ETA %d:%02d\n", done_, total_, rate, m, s);
+      std::fprintf(stderr, "viaduct run: %s%zu/%zu cases, %.1f cases/min, ETA %d:%02d\n", what_.c_str(), done_, total_, rate, m, s);
     }
     std::fflush(stderr);
   }
   std::size_t total_, done_, start_done_;
   bool quiet_, tty_;
+  std::string what_;
   std::chrono::steady_clock::time_point start_, last_;
 };
 
@@ -633,7 +636,7 @@ void report_repair(const std::string& dir, const std::string& what) {
                what.empty() ? (dir + "/results.sqlite: nothing to repair (no store, or a sound one)").c_str() : what.c_str());
 }
 
-int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
+int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const PipelineSteps& steps) {
   try {
     if (opt.output_dir.empty()) throw InputError("", "no output folder given, expected -o DIR");
     refuse_repair_without_resume(opt);
@@ -647,53 +650,42 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     // needs --force, one this machine cannot hold is refused.
     refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir, opt.block), opt.force);
     const std::vector<Case> cases = expand_cases(campaign);
+    std::vector<const Case*> selected;
+    if (steps.select) selected = steps.select(cases);
+    else
+      for (const auto& c : cases) selected.push_back(&c);
     const std::unique_ptr<Prepared> prepared = prepare(campaign);
 
-    std::filesystem::create_directories(opt.output_dir);
-    const OutputLock lock(opt.output_dir);  // a second runner on this folder is refused, never interleaved
-    if (opt.repair) {
-      std::vector<const Case*> all;
-      for (const auto& c : cases) all.push_back(&c);
-      report_repair(opt.output_dir, repair_store(opt.output_dir, campaign, all, cases.size()));
-    }
-    Store store(opt.output_dir, campaign, cases.size(), opt.resume);
+    const std::filesystem::path dir(opt.output_dir);
+    std::filesystem::create_directories(dir);
+    const OutputLock lock(dir);  // a second runner on this folder is refused, never interleaved
+    if (steps.after_lock) steps.after_lock(dir);
+    if (opt.repair) report_repair(opt.output_dir, repair_store(dir, campaign, selected, selected.size()));
+    Store store(dir, campaign, selected.size(), opt.resume);
+    if (steps.after_store) steps.after_store(dir);
     const std::set<std::string> done = store.finished_keys();
     std::vector<const Case*> todo;
-    for (const auto& c : cases)
-      if (!done.count(c.key)) todo.push_back(&c);
+    for (const Case* c : selected)
+      if (!done.count(c->key)) todo.push_back(c);
     order_longest_first(todo);
 
     const int n_threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-    if (!opt.quiet)
-      std::fprintf(stderr, "viaduct run: %s — %zu cases (%zu to run) on %d thread%s → %s\n", campaign.name.c_str(),
-                   cases.size(), todo.size(), n_threads, n_threads == 1 ? "" : "s", opt.output_dir.c_str());
+    if (!opt.quiet) {
+      const std::string counted = steps.what.empty() ? std::to_string(selected.size()) + " cases"
+                                                     : steps.what + ": " + std::to_string(selected.size()) + " of " +
+                                                           std::to_string(cases.size()) + " cases";
+      std::fprintf(stderr, "viaduct run: %s — %s (%zu to run) on %d thread%s → %s\n", campaign.name.c_str(), counted.c_str(),
+                   todo.size(), n_threads, n_threads == 1 ? "" : "s", opt.output_dir.c_str());
+    }
 
+    // SIGINT/SIGTERM from here until the exports are written: no new case starts, the finished ones are
+    // kept, and the exports are never left half-done.
     stop_requested().store(false);
     struct sigaction sa {}, old_int{}, old_term{};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
-
-    Progress progress(cases.size(), cases.size() - todo.size(), opt.quiet);
-    std::string store_error;
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto store_result = [&](const Case& c, const CaseResult& r) {
-      store.insert(c, campaign, r);
-      progress.tick();
-    };
-    std::optional<InputError> case_input_error;  // rethrown once the signal handlers are restored
-    if (opt.case_loop) {
-      opt.case_loop(*prepared, todo, store_result);  // the scale-out hook (campaigns/mpi_runner.cpp)
-    } else {
-      try {
-        store_error = run_case_loop(*prepared, todo, n_threads, store_result, opt.block);
-      } catch (const InputError& e) {
-        case_input_error = e;
-      }
-    }
-    progress.finish();
-    // The handlers stay until the exports are written: a signal now must not leave them half-done.
     struct RestoreSignals {
       struct sigaction i, t;
       ~RestoreSignals() {
@@ -701,11 +693,39 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
         sigaction(SIGTERM, &t, nullptr);
       }
     } restore_signals{old_int, old_term};
-    if (case_input_error) throw *case_input_error;
-    if (!store_error.empty())
-      throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with --resume)");
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    Progress progress(selected.size(), selected.size() - todo.size(), opt.quiet, steps.what);
+    std::string store_error;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto store_result = [&](const Case& c, const CaseResult& r) {
+      store.insert(c, campaign, r);
+      progress.tick();
+    };
+    if (opt.case_loop) opt.case_loop(*prepared, todo, store_result);  // the scale-out hook (campaigns/mpi_runner.cpp)
+    else store_error = run_case_loop(*prepared, todo, n_threads, store_result, opt.block);
+    progress.finish();
+    if (!store_error.empty())
+      throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with " +
+                               steps.resume_hint + ")");
+    const PipelineRun run{campaign, cases, selected, *prepared, store, todo.size(),
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), n_threads};
+    return steps.exports(run);
+  } catch (...) {
+    return exit_status_of_current_error("run");
+  }
+}
+
+// A whole run's exports: cases.csv, metrics.csv, campaign.json, the summary with its verdicts (the
+// governing cases rerun with histories, their convergence check), provenance, the optional JUnit file.
+static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt) {
+  const Campaign& campaign = run.campaign;
+  const std::vector<Case>& cases = run.cases;
+  Store& store = run.store;
+  const Prepared* prepared = &run.prepared;
+  const int n_threads = run.n_threads;
+  const double wall = run.wall_s;
+  const std::size_t n_run = run.n_run;
+  {
     const std::vector<CaseResult> results = store.load();
     const std::filesystem::path dir(opt.output_dir);
     write_file_atomically(dir / "cases.csv", cases_csv(campaign, cases, prepared->columns, results));
@@ -735,7 +755,7 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
     if (!opt.quiet) {
       std::printf("viaduct run: %s: %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n",
                   campaign.name.c_str(), cases.size(), wall, n_threads, n_threads == 1 ? "" : "s",
-                  wall > 0 ? todo.size() / wall * 60.0 : 0.0, campaign.hash.c_str());
+                  wall > 0 ? n_run / wall * 60.0 : 0.0, campaign.hash.c_str());
       for (const auto& v : summary.verdicts) {
         const std::string status = eurocode::to_string(v.status);
         if (status == "not_checkable_in_planar_model") {  // no value and no limit to show
@@ -766,9 +786,13 @@ int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
       return 3;
     }
     return summary.any_check_failed() ? 1 : 0;
-  } catch (...) {
-    return exit_status_of_current_error("run");
   }
+}
+
+int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
+  PipelineSteps steps;
+  steps.exports = [&opt](const PipelineRun& run) { return write_whole_run_exports(run, opt); };
+  return run_pipeline(root, opt, steps);
 }
 
 }  // namespace viaduct::campaigns

@@ -7,6 +7,7 @@
 // one transaction each; reductions run in case order after the loop.
 
 #include <atomic>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -110,6 +111,33 @@ struct RunOptions {
 // Returns the exit status: 0 all checks pass, 1 a check fails, 2 bad input or usage, 3 the run failed
 // (a case failed, the store could not be written, or the run was stopped by SIGINT/SIGTERM).
 int run_campaign_cli(const nlohmann::json& campaign, const RunOptions& options);
+
+class Store;
+
+// One campaign pipeline (issue 21) for a whole run, a shard and MPI (RunOptions::case_loop): validate
+// and plan (refusing an absurd campaign), expand, select the run's cases, prepare, lock the folder,
+// repair, open or resume the store, run the missing cases longest first with progress, SIGINT/SIGTERM
+// handled until the exports are written, then the caller's exports. The differences are the steps.
+struct PipelineRun {
+  const Campaign& campaign;
+  const std::vector<Case>& cases;            // the whole expansion
+  const std::vector<const Case*>& selected;  // the run's own cases: every case, or a shard's
+  const Prepared& prepared;
+  Store& store;
+  std::size_t n_run = 0;  // cases this invocation ran
+  double wall_s = 0.0;    // of its case loop
+  int n_threads = 1;
+};
+struct PipelineSteps {
+  std::string what;                     // "" for a whole run, "shard 1/3": in the progress messages
+  std::string resume_hint = "--resume";  // how to continue, in the store-failure message
+  std::function<std::vector<const Case*>(const std::vector<Case>&)> select;  // empty: every case
+  std::function<void(const std::filesystem::path& dir)> after_lock;   // e.g. refuse another run's folder
+  std::function<void(const std::filesystem::path& dir)> after_store;  // e.g. record the shard in meta
+  std::function<int(const PipelineRun&)> exports;  // writes the outputs, returns the exit status (may throw)
+};
+// Returns the exit status; errors are printed and mapped as exit_status_of_current_error("run").
+int run_pipeline(const nlohmann::json& campaign, const RunOptions& options, const PipelineSteps& steps);
 
 // The exit status of `viaduct run`, a shard run or a merge for the exception being handled (call it
 // inside a catch block): 2 with `viaduct: input error at <pointer>: …` for bad input or a conflicting

@@ -20,8 +20,6 @@
 namespace viaduct::campaigns {
 namespace {
 
-extern "C" void on_shard_stop_signal(int) { stop_requested().store(true); }
-
 // Adds or replaces meta rows of DIR/results.sqlite (the Store has created the file and the table).
 void write_meta(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& rows) {
   const std::filesystem::path file = dir / "results.sqlite";
@@ -143,113 +141,68 @@ int run_whole_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
   return run_campaign_cli(root, opt);
 }
 
-int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const ShardSpec& shard) {
-  try {
-    if (opt.output_dir.empty()) throw InputError("", "no output folder given, expected -o DIR");
-    refuse_repair_without_resume(opt);
-    const Campaign campaign = parse_campaign(root, opt.base_dir);
-    const std::size_t n_cases = count_cases(campaign);
-    if (n_cases > static_cast<std::size_t>(campaign.max_cases) && !opt.force)
-      throw InputError("/max_cases", "found " + std::to_string(campaign.max_cases) + " while the campaign expands to " +
-                                         std::to_string(n_cases) +
-                                         " cases, expected at least that many (raise max_cases or pass --force)");
-    // The whole run's guards (campaigns/runner.cpp): the plan's refusal, and one runner per folder.
-    refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir, opt.block), opt.force);
-    const std::vector<Case> cases = expand_cases(campaign);
-    const std::vector<const Case*> mine = shard_cases(cases, shard);
-    const std::unique_ptr<Prepared> prepared = prepare(campaign);
+namespace {
 
-    const std::filesystem::path dir(opt.output_dir);
-    std::filesystem::create_directories(dir);
-    const OutputLock lock(dir);
-    refuse_shard_mismatch(dir, shard);
-    if (opt.repair) report_repair(dir.string(), repair_store(dir, campaign, mine, mine.size()));
-    Store store(dir, campaign, mine.size(), opt.resume);
-    // The merge re-parses the stored campaign: relative train files resolve against this folder.
+// A shard's exports: its rows of cases.csv, campaign.json and shard.json (no summary: a shard is not a
+// campaign).
+int write_shard_exports(const PipelineRun& run, const RunOptions& opt, const ShardSpec& shard) {
+  const Campaign& campaign = run.campaign;
+  const std::filesystem::path dir(opt.output_dir);
+  const std::vector<CaseResult> results = run.store.load();
+  const std::size_t n_mine = run.selected.size();
+  int n_failed = 0;
+  for (const auto& r : results) n_failed += r.status != "ok";
+  const bool complete = results.size() == n_mine;
+  write_file_atomically(dir / "cases.csv", cases_csv(campaign, run.cases, run.prepared.columns, results));
+  write_file_atomically(dir / "campaign.json", campaign.normalised.dump(1) + "\n");
+  const nlohmann::json manifest = {{"schema", "viaduct-shard/1"},
+                                   {"campaign", campaign.name},
+                                   {"campaign_hash", campaign.hash},
+                                   {"shard", shard.label()},
+                                   {"n_cases_campaign", run.cases.size()},
+                                   {"n_cases_shard", n_mine},
+                                   {"n_finished", results.size()},
+                                   {"n_failed", n_failed},
+                                   {"complete", complete}};
+  write_file_atomically(dir / "shard.json", manifest.dump(1) + "\n");
+
+  if (!complete) {
+    std::fprintf(stderr, "viaduct run: shard %s stopped with %zu of %zu cases finished (kept in %s/results.sqlite); "
+                         "continue with --shard %s --resume\n", shard.label().c_str(), results.size(), n_mine,
+                 opt.output_dir.c_str(), shard.label().c_str());
+    return 3;
+  }
+  if (!opt.quiet)
+    std::printf("viaduct run: %s: shard %s, %zu of %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n"
+                "  outputs in %s/ (results.sqlite, cases.csv, campaign.json, shard.json); combine the shards with "
+                "`viaduct merge DIR... -o OUT`\n",
+                campaign.name.c_str(), shard.label().c_str(), n_mine, run.cases.size(), run.wall_s, run.n_threads,
+                run.n_threads == 1 ? "" : "s", run.wall_s > 0 ? run.n_run / run.wall_s * 60.0 : 0.0, campaign.hash.c_str(),
+                opt.output_dir.c_str());
+  if (n_failed > 0) {
+    std::fprintf(stderr, "viaduct run: %d case(s) failed (status and message in results.sqlite and cases.csv)\n", n_failed);
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+// The whole run's pipeline (campaigns/runner.hpp run_pipeline) over the shard's cases, refusing another
+// run's folder, recording the shard and the campaign's base folder in meta (the merge re-parses the
+// stored campaign: relative train files resolve against it).
+int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const ShardSpec& shard) {
+  PipelineSteps steps;
+  steps.what = "shard " + shard.label();
+  steps.resume_hint = "--shard " + shard.label() + " --resume";
+  steps.select = [&shard](const std::vector<Case>& cases) { return shard_cases(cases, shard); };
+  steps.after_lock = [&shard](const std::filesystem::path& dir) { refuse_shard_mismatch(dir, shard); };
+  steps.after_store = [&](const std::filesystem::path& dir) {
     write_meta(dir, {{"shard", shard.label()},
                      {"base_dir", std::filesystem::absolute(opt.base_dir.empty() ? "." : opt.base_dir).lexically_normal().string()}});
-    const std::set<std::string> done = store.finished_keys();
-    std::vector<const Case*> todo;
-    for (const Case* c : mine)
-      if (!done.count(c->key)) todo.push_back(c);
-    order_longest_first(todo);  // as the whole run does
-
-    const int n_threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-    if (!opt.quiet)
-      std::fprintf(stderr, "viaduct run: %s — shard %s: %zu of %zu cases (%zu to run) on %d thread%s → %s\n",
-                   campaign.name.c_str(), shard.label().c_str(), mine.size(), cases.size(), todo.size(), n_threads,
-                   n_threads == 1 ? "" : "s", opt.output_dir.c_str());
-
-    stop_requested().store(false);
-    struct sigaction sa {}, old_int{}, old_term{};
-    sa.sa_handler = on_shard_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-
-    // The runner's loop (campaigns/runner.cpp) over the shard's cases.
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last_line = t0;
-    std::size_t n_done = mine.size() - todo.size();
-    std::string store_error;
-    std::optional<InputError> case_input_error;  // rethrown once the signal handlers are restored
-    try {
-      store_error = run_case_loop(*prepared, todo, n_threads, [&](const Case& c, const CaseResult& r) {
-        store.insert(c, campaign, r);
-        ++n_done;
-        const auto now = std::chrono::steady_clock::now();
-        if (!opt.quiet && (now - last_line > std::chrono::seconds(10) || n_done == mine.size())) {
-          last_line = now;
-          std::fprintf(stderr, "viaduct run: shard %s: %zu/%zu cases\n", shard.label().c_str(), n_done, mine.size());
-        }
-      }, opt.block);
-    } catch (const InputError& e) {
-      case_input_error = e;
-    }
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-    if (case_input_error) throw *case_input_error;
-    if (!store_error.empty()) throw std::runtime_error("results.sqlite: " + store_error);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    const std::vector<CaseResult> results = store.load();
-    int n_failed = 0;
-    for (const auto& r : results) n_failed += r.status != "ok";
-    const bool complete = results.size() == mine.size();
-    write_file_atomically(dir / "cases.csv", cases_csv(campaign, cases, prepared->columns, results));
-    write_file_atomically(dir / "campaign.json", campaign.normalised.dump(1) + "\n");
-    const nlohmann::json manifest = {{"schema", "viaduct-shard/1"},
-                                     {"campaign", campaign.name},
-                                     {"campaign_hash", campaign.hash},
-                                     {"shard", shard.label()},
-                                     {"n_cases_campaign", cases.size()},
-                                     {"n_cases_shard", mine.size()},
-                                     {"n_finished", results.size()},
-                                     {"n_failed", n_failed},
-                                     {"complete", complete}};
-    write_file_atomically(dir / "shard.json", manifest.dump(1) + "\n");
-
-    if (!complete) {
-      std::fprintf(stderr, "viaduct run: shard %s stopped with %zu of %zu cases finished (kept in %s/results.sqlite); "
-                           "continue with --shard %s --resume\n", shard.label().c_str(), results.size(), mine.size(),
-                   opt.output_dir.c_str(), shard.label().c_str());
-      return 3;
-    }
-    if (!opt.quiet)
-      std::printf("viaduct run: %s: shard %s, %zu of %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n"
-                  "  outputs in %s/ (results.sqlite, cases.csv, campaign.json, shard.json); combine the shards with "
-                  "`viaduct merge DIR... -o OUT`\n",
-                  campaign.name.c_str(), shard.label().c_str(), mine.size(), cases.size(), wall, n_threads,
-                  n_threads == 1 ? "" : "s", wall > 0 ? todo.size() / wall * 60.0 : 0.0, campaign.hash.c_str(),
-                  opt.output_dir.c_str());
-    if (n_failed > 0) {
-      std::fprintf(stderr, "viaduct run: %d case(s) failed (status and message in results.sqlite and cases.csv)\n", n_failed);
-      return 3;
-    }
-    return 0;
-  } catch (...) {
-    return exit_status_of_current_error("run");
-  }
+  };
+  steps.exports = [&](const PipelineRun& run) { return write_shard_exports(run, opt, shard); };
+  return run_pipeline(root, opt, steps);
 }
 
 }  // namespace viaduct::campaigns

@@ -19,7 +19,8 @@ add_library(viaduct_engine STATIC
   track_presets.cpp
   train_model.cpp
   vehicle_presets.cpp)
-target_include_directories(viaduct_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(viaduct_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/viaduct>)
 # The substitution kernels once more with AVX2 (no FMA: the same bits), chosen at run time on CPUs that
 # have it (engine/substitution_kernels.hpp); the build's own -march stays the portable default.
 include(CheckCXXCompilerFlag)

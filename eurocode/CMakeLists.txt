@@ -11,5 +11,6 @@ add_library(viaduct_eurocode STATIC
   screening.cpp
   speed_range.cpp
   trains.cpp)
-target_include_directories(viaduct_eurocode PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(viaduct_eurocode PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/viaduct>)
 target_link_libraries(viaduct_eurocode PUBLIC viaduct_engine nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

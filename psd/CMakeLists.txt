@@ -12,5 +12,6 @@ add_library(viaduct_psd STATIC
   spectrum.cpp
   variance.cpp
   welch.cpp)
-target_include_directories(viaduct_psd PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(viaduct_psd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/viaduct>)
 target_link_libraries(viaduct_psd PUBLIC PkgConfig::FFTW3 nlohmann_json::nlohmann_json)
