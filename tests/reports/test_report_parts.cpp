@@ -73,7 +73,7 @@ TEST_CASE("A folder without summary.json is refused, one with a bare summary is 
 
 TEST_CASE("The HTML holds its figures as data URIs and escapes text", "[reports][html]") {
   // Aggregates, not `s = "literal"`: GCC 12 warns -Wrestrict falsely on that assignment (PR 105329).
-  Document doc{"a <b> & c", "footer", {}, {}};
+  Document doc{"a <b> & c", "footer", {}, {}, {}};
   Block fig{Block::Type::figure, 2, false, "", "fig-x", "x", {}, {}, {}, {}, nullptr};
   doc.blocks.push_back(fig);
   const std::string html = render_html(doc, {{"fig-x", std::string("\x89PNG", 4)}});
