@@ -60,6 +60,23 @@ if(VIADUCT_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+# The Python module `viaduct` (python/, docs/python.md): built when pybind11 (pybind11-dev) is found, for
+# /usr/bin/python3 (Debian's, which has numpy and pandas; another python3 may come first on PATH). A module
+# is a shared object, so the static libraries it links are then compiled position-independent. Not in the
+# sanitizer and fuzzing builds: an instrumented module cannot load into an uninstrumented Python.
+option(VIADUCT_BUILD_PYTHON "Build the Python module viaduct when pybind11 is found" ON)
+if(VIADUCT_BUILD_PYTHON AND NOT VIADUCT_SANITIZE AND NOT VIADUCT_FUZZ)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  endif()
+endif()
+
 # SuiteSparse 5.12 on Debian 12 ships neither a CMake config nor a .pc file.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 set(VIADUCT_SUITESPARSE_LIBS)
@@ -72,6 +89,7 @@ target_include_directories(viaduct_suitesparse SYSTEM INTERFACE ${SUITESPARSE_IN
 target_link_libraries(viaduct_suitesparse INTERFACE ${VIADUCT_SUITESPARSE_LIBS})
 
 # ---- Libraries, linked one way: engine <- eurocode <- campaigns <- reports; psd stands alone ----
+include(GNUInstallDirs)  # the libraries' install-tree include folder (cmake/ViaductInstall.cmake)
 add_subdirectory(engine)
 add_subdirectory(psd)
 add_subdirectory(eurocode)
@@ -79,6 +97,7 @@ add_subdirectory(campaigns)
 add_subdirectory(reports)
 add_subdirectory(verification)
 add_subdirectory(apps)
+include(cmake/ViaductInstall.cmake)  # cmake --install, find_package(Viaduct), viaduct:: names
 
 if(VIADUCT_BUILD_TESTS)
   enable_testing()
@@ -89,6 +108,9 @@ if(VIADUCT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 add_subdirectory(examples)
+if(VIADUCT_BUILD_PYTHON AND pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 if(VIADUCT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -18,101 +18,101 @@
 
 namespace viaduct::cli {
 
+nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_dir, const ModesRequest& request) {
+  const JsonObject o(root, "");
+  const BridgeInput bridge = parse_bridge(o.at("bridge"), o.pointer("bridge"));
+  const std::optional<TrackInput> track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
+  const StructureModel model = StructureModel::build(bridge, track);
+  const int n = std::min(request.n_modes, model.n_dofs() - 1);
+  const ModalResult modes = compute_modes(model.stiffness(), model.mass(), n);
+  nlohmann::json out;
+  out["dofs"] = model.n_dofs();
+  out["frequencies_hz"] = modes.frequencies_hz;
+  std::vector<double> fraction;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::VectorXd phi = modes.shapes.col(k);
+    fraction.push_back(phi.dot(model.bridge_mass() * phi));
+  }
+  // Share of each mode's kinetic energy in the deck: > 0.5 marks a bridge-dominated mode.
+  out["bridge_mass_fraction"] = fraction;
+  if (request.shapes) {
+    const BeamMesh& deck = model.bridge_beam();
+    nlohmann::json list = nlohmann::json::array();
+    for (int k = 0; k < n; ++k) {
+      std::vector<double> w;
+      double peak = 0.0;
+      for (int i = 0; i < deck.n_nodes(); ++i) {
+        w.push_back(deck.w_dof[i] >= 0 ? modes.shapes(deck.w_dof[i], k) : 0.0);
+        peak = std::max(peak, std::abs(w.back()));
+      }
+      if (peak > 0)
+        for (double& v : w) v /= peak;
+      list.push_back({{"frequency_hz", modes.frequencies_hz[k]}, {"w", w}});
+    }
+    out["deck_x_m"] = deck.node_x;
+    out["deck_mode_shapes"] = list;
+  }
+  if (track) {
+    const StructureModel bare = StructureModel::build(bridge, std::nullopt);
+    const int nb = std::min(request.n_modes, bare.n_dofs() - 1);
+    out["bridge_alone_frequencies_hz"] = compute_modes(bare.stiffness(), bare.mass(), nb).frequencies_hz;
+    // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
+    // (campaigns/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
+    const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
+    out["modal_groups_frequencies_hz"] = compute_modes(lumped.stiffness(), lumped.mass(), std::min(request.n_modes, lumped.n_dofs() - 1)).frequencies_hz;
+    out["track_mass_on_deck_kg_per_m"] = campaigns::track_mass_on_deck_kg_per_m(track);
+  }
+  out["rayleigh"] = {{"alpha_per_s", model.rayleigh().alpha_per_s}, {"beta_s", model.rayleigh().beta_s},
+                     {"fitted_at_hz", {model.rayleigh().frequency_i_hz, model.rayleigh().frequency_j_hz}}};
+  if (!std::isnan(request.train_at_m) || !request.sweep_m.empty()) {
+    if (!o.has("train")) throw InputError("/train", "missing, expected a train to park (--train-at-m, --sweep-m)");
+    const TrainModel train = TrainModel::build(parse_train(o.at("train"), o.pointer("train"), base_dir));
+    if (!std::isnan(request.train_at_m)) {
+      const ParkedModes p = parked_train_modes(model, train, request.train_at_m, std::min(n + train.n_dofs(), model.n_dofs() - 1));
+      out["parked"] = {{"train", train.name()},
+                       {"leading_wheel_x_m", request.train_at_m},
+                       {"frequencies_hz", p.frequencies_hz},
+                       {"bridge_mass_fraction", p.bridge_mass_fraction},
+                       {"first_bridge_frequency_hz",
+                        p.first_bridge_mode >= 0 ? nlohmann::json(p.frequencies_hz[p.first_bridge_mode]) : nlohmann::json()},
+                       {"fryba_concentrated_mass_hz", concentrated_mass_frequency_hz(model, train, request.train_at_m)}};
+    }
+    if (!request.sweep_m.empty()) {
+      if (!(request.sweep_m[2] > 0) || request.sweep_m[1] < request.sweep_m[0])
+        throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected FROM <= TO and STEP > 0");
+      if (!((request.sweep_m[1] - request.sweep_m[0]) / request.sweep_m[2] <= 10000.0))  // 0,20,1e-9 hung (issue 18)
+        throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected at most 10000 positions, found " +
+                                    format_number(std::floor((request.sweep_m[1] - request.sweep_m[0]) / request.sweep_m[2]) + 1));
+      nlohmann::json rows = nlohmann::json::array();
+      const int m = std::min(train.n_dofs() + 6, model.n_dofs() + train.n_dofs() - 1);
+      for (double x = request.sweep_m[0]; x <= request.sweep_m[1] + 1e-9 * request.sweep_m[2]; x += request.sweep_m[2]) {
+        const ParkedModes p = parked_train_modes(model, train, x, m);
+        rows.push_back({{"leading_wheel_x_m", x},
+                        {"bridge_frequency_hz",
+                         p.first_bridge_mode >= 0 ? nlohmann::json(p.frequencies_hz[p.first_bridge_mode]) : nlohmann::json()},
+                        {"fryba_concentrated_mass_hz", concentrated_mass_frequency_hz(model, train, x)}});
+      }
+      out["sweep"] = rows;
+    }
+  }
+  return out;
+}
+
 void add_modes_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("modes", "Natural frequencies of MODEL.json's structure (optionally with its train parked), as JSON");
   static std::string model_path;
-  static int n_modes = 6;
-  static double train_at = std::numeric_limits<double>::quiet_NaN();
-  static std::vector<double> sweep;
-  static bool shapes = false;
+  static ModesRequest request;
   cmd->add_option("MODEL", model_path, "MODEL.json (bridge, track and, for a parked train, train are read)")->required();
-  cmd->add_option("-n,--modes", n_modes, "number of modes")->check(CLI::Range(1, 500));
-  cmd->add_option("--train-at-m", train_at, "park MODEL.json's train with its leading wheel at this x (m)");
-  cmd->add_option("--sweep-m", sweep, "FROM,TO,STEP: leading-wheel positions (m) for the frequency-against-position sweep")
+  cmd->add_option("-n,--modes", request.n_modes, "number of modes")->check(CLI::Range(1, max_modes));
+  cmd->add_option("--train-at-m", request.train_at_m, "park MODEL.json's train with its leading wheel at this x (m)");
+  cmd->add_option("--sweep-m", request.sweep_m, "FROM,TO,STEP: leading-wheel positions (m) for the frequency-against-position sweep")
       ->delimiter(',')
       ->expected(3);
-  cmd->add_flag("--shapes", shapes, "also print each mode's deck shape (w at the bridge nodes, max |w| = 1)");
+  cmd->add_flag("--shapes", request.shapes, "also print each mode's deck shape (w at the bridge nodes, max |w| = 1)");
   cmd->callback([] {
     run_guarded([] {
       const std::string base_dir = std::filesystem::path(model_path).parent_path().string();
-      const nlohmann::json root = read_json_file(model_path);
-      const JsonObject o(root, "");
-      const BridgeInput bridge = parse_bridge(o.at("bridge"), o.pointer("bridge"));
-      const std::optional<TrackInput> track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
-      const StructureModel model = StructureModel::build(bridge, track);
-      const int n = std::min(n_modes, model.n_dofs() - 1);
-      const ModalResult modes = compute_modes(model.stiffness(), model.mass(), n);
-      nlohmann::json out;
-      out["dofs"] = model.n_dofs();
-      out["frequencies_hz"] = modes.frequencies_hz;
-      std::vector<double> fraction;
-      for (int k = 0; k < n; ++k) {
-        const Eigen::VectorXd phi = modes.shapes.col(k);
-        fraction.push_back(phi.dot(model.bridge_mass() * phi));
-      }
-      // Share of each mode's kinetic energy in the deck: > 0.5 marks a bridge-dominated mode.
-      out["bridge_mass_fraction"] = fraction;
-      if (shapes) {
-        const BeamMesh& deck = model.bridge_beam();
-        nlohmann::json list = nlohmann::json::array();
-        for (int k = 0; k < n; ++k) {
-          std::vector<double> w;
-          double peak = 0.0;
-          for (int i = 0; i < deck.n_nodes(); ++i) {
-            w.push_back(deck.w_dof[i] >= 0 ? modes.shapes(deck.w_dof[i], k) : 0.0);
-            peak = std::max(peak, std::abs(w.back()));
-          }
-          if (peak > 0)
-            for (double& v : w) v /= peak;
-          list.push_back({{"frequency_hz", modes.frequencies_hz[k]}, {"w", w}});
-        }
-        out["deck_x_m"] = deck.node_x;
-        out["deck_mode_shapes"] = list;
-      }
-      if (track) {
-        const StructureModel bare = StructureModel::build(bridge, std::nullopt);
-        const int nb = std::min(n_modes, bare.n_dofs() - 1);
-        out["bridge_alone_frequencies_hz"] = compute_modes(bare.stiffness(), bare.mass(), nb).frequencies_hz;
-        // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
-        // (campaigns/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
-        const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
-        out["modal_groups_frequencies_hz"] = compute_modes(lumped.stiffness(), lumped.mass(), std::min(n_modes, lumped.n_dofs() - 1)).frequencies_hz;
-        out["track_mass_on_deck_kg_per_m"] = campaigns::track_mass_on_deck_kg_per_m(track);
-      }
-      out["rayleigh"] = {{"alpha_per_s", model.rayleigh().alpha_per_s}, {"beta_s", model.rayleigh().beta_s},
-                         {"fitted_at_hz", {model.rayleigh().frequency_i_hz, model.rayleigh().frequency_j_hz}}};
-      if (!std::isnan(train_at) || !sweep.empty()) {
-        if (!o.has("train")) throw InputError("/train", "missing, expected a train to park (--train-at-m, --sweep-m)");
-        const TrainModel train = TrainModel::build(parse_train(o.at("train"), o.pointer("train"), base_dir));
-        if (!std::isnan(train_at)) {
-          const ParkedModes p = parked_train_modes(model, train, train_at, std::min(n + train.n_dofs(), model.n_dofs() - 1));
-          out["parked"] = {{"train", train.name()},
-                           {"leading_wheel_x_m", train_at},
-                           {"frequencies_hz", p.frequencies_hz},
-                           {"bridge_mass_fraction", p.bridge_mass_fraction},
-                           {"first_bridge_frequency_hz",
-                            p.first_bridge_mode >= 0 ? nlohmann::json(p.frequencies_hz[p.first_bridge_mode]) : nlohmann::json()},
-                           {"fryba_concentrated_mass_hz", concentrated_mass_frequency_hz(model, train, train_at)}};
-        }
-        if (!sweep.empty()) {
-          if (!(sweep[2] > 0) || sweep[1] < sweep[0])
-            throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected FROM <= TO and STEP > 0");
-          if (!((sweep[1] - sweep[0]) / sweep[2] <= 10000.0))  // 0,20,1e-9 hung (issue 18)
-            throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected at most 10000 positions, found " +
-                                        format_number(std::floor((sweep[1] - sweep[0]) / sweep[2]) + 1));
-          nlohmann::json rows = nlohmann::json::array();
-          const int m = std::min(train.n_dofs() + 6, model.n_dofs() + train.n_dofs() - 1);
-          for (double x = sweep[0]; x <= sweep[1] + 1e-9 * sweep[2]; x += sweep[2]) {
-            const ParkedModes p = parked_train_modes(model, train, x, m);
-            rows.push_back({{"leading_wheel_x_m", x},
-                            {"bridge_frequency_hz",
-                             p.first_bridge_mode >= 0 ? nlohmann::json(p.frequencies_hz[p.first_bridge_mode]) : nlohmann::json()},
-                            {"fryba_concentrated_mass_hz", concentrated_mass_frequency_hz(model, train, x)}});
-          }
-          out["sweep"] = rows;
-        }
-      }
-      std::cout << out.dump(2) << "\n";
+      std::cout << modes_json(read_json_file(model_path), base_dir, request).dump(2) << "\n";
       return exit_ok;
     });
   });

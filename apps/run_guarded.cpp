@@ -7,7 +7,6 @@
 
 namespace viaduct::cli {
 
-namespace {
 // The model builders name what they reject as a dotted path ("bridge.rayleigh_modes",
 // "bridge.supports[2].x_m", "track.end_transition_m", "vehicle \"name\": …"): the MODEL.json pointer of
 // that key, so that every exit-2 message of simulate and modes names one (issue 18). "" when none fits.
@@ -25,7 +24,6 @@ std::string pointer_of_builder_message(const std::string& m) {
   if (m.rfind("track:", 0) == 0) return "/track";
   return "";
 }
-}  // namespace
 
 int& command_exit_status() {
   static int status = exit_ok;

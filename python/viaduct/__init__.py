@@ -1,0 +1,74 @@
+"""Viaduct from Python: Eurocode dynamic checks of railway bridges (docs/python.md).
+
+The same engine and the same results as the ``viaduct`` command line, without files in between:
+
+    import viaduct
+    r = viaduct.simulate("examples/skidtrask_ice2_moving_forces.json")
+    r.summary["sections"][1]["max_abs_acceleration_ms2"]   # summary.json, as a dict
+    r.history["t_s"], r.history.keys()                       # history.csv, as numpy arrays
+
+    status, summary = viaduct.run("examples/smoke.json", "out")  # viaduct run ... -o out --no-report
+    tables = viaduct.load("out")                                 # results.sqlite as pandas DataFrames
+
+Units are SI throughout (m, s, N, kg), as in the files. Bad input raises ``viaduct.InputError``, a
+``ValueError`` whose ``pointer`` is the JSON pointer of the offending value.
+"""
+import json
+import os
+import sqlite3
+
+from . import _core
+from ._core import InputError, Passage, modes, profile, simulate, trains
+
+__all__ = ["InputError", "Passage", "simulate", "modes", "trains", "profile", "run", "load"]
+
+
+def run(campaign, out, threads=None, resume=False, quiet=True, *, repair=False, force=False, progress=None):
+    """Run a campaign as ``viaduct run CAMPAIGN.json -o OUT --no-report`` does; return (status, summary).
+
+    campaign: a dict, or the path of a CAMPAIGN.json (docs/campaign.md; relative file names in it are read
+    from its folder, in a dict from the working folder). out: the output folder (results.sqlite, cases.csv,
+    metrics.csv, campaign.json, summary.json). threads: OpenMP threads (None: all); resume: continue a
+    stopped run in `out`; repair (with resume): rebuild a damaged store; force: run beyond max_cases;
+    quiet=False prints the command line's progress bar and verdicts. progress: called as
+    progress(finished, to_run) after each case this run finishes (from a worker thread, with the GIL); an
+    exception raised in it stops the run (finished cases kept) and is raised by run().
+
+    status is the command line's exit status: 0 all checks pass, 1 a check fails, 2 refused (message on
+    stderr), 3 the run failed. summary is OUT/summary.json as a dict when the run completed (status 0 or
+    1), else None. A campaign that does not parse raises InputError; Ctrl-C stops the run as it stops the
+    command (finished cases kept; continue with resume=True) and raises KeyboardInterrupt. The GIL is
+    released while the cases run. The compliance report is not written: ``viaduct report OUT`` writes it.
+    """
+    out = os.fspath(out)
+    status = _core.run(campaign, out, threads, resume, repair, force, quiet, progress)
+    summary = None
+    if status in (0, 1):
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            summary = json.load(f)
+    return status, summary
+
+
+def load(run_dir):
+    """A run's results.sqlite as pandas DataFrames: {"cases", "metrics", "verdicts"}.
+
+    "cases": one row per case (idx, key, group, train, band, speed_kmh, realisation, seed, status, message,
+    metrics as JSON text, wall_time_s, checksum); "metrics": tidy, one row per case and metric (case_id,
+    metric, location, value, unit; value None where a case has no value); "verdicts": one row per check
+    (id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_*, note). The
+    store's schema is campaigns/store.cpp's; the file is opened read-only.
+    """
+    import pandas as pd  # only load() needs pandas
+
+    path = os.path.join(os.fspath(run_dir), "results.sqlite")
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"{path}: no results.sqlite (is {run_dir} the output folder of a run?)")
+    con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    try:
+        return {
+            "cases": pd.read_sql_query("SELECT * FROM cases ORDER BY idx", con),
+            "metrics": pd.read_sql_query("SELECT * FROM metrics ORDER BY case_id, metric, location", con),
+            "verdicts": pd.read_sql_query("SELECT * FROM verdicts ORDER BY id", con),
+        }
+    finally:
+        con.close()

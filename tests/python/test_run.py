@@ -1,0 +1,129 @@
+"""viaduct.run and viaduct.load against `viaduct run` of the same campaign."""
+import json
+import os
+
+import pytest
+
+import viaduct
+from conftest import TINY_CAMPAIGN_CASES, read_json, run_cli, write_json
+
+
+def results(summary):
+    # What the C++ tests compare of summary.json (tests/campaigns/helpers.hpp summary_results): all but
+    # provenance, the one block that differs between runs of the same campaign.
+    s = dict(summary)
+    assert "provenance" in s
+    del s["provenance"]
+    return s
+
+
+def summary_file_results(path):
+    return results(read_json(path))
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """The tiny campaign run once by the command line and once from Python (by path)."""
+    from conftest import TINY_CAMPAIGN
+
+    d = tmp_path_factory.mktemp("run")
+    campaign = write_json(d / "campaign.json", TINY_CAMPAIGN)
+    cli_status, _, err = run_cli("run", campaign, "-o", d / "cli", "--threads", "2", "--no-report", "-q")
+    assert cli_status in (0, 1), err
+    status, summary = viaduct.run(str(campaign), d / "py", threads=2)
+    return {"dir": d, "campaign": campaign, "cli_status": cli_status, "status": status, "summary": summary}
+
+
+def test_run_gives_the_command_lines_status_and_summary(runs):
+    d = runs["dir"]
+    assert runs["status"] == runs["cli_status"]
+    assert runs["status"] in (0, 1)
+    assert results(runs["summary"]) == summary_file_results(d / "cli" / "summary.json")
+    # Byte for byte: the summary's results and the exports.
+    assert json.dumps(results(runs["summary"])) == json.dumps(summary_file_results(d / "cli" / "summary.json"))
+    for f in ("cases.csv", "metrics.csv", "campaign.json"):
+        assert (d / "py" / f).read_bytes() == (d / "cli" / f).read_bytes(), f
+
+
+def test_run_of_a_dict_is_the_run_of_its_file(runs, tiny_campaign, tmp_path):
+    status, summary = viaduct.run(tiny_campaign, tmp_path / "dict", threads=1)
+    assert status == runs["status"]
+    assert results(summary) == results(runs["summary"])
+
+
+def test_resume_of_a_finished_run_runs_nothing_and_says_the_same(runs):
+    status, summary = viaduct.run(runs["campaign"], runs["dir"] / "py", resume=True)
+    assert status == runs["status"]
+    assert results(summary) == results(runs["summary"])
+
+
+def test_a_bad_campaign_raises_with_its_pointer(tiny_campaign, tmp_path):
+    tiny_campaign["trains"][0]["speeds"]["step_kmh"] = -35
+    with pytest.raises(viaduct.InputError) as e:
+        viaduct.run(tiny_campaign, tmp_path / "bad")
+    assert e.value.pointer == "/trains/0/speeds/step_kmh", str(e.value)
+    assert not os.path.exists(tmp_path / "bad" / "results.sqlite")
+
+
+def test_a_refused_run_returns_status_2(runs, tiny_campaign, tmp_path):
+    # Another campaign into a folder that holds this one's store: refused, as the command line refuses it.
+    tiny_campaign["name"] = "test: another campaign"
+    status, summary = viaduct.run(tiny_campaign, runs["dir"] / "py", resume=True)
+    assert status == 2 and summary is None
+
+
+def test_load_reads_the_store(runs):
+    tables = viaduct.load(runs["dir"] / "py")
+    assert set(tables) == {"cases", "metrics", "verdicts"}
+    cases, metrics, verdicts = tables["cases"], tables["metrics"], tables["verdicts"]
+    assert len(cases) == TINY_CAMPAIGN_CASES
+    assert list(cases["idx"]) == list(range(len(cases))) or len(set(cases["idx"])) == TINY_CAMPAIGN_CASES
+    assert set(metrics["case_id"]) == set(cases["idx"])
+    assert {"metric", "location", "value", "unit"} <= set(metrics.columns)
+    # One row per case and metric: as many as metrics.csv has data rows.
+    with open(runs["dir"] / "py" / "metrics.csv") as f:
+        assert len(metrics) == sum(1 for _ in f) - 1
+    assert len(verdicts) == len(runs["summary"]["verdicts"])
+    assert set(verdicts["id"]) == {v["id"] for v in runs["summary"]["verdicts"]}
+
+
+def test_load_of_a_folder_without_a_store(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        viaduct.load(tmp_path)
+
+
+def test_progress_is_called_after_each_case(tiny_campaign, runs, tmp_path):
+    calls = []
+    status, summary = viaduct.run(tiny_campaign, tmp_path / "progress", threads=2, progress=lambda n, total: calls.append((n, total)))
+    assert calls == [(n, TINY_CAMPAIGN_CASES) for n in range(1, TINY_CAMPAIGN_CASES + 1)]
+    assert status == runs["status"] and results(summary) == results(runs["summary"])
+
+
+def test_an_error_in_progress_stops_the_run_and_resume_finishes_it(tiny_campaign, runs, tmp_path):
+    def stop_after_two(n, total):
+        if n == 2:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        viaduct.run(tiny_campaign, tmp_path / "stopped", threads=1, progress=stop_after_two)
+    # Cases of one block (campaigns/runner.hpp) finish together: the run stops after that block.
+    assert 2 <= len(viaduct.load(tmp_path / "stopped")["cases"]) < TINY_CAMPAIGN_CASES
+    status, summary = viaduct.run(tiny_campaign, tmp_path / "stopped", resume=True)
+    assert status == runs["status"] and results(summary) == results(runs["summary"])
+
+
+def test_ctrl_c_stops_the_run_cleanly_and_resume_finishes_it(tiny_campaign, runs, tmp_path):
+    # SIGINT during the case loop: the runner's handler stops it as it stops `viaduct run` (no new case,
+    # the finished ones kept), run() raises KeyboardInterrupt, and Python's own handler is back afterwards.
+    import signal
+
+    def interrupt_once(n, total):
+        if n == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        viaduct.run(tiny_campaign, tmp_path / "interrupted", threads=1, progress=interrupt_once)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert 1 <= len(viaduct.load(tmp_path / "interrupted")["cases"]) < TINY_CAMPAIGN_CASES
+    status, summary = viaduct.run(tiny_campaign, tmp_path / "interrupted", resume=True)
+    assert status == runs["status"] and results(summary) == results(runs["summary"])
