@@ -26,7 +26,7 @@ nlohmann::json default_campaign() {
   }
   return c;
 }
-}
+}  // namespace
 
 void add_demo_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("demo", "Run the embedded default campaign (examples/smoke.json) end to end");

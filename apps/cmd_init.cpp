@@ -37,8 +37,9 @@ eu::BridgeType bridge_type_of(const std::string& s) {
   for (auto t : {eu::BridgeType::steel_or_composite, eu::BridgeType::prestressed_concrete,
                  eu::BridgeType::filler_beam_or_reinforced_concrete})
     if (s == eu::to_string(t)) return t;
-  throw viaduct::InputError("--bridge-type", "found \"" + s + "\", expected steel_or_composite, prestressed_concrete or "
-                                             "filler_beam_or_reinforced_concrete (EN 1991-2 Table 6.6)");
+  throw viaduct::InputError("--bridge-type", "found \"" + s +
+                                                 "\", expected steel_or_composite, prestressed_concrete or "
+                                                 "filler_beam_or_reinforced_concrete (EN 1991-2 Table 6.6)");
 }
 
 // The largest round element of at most 1 m and L/20 that divides every span into whole elements.
@@ -50,21 +51,25 @@ double common_element_m(const std::vector<double>& spans) {
     for (double L : spans) whole = whole && std::abs(L / h - std::round(L / h)) < 1e-9 * (L / h);
     if (whole) return h;
   }
-  throw viaduct::InputError("--spans", "found spans without a common element of 1, 0.75, 0.6, 0.5, … or 0.025 m, expected "
-                                       "spans that are whole multiples of one (e.g. 20 and 22.5 m share 0.5 m)");
+  throw viaduct::InputError("--spans",
+                            "found spans without a common element of 1, 0.75, 0.6, 0.5, … or 0.025 m, expected "
+                            "spans that are whole multiples of one (e.g. 20 and 22.5 m share 0.5 m)");
 }
 
 json starter(const InitOptions& o, std::vector<std::string>& why) {
   using viaduct::format_number;
-  if (o.spans_m.empty()) throw viaduct::InputError("--spans", "found no span, expected the span lengths in m, e.g. --spans 20,20");
+  if (o.spans_m.empty())
+    throw viaduct::InputError("--spans", "found no span, expected the span lengths in m, e.g. --spans 20,20");
   for (double L : o.spans_m)
-    if (!(L >= 0.5 && L <= 1000)) throw viaduct::InputError("--spans", "found " + format_number(L) + " m, expected spans of 0.5 to 1000 m");
+    if (!(L >= 0.5 && L <= 1000))
+      throw viaduct::InputError("--spans", "found " + format_number(L) + " m, expected spans of 0.5 to 1000 m");
   if (!(o.mass_kg_per_m >= 10 && o.mass_kg_per_m <= 1e6))
-    throw viaduct::InputError("--mass", "found " + format_number(o.mass_kg_per_m) + ", expected the deck's mass per metre, 10 to 1e6 kg/m");
-  if ((o.EI_Nm2 > 0) == (o.n0_hz > 0))
-    throw viaduct::InputError("--EI", "expected exactly one of --EI (N·m²) and --n0 (Hz)");
+    throw viaduct::InputError("--mass",
+                              "found " + format_number(o.mass_kg_per_m) + ", expected the deck's mass per metre, 10 to 1e6 kg/m");
+  if ((o.EI_Nm2 > 0) == (o.n0_hz > 0)) throw viaduct::InputError("--EI", "expected exactly one of --EI (N·m²) and --n0 (Hz)");
   if (!(o.line_speed_kmh >= 40 && o.line_speed_kmh <= 500))
-    throw viaduct::InputError("--line-speed", "found " + format_number(o.line_speed_kmh) + ", expected the line speed, 40 to 500 km/h");
+    throw viaduct::InputError("--line-speed",
+                              "found " + format_number(o.line_speed_kmh) + ", expected the line speed, 40 to 500 km/h");
   if (o.deck != "ballasted" && o.deck != "ballastless")
     throw viaduct::InputError("--deck", "found \"" + o.deck + "\", expected ballasted or ballastless");
   const eu::BridgeType type = bridge_type_of(o.bridge_type);
@@ -80,10 +85,11 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
   }
   const double zeta = eu::table_6_6_damping_ratio(type, longest);
   const double dzeta = eu::additional_damping_ratio(longest);
-  why.push_back("damping_ratio = " + format_number(zeta) + ": EN 1991-2 Table 6.6 lower bound for " + o.bridge_type + " at L = " +
-                format_number(longest) + " m" +
-                (dzeta > 0 ? "; Eq. (6.13) would add Δζ = " + format_number(dzeta) + " for moving forces (L < 30 m): not added here, "
-                             "the modal HSLM check below takes Table 6.6 alone, the conservative choice"
+  why.push_back("damping_ratio = " + format_number(zeta) + ": EN 1991-2 Table 6.6 lower bound for " + o.bridge_type +
+                " at L = " + format_number(longest) + " m" +
+                (dzeta > 0 ? "; Eq. (6.13) would add Δζ = " + format_number(dzeta) +
+                                 " for moving forces (L < 30 m): not added here, "
+                                 "the modal HSLM check below takes Table 6.6 alone, the conservative choice"
                            : "; Δζ = 0 for L ≥ 30 m (Eq. 6.13)"));
   const double element = common_element_m(o.spans_m);
   why.push_back("element_m = " + format_number(element) + ": divides every span, at most 1 m and L/20");
@@ -93,21 +99,29 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
   why.push_back("checks: deck acceleration " + std::string(o.deck == "ballasted" ? "3.5" : "5") + " m/s² (" + o.deck +
                 ", EN 1990 A2.4.4.2.1), Eq. (6.15) dynamic factor, L/600 under LM71, end rotation; determinant length = the "
                 "longest span (check EN 1991-2 Table 6.2 for continuous decks)");
-  why.push_back("mass: give the deck's mass including ballast and track (the bare-bridge modal model carries no track); for "
-                "ballasted decks add \"bounds\": \"en1991-2\" with a track model for the upper-mass bound of 6.4.6.3.2");
+  why.push_back(
+      "mass: give the deck's mass including ballast and track (the bare-bridge modal model carries no track); for "
+      "ballasted decks add \"bounds\": \"en1991-2\" with a track model for the upper-mass bound of 6.4.6.3.2");
   std::string description = "Starter campaign written by `viaduct init`: EN 1991-2 §6.4.6 dynamic check under HSLM-A. ";
   for (const auto& w : why) description += w + ". ";
-  const std::string name = o.name.empty() ? "bridge: " + format_number(longest) + " m, HSLM-A, " + format_number(o.line_speed_kmh) + " km/h line"
-                                          : o.name;
+  const std::string name =
+      o.name.empty() ? "bridge: " + format_number(longest) + " m, HSLM-A, " + format_number(o.line_speed_kmh) + " km/h line"
+                     : o.name;
   return {{"schema", viaduct::campaigns::campaign_schema},
           {"name", name},
           {"description", description},
-          {"bridge", {{"spans_m", o.spans_m}, {"EI_Nm2", EI}, {"mass_kg_per_m", o.mass_kg_per_m}, {"damping_ratio", zeta},
-                      {"element_m", element}}},
+          {"bridge",
+           {{"spans_m", o.spans_m},
+            {"EI_Nm2", EI},
+            {"mass_kg_per_m", o.mass_kg_per_m},
+            {"damping_ratio", zeta},
+            {"element_m", element}}},
           {"track", nullptr},
-          {"trains", json::array({{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}, {"modal", {{"damping_ratio", zeta}}}}})},
+          {"trains",
+           json::array({{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}, {"modal", {{"damping_ratio", zeta}}}}})},
           {"speeds", {{"eurocode", {{"max_line_speed_kmh", o.line_speed_kmh}}}}},
-          {"checks", {{"deck", o.deck}, {"line_speed_kmh", o.line_speed_kmh}, {"statistic", "max"}, {"determinant_length_m", longest}}},
+          {"checks",
+           {{"deck", o.deck}, {"line_speed_kmh", o.line_speed_kmh}, {"statistic", "max"}, {"determinant_length_m", longest}}},
           {"max_cases", 20000}};
 }
 
@@ -122,7 +136,8 @@ void add_init_command(CLI::App& app) {
   cmd->add_option("--EI", o.EI_Nm2, "bending stiffness, N·m² (or --n0)");
   cmd->add_option("--n0", o.n0_hz, "first bending frequency, Hz (or --EI)");
   cmd->add_option("--bridge-type", o.bridge_type,
-                  "steel_or_composite, prestressed_concrete or filler_beam_or_reinforced_concrete (Table 6.6)")->required();
+                  "steel_or_composite, prestressed_concrete or filler_beam_or_reinforced_concrete (Table 6.6)")
+      ->required();
   cmd->add_option("--line-speed", o.line_speed_kmh, "maximum line speed, km/h")->required();
   cmd->add_option("--deck", o.deck, "ballasted (3.5 m/s²) or ballastless (5 m/s²)");
   cmd->add_option("--name", o.name, "campaign name");

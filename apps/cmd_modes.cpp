@@ -59,16 +59,19 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
     // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
     // (campaigns/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
     const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
-    out["modal_groups_frequencies_hz"] = compute_modes(lumped.stiffness(), lumped.mass(), std::min(request.n_modes, lumped.n_dofs() - 1)).frequencies_hz;
+    out["modal_groups_frequencies_hz"] =
+        compute_modes(lumped.stiffness(), lumped.mass(), std::min(request.n_modes, lumped.n_dofs() - 1)).frequencies_hz;
     out["track_mass_on_deck_kg_per_m"] = campaigns::track_mass_on_deck_kg_per_m(track);
   }
-  out["rayleigh"] = {{"alpha_per_s", model.rayleigh().alpha_per_s}, {"beta_s", model.rayleigh().beta_s},
+  out["rayleigh"] = {{"alpha_per_s", model.rayleigh().alpha_per_s},
+                     {"beta_s", model.rayleigh().beta_s},
                      {"fitted_at_hz", {model.rayleigh().frequency_i_hz, model.rayleigh().frequency_j_hz}}};
   if (!std::isnan(request.train_at_m) || !request.sweep_m.empty()) {
     if (!o.has("train")) throw InputError("/train", "missing, expected a train to park (--train-at-m, --sweep-m)");
     const TrainModel train = TrainModel::build(parse_train(o.at("train"), o.pointer("train"), base_dir));
     if (!std::isnan(request.train_at_m)) {
-      const ParkedModes p = parked_train_modes(model, train, request.train_at_m, std::min(n + train.n_dofs(), model.n_dofs() - 1));
+      const ParkedModes p =
+          parked_train_modes(model, train, request.train_at_m, std::min(n + train.n_dofs(), model.n_dofs() - 1));
       out["parked"] = {{"train", train.name()},
                        {"leading_wheel_x_m", request.train_at_m},
                        {"frequencies_hz", p.frequencies_hz},
@@ -81,8 +84,9 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
       if (!(request.sweep_m[2] > 0) || request.sweep_m[1] < request.sweep_m[0])
         throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected FROM <= TO and STEP > 0");
       if (!((request.sweep_m[1] - request.sweep_m[0]) / request.sweep_m[2] <= 10000.0))  // 0,20,1e-9 hung (issue 18)
-        throw std::invalid_argument("--sweep-m FROM,TO,STEP: expected at most 10000 positions, found " +
-                                    format_number(std::floor((request.sweep_m[1] - request.sweep_m[0]) / request.sweep_m[2]) + 1));
+        throw std::invalid_argument(
+            "--sweep-m FROM,TO,STEP: expected at most 10000 positions, found " +
+            format_number(std::floor((request.sweep_m[1] - request.sweep_m[0]) / request.sweep_m[2]) + 1));
       nlohmann::json rows = nlohmann::json::array();
       const int m = std::min(train.n_dofs() + 6, model.n_dofs() + train.n_dofs() - 1);
       for (double x = request.sweep_m[0]; x <= request.sweep_m[1] + 1e-9 * request.sweep_m[2]; x += request.sweep_m[2]) {
@@ -99,13 +103,15 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
 }
 
 void add_modes_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("modes", "Natural frequencies of MODEL.json's structure (optionally with its train parked), as JSON");
+  auto* cmd =
+      app.add_subcommand("modes", "Natural frequencies of MODEL.json's structure (optionally with its train parked), as JSON");
   static std::string model_path;
   static ModesRequest request;
   cmd->add_option("MODEL", model_path, "MODEL.json (bridge, track and, for a parked train, train are read)")->required();
   cmd->add_option("-n,--modes", request.n_modes, "number of modes")->check(CLI::Range(1, max_modes));
   cmd->add_option("--train-at-m", request.train_at_m, "park MODEL.json's train with its leading wheel at this x (m)");
-  cmd->add_option("--sweep-m", request.sweep_m, "FROM,TO,STEP: leading-wheel positions (m) for the frequency-against-position sweep")
+  cmd->add_option("--sweep-m", request.sweep_m,
+                  "FROM,TO,STEP: leading-wheel positions (m) for the frequency-against-position sweep")
       ->delimiter(',')
       ->expected(3);
   cmd->add_flag("--shapes", request.shapes, "also print each mode's deck shape (w at the bridge nodes, max |w| = 1)");

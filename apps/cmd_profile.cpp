@@ -56,18 +56,15 @@ using psd::SpecError;
 void write_csv_atomically(const std::string& path, const psd::Profile& p, bool derivatives) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  const fs::path tmp = target.parent_path() /
-                       (target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp = target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
   {
     std::FILE* f = std::fopen(tmp.c_str(), "w");
     if (!f) throw RunFailure("-o " + path + ": cannot open " + tmp.string() + " for writing");
     std::fputs(derivatives ? "x_m,z_m,dz_dx,d2z_dx2_per_m\n" : "x_m,z_m\n", f);
     for (std::size_t i = 0; i < p.z_m.size(); ++i) {
       const double x = static_cast<double>(i) * p.dx_m;
-      if (derivatives)
-        std::fprintf(f, "%.10g,%.17g,%.17g,%.17g\n", x, p.z_m[i], p.dz_dx[i], p.d2z_dx2_per_m[i]);
-      else
-        std::fprintf(f, "%.10g,%.17g\n", x, p.z_m[i]);
+      if (derivatives) std::fprintf(f, "%.10g,%.17g,%.17g,%.17g\n", x, p.z_m[i], p.dz_dx[i], p.d2z_dx2_per_m[i]);
+      else std::fprintf(f, "%.10g,%.17g\n", x, p.z_m[i]);
     }
     const bool ok = std::fflush(f) == 0 && !std::ferror(f);
     std::fclose(f);
@@ -103,9 +100,10 @@ json stats_json(const ProfileSpec& s, const psd::SynthesisPlan& plan, const psd:
   out["bands_synthesised"] = synthesised;
   out["sigma_measured_mm"] = measured;
   out["sigma_psd_mm"] = from_psd;
-  out["note"] = "sigma_measured_mm: DFT band filter of the written profile (defects included);"
-                " bands not synthesised measure ~0. sigma_psd_mm: sqrt of the band integral of the"
-                " (scaled) PSD.";
+  out["note"] =
+      "sigma_measured_mm: DFT band filter of the written profile (defects included);"
+      " bands not synthesised measure ~0. sigma_psd_mm: sqrt of the band integral of the"
+      " (scaled) PSD.";
   if (o.scaling != psd::Scaling::none) {
     out["target_sigma_D1_mm"] = o.target_sigma_m * 1e3;
     out["scaling"] = o.scaling == psd::Scaling::scale_psd ? "scale_psd" : "scale_exact";
@@ -175,8 +173,7 @@ int run(const std::string& spec_path, const std::string& out_path, bool stats, b
 }  // namespace
 
 void add_profile_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand(
-      "profile", "Generate a random track-irregularity profile from a SPEC (docs/psd.md)");
+  CLI::App* cmd = app.add_subcommand("profile", "Generate a random track-irregularity profile from a SPEC (docs/psd.md)");
   auto spec = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto stats = std::make_shared<bool>(false);

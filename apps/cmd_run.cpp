@@ -26,7 +26,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(viaduct::cli::thread_range(1));
   cmd->add_option("--block", opt.block,
                   "interaction cases of one train and speed solved together, K at a time (default " +
-                      std::to_string(viaduct::campaigns::default_block_size) + ", halved until there are two blocks per thread; 1: one case at a time; results are the same)")
+                      std::to_string(viaduct::campaigns::default_block_size) +
+                      ", halved until there are two blocks per thread; 1: one case at a time; results are the same)")
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--resume", opt.resume, "continue a stopped run of the same campaign in the folder");
   cmd->add_flag("--repair", opt.repair,
@@ -48,12 +49,14 @@ void add_run_command(CLI::App& app) {
       if (!shard.empty()) {
         const vc::ShardSpec spec = vc::parse_shard(shard);
         if (vc::launched_by_mpi() && vc::launcher_world_size() > 1)
-          throw viaduct::InputError("--shard", "found --shard " + shard + " under mpirun, expected one of them: an MPI run "
-                                               "spreads the whole campaign over its ranks");
+          throw viaduct::InputError("--shard", "found --shard " + shard +
+                                                   " under mpirun, expected one of them: an MPI run "
+                                                   "spreads the whole campaign over its ranks");
         return vc::run_shard_cli(root, opt, spec);  // no report: a shard is not a campaign
       }
       bool root_rank = true;
-      const int status = vc::launched_by_mpi() ? vc::run_campaign_mpi(root, opt, root_rank) : vc::run_whole_campaign_cli(root, opt);
+      const int status =
+          vc::launched_by_mpi() ? vc::run_campaign_mpi(root, opt, root_rank) : vc::run_whole_campaign_cli(root, opt);
       if (!root_rank) return status;
       return no_report ? status : viaduct::cli::finish_with_report(opt.output_dir, status, opt.quiet);
     });

@@ -20,7 +20,8 @@ namespace {
 // implementations agree, [V] one does; otherwise the values are as published, not cross-checked here.
 std::string source_status(const std::string& source) {
   if (source.find("[V2") != std::string::npos) return "confirmed by two independent sources";
-  if (source.find("[V]") != std::string::npos || source.find("[Vs]") != std::string::npos) return "confirmed by one independent source";
+  if (source.find("[V]") != std::string::npos || source.find("[Vs]") != std::string::npos)
+    return "confirmed by one independent source";
   return "as published in the source named, not cross-checked";
 }
 
@@ -35,7 +36,8 @@ nlohmann::json library_json() {
     j["length_m"] = train_length_m(t.axles);
     j["total_load_kN"] = train_total_load_N(t.axles) / 1e3;
     j["has_multibody"] = t.multibody == MultibodyModel::available;
-    j["multibody_model"] = to_string(t.multibody);  // "none", "planned" or "available" (a multibody preset in engine/vehicle_presets.cpp)
+    j["multibody_model"] =
+        to_string(t.multibody);  // "none", "planned" or "available" (a multibody preset in engine/vehicle_presets.cpp)
     j["source"] = t.source;
     j["source_status"] = source_status(t.source);
     if (!t.note.empty()) j["note"] = t.note;
@@ -52,13 +54,19 @@ nlohmann::json library_json() {
     const viaduct::TrainModel t = viaduct::TrainModel::build(in);
     double load = 0.0;
     for (const auto& w : t.wheels()) load += w.static_load_N;
-    multibody.push_back({{"name", name}, {"vehicles", in.vehicles.size()}, {"axles", t.wheels().size()},
-                         {"length_m", t.length_m()}, {"total_load_kN", load / 1e3}, {"dofs", t.n_dofs()},
-                         {"source", in.source}, {"source_status", source_status(in.source)}});
+    multibody.push_back({{"name", name},
+                         {"vehicles", in.vehicles.size()},
+                         {"axles", t.wheels().size()},
+                         {"length_m", t.length_m()},
+                         {"total_load_kN", load / 1e3},
+                         {"dofs", t.n_dofs()},
+                         {"source", in.source},
+                         {"source_status", source_status(in.source)}});
   }
   out["multibody_trains"] = multibody;
-  out["hslm_b"] = "HSLM-B (EN 1991-2 Figure 6.13): N forces of 170 kN at spacing d; N and d must be given "
-                  "(the Figure 6.13 curves are not sourced)";
+  out["hslm_b"] =
+      "HSLM-B (EN 1991-2 Figure 6.13): N forces of 170 kN at spacing d; N and d must be given "
+      "(the Figure 6.13 curves are not sourced)";
   return out;
 }
 
@@ -81,15 +89,17 @@ void print_table(const nlohmann::json& lib) {
       continue;
     }
     const nlohmann::json& m = *mb->second;
-    row(t, "axles + multibody", "axles: " + with_status(t) + "; multibody (" + std::to_string(m["vehicles"].get<int>()) +
-                                    " vehicles): " + with_status(m));
+    row(t, "axles + multibody",
+        "axles: " + with_status(t) + "; multibody (" + std::to_string(m["vehicles"].get<int>()) +
+            " vehicles): " + with_status(m));
     multibody.erase(mb);
   }
   for (const auto& t : lib["multibody_trains"])
     if (multibody.count(t["name"].get<std::string>()))
       row(t, "multibody (" + std::to_string(t["vehicles"].get<int>()) + " veh.)", with_status(t));
-  std::printf("\nmodels: \"axles\" = moving forces and modal groups; \"multibody\" = interaction groups (axles from "
-              "the vehicles' geometry)\n");
+  std::printf(
+      "\nmodels: \"axles\" = moving forces and modal groups; \"multibody\" = interaction groups (axles from "
+      "the vehicles' geometry)\n");
   std::printf("\nnot available as axle lists:\n");
   for (const auto& u : lib["not_available"])
     std::printf("  %-20s %s\n", u["name"].get<std::string>().c_str(), u["reason"].get<std::string>().c_str());
@@ -105,10 +115,8 @@ void add_trains_command(CLI::App& app) {
   cmd->callback([] {
     viaduct::cli::run_guarded([] {
       const nlohmann::json lib = library_json();
-      if (as_json)
-        std::cout << lib.dump(2) << "\n";
-      else
-        print_table(lib);
+      if (as_json) std::cout << lib.dump(2) << "\n";
+      else print_table(lib);
       return 0;
     });
   });

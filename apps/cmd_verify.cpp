@@ -14,7 +14,8 @@
 void add_verify_command(CLI::App& app) {
   using namespace viaduct;
   using namespace viaduct::cli;
-  auto* cmd = app.add_subcommand("verify", "Run the verification suite; write DIR/verification.html, .pdf and .json (docs/verification.md)");
+  auto* cmd = app.add_subcommand(
+      "verify", "Run the verification suite; write DIR/verification.html, .pdf and .json (docs/verification.md)");
   static std::string dir = "viaduct-verification", markdown, python;
   static std::vector<std::string> only;
   static bool full = false, no_pdf = false, list = false, quiet = false;
@@ -29,7 +30,8 @@ void add_verify_command(CLI::App& app) {
   cmd->callback([] {
     run_guarded([] {
       if (list) {
-        for (const auto& c : verification::all_cases()) std::cout << c.id << (c.slow ? "  [slow]" : "") << "  " << c.title << "\n";
+        for (const auto& c : verification::all_cases())
+          std::cout << c.id << (c.slow ? "  [slow]" : "") << "  " << c.title << "\n";
         return 0;
       }
       for (const auto& id : only) {
@@ -57,7 +59,8 @@ void add_verify_command(CLI::App& app) {
         const auto files = verification::write_manual(dir, s, mo);
         if (!markdown.empty()) {
           std::ofstream md(markdown, std::ios::trunc);
-          md << verification::markdown_summary(s, "viaduct verify" + std::string(full ? " --full" : "") + " --markdown docs/verification.md");
+          md << verification::markdown_summary(
+              s, "viaduct verify" + std::string(full ? " --full" : "") + " --markdown docs/verification.md");
           if (!md) throw std::runtime_error("cannot write " + markdown);
         }
         std::cout << "viaduct verify: " << s.cases.size() - s.n_failed << "/" << s.cases.size() << " cases passed in "
@@ -71,4 +74,3 @@ void add_verify_command(CLI::App& app) {
     });
   });
 }
-

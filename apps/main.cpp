@@ -19,26 +19,26 @@ int main(int argc, char** argv) {
   add_trains_command(app);
 #endif
 #ifdef VIADUCT_HAS_RUN
-  void add_run_command(CLI::App&);       // apps/cmd_run.cpp (campaigns)
+  void add_run_command(CLI::App&);  // apps/cmd_run.cpp (campaigns)
   void add_validate_command(CLI::App&);
   add_run_command(app);
   add_validate_command(app);
-  void add_merge_command(CLI::App&);     // apps/cmd_merge.cpp (shards of a campaign)
+  void add_merge_command(CLI::App&);  // apps/cmd_merge.cpp (shards of a campaign)
   add_merge_command(app);
 #endif
 #ifdef VIADUCT_HAS_PLAN
-  void add_plan_command(CLI::App&);      // apps/cmd_plan.cpp (campaigns)
+  void add_plan_command(CLI::App&);  // apps/cmd_plan.cpp (campaigns)
   add_plan_command(app);
 #endif
 #ifdef VIADUCT_HAS_REPORT
-  void add_report_command(CLI::App&);    // apps/cmd_report.cpp (reports)
+  void add_report_command(CLI::App&);  // apps/cmd_report.cpp (reports)
   add_report_command(app);
 #endif
 #ifdef VIADUCT_HAS_RUN
-  void add_init_command(CLI::App&);      // apps/cmd_init.cpp (a starter campaign)
+  void add_init_command(CLI::App&);  // apps/cmd_init.cpp (a starter campaign)
   add_init_command(app);
 #endif
-  void add_verify_command(CLI::App&);    // apps/cmd_verify.cpp (verification)
+  void add_verify_command(CLI::App&);  // apps/cmd_verify.cpp (verification)
   add_verify_command(app);
   // A first word that is no command is named as such (CLI11 would say "A subcommand is required").
   if (argc > 1 && argv[1][0] != '-') {

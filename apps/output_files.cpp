@@ -21,8 +21,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw std::runtime_error("cannot write \"" + tmp.string() + "\"");
-    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() && std::fflush(f) == 0 &&
-                    ::fsync(::fileno(f)) == 0;
+    const bool ok =
+        std::fwrite(content.data(), 1, content.size(), f) == content.size() && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
     std::fclose(f);
     if (!ok) {
       std::filesystem::remove(tmp);
@@ -45,7 +45,8 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
   s["steps"] = r.steps;
   s["dt_s"] = r.dt_s;
   // The time integrator the passage ran with (docs/interaction.md): Newmark β, γ, or Bossak from ρ∞.
-  json ti = {{"scheme", r.solver.bossak ? "bossak" : "newmark"}, {"newmark_beta", r.solver.newmark_beta},
+  json ti = {{"scheme", r.solver.bossak ? "bossak" : "newmark"},
+             {"newmark_beta", r.solver.newmark_beta},
              {"newmark_gamma", r.solver.newmark_gamma}};
   if (r.solver.bossak) {
     ti["rho_infinity"] = r.solver.rho_infinity;
@@ -75,8 +76,8 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
   s["sections"] = sections;
   json rail = json::array();
   for (const auto& e : r.rail_sections)
-    rail.push_back({{"x_m", e.x_m}, {"max_abs_displacement_m", e.max_abs_displacement_m},
-                    {"min_displacement_m", e.min_displacement_m}});
+    rail.push_back(
+        {{"x_m", e.x_m}, {"max_abs_displacement_m", e.max_abs_displacement_m}, {"min_displacement_m", e.min_displacement_m}});
   s["rail_sections"] = rail;
   s["warnings"] = r.warnings;
   if (r.analysis == "interaction") {
@@ -90,20 +91,24 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
                           {"max_unloading_ratio", v.max_unloading_ratio}});
     s["vehicles"] = vehicles;
     // Rigid contact cannot separate: a tensile contact force makes the result physically suspect.
-    s["contact_loss"] = r.contact_loss.occurred
-                            ? json{{"occurred", true},
-                                   {"t_s", r.contact_loss.t_s},
-                                   {"wheel", r.contact_loss.wheel},
-                                   {"force_N", r.contact_loss.force_N},
-                                   {"warning", "tensile wheel-rail force: rigid contact would have separated; "
-                                               "results after this time are physically suspect"}}
-                            : json{{"occurred", false}};
+    s["contact_loss"] = r.contact_loss.occurred ? json{{"occurred", true},
+                                                       {"t_s", r.contact_loss.t_s},
+                                                       {"wheel", r.contact_loss.wheel},
+                                                       {"force_N", r.contact_loss.force_N},
+                                                       {"warning",
+                                                        "tensile wheel-rail force: rigid contact would have separated; "
+                                                        "results after this time are physically suspect"}}
+                                                : json{{"occurred", false}};
     // The passage's energy balance (engine/energy_balance.hpp): numerical_J > 0 is numerical dissipation.
     const EnergyBalance& e = r.energy;
-    s["energy"] = {{"input_J", e.input_J},           {"gravity_J", e.gravity_J},
-                   {"kinetic_J", e.kinetic_J},       {"strain_J", e.strain_J},
-                   {"dissipated_J", e.dissipated_J}, {"numerical_J", e.numerical_J},
-                   {"relative_error", e.relative_error}, {"max_created_J", e.max_created_J},
+    s["energy"] = {{"input_J", e.input_J},
+                   {"gravity_J", e.gravity_J},
+                   {"kinetic_J", e.kinetic_J},
+                   {"strain_J", e.strain_J},
+                   {"dissipated_J", e.dissipated_J},
+                   {"numerical_J", e.numerical_J},
+                   {"relative_error", e.relative_error},
+                   {"max_created_J", e.max_created_J},
                    {"max_created_t_s", e.max_created_t_s}};
   }
   return s;

@@ -20,7 +20,8 @@ int finish_with_report(const std::string& dir, int run_status, bool quiet) {
   // a message, not a silent 130 (issue 18). The plotting child gets the terminal's signal itself.
   static volatile std::sig_atomic_t interrupted = 0;
   interrupted = 0;
-  struct sigaction sa {}, old_int{}, old_term{};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = [](int) { interrupted = 1; };
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
@@ -29,16 +30,23 @@ int finish_with_report(const std::string& dir, int run_status, bool quiet) {
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   if (interrupted) {
-    std::fprintf(stderr, "viaduct: interrupted while writing the report (it may be incomplete); the results are complete: rewrite it with "
-                         "`viaduct report %s`\n", dir.c_str());
+    std::fprintf(
+        stderr,
+        "viaduct: interrupted while writing the report (it may be incomplete); the results are complete: rewrite it with "
+        "`viaduct report %s`\n",
+        dir.c_str());
     return 3;
   }
   if (reports::exit_status(r) != 0) {
-    std::fprintf(stderr, "viaduct: the report could not be written (%s); the results are complete: retry with "
-                         "`viaduct report %s`\n", r.error.c_str(), dir.c_str());
+    std::fprintf(stderr,
+                 "viaduct: the report could not be written (%s); the results are complete: retry with "
+                 "`viaduct report %s`\n",
+                 r.error.c_str(), dir.c_str());
     return 3;
   }
-  if (!quiet) std::printf("report: %s/report.html%s\n", dir.c_str(), r.status == reports::ReportStatus::complete ? " and report.pdf" : " (without plots)");
+  if (!quiet)
+    std::printf("report: %s/report.html%s\n", dir.c_str(),
+                r.status == reports::ReportStatus::complete ? " and report.pdf" : " (without plots)");
   return run_status;
 }
 

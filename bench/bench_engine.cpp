@@ -97,8 +97,8 @@ void triangular_solves_floor(benchmark::State& state, double approach_m, double 
     benchmark::DoNotOptimize(x.data());
   }
   state.counters["dofs"] = m.n_dofs();
-  state.counters["ns_per_dof"] = benchmark::Counter(double(m.n_dofs()), benchmark::Counter::kIsIterationInvariantRate |
-                                                                          benchmark::Counter::kInvert);
+  state.counters["ns_per_dof"] =
+      benchmark::Counter(double(m.n_dofs()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void assembly(benchmark::State& state) {
@@ -111,15 +111,11 @@ void assembly(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK_CAPTURE(moving_force_passage, seed_track_30m_approach_0p2m_rail, 30.0, 0.2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(moving_force_passage, about_6000_dofs_105m_approach_0p1m_rail, 105.0, 0.1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(moving_force_passage, about_12000_dofs_300m_approach_0p1m_rail, 300.0, 0.1)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(moving_force_passage, about_6000_dofs_105m_approach_0p1m_rail, 105.0, 0.1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(moving_force_passage, about_12000_dofs_300m_approach_0p1m_rail, 300.0, 0.1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(triangular_solves_floor, seed_track_30m_approach_0p2m_rail, 30.0, 0.2)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(triangular_solves_floor, about_6000_dofs_105m_approach_0p1m_rail, 105.0, 0.1)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(triangular_solves_floor, about_12000_dofs_300m_approach_0p1m_rail, 300.0, 0.1)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(triangular_solves_floor, about_6000_dofs_105m_approach_0p1m_rail, 105.0, 0.1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(triangular_solves_floor, about_12000_dofs_300m_approach_0p1m_rail, 300.0, 0.1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(assembly)->Unit(benchmark::kMillisecond);
 BENCHMARK(moving_force_block)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

@@ -82,7 +82,9 @@ void BM_ButterworthReplaced(benchmark::State& state) {
   const double fs = static_cast<double>(state.range(0));
   const auto x = history(fs);
   const double K = std::tan(M_PI * 36.27 / fs);
-  struct Sos { double b0, b1, b2, a1, a2; };
+  struct Sos {
+    double b0, b1, b2, a1, a2;
+  };
   std::vector<Sos> secs;
   for (int k = 1; k <= 2; ++k) {
     const double Q = 1.0 / (2.0 * std::sin(M_PI * (2 * k - 1) / 8.0)), norm = 1.0 / (1.0 + K / Q + K * K), b0 = K * K * norm;

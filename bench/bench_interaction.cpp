@@ -173,7 +173,9 @@ void growth(benchmark::State& state, double approach_m, double rail_element_m, i
 IrregularityProfile bench_rail(int c, double x0, double x1) {
   if (c == 0) return {};
   return IrregularityProfile::sample(
-      [c](double x) { return 2e-4 * std::sin(2 * M_PI * x / (3.0 + 0.37 * c) + c) + 1e-3 * std::sin(2 * M_PI * x / 25.0 + 0.5 * c); },
+      [c](double x) {
+        return 2e-4 * std::sin(2 * M_PI * x / (3.0 + 0.37 * c) + c) + 1e-3 * std::sin(2 * M_PI * x / 25.0 + 0.5 * c);
+      },
       x0, x1, 0.05);
 }
 

@@ -50,7 +50,7 @@ void BM_1000_realisations(benchmark::State& state) {
   const psd::ProfileOptions o = options(state.range(0) != 0);
   for (auto _ : state) {
     const psd::SynthesisPlan plan = psd::make_plan(o);  // plan included in the timing
-    psd::Profile p;  // storage reused across realisations
+    psd::Profile p;                                     // storage reused across realisations
     double acc = 0.0;
     for (std::uint64_t k = 0; k < 1000; ++k) {
       psd::realise(plan, 2016, k, p);

@@ -130,13 +130,17 @@ static nlohmann::json dynamic_factors_json(const std::string& group, const euroc
       nlohmann::json w = nlohmann::json::array(), m = nlohmann::json::array();
       for (std::size_t v = 0; v < env.speeds_m_per_s.size(); ++v) {
         const eurocode::ModalSectionPeaks& pk = env.at(static_cast<int>(t), static_cast<int>(v), static_cast<int>(k));
-        w.push_back(stat[k].max_abs_displacement_m > 0 ? nlohmann::json(pk.max_abs_displacement_m / stat[k].max_abs_displacement_m - 1.0)
-                                                        : nlohmann::json());
+        w.push_back(stat[k].max_abs_displacement_m > 0
+                        ? nlohmann::json(pk.max_abs_displacement_m / stat[k].max_abs_displacement_m - 1.0)
+                        : nlohmann::json());
         m.push_back(stat[k].max_abs_moment_Nm > 0 ? nlohmann::json(pk.max_abs_moment_Nm / stat[k].max_abs_moment_Nm - 1.0)
-                                                   : nlohmann::json());
+                                                  : nlohmann::json());
       }
-      sections.push_back({{"x_m", stat[k].x_m}, {"static_w_m", stat[k].max_abs_displacement_m},
-                          {"static_M_Nm", stat[k].max_abs_moment_Nm}, {"phi_dyn_w", w}, {"phi_dyn_M", m}});
+      sections.push_back({{"x_m", stat[k].x_m},
+                          {"static_w_m", stat[k].max_abs_displacement_m},
+                          {"static_M_Nm", stat[k].max_abs_moment_Nm},
+                          {"phi_dyn_w", w},
+                          {"phi_dyn_M", m}});
     }
     trains.push_back({{"train", env.train_names[t]}, {"sections", sections}});
   }
@@ -201,18 +205,25 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
           if (cell["group"] == g.name && cell["train"] == t.name && cell["band"] == band && cell["speed_kmh"] == v) {
             const json& mt = cell["metrics"];
             if (mt.contains("w_m" + at) && stat[k].w_m > 0) dw = mt["w_m" + at]["statistic"].get<double>() / stat[k].w_m - 1.0;
-            if (mt.contains("M_Nm" + at) && stat[k].M_Nm > 0) dm = mt["M_Nm" + at]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
+            if (mt.contains("M_Nm" + at) && stat[k].M_Nm > 0)
+              dm = mt["M_Nm" + at]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
           }
         w.push_back(dw);
         m.push_back(dm);
       }
-      sections.push_back({{"x_m", c.outputs.sections_m[k]}, {"static_w_m", stat[k].w_m}, {"static_M_Nm", stat[k].M_Nm},
-                          {"phi_dyn_w", w}, {"phi_dyn_M", m}});
+      sections.push_back({{"x_m", c.outputs.sections_m[k]},
+                          {"static_w_m", stat[k].w_m},
+                          {"static_M_Nm", stat[k].M_Nm},
+                          {"phi_dyn_w", w},
+                          {"phi_dyn_M", m}});
     }
     trains.push_back({{"train", t.name}, {"sections", sections}});
   }
-  return {{"group", g.name}, {"band", band}, {"static", "the train's axle loads crept over the FE model, 0.1 m apart"},
-          {"speeds_kmh", speeds}, {"trains", trains}};
+  return {{"group", g.name},
+          {"band", band},
+          {"static", "the train's axle loads crept over the FE model, 0.1 m apart"},
+          {"speeds_kmh", speeds},
+          {"trains", trains}};
 }
 
 Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results, int n_threads) {
@@ -240,14 +251,15 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       "characteristic values as 95 % fractiles, the max over R realisations grows with R and the mean is exceeded half "
       "the time";
   j["percentiles"] = c.checks.percentiles;
-  j["bridge"] = {{"n0_hz", c.n0_hz},
-                 {"n3_hz", c.n3_hz},
-                 {"acceleration_cutoff_hz", p.acceleration_cutoff_hz},
-                 {"bare_deck_n0_hz", c.bare_n0_hz},
-                 {"track_mass_on_deck_kg_per_m", c.track_mass_on_deck_kg_per_m},
-                 {"mass_note", c.track ? "n0, n3 and the modal groups use the deck's mass plus the track's (rails, sleepers, ballast on the "
-                                         "deck); the FE and interaction groups carry the same track mass as their track model's DOFs"
-                                       : "bare deck: no track model"}};
+  j["bridge"] = {
+      {"n0_hz", c.n0_hz},
+      {"n3_hz", c.n3_hz},
+      {"acceleration_cutoff_hz", p.acceleration_cutoff_hz},
+      {"bare_deck_n0_hz", c.bare_n0_hz},
+      {"track_mass_on_deck_kg_per_m", c.track_mass_on_deck_kg_per_m},
+      {"mass_note", c.track ? "n0, n3 and the modal groups use the deck's mass plus the track's (rails, sleepers, ballast on the "
+                              "deck); the FE and interaction groups carry the same track mass as their track model's DOFs"
+                            : "bare deck: no track model"}};
   j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
   if (c.variants.size() > 1) {
     j["bounds"] = json::array();
@@ -310,8 +322,11 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       ++last;
     const TrainGroup& g = c.groups[c0.group];
     const std::string band = c0.band < 0 ? "smooth" : c.irregularities.band_sets[c0.band].name;
-    json cell = {{"group", g.name}, {"train", g.trains[c0.train].name}, {"band", band},
-                 {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)}, {"n_expected", last - first + 1}};
+    json cell = {{"group", g.name},
+                 {"train", g.trains[c0.train].name},
+                 {"band", band},
+                 {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)},
+                 {"n_expected", last - first + 1}};
     const auto ekey = std::make_tuple(c0.group, c0.train, c0.band);
     if (!envelopes.count(ekey)) {
       envelopes[ekey] = json::object();
@@ -342,7 +357,11 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       n = static_cast<int>(v.size());
       if (v.empty()) continue;
       const Stats s = stats_of(v, idx, c.checks);
-      json mj = {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}, {"statistic", s.statistic},
+      json mj = {{"mean", s.mean},
+                 {"std", s.std},
+                 {"min", s.min},
+                 {"max", s.max},
+                 {"statistic", s.statistic},
                  {"max_case", cases[static_cast<std::size_t>(s.argmax)].key}};
       for (std::size_t q = 0; q < c.checks.percentiles.size(); ++q) {
         std::string name = label(c.checks.percentiles[q]);
@@ -437,12 +456,14 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                   " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
     };
     if (gov_all.found()) {
-      eurocode::Verdict v = eurocode::check_deck_acceleration(gov_all.value, c.checks.deck, governing_case(gov_all),
-                                                              c.checks.limits);
-      v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
-                " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " + label(p.acceleration_cutoff_hz) +
-                " Hz" + (c.variants.size() > 1 ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
-                ", modal ones truncated at the modal cut-off";
+      eurocode::Verdict v =
+          eurocode::check_deck_acceleration(gov_all.value, c.checks.deck, governing_case(gov_all), c.checks.limits);
+      v.note +=
+          (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
+          " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
+          label(p.acceleration_cutoff_hz) + " Hz" +
+          (c.variants.size() > 1 ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
+          ", modal ones truncated at the modal cut-off";
       flag_contact_loss(v);
       out.verdicts.push_back(v);
     } else {
@@ -455,8 +476,8 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       out.verdicts.push_back(v);
     }
     if (comfort.found()) {
-      eurocode::Verdict v = eurocode::check_passenger_comfort(comfort.value, c.checks.comfort, governing_case(comfort),
-                                                              c.checks.limits);
+      eurocode::Verdict v =
+          eurocode::check_passenger_comfort(comfort.value, c.checks.comfort, governing_case(comfort), c.checks.limits);
       v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + comfort.metric +
                 " (passenger vehicles only)";
       flag_contact_loss(v);
@@ -473,7 +494,8 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
       v.limit_unverified = false;
       v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
-      v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
+      v.note =
+          "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
       j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
       out.verdicts.push_back(v);
     }
@@ -551,21 +573,23 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
   }
   std::ostringstream s;
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"viaduct checks: "
-    << xml_escape(campaign.name) << "\" tests=\"" << verdicts.size() << "\" failures=\"" << failures << "\" skipped=\""
-    << skipped << "\">\n";
+    << xml_escape(campaign.name) << "\" tests=\"" << verdicts.size() << "\" failures=\"" << failures << "\" skipped=\"" << skipped
+    << "\">\n";
   for (const auto& v : verdicts) {
     s << "    <testcase classname=\"viaduct.checks\" name=\"" << xml_escape(v.id) << "\">";
-    const std::string what = v.quantity + " = " + label(v.value) + " " + v.unit + ", limit " + label(v.limit) + " (" +
-                             v.clause + ")";
+    const std::string what =
+        v.quantity + " = " + label(v.value) + " " + v.unit + ", limit " + label(v.limit) + " (" + v.clause + ")";
     if (v.status == eurocode::CheckStatus::fail) s << "<failure message=\"" << xml_escape(what) << "\"/>";
     else if (v.status == eurocode::CheckStatus::incomplete)
-      s << "<error message=\"" << xml_escape("incomplete: cases failed or diverged; " + what + " over the finished cases") << "\"/>";
+      s << "<error message=\"" << xml_escape("incomplete: cases failed or diverged; " + what + " over the finished cases")
+        << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checkable_in_planar_model)
       s << "<skipped message=\"" << xml_escape("not checkable in a planar model: " + v.clause) << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checked)
       s << "<skipped message=\"" << xml_escape("not checked: " + v.note) << "\"/>";
     else if (v.status == eurocode::CheckStatus::info)  // no limit: what governs, for the record
-      s << "<system-out>" << xml_escape("info (no pass/fail): " + (v.has_value ? what + "; " : std::string()) + v.note) << "</system-out>";
+      s << "<system-out>" << xml_escape("info (no pass/fail): " + (v.has_value ? what + "; " : std::string()) + v.note)
+        << "</system-out>";
     s << "</testcase>\n";
   }
   s << "  </testsuite>\n</testsuites>\n";

@@ -22,10 +22,10 @@
 namespace viaduct::campaigns {
 
 struct Summary {
-  nlohmann::json json;                       // summary.json
-  std::vector<eurocode::Verdict> verdicts;   // also in json["verdicts"]
-  bool complete = false;                     // every case finished
-  int n_failed = 0;                          // cases with status "failed"
+  nlohmann::json json;                      // summary.json
+  std::vector<eurocode::Verdict> verdicts;  // also in json["verdicts"]
+  bool complete = false;                    // every case finished
+  int n_failed = 0;                         // cases with status "failed"
   bool any_check_failed() const;
 };
 

@@ -31,9 +31,7 @@ std::string fmt(double v) {
 }
 
 // psd reports bad input by field name relative to its spec; campaigns turn it into a JSON pointer.
-[[noreturn]] void rethrow_psd(const psd::InvalidInput& e, const std::string& pointer) {
-  throw InputError(pointer, e.what());
-}
+[[noreturn]] void rethrow_psd(const psd::InvalidInput& e, const std::string& pointer) { throw InputError(pointer, e.what()); }
 
 const std::vector<std::string>& keys(const std::string& path) { return campaign_keys().at(path); }
 
@@ -106,8 +104,7 @@ std::vector<TrainEntry> library_entries(const json& item, const std::string& ptr
 // Speeds: {"kmh": [...]}, {"from_kmh", "to_kmh", "step_kmh"} or {"eurocode": {...}} (EN 1991-2 6.4.6.2).
 std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Campaign& c, json& normalised) {
   const JsonObject o(j, ptr);
-  const int forms = int(o.has("kmh")) + int(o.has("from_kmh") || o.has("to_kmh") || o.has("step_kmh")) +
-                    int(o.has("eurocode"));
+  const int forms = int(o.has("kmh")) + int(o.has("from_kmh") || o.has("to_kmh") || o.has("step_kmh")) + int(o.has("eurocode"));
   if (forms != 1)
     throw InputError(ptr, "found " + describe_json(j) +
                               ", expected exactly one of {\"kmh\": [...]}, {\"from_kmh\", \"to_kmh\", \"step_kmh\"} or "
@@ -119,7 +116,9 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
     if (!arr.is_array() || arr.empty())
       throw InputError(o.pointer("kmh"), "found " + describe_json(arr) + ", expected a non-empty array of speeds > 0 (km/h)");
     for (std::size_t k = 0; k < arr.size(); ++k)
-      v.push_back(eurocode::round_kmh(checked_number(arr[k], json_pointer_append(o.pointer("kmh"), k), NumberRule::positive, "km/h")) / 3.6);
+      v.push_back(
+          eurocode::round_kmh(checked_number(arr[k], json_pointer_append(o.pointer("kmh"), k), NumberRule::positive, "km/h")) /
+          3.6);
     normalised["kmh"] = arr;
   } else if (o.has("eurocode")) {
     const JsonObject e = o.object("eurocode");
@@ -147,11 +146,12 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
     const double top_kmh = so.max_speed_factor * line_kmh;
     if (top_kmh > min_kmh && (top_kmh - min_kmh) / step_kmh >= static_cast<double>(max_speeds))
       throw InputError(e.pointer("step_kmh"), "found " + fmt(step_kmh) + " from " + fmt(min_kmh) + " to " + fmt(top_kmh) +
-                                                   " km/h, expected a step giving at most " + std::to_string(max_speeds) + " speeds");
+                                                  " km/h, expected a step giving at most " + std::to_string(max_speeds) +
+                                                  " speeds");
     if (refine_step_kmh > 0 && 2.0 * refine_half_kmh / refine_step_kmh >= static_cast<double>(max_speeds))
       throw InputError(e.pointer("refine_step_kmh"), "found " + fmt(refine_step_kmh) + " within +/- " + fmt(refine_half_kmh) +
-                                                          " km/h, expected a step giving at most " + std::to_string(max_speeds) +
-                                                          " speeds per resonance");
+                                                         " km/h, expected a step giving at most " + std::to_string(max_speeds) +
+                                                         " speeds per resonance");
     e.reject_unknown_keys(keys("/speeds/eurocode"));
     // Resonance v = n0·λ/i with λ the coach lengths D of HSLM-A1…A10 (EN 1991-2 6.4.6.3 practice).
     so.frequencies_hz = c.variant_n0_hz;  // every bound's resonances (the upper mass gives the lowest)
@@ -161,21 +161,25 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
     } catch (const std::invalid_argument& ex) {
       throw InputError(o.pointer("eurocode"), std::string("found an empty or invalid range: ") + ex.what());
     }
-    normalised["eurocode"] = {{"max_line_speed_kmh", line_kmh},       {"min_kmh", min_kmh},
-                              {"max_speed_factor", so.max_speed_factor}, {"step_kmh", step_kmh},
-                              {"refine_step_kmh", refine_step_kmh},   {"refine_halfwidth_kmh", refine_half_kmh},
+    normalised["eurocode"] = {{"max_line_speed_kmh", line_kmh},
+                              {"min_kmh", min_kmh},
+                              {"max_speed_factor", so.max_speed_factor},
+                              {"step_kmh", step_kmh},
+                              {"refine_step_kmh", refine_step_kmh},
+                              {"refine_halfwidth_kmh", refine_half_kmh},
                               {"max_order", so.max_order}};
   } else {
     const double from = o.number("from_kmh", NumberRule::positive, "km/h");
     const double to = o.number("to_kmh", NumberRule::positive, "km/h");
     const double step = o.number("step_kmh", NumberRule::positive, "km/h");
     if (to < from)
-      throw InputError(o.pointer("to_kmh"), "found " + fmt(to) + ", expected >= from_kmh = " + fmt(from) +
-                                                " (the range would be empty)");
+      throw InputError(o.pointer("to_kmh"),
+                       "found " + fmt(to) + ", expected >= from_kmh = " + fmt(from) + " (the range would be empty)");
     // Bounded before the loop: 1…1e300 km/h in steps of 1e-3 overflowed the int and exhausted memory.
     if ((to - from) / step >= static_cast<double>(max_speeds))
       throw InputError(o.pointer("step_kmh"), "found " + fmt(step) + " from " + fmt(from) + " to " + fmt(to) +
-                                                   " km/h, expected a step giving at most " + std::to_string(max_speeds) + " speeds");
+                                                  " km/h, expected a step giving at most " + std::to_string(max_speeds) +
+                                                  " speeds");
     // Speeds from + i·step up to `to` (inclusive to a relative 1e-9, so 100…400 step 5 includes 400).
     const int n = static_cast<int>(std::floor((to - from) / step + 1e-9)) + 1;
     for (int i = 0; i < n; ++i) v.push_back(eurocode::round_kmh(from + i * step) / 3.6);  // exact decimals in km/h
@@ -184,13 +188,15 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
   o.reject_unknown_keys(keys("/speeds"));
   for (std::size_t k = 0; k < v.size(); ++k)
     if (v[k] * 3.6 > max_speed_kmh)
-      throw InputError(o.has("kmh") ? json_pointer_append(o.pointer("kmh"), k) : ptr,
-                       "found " + fmt(eurocode::speed_kmh(v[k])) + " km/h, expected train speeds <= " + fmt(max_speed_kmh) + " km/h");
+      throw InputError(
+          o.has("kmh") ? json_pointer_append(o.pointer("kmh"), k) : ptr,
+          "found " + fmt(eurocode::speed_kmh(v[k])) + " km/h, expected train speeds <= " + fmt(max_speed_kmh) + " km/h");
   if (v.size() > max_speeds)
     throw InputError(ptr, "found " + std::to_string(v.size()) + " speeds, expected at most " + std::to_string(max_speeds));
   std::sort(v.begin(), v.end());
   for (std::size_t k = 1; k < v.size(); ++k)
-    if (v[k] == v[k - 1]) throw InputError(ptr, "found the speed " + fmt(eurocode::speed_kmh(v[k])) + " km/h twice, expected distinct speeds");
+    if (v[k] == v[k - 1])
+      throw InputError(ptr, "found the speed " + fmt(eurocode::speed_kmh(v[k])) + " km/h twice, expected distinct speeds");
   return v;
 }
 
@@ -271,8 +277,7 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
       json nset = json::array();
       if (arr[k].is_array()) {
         if (arr[k].empty()) throw InputError(bp, "found an empty band set, expected at least one band");
-        for (std::size_t m = 0; m < arr[k].size(); ++m)
-          set.bands.push_back(parse_band(arr[k][m], json_pointer_append(bp, m)));
+        for (std::size_t m = 0; m < arr[k].size(); ++m) set.bands.push_back(parse_band(arr[k][m], json_pointer_append(bp, m)));
       } else {
         set.bands.push_back(parse_band(arr[k], bp));
       }
@@ -283,7 +288,8 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
       }
       for (const auto& b : set.bands) nset.push_back(band_json(b));
       set.name = band_set_name(set.bands);
-      if (!names.insert(set.name).second) throw InputError(bp, "found the band set " + set.name + " twice, expected distinct sets");
+      if (!names.insert(set.name).second)
+        throw InputError(bp, "found the band set " + set.name + " twice, expected distinct sets");
       norm["bands"].push_back(nset);
       s.band_sets.push_back(std::move(set));
     }
@@ -333,7 +339,9 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
     const auto& arr = o.at("defects");
     if (!arr.is_array()) throw InputError(o.pointer("defects"), "found " + describe_json(arr) + ", expected an array");
     if (!s.has_random() && !arr.empty())
-      throw InputError(o.pointer("defects"), "found defects without random bands, expected \"psd\" and \"bands\" (defects are added to each random profile)");
+      throw InputError(
+          o.pointer("defects"),
+          "found defects without random bands, expected \"psd\" and \"bands\" (defects are added to each random profile)");
     norm["defects"] = json::array();
     for (std::size_t k = 0; k < arr.size(); ++k) {
       const JsonObject d(arr[k], json_pointer_append(o.pointer("defects"), k));
@@ -346,7 +354,8 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
       def.length_m = d.number("length_m", NumberRule::positive, "m");
       def.depth_m = d.number("depth_mm", NumberRule::positive, "mm") * 1e-3;
       d.reject_unknown_keys(keys("/irregularities/defects/*"));
-      norm["defects"].push_back({{"type", type}, {"x_m", def.centre_m}, {"length_m", def.length_m}, {"depth_mm", def.depth_m * 1e3}});
+      norm["defects"].push_back(
+          {{"type", type}, {"x_m", def.centre_m}, {"length_m", def.length_m}, {"depth_mm", def.depth_m * 1e3}});
       s.defects.push_back(def);
     }
   }
@@ -393,8 +402,7 @@ Statistic parse_statistic(const std::string& s, const std::string& ptr) {
 
 // One "limits" object: {key: {"value", "source"}} over the recommended values. Each override needs its
 // source (a National Annex clause, a railway's rule, a project's decision): it is printed on the verdict.
-void read_limit_overrides(const json& j, const std::string& ptr, eurocode::DesignLimits& limits, json& norm,
-                          bool allow_file) {
+void read_limit_overrides(const json& j, const std::string& ptr, eurocode::DesignLimits& limits, json& norm, bool allow_file) {
   const JsonObject o(j, ptr);
   std::vector<std::string> allowed;
   if (allow_file) {
@@ -411,9 +419,12 @@ void read_limit_overrides(const json& j, const std::string& ptr, eurocode::Desig
     const bool rad = key.size() > 4 && key.compare(key.size() - 4, 4, "_rad") == 0;
     lim.value = l.number("value", rule, ms2 ? "m/s^2" : rad ? "rad" : "(span / deflection)");
     if (!l.has("source"))
-      throw InputError(l.pointer("source"), "missing, expected the source of the value (a National Annex clause, a railway's rule or a project decision)");
+      throw InputError(
+          l.pointer("source"),
+          "missing, expected the source of the value (a National Annex clause, a railway's rule or a project decision)");
     lim.source = l.string("source");
-    if (lim.source.empty()) throw InputError(l.pointer("source"), "found \"\", expected the source of the value (annex, rule or project)");
+    if (lim.source.empty())
+      throw InputError(l.pointer("source"), "found \"\", expected the source of the value (annex, rule or project)");
     lim.unverified = false;
     lim.overridden = true;
     l.reject_unknown_keys({"value", "source"});
@@ -437,7 +448,8 @@ eurocode::DesignLimits parse_limits(const json& j, const std::string& ptr, const
     } catch (const InputError& e) {
       throw InputError(o.pointer("file"), e.pointer().empty() ? std::string(e.what()).substr(2) : std::string(e.what()));
     }
-    if (!file.is_object()) throw InputError(o.pointer("file"), "found " + describe_json(file) + " in \"" + name + "\", expected an object of limits");
+    if (!file.is_object())
+      throw InputError(o.pointer("file"), "found " + describe_json(file) + " in \"" + name + "\", expected an object of limits");
     read_limit_overrides(file, path + "#", limits, norm, false);
   }
   read_limit_overrides(j, ptr, limits, norm, true);
@@ -527,8 +539,9 @@ OutputSpec parse_output_spec(const json& j, const std::string& ptr, const Bridge
   s.keep_histories = o.boolean_or("keep_histories", false);
   s.acceleration_cutoff_hz = o.number_or("acceleration_cutoff_hz", 0.0, NumberRule::non_negative, "Hz (0 = EN 1990 cut-off)");
   if (s.acceleration_cutoff_hz != 0.0 && !(s.acceleration_cutoff_hz >= 1.0 && s.acceleration_cutoff_hz <= 1000.0))
-    throw InputError(o.pointer("acceleration_cutoff_hz"), "found " + fmt(s.acceleration_cutoff_hz) +
-                                                              " Hz, expected 0 (the EN 1990 cut-off) or a frequency in [1, 1000] Hz");
+    throw InputError(
+        o.pointer("acceleration_cutoff_hz"),
+        "found " + fmt(s.acceleration_cutoff_hz) + " Hz, expected 0 (the EN 1990 cut-off) or a frequency in [1, 1000] Hz");
   o.reject_unknown_keys(keys("/outputs"));
   norm = {{"sections_m", s.sections_m},
           {"wheels", s.wheels},
@@ -617,8 +630,9 @@ bool IrregularitySpec::has_random() const {
 
 const std::map<std::string, std::vector<std::string>>& campaign_keys() {
   static const std::map<std::string, std::vector<std::string>> k = {
-      {"", {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
-            "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds"}},
+      {"",
+       {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
+        "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds"}},
       {"/bounds", {"preset", "variants"}},
       {"/bounds/variants/*", {"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"}},
       {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal"}},
@@ -707,7 +721,8 @@ std::optional<TrackInput> variant_track(const Campaign& c, int v) {
 namespace {
 // "bounds": {"preset": "en1991-2"} and/or {"variants": [{name, mass_factor, ballast_mass_factor,
 // EI_factor, source}]}. The normalised form lists every variant with every factor (preset expanded).
-std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, const std::optional<TrackInput>& track, json& norm) {
+std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, const std::optional<TrackInput>& track,
+                                        json& norm) {
   std::vector<BridgeVariant> out = {BridgeVariant{}};
   const JsonObject o(j, ptr);
   const bool has_track = track.has_value();
@@ -717,16 +732,17 @@ std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, c
     throw InputError(ptr, "found " + describe_json(j) + ", expected {\"preset\": \"en1991-2\"} and/or {\"variants\": [...]}");
   if (o.has("preset")) {
     const std::string preset = o.string("preset");
-    if (preset != "en1991-2")
-      throw InputError(o.pointer("preset"), "found \"" + preset + "\", expected \"en1991-2\"");
+    if (preset != "en1991-2") throw InputError(o.pointer("preset"), "found \"" + preset + "\", expected \"en1991-2\"");
     if (!ballast_on_deck)
-      throw InputError(o.pointer("preset"), "found the en1991-2 ballast bound on a bridge without ballast on the deck, "
-                                            "expected a ballasted \"track\" (its ballast mass is bounded) or explicit \"variants\" with mass_factor");
+      throw InputError(o.pointer("preset"),
+                       "found the en1991-2 ballast bound on a bridge without ballast on the deck, "
+                       "expected a ballasted \"track\" (its ballast mass is bounded) or explicit \"variants\" with mass_factor");
     BridgeVariant up;
     up.name = "upper_mass";
     up.ballast_mass_factor = 1.3;  // EN 1991-2 6.4.6.3.2: +30 % ballast depth [M] (fact sheet: no source found)
-    up.source = "EN 1991-2 6.4.6.3.2 upper mass: ballast depth + 30 % (unverified: [M] in the fact sheet; saturated "
-                "density not included - give it as a variant)";
+    up.source =
+        "EN 1991-2 6.4.6.3.2 upper mass: ballast depth + 30 % (unverified: [M] in the fact sheet; saturated "
+        "density not included - give it as a variant)";
     out.push_back(up);
   }
   if (o.has("variants")) {
@@ -738,7 +754,8 @@ std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, c
       BridgeVariant bv;
       bv.name = v.string("name");
       if (bv.name.empty() || bv.name == "nominal" || bv.name.find_first_of("/@ ") != std::string::npos)
-        throw InputError(v.pointer("name"), "found \"" + bv.name + "\", expected a name other than \"nominal\" without '/', '@' or spaces");
+        throw InputError(v.pointer("name"),
+                         "found \"" + bv.name + "\", expected a name other than \"nominal\" without '/', '@' or spaces");
       for (auto [key, field] : {std::pair<const char*, double*>{"mass_factor", &bv.mass_factor},
                                 {"ballast_mass_factor", &bv.ballast_mass_factor},
                                 {"EI_factor", &bv.EI_factor}}) {
@@ -747,10 +764,10 @@ std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, c
           throw InputError(v.pointer(key), "found " + fmt(*field) + ", expected a factor in [0.1, 10]");
       }
       if (bv.ballast_mass_factor != 1.0 && !ballast_on_deck)
-        throw InputError(v.pointer("ballast_mass_factor"), std::string("found a ballast factor ") +
-                                                               (has_track ? "with no ballast on the deck (ballast_on_bridge false)"
-                                                                          : "without a track model") +
-                                                               ", expected mass_factor (the deck's mass holds what it carries)");
+        throw InputError(v.pointer("ballast_mass_factor"),
+                         std::string("found a ballast factor ") +
+                             (has_track ? "with no ballast on the deck (ballast_on_bridge false)" : "without a track model") +
+                             ", expected mass_factor (the deck's mass holds what it carries)");
       bv.source = v.string_or("source", "");
       v.reject_unknown_keys({"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"});
       out.push_back(bv);
@@ -763,7 +780,8 @@ std::vector<BridgeVariant> parse_bounds(const json& j, const std::string& ptr, c
       if (out[a].name == out[b].name)
         throw InputError(json_pointer_append(json_pointer_append(o.pointer("variants"), b - first_user), "name"),
                          "found the variant \"" + out[a].name + "\" twice, expected unique names");
-  if (out.size() > 9) throw InputError(o.pointer("variants"), "found " + std::to_string(out.size() - 1) + " variants, expected at most 8");
+  if (out.size() > 9)
+    throw InputError(o.pointer("variants"), "found " + std::to_string(out.size() - 1) + " variants, expected at most 8");
   norm = {{"variants", json::array()}};
   for (std::size_t k = 1; k < out.size(); ++k)
     norm["variants"].push_back({{"name", out[k].name},
@@ -788,7 +806,8 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
   for (const TrainGroup& g : c.groups) {
     if (g.speeds_m_per_s.empty() || g.variant != 0) continue;  // variants share the nominal geometry
     const std::string gp = "/trains/" + std::to_string(g.source_index);
-    const std::string speeds_ptr = root.at("trains").at(static_cast<std::size_t>(g.source_index)).contains("speeds") ? gp + "/speeds" : "/speeds";
+    const std::string speeds_ptr =
+        root.at("trains").at(static_cast<std::size_t>(g.source_index)).contains("speeds") ? gp + "/speeds" : "/speeds";
     double train_length = 0.0;
     for (const TrainEntry& t : g.trains) {
       for (const Axle& a : t.axles) train_length = std::max(train_length, a.offset_m);
@@ -804,10 +823,11 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
     if (g.solver == GroupSolver::modal) {
       // Steps of the modal solver: steps_per_period per period of the highest mode kept.
       const double f_max = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_max;
-      const double steps = ((c.bridge.length_m() + train_length) / v_min + g.modal.free_vibration_s) * f_max * g.modal.steps_per_period;
+      const double steps =
+          ((c.bridge.length_m() + train_length) / v_min + g.modal.free_vibration_s) * f_max * g.modal.steps_per_period;
       if (!(steps <= max_passage_steps))
-        throw InputError(speeds_ptr, "found " + fmt(v_min * 3.6) + " km/h: about " + fmt(std::ceil(steps)) + " modal steps, expected at most " +
-                                         fmt(max_passage_steps) + " (a higher speed)");
+        throw InputError(speeds_ptr, "found " + fmt(v_min * 3.6) + " km/h: about " + fmt(std::ceil(steps)) +
+                                         " modal steps, expected at most " + fmt(max_passage_steps) + " (a higher speed)");
       continue;
     }
     const bool ia = g.solver == GroupSolver::interaction;
@@ -815,7 +835,9 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
     const std::string dt_ptr = std::string("/") + (ia ? isec : std::string("solver")) + "/dt_s";
     const double sections = static_cast<double>(c.outputs.sections_m.size());
     double columns = 1.0 + 4.0 * sections;
-    if (ia) columns += 3.0 * static_cast<double>(c.outputs.wheels.size()) + 2.0 * (c.outputs.vehicles ? c.outputs.vehicles->size() : 30.0);
+    if (ia)
+      columns +=
+          3.0 * static_cast<double>(c.outputs.wheels.size()) + 2.0 * (c.outputs.vehicles ? c.outputs.vehicles->size() : 30.0);
     check_passage_extent(rail + train_length, v_min, st, columns, speeds_ptr, dt_ptr);
     check_step_resolves_bridge(st.dt_s, n0_max, dt_ptr);  // the stiffest variant's n0
   }
@@ -835,7 +857,8 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   c.description = o.string_or("description", "");
   // A 40 000-character name took 55 s to run (it is in every key and report line, issue 18).
   if (c.name.size() > max_name_chars)
-    throw InputError("/name", "found " + std::to_string(c.name.size()) + " characters, expected at most " + std::to_string(max_name_chars));
+    throw InputError(
+        "/name", "found " + std::to_string(c.name.size()) + " characters, expected at most " + std::to_string(max_name_chars));
   if (c.description.size() > 100 * max_name_chars)
     throw InputError("/description", "found " + std::to_string(c.description.size()) + " characters, expected at most " +
                                          std::to_string(100 * max_name_chars));
@@ -874,7 +897,8 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       c.variant_n0_hz.push_back(basis.n0_hz);
       c.variant_n3_hz.push_back(basis.n3_hz);
       if (v == 0)
-        c.bare_n0_hz = c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
+        c.bare_n0_hz =
+            c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
     } catch (const std::invalid_argument& e) {
       throw InputError(v == 0 ? "/bridge" : "/bounds", std::string("found a bridge the FE model rejects: ") + e.what());
     }
@@ -897,7 +921,8 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   if (!limits_norm.empty()) norm["limits"] = limits_norm;
   c.outputs = parse_output_spec(o.has("outputs") ? o.at("outputs") : json::object(), "/outputs", c.bridge, out_norm);
   norm["outputs"] = out_norm;
-  c.irregularities = parse_irregularities(o.has("irregularities") ? o.at("irregularities") : json::object(), "/irregularities", c, irr_norm);
+  c.irregularities =
+      parse_irregularities(o.has("irregularities") ? o.at("irregularities") : json::object(), "/irregularities", c, irr_norm);
   norm["irregularities"] = irr_norm;
 
   json top_speeds_norm;
@@ -920,7 +945,8 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
     grp.base_name = grp.name;
     grp.source_index = static_cast<int>(gi);
     if (c.variants.size() > 1 && grp.name.find('@') != std::string::npos)
-      throw InputError(g.pointer("name"), "found \"" + grp.name + "\", expected a name without '@' (it names the bridge variant of a group)");
+      throw InputError(g.pointer("name"),
+                       "found \"" + grp.name + "\", expected a name without '@' (it names the bridge variant of a group)");
     if (grp.name.empty() || grp.name.find('/') != std::string::npos)
       throw InputError(g.pointer("name"), "found \"" + grp.name + "\", expected a non-empty name without '/'");
     if (!group_names.insert(grp.name).second)
@@ -957,14 +983,17 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       if (m.has("n_modes")) mn["n_modes"] = m.integer_or("n_modes", 1, 1);
       const std::string dist = m.string_or("load_distribution", "point_axles");
       if (dist != "point_axles" && dist != "sleeper_spread")
-        throw InputError(m.pointer("load_distribution"), "found \"" + dist + "\", expected \"point_axles\" or \"sleeper_spread\"");
+        throw InputError(m.pointer("load_distribution"),
+                         "found \"" + dist + "\", expected \"point_axles\" or \"sleeper_spread\"");
       mn["load_distribution"] = dist;
       mn["steps_per_period"] = m.number_or("steps_per_period", 20.0, NumberRule::positive, "");
       // Bounds that keep a modal passage's step and mode counts sane (hostile input, docs/reliability.md).
       if (mn["steps_per_period"].get<double>() > 1000.0)
-        throw InputError(m.pointer("steps_per_period"), "found " + fmt(mn["steps_per_period"].get<double>()) + ", expected at most 1000");
+        throw InputError(m.pointer("steps_per_period"),
+                         "found " + fmt(mn["steps_per_period"].get<double>()) + ", expected at most 1000");
       if (mn.contains("n_modes") && mn["n_modes"].get<int>() > 1000)
-        throw InputError(m.pointer("n_modes"), "found " + std::to_string(mn["n_modes"].get<int>()) + ", expected at most 1000 modes");
+        throw InputError(m.pointer("n_modes"),
+                         "found " + std::to_string(mn["n_modes"].get<int>()) + ", expected at most 1000 modes");
       if (mn.contains("cutoff_hz") && mn["cutoff_hz"].get<double>() > 1000.0)
         throw InputError(m.pointer("cutoff_hz"), "found " + fmt(mn["cutoff_hz"].get<double>()) + ", expected at most 1000 Hz");
       mn["free_vibration_s"] = m.number_or("free_vibration_s", 0.0, NumberRule::non_negative, "s");
@@ -973,8 +1002,8 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       grp.modal.damping_ratio = zeta;
       if (mn.contains("cutoff_hz")) grp.modal.cutoff_hz = mn["cutoff_hz"].get<double>();
       if (mn.contains("n_modes")) grp.modal.n_modes = mn["n_modes"].get<int>();
-      grp.modal.distribution = dist == "sleeper_spread" ? eurocode::LoadDistribution::sleeper_spread
-                                                        : eurocode::LoadDistribution::point_axles;
+      grp.modal.distribution =
+          dist == "sleeper_spread" ? eurocode::LoadDistribution::sleeper_spread : eurocode::LoadDistribution::point_axles;
       grp.modal.steps_per_period = mn["steps_per_period"].get<double>();
       grp.modal.free_vibration_s = mn["free_vibration_s"].get<double>();
     }

@@ -39,16 +39,16 @@ const char* to_string(GroupSolver s);
 
 // One train of a group: its axles (moving forces, modal) or its multibody description (interaction).
 struct TrainEntry {
-  std::string name;                 // unique within the group: part of the case key
-  std::vector<Axle> axles;          // moving forces / modal
+  std::string name;                     // unique within the group: part of the case key
+  std::vector<Axle> axles;              // moving forces / modal
   std::optional<TrainInput> multibody;  // interaction (also set for moving forces from a multibody train)
-  nlohmann::json spec;              // the entry as normalised (a library name or the inline object)
+  nlohmann::json spec;                  // the entry as normalised (a library name or the inline object)
 };
 
 // Options of the bare-bridge modal solver (eurocode/modal_solver.hpp) for a modal group.
 struct ModalSpec {
-  double damping_ratio = 0.0;         // uniform modal ζ; default the bridge's damping_ratio
-  std::optional<double> cutoff_hz;    // default EN 1990 A2.4.4.2.1(4)P max(30 Hz, 1.5 n0, n3)
+  double damping_ratio = 0.0;       // uniform modal ζ; default the bridge's damping_ratio
+  std::optional<double> cutoff_hz;  // default EN 1990 A2.4.4.2.1(4)P max(30 Hz, 1.5 n0, n3)
   std::optional<int> n_modes;
   eurocode::LoadDistribution distribution = eurocode::LoadDistribution::point_axles;
   double steps_per_period = 20.0;
@@ -67,7 +67,7 @@ struct BridgeVariant {
 };
 
 struct TrainGroup {
-  std::string name;  // unique in the campaign: part of the case key ("<group>@<variant>" for a bound)
+  std::string name;       // unique in the campaign: part of the case key ("<group>@<variant>" for a bound)
   std::string base_name;  // the name in the campaign file (without "@<variant>")
   int variant = 0;        // index into Campaign::variants
   int source_index = 0;   // its index in the campaign file's "trains" (JSON pointers /trains/<i>)
@@ -92,8 +92,8 @@ struct IrregularitySpec {
   std::string psd_name;            // preset name or "table"
   psd::Spectrum spectrum;
   psd::Scaling scaling = psd::Scaling::none;
-  double sigma_m = 0.0;            // target σ in D1 (scaling != none)
-  int realisations = 1;            // per random band set
+  double sigma_m = 0.0;  // target σ in D1 (scaling != none)
+  int realisations = 1;  // per random band set
   std::uint64_t seed = 0;
   double dx_m = 0.05;
   std::vector<psd::Defect> defects;  // x on the bridge axis (0 = bridge's left end)
@@ -114,14 +114,14 @@ struct CheckSpec {
   eurocode::ComfortLevel comfort = eurocode::ComfortLevel::very_good;
   Statistic statistic;
   std::vector<double> percentiles = {50.0, 95.0};  // reported in summary.json
-  double determinant_length_m = 0.0;  // LΦ for Eq. 6.15 (modal groups); default the longest span
+  double determinant_length_m = 0.0;               // LΦ for Eq. 6.15 (modal groups); default the longest span
   eurocode::TrackMaintenance maintenance = eurocode::TrackMaintenance::careful;
   double lm71_alpha = 1.0;
   eurocode::DesignLimits limits = eurocode::DesignLimits::recommended();  // "limits": annex / project values
 };
 
 struct OutputSpec {
-  std::vector<double> sections_m;       // deck sections (default: every mid-span)
+  std::vector<double> sections_m;            // deck sections (default: every mid-span)
   std::optional<std::vector<int>> vehicles;  // nullopt: all vehicles of an interaction train
   std::vector<int> wheels = {0};
   bool keep_histories = false;          // store each FE case's history in results.sqlite
@@ -140,7 +140,7 @@ struct Campaign {
   CheckSpec checks;
   int max_cases = 2000;
   bool start_on_track = false;  // "start": "on_track": interaction trains stand on the rail at t = 0
-  bool convergence = true;  // rerun the verdicts' governing cases with dt/2 and a finer mesh (campaigns/guards.hpp)
+  bool convergence = true;      // rerun the verdicts' governing cases with dt/2 and a finer mesh (campaigns/guards.hpp)
   // Bridge variants (mass and stiffness bounds, "bounds"): [0] is the bridge as given; every group runs
   // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
   std::vector<BridgeVariant> variants = {BridgeVariant{}};

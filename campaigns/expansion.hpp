@@ -20,8 +20,8 @@ struct Case {
   int index = 0;  // position in the expansion order: the order of every reduction and export
   std::string key;
   int group = 0, train = 0, band = 0, speed = 0;  // indices into the campaign
-  int realisation = 0;                             // k (0 for the smooth rail)
-  std::uint64_t seed = 0;                          // campaign seed (0 for the smooth rail)
+  int realisation = 0;                            // k (0 for the smooth rail)
+  std::uint64_t seed = 0;                         // campaign seed (0 for the smooth rail)
   double speed_m_per_s = 0.0;
 };
 

@@ -48,8 +48,8 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
         ++n_tensile;
       }
   if (n_tensile)
-    add(first, "tensile contact force in " + std::to_string(n_tensile) +
-                   " case(s) (contact_loss_cases, first " + first + "): rigid contact would have separated");
+    add(first, "tensile contact force in " + std::to_string(n_tensile) + " case(s) (contact_loss_cases, first " + first +
+                   "): rigid contact would have separated");
   (void)cases;
   return out;
 }

@@ -64,8 +64,8 @@ int merge_cli(const std::vector<std::string>& dirs, const MergeOptions& opt) {
         throw InputError(s.dir, "found shard " + s.shard.label() + ", expected a shard of " + std::to_string(n) + " as " +
                                     first.dir + " (shard " + first.shard.label() + ")");
       if (const auto it = seen.find(s.shard.index); it != seen.end())
-        throw InputError(s.dir, "found shard " + s.shard.label() + " again (also in " + it->second +
-                                    "), expected each shard once");
+        throw InputError(s.dir,
+                         "found shard " + s.shard.label() + " again (also in " + it->second + "), expected each shard once");
       seen[s.shard.index] = s.dir;
     }
     if (static_cast<int>(seen.size()) != n) {
@@ -83,20 +83,22 @@ int merge_cli(const std::vector<std::string>& dirs, const MergeOptions& opt) {
     const std::string base_dir = first.meta.count("base_dir") ? first.meta.at("base_dir") : "";
     const Campaign campaign = parse_campaign(normalised, base_dir);
     if (campaign.hash != hash)
-      throw std::runtime_error(first.dir + "/results.sqlite: its campaign re-parses to hash " + campaign.hash + ", not " +
-                               hash + " (another Viaduct version?)");
+      throw std::runtime_error(first.dir + "/results.sqlite: its campaign re-parses to hash " + campaign.hash + ", not " + hash +
+                               " (another Viaduct version?)");
     const std::vector<Case> cases = expand_cases(campaign);
     for (const auto& s : shards) {
       const std::size_t expected = shard_cases(cases, s.shard).size();
       for (const auto& r : s.rows)
         if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size() || !s.shard.contains(r.index) ||
             cases[static_cast<std::size_t>(r.index)].key != r.key)
-          throw InputError(s.dir, "found case " + std::to_string(r.index) + " (" + r.key + "), expected only the cases of shard " +
-                                      s.shard.label() + " of this campaign");
+          throw InputError(s.dir, "found case " + std::to_string(r.index) + " (" + r.key +
+                                      "), expected only the cases of shard " + s.shard.label() + " of this campaign");
       if (s.rows.size() != expected)
         throw InputError(s.dir, "found shard " + s.shard.label() + " with " + std::to_string(s.rows.size()) + " of " +
-                                    std::to_string(expected) + " cases, expected a finished shard: continue it with "
-                                    "`viaduct run CAMPAIGN.json --shard " + s.shard.label() + " -o " + s.dir + " --resume`");
+                                    std::to_string(expected) +
+                                    " cases, expected a finished shard: continue it with "
+                                    "`viaduct run CAMPAIGN.json --shard " +
+                                    s.shard.label() + " -o " + s.dir + " --resume`");
     }
     const fs::path out(opt.output_dir);
     if (fs::exists(out / "results.sqlite"))

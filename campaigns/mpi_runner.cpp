@@ -19,6 +19,7 @@
 #include <cstring>
 #include <deque>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -54,8 +55,10 @@ int run_campaign_mpi(const nlohmann::json& campaign, const RunOptions& options, 
   const int n = launcher_world_size();
   if (n <= 1) return run_whole_campaign_cli(campaign, options);
   // N copies of a whole run into one folder would race on the store: refuse them all.
-  std::fprintf(stderr, "viaduct: input error at mpirun: found %d processes, expected 1: this viaduct is built without "
-                       "MPI (configure with -DVIADUCT_WITH_MPI=ON), or split the campaign with --shard i/N\n", n);
+  std::fprintf(stderr,
+               "viaduct: input error at mpirun: found %d processes, expected 1: this viaduct is built without "
+               "MPI (configure with -DVIADUCT_WITH_MPI=ON), or split the campaign with --shard i/N\n",
+               n);
   return 2;
 }
 
@@ -77,7 +80,9 @@ constexpr std::uint8_t has_result = 1, wants_more = 2, has_error = 4;
 // architecture, and the store needs the bits, not a decimal rendering).
 struct Writer {
   std::vector<char> bytes;
-  void raw(const void* p, std::size_t n) { bytes.insert(bytes.end(), static_cast<const char*>(p), static_cast<const char*>(p) + n); }
+  void raw(const void* p, std::size_t n) {
+    bytes.insert(bytes.end(), static_cast<const char*>(p), static_cast<const char*>(p) + n);
+  }
   void i32(std::int32_t v) { raw(&v, sizeof v); }
   void u8(std::uint8_t v) { raw(&v, sizeof v); }
   void f64(double v) { raw(&v, sizeof v); }
@@ -96,9 +101,21 @@ struct Reader {
     std::memcpy(p, bytes.data() + at, n);
     at += n;
   }
-  std::int32_t i32() { std::int32_t v; raw(&v, sizeof v); return v; }
-  std::uint8_t u8() { std::uint8_t v; raw(&v, sizeof v); return v; }
-  double f64() { double v; raw(&v, sizeof v); return v; }
+  std::int32_t i32() {
+    std::int32_t v;
+    raw(&v, sizeof v);
+    return v;
+  }
+  std::uint8_t u8() {
+    std::uint8_t v;
+    raw(&v, sizeof v);
+    return v;
+  }
+  double f64() {
+    double v;
+    raw(&v, sizeof v);
+    return v;
+  }
   std::string str() {
     std::uint64_t n;
     raw(&n, sizeof n);
@@ -140,6 +157,10 @@ CaseResult get_result(Reader& rd) {
 }
 
 void send(const Writer& w, int dest, int tag) {
+  // MPI counts in int: a block's results with their histories (keep_histories) could pass 2 GB.
+  if (w.bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::runtime_error("MPI: a message of " + std::to_string(w.bytes.size()) +
+                             " bytes (a block's results and histories), expected at most 2^31 - 1: run with a smaller --block");
   MPI_Send(w.bytes.data(), static_cast<int>(w.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD);
 }
 
@@ -199,8 +220,8 @@ struct Dispatch {
 // input, a store conflict) it only answers "none left", so the workers end. Throws the first error.
 // The blocks are sized as on one process for every thread of the job (threads × ranks: the workers
 // run as many as rank 0, run_campaign_mpi).
-void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, int block_size,
-           bool quiet, const std::function<void(const Case&, const CaseResult&)>& store) {
+void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, int block_size, bool quiet,
+           const std::function<void(const Case&, const CaseResult&)>& store) {
   Dispatch d;
   if (prepared) {
     d.todo = blocks_for_threads(*prepared, todo, threads * n_ranks, block_size);
@@ -310,12 +331,12 @@ void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>
   }
   for (auto& t : pool) t.join();
   if (prepared && !quiet) {
-    for (const auto& n : worker_notes)
-      std::fprintf(stderr, "viaduct run: %s (its share ran on the other ranks)\n", n.c_str());
+    for (const auto& n : worker_notes) std::fprintf(stderr, "viaduct run: %s (its share ran on the other ranks)\n", n.c_str());
     // The scheduler's overhead as a worker sees it: the round trip to rank 0 for its next block.
     if (n_waits > 0)
-      std::fprintf(stderr, "viaduct run: MPI: %ld hand-outs to %d worker rank%s, %.3f ms wait per block on average "
-                           "(a worker's thread between handing in a block and receiving the next)\n",
+      std::fprintf(stderr,
+                   "viaduct run: MPI: %ld hand-outs to %d worker rank%s, %.3f ms wait per block on average "
+                   "(a worker's thread between handing in a block and receiving the next)\n",
                    n_waits, n_ranks - 1, n_ranks == 2 ? "" : "s", wait_s / n_waits * 1e3);
   }
   if (d.input_error) throw *d.input_error;
@@ -333,8 +354,8 @@ int run_root(const nlohmann::json& root, const RunOptions& opt, int n_ranks) {
     serve(n_ranks, &p, todo, threads, opt.block, opt.quiet, store);
   };
   if (!opt.quiet)
-    std::fprintf(stderr, "viaduct run: MPI, %d ranks × %d thread%s (rank 0 hands out the cases and writes the store)\n",
-                 n_ranks, threads, threads == 1 ? "" : "s");
+    std::fprintf(stderr, "viaduct run: MPI, %d ranks × %d thread%s (rank 0 hands out the cases and writes the store)\n", n_ranks,
+                 threads, threads == 1 ? "" : "s");
   const int status = run_whole_campaign_cli(root, o);
   if (!served) serve(n_ranks, nullptr, {}, 0, opt.block, true, {});  // release the workers
   return status;
@@ -398,13 +419,16 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
       while (true) {
         work_cv.wait(lock, [&] { return slots[t].done || !slots[t].assigned.empty(); });
         if (slots[t].done) return;
-        std::vector<const Case*> block;
-        for (const int index : slots[t].assigned) block.push_back(&cases.at(static_cast<std::size_t>(index)));
+        const std::vector<int> indices = std::move(slots[t].assigned);
         slots[t].assigned.clear();
         lock.unlock();
         std::optional<std::vector<CaseResult>> r;
         std::optional<InputError> err;
         try {
+          // An index beyond this rank's expansion (a campaign read differently here) is an error sent to
+          // rank 0, not an exception out of the thread.
+          std::vector<const Case*> block;
+          for (const int index : indices) block.push_back(&cases.at(static_cast<std::size_t>(index)));
           r = run_case_block(*prepared, block);
         } catch (const InputError& e) {
           err = e;
@@ -525,8 +549,9 @@ int run_campaign_mpi(const nlohmann::json& root, const RunOptions& opt, bool& is
     MPI_Allreduce(&mine, &first_refusing, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     if (first_refusing < size) {
       if (rank == first_refusing)
-        std::fprintf(stderr, "viaduct: input error at --threads: found %d threads × %d ranks on this host = %ld, expected at "
-                             "most %d (max(64, 4 × %d cores)): fewer ranks per host or fewer threads\n",
+        std::fprintf(stderr,
+                     "viaduct: input error at --threads: found %d threads × %d ranks on this host = %ld, expected at "
+                     "most %d (max(64, 4 × %d cores)): fewer ranks per host or fewer threads\n",
                      o.threads, local, static_cast<long>(o.threads) * local, bound, cores);
       MPI_Finalize();
       return 2;

@@ -106,7 +106,8 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
     gp.solver = to_string(g.solver);
     std::size_t n_band_cases = 0;
     for (int b : group_band_sets(c, g))
-      n_band_cases += (b < 0 || c.irregularities.band_sets[b].smooth) ? 1 : static_cast<std::size_t>(c.irregularities.realisations);
+      n_band_cases +=
+          (b < 0 || c.irregularities.band_sets[b].smooth) ? 1 : static_cast<std::size_t>(c.irregularities.realisations);
     gp.cases = g.trains.size() * g.speeds_m_per_s.size() * n_band_cases;
     const double v_min = g.speeds_m_per_s.empty() ? 1.0 : g.speeds_m_per_s.front();
     double steps_sum_per_speed = 0.0;  // Σ over speeds of 1/v, for the total
@@ -131,8 +132,9 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
                                     ? cutoff
                                     : eurocode::acceleration_cutoff_hz(n0_v, c.variant_n3_hz[v]);
         const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_v;
-        const double modes = g.modal.n_modes ? *g.modal.n_modes
-                                             : std::max(3.0, c.bridge.spans_m.size() * std::ceil(std::sqrt(f_top / std::max(n0_v, 1e-3))));
+        const double modes = g.modal.n_modes
+                                 ? *g.modal.n_modes
+                                 : std::max(3.0, c.bridge.spans_m.size() * std::ceil(std::sqrt(f_top / std::max(n0_v, 1e-3))));
         gp.dofs = static_cast<int>(modes);
         dt = 1.0 / (g.modal.steps_per_period * f_top);
         per_step = modal_s_per_mode_axle_step * modes * (static_cast<double>(axles.size()) + n_sections);
@@ -185,14 +187,16 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
     p.impossible.push_back("found " + std::to_string(p.n_cases) + " cases, expected at most " + std::to_string(INT_MAX) +
                            " (the case index is a 32-bit integer)");
   if (p.max_steps > plan_max_steps_per_case)
-    p.impossible.push_back("found a case of " + format_number(p.max_steps) + " time steps (the lowest speed, dt_s, free_vibration_s), expected at most " +
+    p.impossible.push_back("found a case of " + format_number(p.max_steps) +
+                           " time steps (the lowest speed, dt_s, free_vibration_s), expected at most " +
                            format_number(plan_max_steps_per_case));
   const double ram = physical_memory_bytes();
   if (ram > 0 && p.memory_bytes > ram)
     p.impossible.push_back("found an estimated " + human_bytes(p.memory_bytes) + " of memory, expected at most the machine's " +
                            human_bytes(ram));
   if (p.n_cases > static_cast<std::size_t>(c.max_cases))
-    p.absurd.push_back("found " + std::to_string(p.n_cases) + " cases, expected at most max_cases = " + std::to_string(c.max_cases));
+    p.absurd.push_back("found " + std::to_string(p.n_cases) +
+                       " cases, expected at most max_cases = " + std::to_string(c.max_cases));
   if (p.wall_s > plan_max_wall_hours * 3600.0)
     p.absurd.push_back("found an estimated " + human_time(p.wall_s) + " on " + std::to_string(p.threads) +
                        " thread(s), expected at most " + format_number(plan_max_wall_hours) + " h");
@@ -207,7 +211,8 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
 
 void refuse_absurd_plan(const CampaignPlan& p, bool force) {
   if (!p.impossible.empty()) throw InputError("", p.impossible.front() + " (viaduct plan; not even with --force)");
-  if (!p.absurd.empty() && !force) throw InputError("", p.absurd.front() + " (viaduct plan; reduce the campaign or pass --force)");
+  if (!p.absurd.empty() && !force)
+    throw InputError("", p.absurd.front() + " (viaduct plan; reduce the campaign or pass --force)");
 }
 
 nlohmann::json CampaignPlan::to_json() const {
@@ -223,8 +228,13 @@ nlohmann::json CampaignPlan::to_json() const {
                       {"refused", impossible},
                       {"groups", nlohmann::json::array()}};
   for (const auto& g : groups)
-    j["groups"].push_back({{"name", g.name}, {"solver", g.solver}, {"cases", g.cases}, {"dofs", g.dofs},
-                           {"max_steps_per_case", g.max_steps}, {"cpu_time_s", g.cpu_s}, {"block", g.block}});
+    j["groups"].push_back({{"name", g.name},
+                           {"solver", g.solver},
+                           {"cases", g.cases},
+                           {"dofs", g.dofs},
+                           {"max_steps_per_case", g.max_steps},
+                           {"cpu_time_s", g.cpu_s},
+                           {"block", g.block}});
   return j;
 }
 
@@ -233,7 +243,8 @@ std::string plan_text(const Campaign& c, const CampaignPlan& p) {
   char line[256];
   for (const auto& g : p.groups) {
     std::snprintf(line, sizeof line, "  %-20s %-14s %9zu cases  %7d %s  %10.3g steps/case max  %s CPU", g.name.c_str(),
-                  g.solver.c_str(), g.cases, g.dofs, g.solver == "modal" ? "modes" : "DOFs ", g.max_steps, human_time(g.cpu_s).c_str());
+                  g.solver.c_str(), g.cases, g.dofs, g.solver == "modal" ? "modes" : "DOFs ", g.max_steps,
+                  human_time(g.cpu_s).c_str());
     s += line;
     s += g.block > 1 ? "  (blocks of " + std::to_string(g.block) + ")\n" : "\n";
   }

@@ -15,20 +15,20 @@ namespace viaduct::campaigns {
 struct GroupPlan {
   std::string name, solver;
   std::size_t cases = 0;
-  int dofs = 0;               // structure (+ vehicles) for FE groups; modes for modal groups
-  double max_steps = 0.0;     // time steps of the longest case (the lowest speed)
-  double cpu_s = 0.0;         // all its cases on one thread
-  int block = 1;              // cases per time loop (runner.hpp, issue 20) the estimate assumes
+  int dofs = 0;            // structure (+ vehicles) for FE groups; modes for modal groups
+  double max_steps = 0.0;  // time steps of the longest case (the lowest speed)
+  double cpu_s = 0.0;      // all its cases on one thread
+  int block = 1;           // cases per time loop (runner.hpp, issue 20) the estimate assumes
 };
 
 struct CampaignPlan {
   std::size_t n_cases = 0;
   int threads = 1;
   std::vector<GroupPlan> groups;
-  double cpu_s = 0.0, wall_s = 0.0;  // one thread; `threads` threads
-  double memory_bytes = 0.0;         // peak resident estimate of `viaduct run`
-  double disk_bytes = 0.0;           // results.sqlite + exports
-  double max_steps = 0.0;            // of any case
+  double cpu_s = 0.0, wall_s = 0.0;     // one thread; `threads` threads
+  double memory_bytes = 0.0;            // peak resident estimate of `viaduct run`
+  double disk_bytes = 0.0;              // results.sqlite + exports
+  double max_steps = 0.0;               // of any case
   std::vector<std::string> absurd;      // `viaduct run` refuses without --force
   std::vector<std::string> impossible;  // refused even with --force: it cannot run on this machine
   nlohmann::json to_json() const;

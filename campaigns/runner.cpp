@@ -131,9 +131,8 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   } catch (const std::invalid_argument& e) {
     throw InputError(c.track ? "/track" : "/bridge", std::string("found a model the FE engine rejects: ") + e.what());
   }
-  p->acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0
-                                  ? c.outputs.acceleration_cutoff_hz
-                                  : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
+  p->acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
+                                                                   : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
   // Bounds: each variant's FE model, modal bridge and cut-off (its own n0 and n3).
   const int nv = static_cast<int>(c.variants.size());
   p->variant_fe.resize(static_cast<std::size_t>(nv));
@@ -142,8 +141,8 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   for (int v = 1; v < nv; ++v) {
     try {
       p->variant_fe[v] = std::make_unique<StructureModel>(StructureModel::build(variant_bridge(c, v), variant_track(c, v)));
-      p->variant_bare[v] =
-          std::make_unique<StructureModel>(StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt));
+      p->variant_bare[v] = std::make_unique<StructureModel>(
+          StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt));
     } catch (const std::invalid_argument& e) {
       throw InputError("/bounds", std::string("found a bridge variant the FE engine rejects: ") + e.what());
     }
@@ -537,8 +536,14 @@ class Progress {
  public:
   // what: "" for a whole run, "shard 1/3" for a shard (its lines say so).
   Progress(std::size_t total, std::size_t already, bool quiet, const std::string& what = "")
-      : total_(total), done_(already), start_done_(already), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0),
-        what_(what.empty() ? "" : what + ": "), start_(std::chrono::steady_clock::now()), last_(start_) {}
+      : total_(total),
+        done_(already),
+        start_done_(already),
+        quiet_(quiet),
+        tty_(isatty(fileno(stderr)) != 0),
+        what_(what.empty() ? "" : what + ": "),
+        start_(std::chrono::steady_clock::now()),
+        last_(start_) {}
   void tick() {
     ++done_;
     const auto now = std::chrono::steady_clock::now();
@@ -549,8 +554,13 @@ class Progress {
       print(now);
     }
   }
+  // Ends a terminal's bar line; also when the case loop throws, so that the error starts a line.
+  ~Progress() { finish(); }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
   void finish() {
-    if (!quiet_ && tty_) std::fputc('\n', stderr);
+    if (!quiet_ && tty_ && !finished_) std::fputc('\n', stderr);
+    finished_ = true;
   }
 
  private:
@@ -564,12 +574,14 @@ class Progress {
       std::fprintf(stderr, "\r%s[%s%s] %zu/%zu cases  %.1f/min  ETA %d:%02d ", what_.c_str(), std::string(fill, '#').c_str(),
                    std::string(width - fill, '.').c_str(), done_, total_, rate, m, s);
     } else {
-      std::fprintf(stderr, "viaduct run: %s%zu/%zu cases, %.1f cases/min, ETA %d:%02d\n", what_.c_str(), done_, total_, rate, m, s);
+      std::fprintf(stderr, "viaduct run: %s%zu/%zu cases, %.1f cases/min, ETA %d:%02d\n", what_.c_str(), done_, total_, rate, m,
+                   s);
     }
     std::fflush(stderr);
   }
   std::size_t total_, done_, start_done_;
   bool quiet_, tty_;
+  bool finished_ = false;
   std::string what_;
   std::chrono::steady_clock::time_point start_, last_;
 };
@@ -608,8 +620,10 @@ static void add_convergence(nlohmann::json& summary, const nlohmann::json& check
                                  : "gave no result (" + c.value("status", "") + ": " + c.value("message", "") + ")";
     summary["warnings"].push_back(
         {{"scope", "convergence/" + c.value("check", "")},
-         {"message", "the governing case " + c.value("case", "") + " of " + c.value("check", "") + " rerun with dt/2 and halved "
-                     "elements " + what + ": the time step or the mesh does not resolve it; refine solver.dt_s or the elements"}});
+         {"message", "the governing case " + c.value("case", "") + " of " + c.value("check", "") +
+                         " rerun with dt/2 and halved "
+                         "elements " +
+                         what + ": the time step or the mesh does not resolve it; refine solver.dt_s or the elements"}});
   }
 }
 
@@ -626,8 +640,9 @@ static nlohmann::json run_provenance_of(const Campaign& campaign, const Summary&
 
 void refuse_repair_without_resume(const RunOptions& opt) {
   if (opt.repair && !opt.resume)
-    throw InputError("--repair", "found --repair without --resume, expected --resume --repair (a repair keeps the "
-                                 "store's sound cases and runs the others again)");
+    throw InputError("--repair",
+                     "found --repair without --resume, expected --resume --repair (a repair keeps the "
+                     "store's sound cases and runs the others again)");
 }
 
 void report_repair(const std::string& dir, const std::string& what) {
@@ -681,7 +696,8 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
     // SIGINT/SIGTERM from here until the exports are written: no new case starts, the finished ones are
     // kept, and the exports are never left half-done.
     stop_requested().store(false);
-    struct sigaction sa {}, old_int{}, old_term{};
+    struct sigaction sa {
+    }, old_int{}, old_term{};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
@@ -707,8 +723,14 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
     if (!store_error.empty())
       throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with " +
                                steps.resume_hint + ")");
-    const PipelineRun run{campaign, cases, selected, *prepared, store, todo.size(),
-                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), n_threads};
+    const PipelineRun run{campaign,
+                          cases,
+                          selected,
+                          *prepared,
+                          store,
+                          todo.size(),
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                          n_threads};
     return steps.exports(run);
   } catch (...) {
     return exit_status_of_current_error("run");
@@ -743,19 +765,22 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
     // What produced these results (issue 19). The one block of summary.json that differs between runs of
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.
     summary.json["provenance"] = run_provenance_of(campaign, summary, n_threads, opt);
-    store.record_export(summary.json["provenance"], summary.json.contains("verdicts") ? summary.json["verdicts"] : nlohmann::json());
+    store.record_export(summary.json["provenance"],
+                        summary.json.contains("verdicts") ? summary.json["verdicts"] : nlohmann::json());
     write_file_atomically(dir / "summary.json", summary.json.dump(1) + "\n");
     if (!opt.junit_path.empty()) write_file_atomically(opt.junit_path, junit_xml(campaign, summary.verdicts));
 
     if (!summary.complete) {
-      std::fprintf(stderr, "viaduct run: stopped with %zu of %zu cases finished (kept in %s/results.sqlite); "
-                           "continue with --resume\n", results.size(), cases.size(), opt.output_dir.c_str());
+      std::fprintf(stderr,
+                   "viaduct run: stopped with %zu of %zu cases finished (kept in %s/results.sqlite); "
+                   "continue with --resume\n",
+                   results.size(), cases.size(), opt.output_dir.c_str());
       return 3;
     }
     if (!opt.quiet) {
-      std::printf("viaduct run: %s: %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n",
-                  campaign.name.c_str(), cases.size(), wall, n_threads, n_threads == 1 ? "" : "s",
-                  wall > 0 ? n_run / wall * 60.0 : 0.0, campaign.hash.c_str());
+      std::printf("viaduct run: %s: %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n", campaign.name.c_str(),
+                  cases.size(), wall, n_threads, n_threads == 1 ? "" : "s", wall > 0 ? n_run / wall * 60.0 : 0.0,
+                  campaign.hash.c_str());
       for (const auto& v : summary.verdicts) {
         const std::string status = eurocode::to_string(v.status);
         if (status == "not_checkable_in_planar_model") {  // no value and no limit to show
@@ -765,8 +790,9 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
         // Static load models (LM71) have no speed.
         std::string governing;
         if (v.governing)
-          governing = v.governing->speed_m_per_s > 0 ? v.governing->train + " @ " + label(eurocode::speed_kmh(v.governing->speed_m_per_s)) + " km/h"
-                                                     : v.governing->train + " (static)";
+          governing = v.governing->speed_m_per_s > 0
+                          ? v.governing->train + " @ " + label(eurocode::speed_kmh(v.governing->speed_m_per_s)) + " km/h"
+                          : v.governing->train + " (static)";
         if (v.governing && !v.governing->variant.empty()) governing += " [" + v.governing->variant + "]";
         if (v.governing && v.governing->contact_loss_cases > 0)
           governing += " CONTACT LOSS in " + std::to_string(v.governing->contact_loss_cases);
@@ -775,8 +801,8 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
                       v.note.c_str());
           continue;
         }
-        std::printf("  %-44s %-30s %10.4g %-6s limit %8.4g  %s\n", v.id.c_str(), status.c_str(), v.value, v.unit.c_str(),
-                    v.limit, governing.c_str());
+        std::printf("  %-44s %-30s %10.4g %-6s limit %8.4g  %s\n", v.id.c_str(), status.c_str(), v.value, v.unit.c_str(), v.limit,
+                    governing.c_str());
       }
       std::printf("  outputs in %s/ (results.sqlite, cases.csv, summary.json, campaign.json)\n", opt.output_dir.c_str());
     }

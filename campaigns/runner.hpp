@@ -43,10 +43,10 @@ struct Prepared {
   const Campaign* campaign = nullptr;
   std::unique_ptr<StructureModel> fe;    // track + bridge as given (bare when track is null)
   std::unique_ptr<StructureModel> bare;  // the deck with the track mass, no track DOFs: modal groups (modal_bridge)
-  std::vector<std::unique_ptr<eurocode::ModalBasis>> modal;          // per group; null unless modal
-  std::vector<std::vector<std::unique_ptr<TrainModel>>> multibody;   // [group][train]; null unless interaction
-  std::vector<std::unique_ptr<psd::SynthesisPlan>> plans;            // per band set; null for smooth
-  double profile_x0_m = 0.0;      // the rail's start (x of profile sample 0)
+  std::vector<std::unique_ptr<eurocode::ModalBasis>> modal;         // per group; null unless modal
+  std::vector<std::vector<std::unique_ptr<TrainModel>>> multibody;  // [group][train]; null unless interaction
+  std::vector<std::unique_ptr<psd::SynthesisPlan>> plans;           // per band set; null for smooth
+  double profile_x0_m = 0.0;                                        // the rail's start (x of profile sample 0)
   double acceleration_cutoff_hz = 0.0;  // band limit of FE deck accelerations (EN 1990 A2.4.4.2.1(4)P), nominal bridge
   // Bridge variants v >= 1 (Campaign::variants): their models and cut-offs; [0] of each is unused.
   std::vector<std::unique_ptr<StructureModel>> variant_fe, variant_bare;
@@ -54,7 +54,7 @@ struct Prepared {
   const StructureModel& fe_of(int v) const { return v == 0 ? *fe : *variant_fe.at(static_cast<std::size_t>(v)); }
   const StructureModel& bare_of(int v) const { return v == 0 ? *bare : *variant_bare.at(static_cast<std::size_t>(v)); }
   double cutoff_of(int v) const { return v == 0 ? acceleration_cutoff_hz : variant_cutoff_hz.at(static_cast<std::size_t>(v)); }
-  std::vector<std::string> columns;     // every metric column of the campaign, first-appearance order
+  std::vector<std::string> columns;                                 // every metric column of the campaign, first-appearance order
   std::vector<std::vector<std::vector<std::string>>> case_columns;  // [group][train]: that case's metrics
   Prepared() = default;
   Prepared(const Prepared&) = delete;
@@ -87,17 +87,17 @@ void refuse_repair_without_resume(const RunOptions& opt);
 void report_repair(const std::string& dir, const std::string& what);
 
 struct RunOptions {
-  std::string output_dir;      // required
-  std::string base_dir;        // relative file names in the campaign (train libraries)
-  int threads = 0;             // 0: OpenMP default
-  bool resume = false;         // continue a stopped run of the same campaign in output_dir
-  bool repair = false;         // with resume: a damaged store is rebuilt from its sound rows (repair_store)
-  bool force = false;          // run even when the expansion exceeds max_cases
-  std::string junit_path;      // optional JUnit XML of the checks
-  bool quiet = false;          // no progress and no summary on stdout/stderr
-  int ranks = 1;               // MPI ranks of the run (summary.json provenance)
-  int shards = 0;              // shards a merge combined (0: not a merge)
-  int block = 0;               // cases per block (run_case_loop); 0: default_block_size, 1: one at a time
+  std::string output_dir;  // required
+  std::string base_dir;    // relative file names in the campaign (train libraries)
+  int threads = 0;         // 0: OpenMP default
+  bool resume = false;     // continue a stopped run of the same campaign in output_dir
+  bool repair = false;     // with resume: a damaged store is rebuilt from its sound rows (repair_store)
+  bool force = false;      // run even when the expansion exceeds max_cases
+  std::string junit_path;  // optional JUnit XML of the checks
+  bool quiet = false;      // no progress and no summary on stdout/stderr
+  int ranks = 1;           // MPI ranks of the run (summary.json provenance)
+  int shards = 0;          // shards a merge combined (0: not a merge)
+  int block = 0;           // cases per block (run_case_loop); 0: default_block_size, 1: one at a time
   // Scale-out (campaigns/mpi_runner.cpp): runs the cases still to do in place of the OpenMP loop, handing
   // each finished one to `store` (written to the store, progress ticked); may throw. Empty: the loop.
   std::function<void(const Prepared&, const std::vector<const Case*>& todo,
@@ -129,11 +129,11 @@ struct PipelineRun {
   int n_threads = 1;
 };
 struct PipelineSteps {
-  std::string what;                     // "" for a whole run, "shard 1/3": in the progress messages
+  std::string what;                      // "" for a whole run, "shard 1/3": in the progress messages
   std::string resume_hint = "--resume";  // how to continue, in the store-failure message
   std::function<std::vector<const Case*>(const std::vector<Case>&)> select;  // empty: every case
-  std::function<void(const std::filesystem::path& dir)> after_lock;   // e.g. refuse another run's folder
-  std::function<void(const std::filesystem::path& dir)> after_store;  // e.g. record the shard in meta
+  std::function<void(const std::filesystem::path& dir)> after_lock;          // e.g. refuse another run's folder
+  std::function<void(const std::filesystem::path& dir)> after_store;         // e.g. record the shard in meta
   std::function<int(const PipelineRun&)> exports;  // writes the outputs, returns the exit status (may throw)
 };
 // Returns the exit status; errors are printed and mapped as exit_status_of_current_error("run").
@@ -171,8 +171,7 @@ std::string run_case_loop(const Prepared& prepared, const std::vector<const Case
 bool blockable(const Prepared& prepared, const Case& a, const Case& b);
 // The cases in todo's order as blocks of at most block_size blockable cases (a block keeps the place of
 // its first case, so longest-first scheduling holds).
-std::vector<std::vector<const Case*>> form_blocks(const Prepared& prepared, const std::vector<const Case*>& todo,
-                                                  int block_size);
+std::vector<std::vector<const Case*>> form_blocks(const Prepared& prepared, const std::vector<const Case*>& todo, int block_size);
 // form_blocks with block_size, or for 0 default_block_size halved until there are at least two blocks per
 // thread (n_threads: every thread the blocks are shared by, across ranks too).
 std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepared, const std::vector<const Case*>& todo,

@@ -78,17 +78,14 @@ std::map<std::string, std::string> stored_meta(const std::filesystem::path& dir)
   // A store whose creation was cut short may have no meta table yet: that is an empty meta.
   if (sqlite3_prepare_v2(db, "SELECT key, value FROM meta", -1, &s, nullptr) == SQLITE_OK)
     while (sqlite3_step(s) == SQLITE_ROW)
-      meta[reinterpret_cast<const char*>(sqlite3_column_text(s, 0))] =
-          reinterpret_cast<const char*>(sqlite3_column_text(s, 1));
+      meta[reinterpret_cast<const char*>(sqlite3_column_text(s, 0))] = reinterpret_cast<const char*>(sqlite3_column_text(s, 1));
   sqlite3_finalize(s);
   sqlite3_close(db);
   return meta;
 }
 
 ShardSpec parse_shard(const std::string& text, const std::string& argument) {
-  const auto bad = [&] {
-    return InputError(argument, "found \"" + text + "\", expected i/N with 1 <= i <= N (e.g. 1/4 … 4/4)");
-  };
+  const auto bad = [&] { return InputError(argument, "found \"" + text + "\", expected i/N with 1 <= i <= N (e.g. 1/4 … 4/4)"); };
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) throw bad();
   const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
@@ -123,8 +120,7 @@ void refuse_shard_mismatch(const std::filesystem::path& dir, const std::optional
     throw StoreConflict(file + " holds shard " + held->label() + " of a campaign, not a whole run: continue it with --shard " +
                         held->label() + ", or combine the shards with `viaduct merge`");
   if (held && shard && (held->index != shard->index || held->count != shard->count))
-    throw StoreConflict(file + " holds shard " + held->label() + ", not " + shard->label() +
-                        ": use one output folder per shard");
+    throw StoreConflict(file + " holds shard " + held->label() + ", not " + shard->label() + ": use one output folder per shard");
   // A store without the shard record but with cases is a whole run's; without cases it is a shard run
   // killed between creating the store and recording the shard.
   if (!held && shard && stored_case_count(dir) > 0)
@@ -167,18 +163,20 @@ int write_shard_exports(const PipelineRun& run, const RunOptions& opt, const Sha
   write_file_atomically(dir / "shard.json", manifest.dump(1) + "\n");
 
   if (!complete) {
-    std::fprintf(stderr, "viaduct run: shard %s stopped with %zu of %zu cases finished (kept in %s/results.sqlite); "
-                         "continue with --shard %s --resume\n", shard.label().c_str(), results.size(), n_mine,
-                 opt.output_dir.c_str(), shard.label().c_str());
+    std::fprintf(stderr,
+                 "viaduct run: shard %s stopped with %zu of %zu cases finished (kept in %s/results.sqlite); "
+                 "continue with --shard %s --resume\n",
+                 shard.label().c_str(), results.size(), n_mine, opt.output_dir.c_str(), shard.label().c_str());
     return 3;
   }
   if (!opt.quiet)
-    std::printf("viaduct run: %s: shard %s, %zu of %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n"
-                "  outputs in %s/ (results.sqlite, cases.csv, campaign.json, shard.json); combine the shards with "
-                "`viaduct merge DIR... -o OUT`\n",
-                campaign.name.c_str(), shard.label().c_str(), n_mine, run.cases.size(), run.wall_s, run.n_threads,
-                run.n_threads == 1 ? "" : "s", run.wall_s > 0 ? run.n_run / run.wall_s * 60.0 : 0.0, campaign.hash.c_str(),
-                opt.output_dir.c_str());
+    std::printf(
+        "viaduct run: %s: shard %s, %zu of %zu cases, %.1f s on %d thread%s (%.1f cases/min this run), hash %s\n"
+        "  outputs in %s/ (results.sqlite, cases.csv, campaign.json, shard.json); combine the shards with "
+        "`viaduct merge DIR... -o OUT`\n",
+        campaign.name.c_str(), shard.label().c_str(), n_mine, run.cases.size(), run.wall_s, run.n_threads,
+        run.n_threads == 1 ? "" : "s", run.wall_s > 0 ? run.n_run / run.wall_s * 60.0 : 0.0, campaign.hash.c_str(),
+        opt.output_dir.c_str());
   if (n_failed > 0) {
     std::fprintf(stderr, "viaduct run: %d case(s) failed (status and message in results.sqlite and cases.csv)\n", n_failed);
     return 3;
@@ -198,8 +196,9 @@ int run_shard_cli(const nlohmann::json& root, const RunOptions& opt, const Shard
   steps.select = [&shard](const std::vector<Case>& cases) { return shard_cases(cases, shard); };
   steps.after_lock = [&shard](const std::filesystem::path& dir) { refuse_shard_mismatch(dir, shard); };
   steps.after_store = [&](const std::filesystem::path& dir) {
-    write_meta(dir, {{"shard", shard.label()},
-                     {"base_dir", std::filesystem::absolute(opt.base_dir.empty() ? "." : opt.base_dir).lexically_normal().string()}});
+    write_meta(dir,
+               {{"shard", shard.label()},
+                {"base_dir", std::filesystem::absolute(opt.base_dir.empty() ? "." : opt.base_dir).lexically_normal().string()}});
   };
   steps.exports = [&](const PipelineRun& run) { return write_shard_exports(run, opt, shard); };
   return run_pipeline(root, opt, steps);

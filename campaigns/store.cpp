@@ -71,15 +71,14 @@ class Checksum {
   }
 
  private:
-  std::uint64_t h_ = 14695981039346656037ull;  // FNV offset basis
+  std::uint64_t h_ = 14695981039346656037ull;                        // FNV offset basis
   void mix(unsigned char ch) { h_ = (h_ ^ ch) * 1099511628211ull; }  // FNV prime
 };
 
 // A case row's checksum over its values in row_columns order (everything but the checksum itself).
 std::string row_checksum(long long index, const std::string& key, const std::string& group, const std::string& train,
                          const std::string& band, double speed_kmh, long long realisation, long long seed,
-                         const std::string& status, const std::string& message, const std::string& metrics,
-                         double wall_time_s) {
+                         const std::string& status, const std::string& message, const std::string& metrics, double wall_time_s) {
   return Checksum()
       .add(index)
       .add(key)
@@ -178,7 +177,8 @@ StoredRow row_of(const Statement& q) {
   row.checksum_ok = sum == q.column_text(12);
   if (!row.checksum_ok) return row;
   try {
-    for (const auto& e : nlohmann::json::parse(metrics)) r.metrics.emplace_back(e.at(0).get<std::string>(), e.at(1).get<double>());
+    for (const auto& e : nlohmann::json::parse(metrics))
+      r.metrics.emplace_back(e.at(0).get<std::string>(), e.at(1).get<double>());
   } catch (const nlohmann::json::exception&) {
     row.checksum_ok = false;  // cannot happen to a row this code wrote with a matching sum
   }
@@ -224,8 +224,7 @@ std::string damage_of(sqlite3* db) {
         if (history_checksum(q.column_text(0), q.column_text(1)) != q.column_text(2) && bad++ == 0)
           first = "history of " + q.column_text(0);
     }
-    if (bad > 0)
-      return std::to_string(bad) + " row" + (bad == 1 ? "" : "s") + " with a wrong checksum, the first " + first;
+    if (bad > 0) return std::to_string(bad) + " row" + (bad == 1 ? "" : "s") + " with a wrong checksum, the first " + first;
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -233,13 +232,14 @@ std::string damage_of(sqlite3* db) {
 }
 
 // A store of another campaign, or of another schema, is refused (StoreConflict); "" (unreadable) passes.
-void refuse_foreign(const std::filesystem::path& file, const std::string& hash, const std::string& schema, const Campaign& campaign) {
+void refuse_foreign(const std::filesystem::path& file, const std::string& hash, const std::string& schema,
+                    const Campaign& campaign) {
   if (!schema.empty() && schema != results_schema)
     throw StoreConflict(file.string() + " was written by another version of Viaduct (" + schema + ", this one writes " +
                         results_schema + "): use another output folder");
   if (!hash.empty() && hash != campaign.hash)
-    throw StoreConflict(file.string() + " holds the results of another campaign (hash " + hash + ", this one " +
-                        campaign.hash + "): use another output folder, results are never mixed");
+    throw StoreConflict(file.string() + " holds the results of another campaign (hash " + hash + ", this one " + campaign.hash +
+                        "): use another output folder, results are never mixed");
 }
 
 std::string damaged_message(const std::filesystem::path& file, const std::string& damage) {
@@ -306,15 +306,19 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
     if (sqlite3_step(q.s) == SQLITE_ROW) hash = q.column_text(0);
   }
   const bool fresh = hash.empty();
+  // Rows without the meta that says whose they are (never written so: meta goes in with the schema) are
+  // not adopted into this campaign's store.
+  if (fresh && !finished_keys().empty())
+    throw StoreDamaged(damaged_message(file, "cases stored without the campaign they belong to (no campaign_hash in meta)"));
   if (fresh) {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     for (const auto& [k, v] : std::map<std::string, std::string>{{"schema", results_schema},
-                                                                  {"campaign_hash", campaign.hash},
-                                                                  {"campaign", campaign.normalised.dump()},
-                                                                  {"n_cases", std::to_string(n_cases)},
-                                                                  {"viaduct_version", build_info().version},
-                                                                  {"git_revision", build_info().git_revision},
-                                                                  {"created_utc", utc_now()}}) {
+                                                                 {"campaign_hash", campaign.hash},
+                                                                 {"campaign", campaign.normalised.dump()},
+                                                                 {"n_cases", std::to_string(n_cases)},
+                                                                 {"viaduct_version", build_info().version},
+                                                                 {"git_revision", build_info().git_revision},
+                                                                 {"created_utc", utc_now()}}) {
       sqlite3_reset(ins.s);
       ins.text(1, k);
       ins.text(2, v);
@@ -494,9 +498,7 @@ std::vector<std::pair<const Case*, CaseResult>> sound_rows(sqlite3* db, const st
 }
 }  // namespace
 
-std::vector<CaseResult> Store::load() const {
-  return rows_of(db_, file_, false);
-}
+std::vector<CaseResult> Store::load() const { return rows_of(db_, file_, false); }
 
 std::string store_damage(const std::filesystem::path& file) {
   try {
@@ -512,8 +514,8 @@ std::vector<CaseResult> read_store_rows(const std::filesystem::path& file) {
   return rows_of(st.db, file, true);
 }
 
-std::string repair_store(const std::filesystem::path& dir, const Campaign& campaign,
-                         const std::vector<const Case*>& expected, std::size_t n_cases) {
+std::string repair_store(const std::filesystem::path& dir, const Campaign& campaign, const std::vector<const Case*>& expected,
+                         std::size_t n_cases) {
   const std::filesystem::path file = dir / "results.sqlite";
   if (!std::filesystem::exists(file)) return "";
   std::vector<std::pair<const Case*, CaseResult>> kept;
@@ -537,9 +539,11 @@ std::string repair_store(const std::filesystem::path& dir, const Campaign& campa
   Store fresh(dir, campaign, n_cases, true);
   for (const auto& [c, r] : kept) fresh.insert(*c, campaign, r);
   return "repaired " + file.string() + " (" + damage + "): kept " + std::to_string(kept.size()) + " of " +
-         std::to_string(expected.size()) + " cases" + (n_rows > kept.size() ? " (" + std::to_string(n_rows - kept.size()) + " stored row" +
-         (n_rows - kept.size() == 1 ? "" : "s") + " damaged)" : "") + ", the others run again; the damaged file is kept as " +
-         (dir / aside).string();
+         std::to_string(expected.size()) + " cases" +
+         (n_rows > kept.size()
+              ? " (" + std::to_string(n_rows - kept.size()) + " stored row" + (n_rows - kept.size() == 1 ? "" : "s") + " damaged)"
+              : "") +
+         ", the others run again; the damaged file is kept as " + (dir / aside).string();
 }
 
 void Store::insert_history(const std::string& key, const std::string& csv) {
@@ -551,7 +555,7 @@ void Store::record_export(const nlohmann::json& provenance, const nlohmann::json
   in_transaction([&] {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     for (const auto& [k, v] : std::map<std::string, std::string>{{"last_run", provenance.dump()},
-                                                                  {"last_run_utc", provenance.value("date_utc", "")}}) {
+                                                                 {"last_run_utc", provenance.value("date_utc", "")}}) {
       sqlite3_reset(ins.s);
       ins.text(1, k);
       ins.text(2, v);
@@ -611,8 +615,8 @@ std::string cases_csv(const Campaign& campaign, const std::vector<Case>& cases, 
     const Case& c = cases.at(static_cast<std::size_t>(r.index));
     const TrainGroup& g = campaign.groups[c.group];
     s << c.index << "," << csv_field(c.key) << "," << csv_field(g.name) << "," << csv_field(g.trains[c.train].name) << ","
-      << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << "," << num(eurocode::speed_kmh(c.speed_m_per_s))
-      << "," << c.realisation << "," << c.seed << "," << r.status;
+      << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << ","
+      << num(eurocode::speed_kmh(c.speed_m_per_s)) << "," << c.realisation << "," << c.seed << "," << r.status;
     std::map<std::string, double> m(r.metrics.begin(), r.metrics.end());
     for (const auto& col : columns) {
       s << ",";

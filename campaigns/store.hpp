@@ -86,8 +86,8 @@ std::vector<CaseResult> read_store_rows(const std::filesystem::path& file);
 // still reads, carries a valid checksum and belongs to one of `expected` (same index and key); the other
 // cases are then run again by the resume. A store of another campaign is refused (StoreConflict) and a
 // sound one is left as it is. Returns what was done, in a sentence ("" when there was nothing to repair).
-std::string repair_store(const std::filesystem::path& dir, const Campaign& campaign,
-                         const std::vector<const Case*>& expected, std::size_t n_cases);
+std::string repair_store(const std::filesystem::path& dir, const Campaign& campaign, const std::vector<const Case*>& expected,
+                         std::size_t n_cases);
 
 // cases.csv: index,key,group,train,band,speed_kmh,realisation,seed,status, then every metric column;
 // numbers with 17 significant digits (exact round trip), blank where a case has no such metric.

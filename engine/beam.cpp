@@ -18,10 +18,10 @@ HermiteShape hermite_shape(double xi, double h) {
 ElementMatrix beam_element_stiffness(double EI, double h) {
   const double a = EI / (h * h * h);
   const double h2 = h * h;
-  return {a * 12,     a * 6 * h,  a * -12,    a * 6 * h,   //
-          a * 6 * h,  a * 4 * h2, a * -6 * h, a * 2 * h2,  //
-          a * -12,    a * -6 * h, a * 12,     a * -6 * h,  //
-          a * 6 * h,  a * 2 * h2, a * -6 * h, a * 4 * h2};
+  return {a * 12,    a * 6 * h,  a * -12,    a * 6 * h,   //
+          a * 6 * h, a * 4 * h2, a * -6 * h, a * 2 * h2,  //
+          a * -12,   a * -6 * h, a * 12,     a * -6 * h,  //
+          a * 6 * h, a * 2 * h2, a * -6 * h, a * 4 * h2};
 }
 
 ElementMatrix beam_element_consistent_mass(double mu, double h) {
@@ -47,9 +47,7 @@ int BeamMesh::element_at(double x, double* xi) const {
   return e;
 }
 
-std::array<int, 4> BeamMesh::element_dofs(int e) const {
-  return {w_dof[e], theta_dof[e], w_dof[e + 1], theta_dof[e + 1]};
-}
+std::array<int, 4> BeamMesh::element_dofs(int e) const { return {w_dof[e], theta_dof[e], w_dof[e + 1], theta_dof[e + 1]}; }
 
 int BeamMesh::node_at(double x, double tol) const {
   auto it = std::lower_bound(node_x.begin(), node_x.end(), x - tol);

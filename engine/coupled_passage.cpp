@@ -175,11 +175,11 @@ class CoupledSolver {
   // structure's vectors are n × k interleaved (entry p of case c at [p k + c]).
   struct Block {
     int k = 1;
-    double* F = nullptr;   // the structure's loads (the wheels' terms); the vehicles' condensation is added in place
-    double* U = nullptr;   // Newmark step: the structure's state (u, w₁, w₂), advanced
+    double* F = nullptr;  // the structure's loads (the wheels' terms); the vehicles' condensation is added in place
+    double* U = nullptr;  // Newmark step: the structure's state (u, w₁, w₂), advanced
     double* W1 = nullptr;
     double* W2 = nullptr;
-    double* X = nullptr;   // static solve: the structure's solution
+    double* X = nullptr;                          // static solve: the structure's solution
     const Eigen::VectorXd* const* b_v = nullptr;  // per case: the vehicles' right-hand side
     Eigen::VectorXd* const* x_v = nullptr;        // per case: the vehicles' solution
     const char* active = nullptr;                 // per case (non-zero: active); an inactive case's F and state are zero
@@ -187,8 +187,7 @@ class CoupledSolver {
   };
 
   // Solves [A_SS A_SV; A_VS A_VV] [x_s; x_v] = [b_s; b_v] at speed v for the current places.
-  void solve(double v, const Eigen::VectorXd& b_s, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s,
-             Eigen::VectorXd& x_v) {
+  void solve(double v, const Eigen::VectorXd& b_s, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s, Eigen::VectorXd& x_v) {
     if (naive_) {
       compute_terms(v);
       return solve_rebuilding(b_s, b_v, x_s, x_v);
@@ -368,8 +367,7 @@ class CoupledSolver {
     path_element_[j] = p.element;
     for (int i = 0; i < 4; ++i) {
       const std::size_t at = (static_cast<std::size_t>(j) * 4 + i) * depth_cap_;
-      path_depth_[4 * j + i] =
-          p.dof[i] < 0 ? -1 : paths_.inverse_path(p.dof[i], &path_node_[at], &path_y_[at], &path_yd_[at]);
+      path_depth_[4 * j + i] = p.dof[i] < 0 ? -1 : paths_.inverse_path(p.dof[i], &path_node_[at], &path_y_[at], &path_yd_[at]);
     }
   }
   // (A₀⁻¹) between the DOFs under wheels ja (rows) and jb (columns), 4 × 4 row-major.
@@ -397,8 +395,7 @@ class CoupledSolver {
       double* T = &blocks_[16 * mirror];
       for (int i = 0; i < 4; ++i)
         for (int k = 0; k < 4; ++k) T[4 * k + i] = B[4 * i + k];
-      block_stamp_[mirror] = static_cast<long>(places_[jb].element) * (s_.running_beam().n_elements() + 1) +
-                             places_[ja].element;
+      block_stamp_[mirror] = static_cast<long>(places_[jb].element) * (s_.running_beam().n_elements() + 1) + places_[ja].element;
     }
     return B;
   }
@@ -406,8 +403,7 @@ class CoupledSolver {
   // The published Matlab models' way, kept as the benchmarks' and tests' reference: assemble the whole
   // coupled system [A_SS A_SV; A_VS A_VV] from triplets, analyse, factorise and solve it (UMFPACK, as
   // MATLAB's backslash does), every step.
-  void solve_rebuilding(const Eigen::VectorXd& b_s, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s,
-                        Eigen::VectorXd& x_v) {
+  void solve_rebuilding(const Eigen::VectorXd& b_s, const Eigen::VectorXd& b_v, Eigen::VectorXd& x_s, Eigen::VectorXd& x_v) {
     const int ns = s_.n_dofs(), nv = t_.n_dofs(), n = ns + nv;
     const SparseMatrix A = assemble_whole();
     // MATLAB's backslash on a sparse unsymmetric matrix: UMFPACK, analysis and factorisation every call.
@@ -561,8 +557,12 @@ struct PassageFrame {
 class InteractionCase {
  public:
   InteractionCase(const PassageFrame& f, const InteractionInput& in, bool keep_history)
-      : f_(f), in_(in), keep_history_(keep_history), recorder_(f.structure, in.outputs),
-        wheels_(f.train.wheels()), nw_(static_cast<int>(f.train.wheels().size())) {
+      : f_(f),
+        in_(in),
+        keep_history_(keep_history),
+        recorder_(f.structure, in.outputs),
+        wheels_(f.train.wheels()),
+        nw_(static_cast<int>(f.train.wheels().size())) {
     for (int k : in.outputs.vehicle_histories)
       if (k < 0 || k >= static_cast<int>(f.train.vehicles().size()))
         throw std::invalid_argument("outputs.vehicles: vehicle " + std::to_string(k) + " does not exist (train has " +
@@ -615,8 +615,8 @@ class InteractionCase {
       res.vehicles[k].min_contact_force_N = std::numeric_limits<double>::infinity();
       res.vehicles[k].max_contact_force_N = -std::numeric_limits<double>::infinity();
     }
-    res.wheels.assign(wheels_.size(), WheelExtremes{std::numeric_limits<double>::infinity(),
-                                                    -std::numeric_limits<double>::infinity()});
+    res.wheels.assign(wheels_.size(),
+                      WheelExtremes{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()});
     every_ = std::max(1, in_.outputs.history_every);
     if (keep_history_) {
       auto& cols = res.history.columns;
@@ -683,8 +683,8 @@ class InteractionCase {
         // Bossak: the wheel's inertia m [(1 − α_m) z̈_{n+1} + α_m z̈_n]. The state's w₁ holds (1 − α_m) w₁ −
         // α_m ü_n of plain Newmark, so N·ü_n returns; the Coriolis and r'' terms scale by 1 − α_m, and the
         // wheel's own acceleration at t_n (its chain-rule z̈_n) enters with α_m.
-        fw += am * (m * dot4(p.N, p.dof, state_.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s) +
-                    m * v * v * p.r.ddz - m * before_[j].motion.ddz);
+        fw += am * (m * dot4(p.N, p.dof, state_.acceleration()) - 2 * v * m * dot4(p.dN, p.dof, w2s) + m * v * v * p.r.ddz -
+                    m * before_[j].motion.ddz);
       }
       for (int i = 0; i < 4; ++i)
         if (p.dof[i] >= 0) F_[static_cast<std::size_t>(p.dof[i]) * k_] += p.N[i] * fw;
@@ -700,8 +700,7 @@ class InteractionCase {
     const double t = step * f_.dt;
     const NewmarkRecurrence& rc = f_.recurrence;
     if (!(max_abs_us <= divergence_displacement_m) || !uv_new_.allFinite())  // the first also catches NaN
-      throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " +
-                                std::to_string(t) + " s", t);
+      throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " + std::to_string(t) + " s", t);
     // The vehicles: ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n;  u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1}.
     av_new_ = rc.c0 * (uv_new_ - uv_) - rc.c2 * vv_ - rc.c3 * av_;
     vv_ += rc.c6 * av_ + rc.c7 * av_new_;
@@ -786,7 +785,8 @@ class InteractionCase {
       VehicleExtremes& e = res.vehicles[wheels_[j].vehicle];
       e.min_contact_force_N = std::min(e.min_contact_force_N, contact_[j]);
       e.max_contact_force_N = std::max(e.max_contact_force_N, contact_[j]);
-      e.max_unloading_ratio = std::max(e.max_unloading_ratio, (wheels_[j].static_load_N - contact_[j]) / wheels_[j].static_load_N);
+      e.max_unloading_ratio =
+          std::max(e.max_unloading_ratio, (wheels_[j].static_load_N - contact_[j]) / wheels_[j].static_load_N);
       if (contact_[j] < 0 && !res.contact_loss.occurred) res.contact_loss = {true, t, j, contact_[j]};
     }
     if (row) {
@@ -834,14 +834,13 @@ class InteractionCase {
     EnergyAccount& energy = *energy_;
     if (!energy.checkpoint(t, kinetic, strain)) return;
     const int j = energy.worst_wheel();
-    throw DivergenceError("interaction passage diverged at t = " + format_number(t) + " s: the moving contact created " +
-                              format_number(energy.created_J()) + " J, " +
-                              format_number(100 * energy.created_J() / energy.balance().scale_J) +
-                              " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) +
-                              " %), most of it at wheel " + std::to_string(j) + " (" +
-                              format_number(j >= 0 ? energy.created_by_J(j) : 0.0) + " J; contact force now " +
-                              format_number(j >= 0 ? contact_[j] : 0.0) + " N)",
-                          t);
+    throw DivergenceError(
+        "interaction passage diverged at t = " + format_number(t) + " s: the moving contact created " +
+            format_number(energy.created_J()) + " J, " + format_number(100 * energy.created_J() / energy.balance().scale_J) +
+            " % of the energy exchanged (limit " + format_number(100 * energy_creation_limit) + " %), most of it at wheel " +
+            std::to_string(j) + " (" + format_number(j >= 0 ? energy.created_by_J(j) : 0.0) + " J; contact force now " +
+            format_number(j >= 0 ? contact_[j] : 0.0) + " N)",
+        t);
   }
 
   const PassageFrame& f_;
@@ -854,7 +853,7 @@ class InteractionCase {
   int every_ = 1;
   std::vector<WheelPlace> places_;
   Eigen::VectorXd us_, uv_, vs_, vv_, av_, bv_;  // us_, vs_: copies of the state column (copy_state)
-  double* F_ = nullptr;  // this case's column of the block's structure loads
+  double* F_ = nullptr;                          // this case's column of the block's structure loads
   int k_ = 1;
   Eigen::VectorXd tmp_s_, dv_, tmp_v_, w1v_, w2v_, uv_new_, av_new_;
   NewmarkStateView state_{nullptr, nullptr, nullptr, nullptr};
@@ -889,8 +888,9 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
   if (inputs.empty()) return out;
   if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block)) {  // blocks of at most max_block, in order
     for (std::size_t at = 0; at < inputs.size(); at += LdltFactor::max_block) {
-      const std::vector<InteractionInput> part(inputs.begin() + static_cast<long>(at),
-                                               inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
+      const std::vector<InteractionInput> part(
+          inputs.begin() + static_cast<long>(at),
+          inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
       auto r = run_interaction_passages(structure, train, part, keep_history);
       std::move(r.begin(), r.end(), out.begin() + static_cast<long>(at));
     }
@@ -911,8 +911,8 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
   base.solver = st;
   base.speed_m_per_s = v;
   base.rayleigh = structure.rayleigh();
-  base.duration_s = std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s
-                                              : in.duration_s;
+  base.duration_s =
+      std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s : in.duration_s;
   {
     // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
     const double steps = std::ceil(base.duration_s / st.dt_s - 1e-9);
@@ -922,8 +922,14 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
     base.steps = static_cast<int>(steps);
   }
   const NewmarkRecurrence recurrence(st.dt_s, st.newmark_beta, st.newmark_gamma, st.alpha_m());
-  const PassageFrame frame{structure, train, recurrence, v, st.dt_s, x_start,
-                           beam.x_begin() + structure.end_transition_m(), beam.x_end() - structure.end_transition_m(),
+  const PassageFrame frame{structure,
+                           train,
+                           recurrence,
+                           v,
+                           st.dt_s,
+                           x_start,
+                           beam.x_begin() + structure.end_transition_m(),
+                           beam.x_end() - structure.end_transition_m(),
                            base.steps};
 
   // Each case starts at rest in its own static equilibrium (its rail under the wheels), solved with
@@ -985,7 +991,9 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
     std::fill(F.begin(), F.end(), 0.0);
     for (int c = 0; c < k; ++c) try {
         if (active[c]) cases[c]->prepare(solver, step);
-      } catch (...) { leave(c); }
+      } catch (...) {
+        leave(c);
+      }
     try {
       solver.step_block(v, recurrence, blk);
     } catch (...) {
@@ -994,7 +1002,9 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
     }
     for (int c = 0; c < k; ++c) try {
         if (active[c]) cases[c]->finish_step(step, max_abs_u[c]);
-      } catch (...) { leave(c); }
+      } catch (...) {
+        leave(c);
+      }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   for (int c = 0; c < k; ++c) {
@@ -1004,8 +1014,8 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
   return out;
 }
 
-PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train,
-                                      const InteractionInput& in, bool keep_history) {
+PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train, const InteractionInput& in,
+                                      bool keep_history) {
   std::vector<InteractionOutcome> r = run_interaction_passages(structure, train, {in}, keep_history);
   if (r[0].error) std::rethrow_exception(r[0].error);
   return std::move(r[0].result);
@@ -1027,8 +1037,8 @@ double on_track_start_x_m(const StructureModel& structure, const TrainModel& tra
   return x;
 }
 
-SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead,
-                                 double speed_m_per_s, const SolverSettings& solver) {
+SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead, double speed_m_per_s,
+                                 const SolverSettings& solver) {
   const NewmarkRecurrence r(solver.dt_s, solver.newmark_beta, solver.newmark_gamma, solver.alpha_m());
   CoupledSolver s(structure, train, /*naive_reference=*/true);
   s.set_coefficients(r.m0, r.c1, 1 - r.alpha_m);

@@ -42,13 +42,12 @@ struct InteractionInput {
   // published Matlab models' method: UMFPACK, as MATLAB's backslash) instead of the constant factor and Woodbury update.
   bool reference_rebuild_every_step = false;
   // Called after every step with (t, u_S, u̇_S, u_V, u̇_V): custom outputs and verification.
-  std::function<void(double, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
-                     const Eigen::VectorXd&)>
+  std::function<void(double, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&)>
       observer;
 };
 
-PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train,
-                                      const InteractionInput& input, bool keep_history = true);
+PassageResult run_interaction_passage(const StructureModel& structure, const TrainModel& train, const InteractionInput& input,
+                                      bool keep_history = true);
 
 // k passages of one train at one speed that differ only in their irregularity (and observer or initial
 // velocity) advanced together (issue 20): the wheel places, the step matrix, its factor and the Woodbury
@@ -61,8 +60,7 @@ struct InteractionOutcome {
   std::exception_ptr error;  // null: result holds the passage
 };
 std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& structure, const TrainModel& train,
-                                                         const std::vector<InteractionInput>& inputs,
-                                                         bool keep_history = true);
+                                                         const std::vector<InteractionInput>& inputs, bool keep_history = true);
 
 // "start": "on_track" (docs/interaction.md): the whole train stands on the rail at t = 0, as the published
 // TTB models start, its leading wheel approach_m before the bridge and its last wheel where the
@@ -83,8 +81,8 @@ CoupledStatics coupled_static_equilibrium(const StructureModel& structure, const
 // The whole coupled Newmark step matrix [A_SS A_SV; A_VS A_VV] (structure DOFs first, then vehicle DOFs)
 // with the leading wheel at x_lead, at the given speed: what a direct method would factorise each step
 // (benchmarks: the floor of a step; tests: the reference for the Woodbury solution).
-SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead,
-                                 double speed_m_per_s, const SolverSettings& solver);
+SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead, double speed_m_per_s,
+                                 const SolverSettings& solver);
 
 // Modes of the structure with the train parked (v = 0), leading wheel at x_lead. The assembled symmetric
 // system: structure DOFs first, then vehicle DOFs.

@@ -8,7 +8,10 @@
 namespace viaduct {
 
 EnergyAccount::EnergyAccount(int n_wheels, double dt, double weight_N, double kinetic0_J, double strain0_J)
-    : dt_(dt), floor_J_(weight_N * energy_floor_m), kinetic0_J_(kinetic0_J), strain0_J_(strain0_J),
+    : dt_(dt),
+      floor_J_(weight_N * energy_floor_m),
+      kinetic0_J_(kinetic0_J),
+      strain0_J_(strain0_J),
       guarded_(static_cast<std::size_t>(n_wheels), 0.0) {}
 
 void EnergyAccount::add_wheel_step(int wheel, const WheelStep& s) {
@@ -16,7 +19,8 @@ void EnergyAccount::add_wheel_step(int wheel, const WheelStep& s) {
   const double v_mean = 0.5 * (s.dz0 + s.dz1), a_mean = 0.5 * (s.ddz0 + s.ddz1);
   gravity_J_ -= s.mass_kg * standard_gravity * dz;
   contact_J_ += 0.5 * (s.contact0_N * (dz - s.rail_increment0_m) + s.contact1_N * (dz - s.rail_increment1_m));
-  const double e = s.mass_kg * (dz * a_mean - ddz * v_mean) + s.damping_Ns_per_m * (dz - s.bogie_increment_m) * (v_mean - dz / dt_);
+  const double e =
+      s.mass_kg * (dz * a_mean - ddz * v_mean) + s.damping_Ns_per_m * (dz - s.bogie_increment_m) * (v_mean - dz / dt_);
   numerical_J_ += e;
   if (s.measured) guarded_[static_cast<std::size_t>(wheel)] += e;
 }

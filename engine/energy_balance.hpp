@@ -22,14 +22,14 @@ namespace viaduct {
 
 struct EnergyBalance {
   bool computed = false;
-  double input_J = 0.0;        // gravity + moving-contact work since t = 0
-  double gravity_J = 0.0;      // of which gravity
-  double kinetic_J = 0.0;      // change since t = 0 (the passage starts at rest)
-  double strain_J = 0.0;       // change since t = 0
-  double dissipated_J = 0.0;   // dashpots and Rayleigh damping (and the scheme's own, for γ > ½)
-  double numerical_J = 0.0;    // the moving contact's discretisation: > 0 dissipated, < 0 created
-  double scale_J = 0.0;        // the size the imbalance is measured against (see relative_error)
-  double relative_error = 0.0; // |numerical| / scale
+  double input_J = 0.0;         // gravity + moving-contact work since t = 0
+  double gravity_J = 0.0;       // of which gravity
+  double kinetic_J = 0.0;       // change since t = 0 (the passage starts at rest)
+  double strain_J = 0.0;        // change since t = 0
+  double dissipated_J = 0.0;    // dashpots and Rayleigh damping (and the scheme's own, for γ > ½)
+  double numerical_J = 0.0;     // the moving contact's discretisation: > 0 dissipated, < 0 created
+  double scale_J = 0.0;         // the size the imbalance is measured against (see relative_error)
+  double relative_error = 0.0;  // |numerical| / scale
   // Largest energy created (−numerical) seen at any checkpoint, and when [J, s].
   double max_created_J = 0.0;
   double max_created_t_s = 0.0;

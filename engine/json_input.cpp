@@ -29,9 +29,7 @@ std::string json_pointer_append(const std::string& parent, const std::string& ke
   return parent + "/" + k;
 }
 
-std::string json_pointer_append(const std::string& parent, std::size_t index) {
-  return parent + "/" + std::to_string(index);
-}
+std::string json_pointer_append(const std::string& parent, std::size_t index) { return parent + "/" + std::to_string(index); }
 
 std::string describe_json(const nlohmann::json& j) {
   if (j.is_object()) return "an object";
@@ -82,8 +80,7 @@ int JsonObject::integer_or(const std::string& key, int fallback, int min_value) 
   if (!has(key)) return fallback;
   const auto& j = at(key);
   if (!j.is_number_integer() || j.get<long long>() < min_value || j.get<long long>() > 1000000000LL)
-    throw InputError(pointer(key),
-                     "found " + describe_json(j) + ", expected a whole number >= " + std::to_string(min_value));
+    throw InputError(pointer(key), "found " + describe_json(j) + ", expected a whole number >= " + std::to_string(min_value));
   return j.get<int>();
 }
 

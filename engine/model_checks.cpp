@@ -38,14 +38,15 @@ void check_passage_extent(double path_m, double speed_m_per_s, const SolverSetti
                           const std::string& speed_pointer, const std::string& dt_pointer) {
   const double duration = path_m / speed_m_per_s + s.free_vibration_s;
   const double steps = std::ceil(duration / s.dt_s);
-  const std::string what = format_number(speed_m_per_s * 3.6) + " km/h over " + format_number(path_m) + " m (rail and train) with dt = " +
-                           format_number(s.dt_s) + " s: " + format_number(steps) + " steps";
+  const std::string what = format_number(speed_m_per_s * 3.6) + " km/h over " + format_number(path_m) +
+                           " m (rail and train) with dt = " + format_number(s.dt_s) + " s: " + format_number(steps) + " steps";
   if (!(steps <= max_passage_steps))
     throw InputError(speed_pointer, "found " + what + ", expected at most " + format_number(max_passage_steps) +
                                         " steps (a higher speed, a coarser " + dt_pointer + " or a shorter free vibration)");
   if (!(steps * values_per_step <= max_history_values))
-    throw InputError(dt_pointer, "found " + what + " recording " + format_number(values_per_step) + " values each, expected at most " +
-                                     format_number(max_history_values) + " recorded values (fewer sections or outputs.history_every)");
+    throw InputError(dt_pointer, "found " + what + " recording " + format_number(values_per_step) +
+                                     " values each, expected at most " + format_number(max_history_values) +
+                                     " recorded values (fewer sections or outputs.history_every)");
 }
 
 void check_step_resolves_bridge(double dt_s, double n0_hz, const std::string& dt_pointer) {
@@ -66,14 +67,16 @@ void check_interaction_scheme(const SolverSettings& s, double element_m, double 
                        "found " + format_number(s.rho_infinity) + ", expected " + format_number(min_interaction_rho_infinity) +
                            " to " + format_number(max_interaction_rho_infinity) +
                            " for an interaction passage: with less damping near the Nyquist frequency the wheel-rail modes "
-                           "grow under the moving contact, with more the bridge's own modes are damped" + why);
+                           "grow under the moving contact, with more the bridge's own modes are damped" +
+                           why);
   } else if (s.newmark_gamma < min_interaction_gamma - 1e-12) {
     // The average-acceleration rule creates energy through the moving rigid contact (measured with the
     // passage's energy balance: docs/interaction.md); γ ≥ 0.505 with β = (γ + ½)²/4 dissipates it.
     throw InputError(solver_pointer + "/newmark_gamma",
                      "found " + format_number(s.newmark_gamma) + ", expected >= " + format_number(min_interaction_gamma) +
                          " for an interaction passage: with less numerical dissipation the wheel-rail modes grow under "
-                         "the moving contact" + why);
+                         "the moving contact" +
+                         why);
   }
   // Wheels cross rail nodes at v/h Hz. Measured over 4 trains × 100–400 km/h × 0.1–0.3 m rail elements
   // (docs/interaction.md): ν = 0.2 is within 0.35 % of the converged displacement and 0.45 % of the 30 Hz
@@ -82,21 +85,22 @@ void check_interaction_scheme(const SolverSettings& s, double element_m, double 
   // 27 at 0.5); Bossak stays bounded to ν = 0.75 but loses accuracy the same way.
   const double nu = max_speed_m_per_s * s.dt_s / element_m, nu_max = max_element_courant;
   if (nu > nu_max * (1 + 1e-9))
-    throw InputError(solver_pointer + "/dt_s",
-                     "found " + format_number(s.dt_s) + " s, expected <= " +
-                         format_number(nu_max * element_m / max_speed_m_per_s) + " s: at " +
-                         format_number(max_speed_m_per_s * 3.6) + " km/h the wheels cross a " + format_number(element_m) +
-                         " m rail element in " + format_number(nu > 0 ? 1 / nu : 0, 3) + " steps (nu = v dt/h = " + format_number(nu, 3) +
-                         "), at least " + format_number(1 / nu_max, 3) + " are needed (nu <= " + format_number(nu_max, 3) + ") with the " +
-                         (s.bossak ? "Bossak" : "Newmark") + " scheme" + why);
+    throw InputError(
+        solver_pointer + "/dt_s",
+        "found " + format_number(s.dt_s) + " s, expected <= " + format_number(nu_max * element_m / max_speed_m_per_s) +
+            " s: at " + format_number(max_speed_m_per_s * 3.6) + " km/h the wheels cross a " + format_number(element_m) +
+            " m rail element in " + format_number(nu > 0 ? 1 / nu : 0, 3) + " steps (nu = v dt/h = " + format_number(nu, 3) +
+            "), at least " + format_number(1 / nu_max, 3) + " are needed (nu <= " + format_number(nu_max, 3) + ") with the " +
+            (s.bossak ? "Bossak" : "Newmark") + " scheme" + why);
 }
 
 void check_profile_covers_rail(double profile_begin_m, double profile_end_m, double rail_begin_m, double rail_end_m,
                                const std::string& file, const std::string& pointer) {
   const double tol = 1e-6 * std::max(1.0, rail_end_m - rail_begin_m);
   if (profile_begin_m > rail_begin_m + tol || profile_end_m < rail_end_m - tol)
-    throw InputError(pointer, "\"" + file + "\" covers x = [" + format_number(profile_begin_m) + ", " + format_number(profile_end_m) +
-                                  "] m, expected the whole rail [" + format_number(rail_begin_m) + ", " + format_number(rail_end_m) + "] m");
+    throw InputError(pointer, "\"" + file + "\" covers x = [" + format_number(profile_begin_m) + ", " +
+                                  format_number(profile_end_m) + "] m, expected the whole rail [" + format_number(rail_begin_m) +
+                                  ", " + format_number(rail_end_m) + "] m");
 }
 
 }  // namespace viaduct

@@ -26,8 +26,8 @@ inline constexpr double max_passage_steps = 2.0e7;        // time steps of one p
 inline constexpr double max_history_values = 2.5e8;       // recorded doubles (2 GB)
 inline constexpr std::size_t max_output_sections = 1000;  // deck or rail sections recorded
 inline constexpr int max_axles_per_bogie = 8;
-inline constexpr double max_train_length_m = 10000.0;     // first to last axle
-inline constexpr std::size_t max_name_chars = 1000;       // names and descriptions
+inline constexpr double max_train_length_m = 10000.0;  // first to last axle
+inline constexpr std::size_t max_name_chars = 1000;    // names and descriptions
 
 // ---- The structure ----
 // Refuses a bridge that cannot be right (issue 18): spans, EI and mass beyond any railway bridge, and a

@@ -30,12 +30,12 @@ struct BridgeSupport {
 // Euler–Bernoulli bridge beam over one or more continuous spans (seed §2.4, Figure 4).
 struct BridgeInput {
   std::vector<double> spans_m;
-  std::vector<double> EI_Nm2;          // one per span
-  std::vector<double> mass_kg_per_m;   // one per span
-  double damping_ratio = 0.0;          // Rayleigh damping fitted to this ratio ...
-  int rayleigh_mode_i = 1;             // ... at these two bridge-dominated modes (1-based)
+  std::vector<double> EI_Nm2;         // one per span
+  std::vector<double> mass_kg_per_m;  // one per span
+  double damping_ratio = 0.0;         // Rayleigh damping fitted to this ratio ...
+  int rayleigh_mode_i = 1;            // ... at these two bridge-dominated modes (1-based)
   int rayleigh_mode_j = 2;
-  std::vector<BridgeSupport> supports; // default: rigid vertical, free rotation at every span end
+  std::vector<BridgeSupport> supports;  // default: rigid vertical, free rotation at every span end
   double element_m = 0.5;
 
   double length_m() const {
@@ -48,9 +48,9 @@ struct BridgeInput {
 // Three-layer ballasted track (seed §2.3, Figure 3) as the planar model sees it: the rail beam carries
 // both rails; every other value is per sleeper (the whole sleeper, both rail seats).
 struct TrackInput {
-  std::string preset;                 // the preset these values came from, for the record
-  double rail_EI_Nm2 = 0.0;           // both rails
-  double rail_mass_kg_per_m = 0.0;    // both rails
+  std::string preset;               // the preset these values came from, for the record
+  double rail_EI_Nm2 = 0.0;         // both rails
+  double rail_mass_kg_per_m = 0.0;  // both rails
   double sleeper_spacing_m = 0.6;
   double sleeper_mass_kg = 0.0;
   double pad_stiffness_N_per_m = 0.0;
@@ -87,8 +87,8 @@ struct SolverSettings {
   // β = 0.2770), and refuse undamped schemes: the trapezoidal rule creates energy through the moving
   // contact (the passage's energy balance, docs/interaction.md), and its unresolved wheel–rail modes grow
   // without bound at any dt and mesh.
-  double newmark_beta = 0.25;   // average acceleration (trapezoidal rule): unconditionally stable,
-  double newmark_gamma = 0.5;   // second order, no numerical damping
+  double newmark_beta = 0.25;     // average acceleration (trapezoidal rule): unconditionally stable,
+  double newmark_gamma = 0.5;     // second order, no numerical damping
   double free_vibration_s = 0.0;  // after the last axle has left the model
   // Run an interaction passage whose step or scheme check_interaction_scheme refuses (the energy guard of
   // the passage still applies: a run that creates energy ends as diverged).

@@ -28,8 +28,8 @@ SupportStiffness parse_support_stiffness(const JsonObject& o, const std::string&
   } else if (j.is_number()) {
     return SupportStiffness::elastic(checked_number(j, o.pointer(key), NumberRule::positive, unit));
   }
-  throw InputError(o.pointer(key), "found " + describe_json(j) + ", expected \"rigid\", \"free\" or a stiffness > 0 (" +
-                                       unit + ")");
+  throw InputError(o.pointer(key),
+                   "found " + describe_json(j) + ", expected \"rigid\", \"free\" or a stiffness > 0 (" + unit + ")");
 }
 
 std::vector<double> per_span(const JsonObject& o, const std::string& key, std::size_t n_spans, const std::string& unit) {
@@ -55,8 +55,8 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
                                                      ", expected a fraction of critical below 0.2 (0.005 means 0.5 %)");
   if (o.has("rayleigh_modes")) {
     const auto& r = o.at("rayleigh_modes");
-    if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() ||
-        r[0].get<int>() < 1 || r[1].get<int>() <= r[0].get<int>())
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() || r[0].get<int>() < 1 ||
+        r[1].get<int>() <= r[0].get<int>())
       throw InputError(o.pointer("rayleigh_modes"), "found " + describe_json(r) + ", expected [i, j] with 1 <= i < j");
     b.rayleigh_mode_i = r[0].get<int>();
     b.rayleigh_mode_j = r[1].get<int>();
@@ -64,9 +64,10 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
   b.element_m = o.number_or("element_m", 0.5, NumberRule::positive, "m");
   // A mesh beyond any bridge (a 2 km viaduct at 0.1 m) would exhaust memory in the modal analysis.
   if (b.length_m() / b.element_m > static_cast<double>(max_bridge_elements))
-    throw InputError(o.pointer("element_m"), "found " + format_number(b.element_m) + " m on a bridge of " + format_number(b.length_m()) +
-                                                 " m (" + format_number(std::round(b.length_m() / b.element_m)) +
-                                                 " elements), expected at most " + std::to_string(max_bridge_elements) + " bridge elements");
+    throw InputError(o.pointer("element_m"),
+                     "found " + format_number(b.element_m) + " m on a bridge of " + format_number(b.length_m()) + " m (" +
+                         format_number(std::round(b.length_m() / b.element_m)) + " elements), expected at most " +
+                         std::to_string(max_bridge_elements) + " bridge elements");
   try {
     (void)bridge_node_positions(b);
   } catch (const std::invalid_argument& e) {
@@ -79,7 +80,8 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
   if (o.has("supports")) {
     const auto& arr = o.at("supports");
     const std::string sp = o.pointer("supports");
-    if (!arr.is_array() || arr.empty()) throw InputError(sp, "found " + describe_json(arr) + ", expected a non-empty array of supports");
+    if (!arr.is_array() || arr.empty())
+      throw InputError(sp, "found " + describe_json(arr) + ", expected a non-empty array of supports");
     const std::vector<double> nodes = bridge_node_positions(b);
     for (std::size_t k = 0; k < arr.size(); ++k) {
       const JsonObject s(arr[k], json_pointer_append(sp, k));
@@ -88,8 +90,9 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
       bool at_node = false;
       for (double x : nodes) at_node = at_node || std::abs(x - sup.x_m) <= 1e-6 * std::max(1.0, L);
       if (!at_node)
-        throw InputError(s.pointer("x_m"), "found " + format_number(sup.x_m) + ", expected a node of the bridge mesh in [0, " + format_number(L) +
-                                               "] (a multiple of element_m = " + format_number(b.element_m) + ")");
+        throw InputError(s.pointer("x_m"), "found " + format_number(sup.x_m) + ", expected a node of the bridge mesh in [0, " +
+                                               format_number(L) + "] (a multiple of element_m = " + format_number(b.element_m) +
+                                               ")");
       sup.vertical = parse_support_stiffness(s, "vertical", SupportStiffness::rigid(), "N/m");
       sup.rotational = parse_support_stiffness(s, "rotational", SupportStiffness::free(), "N·m/rad");
       s.reject_unknown_keys({"x_m", "vertical", "rotational"});
@@ -100,7 +103,6 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
   check_bridge_meaning(b, pointer);
   return b;
 }
-
 
 std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string& pointer) {
   if (j.is_null()) return std::nullopt;
@@ -126,32 +128,37 @@ std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string
     }
   }
   std::vector<std::string> allowed = {"preset", "rail", "rail_element_m", "ballast_on_bridge"};
-  o.read_numbers({
-      {"rail_EI_Nm2", &t.rail_EI_Nm2, NumberRule::positive, "N·m², both rails"},
-      {"rail_mass_kg_per_m", &t.rail_mass_kg_per_m, NumberRule::positive, "kg/m, both rails"},
-      {"sleeper_spacing_m", &t.sleeper_spacing_m, NumberRule::positive, "m"},
-      {"sleeper_mass_kg", &t.sleeper_mass_kg, NumberRule::positive, "kg per sleeper"},
-      {"pad_stiffness_N_per_m", &t.pad_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
-      {"pad_damping_Ns_per_m", &t.pad_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
-      {"ballast_mass_kg", &t.ballast_mass_kg, NumberRule::positive, "kg per sleeper"},
-      {"ballast_stiffness_N_per_m", &t.ballast_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
-      {"ballast_damping_Ns_per_m", &t.ballast_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
-      {"subballast_stiffness_N_per_m", &t.subballast_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
-      {"subballast_damping_Ns_per_m", &t.subballast_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
-      {"under_sleeper_pad_stiffness_N_per_m", &t.under_sleeper_pad_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
-      {"under_sleeper_pad_damping_Ns_per_m", &t.under_sleeper_pad_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
-      {"approach_m", &t.approach_m, NumberRule::non_negative, "m"},
-      {"end_transition_m", &t.end_transition_m, NumberRule::non_negative, "m (0 = none)"},
-      {"end_stiffening", &t.end_stiffening, NumberRule::positive, "factor"},
-      {"after_m", &t.after_m, NumberRule::non_negative, "m"},
-  }, allowed);
+  o.read_numbers(
+      {
+          {"rail_EI_Nm2", &t.rail_EI_Nm2, NumberRule::positive, "N·m², both rails"},
+          {"rail_mass_kg_per_m", &t.rail_mass_kg_per_m, NumberRule::positive, "kg/m, both rails"},
+          {"sleeper_spacing_m", &t.sleeper_spacing_m, NumberRule::positive, "m"},
+          {"sleeper_mass_kg", &t.sleeper_mass_kg, NumberRule::positive, "kg per sleeper"},
+          {"pad_stiffness_N_per_m", &t.pad_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
+          {"pad_damping_Ns_per_m", &t.pad_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
+          {"ballast_mass_kg", &t.ballast_mass_kg, NumberRule::positive, "kg per sleeper"},
+          {"ballast_stiffness_N_per_m", &t.ballast_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
+          {"ballast_damping_Ns_per_m", &t.ballast_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
+          {"subballast_stiffness_N_per_m", &t.subballast_stiffness_N_per_m, NumberRule::positive, "N/m per sleeper"},
+          {"subballast_damping_Ns_per_m", &t.subballast_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per sleeper"},
+          {"under_sleeper_pad_stiffness_N_per_m", &t.under_sleeper_pad_stiffness_N_per_m, NumberRule::positive,
+           "N/m per sleeper"},
+          {"under_sleeper_pad_damping_Ns_per_m", &t.under_sleeper_pad_damping_Ns_per_m, NumberRule::non_negative,
+           "N·s/m per sleeper"},
+          {"approach_m", &t.approach_m, NumberRule::non_negative, "m"},
+          {"end_transition_m", &t.end_transition_m, NumberRule::non_negative, "m (0 = none)"},
+          {"end_stiffening", &t.end_stiffening, NumberRule::positive, "factor"},
+          {"after_m", &t.after_m, NumberRule::non_negative, "m"},
+      },
+      allowed);
   if (o.has("rail") && (o.has("rail_EI_Nm2") || o.has("rail_mass_kg_per_m")))
     throw InputError(o.pointer("rail"), "found both a rail section and rail_EI_Nm2/rail_mass_kg_per_m, expected one of them");
   t.ballast_on_bridge = o.boolean_or("ballast_on_bridge", true);
   if (t.end_transition_m >= 0 && t.end_transition_m > std::min(t.approach_m, t.after_m))
     throw InputError(o.pointer(o.has("end_transition_m") ? "end_transition_m" : "approach_m"),
-                     "found end_transition_m = " + format_number(t.end_transition_m) + " m with approach_m = " + format_number(t.approach_m) +
-                         " m and after_m = " + format_number(t.after_m) + " m, expected end_transition_m <= both");
+                     "found end_transition_m = " + format_number(t.end_transition_m) +
+                         " m with approach_m = " + format_number(t.approach_m) + " m and after_m = " + format_number(t.after_m) +
+                         " m, expected end_transition_m <= both");
   if (o.has("rail_element_m")) {
     const double h = o.number("rail_element_m", NumberRule::positive, "m");
     const double ratio = t.sleeper_spacing_m / h;
@@ -163,16 +170,17 @@ std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string
   }
   const double off_bridge_elements = (t.approach_m + t.after_m) / (t.sleeper_spacing_m / t.rail_elements_per_sleeper);
   if (off_bridge_elements > static_cast<double>(max_track_elements))
-    throw InputError(pointer, "found approach_m + after_m = " + format_number(t.approach_m + t.after_m) + " m in rail elements of " +
-                                  format_number(t.sleeper_spacing_m / t.rail_elements_per_sleeper) + " m (" +
-                                  format_number(std::round(off_bridge_elements)) + " elements), expected at most " +
+    throw InputError(pointer, "found approach_m + after_m = " + format_number(t.approach_m + t.after_m) +
+                                  " m in rail elements of " + format_number(t.sleeper_spacing_m / t.rail_elements_per_sleeper) +
+                                  " m (" + format_number(std::round(off_bridge_elements)) + " elements), expected at most " +
                                   std::to_string(max_track_elements) + " rail elements off the bridge");
   o.reject_unknown_keys(allowed);
   return t;
 }
 
 std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointer) {
-  if (!j.is_array() || j.empty()) throw InputError(pointer, "found " + describe_json(j) + ", expected a non-empty array of axles");
+  if (!j.is_array() || j.empty())
+    throw InputError(pointer, "found " + describe_json(j) + ", expected a non-empty array of axles");
   std::vector<Axle> axles;
   for (std::size_t k = 0; k < j.size(); ++k) {
     const JsonObject a(j[k], json_pointer_append(pointer, k));
@@ -199,7 +207,8 @@ void parse_scheme(const JsonObject& o, SolverSettings& s) {
     throw InputError(o.pointer("scheme"), "found \"" + scheme + "\", expected \"newmark\" or \"bossak\"");
   if (scheme == "newmark") {
     if (o.has("rho_infinity"))
-      throw InputError(o.pointer("rho_infinity"), "found it with the scheme \"newmark\", expected it only with \"scheme\": \"bossak\"");
+      throw InputError(o.pointer("rho_infinity"),
+                       "found it with the scheme \"newmark\", expected it only with \"scheme\": \"bossak\"");
     return;
   }
   for (const char* k : {"newmark_beta", "newmark_gamma"})
@@ -242,12 +251,14 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
   // The solver keeps (u, w₁, w₂) and recovers u̇, ü by a 2 × 2 system whose determinant is
   // (2γ − 1 − 2β)/(2β) (engine/newmark_recurrence.hpp): zero for β = γ − ½, possible only for γ ≥ 1.
   if (std::abs(s.newmark_beta - (s.newmark_gamma - 0.5)) < 1e-9)
-    throw InputError(o.pointer("newmark_beta"), "found " + format_number(s.newmark_beta) + " = gamma - 1/2, expected any other value "
+    throw InputError(o.pointer("newmark_beta"), "found " + format_number(s.newmark_beta) +
+                                                    " = gamma - 1/2, expected any other value "
                                                     "(the velocity is undetermined for it; gamma >= 1 is seldom wanted)");
   s.free_vibration_s = o.number_or("free_vibration_s", 0.0, NumberRule::non_negative, "s");
   // Bounds that keep the step count of any passage a sane integer (the engine casts it to int).
   if (s.dt_s < min_dt_s)
-    throw InputError(o.pointer("dt_s"), "found " + format_number(s.dt_s) + ", expected a time step >= " + format_number(min_dt_s) + " s");
+    throw InputError(o.pointer("dt_s"),
+                     "found " + format_number(s.dt_s) + ", expected a time step >= " + format_number(min_dt_s) + " s");
   if (s.free_vibration_s > max_free_vibration_s)
     throw InputError(o.pointer("free_vibration_s"), "found " + format_number(s.free_vibration_s) + ", expected at most " +
                                                         format_number(max_free_vibration_s) + " s");
@@ -271,8 +282,6 @@ double interaction_element_m(const BridgeInput& bridge, const std::optional<Trac
   return track ? track->sleeper_spacing_m / track->rail_elements_per_sleeper : bridge.element_m;
 }
 
-
-
 OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer, const BridgeInput& bridge,
                             const std::optional<TrackInput>& track) {
   const JsonObject o(j, pointer);
@@ -281,12 +290,13 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
   if (o.has("sections_m")) {
     out.sections_m = o.numbers("sections_m", NumberRule::any, "m");
     if (out.sections_m.size() > max_output_sections)
-      throw InputError(o.pointer("sections_m"), "found " + std::to_string(out.sections_m.size()) + " sections, expected at most " +
-                                                    std::to_string(max_output_sections));
+      throw InputError(o.pointer("sections_m"), "found " + std::to_string(out.sections_m.size()) +
+                                                    " sections, expected at most " + std::to_string(max_output_sections));
     for (std::size_t k = 0; k < out.sections_m.size(); ++k)
       if (out.sections_m[k] < 0 || out.sections_m[k] > L)
-        throw InputError(json_pointer_append(o.pointer("sections_m"), k),
-                         "found " + format_number(out.sections_m[k]) + ", expected a bridge section within [0, " + format_number(L) + "] m");
+        throw InputError(
+            json_pointer_append(o.pointer("sections_m"), k),
+            "found " + format_number(out.sections_m[k]) + ", expected a bridge section within [0, " + format_number(L) + "] m");
   } else {
     double x = 0.0;
     for (double s : bridge.spans_m) out.sections_m.push_back(x + s / 2), x += s;
@@ -295,14 +305,14 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
     if (!track) throw InputError(o.pointer("rail_sections_m"), "found rail points, expected none: the model has no track");
     out.rail_sections_m = o.numbers("rail_sections_m", NumberRule::any, "m");
     if (out.rail_sections_m.size() > max_output_sections)
-      throw InputError(o.pointer("rail_sections_m"), "found " + std::to_string(out.rail_sections_m.size()) + " sections, expected at most " +
-                                                         std::to_string(max_output_sections));
+      throw InputError(o.pointer("rail_sections_m"), "found " + std::to_string(out.rail_sections_m.size()) +
+                                                         " sections, expected at most " + std::to_string(max_output_sections));
     for (std::size_t k = 0; k < out.rail_sections_m.size(); ++k) {
       const double x = out.rail_sections_m[k];
       if (x < -track->approach_m || x > L + track->after_m)
         throw InputError(json_pointer_append(o.pointer("rail_sections_m"), k),
-                         "found " + format_number(x) + ", expected a rail point within [" + format_number(-track->approach_m) + ", " +
-                             format_number(L + track->after_m) + "] m");
+                         "found " + format_number(x) + ", expected a rail point within [" + format_number(-track->approach_m) +
+                             ", " + format_number(L + track->after_m) + "] m");
     }
   }
   for (const char* key : {"vehicles", "wheels"}) {
@@ -311,8 +321,8 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
     if (!arr.is_array()) throw InputError(o.pointer(key), "found " + describe_json(arr) + ", expected an array of indices");
     for (std::size_t k = 0; k < arr.size(); ++k) {
       if (!arr[k].is_number_integer() || arr[k].get<long long>() < 0)
-        throw InputError(json_pointer_append(o.pointer(key), k), "found " + describe_json(arr[k]) +
-                                                                    ", expected an index >= 0 (running order, 0 = leading)");
+        throw InputError(json_pointer_append(o.pointer(key), k),
+                         "found " + describe_json(arr[k]) + ", expected an index >= 0 (running order, 0 = leading)");
       (std::string(key) == "vehicles" ? out.vehicle_histories : out.wheel_histories).push_back(arr[k].get<int>());
     }
   }
@@ -358,26 +368,30 @@ VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, 
   if (o.has("role")) {
     const std::string r = o.string("role");
     if (!parse_vehicle_role(r, v.role))
-      throw InputError(o.pointer("role"), "found \"" + r + "\", expected \"passenger\", \"power_car\", \"locomotive\" or \"freight\"");
+      throw InputError(o.pointer("role"),
+                       "found \"" + r + "\", expected \"passenger\", \"power_car\", \"locomotive\" or \"freight\"");
   }
-  std::vector<std::string> allowed = {"preset", "repeat", "name", "source", "kind", "role", "axles_per_bogie", "front_bogie_shared"};
-  o.read_numbers({
-      {"body_mass_kg", &v.body_mass_kg, NumberRule::positive, "kg"},
-      {"body_pitch_inertia_kgm2", &v.body_pitch_inertia_kgm2, NumberRule::positive, "kg·m²"},
-      {"body_cg_from_front_bogie_m", &v.body_cg_from_front_bogie_m, NumberRule::non_negative, "m"},
-      {"bogie_mass_kg", &v.bogie_mass_kg, NumberRule::positive, "kg"},
-      {"bogie_pitch_inertia_kgm2", &v.bogie_pitch_inertia_kgm2, NumberRule::positive, "kg·m²"},
-      {"wheelset_mass_kg", &v.wheelset_mass_kg, NumberRule::positive, "kg"},
-      {"primary_stiffness_N_per_m", &v.primary_stiffness_N_per_m, NumberRule::positive, "N/m per axle"},
-      {"primary_damping_Ns_per_m", &v.primary_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per axle"},
-      {"secondary_stiffness_N_per_m", &v.secondary_stiffness_N_per_m, NumberRule::positive, "N/m per bogie"},
-      {"secondary_damping_Ns_per_m", &v.secondary_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per bogie"},
-      {"bogie_centre_distance_m", &v.bogie_centre_distance_m, NumberRule::positive, "m"},
-      {"wheelbase_m", &v.wheelbase_m, NumberRule::non_negative, "m"},
-      {"front_overhang_m", &v.front_overhang_m, NumberRule::non_negative, "m"},
-      {"rear_overhang_m", &v.rear_overhang_m, NumberRule::non_negative, "m"},
-      {"gap_m", &v.gap_m, NumberRule::non_negative, "m"},
-  }, allowed);
+  std::vector<std::string> allowed = {
+      "preset", "repeat", "name", "source", "kind", "role", "axles_per_bogie", "front_bogie_shared"};
+  o.read_numbers(
+      {
+          {"body_mass_kg", &v.body_mass_kg, NumberRule::positive, "kg"},
+          {"body_pitch_inertia_kgm2", &v.body_pitch_inertia_kgm2, NumberRule::positive, "kg·m²"},
+          {"body_cg_from_front_bogie_m", &v.body_cg_from_front_bogie_m, NumberRule::non_negative, "m"},
+          {"bogie_mass_kg", &v.bogie_mass_kg, NumberRule::positive, "kg"},
+          {"bogie_pitch_inertia_kgm2", &v.bogie_pitch_inertia_kgm2, NumberRule::positive, "kg·m²"},
+          {"wheelset_mass_kg", &v.wheelset_mass_kg, NumberRule::positive, "kg"},
+          {"primary_stiffness_N_per_m", &v.primary_stiffness_N_per_m, NumberRule::positive, "N/m per axle"},
+          {"primary_damping_Ns_per_m", &v.primary_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per axle"},
+          {"secondary_stiffness_N_per_m", &v.secondary_stiffness_N_per_m, NumberRule::positive, "N/m per bogie"},
+          {"secondary_damping_Ns_per_m", &v.secondary_damping_Ns_per_m, NumberRule::non_negative, "N·s/m per bogie"},
+          {"bogie_centre_distance_m", &v.bogie_centre_distance_m, NumberRule::positive, "m"},
+          {"wheelbase_m", &v.wheelbase_m, NumberRule::non_negative, "m"},
+          {"front_overhang_m", &v.front_overhang_m, NumberRule::non_negative, "m"},
+          {"rear_overhang_m", &v.rear_overhang_m, NumberRule::non_negative, "m"},
+          {"gap_m", &v.gap_m, NumberRule::non_negative, "m"},
+      },
+      allowed);
   v.axles_per_bogie = o.integer_or("axles_per_bogie", v.axles_per_bogie, 1);
   if (v.axles_per_bogie > max_axles_per_bogie)
     throw InputError(o.pointer("axles_per_bogie"), "found " + std::to_string(v.axles_per_bogie) + ", expected at most " +
@@ -437,8 +451,9 @@ TrainInput parse_train(const nlohmann::json& j, const std::string& pointer, cons
           return parse_train(t, file + "#/trains/" + std::to_string(k), base_dir);
         } catch (const LibraryChain&) {
           if (library_depth > 1) throw;
-          throw InputError(o.pointer("library"), "found \"" + o.string("library") +
-                                                     "\" naming train libraries more than 4 deep (a loop?), expected a train inside the library");
+          throw InputError(o.pointer("library"),
+                           "found \"" + o.string("library") +
+                               "\" naming train libraries more than 4 deep (a loop?), expected a train inside the library");
         }
       }
     }
@@ -473,7 +488,8 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   if (o.has("axles")) {
     p.axles = parse_axles(o.at("axles"), o.pointer("axles"));
     if (o.has("interaction") && o.boolean_or("interaction", false))
-      throw InputError(o.pointer("interaction"), "found true, expected false: \"axles\" are moving forces; give a \"train\" for interaction");
+      throw InputError(o.pointer("interaction"),
+                       "found true, expected false: \"axles\" are moving forces; give a \"train\" for interaction");
   } else {
     p.train = parse_train(o.at("train"), o.pointer("train"), base_dir);
     p.interaction = o.boolean_or("interaction", true);
@@ -481,7 +497,9 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   if (o.has("irregularity") && !o.is_null("irregularity")) {
     const JsonObject irr = o.object("irregularity");
     const std::string csv = irr.string("csv");
-    if (csv.empty()) throw InputError(irr.pointer("csv"), "found \"\", expected the path of an irregularity CSV (or no \"irregularity\" for a smooth rail)");
+    if (csv.empty())
+      throw InputError(irr.pointer("csv"),
+                       "found \"\", expected the path of an irregularity CSV (or no \"irregularity\" for a smooth rail)");
     p.irregularity_csv = resolve(base_dir, csv);
     irr.reject_unknown_keys({"csv"});
   } else if (o.has("irregularity")) {
@@ -489,8 +507,8 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   }
   p.speed_m_per_s = o.number("speed_kmh", NumberRule::positive, "km/h") / 3.6;
   if (p.speed_m_per_s * 3.6 > max_speed_kmh)
-    throw InputError(o.pointer("speed_kmh"), "found " + format_number(p.speed_m_per_s * 3.6) + ", expected a train speed <= " +
-                                                 format_number(max_speed_kmh) + " km/h");
+    throw InputError(o.pointer("speed_kmh"), "found " + format_number(p.speed_m_per_s * 3.6) +
+                                                 ", expected a train speed <= " + format_number(max_speed_kmh) + " km/h");
   p.solver = o.has("solver") ? parse_solver(o.at("solver"), o.pointer("solver")) : SolverSettings{};
   if (p.interaction && !(o.has("solver") && names_scheme(root["solver"]))) default_interaction_scheme(p.solver);
   if (p.interaction) check_interaction_scheme(p.solver, interaction_element_m(p.bridge, p.track), p.speed_m_per_s, "/solver");
@@ -516,10 +534,11 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
     const double path = p.bridge.length_m() + (p.track ? p.track->approach_m + p.track->after_m : 0.0) + train_length;
     const double columns = 1.0 + 4.0 * static_cast<double>(p.outputs.sections_m.size() + p.outputs.rail_sections_m.size()) +
                            3.0 * static_cast<double>(p.outputs.vehicle_histories.size() + p.outputs.wheel_histories.size());
-    check_passage_extent(path, p.speed_m_per_s, p.solver, columns / std::max(1, p.outputs.history_every), "/speed_kmh", "/solver/dt_s");
+    check_passage_extent(path, p.speed_m_per_s, p.solver, columns / std::max(1, p.outputs.history_every), "/speed_kmh",
+                         "/solver/dt_s");
   }
-  o.reject_unknown_keys({"name", "description", "bridge", "track", "axles", "train", "interaction", "irregularity",
-                         "speed_kmh", "solver", "outputs", "start"});
+  o.reject_unknown_keys({"name", "description", "bridge", "track", "axles", "train", "interaction", "irregularity", "speed_kmh",
+                         "solver", "outputs", "start"});
   return p;
 }
 
@@ -530,8 +549,8 @@ namespace {
 // silently override the first.
 struct ParseFrame {
   bool array = false;
-  std::size_t index = 0;   // arrays: elements completed so far
-  std::string key;         // objects: the key being read
+  std::size_t index = 0;  // arrays: elements completed so far
+  std::string key;        // objects: the key being read
   std::set<std::string> keys;
 };
 
@@ -556,7 +575,7 @@ nlohmann::json parse_json_text(const std::string& text) {
       case E::array_start:
         if (frames.size() >= max_json_depth)
           throw InputError(frames_pointer(frames, frames.size()), "found nesting deeper than " + std::to_string(max_json_depth) +
-                               " levels, expected a model or campaign (a few levels)");
+                                                                      " levels, expected a model or campaign (a few levels)");
         frames.push_back({ev == E::array_start, 0, "", {}});
         break;
       case E::key: {
@@ -572,9 +591,7 @@ nlohmann::json parse_json_text(const std::string& text) {
         frames.pop_back();
         element_done();
         break;
-      case E::value:
-        element_done();
-        break;
+      case E::value: element_done(); break;
     }
     return true;
   };
@@ -594,8 +611,7 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes, cons
   const auto st = std::filesystem::status(path, ec);
   if (path.empty()) throw InputError("", "found an empty file name, expected " + what);
   if (ec || !std::filesystem::exists(st)) throw InputError("", "cannot open \"" + path + "\"");
-  if (!std::filesystem::is_regular_file(st))
-    throw InputError("", "\"" + path + "\" is not a regular file, expected " + what);
+  if (!std::filesystem::is_regular_file(st)) throw InputError("", "\"" + path + "\" is not a regular file, expected " + what);
   const auto size = std::filesystem::file_size(path, ec);
   if (ec || size > max_bytes)
     throw InputError("", "\"" + path + "\" holds " + std::to_string(size) + " bytes, expected " + what + " of at most " +
@@ -610,7 +626,9 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes, cons
   return s;
 }
 
-nlohmann::json read_json_file(const std::string& path) { return parse_json_text(read_input_file(path, max_json_file_bytes, "a JSON file")); }
+nlohmann::json read_json_file(const std::string& path) {
+  return parse_json_text(read_input_file(path, max_json_file_bytes, "a JSON file"));
+}
 
 IrregularityCsv read_irregularity_csv(const std::string& path, const std::string& pointer) {
   std::string text;
@@ -627,7 +645,8 @@ IrregularityCsv parse_irregularity_csv(const std::string& text, const std::strin
   std::string line;
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "x_m,z_m") throw InputError(pointer, "\"" + path + "\" starts with \"" + line.substr(0, 40) + "\", expected the header x_m,z_m");
+  if (line != "x_m,z_m")
+    throw InputError(pointer, "\"" + path + "\" starts with \"" + line.substr(0, 40) + "\", expected the header x_m,z_m");
   IrregularityCsv out;
   std::vector<double> x;
   int row = 1;
@@ -654,10 +673,12 @@ IrregularityCsv parse_irregularity_csv(const std::string& text, const std::strin
     // ±1e308 gave an infinite step that passed the uniformity test).
     if (std::abs(x.back()) > max_profile_x_m || std::abs(out.z_m.back()) > max_profile_z_m)
       throw InputError(pointer, "\"" + path + "\" line " + std::to_string(row) + ": found x_m = " + format_number(x.back()) +
-                                    ", z_m = " + format_number(out.z_m.back()) + ", expected |x_m| <= " + format_number(max_profile_x_m) +
+                                    ", z_m = " + format_number(out.z_m.back()) +
+                                    ", expected |x_m| <= " + format_number(max_profile_x_m) +
                                     " m and |z_m| <= " + format_number(max_profile_z_m) + " m (metres)");
   }
-  if (x.size() < 4) throw InputError(pointer, "\"" + path + "\" has " + std::to_string(x.size()) + " samples, expected at least 4");
+  if (x.size() < 4)
+    throw InputError(pointer, "\"" + path + "\" has " + std::to_string(x.size()) + " samples, expected at least 4");
   const double dx = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
   if (!(dx > 0)) throw InputError(pointer, "\"" + path + "\": x_m must increase");
   for (std::size_t i = 0; i < x.size(); ++i)

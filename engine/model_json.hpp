@@ -39,7 +39,6 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
 // base_dir resolves relative library paths.
 TrainInput parse_train(const nlohmann::json& j, const std::string& pointer, const std::string& base_dir = "");
 
-
 VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, int* repeat);
 
 // base_dir: the folder relative file names in the model (irregularity CSV, train library) refer to.

@@ -61,8 +61,7 @@ ModalResult sorted_modes(const Eigen::VectorXd& lambda, const Eigen::MatrixXd& v
 
 }  // namespace
 
-ModalResult compute_modes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-                          int n_modes) {
+ModalResult compute_modes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M, int n_modes) {
   const int n = static_cast<int>(K.rows());
   if (n_modes < 1 || n_modes >= n) throw std::invalid_argument("compute_modes: 1 <= n_modes < n_dofs");
   ModalResult out;
@@ -73,8 +72,7 @@ ModalResult compute_modes(const Eigen::SparseMatrix<double>& K, const Eigen::Spa
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
     if (es.info() != Eigen::Success) throw std::runtime_error("compute_modes: dense eigensolver failed");
     out.shapes = es.eigenvectors().leftCols(n_modes);
-    for (int k = 0; k < n_modes; ++k)
-      out.frequencies_hz.push_back(std::sqrt(std::max(0.0, es.eigenvalues()[k])) / (2 * M_PI));
+    for (int k = 0; k < n_modes; ++k) out.frequencies_hz.push_back(std::sqrt(std::max(0.0, es.eigenvalues()[k])) / (2 * M_PI));
     return out;
   }
 
@@ -86,8 +84,7 @@ ModalResult compute_modes(const Eigen::SparseMatrix<double>& K, const Eigen::Spa
   BOpType bop(M);
   // A generous subspace: track models have dense clusters of sleeper/ballast modes that stall a small one.
   const int ncv = std::min(n, std::max(3 * n_modes + 1, n_modes + 60));
-  Spectra::SymGEigsShiftSolver<OpType, BOpType, Spectra::GEigsMode::ShiftInvert> solver(op, bop, n_modes, ncv,
-                                                                                       sigma);
+  Spectra::SymGEigsShiftSolver<OpType, BOpType, Spectra::GEigsMode::ShiftInvert> solver(op, bop, n_modes, ncv, sigma);
   solver.init();
   solver.compute(Spectra::SortRule::LargestMagn, 5000, 1e-11);
   if (solver.info() != Spectra::CompInfo::Successful)

@@ -70,12 +70,8 @@ struct NewmarkRecurrence {
 
   double w1(double u, double v, double a) const { return m0 * u + m2 * v + m3 * a; }
   double w2(double u, double v, double a) const { return c1 * u + c4 * v + c5 * a; }
-  double velocity(double u, double w1, double w2) const {
-    return (c5 * (w1 - m0 * u) - m3 * (w2 - c1 * u)) * inv_det;
-  }
-  double acceleration(double u, double w1, double w2) const {
-    return (m2 * (w2 - c1 * u) - c4 * (w1 - m0 * u)) * inv_det;
-  }
+  double velocity(double u, double w1, double w2) const { return (c5 * (w1 - m0 * u) - m3 * (w2 - c1 * u)) * inv_det; }
+  double acceleration(double u, double w1, double w2) const { return (m2 * (w2 - c1 * u) - c4 * (w1 - m0 * u)) * inv_det; }
 };
 
 // A state stored as (u, w₁, w₂), read as displacement, velocity and acceleration by DOF: each of the

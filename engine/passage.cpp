@@ -56,13 +56,12 @@ SectionRecorder::SectionRecorder(const StructureModel& model, const OutputReques
   }
   for (size_t k = 0; k < in.rail_sections_m.size(); ++k) {
     const double x = in.rail_sections_m[k];
-    if (!model.has_track())
-      throw std::invalid_argument("outputs.rail_sections_m: the model has no track (\"track\": null)");
+    if (!model.has_track()) throw std::invalid_argument("outputs.rail_sections_m: the model has no track (\"track\": null)");
     const BeamMesh& r = model.rail_beam();
     if (x < r.x_begin() - tol || x > r.x_end() + tol)
       throw std::invalid_argument("outputs.rail_sections_m[" + std::to_string(k) + "] = " + format_number(x) +
-                                  ": expected a rail point within [" + format_number(r.x_begin()) + ", " + format_number(r.x_end()) +
-                                  "] m");
+                                  ": expected a rail point within [" + format_number(r.x_begin()) + ", " +
+                                  format_number(r.x_end()) + "] m");
     rail_.push_back({beam_field_at(r, x, BeamField::displacement), x});
   }
   section_extremes_.resize(sections_.size());
@@ -154,8 +153,9 @@ std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& 
   if (inputs.empty()) return out;
   if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block)) {  // blocks of at most max_block, in order
     for (std::size_t at = 0; at < inputs.size(); at += LdltFactor::max_block) {
-      const std::vector<PassageInput> part(inputs.begin() + static_cast<long>(at),
-                                           inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
+      const std::vector<PassageInput> part(
+          inputs.begin() + static_cast<long>(at),
+          inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
       auto r = run_moving_force_passages(model, part, keep_history);
       std::move(r.begin(), r.end(), out.begin() + static_cast<long>(at));
     }
@@ -175,7 +175,8 @@ std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& 
     if (in.axles.empty()) throw std::invalid_argument("axles: at least one axle is needed");
     SectionRecorder recorder(model, in.outputs);
     cases.push_back(std::make_unique<MovingForceCase>(MovingForceCase{in, std::move(recorder), passage_frame(model, in),
-                                                                      Eigen::VectorXd::Zero(n), 0.0, std::max(1, in.outputs.history_every), true}));
+                                                                      Eigen::VectorXd::Zero(n), 0.0,
+                                                                      std::max(1, in.outputs.history_every), true}));
     steps = std::max(steps, cases.back()->res.steps);
   }
 

@@ -68,8 +68,8 @@ struct PassageResult {
   RayleighFit rayleigh;
   std::vector<SectionExtremes> sections;
   std::vector<SectionExtremes> rail_sections;  // displacement fields only
-  std::vector<VehicleExtremes> vehicles;  // interaction passages only
-  std::vector<WheelExtremes> wheels;      // interaction passages only, in running order
+  std::vector<VehicleExtremes> vehicles;       // interaction passages only
+  std::vector<WheelExtremes> wheels;           // interaction passages only, in running order
   ContactLoss contact_loss;
   EnergyBalance energy;  // interaction passages only (engine/energy_balance.hpp)
   // Numerical guards (simulate.hpp): dt too coarse, mesh too coarse, approach too short, tensile contact.
@@ -91,8 +91,7 @@ void add_axle_loads(const StructureModel& model, const std::vector<Axle>& axles,
 Eigen::VectorXd static_displacement(const StructureModel& model, const Eigen::VectorXd& f);
 
 // Validates the request against the model (sections on the bridge, speed > 0, …): std::invalid_argument.
-PassageResult run_moving_force_passage(const StructureModel& model, const PassageInput& input,
-                                       bool keep_history = true);
+PassageResult run_moving_force_passage(const StructureModel& model, const PassageInput& input, bool keep_history = true);
 
 // k moving-force passages on one model with one time step and scheme, whatever their trains and
 // speeds, advanced together (issue 20): one factor, the substitutions with k interleaved right-hand

@@ -18,8 +18,9 @@ nlohmann::json run_provenance(int threads, int ranks) {
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   const BuildInfo& b = build_info();
-  return {{"version", b.version}, {"git_revision", b.git_revision}, {"build", b.build}, {"date_utc", utc_now()},
-          {"host", host[0] ? host : "unknown"}, {"threads", threads}, {"ranks", ranks}};
+  return {{"version", b.version},  {"git_revision", b.git_revision},     {"build", b.build},
+          {"date_utc", utc_now()}, {"host", host[0] ? host : "unknown"}, {"threads", threads},
+          {"ranks", ranks}};
 }
 
 }  // namespace viaduct

@@ -84,8 +84,9 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
     const double needed = input.speed_m_per_s / f_vehicle;
     const double approach = structure.track_input()->approach_m;
     if (f_vehicle > 0 && approach < needed)
-      w.push_back("track.approach_m = " + format_number(approach) + " m is shorter than one period of the slowest vehicle mode (" +
-                  format_number(f_vehicle) + " Hz) at this speed (" + format_number(needed) +
+      w.push_back("track.approach_m = " + format_number(approach) +
+                  " m is shorter than one period of the slowest vehicle mode (" + format_number(f_vehicle) +
+                  " Hz) at this speed (" + format_number(needed) +
                   " m): the entry transient has not decayed when the train reaches the bridge");
   }
   if (result.contact_loss.occurred)

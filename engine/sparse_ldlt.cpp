@@ -52,8 +52,8 @@ LdltFactor::LdltFactor(const Eigen::SparseMatrix<double>& A_in, FillOrdering ord
       L = cholmod_analyze(&S, &c);
     }
   }
-  const bool ok = L != nullptr && cholmod_factorize(&S, L, &c) && c.status == CHOLMOD_OK && !L->is_super &&
-                  !L->is_ll && L->minor == L->n;
+  const bool ok =
+      L != nullptr && cholmod_factorize(&S, L, &c) && c.status == CHOLMOD_OK && !L->is_super && !L->is_ll && L->minor == L->n;
   if (!ok) {
     if (L) cholmod_free_factor(&L, &c);
     cholmod_finish(&c);
@@ -120,9 +120,8 @@ void LdltFactor::solve_newmark(const PermutedPairRows& rows, const Eigen::Vector
   backward(work_, x);
 }
 
-void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f,
-                                 Eigen::Ref<const Eigen::VectorXd> w1, Eigen::Ref<const Eigen::VectorXd> w2,
-                                 Eigen::VectorXd& z) const {
+void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f, Eigen::Ref<const Eigen::VectorXd> w1,
+                                 Eigen::Ref<const Eigen::VectorXd> w2, Eigen::VectorXd& z) const {
   z.resize(n_);
   forward_newmark_block(1, rows, f.data(), w1.data(), w2.data(), z.data());
 }
@@ -153,8 +152,7 @@ PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const E
                                    const std::vector<int>& perm) {
   const int n = static_cast<int>(M.rows());
   // Row i of a symmetric matrix is its column i; explicit zeros are dropped.
-  auto rows_of = [&](const Eigen::SparseMatrix<double>& A, std::vector<int>& p, std::vector<int>& col,
-                     std::vector<double>& val) {
+  auto rows_of = [&](const Eigen::SparseMatrix<double>& A, std::vector<int>& p, std::vector<int>& col, std::vector<double>& val) {
     Eigen::SparseMatrix<double> S = A;
     S.makeCompressed();
     p.assign(n + 1, 0);
@@ -205,8 +203,8 @@ static void check_block(int k) {
                                 std::to_string(LdltFactor::max_block));
 }
 
-void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* F, const double* W1,
-                                       const double* W2, double* Z) const {
+void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* F, const double* W1, const double* W2,
+                                       double* Z) const {
   check_block(k);
   kernels::kernels().forward_newmark(k, arrays(&rows), F, W1, W2, Z);
 }

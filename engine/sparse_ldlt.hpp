@@ -82,10 +82,9 @@ class LdltFactor {
   // The factor as the kernels read it (engine/substitution_kernels.hpp); rows may be null (backward only).
   kernels::FactorArrays arrays(const PermutedPairRows* rows) const;
 
-
   // Σ over the common part of two paths from inverse_path: (A⁻¹)_pq.
-  static double inverse_entry(const int* node_p, const double* y_over_d_p, int depth_p, const int* node_q,
-                              const double* y_q, int depth_q) {
+  static double inverse_entry(const int* node_p, const double* y_over_d_p, int depth_p, const int* node_q, const double* y_q,
+                              int depth_q) {
     double s = 0.0;
     const int d_max = depth_p < depth_q ? depth_p : depth_q;
     for (int d = 0; d <= d_max && node_p[d] == node_q[d]; ++d) s += y_over_d_p[d] * y_q[d];
@@ -94,16 +93,16 @@ class LdltFactor {
 
  private:
   int n_ = 0;
-  std::vector<int> perm_;            // permuted k ↔ original perm_[k]
-  std::vector<int> iperm_;           // original p ↔ permuted iperm_[p]
-  std::vector<int> Lp_, Li_;         // strictly lower part of L by columns, rows ascending
-  std::vector<double> Lx_, dinv_;    // L's values, 1/D
-  std::vector<int> Rp_, Rj_;         // the same strictly lower part by rows (columns ascending)
+  std::vector<int> perm_;          // permuted k ↔ original perm_[k]
+  std::vector<int> iperm_;         // original p ↔ permuted iperm_[p]
+  std::vector<int> Lp_, Li_;       // strictly lower part of L by columns, rows ascending
+  std::vector<double> Lx_, dinv_;  // L's values, 1/D
+  std::vector<int> Rp_, Rj_;       // the same strictly lower part by rows (columns ascending)
   std::vector<double> Rx_;
   std::vector<int> parent_, depth_;  // elimination tree
   int max_depth_ = 0;
-  Eigen::VectorXd work_;             // permuted right-hand side (solve)
-  std::vector<double> path_work_;    // zero between calls (inverse_path)
+  Eigen::VectorXd work_;           // permuted right-hand side (solve)
+  std::vector<double> path_work_;  // zero between calls (inverse_path)
 };
 
 // The rows of two matrices M, C (same size) on their union pattern, in a factor's order: row k holds
@@ -111,8 +110,7 @@ class LdltFactor {
 class PermutedPairRows {
  public:
   PermutedPairRows() = default;
-  PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
-                   const std::vector<int>& perm);
+  PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C, const std::vector<int>& perm);
 
  private:
   friend class LdltFactor;

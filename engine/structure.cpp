@@ -108,8 +108,7 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   if (track) {
     const TrackInput& tr = *track;
     const double h = tr.sleeper_spacing_m / tr.rail_elements_per_sleeper;
-    const int n_sleeper_gaps =
-        static_cast<int>(std::ceil((tr.approach_m + L + tr.after_m) / tr.sleeper_spacing_m - 1e-9));
+    const int n_sleeper_gaps = static_cast<int>(std::ceil((tr.approach_m + L + tr.after_m) / tr.sleeper_spacing_m - 1e-9));
     const int n_rail_el = n_sleeper_gaps * tr.rail_elements_per_sleeper;
     for (int i = 0; i <= n_rail_el; ++i) s.rail_.node_x.push_back(-tr.approach_m + i * h);
     s.rail_.EI.assign(n_rail_el, tr.rail_EI_Nm2);
@@ -181,8 +180,7 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
       add_element(tm, dofs, beam_element_consistent_mass(s.rail_.mu[e], h));
       add_element(tk, dofs, beam_element_stiffness(s.rail_.EI[e], h));
     }
-    const double transition =
-        tr.end_transition_m < 0 ? std::min({12.0, tr.approach_m / 2, tr.after_m / 2}) : tr.end_transition_m;
+    const double transition = tr.end_transition_m < 0 ? std::min({12.0, tr.approach_m / 2, tr.after_m / 2}) : tr.end_transition_m;
     s.end_transition_m_ = std::max(0.0, transition);
     if (transition > 0 && (transition > tr.approach_m + node_tol || transition > tr.after_m + node_tol))
       throw std::invalid_argument("track.end_transition_m = " + format_number(tr.end_transition_m) +
@@ -202,9 +200,8 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
       add_link(tc, rail, sleeper, tr.pad_damping_Ns_per_m);
       // Off the bridge the sub-ballast rests on rigid ground; on it, on the deck at the sleeper's x,
       // through the deck's Hermite shape functions (the constant T–B coupling of seed Eq. 4).
-      const Terminal below = rec.on_bridge
-                                 ? Terminal::from(beam_field_at(s.bridge_, x, BeamField::displacement))
-                                 : Terminal::ground();
+      const Terminal below =
+          rec.on_bridge ? Terminal::from(beam_field_at(s.bridge_, x, BeamField::displacement)) : Terminal::ground();
       if (rec.on_bridge && !tr.ballast_on_bridge) {
         add_link(tk, sleeper, below, tr.under_sleeper_pad_stiffness_N_per_m);
         add_link(tc, sleeper, below, tr.under_sleeper_pad_damping_Ns_per_m);
@@ -301,8 +298,7 @@ double StructureModel::bridge_moment(const double* q, int stride, double x_m) co
       if (dofs[i] >= 0) c += sh.ddN[i] * q[static_cast<std::ptrdiff_t>(dofs[i]) * stride];
     return bridge_.EI[e] * c;
   };
-  if (node > 0 && node < bridge_.n_nodes() - 1)
-    return 0.5 * (element_curvature(node - 1, 1.0) + element_curvature(node, 0.0));
+  if (node > 0 && node < bridge_.n_nodes() - 1) return 0.5 * (element_curvature(node - 1, 1.0) + element_curvature(node, 0.0));
   double xi = 0.0;
   const int e = bridge_.element_at(x_m, &xi);
   return element_curvature(e, xi);

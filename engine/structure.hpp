@@ -27,9 +27,9 @@ struct RayleighFit {
 };
 
 struct SleeperRecord {
-  double x_m;          // on the common x axis (0 = bridge's left end)
+  double x_m;  // on the common x axis (0 = bridge's left end)
   int sleeper_dof;
-  int ballast_dof;     // −1 where there is no ballast mass (unballasted deck)
+  int ballast_dof;  // −1 where there is no ballast mass (unballasted deck)
   bool on_bridge;
 };
 

@@ -2,7 +2,6 @@
 // (engine/substitution_kernels.hpp).
 #include "engine/substitution_kernels.hpp"
 
-
 namespace viaduct::kernels {
 namespace {
 #include "engine/substitution_kernels.inc"

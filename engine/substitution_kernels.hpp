@@ -16,18 +16,18 @@ namespace viaduct::kernels {
 // A factor A(P,P) = L D Lᵀ as plain arrays (engine/sparse_ldlt.hpp), with M and C by permuted rows.
 struct FactorArrays {
   int n;
-  const int* perm;                        // permuted k ↔ original perm[k]
-  const int *Lp, *Li;                     // strictly lower L by columns
+  const int* perm;     // permuted k ↔ original perm[k]
+  const int *Lp, *Li;  // strictly lower L by columns
   const double *Lx, *dinv;
-  const int *Rp, *Rj;                     // the same by rows
+  const int *Rp, *Rj;  // the same by rows
   const double* Rx;
-  const int *mp, *mcol, *cp, *ccol;       // M, C rows in the factor's order (original columns)
+  const int *mp, *mcol, *cp, *ccol;  // M, C rows in the factor's order (original columns)
   const double *mval, *cval;
 };
 
 using ForwardFn = void (*)(int k, const FactorArrays&, const double* F, const double* W1, const double* W2, double* Z);
-using BackwardNewmarkFn = void (*)(int k, const FactorArrays&, double* Z, const NewmarkRecurrence&, double* U,
-                                   double* W1, double* W2, double* worst);
+using BackwardNewmarkFn = void (*)(int k, const FactorArrays&, double* Z, const NewmarkRecurrence&, double* U, double* W1,
+                                   double* W2, double* worst);
 using BackwardFn = void (*)(int k, const FactorArrays&, double* Z, double* X);
 
 // What LdltFactor's forward_newmark_block, backward_newmark_block and backward_block run (1 ≤ k ≤ 16).

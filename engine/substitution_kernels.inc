@@ -76,7 +76,7 @@ void backward_newmark_k(const FactorArrays& a, double* __restrict Z, const Newma
       U[p + c] = s[c];
       W1[p + c] = k0 * s[c] + k1 * u_old + k2 * w1 + k3 * w2;
       W2[p + c] = k4 * s[c] + k5 * u_old + k6 * w1 + k7 * w2;
-      const double m = __builtin_fabs(s[c]);  // a builtin: no out-of-line std::abs shared between the two files
+      const double m = __builtin_fabs(s[c]);      // a builtin: no out-of-line std::abs shared between the two files
       wc[c] = (m > wc[c] || m != m) ? m : wc[c];  // a NaN, once seen, stays
     }
   }
@@ -95,14 +95,24 @@ void backward_k(const FactorArrays& a, double* __restrict Z, double* __restrict 
 
 // k as a template argument: the column loops unroll (and vectorise) with a known trip count. Callers
 // have checked 1 ≤ k ≤ 16 (LdltFactor::max_block).
-#define VIADUCT_BLOCK_DISPATCH(call)                                                      \
-  switch (k) {                                                                             \
-    case 1: call(1); break;   case 2: call(2); break;   case 3: call(3); break;             \
-    case 4: call(4); break;   case 5: call(5); break;   case 6: call(6); break;             \
-    case 7: call(7); break;   case 8: call(8); break;   case 9: call(9); break;             \
-    case 10: call(10); break; case 11: call(11); break; case 12: call(12); break;           \
-    case 13: call(13); break; case 14: call(14); break; case 15: call(15); break;           \
-    default: call(16); break;                                                              \
+#define VIADUCT_BLOCK_DISPATCH(call) \
+  switch (k) {                       \
+    case 1: call(1); break;          \
+    case 2: call(2); break;          \
+    case 3: call(3); break;          \
+    case 4: call(4); break;          \
+    case 5: call(5); break;          \
+    case 6: call(6); break;          \
+    case 7: call(7); break;          \
+    case 8: call(8); break;          \
+    case 9: call(9); break;          \
+    case 10: call(10); break;        \
+    case 11: call(11); break;        \
+    case 12: call(12); break;        \
+    case 13: call(13); break;        \
+    case 14: call(14); break;        \
+    case 15: call(15); break;        \
+    default: call(16); break;        \
   }
 
 void forward_newmark_any(int k, const FactorArrays& a, const double* F, const double* W1, const double* W2, double* Z) {
@@ -110,8 +120,8 @@ void forward_newmark_any(int k, const FactorArrays& a, const double* F, const do
   VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL
 }
-void backward_newmark_any(int k, const FactorArrays& a, double* Z, const NewmarkRecurrence& r, double* U, double* W1,
-                          double* W2, double* worst) {
+void backward_newmark_any(int k, const FactorArrays& a, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
+                          double* worst) {
 #define CALL(K) backward_newmark_k<K>(a, Z, r, U, W1, W2, worst)
   VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL

@@ -12,7 +12,7 @@ TrackInput zhai2004() {
   TrackInput t;
   t.preset = "zhai2004";
   const double E_rail = 2.059e11, I_rail = 3.217e-5, m_rail = 60.64;  // Chinese 60 kg/m rail, one rail
-  t.rail_EI_Nm2 = 2.0 * E_rail * I_rail;                               // two rails in the planar model
+  t.rail_EI_Nm2 = 2.0 * E_rail * I_rail;                              // two rails in the planar model
   t.rail_mass_kg_per_m = 2.0 * m_rail;
   t.sleeper_spacing_m = 0.60;
   t.sleeper_mass_kg = 2.0 * 125.5;  // 125.5 kg per rail seat, doubled as in TTB-2D
@@ -31,10 +31,9 @@ TrackInput zhai2004() {
 TrackInput zhai2004_both_seats() {
   TrackInput t = zhai2004();
   t.preset = "zhai2004_both_seats";
-  for (double* v : {&t.pad_stiffness_N_per_m, &t.pad_damping_Ns_per_m, &t.ballast_mass_kg,
-                    &t.ballast_stiffness_N_per_m, &t.ballast_damping_Ns_per_m, &t.subballast_stiffness_N_per_m,
-                    &t.subballast_damping_Ns_per_m, &t.under_sleeper_pad_stiffness_N_per_m,
-                    &t.under_sleeper_pad_damping_Ns_per_m})
+  for (double* v : {&t.pad_stiffness_N_per_m, &t.pad_damping_Ns_per_m, &t.ballast_mass_kg, &t.ballast_stiffness_N_per_m,
+                    &t.ballast_damping_Ns_per_m, &t.subballast_stiffness_N_per_m, &t.subballast_damping_Ns_per_m,
+                    &t.under_sleeper_pad_stiffness_N_per_m, &t.under_sleeper_pad_damping_Ns_per_m})
     *v *= 2.0;
   return t;
 }

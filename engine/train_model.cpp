@@ -32,8 +32,7 @@ VehiclePoint body_point(int z, int pitch, double s_cm, double s) {
 }
 
 void require_positive(const VehicleInput& v, double value, const char* what) {
-  if (!(value > 0) || !std::isfinite(value))
-    throw std::invalid_argument("vehicle \"" + v.name + "\": " + what + " must be > 0");
+  if (!(value > 0) || !std::isfinite(value)) throw std::invalid_argument("vehicle \"" + v.name + "\": " + what + " must be > 0");
 }
 void require_non_negative(const VehicleInput& v, double value, const char* what) {
   if (!(value >= 0) || !std::isfinite(value))
@@ -129,9 +128,8 @@ TrainModel TrainModel::build(const TrainInput& train) {
       vd.bogie_pitch.push_back(th);
       vd.mass_kg += v.bogie_mass_kg;
       for (int a = 0; a < v.axles_per_bogie; ++a) {
-        const double s_axle = v.axles_per_bogie == 1
-                                  ? s_bogie
-                                  : s_bogie - v.wheelbase_m / 2 + a * v.wheelbase_m / (v.axles_per_bogie - 1);
+        const double s_axle =
+            v.axles_per_bogie == 1 ? s_bogie : s_bogie - v.wheelbase_m / 2 + a * v.wheelbase_m / (v.axles_per_bogie - 1);
         add_wheel(s_axle, body_point(z, th, s_bogie, s_axle));
       }
       return z;

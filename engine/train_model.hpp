@@ -20,12 +20,12 @@ struct VehiclePoint {
 };
 
 struct Wheel {
-  int vehicle = 0;          // index into TrainModel::vehicles
-  double offset_m = 0.0;    // behind the train's leading wheel
-  double mass_kg = 0.0;     // wheelset
+  int vehicle = 0;        // index into TrainModel::vehicles
+  double offset_m = 0.0;  // behind the train's leading wheel
+  double mass_kg = 0.0;   // wheelset
   double primary_stiffness_N_per_m = 0.0;
   double primary_damping_Ns_per_m = 0.0;
-  VehiclePoint attachment;  // the bogie (or body) point above the wheel
+  VehiclePoint attachment;     // the bogie (or body) point above the wheel
   double static_load_N = 0.0;  // contact force in static equilibrium on a rigid, smooth track
 };
 
@@ -35,7 +35,7 @@ struct VehicleDofs {
   int body_z = -1, body_pitch = -1;  // body_pitch −1 for a sprung mass
   std::vector<int> bogie_z;          // bogies this vehicle owns (a shared Jacobs bogie belongs to the front car)
   std::vector<int> bogie_pitch;
-  double mass_kg = 0.0;              // body + owned bogies + owned wheelsets
+  double mass_kg = 0.0;  // body + owned bogies + owned wheelsets
 };
 
 class TrainModel {

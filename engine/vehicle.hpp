@@ -43,7 +43,7 @@ struct VehicleInput {
 
   // Geometry along the train (s grows backwards from the front).
   double bogie_centre_distance_m = 0.0;
-  double wheelbase_m = 0.0;      // first to last axle of one bogie
+  double wheelbase_m = 0.0;       // first to last axle of one bogie
   double front_overhang_m = 0.0;  // body front end to front bogie centre
   double rear_overhang_m = 0.0;   // rear bogie centre to body rear end
   double gap_m = 0.0;             // from the previous vehicle's rear end to this one's front end

@@ -29,9 +29,9 @@ bool parse_vehicle_role(const std::string& s, VehicleRole& out) {
 
 namespace {
 
-VehicleInput bogie_car(const std::string& name, double body_m, double body_I, double bogie_dist, double front_oh,
-                       double rear_oh, double bogie_m, double bogie_I, double wheelbase, double wheelset_m, double k1,
-                       double c1, double k2, double c2, const std::string& source) {
+VehicleInput bogie_car(const std::string& name, double body_m, double body_I, double bogie_dist, double front_oh, double rear_oh,
+                       double bogie_m, double bogie_I, double wheelbase, double wheelset_m, double k1, double c1, double k2,
+                       double c2, const std::string& source) {
   VehicleInput v;
   v.name = name;
   v.kind = VehicleInput::Kind::bogie_car;
@@ -57,34 +57,35 @@ const std::string ttb2d = " (values as in TTB-2D TrainProp files; per-side value
 std::map<std::string, VehicleInput> make_vehicles() {
   std::map<std::string, VehicleInput> m;
   // Iwnicki (1998), "The Manchester benchmarks for rail vehicle simulation", Vehicle System Dynamics 30:295.
-  m["manchester"] = bogie_car("manchester", 32000, 1.97e6, 19.0, 3.0, 3.0, 2615, 1476, 2.56, 1813, 2 * 1.2e6, 2 * 4e3,
-                              2 * 430e3, 2 * 20e3, "Iwnicki 1998, VSD 30:295" + ttb2d);
+  m["manchester"] = bogie_car("manchester", 32000, 1.97e6, 19.0, 3.0, 3.0, 2615, 1476, 2.56, 1813, 2 * 1.2e6, 2 * 4e3, 2 * 430e3,
+                              2 * 20e3, "Iwnicki 1998, VSD 30:295" + ttb2d);
   // ICE 2: Doménech, Museros & Martínez-Rodrigo (2014), Eng. Struct. 72:123, from ERRI D214. Masses agree
   // with the IAPF axle loads (195 kN power car, 112 kN coach); stiffness and damping UNVERIFIED (fact
   // sheet §4.3, from memory). Overhangs chosen so that the axle positions equal IAPF Annex C.2 exactly:
   // power car axles 0, 3, 11.46, 14.46 m; coach pitch 26.40 m.
-  const std::string ice2 = "Doménech, Museros & Martínez-Rodrigo 2014, Eng Struct 72:123 (ERRI D214); masses consistent "
-                           "with IAPF axle loads; k and c unverified; overhangs fitted to IAPF Annex C.2 axle positions";
-  m["ICE2_power_car"] = bogie_car("ICE2_power_car", 60768, 1.344e6, 11.46, 3.9, 3.9, 5600, 21840, 3.0, 2003, 4.80e6,
-                                  1.08e5, 1.76e6, 1.52e5, ice2);
+  const std::string ice2 =
+      "Doménech, Museros & Martínez-Rodrigo 2014, Eng Struct 72:123 (ERRI D214); masses consistent "
+      "with IAPF axle loads; k and c unverified; overhangs fitted to IAPF Annex C.2 axle positions";
+  m["ICE2_power_car"] =
+      bogie_car("ICE2_power_car", 60768, 1.344e6, 11.46, 3.9, 3.9, 5600, 21840, 3.0, 2003, 4.80e6, 1.08e5, 1.76e6, 1.52e5, ice2);
   m["ICE2_coach"] =
       bogie_car("ICE2_coach", 33930, 2.115e6, 19.0, 3.7, 3.7, 2373, 1832, 2.5, 1728, 1.60e6, 2.0e4, 3.0e5, 6.0e3, ice2);
   // AVE S103 / ICE 3 (Velaro E): Goicolea (2014), oa.upm.es/43946. Gaps between cars: not given (0 here).
   const std::string ave = "Goicolea 2014, oa.upm.es/43946" + ttb2d + "; gaps between cars not given (0)";
-  m["AVE_S103_end_car_front"] = bogie_car("AVE_S103_end_car_front", 47800, 1957888, 17.375, 4.76, 3.70, 3500, 1715, 2.5,
-                                          1800, 2 * 1.2e6, 2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
-  m["AVE_S103_car"] = bogie_car("AVE_S103_car", 47800, 1957888, 17.375, 3.70, 3.70, 3500, 1715, 2.5, 1800, 2 * 1.2e6,
-                                2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
-  m["AVE_S103_light_car"] = bogie_car("AVE_S103_light_car", 41200, 1687552, 17.375, 3.70, 3.70, 3500, 1372, 2.5, 1800,
-                                      2 * 1.2e6, 2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
-  m["AVE_S103_end_car_rear"] = bogie_car("AVE_S103_end_car_rear", 47800, 1957888, 17.375, 3.70, 4.76, 3500, 1715, 2.5,
-                                         1800, 2 * 1.2e6, 2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
+  m["AVE_S103_end_car_front"] = bogie_car("AVE_S103_end_car_front", 47800, 1957888, 17.375, 4.76, 3.70, 3500, 1715, 2.5, 1800,
+                                          2 * 1.2e6, 2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
+  m["AVE_S103_car"] = bogie_car("AVE_S103_car", 47800, 1957888, 17.375, 3.70, 3.70, 3500, 1715, 2.5, 1800, 2 * 1.2e6, 2 * 10e3,
+                                2 * 350e3, 2 * 20e3, ave);
+  m["AVE_S103_light_car"] = bogie_car("AVE_S103_light_car", 41200, 1687552, 17.375, 3.70, 3.70, 3500, 1372, 2.5, 1800, 2 * 1.2e6,
+                                      2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
+  m["AVE_S103_end_car_rear"] = bogie_car("AVE_S103_end_car_rear", 47800, 1957888, 17.375, 3.70, 4.76, 3500, 1715, 2.5, 1800,
+                                         2 * 1.2e6, 2 * 10e3, 2 * 350e3, 2 * 20e3, ave);
   // Eurostar: Doménech (2014) PhD, UPV, doi 10.4995/Thesis/10251/36740, as in TTB-2D. The secondary damping
   // of the articulated trailers is flagged "???" (0) in the source file. Which car owns each Jacobs bogie
   // (here: the car in front) is our assumption.
   const std::string es = "Doménech 2014 PhD (UPV), via TTB-2D; trailer secondary damping flagged uncertain in source";
-  m["eurostar_power_car"] = bogie_car("eurostar_power_car", 51500, 1.05e6, 14.0, 6.275, 6.275, 2200, 1900, 3.0, 1700,
-                                      2.6e6, 12e3, 3.26e6, 90e3, es);
+  m["eurostar_power_car"] =
+      bogie_car("eurostar_power_car", 51500, 1.05e6, 14.0, 6.275, 6.275, 2200, 1900, 3.0, 1700, 2.6e6, 12e3, 3.26e6, 90e3, es);
   m["ICE2_power_car"].role = VehicleRole::power_car;
   m["eurostar_power_car"].role = VehicleRole::power_car;
   m["eurostar_EC1"] =
@@ -127,9 +128,8 @@ std::map<std::string, TrainInput> make_trains() {
   }
   {
     TrainInput ave{"AVE_S103", "8 cars, Goicolea 2014", {}};
-    ave.vehicles = {v.at("AVE_S103_end_car_front"), v.at("AVE_S103_car"),       v.at("AVE_S103_car"),
-                    v.at("AVE_S103_light_car"),     v.at("AVE_S103_light_car"), v.at("AVE_S103_car"),
-                    v.at("AVE_S103_car"),           v.at("AVE_S103_end_car_rear")};
+    ave.vehicles = {v.at("AVE_S103_end_car_front"), v.at("AVE_S103_car"), v.at("AVE_S103_car"), v.at("AVE_S103_light_car"),
+                    v.at("AVE_S103_light_car"),     v.at("AVE_S103_car"), v.at("AVE_S103_car"), v.at("AVE_S103_end_car_rear")};
     t["AVE_S103"] = ave;
   }
   {
@@ -170,7 +170,8 @@ std::vector<std::string> vehicle_preset_names() {
 
 VehicleInput vehicle_preset(const std::string& name) {
   auto it = vehicles().find(name);
-  if (it == vehicles().end()) throw std::invalid_argument("unknown vehicle \"" + name + "\": expected one of " + known(vehicles()));
+  if (it == vehicles().end())
+    throw std::invalid_argument("unknown vehicle \"" + name + "\": expected one of " + known(vehicles()));
   return it->second;
 }
 

@@ -17,8 +17,8 @@ std::string format_ratio(double r) {
 
 // A value against a limit; the clause names the check, `src` the limit's source and status (the limit
 // is src.value, or derived from it as L/ratio for the deflection).
-Verdict compare(std::string id, std::string quantity, std::string unit, double value, const Limit& src,
-                std::string clause, std::optional<GoverningCase> g, std::optional<double> derived_limit = {}) {
+Verdict compare(std::string id, std::string quantity, std::string unit, double value, const Limit& src, std::string clause,
+                std::optional<GoverningCase> g, std::optional<double> derived_limit = {}) {
   const Limit& limit_ = src;
   const double limit = derived_limit ? *derived_limit : src.value;
   if (!(limit > 0)) throw std::invalid_argument(id + ": limit must be > 0");
@@ -111,8 +111,8 @@ double deck_acceleration_limit_ms2(TrackForm t) {
 }
 
 Verdict check_deck_acceleration(double peak, TrackForm track, std::optional<GoverningCase> g, const DesignLimits& l) {
-  Verdict v = compare("deck_acceleration", "peak vertical deck acceleration (frequencies up to max(30 Hz, 1.5 n0, n3))",
-                      "m/s^2", peak, deck_acceleration_limit(track, l), "EN 1990 A2.4.4.2.1(4)P", std::move(g));
+  Verdict v = compare("deck_acceleration", "peak vertical deck acceleration (frequencies up to max(30 Hz, 1.5 n0, n3))", "m/s^2",
+                      peak, deck_acceleration_limit(track, l), "EN 1990 A2.4.4.2.1(4)P", std::move(g));
   v.note = track == TrackForm::ballasted ? "ballasted track (gamma_bt)" : "direct-fastened track (gamma_df)";
   return v;
 }
@@ -124,8 +124,7 @@ Verdict check_deck_acceleration(const EnvelopeResult& env, TrackForm track, cons
     if (s.acceleration_ms2.value > best->acceleration_ms2.value) best = &s;
   const EnvelopeValue& a = best->acceleration_ms2;
   return check_deck_acceleration(
-      a.value, track,
-      GoverningCase{env.train_names.at(static_cast<std::size_t>(a.train)), a.speed_m_per_s, best->x_m}, l);
+      a.value, track, GoverningCase{env.train_names.at(static_cast<std::size_t>(a.train)), a.speed_m_per_s, best->x_m}, l);
 }
 
 double phi_2(double L) {
@@ -142,8 +141,8 @@ double phi_double_prime(double v, double L, double n0) {
   if (!(v >= 0) || !(L > 0) || !(n0 > 0)) throw std::invalid_argument("phi_double_prime: bad arguments");
   // EN 1991-2 Annex C [M]: α = v/22 for v <= 22 m/s, 1 above.
   const double alpha = v <= 22.0 ? v / 22.0 : 1.0;
-  const double p = alpha / 100.0 *
-                   (56.0 * std::exp(-(L / 10) * (L / 10)) + 50.0 * (L * n0 / 80.0 - 1.0) * std::exp(-(L / 20) * (L / 20)));
+  const double p =
+      alpha / 100.0 * (56.0 * std::exp(-(L / 10) * (L / 10)) + 50.0 * (L * n0 / 80.0 - 1.0) * std::exp(-(L / 20) * (L / 20)));
   return std::max(0.0, p);
 }
 
@@ -157,16 +156,16 @@ Verdict check_dynamic_factor(const DynamicFactorInput& in) {
   const double Phi = careful ? phi_2(in.determinant_length_m) : phi_3(in.determinant_length_m);
   const double factor = 1.0 + in.phi_dyn_prime + 0.5 * in.phi_double_prime;
   // The "limit" is the other candidate design effect, Φ·S_LM71: a comparison, not a serviceability limit.
-  const Limit lm71{Phi * in.lm71_static_effect,
-                   "EN 1991-2 6.4.6.5 Eq. (6.15): the more unfavourable effect governs (confirmed: Belgian extract of EN 1991-2 §6)",
-                   false, false};
-  Verdict v = compare("dynamic_factor_eq_6_15", in.quantity + ": (1 + phi'dyn + phi''/2) x train static vs Phi x LM71",
-                      in.unit, factor * in.train_static_effect, lm71,
-                      std::string("EN 1991-2 6.4.6.5 Eq. (6.15), 6.4.5.2 Eq. (") + (careful ? "6.4) Phi2" : "6.5) Phi3"),
-                      in.governing);
+  const Limit lm71{
+      Phi * in.lm71_static_effect,
+      "EN 1991-2 6.4.6.5 Eq. (6.15): the more unfavourable effect governs (confirmed: Belgian extract of EN 1991-2 §6)", false,
+      false};
+  Verdict v =
+      compare("dynamic_factor_eq_6_15", in.quantity + ": (1 + phi'dyn + phi''/2) x train static vs Phi x LM71", in.unit,
+              factor * in.train_static_effect, lm71,
+              std::string("EN 1991-2 6.4.6.5 Eq. (6.15), 6.4.5.2 Eq. (") + (careful ? "6.4) Phi2" : "6.5) Phi3"), in.governing);
   v.status = CheckStatus::info;
-  v.note = std::string(v.utilisation > 1.0 ? "the dynamic-analysis effect governs the design"
-                                           : "Phi x LM71 governs the design") +
+  v.note = std::string(v.utilisation > 1.0 ? "the dynamic-analysis effect governs the design" : "Phi x LM71 governs the design") +
            " (design effect = the more unfavourable of the two; no pass/fail); factor 1 + phi'dyn + phi''/2 = " +
            std::to_string(factor) + ", Phi = " + std::to_string(Phi) + " (Eq. 6.4/6.5 unverified: from memory [M])";
   return v;
@@ -176,15 +175,15 @@ Verdict check_vertical_deflection(double d, double L, std::optional<GoverningCas
   if (!(L > 0)) throw std::invalid_argument("check_vertical_deflection: span must be > 0");
   if (!(l.deflection_span_ratio.value > 0)) throw std::invalid_argument("check_vertical_deflection: L/delta ratio must be > 0");
   return compare("vertical_deflection", "max vertical deck deflection under LM71 x Phi (x alpha)", "m", std::abs(d),
-                 l.deflection_span_ratio, "EN 1990 A2.4.4.2.3(1): L/" + format_ratio(l.deflection_span_ratio.value),
-                 std::move(g), L / l.deflection_span_ratio.value);
+                 l.deflection_span_ratio, "EN 1990 A2.4.4.2.3(1): L/" + format_ratio(l.deflection_span_ratio.value), std::move(g),
+                 L / l.deflection_span_ratio.value);
 }
 
 Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCase> g, const DesignLimits& l) {
   const bool abut = end == DeckEnd::abutment;
   Verdict v = compare(abut ? "end_rotation_abutment" : "end_rotation_between_decks",
-                      abut ? "deck end rotation at the embankment transition" : "theta1 + theta2 between two decks",
-                      "rad", std::abs(theta), abut ? l.end_rotation_abutment_rad : l.end_rotation_between_decks_rad,
+                      abut ? "deck end rotation at the embankment transition" : "theta1 + theta2 between two decks", "rad",
+                      std::abs(theta), abut ? l.end_rotation_abutment_rad : l.end_rotation_between_decks_rad,
                       "EN 1990 A2.4.4.2.3 ballasted track", std::move(g));
   v.note = "ballasted track only; for non-ballasted track the limits are set by the relevant authority";
   return v;
@@ -205,8 +204,8 @@ double comfort_limit_ms2(ComfortLevel c) {
 }
 
 Verdict check_passenger_comfort(double b, ComfortLevel level, std::optional<GoverningCase> g, const DesignLimits& l) {
-  Verdict v = compare("passenger_comfort", "peak vertical car-body acceleration b_v (passenger vehicles)", "m/s^2",
-                      std::abs(b), comfort_limit(level, l), "EN 1990 A2.4.4.3, Table A2.9", std::move(g));
+  Verdict v = compare("passenger_comfort", "peak vertical car-body acceleration b_v (passenger vehicles)", "m/s^2", std::abs(b),
+                      comfort_limit(level, l), "EN 1990 A2.4.4.3, Table A2.9", std::move(g));
   v.note = level == ComfortLevel::very_good ? "comfort level: very good"
            : level == ComfortLevel::good    ? "comfort level: good"
                                             : "comfort level: acceptable";
@@ -293,8 +292,7 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
 }
 
 std::vector<Verdict> not_checkable_in_planar_model() {
-  auto nc = [](std::string id, std::string q, std::string unit, std::string clause, std::string note,
-               bool unverified = true) {
+  auto nc = [](std::string id, std::string q, std::string unit, std::string clause, std::string note, bool unverified = true) {
     Verdict v;
     v.limit_unverified = unverified;
     v.id = std::move(id);

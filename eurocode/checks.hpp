@@ -27,7 +27,7 @@ struct GoverningCase {
       : train(std::move(train_)), speed_m_per_s(speed), x_m(x) {}
   std::string train;
   double speed_m_per_s = 0.0;
-  std::optional<double> x_m;  // deck section
+  std::optional<double> x_m;   // deck section
   std::optional<int> vehicle;  // car body (comfort), 0-based in the train
   std::string vehicle_role;    // "passenger", … (comfort)
   std::string variant;         // bridge variant (mass / stiffness bound) the value comes from, "" = nominal
@@ -45,9 +45,9 @@ struct Verdict {
   std::optional<GoverningCase> governing;
   std::string clause;
   CheckStatus status = CheckStatus::pass;
-  bool limit_unverified = true;  // the limit is from memory in the fact sheet ([M]/[M?])
-  std::string limit_source;      // clause and confirming source, or the override's source
-  bool limit_overridden = false; // from a campaign's "limits" (National Annex / project values)
+  bool limit_unverified = true;   // the limit is from memory in the fact sheet ([M]/[M?])
+  std::string limit_source;       // clause and confirming source, or the override's source
+  bool limit_overridden = false;  // from a campaign's "limits" (National Annex / project values)
   std::string note;
 };
 
@@ -77,11 +77,11 @@ double phi_dyn_prime(double max_abs_dynamic, double max_abs_static);
 
 enum class TrackMaintenance { careful, standard };
 struct DynamicFactorInput {
-  double phi_dyn_prime = 0.0;          // from the envelope
-  double phi_double_prime = 0.0;       // irregularity component (Annex C)
-  double train_static_effect = 0.0;    // the HSLM / real train's static effect (same quantity)
-  double lm71_static_effect = 0.0;     // LM71 static effect (× α already, if classified)
-  double determinant_length_m = 0.0;   // LΦ (Table 6.2)
+  double phi_dyn_prime = 0.0;                                // from the envelope
+  double phi_double_prime = 0.0;                             // irregularity component (Annex C)
+  double train_static_effect = 0.0;                          // the HSLM / real train's static effect (same quantity)
+  double lm71_static_effect = 0.0;                           // LM71 static effect (× α already, if classified)
+  double determinant_length_m = 0.0;                         // LΦ (Table 6.2)
   TrackMaintenance maintenance = TrackMaintenance::careful;  // Φ₂ (careful) or Φ₃ (standard)
   std::string quantity = "midspan bending moment";
   std::string unit = "N·m";
@@ -106,8 +106,7 @@ Verdict check_end_rotation(double rotation_rad, DeckEnd end, std::optional<Gover
 enum class ComfortLevel { very_good, good, acceptable };
 const Limit& comfort_limit(ComfortLevel c, const DesignLimits& limits);
 double comfort_limit_ms2(ComfortLevel c);  // recommended: 1.0 / 1.3 / 2.0 m/s²
-Verdict check_passenger_comfort(double car_body_acceleration_ms2, ComfortLevel level,
-                                std::optional<GoverningCase> g = {},
+Verdict check_passenger_comfort(double car_body_acceleration_ms2, ComfortLevel level, std::optional<GoverningCase> g = {},
                                 const DesignLimits& limits = DesignLimits::recommended());
 
 // ---- All checks from one modal HSLM / real-train envelope ----
@@ -115,8 +114,8 @@ struct DesignCheckInput {
   TrackForm track = TrackForm::ballasted;
   double determinant_length_m = 0.0;  // LΦ (EN 1991-2 Table 6.2 [M]); for a simple span, its length. > 0
   TrackMaintenance maintenance = TrackMaintenance::careful;
-  double lm71_alpha = 1.0;            // classification factor α (EN 1991-2 6.3.2(3) [M]), > 0
-  double static_step_m = 0.05;        // LM71 placement step
+  double lm71_alpha = 1.0;      // classification factor α (EN 1991-2 6.3.2(3) [M]), > 0
+  double static_step_m = 0.05;  // LM71 placement step
   DesignLimits limits = DesignLimits::recommended();
 };
 // Deck acceleration (max over sections), Eq. 6.15 from displacements and from bending moments (the

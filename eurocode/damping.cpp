@@ -39,16 +39,18 @@ DesignDamping design_damping(BridgeType type, double L, AnalysisKind analysis) {
   d.structural_ratio = table_6_6_damping_ratio(type, L);
   d.additional_ratio = analysis == AnalysisKind::moving_force ? additional_damping_ratio(L) : 0.0;
   d.total_ratio = d.structural_ratio + d.additional_ratio;
-  d.clause = analysis == AnalysisKind::moving_force
-                 ? "EN 1991-2 Table 6.6 + Eq. (6.13) (confirmed: fact sheet [Vs])"
-                 : "EN 1991-2 Table 6.6 (confirmed: fact sheet [Vs]); Δζ not applied with "
-                   "vehicle–bridge interaction";
+  d.clause = analysis == AnalysisKind::moving_force ? "EN 1991-2 Table 6.6 + Eq. (6.13) (confirmed: fact sheet [Vs])"
+                                                    : "EN 1991-2 Table 6.6 (confirmed: fact sheet [Vs]); Δζ not applied with "
+                                                      "vehicle–bridge interaction";
   return d;
 }
 
 nlohmann::json to_json(const DesignDamping& d) {
-  return {{"structural_ratio", d.structural_ratio}, {"additional_ratio", d.additional_ratio},
-          {"total_ratio", d.total_ratio}, {"clause", d.clause}, {"unverified", false}};
+  return {{"structural_ratio", d.structural_ratio},
+          {"additional_ratio", d.additional_ratio},
+          {"total_ratio", d.total_ratio},
+          {"clause", d.clause},
+          {"unverified", false}};
 }
 
 }  // namespace viaduct::eurocode

@@ -46,8 +46,9 @@ std::vector<double> band_limit_taps(const BandLimit& d) {
   const double beta = A > 50 ? 0.1102 * (A - 8.7) : 0.5842 * std::pow(A - 21, 0.4) + 0.07886 * (A - 21);
   const double half = std::ceil((A - 8.0) / (2.285 * dw) / 2.0);
   if (!(half <= static_cast<double>(max_half_length)))
-    throw std::invalid_argument("band limit: transition band too narrow for the sample rate (more than 400 000 taps): "
-                                "a history sampled far above its cut-off, or a cut-off just below Nyquist");
+    throw std::invalid_argument(
+        "band limit: transition band too narrow for the sample rate (more than 400 000 taps): "
+        "a history sampled far above its cut-off, or a cut-off just below Nyquist");
   const std::size_t M = std::max<std::size_t>(1, static_cast<std::size_t>(half));
   const double fc = 0.5 * (d.cutoff_hz + f_stop) / d.sample_rate_hz;  // ideal cut-off, cycles/sample
   std::vector<double> h(M + 1);
@@ -73,7 +74,8 @@ double band_limit_gain(const BandLimit& d, double f) {
   const auto h = band_limit_taps(d);
   if (h.empty()) return 1.0;
   double g = h[0];
-  for (std::size_t k = 1; k < h.size(); ++k) g += 2.0 * h[k] * std::cos(2.0 * M_PI * f * static_cast<double>(k) / d.sample_rate_hz);
+  for (std::size_t k = 1; k < h.size(); ++k)
+    g += 2.0 * h[k] * std::cos(2.0 * M_PI * f * static_cast<double>(k) / d.sample_rate_hz);
   return g;
 }
 

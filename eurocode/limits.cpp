@@ -7,12 +7,24 @@ DesignLimits DesignLimits::recommended() {
   // railway-bridge code re-read on NF EN 1990/A1; S3 NBN EN 1990 ANB:2021 quoting the EN values; S4 Infrabel
   // PTR CE01 ch. 9).
   DesignLimits d;
-  d.deck_acceleration_ballasted_ms2 = {3.5, "EN 1990 A2.4.4.2.1(4)P recommended gamma_bt (confirmed: NBN EN 1990 ANB:2021, French railway-bridge code)", false, false};
-  d.deck_acceleration_direct_fastening_ms2 = {5.0, "EN 1990 A2.4.4.2.1(4)P recommended gamma_df (confirmed: NBN EN 1990 ANB:2021, French railway-bridge code)", false, false};
-  d.deflection_span_ratio = {600.0, "EN 1990 A2.4.4.2.3(1) recommended L/600 (confirmed: French railway-bridge code; a National Annex may replace it)", false, false};
+  d.deck_acceleration_ballasted_ms2 = {
+      3.5, "EN 1990 A2.4.4.2.1(4)P recommended gamma_bt (confirmed: NBN EN 1990 ANB:2021, French railway-bridge code)", false,
+      false};
+  d.deck_acceleration_direct_fastening_ms2 = {
+      5.0, "EN 1990 A2.4.4.2.1(4)P recommended gamma_df (confirmed: NBN EN 1990 ANB:2021, French railway-bridge code)", false,
+      false};
+  d.deflection_span_ratio = {
+      600.0, "EN 1990 A2.4.4.2.3(1) recommended L/600 (confirmed: French railway-bridge code; a National Annex may replace it)",
+      false, false};
   // EN leaves the end-rotation limits to the relevant authority: the defaults are a railway's rule.
-  d.end_rotation_abutment_rad = {6.5e-3, "railway authority (Infrabel PTR CE01 ch. 9), ballasted track; EN 1990 A2.4.4.2.3 leaves the value to the relevant authority", false, false};
-  d.end_rotation_between_decks_rad = {10e-3, "railway authority (Infrabel PTR CE01 ch. 9), ballasted track; EN 1990 A2.4.4.2.3 leaves the value to the relevant authority", false, false};
+  d.end_rotation_abutment_rad = {6.5e-3,
+                                 "railway authority (Infrabel PTR CE01 ch. 9), ballasted track; EN 1990 A2.4.4.2.3 leaves the "
+                                 "value to the relevant authority",
+                                 false, false};
+  d.end_rotation_between_decks_rad = {10e-3,
+                                      "railway authority (Infrabel PTR CE01 ch. 9), ballasted track; EN 1990 A2.4.4.2.3 leaves "
+                                      "the value to the relevant authority",
+                                      false, false};
   const std::string a29 = "EN 1990 A2.4.4.3, Table A2.9 (confirmed: French railway-bridge code; b_v in the passenger vehicles)";
   d.comfort_very_good_ms2 = {1.0, a29 + ", very good", false, false};
   d.comfort_good_ms2 = {1.3, a29 + ", good", false, false};

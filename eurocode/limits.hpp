@@ -18,12 +18,12 @@ struct Limit {
 };
 
 struct DesignLimits {
-  Limit deck_acceleration_ballasted_ms2;          // γ_bt, EN 1990 A2.4.4.2.1(4)P
-  Limit deck_acceleration_direct_fastening_ms2;   // γ_df
-  Limit deflection_span_ratio;                    // L/δ ≥ this under LM71 × Φ, A2.4.4.2.3(1)
-  Limit end_rotation_abutment_rad;                // deck end ↔ embankment, ballasted
-  Limit end_rotation_between_decks_rad;           // θ₁ + θ₂ between two decks, ballasted
-  Limit comfort_very_good_ms2;                    // b_v, EN 1990 Table A2.9
+  Limit deck_acceleration_ballasted_ms2;         // γ_bt, EN 1990 A2.4.4.2.1(4)P
+  Limit deck_acceleration_direct_fastening_ms2;  // γ_df
+  Limit deflection_span_ratio;                   // L/δ ≥ this under LM71 × Φ, A2.4.4.2.3(1)
+  Limit end_rotation_abutment_rad;               // deck end ↔ embankment, ballasted
+  Limit end_rotation_between_decks_rad;          // θ₁ + θ₂ between two decks, ballasted
+  Limit comfort_very_good_ms2;                   // b_v, EN 1990 Table A2.9
   Limit comfort_good_ms2;
   Limit comfort_acceptable_ms2;
 

@@ -19,8 +19,7 @@ namespace {
 // Exact response over one step Δt of q̈ + 2ζω q̇ + ω² q = f₀ + (f₁ − f₀)·τ/Δt from (q₀, v₀), 0 <= ζ < 1.
 // Particular solution a + bτ with b = s/ω², a = f₀/ω² − 2ζ s/ω³ (s the force slope); the homogeneous part
 // e^{−ζωτ}(c₁ cos ω_d τ + c₂ sin ω_d τ) matches the initial state.
-void oscillator_step(double w, double z, double dt, double q0, double v0, double f0, double f1, double& q,
-                     double& v) {
+void oscillator_step(double w, double z, double dt, double q0, double v0, double f0, double f1, double& q, double& v) {
   const double wd = w * std::sqrt(1.0 - z * z);
   const double s = (f1 - f0) / dt;
   const double b = s / (w * w);
@@ -120,8 +119,7 @@ struct FieldTable {
     e = std::clamp(e, 0, static_cast<int>(node_x.size()) - 2);
     const double h = node_x[e + 1] - node_x[e];
     const double xi = (x - node_x[e]) / h, xi2 = xi * xi, xi3 = xi2 * xi;
-    const double N0 = 1 - 3 * xi2 + 2 * xi3, N1 = h * (xi - 2 * xi2 + xi3), N2 = 3 * xi2 - 2 * xi3,
-                 N3 = h * (xi3 - xi2);
+    const double N0 = 1 - 3 * xi2 + 2 * xi3, N1 = h * (xi - 2 * xi2 + xi3), N2 = 3 * xi2 - 2 * xi3, N3 = h * (xi3 - xi2);
     const double* k0 = &coef[static_cast<std::size_t>(e) * n_cols * 4];
     const double *k1 = k0 + n_cols, *k2 = k1 + n_cols, *k3 = k2 + n_cols;
     const double a0 = load * N0, a1 = load * N1, a2 = load * N2, a3 = load * N3;
@@ -155,10 +153,10 @@ std::vector<LoadPoint> load_points(const std::vector<Axle>& axles, LoadDistribut
 
 // What a run needs beyond the basis: field tables and section coefficients.
 struct Prepared {
-  FieldTable table;          // columns: modes, then (if with_static) w-influence and M-influence per section
+  FieldTable table;  // columns: modes, then (if with_static) w-influence and M-influence per section
   int n_modes = 0, n_sections = 0;
   bool with_static = false;
-  Eigen::MatrixXd phi_w;     // [section][mode]
+  Eigen::MatrixXd phi_w;  // [section][mode]
   Eigen::MatrixXd phi_m;
 };
 
@@ -213,9 +211,8 @@ struct LoadWindow {
   }
 };
 
-ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, const std::vector<LoadPoint>& pts,
-                                double v, const ModalRunOptions& o, const std::vector<double>& sections,
-                                bool keep_history) {
+ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, const std::vector<LoadPoint>& pts, double v,
+                                const ModalRunOptions& o, const std::vector<double>& sections, bool keep_history) {
   if (!(v > 0)) throw std::invalid_argument("modal passage: speed must be > 0");
   const int nm = prep.n_modes, ns = prep.n_sections;
   double dt = o.dt_s;
@@ -311,8 +308,7 @@ double acceleration_cutoff_hz(double n0_hz, double n3_hz) {
 }
 
 ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOptions& o) {
-  if (model.has_track())
-    throw std::invalid_argument("build_modal_basis: the modal solver works on the bare bridge (no track)");
+  if (model.has_track()) throw std::invalid_argument("build_modal_basis: the modal solver works on the bare bridge (no track)");
   if (o.damping == ModalDamping::uniform && !(o.damping_ratio >= 0 && o.damping_ratio < 1))
     throw std::invalid_argument("build_modal_basis: damping_ratio must be in [0, 1)");
   const int n_dofs = model.n_dofs();
@@ -346,11 +342,10 @@ ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOption
     const double w = 2 * M_PI * fhz;
     if (!(w > 0)) throw std::invalid_argument("build_modal_basis: a rigid-body mode (0 Hz): the bridge is not supported");
     b.omega_rad_s.push_back(w);
-    const double z = o.damping == ModalDamping::uniform ? o.damping_ratio
-                                                        : ray.alpha_per_s / (2 * w) + ray.beta_s * w / 2;
+    const double z = o.damping == ModalDamping::uniform ? o.damping_ratio : ray.alpha_per_s / (2 * w) + ray.beta_s * w / 2;
     if (!(z >= 0 && z < 1))
-      throw std::invalid_argument("build_modal_basis: modal damping ratio " + std::to_string(z) + " at " +
-                                  std::to_string(fhz) + " Hz is not in [0, 1)");
+      throw std::invalid_argument("build_modal_basis: modal damping ratio " + std::to_string(z) + " at " + std::to_string(fhz) +
+                                  " Hz is not in [0, 1)");
     b.damping_ratios.push_back(z);
   }
   b.beam = model.bridge_beam();
@@ -361,13 +356,11 @@ ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOption
 ModalPassageResult run_modal_passage(const ModalBasis& basis, const std::vector<Axle>& axles, double v,
                                      const ModalRunOptions& o) {
   const Prepared prep = prepare(basis, o.sections_m, o.static_correction);
-  return run_prepared(basis, prep, load_points(axles, o.distribution, o.sleeper_spacing_m), v, o, o.sections_m,
-                      o.keep_history);
+  return run_prepared(basis, prep, load_points(axles, o.distribution, o.sleeper_spacing_m), v, o, o.sections_m, o.keep_history);
 }
 
 std::vector<StaticPeaks> static_train_peaks(const ModalBasis& basis, const std::vector<Axle>& axles,
-                                            const std::vector<double>& sections, double step_m,
-                                            LoadDistribution dist, double a) {
+                                            const std::vector<double>& sections, double step_m, LoadDistribution dist, double a) {
   if (!(step_m > 0)) throw std::invalid_argument("static_train_peaks: step must be > 0");
   const Prepared prep = prepare(basis, sections, true);
   const auto pts = load_points(axles, dist, a);
@@ -410,8 +403,7 @@ double lm71_max_effect(const FieldTable& table, int col, double x0, double x1, d
   for (double sign : {1.0, -1.0}) {
     // Prefix integral (trapezoid) of the adverse part of sign·IL.
     std::vector<double> P(n + 1, 0.0);
-    for (int i = 1; i <= n; ++i)
-      P[i] = P[i - 1] + 0.5 * dx * (std::max(0.0, sign * il[i - 1]) + std::max(0.0, sign * il[i]));
+    for (int i = 1; i <= n; ++i) P[i] = P[i - 1] + 0.5 * dx * (std::max(0.0, sign * il[i - 1]) + std::max(0.0, sign * il[i]));
     auto integral_to = [&](double x) {  // ∫ from x0 to x, linear within a cell
       const double u = std::clamp((x - x0) / dx, 0.0, static_cast<double>(n));
       const int i = std::min(static_cast<int>(u), n - 1);
@@ -434,8 +426,7 @@ double lm71_max_effect(const FieldTable& table, int col, double x0, double x1, d
 }
 }  // namespace
 
-std::vector<StaticPeaks> lm71_static_peaks(const ModalBasis& basis, const std::vector<double>& sections,
-                                           double alpha, double h) {
+std::vector<StaticPeaks> lm71_static_peaks(const ModalBasis& basis, const std::vector<double>& sections, double alpha, double h) {
   if (!(alpha > 0) || !(h > 0)) throw std::invalid_argument("lm71_static_peaks: alpha and step must be > 0");
   const Prepared prep = prepare(basis, sections, true);
   const double x0 = basis.beam.x_begin(), x1 = basis.beam.x_end();
@@ -496,8 +487,8 @@ EnvelopeResult run_modal_envelope(const ModalBasis& basis, const EnvelopeOptions
   for (const auto& t : o.trains) {
     pts.push_back(load_points(t.axles, o.run.distribution, o.run.sleeper_spacing_m));
     r.train_names.push_back(t.name);
-    r.static_peaks.push_back(static_train_peaks(basis, t.axles, o.run.sections_m, o.static_step_m,
-                                                o.run.distribution, o.run.sleeper_spacing_m));
+    r.static_peaks.push_back(
+        static_train_peaks(basis, t.axles, o.run.sections_m, o.static_step_m, o.run.distribution, o.run.sleeper_spacing_m));
   }
   r.speeds_m_per_s = o.speeds_m_per_s;
   const int n_cases = nt * nv;
@@ -549,8 +540,11 @@ nlohmann::json to_json(const EnvelopeResult& r) {
                         {"max_abs_moment_Nm", value(s.moment_Nm)},
                         {"phi_dyn_displacement", value(s.phi_dyn_displacement)},
                         {"phi_dyn_moment", value(s.phi_dyn_moment)}});
-  return {{"trains", r.train_names},  {"n_speeds", r.speeds_m_per_s.size()}, {"n_threads", r.n_threads},
-          {"wall_time_s", r.wall_time_s}, {"sections", sections}};
+  return {{"trains", r.train_names},
+          {"n_speeds", r.speeds_m_per_s.size()},
+          {"n_threads", r.n_threads},
+          {"wall_time_s", r.wall_time_s},
+          {"sections", sections}};
 }
 
 }  // namespace viaduct::eurocode

@@ -38,7 +38,7 @@ struct ModalBasisOptions {
   std::optional<double> cutoff_hz;  // default: acceleration_cutoff_hz(n₀, n₃) of the model
   std::optional<int> n_modes;       // keep exactly the n lowest modes instead of a cut-off
   ModalDamping damping = ModalDamping::uniform;
-  double damping_ratio = 0.0;       // for ModalDamping::uniform, fraction of critical, 0 <= ζ < 1
+  double damping_ratio = 0.0;  // for ModalDamping::uniform, fraction of critical, 0 <= ζ < 1
 };
 
 // Immutable once built; shared read-only by all threads of an envelope.
@@ -46,10 +46,10 @@ struct ModalBasis {
   std::vector<double> frequencies_hz;  // kept modes, ascending
   std::vector<double> omega_rad_s;
   std::vector<double> damping_ratios;
-  double n0_hz = 0.0, n3_hz = 0.0;     // first and third bending frequencies of the model
-  double cutoff_hz = 0.0;              // the cut-off applied (0 when n_modes was given)
+  double n0_hz = 0.0, n3_hz = 0.0;  // first and third bending frequencies of the model
+  double cutoff_hz = 0.0;           // the cut-off applied (0 when n_modes was given)
   int n_modes() const { return static_cast<int>(frequencies_hz.size()); }
-  Eigen::MatrixXd shapes;              // n_dofs × n_modes, φᵀMφ = 1
+  Eigen::MatrixXd shapes;  // n_dofs × n_modes, φᵀMφ = 1
   // The bridge beam (copied from the model) and the model it came from, for influence lines.
   BeamMesh beam;
   const StructureModel* model = nullptr;  // not owned; must outlive the basis
@@ -67,27 +67,27 @@ enum class LoadDistribution {
 };
 
 struct ModalRunOptions {
-  std::vector<double> sections_m;       // deck sections for peaks (x from the left end), at least one
-  double dt_s = 0.0;                    // 0: 1/(steps_per_period · highest kept frequency)
+  std::vector<double> sections_m;  // deck sections for peaks (x from the left end), at least one
+  double dt_s = 0.0;               // 0: 1/(steps_per_period · highest kept frequency)
   double steps_per_period = 20.0;
-  double free_vibration_s = 0.0;        // after the last axle leaves the bridge
+  double free_vibration_s = 0.0;  // after the last axle leaves the bridge
   LoadDistribution distribution = LoadDistribution::point_axles;
   double sleeper_spacing_m = 0.6;
-  bool static_correction = true;        // mode-acceleration correction of displacement and moment
+  bool static_correction = true;  // mode-acceleration correction of displacement and moment
   bool keep_history = false;
 };
 
 struct ModalSectionPeaks {
   double x_m = 0.0;
   double max_abs_displacement_m = 0.0;
-  double min_displacement_m = 0.0;      // most downward
+  double min_displacement_m = 0.0;  // most downward
   double max_abs_acceleration_ms2 = 0.0;
   double max_abs_moment_Nm = 0.0;
-  double max_moment_Nm = 0.0;           // sagging positive
+  double max_moment_Nm = 0.0;  // sagging positive
   double min_moment_Nm = 0.0;
 };
 
-struct ModalHistory {                   // one row per step; per section in sections_m order
+struct ModalHistory {  // one row per step; per section in sections_m order
   std::vector<double> t_s;
   std::vector<std::vector<double>> displacement_m, acceleration_ms2, moment_Nm;
 };
@@ -97,12 +97,12 @@ struct ModalPassageResult {
   double dt_s = 0.0;
   int steps = 0;
   std::vector<ModalSectionPeaks> sections;
-  ModalHistory history;                 // empty unless keep_history
+  ModalHistory history;  // empty unless keep_history
 };
 
 // One passage of `axles` (offsets >= 0 behind the leading axle) at constant speed.
-ModalPassageResult run_modal_passage(const ModalBasis& basis, const std::vector<Axle>& axles,
-                                     double speed_m_per_s, const ModalRunOptions& options);
+ModalPassageResult run_modal_passage(const ModalBasis& basis, const std::vector<Axle>& axles, double speed_m_per_s,
+                                     const ModalRunOptions& options);
 
 // Quasi-static response (FE influence lines, exact for the model) of the train moved across the bridge
 // in steps of step_m: peaks at each section. The y_stat of φ'dyn (EN 1991-2 6.4.6.5).
@@ -120,8 +120,8 @@ std::vector<StaticPeaks> static_train_peaks(const ModalBasis& basis, const std::
 // point forces 1.6 m apart and 80 kN/m on both sides beyond 0.8 m from the outer forces, the uniform load
 // applied only where it is adverse (on the same-sign parts of each influence line), all × α
 // (classification factor, 6.3.2(3)). Exact FE influence lines, force group moved in steps of step_m.
-std::vector<StaticPeaks> lm71_static_peaks(const ModalBasis& basis, const std::vector<double>& sections_m,
-                                           double alpha = 1.0, double step_m = 0.05);
+std::vector<StaticPeaks> lm71_static_peaks(const ModalBasis& basis, const std::vector<double>& sections_m, double alpha = 1.0,
+                                           double step_m = 0.05);
 // Max |rotation| (rad) of the deck at x (e.g. an end support) under LM71 × α, static: for the end-rotation
 // check of EN 1990 A2.4.4.2.3 (multiply by Φ as that clause requires).
 double lm71_static_rotation_rad(const ModalBasis& basis, double x_m, double alpha = 1.0, double step_m = 0.05);
@@ -147,24 +147,24 @@ struct EnvelopeOptions {
 
 struct EnvelopeValue {
   double value = 0.0;
-  int train = -1;               // index into EnvelopeOptions::trains
+  int train = -1;  // index into EnvelopeOptions::trains
   double speed_m_per_s = 0.0;
 };
 
 struct SectionEnvelope {
   double x_m = 0.0;
-  EnvelopeValue displacement_m;       // max |w|
-  EnvelopeValue acceleration_ms2;     // max |a|
-  EnvelopeValue moment_Nm;            // max |M|
-  EnvelopeValue phi_dyn_displacement; // max over cases of φ'dyn = max|y_dyn|/y_stat − 1 (from w)
-  EnvelopeValue phi_dyn_moment;       // the same from bending moments
+  EnvelopeValue displacement_m;        // max |w|
+  EnvelopeValue acceleration_ms2;      // max |a|
+  EnvelopeValue moment_Nm;             // max |M|
+  EnvelopeValue phi_dyn_displacement;  // max over cases of φ'dyn = max|y_dyn|/y_stat − 1 (from w)
+  EnvelopeValue phi_dyn_moment;        // the same from bending moments
 };
 
 struct EnvelopeResult {
   std::vector<std::string> train_names;
   std::vector<double> speeds_m_per_s;
-  std::vector<std::vector<ModalSectionPeaks>> cases;  // [train * n_speeds + speed][section]
-  std::vector<std::vector<StaticPeaks>> static_peaks; // [train][section]
+  std::vector<std::vector<ModalSectionPeaks>> cases;   // [train * n_speeds + speed][section]
+  std::vector<std::vector<StaticPeaks>> static_peaks;  // [train][section]
   std::vector<SectionEnvelope> sections;
   int n_threads = 1;
   double wall_time_s = 0.0;

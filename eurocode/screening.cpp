@@ -36,8 +36,7 @@ ScreeningResult dynamic_analysis_required(const ScreeningInput& in) {
   const double V_kmh = in.max_line_speed_m_per_s * 3.6;
   const FrequencyAssessment fa = assess_first_frequency(in.span_m, in.n0_hz);
   const std::string where = "n0 = " + num(in.n0_hz) + " Hz is " + to_string(fa.position) + " of Fig. 6.10 [" +
-                            num(fa.limits.lower_hz) + ", " + num(fa.limits.upper_hz) + "] Hz at L = " +
-                            num(in.span_m) + " m";
+                            num(fa.limits.lower_hz) + ", " + num(fa.limits.upper_hz) + "] Hz at L = " + num(in.span_m) + " m";
   if (!fa.limits.within_validity) r.path.push_back("L outside 4 … 100 m: Fig. 6.10 extrapolated");
 
   // Note 7 [M?]: n0 above the upper limit of Fig. 6.10 -> dynamic analysis required (6.4.6.1.1(7)).
@@ -90,7 +89,8 @@ ScreeningResult dynamic_analysis_required(const ScreeningInput& in) {
     r.path.push_back("(v/n0)lim not given");
     return done(ScreeningDecision::cannot_decide,
                 "needs (v/n0)lim from EN 1991-2 Annex F Table F.1/F.2, whose values are not available [NF]; "
-                "v/n0 = " + num(v_over_n0) + " m");
+                "v/n0 = " +
+                    num(v_over_n0) + " m");
   }
   r.path.push_back("v/n0 = " + num(v_over_n0) + " m vs (v/n0)lim = " + num(*in.v_over_n0_limit_m) + " m");
   if (v_over_n0 <= *in.v_over_n0_limit_m)
@@ -100,8 +100,11 @@ ScreeningResult dynamic_analysis_required(const ScreeningInput& in) {
 }
 
 nlohmann::json to_json(const ScreeningResult& r) {
-  return {{"decision", to_string(r.decision)}, {"reason", r.reason}, {"path", r.path},
-          {"unverified", r.unverified},        {"clause", r.clause}};
+  return {{"decision", to_string(r.decision)},
+          {"reason", r.reason},
+          {"path", r.path},
+          {"unverified", r.unverified},
+          {"clause", r.clause}};
 }
 
 }  // namespace viaduct::eurocode

@@ -18,15 +18,15 @@ enum class ScreeningDecision { required, not_required, cannot_decide };
 const char* to_string(ScreeningDecision d);
 
 struct ScreeningInput {
-  double span_m = 0.0;                   // L (determinant span for a simple structure)
-  double n0_hz = 0.0;                    // first bending frequency under permanent actions
-  double max_line_speed_m_per_s = 0.0;   // V, the maximum line speed at the site
-  bool continuous = false;               // continuous bridge
+  double span_m = 0.0;                  // L (determinant span for a simple structure)
+  double n0_hz = 0.0;                   // first bending frequency under permanent actions
+  double max_line_speed_m_per_s = 0.0;  // V, the maximum line speed at the site
+  bool continuous = false;              // continuous bridge
   // "Simple structure" (Fig. 6.9 note 1 [M?]): simply supported, line-beam or simple-plate behaviour,
   // negligible skew, rigid supports.
   bool simple_structure = true;
-  std::optional<double> torsion_frequency_hz;      // n_T
-  std::optional<double> v_over_n0_limit_m;         // (v/n₀)lim from Annex F Table F.1/F.2, if read by the user
+  std::optional<double> torsion_frequency_hz;  // n_T
+  std::optional<double> v_over_n0_limit_m;     // (v/n₀)lim from Annex F Table F.1/F.2, if read by the user
 };
 
 struct ScreeningResult {

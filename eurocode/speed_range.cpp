@@ -27,8 +27,7 @@ SpeedRange design_speed_range(const SpeedRangeOptions& o) {
   SpeedRange r;
   r.min_m_per_s = o.min_speed_m_per_s;
   r.max_m_per_s = o.max_speed_factor * o.max_line_speed_m_per_s;
-  if (r.max_m_per_s < r.min_m_per_s)
-    throw std::invalid_argument("speed range: 1.2 × max line speed is below the minimum speed");
+  if (r.max_m_per_s < r.min_m_per_s) throw std::invalid_argument("speed range: 1.2 × max line speed is below the minimum speed");
 
   // The grid in km/h: exact decimals (round_kmh), then m/s.
   const double step_kmh = round_kmh(o.step_m_per_s * 3.6), min_kmh = round_kmh(r.min_m_per_s * 3.6);
@@ -97,12 +96,16 @@ nlohmann::json to_json(const SpeedRange& r) {
   j["speeds_kmh"] = kmh;
   nlohmann::json res = nlohmann::json::array();
   for (const ResonantSpeed& s : r.resonances)
-    res.push_back({{"speed_m_per_s", s.speed_m_per_s}, {"speed_kmh", speed_kmh(s.speed_m_per_s)},
-                   {"frequency_hz", s.frequency_hz}, {"wavelength_m", s.wavelength_m}, {"i", s.order},
+    res.push_back({{"speed_m_per_s", s.speed_m_per_s},
+                   {"speed_kmh", speed_kmh(s.speed_m_per_s)},
+                   {"frequency_hz", s.frequency_hz},
+                   {"wavelength_m", s.wavelength_m},
+                   {"i", s.order},
                    {"in_range", s.in_range}});
   j["resonances"] = res;
-  j["clause"] = "EN 1991-2 6.4.6.2: up to 1.2 x the maximum line speed (confirmed in part, fact sheet [Vs]); the 40 m/s "
-                "lower bound unverified; steps are our choice";
+  j["clause"] =
+      "EN 1991-2 6.4.6.2: up to 1.2 x the maximum line speed (confirmed in part, fact sheet [Vs]); the 40 m/s "
+      "lower bound unverified; steps are our choice";
   return j;
 }
 

@@ -18,22 +18,22 @@ struct SpeedRangeOptions {
   // ± refine_halfwidth (both > 0 to refine; 0 disables).
   double refine_step_m_per_s = 1.0 / 3.6;
   double refine_halfwidth_m_per_s = 5.0 / 3.6;
-  std::vector<double> frequencies_hz;   // n₀ (and any other frequencies to predict resonance for)
-  std::vector<double> wavelengths_m;    // λ, e.g. the D of each HSLM train
-  int max_order = 4;                    // i = 1 … max_order
+  std::vector<double> frequencies_hz;  // n₀ (and any other frequencies to predict resonance for)
+  std::vector<double> wavelengths_m;   // λ, e.g. the D of each HSLM train
+  int max_order = 4;                   // i = 1 … max_order
 };
 
 struct ResonantSpeed {
   double speed_m_per_s = 0.0;
   double frequency_hz = 0.0;
   double wavelength_m = 0.0;
-  int order = 1;                        // i
+  int order = 1;  // i
   bool in_range = false;
 };
 
 struct SpeedRange {
   double min_m_per_s = 0.0, max_m_per_s = 0.0;
-  std::vector<double> speeds_m_per_s;   // ascending, unique, includes both ends and every in-range resonance
+  std::vector<double> speeds_m_per_s;     // ascending, unique, includes both ends and every in-range resonance
   std::vector<ResonantSpeed> resonances;  // every predicted v = n·λ/i, sorted by speed
 };
 

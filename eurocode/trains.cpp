@@ -10,9 +10,9 @@ namespace {
 constexpr double kN = 1e3;
 
 // Figure 6.12 power-car and end-coach geometry [V2] (BeamDyn TL.hslmA; TrainLoad HSLMABuilder front half):
-constexpr double power_car_wheelbase_m = 3.0;         // 0 → 3 and 14 → 17
-constexpr double power_car_inner_axles_m = 11.0;      // 3 → 14
-constexpr double power_car_to_end_coach_m = 3.525;    // 17 → 20.525
+constexpr double power_car_wheelbase_m = 3.0;                                                     // 0 → 3 and 14 → 17
+constexpr double power_car_inner_axles_m = 11.0;                                                  // 3 → 14
+constexpr double power_car_to_end_coach_m = 3.525;                                                // 17 → 20.525
 constexpr double power_car_length_axles_m = power_car_wheelbase_m * 2 + power_car_inner_axles_m;  // 17
 
 std::string hslm_a_source() {
@@ -25,11 +25,10 @@ std::string hslm_a_source() {
 const std::vector<HslmAParameters>& hslm_a_table() {
   // EN 1991-2 Table 6.3 (EN 1991-2:2024 Table 8.4) [V2].
   static const std::vector<HslmAParameters> table = {
-      {"HSLM-A1", 18, 18.0, 2.0, 170 * kN}, {"HSLM-A2", 17, 19.0, 3.5, 200 * kN},
-      {"HSLM-A3", 16, 20.0, 2.0, 180 * kN}, {"HSLM-A4", 15, 21.0, 3.0, 190 * kN},
-      {"HSLM-A5", 14, 22.0, 2.0, 170 * kN}, {"HSLM-A6", 13, 23.0, 2.0, 180 * kN},
-      {"HSLM-A7", 13, 24.0, 2.0, 190 * kN}, {"HSLM-A8", 12, 25.0, 2.5, 190 * kN},
-      {"HSLM-A9", 11, 26.0, 2.0, 210 * kN}, {"HSLM-A10", 11, 27.0, 2.0, 210 * kN},
+      {"HSLM-A1", 18, 18.0, 2.0, 170 * kN},  {"HSLM-A2", 17, 19.0, 3.5, 200 * kN}, {"HSLM-A3", 16, 20.0, 2.0, 180 * kN},
+      {"HSLM-A4", 15, 21.0, 3.0, 190 * kN},  {"HSLM-A5", 14, 22.0, 2.0, 170 * kN}, {"HSLM-A6", 13, 23.0, 2.0, 180 * kN},
+      {"HSLM-A7", 13, 24.0, 2.0, 190 * kN},  {"HSLM-A8", 12, 25.0, 2.5, 190 * kN}, {"HSLM-A9", 11, 26.0, 2.0, 210 * kN},
+      {"HSLM-A10", 11, 27.0, 2.0, 210 * kN},
   };
   return table;
 }
@@ -44,14 +43,17 @@ std::vector<Axle> hslm_a_axles(const HslmAParameters& p) {
   const double D = p.coach_length_m, d = p.bogie_axle_spacing_m, P = p.axle_load_N;
   if (N < 1) throw std::invalid_argument(p.name + ": N = " + std::to_string(N) + ": must be >= 1");
   if (!(D > 0) || !(d > 0) || !(P > 0)) throw std::invalid_argument(p.name + ": D, d and P must be > 0");
-  const double c0 = power_car_length_axles_m + power_car_to_end_coach_m / 2;  // coupling point, 18.7625 m
+  const double c0 = power_car_length_axles_m + power_car_to_end_coach_m / 2;           // coupling point, 18.7625 m
   const double end_bogie_first = power_car_length_axles_m + power_car_to_end_coach_m;  // 20.525 m
-  if (c0 + D - d / 2 <= end_bogie_first + d)
-    throw std::invalid_argument(p.name + ": d too large for D (bogies overlap)");
+  if (c0 + D - d / 2 <= end_bogie_first + d) throw std::invalid_argument(p.name + ": d too large for D (bogies overlap)");
   const double Lt = c0 + (N + 2) * D + power_car_to_end_coach_m / 2 + power_car_length_axles_m;
 
-  std::vector<double> x = {0.0, power_car_wheelbase_m, power_car_wheelbase_m + power_car_inner_axles_m,
-                           power_car_length_axles_m, end_bogie_first, end_bogie_first + d};
+  std::vector<double> x = {0.0,
+                           power_car_wheelbase_m,
+                           power_car_wheelbase_m + power_car_inner_axles_m,
+                           power_car_length_axles_m,
+                           end_bogie_first,
+                           end_bogie_first + d};
   for (int i = 1; i <= N + 1; ++i) {
     const double s = c0 + i * D;  // articulation (Jacobs) bogie centre
     x.push_back(s - d / 2);
@@ -90,8 +92,9 @@ HslmApplication hslm_application(StructureConfiguration configuration, double sp
     a.reason = "simply supported span L >= 7 m: HSLM-A (A1 … A10, or the critical train of Annex E)";
   } else {
     a.use_hslm_b = true;
-    a.reason = "simply supported span L < 7 m: HSLM-B (N and d from Figure 6.13, which is not sourced: "
-               "supply them)";
+    a.reason =
+        "simply supported span L < 7 m: HSLM-B (N and d from Figure 6.13, which is not sourced: "
+        "supply them)";
   }
   return a;
 }
@@ -130,8 +133,9 @@ TrainDefinition ice2() {
     for (double x : {b, b + 2.50, b + 19.00, b + 21.50}) t.axles.push_back({x, coach});
   }
   for (double x : {336.06, 339.06, 347.52, 350.52}) t.axles.push_back({x, pc});
-  t.source = "IAPF (Spanish railway-bridge actions) Annex C.2, as coded in xcfem/xc IAPF_rail_load_models.py "
-             "[V]";
+  t.source =
+      "IAPF (Spanish railway-bridge actions) Annex C.2, as coded in xcfem/xc IAPF_rail_load_models.py "
+      "[V]";
   t.multibody = MultibodyModel::available;  // engine preset "ICE2" (engine/vehicle_presets.cpp), same axles
   t.note = "multibody data (fact sheet §4.3) are [M?]: masses consistent with these loads, k and c unverified";
   return t;
@@ -184,8 +188,8 @@ std::vector<UnavailableTrain> unavailable_trains() {
   const std::string why =
       "no public axle-by-axle source found (ERRI D214 / EN 1991-2:2023 annex / TSI INF appendix not "
       "available; fact sheet §4.1 [NF]); memory-only geometry is not used";
-  return {{"Eurostar", why}, {"Thalys/TGV", why}, {"ETR-Y (ETR 500 Y)", why},
-          {"Virgin (Class 390)", why}, {"ICE3 / AVE S103", why}};
+  return {
+      {"Eurostar", why}, {"Thalys/TGV", why}, {"ETR-Y (ETR 500 Y)", why}, {"Virgin (Class 390)", why}, {"ICE3 / AVE S103", why}};
 }
 
 }  // namespace viaduct::eurocode

@@ -17,11 +17,11 @@ namespace viaduct::eurocode {
 
 // One row of EN 1991-2 Table 6.3 (HSLM-A). [V2]: BeamDyn trainloads.js and PyTTB HSLM_PARAMS agree.
 struct HslmAParameters {
-  std::string name;   // "HSLM-A1" …
-  int n_coaches = 0;  // N, number of intermediate coaches
-  double coach_length_m = 0.0;          // D
-  double bogie_axle_spacing_m = 0.0;    // d
-  double axle_load_N = 0.0;             // P (every axle, power cars included)
+  std::string name;                   // "HSLM-A1" …
+  int n_coaches = 0;                  // N, number of intermediate coaches
+  double coach_length_m = 0.0;        // D
+  double bogie_axle_spacing_m = 0.0;  // d
+  double axle_load_N = 0.0;           // P (every axle, power cars included)
 };
 
 // The ten rows A1 … A10 of Table 6.3, in order.

@@ -52,15 +52,15 @@ int main() {
   const double L = 25.0;
   BridgeInput bridge;
   bridge.spans_m = {L};
-  bridge.EI_Nm2 = {9.0e10};            // N·m²
-  bridge.mass_kg_per_m = {20000.0};    // kg/m, deck + track
-  bridge.element_m = 0.5;              // 50 Hermite beam elements: plenty for the first modes
+  bridge.EI_Nm2 = {9.0e10};          // N·m²
+  bridge.mass_kg_per_m = {20000.0};  // kg/m, deck + track
+  bridge.element_m = 0.5;            // 50 Hermite beam elements: plenty for the first modes
 
   // The bare-bridge model: no track layers (std::nullopt). The moving-force design checks of EN 1991-2 use
   // the bridge alone; the three-layer track model is for interaction studies (docs/interaction.md).
   const StructureModel model = StructureModel::build(bridge, std::nullopt);
-  std::printf("Step 1. %g m simply supported deck, EI = %.3g N·m², μ = %.0f kg/m: %d degrees of freedom\n", L,
-              bridge.EI_Nm2[0], bridge.mass_kg_per_m[0], model.n_dofs());
+  std::printf("Step 1. %g m simply supported deck, EI = %.3g N·m², μ = %.0f kg/m: %d degrees of freedom\n", L, bridge.EI_Nm2[0],
+              bridge.mass_kg_per_m[0], model.n_dofs());
 
   // ---------------------------------------------------------------------------------------------------------
   // Step 2. Its first bending frequency — and a sanity check.
@@ -135,8 +135,8 @@ int main() {
   eo.speeds_m_per_s = speeds.speeds_m_per_s;
   eo.run.sections_m = eurocode::deck_sections(bridge, 8);  // every L/8 inside the span
   const eurocode::EnvelopeResult envelope = eurocode::run_modal_envelope(basis, eo);
-  std::printf("Step 5. %d modes up to %.1f Hz; %zu passages in %.2f s\n", basis.n_modes(), basis.cutoff_hz,
-              envelope.cases.size(), envelope.wall_time_s);
+  std::printf("Step 5. %d modes up to %.1f Hz; %zu passages in %.2f s\n", basis.n_modes(), basis.cutoff_hz, envelope.cases.size(),
+              envelope.wall_time_s);
 
   // ---------------------------------------------------------------------------------------------------------
   // Step 6. Verdicts.
@@ -161,7 +161,10 @@ int main() {
     const bool pass = v.status == eurocode::CheckStatus::pass;
     all_pass = all_pass && (pass || info);
     std::printf("        %-38s %10.4g %s vs %.4g%s  (%5.1f %%)  %s", v.id.c_str(), v.value, v.unit.c_str(), v.limit,
-                v.limit_unverified ? "*" : "", 100 * v.utilisation, info ? "info" : pass ? "pass" : "FAIL");
+                v.limit_unverified ? "*" : "", 100 * v.utilisation,
+                info   ? "info"
+                : pass ? "pass"
+                       : "FAIL");
     if (v.governing) std::printf("  [%s at %.0f km/h]", v.governing->train.c_str(), 3.6 * v.governing->speed_m_per_s);
     std::printf("\n");
   }
@@ -197,7 +200,9 @@ int main() {
     all_pass2 = all_pass2 && (info || v.status == eurocode::CheckStatus::pass);
     std::printf("        %-38s %10.4g %s vs %.4g%s  (%5.1f %%)  %s\n", v.id.c_str(), v.value, v.unit.c_str(), v.limit,
                 v.limit_unverified ? "*" : "", 100 * v.utilisation,
-                info ? "info" : v.status == eurocode::CheckStatus::pass ? "pass" : "FAIL");
+                info                                      ? "info"
+                : v.status == eurocode::CheckStatus::pass ? "pass"
+                                                          : "FAIL");
   }
   std::printf("Verdict with the deeper deck: the bridge %s the dynamic checks that a planar model can make.\n",
               all_pass2 ? "PASSES" : "FAILS");

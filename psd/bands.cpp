@@ -28,8 +28,7 @@ Band user_band(double lmin, double lmax, const std::string& field) {
 
 std::vector<Band> nested_bands(int depth) {
   std::vector<Band> all = {band_D1(), band_D2(), band_D3()};
-  if (depth < 1 || depth > 3)
-    throw InvalidInput("bands", "nesting depth " + std::to_string(depth) + ": expected 1, 2 or 3");
+  if (depth < 1 || depth > 3) throw InvalidInput("bands", "nesting depth " + std::to_string(depth) + ": expected 1, 2 or 3");
   return {all.begin(), all.begin() + depth};
 }
 
@@ -40,9 +39,8 @@ void validate_band_set(const std::vector<Band>& bands, const std::string& field)
     for (std::size_t j = 0; j < i; ++j) {
       const bool overlap = n_lo(bands[i]) < n_hi(bands[j]) && n_lo(bands[j]) < n_hi(bands[i]);
       if (overlap)
-        throw InvalidInput(field + "/" + std::to_string(i),
-                           "band " + bands[i].name + " overlaps band " + std::to_string(j) + " (" +
-                               bands[j].name + "): bands of a set must be disjoint");
+        throw InvalidInput(field + "/" + std::to_string(i), "band " + bands[i].name + " overlaps band " + std::to_string(j) +
+                                                                " (" + bands[j].name + "): bands of a set must be disjoint");
     }
   }
 }

@@ -42,15 +42,13 @@ void add_defects(const std::vector<Defect>& defects, Profile& p) {
     if (!(std::isfinite(d.depth_m) && d.depth_m > 0.0))
       throw InvalidInput(f + "/depth_mm", num(d.depth_m * 1e3) + ": must be > 0 mm");
     if (!(std::isfinite(d.length_m) && d.length_m >= min_samples_per_wavelength * p.dx_m))
-      throw InvalidInput(f + "/length_m", num(d.length_m) + ": must be >= " +
-                                              num(min_samples_per_wavelength) +
-                                              " * dx_m = " +
-                                              num(min_samples_per_wavelength * p.dx_m) +
-                                              " m (sampling rule)");
-    if (!(std::isfinite(d.centre_m) && d.centre_m - 0.5 * d.length_m >= 0.0 &&
-          d.centre_m + 0.5 * d.length_m <= L))
-      throw InvalidInput(f + "/x_m", num(d.centre_m) + ": defect [x - length/2, x + length/2]"
-                                         " must lie inside [0, " + num(L) + "] m");
+      throw InvalidInput(f + "/length_m", num(d.length_m) + ": must be >= " + num(min_samples_per_wavelength) +
+                                              " * dx_m = " + num(min_samples_per_wavelength * p.dx_m) + " m (sampling rule)");
+    if (!(std::isfinite(d.centre_m) && d.centre_m - 0.5 * d.length_m >= 0.0 && d.centre_m + 0.5 * d.length_m <= L))
+      throw InvalidInput(f + "/x_m", num(d.centre_m) +
+                                         ": defect [x - length/2, x + length/2]"
+                                         " must lie inside [0, " +
+                                         num(L) + "] m");
   }
   const bool der = !p.dz_dx.empty();
   for (const auto& d : defects)

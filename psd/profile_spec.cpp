@@ -84,8 +84,9 @@ Spectrum parse_psd(const json& v) {
 }  // namespace
 
 ProfileSpec parse_profile_spec(const json& j) {
-  check_keys(j, "", {"psd", "length_m", "dx_m", "wavelength_m", "bands", "sigma_mm", "quality",
-                     "scaling", "seed", "realisation", "defects", "period_m"});
+  check_keys(j, "",
+             {"psd", "length_m", "dx_m", "wavelength_m", "bands", "sigma_mm", "quality", "scaling", "seed", "realisation",
+              "defects", "period_m"});
   ProfileSpec s;
   ProfileOptions& o = s.options;
   if (!j.contains("psd")) fail("/psd", json(), "required: a preset name or {\"table\": ...}");
@@ -137,8 +138,10 @@ ProfileSpec parse_profile_spec(const json& j) {
       o.target_sigma_m = quality_class_sigma_m(q.at("en13848_class").get<std::string>(), v);
     } catch (const InvalidInput& e) {
       const std::string w = e.what();
-      fail("/" + e.field, e.field == "quality/speed_kmh" ? q.at("speed_kmh")
-                          : e.field == "quality" ? q : q.at("en13848_class"),
+      fail("/" + e.field,
+           e.field == "quality/speed_kmh" ? q.at("speed_kmh")
+           : e.field == "quality"         ? q
+                                          : q.at("en13848_class"),
            w.substr(w.find(": ") + 2));
     }
     has_target = true;
@@ -156,8 +159,9 @@ ProfileSpec parse_profile_spec(const json& j) {
     if (!has_target && o.scaling != Scaling::none)
       fail("/scaling", sc, "scaling needs a target: give \"sigma_mm\" or \"quality\"");
   } else if (has_target) {
-    fail("/scaling", json(), "required with a sigma target: \"scale_psd\" (sigma in D1 on average) or"
-                             " \"scale_exact\" (sigma in D1 exact per realisation)");
+    fail("/scaling", json(),
+         "required with a sigma target: \"scale_psd\" (sigma in D1 on average) or"
+         " \"scale_exact\" (sigma in D1 exact per realisation)");
   }
 
   if (!j.contains("seed")) fail("/seed", json(), "required non-negative integer (campaign seed)");

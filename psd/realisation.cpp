@@ -24,8 +24,8 @@ std::string num(double v) {
 }
 
 // Bins of band b on a grid of n_fft samples at dx, and the PSD power of their cells (gain included).
-void band_bins(const Spectrum& s, const Band& b, std::size_t n_fft, double dx, double gain,
-               std::vector<std::size_t>& bins, std::vector<double>& amplitude) {
+void band_bins(const Spectrum& s, const Band& b, std::size_t n_fft, double dx, double gain, std::vector<std::size_t>& bins,
+               std::vector<double>& amplitude) {
   const double P = static_cast<double>(n_fft) * dx;
   const auto freq = [&](std::size_t k) { return static_cast<double>(k) / P; };
   const std::size_t k_first = static_cast<std::size_t>(std::max(1.0, std::floor(n_lo(b) * P) - 1.0));
@@ -34,9 +34,9 @@ void band_bins(const Spectrum& s, const Band& b, std::size_t n_fft, double dx, d
   for (std::size_t k = k_first; k <= k_last; ++k)
     if (contains(b, freq(k))) in.push_back(k);
   if (in.empty())
-    throw InvalidInput("length_m", "band " + b.name + " [" + num(b.lambda_min_m) + ", " +
-                                       num(b.lambda_max_m) + "] m contains no frequency bin of the " +
-                                       num(P) + " m synthesis period: increase length_m or period_m");
+    throw InvalidInput("length_m", "band " + b.name + " [" + num(b.lambda_min_m) + ", " + num(b.lambda_max_m) +
+                                       "] m contains no frequency bin of the " + num(P) +
+                                       " m synthesis period: increase length_m or period_m");
   for (std::size_t i = 0; i < in.size(); ++i) {
     const double lo = i == 0 ? n_lo(b) : 0.5 * (freq(in[i - 1]) + freq(in[i]));
     const double hi = i + 1 == in.size() ? n_hi(b) : 0.5 * (freq(in[i]) + freq(in[i + 1]));
@@ -62,9 +62,9 @@ void sort_by_bin(std::vector<std::size_t>& bins, std::vector<double>& a) {
 
 // Fills X with (a_k/2)·m(n_k)·e^{iφ_k} for the given bins, runs c2r, copies n_out samples × factor.
 // `mult` selects the spectral operator: 0 → 1, 1 → i·2πn, 2 → −(2πn)².
-void synthesise(const SynthesisPlan& plan, const std::vector<std::size_t>& bins,
-                const std::vector<double>& amp, const std::vector<double>& phases, int mult,
-                detail::ComplexBuffer& X, detail::RealBuffer& out, std::vector<double>& dest) {
+void synthesise(const SynthesisPlan& plan, const std::vector<std::size_t>& bins, const std::vector<double>& amp,
+                const std::vector<double>& phases, int mult, detail::ComplexBuffer& X, detail::RealBuffer& out,
+                std::vector<double>& dest) {
   X.zero();
   for (std::size_t i = 0; i < bins.size(); ++i) {
     const double n = bin_frequency(plan, bins[i]);
@@ -88,8 +88,7 @@ void synthesise(const SynthesisPlan& plan, const std::vector<std::size_t>& bins,
   dest.assign(out.data, out.data + plan.n_out);
 }
 
-std::vector<double> phases_for(const std::vector<std::size_t>& bins, std::uint64_t seed,
-                               std::uint64_t k) {
+std::vector<double> phases_for(const std::vector<std::size_t>& bins, std::uint64_t seed, std::uint64_t k) {
   std::vector<double> ph(bins.size());
   for (std::size_t i = 0; i < bins.size(); ++i) ph[i] = phase(seed, k, bins[i]);
   return ph;
@@ -108,19 +107,16 @@ double phase(std::uint64_t seed, std::uint64_t realisation, std::uint64_t bin) {
 }
 
 void check_sampling(double dx, double lambda_min) {
-  if (!(std::isfinite(dx) && dx > 0.0))
-    throw InvalidInput("dx_m", num(dx) + ": must be > 0 m");
+  if (!(std::isfinite(dx) && dx > 0.0)) throw InvalidInput("dx_m", num(dx) + ": must be > 0 m");
   const double dx_max = lambda_min / min_samples_per_wavelength;
   if (dx > dx_max * (1.0 + 1e-12))
-    throw InvalidInput("dx_m", num(dx) + " m: sampling rule dx <= lambda_min/" +
-                                   num(min_samples_per_wavelength) + " = " + num(dx_max) +
-                                   " m (lambda_min = " + num(lambda_min) + " m)");
+    throw InvalidInput("dx_m", num(dx) + " m: sampling rule dx <= lambda_min/" + num(min_samples_per_wavelength) + " = " +
+                                   num(dx_max) + " m (lambda_min = " + num(lambda_min) + " m)");
 }
 
 SynthesisPlan make_plan(const ProfileOptions& o) {
   validate_band_set(o.bands, "bands");
-  if (!(std::isfinite(o.length_m) && o.length_m > 0.0))
-    throw InvalidInput("length_m", num(o.length_m) + ": must be > 0 m");
+  if (!(std::isfinite(o.length_m) && o.length_m > 0.0)) throw InvalidInput("length_m", num(o.length_m) + ": must be > 0 m");
   double lambda_min = shortest_wavelength_m(o.bands);
   double lambda_max = longest_wavelength_m(o.bands);
   if (o.scaling != Scaling::none) {
@@ -137,30 +133,28 @@ SynthesisPlan make_plan(const ProfileOptions& o) {
   p.options = o;
   p.n_out = static_cast<std::size_t>(std::llround(o.length_m / o.dx_m)) + 1;
   if (p.n_out > (std::size_t{1} << 28))
-    throw InvalidInput("length_m", num(o.length_m) + " m at dx " + num(o.dx_m) +
-                                       " m: more than 2^28 samples");
+    throw InvalidInput("length_m", num(o.length_m) + " m at dx " + num(o.dx_m) + " m: more than 2^28 samples");
   double P = o.period_m > 0.0 ? o.period_m : std::max(o.length_m + o.dx_m, 2.0 * lambda_max);
   if (o.period_m > 0.0 && o.period_m < lambda_max)
-    throw InvalidInput("period_m", num(o.period_m) + " m: must be >= the longest synthesised wavelength " +
-                                       num(lambda_max) + " m (or 0 = automatic)");
+    throw InvalidInput("period_m", num(o.period_m) + " m: must be >= the longest synthesised wavelength " + num(lambda_max) +
+                                       " m (or 0 = automatic)");
   // Bounded before anything is allocated: a period of 1e15 m or a wavelength of 1e12 m asked for
   // gigabytes in seconds (issue 18). 2^25 samples = 1 678 km at 5 cm.
   if (!(P / o.dx_m <= static_cast<double>(std::size_t{1} << 25)))
-    throw InvalidInput(o.period_m > 0.0 ? "period_m" : "wavelength_m",
-                       num(P) + " m period at dx " + num(o.dx_m) + " m: more than 2^25 samples (a shorter period or longest wavelength)");
+    throw InvalidInput(
+        o.period_m > 0.0 ? "period_m" : "wavelength_m",
+        num(P) + " m period at dx " + num(o.dx_m) + " m: more than 2^25 samples (a shorter period or longest wavelength)");
   const std::size_t n_min = static_cast<std::size_t>(std::ceil(P / o.dx_m - 1e-9));
   if (n_min < p.n_out)
-    throw InvalidInput("period_m", num(o.period_m) + " m: must be >= length_m + dx_m = " +
-                                       num(o.length_m + o.dx_m) + " m");
+    throw InvalidInput("period_m", num(o.period_m) + " m: must be >= length_m + dx_m = " + num(o.length_m + o.dx_m) + " m");
   p.n_fft = detail::next_fast_size(n_min);
   p.period_m = static_cast<double>(p.n_fft) * o.dx_m;
 
   // Domain of a tabulated S must cover every synthesised band.
   for (std::size_t i = 0; i < o.bands.size(); ++i)
     if (n_lo(o.bands[i]) < domain_lo(o.spectrum) || n_hi(o.bands[i]) > domain_hi(o.spectrum))
-      throw InvalidInput("psd", "table covers n = [" + num(domain_lo(o.spectrum)) + ", " +
-                                    num(domain_hi(o.spectrum)) + "] cycles/m but band " +
-                                    o.bands[i].name + " needs [" + num(n_lo(o.bands[i])) + ", " +
+      throw InvalidInput("psd", "table covers n = [" + num(domain_lo(o.spectrum)) + ", " + num(domain_hi(o.spectrum)) +
+                                    "] cycles/m but band " + o.bands[i].name + " needs [" + num(n_lo(o.bands[i])) + ", " +
                                     num(n_hi(o.bands[i])) + "]");
 
   if (o.scaling == Scaling::scale_psd) {
@@ -170,8 +164,7 @@ SynthesisPlan make_plan(const ProfileOptions& o) {
   for (const auto& b : o.bands) band_bins(o.spectrum, b, p.n_fft, o.dx_m, p.psd_gain, p.bins, p.amplitude_m);
   sort_by_bin(p.bins, p.amplitude_m);
   if (o.scaling == Scaling::scale_exact)
-    band_bins(o.spectrum, o.scaling_band, p.n_fft, o.dx_m, p.psd_gain, p.scaling_bins,
-              p.scaling_amplitude_m);
+    band_bins(o.spectrum, o.scaling_band, p.n_fft, o.dx_m, p.psd_gain, p.scaling_bins, p.scaling_amplitude_m);
   for (double a : p.amplitude_m) p.expected_variance_m2 += 0.5 * a * a;
   p.fft = std::make_shared<const detail::FftPlan>(detail::FftPlan::Kind::c2r, p.n_fft);
   return p;
@@ -212,8 +205,7 @@ void realise(const SynthesisPlan& plan, std::uint64_t seed, std::uint64_t k, Pro
   }
   if (plan.options.scaling == Scaling::scale_exact) {
     std::vector<double>& zs = ws.zs;
-    synthesise(plan, plan.scaling_bins, plan.scaling_amplitude_m,
-               phases_for(plan.scaling_bins, seed, k), 0, *ws.X, *ws.buf, zs);
+    synthesise(plan, plan.scaling_bins, plan.scaling_amplitude_m, phases_for(plan.scaling_bins, seed, k), 0, *ws.X, *ws.buf, zs);
     double mean = 0.0;
     for (double v : zs) mean += v;
     mean /= static_cast<double>(zs.size());
@@ -232,8 +224,6 @@ Profile realise(const SynthesisPlan& plan, std::uint64_t seed, std::uint64_t k) 
   return out;
 }
 
-Profile generate_profile(const ProfileOptions& o, std::uint64_t seed, std::uint64_t k) {
-  return realise(make_plan(o), seed, k);
-}
+Profile generate_profile(const ProfileOptions& o, std::uint64_t seed, std::uint64_t k) { return realise(make_plan(o), seed, k); }
 
 }  // namespace viaduct::psd

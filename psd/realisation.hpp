@@ -53,11 +53,11 @@ struct ProfileOptions {
   std::vector<Band> bands = {band_D1()};  // output band set, pairwise disjoint
   double length_m = 0.0;                  // output window [0, length_m]
   double dx_m = 0.0;                      // grid step
-  double period_m = 0.0;  // synthesis period; 0 = automatic: max(L + dx, 2·longest wavelength)
+  double period_m = 0.0;                  // synthesis period; 0 = automatic: max(L + dx, 2·longest wavelength)
   Scaling scaling = Scaling::none;
-  double target_sigma_m = 0.0;            // σ target in scaling_band (scaling != none)
+  double target_sigma_m = 0.0;  // σ target in scaling_band (scaling != none)
   Band scaling_band = band_D1();
-  bool derivatives = false;               // also compute z' and z''
+  bool derivatives = false;  // also compute z' and z''
 };
 
 namespace detail {
@@ -68,24 +68,24 @@ struct FftPlan;
 // all realisations of a campaign; realise() may be called concurrently on one plan.
 struct SynthesisPlan {
   ProfileOptions options;
-  std::size_t n_fft = 0;      // N, synthesis length in samples
-  std::size_t n_out = 0;      // output samples
-  double period_m = 0.0;      // N·dx
-  double psd_gain = 1.0;      // factor on S (scale_psd), else 1
-  std::vector<std::size_t> bins;             // output bins k (ascending)
-  std::vector<double> amplitude_m;           // a_k for `bins`, gain included
-  std::vector<std::size_t> scaling_bins;     // bins of the scaling band
-  std::vector<double> scaling_amplitude_m;   // a_k for `scaling_bins`, gain included
-  double expected_variance_m2 = 0.0;         // Σ a_k²/2 over output bins
+  std::size_t n_fft = 0;                    // N, synthesis length in samples
+  std::size_t n_out = 0;                    // output samples
+  double period_m = 0.0;                    // N·dx
+  double psd_gain = 1.0;                    // factor on S (scale_psd), else 1
+  std::vector<std::size_t> bins;            // output bins k (ascending)
+  std::vector<double> amplitude_m;          // a_k for `bins`, gain included
+  std::vector<std::size_t> scaling_bins;    // bins of the scaling band
+  std::vector<double> scaling_amplitude_m;  // a_k for `scaling_bins`, gain included
+  double expected_variance_m2 = 0.0;        // Σ a_k²/2 over output bins
   std::shared_ptr<const detail::FftPlan> fft;
 };
 
 struct Profile {
   double dx_m = 0.0;
-  std::vector<double> z_m;             // z(x_j), x_j = j·dx
-  std::vector<double> dz_dx;           // z'(x_j) [-] (empty unless derivatives)
-  std::vector<double> d2z_dx2_per_m;   // z''(x_j) [1/m] (empty unless derivatives)
-  double scale_factor = 1.0;           // amplitude factor applied by scale_exact (1 otherwise)
+  std::vector<double> z_m;            // z(x_j), x_j = j·dx
+  std::vector<double> dz_dx;          // z'(x_j) [-] (empty unless derivatives)
+  std::vector<double> d2z_dx2_per_m;  // z''(x_j) [1/m] (empty unless derivatives)
+  double scale_factor = 1.0;          // amplitude factor applied by scale_exact (1 otherwise)
   std::uint64_t seed = 0;
   std::uint64_t realisation = 0;
 };

@@ -21,9 +21,9 @@ Spectrum german(const std::string& name, double A_v) {
   // (IrrPy, CNpsd, TTB-2D A04_Options.m citing Guo, Xia, De Roeck & Liu, Comput. Struct. 112–113
   // (2012) 205–216): Ωr = 0.0206 rad/m, Ωc = 0.8246 rad/m, A_v in m²·rad/m.
   s.A = A_v;
-  s.c1 = 0.0206;  // Ωr [rad/m]
-  s.c2 = 0.8246;  // Ωc [rad/m]
-  s.source_lambda_min_m = 0.5;   // IrrPy range 0.5–80 m (fact sheet §5.1)
+  s.c1 = 0.0206;                // Ωr [rad/m]
+  s.c2 = 0.8246;                // Ωc [rad/m]
+  s.source_lambda_min_m = 0.5;  // IrrPy range 0.5–80 m (fact sheet §5.1)
   s.source_lambda_max_m = 80.0;
   s.source = "German high-speed (ORE B176), seed Eq. 2; fact sheet §5.1 [V2]; one-sided in rad/m";
   return s;
@@ -38,8 +38,8 @@ Spectrum sncf(const std::string& name, double A) {
   // [V]). The seed (Eq. 1) gives A = 160 (good) / 550 (poor) in 1e-6 m³, i.e. 0.509·308 = 156.8 and
   // 1.790·308 = 551.3 rounded. Evaluated in cycles/m as TTB-2D does.
   s.A = A;
-  s.c1 = 0.0489;  // n0 [cycles/m]
-  s.source_lambda_min_m = 2.0;   // TTB-2D: 2–40 m
+  s.c1 = 0.0489;                // n0 [cycles/m]
+  s.source_lambda_min_m = 2.0;  // TTB-2D: 2–40 m
   s.source_lambda_max_m = 40.0;
   s.source = "SNCF, Berawi (FEUP) via TTB-2D; seed Eq. 1; fact sheet §5.3 [V]; one-sided in cycles/m";
   return s;
@@ -55,8 +55,8 @@ Spectrum fra_v2(const std::string& name, double A_v_cm2) {
   // variable. We apply the change of variable Ω = 2πn (S = 2π S_Ω(2πn)), which reproduces the fact
   // sheet's D1 σ (class 6: 1.43 mm).
   s.A = A_v_cm2;
-  s.c1 = 0.8245;  // Ωc [rad/m]
-  s.c2 = 0.25;    // k [-]
+  s.c1 = 0.8245;                  // Ωc [rad/m]
+  s.c2 = 0.25;                    // k [-]
   s.source_lambda_min_m = 1.524;  // 5 ft … 1000 ft
   s.source_lambda_max_m = 304.8;
   s.source = "FRA v2 form, Berawi (FEUP) via TTB-2D and IrrPy; fact sheet §5.2 [V2]; one-sided in rad/m";
@@ -108,9 +108,8 @@ double evaluate(const Spectrum& s, double n) {
       const auto& xs = s.table_n;
       const auto& ys = s.table_S;
       if (!(n >= xs.front() && n <= xs.back()))
-        throw InvalidInput("psd", "table PSD evaluated at n = " + std::to_string(n) +
-                                      " cycles/m, outside its range [" + std::to_string(xs.front()) +
-                                      ", " + std::to_string(xs.back()) + "]: extend the table");
+        throw InvalidInput("psd", "table PSD evaluated at n = " + std::to_string(n) + " cycles/m, outside its range [" +
+                                      std::to_string(xs.front()) + ", " + std::to_string(xs.back()) + "]: extend the table");
       auto it = std::upper_bound(xs.begin(), xs.end(), n);
       std::size_t i = static_cast<std::size_t>(it - xs.begin());
       if (i >= xs.size()) i = xs.size() - 1;
@@ -153,17 +152,14 @@ Spectrum make_preset(const std::string& name) {
 
 Spectrum make_table(const std::vector<double>& n, const std::vector<double>& S) {
   if (n.size() != S.size()) throw InvalidInput("psd/table", "n and S must have the same length");
-  if (n.size() < 2)
-    throw InvalidInput("psd/table", "needs at least 2 rows [n_cycles_per_m, S_m2_per_cycle_per_m]");
+  if (n.size() < 2) throw InvalidInput("psd/table", "needs at least 2 rows [n_cycles_per_m, S_m2_per_cycle_per_m]");
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string f = "psd/table/" + std::to_string(i);
     if (!(std::isfinite(n[i]) && n[i] > 0.0))
       throw InvalidInput(f, "n = " + std::to_string(n[i]) + ": must be finite and > 0 cycles/m");
     if (!(std::isfinite(S[i]) && S[i] > 0.0))
-      throw InvalidInput(f, "S = " + std::to_string(S[i]) +
-                                ": must be finite and > 0 (log-log interpolation)");
-    if (i > 0 && !(n[i] > n[i - 1]))
-      throw InvalidInput(f, "n = " + std::to_string(n[i]) + ": n must be strictly increasing");
+      throw InvalidInput(f, "S = " + std::to_string(S[i]) + ": must be finite and > 0 (log-log interpolation)");
+    if (i > 0 && !(n[i] > n[i - 1])) throw InvalidInput(f, "n = " + std::to_string(n[i]) + ": n must be strictly increasing");
   }
   Spectrum s;
   s.name = "table";
@@ -177,8 +173,6 @@ Spectrum make_table(const std::vector<double>& n, const std::vector<double>& S) 
 }
 
 double domain_lo(const Spectrum& s) { return s.form == Form::table ? s.table_n.front() : 0.0; }
-double domain_hi(const Spectrum& s) {
-  return s.form == Form::table ? s.table_n.back() : std::numeric_limits<double>::infinity();
-}
+double domain_hi(const Spectrum& s) { return s.form == Form::table ? s.table_n.back() : std::numeric_limits<double>::infinity(); }
 
 }  // namespace viaduct::psd

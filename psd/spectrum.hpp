@@ -36,18 +36,18 @@ enum class Form {
 // A PSD. Plain data: the constants are stored in the units of the source formula (see Form);
 // evaluate() performs the single conversion into the internal convention.
 struct Spectrum {
-  std::string name;       // preset name ("german_low", ...) or "table"
+  std::string name;  // preset name ("german_low", ...) or "table"
   Form form = Form::table;
-  double A = 0.0;         // amplitude coefficient, units of the source (see Form)
-  double c1 = 0.0;        // sncf: n0 [cycles/m]; german: Ωr [rad/m]; fra_v2: Ωc [rad/m]; fra_fryba: ω1
-  double c2 = 0.0;        // german: Ωc [rad/m]; fra_v2: k [-]; fra_fryba: ω2
+  double A = 0.0;               // amplitude coefficient, units of the source (see Form)
+  double c1 = 0.0;              // sncf: n0 [cycles/m]; german: Ωr [rad/m]; fra_v2: Ωc [rad/m]; fra_fryba: ω1
+  double c2 = 0.0;              // german: Ωc [rad/m]; fra_v2: k [-]; fra_fryba: ω2
   std::vector<double> table_n;  // table: spatial frequency [cycles/m], strictly increasing, > 0
   std::vector<double> table_S;  // table: S [m²/(cycle/m)], > 0
   double gain = 1.0;            // user multiplier on S; 1 for the published spectrum
   // Wavelength range the source quotes for the formula [m] (informative; not enforced).
   double source_lambda_min_m = 0.0;
   double source_lambda_max_m = 0.0;
-  std::string source;           // citation of the formula and constants
+  std::string source;  // citation of the formula and constants
 };
 
 // S(n) in the internal convention [m²/(cycle/m)] at n > 0 [cycles/m].

@@ -42,11 +42,9 @@ Piece gk15(const F& f, double a, double b) {
 template <class F>
 double adaptive(const F& f, double a, double b, double rel_tol, double abs_floor, int depth) {
   const Piece whole = gk15(f, a, b);
-  if (depth >= 50 || whole.error <= std::max(rel_tol * std::abs(whole.value), abs_floor))
-    return whole.value;
+  if (depth >= 50 || whole.error <= std::max(rel_tol * std::abs(whole.value), abs_floor)) return whole.value;
   const double m = 0.5 * (a + b);
-  return adaptive(f, a, m, rel_tol, 0.5 * abs_floor, depth + 1) +
-         adaptive(f, m, b, rel_tol, 0.5 * abs_floor, depth + 1);
+  return adaptive(f, a, m, rel_tol, 0.5 * abs_floor, depth + 1) + adaptive(f, m, b, rel_tol, 0.5 * abs_floor, depth + 1);
 }
 
 double log_space_integral(const Spectrum& s, double lo, double hi, double rel_tol) {
@@ -67,9 +65,8 @@ double band_variance(const Spectrum& s, double lo, double hi, double rel_tol) {
   if (hi == lo) return 0.0;
   if (lo < domain_lo(s) || hi > domain_hi(s))
     throw InvalidInput("psd", "band [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                  "] cycles/m lies outside the table range [" +
-                                  std::to_string(domain_lo(s)) + ", " + std::to_string(domain_hi(s)) +
-                                  "]: extend the table");
+                                  "] cycles/m lies outside the table range [" + std::to_string(domain_lo(s)) + ", " +
+                                  std::to_string(domain_hi(s)) + "]: extend the table");
   if (s.form != Form::table) return log_space_integral(s, lo, hi, rel_tol);
   double total = 0.0, a = lo;
   for (double node : s.table_n) {
@@ -83,9 +80,7 @@ double band_variance(const Spectrum& s, double lo, double hi, double rel_tol) {
   return total;
 }
 
-double variance(const Spectrum& s, const Band& band) {
-  return band_variance(s, n_lo(band), n_hi(band));
-}
+double variance(const Spectrum& s, const Band& band) { return band_variance(s, n_lo(band), n_hi(band)); }
 
 double variance(const Spectrum& s, const std::vector<Band>& bands) {
   double v = 0.0;

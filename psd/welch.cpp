@@ -13,7 +13,8 @@ WelchEstimate welch(const std::vector<double>& z, double dx, std::size_t M, doub
     throw std::invalid_argument("welch: segment length must be even, >= 4 and <= the record length");
   if (!(overlap >= 0.0 && overlap < 1.0)) throw std::invalid_argument("welch: overlap must be in [0, 1)");
   if (!(dx > 0.0)) throw std::invalid_argument("welch: dx must be > 0");
-  const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround((1.0 - overlap) * static_cast<double>(M))));
+  const std::size_t step =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::llround((1.0 - overlap) * static_cast<double>(M))));
   std::vector<double> w(M);
   double sw2 = 0.0;
   for (std::size_t j = 0; j < M; ++j) {

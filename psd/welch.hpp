@@ -20,7 +20,6 @@ struct WelchEstimate {
 };
 
 // Throws std::invalid_argument unless 4 ≤ M ≤ z.size(), M even, 0 ≤ overlap < 1, dx > 0.
-WelchEstimate welch(const std::vector<double>& z_m, double dx_m, std::size_t segment_samples,
-                    double overlap = 0.5);
+WelchEstimate welch(const std::vector<double>& z_m, double dx_m, std::size_t segment_samples, double overlap = 0.5);
 
 }  // namespace viaduct::psd

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -277,10 +278,16 @@ py::tuple profile(const py::object& spec, bool derivatives) {
 
 // ---- run ----
 
+std::mutex& run_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 // The SIGINT and SIGTERM handlers as they were (Python's), put back whatever happens: run_campaign_cli
 // installs its own for the case loop.
 struct KeepSignalHandlers {
-  struct sigaction int_handler {}, term_handler {};
+  struct sigaction int_handler {
+  }, term_handler{};
   KeepSignalHandlers() {
     sigaction(SIGINT, nullptr, &int_handler);
     sigaction(SIGTERM, nullptr, &term_handler);
@@ -293,8 +300,8 @@ struct KeepSignalHandlers {
   KeepSignalHandlers& operator=(const KeepSignalHandlers&) = delete;
 };
 
-int run(const py::object& campaign, const std::string& out, std::optional<int> threads, bool resume, bool repair,
-        bool force, bool quiet, const py::object& progress) {
+int run(const py::object& campaign, const std::string& out, std::optional<int> threads, bool resume, bool repair, bool force,
+        bool quiet, const py::object& progress) {
   namespace vc = viaduct::campaigns;
   const JsonInput in = read_input(campaign);
   vc::RunOptions opt;
@@ -337,8 +344,13 @@ int run(const py::object& campaign, const std::string& out, std::optional<int> t
     };
   }
   int status = 0;
+  bool stopped = false;
   {
     py::gil_scoped_release unlocked;
+    // One campaign run at a time in a process: the stop flag and the SIGINT/SIGTERM handlers are the
+    // process's (campaigns/runner.hpp stop_requested), so a second run() waits, the GIL released, for the
+    // first (a campaign keeps every core busy anyway; simulate() calls do run side by side).
+    const std::lock_guard<std::mutex> one_run_at_a_time(run_mutex());
     const KeepSignalHandlers python_handlers;
     // A campaign that does not parse raises (with its pointer) rather than print and return 2; what only
     // the run can tell (a foreign store, too many cases) is the command line's status 2 and message.
@@ -346,10 +358,12 @@ int run(const py::object& campaign, const std::string& out, std::optional<int> t
     // `viaduct run CAMPAIGN.json -o OUT --no-report` (apps/cmd_run.cpp) on one process. SIGINT stops it
     // as it stops the command: no new case starts, the finished ones are kept, status 3.
     status = vc::run_whole_campaign_cli(in.root, opt);
+    stopped = vc::stop_requested().exchange(false);
   }
-  const bool stopped = vc::stop_requested().exchange(false);
   if (progress_error) throw std::move(*progress_error);
-  if (stopped) {
+  // Ctrl-C stopped the case loop (status 3, the finished cases kept); one that came while a complete
+  // run wrote its exports changed nothing, and the status and summary stand.
+  if (stopped && status == 3) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
     throw py::error_already_set();
   }
@@ -368,7 +382,7 @@ PYBIND11_MODULE(_core, m) {
   input_error.attr("pointer") = py::str("");
   input_error_type = input_error.ptr();
   Py_INCREF(input_error_type);  // held for the translator as long as the process lives
-  py::register_exception_translator(translate_input_errors);
+  py::register_local_exception_translator(translate_input_errors);
 
   py::class_<Passage>(m, "Passage", "One passage: .summary (summary.json as a dict), .history (history.csv's columns).")
       .def_readonly("summary", &Passage::summary, "summary.json of `viaduct simulate` as a dict")
@@ -376,8 +390,8 @@ PYBIND11_MODULE(_core, m) {
                     "history.csv's columns: name -> 1-D numpy array (SI units, views of the engine's history)")
       .def("__repr__", [](const Passage& p) {
         const auto& s = p.summary;
-        return "<viaduct.Passage " + py::str(s.contains("analysis") ? s["analysis"] : py::str("?")).cast<std::string>() +
-               ", " + std::to_string(p.history.size()) + " history columns>";
+        return "<viaduct.Passage " + py::str(s.contains("analysis") ? s["analysis"] : py::str("?")).cast<std::string>() + ", " +
+               std::to_string(p.history.size()) + " history columns>";
       });
 
   m.def("simulate", &simulate, py::arg("model"), py::arg("history") = true,
@@ -387,8 +401,8 @@ PYBIND11_MODULE(_core, m) {
         "in a dict, from the working folder). Returns .summary (the dict of DIR/summary.json) and .history\n"
         "(column name -> numpy array, the columns of DIR/history.csv; empty with history=False).\n"
         "Releases the GIL while it solves. Raises InputError (with .pointer) for bad input.");
-  m.def("modes", &modes, py::arg("model"), py::arg("n") = 6, py::arg("train_at_m") = py::none(),
-        py::arg("sweep_m") = py::none(), py::arg("shapes") = false,
+  m.def("modes", &modes, py::arg("model"), py::arg("n") = 6, py::arg("train_at_m") = py::none(), py::arg("sweep_m") = py::none(),
+        py::arg("shapes") = false,
         "modes(model, n=6, train_at_m=None, sweep_m=None, shapes=False) -> dict\n\n"
         "Natural frequencies of a MODEL.json's structure, as `viaduct modes MODEL.json -n N [--train-at-m X]\n"
         "[--sweep-m FROM,TO,STEP] [--shapes]` prints them (the same dict): frequencies_hz and bridge_mass_fraction\n"

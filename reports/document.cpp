@@ -103,8 +103,10 @@ std::string section_words(const std::string& location) {
 // A vehicle role's colour, a shade per band set (passenger blues, power cars oranges, …).
 std::string role_colour(const std::string& label, std::size_t band_index) {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> palette = {
-      {"passenger", {"#1f4e99", "#4a90d9", "#9cc3eb"}}, {"power_car", {"#c25b00", "#ff9632", "#ffc48a"}},
-      {"locomotive", {"#1e7b1e", "#4fbf4f", "#a3dea3"}}, {"freight", {"#555555", "#8c8c8c", "#c0c0c0"}}};
+      {"passenger", {"#1f4e99", "#4a90d9", "#9cc3eb"}},
+      {"power_car", {"#c25b00", "#ff9632", "#ffc48a"}},
+      {"locomotive", {"#1e7b1e", "#4fbf4f", "#a3dea3"}},
+      {"freight", {"#555555", "#8c8c8c", "#c0c0c0"}}};
   for (const auto& [role, shades] : palette)
     if (label.rfind(role, 0) == 0) return shades[band_index % shades.size()];
   return std::vector<std::string>{"#7b3f9e", "#b07cd0", "#dcc3ea"}[band_index % 3];
@@ -128,12 +130,15 @@ std::string run_identity(const json& summary) {
 std::string run_footer(const json& summary) {
   const json& p = summary.is_object() && summary.contains("provenance") ? summary["provenance"] : json();
   if (!p.is_object()) return "provenance not recorded";
-  auto count = [&](const char* k) { return p.contains(k) && p[k].is_number() ? std::to_string(p[k].get<long long>()) : std::string("?"); };
-  std::string f = "Viaduct " + run_identity(summary) + " · run " + (p.contains("date_utc") && p["date_utc"].is_string() ? p["date_utc"].get<std::string>() : "?") +
-                  " on " + (p.contains("host") && p["host"].is_string() ? p["host"].get<std::string>() : "?");
+  auto count = [&](const char* k) {
+    return p.contains(k) && p[k].is_number() ? std::to_string(p[k].get<long long>()) : std::string("?");
+  };
+  std::string f = "Viaduct " + run_identity(summary) + " · run " +
+                  (p.contains("date_utc") && p["date_utc"].is_string() ? p["date_utc"].get<std::string>() : "?") + " on " +
+                  (p.contains("host") && p["host"].is_string() ? p["host"].get<std::string>() : "?");
   if (p.contains("n_warnings"))
-    f += " · " + count("n_warnings") + (count("n_warnings") == "1" ? " warning, " : " warnings, ") + count("n_failed") + " failed, " +
-         count("n_diverged") + " diverged cases";
+    f += " · " + count("n_warnings") + (count("n_warnings") == "1" ? " warning, " : " warnings, ") + count("n_failed") +
+         " failed, " + count("n_diverged") + " diverged cases";
   return f;
 }
 
@@ -168,7 +173,8 @@ std::string governing_text(const json& g) {
   else if (get(g, "speed_kmh").is_number()) s += " (static)";
   if (get(g, "x_m").is_number()) s += ", x = " + fmt(get(g, "x_m")) + " m";
   if (get(g, "vehicle").is_number())
-    s += ", vehicle " + fmt(get(g, "vehicle")) + (get(g, "vehicle_role").is_string() ? " (" + get(g, "vehicle_role").get<std::string>() + ")" : "");
+    s += ", vehicle " + fmt(get(g, "vehicle")) +
+         (get(g, "vehicle_role").is_string() ? " (" + get(g, "vehicle_role").get<std::string>() + ")" : "");
   if (get(g, "variant").is_string()) s += ", variant " + get(g, "variant").get<std::string>();
   if (get(g, "contact_loss_cases").is_number() && get(g, "contact_loss_cases").get<double>() > 0)
     s += "; CONTACT LOSS in " + fmt(get(g, "contact_loss_cases")) + " realisation(s)";
@@ -306,7 +312,8 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   }
   const json& prov = get(s, "provenance");
   const std::string date = str(get(prov, "date_utc"), "");
-  t.rows.push_back({"date of the run", date.empty() ? "not recorded in summary.json (a run before provenance was recorded)" : date});
+  t.rows.push_back(
+      {"date of the run", date.empty() ? "not recorded in summary.json (a run before provenance was recorded)" : date});
   t.rows.push_back({"report written", o.generated_utc});
   t.rows.push_back({"Viaduct version", "run: " + run_identity(s) + "; report: " + o.report_version});
   if (prov.is_object()) {
@@ -324,7 +331,8 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   std::string cmd = str(get(s, "command"), "");
   if (cmd.empty()) cmd = o.command;
   t.rows.push_back({"command", cmd.empty() ? "not recorded; equivalent: viaduct run " +
-                                                 (f.campaign_source == "campaign.json" ? (f.dir / "campaign.json").string() : std::string("CAMPAIGN.json")) +
+                                                 (f.campaign_source == "campaign.json" ? (f.dir / "campaign.json").string()
+                                                                                       : std::string("CAMPAIGN.json")) +
                                                  " -o " + f.dir.string()
                                            : cmd});
   const bool complete = get(s, "complete").is_boolean() && get(s, "complete").get<bool>();
@@ -338,7 +346,8 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     st = "warn";
   } else if (get(s, "passed").is_boolean()) {
     const bool passed = get(s, "passed").get<bool>();
-    overall = passed ? "PASS: every check that a planar model can make passes" : "FAIL: at least one check fails or a case failed";
+    overall =
+        passed ? "PASS: every check that a planar model can make passes" : "FAIL: at least one check fails or a case failed";
     st = passed ? "pass" : "fail";
     // A pass with warnings says so on the title page (issue 19); the list is in the numerical guards.
     const std::size_t n_warnings = get(s, "warnings").is_array() ? get(s, "warnings").size() : 0;
@@ -358,9 +367,9 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
                       {"check", "value", "limit", "utilisation", "result"});
     for (const auto& v : verdicts) {
       const std::string vs = str(get(v, "status"), "");
-      g.rows.push_back({str(get(v, "id")), fmt(get(v, "value")) + " " + pretty_unit(str(get(v, "unit"), "")), fmt(get(v, "limit")),
-                        get(v, "utilisation").is_number() ? fmt_percent(get(v, "utilisation").get<double>()) : "—",
-                        status_word(vs)});
+      g.rows.push_back(
+          {str(get(v, "id")), fmt(get(v, "value")) + " " + pretty_unit(str(get(v, "unit"), "")), fmt(get(v, "limit")),
+           get(v, "utilisation").is_number() ? fmt_percent(get(v, "utilisation").get<double>()) : "—", status_word(vs)});
       g.status.push_back(status_class(vs));
     }
     // The check column holds the longest id on one line ("hslm@upper_mass/dynamic_factor_eq_6_15_displacement").
@@ -391,7 +400,8 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
     if (get(sb, "bare_deck_n0_hz").is_number())
       bt.rows.push_back({"n0 of the bare deck (for the record)", fmt(get(sb, "bare_deck_n0_hz")) + " Hz"});
     if (get(sb, "track_mass_on_deck_kg_per_m").is_number())
-      bt.rows.push_back({"track mass on the deck (rails, sleepers, ballast)", fmt(get(sb, "track_mass_on_deck_kg_per_m")) + " kg/m"});
+      bt.rows.push_back(
+          {"track mass on the deck (rails, sleepers, ballast)", fmt(get(sb, "track_mass_on_deck_kg_per_m")) + " kg/m"});
     bt.rows.push_back({"n3", fmt(get(sb, "n3_hz")) + " Hz"});
     bt.rows.push_back({"deck-acceleration cut-off", fmt(get(sb, "acceleration_cutoff_hz")) + " Hz"});
   }
@@ -406,11 +416,13 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
       using eurocode::BridgeType;
       dz += "; EN 1991-2 Table 6.6 lower bounds at L = " + fmt(longest) + " m: steel or composite " +
             fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::steel_or_composite, longest)) + ", prestressed concrete " +
-            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::prestressed_concrete, longest)) + ", filler beam or reinforced concrete " +
+            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::prestressed_concrete, longest)) +
+            ", filler beam or reinforced concrete " +
             fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::filler_beam_or_reinforced_concrete, longest)) +
             "; Eq. (6.13) Δζ = " + fmt_percent(eurocode::additional_damping_ratio(longest)) +
-            (longest >= 30 ? " (L ≥ 30 m)" : " for moving-force groups (L < 30 m; not with interaction, where the vehicles' suspension "
-                                             "provides it) — add it to damping_ratio where it applies");
+            (longest >= 30 ? " (L ≥ 30 m)"
+                           : " for moving-force groups (L < 30 m; not with interaction, where the vehicles' suspension "
+                             "provides it) — add it to damping_ratio where it applies");
     }
   }
   bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", dz});
@@ -421,8 +433,9 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
                        {"variant", "deck mass ×", "ballast mass ×", "EI ×", "n0", "cut-off", "source"});
     vt.widths = {14, 9, 10, 7, 9, 9, 42};
     for (const auto& v : bounds)
-      vt.rows.push_back({str(get(v, "name")), fmt(get(v, "mass_factor")), fmt(get(v, "ballast_mass_factor")), fmt(get(v, "EI_factor")),
-                         fmt(get(v, "n0_hz")) + " Hz", fmt(get(v, "acceleration_cutoff_hz")) + " Hz", str(get(v, "source"), "")});
+      vt.rows.push_back({str(get(v, "name")), fmt(get(v, "mass_factor")), fmt(get(v, "ballast_mass_factor")),
+                         fmt(get(v, "EI_factor")), fmt(get(v, "n0_hz")) + " Hz", fmt(get(v, "acceleration_cutoff_hz")) + " Hz",
+                         str(get(v, "source"), "")});
   }
   // Track
   b.heading("1.2 Track", 3);
@@ -473,7 +486,8 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
           total += a.load_N;
           pmax = std::max(pmax, a.load_N);
         }
-        at.rows.push_back({label, std::to_string(ax.size()), fmt(eurocode::train_length_m(ax)), fmt(total / 1e3), fmt(pmax / 1e3)});
+        at.rows.push_back(
+            {label, std::to_string(ax.size()), fmt(eurocode::train_length_m(ax)), fmt(total / 1e3), fmt(pmax / 1e3)});
         // Axle diagrams: the first and the last train of each group (HSLM-A1 and A10, say).
         if ((k == 0 || k + 1 == ts.size()) && drawn.insert(label).second && axle_panels.size() < 4) {
           json x = json::array(), y = json::array();
@@ -498,8 +512,8 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
   b.heading("1.4 Track irregularities", 3);
   const json& irr = get(c, "irregularities");
   if (irr.is_object()) {
-    auto& it = b.table("irregularities", "Random vertical rail profile (psd/, docs/psd.md); interaction groups only",
-                       {"key", "value"});
+    auto& it =
+        b.table("irregularities", "Random vertical rail profile (psd/, docs/psd.md); interaction groups only", {"key", "value"});
     for (auto e = irr.begin(); e != irr.end(); ++e)
       it.rows.push_back({e.key(), e.value().is_array() && e.value().empty() ? "none" : short_text(e.value())});
   } else {
@@ -511,13 +525,13 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
   for (const char* k : {"solver", "interaction_solver", "outputs", "checks", "max_cases"}) {
     if (!c.contains(k)) continue;
     if (c[k].is_object())
-      for (auto e = c[k].begin(); e != c[k].end(); ++e) st.rows.push_back({std::string(k) + "." + e.key(), short_text(e.value(), 400)});
+      for (auto e = c[k].begin(); e != c[k].end(); ++e)
+        st.rows.push_back({std::string(k) + "." + e.key(), short_text(e.value(), 400)});
     else st.rows.push_back({k, short_text(c[k], 400)});
   }
   if (sgroups.is_array())
     for (const auto& g : sgroups)
-      if (get(g, "modal_frequencies_hz").is_array())
-      {
+      if (get(g, "modal_frequencies_hz").is_array()) {
         std::string fs;
         for (const auto& x : get(g, "modal_frequencies_hz")) fs += (fs.empty() ? "" : ", ") + fmt(x);
         st.rows.push_back({"modal basis of " + str(get(g, "name")), fs + " Hz"});
@@ -549,19 +563,27 @@ void campaign_screening(Builder& b, const RunFolder& f) {
     up_y.push_back(lim.upper_hz);
   }
   const auto assess = eurocode::assess_first_frequency(span, n0);
-  json panel = {{"title", "EN 1991-2 Figure 6.10: limits of the first bending frequency"},
-                {"xlabel", "span L (m)"},
-                {"ylabel", "n0 (Hz)"},
-                {"xscale", "log"},
-                {"yscale", "log"},
-                // Labelled ticks on the log axes (issue 19: only 10¹ and 10² were labelled).
-                {"xticks", {4, 5, 7, 10, 15, 20, 30, 40, 60, 100}},
-                {"yticks", {1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50, 100, 150}},
-                {"series", json::array({{{"style", "line"}, {"x", lo_x}, {"y", up_y}, {"label", "upper limit 94.76 L^-0.748"}, {"color", "#1f77b4"}},
-                                        {{"style", "dashed"}, {"x", lo_x}, {"y", lo_y}, {"label", "lower limit 80/L, 23.58 L^-0.592"}, {"color", "#2ca02c"}},
-                                        {{"style", "point"}, {"x", {span}}, {"y", {n0}}, {"label", "this bridge"},
-                                         {"texts", {"n0 = " + fmt(n0) + " Hz, L = " + fmt(span) + " m"}}}})}};
-  b.figure("fig-screening", "The bridge's n0 (summary.json) on the frequency limits of EN 1991-2 Figure 6.10 (confirmed against published sources: fact sheet [Vs]).",
+  json panel = {
+      {"title", "EN 1991-2 Figure 6.10: limits of the first bending frequency"},
+      {"xlabel", "span L (m)"},
+      {"ylabel", "n0 (Hz)"},
+      {"xscale", "log"},
+      {"yscale", "log"},
+      // Labelled ticks on the log axes (issue 19: only 10¹ and 10² were labelled).
+      {"xticks", {4, 5, 7, 10, 15, 20, 30, 40, 60, 100}},
+      {"yticks", {1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50, 100, 150}},
+      {"series",
+       json::array(
+           {{{"style", "line"}, {"x", lo_x}, {"y", up_y}, {"label", "upper limit 94.76 L^-0.748"}, {"color", "#1f77b4"}},
+            {{"style", "dashed"}, {"x", lo_x}, {"y", lo_y}, {"label", "lower limit 80/L, 23.58 L^-0.592"}, {"color", "#2ca02c"}},
+            {{"style", "point"},
+             {"x", {span}},
+             {"y", {n0}},
+             {"label", "this bridge"},
+             {"texts", {"n0 = " + fmt(n0) + " Hz, L = " + fmt(span) + " m"}}}})}};
+  b.figure("fig-screening",
+           "The bridge's n0 (summary.json) on the frequency limits of EN 1991-2 Figure 6.10 (confirmed against published "
+           "sources: fact sheet [Vs]).",
            {{"panels", json::array({panel})}, {"height_in", 3.6}});
   auto& t = b.table("screening", "", {"item", "value"});
   t.rows.push_back({"span L, n0", fmt(span) + " m, " + fmt(n0) + " Hz"});
@@ -596,7 +618,10 @@ void campaign_screening(Builder& b, const RunFolder& f) {
       vmin = std::min(vmin, number_or(v, vmin));
     }
   if (!std::isfinite(vmin)) vmin = 0;
-  auto& rt = b.table("resonances", "Predicted resonant speeds v = n0·D/i (EN 1991-2 6.4.6.3 [M]) of the HSLM-A coach lengths D, up to the campaign's speeds (" + fmt(vmin) + " … " + fmt(vmax) + " km/h, from 90 % of the lowest)",
+  auto& rt = b.table("resonances",
+                     "Predicted resonant speeds v = n0·D/i (EN 1991-2 6.4.6.3 [M]) of the HSLM-A coach lengths D, up to the "
+                     "campaign's speeds (" +
+                         fmt(vmin) + " … " + fmt(vmax) + " km/h, from 90 % of the lowest)",
                      {"train", "D (m)", "i", "v (km/h)"});
   for (const auto& p : eurocode::hslm_a_table())
     for (int i = 1; i <= 4; ++i) {
@@ -641,8 +666,8 @@ void campaign_results(Builder& b, const RunFolder& f) {
         for (const auto& t : trains)
           for (const auto& band : bands) {
             const bool ends = k == 0 || k + 1 == n;
-            const std::string label = t + (bands.size() > 1 ? " / " + band : "") +
-                                      (many ? (k == 0 ? " (lightest)" : " (darkest)") : "");
+            const std::string label =
+                t + (bands.size() > 1 ? " / " + band : "") + (many ? (k == 0 ? " (lightest)" : " (darkest)") : "");
             const SpeedSeries sr = speed_series(cells, gname, t, band, {metric}, scale);
             if (!sr.speed.empty()) {
               json e = {{"style", many ? "thin" : "marker"}, {"x", sr.speed}, {"y", sr.value}};
@@ -650,7 +675,8 @@ void campaign_results(Builder& b, const RunFolder& f) {
               if (many) e["color"] = shade(k, n);
               series.push_back(e);
             }
-            for (std::size_t q = 0; q < sr.speed.size(); ++q) envelope[sr.speed[q]] = std::max(envelope[sr.speed[q]], sr.value[q]);
+            for (std::size_t q = 0; q < sr.speed.size(); ++q)
+              envelope[sr.speed[q]] = std::max(envelope[sr.speed[q]], sr.value[q]);
             ++k;
           }
         if (many && !envelope.empty()) {
@@ -664,13 +690,22 @@ void campaign_results(Builder& b, const RunFolder& f) {
         json hl = json::array();
         if (acceleration) {
           if (str(get(gov, "group")) == gname && str(get(gov, "metric")) == metric && get(gov, "speed_kmh").is_number())
-            series.push_back({{"style", "point"}, {"x", {get(gov, "speed_kmh")}}, {"y", {get(gov, "statistic")}}, {"label", "governing case"},
-                              {"texts", {str(get(gov, "train")) + " @ " + fmt_sig(get(gov, "speed_kmh").get<double>(), 5) + " km/h"}}});
-          if (std::isfinite(acc_limit)) hl.push_back(limit_line(acc_limit, "limit " + fmt(acc_limit) + " m/s² (EN 1990 A2.4.4.2.1)"));
+            series.push_back(
+                {{"style", "point"},
+                 {"x", {get(gov, "speed_kmh")}},
+                 {"y", {get(gov, "statistic")}},
+                 {"label", "governing case"},
+                 {"texts", {str(get(gov, "train")) + " @ " + fmt_sig(get(gov, "speed_kmh").get<double>(), 5) + " km/h"}}});
+          if (std::isfinite(acc_limit))
+            hl.push_back(limit_line(acc_limit, "limit " + fmt(acc_limit) + " m/s² (EN 1990 A2.4.4.2.1)"));
         }
         if (series.empty()) continue;
         out.push_back({{"title", gname + " (" + str(get(g, "solver")) + "), " + section_words(split_metric(metric).second)},
-                       {"xlabel", "speed (km/h)"}, {"ylabel", ylabel}, {"series", series}, {"hlines", hl}, {"ymin_zero", true},
+                       {"xlabel", "speed (km/h)"},
+                       {"ylabel", ylabel},
+                       {"series", series},
+                       {"hlines", hl},
+                       {"ymin_zero", true},
                        {"legend_loc", "upper left"}});
       }
       return out;
@@ -680,9 +715,11 @@ void campaign_results(Builder& b, const RunFolder& f) {
   }
   b.heading("3.1 Deck acceleration", 3);
   if (!acc_panels.empty())
-    b.figure("fig-acceleration", "Peak vertical deck acceleration (filtered at the EN cut-off) against speed, per group and deck section: "
-                                 "each train and the envelope, with the limit" +
-                                     std::string(std::isfinite(acc_limit) ? "" : " (no deck_acceleration verdict in summary.json: no limit line)") + ".",
+    b.figure("fig-acceleration",
+             "Peak vertical deck acceleration (filtered at the EN cut-off) against speed, per group and deck section: "
+             "each train and the envelope, with the limit" +
+                 std::string(std::isfinite(acc_limit) ? "" : " (no deck_acceleration verdict in summary.json: no limit line)") +
+                 ".",
              {{"panels", acc_panels}, {"columns", acc_panels.size() > 2 ? 2 : 1}});
   else b.missing("deck accelerations (a_filtered_ms2) in summary.json cells");
   if (!std::isfinite(acc_limit)) b.missing("the deck-acceleration limit (verdict deck_acceleration in summary.json)");
@@ -706,24 +743,27 @@ void campaign_results(Builder& b, const RunFolder& f) {
       for (std::size_t t = 0; t < n; ++t) {
         const json& sec = get(trains[t], "sections")[k];
         json e = {{"style", n > 2 ? "thin" : "marker"}, {"x", speeds}, {"y", get(sec, "phi_dyn_w")}};
-        if (n <= 2 || t == 0 || t + 1 == n) e["label"] = str(get(trains[t], "train")) + (n > 2 ? (t == 0 ? " (lightest)" : " (darkest)") : "");
+        if (n <= 2 || t == 0 || t + 1 == n)
+          e["label"] = str(get(trains[t], "train")) + (n > 2 ? (t == 0 ? " (lightest)" : " (darkest)") : "");
         if (n > 2) e["color"] = shade(t, n);
         series.push_back(e);
       }
       const json& sec0 = get(trains[0], "sections")[k];
       phi_panels.push_back({{"title", str(get(d, "group")) + ", x = " + fmt(get(sec0, "x_m")) + " m (from displacement)"},
-                            {"xlabel", "speed (km/h)"}, {"ylabel", "φ'dyn = w_dyn / w_stat − 1"}, {"series", series},
+                            {"xlabel", "speed (km/h)"},
+                            {"ylabel", "φ'dyn = w_dyn / w_stat − 1"},
+                            {"series", series},
                             {"legend_loc", "upper left"}});
     }
   }
   if (!phi_panels.empty())
-    b.figure("fig-dynamic-factor", "Dynamic factor φ'dyn against speed (EN 1991-2 6.4.6.5(3)): each train's peak dynamic displacement "
-                                   "over its static peak (summary.json dynamic_factors: modal groups against the beam's static peak, FE "
-                                   "groups against the train crept over the FE model, on the smooth rail where the group has it; the "
-                                   "Eq. (6.15) verdicts in section 4 take the modal groups' largest).",
+    b.figure("fig-dynamic-factor",
+             "Dynamic factor φ'dyn against speed (EN 1991-2 6.4.6.5(3)): each train's peak dynamic displacement "
+             "over its static peak (summary.json dynamic_factors: modal groups against the beam's static peak, FE "
+             "groups against the train crept over the FE model, on the smooth rail where the group has it; the "
+             "Eq. (6.15) verdicts in section 4 take the modal groups' largest).",
              {{"panels", phi_panels}, {"columns", phi_panels.size() > 2 ? 2 : 1}});
-  else
-    b.missing("the dynamic factor against speed (summary.json dynamic_factors): no group with deck sections");
+  else b.missing("the dynamic factor against speed (summary.json dynamic_factors): no group with deck sections");
 
   // ---- Monte Carlo: mean ± 1σ against speed per band (the seed's Figures 13 and 14) ----
   b.heading("3.3 Track irregularities: mean ± one standard deviation per band", 3);
@@ -754,10 +794,13 @@ void campaign_results(Builder& b, const RunFolder& f) {
             const std::string loc = split_metric(m).second;  // "vehicle=3"
             const std::size_t eq = loc.find('=');
             const std::size_t k = eq == std::string::npos ? 0 : static_cast<std::size_t>(std::atoi(loc.c_str() + eq + 1));
-            by[roles.is_array() && k < roles.size() && roles[k].is_string() ? roles[k].get<std::string>() : "vehicle"].push_back(m);
+            by[roles.is_array() && k < roles.size() && roles[k].is_string() ? roles[k].get<std::string>() : "vehicle"].push_back(
+                m);
           }
           for (auto& [role, set] : by)
-            sets.push_back({role + (set.size() > 1 ? " (max of " + std::to_string(set.size()) + ")" : " (" + split_metric(set[0]).second + ")"), set});
+            sets.push_back({role + (set.size() > 1 ? " (max of " + std::to_string(set.size()) + ")"
+                                                   : " (" + split_metric(set[0]).second + ")"),
+                            set});
         } else if (per_metric) {
           for (const auto& m : ms) sets.push_back({split_metric(m).second, {m}});
         } else {
@@ -772,14 +815,19 @@ void campaign_results(Builder& b, const RunFolder& f) {
             std::string label = band;
             if (!what.empty()) label.append(" ").append(what);
             json entry = band == "smooth" ? json{{"style", "dashed"}, {"x", sr.speed}, {"y", sr.mean}, {"label", label}}
-                                          : json{{"style", "band"}, {"x", sr.speed}, {"y", sr.mean}, {"lo", sr.lo}, {"hi", sr.hi}, {"label", label}};
+                                          : json{{"style", "band"}, {"x", sr.speed}, {"y", sr.mean},
+                                                 {"lo", sr.lo},     {"hi", sr.hi},   {"label", label}};
             if (by_role) entry["color"] = role_colour(what, bi);
             series.push_back(entry);
           }
       }
       if (!series.empty())
-        panels.push_back({{"title", gname + ": " + ylabel}, {"xlabel", "speed (km/h)"}, {"ylabel", ylabel}, {"series", series},
-                          {"hlines", hlines}, {"legend_loc", "best"}});
+        panels.push_back({{"title", gname + ": " + ylabel},
+                          {"xlabel", "speed (km/h)"},
+                          {"ylabel", ylabel},
+                          {"series", series},
+                          {"hlines", hlines},
+                          {"legend_loc", "best"}});
     };
     band_panel("a_filtered_ms2", "deck acceleration (m/s²)", 1.0, json::array(), false);
     band_panel("w_m", "deck displacement (mm)", 1e3, json::array(), false);
@@ -798,9 +846,11 @@ void campaign_results(Builder& b, const RunFolder& f) {
     band_panel("contact_min_N", "minimum wheel–rail contact force (kN)", 1e-3, json::array(), true);
     band_panel("contact_max_N", "maximum wheel–rail contact force (kN)", 1e-3, json::array(), true);
     if (!panels.empty())
-      b.figure("fig-mc-" + gname, "Group " + gname + ": mean ± 1σ over the realisations of each band against speed "
-                                  "(shaded; the smooth rail dashed). Car-body accelerations against the EN 1990 Table A2.9 comfort "
-                                  "levels (the campaign's level in red). From summary.json cells (mean, std).",
+      b.figure("fig-mc-" + gname,
+               "Group " + gname +
+                   ": mean ± 1σ over the realisations of each band against speed "
+                   "(shaded; the smooth rail dashed). Car-body accelerations against the EN 1990 Table A2.9 comfort "
+                   "levels (the campaign's level in red). From summary.json cells (mean, std).",
                {{"panels", panels}, {"columns", 2}});
   }
   if (!any_mc) b.para("No group of this campaign runs random irregularities: no Monte Carlo bands.");
@@ -808,58 +858,71 @@ void campaign_results(Builder& b, const RunFolder& f) {
     // EN 1990 A2.4.4.3.2 allows Fig. A2.3's L/δ limits as a simplified route; A2.4.4.3.3's interaction
     // analysis is the route this program takes. The figure's curves are known here only at a few
     // digitised points (fact sheet, S1), too few to draw or check a curve.
-    b.para("Passenger comfort is checked on the car-body acceleration b_v computed by the vehicle–bridge interaction "
-           "analysis (EN 1990 A2.4.4.3.3), not through the deflection limits of Fig. A2.3 (A2.4.4.3.2), which the "
-           "interaction analysis replaces; Fig. A2.3 is not drawn.");
+    b.para(
+        "Passenger comfort is checked on the car-body acceleration b_v computed by the vehicle–bridge interaction "
+        "analysis (EN 1990 A2.4.4.3.3), not through the deflection limits of Fig. A2.3 (A2.4.4.3.2), which the "
+        "interaction analysis replaces; Fig. A2.3 is not drawn.");
 
   // ---- Numerical guards: warnings, failed or diverged cases, the convergence check (summary.json) ----
   b.heading("3.4 Numerical guards", 3, false, "numerical-guards");
   const json& warns = get(s, "warnings");
   if (warns.is_array() && !warns.empty()) {
-    auto& wt = b.table("numerical-warnings", "Numerical warnings (summary.json warnings): the results may not mean what the "
-                       "checks assume until these are addressed", {"scope", "warning"});
+    auto& wt = b.table("numerical-warnings",
+                       "Numerical warnings (summary.json warnings): the results may not mean what the "
+                       "checks assume until these are addressed",
+                       {"scope", "warning"});
     for (const auto& w : warns) wt.rows.push_back({str(get(w, "scope")), str(get(w, "message"))});
   } else if (warns.is_array()) {
-    b.para("No numerical warning: the time step and the bridge mesh resolve the frequencies the checks need, the approach "
-           "lets the vehicles' entry transient decay, and no contact force went tensile.");
+    b.para(
+        "No numerical warning: the time step and the bridge mesh resolve the frequencies the checks need, the approach "
+        "lets the vehicles' entry transient decay, and no contact force went tensile.");
   }
   const json& failed = get(s, "failed_cases");
   if (failed.is_array() && !failed.empty()) {
-    auto& ft = b.table("failed-cases", "Cases without a result (summary.json failed_cases): a diverged solve gives a status, "
-                       "never a number; the statistics and verdicts above leave these cases out", {"case", "status", "message"});
+    auto& ft = b.table("failed-cases",
+                       "Cases without a result (summary.json failed_cases): a diverged solve gives a status, "
+                       "never a number; the statistics and verdicts above leave these cases out",
+                       {"case", "status", "message"});
     for (const auto& c : failed) ft.rows.push_back({str(get(c, "key")), str(get(c, "status")), str(get(c, "message"))});
   }
   const json& conv = get(s, "convergence");
   if (conv.is_object() && get(conv, "checks").is_array()) {
     // One row per verdict taken from a case (issue 19: on by default).
-    auto& ct = b.table("convergence", "Convergence: each verdict's governing case rerun with every time step halved (dt " +
-                                          fmt(get(conv, "dt_s")) + " → " + fmt(get(conv, "refined_dt_s")) + " s" +
-                                          (get(conv, "interaction_dt_s").is_number() ? ", interaction " + fmt(get(conv, "interaction_dt_s")) + " → " +
-                                                                                           fmt(get(conv, "refined_interaction_dt_s")) + " s" : std::string()) +
-                                          ") and bridge and rail elements halved (bridge " + fmt(get(conv, "element_m")) + " → " +
-                                          fmt(get(conv, "refined_element_m")) + " m); tolerance " +
-                                          fmt_sig(100.0 * number_or(get(conv, "tolerance"), NAN), 3) + " %",
-                       {"check", "case", "metric", "value", "refined", "change", "result"});
+    auto& ct =
+        b.table("convergence",
+                "Convergence: each verdict's governing case rerun with every time step halved (dt " + fmt(get(conv, "dt_s")) +
+                    " → " + fmt(get(conv, "refined_dt_s")) + " s" +
+                    (get(conv, "interaction_dt_s").is_number() ? ", interaction " + fmt(get(conv, "interaction_dt_s")) + " → " +
+                                                                     fmt(get(conv, "refined_interaction_dt_s")) + " s"
+                                                               : std::string()) +
+                    ") and bridge and rail elements halved (bridge " + fmt(get(conv, "element_m")) + " → " +
+                    fmt(get(conv, "refined_element_m")) + " m); tolerance " +
+                    fmt_sig(100.0 * number_or(get(conv, "tolerance"), NAN), 3) + " %",
+                {"check", "case", "metric", "value", "refined", "change", "result"});
     for (const auto& c : get(conv, "checks")) {
       const bool ok = str(get(c, "status")) == "ok";
       const bool converged = get(c, "converged").is_boolean() && get(c, "converged").get<bool>();
-      ct.rows.push_back({str(get(c, "check")), str(get(c, "case")), str(get(c, "metric")), ok ? fmt_sig(number_or(get(c, "value"), NAN), 6) : "—",
+      ct.rows.push_back({str(get(c, "check")), str(get(c, "case")), str(get(c, "metric")),
+                         ok ? fmt_sig(number_or(get(c, "value"), NAN), 6) : "—",
                          ok ? fmt_sig(number_or(get(c, "refined_value"), NAN), 6) : "—",
-                         ok ? fmt_sig(100.0 * number_or(get(c, "relative_change"), NAN), 3) + " %" : str(get(c, "status")) + ": " + str(get(c, "message")),
+                         ok ? fmt_sig(100.0 * number_or(get(c, "relative_change"), NAN), 3) + " %"
+                            : str(get(c, "status")) + ": " + str(get(c, "message")),
                          converged ? "converged" : "NOT converged"});
       ct.status.push_back(converged ? "pass" : "warn");
     }
   } else if (conv.is_object()) {
     if (get(conv, "status").is_string() && str(get(conv, "status")) == "ok")
-      b.para("Convergence check: the governing case " + str(get(conv, "case")) + " rerun with dt/2 and "
-             "elements halved changes " + str(get(conv, "metric")) + " from " + fmt_sig(number_or(get(conv, "value"), NAN), 6) +
-             " to " + fmt_sig(number_or(get(conv, "refined_value"), NAN), 6) + " (" +
+      b.para("Convergence check: the governing case " + str(get(conv, "case")) +
+             " rerun with dt/2 and "
+             "elements halved changes " +
+             str(get(conv, "metric")) + " from " + fmt_sig(number_or(get(conv, "value"), NAN), 6) + " to " +
+             fmt_sig(number_or(get(conv, "refined_value"), NAN), 6) + " (" +
              fmt_sig(100.0 * number_or(get(conv, "relative_change"), NAN), 3) + " %; " +
              (get(conv, "converged").is_boolean() && get(conv, "converged").get<bool>() ? "within" : "NOT within") + " " +
              fmt_sig(100.0 * number_or(get(conv, "tolerance"), NAN), 3) + " %).");
     else
-      b.para("Convergence check: the refined rerun of " + str(get(conv, "case")) + " gave no result (" + str(get(conv, "status")) +
-             ": " + str(get(conv, "message")) + ").");
+      b.para("Convergence check: the refined rerun of " + str(get(conv, "case")) + " gave no result (" +
+             str(get(conv, "status")) + ": " + str(get(conv, "message")) + ").");
   } else if (get(f.campaign, "convergence").is_boolean() && !get(f.campaign, "convergence").get<bool>()) {
     b.note("No convergence check: the campaign turns it off (\"convergence\": false).");
   }
@@ -869,11 +932,13 @@ void campaign_results(Builder& b, const RunFolder& f) {
   auto& gt = b.table("governing", "Largest checked deck acceleration per train (summary.json governing)",
                      {"group", "train", "band", "speed (km/h)", "metric", "value (m/s²)", "case"});
   for (const auto& g : get(get(s, "governing"), "per_train"))
-    gt.rows.push_back({str(get(g, "group")), str(get(g, "train")), str(get(g, "band")), fmt_sig(number_or(get(g, "speed_kmh"), NAN), 5),
-                       str(get(g, "metric")), fmt(get(g, "statistic")), str(get(g, "case"))});
+    gt.rows.push_back({str(get(g, "group")), str(get(g, "train")), str(get(g, "band")),
+                       fmt_sig(number_or(get(g, "speed_kmh"), NAN), 5), str(get(g, "metric")), fmt(get(g, "statistic")),
+                       str(get(g, "case"))});
   const json& cl = get(s, "contact_loss_cases");
   if (cl.is_array())
-    b.para(cl.empty() ? "No case lost wheel–rail contact." : "Cases with a loss of wheel–rail contact: " + short_text(cl, 2000) + ".");
+    b.para(cl.empty() ? "No case lost wheel–rail contact."
+                      : "Cases with a loss of wheel–rail contact: " + short_text(cl, 2000) + ".");
   if (f.history && !f.history->header.empty()) {
     json panels = json::array();
     const std::vector<double> t = f.history->numbers("t_s");
@@ -895,12 +960,14 @@ void campaign_results(Builder& b, const RunFolder& f) {
       if (!series.empty()) panels.push_back({{"xlabel", "time (s)"}, {"ylabel", ylabel}, {"series", series}});
     }
     if (!panels.empty())
-      b.figure("fig-governing-history", "Time histories of the governing case " + f.history_case +
-                                            " (results.sqlite histories; raw FE accelerations, the check holds the band-limited peak).",
+      b.figure("fig-governing-history",
+               "Time histories of the governing case " + f.history_case +
+                   " (results.sqlite histories; raw FE accelerations, the check holds the band-limited peak).",
                {{"panels", panels}, {"columns", 2}});
   } else {
-    b.missing("the governing case's time histories: the run did not keep histories (set outputs.keep_histories, or replay "
-              "the case with viaduct simulate)");
+    b.missing(
+        "the governing case's time histories: the run did not keep histories (set outputs.keep_histories, or replay "
+        "the case with viaduct simulate)");
   }
 }
 
@@ -913,11 +980,13 @@ void verdict_table(Builder& b, const RunFolder& f) {
                   : "verdicts in summary.json");
     return;
   }
-  b.para("The values, limits and utilisations of summary.json verdicts, printed to 4 significant digits, never recomputed. "
-         "* marks a limit that is unverified (from memory in the fact sheet); † a limit replaced by the campaign's \"limits\" "
-         "(National Annex or project value). Rows marked info (EN 1991-2 Eq. 6.15) name the governing design effect and "
-         "are no pass/fail check.");
-  auto& t = b.table("verdicts", "", {"check", "value", "limit", "unit", "utilisation", "governing train and speed", "clause", "result"});
+  b.para(
+      "The values, limits and utilisations of summary.json verdicts, printed to 4 significant digits, never recomputed. "
+      "* marks a limit that is unverified (from memory in the fact sheet); † a limit replaced by the campaign's \"limits\" "
+      "(National Annex or project value). Rows marked info (EN 1991-2 Eq. 6.15) name the governing design effect and "
+      "are no pass/fail check.");
+  auto& t = b.table("verdicts", "",
+                    {"check", "value", "limit", "unit", "utilisation", "governing train and speed", "clause", "result"});
   t.widths = {16, 10, 10, 6, 12, 17, 19, 10};
   for (const auto& v : verdicts) {
     const std::string st = str(get(v, "status"), "");
@@ -943,7 +1012,9 @@ void verdict_table(Builder& b, const RunFolder& f) {
       const bool ov = get(e, "overridden").is_boolean() && get(e, "overridden").get<bool>();
       const bool un = get(e, "unverified").is_boolean() && get(e, "unverified").get<bool>();
       l.rows.push_back({it.key(), fmt(get(e, "value")), str(get(e, "source")),
-                        ov ? "project / annex" : un ? "unverified" : "EN recommended"});
+                        ov   ? "project / annex"
+                        : un ? "unverified"
+                             : "EN recommended"});
     }
   }
 }
@@ -954,7 +1025,8 @@ void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   t.rows.push_back({"Viaduct (report)", o.report_version});
   t.rows.push_back({"Viaduct (run)", run_identity(f.summary)});
   if (const json& prov = get(f.summary, "provenance"); prov.is_object())
-    for (const auto& [k, v] : prov.items()) t.rows.push_back({"summary.json provenance " + k, v.is_string() ? v.get<std::string>() : v.dump()});
+    for (const auto& [k, v] : prov.items())
+      t.rows.push_back({"summary.json provenance " + k, v.is_string() ? v.get<std::string>() : v.dump()});
   t.rows.push_back({"libraries (report build)", versions_line()});
   t.rows.push_back({"plotting", o.matplotlib.empty() ? "matplotlib not available: no figures, no PDF" : o.matplotlib});
   for (const auto& [k, v] : f.store_meta) t.rows.push_back({"results.sqlite meta " + k, v});
@@ -967,7 +1039,8 @@ void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   b.para("Each realisation's random stream is a pure function of (campaign seed, case key); campaign seed: " +
          str(get(irr, "seed"), "not recorded") + ". The seed of every case is in cases.csv.");
   if (f.cases) {
-    const int kb = f.cases->column("band"), kr = f.cases->column("realisation"), ks = f.cases->column("seed"), kg = f.cases->column("group");
+    const int kb = f.cases->column("band"), kr = f.cases->column("realisation"), ks = f.cases->column("seed"),
+              kg = f.cases->column("group");
     if (kb >= 0 && kr >= 0 && ks >= 0) {
       std::set<std::tuple<std::string, std::string, std::string, std::string>> seen;
       for (const auto& r : f.cases->rows) {
@@ -987,8 +1060,7 @@ void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   if (!f.campaign.is_null()) {
     b.para("Numbers to 12 significant digits; campaign.json holds them exactly.");
     b.pre(rounded_numbers(f.campaign).dump(1));
-  }
-  else b.missing("the normalised campaign");
+  } else b.missing("the normalised campaign");
 }
 
 // ================================================================ passage report
@@ -1014,16 +1086,19 @@ void passage_report(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     auto& st = b.table("sections", "Deck sections (summary.json)", {"x (m)", "max |w| (mm)", "max |a| (m/s²)", "max |M| (kN·m)"});
     for (const auto& e : sec)
       st.rows.push_back({fmt(get(e, "x_m")), fmt(number_or(get(e, "max_abs_displacement_m"), NAN) * 1e3),
-                         fmt(get(e, "max_abs_acceleration_ms2")), fmt(number_or(get(e, "max_abs_bending_moment_Nm"), NAN) / 1e3)});
+                         fmt(get(e, "max_abs_acceleration_ms2")),
+                         fmt(number_or(get(e, "max_abs_bending_moment_Nm"), NAN) / 1e3)});
   } else {
     b.missing("sections in summary.json");
   }
   const json& veh = get(s, "vehicles");
   if (veh.is_array() && !veh.empty()) {
-    auto& vt = b.table("vehicles", "Vehicles (summary.json)", {"vehicle", "max |body a| (m/s²)", "max |bogie a| (m/s²)", "min contact (kN)", "max contact (kN)"});
+    auto& vt = b.table("vehicles", "Vehicles (summary.json)",
+                       {"vehicle", "max |body a| (m/s²)", "max |bogie a| (m/s²)", "min contact (kN)", "max contact (kN)"});
     for (const auto& e : veh)
-      vt.rows.push_back({str(get(e, "name")), fmt(get(e, "max_abs_body_acceleration_ms2")), fmt(get(e, "max_abs_bogie_acceleration_ms2")),
-                         fmt(number_or(get(e, "min_contact_force_N"), NAN) / 1e3), fmt(number_or(get(e, "max_contact_force_N"), NAN) / 1e3)});
+      vt.rows.push_back({str(get(e, "name")), fmt(get(e, "max_abs_body_acceleration_ms2")),
+                         fmt(get(e, "max_abs_bogie_acceleration_ms2")), fmt(number_or(get(e, "min_contact_force_N"), NAN) / 1e3),
+                         fmt(number_or(get(e, "max_contact_force_N"), NAN) / 1e3)});
   }
   if (f.history) {
     json panels = json::array();
@@ -1083,10 +1158,12 @@ Document build_document(const RunFolder& f, const DocumentOptions& o) {
   } else {
     const std::string name = str(get(f.summary, "campaign"), str(get(f.campaign, "name"), f.dir.filename().string()));
     d.title = "Viaduct Eurocode report: " + name;
-    d.footer = "Viaduct report · " + name + " · hash " + str(get(f.summary, "campaign_hash"), "?") + " · " + run_footer(f.summary);
+    d.footer =
+        "Viaduct report · " + name + " · hash " + str(get(f.summary, "campaign_hash"), "?") + " · " + run_footer(f.summary);
     // Issue 19: the counts link to their list (a page reference in the PDF, an anchor in the HTML).
     const json& p = get(f.summary, "provenance");
-    const double listed = number_or(get(p, "n_warnings"), 0) + number_or(get(p, "n_failed"), 0) + number_or(get(p, "n_diverged"), 0);
+    const double listed =
+        number_or(get(p, "n_warnings"), 0) + number_or(get(p, "n_failed"), 0) + number_or(get(p, "n_diverged"), 0);
     if (listed > 0) {
       d.footer += " (listed in §3.4 Numerical guards)";
       d.footer_anchor = "numerical-guards";

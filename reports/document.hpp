@@ -18,16 +18,16 @@ namespace viaduct::reports {
 struct Block {
   enum class Type { heading, paragraph, note, table, figure, pre };
   Type type = Type::paragraph;
-  int level = 2;                 // heading
-  bool page_break = false;       // heading: start a new PDF page
-  std::string text;              // heading, paragraph, note, pre
-  std::string id;                // figure: file stem of its PNG; table, heading: an anchor
-  std::string caption;           // table, figure
-  std::vector<std::string> header;               // table
-  std::vector<std::vector<std::string>> rows;    // table
-  std::vector<std::string> status;               // table: per row "pass", "fail", "na", "warn" or ""
-  std::vector<double> widths;                    // table: relative column widths in the PDF (empty: by content)
-  nlohmann::json spec;                           // figure: panels and series for plots.py
+  int level = 2;                               // heading
+  bool page_break = false;                     // heading: start a new PDF page
+  std::string text;                            // heading, paragraph, note, pre
+  std::string id;                              // figure: file stem of its PNG; table, heading: an anchor
+  std::string caption;                         // table, figure
+  std::vector<std::string> header;             // table
+  std::vector<std::vector<std::string>> rows;  // table
+  std::vector<std::string> status;             // table: per row "pass", "fail", "na", "warn" or ""
+  std::vector<double> widths;                  // table: relative column widths in the PDF (empty: by content)
+  nlohmann::json spec;                         // figure: panels and series for plots.py
 };
 
 struct Document {
@@ -39,10 +39,10 @@ struct Document {
 };
 
 struct DocumentOptions {
-  std::string command;            // the command that ran the campaign, if the caller knows it
-  std::string report_version;     // the Viaduct that writes the report
-  std::string generated_utc;      // when the report is written (ISO 8601)
-  std::string matplotlib;         // "matplotlib 3.6.3, Python 3.11.2", or "" when unavailable
+  std::string command;         // the command that ran the campaign, if the caller knows it
+  std::string report_version;  // the Viaduct that writes the report
+  std::string generated_utc;   // when the report is written (ISO 8601)
+  std::string matplotlib;      // "matplotlib 3.6.3, Python 3.11.2", or "" when unavailable
 };
 
 Document build_document(const RunFolder& folder, const DocumentOptions& options);

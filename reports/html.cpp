@@ -101,7 +101,8 @@ std::string render_html(const Document& doc, const std::map<std::string, std::st
           const std::string st = r < b.status.size() ? b.status[r] : "";
           h << (st.empty() ? "<tr>" : "<tr class=\"" + st + "\">");
           for (std::size_t k = 0; k < b.rows[r].size(); ++k)
-            h << (k + 1 == b.rows[r].size() && !st.empty() ? "<td class=\"result\">" : "<td>") << html_escape(b.rows[r][k]) << "</td>";
+            h << (k + 1 == b.rows[r].size() && !st.empty() ? "<td class=\"result\">" : "<td>") << html_escape(b.rows[r][k])
+              << "</td>";
           h << "</tr>\n";
         }
         h << "</table>\n";
@@ -111,10 +112,11 @@ std::string render_html(const Document& doc, const std::map<std::string, std::st
         h << "<figure id=\"" << html_escape(b.id) << "\">\n";
         const auto it = png.find(b.id);
         if (it != png.end() && !it->second.empty())
-          h << "<img alt=\"" << html_escape(b.caption) << "\" src=\"data:image/png;base64," << base64_encode(it->second) << "\">\n";
+          h << "<img alt=\"" << html_escape(b.caption) << "\" src=\"data:image/png;base64," << base64_encode(it->second)
+            << "\">\n";
         else
-          h << "<div class=\"noplot\">Figure not drawn: " << html_escape(missing_plots.empty() ? "plotting failed" : missing_plots)
-            << "</div>\n";
+          h << "<div class=\"noplot\">Figure not drawn: "
+            << html_escape(missing_plots.empty() ? "plotting failed" : missing_plots) << "</div>\n";
         h << "<figcaption>" << html_escape(b.caption) << "</figcaption>\n</figure>\n";
         break;
       }

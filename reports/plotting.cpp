@@ -79,14 +79,14 @@ std::optional<std::string> probe_matplotlib(const std::string& python, std::stri
   if (rc == 0 && !out.empty()) return out;
   if (why) {
     if (rc < 0) *why = python + " not found";
-    else *why = python + " cannot import matplotlib" + (err.empty() ? "" : ": " + err.substr(err.rfind('\n', err.size() - 2) + 1));
+    else
+      *why = python + " cannot import matplotlib" + (err.empty() ? "" : ": " + err.substr(err.rfind('\n', err.size() - 2) + 1));
     while (!why->empty() && why->back() == '\n') why->pop_back();
   }
   return std::nullopt;
 }
 
-PlotOutput render_with_matplotlib(const Document& doc, const std::string& python, const fs::path& workdir,
-                                  const fs::path& pdf) {
+PlotOutput render_with_matplotlib(const Document& doc, const std::string& python, const fs::path& workdir, const fs::path& pdf) {
   PlotOutput o;
   fs::create_directories(workdir);
   spit(workdir / "plots.py", plots_script());

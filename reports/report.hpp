@@ -11,11 +11,11 @@
 namespace viaduct::reports {
 
 struct ReportOptions {
-  std::string command;             // the command that ran the campaign, for the title block ("" = not known)
-  std::string python;              // "" = default_python(): $VIADUCT_PYTHON or /usr/bin/python3
-  bool pdf = true;                 // also write report.pdf
-  bool keep_figures = true;        // keep the PNGs in DIR/report-figures/
-  bool quiet = false;              // no messages on stderr
+  std::string command;       // the command that ran the campaign, for the title block ("" = not known)
+  std::string python;        // "" = default_python(): $VIADUCT_PYTHON or /usr/bin/python3
+  bool pdf = true;           // also write report.pdf
+  bool keep_figures = true;  // keep the PNGs in DIR/report-figures/
+  bool quiet = false;        // no messages on stderr
 };
 
 enum class ReportStatus {
@@ -27,11 +27,11 @@ const char* to_string(ReportStatus s);
 
 struct ReportResult {
   ReportStatus status = ReportStatus::failed;
-  std::filesystem::path html, pdf;              // empty when not written
-  std::vector<std::filesystem::path> figures;   // kept PNGs
-  std::vector<std::string> warnings;            // e.g. how to install matplotlib
-  std::vector<std::string> missing;             // what the folder did not hold (also said in the report)
-  std::string error;                            // status failed: why
+  std::filesystem::path html, pdf;             // empty when not written
+  std::vector<std::filesystem::path> figures;  // kept PNGs
+  std::vector<std::string> warnings;           // e.g. how to install matplotlib
+  std::vector<std::string> missing;            // what the folder did not hold (also said in the report)
+  std::string error;                           // status failed: why
 };
 
 // Never throws for a bad folder or a missing plotting library: the status says what happened.

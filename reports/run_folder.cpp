@@ -131,7 +131,8 @@ CsvTable parse_csv(const std::string& text) {
 
 RunFolder read_run_folder(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw ReportInputError(dir.string() + ": not a folder (expected the -o DIR of viaduct run or simulate)");
+  if (!fs::is_directory(dir, ec))
+    throw ReportInputError(dir.string() + ": not a folder (expected the -o DIR of viaduct run or simulate)");
   RunFolder f;
   f.dir = dir;
   for (const auto& e : fs::directory_iterator(dir, ec))
@@ -139,8 +140,8 @@ RunFolder read_run_folder(const fs::path& dir) {
 
   const auto summary_text = read_text(dir / "summary.json");
   if (!summary_text)
-    throw ReportInputError((dir / "summary.json").string() + ": not found (run `viaduct run CAMPAIGN.json -o " +
-                           dir.string() + "` or `viaduct simulate` first)");
+    throw ReportInputError((dir / "summary.json").string() + ": not found (run `viaduct run CAMPAIGN.json -o " + dir.string() +
+                           "` or `viaduct simulate` first)");
   try {
     f.summary = json::parse(*summary_text);
   } catch (const json::exception& e) {
@@ -164,8 +165,9 @@ RunFolder read_run_folder(const fs::path& dir) {
         f.missing.push_back("model.json: not valid JSON");
       }
     } else {
-      f.missing.push_back("model.json (the passage's input): not in the folder (`viaduct simulate` does not copy it), "
-                          "so the inputs section shows only what summary.json records");
+      f.missing.push_back(
+          "model.json (the passage's input): not in the folder (`viaduct simulate` does not copy it), "
+          "so the inputs section shows only what summary.json records");
     }
     return f;
   }
@@ -220,8 +222,9 @@ RunFolder read_run_folder(const fs::path& dir) {
     f.missing.push_back("results.sqlite (the store): not found");
   }
   if (f.campaign.is_null())
-    f.missing.push_back("the normalised campaign (campaign.json or results.sqlite meta): not found, so the inputs "
-                        "section is empty");
+    f.missing.push_back(
+        "the normalised campaign (campaign.json or results.sqlite meta): not found, so the inputs "
+        "section is empty");
   return f;
 }
 

@@ -36,9 +36,9 @@ enum class FolderKind { campaign, passage };
 struct RunFolder {
   std::filesystem::path dir;
   FolderKind kind = FolderKind::campaign;
-  nlohmann::json summary;        // summary.json (an object)
-  nlohmann::json campaign;       // the normalised campaign (campaign.json, else results.sqlite meta); null if neither
-  std::string campaign_source;   // "campaign.json", "results.sqlite" or ""
+  nlohmann::json summary;       // summary.json (an object)
+  nlohmann::json campaign;      // the normalised campaign (campaign.json, else results.sqlite meta); null if neither
+  std::string campaign_source;  // "campaign.json", "results.sqlite" or ""
   std::map<std::string, std::string> store_meta;  // results.sqlite meta table without the campaign
   std::size_t n_stored_cases = 0;                 // rows of results.sqlite's cases table
   std::optional<CsvTable> cases;                  // cases.csv

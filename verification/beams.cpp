@@ -41,7 +41,9 @@ CaseResult simply_supported() {
   CaseResult r;
   r.purpose = "Bending frequencies of a simply supported Euler–Bernoulli beam (36 m, 20 Hermite elements).";
   r.reference = "Closed form fₙ = n²π/(2L²)·√(EI/μ), n = 1, 2, 3.";
-  r.source = "Euler–Bernoulli beam theory (e.g. Clough & Penzien, Dynamics of Structures, §18); Skidträsk deck data: Cantero et al. 2016 §3";
+  r.source =
+      "Euler–Bernoulli beam theory (e.g. Clough & Penzien, Dynamics of Structures, §18); Skidträsk deck data: Cantero et al. "
+      "2016 §3";
   const double L = 36.0;
   const auto f = fe_frequencies(beam({L}, L / 20), 3);
   for (int n = 1; n <= 3; ++n)
@@ -60,16 +62,16 @@ CaseResult fixed_fixed() {
                 {L, SupportStiffness::rigid(), SupportStiffness::rigid()}};
   const auto f = fe_frequencies(b, 3);
   const double betaL[] = {4.730040745, 7.853204624, 10.995607838};
-  for (int n = 0; n < 3; ++n)
-    add_check(r, frequency_label(n + 1), f[n], reference::beam_frequency_hz(betaL[n], L, EI, mu), 5e-3);
+  for (int n = 0; n < 3; ++n) add_check(r, frequency_label(n + 1), f[n], reference::beam_frequency_hz(betaL[n], L, EI, mu), 5e-3);
   return r;
 }
 
 CaseResult continuous() {
   CaseResult r;
   r.purpose = "Bending frequencies of a beam continuous over two equal 25 m spans.";
-  r.reference = "Antisymmetric modes are those of one simply supported span (βL = π, 2π); the first symmetric mode "
-                "has zero slope over the middle support: the clamped–pinned span, tan βL = tanh βL, βL = 3.926602.";
+  r.reference =
+      "Antisymmetric modes are those of one simply supported span (βL = π, 2π); the first symmetric mode "
+      "has zero slope over the middle support: the clamped–pinned span, tan βL = tanh βL, βL = 3.926602.";
   r.source = "Euler–Bernoulli beam theory (e.g. Blevins, Table 8-1, clamped–pinned beam)";
   const double L = 25.0;
   const auto f = fe_frequencies(beam({L, L}, 0.5), 3);
@@ -81,10 +83,12 @@ CaseResult continuous() {
 
 CaseResult elastic_supports() {
   CaseResult r;
-  r.purpose = "A stiff 10 m beam on two elastic bearings bounces and pitches as a rigid body; soft-beam bearings tend "
-              "to the simply supported beam as they stiffen.";
-  r.reference = "Rigid beam of mass μL on springs k at its ends: bounce ω² = 2k/(μL), pitch ω² = 6k/(μL) "
-                "(rotary inertia μL³/12, lever L/2); with k → ∞ the simply supported f₁ = π/(2L²)·√(EI/μ).";
+  r.purpose =
+      "A stiff 10 m beam on two elastic bearings bounces and pitches as a rigid body; soft-beam bearings tend "
+      "to the simply supported beam as they stiffen.";
+  r.reference =
+      "Rigid beam of mass μL on springs k at its ends: bounce ω² = 2k/(μL), pitch ω² = 6k/(μL) "
+      "(rotary inertia μL³/12, lever L/2); with k → ∞ the simply supported f₁ = π/(2L²)·√(EI/μ).";
   r.source = "Rigid-body dynamics (closed form); Euler–Bernoulli beam theory";
   const double L = 10.0, k = 5e7;
   BridgeInput b = beam({L}, 0.5);
@@ -98,8 +102,8 @@ CaseResult elastic_supports() {
   BridgeInput s = beam({L2}, 0.5);
   s.supports = {{0.0, SupportStiffness::elastic(1e12), SupportStiffness::free()},
                 {L2, SupportStiffness::elastic(1e12), SupportStiffness::free()}};
-  add_check(r, "f1 [Hz], k = 1e12 N/m on a 20 m span", fe_frequencies(s, 1)[0],
-            reference::beam_frequency_hz(M_PI, L2, EI, mu), 1e-3);
+  add_check(r, "f1 [Hz], k = 1e12 N/m on a 20 m span", fe_frequencies(s, 1)[0], reference::beam_frequency_hz(M_PI, L2, EI, mu),
+            1e-3);
   // The curve of f₁ against the bearing stiffness, with the two limits.
   Plot p{"First frequency of a 20 m beam against the bearing stiffness", "bearing stiffness k [N/m]", "f1 [Hz]"};
   p.xscale = "log";

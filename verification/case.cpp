@@ -26,8 +26,7 @@ void evaluate(Check& c) {
   c.passed = std::isfinite(c.computed) && std::isfinite(c.error) && c.error <= c.tolerance;
 }
 
-Check& add_check(CaseResult& r, std::string quantity, double computed, double expected, double tolerance,
-                 Criterion criterion) {
+Check& add_check(CaseResult& r, std::string quantity, double computed, double expected, double tolerance, Criterion criterion) {
   Check c{std::move(quantity), computed, expected, tolerance, criterion};
   evaluate(c);
   r.checks.push_back(c);

@@ -15,10 +15,10 @@ inline constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 
 // How the error is measured and compared with the tolerance.
 enum class Criterion {
-  relative,     // error = |computed − expected| / |expected|,  pass when error ≤ tolerance
-  absolute,     // error = |computed − expected|,                pass when error ≤ tolerance
-  at_least,     // a bound: error = max(0, expected − computed), pass when error ≤ tolerance
-  at_most,      // a bound: error = max(0, computed − expected), pass when error ≤ tolerance
+  relative,  // error = |computed − expected| / |expected|,  pass when error ≤ tolerance
+  absolute,  // error = |computed − expected|,                pass when error ≤ tolerance
+  at_least,  // a bound: error = max(0, expected − computed), pass when error ≤ tolerance
+  at_most,   // a bound: error = max(0, computed − expected), pass when error ≤ tolerance
 };
 const char* to_string(Criterion c);
 
@@ -67,8 +67,8 @@ struct CaseResult {
   bool passed = false;
   std::vector<Check> checks;
   std::vector<Plot> plots;
-  std::string note;       // caveats (e.g. a reference that is not the published value)
-  std::string failure;    // an exception's message, when the case could not run
+  std::string note;     // caveats (e.g. a reference that is not the published value)
+  std::string failure;  // an exception's message, when the case could not run
   double wall_time_s = 0.0;
   bool slow = false;
 };

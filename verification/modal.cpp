@@ -27,12 +27,14 @@ BridgeInput simple_bridge(double L, double EI, double mu, double zeta, double el
 
 CaseResult modal_vs_fe() {
   CaseResult r;
-  r.purpose = "The modal moving-force solver (exact piecewise-linear modal recurrence, static correction) and the FE "
-              "Newmark solver on the same 20 m bare bridge (n₀ = 5 Hz, Rayleigh 1 % at modes 1–2) under HSLM-A1, "
-              "off resonance (70 m/s) and at resonance v = n₀·D (90 m/s).";
-  r.reference = "The engine's FE Newmark solver (engine/passage.hpp): an independent discretisation in time and space. "
-                "Accelerations of both band-limited at 30 Hz with the same zero-phase filter (the modal basis then keeps "
-                "modes up to 150 Hz).";
+  r.purpose =
+      "The modal moving-force solver (exact piecewise-linear modal recurrence, static correction) and the FE "
+      "Newmark solver on the same 20 m bare bridge (n₀ = 5 Hz, Rayleigh 1 % at modes 1–2) under HSLM-A1, "
+      "off resonance (70 m/s) and at resonance v = n₀·D (90 m/s).";
+  r.reference =
+      "The engine's FE Newmark solver (engine/passage.hpp): an independent discretisation in time and space. "
+      "Accelerations of both band-limited at 30 Hz with the same zero-phase filter (the modal basis then keeps "
+      "modes up to 150 Hz).";
   r.source = "Independent computation (two solvers of this code base); HSLM-A1: EN 1991-2 Table 6.3 [V2]";
   constexpr double L = 20.0, mu = 15000.0;
   const double EI = mu * std::pow(5.0 * 2 * L * L / M_PI, 2);  // n₀ = 5 Hz
@@ -72,7 +74,8 @@ CaseResult modal_vs_fe() {
     const eurocode::BandLimit lp{30.0, 1.0 / dt};
     const auto fa = eurocode::band_limited(fe_a, lp), mfa = eurocode::band_limited(ma.history.acceleration_ms2[0], lp);
     const std::string tag = " at " + std::to_string(static_cast<int>(v)) + " m/s";
-    add_check(r, "max |w(L/2)| [mm]" + tag, 1e3 * md.sections[0].max_abs_displacement_m, 1e3 * fe.sections[0].max_abs_displacement_m, 0.01);
+    add_check(r, "max |w(L/2)| [mm]" + tag, 1e3 * md.sections[0].max_abs_displacement_m,
+              1e3 * fe.sections[0].max_abs_displacement_m, 0.01);
     add_check(r, "max |a(L/2)| ≤ 30 Hz [m/s²]" + tag, eurocode::max_abs(mfa), eurocode::max_abs(fa), 0.01);
     if (v == 90.0) {
       Plot p{"Mid-span acceleration ≤ 30 Hz, HSLM-A1 at 90 m/s (resonance)", "t [s]", "a(L/2) [m/s²]"};
@@ -95,18 +98,20 @@ struct EnvelopeBridge {
 
 CaseResult hslm_envelope() {
   CaseResult r;
-  r.purpose = "HSLM-A1…A10 envelopes of the modal solver (run_modal_envelope: FE modes, exact recurrence, OpenMP) on "
-              "two simply supported bridges — a 20 m deck with n₀ = 5 Hz, ζ = 1 %, and the bare 36 m Skidträsk deck, "
-              "ζ = 0.5 % — speeds 40–100 m/s every 2.5 m/s: per train the peak mid-span acceleration and deflection.";
-  r.reference = "An independent modal computation written here, not the production code: analytic sine modes "
-                "ωₙ = (nπ/L)²√(EI/μ), modal mass μL/2, the same modes as the code keeps (up to max(30 Hz, 1.5n₀, n₃)), "
-                "point axles, Newmark average acceleration per mode at dt = 1/(40 f_max).";
-  r.source = "Independent computation; HSLM-A: EN 1991-2 §6.4.6.1.1, Table 6.3 [V2]; cut-off: EN 1990 A2.4.4.2.1(4)P [M]; "
-             "Skidträsk deck: Cantero et al. 2016 §3";
+  r.purpose =
+      "HSLM-A1…A10 envelopes of the modal solver (run_modal_envelope: FE modes, exact recurrence, OpenMP) on "
+      "two simply supported bridges — a 20 m deck with n₀ = 5 Hz, ζ = 1 %, and the bare 36 m Skidträsk deck, "
+      "ζ = 0.5 % — speeds 40–100 m/s every 2.5 m/s: per train the peak mid-span acceleration and deflection.";
+  r.reference =
+      "An independent modal computation written here, not the production code: analytic sine modes "
+      "ωₙ = (nπ/L)²√(EI/μ), modal mass μL/2, the same modes as the code keeps (up to max(30 Hz, 1.5n₀, n₃)), "
+      "point axles, Newmark average acceleration per mode at dt = 1/(40 f_max).";
+  r.source =
+      "Independent computation; HSLM-A: EN 1991-2 §6.4.6.1.1, Table 6.3 [V2]; cut-off: EN 1990 A2.4.4.2.1(4)P [M]; "
+      "Skidträsk deck: Cantero et al. 2016 §3";
   const double L20 = 20.0, mu20 = 15000.0;
-  const std::vector<EnvelopeBridge> bridges = {
-      {"20 m, n₀ 5 Hz", L20, mu20 * std::pow(5.0 * 2 * L20 * L20 / M_PI, 2), mu20, 0.01},
-      {"36 m Skidträsk (bare)", 36.0, 1.722e11, 15575.0, 0.005}};
+  const std::vector<EnvelopeBridge> bridges = {{"20 m, n₀ 5 Hz", L20, mu20 * std::pow(5.0 * 2 * L20 * L20 / M_PI, 2), mu20, 0.01},
+                                               {"36 m Skidträsk (bare)", 36.0, 1.722e11, 15575.0, 0.005}};
   std::vector<double> speeds;
   for (double v = 40.0; v <= 100.0 + 1e-9; v += 2.5) speeds.push_back(v);
   const auto trains = eurocode::hslm_a_envelope_trains();
@@ -156,8 +161,9 @@ CaseResult hslm_envelope() {
     p.curves = {code, ref};
     r.plots.push_back(p);
   }
-  r.note = "The production envelope uses the FE model's modes (40 elements) and its own time grid (1/(20 f_max)); the "
-           "reference uses exact sine modes and a finer, different integrator, so agreement tests both.";
+  r.note =
+      "The production envelope uses the FE model's modes (40 elements) and its own time grid (1/(20 f_max)); the "
+      "reference uses exact sine modes and a finer, different integrator, so agreement tests both.";
   return r;
 }
 
@@ -166,7 +172,8 @@ CaseResult hslm_envelope() {
 std::vector<VerificationCase> modal_cases() {
   return {
       {"modal.vs_fe_bare_bridge", "Modal solver vs FE solver on the same bare bridge", "Modal solver", false, modal_vs_fe},
-      {"modal.hslm_envelope_independent", "HSLM-A envelopes vs an independent modal computation", "Modal solver", false, hslm_envelope},
+      {"modal.hslm_envelope_independent", "HSLM-A envelopes vs an independent modal computation", "Modal solver", false,
+       hslm_envelope},
   };
 }
 

@@ -23,8 +23,7 @@ struct MidspanHistory {
   std::vector<double> t, w;
 };
 
-MidspanHistory fe_midspan(const Beam& b, const std::vector<Axle>& axles, double v, double dt, double element_m,
-                          double free_s) {
+MidspanHistory fe_midspan(const Beam& b, const std::vector<Axle>& axles, double v, double dt, double element_m, double free_s) {
   PassageInput in;
   in.bridge.spans_m = {b.L};
   in.bridge.EI_Nm2 = {b.EI};
@@ -43,7 +42,8 @@ MidspanHistory fe_midspan(const Beam& b, const std::vector<Axle>& axles, double 
   for (std::size_t c = 0; c < nc; ++c)
     if (h.columns[c].rfind("w_m@", 0) == 0) iw = c;
   MidspanHistory out;
-  for (std::size_t row = 0; row < h.n_rows(); ++row) out.t.push_back(h.values[row * nc]), out.w.push_back(h.values[row * nc + iw]);
+  for (std::size_t row = 0; row < h.n_rows(); ++row)
+    out.t.push_back(h.values[row * nc]), out.w.push_back(h.values[row * nc + iw]);
   return out;
 }
 
@@ -59,11 +59,13 @@ double series_train(const Beam& b, const std::vector<Axle>& axles, double v, dou
 
 CaseResult fryba_daf() {
   CaseResult r;
-  r.purpose = "One constant force crossing a simply supported beam (undamped): the dynamic amplification of the "
-              "mid-span deflection over its static value PL³/48EI, against the speed parameter α = v/(2f₁L), the "
-              "whole curve, with its maximum near α ≈ 0.6.";
-  r.reference = "Frýba's modal series (50 symmetric modes, each in closed form), evaluated at the FE solver's time "
-                "samples while the force is on the beam; the maximum of the curve.";
+  r.purpose =
+      "One constant force crossing a simply supported beam (undamped): the dynamic amplification of the "
+      "mid-span deflection over its static value PL³/48EI, against the speed parameter α = v/(2f₁L), the "
+      "whole curve, with its maximum near α ≈ 0.6.";
+  r.reference =
+      "Frýba's modal series (50 symmetric modes, each in closed form), evaluated at the FE solver's time "
+      "samples while the force is on the beam; the maximum of the curve.";
   r.source = "Frýba L. (1999), Vibration of Solids and Structures under Moving Loads, 3rd ed., §1.3 and Fig. 1.3";
   const Beam b;
   Plot p{"Dynamic amplification of the mid-span deflection, one force", "speed parameter α = v/(2 f₁ L)",
@@ -102,18 +104,21 @@ CaseResult fryba_daf() {
   p.curves = {fe, ref};
   p.vlines = {ref_best_alpha};
   r.plots.push_back(p);
-  r.note = "Undamped beam, 40 Hermite elements, dt = T₁/1000. The amplification is taken while the force is on the beam, "
-           "as in Frýba's figure.";
+  r.note =
+      "Undamped beam, 40 Hermite elements, dt = T₁/1000. The amplification is taken while the force is on the beam, "
+      "as in Frýba's figure.";
   return r;
 }
 
 CaseResult cancellation() {
   CaseResult r;
-  r.purpose = "The free vibration a single force leaves behind on a simply supported beam vanishes at the cancellation "
-              "speeds α = 1/(2i − 1), i = 2, 3, … (α = v/(2f₁L)): the basis of the cancellation of resonance by the "
-              "coach length.";
-  r.reference = "Frýba's series continued into free vibration after the force leaves (all modes); first-mode closed form "
-                "A₁ = (2P/μL)·2Ω|cos(ω₁L/2v)| / (ω₁|ω₁² − Ω²|), Ω = πv/L, zero at α = 1/3, 1/5, 1/7.";
+  r.purpose =
+      "The free vibration a single force leaves behind on a simply supported beam vanishes at the cancellation "
+      "speeds α = 1/(2i − 1), i = 2, 3, … (α = v/(2f₁L)): the basis of the cancellation of resonance by the "
+      "coach length.";
+  r.reference =
+      "Frýba's series continued into free vibration after the force leaves (all modes); first-mode closed form "
+      "A₁ = (2P/μL)·2Ω|cos(ω₁L/2v)| / (ω₁|ω₁² − Ω²|), Ω = πv/L, zero at α = 1/3, 1/5, 1/7.";
   r.source = "Frýba (1999) §1.3 closed-form modal solution, continued as free vibration (derived here)";
   const Beam b;
   const double dt = 1.0 / (b.f1() * 400);
@@ -143,14 +148,15 @@ CaseResult cancellation() {
     const double v = alpha * 2 * b.f1() * b.L;
     fe.x.push_back(alpha), fe.y.push_back(fe_amp / b.static_midspan());
     ref.x.push_back(alpha), ref.y.push_back(ref_amp / b.static_midspan());
-    one.x.push_back(alpha), one.y.push_back(reference::single_force_residual_amplitude_m(b.P, v, b.L, b.EI, b.mu) / b.static_midspan());
+    one.x.push_back(alpha),
+        one.y.push_back(reference::single_force_residual_amplitude_m(b.P, v, b.L, b.EI, b.mu) / b.static_midspan());
     worst = std::max(worst, std::abs(fe_amp - ref_amp) / b.static_midspan());
   }
   add_check(r, "max |FE − series| / w_static over α = 0.1 … 0.9", worst, 0.0, 0.01, Criterion::absolute);
   for (int i : {2, 3}) {
     const double alpha = 1.0 / (2 * i - 1);
-    add_check(r, "residual / w_static at the cancellation speed α = 1/" + std::to_string(2 * i - 1), residual(alpha, nullptr) / b.static_midspan(),
-              0.0, 0.005, Criterion::absolute);
+    add_check(r, "residual / w_static at the cancellation speed α = 1/" + std::to_string(2 * i - 1),
+              residual(alpha, nullptr) / b.static_midspan(), 0.0, 0.005, Criterion::absolute);
   }
   p.curves = {fe, ref, one};
   p.vlines = {1.0 / 3, 1.0 / 5, 1.0 / 7};
@@ -160,11 +166,13 @@ CaseResult cancellation() {
 
 CaseResult train_resonance() {
   CaseResult r;
-  r.purpose = "Ten equal forces at spacing d on a simply supported beam (undamped): the free vibration builds up N-fold "
-              "at the resonant speeds v = n₀·d/i and vanishes where a resonant speed is also a cancellation speed "
-              "(d = 2L/3: v = n₀d is α = 1/3).";
-  r.reference = "Superposition of Frýba's series for each force (all modes, closed form); the build-up N·A₁ of the "
-                "first-mode closed form.";
+  r.purpose =
+      "Ten equal forces at spacing d on a simply supported beam (undamped): the free vibration builds up N-fold "
+      "at the resonant speeds v = n₀·d/i and vanishes where a resonant speed is also a cancellation speed "
+      "(d = 2L/3: v = n₀d is α = 1/3).";
+  r.reference =
+      "Superposition of Frýba's series for each force (all modes, closed form); the build-up N·A₁ of the "
+      "first-mode closed form.";
   r.source = "Frýba (1999) §1.3 closed-form modal solution; resonance v = n₀·d/i as in EN 1991-2 §6.4.6.2 [M]";
   const Beam b;
   const double n0 = b.f1(), dt = 1.0 / (n0 * 200);
@@ -202,7 +210,8 @@ CaseResult train_resonance() {
     const double v = n0 * d / i;
     MidspanHistory h;
     const auto [a_fe, a_ref] = amplitudes(d, v, i == 1 ? &h : nullptr);
-    add_check(r, "amplitude after 10 forces at v = n₀d/" + std::to_string(i) + " [mm], FE vs series", 1e3 * a_fe, 1e3 * a_ref, 0.02);
+    add_check(r, "amplitude after 10 forces at v = n₀d/" + std::to_string(i) + " [mm], FE vs series", 1e3 * a_fe, 1e3 * a_ref,
+              0.02);
     add_check(r, "amplitude after 10 forces at v = n₀d/" + std::to_string(i) + " [mm], FE vs N·A₁ (first mode)", 1e3 * a_fe,
               1e3 * N * reference::single_force_residual_amplitude_m(b.P, v, b.L, b.EI, b.mu), 0.03);
     if (i == 1) {
@@ -230,8 +239,10 @@ CaseResult train_resonance() {
 std::vector<VerificationCase> moving_force_cases() {
   return {
       {"moving_force.fryba_daf", "One moving force: dynamic amplification against α", "Moving forces", false, fryba_daf},
-      {"moving_force.cancellation", "One moving force: free vibration and cancellation speeds", "Moving forces", false, cancellation},
-      {"moving_force.train_resonance", "Regularly spaced forces: resonance and cancellation", "Moving forces", false, train_resonance},
+      {"moving_force.cancellation", "One moving force: free vibration and cancellation speeds", "Moving forces", false,
+       cancellation},
+      {"moving_force.train_resonance", "Regularly spaced forces: resonance and cancellation", "Moving forces", false,
+       train_resonance},
   };
 }
 

@@ -19,17 +19,20 @@ namespace {
 
 CaseResult band_limit_keeps_n3() {
   CaseResult r;
-  r.purpose = "On the bare 36 m Skidträsk deck (ζ 0.5 %, Rayleigh at modes 1 and 3, 0.3 m elements, dt 0.25 ms) n₃ = 36 Hz "
-              "sets f_cut = max(30 Hz, 1.5 n₀, n₃). The FE deck acceleration, band-limited at f_cut, must keep mode 3 "
-              "whole (the former zero-phase Butterworth had gain ½ at f_cut and read HSLM-A5 at 360 km/h 26 % low) and "
-              "remove mode 4 (64 Hz): HSLM-A5 and A2 at 360 km/h and ICE 2 at 300 km/h, mid-span.";
-  r.reference = "An independent modal computation (verification/reference.cpp: analytic sine modes up to f_cut, uniform "
-                "ζ 0.5 % — exact for modes 1 and 3, mode 2 has no mid-span amplitude — point axles, Newmark per mode at "
-                "the FE's dt), the production modal solver, and the designed gain of the band limit at f_cut, n₃ and mode 4. "
-                "The 2 % tolerance covers what separates 'modes up to f_cut' (truncation) from 'frequencies up to f_cut' "
-                "(the band limit): mode 3's forced response at the train's harmonics above f_cut, and the pass-band ripple.";
-  r.source = "EN 1990 A2.4.4.2.1(4)P: frequencies up to max(30 Hz, 1.5 n₀, n₃) included (fact sheet [Vs]); HSLM-A: "
-             "EN 1991-2 Table 6.3 [V2]; ICE 2 axles: IAPF Annex C.2 (fact sheet); Skidträsk deck: Cantero et al. 2016 §3";
+  r.purpose =
+      "On the bare 36 m Skidträsk deck (ζ 0.5 %, Rayleigh at modes 1 and 3, 0.3 m elements, dt 0.25 ms) n₃ = 36 Hz "
+      "sets f_cut = max(30 Hz, 1.5 n₀, n₃). The FE deck acceleration, band-limited at f_cut, must keep mode 3 "
+      "whole (the former zero-phase Butterworth had gain ½ at f_cut and read HSLM-A5 at 360 km/h 26 % low) and "
+      "remove mode 4 (64 Hz): HSLM-A5 and A2 at 360 km/h and ICE 2 at 300 km/h, mid-span.";
+  r.reference =
+      "An independent modal computation (verification/reference.cpp: analytic sine modes up to f_cut, uniform "
+      "ζ 0.5 % — exact for modes 1 and 3, mode 2 has no mid-span amplitude — point axles, Newmark per mode at "
+      "the FE's dt), the production modal solver, and the designed gain of the band limit at f_cut, n₃ and mode 4. "
+      "The 2 % tolerance covers what separates 'modes up to f_cut' (truncation) from 'frequencies up to f_cut' "
+      "(the band limit): mode 3's forced response at the train's harmonics above f_cut, and the pass-band ripple.";
+  r.source =
+      "EN 1990 A2.4.4.2.1(4)P: frequencies up to max(30 Hz, 1.5 n₀, n₃) included (fact sheet [Vs]); HSLM-A: "
+      "EN 1991-2 Table 6.3 [V2]; ICE 2 axles: IAPF Annex C.2 (fact sheet); Skidträsk deck: Cantero et al. 2016 §3";
   constexpr double L = 36.0, EI = 1.722e11, mu = 15575.0, zeta = 0.005, dt = 2.5e-4;
   BridgeInput b;
   b.spans_m = {L};
@@ -48,7 +51,8 @@ CaseResult band_limit_keeps_n3() {
 
   // The filter as designed: in band, at f_cut and n₃, and at mode 4 (16 n₀).
   const eurocode::BandLimit design{f_cut, 1.0 / dt};
-  add_check(r, "band-limit gain at f_cut = n₃ = " + std::to_string(f_cut).substr(0, 5) + " Hz", eurocode::band_limit_gain(design, f_cut), 1.0, 0.01);
+  add_check(r, "band-limit gain at f_cut = n₃ = " + std::to_string(f_cut).substr(0, 5) + " Hz",
+            eurocode::band_limit_gain(design, f_cut), 1.0, 0.01);
   add_check(r, "band-limit gain at n₀", eurocode::band_limit_gain(design, basis.n0_hz), 1.0, 0.01);
   add_check(r, "band-limit gain at mode 4 (16 n₀)", std::abs(eurocode::band_limit_gain(design, 16 * basis.n0_hz)), 0.0, 0.01,
             Criterion::absolute);
@@ -88,16 +92,19 @@ CaseResult band_limit_keeps_n3() {
 
 CaseResult modal_track_mass() {
   CaseResult r;
-  r.purpose = "One bridge for every group: a campaign's modal (HSLM) groups analyse the deck with the track's mass "
-              "(rails, sleepers, ballast per metre) as superimposed mass, while its FE and interaction groups carry "
-              "that mass as the track model's own DOFs. Both must see the same first bending frequency: the 36 m "
-              "Skidträsk deck under the zhai2004 ballasted track.";
-  r.reference = "The closed form of a simply supported Euler–Bernoulli beam, n₁ = (π/2L²)√(EI/(μ + μ_track)), with "
-                "μ_track = rail mass + (sleeper + ballast mass)/spacing computed here from the preset; and the same "
-                "without the track (bare deck).";
-  r.source = "Closed form (e.g. Frýba 1972, Eq. 1.16); EN 1991-2 6.4.6.3.2: the mass includes ballast and track; "
-             "track: Zhai et al. 2004 preset (engine/track_presets.cpp); deck and its 3.865 Hz with the track: Cantero et al. "
-             "2016 §3 and §4.1";
+  r.purpose =
+      "One bridge for every group: a campaign's modal (HSLM) groups analyse the deck with the track's mass "
+      "(rails, sleepers, ballast per metre) as superimposed mass, while its FE and interaction groups carry "
+      "that mass as the track model's own DOFs. Both must see the same first bending frequency: the 36 m "
+      "Skidträsk deck under the zhai2004 ballasted track.";
+  r.reference =
+      "The closed form of a simply supported Euler–Bernoulli beam, n₁ = (π/2L²)√(EI/(μ + μ_track)), with "
+      "μ_track = rail mass + (sleeper + ballast mass)/spacing computed here from the preset; and the same "
+      "without the track (bare deck).";
+  r.source =
+      "Closed form (e.g. Frýba 1972, Eq. 1.16); EN 1991-2 6.4.6.3.2: the mass includes ballast and track; "
+      "track: Zhai et al. 2004 preset (engine/track_presets.cpp); deck and its 3.865 Hz with the track: Cantero et al. "
+      "2016 §3 and §4.1";
   constexpr double L = 36.0, EI = 1.722e11, mu = 15575.0;
   BridgeInput b;
   b.spans_m = {L};

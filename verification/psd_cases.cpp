@@ -24,13 +24,16 @@ double german_low_cycles(double n) { return 2 * M_PI * reference::german_low_rad
 
 CaseResult band_variance() {
   CaseResult r;
-  r.purpose = "Random-phase realisations of the German low spectrum carry, on average, the variance of the spectrum "
-              "in each EN 13848 band (D1 3–25 m, D2 25–70 m, D3 70–150 m): 400 realisations (Philox seed 12345) of a "
-              "100 m window, dx = 0.1 m.";
-  r.reference = "The band integral of the seed's Eq. 2 (one-sided in Ω) by composite Simpson, 200 000 panels, written "
-                "here; tolerance 4·ŝ/√R from the central limit theorem (ŝ the sample SD of the realisations' mean "
-                "squares). Also the fact sheet's σ = 0.98 mm in D1.";
-  r.source = "Cantero et al. 2016 Eq. 2; constants: fact sheet §5.1 [V2] (IrrPy, CNpsd, TTB-2D); σ(D1) 0.98 mm: fact sheet §5.1 [C]";
+  r.purpose =
+      "Random-phase realisations of the German low spectrum carry, on average, the variance of the spectrum "
+      "in each EN 13848 band (D1 3–25 m, D2 25–70 m, D3 70–150 m): 400 realisations (Philox seed 12345) of a "
+      "100 m window, dx = 0.1 m.";
+  r.reference =
+      "The band integral of the seed's Eq. 2 (one-sided in Ω) by composite Simpson, 200 000 panels, written "
+      "here; tolerance 4·ŝ/√R from the central limit theorem (ŝ the sample SD of the realisations' mean "
+      "squares). Also the fact sheet's σ = 0.98 mm in D1.";
+  r.source =
+      "Cantero et al. 2016 Eq. 2; constants: fact sheet §5.1 [V2] (IrrPy, CNpsd, TTB-2D); σ(D1) 0.98 mm: fact sheet §5.1 [C]";
   const int R = 400;
   Plot p{"Mean square of each realisation, D1 (German low)", "realisation", "s² [mm²]"};
   for (const psd::Band& band : {psd::band_D1(), psd::band_D2(), psd::band_D3()}) {
@@ -67,11 +70,13 @@ CaseResult band_variance() {
 
 CaseResult welch_spectrum() {
   CaseResult r;
-  r.purpose = "The Welch spectrum of one 20 km realisation of German low in D1 (dx = 0.1 m; 200 m Hann segments, 50 % "
-              "overlap, K = 199) follows the target PSD inside the band and is empty outside it.";
-  r.reference = "The target S(n) = 2π S_Ω(2πn) of the seed's Eq. 2 written here; tolerances from the Welch estimator's "
-                "relative standard error 1/√(0.95 K) = 0.073 (Hann, 50 % overlap): every interior bin within 5 SE, the "
-                "mean ratio within 5 SE/√(m/2); out-of-band energy below 1e-3 of the total (Hann leakage ≈ 1e-4).";
+  r.purpose =
+      "The Welch spectrum of one 20 km realisation of German low in D1 (dx = 0.1 m; 200 m Hann segments, 50 % "
+      "overlap, K = 199) follows the target PSD inside the band and is empty outside it.";
+  r.reference =
+      "The target S(n) = 2π S_Ω(2πn) of the seed's Eq. 2 written here; tolerances from the Welch estimator's "
+      "relative standard error 1/√(0.95 K) = 0.073 (Hann, 50 % overlap): every interior bin within 5 SE, the "
+      "mean ratio within 5 SE/√(m/2); out-of-band energy below 1e-3 of the total (Hann leakage ≈ 1e-4).";
   r.source = "Welch P.D. (1967), IEEE Trans. Audio Electroacoust. 15(2):70; Cantero et al. 2016 Eq. 2; fact sheet §5.1";
   psd::ProfileOptions o;
   o.spectrum = psd::make_preset("german_low");

@@ -34,8 +34,7 @@ double free_mode(double t, ModeState s0, double wn, double z) {
 }
 }  // namespace
 
-double fryba_midspan_m(double t, double P, double v, double L, double EI, double mu, double ra, double rb,
-                       int n_modes) {
+double fryba_midspan_m(double t, double P, double v, double L, double EI, double mu, double ra, double rb, int n_modes) {
   const double T = L / v;
   double w = 0.0;
   for (int n = 1; n <= n_modes; ++n) {
@@ -56,8 +55,8 @@ double single_force_residual_amplitude_m(double P, double v, double L, double EI
   return F * 2 * W * std::abs(std::cos(w1 * L / (2 * v))) / (w1 * std::abs(w1 * w1 - W * W));
 }
 
-SprungMassResponse sprung_mass_modal_rk4(double L, double EI, double mu, double mb, double mw, double k, double c,
-                                         double v, int n, double h, int keep_every) {
+SprungMassResponse sprung_mass_modal_rk4(double L, double EI, double mu, double mb, double mw, double k, double c, double v,
+                                         int n, double h, int keep_every) {
   // (μL/2) q̈ₙ + m_w φₙ Σ q̈ₘφₘ = −(μL/2)ωₙ² qₙ − φₙ [m_w (2v Σ q̇ₘφₘ' + v² Σ qₘφₘ'' + g) − f],
   // m_b z̈_b = −f − m_b g,  f = k (z_b − z_w) + c (ż_b − ż_w),  z_w = Σ qₙ φₙ(vt),  φₙ = sin(nπx/L).
   const double ml = mu * L / 2, g = 9.81;  // g as the engine's standard_gravity (EN 1991-2 load models)

@@ -17,8 +17,8 @@ double beam_frequency_hz(double betaL, double L, double EI, double mu);
 // Mid-span deflection (w positive up, so −) at time t after the force entered at x = 0 with speed v;
 // after t = L/v the modes vibrate freely from their state at exit. Modal damping ζₙ = α/(2ωₙ) + βωₙ/2
 // (Rayleigh; 0, 0 for none); modes with ζₙ ≥ 0.99 are left out (their share is < 1e-4).
-double fryba_midspan_m(double t, double P, double v, double L, double EI, double mu, double rayleigh_alpha,
-                       double rayleigh_beta, int n_modes);
+double fryba_midspan_m(double t, double P, double v, double L, double EI, double mu, double rayleigh_alpha, double rayleigh_beta,
+                       int n_modes);
 
 // Free-vibration amplitude of the first mode after one force has crossed (undamped, closed form):
 // A₁ = (2P/μL)·2Ω|cos(ω₁L/2v)| / (ω₁|ω₁² − Ω²|), Ω = πv/L. It vanishes at the cancellation speeds
@@ -33,8 +33,8 @@ struct SprungMassResponse {
   double max_abs_midspan_w_m = 0.0, max_abs_body_a_ms2 = 0.0;
   std::vector<double> t_s, midspan_w_m;  // every `keep_every`-th step
 };
-SprungMassResponse sprung_mass_modal_rk4(double L, double EI, double mu, double body_kg, double wheel_kg, double k,
-                                         double c, double v, int n_modes, double h_s, int keep_every = 50);
+SprungMassResponse sprung_mass_modal_rk4(double L, double EI, double mu, double body_kg, double wheel_kg, double k, double c,
+                                         double v, int n_modes, double h_s, int keep_every = 50);
 
 // ---- Moving forces on a simply supported beam by analytic sine modes, Newmark average acceleration per
 // mode (a different integrator from the production modal solver's exact piecewise-linear recurrence).

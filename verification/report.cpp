@@ -86,10 +86,11 @@ reports::Document build(const SuiteResult& s, const std::string& command, const 
        std::to_string(s.cases.size()) + " cases, " + std::to_string(s.cases.size() - s.n_failed) + " passed, " +
        std::to_string(s.n_failed) + " failed" + (s.full ? " (full run, slow cases included)" : "") + "; wall time " +
        format_value(s.wall_time_s) + " s. Overall result: " + (s.passed() ? "PASS" : "FAIL") + ".");
-  para("Each case asserts physics against an independent reference: a closed form, a published value or figure, or an "
-       "independent computation written apart from the production code (verification/reference.cpp). The same cases run "
-       "as tests (tests/verification), so this manual cannot drift from the code. A case passes when every one of its "
-       "checks is within tolerance; the headline is the check closest to (or furthest beyond) its tolerance.");
+  para(
+      "Each case asserts physics against an independent reference: a closed form, a published value or figure, or an "
+      "independent computation written apart from the production code (verification/reference.cpp). The same cases run "
+      "as tests (tests/verification), so this manual cannot drift from the code. A case passes when every one of its "
+      "checks is within tolerance; the headline is the check closest to (or furthest beyond) its tolerance.");
   if (!plotting.empty()) para("Figures: " + plotting + ". Computed curves solid, references red (dashed or markers).");
   Block t;
   t.type = Block::Type::table;
@@ -189,7 +190,8 @@ ManualFiles write_manual(const fs::path& dir, const SuiteResult& s, const Manual
     warn(why + "; " + install_hint);
   } else {
     TempDir tmp;
-    const reports::PlotOutput out = reports::render_with_matplotlib(doc, python, tmp.path, o.pdf ? dir / "verification.pdf" : fs::path());
+    const reports::PlotOutput out =
+        reports::render_with_matplotlib(doc, python, tmp.path, o.pdf ? dir / "verification.pdf" : fs::path());
     if (!out.ok) {
       no_plots = "No figures and no PDF: plots.py failed (" + out.message.substr(0, 400) + ").";
       warn("plots.py failed: " + out.message);
@@ -225,8 +227,8 @@ std::string markdown_summary(const SuiteResult& s, const std::string& command) {
     << "code with an independent reference — a closed form, a published value, or a computation written apart from the "
     << "production code (`verification/reference.cpp`) — and names its source; the manual gives the purpose, the "
     << "reference, every check and the plots.\n\n"
-    << "Result: **" << (s.passed() ? "PASS" : "FAIL") << "**, " << s.cases.size() << " cases, " << s.n_failed
-    << " failed, " << format_value(s.wall_time_s) << " s wall time" << (s.full ? " (full run)" : "") << ".\n\n"
+    << "Result: **" << (s.passed() ? "PASS" : "FAIL") << "**, " << s.cases.size() << " cases, " << s.n_failed << " failed, "
+    << format_value(s.wall_time_s) << " s wall time" << (s.full ? " (full run)" : "") << ".\n\n"
     << "| case | headline check | computed | expected | error | tolerance | result | time [s] |\n"
     << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : s.cases) {

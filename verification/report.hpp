@@ -14,16 +14,16 @@
 namespace viaduct::verification {
 
 struct ManualOptions {
-  std::string python;     // "" = reports::default_python()
+  std::string python;  // "" = reports::default_python()
   bool pdf = true;
-  std::string command;    // the command that ran the suite, for the title block
+  std::string command;  // the command that ran the suite, for the title block
   bool quiet = false;
 };
 
 struct ManualFiles {
   std::filesystem::path json, html, pdf;  // empty when not written
   std::vector<std::string> warnings;
-  bool plots = false;                     // figures drawn (matplotlib available)
+  bool plots = false;  // figures drawn (matplotlib available)
 };
 
 // Throws std::runtime_error when a file cannot be written.

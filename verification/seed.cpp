@@ -41,11 +41,13 @@ BridgeInput skidtrask() {
 
 CaseResult s3_resonance() {
   CaseResult r;
-  r.purpose = "Seed §3: ICE 2 (2 power cars + 12 coaches, IAPF axle loads) as moving forces over the Skidträsk bridge "
-              "with the three-layer Zhai track (30 m approach): the speed of the peak mid-span deck acceleration.";
+  r.purpose =
+      "Seed §3: ICE 2 (2 power cars + 12 coaches, IAPF axle loads) as moving forces over the Skidträsk bridge "
+      "with the three-layer Zhai track (30 m approach): the speed of the peak mid-span deck acceleration.";
   r.reference = "The seed's resonance speed, 365 km/h (its Figure 9), and its first frequency with the track, 3.86 Hz.";
-  r.source = "Cantero et al. 2016 §3 (\"the resonant speed is 365 km/h\"; \"fundamental frequency … including the track "
-             "structure, is 3.86 Hz\"); ICE 2 axles: IAPF Annex C.2 via xcfem/xc (fact sheet §4.1 [V])";
+  r.source =
+      "Cantero et al. 2016 §3 (\"the resonant speed is 365 km/h\"; \"fundamental frequency … including the track "
+      "structure, is 3.86 Hz\"); ICE 2 axles: IAPF Annex C.2 via xcfem/xc (fact sheet §4.1 [V])";
   PassageInput in;
   in.bridge = skidtrask();
   in.track = track_preset("zhai2004");
@@ -74,16 +76,19 @@ CaseResult s3_resonance() {
   p.curves = {c};
   p.vlines = {365.0};
   r.plots.push_back(p);
-  r.note = "Moving forces on the full track–bridge model; no filter on the acceleration. The vertical line is the seed's 365 km/h.";
+  r.note =
+      "Moving forces on the full track–bridge model; no filter on the acceleration. The vertical line is the seed's 365 km/h.";
   return r;
 }
 
 CaseResult s3_interaction() {
   CaseResult r;
-  r.purpose = "Seed §3: at the resonance the moving-force model overestimates the deck acceleration of the interaction "
-              "model (ICE 2 as 14 multibody vehicles).";
-  r.reference = "The seed's qualitative finding: interaction/moving-force ratio of the peak deck acceleration below 1; and "
-                "its resonance speed, 365 km/h.";
+  r.purpose =
+      "Seed §3: at the resonance the moving-force model overestimates the deck acceleration of the interaction "
+      "model (ICE 2 as 14 multibody vehicles).";
+  r.reference =
+      "The seed's qualitative finding: interaction/moving-force ratio of the peak deck acceleration below 1; and "
+      "its resonance speed, 365 km/h.";
   r.source = "Cantero et al. 2016 §3.1–3.2 (Figure 9)";
   PassageInput in;
   in.bridge = skidtrask();
@@ -177,8 +182,9 @@ CaseResult s3_step_mesh_convergence(bool bossak) {
               " converges in step and rail mesh on the seed §3 model: every (dt, rail element) the input check accepts is "
               "within 1 % of the converged displacement and 3 % of the converged 30 Hz-filtered deck acceleration.";
   r.reference = "The same model converged with the default scheme: dt = 62.5 µs on 0.1 m rail elements (ν = v·dt/h = 0.05).";
-  r.source = "Convergence study (docs/interaction.md, \"Energy balance and stability\"); grid of issue 16: dt 1 → 0.125 ms, "
-             "rail 0.3 → 0.1 m";
+  r.source =
+      "Convergence study (docs/interaction.md, \"Energy balance and stability\"); grid of issue 16: dt 1 → 0.125 ms, "
+      "rail 0.3 → 0.1 m";
   const S3Response& ref = s3_converged();
   if (ref.stopped) throw std::runtime_error("the converged reference was stopped: " + ref.message);
   Plot p{"ICE 2, seed §3 model, 300 km/h: error against the converged solution", "ν = v·dt/h", "error [%]"};
@@ -212,11 +218,13 @@ CaseResult s3_step_mesh_convergence(bool bossak) {
 
 CaseResult s3_textbook_scheme() {
   CaseResult r;
-  r.purpose = "Issue 16: the textbook average-acceleration scheme (β = ¼, γ = ½) with the seed's own step and mesh (0.5 ms, "
-              "0.2 m) never gives a wrong answer: the input check refuses it for interaction, and forced, the passage is "
-              "either stopped by the energy guard or within 1 % of the converged displacement.";
-  r.reference = "The converged solution (default scheme, dt = 62.5 µs, 0.1 m rail elements) and the rule that a stopped "
-                "passage is a status, never a result.";
+  r.purpose =
+      "Issue 16: the textbook average-acceleration scheme (β = ¼, γ = ½) with the seed's own step and mesh (0.5 ms, "
+      "0.2 m) never gives a wrong answer: the input check refuses it for interaction, and forced, the passage is "
+      "either stopped by the energy guard or within 1 % of the converged displacement.";
+  r.reference =
+      "The converged solution (default scheme, dt = 62.5 µs, 0.1 m rail elements) and the rule that a stopped "
+      "passage is a status, never a result.";
   r.source = "docs/interaction.md (the moving contact creates energy under the trapezoidal rule)";
   SolverSettings st{5e-4, 0.25, 0.5};
   add_check(r, "refused by the input check (1 = yes)", refused(st, 0.2) ? 1.0 : 0.0, 1.0, 0.0, Criterion::absolute);
@@ -233,10 +241,12 @@ CaseResult s3_textbook_scheme() {
 
 CaseResult s41_frequency_drop() {
   CaseResult r;
-  r.purpose = "Seed §4.1: a heavy vehicle parked at mid-span lowers the bridge's first frequency far less than Frýba's "
-              "concentrated-mass estimate, because the suspension decouples most of the body.";
-  r.reference = "The seed's numbers: 3.865 Hz unloaded; an 84 t locomotive at mid-span gives 3.743 Hz (−3.16 %) in the "
-                "coupled model, Frýba's formula f₀/√(1 + 2M/(μL)) gives 3.386 Hz (−12.40 %).";
+  r.purpose =
+      "Seed §4.1: a heavy vehicle parked at mid-span lowers the bridge's first frequency far less than Frýba's "
+      "concentrated-mass estimate, because the suspension decouples most of the body.";
+  r.reference =
+      "The seed's numbers: 3.865 Hz unloaded; an 84 t locomotive at mid-span gives 3.743 Hz (−3.16 %) in the "
+      "coupled model, Frýba's formula f₀/√(1 + 2M/(μL)) gives 3.386 Hz (−12.40 %).";
   r.source = "Cantero et al. 2016 §4.1; Frýba (1996), Dynamics of Railway Bridges (concentrated mass on a simply supported beam)";
   const BridgeInput b = skidtrask();
   const double L = 36.0, mu = 15575.0;
@@ -254,8 +264,9 @@ CaseResult s41_frequency_drop() {
   const double fryba_here = 100 * (1 - 1 / std::sqrt(1 + 2 * loco.total_mass_kg() / (mu * L)));
   add_check(r, "unloaded first frequency with the track [Hz]", f0, 3.865, 0.01, Criterion::absolute);
   add_check(r, "Frýba's drop for the seed's 84 t [%] (formula check)", fryba_seed, 12.40, 0.2, Criterion::absolute);
-  add_check(r, "coupled-model drop, ICE 2 power car (" + std::to_string(static_cast<int>(std::round(loco.total_mass_kg() / 1000))) +
-                   " t) [%], positive",
+  add_check(r,
+            "coupled-model drop, ICE 2 power car (" + std::to_string(static_cast<int>(std::round(loco.total_mass_kg() / 1000))) +
+                " t) [%], positive",
             drop, 0.0, 0.0, Criterion::at_least);
   // The seed: 3.16 % against 12.40 %, a quarter; "far less" is asserted as at most half of Frýba's drop for the same mass.
   add_check(r, "coupled drop / Frýba's drop for the same vehicle (seed: 3.16/12.40 = 0.25)", drop / fryba_here, 0.5, 0.0,
@@ -370,7 +381,8 @@ const WavelengthStudy& wavelength_study() {
 }
 
 Plot study_plot(const WavelengthStudy& w, bool contact) {
-  Plot p{contact ? "Seed §4.2: peak contact-force deviation, ICE 2 coach at 300 km/h" : "Seed §4.2: peak car-body acceleration, ICE 2 coach at 300 km/h",
+  Plot p{contact ? "Seed §4.2: peak contact-force deviation, ICE 2 coach at 300 km/h"
+                 : "Seed §4.2: peak car-body acceleration, ICE 2 coach at 300 km/h",
          "band set (0 smooth, 1 D1, 2 D1+D2, 3 D1+D2+D3)", contact ? "max |P − P₀| / P₀" : "max |car-body a| [m/s²]"};
   Curve m{"mean over realisations", false, true};
   for (int d = 0; d < 4; ++d) m.x.push_back(d), m.y.push_back(mean(contact ? w.contact_dev[d] : w.body_acc[d]));
@@ -384,30 +396,37 @@ Plot study_plot(const WavelengthStudy& w, bool contact) {
 
 CaseResult s42_contact() {
   CaseResult r;
-  r.purpose = "Seed §4.2: the short wavelengths (D1, 3–25 m) govern the wheel–rail contact forces: adding D2 and D3 to "
-              "D1 changes them little.";
-  r.reference = "The seed's qualitative finding, as a number: the share of the full-band (D1+D2+D3) peak contact-force "
-                "deviation already present with D1 alone, mean over realisations, expected ≥ 0.8.";
-  r.source = "Cantero et al. 2016 §4.2 (German spectrum scaled to σ = 0.4 mm in D1, EN 13848-6 class A; nested bands "
-             "3–25, 3–70, 3–150 m)";
+  r.purpose =
+      "Seed §4.2: the short wavelengths (D1, 3–25 m) govern the wheel–rail contact forces: adding D2 and D3 to "
+      "D1 changes them little.";
+  r.reference =
+      "The seed's qualitative finding, as a number: the share of the full-band (D1+D2+D3) peak contact-force "
+      "deviation already present with D1 alone, mean over realisations, expected ≥ 0.8.";
+  r.source =
+      "Cantero et al. 2016 §4.2 (German spectrum scaled to σ = 0.4 mm in D1, EN 13848-6 class A; nested bands "
+      "3–25, 3–70, 3–150 m)";
   const WavelengthStudy& w = wavelength_study();
   const double share = mean(w.contact_dev[1]) / mean(w.contact_dev[3]);
   add_check(r, "D1 share of the full-band contact-force deviation", share, 0.8, 0.0, Criterion::at_least);
-  add_check(r, "D1 raises the contact-force deviation over the smooth rail (ratio)", mean(w.contact_dev[1]) / mean(w.contact_dev[0]), 2.0,
-            0.0, Criterion::at_least);
+  add_check(r, "D1 raises the contact-force deviation over the smooth rail (ratio)",
+            mean(w.contact_dev[1]) / mean(w.contact_dev[0]), 2.0, 0.0, Criterion::at_least);
   r.plots.push_back(study_plot(w, true));
-  r.note = "One ICE 2 coach (the seed runs the whole ICE 2) at 300 km/h, 300 m approach and 50 m after the bridge, dt = 0.5 ms, 0.2 m rail elements, "
-           "German low with scale_exact to 0.4 mm in D1, Philox seed 42, " + std::to_string(w.body_acc[1].size()) +
-           " realisations (15 with --full, as the seed).";
+  r.note =
+      "One ICE 2 coach (the seed runs the whole ICE 2) at 300 km/h, 300 m approach and 50 m after the bridge, dt = 0.5 ms, 0.2 m "
+      "rail elements, "
+      "German low with scale_exact to 0.4 mm in D1, Philox seed 42, " +
+      std::to_string(w.body_acc[1].size()) + " realisations (15 with --full, as the seed).";
   return r;
 }
 
 CaseResult s42_carbody() {
   CaseResult r;
-  r.purpose = "Seed §4.2: the long wavelengths (D3, 70–150 m) govern the car-body acceleration (car-body bounce near "
-              "0.64 Hz: at 300 km/h its wavelength is ≈ 130 m).";
-  r.reference = "The seed's qualitative finding, as a number: the increase of the mean peak car-body acceleration when D3 "
-                "is added, over the largest of the contributions of D1 and of D2; expected ≥ 1 (D3's is the largest).";
+  r.purpose =
+      "Seed §4.2: the long wavelengths (D3, 70–150 m) govern the car-body acceleration (car-body bounce near "
+      "0.64 Hz: at 300 km/h its wavelength is ≈ 130 m).";
+  r.reference =
+      "The seed's qualitative finding, as a number: the increase of the mean peak car-body acceleration when D3 "
+      "is added, over the largest of the contributions of D1 and of D2; expected ≥ 1 (D3's is the largest).";
   r.source = "Cantero et al. 2016 §4.2";
   const WavelengthStudy& w = wavelength_study();
   const double a1 = mean(w.body_acc[1]), a2 = mean(w.body_acc[2]), a3 = mean(w.body_acc[3]), a0 = mean(w.body_acc[0]);
@@ -423,13 +442,14 @@ CaseResult s42_carbody() {
 std::vector<VerificationCase> seed_cases() {
   return {
       {"seed.s3_ice2_resonance", "Seed §3: ICE 2 resonance speed on the Skidträsk bridge", "Seed paper", false, s3_resonance},
-      {"seed.s3_interaction_below_moving_forces", "Seed §3: interaction below moving forces at resonance", "Seed paper", false, s3_interaction},
+      {"seed.s3_interaction_below_moving_forces", "Seed §3: interaction below moving forces at resonance", "Seed paper", false,
+       s3_interaction},
       {"seed.s3_step_mesh_convergence", "Seed §3 model: the default scheme (Bossak) converges in dt and rail mesh", "Seed paper",
        false, [] { return s3_step_mesh_convergence(true); }},
       {"seed.s3_step_mesh_convergence_newmark", "Seed §3 model: Newmark γ = 0.505 converges in dt and rail mesh", "Seed paper",
        false, [] { return s3_step_mesh_convergence(false); }},
-      {"seed.s3_textbook_scheme", "Seed §3 model: the average-acceleration scheme is refused, or stopped when forced", "Seed paper",
-       false, s3_textbook_scheme},
+      {"seed.s3_textbook_scheme", "Seed §3 model: the average-acceleration scheme is refused, or stopped when forced",
+       "Seed paper", false, s3_textbook_scheme},
       {"seed.s41_frequency_drop", "Seed §4.1: frequency drop with a parked locomotive", "Seed paper", false, s41_frequency_drop},
       {"seed.s42_d1_contact_forces", "Seed §4.2: D1 governs the contact forces", "Seed paper", false, s42_contact},
       {"seed.s42_d3_carbody", "Seed §4.2: D3 governs the car-body acceleration", "Seed paper", false, s42_carbody},

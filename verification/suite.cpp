@@ -20,7 +20,8 @@ nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 bool selected(const std::string& id, const std::vector<std::string>& only) {
   if (only.empty()) return true;
   for (const auto& o : only)
-    if (id == o || (!o.empty() && (o.back() == '.' || o.back() == '*') && id.rfind(o.substr(0, o.size() - (o.back() == '*')), 0) == 0))
+    if (id == o ||
+        (!o.empty() && (o.back() == '.' || o.back() == '*') && id.rfind(o.substr(0, o.size() - (o.back() == '*')), 0) == 0))
       return true;
   return false;
 }
@@ -86,8 +87,12 @@ SuiteResult run_suite(const SuiteOptions& o) {
 nlohmann::json to_json(const CaseResult& r) {
   nlohmann::json checks = nlohmann::json::array();
   for (const auto& c : r.checks)
-    checks.push_back({{"quantity", c.quantity}, {"computed", number(c.computed)}, {"expected", number(c.expected)},
-                      {"error", number(c.error)}, {"tolerance", number(c.tolerance)}, {"criterion", to_string(c.criterion)},
+    checks.push_back({{"quantity", c.quantity},
+                      {"computed", number(c.computed)},
+                      {"expected", number(c.expected)},
+                      {"error", number(c.error)},
+                      {"tolerance", number(c.tolerance)},
+                      {"criterion", to_string(c.criterion)},
                       {"passed", c.passed}});
   nlohmann::json plots = nlohmann::json::array();
   for (const auto& p : r.plots) {
@@ -95,11 +100,24 @@ nlohmann::json to_json(const CaseResult& r) {
     for (const auto& c : p.curves) curves.push_back({{"label", c.label}, {"reference", c.reference}, {"x", c.x}, {"y", c.y}});
     plots.push_back({{"title", p.title}, {"xlabel", p.xlabel}, {"ylabel", p.ylabel}, {"curves", curves}});
   }
-  nlohmann::json j = {{"id", r.id}, {"title", r.title}, {"group", r.group}, {"purpose", r.purpose},
-                      {"reference", r.reference}, {"source", r.source}, {"quantity", r.quantity},
-                      {"computed", number(r.computed)}, {"expected", number(r.expected)}, {"error", number(r.error)},
-                      {"tolerance", number(r.tolerance)}, {"criterion", to_string(r.criterion)}, {"passed", r.passed},
-                      {"checks", checks}, {"plots", plots}, {"note", r.note}, {"wall_time_s", r.wall_time_s}, {"slow", r.slow}};
+  nlohmann::json j = {{"id", r.id},
+                      {"title", r.title},
+                      {"group", r.group},
+                      {"purpose", r.purpose},
+                      {"reference", r.reference},
+                      {"source", r.source},
+                      {"quantity", r.quantity},
+                      {"computed", number(r.computed)},
+                      {"expected", number(r.expected)},
+                      {"error", number(r.error)},
+                      {"tolerance", number(r.tolerance)},
+                      {"criterion", to_string(r.criterion)},
+                      {"passed", r.passed},
+                      {"checks", checks},
+                      {"plots", plots},
+                      {"note", r.note},
+                      {"wall_time_s", r.wall_time_s},
+                      {"slow", r.slow}};
   if (!r.failure.empty()) j["failure"] = r.failure;
   return j;
 }
@@ -107,8 +125,14 @@ nlohmann::json to_json(const CaseResult& r) {
 nlohmann::json to_json(const SuiteResult& s) {
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& c : s.cases) cases.push_back(to_json(c));
-  return {{"version", s.version}, {"date", s.date}, {"full", s.full}, {"passed", s.passed()},
-          {"n_cases", s.cases.size()}, {"n_failed", s.n_failed}, {"wall_time_s", s.wall_time_s}, {"cases", cases}};
+  return {{"version", s.version},
+          {"date", s.date},
+          {"full", s.full},
+          {"passed", s.passed()},
+          {"n_cases", s.cases.size()},
+          {"n_failed", s.n_failed},
+          {"wall_time_s", s.wall_time_s},
+          {"cases", cases}};
 }
 
 }  // namespace viaduct::verification

@@ -23,8 +23,8 @@ const VerificationCase& find_case(const std::string& id);
 CaseResult run_case(const VerificationCase& c);
 
 struct SuiteOptions {
-  bool full = false;                // also the slow cases, and the long variants of the others
-  std::vector<std::string> only;    // ids or id prefixes ("beam." …); empty: every case of the run
+  bool full = false;                                    // also the slow cases, and the long variants of the others
+  std::vector<std::string> only;                        // ids or id prefixes ("beam." …); empty: every case of the run
   std::function<void(const CaseResult&)> on_case_done;  // progress
 };
 

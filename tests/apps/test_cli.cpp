@@ -90,8 +90,8 @@ TEST_CASE("viaduct simulate with a multibody train reports the vehicles", "[apps
   const json s = json::parse(slurp(dir / "out" / "summary.json"));
   CHECK(s["analysis"] == "interaction");
   REQUIRE(s["vehicles"].size() == 2);
-  for (const char* key : {"name", "max_abs_body_acceleration_ms2", "max_abs_bogie_acceleration_ms2", "min_contact_force_N",
-                          "max_contact_force_N"})
+  for (const char* key :
+       {"name", "max_abs_body_acceleration_ms2", "max_abs_bogie_acceleration_ms2", "min_contact_force_N", "max_contact_force_N"})
     CHECK(s["vehicles"][0].contains(key));
   // Contact forces bracket the static wheel load of an ICE 2 coach (≈ 112 kN).
   CHECK(s["vehicles"][0]["min_contact_force_N"].get<double>() < 112e3);
@@ -214,7 +214,8 @@ TEST_CASE("viaduct init writes a valid starter campaign and refuses bad options 
   const fs::path dir = scratch("init");
   const std::string file = (dir / "bridge.json").string();
   fs::remove(file);
-  const std::string base = "init -o " + file + " --spans 20,22.5 --mass 18000 --bridge-type prestressed_concrete --line-speed 250";
+  const std::string base =
+      "init -o " + file + " --spans 20,22.5 --mass 18000 --bridge-type prestressed_concrete --line-speed 250";
   const Run ok = viaduct(base + " --n0 5.2");
   INFO(ok.out + ok.err);
   REQUIRE(ok.status == 0);

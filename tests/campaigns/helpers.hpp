@@ -92,7 +92,8 @@ inline double sqlite_double(const std::filesystem::path& db, const std::string& 
   double out = std::nan("");
   if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
     sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) out = sqlite3_column_double(st, 0);
+    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+      out = sqlite3_column_double(st, 0);
     sqlite3_finalize(st);
   }
   sqlite3_close(h);
@@ -144,8 +145,7 @@ inline Csv read_csv(const std::filesystem::path& p) {
 
 // Starts the built viaduct with args; stdout and stderr to `log`. Returns the child's pid. A non-zero
 // file_size_limit sets RLIMIT_FSIZE to that many bytes (SIGXFSZ ignored, so a write fails with EFBIG).
-inline pid_t spawn_viaduct(const std::vector<std::string>& args, const std::filesystem::path& log,
-                           rlim_t file_size_limit = 0) {
+inline pid_t spawn_viaduct(const std::vector<std::string>& args, const std::filesystem::path& log, rlim_t file_size_limit = 0) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* f = std::fopen(log.c_str(), "w");

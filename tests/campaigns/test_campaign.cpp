@@ -80,7 +80,7 @@ TEST_CASE("Every bad campaign file is refused with exit 2 and names the exact JS
     CHECK(status == 2);
     const std::string msg = campaign_test::read_file(log);
     CHECK(msg.rfind("viaduct: input error at " + pointer.get<std::string>() + ": ", 0) == 0);
-    CHECK(!fs::exists(out / "o" / "results.sqlite"));  // refused before anything is written
+    CHECK(!fs::exists(out / "o" / "results.sqlite"));                     // refused before anything is written
     if (file != "too_many_cases.json" && file != "billion_cases.json") {  // valid until counted
       // The same pointer in-process (the validation `viaduct validate` runs).
       try {
@@ -122,8 +122,9 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
   for (const auto& [path, keys] : campaign_keys()) accepted[path] = {keys.begin(), keys.end()};
   accepted["/trains/*/speeds"] = accepted["/speeds"];  // a group's own speeds read alike
   accepted["/trains/*/speeds/eurocode"] = accepted["/speeds/eurocode"];
-  accepted["/bridge"] = keys_from_unknown_key_error(
-      [] { parse_bridge(json{{"spans_m", 10}, {"EI_Nm2", 1e9}, {"mass_kg_per_m", 1e3}, {"zzz", 1}}, "/bridge"); });
+  accepted["/bridge"] = keys_from_unknown_key_error([] {
+    parse_bridge(json{{"spans_m", 10}, {"EI_Nm2", 1e9}, {"mass_kg_per_m", 1e3}, {"zzz", 1}}, "/bridge");
+  });
   accepted["/bridge/supports/*"] = keys_from_unknown_key_error([] {
     parse_bridge(json{{"spans_m", 10}, {"EI_Nm2", 1e9}, {"mass_kg_per_m", 1e3}, {"supports", {{{"x_m", 0}, {"zzz", 1}}}}},
                  "/bridge");
@@ -131,17 +132,21 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
   accepted["/track"] = keys_from_unknown_key_error([] { parse_track(json{{"zzz", 1}}, "/track"); });
   accepted["/solver"] = keys_from_unknown_key_error([] { parse_solver(json{{"zzz", 1}}, "/solver"); });
   accepted["/interaction_solver"] = accepted["/solver"];
-  accepted["/trains/*/trains/*/axles/*"] = keys_from_unknown_key_error(
-      [] { parse_axles(json::array({{{"offset_m", 0}, {"load_N", 1}, {"zzz", 1}}}), "/axles"); });
-  std::set<std::string> train = keys_from_unknown_key_error(
-      [] { parse_train(json{{"vehicles", {"manchester"}}, {"zzz", 1}}, "/train"); });
-  const std::set<std::string> library = keys_from_unknown_key_error(
-      [] { parse_train(json{{"library", "x.json"}, {"name", "x"}, {"zzz", 1}}, "/train"); });
+  accepted["/trains/*/trains/*/axles/*"] = keys_from_unknown_key_error([] {
+    parse_axles(json::array({{{"offset_m", 0}, {"load_N", 1}, {"zzz", 1}}}), "/axles");
+  });
+  std::set<std::string> train = keys_from_unknown_key_error([] {
+    parse_train(json{{"vehicles", {"manchester"}}, {"zzz", 1}}, "/train");
+  });
+  const std::set<std::string> library = keys_from_unknown_key_error([] {
+    parse_train(json{{"library", "x.json"}, {"name", "x"}, {"zzz", 1}}, "/train");
+  });
   train.insert(library.begin(), library.end());
   accepted["/trains/*/trains/*/train"] = train;
   int repeat = 1;
-  accepted["/trains/*/trains/*/train/vehicles/*"] =
-      keys_from_unknown_key_error([&] { parse_vehicle(json{{"zzz", 1}}, "/v", &repeat); });
+  accepted["/trains/*/trains/*/train/vehicles/*"] = keys_from_unknown_key_error([&] {
+    parse_vehicle(json{{"zzz", 1}}, "/v", &repeat);
+  });
 
   for (const auto& [path, keys] : accepted) {
     INFO("parser path " << path);

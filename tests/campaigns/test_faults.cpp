@@ -42,7 +42,9 @@ int rows(const fs::path& dir) {
   const std::string n = campaign_test::sqlite_text(dir / "results.sqlite", "SELECT COUNT(*) FROM cases");
   return n.empty() ? 0 : std::stoi(n);
 }
-std::string integrity(const fs::path& dir) { return campaign_test::sqlite_text(dir / "results.sqlite", "PRAGMA integrity_check"); }
+std::string integrity(const fs::path& dir) {
+  return campaign_test::sqlite_text(dir / "results.sqlite", "PRAGMA integrity_check");
+}
 
 std::vector<std::string> temporaries(const fs::path& dir) {
   std::vector<std::string> t;
@@ -134,7 +136,8 @@ TEST_CASE("A second runner on the same output folder is refused while the first 
   same_as_uninterrupted(out, whole);
 }
 
-TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writes nothing half", "[campaigns][faults][disk][slow]") {
+TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writes nothing half",
+          "[campaigns][faults][disk][slow]") {
   const fs::path dir = campaign_test::temp_dir("full");
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, faults_campaign().dump(1));
@@ -142,7 +145,8 @@ TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writ
   const fs::path out = dir / "out";
   // 160 kB: the store's WAL holds its schema (five tables, an index, three views, the meta rows) and
   // about four cases (measured: 96 kB holds none, 128 kB two, 200 kB seven), then every write fails.
-  const int status = campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 160 * 1024));
+  const int status =
+      campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 160 * 1024));
   CHECK(status == 3);
   const std::string msg = campaign_test::read_file(dir / "full.log");
   CHECK(msg.find("viaduct: run failed: results.sqlite: ") != std::string::npos);
@@ -208,7 +212,8 @@ namespace {
 std::vector<fs::path> set_aside(const fs::path& out) {
   std::vector<fs::path> d;
   for (const auto& e : fs::directory_iterator(out))
-    if (e.path().filename().string().rfind("results.damaged-", 0) == 0 && e.path().extension() == ".sqlite") d.push_back(e.path());
+    if (e.path().filename().string().rfind("results.damaged-", 0) == 0 && e.path().extension() == ".sqlite")
+      d.push_back(e.path());
   return d;
 }
 }  // namespace
@@ -219,9 +224,11 @@ TEST_CASE("A damaged store is named on --resume and in the report, and --repair 
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, faults_campaign().dump(1));
   const fs::path out = dir / "out";
-  const int first = campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
+  const int first =
+      campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
   REQUIRE((first == 0 || first == 1));
-  const std::string csv = campaign_test::read_file(out / "cases.csv"), summary = campaign_test::summary_results(out / "summary.json");
+  const std::string csv = campaign_test::read_file(out / "cases.csv"),
+                    summary = campaign_test::summary_results(out / "summary.json");
   // 8 KB of noise in the middle of the finished store (issue 18's probe).
   {
     std::fstream f(out / "results.sqlite", std::ios::in | std::ios::out | std::ios::binary);
@@ -268,13 +275,13 @@ TEST_CASE("A damaged store is named on --resume and in the report, and --repair 
   CHECK(set_aside(out).size() == 1);
 }
 
-TEST_CASE("A changed value that SQLite's structure check cannot see is found by the row checksum",
-          "[campaigns][faults][store]") {
+TEST_CASE("A changed value that SQLite's structure check cannot see is found by the row checksum", "[campaigns][faults][store]") {
   const fs::path dir = campaign_test::temp_dir("checksum");
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, faults_campaign().dump(1));
   const fs::path out = dir / "out";
-  const int first = campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
+  const int first =
+      campaign_test::run_viaduct({"run", file.string(), "-o", out.string(), "-q", "--no-report"}, dir / "first.log");
   REQUIRE((first == 0 || first == 1));
   const std::string csv = campaign_test::read_file(out / "cases.csv");
   // One digit of one metric, written through SQLite: the file stays structurally sound.
@@ -327,17 +334,19 @@ TEST_CASE("A store left by a run killed while creating it is taken as new, with 
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, faults_campaign().dump(1));
   const fs::path whole = dir / "whole";
-  const int first = campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "-q", "--no-report"}, dir / "whole.log");
+  const int first =
+      campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "-q", "--no-report"}, dir / "whole.log");
   REQUIRE((first == 0 || first == 1));
   const std::string csv = campaign_test::read_file(whole / "cases.csv");
   const std::map<std::string, std::string> left = {
       {"empty-file", ""},
       {"wal-only", "PRAGMA journal_mode=WAL;"},
-      {"half-schema", "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-                      "CREATE TABLE cases(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, \"group\" TEXT NOT NULL,"
-                      " train TEXT NOT NULL, band TEXT NOT NULL, speed_kmh REAL NOT NULL, realisation INTEGER NOT NULL,"
-                      " seed INTEGER NOT NULL, status TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL,"
-                      " wall_time_s REAL NOT NULL, checksum TEXT NOT NULL);"}};
+      {"half-schema",
+       "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+       "CREATE TABLE cases(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, \"group\" TEXT NOT NULL,"
+       " train TEXT NOT NULL, band TEXT NOT NULL, speed_kmh REAL NOT NULL, realisation INTEGER NOT NULL,"
+       " seed INTEGER NOT NULL, status TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL,"
+       " wall_time_s REAL NOT NULL, checksum TEXT NOT NULL);"}};
   for (const auto& [name, sql] : left)
     for (const bool resume : {true, false}) {
       const fs::path out = dir / (name + (resume ? "-resume" : "-fresh"));
@@ -354,4 +363,12 @@ TEST_CASE("A store left by a run killed while creating it is taken as new, with 
       CHECK(integrity(out) == "ok");
       CHECK(campaign_test::read_file(out / "cases.csv") == csv);
     }
+  // Rows without the meta that says whose they are are never adopted (no crash leaves them so).
+  const fs::path orphan = dir / "orphan-rows";
+  fs::create_directories(orphan);
+  fs::copy_file(whole / "results.sqlite", orphan / "results.sqlite");
+  REQUIRE(campaign_test::exec_sql(orphan / "results.sqlite", "DELETE FROM meta") == "");
+  const fs::path log = dir / "orphan-rows.log";
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", orphan.string(), "-q", "--no-report", "--resume"}, log) == 2);
+  CHECK(campaign_test::read_file(log).find("cases stored without the campaign they belong to") != std::string::npos);
 }

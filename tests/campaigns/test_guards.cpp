@@ -68,8 +68,8 @@ TEST_CASE("A diverged case gets the status diverged with its time, no metric, an
 TEST_CASE("Passage warnings reach summary.json and the report, word for word as engine/simulate.hpp gives them",
           "[campaigns][guards]") {
   json c = bare_campaign();
-  c["solver"]["dt_s"] = 0.01;            // coarser than 1/(10·30 Hz)
-  c["bridge"]["element_m"] = 5.0;        // four elements on 20 m
+  c["solver"]["dt_s"] = 0.01;      // coarser than 1/(10·30 Hz)
+  c["bridge"]["element_m"] = 5.0;  // four elements on 20 m
   const fs::path dir = campaign_test::temp_dir("warnings");
   campaign_test::write_file(dir / "c.json", c.dump(1));
   const int status = campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log");
@@ -143,7 +143,8 @@ TEST_CASE("The convergence check reruns the governing case with dt/2 and halved 
   CHECK(k["converged"] == (std::abs((f - v) / v) <= 0.05));
   // The report says so.
   REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report.log") == 0);
-  CHECK(campaign_test::read_file(dir / "out/report.html").find("Convergence: each verdict's governing case rerun") != std::string::npos);
+  CHECK(campaign_test::read_file(dir / "out/report.html").find("Convergence: each verdict's governing case rerun") !=
+        std::string::npos);
 }
 
 TEST_CASE("A governing case that its refinement changes beyond the tolerance is a warning on the title page",

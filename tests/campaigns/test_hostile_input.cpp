@@ -60,7 +60,8 @@ TEST_CASE("Every malformed campaign of the hostile list gets its exact error lin
   }
 }
 
-TEST_CASE("A billion-case campaign is refused without --force and, since it cannot fit, with it too", "[campaigns][input][hostile]") {
+TEST_CASE("A billion-case campaign is refused without --force and, since it cannot fit, with it too",
+          "[campaigns][input][hostile]") {
   const fs::path file = source_dir / "tests/campaigns/bad/billion_cases.json";
   const viaduct::campaigns::Campaign c = viaduct::campaigns::read_campaign_file(file.string());
   REQUIRE(viaduct::campaigns::count_cases(c) == 2u * (1u + 1000000000u));  // 2 speeds × (smooth + 10⁹ realisations)
@@ -86,7 +87,8 @@ TEST_CASE("viaduct plan counts the cases exactly and scales its estimates with t
   doubled["irregularities"]["realisations"] = 8;
   campaign_test::write_file(dir / "doubled.json", doubled.dump(1));
   CHECK(campaign_test::run_viaduct({"plan", (dir / "small.json").string(), "--json", "--threads", "2"}, dir / "small.log") == 0);
-  CHECK(campaign_test::run_viaduct({"plan", (dir / "doubled.json").string(), "--json", "--threads", "2"}, dir / "doubled.log") == 0);
+  CHECK(campaign_test::run_viaduct({"plan", (dir / "doubled.json").string(), "--json", "--threads", "2"}, dir / "doubled.log") ==
+        0);
   const json a = json::parse(campaign_test::read_file(dir / "small.log"));
   const json b = json::parse(campaign_test::read_file(dir / "doubled.log"));
   const auto ca = viaduct::campaigns::parse_campaign(small), cb = viaduct::campaigns::parse_campaign(doubled);

@@ -44,7 +44,8 @@ int stored_rows(const fs::path& db) {
 
 // Starts `viaduct run` and sends `sig` once at least `rows` cases are stored.
 int interrupt_after(const fs::path& file, const fs::path& out, int rows, int sig) {
-  const pid_t pid = campaign_test::spawn_viaduct({"run", file.string(), "-o", out.string(), "--threads", "2"}, out.string() + ".log");
+  const pid_t pid =
+      campaign_test::spawn_viaduct({"run", file.string(), "-o", out.string(), "--threads", "2"}, out.string() + ".log");
   const auto t0 = std::chrono::steady_clock::now();
   while (stored_rows(out / "results.sqlite") < rows && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -62,7 +63,8 @@ TEST_CASE("SIGKILL mid-campaign then --resume gives the store and exports of an 
   const int n_cases = 26;
 
   const fs::path whole = dir / "whole";
-  const int status = campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "--threads", "1"}, dir / "whole.log");
+  const int status =
+      campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "--threads", "1"}, dir / "whole.log");
   REQUIRE((status == 0 || status == 1));
   REQUIRE(stored_rows(whole / "results.sqlite") == n_cases);
 
@@ -75,8 +77,8 @@ TEST_CASE("SIGKILL mid-campaign then --resume gives the store and exports of an 
   CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", killed.string()}, dir / "norestart.log") == 2);
   CHECK(stored_rows(killed / "results.sqlite") == kept);
   // … but with --resume, and the result is that of the uninterrupted run.
-  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", killed.string(), "--resume", "--threads", "2"}, dir / "resume.log") ==
-        status);
+  CHECK(campaign_test::run_viaduct({"run", file.string(), "-o", killed.string(), "--resume", "--threads", "2"},
+                                   dir / "resume.log") == status);
   CHECK(stored_rows(killed / "results.sqlite") == n_cases);
   CHECK(campaign_test::read_file(killed / "cases.csv") == campaign_test::read_file(whole / "cases.csv"));
   CHECK(campaign_test::summary_results(killed / "summary.json") == campaign_test::summary_results(whole / "summary.json"));

@@ -62,7 +62,7 @@ TEST_CASE("limits: a National Annex file and inline values replace the recommend
   CHECK(c.checks.limits.deck_acceleration_ballasted_ms2.value == 0.5);
   CHECK(c.checks.limits.deflection_span_ratio.value == 900);  // inline over the file
   CHECK(c.checks.limits.deflection_span_ratio.source == "project decision 7");
-  CHECK(c.checks.limits.comfort_good_ms2.value == 1.3);      // untouched
+  CHECK(c.checks.limits.comfort_good_ms2.value == 1.3);  // untouched
   // The normalised campaign carries the values (not the file name): it re-parses to the same hash.
   CHECK_FALSE(c.normalised["limits"].contains("file"));
   CHECK(parse_campaign(c.normalised).hash == c.hash);
@@ -99,8 +99,7 @@ TEST_CASE("limits: a National Annex file and inline values replace the recommend
   CHECK(pointer_of(bad) == "/limits/file");
 }
 
-TEST_CASE("Eq. 6.15 is information: it names the governing design effect and never fails a campaign",
-          "[campaigns][checks]") {
+TEST_CASE("Eq. 6.15 is information: it names the governing design effect and never fails a campaign", "[campaigns][checks]") {
   int status = -1;
   const json s = run(modal_only(), "eq615", &status);
   int n = 0;
@@ -123,7 +122,8 @@ TEST_CASE("The modal group analyses the deck with the track's mass, as the FE gr
   const Campaign c = parse_campaign(campaign_test::small_campaign());
   REQUIRE(c.track);
   const double mt = track_mass_on_deck_kg_per_m(c.track);
-  CHECK(mt == Approx(c.track->rail_mass_kg_per_m + (c.track->sleeper_mass_kg + c.track->ballast_mass_kg) / c.track->sleeper_spacing_m));
+  CHECK(mt ==
+        Approx(c.track->rail_mass_kg_per_m + (c.track->sleeper_mass_kg + c.track->ballast_mass_kg) / c.track->sleeper_spacing_m));
   // n0 ∝ 1/√m for a uniform simple span: the modal groups' n0 follows the added mass exactly.
   CHECK(c.n0_hz == Approx(c.bare_n0_hz * std::sqrt(15000.0 / (15000.0 + mt))).epsilon(1e-6));
   const auto p = prepare(c);
@@ -139,10 +139,10 @@ TEST_CASE("The modal group analyses the deck with the track's mass, as the FE gr
 TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the vehicle", "[campaigns][comfort]") {
   json r = campaign_test::small_campaign();
   json ia = r["trains"][2];
-  ia["trains"] = json::array({{{"name", "mixed"},
-                               {"train", {{"name", "mixed"},
-                                          {"vehicles", json::array({{{"preset", "manchester"}, {"role", "locomotive"}},
-                                                                    "manchester"})}}}}});
+  ia["trains"] = json::array(
+      {{{"name", "mixed"},
+        {"train",
+         {{"name", "mixed"}, {"vehicles", json::array({{{"preset", "manchester"}, {"role", "locomotive"}}, "manchester"})}}}}});
   ia["speeds"] = {{"kmh", {250}}};
   r["trains"] = json::array({ia});
   r["irregularities"]["bands"] = json::array({"D1"});
@@ -156,8 +156,7 @@ TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the
   CHECK(s["groups"][0]["vehicle_roles"][0] == json::array({"locomotive", "passenger"}));
   // The value is the checked statistic of vehicle 1's car body, not vehicle 0's.
   double v1 = 0;
-  for (const auto& cell : s["cells"])
-    v1 = std::max(v1, cell["metrics"]["body_a_ms2@vehicle=1"]["statistic"].get<double>());
+  for (const auto& cell : s["cells"]) v1 = std::max(v1, cell["metrics"]["body_a_ms2@vehicle=1"]["statistic"].get<double>());
   CHECK((*v)["value"].get<double>() == v1);
 
   // Only locomotives: comfort is reported as not checked (info, no value), never silently dropped.
@@ -215,8 +214,9 @@ TEST_CASE("Campaign speeds are exact decimals in km/h everywhere they are printe
 
 TEST_CASE("bounds: every group runs on every bridge variant and the verdicts name the governing one", "[campaigns][bounds]") {
   json r = modal_only();
-  r["bounds"] = {{"preset", "en1991-2"},
-                 {"variants", json::array({{{"name", "soft"}, {"EI_factor", 0.8}, {"source", "cracked section, project note 3"}}})}};
+  r["bounds"] = {
+      {"preset", "en1991-2"},
+      {"variants", json::array({{{"name", "soft"}, {"EI_factor", 0.8}, {"source", "cracked section, project note 3"}}})}};
   const Campaign c = parse_campaign(r);
   REQUIRE(c.variants.size() == 3);
   REQUIRE(c.groups.size() == 3);

@@ -59,7 +59,8 @@ TEST_CASE("One and two threads give byte-identical cases.csv and summary.json", 
   CHECK(s["n_failed"] == 0);
 }
 
-TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics of one case at a time", "[campaigns][runner][block]") {
+TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics of one case at a time",
+          "[campaigns][runner][block]") {
   // Issue 20: the interaction group's bands × realisations at one speed share a time loop; each case
   // must come out as run alone. Blocks of 1 (one at a time), 3 (blocks that cut across bands) and 16
   // (everything at a speed in one block) against the default (run_dir, 16 halved for 2 threads).
@@ -96,9 +97,11 @@ TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics o
     const int status = run_campaign_cli(campaign_test::small_campaign(), o);
     REQUIRE((status == 0 || status == 1));
     CHECK(campaign_test::read_file(fs::path(o.output_dir) / "cases.csv") == campaign_test::read_file(base / "cases.csv"));
-    CHECK(campaign_test::summary_results(fs::path(o.output_dir) / "summary.json") == campaign_test::summary_results(base / "summary.json"));
-    const std::string q = "SELECT group_concat(printf('%d %s %s %!.17g', case_id, metric, location, value), ';') FROM "
-                          "(SELECT * FROM metrics ORDER BY case_id, metric, location)";
+    CHECK(campaign_test::summary_results(fs::path(o.output_dir) / "summary.json") ==
+          campaign_test::summary_results(base / "summary.json"));
+    const std::string q =
+        "SELECT group_concat(printf('%d %s %s %!.17g', case_id, metric, location, value), ';') FROM "
+        "(SELECT * FROM metrics ORDER BY case_id, metric, location)";
     CHECK(sqlite_text(fs::path(o.output_dir) / "results.sqlite", q) == sqlite_text(base / "results.sqlite", q));
   }
 }
@@ -154,7 +157,7 @@ TEST_CASE("The store's tidy metrics, envelope and verdicts equal cases.csv and s
   for (const auto& r : wide.rows) {
     if (r[static_cast<std::size_t>(col)].empty()) continue;
     const double in_table = sqlite_double(db, "SELECT value FROM metrics WHERE case_id = " + r[0] +
-                                                     " AND metric = 'a_filtered_ms2' AND location = '" + location + "'");
+                                                  " AND metric = 'a_filtered_ms2' AND location = '" + location + "'");
     CHECK(in_table == std::stod(r[static_cast<std::size_t>(col)]));
     ++checked;
   }
@@ -166,12 +169,13 @@ TEST_CASE("The store's tidy metrics, envelope and verdicts equal cases.csv and s
   const std::string band = wide.rows.front()[static_cast<std::size_t>(wide.col("band"))];
   double max_csv = -1;
   for (const auto& r : wide.rows)
-    if (r[1].size() && r[static_cast<std::size_t>(wide.col("group"))] == group && r[static_cast<std::size_t>(wide.col("train"))] == train &&
-        r[static_cast<std::size_t>(wide.col("band"))] == band && !r[static_cast<std::size_t>(col)].empty())
+    if (r[1].size() && r[static_cast<std::size_t>(wide.col("group"))] == group &&
+        r[static_cast<std::size_t>(wide.col("train"))] == train && r[static_cast<std::size_t>(wide.col("band"))] == band &&
+        !r[static_cast<std::size_t>(col)].empty())
       max_csv = std::max(max_csv, std::stod(r[static_cast<std::size_t>(col)]));
   REQUIRE(max_csv > 0);
-  CHECK(sqlite_double(db, "SELECT max_value FROM envelope WHERE \"group\" = '" + group + "' AND train = '" +
-                                      train + "' AND band = '" + band + "' AND metric = 'a_filtered_ms2' AND location = '" + location + "'") ==
+  CHECK(sqlite_double(db, "SELECT max_value FROM envelope WHERE \"group\" = '" + group + "' AND train = '" + train +
+                              "' AND band = '" + band + "' AND metric = 'a_filtered_ms2' AND location = '" + location + "'") ==
         max_csv);
   // The verdicts table is summary.json's.
   const json s = json::parse(campaign_test::read_file(dir / "summary.json"));
@@ -180,11 +184,13 @@ TEST_CASE("The store's tidy metrics, envelope and verdicts equal cases.csv and s
     INFO(v["id"]);
     CHECK(sqlite_text(db, "SELECT status FROM verdicts WHERE id = '" + v["id"].get<std::string>() + "'") == v["status"]);
     if (v["value"].is_number())
-      CHECK(sqlite_double(db, "SELECT value FROM verdicts WHERE id = '" + v["id"].get<std::string>() + "'") == v["value"].get<double>());
+      CHECK(sqlite_double(db, "SELECT value FROM verdicts WHERE id = '" + v["id"].get<std::string>() + "'") ==
+            v["value"].get<double>());
   }
 }
 
-TEST_CASE("By default the governing case of every verdict taken from a case is rerun refined", "[campaigns][runner][convergence]") {
+TEST_CASE("By default the governing case of every verdict taken from a case is rerun refined",
+          "[campaigns][runner][convergence]") {
   const json s = json::parse(campaign_test::read_file(run_dir(2) / "summary.json"));
   REQUIRE(s.contains("convergence"));
   const json& k = s["convergence"];
@@ -402,8 +408,8 @@ TEST_CASE("Aggregates equal a direct computation from the rows of cases.csv", "[
   for (const auto& cell : s["cells"]) {
     char speed[40];
     std::snprintf(speed, sizeof speed, "%.17g", cell["speed_kmh"].get<double>());
-    const std::string id = cell["group"].get<std::string>() + "|" + cell["train"].get<std::string>() + "|" +
-                           cell["band"].get<std::string>();
+    const std::string id =
+        cell["group"].get<std::string>() + "|" + cell["train"].get<std::string>() + "|" + cell["band"].get<std::string>();
     const auto& rows = cells.at(id + "|" + speed);
     CHECK(cell["n"] == rows.size());
     for (const auto& [metric, st] : cell["metrics"].items()) {
@@ -439,9 +445,9 @@ TEST_CASE("Aggregates equal a direct computation from the rows of cases.csv", "[
   }
   for (const auto& env : s["envelopes"])
     for (const auto& [metric, e] : env["metrics"].items())
-      CHECK(close(e["statistic"].get<double>(), envelope.at(env["group"].get<std::string>() + "|" +
-                                                             env["train"].get<std::string>() + "|" +
-                                                             env["band"].get<std::string>() + "|" + metric)));
+      CHECK(close(e["statistic"].get<double>(),
+                  envelope.at(env["group"].get<std::string>() + "|" + env["train"].get<std::string>() + "|" +
+                              env["band"].get<std::string>() + "|" + metric)));
   std::map<std::string, json> verdicts;
   for (const auto& v : s["verdicts"]) verdicts[v["id"].get<std::string>()] = v;
   REQUIRE(verdicts.count("deck_acceleration"));
@@ -535,8 +541,7 @@ TEST_CASE("The checked statistic is the one the campaign names", "[campaigns][ag
     for (const auto& row : csv.rows)
       for (std::size_t k = 0; k < csv.header.size(); ++k)
         if (csv.header[k].rfind("a_filtered_ms2@x=", 0) == 0)
-          cells[row[csv.col("group")] + row[csv.col("train")] + row[csv.col("band")] + row[csv.col("speed_kmh")] +
-                csv.header[k]]
+          cells[row[csv.col("group")] + row[csv.col("train")] + row[csv.col("band")] + row[csv.col("speed_kmh")] + csv.header[k]]
               .push_back(std::stod(row[k]));
     double expected = 0.0;
     for (auto& [id, v] : cells) {

@@ -11,8 +11,8 @@
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using campaign_test::read_file;
-using campaign_test::summary_results;
 using campaign_test::run_viaduct;
+using campaign_test::summary_results;
 
 namespace {
 
@@ -22,7 +22,8 @@ json modal_campaign(const std::string& speeds) {
  "schema": "viaduct-campaign/1",
  "name": "test: shards",
  "bridge": {"spans_m": [20.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01, "element_m": 1.0},
- "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A1", "HSLM-A4"], "speeds": {"kmh": )" + speeds + R"(}}],
+ "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A1", "HSLM-A4"], "speeds": {"kmh": )" +
+                     speeds + R"(}}],
  "checks": {"line_speed_kmh": 250}
 })");
 }
@@ -33,7 +34,6 @@ std::set<std::string> csv_column(const fs::path& file, const std::string& name) 
   for (const auto& row : csv.rows) v.insert(row.at(static_cast<std::size_t>(csv.col(name))));
   return v;
 }
-
 
 }  // namespace
 
@@ -61,8 +61,9 @@ TEST_CASE("Two shards of the smoke campaign merged give the single-process run's
   CHECK(m1["complete"] == true);
 
   // Given in either order.
-  REQUIRE(run_viaduct({"merge", s2.string(), s1.string(), "-o", merged.string(), "--no-report", "--junit",
-                       (dir / "merged.xml").string()}, dir / "merge.log") == status);
+  REQUIRE(run_viaduct(
+              {"merge", s2.string(), s1.string(), "-o", merged.string(), "--no-report", "--junit", (dir / "merged.xml").string()},
+              dir / "merge.log") == status);
   CHECK(read_file(merged / "cases.csv") == read_file(whole / "cases.csv"));
   CHECK(summary_results(merged / "summary.json") == summary_results(whole / "summary.json"));
   CHECK(read_file(merged / "campaign.json") == read_file(whole / "campaign.json"));
@@ -111,18 +112,21 @@ TEST_CASE("merge refuses a missing, repeated, foreign or unfinished shard and wr
   refused({"a1", "a2", "nowhere"}, "no results.sqlite");
 
   // An unfinished shard (a case lost, as after a kill) is refused until it is resumed.
-  REQUIRE(campaign_test::exec_sql(dir / "a2" / "results.sqlite", "DELETE FROM cases WHERE idx = (SELECT MAX(idx) FROM cases)") == "");
+  REQUIRE(campaign_test::exec_sql(dir / "a2" / "results.sqlite", "DELETE FROM cases WHERE idx = (SELECT MAX(idx) FROM cases)") ==
+          "");
   refused({"a1", "a2", "a3"}, "--resume");
   CHECK(run(a, "2/3", "a2") == 2);  // a stopped shard is not continued by accident …
   CHECK(run_viaduct({"run", a.string(), "--shard", "2/3", "-o", (dir / "a2").string(), "--resume"}, dir / "a2r.log") == 0);
   const fs::path merged = dir / "merged";
-  CHECK(run_viaduct({"merge", (dir / "a3").string(), (dir / "a1").string(), (dir / "a2").string(), "-o", merged.string(),
-                     "--no-report"}, dir / "merge.log") == whole);
+  CHECK(run_viaduct(
+            {"merge", (dir / "a3").string(), (dir / "a1").string(), (dir / "a2").string(), "-o", merged.string(), "--no-report"},
+            dir / "merge.log") == whole);
   CHECK(read_file(merged / "cases.csv") == read_file(dir / "whole" / "cases.csv"));
   CHECK(summary_results(merged / "summary.json") == summary_results(dir / "whole" / "summary.json"));
   // … and a merged folder is not merged into again.
-  CHECK(run_viaduct({"merge", (dir / "a1").string(), (dir / "a2").string(), (dir / "a3").string(), "-o", merged.string(),
-                     "--no-report"}, dir / "again.log") == 2);
+  CHECK(run_viaduct(
+            {"merge", (dir / "a1").string(), (dir / "a2").string(), (dir / "a3").string(), "-o", merged.string(), "--no-report"},
+            dir / "again.log") == 2);
 }
 
 TEST_CASE("A shard's folder holds that shard only, and --shard must read i/N", "[campaigns][shard]") {

@@ -85,7 +85,8 @@ TEST_CASE("An interaction passage does not allocate per time step", "[engine][al
   // A block of four cases on four rails (issue 20): its memory is set up before the loop too.
   std::vector<InteractionInput> block(4, in);
   for (int c = 1; c < 4; ++c)
-    block[c].irregularity = IrregularityProfile::sample([c](double x) { return 1e-4 * c * std::sin(0.7 * x); }, -150.0, 150.0, 0.1);
+    block[c].irregularity =
+        IrregularityProfile::sample([c](double x) { return 1e-4 * c * std::sin(0.7 * x); }, -150.0, 150.0, 0.1);
   for (auto& b : block) b.duration_s = 0.7;
   const long block_shorter = count_allocations([&] { (void)run_interaction_passages(s, t, block, false); });
   for (auto& b : block) b.duration_s = 1.1;

@@ -19,7 +19,8 @@ namespace {
 
 // Two ICE 2 cars (power car and coach) over a 20 m, 1 % damped bridge on the Zhai track.
 struct TwoCars {
-  StructureModel structure = StructureModel::build(test::simply_supported(20.0, 3e10, 12000, 0.5, 0.01), track_preset("zhai2004"));
+  StructureModel structure =
+      StructureModel::build(test::simply_supported(20.0, 3e10, 12000, 0.5, 0.01), track_preset("zhai2004"));
   TrainModel train = [] {
     TrainInput ti = train_preset("ICE2");
     ti.vehicles.resize(2);
@@ -53,13 +54,12 @@ TEST_CASE("The solver's energy balance closes exactly for the textbook scheme on
                  << ", numerical " << e.numerical_J);
     const double kinetic0 = 0.5 * in.initial_structure_velocity.dot(s.mass() * in.initial_structure_velocity);
     CHECK(std::abs(e.numerical_J) < 1e-8 * kinetic0);
-    if (zeta > 0) CHECK(e.dissipated_J > 0.5 * kinetic0);  // most of the initial energy is damped out in 2 s
+    if (zeta > 0) CHECK(e.dissipated_J > 0.5 * kinetic0);    // most of the initial energy is damped out in 2 s
     else CHECK(std::abs(e.dissipated_J) < 1e-8 * kinetic0);  // energy conserved: nothing left for damping
   }
 }
 
-TEST_CASE("With no damping anywhere, the balance of a moving passage finds no dissipation",
-          "[engine][interaction][energy]") {
+TEST_CASE("With no damping anywhere, the balance of a moving passage finds no dissipation", "[engine][interaction][energy]") {
   // A sprung mass crossing an undamped beam at 30 m/s with the textbook scheme: the moving contact does
   // work and its discretisation adds some (numerical ≠ 0), but with no dashpot and no Rayleigh damping the
   // balance input − Δkinetic − Δstrain − numerical must leave nothing: the per-wheel imbalance e
@@ -77,7 +77,7 @@ TEST_CASE("With no damping anywhere, the balance of a moving passage finds no di
     INFO("wheel " << wheel_kg << " kg: input " << e.input_J << ", kinetic " << e.kinetic_J << ", strain " << e.strain_J
                   << ", dissipated " << e.dissipated_J << ", numerical " << e.numerical_J);
     CHECK(std::abs(e.input_J) > 1.0);
-    CHECK(std::abs(e.numerical_J) > 1e-9 * e.scale_J);  // the moving contact is not exact …
+    CHECK(std::abs(e.numerical_J) > 1e-9 * e.scale_J);   // the moving contact is not exact …
     CHECK(std::abs(e.dissipated_J) < 1e-9 * e.scale_J);  // … and all of the rest is accounted for
   }
 }
@@ -92,24 +92,24 @@ TEST_CASE("A resolved passage's balance closes, and Newmark with gamma > 1/2 and
   const TrainModel& t = m.train;
   const double v = 300 / 3.6, h = 0.2;
   for (const bool bossak : {false, true}) {
-  double previous = 0.0;
-  for (const double nu : {0.2, 0.1}) {
-    InteractionInput in;
-    in.speed_m_per_s = v;
-    in.solver = {nu * h / v, 0.2525, 0.505, 0.2};
-    if (bossak) set_bossak(in.solver, 0.9);
-    in.outputs.sections_m = {10.0};
-    const EnergyBalance e = run_interaction_passage(s, t, in, false).energy;
-    INFO(std::string(bossak ? "Bossak" : "Newmark") << " nu " << nu << ": input " << e.input_J << ", dissipated " << e.dissipated_J
-                                         << ", numerical " << e.numerical_J);
-    CHECK(e.input_J > 0);
-    CHECK(e.dissipated_J > 0.5 * e.input_J);
-    CHECK(e.numerical_J > -1e-4 * e.scale_J);  // never created beyond rounding
-    CHECK(e.relative_error < 3e-3);
-    CHECK(e.max_created_J < 1e-3 * e.scale_J);
-    if (nu < 0.2) CHECK(std::abs(e.numerical_J) < std::abs(previous));
-    previous = e.numerical_J;
-  }
+    double previous = 0.0;
+    for (const double nu : {0.2, 0.1}) {
+      InteractionInput in;
+      in.speed_m_per_s = v;
+      in.solver = {nu * h / v, 0.2525, 0.505, 0.2};
+      if (bossak) set_bossak(in.solver, 0.9);
+      in.outputs.sections_m = {10.0};
+      const EnergyBalance e = run_interaction_passage(s, t, in, false).energy;
+      INFO(std::string(bossak ? "Bossak" : "Newmark")
+           << " nu " << nu << ": input " << e.input_J << ", dissipated " << e.dissipated_J << ", numerical " << e.numerical_J);
+      CHECK(e.input_J > 0);
+      CHECK(e.dissipated_J > 0.5 * e.input_J);
+      CHECK(e.numerical_J > -1e-4 * e.scale_J);  // never created beyond rounding
+      CHECK(e.relative_error < 3e-3);
+      CHECK(e.max_created_J < 1e-3 * e.scale_J);
+      if (nu < 0.2) CHECK(std::abs(e.numerical_J) < std::abs(previous));
+      previous = e.numerical_J;
+    }
   }
 }
 
@@ -180,9 +180,10 @@ TEST_CASE("Each wheel's contact extremes are the engine's measured-zone values t
   }
 }
 
-TEST_CASE("No coupled passage gives a result from a grown response: every (scheme, dt, mesh) either is refused, "
-          "diverges as a status, or matches the converged reference",
-          "[engine][interaction][energy][slow]") {
+TEST_CASE(
+    "No coupled passage gives a result from a grown response: every (scheme, dt, mesh) either is refused, "
+    "diverges as a status, or matches the converged reference",
+    "[engine][interaction][energy][slow]") {
   // The grid of issue 16 on three AVE S103 cars at 300 km/h over the seed bridge: β = ¼, γ = ½, Newmark
   // γ = 0.505 and the default Bossak ρ∞ = 0.9 (and 0.8), dt ∈ {1, 0.5, 0.25} ms × rail elements
   // {0.3, 0.2, 0.1} m. The input check refuses

@@ -147,8 +147,7 @@ TEST_CASE("Interaction tends to the moving mass as the suspension stiffens and t
   CHECK(fe.sections[0].max_abs_displacement_m == Approx(moving_mass.max_abs_midspan_w).epsilon(0.01));
 }
 
-TEST_CASE("Undamped coupled Newmark conserves the energy of a slowly moving train on a bridge",
-          "[engine][interaction][energy]") {
+TEST_CASE("Undamped coupled Newmark conserves the energy of a slowly moving train on a bridge", "[engine][interaction][energy]") {
   // Average acceleration conserves the energy of a linear, undamped, time-invariant system. A sprung
   // mass creeping at 1 µm/s at mid-span (where the deflected beam is level, so the wheel does no work
   // moving along it) is that system: released with the beam's first mode as initial velocity, its total
@@ -205,7 +204,8 @@ TEST_CASE("A parked vehicle lowers the bridge frequency less than Frýba's conce
   CHECK(f0 == Approx(3.86).margin(0.01));
 }
 
-TEST_CASE("A rigidly suspended mass parked at mid-span gives Frýba's concentrated-mass frequency", "[engine][interaction][modes]") {
+TEST_CASE("A rigidly suspended mass parked at mid-span gives Frýba's concentrated-mass frequency",
+          "[engine][interaction][modes]") {
   const Beam b;
   const double M = 0.05 * b.mu * b.L;  // a light mass: Rayleigh's estimate is then accurate
   const StructureModel s = StructureModel::build(test::simply_supported(b.L, b.EI, b.mu, 0.25), std::nullopt);
@@ -278,42 +278,42 @@ TEST_CASE("The constant-factor Woodbury solver equals rebuilding and factorising
   const StructureModel s = short_bridge_on_track(0.6, 6.0);
   const TrainModel t = three_ice2_vehicles();
   for (const bool bossak : {false, true}) {
-  INFO((bossak ? "Bossak rho_inf 0.9" : "Newmark gamma 0.505"));
-  InteractionInput fast;
-  fast.speed_m_per_s = 250 / 3.6;
-  fast.solver = {0.2 * 0.2 / fast.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per rail element
-  if (bossak) set_bossak(fast.solver, 0.9);
-  fast.outputs.sections_m = {6.0};
-  fast.irregularity = IrregularityProfile::sample(
-      [](double xm) { return 1e-3 * std::sin(1.4 * xm) * std::sin(0.1 * xm); }, -80.0, 120.0, 0.1);
-  fast.duration_s = 1.2;
-  std::vector<Eigen::VectorXd> u_fast, u_ref;
-  fast.observer = [&](double, const Eigen::VectorXd& us, const Eigen::VectorXd&, const Eigen::VectorXd& uv,
-                      const Eigen::VectorXd&) {
-    Eigen::VectorXd both(us.size() + uv.size());
-    both << us, uv;
-    u_fast.push_back(both);
-  };
-  InteractionInput reference = fast;
-  reference.reference_rebuild_every_step = true;
-  reference.observer = [&](double, const Eigen::VectorXd& us, const Eigen::VectorXd&, const Eigen::VectorXd& uv,
-                           const Eigen::VectorXd&) {
-    Eigen::VectorXd both(us.size() + uv.size());
-    both << us, uv;
-    u_ref.push_back(both);
-  };
-  const PassageResult a = run_interaction_passage(s, t, fast, false);
-  const PassageResult b = run_interaction_passage(s, t, reference, false);
-  REQUIRE(u_fast.size() == u_ref.size());
-  double worst = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < u_fast.size(); ++k) {
-    worst = std::max(worst, (u_fast[k] - u_ref[k]).lpNorm<Eigen::Infinity>());
-    scale = std::max(scale, u_ref[k].lpNorm<Eigen::Infinity>());
-  }
-  CHECK(scale > 1e-4);  // the train did load the model
-  CHECK(worst < 1e-9 * scale);
-  CHECK(a.sections[0].max_abs_acceleration_ms2 == Approx(b.sections[0].max_abs_acceleration_ms2).epsilon(1e-8));
-  CHECK(a.vehicles[1].max_contact_force_N == Approx(b.vehicles[1].max_contact_force_N).epsilon(1e-8));
+    INFO((bossak ? "Bossak rho_inf 0.9" : "Newmark gamma 0.505"));
+    InteractionInput fast;
+    fast.speed_m_per_s = 250 / 3.6;
+    fast.solver = {0.2 * 0.2 / fast.speed_m_per_s, 0.2525, 0.505, 0.0};  // 5 steps per rail element
+    if (bossak) set_bossak(fast.solver, 0.9);
+    fast.outputs.sections_m = {6.0};
+    fast.irregularity =
+        IrregularityProfile::sample([](double xm) { return 1e-3 * std::sin(1.4 * xm) * std::sin(0.1 * xm); }, -80.0, 120.0, 0.1);
+    fast.duration_s = 1.2;
+    std::vector<Eigen::VectorXd> u_fast, u_ref;
+    fast.observer = [&](double, const Eigen::VectorXd& us, const Eigen::VectorXd&, const Eigen::VectorXd& uv,
+                        const Eigen::VectorXd&) {
+      Eigen::VectorXd both(us.size() + uv.size());
+      both << us, uv;
+      u_fast.push_back(both);
+    };
+    InteractionInput reference = fast;
+    reference.reference_rebuild_every_step = true;
+    reference.observer = [&](double, const Eigen::VectorXd& us, const Eigen::VectorXd&, const Eigen::VectorXd& uv,
+                             const Eigen::VectorXd&) {
+      Eigen::VectorXd both(us.size() + uv.size());
+      both << us, uv;
+      u_ref.push_back(both);
+    };
+    const PassageResult a = run_interaction_passage(s, t, fast, false);
+    const PassageResult b = run_interaction_passage(s, t, reference, false);
+    REQUIRE(u_fast.size() == u_ref.size());
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < u_fast.size(); ++k) {
+      worst = std::max(worst, (u_fast[k] - u_ref[k]).lpNorm<Eigen::Infinity>());
+      scale = std::max(scale, u_ref[k].lpNorm<Eigen::Infinity>());
+    }
+    CHECK(scale > 1e-4);  // the train did load the model
+    CHECK(worst < 1e-9 * scale);
+    CHECK(a.sections[0].max_abs_acceleration_ms2 == Approx(b.sections[0].max_abs_acceleration_ms2).epsilon(1e-8));
+    CHECK(a.vehicles[1].max_contact_force_N == Approx(b.vehicles[1].max_contact_force_N).epsilon(1e-8));
   }
 }
 
@@ -333,7 +333,8 @@ TEST_CASE("Bossak's wheel inertia: the second-order default converges to the New
     if (bossak) set_bossak(x.solver, 0.9);
     x.outputs.sections_m = {6.0};
     x.irregularity = IrregularityProfile::sample(
-        [](double xm) { return 1e-4 * std::sin(2 * M_PI * xm / 2.0) + 5e-4 * std::sin(2 * M_PI * xm / 7.0); }, -80.0, 120.0, 0.02);
+        [](double xm) { return 1e-4 * std::sin(2 * M_PI * xm / 2.0) + 5e-4 * std::sin(2 * M_PI * xm / 7.0); }, -80.0, 120.0,
+        0.02);
     return run_interaction_passage(s, t, x, false);
   };
   const PassageResult b = run(0.1, true), n = run(0.05, false);

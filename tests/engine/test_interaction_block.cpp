@@ -31,7 +31,9 @@ TrainModel three_ice2_vehicles() {
 IrregularityProfile rail(int c) {
   if (c == 0) return {};
   return IrregularityProfile::sample(
-      [c](double x) { return 1e-4 * c * std::sin(2 * M_PI * x / (2.0 + 0.3 * c) + c) + 4e-4 * std::sin(2 * M_PI * x / 7.0 + 0.5 * c); },
+      [c](double x) {
+        return 1e-4 * c * std::sin(2 * M_PI * x / (2.0 + 0.3 * c) + c) + 4e-4 * std::sin(2 * M_PI * x / 7.0 + 0.5 * c);
+      },
       -80.0, 120.0, 0.05);
 }
 
@@ -82,9 +84,9 @@ void require_identical(const PassageResult& a, const PassageResult& b) {
 TEST_CASE("Cases solved together in a block equal each case solved alone, bit for bit", "[engine][interaction][block]") {
   const StructureModel s = bridge_on_track();
   const TrainModel t = three_ice2_vehicles();
-  for (const auto& [bossak, textbook, name] : {std::tuple{false, false, "Newmark gamma 0.505"},
-                                               std::tuple{false, true, "Newmark beta 1/4, gamma 1/2"},
-                                               std::tuple{true, false, "Bossak rho_inf 0.9"}}) {
+  for (const auto& [bossak, textbook, name] :
+       {std::tuple{false, false, "Newmark gamma 0.505"}, std::tuple{false, true, "Newmark beta 1/4, gamma 1/2"},
+        std::tuple{true, false, "Bossak rho_inf 0.9"}}) {
     INFO(name);
     std::vector<PassageResult> alone;
     for (int c = 0; c < 5; ++c) alone.push_back(run_interaction_passage(s, t, input(c, bossak, textbook), true));

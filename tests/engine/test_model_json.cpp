@@ -50,7 +50,7 @@ TEST_CASE("Bad MODEL.json input names the JSON pointer of the fault", "[engine][
   CHECK(pointer_of_error(with("/bridge/EI_Nm2", -1.0)) == "/bridge/EI_Nm2");
   CHECK(pointer_of_error(with("/bridge/mass_kg_per_m", "heavy")) == "/bridge/mass_kg_per_m");
   CHECK(pointer_of_error(with("/bridge/spans_m/0", 0.0)) == "/bridge/spans_m/0");
-  CHECK(pointer_of_error(with("/bridge/element_m", 0.7)) == "/bridge/element_m");  // 20/0.7 is not whole
+  CHECK(pointer_of_error(with("/bridge/element_m", 0.7)) == "/bridge/element_m");          // 20/0.7 is not whole
   CHECK(pointer_of_error(with("/bridge/damping_ratio", 2.0)) == "/bridge/damping_ratio");  // percent by mistake
   CHECK(pointer_of_error(with("/axles/1/load_N", 0.0)) == "/axles/1/load_N");
   CHECK(pointer_of_error(with("/speed_kmh", -5.0)) == "/speed_kmh");
@@ -88,12 +88,14 @@ TEST_CASE("The example models parse", "[engine][input]") {
     const PassageInput p = parse_model(read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/" + name));
     CHECK(p.axles.size() == 56);  // ICE 2: 2 power cars + 12 coaches, 4 axles each (IAPF Annex C.2)
   }
-  const PassageInput two = parse_model(read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/two_span_elastic_bearings.json"));
+  const PassageInput two =
+      parse_model(read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/two_span_elastic_bearings.json"));
   CHECK(two.bridge.spans_m.size() == 2);
   REQUIRE(two.bridge.supports.size() == 3);
   CHECK(two.bridge.supports[0].vertical.kind == SupportStiffness::Kind::elastic);
   CHECK(two.bridge.supports[1].vertical.kind == SupportStiffness::Kind::rigid);
-  const PassageInput vbi = parse_model(read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/skidtrask_ice2_interaction.json"));
+  const PassageInput vbi =
+      parse_model(read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/skidtrask_ice2_interaction.json"));
   REQUIRE(vbi.train.has_value());
   CHECK(vbi.train->vehicles.size() == 14);
   CHECK(vbi.interaction);

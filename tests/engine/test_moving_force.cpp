@@ -14,8 +14,7 @@ namespace {
 // Mid-span deflection of a simply supported beam under a constant force P moving at v, by the modal
 // series w(L/2, t) = −Σ qₙ(t) sin(nπ/2), each mode q̈ + 2ζₙωₙq̇ + ωₙ²q = (2P/μL) sin(nπvt/L) solved in
 // closed form (particular + homogeneous solution, zero initial conditions).
-double fryba_midspan(double t, double P, double v, double L, double EI, double mu, double alpha_r, double beta_r,
-                     int n_modes) {
+double fryba_midspan(double t, double P, double v, double L, double EI, double mu, double alpha_r, double beta_r, int n_modes) {
   double w = 0.0;
   for (int n = 1; n <= n_modes; ++n) {
     const double s = std::sin(n * M_PI / 2);
@@ -44,8 +43,7 @@ struct Fixture {
 
 }  // namespace
 
-TEST_CASE("One force crossing a simply supported beam follows Frýba's series (undamped and damped)",
-          "[engine][moving_force]") {
+TEST_CASE("One force crossing a simply supported beam follows Frýba's series (undamped and damped)", "[engine][moving_force]") {
   Fixture fx;
   for (double zeta : {0.0, 0.02}) {
     for (double speed_parameter : {0.2, 0.6}) {  // α = v/(2 f₁ L); the dynamic amplification peaks near 0.6
@@ -62,8 +60,8 @@ TEST_CASE("One force crossing a simply supported beam follows Frýba's series (u
       for (std::size_t row = 0; row < h.n_rows(); ++row) {
         const double t = h.values[row * h.columns.size()];
         const double w_fe = h.values[row * h.columns.size() + 1];
-        const double w_ref = fryba_midspan(t, fx.P, in.speed_m_per_s, fx.L, fx.EI, fx.mu, m.rayleigh().alpha_per_s,
-                                           m.rayleigh().beta_s, 199);
+        const double w_ref =
+            fryba_midspan(t, fx.P, in.speed_m_per_s, fx.L, fx.EI, fx.mu, m.rayleigh().alpha_per_s, m.rayleigh().beta_s, 199);
         fe_peak = std::max(fe_peak, std::abs(w_fe));
         ref_peak = std::max(ref_peak, std::abs(w_ref));
         worst = std::max(worst, std::abs(w_fe - w_ref));

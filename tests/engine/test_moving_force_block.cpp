@@ -40,7 +40,8 @@ TEST_CASE("Moving-force cases solved together equal each case solved alone, bit 
   std::optional<TrackInput> track = track_preset("zhai2004");
   track->approach_m = track->after_m = 6.0;
   const StructureModel s = StructureModel::build(test::simply_supported(24.0, 3e10, 18000, 0.6, 0.01), track);
-  for (const auto& [beta, gamma, bossak] : {std::tuple{0.2525, 0.505, false}, std::tuple{0.25, 0.5, false}, std::tuple{0.25, 0.5, true}}) {
+  for (const auto& [beta, gamma, bossak] :
+       {std::tuple{0.2525, 0.505, false}, std::tuple{0.25, 0.5, false}, std::tuple{0.25, 0.5, true}}) {
     INFO("beta " << beta << " gamma " << gamma << (bossak ? " Bossak" : ""));
     std::vector<PassageInput> in;
     for (int c = 0; c < 5; ++c) in.push_back(input(c, beta, gamma, bossak));
@@ -58,7 +59,8 @@ TEST_CASE("Moving-force cases solved together equal each case solved alone, bit 
       REQUIRE(b.history.columns == alone.history.columns);
       REQUIRE(b.history.values.size() == alone.history.values.size());
       std::size_t differ = 0;
-      for (std::size_t k = 0; k < b.history.values.size(); ++k) differ += !same_bits(b.history.values[k], alone.history.values[k]);
+      for (std::size_t k = 0; k < b.history.values.size(); ++k)
+        differ += !same_bits(b.history.values[k], alone.history.values[k]);
       CHECK(differ == 0);
       for (std::size_t k = 0; k < b.sections.size(); ++k) {
         CHECK(same_bits(b.sections[k].max_abs_acceleration_ms2, alone.sections[k].max_abs_acceleration_ms2));

@@ -102,7 +102,8 @@ namespace {
 // 1980): α_m = (ρ∞ − 1)/(ρ∞ + 1), γ = ½ − α_m, β = (1 − α_m)²/4.
 struct Bossak {
   double alpha_m, gamma, beta;
-  explicit Bossak(double rho) : alpha_m((rho - 1) / (rho + 1)), gamma(0.5 - alpha_m), beta(0.25 * (1 - alpha_m) * (1 - alpha_m)) {}
+  explicit Bossak(double rho)
+      : alpha_m((rho - 1) / (rho + 1)), gamma(0.5 - alpha_m), beta(0.25 * (1 - alpha_m) * (1 - alpha_m)) {}
 };
 }  // namespace
 
@@ -123,7 +124,8 @@ TEST_CASE("Bossak: the integrator is the textbook Wood-Bossak-Zienkiewicz update
     for (int n = 1; n <= 400; ++n) {
       const double t = n * dt, load = 0.7 * std::sin(31.0 * t);
       const double up = u + dt * v + dt * dt * (0.5 - b.beta) * a, vp = v + dt * (1 - b.gamma) * a;
-      const double a1 = (load - b.alpha_m * m * a - c * vp - k * up) / ((1 - b.alpha_m) * m + b.gamma * dt * c + b.beta * dt * dt * k);
+      const double a1 =
+          (load - b.alpha_m * m * a - c * vp - k * up) / ((1 - b.alpha_m) * m + b.gamma * dt * c + b.beta * dt * dt * k);
       u = up + b.beta * dt * dt * a1;
       v = vp + b.gamma * dt * a1;
       a = a1;

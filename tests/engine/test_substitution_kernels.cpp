@@ -20,8 +20,8 @@ struct Outputs {
 };
 
 // forward_newmark, then backward_newmark (state) and, on a copy of z, backward (solution), k columns.
-Outputs run(const kernels::KernelSet& set, const LdltFactor& f, const PermutedPairRows& rows, const NewmarkRecurrence& r,
-            int k, const std::vector<double>& F, const std::vector<double>& U0, const std::vector<double>& W10,
+Outputs run(const kernels::KernelSet& set, const LdltFactor& f, const PermutedPairRows& rows, const NewmarkRecurrence& r, int k,
+            const std::vector<double>& F, const std::vector<double>& U0, const std::vector<double>& W10,
             const std::vector<double>& W20) {
   Outputs o;
   const std::size_t nk = static_cast<std::size_t>(f.size()) * k;
@@ -52,7 +52,8 @@ std::vector<double> column(const std::vector<double>& x, int k, int c) {
 
 TEST_CASE("Substitution kernels: every column of a block is its one-column result, on every instruction set",
           "[engine][solver][block]") {
-  const StructureModel s = StructureModel::build(test::simply_supported(12.0, 1.722e10, 15575, 0.6, 0.01), track_preset("zhai2004"));
+  const StructureModel s =
+      StructureModel::build(test::simply_supported(12.0, 1.722e10, 15575, 0.6, 0.01), track_preset("zhai2004"));
   const NewmarkRecurrence r(4e-4, 0.2525, 0.505);
   const LdltFactor f(s.stiffness() + r.m0 * s.mass() + r.c1 * s.damping(), FillOrdering::metis);
   const PermutedPairRows rows(s.mass(), s.damping(), f.permutation());
@@ -82,7 +83,8 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
     }
     // Every column: the one-column kernels on that column alone.
     for (int c = 0; c < k; ++c) {
-      const Outputs one = run(kernels::kernels(), f, rows, r, 1, column(F, k, c), column(U, k, c), column(W1, k, c), column(W2, k, c));
+      const Outputs one =
+          run(kernels::kernels(), f, rows, r, 1, column(F, k, c), column(U, k, c), column(W1, k, c), column(W2, k, c));
       CHECK(same_bits(one.U, column(ref.U, k, c)));
       CHECK(same_bits(one.W2, column(ref.W2, k, c)));
       CHECK(same_bits(one.X, column(ref.X, k, c)));
@@ -93,7 +95,8 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
     const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(column(F, k, 0).data(), n) +
                               s.mass() * Eigen::Map<const Eigen::VectorXd>(w10.data(), n) +
                               s.damping() * Eigen::Map<const Eigen::VectorXd>(w20.data(), n);
-    const Eigen::VectorXd res = (s.stiffness() + r.m0 * s.mass() + r.c1 * s.damping()) * Eigen::Map<const Eigen::VectorXd>(x0.data(), n) - b;
+    const Eigen::VectorXd res =
+        (s.stiffness() + r.m0 * s.mass() + r.c1 * s.damping()) * Eigen::Map<const Eigen::VectorXd>(x0.data(), n) - b;
     CHECK(res.lpNorm<Eigen::Infinity>() < 1e-9 * b.lpNorm<Eigen::Infinity>());
   }
 }

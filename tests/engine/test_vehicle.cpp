@@ -65,7 +65,8 @@ TEST_CASE("A single sprung mass on rigid ground bounces at √(k/m)/2π", "[engi
   CHECK(t.wheels()[0].static_load_N == Approx(22000 * standard_gravity));
 }
 
-TEST_CASE("Static axle loads follow statics for an off-centre body, on rigid and on flexible track", "[engine][vehicle][statics]") {
+TEST_CASE("Static axle loads follow statics for an off-centre body, on rigid and on flexible track",
+          "[engine][vehicle][statics]") {
   VehicleInput v = vehicle_preset("ICE2_coach");
   const double L = v.bogie_centre_distance_m, c = 7.0;  // centre of mass 7 m behind the front bogie
   v.body_cg_from_front_bogie_m = c;
@@ -82,8 +83,7 @@ TEST_CASE("Static axle loads follow statics for an off-centre body, on rigid and
 
   // Two bogies and two axles per bogie are statically determinate: on the flexible track and bridge the
   // contact forces are the same, and they sum to the weight.
-  const StructureModel s =
-      StructureModel::build(test::simply_supported(36.0, 1.722e11, 15575, 0.6), track_preset("zhai2004"));
+  const StructureModel s = StructureModel::build(test::simply_supported(36.0, 1.722e11, 15575, 0.6), track_preset("zhai2004"));
   const CoupledStatics st = coupled_static_equilibrium(s, t, 20.0);
   double sum = 0.0;
   for (std::size_t j = 0; j < 4; ++j) {

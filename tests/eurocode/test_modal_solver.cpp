@@ -113,7 +113,10 @@ TEST_CASE("Static influence lines reproduce FL³/48EI, the LM71 midspan moment a
   CHECK(lm[0].max_abs_moment_Nm == Approx(6075.2e3).epsilon(2e-3));
   // End rotation at the left support: influence θ(x) = b(L² − b²)/(6EIL), b = L − x, all of one sign, so the
   // uniform load covers the whole span outside the point-force zone; brute-force the group position here.
-  auto theta = [&](double x) { const double bb = L - x; return bb * (L * L - bb * bb) / (6 * EI * L); };
+  auto theta = [&](double x) {
+    const double bb = L - x;
+    return bb * (L * L - bb * bb) / (6 * EI * L);
+  };
   auto theta_int = [&](double x) {  // ∫_0^x θ dx' (antiderivative in b = L − x')
     auto F = [&](double bb) { return (L * L * bb * bb / 2 - bb * bb * bb * bb / 4) / (6 * EI * L); };
     return F(L) - F(L - x);
@@ -168,8 +171,7 @@ TEST_CASE("Modal solver matches the FE moving-force solver on the same bare brid
     const ModalBasis b3 = build_modal_basis(m, bo);
     const ModalPassageResult md = run_modal_passage(b3, axles, v, o);
     CHECK(md.steps == fe.steps);
-    CHECK(md.sections[0].max_abs_displacement_m ==
-          Approx(fe.sections[0].max_abs_displacement_m).epsilon(0.01));
+    CHECK(md.sections[0].max_abs_displacement_m == Approx(fe.sections[0].max_abs_displacement_m).epsilon(0.01));
 
     // Acceleration: the FE history has every mode of the model; keep the modes up to 150 Hz in the modal
     // solver and band-limit both at 30 Hz with the same zero-phase filter, so both keep the same content.
@@ -345,7 +347,7 @@ TEST_CASE("The docs/eurocode.md example runs end to end", "[eurocode][checks]") 
   const StructureModel bare = StructureModel::build(br, std::nullopt);  // docs: `bridge`
   const DesignDamping z = design_damping(BridgeType::prestressed_concrete, 20.0, AnalysisKind::moving_force);
   ModalBasisOptions bo;
-  bo.damping_ratio = z.total_ratio;                 // Table 6.6 + Δζ, moving forces
+  bo.damping_ratio = z.total_ratio;                      // Table 6.6 + Δζ, moving forces
   const ModalBasis basis = build_modal_basis(bare, bo);  // modes up to max(30 Hz, 1.5 n0, n3)
   SpeedRangeOptions so;
   so.max_line_speed_m_per_s = 300 / 3.6;
@@ -361,7 +363,7 @@ TEST_CASE("The docs/eurocode.md example runs end to end", "[eurocode][checks]") 
   const nlohmann::json verdicts = to_json(design_checks(basis, env, ci));
   // ---
   CHECK(z.total_ratio == Approx(0.010 + 0.00296).epsilon(0.01));  // 1.0 % + Δζ(20 m) = 0.296 % (fact sheet §2.5)
-  CHECK(eo.speeds_m_per_s.size() > 44);  // 5 km/h steps from 144 to 360 km/h, plus refinements
+  CHECK(eo.speeds_m_per_s.size() > 44);                           // 5 km/h steps from 144 to 360 km/h, plus refinements
   CHECK(verdicts.size() == 9);
   CHECK(verdicts[0]["id"] == "deck_acceleration");
   const nlohmann::json ej = to_json(env);
@@ -377,7 +379,7 @@ TEST_CASE("Modal solver rejects bad input with std::invalid_argument", "[eurocod
   o.sections_m = {25.0};
   CHECK_THROWS_AS(run_modal_passage(b, {{0.0, 1e5}}, 50.0, o), std::invalid_argument);  // off the bridge
   o.sections_m = {10.0};
-  CHECK_THROWS_AS(run_modal_passage(b, {{0.0, 1e5}}, 0.0, o), std::invalid_argument);   // speed
+  CHECK_THROWS_AS(run_modal_passage(b, {{0.0, 1e5}}, 0.0, o), std::invalid_argument);    // speed
   CHECK_THROWS_AS(run_modal_passage(b, {{0.0, -1e5}}, 50.0, o), std::invalid_argument);  // load sign
   CHECK_THROWS_AS(run_modal_passage(b, {}, 50.0, o), std::invalid_argument);
   ModalBasisOptions bad;

@@ -93,21 +93,21 @@ TEST_CASE("Speed range runs from 40 m/s to 1.2 V and contains the resonant speed
 TEST_CASE("Figure 6.9 screening answers required / not required / cannot decide", "[eurocode][screening]") {
   ScreeningInput in;
   in.span_m = 20;
-  in.n0_hz = 6.0;                        // within [4.0, 10.08]
+  in.n0_hz = 6.0;  // within [4.0, 10.08]
   in.max_line_speed_m_per_s = 160 / 3.6;
   CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
-  in.n0_hz = 12.0;                       // above the upper limit
+  in.n0_hz = 12.0;  // above the upper limit
   CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::required);
   in.n0_hz = 6.0;
   in.max_line_speed_m_per_s = 300 / 3.6;
   const ScreeningResult r = dynamic_analysis_required(in);
   CHECK(r.decision == ScreeningDecision::cannot_decide);  // n_T unknown
   CHECK(r.unverified);
-  in.torsion_frequency_hz = 6.5;         // <= 1.2 n0
+  in.torsion_frequency_hz = 6.5;  // <= 1.2 n0
   CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::required);
   in.torsion_frequency_hz = 9.0;
   CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::cannot_decide);  // no (v/n0)lim
-  in.v_over_n0_limit_m = 20.0;           // v/n0 = 83.3/6 = 13.9 m
+  in.v_over_n0_limit_m = 20.0;                                                        // v/n0 = 83.3/6 = 13.9 m
   CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
   in.v_over_n0_limit_m = 10.0;
   CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::required);
@@ -173,7 +173,7 @@ TEST_CASE("Checks give structured verdicts with limits, utilisation and clause",
   CHECK(f.status == CheckStatus::info);
   CHECK(to_json(f)["status"] == "info");
   CHECK(f.note.find("dynamic-analysis effect governs") != std::string::npos);  // 4800 > 4796
-  d.phi_dyn_prime = 0.1;  // 1.2 × 3000 = 3600 < 4796: Φ × LM71 governs
+  d.phi_dyn_prime = 0.1;                                                       // 1.2 × 3000 = 3600 < 4796: Φ × LM71 governs
   CHECK(check_dynamic_factor(d).status == CheckStatus::info);
   CHECK(check_dynamic_factor(d).note.find("Phi x LM71 governs") != std::string::npos);
 
@@ -228,7 +228,7 @@ TEST_CASE("Speeds lie on an exact decimal grid in km/h without near-duplicates",
   SpeedRangeOptions o;
   o.max_line_speed_m_per_s = 200 / 3.6;  // up to 240 km/h
   o.min_speed_m_per_s = 144 / 3.6;
-  o.frequencies_hz = {4.03, 5.0};       // two frequencies: overlapping refinement windows
+  o.frequencies_hz = {4.03, 5.0};  // two frequencies: overlapping refinement windows
   o.wavelengths_m = hslm_a_wavelengths_m();
   const SpeedRange r = design_speed_range(o);
   const auto j = to_json(r);

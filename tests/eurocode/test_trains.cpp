@@ -13,7 +13,11 @@ using namespace viaduct::eurocode;
 
 TEST_CASE("HSLM-A trains have 2N+14 axles, all P, and the tabulated length and load", "[eurocode][trains]") {
   // Fact sheet §1.2 derived table: axles, first→last axle [m], Σ axle loads [kN].
-  struct Row { int axles; double length_m; double total_kN; };
+  struct Row {
+    int axles;
+    double length_m;
+    double total_kN;
+  };
   const Row expected[10] = {{50, 397.525, 8500}, {48, 398.525, 9600}, {46, 397.525, 8280}, {44, 394.525, 8360},
                             {42, 389.525, 7140}, {40, 382.525, 7200}, {40, 397.525, 7600}, {38, 387.525, 7220},
                             {36, 375.525, 7560}, {36, 388.525, 7560}};

@@ -58,13 +58,17 @@ std::vector<std::string> stored_rows(const fs::path& db) {
     // A store killed before its tables were created has no rows; one with a cases table must answer the
     // query (a query that no longer fits the schema must not compare two empty lists).
     bool has_cases = false;
-    if (sqlite3_prepare_v2(h, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'cases'", -1, &s, nullptr) == SQLITE_OK)
+    if (sqlite3_prepare_v2(h, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'cases'", -1, &s, nullptr) ==
+        SQLITE_OK)
       has_cases = sqlite3_step(s) == SQLITE_ROW;
     sqlite3_finalize(s);
     s = nullptr;
-    const int rc = has_cases ? sqlite3_prepare_v2(h, "SELECT idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, "
-                                                     "message, metrics FROM cases ORDER BY idx", -1, &s, nullptr)
-                             : SQLITE_DONE;
+    const int rc = has_cases
+                       ? sqlite3_prepare_v2(h,
+                                            "SELECT idx, key, \"group\", train, band, speed_kmh, realisation, seed, status, "
+                                            "message, metrics FROM cases ORDER BY idx",
+                                            -1, &s, nullptr)
+                       : SQLITE_DONE;
     INFO(sqlite3_errmsg(h));
     CHECK((rc == SQLITE_OK || !has_cases));
     if (rc == SQLITE_OK)
@@ -140,7 +144,8 @@ TEST_CASE("mpirun -np 2 on the smoke campaign gives the single-process run's cas
   CHECK(read_file(dir / "ranks.log").find("MPI, 2 ranks") != std::string::npos);
 }
 
-TEST_CASE("Three ranks of two threads each, handed blocks, give the single-process bytes on the mixed campaign", "[mpi][campaigns]") {
+TEST_CASE("Three ranks of two threads each, handed blocks, give the single-process bytes on the mixed campaign",
+          "[mpi][campaigns]") {
   const fs::path dir = campaign_test::temp_dir("mpi-mixed");
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, campaign_test::small_campaign().dump(1));
@@ -206,7 +211,8 @@ TEST_CASE("A rank killed mid-run, then --resume under mpirun, gives the uninterr
   campaign_test::write_file(file, slow_campaign().dump(1));
   const int n_cases = 51;
   const fs::path whole = dir / "whole";
-  const int status = campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "--threads", "1"}, dir / "whole.log");
+  const int status =
+      campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "--threads", "1"}, dir / "whole.log");
   REQUIRE((status == 0 || status == 1));
   REQUIRE(stored_rows(whole / "results.sqlite").size() == n_cases);
 
@@ -221,7 +227,7 @@ TEST_CASE("A rank killed mid-run, then --resume under mpirun, gives the uninterr
     REQUIRE(rank > 0);
     ::kill(rank, SIGKILL);
     CHECK(campaign_test::wait_exit(launcher) != 0);  // mpirun takes the job down
-    ::kill(-launcher, SIGKILL);                       // nothing of that job may stay behind
+    ::kill(-launcher, SIGKILL);                      // nothing of that job may stay behind
     const std::size_t kept = stored_rows(out / "results.sqlite").size();
     CHECK(kept >= 3);
     CHECK(kept < static_cast<std::size_t>(n_cases));  // really mid-campaign

@@ -11,9 +11,9 @@ using namespace viaduct::psd;
 
 TEST_CASE("EN 13848 bands are half-open in wavelength: 3 m < lambda <= 25 m for D1", "[psd][bands]") {
   const Band d1 = band_D1(), d2 = band_D2(), d3 = band_D3();
-  CHECK(contains(d1, 1.0 / 25.0));          // λ = 25 m is D1
+  CHECK(contains(d1, 1.0 / 25.0));  // λ = 25 m is D1
   CHECK_FALSE(contains(d2, 1.0 / 25.0));
-  CHECK_FALSE(contains(d1, 1.0 / 3.0));     // λ = 3 m is not
+  CHECK_FALSE(contains(d1, 1.0 / 3.0));  // λ = 3 m is not
   CHECK(contains(d2, 1.0 / 70.0));
   CHECK(contains(d3, 1.0 / 150.0));
   CHECK_FALSE(contains(d3, 1.0 / 151.0));
@@ -36,8 +36,7 @@ TEST_CASE("Overlapping or malformed bands are rejected with the offending index"
   CHECK_THROWS_AS(validate_band_set({}), InvalidInput);
 }
 
-TEST_CASE("EN 13848-6 class A at 230-300 km/h gives 0.4 mm, other classes ask for sigma_mm",
-          "[psd][quality]") {
+TEST_CASE("EN 13848-6 class A at 230-300 km/h gives 0.4 mm, other classes ask for sigma_mm", "[psd][quality]") {
   CHECK(quality_class_sigma_m("A", 250.0) == Approx(0.4e-3));  // seed paper §4.2
   CHECK(quality_class_sigma_m("A", 300.0) == Approx(0.4e-3));
   for (auto [cls, v] : {std::pair<std::string, double>{"A", 230.0}, {"A", 160.0}, {"B", 250.0}, {"E", 100.0}}) {

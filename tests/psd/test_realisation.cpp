@@ -66,8 +66,7 @@ ProfileOptions german_options(std::vector<Band> bands, double L, double dx) {
 }
 }  // namespace
 
-TEST_CASE("Band variance over many realisations matches the band integral of the PSD",
-          "[psd][realisation]") {
+TEST_CASE("Band variance over many realisations matches the band integral of the PSD", "[psd][realisation]") {
   // Statistic: for realisation r, s_r² = (1/n) Σ_j z_r(x_j)² over a 100 m window of a 1000 m
   // period. With independent uniform phases E[z(x)²] = Σ p_k = ∫_band S dn for every x, so
   // E[s_r²] = ∫_band S dn; the s_r² are i.i.d. over r, so by the CLT their mean lies within
@@ -94,8 +93,7 @@ TEST_CASE("Band variance over many realisations matches the band integral of the
   }
 }
 
-TEST_CASE("scale_psd holds sigma in D1 on average, scale_exact holds it in every realisation",
-          "[psd][realisation][scaling]") {
+TEST_CASE("scale_psd holds sigma in D1 on average, scale_exact holds it in every realisation", "[psd][realisation][scaling]") {
   const double target = 0.4e-3;  // seed §4.2: EN 13848-6 class A, 230–300 km/h
   ProfileOptions o = german_options({band_D1()}, 100.0, 0.05);
   o.spectrum = make_preset("german_high");
@@ -128,8 +126,7 @@ TEST_CASE("scale_psd holds sigma in D1 on average, scale_exact holds it in every
   }
 }
 
-TEST_CASE("Nested bands share phases: the D1 part of a D1+D2 profile is the D1 profile",
-          "[psd][realisation][bands]") {
+TEST_CASE("Nested bands share phases: the D1 part of a D1+D2 profile is the D1 profile", "[psd][realisation][bands]") {
   for (Scaling sc : {Scaling::none, Scaling::scale_exact}) {
     ProfileOptions o = german_options({band_D1()}, 350.0, 0.05);
     o.period_m = 400.0;  // same grid for all three sets
@@ -193,8 +190,7 @@ TEST_CASE("Same (seed, k) is bit-identical on any thread, different k or seed ar
   const int pairs = 60;
   for (int k = 0; k < pairs; ++k) {
     const auto seed = static_cast<std::uint64_t>(k < 30 ? 42 : 1000 + k);  // half: other seeds
-    const double rho = correlation(realise(plan, 42, k).z_m,
-                                   realise(plan, seed, k < 30 ? k + 1 : k).z_m);
+    const double rho = correlation(realise(plan, 42, k).z_m, realise(plan, seed, k < 30 ? k + 1 : k).z_m);
     CHECK(std::abs(rho) < 5.0 * std::sqrt(v));
     sum_r2 += rho * rho;
   }
@@ -236,8 +232,7 @@ TEST_CASE("Spectral derivatives of a sine are exact", "[psd][derivatives]") {
   for (std::size_t j = 0; j < N; ++j) {
     const double x = j * dx;
     e1 = std::max(e1, std::abs(d.dz_dx[j] - (A * ka * std::cos(ka * x) - B * kb * std::sin(kb * x))));
-    e2 = std::max(e2, std::abs(d.d2z_dx2_per_m[j] -
-                               (-A * ka * ka * std::sin(ka * x) - B * kb * kb * std::cos(kb * x))));
+    e2 = std::max(e2, std::abs(d.d2z_dx2_per_m[j] - (-A * ka * ka * std::sin(ka * x) - B * kb * kb * std::cos(kb * x))));
   }
   INFO("e1 = " << e1 << ", e2 = " << e2);
   CHECK(e1 <= 1e-12 * A * ka);

@@ -38,22 +38,17 @@ double fra_v2_rad_cm2(double W, double Av) {  // cm²/(rad/m); fact sheet §5.2
   return k * Av * Wc * Wc / (W * W * (W * W + Wc * Wc));
 }
 double sncf_cyc(double n, double A) { return A / std::pow(1.0 + n / 0.0489, 3); }  // m³; §5.3
-double fryba_cyc(double n, double A) {  // m³; seed Eq. 3 constants
+double fryba_cyc(double n, double A) {                                             // m³; seed Eq. 3 constants
   const double w1 = 23.294e-3, w2 = 13.123e-2;
   return A * w2 * w2 * (n * n + w1 * w1) / (std::pow(n, 4) * (n * n + w2 * w2));
 }
 
 // σ² in D1 by Simpson in the source variable: Ω over [2π/25, 2π/3] or n over [1/25, 1/3].
-double d1_rad(const std::function<double(double)>& S_omega) {
-  return simpson(S_omega, 2 * pi / 25.0, 2 * pi / 3.0, 200000);
-}
-double d1_cyc(const std::function<double(double)>& S_n) {
-  return simpson(S_n, 1.0 / 25.0, 1.0 / 3.0, 200000);
-}
+double d1_rad(const std::function<double(double)>& S_omega) { return simpson(S_omega, 2 * pi / 25.0, 2 * pi / 3.0, 200000); }
+double d1_cyc(const std::function<double(double)>& S_n) { return simpson(S_n, 1.0 / 25.0, 1.0 / 3.0, 200000); }
 }  // namespace
 
-TEST_CASE("Conversion from rad/m to cycles/m is S(n) = 2*pi*S_Omega(2*pi*n) and keeps the variance",
-          "[psd][spectrum]") {
+TEST_CASE("Conversion from rad/m to cycles/m is S(n) = 2*pi*S_Omega(2*pi*n) and keeps the variance", "[psd][spectrum]") {
   CHECK(density_cycles_from_rad(1.0) == Approx(2 * pi).epsilon(1e-15));
   const Spectrum g = make_preset("german_low");
   for (double n : {0.005, 0.04, 0.1, 0.3, 1.0}) {
@@ -67,8 +62,7 @@ TEST_CASE("Conversion from rad/m to cycles/m is S(n) = 2*pi*S_Omega(2*pi*n) and 
   CHECK(std::abs(variance(g, band_D1()) / (v_rad / (2 * pi)) - 1.0) > 1.0);
 }
 
-TEST_CASE("Each preset's sigma in D1 equals an independent Simpson integration of its formula",
-          "[psd][spectrum][variance]") {
+TEST_CASE("Each preset's sigma in D1 equals an independent Simpson integration of its formula", "[psd][spectrum][variance]") {
   struct Case {
     std::string name;
     double reference_variance;
@@ -83,10 +77,8 @@ TEST_CASE("Each preset's sigma in D1 equals an independent Simpson integration o
   };
   for (int c = 0; c < 6; ++c) {
     const double Av = fra_v2_A[c], A = fryba_A[c];
-    cases.push_back({"fra_v2_class" + std::to_string(c + 1),
-                     d1_rad([Av](double W) { return 1e-4 * fra_v2_rad_cm2(W, Av); })});
-    cases.push_back({"fra_fryba_class" + std::to_string(c + 1),
-                     d1_cyc([A](double n) { return fryba_cyc(n, A); })});
+    cases.push_back({"fra_v2_class" + std::to_string(c + 1), d1_rad([Av](double W) { return 1e-4 * fra_v2_rad_cm2(W, Av); })});
+    cases.push_back({"fra_fryba_class" + std::to_string(c + 1), d1_cyc([A](double n) { return fryba_cyc(n, A); })});
   }
   REQUIRE(cases.size() == preset_names().size());
   for (const auto& c : cases) {
@@ -96,8 +88,7 @@ TEST_CASE("Each preset's sigma in D1 equals an independent Simpson integration o
   }
 }
 
-TEST_CASE("German and FRA v2 sigmas match the fact-sheet values (one-sided rad/m reading)",
-          "[psd][spectrum]") {
+TEST_CASE("German and FRA v2 sigmas match the fact-sheet values (one-sided rad/m reading)", "[psd][spectrum]") {
   // eurocode-and-data.md §5.1 [C]: German low 0.98/1.65/2.12 mm, high 1.61/2.70/3.47 mm in
   // D1/D2/D3; quoted to 0.01 mm, so the tolerance is half a unit of the last digit (+ rounding slack).
   const double tol_mm = 0.006;
@@ -114,14 +105,12 @@ TEST_CASE("German and FRA v2 sigmas match the fact-sheet values (one-sided rad/m
   const double fra[5] = {8.5, 7.8, 6.4, 5.7, 3.6};
   for (int c = 0; c < 5; ++c) {
     INFO("FRA v2 class " << c + 1);
-    CHECK(sigma(make_preset("fra_v2_class" + std::to_string(c + 1)), band_D1()) * 1e3 ==
-          Approx(fra[c]).margin(0.06));
+    CHECK(sigma(make_preset("fra_v2_class" + std::to_string(c + 1)), band_D1()) * 1e3 == Approx(fra[c]).margin(0.06));
   }
   CHECK(sigma(make_preset("fra_v2_class6"), band_D1()) * 1e3 == Approx(1.43).margin(tol_mm));
 }
 
-TEST_CASE("A tabulated PSD is interpolated log-log and integrated exactly for a power law",
-          "[psd][spectrum][variance]") {
+TEST_CASE("A tabulated PSD is interpolated log-log and integrated exactly for a power law", "[psd][spectrum][variance]") {
   // S = c·n^-3 tabulated at 3 nodes: the log-log interpolant is the power law itself.
   const double c = 2e-9;
   const std::vector<double> n = {0.01, 0.1, 1.0};

@@ -28,8 +28,7 @@ TEST_CASE("Welch estimate of a sine integrates to its variance", "[psd][welch]")
   CHECK(w.n_segments == 39);
 }
 
-TEST_CASE("Welch estimate of a long realisation follows S in the band and is empty outside",
-          "[psd][welch][slow]") {
+TEST_CASE("Welch estimate of a long realisation follows S in the band and is empty outside", "[psd][welch][slow]") {
   // 20 km of German low in D1 at dx = 0.1 m; Welch with 200 m Hann segments, 50 % overlap:
   // K = 199 segments, relative standard error of each Ŝ_k ≈ 1/√(0.95 K) = 0.073 (Gaussian
   // bound; random-phase data with deterministic amplitudes scatter less). Interior bins (2 bins
@@ -78,14 +77,14 @@ TEST_CASE("A cosine dip has the prescribed depth, length and analytic slope", "[
   p.z_m.assign(10001, 0.0);  // 100 m flat
   p.dz_dx.assign(p.z_m.size(), 0.0);
   p.d2z_dx2_per_m.assign(p.z_m.size(), 0.0);
-  const Defect dip{DefectShape::dip, 50.0, 2.0, 2e-3};   // Frýba-type local irregularity
+  const Defect dip{DefectShape::dip, 50.0, 2.0, 2e-3};  // Frýba-type local irregularity
   const Defect bump{DefectShape::bump, 80.0, 4.0, 1e-3};
   add_defects({dip, bump}, p);
-  CHECK(p.z_m[5000] == Approx(-2e-3).epsilon(1e-12));    // centre of the dip
+  CHECK(p.z_m[5000] == Approx(-2e-3).epsilon(1e-12));  // centre of the dip
   CHECK(p.z_m[8000] == Approx(1e-3).epsilon(1e-12));
-  CHECK(p.z_m[4899] == 0.0);                             // before x_c − ℓ/2 = 49 m
-  CHECK(std::abs(p.z_m[4900]) < 1e-15);                  // starts at zero
-  CHECK(p.z_m[4950] == Approx(-1e-3).epsilon(1e-9));     // half depth at a quarter length
+  CHECK(p.z_m[4899] == 0.0);                          // before x_c − ℓ/2 = 49 m
+  CHECK(std::abs(p.z_m[4900]) < 1e-15);               // starts at zero
+  CHECK(p.z_m[4950] == Approx(-1e-3).epsilon(1e-9));  // half depth at a quarter length
   // Slope against central differences of the shape (error ≈ (k h)²/6 with k = 2π/ℓ: 1.6e-4).
   for (std::size_t j = 4901; j < 5100; ++j) {
     const double fd = (p.z_m[j + 1] - p.z_m[j - 1]) / (2 * p.dx_m);
@@ -94,8 +93,7 @@ TEST_CASE("A cosine dip has the prescribed depth, length and analytic slope", "[
   CHECK(p.d2z_dx2_per_m[5000] == Approx(2e-3 / 2 * std::pow(2 * pi / 2.0, 2)).epsilon(1e-12));
 }
 
-TEST_CASE("A defect added to a random profile adds exactly its shape, bad defects name the field",
-          "[psd][defects]") {
+TEST_CASE("A defect added to a random profile adds exactly its shape, bad defects name the field", "[psd][defects]") {
   ProfileOptions o;
   o.spectrum = make_preset("german_low");
   o.length_m = 200.0;
@@ -106,9 +104,7 @@ TEST_CASE("A defect added to a random profile adds exactly its shape, bad defect
   add_defects({d}, p);
   for (std::size_t j = 0; j < p.z_m.size(); ++j) {
     const double x = j * o.dx_m;
-    const double expected = std::abs(x - 100.0) <= 1.5
-                                ? -0.75e-3 * (1 + std::cos(2 * pi * (x - 100.0) / 3.0))
-                                : 0.0;
+    const double expected = std::abs(x - 100.0) <= 1.5 ? -0.75e-3 * (1 + std::cos(2 * pi * (x - 100.0) / 3.0)) : 0.0;
     REQUIRE(p.z_m[j] - base.z_m[j] == Approx(expected).margin(1e-15));
   }
   Profile q = base;

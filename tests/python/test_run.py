@@ -124,6 +124,11 @@ def test_ctrl_c_stops_the_run_cleanly_and_resume_finishes_it(tiny_campaign, runs
     with pytest.raises(KeyboardInterrupt):
         viaduct.run(tiny_campaign, tmp_path / "interrupted", threads=1, progress=interrupt_once)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # ... and really back at the OS level, not only in Python's record: a SIGINT now raises here.
+    with pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(1000):  # the handler runs between bytecodes
+            pass
     assert 1 <= len(viaduct.load(tmp_path / "interrupted")["cases"]) < TINY_CAMPAIGN_CASES
     status, summary = viaduct.run(tiny_campaign, tmp_path / "interrupted", resume=True)
     assert status == runs["status"] and results(summary) == results(runs["summary"])

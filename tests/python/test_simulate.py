@@ -157,8 +157,12 @@ def test_profile_error_carries_the_pointer():
 
 
 def test_every_function_has_a_docstring():
+    # pybind11 fills __doc__ with the signature alone: a docstring is text beyond that first line.
     for name in viaduct.__all__:
-        assert getattr(viaduct, name).__doc__, name
+        doc = getattr(viaduct, name).__doc__ or ""
+        lines = [line for line in doc.strip().splitlines() if line.strip()]
+        text = lines[1:] if lines and lines[0].startswith(name + "(") else lines
+        assert text, name
 
 
 @pytest.mark.parametrize(

@@ -51,8 +51,9 @@ const fs::path& smoke_dir() {
     fs::create_directories(out_root);
     // ctest runs each test case in its own process, in parallel: one run at a time (flock), the others
     // then find the finished folder and only re-export it.
-    const int rc = sh("flock " + (out_root / "smoke.lock").string() + " " + std::string(VIADUCT_EXE) + " run " + VIADUCT_SOURCE_DIR + "/examples/smoke.json -o " + d.string() +
-                      " --threads 2 -q --no-report > " + (out_root / "smoke-run.log").string() + " 2>&1");
+    const int rc = sh("flock " + (out_root / "smoke.lock").string() + " " + std::string(VIADUCT_EXE) + " run " +
+                      VIADUCT_SOURCE_DIR + "/examples/smoke.json -o " + d.string() + " --threads 2 -q --no-report > " +
+                      (out_root / "smoke-run.log").string() + " 2>&1");
     INFO(slurp(out_root / "smoke-run.log"));
     REQUIRE((rc == 0 || rc == 1));
     return d;
@@ -61,8 +62,7 @@ const fs::path& smoke_dir() {
 }
 
 int report(const fs::path& dir, const std::string& extra = "") {
-  return sh(std::string(VIADUCT_EXE) + " report " + dir.string() + " " + extra + " > " + (dir / "report.log").string() +
-            " 2>&1");
+  return sh(std::string(VIADUCT_EXE) + " report " + dir.string() + " " + extra + " > " + (dir / "report.log").string() + " 2>&1");
 }
 
 fs::path copy_of_smoke(const std::string& name) {
@@ -121,7 +121,8 @@ TEST_CASE("The report's numbers are the store's: verdicts, governing cases and e
     if (v[0] == "deck_acceleration") {
       deck_seen = true;
       // The governing case's own metric row holds the verdict's value, and the report names the case.
-      const auto m = store_rows(db, "SELECT MAX(value) FROM case_metrics WHERE key = '" + v[3] + "' AND metric = 'a_filtered_ms2'");
+      const auto m =
+          store_rows(db, "SELECT MAX(value) FROM case_metrics WHERE key = '" + v[3] + "' AND metric = 'a_filtered_ms2'");
       REQUIRE(m.size() == 1);
       CHECK(m[0][0] == v[1]);
       CHECK(html.find(v[3]) != std::string::npos);
@@ -130,8 +131,9 @@ TEST_CASE("The report's numbers are the store's: verdicts, governing cases and e
   CHECK(deck_seen);
   // The governing-cases table (one row per train): the envelope view's maximum over the train's smooth
   // rail cases, the largest section first.
-  const auto env = store_rows(db, "SELECT train, MAX(max_value) FROM envelope WHERE band = 'smooth' AND \"group\" = 'hslm' "
-                                  "AND metric = 'a_filtered_ms2' GROUP BY train");
+  const auto env = store_rows(db,
+                              "SELECT train, MAX(max_value) FROM envelope WHERE band = 'smooth' AND \"group\" = 'hslm' "
+                              "AND metric = 'a_filtered_ms2' GROUP BY train");
   REQUIRE(env.size() >= 10);
   for (const auto& e : env) {
     INFO(e[0] << " " << e[1]);
@@ -176,7 +178,8 @@ TEST_CASE("The smoke campaign's HTML references nothing outside itself", "[repor
   CHECK(html.find("<script") == std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
   // Links only inside the page (the footer's counts point to §3.4).
-  for (std::size_t at = html.find("href="); at != std::string::npos; at = html.find("href=", at + 1)) CHECK(html.compare(at, 7, "href=\"#") == 0);
+  for (std::size_t at = html.find("href="); at != std::string::npos; at = html.find("href=", at + 1))
+    CHECK(html.compare(at, 7, "href=\"#") == 0);
   CHECK(html.find("url(") == std::string::npos);
   CHECK(html.find("@import") == std::string::npos);
   // Every src= is a data URI.
@@ -193,7 +196,8 @@ TEST_CASE("Each figure of the smoke report exists, is a PNG and is embedded", "[
   const fs::path d = copy_of_smoke("figures");
   REQUIRE(report(d, "--no-pdf") == 0);
   const std::string html = slurp(d / "report.html");
-  for (const char* id : {"fig-axles", "fig-screening", "fig-acceleration", "fig-displacement", "fig-dynamic-factor", "fig-mc-ice2"}) {
+  for (const char* id :
+       {"fig-axles", "fig-screening", "fig-acceleration", "fig-displacement", "fig-dynamic-factor", "fig-mc-ice2"}) {
     INFO(id);
     const fs::path png = d / "report-figures" / (std::string(id) + ".png");
     REQUIRE(fs::exists(png));
@@ -250,7 +254,8 @@ TEST_CASE("Without matplotlib the report is the HTML without figures, a warning 
   CHECK(html.find("deck_acceleration") != std::string::npos);
 }
 
-TEST_CASE("A folder missing campaign.json, cases.csv and the store is still reported, saying what is missing", "[reports][slow]") {
+TEST_CASE("A folder missing campaign.json, cases.csv and the store is still reported, saying what is missing",
+          "[reports][slow]") {
   const fs::path d = out_root / "summary-only";
   fs::remove_all(d);
   fs::create_directories(d);
@@ -354,8 +359,8 @@ TEST_CASE("No page of the smoke report is nearly blank, and every footer names t
   std::size_t n = 0;
   for (std::size_t at = text.find(version); at != std::string::npos; at = text.find(version, at + 1)) ++n;
   CHECK(n >= pages.size());  // every page's footer (and the title block's)
-  CHECK(squeeze(text).find(squeeze(s["provenance"]["date_utc"].get<std::string>() + " on " + s["provenance"]["host"].get<std::string>())) !=
-        std::string::npos);
+  CHECK(squeeze(text).find(squeeze(s["provenance"]["date_utc"].get<std::string>() + " on " +
+                                   s["provenance"]["host"].get<std::string>())) != std::string::npos);
   // The counts point to their list: §3.4 in the PDF, an anchor in the HTML.
   const auto& p = s["provenance"];
   if (p["n_warnings"].get<int>() + p["n_failed"].get<int>() + p["n_diverged"].get<int>() > 0) {

@@ -31,10 +31,10 @@ void check_case(const std::string& id) {
 }
 }  // namespace
 
-#define VERIFICATION_CASE(id, tags)                       \
+#define VERIFICATION_CASE(id, tags)                           \
   TEST_CASE("Verification case " id, "[verification]" tags) { \
-    tested_ids().insert(id);                              \
-    check_case(id);                                       \
+    tested_ids().insert(id);                                  \
+    check_case(id);                                           \
   }
 
 VERIFICATION_CASE("beam.simply_supported", "")
@@ -62,14 +62,29 @@ VERIFICATION_CASE("seed.s42_d1_contact_forces", "[seed][slow]")
 VERIFICATION_CASE("seed.s42_d3_carbody", "[seed][slow]")
 
 TEST_CASE("Every case of the suite has its test above, and ids are unique", "[verification][suite]") {
-  const std::set<std::string> listed = {
-      "beam.simply_supported", "beam.fixed_fixed", "beam.continuous_two_span", "beam.elastic_supports",
-      "moving_force.fryba_daf", "moving_force.cancellation", "moving_force.train_resonance", "interaction.sprung_mass",
-      "vehicle.manchester_frequencies", "modal.vs_fe_bare_bridge", "modal.hslm_envelope_independent", "procedure.band_limit_keeps_n3",
-      "procedure.modal_track_mass", "psd.band_variance",
-      "psd.welch_spectrum", "seed.s3_ice2_resonance", "seed.s3_interaction_below_moving_forces", "seed.s3_step_mesh_convergence",
-      "seed.s3_step_mesh_convergence_newmark", "seed.s3_textbook_scheme", "seed.s41_frequency_drop",
-      "seed.s42_d1_contact_forces", "seed.s42_d3_carbody"};
+  const std::set<std::string> listed = {"beam.simply_supported",
+                                        "beam.fixed_fixed",
+                                        "beam.continuous_two_span",
+                                        "beam.elastic_supports",
+                                        "moving_force.fryba_daf",
+                                        "moving_force.cancellation",
+                                        "moving_force.train_resonance",
+                                        "interaction.sprung_mass",
+                                        "vehicle.manchester_frequencies",
+                                        "modal.vs_fe_bare_bridge",
+                                        "modal.hslm_envelope_independent",
+                                        "procedure.band_limit_keeps_n3",
+                                        "procedure.modal_track_mass",
+                                        "psd.band_variance",
+                                        "psd.welch_spectrum",
+                                        "seed.s3_ice2_resonance",
+                                        "seed.s3_interaction_below_moving_forces",
+                                        "seed.s3_step_mesh_convergence",
+                                        "seed.s3_step_mesh_convergence_newmark",
+                                        "seed.s3_textbook_scheme",
+                                        "seed.s41_frequency_drop",
+                                        "seed.s42_d1_contact_forces",
+                                        "seed.s42_d3_carbody"};
   std::set<std::string> ids;
   for (const auto& c : all_cases()) {
     CHECK(ids.insert(c.id).second);

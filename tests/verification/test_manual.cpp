@@ -54,7 +54,8 @@ TEST_CASE("verification.json carries the contract's keys", "[verification][contr
   REQUIRE(j["cases"].size() == 2);
   CHECK(j["n_cases"] == 2);
   for (const auto& c : j["cases"])
-    for (const char* k : {"id", "title", "purpose", "reference", "source", "computed", "expected", "error", "tolerance", "passed"})
+    for (const char* k :
+         {"id", "title", "purpose", "reference", "source", "computed", "expected", "error", "tolerance", "passed"})
       CHECK(c.contains(k));
   CHECK(j["cases"][0]["id"] == "beam.simply_supported");
   CHECK(j["passed"] == true);
@@ -75,7 +76,8 @@ TEST_CASE("viaduct verify writes verification.json, .html and .pdf and exits 0",
   CHECK(j["n_failed"] == 0);
   CHECK(fs::file_size(dir / "verification.html") > 1000);
   // With matplotlib (Debian's python3-matplotlib) the PDF is written too.
-  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) CHECK(fs::file_size(dir / "verification.pdf") > 1000);
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0)
+    CHECK(fs::file_size(dir / "verification.pdf") > 1000);
   // An unknown case is a usage error (exit 2).
   const std::string bad = std::string(VIADUCT_EXE) + " verify -q --only no.such.case -o " + dir.string() + " 2>/dev/null";
   const int rc = std::system(bad.c_str());
