@@ -74,7 +74,9 @@ namespace {
 // message it sends. A block (issue 20: cases that share a step matrix, run through one time loop) is the
 // unit handed out, so a rank's columns come out bit-identical to the case run alone, as on one process.
 constexpr int tag_work = 1, tag_assign = 2, tag_bye = 3;
-constexpr std::uint8_t has_result = 1, wants_more = 2, has_error = 4;
+// has_error carries a JSON pointer and a message; with is_failure it is a run failure (exit 3), not bad
+// input (exit 2).
+constexpr std::uint8_t has_result = 1, wants_more = 2, has_error = 4, is_failure = 8;
 
 // A flat byte encoding of CaseResult (doubles as their 8 bytes: the ranks of one job share a machine
 // architecture, and the store needs the bits, not a decimal rendering).
@@ -189,6 +191,13 @@ struct Nap {
 
 extern "C" void on_worker_stop_signal(int) { stop_requested().store(true); }
 
+// What ended a worker's block: bad input (exit 2, with its JSON pointer) or a run failure (exit 3: out of
+// memory, a campaign that expands differently on this rank).
+struct BlockError {
+  std::string pointer, message;
+  bool input = true;
+};
+
 // ---- Rank 0: hands out the blocks, to the workers' slots and to its own threads, stores the results ----
 
 using Block = std::vector<const Case*>;
@@ -301,7 +310,8 @@ void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>
           for (std::int32_t k = 0, n = rd.i32(); k < n; ++k) results.push_back(get_result(rd));
         if (flags & has_error) {
           const std::string pointer = rd.str(), message = rd.str();
-          d.fail(InputError(pointer, message));
+          if (flags & is_failure) d.fail(std::runtime_error("rank " + std::to_string(st.MPI_SOURCE) + ": " + message));
+          else d.fail(InputError(pointer, message));
         }
         // The next block first, then the store's commits: the worker computes meanwhile.
         if (flags & wants_more) {
@@ -405,7 +415,7 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
     std::vector<int> assigned;  // the case indices of a block to run, empty: none
     bool done = false;          // rank 0 has no more for this slot
     std::optional<std::vector<CaseResult>> result;
-    std::optional<InputError> error;
+    std::optional<BlockError> error;
     clock::time_point idle_since;  // handed in its last case (the first wait, rank 0 starting up, is not counted)
     bool counted = false;
   };
@@ -423,7 +433,7 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
         slots[t].assigned.clear();
         lock.unlock();
         std::optional<std::vector<CaseResult>> r;
-        std::optional<InputError> err;
+        std::optional<BlockError> err;
         try {
           // An index beyond this rank's expansion (a campaign read differently here) is an error sent to
           // rank 0, not an exception out of the thread.
@@ -431,9 +441,9 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
           for (const int index : indices) block.push_back(&cases.at(static_cast<std::size_t>(index)));
           r = run_case_block(*prepared, block);
         } catch (const InputError& e) {
-          err = e;
+          err = BlockError{e.pointer(), std::string(e.what()).substr(e.pointer().size() + 2), true};
         } catch (const std::exception& e) {
-          err = InputError("", e.what());
+          err = BlockError{"", e.what(), false};
         }
         lock.lock();
         slots[t].result = std::move(r);
@@ -444,17 +454,18 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
       }
     });
 
-  auto ask = [&](int slot, const std::vector<CaseResult>* r, const InputError* err, bool more) {
+  auto ask = [&](int slot, const std::vector<CaseResult>* r, const BlockError* err, bool more) {
     Writer w;
     w.i32(slot);
-    w.u8(static_cast<std::uint8_t>((r ? has_result : 0) | (more ? wants_more : 0) | (err ? has_error : 0)));
+    w.u8(static_cast<std::uint8_t>((r ? has_result : 0) | (more ? wants_more : 0) | (err ? has_error : 0) |
+                                   (err && !err->input ? is_failure : 0)));
     if (r) {
       w.i32(static_cast<std::int32_t>(r->size()));
       for (const CaseResult& c : *r) put_result(w, c);
     }
     if (err) {
-      w.str(err->pointer());
-      w.str(std::string(err->what()).substr(err->pointer().size() + 2));
+      w.str(err->pointer);
+      w.str(err->message);
     }
     send(w, 0, tag_work);
   };
@@ -465,7 +476,7 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
     bool busy = false;
     for (int t = 0; t < threads; ++t) {
       std::optional<std::vector<CaseResult>> r;
-      std::optional<InputError> err;
+      std::optional<BlockError> err;
       {
         std::lock_guard<std::mutex> lock(m);
         if (!slots[t].result && !slots[t].error) continue;
