@@ -713,9 +713,11 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
     Progress progress(selected.size(), selected.size() - todo.size(), opt.quiet, steps.what);
     std::string store_error;
     const auto t0 = std::chrono::steady_clock::now();
+    std::size_t n_stored = 0;
     const auto store_result = [&](const Case& c, const CaseResult& r) {
       store.insert(c, campaign, r);
       progress.tick();
+      if (opt.on_case_stored) opt.on_case_stored(++n_stored, todo.size());
     };
     if (opt.case_loop) opt.case_loop(*prepared, todo, store_result);  // the scale-out hook (campaigns/mpi_runner.cpp)
     else store_error = run_case_loop(*prepared, todo, n_threads, store_result, opt.block);

@@ -103,6 +103,10 @@ struct RunOptions {
   std::function<void(const Prepared&, const std::vector<const Case*>& todo,
                      const std::function<void(const Case&, const CaseResult&)>& store)>
       case_loop;
+  // Called after each case this run stores (one at a time, from the thread that stored it), with the
+  // cases stored so far by this run and the number it has to run: a caller's own progress display
+  // (the Python module's callback). Empty: none.
+  std::function<void(std::size_t finished, std::size_t to_run)> on_case_stored;
 };
 
 // The whole pipeline behind `viaduct run` (and `viaduct demo`): parse and validate, expand, refuse too

@@ -20,8 +20,6 @@
 #include <string>
 #include <vector>
 
-#include <omp.h>
-
 #include "campaigns/campaign.hpp"
 #include "campaigns/runner.hpp"
 #include "campaigns/shard.hpp"
@@ -317,32 +315,21 @@ int run(const py::object& campaign, const std::string& out, std::optional<int> t
   opt.repair = repair;
   opt.force = force;
   opt.quiet = quiet;
-  // progress(finished, to_run) after each case of this run: the runner's own case loop, with the callback
-  // called (with the GIL) where the runner ticks its progress bar. An exception in it stops the run as
-  // Ctrl-C would, and is raised once the run has stopped.
+  // progress(finished, to_run) after each case of this run, called (with the GIL) where the runner ticks
+  // its progress bar. An exception in it stops the run as Ctrl-C would, and is raised once the run has
+  // stopped.
   std::optional<py::error_already_set> progress_error;
-  if (!progress.is_none()) {
-    opt.case_loop = [&](const vc::Prepared& prepared, const std::vector<const vc::Case*>& todo,
-                        const std::function<void(const vc::Case&, const vc::CaseResult&)>& store) {
-      const int n_threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();  // as run_campaign_cli
-      std::size_t finished = 0;
-      const auto store_and_report = [&](const vc::Case& c, const vc::CaseResult& r) {
-        store(c, r);  // one thread at a time (run_case_loop's critical section)
-        ++finished;
-        py::gil_scoped_acquire locked;
-        if (progress_error) return;
-        try {
-          progress(finished, todo.size());
-        } catch (py::error_already_set& e) {
-          progress_error.emplace(std::move(e));
-          vc::stop_requested().store(true);
-        }
-      };
-      const std::string store_error = vc::run_case_loop(prepared, todo, n_threads, store_and_report, opt.block);
-      if (!store_error.empty())
-        throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with --resume)");
+  if (!progress.is_none())
+    opt.on_case_stored = [&](std::size_t finished, std::size_t to_run) {
+      py::gil_scoped_acquire locked;
+      if (progress_error) return;
+      try {
+        progress(finished, to_run);
+      } catch (py::error_already_set& e) {
+        progress_error.emplace(std::move(e));
+        vc::stop_requested().store(true);
+      }
     };
-  }
   int status = 0;
   bool stopped = false;
   {
