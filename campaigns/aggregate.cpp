@@ -226,6 +226,32 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
           {"trains", trains}};
 }
 
+// summary.json "uncertainty" (campaigns/uncertain.hpp): the runs' responses to the deck acceleration
+// and (with car bodies recorded) the passenger comfort checks, against the same limits as the verdicts.
+static json uncertainty_of_runs(const Campaign& c, std::vector<std::vector<double>> response, const std::vector<bool>& complete,
+                                bool comfort_columns) {
+  for (auto& row : response)
+    for (std::size_t r = 0; r < row.size(); ++r)
+      if (!complete[r]) row[r] = std::numeric_limits<double>::quiet_NaN();
+  UncertainResponses ur;
+  const eurocode::Verdict deck = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
+  ur.ids.push_back("deck_acceleration");
+  ur.quantities.push_back("peak deck acceleration (a_filtered_ms2), statistic " + c.checks.statistic.name +
+                          " over realisations, largest over trains, speeds and sections");
+  ur.limits.push_back(deck.limit);
+  ur.limit_sources.push_back(deck.limit_source);
+  ur.responses.push_back(response[0]);
+  if (comfort_columns) {
+    const auto lim = eurocode::comfort_limit(c.checks.comfort, c.checks.limits);
+    ur.ids.push_back("passenger_comfort");
+    ur.quantities.push_back("peak vertical car-body acceleration b_v (passenger vehicles), statistic " + c.checks.statistic.name);
+    ur.limits.push_back(lim.value);
+    ur.limit_sources.push_back(lim.source);
+    ur.responses.push_back(response[1]);
+  }
+  return uncertainty_json(c, ur);
+}
+
 Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results, int n_threads) {
   const Campaign& c = *p.campaign;
   Summary out;
@@ -261,7 +287,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                               "deck); the FE and interaction groups carry the same track mass as their track model's DOFs"
                             : "bare deck: no track model"}};
   j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
-  if (c.variants.size() > 1) {
+  if (has_bounds(c)) {
     j["bounds"] = json::array();
     for (std::size_t v = 0; v < c.variants.size(); ++v) {
       const BridgeVariant& bv = c.variants[v];
@@ -278,8 +304,9 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   j["groups"] = json::array();
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
     const TrainGroup& g = c.groups[gi];
+    if (g.run >= 0) continue;  // an uncertain run's groups: summary.json uncertainty
     json gj = {{"name", g.name}, {"solver", to_string(g.solver)}};
-    if (c.variants.size() > 1) gj["variant"] = c.variants[static_cast<std::size_t>(g.variant)].name;
+    if (has_bounds(c)) gj["variant"] = c.variants[static_cast<std::size_t>(g.variant)].name;
     gj["trains"] = json::array();
     for (const auto& t : g.trains) gj["trains"].push_back(t.name);
     gj["speeds_kmh"] = json::array();
@@ -314,6 +341,10 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   Governing gov_all, comfort;
   bool comfort_columns = false;  // car-body accelerations exist (interaction), passenger or not
   std::vector<std::string> contact_loss;
+  // Uncertain runs: [0] deck acceleration, [1] passenger comfort, per run (NaN: no value yet).
+  const std::size_t n_runs = c.uncertain.runs.size();
+  std::vector<std::vector<double>> run_response(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));
+  std::vector<bool> run_complete(n_runs, true);
   for (std::size_t first = 0; first < cases.size();) {
     std::size_t last = first;
     const Case& c0 = cases[first];
@@ -321,6 +352,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
            cases[last + 1].band == c0.band && cases[last + 1].speed == c0.speed)
       ++last;
     const TrainGroup& g = c.groups[c0.group];
+    const bool sampled = g.run >= 0;  // an uncertain run's cell: its response only (uncertainty)
     const std::string band = c0.band < 0 ? "smooth" : c.irregularities.band_sets[c0.band].name;
     json cell = {{"group", g.name},
                  {"train", g.trains[c0.train].name},
@@ -328,11 +360,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                  {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)},
                  {"n_expected", last - first + 1}};
     const auto ekey = std::make_tuple(c0.group, c0.train, c0.band);
-    if (!envelopes.count(ekey)) {
+    if (!sampled && !envelopes.count(ekey)) {
       envelopes[ekey] = json::object();
       envelope_order.push_back(ekey);
     }
-    json& env = envelopes[ekey];
+    json scratch_env = json::object();
+    json& env = sampled ? scratch_env : envelopes[ekey];
     json metrics = json::object();
     int n = 0;
     int cell_contact_loss = 0;  // realisations of this cell that lost contact
@@ -357,6 +390,20 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       n = static_cast<int>(v.size());
       if (v.empty()) continue;
       const Stats s = stats_of(v, idx, c.checks);
+      if (sampled) {
+        const bool deck = col.rfind("a_filtered_ms2@x=", 0) == 0;
+        const int veh = metric_vehicle(col);
+        const TrainModel* mb = p.multibody[c0.group][c0.train].get();
+        const bool passenger = veh >= 0 && mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger;
+        if (deck || passenger) {
+          double& y = run_response[deck ? 0 : 1][static_cast<std::size_t>(g.run)];
+          y = std::isnan(y) ? s.statistic : std::max(y, s.statistic);
+        }
+        if (col == "contact_loss")  // a run's cases are cases: their contact loss is listed too
+          for (std::size_t q = 0; q < v.size(); ++q)
+            if (v[q] > 0) contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
+        continue;
+      }
       json mj = {{"mean", s.mean},
                  {"std", s.std},
                  {"min", s.min},
@@ -397,6 +444,13 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         for (std::size_t q = 0; q < v.size(); ++q)
           if (v[q] > 0) contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
     }
+    if (sampled) {
+      // A run with a missing or failed case has no response (its estimate would be biased low).
+      for (std::size_t k = first; k <= last; ++k)
+        if (!by_index[k] || by_index[k]->status != "ok") run_complete[static_cast<std::size_t>(g.run)] = false;
+      first = last + 1;
+      continue;
+    }
     cell["n"] = n;
     cell["metrics"] = metrics;
     j["cells"].push_back(cell);
@@ -426,9 +480,11 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   for (const auto& row : gov_train)
     for (const auto& gv : row)
       if (gv.found()) j["governing"]["per_train"].push_back(gov_json(gv));
+  if (c.uncertain.enabled()) j["uncertainty"] = uncertainty_of_runs(c, run_response, run_complete, comfort_columns);
   j["contact_loss_cases"] = contact_loss;
   j["failed_cases"] = failed_cases(results);  // "failed" or "diverged", with the message (and time)
   j["warnings"] = campaign_warnings(p, cases, results);
+  for (const std::string& n : c.uncertain.notes) j["warnings"].push_back({{"scope", "uncertain"}, {"message", n}});
 
   // ---- Verdicts (only for a complete campaign) ----
   if (out.complete) {
@@ -445,7 +501,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
       }
       gc.contact_loss_cases = gv.contact_loss_cases;
-      if (c.variants.size() > 1) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+      if (has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
       return gc;
     };
     // A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
@@ -458,12 +514,11 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
     if (gov_all.found()) {
       eurocode::Verdict v =
           eurocode::check_deck_acceleration(gov_all.value, c.checks.deck, governing_case(gov_all), c.checks.limits);
-      v.note +=
-          (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
-          " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
-          label(p.acceleration_cutoff_hz) + " Hz" +
-          (c.variants.size() > 1 ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
-          ", modal ones truncated at the modal cut-off";
+      v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
+                " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
+                label(p.acceleration_cutoff_hz) + " Hz" +
+                (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
+                ", modal ones truncated at the modal cut-off";
       flag_contact_loss(v);
       out.verdicts.push_back(v);
     } else {
@@ -500,7 +555,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       out.verdicts.push_back(v);
     }
     for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
-      if (!p.modal[gi]) continue;
+      if (!p.modal[gi] || c.groups[gi].run >= 0) continue;
       const TrainGroup& g = c.groups[gi];
       eurocode::EnvelopeOptions eo;
       for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
@@ -523,12 +578,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         // Deck acceleration is checked above over every group; the planar-model entries come once below.
         if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
         v.id = g.name + "/" + v.id;
-        if (c.variants.size() > 1 && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+        if (has_bounds(c) && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
         out.verdicts.push_back(v);
       }
     }
     for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
-      if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty())
+      if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
         j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
     for (const auto& v : eurocode::not_checkable_in_planar_model()) out.verdicts.push_back(v);
     // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a

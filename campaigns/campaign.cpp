@@ -371,35 +371,6 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
   return s;
 }
 
-Statistic parse_statistic(const std::string& s, const std::string& ptr) {
-  Statistic st;
-  st.name = s;
-  const std::string expected = ", expected \"mean\", \"max\", \"pNN\" (0 <= NN <= 100) or \"mean+Kstd\"";
-  if (s == "mean") {
-    st.kind = Statistic::Kind::mean;
-  } else if (s == "max") {
-    st.kind = Statistic::Kind::max;
-  } else if (s.size() > 1 && s[0] == 'p') {
-    char* end = nullptr;
-    const double p = std::strtod(s.c_str() + 1, &end);
-    if (*end != '\0' || !(p >= 0.0 && p <= 100.0)) throw InputError(ptr, "found \"" + s + "\"" + expected);
-    st.kind = Statistic::Kind::percentile;
-    st.value = p;
-  } else if (s.rfind("mean+", 0) == 0 && s.size() > 8 && s.substr(s.size() - 3) == "std") {
-    char* end = nullptr;
-    const std::string k = s.substr(5, s.size() - 8);
-    const double kv = std::strtod(k.c_str(), &end);
-    // Finite K only: "mean+infstd" gave an infinite statistic and a silently missing verdict (issue 18).
-    if (k.empty() || *end != '\0' || !(kv >= 0.0 && kv <= 10.0))
-      throw InputError(ptr, "found \"" + s + "\"" + expected + " with 0 <= K <= 10");
-    st.kind = Statistic::Kind::mean_plus_k_std;
-    st.value = kv;
-  } else {
-    throw InputError(ptr, "found \"" + s + "\"" + expected);
-  }
-  return st;
-}
-
 // One "limits" object: {key: {"value", "source"}} over the recommended values. Each override needs its
 // source (a National Annex clause, a railway's rule, a project's decision): it is printed on the verdict.
 void read_limit_overrides(const json& j, const std::string& ptr, eurocode::DesignLimits& limits, json& norm, bool allow_file) {
@@ -613,6 +584,35 @@ json solver_json(const SolverSettings& s) {
 
 }  // namespace
 
+Statistic parse_statistic(const std::string& s, const std::string& ptr) {
+  Statistic st;
+  st.name = s;
+  const std::string expected = ", expected \"mean\", \"max\", \"pNN\" (0 <= NN <= 100) or \"mean+Kstd\"";
+  if (s == "mean") {
+    st.kind = Statistic::Kind::mean;
+  } else if (s == "max") {
+    st.kind = Statistic::Kind::max;
+  } else if (s.size() > 1 && s[0] == 'p') {
+    char* end = nullptr;
+    const double p = std::strtod(s.c_str() + 1, &end);
+    if (*end != '\0' || !(p >= 0.0 && p <= 100.0)) throw InputError(ptr, "found \"" + s + "\"" + expected);
+    st.kind = Statistic::Kind::percentile;
+    st.value = p;
+  } else if (s.rfind("mean+", 0) == 0 && s.size() > 8 && s.substr(s.size() - 3) == "std") {
+    char* end = nullptr;
+    const std::string k = s.substr(5, s.size() - 8);
+    const double kv = std::strtod(k.c_str(), &end);
+    // Finite K only: "mean+infstd" gave an infinite statistic and a silently missing verdict (issue 18).
+    if (k.empty() || *end != '\0' || !(kv >= 0.0 && kv <= 10.0))
+      throw InputError(ptr, "found \"" + s + "\"" + expected + " with 0 <= K <= 10");
+    st.kind = Statistic::Kind::mean_plus_k_std;
+    st.value = kv;
+  } else {
+    throw InputError(ptr, "found \"" + s + "\"" + expected);
+  }
+  return st;
+}
+
 const char* to_string(GroupSolver s) {
   switch (s) {
     case GroupSolver::moving_forces: return "moving_forces";
@@ -632,7 +632,12 @@ const std::map<std::string, std::vector<std::string>>& campaign_keys() {
   static const std::map<std::string, std::vector<std::string>> k = {
       {"",
        {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
-        "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds"}},
+        "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds", "uncertain"}},
+      {"/uncertain",
+       {"parameters", "samples", "design", "seed", "irregularities", "sensitivity", "correlation", "confidence", "characteristic",
+        "bootstrap"}},
+      {"/uncertain/parameters/*",
+       {"pointer", "name", "distribution", "source", "lower", "upper", "mean", "std", "cov", "mu_ln", "sigma_ln", "min", "max"}},
       {"/bounds", {"preset", "variants"}},
       {"/bounds/variants/*", {"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"}},
       {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal"}},
@@ -706,6 +711,7 @@ BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInp
 
 BridgeInput variant_bridge(const Campaign& c, int v) {
   const BridgeVariant& bv = c.variants.at(static_cast<std::size_t>(v));
+  if (bv.overrides) return bv.bridge;
   BridgeInput b = c.bridge;
   for (double& m : b.mass_kg_per_m) m *= bv.mass_factor;
   for (double& ei : b.EI_Nm2) ei *= bv.EI_factor;
@@ -713,6 +719,7 @@ BridgeInput variant_bridge(const Campaign& c, int v) {
 }
 
 std::optional<TrackInput> variant_track(const Campaign& c, int v) {
+  if (c.variants.at(static_cast<std::size_t>(v)).overrides) return c.variants[static_cast<std::size_t>(v)].track;
   std::optional<TrackInput> t = c.track;
   if (t) t->ballast_mass_kg *= c.variants.at(static_cast<std::size_t>(v)).ballast_mass_factor;
   return t;
@@ -944,7 +951,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
     grp.name = g.string("name");
     grp.base_name = grp.name;
     grp.source_index = static_cast<int>(gi);
-    if (c.variants.size() > 1 && grp.name.find('@') != std::string::npos)
+    if ((c.variants.size() > 1 || o.has("uncertain")) && grp.name.find('@') != std::string::npos)
       throw InputError(g.pointer("name"),
                        "found \"" + grp.name + "\", expected a name without '@' (it names the bridge variant of a group)");
     if (grp.name.empty() || grp.name.find('/') != std::string::npos)
@@ -976,7 +983,9 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       json mn = json::object();
       const double zeta = m.number_or("damping_ratio", c.bridge.damping_ratio, NumberRule::non_negative, "fraction of critical");
       if (zeta >= 1.0) throw InputError(m.pointer("damping_ratio"), "found " + fmt(zeta) + ", expected < 1");
-      mn["damping_ratio"] = zeta;
+      // Inherited from the bridge unless given: kept implicit with uncertain parameters, so that the
+      // normalised campaign's runs still take a sampled /bridge/damping_ratio (older hashes unchanged).
+      if (m.has("damping_ratio") || !o.has("uncertain")) mn["damping_ratio"] = zeta;
       if (m.has("cutoff_hz") && m.has("n_modes"))
         throw InputError(m.pointer("n_modes"), "found both cutoff_hz and n_modes, expected one of them");
       if (m.has("cutoff_hz")) mn["cutoff_hz"] = m.number("cutoff_hz", NumberRule::positive, "Hz");
@@ -1061,6 +1070,16 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
         for (const TrainEntry& e : g.trains) longest = std::max(longest, TrainModel::build(*e.multibody).length_m());
     c.track->approach_m = on_track_approach_m(*c.track, longest);  // derived: normalised keeps the given one
   }
+  if (o.has("uncertain")) {
+    if (c.variants.size() > 1)
+      throw InputError("/uncertain",
+                       "found uncertain parameters with \"bounds\", expected one of them (make the mass or "
+                       "stiffness an uncertain parameter instead of a bound)");
+    json un;
+    (void)o.at("uncertain");  // read: reject_unknown_keys below
+    c.uncertain = parse_uncertain(root, c.irregularities.seed, un);
+    norm["uncertain"] = un;
+  }
   o.reject_unknown_keys(keys(""));
   check_campaign_extent(c, root, isec);
   // Last, once the file is otherwise valid: the interaction step against the fastest interaction case
@@ -1071,6 +1090,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
                                *std::max_element(g.speeds_m_per_s.begin(), g.speeds_m_per_s.end()), std::string("/") + isec);
   c.normalised = norm;
   c.hash = campaign_hash(norm);
+  if (c.uncertain.enabled()) add_uncertain_runs(c, root, base_dir);
   return c;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/uncertain.hpp"
 #include "engine/model_input.hpp"
 #include "eurocode/checks.hpp"
 #include "eurocode/modal_solver.hpp"
@@ -64,6 +65,12 @@ struct BridgeVariant {
   double ballast_mass_factor = 1.0;  // × the track's ballast mass (per sleeper), in the FE track and the modal mass
   double EI_factor = 1.0;            // × the deck's EI
   std::string source;                // why these factors (standard clause, survey, judgement)
+  // An uncertain run (campaigns/uncertain.hpp): its own bridge and track, as its campaign parsed them
+  // (the factors above are then 1).
+  int run = -1;  // index into Campaign::uncertain.runs; -1 for the nominal bridge and the bounds
+  bool overrides = false;
+  BridgeInput bridge;
+  std::optional<TrackInput> track;
 };
 
 struct TrainGroup {
@@ -75,6 +82,8 @@ struct TrainGroup {
   std::vector<TrainEntry> trains;
   std::vector<double> speeds_m_per_s;  // resolved, ascending
   ModalSpec modal;                     // modal groups only
+  int run = -1;                        // an uncertain run's group (index into Campaign::uncertain.runs); -1 nominal or a bound
+  int realisation = -1;                // "irregularities": "join": the one rail realisation the run's cases see; -1 all
   // Interaction groups run every band set of `irregularities`; the others run the smooth rail only
   // (a moving force does not feel the rail's irregularity; the modal solver has no rail).
   bool uses_irregularities() const { return solver == GroupSolver::interaction; }
@@ -107,6 +116,9 @@ struct Statistic {
   double value = 95.0;  // the percentile, or k
   std::string name = "p95";
 };
+
+// "mean", "max", "pNN", "mean+Kstd" (checks.statistic); InputError at ptr otherwise.
+Statistic parse_statistic(const std::string& s, const std::string& ptr);
 
 struct CheckSpec {
   eurocode::TrackForm deck = eurocode::TrackForm::ballasted;
@@ -145,6 +157,8 @@ struct Campaign {
   // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
   std::vector<BridgeVariant> variants = {BridgeVariant{}};
   std::vector<double> variant_n0_hz, variant_n3_hz;  // per variant, with the track's mass
+  // Uncertain parameters (issue 23): their runs are variants (and groups "<group>@<run>") after the bounds.
+  UncertainSpec uncertain;
   // Derived: the frequencies of the bridge as every group sees it (the deck's mass plus the track's
   // mass on it, see modal_bridge), used by Eurocode speed ranges and the filter cut-off; and the bare deck's.
   double n0_hz = 0.0, n3_hz = 0.0;
@@ -162,6 +176,9 @@ double track_mass_on_deck_kg_per_m(const std::optional<TrackInput>& track);
 // the modal groups analyse the same mass as the FE and interaction groups, whose track model carries it
 // as its own DOFs (EN 1991-2 6.4.6.3.2: the mass includes ballast and track). Counted once either way.
 BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track);
+
+// Bounds were given (variants beyond the nominal bridge that are not uncertain runs).
+inline bool has_bounds(const Campaign& c) { return c.variants.size() > 1 && !c.uncertain.enabled(); }
 
 // The bridge and track of variant v (factors applied), as the FE and interaction groups model them.
 BridgeInput variant_bridge(const Campaign& c, int v);

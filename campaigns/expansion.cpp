@@ -26,7 +26,7 @@ std::size_t count_cases(const Campaign& campaign) {
   for (const auto& g : campaign.groups)
     for (int b : group_band_sets(campaign, g)) {
       const bool smooth = b < 0 || campaign.irregularities.band_sets[b].smooth;
-      n += g.trains.size() * g.speeds_m_per_s.size() * (smooth ? 1 : campaign.irregularities.realisations);
+      n += g.trains.size() * g.speeds_m_per_s.size() * (smooth || g.realisation >= 0 ? 1 : campaign.irregularities.realisations);
     }
   return n;
 }
@@ -41,9 +41,11 @@ std::vector<Case> expand_cases(const Campaign& campaign) {
       for (int b : bands) {
         const bool smooth = b < 0 || campaign.irregularities.band_sets[b].smooth;
         const std::string band_name = b < 0 ? "smooth" : campaign.irregularities.band_sets[b].name;
-        const int n_real = smooth ? 1 : campaign.irregularities.realisations;
+        // A joined uncertain run sees one realisation of the rail: its own (campaigns/uncertain.hpp).
+        const int n_real = smooth || g.realisation >= 0 ? 1 : campaign.irregularities.realisations;
+        const int k0 = smooth || g.realisation < 0 ? 0 : g.realisation;
         for (int si = 0; si < static_cast<int>(g.speeds_m_per_s.size()); ++si)
-          for (int k = 0; k < n_real; ++k) {
+          for (int k = k0; k < k0 + n_real; ++k) {
             Case c;
             c.index = static_cast<int>(cases.size());
             c.group = gi;

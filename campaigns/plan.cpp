@@ -241,13 +241,40 @@ nlohmann::json CampaignPlan::to_json() const {
 std::string plan_text(const Campaign& c, const CampaignPlan& p) {
   std::string s = c.name + ": " + std::to_string(p.n_cases) + " cases (max_cases " + std::to_string(c.max_cases) + ")\n";
   char line[256];
-  for (const auto& g : p.groups) {
+  auto print = [&](const GroupPlan& g, const std::string& extra) {
     std::snprintf(line, sizeof line, "  %-20s %-14s %9zu cases  %7d %s  %10.3g steps/case max  %s CPU", g.name.c_str(),
                   g.solver.c_str(), g.cases, g.dofs, g.solver == "modal" ? "modes" : "DOFs ", g.max_steps,
                   human_time(g.cpu_s).c_str());
     s += line;
-    s += g.block > 1 ? "  (blocks of " + std::to_string(g.block) + ")\n" : "\n";
+    s += g.block > 1 ? "  (blocks of " + std::to_string(g.block) + ")" : "";
+    s += extra + "\n";
+  };
+  // An uncertain study's runs (campaigns/uncertain.hpp): one line per group over all its runs.
+  std::vector<GroupPlan> runs;
+  std::vector<std::size_t> n_runs;
+  for (std::size_t i = 0; i < p.groups.size(); ++i) {
+    const GroupPlan& g = p.groups[i];
+    const TrainGroup* cg = i < c.groups.size() && c.groups[i].name == g.name ? &c.groups[i] : nullptr;
+    if (!cg || cg->run < 0) {
+      print(g, "");
+      continue;
+    }
+    std::size_t k = 0;
+    while (k < runs.size() && runs[k].name != cg->base_name + "@u*") ++k;
+    if (k == runs.size()) {
+      runs.push_back(g);
+      runs.back().name = cg->base_name + "@u*";
+      runs.back().cases = 0;
+      runs.back().cpu_s = 0.0;
+      runs.back().max_steps = 0.0;
+      n_runs.push_back(0);
+    }
+    runs[k].cases += g.cases;
+    runs[k].cpu_s += g.cpu_s;
+    runs[k].max_steps = std::max(runs[k].max_steps, g.max_steps);
+    ++n_runs[k];
   }
+  for (std::size_t k = 0; k < runs.size(); ++k) print(runs[k], "  (" + std::to_string(n_runs[k]) + " uncertain runs)");
   s += "  estimated: " + human_time(p.wall_s) + " on " + std::to_string(p.threads) + " thread(s) (" + human_time(p.cpu_s) +
        " CPU), " + human_bytes(p.memory_bytes) + " of memory, " + human_bytes(p.disk_bytes) + " on disk\n";
   s += "  (order of magnitude from bench/RESULTS.md's costs per DOF and step)\n";

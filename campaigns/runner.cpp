@@ -739,6 +739,27 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
   }
 }
 
+// The uncertain runs' estimates under the verdicts (summary.json uncertainty, docs/uncertainty.md).
+static void print_uncertainty(const nlohmann::json& s) {
+  if (!s.contains("uncertainty")) return;
+  const nlohmann::json& u = s["uncertainty"];
+  const int level = static_cast<int>(std::lround(u.value("confidence", 0.95) * 100));
+  std::printf("  uncertain parameters: %zu runs (%s design, %d samples)\n", u.value("runs", std::size_t{0}),
+              u.value("design", "").c_str(), u.value("samples", 0));
+  for (const auto& c : u["checks"]) {
+    const std::string id = c.value("id", "");
+    if (c.value("status", "") != "ok") {
+      std::printf("    %-42s incomplete (a run has a failed or unfinished case)\n", id.c_str());
+      continue;
+    }
+    std::printf("    %-42s P(exceed %.4g) = %.4g [%.4g, %.4g] (Wilson %d %%, %d of %d runs); %s %.4g [%.4g, %.4g]\n", id.c_str(),
+                c["limit"].get<double>(), c["probability_of_exceedance"].get<double>(), c["wilson"][0].get<double>(),
+                c["wilson"][1].get<double>(), level, c["n_exceeding"].get<int>(), c["n"].get<int>(),
+                u.value("statistic", "").c_str(), c["characteristic"].get<double>(),
+                c["characteristic_bootstrap"][0].get<double>(), c["characteristic_bootstrap"][1].get<double>());
+  }
+}
+
 // A whole run's exports: cases.csv, metrics.csv, campaign.json, the summary with its verdicts (the
 // governing cases rerun with histories, their convergence check), provenance, the optional JUnit file.
 static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt) {
@@ -768,7 +789,8 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.
     summary.json["provenance"] = run_provenance_of(campaign, summary, n_threads, opt);
     store.record_export(summary.json["provenance"],
-                        summary.json.contains("verdicts") ? summary.json["verdicts"] : nlohmann::json());
+                        summary.json.contains("verdicts") ? summary.json["verdicts"] : nlohmann::json(),
+                        summary.json.contains("uncertainty") ? summary.json["uncertainty"] : nlohmann::json());
     write_file_atomically(dir / "summary.json", summary.json.dump(1) + "\n");
     if (!opt.junit_path.empty()) write_file_atomically(opt.junit_path, junit_xml(campaign, summary.verdicts));
 
@@ -806,6 +828,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
         std::printf("  %-44s %-30s %10.4g %-6s limit %8.4g  %s\n", v.id.c_str(), status.c_str(), v.value, v.unit.c_str(), v.limit,
                     governing.c_str());
       }
+      print_uncertainty(summary.json);
       std::printf("  outputs in %s/ (results.sqlite, cases.csv, summary.json, campaign.json)\n", opt.output_dir.c_str());
     }
     if (summary.n_failed > 0) {

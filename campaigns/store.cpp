@@ -550,7 +550,75 @@ void Store::insert_history(const std::string& key, const std::string& csv) {
   in_transaction([&] { write_history(key, csv); });
 }
 
-void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts) {
+// The uncertainty results of summary.json as tables (tidy: one row per run and parameter, per run and
+// check, per check and estimate).
+void Store::record_uncertainty(const nlohmann::json& u) {
+  using json = nlohmann::json;
+  exec(R"sql(
+CREATE TABLE IF NOT EXISTS uncertain_runs(run TEXT NOT NULL, parameter TEXT NOT NULL, pointer TEXT NOT NULL,
+  value REAL NOT NULL, PRIMARY KEY(run, parameter));
+CREATE TABLE IF NOT EXISTS uncertain_responses(check_id TEXT NOT NULL, run TEXT NOT NULL, value REAL,
+  PRIMARY KEY(check_id, run));
+CREATE TABLE IF NOT EXISTS uncertainty(check_id TEXT NOT NULL, estimate TEXT NOT NULL, value REAL, lower REAL,
+  upper REAL, n INTEGER, PRIMARY KEY(check_id, estimate));
+DELETE FROM uncertain_runs; DELETE FROM uncertain_responses; DELETE FROM uncertainty;)sql");
+  auto step = [&](Statement& st) {
+    if (sqlite3_step(st.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+  };
+  auto real_or_null = [](Statement& st, int i, const json& x) {
+    if (x.is_number()) sqlite3_bind_double(st.s, i, x.get<double>());
+    else sqlite3_bind_null(st.s, i);
+  };
+  Statement runs(db_, "INSERT INTO uncertain_runs(run, parameter, pointer, value) VALUES (?, ?, ?, ?)");
+  const json& params = u.at("parameters");
+  for (const json& r : u.at("run_values"))
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      sqlite3_reset(runs.s);
+      runs.text(1, r.at("name").get<std::string>());
+      runs.text(2, params[i].at("name").get<std::string>());
+      runs.text(3, params[i].at("pointer").get<std::string>());
+      sqlite3_bind_double(runs.s, 4, r.at("values").at(i).get<double>());
+      step(runs);
+    }
+  Statement resp(db_, "INSERT INTO uncertain_responses(check_id, run, value) VALUES (?, ?, ?)");
+  Statement est(db_, "INSERT INTO uncertainty(check_id, estimate, value, lower, upper, n) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const json& ch : u.at("checks")) {
+    const std::string id = ch.at("id").get<std::string>();
+    const json& y = ch.at("responses");
+    const json& rv = u.at("run_values");
+    for (std::size_t r = 0; r < y.size(); ++r) {
+      sqlite3_reset(resp.s);
+      resp.text(1, id);
+      resp.text(2, rv.at(r).at("name").get<std::string>());
+      real_or_null(resp, 3, y[r]);
+      step(resp);
+    }
+    auto row = [&](const std::string& name, const json& value, const json& interval) {
+      sqlite3_reset(est.s);
+      est.text(1, id);
+      est.text(2, name);
+      real_or_null(est, 3, value);
+      real_or_null(est, 4, interval.is_array() ? interval[0] : json());
+      real_or_null(est, 5, interval.is_array() ? interval[1] : json());
+      real_or_null(est, 6, ch.value("n", json()));
+      step(est);
+    };
+    if (ch.at("status") != "ok") continue;
+    row("probability_of_exceedance", ch["probability_of_exceedance"], ch["wilson"]);
+    row("probability_of_exceedance_clopper_pearson", ch["probability_of_exceedance"], ch["clopper_pearson"]);
+    row("characteristic_" + u.at("statistic").get<std::string>(), ch["characteristic"], ch["characteristic_bootstrap"]);
+    row("mean", ch["mean"], json());
+    row("std", ch["std"], json());
+    if (ch.contains("sensitivity"))
+      for (std::size_t i = 0; i < params.size(); ++i) {
+        const std::string name = params[i].at("name").get<std::string>();
+        row("first_order:" + name, ch["sensitivity"]["first_order"][i], ch["sensitivity"]["first_order_ci"][i]);
+        row("total:" + name, ch["sensitivity"]["total"][i], ch["sensitivity"]["total_ci"][i]);
+      }
+  }
+}
+
+void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts, const nlohmann::json& uncertainty) {
   using json = nlohmann::json;
   in_transaction([&] {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
@@ -597,6 +665,7 @@ void Store::record_export(const nlohmann::json& provenance, const nlohmann::json
       v.text(14, text_of(d, "note"));
       if (sqlite3_step(v.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
     }
+    if (uncertainty.is_object()) record_uncertainty(uncertainty);
   });
 }
 

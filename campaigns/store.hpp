@@ -64,12 +64,17 @@ class Store {
   void insert_history(const std::string& key, const std::string& csv);
   // At every export (issue 19): meta last_run (the provenance JSON) and last_run_utc, and the verdicts
   // table replaced by summary.json's verdicts.
-  void record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts);
+  // With uncertain parameters (summary.json "uncertainty", issue 23) also the tables uncertain_runs(run,
+  // parameter, pointer, value), uncertain_responses(check_id, run, value) and uncertainty(check_id,
+  // estimate, value, lower, upper, n), replaced likewise.
+  void record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts,
+                     const nlohmann::json& uncertainty = nlohmann::json());
 
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
   void exec(const std::string& sql) const;
+  void record_uncertainty(const nlohmann::json& uncertainty);
   void in_transaction(const std::function<void()>& body);  // BEGIN IMMEDIATE … COMMIT, rolled back on a throw
   void write_history(const std::string& key, const std::string& csv);
 };

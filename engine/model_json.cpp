@@ -690,4 +690,39 @@ IrregularityCsv parse_irregularity_csv(const std::string& text, const std::strin
   return out;
 }
 
+nlohmann::json vehicle_json(const VehicleInput& v) {
+  nlohmann::json j = {{"name", v.name},
+                      {"source", v.source},
+                      {"kind", v.kind == VehicleInput::Kind::sprung_mass ? "sprung_mass" : "bogie_car"},
+                      {"role", to_string(v.role)},
+                      {"axles_per_bogie", v.axles_per_bogie},
+                      {"front_bogie_shared", v.front_bogie_shared}};
+  // Zero means "not given" for the masses and stiffnesses parse_vehicle requires positive (a sprung mass
+  // has no bogie): written only when set, so that the JSON reads back.
+  const std::pair<const char*, double> numbers[] = {{"body_mass_kg", v.body_mass_kg},
+                                                    {"body_pitch_inertia_kgm2", v.body_pitch_inertia_kgm2},
+                                                    {"bogie_mass_kg", v.bogie_mass_kg},
+                                                    {"bogie_pitch_inertia_kgm2", v.bogie_pitch_inertia_kgm2},
+                                                    {"wheelset_mass_kg", v.wheelset_mass_kg},
+                                                    {"primary_stiffness_N_per_m", v.primary_stiffness_N_per_m},
+                                                    {"primary_damping_Ns_per_m", v.primary_damping_Ns_per_m},
+                                                    {"secondary_stiffness_N_per_m", v.secondary_stiffness_N_per_m},
+                                                    {"secondary_damping_Ns_per_m", v.secondary_damping_Ns_per_m},
+                                                    {"bogie_centre_distance_m", v.bogie_centre_distance_m},
+                                                    {"wheelbase_m", v.wheelbase_m},
+                                                    {"front_overhang_m", v.front_overhang_m},
+                                                    {"rear_overhang_m", v.rear_overhang_m},
+                                                    {"gap_m", v.gap_m}};
+  for (const auto& [key, value] : numbers)
+    if (value != 0.0) j[key] = value;
+  if (v.body_cg_from_front_bogie_m >= 0.0) j["body_cg_from_front_bogie_m"] = v.body_cg_from_front_bogie_m;
+  return j;
+}
+
+nlohmann::json train_json(const TrainInput& t) {
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const VehicleInput& v : t.vehicles) vehicles.push_back(vehicle_json(v));
+  return {{"name", t.name}, {"source", t.source}, {"vehicles", vehicles}};
+}
+
 }  // namespace viaduct

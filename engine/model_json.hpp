@@ -41,6 +41,12 @@ TrainInput parse_train(const nlohmann::json& j, const std::string& pointer, cons
 
 VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, int* repeat);
 
+// The inline JSON of a vehicle and of a train (every key written, one entry per vehicle, no repeat):
+// parse_vehicle / parse_train read them back to the same input. Used to address a preset's parameters
+// by JSON pointer (campaigns/uncertain.hpp).
+nlohmann::json vehicle_json(const VehicleInput& v);
+nlohmann::json train_json(const TrainInput& t);
+
 // base_dir: the folder relative file names in the model (irregularity CSV, train library) refer to.
 PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir = "");
 // Every input file goes through here (JSON, irregularity CSV, profile SPEC): refuses what is not a

@@ -1019,6 +1019,162 @@ void verdict_table(Builder& b, const RunFolder& f) {
   }
 }
 
+// Issue 23: the uncertain parameters' chapter, from summary.json uncertainty (never recomputed): the
+// laws, per check the probability of exceedance with its intervals and the characteristic value with its
+// bootstrap interval, the histogram and empirical CDF of the runs' responses with the limit, the
+// convergence of both estimates with the sample count and, with the sensitivity design, Sobol' indices.
+void uncertainty_chapter(Builder& b, const RunFolder& f) {
+  const json& u = get(f.summary, "uncertainty");
+  if (!u.is_object()) return;
+  b.heading("5 Uncertain parameters", 2, true, "uncertainty");
+  b.para("Each run is the campaign with the parameters below set to one draw of a " + str(get(u, "design")) + " design of " +
+         fmt(get(u, "samples")) + " samples (seed " + fmt(get(u, "seed")) + ", " + fmt(get(u, "runs")) + " runs" +
+         (get(u, "sensitivity") == true ? ", pick-freeze design for Sobol' indices" : "") + "); the rail irregularities are " +
+         (str(get(u, "irregularities")) == "join"
+              ? "joined (run n sees realisation n only)"
+              : "crossed (each run's response is the checked statistic over its realisations)") +
+         ". A run's response is what the verdict takes over the nominal groups, taken over the run's own cases. The verdicts of "
+         "§4 remain those of the nominal campaign; these results say how likely the limits are exceeded when the "
+         "parameters vary as stated, and which parameter drives the response.");
+  auto& pt = b.table("uncertain-parameters", "Uncertain parameters (summary.json uncertainty.parameters)",
+                     {"parameter", "JSON pointer", "law", "parameters", "source"});
+  pt.widths = {12, 30, 10, 28, 20};
+  for (const auto& p : get(u, "parameters")) {
+    std::string law_params;
+    for (const char* k : {"mean", "std", "mu_ln", "sigma_ln", "min", "max", "lower", "upper"})
+      if (get(p, k).is_number()) law_params += (law_params.empty() ? "" : ", ") + std::string(k) + " " + fmt(get(p, k));
+    pt.rows.push_back(
+        {str(get(p, "name")), str(get(p, "pointer")), str(get(p, "distribution")), law_params, str(get(p, "source"), "—")});
+  }
+  const double conf = number_or(get(u, "confidence"), 0.95);
+  const std::string level = fmt_percent(conf);
+  auto interval = [](const json& i) {
+    return i.is_array() && i.size() == 2 ? "[" + fmt(i[0]) + ", " + fmt(i[1]) + "]" : std::string("—");
+  };
+  auto& et = b.table("uncertainty-estimates",
+                     "Probability of exceeding each limit and the characteristic response (" + level + " intervals)",
+                     {"check", "limit", "runs", "exceeding", "P(exceed)", "Wilson", "Clopper-Pearson",
+                      str(get(u, "statistic"), "statistic") + " (bootstrap)", "status"});
+  et.widths = {14, 8, 6, 8, 9, 14, 14, 17, 10};
+  for (const auto& c : get(u, "checks")) {
+    const std::string st = str(get(c, "status"), "");
+    et.rows.push_back({str(get(c, "id")), fmt(get(c, "limit")) + " " + pretty_unit(str(get(c, "unit"), "")), fmt(get(c, "n")),
+                       fmt(get(c, "n_exceeding")), fmt(get(c, "probability_of_exceedance")), interval(get(c, "wilson")),
+                       interval(get(c, "clopper_pearson")),
+                       fmt(get(c, "characteristic")) + " " + interval(get(c, "characteristic_bootstrap")),
+                       st == "ok" ? "complete" : "INCOMPLETE"});
+    et.status.push_back(st == "ok" ? "" : "warn");
+  }
+  const json& names = get(u, "parameters");
+  for (const auto& c : get(u, "checks")) {
+    const std::string id = str(get(c, "id"));
+    if (str(get(c, "status")) != "ok") {
+      b.missing(id + ": the runs' estimates (a run has a failed or unfinished case; see §3.4)");
+      continue;
+    }
+    // Histogram and empirical CDF of the base sample's responses (A, and B with sensitivity).
+    std::vector<double> y;
+    const json& resp = get(c, "responses");
+    const json& runs = get(u, "run_values");
+    for (std::size_t k = 0; k < resp.size(); ++k) {
+      const std::string name = k < runs.size() ? str(get(runs[k], "name"), "") : "";
+      if (resp[k].is_number() && name.find('x') == std::string::npos) y.push_back(resp[k].get<double>());
+    }
+    std::sort(y.begin(), y.end());
+    if (y.empty()) continue;
+    const double limit = number_or(get(c, "limit"), NAN);
+    const double lo = std::min(y.front(), limit), hi = std::max(y.back(), limit);
+    const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(y.size()))), 5, 30);
+    const double w = (hi - lo) / bins > 0 ? (hi - lo) / bins : 1.0;
+    std::vector<double> centres, counts(static_cast<std::size_t>(bins), 0.0);
+    for (int k = 0; k < bins; ++k) centres.push_back(lo + (k + 0.5) * w);
+    for (double v : y) counts[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((v - lo) / w)))] += 1.0;
+    std::vector<double> cdf_x, cdf_y;
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      cdf_x.push_back(y[k]);
+      cdf_y.push_back(static_cast<double>(k + 1) / static_cast<double>(y.size()));
+    }
+    const std::string unit = pretty_unit(str(get(c, "unit"), ""));
+    json lim = json::array({{{"x", limit}, {"label", "limit " + fmt(limit) + " " + unit}, {"color", "#d62728"}, {"ls", "--"}}});
+    json panels = json::array();
+    panels.push_back({{"xlabel", id + " response (" + unit + ")"},
+                      {"ylabel", "runs"},
+                      {"series", json::array({{{"x", centres}, {"y", counts}, {"style", "bars"}, {"width", 0.9 * w}}})},
+                      {"vlines", lim},
+                      {"legend", true}});
+    panels.push_back({{"xlabel", id + " response (" + unit + ")"},
+                      {"ylabel", "empirical CDF"},
+                      {"series", json::array({{{"x", cdf_x}, {"y", cdf_y}, {"style", "step"}, {"label", "runs"}}})},
+                      {"vlines", lim},
+                      {"ylim", {0.0, 1.0}}});
+    b.figure("fig-uncertainty-" + id, "Distribution of the runs' " + id + " response with the limit (summary.json uncertainty).",
+             {{"panels", panels}, {"columns", 2}});
+    // Convergence of the two estimates with the sample count, with their intervals.
+    std::vector<double> n, p, plo, phi, ch, clo, chi;
+    for (const auto& e : get(c, "convergence")) {
+      n.push_back(number_or(get(e, "n"), NAN));
+      p.push_back(number_or(get(e, "probability_of_exceedance"), NAN));
+      plo.push_back(number_or(get(get(e, "wilson"), 0), NAN));
+      phi.push_back(number_or(get(get(e, "wilson"), 1), NAN));
+      ch.push_back(number_or(get(e, "characteristic"), NAN));
+      clo.push_back(number_or(get(get(e, "characteristic_bootstrap"), 0), NAN));
+      chi.push_back(number_or(get(get(e, "characteristic_bootstrap"), 1), NAN));
+    }
+    json conv = json::array();
+    conv.push_back(
+        {{"xlabel", "runs"},
+         {"ylabel", "P(exceed)"},
+         {"xscale", "log"},
+         {"xticks", n},
+         {"series",
+          json::array({{{"x", n}, {"y", p}, {"lo", plo}, {"hi", phi}, {"style", "interval"}, {"label", "Wilson " + level}}})}});
+    conv.push_back(
+        {{"xlabel", "runs"},
+         {"ylabel", str(get(u, "statistic"), "statistic") + " (" + unit + ")"},
+         {"xscale", "log"},
+         {"xticks", n},
+         {"series",
+          json::array({{{"x", n}, {"y", ch}, {"lo", clo}, {"hi", chi}, {"style", "interval"}, {"label", "bootstrap " + level}}})},
+         {"hlines", json::array({limit_line(limit, "limit")})}});
+    b.figure("fig-uncertainty-convergence-" + id,
+             "Convergence of the probability of exceedance and of the characteristic value of " + id +
+                 " with the number of runs (the first n runs of the design).",
+             {{"panels", conv}, {"columns", 2}});
+    const json& sens = get(c, "sensitivity");
+    if (sens.is_object()) {
+      std::vector<std::string> labels;
+      for (const auto& pn : names) labels.push_back(str(get(pn, "name")));
+      auto& st = b.table("sobol-" + id,
+                         "Sobol' indices of the " + id + " response (" + level + " bootstrap intervals; " +
+                             str(get(sens, "estimators"), "") + ")",
+                         {"parameter", "first order", "interval", "total", "interval"});
+      json first = json::array(), total = json::array(), flo = json::array(), fhi = json::array(), tlo = json::array(),
+           thi = json::array();
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        st.rows.push_back({labels[i], fmt(get(get(sens, "first_order"), i)), interval(get(get(sens, "first_order_ci"), i)),
+                           fmt(get(get(sens, "total"), i)), interval(get(get(sens, "total_ci"), i))});
+        first.push_back(get(get(sens, "first_order"), i));
+        total.push_back(get(get(sens, "total"), i));
+        flo.push_back(get(get(get(sens, "first_order_ci"), i), 0));
+        fhi.push_back(get(get(get(sens, "first_order_ci"), i), 1));
+        tlo.push_back(get(get(get(sens, "total_ci"), i), 0));
+        thi.push_back(get(get(get(sens, "total_ci"), i), 1));
+      }
+      b.figure(
+          "fig-sobol-" + id, "Sensitivity of the " + id + " response: first-order and total Sobol' indices.",
+          {{"panels",
+            json::array(
+                {{{"ylabel", "Sobol' index"},
+                  {"xticklabels", labels},
+                  {"series",
+                   json::array(
+                       {{{"y", first}, {"lo", flo}, {"hi", fhi}, {"style", "grouped"}, {"slot", 0}, {"label", "first order"}},
+                        {{"y", total}, {"lo", tlo}, {"hi", thi}, {"style", "grouped"}, {"slot", 1}, {"label", "total"}}})}}})},
+           {"columns", 1}});
+    }
+  }
+}
+
 void appendix(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   b.heading("Appendix: reproducibility", 2, true);
   auto& t = b.table("versions", "Versions", {"item", "value"});
@@ -1174,6 +1330,7 @@ Document build_document(const RunFolder& f, const DocumentOptions& o) {
     campaign_screening(b, f);
     campaign_results(b, f);
     verdict_table(b, f);
+    uncertainty_chapter(b, f);
     appendix(b, f, o);
   }
   return d;

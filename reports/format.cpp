@@ -76,6 +76,11 @@ const nlohmann::json& get(const nlohmann::json& j, const std::string& key) {
   return it == j.end() ? null_value : *it;
 }
 
+const nlohmann::json& get(const nlohmann::json& j, std::size_t index) {
+  static const nlohmann::json null;
+  return j.is_array() && index < j.size() ? j[index] : null;
+}
+
 double number_or(const nlohmann::json& j, double fallback) { return j.is_number() ? j.get<double>() : fallback; }
 
 nlohmann::json rounded_numbers(const nlohmann::json& value, int digits) {

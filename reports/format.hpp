@@ -25,6 +25,8 @@ std::string short_text(const nlohmann::json& value, std::size_t max_chars = 120)
 nlohmann::json rounded_numbers(const nlohmann::json& value, int digits = 12);
 // Safe lookup: j[key] when j is an object that holds it, else null. Never throws.
 const nlohmann::json& get(const nlohmann::json& j, const std::string& key);
+// Element i of an array, or null (not an array, or too short).
+const nlohmann::json& get(const nlohmann::json& j, std::size_t index);
 double number_or(const nlohmann::json& j, double fallback);
 
 }  // namespace viaduct::reports

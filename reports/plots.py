@@ -82,6 +82,25 @@ def draw_panel(ax, p):
                     label=label, zorder=5, markeredgecolor="black", markeredgewidth=0.6)
             for xi, yi, t in zip(x, y, s.get("texts", [])):
                 ax.annotate(t, (xi, yi), xytext=(-8, 9), textcoords="offset points", fontsize=7.5, ha="right")
+        elif style == "bars":  # a histogram: heights at bin centres
+            ax.bar(x, y, width=s.get("width", 0.8), color=color, alpha=0.75, edgecolor="white", label=label)
+        elif style == "step":  # an empirical CDF
+            ax.step(x, y, where="post", color=color, lw=1.4, label=label)
+        elif style == "interval":  # estimates with their confidence intervals
+            lo, hi = s.get("lo", []), s.get("hi", [])
+            ax.errorbar(x, y, yerr=[[max(0.0, a - b) for a, b in zip(y, lo)], [max(0.0, b - a) for a, b in zip(hi, y)]],
+                        color=color,
+                        fmt="-o", ms=3.5, capsize=3, lw=1.2, label=label)
+        elif style == "grouped":  # bars side by side per category (Sobol' indices), error bars lo..hi
+            n = len(y)
+            slot, slots = s.get("slot", 0), s.get("slots", 2)
+            w = 0.8 / slots
+            xs = [k - 0.4 + w * (slot + 0.5) for k in range(n)]
+            lo, hi = s.get("lo", []), s.get("hi", [])
+            err = None
+            if len(lo) == n and len(hi) == n:
+                err = [[max(0.0, a - b) for a, b in zip(y, lo)], [max(0.0, b - a) for a, b in zip(hi, y)]]
+            ax.bar(xs, y, width=w, color=color, yerr=err, capsize=3, label=label)
         elif style == "dashed":
             ax.plot(x, y, color=color, lw=1.2, ls="--", label=label)
         else:
@@ -94,6 +113,10 @@ def draw_panel(ax, p):
             ax.annotate(v["text"], (v["x"], 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                         textcoords="offset points", fontsize=6.5, color=v.get("color", "#555555"), rotation=90,
                         va="top")
+    if p.get("xticklabels"):
+        labels = p["xticklabels"]
+        ax.set_xticks(range(len(labels)))
+        ax.set_xticklabels(labels, rotation=30 if len(labels) > 4 else 0, ha="right" if len(labels) > 4 else "center")
     if p.get("xscale"):
         ax.set_xscale(p["xscale"])
     if p.get("yscale"):

@@ -55,8 +55,10 @@ def load(run_dir):
     "cases": one row per case (idx, key, group, train, band, speed_kmh, realisation, seed, status, message,
     metrics as JSON text, wall_time_s, checksum); "metrics": tidy, one row per case and metric (case_id,
     metric, location, value, unit; value None where a case has no value); "verdicts": one row per check
-    (id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_*, note). The
-    store's schema is campaigns/store.cpp's; the file is opened read-only.
+    (id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_*, note). A run
+    with uncertain parameters (docs/uncertainty.md) adds "uncertain_runs" (run, parameter, pointer,
+    value), "uncertain_responses" (check_id, run, value) and "uncertainty" (check_id, estimate, value,
+    lower, upper, n). The store's schema is campaigns/store.cpp's; the file is opened read-only.
     """
     import pandas as pd  # only load() needs pandas
 
@@ -65,10 +67,15 @@ def load(run_dir):
         raise FileNotFoundError(f"{path}: no results.sqlite (is {run_dir} the output folder of a run?)")
     con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
     try:
-        return {
+        frames = {
             "cases": pd.read_sql_query("SELECT * FROM cases ORDER BY idx", con),
             "metrics": pd.read_sql_query("SELECT * FROM metrics ORDER BY case_id, metric, location", con),
             "verdicts": pd.read_sql_query("SELECT * FROM verdicts ORDER BY id", con),
         }
+        tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        for name, order in (("uncertain_runs", "rowid"), ("uncertain_responses", "rowid"), ("uncertainty", "rowid")):
+            if name in tables:
+                frames[name] = pd.read_sql_query(f"SELECT * FROM {name} ORDER BY {order}", con)
+        return frames
     finally:
         con.close()

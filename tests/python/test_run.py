@@ -132,3 +132,33 @@ def test_ctrl_c_stops_the_run_cleanly_and_resume_finishes_it(tiny_campaign, runs
     assert 1 <= len(viaduct.load(tmp_path / "interrupted")["cases"]) < TINY_CAMPAIGN_CASES
     status, summary = viaduct.run(tiny_campaign, tmp_path / "interrupted", resume=True)
     assert status == runs["status"] and results(summary) == results(runs["summary"])
+
+
+def test_load_reads_the_uncertain_tables(tmp_path):
+    # A modal study with an uncertain damping ratio (docs/uncertainty.md): the runs, their responses and
+    # the estimates come back as frames equal to summary.json's uncertainty block.
+    campaign = {
+        "schema": "viaduct-campaign/1",
+        "name": "test: python uncertain",
+        "bridge": {"spans_m": [20.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01, "element_m": 1.0},
+        "outputs": {"sections_m": [10.0]},
+        "trains": [{"name": "hslm", "solver": "modal", "modal": {"n_modes": 1}, "trains": ["HSLM-A1"],
+                    "speeds": {"kmh": [280, 295, 310]}}],
+        "checks": {"line_speed_kmh": 260},
+        "convergence": False,
+        "uncertain": {"parameters": [{"pointer": "/bridge/damping_ratio", "name": "zeta", "distribution": "lognormal",
+                                      "mean": 0.01, "cov": 0.4}], "samples": 16},
+    }
+    status, summary = viaduct.run(campaign, tmp_path / "u", threads=2)
+    assert status in (0, 1)
+    tables = viaduct.load(tmp_path / "u")
+    assert {"uncertain_runs", "uncertain_responses", "uncertainty"} <= set(tables)
+    u = summary["uncertainty"]
+    runs = tables["uncertain_runs"]
+    assert list(runs["value"]) == [r["values"][0] for r in u["run_values"]]
+    assert set(runs["pointer"]) == {"/bridge/damping_ratio"}
+    deck = u["checks"][0]
+    assert list(tables["uncertain_responses"]["value"]) == deck["responses"]
+    est = tables["uncertainty"].set_index("estimate")
+    assert est.loc["probability_of_exceedance", "value"] == deck["probability_of_exceedance"]
+    assert est.loc["characteristic_p95", "lower"] == deck["characteristic_bootstrap"][0]

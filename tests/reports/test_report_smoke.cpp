@@ -370,3 +370,38 @@ TEST_CASE("No page of the smoke report is nearly blank, and every footer names t
     CHECK(html.find("<a href=\"#numerical-guards\">") != std::string::npos);
   }
 }
+
+TEST_CASE("An uncertain-parameter run's report has its chapter: laws, estimates, distribution, convergence, Sobol' indices",
+          "[reports][uncertain]") {
+  const fs::path d = out_root / "uncertain";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d.string() + ".json") << R"({"schema": "viaduct-campaign/1", "name": "uncertain",
+    "bridge": {"spans_m": [20.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01, "element_m": 1.0},
+    "outputs": {"sections_m": [10.0]},
+    "trains": [{"name": "hslm", "solver": "modal", "modal": {"n_modes": 1}, "trains": ["HSLM-A1"], "speeds": {"kmh": [280, 295, 310]}}],
+    "checks": {"line_speed_kmh": 260}, "convergence": false,
+    "limits": {"deck_acceleration_ballasted_ms2": {"value": 22, "source": "test"}},
+    "uncertain": {"parameters": [
+      {"pointer": "/bridge/damping_ratio", "name": "zeta", "distribution": "lognormal", "mean": 0.01, "cov": 0.4, "source": "test law"},
+      {"pointer": "/bridge/mass_kg_per_m", "name": "mass", "distribution": "normal", "mean": 15000, "cov": 0.1, "lower": 10000}],
+     "samples": 32, "sensitivity": true}})";
+  const int rc = sh(std::string(VIADUCT_EXE) + " run " + d.string() + ".json -o " + d.string() + " -q --threads 2 --no-report");
+  REQUIRE((rc == 0 || rc == 1));
+  REQUIRE(report(d) == 0);
+  const json s = json::parse(slurp(d / "summary.json"));
+  const json& deck = s["uncertainty"]["checks"][0];
+  for (const char* fig :
+       {"fig-uncertainty-deck_acceleration", "fig-uncertainty-convergence-deck_acceleration", "fig-sobol-deck_acceleration"})
+    CHECK(fs::file_size(d / "report-figures" / (std::string(fig) + ".png")) > 5000);
+  const std::string text = squeeze(pdf_text(d / "report.pdf"));
+  CHECK(text.find("5Uncertainparameters") != std::string::npos);
+  CHECK(text.find("/bridge/damping_ratio") != std::string::npos);
+  CHECK(text.find("testlaw") != std::string::npos);
+  // The estimates as summary.json has them, printed by the one number format.
+  CHECK(text.find(squeeze(viaduct::reports::fmt(deck["probability_of_exceedance"]))) != std::string::npos);
+  CHECK(text.find(squeeze("[" + viaduct::reports::fmt(deck["wilson"][0]) + "," + viaduct::reports::fmt(deck["wilson"][1]) +
+                          "]")) != std::string::npos);
+  CHECK(text.find(squeeze(viaduct::reports::fmt(deck["sensitivity"]["total"][1]))) != std::string::npos);
+  CHECK(text.find("Sobol'indicesofthedeck_accelerationresponse") != std::string::npos);
+}

@@ -1,0 +1,499 @@
+#include "campaigns/uncertain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "campaigns/aggregate.hpp"
+#include "campaigns/campaign.hpp"
+#include "campaigns/estimators.hpp"
+#include "engine/json_input.hpp"
+#include "engine/model_json.hpp"
+
+namespace viaduct::campaigns {
+namespace {
+
+using json = nlohmann::json;
+
+std::string fmt(double v) { return format_number(v); }
+
+// Upper bounds that keep a study's run count and its intervals sane (hostile input, docs/reliability.md).
+constexpr int max_samples = 100000;
+constexpr int max_parameters = 32;
+
+Distribution parse_law(const JsonObject& o, std::string& law, json& n) {
+  law = o.string("distribution");
+  Distribution d;
+  const auto spread = [&](double mean) {  // "std" or "cov" (coefficient of variation), one of them
+    if (o.has("std") == o.has("cov"))
+      throw InputError(
+          o.has("std") ? o.pointer("cov") : o.pointer("std"),
+          "found " + std::string(o.has("std") ? "both std and cov" : "neither std nor cov") + ", expected one of them");
+    return o.has("std") ? o.number("std", NumberRule::positive, "") : o.number("cov", NumberRule::positive, "") * std::abs(mean);
+  };
+  std::vector<std::string> allowed = {"pointer", "name", "distribution", "source", "lower", "upper"};
+  if (law == "normal") {
+    d.kind = Distribution::Kind::normal;
+    d.a = o.number("mean", NumberRule::any, "");
+    d.b = spread(d.a);
+    n["mean"] = d.a;
+    n["std"] = d.b;
+    allowed.insert(allowed.end(), {"mean", "std", "cov"});
+  } else if (law == "lognormal") {
+    d.kind = Distribution::Kind::lognormal;
+    if (o.has("mu_ln") || o.has("sigma_ln")) {
+      d.a = o.number("mu_ln", NumberRule::any, "");
+      d.b = o.number("sigma_ln", NumberRule::positive, "");
+    } else {
+      // From the mean and the spread of X: σ_ln² = ln(1 + cov²), μ_ln = ln(mean) − σ_ln²/2.
+      const double mean = o.number("mean", NumberRule::positive, "");
+      const double cov = spread(mean) / mean;
+      d.b = std::sqrt(std::log1p(cov * cov));
+      d.a = std::log(mean) - 0.5 * d.b * d.b;
+    }
+    n["mu_ln"] = d.a;
+    n["sigma_ln"] = d.b;
+    allowed.insert(allowed.end(), {"mean", "std", "cov", "mu_ln", "sigma_ln"});
+  } else if (law == "uniform") {
+    d.kind = Distribution::Kind::uniform;
+    d.a = o.number("min", NumberRule::any, "");
+    d.b = o.number("max", NumberRule::any, "");
+    if (!(d.b > d.a)) throw InputError(o.pointer("max"), "found " + fmt(d.b) + ", expected more than min = " + fmt(d.a));
+    n["min"] = d.a;
+    n["max"] = d.b;
+    allowed.insert(allowed.end(), {"min", "max"});
+  } else {
+    throw InputError(o.pointer("distribution"), "found \"" + law + "\", expected \"normal\", \"lognormal\" or \"uniform\"");
+  }
+  if (o.has("lower")) d.lower = o.number("lower", NumberRule::any, "");
+  if (o.has("upper")) d.upper = o.number("upper", NumberRule::any, "");
+  if (!(d.upper > d.lower))
+    throw InputError(o.pointer("upper"), "found " + fmt(d.upper) + ", expected more than lower = " + fmt(d.lower));
+  // A truncation that keeps (almost) nothing of the law: its quantiles are numerically meaningless.
+  Distribution whole = d;  // the law without its truncation
+  whole.lower = -std::numeric_limits<double>::infinity();
+  whole.upper = std::numeric_limits<double>::infinity();
+  if (!(whole.cdf(d.upper) - whole.cdf(d.lower) > 1e-6))
+    throw InputError(o.has("lower") ? o.pointer("lower") : o.pointer("upper"),
+                     "found a truncation that keeps less than 1e-6 of the law, expected bounds around its bulk");
+  if (o.has("lower")) n["lower"] = d.lower;
+  if (o.has("upper")) n["upper"] = d.upper;
+  o.reject_unknown_keys(allowed);
+  return d;
+}
+
+std::string last_token(const std::string& pointer) { return pointer.substr(pointer.rfind('/') + 1); }
+
+std::vector<std::string> tokens_of(const std::string& pointer) {
+  std::vector<std::string> t;
+  std::size_t at = 1;
+  while (at <= pointer.size()) {
+    const std::size_t next = std::min(pointer.find('/', at), pointer.size());
+    std::string tok;  // RFC 6901: ~1 is '/', ~0 is '~'
+    for (std::size_t k = at; k < next; ++k) {
+      if (pointer[k] == '~' && k + 1 < next && (pointer[k + 1] == '0' || pointer[k + 1] == '1')) {
+        tok.push_back(pointer[k + 1] == '1' ? '/' : '~');
+        ++k;
+      } else {
+        tok.push_back(pointer[k]);
+      }
+    }
+    t.push_back(tok);
+    at = next + 1;
+  }
+  return t;
+}
+
+std::vector<std::vector<double>> parse_correlation(const json& j, const std::string& ptr, std::size_t d) {
+  if (!j.is_array() || j.size() != d)
+    throw InputError(ptr, "found " + describe_json(j) + ", expected a " + std::to_string(d) + " x " + std::to_string(d) +
+                              " matrix (one row per parameter)");
+  std::vector<std::vector<double>> r(d, std::vector<double>(d));
+  for (std::size_t i = 0; i < d; ++i) {
+    const std::string row = json_pointer_append(ptr, i);
+    if (!j[i].is_array() || j[i].size() != d)
+      throw InputError(row, "found " + describe_json(j[i]) + ", expected a row of " + std::to_string(d) + " numbers");
+    for (std::size_t k = 0; k < d; ++k) {
+      r[i][k] = checked_number(j[i][k], json_pointer_append(row, k), NumberRule::any, "");
+      if (!(std::abs(r[i][k]) <= 1.0))
+        throw InputError(json_pointer_append(row, k), "found " + fmt(r[i][k]) + ", expected a correlation in [-1, 1]");
+    }
+  }
+  return r;
+}
+
+// "u<k><suffix>" (built by insert: GCC 12 warns falsely on "u" + std::string, PR 105329).
+std::string run_name(std::size_t k, const std::string& suffix = "") {
+  std::string name = std::to_string(k) + suffix;
+  name.insert(name.begin(), 'u');
+  return name;
+}
+
+void draw_runs(UncertainSpec& s) {
+  const std::size_t d = s.parameters.size(), n = static_cast<std::size_t>(s.samples);
+  // One design of 2d columns for A | B with sensitivity (the A columns are then the plain design's).
+  std::vector<std::vector<double>> u = unit_design(s.design, n, static_cast<int>(s.sensitivity ? 2 * d : d), s.seed);
+  std::vector<std::vector<double>> a(n), b(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    a[k].assign(u[k].begin(), u[k].begin() + static_cast<long>(d));
+    if (s.sensitivity) b[k].assign(u[k].begin() + static_cast<long>(d), u[k].end());
+  }
+  if (!s.correlation.empty()) a = correlate_uniforms(a, s.correlation);
+  const auto values = [&](const std::vector<double>& row) {
+    std::vector<double> x(d);
+    for (std::size_t i = 0; i < d; ++i) x[i] = s.parameters[i].distribution.quantile(row[i]);
+    return x;
+  };
+  s.runs.clear();
+  for (std::size_t k = 0; k < n; ++k)
+    s.runs.push_back(
+        {UncertainRun::Role::A, static_cast<int>(k), -1, run_name(k), values(a[k]), s.join ? static_cast<int>(k) : -1});
+  if (!s.sensitivity) return;
+  for (std::size_t k = 0; k < n; ++k)
+    s.runs.push_back(
+        {UncertainRun::Role::B, static_cast<int>(k), -1, run_name(k, "b"), values(b[k]), s.join ? static_cast<int>(n + k) : -1});
+  for (std::size_t i = 0; i < d; ++i)
+    for (std::size_t k = 0; k < n; ++k) {
+      std::vector<double> row = a[k];
+      row[i] = b[k][i];
+      std::string column = std::to_string(i);
+      column.insert(column.begin(), 'x');
+      // The rail goes with A (a factor of its own, frozen like A's other columns).
+      s.runs.push_back({UncertainRun::Role::AB, static_cast<int>(k), static_cast<int>(i), run_name(k, column), values(row),
+                        s.join ? static_cast<int>(k) : -1});
+    }
+}
+
+}  // namespace
+
+UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json& norm) {
+  UncertainSpec s;
+  const JsonObject o(root.at("uncertain"), "/uncertain");
+  const json& params = o.at("parameters");
+  if (!params.is_array() || params.empty() || params.size() > static_cast<std::size_t>(max_parameters))
+    throw InputError(o.pointer("parameters"), "found " + describe_json(params) + ", expected 1 to " +
+                                                  std::to_string(max_parameters) + " uncertain parameters");
+  norm = json::object();
+  norm["parameters"] = json::array();
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const JsonObject p(params[i], json_pointer_append(o.pointer("parameters"), i));
+    UncertainParameter up;
+    up.pointer = p.string("pointer");
+    if (!(up.pointer.rfind("/bridge/", 0) == 0 || up.pointer.rfind("/track/", 0) == 0 || up.pointer.rfind("/trains/", 0) == 0))
+      throw InputError(p.pointer("pointer"),
+                       "found \"" + up.pointer + "\", expected a JSON pointer into /bridge, /track or /trains (a numeric key)");
+    if (!seen.insert(up.pointer).second)
+      throw InputError(p.pointer("pointer"), "found \"" + up.pointer + "\" twice, expected each parameter once");
+    up.name = p.string_or("name", last_token(up.pointer));
+    up.source = p.string_or("source", "");
+    json pn = {{"pointer", up.pointer}, {"name", up.name}};
+    up.distribution = parse_law(p, up.law, pn);
+    pn["distribution"] = up.law;
+    if (!up.source.empty()) pn["source"] = up.source;
+    norm["parameters"].push_back(pn);
+    s.parameters.push_back(std::move(up));
+  }
+  s.samples = o.integer_or("samples", 0, 2);
+  if (s.samples > max_samples)
+    throw InputError(o.pointer("samples"),
+                     "found " + std::to_string(s.samples) + ", expected at most " + std::to_string(max_samples));
+  if (!o.has("samples")) throw InputError(o.pointer("samples"), "found nothing, expected the number of samples N (>= 2)");
+  const std::string design = o.string_or("design", "sobol");
+  if (design == "sobol") s.design = Design::sobol;
+  else if (design == "lhs") s.design = Design::lhs;
+  else throw InputError(o.pointer("design"), "found \"" + design + "\", expected \"sobol\" or \"lhs\"");
+  s.seed = default_seed;
+  if (o.has("seed")) {
+    const auto& sd = o.at("seed");
+    if (!sd.is_number_integer() || sd.get<long long>() < 0)
+      throw InputError(o.pointer("seed"), "found " + describe_json(sd) + ", expected a non-negative integer");
+    s.seed = sd.get<std::uint64_t>();
+  }
+  const std::string irr = o.string_or("irregularities", "cross");
+  if (irr != "cross" && irr != "join")
+    throw InputError(o.pointer("irregularities"), "found \"" + irr + "\", expected \"cross\" or \"join\"");
+  s.join = irr == "join";
+  s.sensitivity = o.boolean_or("sensitivity", false);
+  const int dims = static_cast<int>(s.parameters.size()) * (s.sensitivity ? 2 : 1);
+  if (s.design == Design::sobol && dims > max_sobol_dimensions())
+    throw InputError(o.pointer("design"), "found " + std::to_string(dims) + " Sobol' dimensions (parameters" +
+                                              std::string(s.sensitivity ? " x 2 for the sensitivity design" : "") +
+                                              "), expected at most " + std::to_string(max_sobol_dimensions()) + " (or \"lhs\")");
+  if (o.has("correlation")) {
+    if (s.sensitivity)
+      throw InputError(o.pointer("correlation"),
+                       "found correlated parameters with \"sensitivity\", expected independent ones (Sobol' indices assume "
+                       "independent inputs)");
+    s.correlation = parse_correlation(o.at("correlation"), o.pointer("correlation"), s.parameters.size());
+    for (std::size_t i = 0; i < s.correlation.size(); ++i)
+      for (std::size_t k = 0; k < s.correlation.size(); ++k)
+        if (s.correlation[i][k] != s.correlation[k][i] || (i == k && s.correlation[i][k] != 1.0))
+          throw InputError(json_pointer_append(json_pointer_append(o.pointer("correlation"), i), k),
+                           "found " + fmt(s.correlation[i][k]) + ", expected a symmetric matrix with 1 on its diagonal");
+    norm["correlation"] = s.correlation;
+  }
+  s.confidence = o.number_or("confidence", 0.95, NumberRule::positive, "");
+  if (!(s.confidence < 1.0 && s.confidence >= 0.5))
+    throw InputError(o.pointer("confidence"), "found " + fmt(s.confidence) + ", expected a level in [0.5, 1)");
+  // The characteristic value over the runs: a fractile (EN 1990 4.1.2: 95 %), whatever statistic the
+  // checks take over realisations (a max over runs would grow with N).
+  s.characteristic = o.string_or("characteristic", "p95");
+  (void)parse_statistic(s.characteristic, o.pointer("characteristic"));
+  s.bootstrap = o.integer_or("bootstrap", 1000, 100);
+  if (s.bootstrap > 100000)
+    throw InputError(o.pointer("bootstrap"), "found " + std::to_string(s.bootstrap) + ", expected at most 100000 resamples");
+  o.reject_unknown_keys({"parameters", "samples", "design", "seed", "irregularities", "sensitivity", "correlation", "confidence",
+                         "characteristic", "bootstrap"});
+  norm["samples"] = s.samples;
+  norm["design"] = design;
+  norm["seed"] = s.seed;
+  norm["irregularities"] = irr;
+  norm["sensitivity"] = s.sensitivity;
+  norm["confidence"] = s.confidence;
+  norm["bootstrap"] = s.bootstrap;
+  norm["characteristic"] = s.characteristic;
+  try {
+    draw_runs(s);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.pointer("correlation"), e.what());
+  }
+  return s;
+}
+
+json campaign_of_run(const json& root, const UncertainSpec& spec, std::size_t r, const std::string& base_dir) {
+  json doc = root;
+  doc.erase("uncertain");
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    const UncertainParameter& p = spec.parameters[i];
+    const std::string where = "/uncertain/parameters/" + std::to_string(i) + "/pointer";
+    const std::vector<std::string> tok = tokens_of(p.pointer);
+    json* at = &doc;
+    std::string path;
+    for (std::size_t k = 0; k + 1 < tok.size(); ++k) {
+      path += "/" + tok[k];
+      if (at->is_array()) {
+        std::size_t idx = 0;
+        if (tok[k].empty() || tok[k].find_first_not_of("0123456789") != std::string::npos ||
+            (idx = std::stoul(tok[k])) >= at->size())
+          throw InputError(where, "found \"" + p.pointer + "\": " + path + " is not an element of the campaign");
+        at = &(*at)[idx];
+      } else if (at->is_object() && at->contains(tok[k])) {
+        at = &(*at)[tok[k]];
+      } else {
+        throw InputError(where, "found \"" + p.pointer + "\": " + path + " is not in the campaign");
+      }
+      // A train or vehicle given by name (preset, library) is addressed through its inline form.
+      const bool in_trains = tok[0] == "trains";
+      if (in_trains && k == 3 && at->is_string()) {
+        // "ICE2" in an interaction group: the multibody preset (elsewhere a name is an axle train).
+        const json& grp = doc["trains"][std::stoul(tok[1])];
+        const bool interaction =
+            grp.value("solver", std::string()) == "interaction" || (grp.contains("interaction") && grp["interaction"] == true);
+        if (!interaction)
+          throw InputError(where, "found \"" + p.pointer + "\": " + path +
+                                      " names a train of axle loads, expected a pointer into an inline or multibody train");
+        *at = json{{"name", at->get<std::string>()}, {"train", train_json(parse_train(*at, path, base_dir))}};
+      } else if (in_trains && k == 4 && tok[4] == "train" && (at->is_string() || at->contains("library"))) {
+        *at = train_json(parse_train(*at, path, base_dir));
+      } else if (in_trains && k >= 6 && tok[k - 1] == "vehicles" && (at->is_string() || at->contains("preset"))) {
+        // A preset vehicle: its keys made explicit (the entry's own keys and repeat kept).
+        int repeat = 1;
+        json inline_v = vehicle_json(parse_vehicle(*at, path, &repeat));
+        if (at->is_object())
+          for (const auto& [key, value] : at->items())
+            if (key != "preset") inline_v[key] = value;
+        *at = inline_v;
+      }
+    }
+    const double value = spec.runs.at(r).values.at(i);
+    if (at->is_array()) {  // the last token an index: one element of a per-span (or per-segment) list
+      const std::string& t = tok.back();
+      if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || std::stoul(t) >= at->size() ||
+          !(*at)[std::stoul(t)].is_number())
+        throw InputError(where, "found \"" + p.pointer + "\", expected a pointer to a number of the campaign");
+      (*at)[std::stoul(t)] = value;
+      continue;
+    }
+    if (!at->is_object()) throw InputError(where, "found \"" + p.pointer + "\", expected a pointer to a number of the campaign");
+    json& leaf = (*at)[tok.back()];
+    if (leaf.is_array()) {
+      // One value for a list (as the normalised form writes EI_Nm2 or mass_kg_per_m given as one number):
+      // every element, when they are all the same; otherwise the pointer must name the element.
+      for (const json& e : leaf)
+        if (!e.is_number() || e != leaf.front())
+          throw InputError(where, "found \"" + p.pointer + "\", a list of different values, expected a pointer to one of them (" +
+                                      p.pointer + "/0 …)");
+      for (json& e : leaf) e = value;
+      continue;
+    }
+    if (!leaf.is_null() && !leaf.is_number())
+      throw InputError(where, "found \"" + p.pointer + "\", expected a pointer to a number of the campaign");
+    leaf = value;
+  }
+  return doc;
+}
+
+void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_dir) {
+  // A modal group with its own damping ratio does not take the bridge's: said, since the parameter then
+  // varies only the FE groups' damping (sample /trains/<g>/modal/damping_ratio for the modal group).
+  for (const UncertainParameter& p : c.uncertain.parameters)
+    if (p.pointer == "/bridge/damping_ratio")
+      for (std::size_t g = 0; g < root.at("trains").size(); ++g) {
+        const json& grp = root["trains"][g];
+        if (grp.is_object() && grp.contains("modal") && grp["modal"].is_object() && grp["modal"].contains("damping_ratio"))
+          c.uncertain.notes.push_back(
+              "/trains/" + std::to_string(g) +
+              "/modal/damping_ratio is given: the uncertain /bridge/damping_ratio does not reach the "
+              "modal group \"" +
+              grp.value("name", "") + "\" (its damping stays " +
+              fmt(grp["modal"]["damping_ratio"].is_number() ? grp["modal"]["damping_ratio"].get<double>() : NAN) +
+              "); make /trains/" + std::to_string(g) + "/modal/damping_ratio uncertain instead");
+      }
+  const UncertainSpec& s = c.uncertain;
+  const std::size_t n_groups = c.groups.size();
+  for (std::size_t r = 0; r < s.runs.size(); ++r) {
+    const UncertainRun& run = s.runs[r];
+    Campaign rc;
+    try {
+      rc = parse_campaign(campaign_of_run(root, s, r, base_dir), base_dir);
+    } catch (const InputError& e) {
+      if (e.pointer().rfind("/uncertain", 0) == 0) throw;
+      std::string values;
+      for (std::size_t i = 0; i < s.parameters.size(); ++i)
+        values += (i ? ", " : "") + s.parameters[i].name + " = " + fmt(run.values[i]);
+      throw InputError("/uncertain/parameters",
+                       "run " + run.name + " (" + values + ") gives a campaign that is refused at " + e.pointer() + ": " +
+                           std::string(e.what()).substr(e.what()[0] == ':' ? 2 : 0) +
+                           "; expected distributions inside the inputs' valid range (truncate them with lower/upper)");
+    }
+    BridgeVariant v;
+    v.name = run.name;
+    v.source = "uncertain parameters, run " + run.name;
+    v.run = static_cast<int>(r);
+    v.bridge = rc.bridge;
+    v.track = rc.track;
+    v.overrides = true;
+    c.variants.push_back(v);
+    c.variant_n0_hz.push_back(rc.n0_hz);
+    c.variant_n3_hz.push_back(rc.n3_hz);
+    const int vi = static_cast<int>(c.variants.size()) - 1;
+    for (std::size_t g = 0; g < n_groups; ++g) {
+      TrainGroup grp = rc.groups.at(g);
+      grp.name = grp.base_name + "@" + run.name;
+      grp.variant = vi;
+      grp.run = static_cast<int>(r);
+      grp.realisation = run.realisation;
+      c.groups.push_back(std::move(grp));
+    }
+  }
+}
+
+namespace {
+
+double statistic_value(std::vector<double> y, const Statistic& s) {
+  // The campaign's statistic over the runs (type-7 percentiles, as over realisations).
+  return statistic_of(y, s);
+}
+
+json interval_json(const Interval& i) { return json::array({i.lower, i.upper}); }
+
+// Estimates from the first n responses.
+json estimates(const std::vector<double>& y, double limit, const Statistic& stat, const UncertainSpec& s, std::uint64_t tag) {
+  std::size_t k = 0;
+  for (double v : y) k += v > limit;
+  const std::size_t n = y.size();
+  const auto st = [&](const std::vector<double>& v) { return statistic_value(v, stat); };
+  return {{"n", n},
+          {"n_exceeding", k},
+          {"probability_of_exceedance", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
+          {"wilson", interval_json(wilson_interval(k, n, s.confidence))},
+          {"clopper_pearson", interval_json(clopper_pearson_interval(k, n, s.confidence))},
+          {"characteristic", st(y)},
+          {"characteristic_bootstrap", interval_json(bootstrap_interval(y, st, s.bootstrap, s.seed ^ tag, s.confidence))}};
+}
+
+}  // namespace
+
+json uncertainty_json(const Campaign& c, const UncertainResponses& r) {
+  const UncertainSpec& s = c.uncertain;
+  const Statistic characteristic = parse_statistic(s.characteristic, "/uncertain/characteristic");
+  json j = {{"design", s.design == Design::sobol ? "sobol" : "lhs"},
+            {"samples", s.samples},
+            {"runs", s.runs.size()},
+            {"seed", s.seed},
+            {"irregularities", s.join ? "join" : "cross"},
+            {"sensitivity", s.sensitivity},
+            {"confidence", s.confidence},
+            {"statistic", s.characteristic},
+            {"case_statistic", c.checks.statistic.name},
+            {"note",
+             "each run is the campaign with the parameters' sampled values; its response to a check is the largest checked "
+             "statistic of its cases (as the verdict over the nominal groups); the verdicts stay those of the nominal "
+             "campaign"}};
+  j["parameters"] = c.normalised.at("uncertain").at("parameters");
+  j["notes"] = s.notes;
+  json runs = json::array();
+  for (const UncertainRun& run : s.runs) runs.push_back({{"name", run.name}, {"values", run.values}});
+  j["run_values"] = runs;
+  j["checks"] = json::array();
+  for (std::size_t q = 0; q < r.ids.size(); ++q) {
+    const std::vector<double>& all = r.responses[q];
+    // The base sample: A, and B with the sensitivity design (independent draws of the same law).
+    std::vector<double> y;
+    std::size_t missing = 0;
+    for (std::size_t k = 0; k < s.runs.size(); ++k)
+      if (s.runs[k].role != UncertainRun::Role::AB) {
+        if (std::isfinite(all[k])) y.push_back(all[k]);
+        else ++missing;
+      }
+    json cj = {{"id", r.ids[q]},       {"quantity", r.quantities[q]},        {"unit", r.unit},
+               {"limit", r.limits[q]}, {"limit_source", r.limit_sources[q]}, {"responses", all},
+               {"n_missing", missing}};
+    // Missing runs (a failed or unfinished case): no estimate, said so (the verdicts are incomplete too).
+    bool complete = missing == 0;
+    for (double v : all) complete = complete && std::isfinite(v);
+    cj["status"] = complete ? "ok" : "incomplete";
+    if (complete) {
+      const std::uint64_t tag = 0x9e3779b97f4a7c15ull * (q + 1);
+      cj.update(estimates(y, r.limits[q], characteristic, s, tag));
+      double sum = 0.0, ss = 0.0;
+      for (double v : y) sum += v;
+      const double mean = sum / static_cast<double>(y.size());
+      for (double v : y) ss += (v - mean) * (v - mean);
+      cj["mean"] = mean;
+      cj["std"] = y.size() > 1 ? std::sqrt(ss / static_cast<double>(y.size() - 1)) : 0.0;
+      json conv = json::array();
+      for (std::size_t n = 8; n < y.size(); n *= 2)
+        conv.push_back(
+            estimates(std::vector<double>(y.begin(), y.begin() + static_cast<long>(n)), r.limits[q], characteristic, s, tag + n));
+      conv.push_back(estimates(y, r.limits[q], characteristic, s, tag));
+      cj["convergence"] = conv;
+      if (s.sensitivity) {
+        const std::size_t n = static_cast<std::size_t>(s.samples), d = s.parameters.size();
+        std::vector<double> fa(all.begin(), all.begin() + static_cast<long>(n));
+        std::vector<double> fb(all.begin() + static_cast<long>(n), all.begin() + static_cast<long>(2 * n));
+        std::vector<std::vector<double>> fab(d);
+        for (std::size_t i = 0; i < d; ++i)
+          fab[i].assign(all.begin() + static_cast<long>((2 + i) * n), all.begin() + static_cast<long>((3 + i) * n));
+        const SobolIndices si = sobol_indices(fa, fb, fab, s.bootstrap, s.seed ^ (tag + 1), s.confidence);
+        json first_ci = json::array(), total_ci = json::array();
+        for (std::size_t i = 0; i < d; ++i) {
+          first_ci.push_back(interval_json(si.first_ci[i]));
+          total_ci.push_back(interval_json(si.total_ci[i]));
+        }
+        cj["sensitivity"] = {{"first_order", si.first},
+                             {"total", si.total},
+                             {"first_order_ci", first_ci},
+                             {"total_ci", total_ci},
+                             {"variance", si.variance},
+                             {"estimators", "first order Saltelli et al. (2010), total Jansen (1999); bootstrap intervals"}};
+      }
+    }
+    j["checks"].push_back(cj);
+  }
+  return j;
+}
+
+}  // namespace viaduct::campaigns

@@ -1,0 +1,95 @@
+#pragma once
+// Uncertain bridge, track and vehicle parameters (issue 23, docs/uncertainty.md).
+//
+// A campaign's "uncertain" section names numeric keys of the campaign by JSON pointer (/bridge/…,
+// /track/…, /trains/<g>/trains/<t>/…), each with a distribution, and a number of samples drawn by a
+// low-discrepancy design (scrambled Sobol' or Latin hypercube) from the campaign seed. Each sample run
+// is the campaign with those keys set: it is parsed like any campaign (so every validation holds) and
+// runs as groups of their own, "<group>@<run>" (the mechanism of the bridge bounds). The nominal groups
+// still give the Eurocode verdicts; the runs give, per check, the probability of exceeding its limit with
+// confidence intervals, the characteristic value with a bootstrap interval, their convergence with the
+// sample count and, with "sensitivity", first-order and total Sobol' indices (pick-freeze design:
+// A, B and A with column i from B, N (d + 2) runs).
+//
+// The response of a run to a check is what the verdict takes over the nominal groups, taken over the
+// run's groups: the largest checked statistic (over the realisations of each cell) of any train, speed
+// and section. With "irregularities": "join" run n sees realisation n of the rail only (one random
+// rail per run, so that the probability covers rail and parameters together).
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "campaigns/sampling.hpp"
+
+namespace viaduct::campaigns {
+
+struct Campaign;
+struct Prepared;
+struct Case;
+struct CaseResult;
+
+struct UncertainParameter {
+  std::string pointer;  // into the campaign as written: /bridge/…, /track/…, /trains/<g>/trains/<t>/…
+  std::string name;     // short label (default: the pointer's last token)
+  std::string law;      // "normal", "lognormal", "uniform" (truncated when lower/upper are given)
+  Distribution distribution;
+  std::string source;  // why this law (survey, literature, judgement)
+};
+
+// The role of a run in the pick-freeze design: A and B are independent base samples, AB[i] is A with
+// parameter i taken from B (Saltelli 2002).
+struct UncertainRun {
+  enum class Role { A, B, AB };
+  Role role = Role::A;
+  int sample = 0;              // n < N
+  int parameter = -1;          // i for AB
+  std::string name;            // "u<n>" (A), "u<n>b" (B), "u<n>x<i>" (AB): the variant name in case keys
+  std::vector<double> values;  // the parameters' values of this run
+  int realisation = -1;        // "join": the rail realisation this run sees; -1 crossed (all)
+};
+
+struct UncertainSpec {
+  std::vector<UncertainParameter> parameters;
+  int samples = 0;  // N
+  Design design = Design::sobol;
+  std::uint64_t seed = 0;
+  bool join = false;  // "irregularities": "join" (one rail realisation per run) or "cross" (every realisation)
+  bool sensitivity = false;
+  std::vector<std::vector<double>> correlation;  // normal-score correlation (Gaussian copula); empty: independent
+  double confidence = 0.95;
+  std::string characteristic = "p95";  // the statistic over the runs (checks.statistic's forms)
+  int bootstrap = 1000;                // resamples of the bootstrap intervals
+  std::vector<UncertainRun> runs;
+  std::vector<std::string> notes;  // what a parameter does not reach (summary.json warnings)
+  bool enabled() const { return !parameters.empty(); }
+};
+
+// Parses root["uncertain"] (pointer /uncertain) and draws the runs; the normalised section in norm.
+// default_seed: the irregularities' seed.
+UncertainSpec parse_uncertain(const nlohmann::json& root, std::uint64_t default_seed, nlohmann::json& norm);
+
+// The campaign as written with run r's values set (the "uncertain" section removed). A pointer through a
+// preset or library train, or a preset vehicle, addresses its inline form (engine/model_json.hpp
+// train_json), which replaces it in the copy; a missing last key is added (a default made explicit).
+nlohmann::json campaign_of_run(const nlohmann::json& root, const UncertainSpec& spec, std::size_t r, const std::string& base_dir);
+
+// Adds the runs to a parsed nominal campaign: each run parsed from campaign_of_run as a campaign of its
+// own (an InputError names /uncertain/parameters and the run), its bridge and track a variant, its groups
+// "<group>@<run name>". Called by parse_campaign.
+void add_uncertain_runs(Campaign& c, const nlohmann::json& root, const std::string& base_dir);
+
+// summary.json "uncertainty": per check, the runs' responses and the estimators. responses[q][r] is run
+// r's response to check q (NaN where a case of the run is missing or failed).
+struct UncertainResponses {
+  std::vector<std::string> ids;         // "deck_acceleration", "passenger_comfort"
+  std::vector<std::string> quantities;  // what is measured, with the statistic
+  std::vector<double> limits;
+  std::vector<std::string> limit_sources;
+  std::string unit = "m/s^2";
+  std::vector<std::vector<double>> responses;
+};
+nlohmann::json uncertainty_json(const Campaign& c, const UncertainResponses& r);
+
+}  // namespace viaduct::campaigns

@@ -1,0 +1,437 @@
+// Uncertain parameters (issue 23): sampled runs as groups of their own, the values reaching the model,
+// input errors with their pointers, and the probability of exceedance of a response whose law is known
+// in closed form (a peak deck acceleration that falls with the damping ratio, the damping lognormal).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "campaigns/aggregate.hpp"
+#include "campaigns/campaign.hpp"
+#include "campaigns/expansion.hpp"
+#include "campaigns/runner.hpp"
+#include "campaigns/sampling.hpp"
+#include "engine/json_input.hpp"
+#include "engine/model_json.hpp"
+#include "engine/vehicle.hpp"
+#include "helpers.hpp"
+
+using namespace viaduct;
+using namespace viaduct::campaigns;
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string pointer_of(const json& root) {
+  try {
+    (void)parse_campaign(root);
+  } catch (const InputError& e) {
+    return e.pointer();
+  }
+  return "(accepted)";
+}
+
+std::string message_of(const json& root) {
+  try {
+    (void)parse_campaign(root);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+json run(const json& campaign, const std::string& name, int* status = nullptr) {
+  RunOptions o;
+  o.output_dir = (campaign_test::temp_dir(name) / "out").string();
+  o.quiet = true;
+  o.threads = 2;
+  const int st = run_campaign_cli(campaign, o);
+  if (status) *status = st;
+  return json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json"));
+}
+
+// The small campaign's modal group with lognormal damping and a normal EI.
+json uncertain_modal(int samples) {
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][0]});
+  r["uncertain"] = {{"parameters",
+                     {{{"pointer", "/bridge/damping_ratio"}, {"distribution", "lognormal"}, {"mean", 0.01}, {"cov", 0.3}},
+                      {{"pointer", "/bridge/EI_Nm2"},
+                       {"name", "EI"},
+                       {"distribution", "normal"},
+                       {"mean", 2.0e10},
+                       {"cov", 0.1},
+                       {"lower", 1.6e10},
+                       {"upper", 2.4e10}}}},
+                    {"samples", samples}};
+  return r;
+}
+
+// A bare 20 m deck under HSLM-A1 at three speeds around its resonance, one mode: the peak deck
+// acceleration falls as the damping ratio grows.
+json resonance_campaign(double damping_ratio) {
+  return json::parse(R"({
+ "schema": "viaduct-campaign/1",
+ "name": "test: single-mode resonance",
+ "bridge": {"spans_m": [20.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": )" +
+                     format_number(damping_ratio, 17) + R"(, "element_m": 1.0},
+ "outputs": {"sections_m": [10.0]},
+ "trains": [{"name": "hslm", "solver": "modal", "modal": {"n_modes": 1}, "trains": ["HSLM-A1"],
+             "speeds": {"kmh": [280, 295, 310]}}],
+ "checks": {"line_speed_kmh": 260},
+ "convergence": false
+})");
+}
+
+double governing_deck_acceleration(const json& summary) {
+  for (const auto& v : summary["verdicts"])
+    if (v["id"] == "deck_acceleration") return v["value"].get<double>();
+  return NAN;
+}
+
+}  // namespace
+
+TEST_CASE("Uncertain parameters: each run is the campaign with its values, as groups of their own", "[campaigns][uncertain]") {
+  const Campaign c = parse_campaign(uncertain_modal(8));
+  REQUIRE(c.uncertain.runs.size() == 8);
+  REQUIRE(c.groups.size() == 1 + 8);
+  CHECK(c.groups[0].run == -1);
+  const std::vector<Case> cases = expand_cases(c);
+  CHECK(cases.size() == 14 * 9);
+  CHECK(count_cases(c) == cases.size());
+  for (std::size_t r = 0; r < 8; ++r) {
+    const TrainGroup& g = c.groups[1 + r];
+    const UncertainRun& run = c.uncertain.runs[r];
+    CHECK(g.name == "hslm@u" + std::to_string(r));
+    CHECK(g.run == static_cast<int>(r));
+    // The values reach the bridge the run's models are built from, and the modal group's damping.
+    const BridgeInput b = variant_bridge(c, g.variant);
+    CHECK(b.damping_ratio == run.values[0]);
+    CHECK(g.modal.damping_ratio == run.values[0]);
+    CHECK(b.EI_Nm2.at(0) == run.values[1]);
+    CHECK(run.values[1] >= 1.6e10);
+    CHECK(run.values[1] <= 2.4e10);
+    CHECK(b.mass_kg_per_m == c.bridge.mass_kg_per_m);
+    // Its frequency follows its EI: n0 ∝ √EI (same mass).
+    CHECK(c.variant_n0_hz[static_cast<std::size_t>(g.variant)] / c.n0_hz ==
+          Approx(std::sqrt(run.values[1] / c.bridge.EI_Nm2[0])).epsilon(1e-6));
+  }
+  bool keyed = false;
+  for (const Case& k : cases) keyed = keyed || k.key.rfind("hslm@u3/HSLM-A1/smooth/", 0) == 0;
+  CHECK(keyed);
+  // Deterministic in the seed: the same seed draws the same values, another seed others.
+  const Campaign again = parse_campaign(uncertain_modal(8));
+  CHECK(again.uncertain.runs[5].values == c.uncertain.runs[5].values);
+  CHECK(again.hash == c.hash);
+  json other = uncertain_modal(8);
+  other["uncertain"]["seed"] = 99;
+  const Campaign o = parse_campaign(other);
+  CHECK(o.uncertain.runs[5].values != c.uncertain.runs[5].values);
+  CHECK(o.hash != c.hash);
+  // The sensitivity design: N (d + 2) runs; A is the plain design, AB_i takes column i from B.
+  json sens = uncertain_modal(8);
+  sens["uncertain"]["sensitivity"] = true;
+  const Campaign s = parse_campaign(sens);
+  REQUIRE(s.uncertain.runs.size() == 8 * 4);
+  for (std::size_t k = 0; k < 8; ++k) {
+    CHECK(s.uncertain.runs[k].values == c.uncertain.runs[k].values);
+    const auto& a = s.uncertain.runs[k].values;
+    const auto& b = s.uncertain.runs[8 + k].values;
+    const auto& ab1 = s.uncertain.runs[16 + 8 + k].values;  // parameter 1 from B
+    CHECK(ab1[0] == a[0]);
+    CHECK(ab1[1] == b[1]);
+  }
+}
+
+TEST_CASE("Uncertain parameters: a preset train's vehicle is addressed through its inline form", "[campaigns][uncertain]") {
+  // Every preset train reads back from its inline JSON as the same train.
+  for (const std::string& name : train_preset_names()) {
+    const TrainInput t = train_preset(name);
+    const TrainInput back = parse_train(train_json(t), "/t");
+    REQUIRE(back.vehicles.size() == t.vehicles.size());
+    for (std::size_t v = 0; v < t.vehicles.size(); ++v) {
+      CHECK(back.vehicles[v].secondary_stiffness_N_per_m == t.vehicles[v].secondary_stiffness_N_per_m);
+      CHECK(back.vehicles[v].body_mass_kg == t.vehicles[v].body_mass_kg);
+      CHECK(back.vehicles[v].wheelbase_m == t.vehicles[v].wheelbase_m);
+      CHECK(back.vehicles[v].role == t.vehicles[v].role);
+      CHECK(back.vehicles[v].front_bogie_shared == t.vehicles[v].front_bogie_shared);
+    }
+  }
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][2]});  // "ia": interaction, ["manchester"]
+  r["uncertain"] = {
+      {"parameters",
+       {{{"pointer", "/trains/0/trains/0/train/vehicles/0/secondary_stiffness_N_per_m"},
+         {"distribution", "uniform"},
+         {"min", 2.0e5},
+         {"max", 6.0e5}},
+        {{"pointer", "/track/pad_stiffness_N_per_m"}, {"distribution", "lognormal"}, {"mean", 6.0e8}, {"cov", 0.2}}}},
+      {"samples", 4},
+      {"design", "lhs"}};
+  const Campaign c = parse_campaign(r);
+  const TrainInput preset = train_preset("manchester");
+  for (std::size_t k = 0; k < 4; ++k) {
+    const TrainGroup& g = c.groups[1 + k];
+    const VehicleInput& v = g.trains.at(0).multibody->vehicles.at(0);
+    CHECK(v.secondary_stiffness_N_per_m == c.uncertain.runs[k].values[0]);
+    CHECK(v.primary_stiffness_N_per_m == preset.vehicles[0].primary_stiffness_N_per_m);
+    CHECK(g.trains.at(0).name == "manchester");
+    CHECK(variant_track(c, g.variant)->pad_stiffness_N_per_m == c.uncertain.runs[k].values[1]);
+  }
+}
+
+TEST_CASE("Uncertain parameters: bad input names the pointer", "[campaigns][uncertain][input]") {
+  auto with = [](const std::string& key, const json& value) {
+    json r = uncertain_modal(8);
+    r["uncertain"]["parameters"][0][key] = value;
+    return r;
+  };
+  CHECK(pointer_of(with("pointer", "/solver/dt_s")) == "/uncertain/parameters/0/pointer");
+  CHECK(pointer_of(with("pointer", "/bridge/nothing/here")) == "/uncertain/parameters/0/pointer");
+  CHECK(pointer_of(with("distribution", "weibull")) == "/uncertain/parameters/0/distribution");
+  CHECK(pointer_of(with("shape", 2)) == "/uncertain/parameters/0/shape");
+  json twice = uncertain_modal(8);
+  twice["uncertain"]["parameters"][1]["pointer"] = "/bridge/damping_ratio";
+  CHECK(pointer_of(twice) == "/uncertain/parameters/1/pointer");
+  // A name is no number.
+  json name = uncertain_modal(8);
+  name["uncertain"]["parameters"][1] = {{"pointer", "/trains/0/name"}, {"distribution", "uniform"}, {"min", 1}, {"max", 2}};
+  CHECK(pointer_of(name) == "/uncertain/parameters/1/pointer");
+  // A law that reaches values the bridge cannot have: the run and its values are named.
+  json negative = uncertain_modal(8);
+  negative["uncertain"]["parameters"][0] = {
+      {"pointer", "/bridge/damping_ratio"}, {"distribution", "normal"}, {"mean", 0.01}, {"std", 0.02}};
+  CHECK(pointer_of(negative) == "/uncertain/parameters");
+  CHECK_THAT(message_of(negative), Catch::Contains("damping_ratio = -") && Catch::Contains("/bridge/damping_ratio"));
+  json samples = uncertain_modal(1);
+  CHECK(pointer_of(samples) == "/uncertain/samples");
+  json bounds = uncertain_modal(8);
+  bounds["bounds"] = {{"variants", {{{"name", "heavy"}, {"mass_factor", 1.2}, {"source", "test"}}}}};
+  CHECK(pointer_of(bounds) == "/uncertain");
+  json corr = uncertain_modal(8);
+  corr["uncertain"]["correlation"] = {{1.0, 1.5}, {1.5, 1.0}};
+  CHECK(pointer_of(corr) == "/uncertain/correlation/0/1");
+  corr["uncertain"]["correlation"] = {{1.0, 0.9}, {0.8, 1.0}};
+  CHECK(pointer_of(corr) == "/uncertain/correlation/0/1");
+  json at = uncertain_modal(8);
+  at["trains"][0]["name"] = "hs@lm";
+  CHECK(pointer_of(at) == "/trains/0/name");
+}
+
+TEST_CASE("Uncertain parameters: the probability of exceedance of a response whose law is known in closed form",
+          "[campaigns][uncertain][verification]") {
+  // ζ lognormal (median ζm, σ_ln); the peak deck acceleration Y(ζ) falls with ζ, so Y > Y(ζq) exactly
+  // when ζ < ζq, and P(Y > Y(ζq)) = Φ((ln ζq − μ)/σ) = q. With ζq the q-quantile and the limit set to
+  // Y(ζq) (one deterministic passage), the estimate must be q within the design's discrepancy: a
+  // 2^m-point Sobol' design in one dimension has one point in each interval [k/N, (k+1)/N), so the
+  // empirical probability is within 1/N of q.
+  const double median = 0.01, sigma_ln = 0.4, q = 0.25;
+  const double zeta_q = median * std::exp(sigma_ln * normal_quantile(q));
+  const double limit = governing_deck_acceleration(run(resonance_campaign(zeta_q), "closed-form-limit"));
+  REQUIRE(std::isfinite(limit));
+  const double y_median = governing_deck_acceleration(run(resonance_campaign(median), "closed-form-median"));
+  REQUIRE(y_median < limit);  // the response falls with the damping
+
+  const int n = 32;
+  json u = resonance_campaign(median);
+  u["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", limit}, {"source", "test: Y at the 25 % damping quantile"}}}};
+  u["uncertain"] = {{"parameters",
+                     {{{"pointer", "/bridge/damping_ratio"},
+                       {"name", "zeta"},
+                       {"distribution", "lognormal"},
+                       {"mu_ln", std::log(median)},
+                       {"sigma_ln", sigma_ln}}}},
+                    {"samples", n},
+                    {"seed", 3}};
+  int status = -1;
+  const json s = run(u, "closed-form", &status);
+  CHECK(status == 0);  // the nominal (median) bridge passes the limit Y(ζq) > Y(ζm)
+  const json& unc = s.at("uncertainty");
+  const json& deck = unc.at("checks").at(0);
+  REQUIRE(deck.at("id") == "deck_acceleration");
+  REQUIRE(deck.at("status") == "ok");
+  CHECK(deck.at("limit").get<double>() == limit);
+  const double p = deck.at("probability_of_exceedance").get<double>();
+  CHECK(std::abs(p - q) <= 1.0 / n + 1e-12);
+  CHECK(deck.at("n").get<int>() == n);
+  const auto wilson = deck.at("wilson").get<std::vector<double>>();
+  const auto cp = deck.at("clopper_pearson").get<std::vector<double>>();
+  CHECK(wilson[0] < q);
+  CHECK(q < wilson[1]);
+  CHECK(cp[0] < q);
+  CHECK(q < cp[1]);
+  CHECK(cp[0] <= wilson[0]);  // the exact interval is the wider one
+  // The physics the closed form rests on: the responses, ordered by ζ, fall; each run's value is its
+  // own passage's (the median run's response equals the nominal's at the same ζ).
+  const auto y = deck.at("responses").get<std::vector<double>>();
+  const auto& runs = unc.at("run_values");
+  REQUIRE(y.size() == static_cast<std::size_t>(n));
+  std::vector<std::pair<double, double>> by_zeta;
+  for (std::size_t k = 0; k < y.size(); ++k) by_zeta.emplace_back(runs[k]["values"][0].get<double>(), y[k]);
+  std::sort(by_zeta.begin(), by_zeta.end());
+  for (std::size_t k = 1; k < by_zeta.size(); ++k) CHECK(by_zeta[k].second < by_zeta[k - 1].second);
+  // The runs sample the law: the ζ quantiles of the design are the lognormal's within 1/N in probability.
+  std::size_t below_median = 0;
+  for (const auto& [zeta, value] : by_zeta) below_median += zeta < median;
+  CHECK(std::abs(static_cast<double>(below_median) / n - 0.5) <= 1.0 / n);
+  // The characteristic value (p95 over the runs) lies inside its bootstrap interval and above the median's.
+  const double p95 = deck.at("characteristic").get<double>();
+  const auto boot = deck.at("characteristic_bootstrap").get<std::vector<double>>();
+  CHECK(boot[0] <= p95);
+  CHECK(p95 <= boot[1]);
+  CHECK(p95 > y_median);
+  // Convergence: the estimates at n = 8, 16 and the full 32.
+  REQUIRE(deck.at("convergence").size() == 3);
+  CHECK(deck.at("convergence").back().at("probability_of_exceedance") == deck.at("probability_of_exceedance"));
+  // The nominal verdicts are the nominal bridge's alone.
+  CHECK(governing_deck_acceleration(s) == Approx(y_median).epsilon(1e-12));
+  CHECK(s["groups"].size() == 1);
+}
+
+TEST_CASE("Uncertain parameters: the normalised campaign re-parses to the same runs", "[campaigns][uncertain][normalise]") {
+  const Campaign c = parse_campaign(uncertain_modal(8));
+  const Campaign again = parse_campaign(c.normalised);
+  CHECK(again.hash == c.hash);
+  REQUIRE(again.groups.size() == c.groups.size());
+  for (std::size_t g = 0; g < c.groups.size(); ++g) {
+    CHECK(again.groups[g].name == c.groups[g].name);
+    // The modal damping follows the sampled /bridge/damping_ratio in the normalised form too.
+    CHECK(again.groups[g].modal.damping_ratio == c.groups[g].modal.damping_ratio);
+    CHECK(variant_bridge(again, again.groups[g].variant).EI_Nm2 == variant_bridge(c, c.groups[g].variant).EI_Nm2);
+  }
+}
+
+TEST_CASE("Uncertain runs are deterministic for any thread count and block size, and resume",
+          "[campaigns][uncertain][parallel]") {
+  // The interaction group with a track and a vehicle parameter, the rail joined: run n sees realisation n.
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][2]});
+  r["uncertain"] = {
+      {"parameters",
+       {{{"pointer", "/trains/0/trains/0/train/vehicles/0/secondary_stiffness_N_per_m"},
+         {"distribution", "lognormal"},
+         {"mean", 4.0e5},
+         {"cov", 0.2}},
+        {{"pointer", "/track/pad_stiffness_N_per_m"}, {"distribution", "uniform"}, {"min", 3.0e8}, {"max", 9.0e8}}}},
+      {"samples", 4},
+      {"irregularities", "join"}};
+  const Campaign c = parse_campaign(r);
+  for (const Case& k : expand_cases(c)) {
+    const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
+    if (g.run >= 0 && k.key.find("/smooth/") == std::string::npos) CHECK(k.realisation == g.run);
+  }
+  auto run_with = [&](const std::string& name, int threads, int block, bool resume = false) {
+    RunOptions o;
+    o.output_dir = (campaign_test::temp_dir(name) / "out").string();
+    o.threads = threads;
+    o.block = block;
+    o.quiet = true;
+    const int status = run_campaign_cli(r, o);
+    REQUIRE((status == 0 || status == 1));
+    if (resume) {
+      // Half the cases lost (as a run stopped half way), then --resume.
+      const fs::path db = fs::path(o.output_dir) / "results.sqlite";
+      REQUIRE(campaign_test::exec_sql(db, "DELETE FROM metrics WHERE case_id % 2 = 0; DELETE FROM cases WHERE idx % 2 = 0") ==
+              "");
+      o.resume = true;
+      const int again = run_campaign_cli(r, o);
+      REQUIRE((again == 0 || again == 1));
+    }
+    return fs::path(o.output_dir);
+  };
+  const fs::path one = run_with("u-threads1", 1, 1);
+  const fs::path two = run_with("u-threads2", 2, 0);
+  const fs::path resumed = run_with("u-resume", 2, 3, true);
+  const std::string csv = campaign_test::read_file(one / "cases.csv");
+  CHECK(campaign_test::read_csv(one / "cases.csv").rows.size() == 18 + 4 * 6);
+  for (const fs::path& d : {two, resumed}) {
+    CHECK(campaign_test::read_file(d / "cases.csv") == csv);
+    CHECK(campaign_test::summary_results(d / "summary.json") == campaign_test::summary_results(one / "summary.json"));
+  }
+  const json s = json::parse(campaign_test::read_file(one / "summary.json"));
+  REQUIRE(s.contains("uncertainty"));
+  CHECK(s["uncertainty"]["irregularities"] == "join");
+  // Both checks: the deck and the passenger coach's comfort, each run with its response.
+  REQUIRE(s["uncertainty"]["checks"].size() == 2);
+  for (const auto& ch : s["uncertainty"]["checks"]) {
+    CHECK(ch["status"] == "ok");
+    CHECK(ch["responses"].size() == 4);
+  }
+  // The store holds the runs' values and the estimates.
+  const fs::path db = one / "results.sqlite";
+  CHECK(campaign_test::sqlite_text(db, "SELECT COUNT(*) FROM uncertain_runs") == "8");
+  CHECK(campaign_test::sqlite_text(db, "SELECT COUNT(*) FROM uncertain_responses") == "8");
+  CHECK(campaign_test::sqlite_double(db,
+                                     "SELECT value FROM uncertainty WHERE check_id = 'deck_acceleration' AND estimate = "
+                                     "'probability_of_exceedance'") ==
+        s["uncertainty"]["checks"][0]["probability_of_exceedance"].get<double>());
+  CHECK(campaign_test::sqlite_double(db,
+                                     "SELECT value FROM uncertain_runs WHERE run = 'u2' AND parameter = "
+                                     "'pad_stiffness_N_per_m'") == s["uncertainty"]["run_values"][2]["values"][1].get<double>());
+}
+
+TEST_CASE("Uncertain parameters: correlated laws through a Gaussian copula", "[campaigns][uncertain][correlation]") {
+  json r = uncertain_modal(256);
+  r["uncertain"]["parameters"][1].erase("lower");
+  r["uncertain"]["parameters"][1].erase("upper");
+  r["uncertain"]["correlation"] = {{1.0, 0.8}, {0.8, 1.0}};
+  r["uncertain"]["design"] = "lhs";
+  r["max_cases"] = 5000;
+  const Campaign c = parse_campaign(r);
+  const Distribution& zeta = c.uncertain.parameters[0].distribution;
+  const Distribution& ei = c.uncertain.parameters[1].distribution;
+  // The normal scores of the values: (ln ζ − μ)/σ and (EI − mean)/sd, correlated 0.8, each standard normal.
+  std::vector<double> za, zb;
+  for (const UncertainRun& run : c.uncertain.runs) {
+    za.push_back((std::log(run.values[0]) - zeta.a) / zeta.b);
+    zb.push_back((run.values[1] - ei.a) / ei.b);
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  const double ma = mean(za), mb = mean(zb);
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t k = 0; k < za.size(); ++k) {
+    sab += (za[k] - ma) * (zb[k] - mb);
+    saa += (za[k] - ma) * (za[k] - ma);
+    sbb += (zb[k] - mb) * (zb[k] - mb);
+  }
+  CHECK(sab / std::sqrt(saa * sbb) == Approx(0.8).margin(0.05));
+  CHECK(std::abs(ma) < 0.05);
+  CHECK(std::sqrt(saa / 255.0) == Approx(1.0).margin(0.05));
+  json sens = r;
+  sens["uncertain"]["sensitivity"] = true;
+  CHECK(pointer_of(sens) == "/uncertain/correlation");
+}
+
+TEST_CASE("Uncertain runs split into shards merge to the whole run's bytes", "[campaigns][uncertain][shards]") {
+  const fs::path dir = campaign_test::temp_dir("u-shards");
+  json r = resonance_campaign(0.01);
+  r["uncertain"] = {{"parameters",
+                     {{{"pointer", "/bridge/damping_ratio"}, {"distribution", "lognormal"}, {"mean", 0.01}, {"cov", 0.4}},
+                      {{"pointer", "/bridge/mass_kg_per_m"}, {"distribution", "uniform"}, {"min", 13000}, {"max", 17000}}}},
+                    {"samples", 8},
+                    {"sensitivity", true}};
+  const std::string file = (dir / "u.json").string();
+  std::ofstream(file) << r.dump();
+  using campaign_test::run_viaduct;
+  const int whole =
+      run_viaduct({"run", file, "-o", (dir / "whole").string(), "--threads", "2", "--no-report", "-q"}, dir / "w.log");
+  REQUIRE((whole == 0 || whole == 1));
+  for (const char* s : {"1/3", "2/3", "3/3"})
+    REQUIRE(run_viaduct({"run", file, "--shard", s, "-o", (dir / (std::string("s") + s[0])).string(), "--threads", "1", "-q"},
+                        dir / "s.log") == 0);
+  REQUIRE(run_viaduct({"merge", (dir / "s1").string(), (dir / "s2").string(), (dir / "s3").string(), "-o",
+                       (dir / "merged").string(), "--no-report", "-q"},
+                      dir / "m.log") == whole);
+  CHECK(campaign_test::read_file(dir / "merged" / "cases.csv") == campaign_test::read_file(dir / "whole" / "cases.csv"));
+  CHECK(campaign_test::summary_results(dir / "merged" / "summary.json") ==
+        campaign_test::summary_results(dir / "whole" / "summary.json"));
+  const json s = json::parse(campaign_test::read_file(dir / "whole" / "summary.json"));
+  CHECK(s["uncertainty"]["runs"] == 8 * 4);
+  CHECK(s["uncertainty"]["checks"][0]["sensitivity"]["total"].size() == 2);
+}
