@@ -228,23 +228,24 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
 
 // summary.json "uncertainty" (campaigns/uncertain.hpp): the runs' responses to the deck acceleration
 // and (with car bodies recorded) the passenger comfort checks, against the same limits as the verdicts.
-static json uncertainty_of_runs(const Campaign& c, std::vector<std::vector<double>> response, const std::vector<bool>& complete,
-                                bool comfort_columns) {
-  for (auto& row : response)
-    for (std::size_t r = 0; r < row.size(); ++r)
-      if (!complete[r]) row[r] = std::numeric_limits<double>::quiet_NaN();
+static json uncertainty_of_runs(const Campaign& c, const std::vector<std::vector<double>>& response,
+                                const std::vector<bool>& complete, const std::vector<bool>& contact_loss, bool comfort_columns) {
   UncertainResponses ur;
+  ur.complete = complete;
+  ur.contact_loss = contact_loss;
   const eurocode::Verdict deck = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
   ur.ids.push_back("deck_acceleration");
-  ur.quantities.push_back("peak deck acceleration (a_filtered_ms2), statistic " + c.checks.statistic.name +
-                          " over realisations, largest over trains, speeds and sections");
+  // Joined, each cell of a run holds one realisation: its value, not a statistic over realisations.
+  const std::string over =
+      c.uncertain.join ? "one rail realisation per run" : "statistic " + c.checks.statistic.name + " over realisations";
+  ur.quantities.push_back("peak deck acceleration (a_filtered_ms2), " + over + ", largest over trains, speeds and sections");
   ur.limits.push_back(deck.limit);
   ur.limit_sources.push_back(deck.limit_source);
   ur.responses.push_back(response[0]);
   if (comfort_columns) {
     const auto lim = eurocode::comfort_limit(c.checks.comfort, c.checks.limits);
     ur.ids.push_back("passenger_comfort");
-    ur.quantities.push_back("peak vertical car-body acceleration b_v (passenger vehicles), statistic " + c.checks.statistic.name);
+    ur.quantities.push_back("peak vertical car-body acceleration b_v (passenger vehicles), " + over);
     ur.limits.push_back(lim.value);
     ur.limit_sources.push_back(lim.source);
     ur.responses.push_back(response[1]);
@@ -344,7 +345,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   // Uncertain runs: [0] deck acceleration, [1] passenger comfort, per run (NaN: no value yet).
   const std::size_t n_runs = c.uncertain.runs.size();
   std::vector<std::vector<double>> run_response(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));
-  std::vector<bool> run_complete(n_runs, true);
+  std::vector<bool> run_complete(n_runs, true), run_contact_loss(n_runs, false);
   for (std::size_t first = 0; first < cases.size();) {
     std::size_t last = first;
     const Case& c0 = cases[first];
@@ -401,7 +402,10 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         }
         if (col == "contact_loss")  // a run's cases are cases: their contact loss is listed too
           for (std::size_t q = 0; q < v.size(); ++q)
-            if (v[q] > 0) contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
+            if (v[q] > 0) {
+              contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
+              run_contact_loss[static_cast<std::size_t>(g.run)] = true;
+            }
         continue;
       }
       json mj = {{"mean", s.mean},
@@ -480,7 +484,8 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   for (const auto& row : gov_train)
     for (const auto& gv : row)
       if (gv.found()) j["governing"]["per_train"].push_back(gov_json(gv));
-  if (c.uncertain.enabled()) j["uncertainty"] = uncertainty_of_runs(c, run_response, run_complete, comfort_columns);
+  if (c.uncertain.enabled())
+    j["uncertainty"] = uncertainty_of_runs(c, run_response, run_complete, run_contact_loss, comfort_columns);
   j["contact_loss_cases"] = contact_loss;
   j["failed_cases"] = failed_cases(results);  // "failed" or "diverged", with the message (and time)
   j["warnings"] = campaign_warnings(p, cases, results);

@@ -851,6 +851,25 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
 }
 }  // namespace
 
+// What identifies the cases of an uncertain study: its laws, design and every run's values (a digest, so
+// that a change of the sampler can never resume into another sample's rows); not the estimators'
+// settings (confidence, bootstrap, characteristic) nor the labels (name, source), which change only the
+// summary, as "convergence" (a finished folder re-exports with new ones).
+static json uncertain_hash_form(const json& norm, const UncertainSpec& u) {
+  if (!u.enabled()) return norm;
+  json h = norm;
+  json& un = h["uncertain"];
+  for (const char* k : {"confidence", "bootstrap", "characteristic"}) un.erase(k);
+  for (json& p : un["parameters"]) {
+    p.erase("name");
+    p.erase("source");
+  }
+  json values = json::array();
+  for (const UncertainRun& r : u.runs) values.push_back(r.values);
+  un["run_values_digest"] = campaign_hash(values);
+  return h;
+}
+
 Campaign parse_campaign(const json& root, const std::string& base_dir) {
   Campaign c;
   const JsonObject o(root, "");
@@ -1089,7 +1108,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       check_interaction_scheme(*c.interaction_solver, interaction_element_m(c.bridge, c.track),
                                *std::max_element(g.speeds_m_per_s.begin(), g.speeds_m_per_s.end()), std::string("/") + isec);
   c.normalised = norm;
-  c.hash = campaign_hash(norm);
+  c.hash = campaign_hash(uncertain_hash_form(norm, c.uncertain));
   if (c.uncertain.enabled()) add_uncertain_runs(c, root, base_dir);
   return c;
 }

@@ -106,8 +106,9 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
     gp.solver = to_string(g.solver);
     std::size_t n_band_cases = 0;
     for (int b : group_band_sets(c, g))
-      n_band_cases +=
-          (b < 0 || c.irregularities.band_sets[b].smooth) ? 1 : static_cast<std::size_t>(c.irregularities.realisations);
+      n_band_cases += (b < 0 || c.irregularities.band_sets[b].smooth || g.realisation >= 0)  // a joined run: one rail
+                          ? 1
+                          : static_cast<std::size_t>(c.irregularities.realisations);
     gp.cases = g.trains.size() * g.speeds_m_per_s.size() * n_band_cases;
     const double v_min = g.speeds_m_per_s.empty() ? 1.0 : g.speeds_m_per_s.front();
     double steps_sum_per_speed = 0.0;  // Σ over speeds of 1/v, for the total
@@ -176,7 +177,10 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
   // Memory: the shared FE model (sparse matrices and factors, ~1 kB per DOF), each thread's state and
   // history, the case list, and at the end every row, cases.csv and summary.json in memory at once.
   const double row_bytes = 160.0 + metrics_per_case * 48.0;
-  p.memory_bytes = 64e6 /* program, libraries, modal bases */ + fe.n_dofs() * 1024.0 +
+  // Every bridge variant (bounds, uncertain runs) holds its own FE model and modal bridge (prepare()):
+  // about 250 B per DOF measured (1024 runs of 1232 DOFs: 317 MB), taken twice.
+  const double variant_models = static_cast<double>(c.variants.size() - 1) * fe.n_dofs() * 512.0;
+  p.memory_bytes = 64e6 /* program, libraries, modal bases */ + fe.n_dofs() * 1024.0 + variant_models +
                    p.threads * (history_bytes_per_thread + fe.n_dofs() * 1024.0) + n * 200.0 /* cases */ +
                    n * row_bytes /* rows */ + n * metrics_per_case * 26.0 /* cases.csv */ +
                    n / std::max(1, c.irregularities.realisations) * metrics_per_case * 600.0 /* summary cells */;

@@ -749,7 +749,9 @@ static void print_uncertainty(const nlohmann::json& s) {
   for (const auto& c : u["checks"]) {
     const std::string id = c.value("id", "");
     if (c.value("status", "") != "ok") {
-      std::printf("    %-42s incomplete (a run has a failed or unfinished case)\n", id.c_str());
+      std::printf("    %-42s %s\n", id.c_str(),
+                  c.value("status", "") == "not_checked" ? "not checked (no run has a value for it)"
+                                                         : "incomplete (a run has a failed or unfinished case)");
       continue;
     }
     std::printf("    %-42s P(exceed %.4g) = %.4g [%.4g, %.4g] (Wilson %d %%, %d of %d runs); %s %.4g [%.4g, %.4g]\n", id.c_str(),

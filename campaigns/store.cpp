@@ -609,7 +609,7 @@ DELETE FROM uncertain_runs; DELETE FROM uncertain_responses; DELETE FROM uncerta
     row("characteristic_" + u.at("statistic").get<std::string>(), ch["characteristic"], ch["characteristic_bootstrap"]);
     row("mean", ch["mean"], json());
     row("std", ch["std"], json());
-    if (ch.contains("sensitivity"))
+    if (ch.contains("sensitivity") && ch["sensitivity"].contains("first_order"))  // else "not computable"
       for (std::size_t i = 0; i < params.size(); ++i) {
         const std::string name = params[i].at("name").get<std::string>();
         row("first_order:" + name, ch["sensitivity"]["first_order"][i], ch["sensitivity"]["first_order_ci"][i]);

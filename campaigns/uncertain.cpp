@@ -20,6 +20,9 @@ std::string fmt(double v) { return format_number(v); }
 
 // Upper bounds that keep a study's run count and its intervals sane (hostile input, docs/reliability.md).
 constexpr int max_samples = 100000;
+// Each run is parsed as a campaign (about 15 ms, bench/RESULTS.md) and holds its own models: 20 000 runs
+// take about 5 min to start and a few GB at most.
+constexpr std::size_t max_runs = 20000;
 constexpr int max_parameters = 32;
 
 Distribution parse_law(const JsonObject& o, std::string& law, json& n) {
@@ -30,7 +33,11 @@ Distribution parse_law(const JsonObject& o, std::string& law, json& n) {
       throw InputError(
           o.has("std") ? o.pointer("cov") : o.pointer("std"),
           "found " + std::string(o.has("std") ? "both std and cov" : "neither std nor cov") + ", expected one of them");
-    return o.has("std") ? o.number("std", NumberRule::positive, "") : o.number("cov", NumberRule::positive, "") * std::abs(mean);
+    const double sd =
+        o.has("std") ? o.number("std", NumberRule::positive, "") : o.number("cov", NumberRule::positive, "") * std::abs(mean);
+    if (!(sd > 0.0 && std::isfinite(sd)))
+      throw InputError(o.pointer("cov"), "found a standard deviation of " + fmt(sd) + " (cov × |mean|), expected a positive one");
+    return sd;
   };
   std::vector<std::string> allowed = {"pointer", "name", "distribution", "source", "lower", "upper"};
   if (law == "normal") {
@@ -42,6 +49,11 @@ Distribution parse_law(const JsonObject& o, std::string& law, json& n) {
     allowed.insert(allowed.end(), {"mean", "std", "cov"});
   } else if (law == "lognormal") {
     d.kind = Distribution::Kind::lognormal;
+    if ((o.has("mu_ln") || o.has("sigma_ln")) && (o.has("mean") || o.has("std") || o.has("cov")))
+      throw InputError(o.has("mean")  ? o.pointer("mean")
+                       : o.has("std") ? o.pointer("std")
+                                      : o.pointer("cov"),
+                       "found both mu_ln/sigma_ln and mean/std/cov, expected one parameterisation of the lognormal law");
     if (o.has("mu_ln") || o.has("sigma_ln")) {
       d.a = o.number("mu_ln", NumberRule::any, "");
       d.b = o.number("sigma_ln", NumberRule::positive, "");
@@ -74,7 +86,13 @@ Distribution parse_law(const JsonObject& o, std::string& law, json& n) {
   Distribution whole = d;  // the law without its truncation
   whole.lower = -std::numeric_limits<double>::infinity();
   whole.upper = std::numeric_limits<double>::infinity();
-  if (!(whole.cdf(d.upper) - whole.cdf(d.lower) > 1e-6))
+  double kept = 0.0;
+  try {
+    kept = whole.cdf(d.upper) - whole.cdf(d.lower);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.pointer("distribution"), std::string("found a law its distribution rejects: ") + e.what());
+  }
+  if (!(kept > 1e-6))
     throw InputError(o.has("lower") ? o.pointer("lower") : o.pointer("upper"),
                      "found a truncation that keeps less than 1e-6 of the law, expected bounds around its bulk");
   if (o.has("lower")) n["lower"] = d.lower;
@@ -121,6 +139,86 @@ std::vector<std::vector<double>> parse_correlation(const json& j, const std::str
     }
   }
   return r;
+}
+
+// An array index token (RFC 6901: digits, no leading zero): false for anything else or beyond 2^31.
+bool index_of(const std::string& tok, std::size_t& out) {
+  if (tok.empty() || tok.size() > 9 || tok.find_first_not_of("0123456789") != std::string::npos ||
+      (tok.size() > 1 && tok[0] == '0'))
+    return false;
+  out = static_cast<std::size_t>(std::stoul(tok));
+  return true;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// How the train group g of the campaign as written is solved.
+std::string group_solver(const json& root, std::size_t g) {
+  const json& grp = root.at("trains").at(g);
+  if (grp.contains("solver") && grp["solver"].is_string()) return grp["solver"].get<std::string>();
+  return grp.contains("interaction") && grp["interaction"] == true ? "interaction" : "moving_forces";
+}
+
+// Only what a bridge, track or vehicle is made of can be uncertain here: stiffnesses, masses, inertias,
+// damping, axle loads. Geometry (spans, sleeper spacing, approach, lengths) and numerical settings
+// (meshes, steps, cut-offs) would move the nominal rail window, sections and defects under the runs
+// (prepare() and the outputs are the nominal campaign's), and a key the group's solver does not read
+// would give a "probability" of a parameter that changes nothing. Returns why a pointer is refused, or "".
+std::string refusal_of(const std::vector<std::string>& t, const json& root) {
+  const std::string& leaf = t.back();
+  const bool mass = ends_with(leaf, "_kg") || ends_with(leaf, "_kg_per_m");
+  const bool stiffness_or_damping = ends_with(leaf, "_N_per_m") || ends_with(leaf, "_Ns_per_m") || ends_with(leaf, "_Nm2");
+  std::size_t g = 0, k = 0;
+  if (t[0] == "bridge") {
+    const bool per_span = t.size() == 3 && index_of(t[2], k);
+    if ((t.size() == 2 || per_span) && (t[1] == "EI_Nm2" || t[1] == "mass_kg_per_m")) return "";
+    if (t.size() == 2 && t[1] == "damping_ratio") return "";
+    if (t.size() == 4 && t[1] == "supports" && index_of(t[2], k) && (t[3] == "vertical" || t[3] == "rotational")) return "";
+    return "a bridge key other than EI_Nm2, mass_kg_per_m, damping_ratio or a support's stiffness (geometry and meshes "
+           "cannot be uncertain: the runs share the nominal rail, sections and defects)";
+  }
+  if (t[0] == "track") {
+    if (t.size() != 2 || !(mass || stiffness_or_damping))
+      return "a track key that is no stiffness, damping or mass (geometry and meshes cannot be uncertain)";
+    bool fe = false;  // a group that models the track (FE or interaction); modal groups carry its mass only
+    for (std::size_t i = 0; i < root.at("trains").size(); ++i) fe = fe || group_solver(root, i) != "modal";
+    if (!fe && !mass)
+      return "a track stiffness or damping, while every group is modal (the modal solver carries the track's mass only)";
+    return "";
+  }
+  // /trains/<g>/modal/damping_ratio, /trains/<g>/trains/<t>/axles/<a>/load_N,
+  // /trains/<g>/trains/<t>/train/vehicles/<v>/<key> (a preset or library train by its inline form).
+  if (t.size() < 3 || !index_of(t[1], g) || g >= root.at("trains").size()) return "not a train group's key";
+  const std::string solver = group_solver(root, g);
+  if (t.size() == 4 && t[2] == "modal" && t[3] == "damping_ratio")
+    return solver == "modal" ? "" : "a modal damping ratio in a group that is not modal";
+  if (t.size() == 7 && t[2] == "trains" && t[4] == "axles" && leaf == "load_N") return "";
+  const bool vehicle = t.size() >= 8 && t[2] == "trains" && t[t.size() - 3] == "vehicles";
+  if (!vehicle) return "not a vehicle's, an axle's or a modal group's key";
+  const bool inertia = ends_with(leaf, "_kgm2");
+  if (!(mass || inertia || ends_with(leaf, "_N_per_m") || ends_with(leaf, "_Ns_per_m")))
+    return "a vehicle key that is no mass, inertia, stiffness or damping (geometry cannot be uncertain)";
+  if (solver != "interaction" && !mass)
+    return "a suspension or inertia of a train the \"" + solver +
+           "\" group runs as static axle loads (only its masses reach them; sample it in an interaction group)";
+  return "";
+}
+
+// The pointer into the normalised campaign: "HSLM-A" there is its ten trains, so a train index after it
+// moves by nine (campaign.cpp library_entries); everything else keeps its place.
+std::string normalised_pointer(const std::string& pointer, const std::vector<std::string>& t, const json& root) {
+  std::size_t g = 0, tr = 0;
+  if (t[0] != "trains" || t.size() < 4 || t[2] != "trains" || !index_of(t[1], g) || !index_of(t[3], tr)) return pointer;
+  const json& items = root.at("trains").at(g).at("trains");
+  std::size_t moved = tr;
+  for (std::size_t k = 0; k < tr && k < items.size(); ++k)
+    if (items[k].is_string() && items[k] == "HSLM-A") moved += 9;
+  if (moved == tr) return pointer;
+  std::string out = "/trains/" + t[1] + "/trains/" + std::to_string(moved);
+  for (std::size_t k = 4; k < t.size(); ++k) out += "/" + t[k];
+  return out;
 }
 
 // "u<k><suffix>" (built by insert: GCC 12 warns falsely on "u" + std::string, PR 105329).
@@ -176,7 +274,7 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
                                                   std::to_string(max_parameters) + " uncertain parameters");
   norm = json::object();
   norm["parameters"] = json::array();
-  std::set<std::string> seen;
+  std::set<std::string> seen, names;
   for (std::size_t i = 0; i < params.size(); ++i) {
     const JsonObject p(params[i], json_pointer_append(o.pointer("parameters"), i));
     UncertainParameter up;
@@ -186,9 +284,17 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
                        "found \"" + up.pointer + "\", expected a JSON pointer into /bridge, /track or /trains (a numeric key)");
     if (!seen.insert(up.pointer).second)
       throw InputError(p.pointer("pointer"), "found \"" + up.pointer + "\" twice, expected each parameter once");
+    const std::vector<std::string> tok = tokens_of(up.pointer);
+    if (root.contains("trains") && root["trains"].is_array())
+      if (const std::string why = refusal_of(tok, root); !why.empty())
+        throw InputError(p.pointer("pointer"),
+                         "found \"" + up.pointer + "\", " + why + "; expected a stiffness, mass, inertia, damping or axle load");
     up.name = p.string_or("name", last_token(up.pointer));
+    if (!names.insert(up.name).second)
+      throw InputError(p.has("name") ? p.pointer("name") : p.pointer("pointer"),
+                       "found the name \"" + up.name + "\" twice, expected a unique name per parameter (give \"name\")");
     up.source = p.string_or("source", "");
-    json pn = {{"pointer", up.pointer}, {"name", up.name}};
+    json pn = {{"pointer", normalised_pointer(up.pointer, tok, root)}, {"name", up.name}};
     up.distribution = parse_law(p, up.law, pn);
     pn["distribution"] = up.law;
     if (!up.source.empty()) pn["source"] = up.source;
@@ -254,6 +360,11 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
   norm["confidence"] = s.confidence;
   norm["bootstrap"] = s.bootstrap;
   norm["characteristic"] = s.characteristic;
+  const std::size_t n_runs = static_cast<std::size_t>(s.samples) * (s.sensitivity ? s.parameters.size() + 2 : 1);
+  if (n_runs > max_runs)
+    throw InputError(o.pointer("samples"), "found " + std::to_string(n_runs) + " runs (samples" +
+                                               std::string(s.sensitivity ? " x (parameters + 2)" : "") + "), expected at most " +
+                                               std::to_string(max_runs));
   try {
     draw_runs(s);
   } catch (const std::invalid_argument& e) {
@@ -275,8 +386,7 @@ json campaign_of_run(const json& root, const UncertainSpec& spec, std::size_t r,
       path += "/" + tok[k];
       if (at->is_array()) {
         std::size_t idx = 0;
-        if (tok[k].empty() || tok[k].find_first_not_of("0123456789") != std::string::npos ||
-            (idx = std::stoul(tok[k])) >= at->size())
+        if (!index_of(tok[k], idx) || idx >= at->size())
           throw InputError(where, "found \"" + p.pointer + "\": " + path + " is not an element of the campaign");
         at = &(*at)[idx];
       } else if (at->is_object() && at->contains(tok[k])) {
@@ -288,10 +398,8 @@ json campaign_of_run(const json& root, const UncertainSpec& spec, std::size_t r,
       const bool in_trains = tok[0] == "trains";
       if (in_trains && k == 3 && at->is_string()) {
         // "ICE2" in an interaction group: the multibody preset (elsewhere a name is an axle train).
-        const json& grp = doc["trains"][std::stoul(tok[1])];
-        const bool interaction =
-            grp.value("solver", std::string()) == "interaction" || (grp.contains("interaction") && grp["interaction"] == true);
-        if (!interaction)
+        std::size_t g = 0;
+        if (!index_of(tok[1], g) || group_solver(doc, g) != "interaction")
           throw InputError(where, "found \"" + p.pointer + "\": " + path +
                                       " names a train of axle loads, expected a pointer into an inline or multibody train");
         *at = json{{"name", at->get<std::string>()}, {"train", train_json(parse_train(*at, path, base_dir))}};
@@ -309,11 +417,10 @@ json campaign_of_run(const json& root, const UncertainSpec& spec, std::size_t r,
     }
     const double value = spec.runs.at(r).values.at(i);
     if (at->is_array()) {  // the last token an index: one element of a per-span (or per-segment) list
-      const std::string& t = tok.back();
-      if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || std::stoul(t) >= at->size() ||
-          !(*at)[std::stoul(t)].is_number())
+      std::size_t idx = 0;
+      if (!index_of(tok.back(), idx) || idx >= at->size() || !(*at)[idx].is_number())
         throw InputError(where, "found \"" + p.pointer + "\", expected a pointer to a number of the campaign");
-      (*at)[std::stoul(t)] = value;
+      (*at)[idx] = value;
       continue;
     }
     if (!at->is_object()) throw InputError(where, "found \"" + p.pointer + "\", expected a pointer to a number of the campaign");
@@ -452,10 +559,23 @@ json uncertainty_json(const Campaign& c, const UncertainResponses& r) {
                {"limit", r.limits[q]}, {"limit_source", r.limit_sources[q]}, {"responses", all},
                {"n_missing", missing}};
     // Missing runs (a failed or unfinished case): no estimate, said so (the verdicts are incomplete too).
-    bool complete = missing == 0;
-    for (double v : all) complete = complete && std::isfinite(v);
-    cj["status"] = complete ? "ok" : "incomplete";
-    if (complete) {
+    // Every run finished but without a value (no passenger vehicle recorded): not checked, as the verdict.
+    bool complete = true, valued = true;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      complete = complete && r.complete.at(k);
+      valued = valued && std::isfinite(all[k]);
+    }
+    cj["status"] = !complete ? "incomplete" : valued ? "ok" : "not_checked";
+    if (complete && !valued)
+      cj["note"] = "no run has a value for this check (e.g. no passenger vehicle among the recorded car bodies)";
+    std::size_t contact = 0;
+    for (bool lost : r.contact_loss) contact += lost;
+    cj["n_contact_loss_runs"] = contact;
+    if (contact > 0)
+      cj["contact_loss_note"] = std::to_string(contact) +
+                                " run(s) lost wheel-rail contact in some case: the contact model then carries a tension the "
+                                "wheel cannot (docs/interaction.md); their responses are counted as computed";
+    if (complete && valued) {
       const std::uint64_t tag = 0x9e3779b97f4a7c15ull * (q + 1);
       cj.update(estimates(y, r.limits[q], characteristic, s, tag));
       double sum = 0.0, ss = 0.0;
@@ -470,7 +590,14 @@ json uncertainty_json(const Campaign& c, const UncertainResponses& r) {
             estimates(std::vector<double>(y.begin(), y.begin() + static_cast<long>(n)), r.limits[q], characteristic, s, tag + n));
       conv.push_back(estimates(y, r.limits[q], characteristic, s, tag));
       cj["convergence"] = conv;
-      if (s.sensitivity) {
+      // A response that does not vary (a parameter the checked quantity does not feel): no indices, said so.
+      const double spread = cj["std"].get<double>();
+      const bool varies = spread > 1e-9 * std::max(std::abs(mean), std::numeric_limits<double>::min());
+      if (!varies)
+        cj["variation_note"] = "the response does not vary measurably with the parameters (std " + fmt(spread) +
+                               " against mean " + fmt(mean) + "): the parameters do not reach this check";
+      if (s.sensitivity && !varies) cj["sensitivity"] = {{"status", "not computable: the response does not vary"}};
+      if (s.sensitivity && varies) {
         const std::size_t n = static_cast<std::size_t>(s.samples), d = s.parameters.size();
         std::vector<double> fa(all.begin(), all.begin() + static_cast<long>(n));
         std::vector<double> fb(all.begin() + static_cast<long>(n), all.begin() + static_cast<long>(2 * n));

@@ -81,7 +81,7 @@ nlohmann::json campaign_of_run(const nlohmann::json& root, const UncertainSpec& 
 void add_uncertain_runs(Campaign& c, const nlohmann::json& root, const std::string& base_dir);
 
 // summary.json "uncertainty": per check, the runs' responses and the estimators. responses[q][r] is run
-// r's response to check q (NaN where a case of the run is missing or failed).
+// r's response to check q (NaN where the run has no value for it).
 struct UncertainResponses {
   std::vector<std::string> ids;         // "deck_acceleration", "passenger_comfort"
   std::vector<std::string> quantities;  // what is measured, with the statistic
@@ -89,6 +89,8 @@ struct UncertainResponses {
   std::vector<std::string> limit_sources;
   std::string unit = "m/s^2";
   std::vector<std::vector<double>> responses;
+  std::vector<bool> complete;      // per run: every case finished and ok
+  std::vector<bool> contact_loss;  // per run: a case lost wheel-rail contact
 };
 nlohmann::json uncertainty_json(const Campaign& c, const UncertainResponses& r);
 

@@ -1062,12 +1062,19 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
                        fmt(get(c, "n_exceeding")), fmt(get(c, "probability_of_exceedance")), interval(get(c, "wilson")),
                        interval(get(c, "clopper_pearson")),
                        fmt(get(c, "characteristic")) + " " + interval(get(c, "characteristic_bootstrap")),
-                       st == "ok" ? "complete" : "INCOMPLETE"});
+                       st == "ok"            ? "complete"
+                       : st == "not_checked" ? "not checked"
+                                             : "INCOMPLETE"});
     et.status.push_back(st == "ok" ? "" : "warn");
   }
+  for (const auto& c : get(u, "checks"))
+    for (const char* k : {"note", "variation_note", "contact_loss_note"})
+      if (get(c, k).is_string()) b.note(str(get(c, "id")) + ": " + str(get(c, k)));
+  for (const auto& n : get(u, "notes")) b.note(str(n));
   const json& names = get(u, "parameters");
   for (const auto& c : get(u, "checks")) {
     const std::string id = str(get(c, "id"));
+    if (str(get(c, "status")) == "not_checked") continue;  // said in the notes above
     if (str(get(c, "status")) != "ok") {
       b.missing(id + ": the runs' estimates (a run has a failed or unfinished case; see §3.4)");
       continue;
@@ -1141,7 +1148,9 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
                  " with the number of runs (the first n runs of the design).",
              {{"panels", conv}, {"columns", 2}});
     const json& sens = get(c, "sensitivity");
-    if (sens.is_object()) {
+    if (sens.is_object() && !get(sens, "first_order").is_array())
+      b.note(id + ": Sobol' indices " + str(get(sens, "status"), "not available"));
+    if (sens.is_object() && get(sens, "first_order").is_array()) {
       std::vector<std::string> labels;
       for (const auto& pn : names) labels.push_back(str(get(pn, "name")));
       auto& st = b.table("sobol-" + id,

@@ -10,6 +10,7 @@
 #include "campaigns/aggregate.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/expansion.hpp"
+#include "campaigns/plan.hpp"
 #include "campaigns/runner.hpp"
 #include "campaigns/sampling.hpp"
 #include "engine/json_input.hpp"
@@ -434,4 +435,108 @@ TEST_CASE("Uncertain runs split into shards merge to the whole run's bytes", "[c
   const json s = json::parse(campaign_test::read_file(dir / "whole" / "summary.json"));
   CHECK(s["uncertainty"]["runs"] == 8 * 4);
   CHECK(s["uncertainty"]["checks"][0]["sensitivity"]["total"].size() == 2);
+}
+
+TEST_CASE("Uncertain parameters: only what the runs' solvers read can be uncertain", "[campaigns][uncertain][input]") {
+  auto with_pointer = [](json r, const std::string& pointer) {
+    r["uncertain"] = {{"parameters", {{{"pointer", pointer}, {"distribution", "uniform"}, {"min", 1.0}, {"max", 2.0}}}},
+                      {"samples", 4}};
+    return r;
+  };
+  const json mixed = campaign_test::small_campaign();  // modal, moving forces ({"train": "manchester"}), interaction
+  // Geometry, meshes and numerical settings: the runs share the nominal rail window, sections and defects.
+  for (const char* p : {"/bridge/spans_m/0", "/bridge/element_m", "/track/approach_m", "/track/sleeper_spacing_m",
+                        "/trains/0/modal/steps_per_period", "/trains/2/trains/0/train/vehicles/0/wheelbase_m"}) {
+    INFO(p);
+    CHECK(pointer_of(with_pointer(mixed, p)) == "/uncertain/parameters/0/pointer");
+  }
+  // A suspension the moving-force group never feels (it runs the coach's static axle loads) ...
+  CHECK_THAT(message_of(with_pointer(mixed, "/trains/1/trains/0/train/vehicles/0/secondary_stiffness_N_per_m")),
+             Catch::Contains("static axle loads"));
+  // ... while its mass reaches them, and the interaction group reads the suspension.
+  CHECK(pointer_of(with_pointer(mixed, "/trains/1/trains/0/train/vehicles/0/body_mass_kg")) == "(accepted)");
+  // A track stiffness when every group is modal (the modal solver carries the track's mass only).
+  json modal = mixed;
+  modal["trains"] = json::array({mixed["trains"][0]});
+  CHECK_THAT(message_of(with_pointer(modal, "/track/pad_stiffness_N_per_m")), Catch::Contains("every group is modal"));
+  CHECK(pointer_of(with_pointer(modal, "/track/rail_mass_kg_per_m")) == "(accepted)");
+  // Odd pointers and laws: an InputError with the pointer, never an exception of another kind.
+  CHECK(pointer_of(with_pointer(mixed, "/trains/99999999999999999999999/trains/0/train/vehicles/0/body_mass_kg")) ==
+        "/uncertain/parameters/0/pointer");
+  json zero = uncertain_modal(8);
+  zero["uncertain"]["parameters"][1] = {{"pointer", "/bridge/EI_Nm2"}, {"distribution", "normal"}, {"mean", 0.0}, {"cov", 0.1}};
+  CHECK(pointer_of(zero) == "/uncertain/parameters/1/cov");
+  json mixed_law = uncertain_modal(8);
+  mixed_law["uncertain"]["parameters"][0]["mu_ln"] = -4.6;
+  CHECK(pointer_of(mixed_law) == "/uncertain/parameters/0/mean");
+  // Two parameters may not share a name (the store's rows and the report's bars are by name).
+  json names = uncertain_modal(8);
+  names["uncertain"]["parameters"][1]["name"] = "damping_ratio";
+  CHECK(pointer_of(names) == "/uncertain/parameters/1/name");
+  json many = uncertain_modal(20000);
+  many["uncertain"]["sensitivity"] = true;
+  CHECK(pointer_of(many) == "/uncertain/samples");
+}
+
+TEST_CASE("Uncertain parameters: pointers after \"HSLM-A\" address the same train in the normalised campaign",
+          "[campaigns][uncertain][normalise]") {
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][1]});  // moving forces
+  r["trains"][0]["trains"] = json::array({"HSLM-A", {{"name", "coach"}, {"train", "manchester"}}});
+  r["uncertain"] = {{"parameters",
+                     {{{"pointer", "/trains/0/trains/1/train/vehicles/0/body_mass_kg"},
+                       {"distribution", "uniform"},
+                       {"min", 3.0e4},
+                       {"max", 4.0e4}}}},
+                    {"samples", 4}};
+  const Campaign c = parse_campaign(r);
+  CHECK(c.normalised["uncertain"]["parameters"][0]["pointer"] == "/trains/0/trains/10/train/vehicles/0/body_mass_kg");
+  const Campaign again = parse_campaign(c.normalised);
+  CHECK(again.hash == c.hash);
+  REQUIRE(again.groups.size() == c.groups.size());
+  for (std::size_t g = 1; g < c.groups.size(); ++g)
+    for (std::size_t t = 0; t < c.groups[g].trains.size(); ++t) {
+      INFO(c.groups[g].name << " " << c.groups[g].trains[t].name);
+      const auto& a = c.groups[g].trains[t].axles;
+      const auto& b = again.groups[g].trains[t].axles;
+      REQUIRE(a.size() == b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) CHECK(a[k].load_N == b[k].load_N);
+    }
+  // The sampled mass reaches the coach's static axle loads, not HSLM-A's.
+  CHECK(c.groups[1].trains[10].axles[0].load_N != c.groups[0].trains[10].axles[0].load_N);
+  CHECK(c.groups[1].trains[0].axles[0].load_N == c.groups[0].trains[0].axles[0].load_N);
+  // viaduct plan counts the runs' cases as the expansion does.
+  json joined = campaign_test::small_campaign();
+  joined["trains"] = json::array({joined["trains"][2]});
+  joined["uncertain"] = {
+      {"parameters", {{{"pointer", "/track/pad_stiffness_N_per_m"}, {"distribution", "uniform"}, {"min", 3e8}, {"max", 9e8}}}},
+      {"samples", 4},
+      {"irregularities", "join"}};
+  const Campaign j = parse_campaign(joined);
+  const CampaignPlan plan = plan_campaign(j, 2, "");
+  std::size_t planned = 0;
+  for (const auto& g : plan.groups) planned += g.cases;
+  CHECK(planned == count_cases(j));
+}
+
+TEST_CASE("Uncertain parameters: a response that does not vary has no Sobol' indices, and says why",
+          "[campaigns][uncertain][degenerate]") {
+  // The modal group has its own damping ratio: the bridge's, sampled, reaches no group of this campaign.
+  json r = resonance_campaign(0.01);
+  r["trains"][0]["modal"]["damping_ratio"] = 0.01;
+  r["uncertain"] = {
+      {"parameters", {{{"pointer", "/bridge/damping_ratio"}, {"distribution", "uniform"}, {"min", 0.005}, {"max", 0.02}}}},
+      {"samples", 8},
+      {"sensitivity", true}};
+  int status = -1;
+  const json s = run(r, "degenerate", &status);
+  CHECK((status == 0 || status == 1));
+  const json& deck = s["uncertainty"]["checks"][0];
+  CHECK(deck["status"] == "ok");
+  CHECK(deck["std"].get<double>() < 1e-9 * deck["mean"].get<double>());
+  CHECK(deck.contains("variation_note"));
+  CHECK(deck["sensitivity"]["status"] == "not computable: the response does not vary");
+  bool warned = false;
+  for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "uncertain";
+  CHECK(warned);
 }

@@ -398,10 +398,18 @@ TEST_CASE("An uncertain-parameter run's report has its chapter: laws, estimates,
   CHECK(text.find("5Uncertainparameters") != std::string::npos);
   CHECK(text.find("/bridge/damping_ratio") != std::string::npos);
   CHECK(text.find("testlaw") != std::string::npos);
-  // The estimates as summary.json has them, printed by the one number format.
-  CHECK(text.find(squeeze(viaduct::reports::fmt(deck["probability_of_exceedance"]))) != std::string::npos);
-  CHECK(text.find(squeeze("[" + viaduct::reports::fmt(deck["wilson"][0]) + "," + viaduct::reports::fmt(deck["wilson"][1]) +
-                          "]")) != std::string::npos);
-  CHECK(text.find(squeeze(viaduct::reports::fmt(deck["sensitivity"]["total"][1]))) != std::string::npos);
+  // The estimates' row as summary.json has it, printed by the one number format: check, limit, runs,
+  // exceeding, P, Wilson, Clopper–Pearson, p95 with its bootstrap interval.
+  using viaduct::reports::fmt;
+  auto interval = [](const json& i) { return "[" + fmt(i[0]) + "," + fmt(i[1]) + "]"; };
+  const std::string row = "deck_acceleration" + fmt(deck["limit"]) + "m/s²" + fmt(deck["n"]) + fmt(deck["n_exceeding"]) +
+                          fmt(deck["probability_of_exceedance"]) + interval(deck["wilson"]) + interval(deck["clopper_pearson"]) +
+                          fmt(deck["characteristic"]) + interval(deck["characteristic_bootstrap"]) + "complete";
+  CHECK(text.find(squeeze(row)) != std::string::npos);
+  // The Sobol' table's row of the second parameter: name, first order, its interval, total, its interval.
+  const json& sens = deck["sensitivity"];
+  const std::string mass = "mass" + fmt(sens["first_order"][1]) + interval(sens["first_order_ci"][1]) + fmt(sens["total"][1]) +
+                           interval(sens["total_ci"][1]);
+  CHECK(text.find(squeeze(mass)) != std::string::npos);
   CHECK(text.find("Sobol'indicesofthedeck_accelerationresponse") != std::string::npos);
 }
