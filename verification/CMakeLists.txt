@@ -1,10 +1,10 @@
 # verification: the verification suite and manual (`viaduct verify`, docs/verification.md). Each case checks
 # the engine, psd and eurocode libraries against an independent reference (verification/reference.cpp:
-# closed forms and small solvers that use no production code). Linked above engine, psd, eurocode; uses
-# reports/ for the HTML and PDF.
+# closed forms and small solvers that use no production code). Linked above engine, psd, eurocode and
+# campaigns (the uncertain-parameter cases run a campaign in memory); uses reports/ for the HTML and PDF.
 add_library(viaduct_verification STATIC case.cpp reference.cpp suite.cpp report.cpp
-  beams.cpp moving_force.cpp interaction.cpp modal.cpp procedure.cpp psd_cases.cpp seed.cpp)
+  beams.cpp moving_force.cpp interaction.cpp modal.cpp procedure.cpp psd_cases.cpp seed.cpp uncertainty.cpp)
 target_include_directories(viaduct_verification PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(viaduct_verification PUBLIC viaduct_engine viaduct_psd viaduct_eurocode viaduct_reports
+target_link_libraries(viaduct_verification PUBLIC viaduct_engine viaduct_psd viaduct_eurocode viaduct_campaigns viaduct_reports
                                            nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
 target_compile_definitions(viaduct_verification PRIVATE VIADUCT_VERSION="${PROJECT_VERSION}")

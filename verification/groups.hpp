@@ -12,4 +12,5 @@ std::vector<VerificationCase> psd_cases();           // psd_cases.cpp
 std::vector<VerificationCase> seed_cases();          // seed.cpp
 std::vector<VerificationCase> modal_cases();         // modal.cpp
 std::vector<VerificationCase> procedure_cases();     // procedure.cpp
+std::vector<VerificationCase> uncertainty_cases();   // uncertainty.cpp
 }  // namespace viaduct::verification

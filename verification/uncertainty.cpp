@@ -20,19 +20,20 @@ using json = nlohmann::json;
 
 // A bare 20 m deck under HSLM-A1 around its first resonance (v = n0·D ≈ 294 km/h), one mode.
 json resonance(double damping_ratio) {
-  return {{"schema", campaigns::campaign_schema},
-          {"name", "verification: single-mode resonance"},
-          {"bridge",
-           {{"spans_m", {20.0}}, {"EI_Nm2", 2.0e10}, {"mass_kg_per_m", 15000}, {"damping_ratio", damping_ratio}, {"element_m", 1.0}}},
-          {"outputs", {{"sections_m", {10.0}}}},
-          {"trains",
-           {{{"name", "hslm"},
-             {"solver", "modal"},
-             {"modal", {{"n_modes", 1}}},
-             {"trains", {"HSLM-A1"}},
-             {"speeds", {{"kmh", {280, 295, 310}}}}}}},
-          {"checks", {{"line_speed_kmh", 260}}},
-          {"convergence", false}};
+  return {
+      {"schema", campaigns::campaign_schema},
+      {"name", "verification: single-mode resonance"},
+      {"bridge",
+       {{"spans_m", {20.0}}, {"EI_Nm2", 2.0e10}, {"mass_kg_per_m", 15000}, {"damping_ratio", damping_ratio}, {"element_m", 1.0}}},
+      {"outputs", {{"sections_m", {10.0}}}},
+      {"trains",
+       {{{"name", "hslm"},
+         {"solver", "modal"},
+         {"modal", {{"n_modes", 1}}},
+         {"trains", {"HSLM-A1"}},
+         {"speeds", {{"kmh", {280, 295, 310}}}}}}},
+      {"checks", {{"line_speed_kmh", 260}}},
+      {"convergence", false}};
 }
 
 // The summary of a campaign run in memory (every case, in case order).
@@ -67,12 +68,15 @@ CaseResult lognormal_damping() {
   const double zeta_q = median * std::exp(sigma_ln * campaigns::normal_quantile(q));
   const double limit = deck_verdict(summary_of(resonance(zeta_q)));
   json u = resonance(median);
-  u["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", limit}, {"source", "verification: Y at the 25 % damping quantile"}}}};
-  u["uncertain"] = {
-      {"parameters",
-       {{{"pointer", "/bridge/damping_ratio"}, {"distribution", "lognormal"}, {"mu_ln", std::log(median)}, {"sigma_ln", sigma_ln}}}},
-      {"samples", n},
-      {"seed", 3}};
+  u["limits"] = {
+      {"deck_acceleration_ballasted_ms2", {{"value", limit}, {"source", "verification: Y at the 25 % damping quantile"}}}};
+  u["uncertain"] = {{"parameters",
+                     {{{"pointer", "/bridge/damping_ratio"},
+                       {"distribution", "lognormal"},
+                       {"mu_ln", std::log(median)},
+                       {"sigma_ln", sigma_ln}}}},
+                    {"samples", n},
+                    {"seed", 3}};
   const json s = summary_of(u);
   const json& deck = s.at("uncertainty").at("checks").at(0);
   const double p = deck.at("probability_of_exceedance").get<double>();
@@ -110,7 +114,9 @@ CaseResult sobol_ishigami() {
   const double v = v1 + v2 + v13;
   const std::size_t n = 1 << 14;
   const auto u = campaigns::unit_design(campaigns::Design::sobol, n, 6, 11);
-  auto f = [&](double x1, double x2, double x3) { return std::sin(x1) + a * std::pow(std::sin(x2), 2) + b * std::pow(x3, 4) * std::sin(x1); };
+  auto f = [&](double x1, double x2, double x3) {
+    return std::sin(x1) + a * std::pow(std::sin(x2), 2) + b * std::pow(x3, 4) * std::sin(x1);
+  };
   auto x = [&](double unit) { return -pi + 2.0 * pi * unit; };
   std::vector<double> fa(n), fb(n);
   std::vector<std::vector<double>> fab(3, std::vector<double>(n));

@@ -60,6 +60,8 @@ VERIFICATION_CASE("seed.s3_textbook_scheme", "[seed][slow]")
 VERIFICATION_CASE("seed.s41_frequency_drop", "[seed]")
 VERIFICATION_CASE("seed.s42_d1_contact_forces", "[seed][slow]")
 VERIFICATION_CASE("seed.s42_d3_carbody", "[seed][slow]")
+VERIFICATION_CASE("uncertainty.lognormal_damping", "[uncertainty]")
+VERIFICATION_CASE("uncertainty.sobol_ishigami", "[uncertainty]")
 
 TEST_CASE("Every case of the suite has its test above, and ids are unique", "[verification][suite]") {
   const std::set<std::string> listed = {"beam.simply_supported",
@@ -84,7 +86,9 @@ TEST_CASE("Every case of the suite has its test above, and ids are unique", "[ve
                                         "seed.s3_textbook_scheme",
                                         "seed.s41_frequency_drop",
                                         "seed.s42_d1_contact_forces",
-                                        "seed.s42_d3_carbody"};
+                                        "seed.s42_d3_carbody",
+                                        "uncertainty.lognormal_damping",
+                                        "uncertainty.sobol_ishigami"};
   std::set<std::string> ids;
   for (const auto& c : all_cases()) {
     CHECK(ids.insert(c.id).second);
