@@ -635,7 +635,8 @@ const std::map<std::string, std::vector<std::string>>& campaign_keys() {
         "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds", "uncertain"}},
       {"/uncertain",
        {"parameters", "samples", "design", "seed", "irregularities", "sensitivity", "correlation", "confidence", "characteristic",
-        "bootstrap"}},
+        "bootstrap", "adaptive"}},
+      {"/uncertain/adaptive", {"check", "estimate", "half_width", "initial_samples", "max_samples"}},
       {"/uncertain/parameters/*",
        {"pointer", "name", "distribution", "source", "lower", "upper", "mean", "std", "cov", "mu_ln", "sigma_ln", "min", "max"}},
       {"/bounds", {"preset", "variants"}},
@@ -860,12 +861,16 @@ static json uncertain_hash_form(const json& norm, const UncertainSpec& u) {
   json h = norm;
   json& un = h["uncertain"];
   for (const char* k : {"confidence", "bootstrap", "characteristic"}) un.erase(k);
+  // Adaptive: a stage's N is not the campaign's identity (every stage resumes the one before); the first
+  // initial_samples runs' values are (a Sobol' design's prefix is every stage's).
+  const std::size_t digest_runs = u.adaptive.enabled ? static_cast<std::size_t>(u.adaptive.initial_samples) : u.runs.size();
+  if (u.adaptive.enabled) un.erase("samples");
   for (json& p : un["parameters"]) {
     p.erase("name");
     p.erase("source");
   }
   json values = json::array();
-  for (const UncertainRun& r : u.runs) values.push_back(r.values);
+  for (std::size_t r = 0; r < std::min(digest_runs, u.runs.size()); ++r) values.push_back(u.runs[r].values);
   un["run_values_digest"] = campaign_hash(values);
   return h;
 }
@@ -1110,6 +1115,10 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   c.normalised = norm;
   c.hash = campaign_hash(uncertain_hash_form(norm, c.uncertain));
   if (c.uncertain.enabled()) add_uncertain_runs(c, root, base_dir);
+  if (c.uncertain.adaptive.enabled && c.uncertain.adaptive.check == "passenger_comfort" && !any_interaction)
+    throw InputError("/uncertain/adaptive/check",
+                     "found \"passenger_comfort\" without an interaction group, expected \"deck_acceleration\" (no car body is "
+                     "modelled)");
   return c;
 }
 

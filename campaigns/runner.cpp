@@ -27,6 +27,7 @@
 #include "engine/divergence.hpp"
 #include "engine/coupled_passage.hpp"
 #include "engine/json_input.hpp"
+#include "engine/model_json.hpp"
 #include "engine/passage.hpp"
 #include "eurocode/filter.hpp"
 #include "psd/defects.hpp"
@@ -665,6 +666,22 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
     // needs --force, one this machine cannot hold is refused.
     refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir, opt.block), opt.force);
     const std::vector<Case> cases = expand_cases(campaign);
+    if (const AdaptiveSampling& ad = campaign.uncertain.adaptive; ad.enabled) {
+      // The stages run one after another on this process: shards and MPI ranks could not agree on them.
+      if (!steps.what.empty() || opt.ranks > 1)
+        throw InputError("/uncertain/adaptive", std::string("found adaptive sampling with ") +
+                                                    (opt.ranks > 1 ? "MPI ranks" : "--shard") +
+                                                    ", expected one process (give a fixed \"samples\" to spread a study)");
+      // max_cases holds for the largest stage, checked before the first one runs.
+      std::size_t per_run = 0;
+      for (const Case& k : cases) per_run += campaign.groups[static_cast<std::size_t>(k.group)].run >= 0;
+      per_run /= std::max<std::size_t>(1, campaign.uncertain.runs.size());
+      const std::size_t most = cases.size() - per_run * campaign.uncertain.runs.size() + per_run * ad.max_samples;
+      if (most > static_cast<std::size_t>(campaign.max_cases) && !opt.force)
+        throw InputError("/max_cases", "found " + std::to_string(campaign.max_cases) + " while max_samples = " +
+                                           std::to_string(ad.max_samples) + " expands to " + std::to_string(most) +
+                                           " cases, expected at least that many (raise max_cases or pass --force)");
+    }
     std::vector<const Case*> selected;
     if (steps.select) selected = steps.select(cases);
     else
@@ -773,7 +790,13 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
   const double wall = run.wall_s;
   const std::size_t n_run = run.n_run;
   {
-    const std::vector<CaseResult> results = store.load();
+    // The rows of this expansion only: an adaptive study's folder also holds the later stages' runs
+    // (their indices lie beyond an earlier stage's cases), which the next stage resumes.
+    std::vector<CaseResult> results = store.load();
+    std::erase_if(results, [&](const CaseResult& r) {
+      return r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size() ||
+             cases[static_cast<std::size_t>(r.index)].key != r.key;
+    });
     const std::filesystem::path dir(opt.output_dir);
     write_file_atomically(dir / "cases.csv", cases_csv(campaign, cases, prepared->columns, results));
     write_file_atomically(dir / "metrics.csv", metrics_csv(campaign, cases, results));
@@ -842,9 +865,49 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
   }
 }
 
+// "uncertain": {"adaptive": …} (campaigns/uncertain.hpp): stages of initial, 2·initial … samples, each a
+// whole run of the campaign with that N into the same folder (the next resumes the last: a Sobol'
+// design's first N runs are any longer design's), until the summary says the target is reached or
+// max_samples ran. Anything the parser refuses is refused by the first stage.
+static int run_adaptive(nlohmann::json stage, const RunOptions& opt, const PipelineSteps& steps) {
+  nlohmann::json& u = stage["uncertain"];
+  nlohmann::json& a = u["adaptive"];
+  const bool readable = a.is_object() && u.contains("samples") && u["samples"].is_number_integer() &&
+                        (!a.contains("max_samples") || a["max_samples"].is_number_integer()) &&
+                        (!a.contains("initial_samples") || a["initial_samples"].is_number_integer());
+  if (!readable) return run_pipeline(stage, opt, steps);  // the parser names what is wrong
+  const long max_n = a.contains("max_samples") ? a["max_samples"].get<long>() : u["samples"].get<long>();
+  long n = a.contains("initial_samples") ? a["initial_samples"].get<long>() : std::min(16L, max_n);
+  a["max_samples"] = max_n;
+  a["initial_samples"] = n;
+  RunOptions o = opt;
+  for (;;) {
+    u["samples"] = std::min(n, max_n);
+    const int status = run_pipeline(stage, o, steps);
+    if (status >= 2) return status;
+    nlohmann::json s;
+    try {
+      s = read_json_file((std::filesystem::path(opt.output_dir) / "summary.json").string());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "viaduct run: adaptive sampling: cannot read the stage's summary.json: %s\n", e.what());
+      return 3;
+    }
+    const nlohmann::json& ad = s["uncertainty"]["adaptive"];
+    if (!ad.is_object() || ad.value("reached", false) || n >= max_n) return status;
+    if (!opt.quiet)
+      std::printf("viaduct run: adaptive sampling: %ld samples give a half width of %.4g > %.4g; continuing with %ld\n",
+                  std::min(n, max_n), ad["stages"].back().value("half_width", 0.0), ad.value("half_width", 0.0),
+                  std::min(2 * n, max_n));
+    n *= 2;
+    o.resume = true;
+  }
+}
+
 int run_campaign_cli(const nlohmann::json& root, const RunOptions& opt) {
   PipelineSteps steps;
   steps.exports = [&opt](const PipelineRun& run) { return write_whole_run_exports(run, opt); };
+  if (root.is_object() && root.contains("uncertain") && root["uncertain"].is_object() && root["uncertain"].contains("adaptive"))
+    return run_adaptive(root, opt, steps);
   return run_pipeline(root, opt, steps);
 }
 

@@ -350,8 +350,46 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
   s.bootstrap = o.integer_or("bootstrap", 1000, 100);
   if (s.bootstrap > 100000)
     throw InputError(o.pointer("bootstrap"), "found " + std::to_string(s.bootstrap) + ", expected at most 100000 resamples");
+  if (o.has("adaptive")) {
+    const JsonObject a(o.at("adaptive"), o.pointer("adaptive"));
+    AdaptiveSampling& ad = s.adaptive;
+    ad.enabled = true;
+    if (s.design != Design::sobol)
+      throw InputError(o.pointer("design"), "found \"" + design +
+                                                "\" with \"adaptive\", expected \"sobol\" (the first N points of a Latin "
+                                                "hypercube of 2N are no Latin hypercube)");
+    if (s.sensitivity)
+      throw InputError(
+          o.pointer("sensitivity"),
+          "found the sensitivity design with \"adaptive\", expected one of them (the pick-freeze design needs its N)");
+    ad.check = a.string_or("check", ad.check);
+    if (ad.check != "deck_acceleration" && ad.check != "passenger_comfort")
+      throw InputError(a.pointer("check"), "found \"" + ad.check + "\", expected \"deck_acceleration\" or \"passenger_comfort\"");
+    ad.estimate = a.string_or("estimate", ad.estimate);
+    if (ad.estimate != "probability_of_exceedance" && ad.estimate != "characteristic")
+      throw InputError(a.pointer("estimate"),
+                       "found \"" + ad.estimate + "\", expected \"probability_of_exceedance\" or \"characteristic\"");
+    ad.half_width = a.number("half_width", NumberRule::positive, ad.estimate == "characteristic" ? "m/s^2" : "");
+    ad.max_samples = a.integer_or("max_samples", s.samples, 2);
+    ad.initial_samples = a.integer_or("initial_samples", std::min(16, ad.max_samples), 2);
+    if (ad.max_samples > max_samples)
+      throw InputError(a.pointer("max_samples"),
+                       "found " + std::to_string(ad.max_samples) + ", expected at most " + std::to_string(max_samples));
+    if (ad.initial_samples > ad.max_samples)
+      throw InputError(a.pointer("initial_samples"), "found " + std::to_string(ad.initial_samples) +
+                                                         ", expected at most max_samples = " + std::to_string(ad.max_samples));
+    if (s.samples > ad.max_samples)
+      throw InputError(o.pointer("samples"), "found " + std::to_string(s.samples) +
+                                                 ", expected at most adaptive.max_samples = " + std::to_string(ad.max_samples));
+    a.reject_unknown_keys({"check", "estimate", "half_width", "initial_samples", "max_samples"});
+    norm["adaptive"] = {{"check", ad.check},
+                        {"estimate", ad.estimate},
+                        {"half_width", ad.half_width},
+                        {"initial_samples", ad.initial_samples},
+                        {"max_samples", ad.max_samples}};
+  }
   o.reject_unknown_keys({"parameters", "samples", "design", "seed", "irregularities", "sensitivity", "correlation", "confidence",
-                         "characteristic", "bootstrap"});
+                         "characteristic", "bootstrap", "adaptive"});
   norm["samples"] = s.samples;
   norm["design"] = design;
   norm["seed"] = s.seed;
@@ -590,6 +628,32 @@ json uncertainty_json(const Campaign& c, const UncertainResponses& r) {
             estimates(std::vector<double>(y.begin(), y.begin() + static_cast<long>(n)), r.limits[q], characteristic, s, tag + n));
       conv.push_back(estimates(y, r.limits[q], characteristic, s, tag));
       cj["convergence"] = conv;
+      if (s.adaptive.enabled && s.adaptive.check == r.ids[q]) {
+        // The stages the runner took: initial, 2·initial … up to this N, each judged on its own estimate
+        // (the first n runs, as that stage's summary had it).
+        const AdaptiveSampling& ad = s.adaptive;
+        json stages = json::array();
+        for (std::size_t n = static_cast<std::size_t>(ad.initial_samples);; n = std::min(2 * n, y.size())) {
+          const std::size_t m = std::min(n, y.size());
+          const json e =
+              estimates(std::vector<double>(y.begin(), y.begin() + static_cast<long>(m)), r.limits[q], characteristic, s, tag);
+          const json& i = ad.estimate == "characteristic" ? e["characteristic_bootstrap"] : e["wilson"];
+          stages.push_back({{"samples", m}, {"half_width", 0.5 * (i[1].get<double>() - i[0].get<double>())}});
+          if (m >= y.size()) break;
+        }
+        const bool reached = stages.back()["half_width"].get<double>() <= ad.half_width;
+        json& aj = j["adaptive"];
+        aj = {{"check", ad.check},
+              {"estimate", ad.estimate},
+              {"half_width", ad.half_width},
+              {"initial_samples", ad.initial_samples},
+              {"max_samples", ad.max_samples},
+              {"stages", stages},
+              {"reached", reached}};
+        if (!reached)
+          aj["note"] = "the target half width was not reached with " + std::to_string(y.size()) + " samples (max_samples " +
+                       std::to_string(ad.max_samples) + "): the estimate holds with its wider interval";
+      }
       // A response that does not vary (a parameter the checked quantity does not feel): no indices, said so.
       const double spread = cj["std"].get<double>();
       const bool varies = spread > 1e-9 * std::max(std::abs(mean), std::numeric_limits<double>::min());

@@ -50,6 +50,19 @@ struct UncertainRun {
   int realisation = -1;        // "join": the rail realisation this run sees; -1 crossed (all)
 };
 
+// "adaptive" (Sobol' designs only): the runner runs initial_samples, then doubles the sample count until
+// the estimate's interval is narrow enough or max_samples is reached (runner.cpp run_campaign_cli). A
+// stage is the campaign with "samples" = its N: the first N points of a Sobol' design are those of any
+// longer one, so each stage keeps the runs (and stored cases) of the one before.
+struct AdaptiveSampling {
+  bool enabled = false;
+  std::string check = "deck_acceleration";             // or "passenger_comfort"
+  std::string estimate = "probability_of_exceedance";  // its Wilson interval; or "characteristic" (bootstrap)
+  double half_width = 0.0;                             // target half width of the interval
+  int initial_samples = 16;
+  int max_samples = 0;
+};
+
 struct UncertainSpec {
   std::vector<UncertainParameter> parameters;
   int samples = 0;  // N
@@ -61,6 +74,7 @@ struct UncertainSpec {
   double confidence = 0.95;
   std::string characteristic = "p95";  // the statistic over the runs (checks.statistic's forms)
   int bootstrap = 1000;                // resamples of the bootstrap intervals
+  AdaptiveSampling adaptive;
   std::vector<UncertainRun> runs;
   std::vector<std::string> notes;  // what a parameter does not reach (summary.json warnings)
   bool enabled() const { return !parameters.empty(); }

@@ -1071,6 +1071,15 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
     for (const char* k : {"note", "variation_note", "contact_loss_note"})
       if (get(c, k).is_string()) b.note(str(get(c, "id")) + ": " + str(get(c, k)));
   for (const auto& n : get(u, "notes")) b.note(str(n));
+  if (const json& a = get(u, "adaptive"); a.is_object()) {
+    std::string stages;
+    for (const auto& st : get(a, "stages"))
+      stages += (stages.empty() ? "" : ", ") + fmt(get(st, "samples")) + " runs: ±" + fmt(get(st, "half_width"));
+    b.para("Adaptive sampling: the sample count was doubled from " + fmt(get(a, "initial_samples")) + " until the " +
+           str(get(a, "estimate")) + " of " + str(get(a, "check")) + " had a half width of at most " + fmt(get(a, "half_width")) +
+           " (at most " + fmt(get(a, "max_samples")) + " samples): " + stages + " — " +
+           (get(a, "reached") == true ? "reached." : "NOT reached: the estimate holds with its wider interval."));
+  }
   const json& names = get(u, "parameters");
   for (const auto& c : get(u, "checks")) {
     const std::string id = str(get(c, "id"));

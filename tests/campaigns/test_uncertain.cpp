@@ -50,7 +50,8 @@ json run(const json& campaign, const std::string& name, int* status = nullptr) {
   o.threads = 2;
   const int st = run_campaign_cli(campaign, o);
   if (status) *status = st;
-  return json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json"));
+  const fs::path summary = fs::path(o.output_dir) / "summary.json";
+  return fs::exists(summary) ? json::parse(campaign_test::read_file(summary)) : json();
 }
 
 // The small campaign's modal group with lognormal damping and a normal EI.
@@ -539,4 +540,70 @@ TEST_CASE("Uncertain parameters: a response that does not vary has no Sobol' ind
   bool warned = false;
   for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "uncertain";
   CHECK(warned);
+}
+
+TEST_CASE("Adaptive sampling doubles the Sobol' design until the interval is narrow enough", "[campaigns][uncertain][adaptive]") {
+  // The closed-form study above: P(Y > Y(ζ_0.25)) = 0.25, whose Wilson 95 % half width falls below 0.1
+  // between 64 and 128 runs.
+  const double median = 0.01, sigma_ln = 0.4;
+  const double zeta_q = median * std::exp(sigma_ln * normal_quantile(0.25));
+  const double limit = governing_deck_acceleration(run(resonance_campaign(zeta_q), "adaptive-limit"));
+  json u = resonance_campaign(median);
+  u["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", limit}, {"source", "test"}}}};
+  u["uncertain"] = {{"parameters",
+                     {{{"pointer", "/bridge/damping_ratio"},
+                       {"distribution", "lognormal"},
+                       {"mu_ln", std::log(median)},
+                       {"sigma_ln", sigma_ln}}}},
+                    {"samples", 1024},
+                    {"seed", 3},
+                    {"adaptive", {{"half_width", 0.1}, {"initial_samples", 8}}}};
+  // max_cases must hold the largest stage (1024 runs × 3 speeds), checked before the first stage runs.
+  int status = -1;
+  (void)run(u, "adaptive-too-many", &status);
+  CHECK(status == 2);
+  u["max_cases"] = 4000;
+  const json s = run(u, "adaptive", &status);
+  CHECK(status == 0);
+  const json& a = s["uncertainty"]["adaptive"];
+  REQUIRE(a.is_object());
+  CHECK(a["reached"] == true);
+  const json& stages = a["stages"];
+  REQUIRE(stages.size() >= 2);
+  for (std::size_t k = 0; k + 1 < stages.size(); ++k) {
+    CHECK(stages[k]["samples"] == 8 << k);
+    CHECK(stages[k]["half_width"].get<double>() > 0.1);  // not narrow enough: the runner went on
+  }
+  CHECK(stages.back()["half_width"].get<double>() <= 0.1);
+  const int n = stages.back()["samples"].get<int>();
+  CHECK(s["uncertainty"]["samples"] == n);
+  CHECK(n < 1024);
+  // The same as a fixed design of that N: the stages kept their runs.
+  json fixed = u;
+  fixed["uncertain"].erase("adaptive");
+  fixed["uncertain"]["samples"] = n;
+  const json f = run(fixed, "adaptive-fixed");
+  CHECK(f["uncertainty"]["checks"][0]["responses"] == s["uncertainty"]["checks"][0]["responses"]);
+  CHECK(f["uncertainty"]["checks"][0]["probability_of_exceedance"] == s["uncertainty"]["checks"][0]["probability_of_exceedance"]);
+  CHECK(f["uncertainty"]["run_values"] == s["uncertainty"]["run_values"]);
+  // Run again into its folder (--resume): the stages find their cases stored (the later stages' rows lie
+  // beyond an earlier stage's expansion) and end where they ended.
+  {
+    RunOptions o;
+    o.output_dir =
+        (fs::temp_directory_path() / ("viaduct-campaign-tests-" + std::to_string(::getpid())) / "adaptive" / "out").string();
+    o.quiet = true;
+    o.resume = true;
+    CHECK(run_campaign_cli(u, o) == 0);
+    const json again = json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json"));
+    CHECK(again["uncertainty"]["checks"] == s["uncertainty"]["checks"]);
+    CHECK(again["uncertainty"]["adaptive"] == a);
+  }
+  // What it cannot do: a Latin hypercube (no prefix property), the sensitivity design (a fixed N).
+  json lhs = u;
+  lhs["uncertain"]["design"] = "lhs";
+  CHECK(pointer_of(lhs) == "/uncertain/design");
+  json sens = u;
+  sens["uncertain"]["sensitivity"] = true;
+  CHECK(pointer_of(sens) == "/uncertain/sensitivity");
 }
