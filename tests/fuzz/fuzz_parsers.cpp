@@ -66,6 +66,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::exception& e) {
     finding("profile SPEC parser", e);
   }
+  // At most 4 uncertain samples: each run is a campaign parse of its own (about 15 ms, far more under the
+  // sanitizers), and a mutated "samples" of 19 999 would spend the whole fuzzing time and memory in one
+  // input. The run-count cap itself is tested in tests/campaigns/test_uncertain.cpp.
+  if (root.is_object() && root.contains("uncertain") && root["uncertain"].is_object()) {
+    nlohmann::json& u = root["uncertain"];
+    if (u.contains("samples") && u["samples"].is_number_integer() && u["samples"].get<long long>() > 4) u["samples"] = 4;
+    if (u.contains("adaptive") && u["adaptive"].is_object())
+      for (const char* k : {"max_samples", "initial_samples"})
+        if (u["adaptive"].contains(k) && u["adaptive"][k].is_number_integer() && u["adaptive"][k].get<long long>() > 4)
+          u["adaptive"][k] = 4;
+  }
   try {
     const viaduct::campaigns::Campaign c = viaduct::campaigns::parse_campaign(root);
     (void)viaduct::campaigns::count_cases(c);
