@@ -86,14 +86,6 @@ bool Summary::any_check_failed() const {
   return false;
 }
 
-double percentile_sorted(const std::vector<double>& v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const double h = (static_cast<double>(v.size()) - 1.0) * p / 100.0;  // Hyndman & Fan (1996) type 7
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= v.size()) return v.back();
-  return v[lo] + (h - static_cast<double>(lo)) * (v[lo + 1] - v[lo]);
-}
-
 double statistic_of(const std::vector<double>& values, const Statistic& s) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   double sum = 0.0;
@@ -346,6 +338,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   const std::size_t n_runs = c.uncertain.runs.size();
   std::vector<std::vector<double>> run_response(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));
   std::vector<bool> run_complete(n_runs, true), run_contact_loss(n_runs, false);
+  // A car-body column of a passenger vehicle (EN 1990 A2.4.4.3: b_v "in the coaches", fact sheet [Vs]).
+  auto passenger_column = [&](const Case& k, const std::string& col) {
+    const int veh = metric_vehicle(col);
+    const TrainModel* mb = p.multibody[k.group][k.train].get();
+    return veh >= 0 && mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger;
+  };
   for (std::size_t first = 0; first < cases.size();) {
     std::size_t last = first;
     const Case& c0 = cases[first];
@@ -393,10 +391,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       const Stats s = stats_of(v, idx, c.checks);
       if (sampled) {
         const bool deck = col.rfind("a_filtered_ms2@x=", 0) == 0;
-        const int veh = metric_vehicle(col);
-        const TrainModel* mb = p.multibody[c0.group][c0.train].get();
-        const bool passenger = veh >= 0 && mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger;
-        if (deck || passenger) {
+        if (deck || passenger_column(c0, col)) {
           double& y = run_response[deck ? 0 : 1][static_cast<std::size_t>(g.run)];
           y = std::isnan(y) ? s.statistic : std::max(y, s.statistic);
         }
@@ -439,10 +434,9 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         consider(gov_all);
       }
       // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
-      if (const int veh = metric_vehicle(col); veh >= 0) {
+      if (metric_vehicle(col) >= 0) {
         comfort_columns = true;
-        const TrainModel* mb = p.multibody[c0.group][c0.train].get();
-        if (mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger) consider(comfort);
+        if (passenger_column(c0, col)) consider(comfort);
       }
       if (col == "contact_loss")
         for (std::size_t q = 0; q < v.size(); ++q)

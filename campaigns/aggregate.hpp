@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/estimators.hpp"
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
 #include "eurocode/checks.hpp"
@@ -29,8 +30,7 @@ struct Summary {
   bool any_check_failed() const;
 };
 
-// Percentile p ∈ [0, 100] of sorted values (type 7). Empty: NaN.
-double percentile_sorted(const std::vector<double>& sorted, double p);
+// percentile_sorted (campaigns/estimators.hpp): percentile p ∈ [0, 100] of sorted values (type 7).
 // The statistic of values (realisation order).
 double statistic_of(const std::vector<double>& values, const Statistic& s);
 

@@ -141,11 +141,15 @@ double percentile_type7(std::vector<double> v, double p) {
   if (v.empty()) throw std::invalid_argument("percentile of an empty sample");
   if (!(p >= 0.0 && p <= 100.0)) throw std::invalid_argument("percentile " + std::to_string(p) + " outside [0, 100]");
   std::sort(v.begin(), v.end());
-  // Hyndman & Fan (1996) definition 7: h = (n − 1) p + 1 (1-based), x = x_⌊h⌋ + (h − ⌊h⌋)(x_⌊h⌋+1 − x_⌊h⌋).
-  const double h = (v.size() - 1) * (p / 100.0);
-  const std::size_t j = static_cast<std::size_t>(std::floor(h));
-  if (j + 1 >= v.size()) return v.back();
-  return v[j] + (h - j) * (v[j + 1] - v[j]);
+  return percentile_sorted(v, p);
+}
+
+double percentile_sorted(const std::vector<double>& v, double p) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double h = (static_cast<double>(v.size()) - 1.0) * p / 100.0;  // Hyndman & Fan (1996) type 7
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= v.size()) return v.back();
+  return v[lo] + (h - static_cast<double>(lo)) * (v[lo + 1] - v[lo]);
 }
 
 Interval bootstrap_interval(const std::vector<double>& y, const std::function<double(const std::vector<double>&)>& statistic,

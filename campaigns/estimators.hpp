@@ -22,7 +22,10 @@ Interval wilson_interval(std::size_t k, std::size_t n, double confidence = 0.95)
 // tails summed in log space (lgamma), bisection on p; k = 0 → lower 0, k = n → upper 1.
 Interval clopper_pearson_interval(std::size_t k, std::size_t n, double confidence = 0.95);
 
-// Hyndman & Fan (1996) type 7: linear between order statistics, h = (n − 1) p/100; p in [0, 100].
+// Percentile p ∈ [0, 100] of sorted values, Hyndman & Fan (1996) type 7 (linear between order
+// statistics, h = (n − 1) p/100). Empty: NaN. The one percentile of the project (cells, checks, bootstrap).
+double percentile_sorted(const std::vector<double>& sorted, double p);
+// The same of unsorted values; throws std::invalid_argument for an empty sample or p outside [0, 100].
 double percentile_type7(std::vector<double> v, double p);
 
 // Percentile bootstrap (Efron 1979) of statistic(y): resample r draws y.size() indices with replacement,

@@ -101,8 +101,6 @@ Distribution parse_law(const JsonObject& o, std::string& law, json& n) {
   return d;
 }
 
-std::string last_token(const std::string& pointer) { return pointer.substr(pointer.rfind('/') + 1); }
-
 std::vector<std::string> tokens_of(const std::string& pointer) {
   std::vector<std::string> t;
   std::size_t at = 1;
@@ -289,7 +287,7 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
       if (const std::string why = refusal_of(tok, root); !why.empty())
         throw InputError(p.pointer("pointer"),
                          "found \"" + up.pointer + "\", " + why + "; expected a stiffness, mass, inertia, damping or axle load");
-    up.name = p.string_or("name", last_token(up.pointer));
+    up.name = p.string_or("name", tok.back());
     if (!names.insert(up.name).second)
       throw InputError(p.has("name") ? p.pointer("name") : p.pointer("pointer"),
                        "found the name \"" + up.name + "\" twice, expected a unique name per parameter (give \"name\")");
@@ -537,11 +535,6 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
 
 namespace {
 
-double statistic_value(std::vector<double> y, const Statistic& s) {
-  // The campaign's statistic over the runs (type-7 percentiles, as over realisations).
-  return statistic_of(y, s);
-}
-
 json interval_json(const Interval& i) { return json::array({i.lower, i.upper}); }
 
 // Estimates from the first n responses.
@@ -549,7 +542,7 @@ json estimates(const std::vector<double>& y, double limit, const Statistic& stat
   std::size_t k = 0;
   for (double v : y) k += v > limit;
   const std::size_t n = y.size();
-  const auto st = [&](const std::vector<double>& v) { return statistic_value(v, stat); };
+  const auto st = [&](const std::vector<double>& v) { return statistic_of(v, stat); };
   return {{"n", n},
           {"n_exceeding", k},
           {"probability_of_exceedance", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
