@@ -69,7 +69,12 @@ TEST_CASE("SIGKILL mid-campaign then --resume gives the store and exports of an 
   REQUIRE(stored_rows(whole / "results.sqlite") == n_cases);
 
   const fs::path killed = dir / "killed";
-  CHECK(interrupt_after(file, killed, 3, SIGKILL) == 128 + SIGKILL);
+  int killed_status = -1;  // as in the SIGTERM test: an attempt that finished before the signal is repeated
+  for (int attempt = 0; attempt < 5 && killed_status != 128 + SIGKILL; ++attempt) {
+    fs::remove_all(killed);
+    killed_status = interrupt_after(file, killed, 3, SIGKILL);
+  }
+  CHECK(killed_status == 128 + SIGKILL);
   const int kept = stored_rows(killed / "results.sqlite");
   CHECK(kept >= 3);
   CHECK(kept < n_cases);  // really mid-campaign
@@ -89,7 +94,15 @@ TEST_CASE("SIGTERM stops the run cleanly and keeps the finished cases", "[campai
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, slow_campaign().dump(1));
   const fs::path out = dir / "out";
-  CHECK(interrupt_after(file, out, 2, SIGTERM) == 3);  // exit 3: the run did not complete
+  // The signal must land mid-run: a block commits several cases at once, and on a fast machine the whole
+  // run can end inside one polling interval; such an attempt (exit 0/1, every case stored) tests nothing
+  // and is repeated in a fresh folder.
+  int status = -1;
+  for (int attempt = 0; attempt < 5 && status != 3; ++attempt) {
+    fs::remove_all(out);
+    status = interrupt_after(file, out, 2, SIGTERM);
+  }
+  CHECK(status == 3);  // exit 3: the run did not complete
   const int kept = stored_rows(out / "results.sqlite");
   CHECK(kept >= 2);
   CHECK(kept < 26);
