@@ -3,6 +3,8 @@
 #include "campaigns/guards.hpp"
 #include "engine/passage.hpp"
 #include "engine/sparse_ldlt.hpp"
+#include "eurocode/frequency_limits.hpp"
+#include "eurocode/screening.hpp"
 #include "eurocode/speed_range.hpp"
 
 #include <algorithm>
@@ -121,6 +123,11 @@ static nlohmann::json dynamic_factors_json(const std::string& group, const euroc
     for (std::size_t k = 0; k < stat.size(); ++k) {
       nlohmann::json w = nlohmann::json::array(), m = nlohmann::json::array();
       for (std::size_t v = 0; v < env.speeds_m_per_s.size(); ++v) {
+        if (!env.has(static_cast<int>(t * env.speeds_m_per_s.size() + v))) {  // a failed case: null, as for FE groups
+          w.push_back(nullptr);
+          m.push_back(nullptr);
+          continue;
+        }
         const eurocode::ModalSectionPeaks& pk = env.at(static_cast<int>(t), static_cast<int>(v), static_cast<int>(k));
         w.push_back(stat[k].max_abs_displacement_m > 0
                         ? nlohmann::json(pk.max_abs_displacement_m / stat[k].max_abs_displacement_m - 1.0)
@@ -137,6 +144,61 @@ static nlohmann::json dynamic_factors_json(const std::string& group, const euroc
     trains.push_back({{"train", env.train_names[t]}, {"sections", sections}});
   }
   return {{"group", group}, {"speeds_kmh", speeds}, {"trains", trains}};
+}
+
+// EN 1991-2 §6.4.4: where n0 lies on Figure 6.10 for the longest span, and the Figure 6.9 answer when the
+// campaign gives the maximum line speed (the report reads both; it computes no result of its own).
+static json screening_json(const Campaign& c) {
+  double span = 0.0;
+  for (double L : c.bridge.spans_m) span = std::max(span, L);
+  json s = {{"figure_6_10", eurocode::to_json(eurocode::assess_first_frequency(span, c.n0_hz))},
+            {"continuous", c.bridge.spans_m.size() > 1}};
+  if (!c.checks.line_speed_m_per_s) return s;
+  s["line_speed_kmh"] = eurocode::speed_kmh(*c.checks.line_speed_m_per_s);
+  eurocode::ScreeningInput in;
+  in.span_m = span;
+  in.n0_hz = c.n0_hz;
+  in.max_line_speed_m_per_s = *c.checks.line_speed_m_per_s;
+  in.continuous = c.bridge.spans_m.size() > 1;
+  try {
+    s["figure_6_9"] = eurocode::to_json(eurocode::dynamic_analysis_required(in));
+  } catch (const std::invalid_argument& e) {
+    s["figure_6_9"] = {{"error", e.what()}};
+  }
+  return s;
+}
+
+// A modal group's envelope from its stored cases (the case loop solved them; aggregation only reads):
+// per (train, speed) the per-section maxima a_filtered_ms2, w_m and M_Nm that run_case stored from
+// run_modal_passage, bit for bit; a case without a result (failed, or not run yet) is absent.
+static eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vector<Case>& cases,
+                                                      const std::vector<const CaseResult*>& by_index, int gi,
+                                                      const eurocode::EnvelopeOptions& eo) {
+  const Campaign& c = *p.campaign;
+  const std::size_t nv = eo.speeds_m_per_s.size(), n = eo.trains.size() * nv;
+  std::vector<std::vector<eurocode::ModalSectionPeaks>> peaks(n);
+  std::vector<char> present(n, 0);
+  for (const Case& cs : cases) {
+    const CaseResult* r = by_index[static_cast<std::size_t>(cs.index)];
+    if (cs.group != gi || !r || r->status != "ok") continue;
+    const std::size_t slot = static_cast<std::size_t>(cs.train) * nv + static_cast<std::size_t>(cs.speed);
+    if (present[slot]) continue;  // one smooth case per train and speed
+    auto value = [&](const std::string& name) {
+      for (const auto& [k, v] : r->metrics)
+        if (k == name) return v;
+      throw std::logic_error("stored modal case " + cs.key + " has no " + name);
+    };
+    for (double x : c.outputs.sections_m) {
+      eurocode::ModalSectionPeaks s;
+      s.x_m = x;
+      s.max_abs_acceleration_ms2 = value("a_filtered_ms2@x=" + label(x));
+      s.max_abs_displacement_m = value("w_m@x=" + label(x));
+      s.max_abs_moment_Nm = value("M_Nm@x=" + label(x));
+      peaks[slot].push_back(s);
+    }
+    present[slot] = 1;
+  }
+  return eurocode::envelope_of_cases(*p.modal[static_cast<std::size_t>(gi)], eo, std::move(peaks), std::move(present));
 }
 
 // The static peaks of a train's axle loads crept over an FE model (K u = f at lead positions 0.1 m apart,
@@ -245,7 +307,7 @@ static json uncertainty_of_runs(const Campaign& c, const std::vector<std::vector
   return uncertainty_json(c, ur);
 }
 
-Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results, int n_threads) {
+Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;
   Summary out;
   std::vector<const CaseResult*> by_index(cases.size(), nullptr);
@@ -280,6 +342,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                               "deck); the FE and interaction groups carry the same track mass as their track model's DOFs"
                             : "bare deck: no track model"}};
   j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
+  j["screening"] = screening_json(c);
   if (has_bounds(c)) {
     j["bounds"] = json::array();
     for (std::size_t v = 0; v < c.variants.size(); ++v) {
@@ -564,8 +627,7 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       eo.run.free_vibration_s = g.modal.free_vibration_s;
       eo.run.distribution = g.modal.distribution;
       eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
-      eo.n_threads = n_threads;
-      const eurocode::EnvelopeResult env = eurocode::run_modal_envelope(*p.modal[gi], eo);
+      const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo);
       j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
       eurocode::DesignCheckInput ci;
       ci.track = c.checks.deck;

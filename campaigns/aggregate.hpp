@@ -34,10 +34,10 @@ struct Summary {
 // The statistic of values (realisation order).
 double statistic_of(const std::vector<double>& values, const Statistic& s);
 
-// results: stored rows, in case order (Store::load). Modal groups' design checks rerun their envelope
-// from the prepared basis (milliseconds); n_threads only changes how fast.
-Summary summarise(const Prepared& prepared, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
-                  int n_threads);
+// results: stored rows, in case order (Store::load). Aggregation reads them and solves nothing again:
+// a modal group's design checks use its stored cases' peaks (eurocode::envelope_of_cases); only the
+// static references (trains' and LM71's influence-line peaks) are computed here.
+Summary summarise(const Prepared& prepared, const std::vector<Case>& cases, const std::vector<CaseResult>& results);
 
 // JUnit XML: one test case per verdict (fail → <failure>, not checkable → <skipped>).
 std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verdict>& verdicts);

@@ -801,7 +801,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
     write_file_atomically(dir / "cases.csv", cases_csv(campaign, cases, prepared->columns, results));
     write_file_atomically(dir / "metrics.csv", metrics_csv(campaign, cases, results));
     write_file_atomically(dir / "campaign.json", campaign.normalised.dump(1) + "\n");
-    Summary summary = summarise(*prepared, cases, results, n_threads);
+    Summary summary = summarise(*prepared, cases, results);
     if (summary.complete) {
       // The verdicts' governing cases rerun with their histories, kept for the report whatever
       // keep_histories says, and compared with their refined reruns (issue 19).

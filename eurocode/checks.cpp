@@ -123,6 +123,14 @@ Verdict check_deck_acceleration(const EnvelopeResult& env, TrackForm track, cons
   for (const SectionEnvelope& s : env.sections)
     if (s.acceleration_ms2.value > best->acceleration_ms2.value) best = &s;
   const EnvelopeValue& a = best->acceleration_ms2;
+  if (a.train < 0) {  // no case of the envelope has a result (all failed): no value, and no pass
+    Verdict v = check_deck_acceleration(0.0, track, {}, l);
+    v.status = CheckStatus::incomplete;
+    v.has_value = false;
+    v.utilisation = 0.0;
+    v.note += "; no case of the envelope has a result";
+    return v;
+  }
   return check_deck_acceleration(
       a.value, track, GoverningCase{env.train_names.at(static_cast<std::size_t>(a.train)), a.speed_m_per_s, best->x_m}, l);
 }
@@ -224,6 +232,8 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
   for (const auto& s : env.sections) xs.push_back(s.x_m);
   const auto lm71 = lm71_static_peaks(basis, xs, in.lm71_alpha, in.static_step_m);
   const int nv = static_cast<int>(env.speeds_m_per_s.size()), n_cases = static_cast<int>(env.cases.size());
+  int n_present = 0;
+  for (int c = 0; c < n_cases; ++c) n_present += env.has(c) ? 1 : 0;
 
   std::vector<Verdict> out;
   out.push_back(check_deck_acceleration(env, in.track, in.limits));
@@ -236,6 +246,7 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
       const double lm = which == 0 ? lm71[s].max_abs_displacement_m : lm71[s].max_abs_moment_Nm;
       if (!(lm > 0)) continue;
       for (int c = 0; c < n_cases; ++c) {
+        if (!env.has(c)) continue;  // a failed case: the verdicts over the others are incomplete (the caller's)
         const int t = c / nv;
         const double v = env.speeds_m_per_s[c % nv];
         const double dyn = which == 0 ? env.cases[c][s].max_abs_displacement_m : env.cases[c][s].max_abs_moment_Nm;
@@ -254,6 +265,18 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
         Verdict vd = check_dynamic_factor(d);
         if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
       }
+    }
+    if (!best && n_present == 0) {  // configured, but no case has a result: said, not dropped
+      best = Verdict{};
+      best->id = "dynamic_factor_eq_6_15";
+      best->quantity = std::string(which == 0 ? "vertical displacement" : "bending moment") +
+                       ": (1 + phi'dyn + phi''/2) x train static vs Phi x LM71";
+      best->unit = which == 0 ? "m" : "N*m";
+      best->clause = "EN 1991-2 6.4.6.5 Eq. (6.15)";
+      best->status = CheckStatus::incomplete;
+      best->has_value = false;
+      best->limit_unverified = false;
+      best->note = "no case of the envelope has a result";
     }
     if (best) {
       best->id += which == 0 ? "_displacement" : "_moment";

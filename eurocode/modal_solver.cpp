@@ -473,40 +473,64 @@ std::vector<EnvelopeTrain> hslm_a_envelope_trains() {
   return t;
 }
 
+namespace {
+void check_envelope_options(const EnvelopeOptions& o, const char* who) {
+  if (o.trains.empty() || o.speeds_m_per_s.empty())
+    throw std::invalid_argument(std::string(who) + ": at least one train and one speed are needed");
+  for (double v : o.speeds_m_per_s)
+    if (!(v > 0)) throw std::invalid_argument(std::string(who) + ": speeds must be > 0");
+}
+}  // namespace
+
 EnvelopeResult run_modal_envelope(const ModalBasis& basis, const EnvelopeOptions& o) {
   const auto wall = std::chrono::steady_clock::now();
-  if (o.trains.empty() || o.speeds_m_per_s.empty())
-    throw std::invalid_argument("run_modal_envelope: at least one train and one speed are needed");
-  for (double v : o.speeds_m_per_s)
-    if (!(v > 0)) throw std::invalid_argument("run_modal_envelope: speeds must be > 0");
+  check_envelope_options(o, "run_modal_envelope");
   const Prepared prep = prepare(basis, o.run.sections_m, o.run.static_correction);
   const int nt = static_cast<int>(o.trains.size()), nv = static_cast<int>(o.speeds_m_per_s.size());
-  const int ns = prep.n_sections;
   std::vector<std::vector<LoadPoint>> pts;
+  for (const auto& t : o.trains) pts.push_back(load_points(t.axles, o.run.distribution, o.run.sleeper_spacing_m));
+  const int n_cases = nt * nv;
+  std::vector<std::vector<ModalSectionPeaks>> cases(static_cast<std::size_t>(n_cases));
+  const int threads = o.n_threads > 0 ? o.n_threads : omp_get_max_threads();
+  // Each case writes only its own slot: no shared accumulation, so the thread count cannot change results.
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (int c = 0; c < n_cases; ++c) {
+    const int t = c / nv, s = c % nv;
+    cases[c] = run_prepared(basis, prep, pts[t], o.speeds_m_per_s[s], o.run, o.run.sections_m, false).sections;
+  }
+  EnvelopeResult r = envelope_of_cases(basis, o, std::move(cases));
+  r.n_threads = threads;
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  return r;
+}
+
+EnvelopeResult envelope_of_cases(const ModalBasis& basis, const EnvelopeOptions& o,
+                                 std::vector<std::vector<ModalSectionPeaks>> cases, std::vector<char> present) {
+  check_envelope_options(o, "envelope_of_cases");
+  const int nt = static_cast<int>(o.trains.size()), nv = static_cast<int>(o.speeds_m_per_s.size());
+  const int ns = static_cast<int>(o.run.sections_m.size()), n_cases = nt * nv;
+  if (static_cast<int>(cases.size()) != n_cases || (!present.empty() && static_cast<int>(present.size()) != n_cases))
+    throw std::invalid_argument("envelope_of_cases: one entry per train and speed is needed");
   EnvelopeResult r;
+  r.cases = std::move(cases);
+  r.present = std::move(present);
+  for (int c = 0; c < n_cases; ++c)
+    if (r.has(c) && static_cast<int>(r.cases[c].size()) != ns)
+      throw std::invalid_argument("envelope_of_cases: a case without one peak per section");
   for (const auto& t : o.trains) {
-    pts.push_back(load_points(t.axles, o.run.distribution, o.run.sleeper_spacing_m));
     r.train_names.push_back(t.name);
     r.static_peaks.push_back(
         static_train_peaks(basis, t.axles, o.run.sections_m, o.static_step_m, o.run.distribution, o.run.sleeper_spacing_m));
   }
   r.speeds_m_per_s = o.speeds_m_per_s;
-  const int n_cases = nt * nv;
-  r.cases.assign(n_cases, {});
-  const int threads = o.n_threads > 0 ? o.n_threads : omp_get_max_threads();
-  r.n_threads = threads;
-  // Each case writes only its own slot: no shared accumulation, so the thread count cannot change results.
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (int c = 0; c < n_cases; ++c) {
-    const int t = c / nv, s = c % nv;
-    r.cases[c] = run_prepared(basis, prep, pts[t], o.speeds_m_per_s[s], o.run, o.run.sections_m, false).sections;
-  }
+  r.n_threads = 1;
   // Reduction in case order; strict '>' keeps the first governing case on ties.
   r.sections.resize(ns);
   for (int k = 0; k < ns; ++k) {
     SectionEnvelope& e = r.sections[k];
     e.x_m = o.run.sections_m[k];
     for (int c = 0; c < n_cases; ++c) {
+      if (!r.has(c)) continue;
       const int t = c / nv;
       const double v = o.speeds_m_per_s[c % nv];
       const ModalSectionPeaks& p = r.cases[c][k];
@@ -522,7 +546,6 @@ EnvelopeResult run_modal_envelope(const ModalBasis& basis, const EnvelopeOptions
       if (st.max_abs_moment_Nm > 0) take(e.phi_dyn_moment, p.max_abs_moment_Nm / st.max_abs_moment_Nm - 1);
     }
   }
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   return r;
 }
 

@@ -164,10 +164,12 @@ struct EnvelopeResult {
   std::vector<std::string> train_names;
   std::vector<double> speeds_m_per_s;
   std::vector<std::vector<ModalSectionPeaks>> cases;   // [train * n_speeds + speed][section]
+  std::vector<char> present;                           // per case; empty: every case (see envelope_of_cases)
   std::vector<std::vector<StaticPeaks>> static_peaks;  // [train][section]
   std::vector<SectionEnvelope> sections;
   int n_threads = 1;
   double wall_time_s = 0.0;
+  bool has(int c) const { return present.empty() || present[static_cast<std::size_t>(c)]; }
   const ModalSectionPeaks& at(int train, int speed, int section) const {
     return cases[static_cast<std::size_t>(train) * speeds_m_per_s.size() + static_cast<std::size_t>(speed)]
                 [static_cast<std::size_t>(section)];
@@ -177,6 +179,14 @@ struct EnvelopeResult {
 // Deterministic: each case is computed independently and the reduction runs in case order (ties keep
 // the first case), so any thread count gives bit-identical results.
 EnvelopeResult run_modal_envelope(const ModalBasis& basis, const EnvelopeOptions& options);
+
+// The envelope of cases already run (a campaign's stored modal cases: aggregation reads them, it does not
+// solve them again): cases[train · n_speeds + speed][section] as run_modal_passage gave them for
+// options.run.sections_m; present[c] == 0 marks a case that has no result (failed), left out of every
+// reduction (empty: all present). Only the max |·| fields are read. The trains' static peaks are computed
+// here (influence lines of the basis's model). run_modal_envelope is this over the cases it solves.
+EnvelopeResult envelope_of_cases(const ModalBasis& basis, const EnvelopeOptions& options,
+                                 std::vector<std::vector<ModalSectionPeaks>> cases, std::vector<char> present = {});
 
 // The per-section envelope (each value with its train and speed), the trains, speed count, threads and
 // wall time; not the individual cases.

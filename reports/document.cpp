@@ -542,17 +542,12 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
 
 void campaign_screening(Builder& b, const RunFolder& f) {
   b.heading("2 Screening: is a dynamic analysis required?", 2, true);
-  const json& c = f.campaign;
-  const double n0 = number_or(get(get(f.summary, "bridge"), "n0_hz"), NAN);
-  double span = 0;
-  bool continuous = false;
-  const json& spans = get(get(c, "bridge"), "spans_m");
-  if (spans.is_array()) {
-    for (const auto& x : spans) span = std::max(span, number_or(x, 0));
-    continuous = spans.size() > 1;
-  }
+  // summarise placed n0 on Figure 6.10 and answered Figure 6.9 (summary.json screening); the report reads it.
+  const json& sc = get(f.summary, "screening");
+  const json& fig = get(sc, "figure_6_10");
+  const double n0 = number_or(get(fig, "n0_hz"), NAN), span = number_or(get(fig, "span_m"), NAN);
   if (!std::isfinite(n0) || !(span > 0)) {
-    b.missing("n0 (summary.json bridge.n0_hz) or the span (campaign bridge.spans_m): no screening");
+    b.missing("summary.json screening.figure_6_10 (n0 and span; a summary of an older viaduct has none): no screening");
     return;
   }
   json lo_x = json::array(), lo_y = json::array(), up_y = json::array();
@@ -562,7 +557,6 @@ void campaign_screening(Builder& b, const RunFolder& f) {
     lo_y.push_back(lim.lower_hz);
     up_y.push_back(lim.upper_hz);
   }
-  const auto assess = eurocode::assess_first_frequency(span, n0);
   json panel = {
       {"title", "EN 1991-2 Figure 6.10: limits of the first bending frequency"},
       {"xlabel", "span L (m)"},
@@ -587,25 +581,18 @@ void campaign_screening(Builder& b, const RunFolder& f) {
            {{"panels", json::array({panel})}, {"height_in", 3.6}});
   auto& t = b.table("screening", "", {"item", "value"});
   t.rows.push_back({"span L, n0", fmt(span) + " m, " + fmt(n0) + " Hz"});
-  t.rows.push_back({"Figure 6.10 limits at L", fmt(assess.limits.lower_hz) + " … " + fmt(assess.limits.upper_hz) + " Hz (" +
-                                                   eurocode::to_string(assess.position) + ")"});
-  const double line_kmh = number_or(get(get(c, "checks"), "line_speed_kmh"), NAN);
-  if (std::isfinite(line_kmh) && line_kmh > 0) {
-    eurocode::ScreeningInput in;
-    in.span_m = span;
-    in.n0_hz = n0;
-    in.max_line_speed_m_per_s = line_kmh / 3.6;
-    in.continuous = continuous;
-    try {
-      const auto r = eurocode::dynamic_analysis_required(in);
+  t.rows.push_back({"Figure 6.10 limits at L", fmt(get(fig, "lower_limit_hz")) + " … " + fmt(get(fig, "upper_limit_hz")) +
+                                                   " Hz (" + str(get(fig, "position")) + ")"});
+  if (const json& r = get(sc, "figure_6_9"); r.is_object()) {
+    t.rows.push_back({"maximum line speed V", fmt(get(sc, "line_speed_kmh")) + " km/h"});
+    if (r.contains("error")) {
+      t.rows.push_back({"dynamic analysis", "screening failed: " + str(get(r, "error"))});
+    } else {
       std::string path;
-      for (const auto& p : r.path) path += (path.empty() ? "" : " → ") + p;
-      t.rows.push_back({"maximum line speed V", fmt(line_kmh) + " km/h"});
-      t.rows.push_back({"dynamic analysis", std::string(eurocode::to_string(r.decision)) + ": " + r.reason});
+      for (const auto& p : get(r, "path")) path += (path.empty() ? "" : " → ") + str(p);
+      t.rows.push_back({"dynamic analysis", str(get(r, "decision")) + ": " + str(get(r, "reason"))});
       t.rows.push_back({"Figure 6.9 path", path});
-      t.rows.push_back({"clause", r.clause});
-    } catch (const std::exception& e) {
-      t.rows.push_back({"dynamic analysis", std::string("screening failed: ") + e.what()});
+      t.rows.push_back({"clause", str(get(r, "clause"))});
     }
   } else {
     b.missing("checks.line_speed_kmh: the Figure 6.9 screening needs the maximum line speed");

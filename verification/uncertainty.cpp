@@ -43,7 +43,7 @@ json summary_of(const json& root) {
   const std::vector<campaigns::Case> cases = campaigns::expand_cases(c);
   std::vector<campaigns::CaseResult> results;
   for (const campaigns::Case& k : cases) results.push_back(campaigns::run_case(*prepared, k));
-  return campaigns::summarise(*prepared, cases, results, 1).json;
+  return campaigns::summarise(*prepared, cases, results).json;
 }
 
 double deck_verdict(const json& s) {

@@ -481,6 +481,78 @@ TEST_CASE("The modal group's cases agree with eurocode's HSLM envelope", "[campa
   }
 }
 
+// summarise reads the modal group's stored cases; it solves none again (issue 21). Its design checks are
+// those of the envelope eurocode solves; a failed case drops out (the checks incomplete), and a group
+// whose cases all failed still shows every check, without a value.
+TEST_CASE("The modal design checks come from the stored cases", "[campaigns][aggregate][modal]") {
+  const Campaign c = parse_campaign(campaign_test::small_campaign());
+  const auto prepared = prepare(c);
+  const auto cases = expand_cases(c);
+  const auto rows = Store(run_dir(2), c, cases.size(), false).load();
+  REQUIRE(rows.size() == cases.size());
+  const TrainGroup& g = c.groups[0];
+  REQUIRE(g.solver == GroupSolver::modal);
+  eurocode::EnvelopeOptions eo;
+  for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
+  eo.speeds_m_per_s = g.speeds_m_per_s;
+  eo.run.sections_m = c.outputs.sections_m;
+  eo.run.steps_per_period = g.modal.steps_per_period;
+  eo.run.free_vibration_s = g.modal.free_vibration_s;
+  eo.run.distribution = g.modal.distribution;
+  eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+  eurocode::DesignCheckInput ci;
+  ci.track = c.checks.deck;
+  ci.determinant_length_m = c.checks.determinant_length_m;
+  ci.maintenance = c.checks.maintenance;
+  ci.lm71_alpha = c.checks.lm71_alpha;
+  ci.limits = c.checks.limits;
+  std::map<std::string, eurocode::Verdict> solved;
+  for (const auto& v : eurocode::design_checks(*prepared->modal[0], eurocode::run_modal_envelope(*prepared->modal[0], eo), ci))
+    solved[g.name + "/" + v.id] = v;
+  auto verdicts_of = [&](const std::vector<CaseResult>& r) {
+    std::map<std::string, eurocode::Verdict> m;
+    for (const auto& v : summarise(*prepared, cases, r).verdicts) m[v.id] = v;
+    return m;
+  };
+  const std::string dyn = g.name + "/dynamic_factor_eq_6_15_moment";
+  const auto read = verdicts_of(rows);
+  REQUIRE(read.count(dyn));
+  CHECK(read.at(dyn).value == solved.at(dyn).value);  // bit for bit: the same passages, stored exactly
+  CHECK(read.at(dyn).governing->train == solved.at(dyn).governing->train);
+  CHECK(read.at(dyn).governing->speed_m_per_s == solved.at(dyn).governing->speed_m_per_s);
+
+  // The governing case failed: the verdict moves to another case and is incomplete, not dropped.
+  auto holed = rows;
+  int failed = 0;
+  for (auto& r : holed) {
+    const Case& cs = cases[static_cast<std::size_t>(r.index)];
+    if (cs.group == 0 && g.trains[cs.train].name == solved.at(dyn).governing->train &&
+        cs.speed_m_per_s == solved.at(dyn).governing->speed_m_per_s) {
+      r.status = "failed";
+      r.metrics.clear();
+      ++failed;
+    }
+  }
+  REQUIRE(failed == 1);
+  const auto h = verdicts_of(holed);
+  REQUIRE(h.count(dyn));
+  CHECK(h.at(dyn).value < solved.at(dyn).value);
+  CHECK(h.at(g.name + "/vertical_deflection").status == eurocode::CheckStatus::incomplete);
+
+  // Every modal case failed: the group's checks are still there.
+  auto none = rows;
+  for (auto& r : none)
+    if (cases[static_cast<std::size_t>(r.index)].group == 0) {
+      r.status = "failed";
+      r.metrics.clear();
+    }
+  const auto n = verdicts_of(none);
+  REQUIRE(n.count(dyn));
+  CHECK(n.at(dyn).status == eurocode::CheckStatus::incomplete);
+  CHECK_FALSE(n.at(dyn).has_value);
+  CHECK(n.count(g.name + "/vertical_deflection"));
+}
+
 TEST_CASE("The store refuses another campaign and a finished campaign runs no case again", "[campaigns][store]") {
   const fs::path dir = campaign_test::temp_dir("store");
   json small = campaign_test::small_campaign();
@@ -535,7 +607,7 @@ TEST_CASE("The checked statistic is the one the campaign names", "[campaigns][ag
     r["checks"]["statistic"] = stat;
     const Campaign c = parse_campaign(r);
     const auto prepared = prepare(c);
-    const Summary s = summarise(*prepared, expand_cases(c), rows, 1);
+    const Summary s = summarise(*prepared, expand_cases(c), rows);
     // Direct: per cell and section the statistic of a_filtered over the realisations, then the max.
     std::map<std::string, std::vector<double>> cells;
     for (const auto& row : csv.rows)

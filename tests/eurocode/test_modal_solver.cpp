@@ -302,6 +302,66 @@ TEST_CASE("HSLM envelope is identical on 1 and 2 OpenMP threads", "[eurocode][mo
   }
 }
 
+// Aggregation builds a campaign's envelope from its stored cases (envelope_of_cases), never by solving
+// them again: from the passages run one at a time it must be the envelope run_modal_envelope solves, bit
+// for bit; a case without a result drops out of every reduction, and with none the checks say so.
+TEST_CASE("The envelope of stored cases is the solved envelope, and a missing case drops out", "[eurocode][modal][envelope]") {
+  const StructureModel m = StructureModel::build(bridge(), std::nullopt);
+  ModalBasisOptions bo;
+  bo.damping_ratio = 0.01;
+  const ModalBasis b = build_modal_basis(m, bo);
+  EnvelopeOptions eo;
+  eo.trains = {{"A1", hslm_a_axles(1)}, {"A4", hslm_a_axles(4)}};
+  for (int k = 0; k < 9; ++k) eo.speeds_m_per_s.push_back(60.0 + 5.0 * k);
+  eo.run.sections_m = {5.0, 10.0};
+  const EnvelopeResult solved = run_modal_envelope(b, eo);
+  const std::size_t nv = eo.speeds_m_per_s.size(), n = 2 * nv;
+  std::vector<std::vector<ModalSectionPeaks>> stored(n);
+  for (std::size_t c = 0; c < n; ++c)
+    stored[c] = run_modal_passage(b, eo.trains[c / nv].axles, eo.speeds_m_per_s[c % nv], eo.run).sections;
+  const EnvelopeResult read = envelope_of_cases(b, eo, stored);
+  REQUIRE(read.sections.size() == 2);
+  for (std::size_t s = 0; s < 2; ++s) {
+    CHECK(read.sections[s].acceleration_ms2.value == solved.sections[s].acceleration_ms2.value);
+    CHECK(read.sections[s].acceleration_ms2.train == solved.sections[s].acceleration_ms2.train);
+    CHECK(read.sections[s].displacement_m.value == solved.sections[s].displacement_m.value);
+    CHECK(read.sections[s].moment_Nm.value == solved.sections[s].moment_Nm.value);
+    CHECK(read.sections[s].phi_dyn_moment.value == solved.sections[s].phi_dyn_moment.value);
+  }
+  DesignCheckInput in;
+  in.determinant_length_m = L;
+  CHECK(to_json(design_checks(b, read, in)) == to_json(design_checks(b, solved, in)));
+
+  // Without the governing case of section 0 the envelope is the next largest of the others.
+  const EnvelopeValue& top = solved.sections[0].acceleration_ms2;
+  int gc = -1;
+  for (std::size_t c = 0; c < n; ++c)
+    if (static_cast<int>(c / nv) == top.train && eo.speeds_m_per_s[c % nv] == top.speed_m_per_s) gc = static_cast<int>(c);
+  REQUIRE(gc >= 0);
+  std::vector<char> present(n, 1);
+  present[static_cast<std::size_t>(gc)] = 0;
+  const EnvelopeResult holed = envelope_of_cases(b, eo, stored, present);
+  double next = 0.0;
+  for (std::size_t c = 0; c < n; ++c)
+    if (static_cast<int>(c) != gc) next = std::max(next, stored[c][0].max_abs_acceleration_ms2);
+  CHECK(holed.sections[0].acceleration_ms2.value == next);
+  CHECK(holed.sections[0].acceleration_ms2.value < top.value);
+  CHECK(design_checks(b, holed, in).size() == 9);
+
+  // No case with a result: the checks that need one are there, incomplete and without a value.
+  const auto none = design_checks(b, envelope_of_cases(b, eo, stored, std::vector<char>(n, 0)), in);
+  REQUIRE(none.size() == 9);
+  for (int k = 0; k < 3; ++k) {
+    INFO(none[k].id);
+    CHECK(none[k].status == CheckStatus::incomplete);
+    CHECK_FALSE(none[k].has_value);
+  }
+  CHECK(none[1].id == "dynamic_factor_eq_6_15_displacement");
+  CHECK(none[3].id == "vertical_deflection");  // LM71 alone: checked whatever the cases
+  CHECK(none[3].has_value);
+  CHECK_THROWS_AS(envelope_of_cases(b, eo, std::vector<std::vector<ModalSectionPeaks>>(n - 1)), std::invalid_argument);
+}
+
 TEST_CASE("Design checks from an HSLM envelope give every verdict with its governing case", "[eurocode][checks]") {
   const StructureModel m = StructureModel::build(bridge(), std::nullopt);
   ModalBasisOptions bo;

@@ -239,6 +239,30 @@ TEST_CASE("A failing check shows as failing in the PDF and the HTML", "[reports]
   sh("pdftoppm -r 70 -png -f 10 -l 10 " + (d / "report.pdf").string() + " " + (d / "page").string());
 }
 
+// The screening is a result (summary.json screening, written by the run); the report prints it and
+// computes no answer of its own: a hand-edited answer is the one in the HTML.
+TEST_CASE("The report's screening is summary.json's", "[reports][slow]") {
+  const fs::path d = copy_of_smoke("screening");
+  json s = json::parse(slurp(d / "summary.json"));
+  REQUIRE(s.contains("screening"));
+  const json& fig = s["screening"]["figure_6_10"];
+  CHECK(fig["n0_hz"] == s["bridge"]["n0_hz"]);
+  CHECK(fig["span_m"].get<double>() == 36.0);
+  CHECK(s["screening"]["line_speed_kmh"].get<double>() == Approx(140.0));
+  CHECK(s["screening"]["figure_6_9"]["decision"] == "not_required");  // V <= 200 km/h, n0 within Figure 6.10
+  s["screening"]["figure_6_9"]["reason"] = "MARKER-REASON-FROM-SUMMARY";
+  s["screening"]["figure_6_10"]["upper_limit_hz"] = 123.456;
+  std::ofstream(d / "summary.json") << s.dump(1);
+  REQUIRE(report(d, "--no-pdf") == 0);
+  const std::string html = slurp(d / "report.html");
+  CHECK(html.find("MARKER-REASON-FROM-SUMMARY") != std::string::npos);
+  CHECK(html.find("123.5 Hz") != std::string::npos);
+  s.erase("screening");  // an older summary: said to be missing, not recomputed
+  std::ofstream(d / "summary.json") << s.dump(1);
+  REQUIRE(report(d, "--no-pdf") == 0);
+  CHECK(slurp(d / "report.html").find("summary.json screening.figure_6_10") != std::string::npos);
+}
+
 TEST_CASE("Without matplotlib the report is the HTML without figures, a warning and exit 0", "[reports][slow]") {
   const fs::path d = copy_of_smoke("no-matplotlib");
   REQUIRE(report(d, "--python /nonexistent/python3") == 0);
