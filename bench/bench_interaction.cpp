@@ -24,6 +24,7 @@
 
 #include "engine/coupled_passage.hpp"
 #include "engine/model_json.hpp"
+#include "engine/newmark.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"
@@ -224,9 +225,8 @@ void kernels_sets(benchmark::State& state) {
   const PassageInput in = seed_case();
   const StructureModel s = StructureModel::build(in.bridge, in.track);
   const NewmarkRecurrence r(in.solver.dt_s, in.solver.newmark_beta, in.solver.newmark_gamma);
-  const LdltFactor f(s.stiffness() + r.m0 * s.mass() + r.c1 * s.damping(), FillOrdering::metis);
-  const PermutedPairRows rows(s.mass(), s.damping(), f.permutation());
-  const kernels::FactorArrays a = f.arrays(&rows);
+  const NewmarkSystem f(s.mass(), s.damping(), s.stiffness(), r, FillOrdering::metis);
+  const kernels::FactorArrays a = f.arrays();
   const std::size_t nk = static_cast<std::size_t>(f.size()) * k;
   std::vector<double> F(nk, 1e-3), U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), Z(nk), worst(static_cast<std::size_t>(k));
   const kernels::KernelSet* sets[2] = {&kernels::build_kernels(), kernels::avx2_kernels()};

@@ -14,6 +14,7 @@
 #include "engine/energy_balance.hpp"
 #include "engine/json_input.hpp"  // format_number
 #include "engine/modes.hpp"
+#include "engine/newmark.hpp"
 #include "engine/section_recorder.hpp"
 #include "engine/sparse_ldlt.hpp"
 
@@ -123,9 +124,8 @@ class CoupledSolver {
     Avv_ = t_.stiffness() + a0 * t_.mass() + a1 * t_.damping();
     Avv_.makeCompressed();
     if (naive_) return;
-    paths_ = LdltFactor(A0_, FillOrdering::metis, "interaction: the track-bridge step matrix");
+    system_ = NewmarkSystem(A0_, s_.mass(), s_.damping(), FillOrdering::metis, "interaction: the track-bridge step matrix");
     vehicle_ = LdltFactor(Avv_, FillOrdering::amd, "interaction: the vehicles' step matrix");
-    inertia_damping_ = PermutedPairRows(s_.mass(), s_.damping(), paths_.permutation());
     // G = Tᵀ A_VV⁻¹ T, one vehicle solve per wheel; exactly zero between wheels of uncoupled vehicles.
     const auto& wheels = t_.wheels();
     const int nw = static_cast<int>(wheels.size()), nv = t_.n_dofs();
@@ -142,7 +142,7 @@ class CoupledSolver {
       for (int l = 0; l < nw; ++l)
         if (G_(j, l) != 0.0) partners_[j].push_back(l);
     }
-    depth_cap_ = paths_.max_depth() + 1;
+    depth_cap_ = system_.factor().max_depth() + 1;
     path_node_.assign(static_cast<std::size_t>(nw) * 4 * depth_cap_, -1);
     path_y_.assign(path_node_.size(), 0.0);
     path_yd_.assign(path_node_.size(), 0.0);
@@ -218,7 +218,7 @@ class CoupledSolver {
     solve_rebuilding(b_s, *b.b_v[0], x_s, *b.x_v[0]);
     double worst = 0.0;
     for (int p = 0; p < ns; ++p) {
-      LdltFactor::newmark_update(rec, b.U, b.W1, b.W2, p, x_s[p]);
+      NewmarkSystem::update(rec, b.U, b.W1, b.W2, p, x_s[p]);
       const double m = std::abs(x_s[p]);
       worst = (m > worst || m != m) ? m : worst;
     }
@@ -249,10 +249,10 @@ class CoupledSolver {
     // lives on them); then the backward half.
     double* z = z_.data();
     if (!rec && zero_s_.size() != ns) zero_s_.setZero(ns);
-    paths_.forward_newmark_block(k, inertia_damping_, blk.F, rec ? blk.W1 : zero_s_.data(), rec ? blk.W2 : zero_s_.data(), z);
+    system_.forward(k, blk.F, rec ? blk.W1 : zero_s_.data(), rec ? blk.W2 : zero_s_.data(), z);
     if (r > 0) woodbury(z, k);
-    if (rec) paths_.backward_newmark_block(k, z, *rec, blk.U, blk.W1, blk.W2, blk.max_abs_u);
-    else paths_.backward_block(k, z, blk.X);
+    if (rec) system_.backward_update(k, z, *rec, blk.U, blk.W1, blk.W2, blk.max_abs_u);
+    else system_.backward(k, z, blk.X);
     // Back-substitute the vehicles: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
     for (int c = 0; c < k; ++c) {
       if (!active(c)) continue;
@@ -367,7 +367,8 @@ class CoupledSolver {
     path_element_[j] = p.element;
     for (int i = 0; i < 4; ++i) {
       const std::size_t at = (static_cast<std::size_t>(j) * 4 + i) * depth_cap_;
-      path_depth_[4 * j + i] = p.dof[i] < 0 ? -1 : paths_.inverse_path(p.dof[i], &path_node_[at], &path_y_[at], &path_yd_[at]);
+      path_depth_[4 * j + i] =
+          p.dof[i] < 0 ? -1 : system_.factor().inverse_path(p.dof[i], &path_node_[at], &path_y_[at], &path_yd_[at]);
     }
   }
   // (A₀⁻¹) between the DOFs under wheels ja (rows) and jb (columns), 4 × 4 row-major.
@@ -467,8 +468,8 @@ class CoupledSolver {
   bool naive_ = false;
   double a0_ = 0.0, a1_ = 0.0, inertia_ = 1.0;
   SparseMatrix A0_, Avv_;
-  LdltFactor paths_, vehicle_;
-  PermutedPairRows inertia_damping_;  // M_S, C_S by rows in paths_' order
+  NewmarkSystem system_;  // the track–bridge step matrix A₀ (METIS: short paths for entries of A₀⁻¹), M_S and C_S
+  LdltFactor vehicle_;
   Eigen::MatrixXd G_;
   std::vector<std::vector<int>> partners_;
   std::vector<WheelPlace> places_;
@@ -577,7 +578,7 @@ class InteractionCase {
     before_.resize(nw_);
     tmp_s_.resize(ns);
     vs_ = Eigen::VectorXd::Zero(ns);
-    for (Eigen::VectorXd* x : {&dv_, &tmp_v_, &w1v_, &w2v_, &uv_new_, &av_new_}) x->resize(nv);
+    for (Eigen::VectorXd* x : {&dv_, &tmp_v_, &w1v_, &w2v_, &uv_new_}) x->resize(nv);
   }
 
   // The static equilibrium of the coupled system (train on the approach) as the state at rest, with the
@@ -595,7 +596,7 @@ class InteractionCase {
     else if (in_.initial_structure_velocity.size() != 0)
       throw std::invalid_argument("initial_structure_velocity: expected one value per structure DOF");
     // The structure's state is (u, w₁, w₂) (engine/newmark_recurrence.hpp), advanced inside the solve
-    // (LdltFactor::backward_newmark); u̇ and ü are read from it where needed. At rest: ü = 0.
+    // (NewmarkSystem::backward_update); u̇ and ü are read from it where needed. At rest: ü = 0.
     const NewmarkRecurrence& rc = f_.recurrence;
     const Eigen::VectorXd w1 = rc.m0 * us_ + rc.m2 * vs_, w2 = rc.c1 * us_ + rc.c4 * vs_;
     for (int i = 0; i < ns; ++i) {
@@ -701,10 +702,8 @@ class InteractionCase {
     const NewmarkRecurrence& rc = f_.recurrence;
     if (!(max_abs_us <= divergence_displacement_m) || !uv_new_.allFinite())  // the first also catches NaN
       throw DivergenceError("interaction passage diverged (non-finite or unbounded state) at t = " + std::to_string(t) + " s", t);
-    // The vehicles: ü_{n+1} = c0 (u_{n+1} − u_n) − c2 u̇_n − c3 ü_n;  u̇_{n+1} = u̇_n + c6 ü_n + c7 ü_{n+1}.
-    av_new_ = rc.c0 * (uv_new_ - uv_) - rc.c2 * vv_ - rc.c3 * av_;
-    vv_ += rc.c6 * av_ + rc.c7 * av_new_;
-    av_.swap(av_new_);
+    // The vehicles, kept as (u, u̇, ü) (their few DOFs are read whole): the recurrence's textbook form.
+    for (Eigen::Index i = 0; i < uv_.size(); ++i) rc.advance(uv_new_[i], uv_[i], vv_[i], av_[i]);
     dv_ = uv_new_ - uv_;
     uv_ = uv_new_;
     record(step, t);
@@ -855,7 +854,7 @@ class InteractionCase {
   Eigen::VectorXd us_, uv_, vs_, vv_, av_, bv_;  // us_, vs_: copies of the state column (copy_state)
   double* F_ = nullptr;                          // this case's column of the block's structure loads
   int k_ = 1;
-  Eigen::VectorXd tmp_s_, dv_, tmp_v_, w1v_, w2v_, uv_new_, av_new_;
+  Eigen::VectorXd tmp_s_, dv_, tmp_v_, w1v_, w2v_, uv_new_;
   NewmarkStateView state_{nullptr, nullptr, nullptr, nullptr};
   std::vector<double> contact_;
   std::vector<WheelMotion> motion_;
@@ -921,7 +920,7 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
                                   " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
     base.steps = static_cast<int>(steps);
   }
-  const NewmarkRecurrence recurrence(st.dt_s, st.newmark_beta, st.newmark_gamma, st.alpha_m());
+  const NewmarkRecurrence recurrence = st.scheme();
   const PassageFrame frame{structure,
                            train,
                            recurrence,
@@ -1039,7 +1038,7 @@ double on_track_start_x_m(const StructureModel& structure, const TrainModel& tra
 
 SparseMatrix coupled_step_matrix(const StructureModel& structure, const TrainModel& train, double x_lead, double speed_m_per_s,
                                  const SolverSettings& solver) {
-  const NewmarkRecurrence r(solver.dt_s, solver.newmark_beta, solver.newmark_gamma, solver.alpha_m());
+  const NewmarkRecurrence r = solver.scheme();
   CoupledSolver s(structure, train, /*naive_reference=*/true);
   s.set_coefficients(r.m0, r.c1, 1 - r.alpha_m);
   s.place_wheels(x_lead, IrregularityProfile{});

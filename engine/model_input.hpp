@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/newmark_recurrence.hpp"
 #include "engine/vehicle.hpp"
 
 namespace viaduct {
@@ -100,6 +101,9 @@ struct SolverSettings {
   // Its α_m (engine/newmark_recurrence.hpp): 0 = plain Newmark; < 0 balances the inertia at
   // (1 − α_m) ü_{n+1} + α_m ü_n.
   double alpha_m() const { return bossak ? (rho_infinity - 1) / (rho_infinity + 1) : 0.0; }
+  // The scheme these settings name: the one place β, γ and α_m become the integrator's constants
+  // (engine/newmark.hpp). Throws std::invalid_argument for a scheme the recurrence refuses.
+  NewmarkRecurrence scheme() const { return NewmarkRecurrence(dt_s, newmark_beta, newmark_gamma, alpha_m()); }
 };
 
 struct OutputRequest {

@@ -1,18 +1,66 @@
 #include "engine/newmark.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace viaduct {
 
+PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
+                                   const std::vector<int>& perm) {
+  const int n = static_cast<int>(M.rows());
+  // Row i of a symmetric matrix is its column i; explicit zeros are dropped.
+  auto rows_of = [&](const Eigen::SparseMatrix<double>& A, std::vector<int>& p, std::vector<int>& col, std::vector<double>& val) {
+    Eigen::SparseMatrix<double> S = A;
+    S.makeCompressed();
+    p.assign(n + 1, 0);
+    for (int k = 0; k < n; ++k) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(S, perm[k]); it; ++it)
+        if (it.value() != 0.0) {
+          col.push_back(static_cast<int>(it.row()));
+          val.push_back(it.value());
+        }
+      p[k + 1] = static_cast<int>(col.size());
+    }
+  };
+  rows_of(M, mp_, mcol_, mval_);
+  rows_of(C, cp_, ccol_, cval_);
+}
+
+kernels::FactorArrays PermutedPairRows::with(kernels::FactorArrays a) const {
+  a.mp = mp_.data();
+  a.mcol = mcol_.data();
+  a.mval = mval_.data();
+  a.cp = cp_.data();
+  a.ccol = ccol_.data();
+  a.cval = cval_.data();
+  return a;
+}
+
+NewmarkSystem::NewmarkSystem(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& M,
+                             const Eigen::SparseMatrix<double>& C, FillOrdering ordering, const char* what)
+    : factor_(A, ordering, what), rows_(M, C, factor_.permutation()) {}
+
+static void check_block(int k) {
+  if (k < 1 || k > NewmarkSystem::max_block)
+    throw std::invalid_argument("NewmarkSystem: block of " + std::to_string(k) + " columns, expected 1 to " +
+                                std::to_string(NewmarkSystem::max_block));
+}
+
+void NewmarkSystem::forward(int k, const double* F, const double* W1, const double* W2, double* Z) const {
+  check_block(k);
+  kernels::kernels().forward_newmark(k, arrays(), F, W1, W2, Z);
+}
+
+void NewmarkSystem::backward_update(int k, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
+                                    double* worst) const {
+  check_block(k);
+  kernels::kernels().backward_newmark(k, factor_.arrays(), Z, r, U, W1, W2, worst);
+}
+
 NewmarkIntegrator::NewmarkIntegrator(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
-                                     const Eigen::SparseMatrix<double>& K, NewmarkParameters p)
-    : M_(M), C_(C), K_(K), p_(p), recurrence_(p.dt_s, p.beta, p.gamma, p.alpha_m) {
-  const NewmarkRecurrence& r = recurrence_;
-  Eigen::SparseMatrix<double> K_eff = K + r.m0 * M + r.c1 * C;
-  effective_ = LdltFactor(K_eff, FillOrdering::amd, "Newmark: effective matrix K + M/(β dt²) + γC/(β dt)");
-  inertia_damping_ = PermutedPairRows(M, C, effective_.permutation());
-  const auto n = K.rows();
-  u_ = w_ = w2_ = rhs_ = Eigen::VectorXd::Zero(n);
+                                     const Eigen::SparseMatrix<double>& K, const NewmarkRecurrence& scheme)
+    : M_(M), C_(C), K_(K), scheme_(scheme), system_(M, C, K, scheme) {
+  u_ = w_ = w2_ = rhs_ = Eigen::VectorXd::Zero(K.rows());
 }
 
 void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0, const Eigen::VectorXd& f0) {
@@ -24,17 +72,14 @@ void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::Vecto
     LdltFactor mass(M_, FillOrdering::amd, "Newmark: mass matrix");
     mass.solve(r, a0);
   }
-  const NewmarkRecurrence& c = recurrence_;
+  const NewmarkRecurrence& c = scheme_;
   w_ = c.m0 * u_ + c.m2 * v0 + c.m3 * a0;
   w2_ = c.c1 * u_ + c.c4 * v0 + c.c5 * a0;
 }
 
 void NewmarkIntegrator::step(const Eigen::VectorXd& f_next) {
-  // Forward substitution with M w₁ + C w₂ taken row by row, then the backward one with the update of
-  // u and of the next step's w₁, w₂ DOF by DOF: no pass of its own over the state.
-  effective_.forward_newmark(inertia_damping_, f_next, w_, w2_, rhs_);
-  max_abs_displacement_ = effective_.backward_newmark(rhs_, recurrence_, u_.data(), w_.data(), w2_.data());
-  t_ += p_.dt_s;
+  system_.step(1, scheme_, f_next.data(), u_.data(), w_.data(), w2_.data(), rhs_.data(), &max_abs_displacement_);
+  t_ += scheme_.dt_s;
 }
 
 Eigen::VectorXd NewmarkIntegrator::velocity() const {

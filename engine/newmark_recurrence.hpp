@@ -19,6 +19,7 @@ namespace viaduct {
 struct NewmarkRecurrence {
   // Bathe's constants of the Newmark rule: ü' = c0 (u' − u) − c2 u̇ − c3 ü, u̇' = u̇ + c6 ü + c7 ü'.
   double c0, c1, c2, c3, c4, c5, c6, c7;
+  double dt_s;  // the step
   // The inertia's constants: w₁ = m0 u + m2 u̇ + m3 ü, and the step matrix is K + m0 M + c1 C. Plain
   // Newmark: (m0, m2, m3) = (c0, c2, c3). The Wood–Bossak–Zienkiewicz α-method (alpha_m < 0) balances
   // the inertia at (1 − α_m) ü' + α_m ü (Wood, Bossak & Zienkiewicz 1980, Int. J. Numer. Meth. Eng. 15:
@@ -35,6 +36,7 @@ struct NewmarkRecurrence {
     if (!(dt > 0)) throw std::invalid_argument("Newmark: dt must be > 0");
     if (!(beta > 0) || !(gamma > 0)) throw std::invalid_argument("Newmark: beta and gamma must be > 0");
     if (!(alpha_bossak <= 0 && alpha_bossak > -1)) throw std::invalid_argument("Newmark: alpha_m must be in (-1, 0]");
+    dt_s = dt;
     c0 = 1.0 / (beta * dt * dt);
     c1 = gamma / (beta * dt);
     c2 = 1.0 / (beta * dt);
@@ -68,6 +70,13 @@ struct NewmarkRecurrence {
     k[7] = c4 * vw2 + c5 * aw2;
   }
 
+  // The textbook form, for a state kept as (u, u̇, ü) (the vehicles' few DOFs): given u' and u,
+  // ü' = c0 (u' − u) − c2 u̇ − c3 ü and u̇' = u̇ + c6 ü + c7 ü' replace v and a.
+  void advance(double u_new, double u, double& v, double& a) const {
+    const double a_new = c0 * (u_new - u) - c2 * v - c3 * a;
+    v += c6 * a + c7 * a_new;
+    a = a_new;
+  }
   double w1(double u, double v, double a) const { return m0 * u + m2 * v + m3 * a; }
   double w2(double u, double v, double a) const { return c1 * u + c4 * v + c5 * a; }
   double velocity(double u, double w1, double w2) const { return (c5 * (w1 - m0 * u) - m3 * (w2 - c1 * u)) * inv_det; }

@@ -180,11 +180,9 @@ std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& 
     steps = std::max(steps, cases.back()->res.steps);
   }
 
-  // One effective matrix for the block, as NewmarkIntegrator factorises it (AMD: fewest entries).
-  const NewmarkRecurrence rc(st.dt_s, st.newmark_beta, st.newmark_gamma, st.alpha_m());
-  const SparseMatrix K_eff = model.stiffness() + rc.m0 * model.mass() + rc.c1 * model.damping();
-  const LdltFactor effective(K_eff, FillOrdering::amd, "Newmark: effective matrix K + M/(β dt²) + γC/(β dt)");
-  const PermutedPairRows inertia_damping(model.mass(), model.damping(), effective.permutation());
+  // One system for the block (AMD: fewest entries, the fastest full solve).
+  const NewmarkRecurrence rc = st.scheme();
+  const NewmarkSystem system(model.mass(), model.damping(), model.stiffness(), rc);
   std::optional<LdltFactor> mass;  // for the initial accelerations, once
 
   // The state, loads and work vector n × k interleaved (engine/sparse_ldlt.hpp).
@@ -227,8 +225,7 @@ std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& 
       MovingForceCase& m = *cases[c];
       if (m.active) add_axle_loads(model, m.in.axles, x0 + m.in.speed_m_per_s * step * m.in.solver.dt_s, F.data() + c, k);
     }
-    effective.forward_newmark_block(k, inertia_damping, F.data(), W1.data(), W2.data(), Z.data());
-    effective.backward_newmark_block(k, Z.data(), rc, U.data(), W1.data(), W2.data(), worst.data());
+    system.step(k, rc, F.data(), U.data(), W1.data(), W2.data(), Z.data(), worst.data());
     for (int c = 0; c < k; ++c) {
       MovingForceCase& m = *cases[c];
       if (!m.active) continue;

@@ -96,7 +96,7 @@ LdltFactor::LdltFactor(const Eigen::SparseMatrix<double>& A_in, FillOrdering ord
     depth_[j] = parent_[j] < 0 ? 0 : depth_[parent_[j]] + 1;
     max_depth_ = std::max(max_depth_, depth_[j]);
   }
-  // By rows too, for the row-oriented forward substitution of solve_newmark.
+  // By rows too, for the row-oriented forward substitution of the Newmark step (engine/newmark.hpp).
   Rp_.assign(n_ + 1, 0);
   for (int j = 0; j < n_; ++j)
     for (int q = Lp_[j]; q < Lp_[j + 1]; ++q) ++Rp_[Li_[q] + 1];
@@ -114,19 +114,7 @@ LdltFactor::LdltFactor(const Eigen::SparseMatrix<double>& A_in, FillOrdering ord
   path_work_.assign(n_, 0.0);
 }
 
-void LdltFactor::solve_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f, const Eigen::VectorXd& w1,
-                               const Eigen::VectorXd& w2, Eigen::VectorXd& x) {
-  forward_newmark(rows, f, w1, w2, work_);
-  backward(work_, x);
-}
-
-void LdltFactor::forward_newmark(const PermutedPairRows& rows, const Eigen::VectorXd& f, Eigen::Ref<const Eigen::VectorXd> w1,
-                                 Eigen::Ref<const Eigen::VectorXd> w2, Eigen::VectorXd& z) const {
-  z.resize(n_);
-  forward_newmark_block(1, rows, f.data(), w1.data(), w2.data(), z.data());
-}
-
-kernels::FactorArrays LdltFactor::arrays(const PermutedPairRows* rows) const {
+kernels::FactorArrays LdltFactor::arrays() const {
   kernels::FactorArrays a{};
   a.n = n_;
   a.perm = perm_.data();
@@ -137,36 +125,7 @@ kernels::FactorArrays LdltFactor::arrays(const PermutedPairRows* rows) const {
   a.Rp = Rp_.data();
   a.Rj = Rj_.data();
   a.Rx = Rx_.data();
-  if (rows) {
-    a.mp = rows->mp_.data();
-    a.mcol = rows->mcol_.data();
-    a.mval = rows->mval_.data();
-    a.cp = rows->cp_.data();
-    a.ccol = rows->ccol_.data();
-    a.cval = rows->cval_.data();
-  }
   return a;
-}
-
-PermutedPairRows::PermutedPairRows(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
-                                   const std::vector<int>& perm) {
-  const int n = static_cast<int>(M.rows());
-  // Row i of a symmetric matrix is its column i; explicit zeros are dropped.
-  auto rows_of = [&](const Eigen::SparseMatrix<double>& A, std::vector<int>& p, std::vector<int>& col, std::vector<double>& val) {
-    Eigen::SparseMatrix<double> S = A;
-    S.makeCompressed();
-    p.assign(n + 1, 0);
-    for (int k = 0; k < n; ++k) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(S, perm[k]); it; ++it)
-        if (it.value() != 0.0) {
-          col.push_back(static_cast<int>(it.row()));
-          val.push_back(it.value());
-        }
-      p[k + 1] = static_cast<int>(col.size());
-    }
-  };
-  rows_of(M, mp_, mcol_, mval_);
-  rows_of(C, cp_, ccol_, cval_);
 }
 
 void LdltFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
@@ -189,12 +148,6 @@ void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
   backward_block(1, z.data(), x.data());
 }
 
-double LdltFactor::backward_newmark(Eigen::VectorXd& z, const NewmarkRecurrence& r, double* u, double* w1, double* w2) const {
-  double worst = 0.0;
-  backward_newmark_block(1, z.data(), r, u, w1, w2, &worst);
-  return worst;
-}
-
 // ---- k right-hand sides (issue 20): engine/substitution_kernels.hpp, the AVX2 set where the CPU has it.
 
 static void check_block(int k) {
@@ -203,21 +156,9 @@ static void check_block(int k) {
                                 std::to_string(LdltFactor::max_block));
 }
 
-void LdltFactor::forward_newmark_block(int k, const PermutedPairRows& rows, const double* F, const double* W1, const double* W2,
-                                       double* Z) const {
-  check_block(k);
-  kernels::kernels().forward_newmark(k, arrays(&rows), F, W1, W2, Z);
-}
-
-void LdltFactor::backward_newmark_block(int k, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
-                                        double* worst) const {
-  check_block(k);
-  kernels::kernels().backward_newmark(k, arrays(nullptr), Z, r, U, W1, W2, worst);
-}
-
 void LdltFactor::backward_block(int k, double* Z, double* X) const {
   check_block(k);
-  kernels::kernels().backward(k, arrays(nullptr), Z, X);
+  kernels::kernels().backward(k, arrays(), Z, X);
 }
 
 int LdltFactor::inverse_path(int p, int* node, double* y, double* y_over_d) {

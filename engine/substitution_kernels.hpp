@@ -30,7 +30,7 @@ using BackwardNewmarkFn = void (*)(int k, const FactorArrays&, double* Z, const 
                                    double* W2, double* worst);
 using BackwardFn = void (*)(int k, const FactorArrays&, double* Z, double* X);
 
-// What LdltFactor's forward_newmark_block, backward_newmark_block and backward_block run (1 ≤ k ≤ 16).
+// What NewmarkSystem's forward and backward_update and LdltFactor's backward_block run (1 ≤ k ≤ 16).
 struct KernelSet {
   const char* name;
   ForwardFn forward_newmark;

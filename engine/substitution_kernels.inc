@@ -68,7 +68,7 @@ void backward_newmark_k(const FactorArrays& a, double* __restrict Z, const Newma
   for (int j = a.n - 1; j >= 0; --j) {
     double s[K];
     backward_row<K>(a, Z, j, s);
-    // The update of DOF perm[j] (LdltFactor::newmark_update) does not feed the chain: it runs while the
+    // The update of DOF perm[j] (NewmarkSystem::update, engine/newmark.hpp) does not feed the chain: it runs while the
     // next row waits for s.
     const std::size_t p = static_cast<std::size_t>(a.perm[j]) * K;
     for (int c = 0; c < K; ++c) {

@@ -1,4 +1,4 @@
-// The constant-factor kernels under both time loops against dense linear algebra on a real model.
+// The constant factor and the Newmark system's step (both time loops) against dense linear algebra on a real model.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "engine/newmark.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"
@@ -52,13 +53,13 @@ TEST_CASE("Entries of A⁻¹ from elimination-tree paths equal the dense inverse
   }
 }
 
-TEST_CASE("The split solve, its path sums and the Newmark solve equal dense solutions", "[engine][solver]") {
+TEST_CASE("The split solve and its path sums equal dense solutions", "[engine][solver]") {
   const StructureModel m = small_model();
   const SparseMatrix A = m.stiffness() + 1.6e7 * m.mass() + 4e3 * m.damping();
   const int n = static_cast<int>(A.rows());
   const Eigen::MatrixXd dense = Eigen::MatrixXd(A);
   LdltFactor f(A, FillOrdering::metis);
-  const Eigen::VectorXd b = random_vector(n, 1), w1 = random_vector(n, 2), w2 = random_vector(n, 3);
+  const Eigen::VectorXd b = random_vector(n, 1);
   const Eigen::VectorXd x_ref = dense.ldlt().solve(b);
   Eigen::VectorXd x, z;
   f.solve(b, x);
@@ -72,19 +73,29 @@ TEST_CASE("The split solve, its path sums and the Newmark solve equal dense solu
     const int d = f.inverse_path(p, node.data(), y.data(), yd.data());
     CHECK(LdltFactor::path_sum(node.data(), yd.data(), d, z) == Approx(x_ref[p]).margin(1e-10 * x_ref.cwiseAbs().maxCoeff()));
   }
-  // x = A⁻¹ (b + M w₁ + C w₂) with the products inside the forward substitution.
-  const PermutedPairRows rows(m.mass(), m.damping(), f.permutation());
+}
+
+TEST_CASE("The Newmark system's step: the products inside the forward substitution, the update inside the backward one",
+          "[engine][solver]") {
+  const StructureModel m = small_model();
+  const NewmarkRecurrence rec(5e-4, 0.2525, 0.505);
+  const NewmarkSystem sys(m.mass(), m.damping(), m.stiffness(), rec, FillOrdering::metis);
+  const int n = sys.size();
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(m.stiffness() + rec.m0 * m.mass() + rec.c1 * m.damping());
+  const Eigen::VectorXd b = random_vector(n, 1), w1 = random_vector(n, 2), w2 = random_vector(n, 3);
+  // x = A⁻¹ (b + M w₁ + C w₂) with A = K + m0 M + c1 C.
   const Eigen::VectorXd rhs = b + m.mass() * w1 + m.damping() * w2;
   const Eigen::VectorXd xn_ref = dense.ldlt().solve(rhs);
-  f.solve_newmark(rows, b, w1, w2, x);
+  Eigen::VectorXd z(n), x(n);
+  sys.forward(1, b.data(), w1.data(), w2.data(), z.data());
+  sys.backward(1, z.data(), x.data());
   CHECK((x - xn_ref).lpNorm<Eigen::Infinity>() < 1e-10 * xn_ref.lpNorm<Eigen::Infinity>());
   // The backward half with the Newmark update inside: u' = the same solution, w₁', w₂' the recurrence's
   // (engine/newmark_recurrence.hpp) of every DOF, and max |u'|.
-  const NewmarkRecurrence rec(5e-4, 0.2525, 0.505);
   Eigen::VectorXd u = random_vector(n, 4), w1s = w1, w2s = w2;
   const Eigen::VectorXd u_old = u;
-  f.forward_newmark(rows, b, w1, w2, z);
-  const double worst = f.backward_newmark(z, rec, u.data(), w1s.data(), w2s.data());
+  double worst = 0.0;
+  sys.step(1, rec, b.data(), u.data(), w1s.data(), w2s.data(), z.data(), &worst);
   CHECK((u - xn_ref).lpNorm<Eigen::Infinity>() < 1e-10 * xn_ref.lpNorm<Eigen::Infinity>());
   CHECK(worst == Approx(u.cwiseAbs().maxCoeff()));
   for (int p = 0; p < n; p += 7) {
@@ -94,8 +105,9 @@ TEST_CASE("The split solve, its path sums and the Newmark solve equal dense solu
   // A NaN in the right-hand side shows in the returned maximum (the passages' divergence check).
   Eigen::VectorXd b_nan = b;
   b_nan[n / 2] = std::numeric_limits<double>::quiet_NaN();
-  f.forward_newmark(rows, b_nan, w1, w2, z);
-  CHECK(std::isnan(f.backward_newmark(z, rec, u.data(), w1s.data(), w2s.data())));
+  sys.step(1, rec, b_nan.data(), u.data(), w1s.data(), w2s.data(), z.data(), &worst);
+  CHECK(std::isnan(worst));
+  CHECK_THROWS_AS(sys.forward(0, b.data(), w1.data(), w2.data(), z.data()), std::invalid_argument);
 }
 
 TEST_CASE("A matrix that is not positive definite is refused by name", "[engine][solver]") {

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/newmark.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"
@@ -20,7 +21,7 @@ struct Outputs {
 };
 
 // forward_newmark, then backward_newmark (state) and, on a copy of z, backward (solution), k columns.
-Outputs run(const kernels::KernelSet& set, const LdltFactor& f, const PermutedPairRows& rows, const NewmarkRecurrence& r, int k,
+Outputs run(const kernels::KernelSet& set, const NewmarkSystem& f, const NewmarkRecurrence& r, int k,
             const std::vector<double>& F, const std::vector<double>& U0, const std::vector<double>& W10,
             const std::vector<double>& W20) {
   Outputs o;
@@ -29,7 +30,7 @@ Outputs run(const kernels::KernelSet& set, const LdltFactor& f, const PermutedPa
   o.U = U0, o.W1 = W10, o.W2 = W20;
   o.X.assign(nk, 0.0);
   o.worst.assign(static_cast<std::size_t>(k), 0.0);
-  const kernels::FactorArrays a = f.arrays(&rows);
+  const kernels::FactorArrays a = f.arrays();
   set.forward_newmark(k, a, F.data(), o.W1.data(), o.W2.data(), o.Z.data());
   std::vector<double> z2 = o.Z;
   set.backward(k, a, z2.data(), o.X.data());
@@ -55,8 +56,7 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
   const StructureModel s =
       StructureModel::build(test::simply_supported(12.0, 1.722e10, 15575, 0.6, 0.01), track_preset("zhai2004"));
   const NewmarkRecurrence r(4e-4, 0.2525, 0.505);
-  const LdltFactor f(s.stiffness() + r.m0 * s.mass() + r.c1 * s.damping(), FillOrdering::metis);
-  const PermutedPairRows rows(s.mass(), s.damping(), f.permutation());
+  const NewmarkSystem f(s.mass(), s.damping(), s.stiffness(), r, FillOrdering::metis);
   const int n = f.size();
   std::mt19937_64 rng(20);
   std::uniform_real_distribution<double> d(-1.0, 1.0);
@@ -69,11 +69,11 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
     std::vector<double> F(nk), U(nk), W1(nk), W2(nk);
     for (auto* v : {&F, &U, &W1, &W2})
       for (double& x : *v) x = d(rng) * 1e-3;
-    const Outputs ref = run(kernels::build_kernels(), f, rows, r, k, F, U, W1, W2);
+    const Outputs ref = run(kernels::build_kernels(), f, r, k, F, U, W1, W2);
     // Every instruction set: the same bits.
     for (const auto* set : sets) {
       INFO(set->name);
-      const Outputs o = run(*set, f, rows, r, k, F, U, W1, W2);
+      const Outputs o = run(*set, f, r, k, F, U, W1, W2);
       CHECK(same_bits(o.Z, ref.Z));
       CHECK(same_bits(o.U, ref.U));
       CHECK(same_bits(o.W1, ref.W1));
@@ -83,8 +83,7 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
     }
     // Every column: the one-column kernels on that column alone.
     for (int c = 0; c < k; ++c) {
-      const Outputs one =
-          run(kernels::kernels(), f, rows, r, 1, column(F, k, c), column(U, k, c), column(W1, k, c), column(W2, k, c));
+      const Outputs one = run(kernels::kernels(), f, r, 1, column(F, k, c), column(U, k, c), column(W1, k, c), column(W2, k, c));
       CHECK(same_bits(one.U, column(ref.U, k, c)));
       CHECK(same_bits(one.W2, column(ref.W2, k, c)));
       CHECK(same_bits(one.X, column(ref.X, k, c)));
