@@ -90,6 +90,7 @@ target_link_libraries(viaduct_suitesparse INTERFACE ${VIADUCT_SUITESPARSE_LIBS})
 
 # ---- Libraries, linked one way: engine <- eurocode <- campaigns <- reports; psd stands alone ----
 include(GNUInstallDirs)  # the libraries' install-tree include folder (cmake/ViaductInstall.cmake)
+add_subdirectory(input)
 add_subdirectory(engine)
 add_subdirectory(psd)
 add_subdirectory(eurocode)

@@ -18,7 +18,7 @@
 #include "campaigns/expansion.hpp"
 #include "campaigns/store.hpp"
 #include "commands.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "eurocode/damping.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 #include "campaigns/campaign.hpp"
 #include "commands.hpp"
 #include "engine/coupled_passage.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/modes.hpp"
 #include "engine/structure.hpp"

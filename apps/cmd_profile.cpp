@@ -26,7 +26,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 
 #include "psd/bands.hpp"

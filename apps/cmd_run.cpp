@@ -14,7 +14,7 @@
 #include "campaigns/runner.hpp"
 #include "campaigns/shard.hpp"
 #include "commands.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 
 void add_run_command(CLI::App& app) {

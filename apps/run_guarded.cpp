@@ -2,7 +2,7 @@
 #include <regex>
 
 #include "commands.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "output_files.hpp"
 
 namespace viaduct::cli {

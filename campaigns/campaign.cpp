@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "engine/coupled_passage.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"

@@ -6,7 +6,7 @@
 #include <optional>
 #include <set>
 
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/simulate.hpp"
 
 namespace viaduct::campaigns {

@@ -12,7 +12,7 @@
 #include "campaigns/runner.hpp"
 #include "campaigns/shard.hpp"
 #include "campaigns/store.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 
 namespace viaduct::campaigns {
 namespace {

@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #endif
 
 namespace viaduct::campaigns {

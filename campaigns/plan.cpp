@@ -11,7 +11,7 @@
 
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"
 #include "eurocode/modal_solver.hpp"

@@ -26,7 +26,7 @@
 #include "campaigns/store.hpp"
 #include "engine/divergence.hpp"
 #include "engine/coupled_passage.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/passage.hpp"
 #include "eurocode/filter.hpp"

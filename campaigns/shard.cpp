@@ -15,7 +15,7 @@
 #include "campaigns/output_lock.hpp"
 #include "campaigns/plan.hpp"
 #include "campaigns/store.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 
 namespace viaduct::campaigns {
 namespace {

@@ -8,7 +8,7 @@
 #include "campaigns/aggregate.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/estimators.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 
 namespace viaduct::campaigns {

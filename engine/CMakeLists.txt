@@ -1,11 +1,10 @@
 # engine: the track–bridge finite-element model, moving forces, modes (and, later, vehicles and coupling).
-# Depends on no other Viaduct folder.
+# Depends on input/ (the strict JSON layer) alone.
 add_library(viaduct_engine STATIC
   beam.cpp
   coupled_passage.cpp
   energy_balance.cpp
   irregularity.cpp
-  json_input.cpp
   model_checks.cpp
   model_json.cpp
   modes.cpp
@@ -30,7 +29,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND VIADUCT_HAVE_MAVX2)
   set_source_files_properties(substitution_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
   set_source_files_properties(substitution_kernels.cpp PROPERTIES COMPILE_DEFINITIONS VIADUCT_AVX2_KERNELS)
 endif()
-target_link_libraries(viaduct_engine PUBLIC Eigen3::Eigen Spectra::Spectra viaduct_suitesparse
+target_link_libraries(viaduct_engine PUBLIC viaduct_input Eigen3::Eigen Spectra::Spectra viaduct_suitesparse
                                             nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # The build's identity (engine/build_info.hpp): the git revision is read on every build, the generated

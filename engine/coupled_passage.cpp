@@ -12,7 +12,7 @@
 
 #include "engine/divergence.hpp"
 #include "engine/energy_balance.hpp"
-#include "engine/json_input.hpp"  // format_number
+#include "input/json_input.hpp"  // format_number
 #include "engine/modes.hpp"
 #include "engine/newmark.hpp"
 #include "engine/section_recorder.hpp"

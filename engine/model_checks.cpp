@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 
 namespace viaduct {
 

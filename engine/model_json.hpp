@@ -9,6 +9,7 @@
 
 #include "engine/model_checks.hpp"
 #include "engine/model_input.hpp"
+#include "input/json_file.hpp"  // read_json_file: every model and campaign is read through it
 
 namespace viaduct {
 
@@ -49,14 +50,6 @@ nlohmann::json train_json(const TrainInput& t);
 
 // base_dir: the folder relative file names in the model (irregularity CSV, train library) refer to.
 PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir = "");
-// Every input file goes through here (JSON, irregularity CSV, profile SPEC): refuses what is not a
-// regular file (a FIFO, /dev/zero, a folder), more than max_bytes, or text holding a NUL byte
-// (everything after it used to be ignored). Errors are InputError at "" naming the path; `what` says
-// what kind of file was expected ("a JSON file").
-std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what);
-// Reads and parses a file; a JSON syntax error becomes an InputError at "/" with the parser's position.
-// Refuses what is not a regular file of at most max_json_file_bytes (see parse_json_text for the rest).
-nlohmann::json read_json_file(const std::string& path);
 // An irregularity CSV read strictly: header "x_m,z_m", then rows of exactly two finite numbers (no
 // trailing text, no third column), at least 4 rows on a uniform x grid. InputError at `pointer`.
 struct IrregularityCsv {
@@ -69,12 +62,4 @@ IrregularityCsv parse_irregularity_csv(const std::string& text, const std::strin
 inline constexpr double max_profile_x_m = 1e6;  // 1 000 km of line
 inline constexpr double max_profile_z_m = 1.0;  // a rail height of a metre is not an irregularity
 inline constexpr std::size_t max_csv_file_bytes = 256u << 20;
-// Parses JSON text strictly: a syntax error (also NaN, Infinity, a truncated file) is an InputError at
-// "/" with the parser's position; a key given twice in one object, or nesting deeper than
-// max_json_depth, is an InputError at its pointer.
-nlohmann::json parse_json_text(const std::string& text);
-inline constexpr std::size_t max_json_depth = 64;
-
-inline constexpr std::size_t max_json_file_bytes = 64u << 20;
-
 }  // namespace viaduct

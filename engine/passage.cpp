@@ -11,7 +11,7 @@
 #include "engine/newmark.hpp"
 #include "engine/section_recorder.hpp"
 #include "engine/sparse_ldlt.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 
 namespace viaduct {
 double passage_duration_s(const StructureModel& model, const std::vector<Axle>& axles, double speed_m_per_s) {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "engine/modes.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 
 namespace viaduct {
 namespace {

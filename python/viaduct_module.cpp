@@ -25,7 +25,7 @@
 #include "campaigns/shard.hpp"
 #include "commands.hpp"
 #include "engine/build_info.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/simulate.hpp"
 #include "engine/train_model.hpp"

@@ -22,6 +22,7 @@ function(viaduct_add_tests lib)
   catch_discover_tests(tests_${lib} TEST_PREFIX "${lib}: " PROPERTIES TIMEOUT 600)
 endfunction()
 
+viaduct_add_tests(input)
 viaduct_add_tests(engine)
 viaduct_add_tests(psd)
 viaduct_add_tests(eurocode)

@@ -9,7 +9,7 @@
 
 #include "engine/coupled_passage.hpp"
 #include "engine/divergence.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/modes.hpp"
 #include "engine/passage.hpp"

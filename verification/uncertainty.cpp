@@ -10,7 +10,7 @@
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
 #include "campaigns/sampling.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "verification/groups.hpp"
 
 namespace viaduct::verification {

@@ -6,7 +6,7 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "helpers.hpp"
 

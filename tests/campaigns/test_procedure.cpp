@@ -8,7 +8,7 @@
 #include "campaigns/aggregate.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/runner.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "helpers.hpp"
 
 using namespace viaduct;

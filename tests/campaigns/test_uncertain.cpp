@@ -13,7 +13,7 @@
 #include "campaigns/plan.hpp"
 #include "campaigns/runner.hpp"
 #include "campaigns/sampling.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/vehicle.hpp"
 #include "helpers.hpp"

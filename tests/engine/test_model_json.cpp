@@ -1,7 +1,7 @@
 // MODEL.json parsing: bad input is refused with the JSON pointer of the fault and what was expected.
 #include <catch2/catch.hpp>
 
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/train_model.hpp"
 

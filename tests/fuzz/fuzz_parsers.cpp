@@ -13,7 +13,7 @@
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/expansion.hpp"
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "psd/profile_spec.hpp"
 

@@ -1,5 +1,6 @@
-#include "engine/json_input.hpp"
+#include "input/json_input.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -118,6 +119,11 @@ JsonObject JsonObject::object(const std::string& key) const { return JsonObject(
 void JsonObject::reject_unknown_keys(const std::vector<std::string>& allowed) const {
   for (auto it = j_.begin(); it != j_.end(); ++it) {
     if (read_.count(it.key())) continue;
+    // A key of the schema that the parser did not read here is ignored by these settings: refused too
+    // (it would change nothing, silently), but not called unknown.
+    if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end())
+      throw InputError(pointer(it.key()),
+                       "found \"" + it.key() + "\", which the other settings given here do not use: remove it");
     std::string list;
     for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
     throw InputError(pointer(it.key()), "unknown key \"" + it.key() + "\", expected one of: " + list);

@@ -1,0 +1,127 @@
+// The input layer on its own (issue 21): this program links viaduct_input alone, so the strict JSON
+// reader cannot lean on the engine. What every parser above it relies on: the pointer of each fault, the
+// value found and the value expected, unknown keys refused, and files read strictly.
+#include <catch2/catch.hpp>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "input/json_file.hpp"
+#include "input/json_input.hpp"
+
+using namespace viaduct;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+// The InputError a call throws (fails the test if it throws nothing or something else).
+template <class F>
+InputError error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  FAIL("no InputError");
+  return InputError("", "");
+}
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("viaduct-input-test-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+}  // namespace
+
+TEST_CASE("JsonObject names the pointer, the value found and the value expected", "[input]") {
+  const json j = json::parse(R"({"bridge": {"spans_m": [36, -1], "damping_ratio": "x", "n": 0}, "a/b~": 1})");
+  const JsonObject root(j, "");
+  const JsonObject bridge = root.object("bridge");
+  const InputError span = error_of([&] { bridge.numbers("spans_m", NumberRule::positive, "m"); });
+  CHECK(span.pointer() == "/bridge/spans_m/1");
+  CHECK(std::string(span.what()).find("found -1") != std::string::npos);
+  CHECK(std::string(span.what()).find("(m)") != std::string::npos);
+  const InputError zeta = error_of([&] { bridge.number("damping_ratio", NumberRule::non_negative, ""); });
+  CHECK(zeta.pointer() == "/bridge/damping_ratio");
+  CHECK(std::string(zeta.what()).find("found \"x\", expected a number") != std::string::npos);
+  CHECK(error_of([&] { bridge.integer_or("n", 1, 1); }).pointer() == "/bridge/n");
+  CHECK(error_of([&] { bridge.at("EI_Nm2"); }).pointer() == "/bridge/EI_Nm2");
+  CHECK(bridge.number_or("EI_Nm2", 2.5, NumberRule::positive, "N*m^2") == 2.5);  // absent: the default
+  // RFC 6901: '~' and '/' in a key are escaped as ~0 and ~1.
+  CHECK(root.pointer("a/b~") == "/a~1b~0");
+  CHECK(json_pointer_append("/x", std::size_t{3}) == "/x/3");
+  CHECK(error_of([] { JsonObject(json::array(), "/trains/0"); }).pointer() == "/trains/0");
+}
+
+TEST_CASE("A key nobody read is refused, with the keys that are allowed", "[input]") {
+  const json j = json::parse(R"({"speed_kmh": 300, "sped_kmh": 310})");
+  const JsonObject o(j, "/run");
+  CHECK(o.number("speed_kmh", NumberRule::positive, "km/h") == 300.0);
+  const InputError e = error_of([&] { o.reject_unknown_keys({"speed_kmh"}); });
+  CHECK(e.pointer() == "/run/sped_kmh");
+  CHECK(std::string(e.what()).find("speed_kmh") != std::string::npos);
+  CHECK(std::string(e.what()).find("unknown key \"sped_kmh\"") != std::string::npos);
+  // A key of the schema the parser did not read (the other settings do not use it) is refused as such.
+  const json j2 = json::parse(R"({"speed_kmh": 300})");
+  const JsonObject unread(j2, "");
+  const InputError u = error_of([&] { unread.reject_unknown_keys({"speed_kmh"}); });
+  CHECK(u.pointer() == "/speed_kmh");
+  CHECK(std::string(u.what()).find("do not use") != std::string::npos);
+}
+
+TEST_CASE("JSON text is parsed strictly: duplicate keys, depth, non-finite numbers, trailing text", "[input]") {
+  CHECK(parse_json_text(R"({"a": [1, {"b": 2}]})")["a"][1]["b"] == 2);
+  const InputError dup = error_of([] { parse_json_text(R"({"a": [1, {"b": 2, "b": 3}]})"); });
+  CHECK(dup.pointer() == "/a/1/b");
+  CHECK(std::string(dup.what()).find("twice") != std::string::npos);
+  std::string deep;
+  for (std::size_t k = 0; k <= max_json_depth; ++k) deep += "[";
+  CHECK(std::string(error_of([&] { parse_json_text(deep); }).what()).find("nesting deeper") != std::string::npos);
+  std::string ok_depth;
+  for (std::size_t k = 0; k < max_json_depth; ++k) ok_depth += "[";
+  for (std::size_t k = 0; k < max_json_depth; ++k) ok_depth += "]";
+  CHECK_NOTHROW(parse_json_text(ok_depth));
+  for (const char* bad : {R"({"x": NaN})", R"({"x": Infinity})", R"({"x": 1} trailing)", R"({"x": 1)", R"({"x": 1e999})", ""}) {
+    INFO(bad);
+    CHECK(error_of([&] { parse_json_text(bad); }).pointer().empty());
+  }
+  CHECK(std::string(error_of([] { parse_json_text(R"({"x": 1e999})"); }).what()).find("finite") != std::string::npos);
+}
+
+TEST_CASE("Input files are regular files of bounded size without a NUL byte", "[input]") {
+  const fs::path good = scratch("good.json"), nul = scratch("nul.json"), big = scratch("big.json");
+  std::ofstream(good) << R"({"name": "ok"})";
+  {
+    std::ofstream out(nul, std::ios::binary);
+    out << R"({"name": "ok"})";
+    out.put('\0');
+    out << "garbage";
+  }
+  CHECK(read_json_file(good.string())["name"] == "ok");
+  CHECK(std::string(error_of([&] { read_json_file(nul.string()); }).what()).find("NUL byte at offset 14") != std::string::npos);
+  std::ofstream(big) << std::string(100, ' ') << "{}";
+  CHECK(std::string(error_of([&] { read_input_file(big.string(), 64, "a JSON file"); }).what()).find("at most 64 bytes") !=
+        std::string::npos);
+  CHECK(std::string(error_of([&] { read_json_file(good.parent_path().string()); }).what()).find("not a regular file") !=
+        std::string::npos);
+  CHECK(std::string(error_of([] { read_json_file("/dev/zero"); }).what()).find("not a regular file") != std::string::npos);
+  const fs::path fifo = scratch("fifo.json");
+  fs::remove(fifo);
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(std::string(error_of([&] { read_json_file(fifo.string()); }).what()).find("not a regular file") != std::string::npos);
+  CHECK(std::string(error_of([&] { read_json_file((good.string() + ".missing")); }).what()).find("cannot open") !=
+        std::string::npos);
+  CHECK(std::string(error_of([] { read_json_file(""); }).what()).find("empty file name") != std::string::npos);
+  fs::remove_all(good.parent_path());
+}
+
+TEST_CASE("Numbers in messages: ten significant digits, no trailing zeros", "[input]") {
+  CHECK(format_number(0.6) == "0.6");
+  CHECK(format_number(1.722e11) == "1.722e+11");
+  CHECK(format_number(1.0 / 3.0) == "0.3333333333");
+  CHECK(format_number(1.0 / 3.0, 3) == "0.333");
+  CHECK(describe_json(json::array({1, 2})) == "an array of 2");
+  CHECK(describe_json(json::object()) == "an object");
+}
