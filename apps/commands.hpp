@@ -16,8 +16,9 @@ int& command_exit_status();
 // Runs a command body and maps failures to exit statuses with a one-line message on stderr:
 // viaduct::InputError and std::invalid_argument → 2 (bad input), anything else → 3 (run failed).
 void run_guarded(const std::function<int()>& body);
-// The MODEL.json pointer a model builder's std::invalid_argument message names ("bridge.supports[2].x_m"
-// → "/bridge/supports/2/x_m"); "" when none fits. Also the Python module's (python/viaduct_module.cpp).
+// The MODEL.json pointer a model builder's plain std::invalid_argument message names (the vehicle
+// model's "vehicle \"…\"" → "/train"); "" when none fits (FieldError carries its own pointer). Also the
+// Python module's (python/viaduct_module.cpp).
 std::string pointer_of_builder_message(const std::string& message);
 
 // --threads: at most 4 per core of this machine and never fewer than 64 allowed — more only

@@ -1,5 +1,4 @@
 #include <iostream>
-#include <regex>
 
 #include "commands.hpp"
 #include "input/json_input.hpp"
@@ -7,21 +6,10 @@
 
 namespace viaduct::cli {
 
-// The model builders name what they reject as a dotted path ("bridge.rayleigh_modes",
-// "bridge.supports[2].x_m", "track.end_transition_m", "vehicle \"name\": …"): the MODEL.json pointer of
-// that key, so that every exit-2 message of simulate and modes names one (issue 18). "" when none fits.
+// The model builders name what they reject by its pointer (FieldError, input/json_input.hpp); the
+// vehicle model names a vehicle ("vehicle \"name\": …"), which is somewhere in /train. "" when none fits.
 std::string pointer_of_builder_message(const std::string& m) {
-  static const std::regex path(R"(^(bridge|track)\.([A-Za-z0-9_]+)(\[(\d+)\])?(\.([A-Za-z0-9_]+))?)");
-  std::smatch mm;
-  if (std::regex_search(m, mm, path)) {
-    std::string p = "/" + mm[1].str() + "/" + mm[2].str();
-    if (mm[4].matched) p += "/" + mm[4].str();
-    if (mm[6].matched) p += "/" + mm[6].str();
-    return p;
-  }
   if (m.rfind("vehicle \"", 0) == 0) return "/train";
-  if (m.rfind("bridge:", 0) == 0) return "/bridge";
-  if (m.rfind("track:", 0) == 0) return "/track";
   return "";
 }
 
@@ -36,6 +24,10 @@ void run_guarded(const std::function<int()>& body) {
   } catch (const InputError& e) {
     std::cerr << "viaduct: input error at " << (e.pointer().empty() ? "/" : e.pointer()) << ": "
               << std::string(e.what()).substr(e.pointer().size() + 2) << "\n";
+    command_exit_status() = exit_bad_input;
+  } catch (const FieldError& e) {
+    const InputError in = e.input_error("");  // MODEL.json and campaigns keep both sections at the root
+    std::cerr << "viaduct: input error at " << in.pointer() << ": " << e.message() << "\n";
     command_exit_status() = exit_bad_input;
   } catch (const std::invalid_argument& e) {
     const std::string ptr = pointer_of_builder_message(e.what());

@@ -930,6 +930,9 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       if (v == 0)
         c.bare_n0_hz =
             c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
+    } catch (const FieldError& e) {
+      if (v == 0) throw e.input_error("");  // the nominal bridge and track, as written at the root
+      throw InputError("/bounds", std::string("found a bridge the FE model rejects: ") + e.what());
     } catch (const std::invalid_argument& e) {
       throw InputError(v == 0 ? "/bridge" : "/bounds", std::string("found a bridge the FE model rejects: ") + e.what());
     }

@@ -70,11 +70,8 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
                          std::to_string(max_bridge_elements) + " bridge elements");
   try {
     (void)bridge_node_positions(b);
-  } catch (const std::invalid_argument& e) {
-    std::string msg = e.what();
-    const std::string prefix = "bridge.element_m = ";
-    if (msg.rfind(prefix, 0) == 0) msg = "found " + msg.substr(prefix.size());
-    throw InputError(o.pointer("element_m"), msg);
+  } catch (const FieldError& e) {
+    throw e.input_error(pointer);
   }
   const double L = b.length_m();
   if (o.has("supports")) {

@@ -59,8 +59,9 @@ SparseMatrix to_sparse(int n, const Triplets& t) {
 }  // namespace
 
 std::vector<double> bridge_node_positions(const BridgeInput& bridge) {
-  if (bridge.spans_m.empty()) throw std::invalid_argument("bridge: at least one span is needed");
-  if (!(bridge.element_m > 0)) throw std::invalid_argument("bridge.element_m must be > 0");
+  if (bridge.spans_m.empty()) throw FieldError("bridge", "/spans_m", "found none, expected at least one span");
+  if (!(bridge.element_m > 0))
+    throw FieldError("bridge", "/element_m", "found " + format_number(bridge.element_m) + ", expected > 0");
   std::vector<double> x{0.0};
   double start = 0.0;
   for (size_t s = 0; s < bridge.spans_m.size(); ++s) {
@@ -69,10 +70,10 @@ std::vector<double> bridge_node_positions(const BridgeInput& bridge) {
     const long n = std::lround(ratio);
     if (n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-6 * std::max(1.0, ratio)) {
       const long lo = std::max(1L, static_cast<long>(std::floor(ratio))), hi = lo + 1;
-      throw std::invalid_argument("bridge.element_m = " + format_number(bridge.element_m) + " does not divide span " +
-                                  std::to_string(s + 1) + " (" + format_number(L) +
-                                  " m) into whole elements: expected L/n, e.g. " + format_number(L / hi) + " or " +
-                                  format_number(L / lo));
+      throw FieldError("bridge", "/element_m",
+                       "found " + format_number(bridge.element_m) + " does not divide span " + std::to_string(s + 1) + " (" +
+                           format_number(L) + " m) into whole elements: expected L/n, e.g. " + format_number(L / hi) + " or " +
+                           format_number(L / lo));
     }
     for (long i = 1; i <= n; ++i) x.push_back(start + L * static_cast<double>(i) / static_cast<double>(n));
     start += L;
@@ -88,7 +89,10 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   const double L = bridge_in.length_m();
   const int n_spans = static_cast<int>(bridge_in.spans_m.size());
   if (static_cast<int>(bridge_in.EI_Nm2.size()) != n_spans || static_cast<int>(bridge_in.mass_kg_per_m.size()) != n_spans)
-    throw std::invalid_argument("bridge: EI_Nm2 and mass_kg_per_m need one value per span");
+    throw FieldError("bridge", static_cast<int>(bridge_in.EI_Nm2.size()) != n_spans ? "/EI_Nm2" : "/mass_kg_per_m",
+                     "found " + std::to_string(bridge_in.EI_Nm2.size()) + " EI_Nm2 and " +
+                         std::to_string(bridge_in.mass_kg_per_m.size()) + " mass_kg_per_m values, expected one value per span (" +
+                         std::to_string(n_spans) + ")");
 
   // Supports: default rigid vertical, free rotation at every span end (simply supported / continuous).
   std::vector<BridgeSupport> supports = bridge_in.supports;
@@ -141,12 +145,14 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   for (size_t k = 0; k < supports.size(); ++k) {
     const int node = s.bridge_.node_at(supports[k].x_m, node_tol);
     if (node < 0)
-      throw std::invalid_argument("bridge.supports[" + std::to_string(k) + "].x_m = " + format_number(supports[k].x_m) +
-                                  ": expected a node of the bridge mesh (a multiple of element_m = " +
-                                  format_number(bridge_in.element_m) + " within [0, " + format_number(L) + "])");
+      throw FieldError("bridge", "/supports/" + std::to_string(k) + "/x_m",
+                       "found " + format_number(supports[k].x_m) +
+                           ", expected a node of the bridge mesh (a multiple of element_m = " +
+                           format_number(bridge_in.element_m) + " within [0, " + format_number(L) + "])");
     if (std::find(support_node.begin(), support_node.end(), node) != support_node.end())
-      throw std::invalid_argument("bridge.supports[" + std::to_string(k) + "].x_m = " + format_number(supports[k].x_m) +
-                                  ": a support at this position is already defined");
+      throw FieldError(
+          "bridge", "/supports/" + std::to_string(k) + "/x_m",
+          "found " + format_number(supports[k].x_m) + ", where a support is already defined: expected each position once");
     support_node.push_back(node);
     if (supports[k].vertical.kind == SupportStiffness::Kind::rigid) w_fixed[node] = 1;
     if (supports[k].rotational.kind == SupportStiffness::Kind::rigid) th_fixed[node] = 1;
@@ -183,8 +189,9 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
     const double transition = tr.end_transition_m < 0 ? std::min({12.0, tr.approach_m / 2, tr.after_m / 2}) : tr.end_transition_m;
     s.end_transition_m_ = std::max(0.0, transition);
     if (transition > 0 && (transition > tr.approach_m + node_tol || transition > tr.after_m + node_tol))
-      throw std::invalid_argument("track.end_transition_m = " + format_number(tr.end_transition_m) +
-                                  ": expected no longer than approach_m and after_m (the transition must end before the bridge)");
+      throw FieldError("track", "/end_transition_m",
+                       "found " + format_number(tr.end_transition_m) +
+                           ", expected no longer than approach_m and after_m (the transition must end before the bridge)");
     for (int node = 0; node < s.rail_.n_nodes(); node += tr.rail_elements_per_sleeper) {
       const double x = s.rail_.node_x[node];
       SleeperRecord rec{x, new_dof(), -1, x > node_tol && x < L - node_tol};
@@ -230,7 +237,9 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   RayleighFit& fit = s.rayleigh_;
   fit.target_ratio = bridge_in.damping_ratio;
   const int mi = bridge_in.rayleigh_mode_i, mj = bridge_in.rayleigh_mode_j;
-  if (mi < 1 || mj <= mi) throw std::invalid_argument("bridge.rayleigh_modes: expected two modes 1 <= i < j");
+  if (mi < 1 || mj <= mi)
+    throw FieldError("bridge", "/rayleigh_modes",
+                     "found [" + std::to_string(mi) + ", " + std::to_string(mj) + "], expected two modes 1 <= i < j");
   if (bridge_in.damping_ratio > 0.0) {
     // A mode is bridge-dominated when most of its kinetic energy is in the deck: φᵀ M_B φ > 1/2. Look
     // among the lowest modes first; a stiff short bridge can sit above the track's own modes, and then
@@ -246,7 +255,10 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
       if (static_cast<int>(targets.size()) == mj) break;
     }
     if (static_cast<int>(targets.size()) < mj) {
-      if (!track) throw std::invalid_argument("bridge.rayleigh_modes: the bridge mesh has fewer modes than asked");
+      if (!track)
+        throw FieldError(
+            "bridge", "/rayleigh_modes",
+            "found [" + std::to_string(mi) + ", " + std::to_string(mj) + "], but the bridge mesh has fewer modes than asked");
       BridgeInput bare_in = bridge_in;
       bare_in.damping_ratio = 0.0;
       const StructureModel bare = StructureModel::build(bare_in, std::nullopt);

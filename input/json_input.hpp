@@ -23,6 +23,30 @@ class InputError : public std::runtime_error {
   std::string pointer_;
 };
 
+// A value a model builder refuses (engine: bridge_node_positions, StructureModel::build), named by
+// the input section it belongs to ("bridge", "track") and the JSON pointer of the key inside it
+// ("/rayleigh_modes", "/supports/2/x_m"): a parser rethrows it as an InputError at its own pointer of the
+// section plus `field` (input_error), and `viaduct` reports one at "/<section><field>". For callers of
+// the C++ API it is an std::invalid_argument whose what() is "/bridge/supports/2/x_m: <message>".
+class FieldError : public std::invalid_argument {
+ public:
+  FieldError(std::string section, std::string field, std::string message)
+      : std::invalid_argument("/" + section + field + ": " + message),
+        section_(std::move(section)),
+        field_(std::move(field)),
+        message_(std::move(message)) {}
+  const std::string& section() const { return section_; }
+  const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
+  // The same fault as bad input, the section found at `section_pointer` ("/bridge"; "" for "/<section>").
+  InputError input_error(const std::string& section_pointer) const {
+    return InputError((section_pointer.empty() ? "/" + section_ : section_pointer) + field_, message_);
+  }
+
+ private:
+  std::string section_, field_, message_;
+};
+
 enum class NumberRule { any, positive, non_negative };
 
 // A number for messages: up to 10 significant digits, no trailing zeros ("0.6", "1.722e+11").

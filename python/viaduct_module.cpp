@@ -166,8 +166,11 @@ void translate_input_errors(std::exception_ptr p) {
     set_input_error(pointer, "input error at " + what);
   } catch (const viaduct::psd::InvalidInput& e) {
     set_input_error("/" + e.field, std::string("input error at /") + e.what());
+  } catch (const viaduct::FieldError& e) {
+    const std::string pointer = e.input_error("").pointer();  // as apps/run_guarded.cpp reports it
+    set_input_error(pointer, "input error at " + pointer + ": " + e.message());
   } catch (const std::invalid_argument& e) {
-    // The model builders' messages name a dotted path (mapped as apps/run_guarded.cpp maps it).
+    // The vehicle model's messages name a vehicle (mapped as apps/run_guarded.cpp maps it).
     const std::string pointer = viaduct::cli::pointer_of_builder_message(e.what());
     set_input_error(pointer.empty() ? "/" : pointer,
                     pointer.empty() ? std::string("input error: ") + e.what() : "input error at " + pointer + ": " + e.what());

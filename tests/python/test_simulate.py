@@ -190,3 +190,16 @@ def test_modes_error_carries_the_pointer(tiny_model):
     with pytest.raises(viaduct.InputError) as e:
         viaduct.modes(tiny_model, train_at_m=5.0)
     assert e.value.pointer == "/train"
+
+
+def test_a_value_the_model_builder_refuses_names_its_pointer(tmp_path, tiny_model):
+    # A second support at the same node passes every parser check and is refused by the FE builder
+    # (engine/structure.cpp): a FieldError, reported at its pointer by the module and the command alike.
+    span = sum(tiny_model["bridge"]["spans_m"])
+    tiny_model["bridge"]["supports"] = [{"x_m": 0.0}, {"x_m": 0.0}, {"x_m": span}]
+    with pytest.raises(viaduct.InputError) as e:
+        viaduct.simulate(tiny_model)
+    assert e.value.pointer == "/bridge/supports/1/x_m", str(e.value)
+    status, _, err = run_cli("simulate", write_json(tmp_path / "bad.json", tiny_model), "-o", tmp_path / "cli")
+    assert status == 2
+    assert err.strip() == "viaduct: " + str(e.value)
