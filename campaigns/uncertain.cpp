@@ -478,6 +478,14 @@ json campaign_of_run(const json& root, const UncertainSpec& spec, std::size_t r,
   return doc;
 }
 
+namespace {
+// An InputError's message without its "<pointer>: " prefix (the pointer is quoted separately).
+std::string without_pointer(const InputError& e) {
+  const std::string what = e.what(), prefix = e.pointer() + ": ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
+}  // namespace
+
 void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_dir) {
   // A modal group with its own damping ratio does not take the bridge's: said, since the parameter then
   // varies only the FE groups' damping (sample /trains/<g>/modal/damping_ratio for the modal group).
@@ -508,7 +516,7 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
         values += (i ? ", " : "") + s.parameters[i].name + " = " + fmt(run.values[i]);
       throw InputError("/uncertain/parameters",
                        "run " + run.name + " (" + values + ") gives a campaign that is refused at " + e.pointer() + ": " +
-                           std::string(e.what()).substr(e.what()[0] == ':' ? 2 : 0) +
+                           without_pointer(e) +
                            "; expected distributions inside the inputs' valid range (truncate them with lower/upper)");
     }
     BridgeVariant v;
