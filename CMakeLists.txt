@@ -88,7 +88,7 @@ add_library(viaduct_suitesparse INTERFACE)
 target_include_directories(viaduct_suitesparse SYSTEM INTERFACE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(viaduct_suitesparse INTERFACE ${VIADUCT_SUITESPARSE_LIBS})
 
-# ---- Libraries, linked one way: engine <- eurocode <- campaigns <- reports; psd stands alone ----
+# ---- Libraries, linked one way: input <- engine <- eurocode <- campaigns <- reports; psd stands alone ----
 include(GNUInstallDirs)  # the libraries' install-tree include folder (cmake/ViaductInstall.cmake)
 add_subdirectory(input)
 add_subdirectory(engine)

@@ -15,7 +15,8 @@ void add_merge_command(CLI::App& app) {
   static bool no_report = false;
   cmd->add_option("shards", dirs, "the output folders of --shard 1/N … N/N")->required();
   cmd->add_option("-o,--output", opt.output_dir, "output folder of the merged run (must not hold a store yet)")->required();
-  cmd->add_option("--threads", opt.threads, "OpenMP threads for the summary (default: all)")
+  cmd->add_option("--threads", opt.threads,
+                  "OpenMP threads for the governing cases' reruns (histories, convergence; default: all)")
       ->check(viaduct::cli::thread_range(1));
   cmd->add_option("--junit", opt.junit_path, "also write the checks as JUnit XML");
   cmd->add_flag("-q,--quiet", opt.quiet, "no summary on stdout");

@@ -27,7 +27,7 @@
 
 #include "commands.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "input/json_file.hpp"
 
 #include "psd/bands.hpp"
 #include "psd/defects.hpp"
@@ -144,7 +144,7 @@ json stats_json(const ProfileSpec& s, const psd::SynthesisPlan& plan, const psd:
 }
 
 int run(const std::string& spec_path, const std::string& out_path, bool stats, bool derivatives) {
-  // The one strict reader (engine/model_json.hpp): a regular file of bounded size, no NUL, no duplicate
+  // The one strict reader (input/json_file.hpp): a regular file of bounded size, no NUL, no duplicate
   // key, no 1e999 (issue 18: a folder gave "basic_filebuf::underflow", a FIFO hung).
   json j;
   try {

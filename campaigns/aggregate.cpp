@@ -307,17 +307,13 @@ static json uncertainty_of_runs(const Campaign& c, const std::vector<std::vector
   return uncertainty_json(c, ur);
 }
 
-Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
-  const Campaign& c = *p.campaign;
-  Summary out;
-  std::vector<const CaseResult*> by_index(cases.size(), nullptr);
-  for (const auto& r : results) {
-    by_index.at(static_cast<std::size_t>(r.index)) = &r;
-    if (r.status != "ok") ++out.n_failed;
-  }
-  out.complete = results.size() == cases.size();
+namespace {
 
-  json& j = out.json;
+// summary.json's head: what ran (counts, the statistic), the bridge's frequencies, the limits, the
+// bounds and the screening.
+void summary_head(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results, const Summary& out,
+                  json& j) {
+  const Campaign& c = *p.campaign;
   j["schema"] = "viaduct-summary/1";
   j["campaign"] = c.name;
   j["campaign_hash"] = c.hash;
@@ -357,7 +353,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                              {"acceleration_cutoff_hz", p.cutoff_of(static_cast<int>(v))}});
     }
   }
-  j["groups"] = json::array();
+}
+
+// Per group: its solver, trains, speeds, band sets and frequencies (the runs' groups are in uncertainty).
+json groups_json(const Prepared& p) {
+  const Campaign& c = *p.campaign;
+  json groups = json::array();
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
     const TrainGroup& g = c.groups[gi];
     if (g.run >= 0) continue;  // an uncertain run's groups: summary.json uncertainty
@@ -385,22 +386,38 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         gj["vehicle_roles"].push_back(roles);
       }
     }
-    j["groups"].push_back(gj);
+    groups.push_back(gj);
   }
 
-  // ---- Cells: consecutive cases that differ only in the realisation (the innermost index). ----
-  j["cells"] = json::array();
+  return groups;
+}
+
+// What the reduction over cells gives the summary and the verdicts.
+struct CellReduction {
+  json cells = json::array();
   std::map<std::tuple<int, int, int>, json> envelopes;  // (group, train, band) → metric → {value, speed}
   std::vector<std::tuple<int, int, int>> envelope_order;
-  std::vector<std::vector<Governing>> gov_train(c.groups.size());
-  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) gov_train[gi].resize(c.groups[gi].trains.size());
+  std::vector<std::vector<Governing>> gov_train;  // [group][train]: the deck acceleration's governing cell
   Governing gov_all, comfort;
   bool comfort_columns = false;  // car-body accelerations exist (interaction), passenger or not
   std::vector<std::string> contact_loss;
   // Uncertain runs: [0] deck acceleration, [1] passenger comfort, per run (NaN: no value yet).
+  std::vector<std::vector<double>> run_response;
+  std::vector<bool> run_complete, run_contact_loss;
+};
+
+// Cells: consecutive cases that differ only in the realisation (the innermost index). Each metric's
+// statistic over the cell's realisations, the envelopes over speed, the governing cells; an uncertain
+// run's cells give its responses only.
+CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index) {
+  const Campaign& c = *p.campaign;
+  CellReduction r;
+  r.gov_train.resize(c.groups.size());
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) r.gov_train[gi].resize(c.groups[gi].trains.size());
   const std::size_t n_runs = c.uncertain.runs.size();
-  std::vector<std::vector<double>> run_response(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));
-  std::vector<bool> run_complete(n_runs, true), run_contact_loss(n_runs, false);
+  r.run_response.assign(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));
+  r.run_complete.assign(n_runs, true);
+  r.run_contact_loss.assign(n_runs, false);
   // A car-body column of a passenger vehicle (EN 1990 A2.4.4.3: b_v "in the coaches", fact sheet [Vs]).
   auto passenger_column = [&](const Case& k, const std::string& col) {
     const int veh = metric_vehicle(col);
@@ -422,28 +439,28 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
                  {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)},
                  {"n_expected", last - first + 1}};
     const auto ekey = std::make_tuple(c0.group, c0.train, c0.band);
-    if (!sampled && !envelopes.count(ekey)) {
-      envelopes[ekey] = json::object();
-      envelope_order.push_back(ekey);
+    if (!sampled && !r.envelopes.count(ekey)) {
+      r.envelopes[ekey] = json::object();
+      r.envelope_order.push_back(ekey);
     }
     json scratch_env = json::object();
-    json& env = sampled ? scratch_env : envelopes[ekey];
+    json& env = sampled ? scratch_env : r.envelopes[ekey];
     json metrics = json::object();
     int n = 0;
     int cell_contact_loss = 0;  // realisations of this cell that lost contact
     for (std::size_t k = first; k <= last; ++k) {
-      const CaseResult* r = by_index[k];
-      if (!r || r->status != "ok") continue;
-      for (const auto& [name, value] : r->metrics)
+      const CaseResult* res = by_index[k];
+      if (!res || res->status != "ok") continue;
+      for (const auto& [name, value] : res->metrics)
         if (name == "contact_loss" && value > 0) ++cell_contact_loss;
     }
     for (const auto& col : p.case_columns[c0.group][c0.train]) {
       std::vector<double> v;
       std::vector<int> idx;
       for (std::size_t k = first; k <= last; ++k) {
-        const CaseResult* r = by_index[k];
-        if (!r || r->status != "ok") continue;
-        for (const auto& [name, value] : r->metrics)
+        const CaseResult* res = by_index[k];
+        if (!res || res->status != "ok") continue;
+        for (const auto& [name, value] : res->metrics)
           if (name == col) {
             v.push_back(value);
             idx.push_back(static_cast<int>(k));
@@ -455,14 +472,14 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
       if (sampled) {
         const bool deck = col.rfind("a_filtered_ms2@x=", 0) == 0;
         if (deck || passenger_column(c0, col)) {
-          double& y = run_response[deck ? 0 : 1][static_cast<std::size_t>(g.run)];
+          double& y = r.run_response[deck ? 0 : 1][static_cast<std::size_t>(g.run)];
           y = std::isnan(y) ? s.statistic : std::max(y, s.statistic);
         }
         if (col == "contact_loss")  // a run's cases are cases: their contact loss is listed too
           for (std::size_t q = 0; q < v.size(); ++q)
             if (v[q] > 0) {
-              contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
-              run_contact_loss[static_cast<std::size_t>(g.run)] = true;
+              r.contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
+              r.run_contact_loss[static_cast<std::size_t>(g.run)] = true;
             }
         continue;
       }
@@ -493,38 +510,48 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
         }
       };
       if (col.rfind("a_filtered_ms2@x=", 0) == 0) {
-        consider(gov_train[c0.group][c0.train]);
-        consider(gov_all);
+        consider(r.gov_train[c0.group][c0.train]);
+        consider(r.gov_all);
       }
       // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
       if (metric_vehicle(col) >= 0) {
-        comfort_columns = true;
-        if (passenger_column(c0, col)) consider(comfort);
+        r.comfort_columns = true;
+        if (passenger_column(c0, col)) consider(r.comfort);
       }
       if (col == "contact_loss")
         for (std::size_t q = 0; q < v.size(); ++q)
-          if (v[q] > 0) contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
+          if (v[q] > 0) r.contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
     }
     if (sampled) {
       // A run with a missing or failed case has no response (its estimate would be biased low).
       for (std::size_t k = first; k <= last; ++k)
-        if (!by_index[k] || by_index[k]->status != "ok") run_complete[static_cast<std::size_t>(g.run)] = false;
+        if (!by_index[k] || by_index[k]->status != "ok") r.run_complete[static_cast<std::size_t>(g.run)] = false;
       first = last + 1;
       continue;
     }
     cell["n"] = n;
     cell["metrics"] = metrics;
-    j["cells"].push_back(cell);
+    r.cells.push_back(cell);
     first = last + 1;
   }
-  j["envelopes"] = json::array();
-  for (const auto& k : envelope_order) {
+  return r;
+}
+
+// Per (group, train, band set) and metric: the largest statistic over speed, and its speed.
+json envelopes_json(const Campaign& c, const CellReduction& r) {
+  json envelopes = json::array();
+  for (const auto& k : r.envelope_order) {
     const auto [gi, ti, b] = k;
-    j["envelopes"].push_back({{"group", c.groups[gi].name},
-                              {"train", c.groups[gi].trains[ti].name},
-                              {"band", b < 0 ? "smooth" : c.irregularities.band_sets[b].name},
-                              {"metrics", envelopes[k]}});
+    envelopes.push_back({{"group", c.groups[gi].name},
+                         {"train", c.groups[gi].trains[ti].name},
+                         {"band", b < 0 ? "smooth" : c.irregularities.band_sets[b].name},
+                         {"metrics", r.envelopes.at(k)}});
   }
+  return envelopes;
+}
+
+// The deck acceleration's governing cell and case, overall and per train.
+json governing_json(const Campaign& c, const std::vector<Case>& cases, const CellReduction& r) {
   auto gov_json = [&](const Governing& gv) -> json {
     if (!gv.found()) return nullptr;
     const TrainGroup& g = c.groups[gv.group];
@@ -536,129 +563,160 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
             {"statistic", gv.value},
             {"case", cases[static_cast<std::size_t>(gv.case_index)].key}};
   };
-  j["governing"] = {{"quantity", "deck acceleration (a_filtered_ms2), checked statistic"}, {"overall", gov_json(gov_all)}};
-  j["governing"]["per_train"] = json::array();
-  for (const auto& row : gov_train)
+  json governing = {{"quantity", "deck acceleration (a_filtered_ms2), checked statistic"}, {"overall", gov_json(r.gov_all)}};
+  governing["per_train"] = json::array();
+  for (const auto& row : r.gov_train)
     for (const auto& gv : row)
-      if (gv.found()) j["governing"]["per_train"].push_back(gov_json(gv));
+      if (gv.found()) governing["per_train"].push_back(gov_json(gv));
+  return governing;
+}
+
+// The Eurocode verdicts of a complete campaign: deck acceleration and passenger comfort over the
+// nominal cells, each modal group's design checks from its stored cases, the dynamic-factor curves
+// (j["dynamic_factors"]) and the checks a planar model cannot make.
+std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::vector<Case>& cases,
+                                                 const std::vector<const CaseResult*>& by_index, const CellReduction& r,
+                                                 json& j) {
+  const Campaign& c = *p.campaign;
+  std::vector<eurocode::Verdict> verdicts;
+  auto governing_case = [&](const Governing& gv) {
+    eurocode::GoverningCase gc;
+    const TrainGroup& g = c.groups[gv.group];
+    gc.train = g.name + "/" + g.trains[gv.train].name + "/" +
+               (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
+    gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
+    if (gv.metric.find("@x=") != std::string::npos) gc.x_m = metric_x(gv.metric);
+    if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
+      gc.vehicle = veh;
+      const TrainModel* mb = p.multibody[gv.group][gv.train].get();
+      if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
+    }
+    gc.contact_loss_cases = gv.contact_loss_cases;
+    if (has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+    return gc;
+  };
+  // A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
+  // model then carries a tensile force the real wheel cannot, docs/interaction.md).
+  auto flag_contact_loss = [](eurocode::Verdict& v) {
+    if (v.governing && v.governing->contact_loss_cases > 0)
+      v.note += "; WARNING: " + std::to_string(v.governing->contact_loss_cases) +
+                " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
+  };
+  if (r.gov_all.found()) {
+    eurocode::Verdict v =
+        eurocode::check_deck_acceleration(r.gov_all.value, c.checks.deck, governing_case(r.gov_all), c.checks.limits);
+    v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
+              " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
+              label(p.acceleration_cutoff_hz) + " Hz" +
+              (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
+              ", modal ones truncated at the modal cut-off";
+    flag_contact_loss(v);
+    verdicts.push_back(v);
+  } else {
+    // Every campaign records deck accelerations: no governing value means none was finite — said, not
+    // dropped (a "mean+infstd" statistic once removed the verdict silently, issue 18).
+    eurocode::Verdict v = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
+    v.status = eurocode::CheckStatus::incomplete;
+    v.has_value = false;
+    v.note = "no finite deck acceleration statistic among the cases: the check could not be made";
+    verdicts.push_back(v);
+  }
+  if (r.comfort.found()) {
+    eurocode::Verdict v =
+        eurocode::check_passenger_comfort(r.comfort.value, c.checks.comfort, governing_case(r.comfort), c.checks.limits);
+    v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + r.comfort.metric +
+              " (passenger vehicles only)";
+    flag_contact_loss(v);
+    verdicts.push_back(v);
+  } else if (r.comfort_columns) {
+    // Configured (an interaction group) but no passenger vehicle among the recorded ones: said, not dropped.
+    eurocode::Verdict v;
+    v.id = "passenger_comfort";
+    v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
+    v.unit = "m/s^2";
+    v.clause = "EN 1990 A2.4.4.3, Table A2.9";
+    v.status = eurocode::CheckStatus::not_checked;
+    v.has_value = false;
+    v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
+    v.limit_unverified = false;
+    v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
+    v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
+    j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
+    verdicts.push_back(v);
+  }
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
+    if (!p.modal[gi] || c.groups[gi].run >= 0) continue;
+    const TrainGroup& g = c.groups[gi];
+    eurocode::EnvelopeOptions eo;
+    for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
+    eo.speeds_m_per_s = g.speeds_m_per_s;
+    eo.run.sections_m = c.outputs.sections_m;
+    eo.run.steps_per_period = g.modal.steps_per_period;
+    eo.run.free_vibration_s = g.modal.free_vibration_s;
+    eo.run.distribution = g.modal.distribution;
+    eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+    const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo);
+    j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
+    eurocode::DesignCheckInput ci;
+    ci.track = c.checks.deck;
+    ci.determinant_length_m = c.checks.determinant_length_m;
+    ci.maintenance = c.checks.maintenance;
+    ci.lm71_alpha = c.checks.lm71_alpha;
+    ci.limits = c.checks.limits;
+    for (auto v : eurocode::design_checks(*p.modal[gi], env, ci)) {
+      // Deck acceleration is checked above over every group; the planar-model entries come once below.
+      if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
+      v.id = g.name + "/" + v.id;
+      if (has_bounds(c) && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+      verdicts.push_back(v);
+    }
+  }
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
+    if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
+      j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
+  for (const auto& v : eurocode::not_checkable_in_planar_model()) verdicts.push_back(v);
+  // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a
+  // repeated id gets the section it was checked at.
+  std::map<std::string, int> seen;
+  for (const auto& v : verdicts) ++seen[v.id];
+  for (auto& v : verdicts)
+    if (seen[v.id] > 1 && v.governing && v.governing->x_m) v.id += "@x=" + label(*v.governing->x_m);
+  return verdicts;
+}
+
+}  // namespace
+
+Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
+  const Campaign& c = *p.campaign;
+  Summary out;
+  std::vector<const CaseResult*> by_index(cases.size(), nullptr);
+  for (const auto& r : results) {
+    by_index.at(static_cast<std::size_t>(r.index)) = &r;
+    if (r.status != "ok") ++out.n_failed;
+  }
+  out.complete = results.size() == cases.size();
+  json& j = out.json;
+  summary_head(p, cases, results, out, j);
+  j["groups"] = groups_json(p);
+  CellReduction r = reduce_cells(p, cases, by_index);
+  j["cells"] = std::move(r.cells);
+  j["envelopes"] = envelopes_json(c, r);
+  j["governing"] = governing_json(c, cases, r);
   if (c.uncertain.enabled())
-    j["uncertainty"] = uncertainty_of_runs(c, run_response, run_complete, run_contact_loss, comfort_columns);
-  j["contact_loss_cases"] = contact_loss;
+    j["uncertainty"] = uncertainty_of_runs(c, r.run_response, r.run_complete, r.run_contact_loss, r.comfort_columns);
+  j["contact_loss_cases"] = r.contact_loss;
   j["failed_cases"] = failed_cases(results);  // "failed" or "diverged", with the message (and time)
   j["warnings"] = campaign_warnings(p, cases, results);
   for (const std::string& n : c.uncertain.notes) j["warnings"].push_back({{"scope", "uncertain"}, {"message", n}});
 
-  // ---- Verdicts (only for a complete campaign) ----
-  if (out.complete) {
-    auto governing_case = [&](const Governing& gv) {
-      eurocode::GoverningCase gc;
-      const TrainGroup& g = c.groups[gv.group];
-      gc.train = g.name + "/" + g.trains[gv.train].name + "/" +
-                 (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
-      gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
-      if (gv.metric.find("@x=") != std::string::npos) gc.x_m = metric_x(gv.metric);
-      if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
-        gc.vehicle = veh;
-        const TrainModel* mb = p.multibody[gv.group][gv.train].get();
-        if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
-      }
-      gc.contact_loss_cases = gv.contact_loss_cases;
-      if (has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
-      return gc;
-    };
-    // A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
-    // model then carries a tensile force the real wheel cannot, docs/interaction.md).
-    auto flag_contact_loss = [](eurocode::Verdict& v) {
-      if (v.governing && v.governing->contact_loss_cases > 0)
-        v.note += "; WARNING: " + std::to_string(v.governing->contact_loss_cases) +
-                  " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
-    };
-    if (gov_all.found()) {
-      eurocode::Verdict v =
-          eurocode::check_deck_acceleration(gov_all.value, c.checks.deck, governing_case(gov_all), c.checks.limits);
-      v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
-                " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
-                label(p.acceleration_cutoff_hz) + " Hz" +
-                (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
-                ", modal ones truncated at the modal cut-off";
-      flag_contact_loss(v);
-      out.verdicts.push_back(v);
-    } else {
-      // Every campaign records deck accelerations: no governing value means none was finite — said, not
-      // dropped (a "mean+infstd" statistic once removed the verdict silently, issue 18).
-      eurocode::Verdict v = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
-      v.status = eurocode::CheckStatus::incomplete;
-      v.has_value = false;
-      v.note = "no finite deck acceleration statistic among the cases: the check could not be made";
-      out.verdicts.push_back(v);
-    }
-    if (comfort.found()) {
-      eurocode::Verdict v =
-          eurocode::check_passenger_comfort(comfort.value, c.checks.comfort, governing_case(comfort), c.checks.limits);
-      v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + comfort.metric +
-                " (passenger vehicles only)";
-      flag_contact_loss(v);
-      out.verdicts.push_back(v);
-    } else if (comfort_columns) {
-      // Configured (an interaction group) but no passenger vehicle among the recorded ones: said, not dropped.
-      eurocode::Verdict v;
-      v.id = "passenger_comfort";
-      v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
-      v.unit = "m/s^2";
-      v.clause = "EN 1990 A2.4.4.3, Table A2.9";
-      v.status = eurocode::CheckStatus::not_checked;
-      v.has_value = false;
-      v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
-      v.limit_unverified = false;
-      v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
-      v.note =
-          "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
-      j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
-      out.verdicts.push_back(v);
-    }
-    for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
-      if (!p.modal[gi] || c.groups[gi].run >= 0) continue;
-      const TrainGroup& g = c.groups[gi];
-      eurocode::EnvelopeOptions eo;
-      for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
-      eo.speeds_m_per_s = g.speeds_m_per_s;
-      eo.run.sections_m = c.outputs.sections_m;
-      eo.run.steps_per_period = g.modal.steps_per_period;
-      eo.run.free_vibration_s = g.modal.free_vibration_s;
-      eo.run.distribution = g.modal.distribution;
-      eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
-      const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo);
-      j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
-      eurocode::DesignCheckInput ci;
-      ci.track = c.checks.deck;
-      ci.determinant_length_m = c.checks.determinant_length_m;
-      ci.maintenance = c.checks.maintenance;
-      ci.lm71_alpha = c.checks.lm71_alpha;
-      ci.limits = c.checks.limits;
-      for (auto v : eurocode::design_checks(*p.modal[gi], env, ci)) {
-        // Deck acceleration is checked above over every group; the planar-model entries come once below.
-        if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
-        v.id = g.name + "/" + v.id;
-        if (has_bounds(c) && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
-        out.verdicts.push_back(v);
-      }
-    }
-    for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
-      if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
-        j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
-    for (const auto& v : eurocode::not_checkable_in_planar_model()) out.verdicts.push_back(v);
-    // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a
-    // repeated id gets the section it was checked at.
-    std::map<std::string, int> seen;
-    for (const auto& v : out.verdicts) ++seen[v.id];
-    for (auto& v : out.verdicts)
-      if (seen[v.id] > 1 && v.governing && v.governing->x_m) v.id += "@x=" + label(*v.governing->x_m);
-  }
+  if (out.complete) out.verdicts = campaign_verdicts(p, cases, by_index, r, j);
   // A verdict over a case set with holes is no verdict: with any failed or diverged case each check that
   // would pass or fail is "incomplete" (its value over the finished cases kept for information).
+  // The same for the Eq. 6.15 comparisons (status info): their governing effect may be among the holes.
   if (out.n_failed > 0)
     for (auto& v : out.verdicts)
-      if (v.status == eurocode::CheckStatus::pass || v.status == eurocode::CheckStatus::fail)
+      if (v.status == eurocode::CheckStatus::pass || v.status == eurocode::CheckStatus::fail ||
+          v.status == eurocode::CheckStatus::info)
         v.status = eurocode::CheckStatus::incomplete;
   j["verdicts"] = eurocode::to_json(out.verdicts);
   j["passed"] = out.complete && out.n_failed == 0 && !out.any_check_failed();

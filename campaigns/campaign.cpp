@@ -942,6 +942,8 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   if (c.track) {
     try {
       (void)StructureModel::build(c.bridge, c.track);
+    } catch (const FieldError& e) {
+      throw e.input_error("");
     } catch (const std::invalid_argument& e) {
       throw InputError("/track", std::string("found a track the FE model rejects: ") + e.what());
     }

@@ -16,7 +16,7 @@ namespace viaduct::campaigns {
 struct MergeOptions {
   std::string output_dir;  // required, must not hold a store yet
   std::string junit_path;  // optional JUnit XML of the checks
-  int threads = 0;         // for the summary's modal envelopes (0: OpenMP default)
+  int threads = 0;         // for the governing cases' reruns (0: OpenMP default)
   bool quiet = false;
 };
 

@@ -129,6 +129,8 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
     p->fe = std::make_unique<StructureModel>(StructureModel::build(c.bridge, c.track));
     // The modal groups' bridge: the deck plus the track's mass (modal_bridge), the mass the FE groups carry.
     p->bare = std::make_unique<StructureModel>(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt));
+  } catch (const FieldError& e) {
+    throw e.input_error("");  // the campaign's bridge and track sit at the root, as in MODEL.json
   } catch (const std::invalid_argument& e) {
     throw InputError(c.track ? "/track" : "/bridge", std::string("found a model the FE engine rejects: ") + e.what());
   }
@@ -598,6 +600,9 @@ int exit_status_of_current_error(const char* activity) {
     return 2;
   } catch (const StoreConflict& e) {
     std::cerr << "viaduct: " << e.what() << "\n";
+    return 2;
+  } catch (const FieldError& e) {
+    std::cerr << "viaduct: input error at " << e.input_error("").pointer() << ": " << e.message() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "viaduct: input error: " << e.what() << "\n";

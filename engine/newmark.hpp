@@ -9,7 +9,7 @@
 //     substitution and the state's update inside the backward one (engine/substitution_kernels.hpp). The
 //     moving-force blocks (engine/passage.cpp) step it; the interaction solver (engine/coupled_passage.cpp)
 //     corrects between its two halves (the wheels' Woodbury term) and advances the vehicles through the
-//     same recurrence (NewmarkSystem::update).
+//     same recurrence (NewmarkRecurrence::advance, their state kept as (u, u̇, ü)).
 //   * NewmarkIntegrator: one column of it with an owned state, for a structure on its own.
 // β = 1/4, γ = 1/2 is the average-acceleration (trapezoidal) rule: unconditionally stable, second-order,
 // energy-conserving for undamped linear systems. β = 1/6, γ = 1/2 is linear acceleration. A new scheme of
@@ -83,7 +83,7 @@ class NewmarkSystem {
   void backward(int k, double* Z, double* X) const { factor_.backward_block(k, Z, X); }
 
   // The recurrence's update of one DOF p to its new displacement s, as backward_update does it: also
-  // what steps the vehicles (engine/coupled_passage.cpp) and the reference solver.
+  // what steps the reference solver's structure (engine/coupled_passage.cpp).
   static void update(const NewmarkRecurrence& r, double* u, double* w1, double* w2, int p, double s) {
     const double u_old = u[p], a = w1[p], b = w2[p];
     u[p] = s;
@@ -98,8 +98,8 @@ class NewmarkSystem {
 
 class NewmarkIntegrator {
  public:
-  // Throws std::invalid_argument for a non-positive dt or β, and std::runtime_error if the effective
-  // matrix is not positive definite.
+  // The scheme is checked where it is built (NewmarkRecurrence's constructor, SolverSettings::scheme());
+  // throws std::runtime_error if the effective matrix is not positive definite.
   NewmarkIntegrator(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
                     const Eigen::SparseMatrix<double>& K, const NewmarkRecurrence& scheme);
   NewmarkIntegrator(const NewmarkIntegrator&) = delete;

@@ -1,5 +1,5 @@
 #pragma once
-// The substitution kernels of LdltFactor for k interleaved right-hand sides (issue 20), as templates on
+// The substitution kernels of NewmarkSystem and LdltFactor for k interleaved right-hand sides (issue 20), as templates on
 // k with internal linkage: included by substitution_kernels.cpp (the build's -march) and by
 // substitution_kernels_avx2.cpp (the same source with AVX2 on x86-64), each of which exports its own
 // dispatch functions, so that neither translation unit's instructions can leak into the other's.

@@ -2,7 +2,7 @@
 // The profile SPEC of `viaduct profile` (format in docs/psd.md): one JSON object naming the PSD, the
 // length and step, the bands or wavelength range, the σ target, the seed and realisation, the defects.
 // Parsed here, beside the library it configures, so that the command and the fuzzer share one parser
-// (issue 18). The text itself comes through the strict JSON reader (input/json_input.hpp).
+// (issue 18). The text itself comes through the strict JSON reader (input/json_file.hpp).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <stdexcept>

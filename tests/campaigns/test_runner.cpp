@@ -537,6 +537,7 @@ TEST_CASE("The modal design checks come from the stored cases", "[campaigns][agg
   const auto h = verdicts_of(holed);
   REQUIRE(h.count(dyn));
   CHECK(h.at(dyn).value < solved.at(dyn).value);
+  CHECK(h.at(dyn).status == eurocode::CheckStatus::incomplete);  // an info comparison over holes is no comparison
   CHECK(h.at(g.name + "/vertical_deflection").status == eurocode::CheckStatus::incomplete);
 
   // Every modal case failed: the group's checks are still there.
