@@ -650,20 +650,10 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
     eurocode::EnvelopeOptions eo;
     for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
     eo.speeds_m_per_s = g.speeds_m_per_s;
-    eo.run.sections_m = c.outputs.sections_m;
-    eo.run.steps_per_period = g.modal.steps_per_period;
-    eo.run.free_vibration_s = g.modal.free_vibration_s;
-    eo.run.distribution = g.modal.distribution;
-    eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+    eo.run = modal_run_options(c, g);
     const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo);
     j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
-    eurocode::DesignCheckInput ci;
-    ci.track = c.checks.deck;
-    ci.determinant_length_m = c.checks.determinant_length_m;
-    ci.maintenance = c.checks.maintenance;
-    ci.lm71_alpha = c.checks.lm71_alpha;
-    ci.limits = c.checks.limits;
-    for (auto v : eurocode::design_checks(*p.modal[gi], env, ci)) {
+    for (auto v : eurocode::design_checks(*p.modal[gi], env, design_check_input(c))) {
       // Deck acceleration is checked above over every group; the planar-model entries come once below.
       if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
       v.id = g.name + "/" + v.id;
@@ -685,6 +675,16 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
 }
 
 }  // namespace
+
+eurocode::DesignCheckInput design_check_input(const Campaign& c) {
+  eurocode::DesignCheckInput ci;
+  ci.track = c.checks.deck;
+  ci.determinant_length_m = c.checks.determinant_length_m;
+  ci.maintenance = c.checks.maintenance;
+  ci.lm71_alpha = c.checks.lm71_alpha;
+  ci.limits = c.checks.limits;
+  return ci;
+}
 
 Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;

@@ -39,6 +39,9 @@ double statistic_of(const std::vector<double>& values, const Statistic& s);
 // static references (trains' and LM71's influence-line peaks) are computed here.
 Summary summarise(const Prepared& prepared, const std::vector<Case>& cases, const std::vector<CaseResult>& results);
 
+// The modal design checks' settings from the campaign's checks (deck, LΦ, maintenance, α, limits).
+eurocode::DesignCheckInput design_check_input(const Campaign& campaign);
+
 // JUnit XML: one test case per verdict (fail → <failure>, not checkable → <skipped>).
 std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verdict>& verdicts);
 

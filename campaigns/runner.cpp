@@ -355,6 +355,16 @@ void set_error(CaseResult& r) {
 
 }  // namespace
 
+eurocode::ModalRunOptions modal_run_options(const Campaign& c, const TrainGroup& g) {
+  eurocode::ModalRunOptions mo;
+  mo.sections_m = c.outputs.sections_m;
+  mo.steps_per_period = g.modal.steps_per_period;
+  mo.free_vibration_s = g.modal.free_vibration_s;
+  mo.distribution = g.modal.distribution;
+  mo.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+  return mo;
+}
+
 CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   const Campaign& c = *p.campaign;
   const TrainGroup& g = c.groups[cs.group];
@@ -366,12 +376,7 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   try {
     std::vector<double> values;
     if (g.solver == GroupSolver::modal) {
-      eurocode::ModalRunOptions mo;
-      mo.sections_m = c.outputs.sections_m;
-      mo.steps_per_period = g.modal.steps_per_period;
-      mo.free_vibration_s = g.modal.free_vibration_s;
-      mo.distribution = g.modal.distribution;
-      mo.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+      eurocode::ModalRunOptions mo = modal_run_options(c, g);
       mo.keep_history = keep_history;
       const auto res = eurocode::run_modal_passage(*p.modal[cs.group], train.axles, cs.speed_m_per_s, mo);
       for (const auto& s : res.sections) {

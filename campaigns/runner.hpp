@@ -65,6 +65,11 @@ struct Prepared {
 // wheel indices beyond a train, an irregularity grid that breaks the sampling rule, …
 std::unique_ptr<Prepared> prepare(const Campaign& campaign);
 
+// The modal solver's options for a group's passages (sections, steps per period, free vibration, load
+// distribution): what run_case solves and stores, and what the summary's envelope of those stored cases
+// takes its static references with.
+eurocode::ModalRunOptions modal_run_options(const Campaign& campaign, const TrainGroup& group);
+
 // The common synthesis period of every band set: nested sets must share the bin grid (hence the phases)
 // of psd/realisation.hpp, so the automatic period (which depends on each set's longest wavelength) is
 // replaced by max(L + dx, 2·longest wavelength of any set or of the D1 scaling band).

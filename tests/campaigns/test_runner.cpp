@@ -495,19 +495,10 @@ TEST_CASE("The modal design checks come from the stored cases", "[campaigns][agg
   eurocode::EnvelopeOptions eo;
   for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
   eo.speeds_m_per_s = g.speeds_m_per_s;
-  eo.run.sections_m = c.outputs.sections_m;
-  eo.run.steps_per_period = g.modal.steps_per_period;
-  eo.run.free_vibration_s = g.modal.free_vibration_s;
-  eo.run.distribution = g.modal.distribution;
-  eo.run.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
-  eurocode::DesignCheckInput ci;
-  ci.track = c.checks.deck;
-  ci.determinant_length_m = c.checks.determinant_length_m;
-  ci.maintenance = c.checks.maintenance;
-  ci.lm71_alpha = c.checks.lm71_alpha;
-  ci.limits = c.checks.limits;
+  eo.run = modal_run_options(c, g);
   std::map<std::string, eurocode::Verdict> solved;
-  for (const auto& v : eurocode::design_checks(*prepared->modal[0], eurocode::run_modal_envelope(*prepared->modal[0], eo), ci))
+  for (const auto& v :
+       eurocode::design_checks(*prepared->modal[0], eurocode::run_modal_envelope(*prepared->modal[0], eo), design_check_input(c)))
     solved[g.name + "/" + v.id] = v;
   auto verdicts_of = [&](const std::vector<CaseResult>& r) {
     std::map<std::string, eurocode::Verdict> m;
