@@ -2,7 +2,7 @@
 # Drives engine, psd and eurocode; nothing below depends on it.
 find_package(SQLite3 REQUIRED)
 add_library(viaduct_campaigns STATIC campaign.cpp expansion.cpp runner.cpp store.cpp aggregate.cpp
-                              plan.cpp output_lock.cpp guards.cpp sampling.cpp estimators.cpp uncertain.cpp)
+                              plan.cpp output_lock.cpp guards.cpp case_metrics.cpp sampling.cpp estimators.cpp uncertain.cpp)
 target_include_directories(viaduct_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(viaduct_campaigns PUBLIC viaduct_engine viaduct_psd viaduct_eurocode SQLite::SQLite3
                                                OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #include "campaigns/aggregate.hpp"
 
+#include "campaigns/case_metrics.hpp"
 #include "campaigns/guards.hpp"
 #include "engine/passage.hpp"
 #include "engine/sparse_ldlt.hpp"
@@ -69,14 +70,8 @@ struct Governing {
 
 // "body_a_ms2@vehicle=3" → 3; −1 for any other metric.
 int metric_vehicle(const std::string& name) {
-  const std::string tag = "body_a_ms2@vehicle=";
-  if (name.rfind(tag, 0) != 0) return -1;
-  return std::stoi(name.substr(tag.size()));
-}
-
-double metric_x(const std::string& name) {
-  const auto at = name.find("@x=");
-  return at == std::string::npos ? 0.0 : std::stod(name.substr(at + 3));
+  const MetricLocation m = parse_metric_name(name);
+  return m.metric == metric_name::body_acceleration && m.vehicle ? *m.vehicle : -1;
 }
 
 }  // namespace
@@ -183,17 +178,17 @@ static eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const s
     if (cs.group != gi || !r || r->status != "ok") continue;
     const std::size_t slot = static_cast<std::size_t>(cs.train) * nv + static_cast<std::size_t>(cs.speed);
     if (present[slot]) continue;  // one smooth case per train and speed
-    auto value = [&](const std::string& name) {
-      for (const auto& [k, v] : r->metrics)
-        if (k == name) return v;
+    auto value = [&](std::string_view metric, double x) {
+      const std::string name = metric_name::at_section(metric, x);
+      if (const auto v = stored_metric(r->metrics, name)) return *v;
       throw std::logic_error("stored modal case " + cs.key + " has no " + name);
     };
     for (double x : c.outputs.sections_m) {
       eurocode::ModalSectionPeaks s;
       s.x_m = x;
-      s.max_abs_acceleration_ms2 = value("a_filtered_ms2@x=" + label(x));
-      s.max_abs_displacement_m = value("w_m@x=" + label(x));
-      s.max_abs_moment_Nm = value("M_Nm@x=" + label(x));
+      s.max_abs_acceleration_ms2 = value(metric_name::deck_acceleration, x);
+      s.max_abs_displacement_m = value(metric_name::displacement, x);
+      s.max_abs_moment_Nm = value(metric_name::bending_moment, x);
       peaks[slot].push_back(s);
     }
     present[slot] = 1;
@@ -251,16 +246,16 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
     const std::vector<StaticPeak> stat = fe_static_peaks(p.fe_of(g.variant), axles, c.outputs.sections_m);
     json sections = json::array();
     for (std::size_t k = 0; k < stat.size(); ++k) {
-      const std::string at = "@x=" + label(c.outputs.sections_m[k]);
+      const std::string wk = metric_name::at_section(metric_name::displacement, c.outputs.sections_m[k]);
+      const std::string mk = metric_name::at_section(metric_name::bending_moment, c.outputs.sections_m[k]);
       json w = json::array(), m = json::array();
       for (const auto& v : speeds) {
         json dw, dm;  // null where the cell is missing (a failed case)
         for (const auto& cell : cells)
           if (cell["group"] == g.name && cell["train"] == t.name && cell["band"] == band && cell["speed_kmh"] == v) {
             const json& mt = cell["metrics"];
-            if (mt.contains("w_m" + at) && stat[k].w_m > 0) dw = mt["w_m" + at]["statistic"].get<double>() / stat[k].w_m - 1.0;
-            if (mt.contains("M_Nm" + at) && stat[k].M_Nm > 0)
-              dm = mt["M_Nm" + at]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
+            if (mt.contains(wk) && stat[k].w_m > 0) dw = mt[wk]["statistic"].get<double>() / stat[k].w_m - 1.0;
+            if (mt.contains(mk) && stat[k].M_Nm > 0) dm = mt[mk]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
           }
         w.push_back(dw);
         m.push_back(dm);
@@ -452,7 +447,7 @@ CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, co
       const CaseResult* res = by_index[k];
       if (!res || res->status != "ok") continue;
       for (const auto& [name, value] : res->metrics)
-        if (name == "contact_loss" && value > 0) ++cell_contact_loss;
+        if (name == metric_name::contact_loss && value > 0) ++cell_contact_loss;
     }
     for (const auto& col : p.case_columns[c0.group][c0.train]) {
       std::vector<double> v;
@@ -470,12 +465,12 @@ CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, co
       if (v.empty()) continue;
       const Stats s = stats_of(v, idx, c.checks);
       if (sampled) {
-        const bool deck = col.rfind("a_filtered_ms2@x=", 0) == 0;
+        const bool deck = parse_metric_name(col).metric == metric_name::deck_acceleration;
         if (deck || passenger_column(c0, col)) {
           double& y = r.run_response[deck ? 0 : 1][static_cast<std::size_t>(g.run)];
           y = std::isnan(y) ? s.statistic : std::max(y, s.statistic);
         }
-        if (col == "contact_loss")  // a run's cases are cases: their contact loss is listed too
+        if (col == metric_name::contact_loss)  // a run's cases are cases: their contact loss is listed too
           for (std::size_t q = 0; q < v.size(); ++q)
             if (v[q] > 0) {
               r.contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
@@ -509,7 +504,7 @@ CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, co
           gv.metric = col;
         }
       };
-      if (col.rfind("a_filtered_ms2@x=", 0) == 0) {
+      if (parse_metric_name(col).metric == metric_name::deck_acceleration) {
         consider(r.gov_train[c0.group][c0.train]);
         consider(r.gov_all);
       }
@@ -518,7 +513,7 @@ CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, co
         r.comfort_columns = true;
         if (passenger_column(c0, col)) consider(r.comfort);
       }
-      if (col == "contact_loss")
+      if (col == metric_name::contact_loss)
         for (std::size_t q = 0; q < v.size(); ++q)
           if (v[q] > 0) r.contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
     }
@@ -585,7 +580,7 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
     gc.train = g.name + "/" + g.trains[gv.train].name + "/" +
                (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
     gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
-    if (gv.metric.find("@x=") != std::string::npos) gc.x_m = metric_x(gv.metric);
+    if (const auto x = parse_metric_name(gv.metric).x_m) gc.x_m = x;
     if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
       gc.vehicle = veh;
       const TrainModel* mb = p.multibody[gv.group][gv.train].get();

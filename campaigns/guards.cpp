@@ -1,4 +1,5 @@
 #include "campaigns/guards.hpp"
+#include "campaigns/case_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -43,7 +44,7 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
   std::string first;
   for (const auto& r : results)
     for (const auto& [name, value] : r.metrics)
-      if (name == "contact_loss" && value > 0) {
+      if (name == metric_name::contact_loss && value > 0) {
         if (!n_tensile) first = r.key;
         ++n_tensile;
       }
@@ -79,7 +80,7 @@ std::vector<ConvergenceTarget> convergence_targets(const json& summary) {
     const json& g = v["governing"];
     if (!g.contains("vehicle") || !g["vehicle"].is_number() || !g.contains("train") || !g["train"].is_string()) continue;
     const std::string cell = g["train"];  // "<group>/<train>/<band>"
-    const std::string metric = "body_a_ms2@vehicle=" + std::to_string(g["vehicle"].get<int>());
+    const std::string metric = metric_name::at_vehicle(metric_name::body_acceleration, g["vehicle"].get<int>());
     for (const auto& c : summary.value("cells", json::array())) {
       if (c.value("group", "") + "/" + c.value("train", "") + "/" + c.value("band", "") != cell) continue;
       if (std::abs(c.value("speed_kmh", -1.0) - g.value("speed_kmh", -2.0)) > 1e-9) continue;

@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "campaigns/aggregate.hpp"
+#include "campaigns/case_metrics.hpp"
 #include "campaigns/guards.hpp"
 #include "eurocode/speed_range.hpp"
 #include "campaigns/output_lock.hpp"
@@ -42,15 +43,15 @@ std::string label(double x) {
   return buf;
 }
 
-std::vector<std::string> train_columns(const Campaign& c, const TrainGroup& g, const TrainModel* mb) {
-  std::vector<std::string> cols;
+// A case's metrics record with the group's and train's shape, values zero: the columns every case of
+// that (group, train) stores, whatever its outcome.
+CaseMetrics metrics_layout(const Campaign& c, const TrainGroup& g, const TrainModel* mb) {
+  CaseMetrics m;
   for (double x : c.outputs.sections_m) {
-    const std::string s = label(x);
-    // Modal: the truncation at the EN cut-off is the filter, so only the filtered value exists.
-    if (g.solver != GroupSolver::modal) cols.push_back("a_ms2@x=" + s);
-    cols.push_back("a_filtered_ms2@x=" + s);
-    cols.push_back("w_m@x=" + s);
-    cols.push_back("M_Nm@x=" + s);
+    SectionMetrics s;
+    s.x_m = x;
+    if (g.solver != GroupSolver::modal) s.raw_acceleration_ms2 = 0.0;
+    m.sections.push_back(s);
   }
   if (g.solver == GroupSolver::interaction && mb) {
     std::vector<int> vehicles;
@@ -58,16 +59,15 @@ std::vector<std::string> train_columns(const Campaign& c, const TrainGroup& g, c
     else
       for (int k = 0; k < static_cast<int>(mb->vehicles().size()); ++k) vehicles.push_back(k);
     for (int v : vehicles) {
-      cols.push_back("body_a_ms2@vehicle=" + std::to_string(v));
-      if (!mb->vehicles()[v].bogie_z.empty()) cols.push_back("bogie_a_ms2@vehicle=" + std::to_string(v));
+      VehicleMetrics vm;
+      vm.vehicle = v;
+      if (!mb->vehicles()[v].bogie_z.empty()) vm.bogie_acceleration_ms2 = 0.0;
+      m.vehicles.push_back(vm);
     }
-    for (int w : c.outputs.wheels) {
-      cols.push_back("contact_min_N@wheel=" + std::to_string(w));
-      cols.push_back("contact_max_N@wheel=" + std::to_string(w));
-    }
-    cols.push_back("contact_loss");
+    for (int w : c.outputs.wheels) m.wheels.push_back(WheelMetrics{w, 0.0, 0.0});
+    m.contact_loss = false;
   }
-  return cols;
+  return m;
 }
 
 std::string history_csv(const History& h) {
@@ -90,8 +90,8 @@ std::string history_csv(const History& h) {
 std::string modal_history_csv(const eurocode::ModalPassageResult& res, const std::vector<double>& sections_m) {
   std::ostringstream s;
   s << "t_s";
-  for (const char* q : {"w_m@x=", "a_ms2@x=", "M_Nm@x="})
-    for (double x : sections_m) s << "," << q << label(x);
+  for (const auto q : {metric_name::displacement, metric_name::raw_acceleration, metric_name::bending_moment})
+    for (double x : sections_m) s << "," << metric_name::at_section(q, x);
   s << "\n";
   char buf[40];
   const auto& h = res.history;
@@ -197,7 +197,7 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
                                                                          ", expected a wheel index < " + std::to_string(nw) +
                                                                          " (train " + g.trains[ti].name + ")");
       }
-      p->case_columns[gi].push_back(train_columns(c, g, mb));
+      p->case_columns[gi].push_back(metric_column_names(metrics_layout(c, g, mb)));
       for (const auto& col : p->case_columns[gi].back())
         if (std::find(p->columns.begin(), p->columns.end(), col) == p->columns.end()) p->columns.push_back(col);
     }
@@ -292,50 +292,59 @@ InteractionInput interaction_input(const Prepared& p, const Case& cs) {
   return in;
 }
 
-// A finite-element passage's metrics in the case's column order (case_columns).
-std::vector<double> passage_metrics(const Prepared& p, const Case& cs, const PassageResult& res) {
+// A finite-element or interaction passage's metrics record.
+CaseMetrics passage_metrics(const Prepared& p, const Case& cs, const PassageResult& res) {
   const Campaign& c = *p.campaign;
   const TrainGroup& g = c.groups[cs.group];
-  std::vector<double> values;
+  const TrainModel* mb = g.solver == GroupSolver::interaction ? p.multibody[cs.group][cs.train].get() : nullptr;
+  CaseMetrics m = metrics_layout(c, g, mb);
   // Deck acceleration: raw, and band-limited at the EN 1990 A2.4.4.2.1(4)P cut-off
   // (eurocode/filter.hpp), so FE peaks are held against the limit as the modal truncation is.
   std::vector<std::size_t> acc_cols;
   for (std::size_t k = 0; k < res.history.columns.size(); ++k)
-    if (res.history.columns[k].rfind("a_ms2@x=", 0) == 0) acc_cols.push_back(k);
-  for (std::size_t s = 0; s < res.sections.size(); ++s) {
-    values.push_back(res.sections[s].max_abs_acceleration_ms2);
-    values.push_back(eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant)));
-    values.push_back(res.sections[s].max_abs_displacement_m);
-    values.push_back(res.sections[s].max_abs_bending_moment_Nm);
+    if (res.history.columns[k].rfind(std::string(metric_name::raw_acceleration) + "@x=", 0) == 0) acc_cols.push_back(k);
+  for (std::size_t s = 0; s < m.sections.size(); ++s) {
+    SectionMetrics& sm = m.sections[s];
+    sm.raw_acceleration_ms2 = res.sections[s].max_abs_acceleration_ms2;
+    sm.deck_acceleration_ms2 = eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant));
+    sm.displacement_m = res.sections[s].max_abs_displacement_m;
+    sm.bending_moment_Nm = res.sections[s].max_abs_bending_moment_Nm;
   }
-  if (g.solver == GroupSolver::interaction) {
-    const TrainModel& mb = *p.multibody[cs.group][cs.train];
-    std::vector<int> vehicles;
-    if (c.outputs.vehicles) vehicles = *c.outputs.vehicles;
-    else
-      for (int k = 0; k < static_cast<int>(mb.vehicles().size()); ++k) vehicles.push_back(k);
-    for (int v : vehicles) {
-      values.push_back(res.vehicles[v].max_abs_body_acceleration_ms2);
-      if (!mb.vehicles()[v].bogie_z.empty()) values.push_back(res.vehicles[v].max_abs_bogie_acceleration_ms2);
-    }
-    // Contact extremes: the engine's own (PassageResult::wheels), over the zone simulate reports —
-    // on the running beam outside its end transitions, which are numerical buffers.
-    for (int w : c.outputs.wheels) {
-      values.push_back(res.wheels[w].min_contact_force_N);
-      values.push_back(res.wheels[w].max_contact_force_N);
-    }
-    values.push_back(res.contact_loss.occurred ? 1.0 : 0.0);
+  for (VehicleMetrics& v : m.vehicles) {
+    v.body_acceleration_ms2 = res.vehicles[v.vehicle].max_abs_body_acceleration_ms2;
+    if (v.bogie_acceleration_ms2) v.bogie_acceleration_ms2 = res.vehicles[v.vehicle].max_abs_bogie_acceleration_ms2;
   }
-  return values;
+  // Contact extremes: the engine's own (PassageResult::wheels), over the zone simulate reports —
+  // on the running beam outside its end transitions, which are numerical buffers.
+  for (WheelMetrics& w : m.wheels) {
+    w.min_contact_force_N = res.wheels[w.wheel].min_contact_force_N;
+    w.max_contact_force_N = res.wheels[w.wheel].max_contact_force_N;
+  }
+  if (m.contact_loss) m.contact_loss = res.contact_loss.occurred;
+  return m;
 }
 
-// The case's metrics from its values, or the exception being handled as its status: bad input
+// A modal passage's metrics record: the truncation at the cut-off is its band limit.
+CaseMetrics modal_metrics(const Prepared& p, const Case& cs, const eurocode::ModalPassageResult& res) {
+  const Campaign& c = *p.campaign;
+  CaseMetrics m = metrics_layout(c, c.groups[cs.group], nullptr);
+  for (std::size_t s = 0; s < m.sections.size(); ++s) {
+    m.sections[s].deck_acceleration_ms2 = res.sections[s].max_abs_acceleration_ms2;
+    m.sections[s].displacement_m = res.sections[s].max_abs_displacement_m;
+    m.sections[s].bending_moment_Nm = res.sections[s].max_abs_moment_Nm;
+  }
+  return m;
+}
+
+// The case's metrics from its record, or the exception being handled as its status: bad input
 // rethrown; a non-finite or unbounded state "diverged" with the time, never a number
 // (docs/reliability.md); other numerical outcomes (singular matrix, …) "failed" (style.md rule 9).
-void set_metrics(const Prepared& p, const Case& cs, const std::vector<double>& values, CaseResult& r) {
+void set_metrics(const Prepared& p, const Case& cs, const CaseMetrics& m, CaseResult& r) {
+  r.metrics = metric_columns(m);
   const auto& cols = p.case_columns[cs.group][cs.train];
-  if (values.size() != cols.size()) throw std::logic_error("metric count does not match the columns");
-  for (std::size_t k = 0; k < cols.size(); ++k) r.metrics.emplace_back(cols[k], values[k]);
+  bool same = r.metrics.size() == cols.size();
+  for (std::size_t k = 0; same && k < cols.size(); ++k) same = r.metrics[k].first == cols[k];
+  if (!same) throw std::logic_error("case " + cs.key + ": its metrics are not its group's columns");
 }
 void set_error(CaseResult& r) {
   try {
@@ -374,16 +383,12 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   r.key = cs.key;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    std::vector<double> values;
+    CaseMetrics metrics;
     if (g.solver == GroupSolver::modal) {
       eurocode::ModalRunOptions mo = modal_run_options(c, g);
       mo.keep_history = keep_history;
       const auto res = eurocode::run_modal_passage(*p.modal[cs.group], train.axles, cs.speed_m_per_s, mo);
-      for (const auto& s : res.sections) {
-        values.push_back(s.max_abs_acceleration_ms2);
-        values.push_back(s.max_abs_displacement_m);
-        values.push_back(s.max_abs_moment_Nm);
-      }
+      metrics = modal_metrics(p, cs, res);
       if (keep_history) r.history_csv = modal_history_csv(res, c.outputs.sections_m);
     } else {
       PassageResult res;
@@ -392,10 +397,10 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
       } else {
         res = run_interaction_passage(p.fe_of(g.variant), *p.multibody[cs.group][cs.train], interaction_input(p, cs), true);
       }
-      values = passage_metrics(p, cs, res);
+      metrics = passage_metrics(p, cs, res);
       if (c.outputs.keep_histories || keep_history) r.history_csv = history_csv(res.history);
     }
-    set_metrics(p, cs, values, r);
+    set_metrics(p, cs, metrics, r);
   } catch (...) {
     set_error(r);
   }

@@ -1,0 +1,58 @@
+// The typed metrics record (campaigns/case_metrics.hpp): its columns, their names and reading them back.
+#include <catch2/catch.hpp>
+
+#include "campaigns/case_metrics.hpp"
+
+using namespace viaduct::campaigns;
+
+TEST_CASE("a metrics record becomes the store's named columns in cases.csv order", "[case_metrics]") {
+  CaseMetrics m;
+  SectionMetrics fe{18.0, 2.5, 2.0, -0.004, 3.0e6};
+  SectionMetrics modal{9.0, std::nullopt, 1.5, 0.002, 1.0e6};
+  m.sections = {fe, modal};
+  m.vehicles = {{0, 0.3, 0.9}, {3, 0.4, std::nullopt}};
+  m.wheels = {{1, 60e3, 90e3}};
+  m.contact_loss = true;
+  const auto cols = metric_columns(m);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"a_ms2@x=18", 2.5},           {"a_filtered_ms2@x=18", 2.0},    {"w_m@x=18", -0.004},
+      {"M_Nm@x=18", 3.0e6},          {"a_filtered_ms2@x=9", 1.5},     {"w_m@x=9", 0.002},
+      {"M_Nm@x=9", 1.0e6},           {"body_a_ms2@vehicle=0", 0.3},   {"bogie_a_ms2@vehicle=0", 0.9},
+      {"body_a_ms2@vehicle=3", 0.4}, {"contact_min_N@wheel=1", 60e3}, {"contact_max_N@wheel=1", 90e3},
+      {"contact_loss", 1.0}};
+  CHECK(cols == expected);
+  CHECK(metric_column_names(m).size() == expected.size());
+  m.contact_loss = std::nullopt;  // a modal or moving-force case has none
+  CHECK(metric_columns(m).back().first == "contact_max_N@wheel=1");
+}
+
+TEST_CASE("metric names are read back to their metric and location", "[case_metrics]") {
+  const std::string name = metric_name::at_section(metric_name::deck_acceleration, 12.3456789);
+  CHECK(name == "a_filtered_ms2@x=12.3457");  // %.6g: the store's label
+  const MetricLocation a = parse_metric_name(name);
+  CHECK(a.metric == "a_filtered_ms2");
+  REQUIRE(a.x_m);
+  CHECK(*a.x_m == 12.3457);
+  CHECK_FALSE(a.vehicle);
+  const MetricLocation v = parse_metric_name(metric_name::at_vehicle(metric_name::body_acceleration, 7));
+  CHECK(v.metric == "body_a_ms2");
+  REQUIRE(v.vehicle);
+  CHECK(*v.vehicle == 7);
+  CHECK_FALSE(v.x_m);
+  const MetricLocation w = parse_metric_name(metric_name::at_wheel(metric_name::contact_min, 11));
+  REQUIRE(w.wheel);
+  CHECK(*w.wheel == 11);
+  const MetricLocation loss = parse_metric_name("contact_loss");
+  CHECK(loss.metric == "contact_loss");
+  CHECK_FALSE(loss.x_m);
+  CHECK_FALSE(loss.vehicle);
+  CHECK_FALSE(loss.wheel);
+}
+
+TEST_CASE("a stored case's metric is found by name or is absent", "[case_metrics]") {
+  const std::vector<std::pair<std::string, double>> stored = {{"w_m@x=18", 0.01}, {"contact_loss", 0.0}};
+  REQUIRE(stored_metric(stored, "w_m@x=18"));
+  CHECK(*stored_metric(stored, "w_m@x=18") == 0.01);
+  CHECK(*stored_metric(stored, metric_name::contact_loss) == 0.0);
+  CHECK_FALSE(stored_metric(stored, "w_m@x=18.1"));
+}
