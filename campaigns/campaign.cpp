@@ -875,14 +875,14 @@ static json uncertain_hash_form(const json& norm, const UncertainSpec& u) {
   return h;
 }
 
-Campaign parse_campaign(const json& root, const std::string& base_dir) {
-  Campaign c;
-  const JsonObject o(root, "");
+namespace {
+
+// /schema, /name and /description.
+void parse_identity(const JsonObject& o, const json& root, Campaign& c, json& norm) {
   const std::string schema = o.has("schema") ? o.string("schema") : std::string();
   if (schema != campaign_schema)
     throw InputError("/schema", "found " + (o.has("schema") ? describe_json(root.at("schema")) : std::string("nothing")) +
                                     ", expected \"" + campaign_schema + "\"");
-  json norm = json::object();
   norm["schema"] = campaign_schema;
   c.name = o.string_or("name", "");
   c.description = o.string_or("description", "");
@@ -895,7 +895,11 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
                                          std::to_string(100 * max_name_chars));
   norm["name"] = c.name;
   norm["description"] = c.description;
+}
 
+// /bridge, /track, /solver and /interaction_solver; returns the section the interaction solver came
+// from ("interaction_solver" if given, else "solver").
+const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campaign& c, json& norm) {
   c.bridge = parse_bridge(o.at("bridge"), o.pointer("bridge"));
   c.track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
   norm["bridge"] = bridge_json(c.bridge);
@@ -910,15 +914,13 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   c.interaction_solver = is;
   norm["solver"] = solver_json(c.solver);
   norm["interaction_solver"] = solver_json(*c.interaction_solver);
+  return isec;
+}
 
-  // n0 and n3 of the bridge with the track's mass (every group's bridge): Eurocode speed ranges
-  // (v = n0·D/i) and the acceleration cut-off; the bare deck's n0 for the record.
-  c.track_mass_on_deck_kg_per_m = track_mass_on_deck_kg_per_m(c.track);
-  if (o.has("bounds")) {
-    json bounds_norm;
-    c.variants = parse_bounds(o.at("bounds"), "/bounds", c.track, bounds_norm);
-    norm["bounds"] = bounds_norm;
-  }
+// n0 and n3 of each bridge variant with the track's mass (every group's bridge): Eurocode speed ranges
+// (v = n0·D/i) and the acceleration cut-off; the bare deck's n0 for the record. The FE model of the
+// bridge and track must build.
+void bridge_frequencies(Campaign& c) {
   for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
     try {
       eurocode::ModalBasisOptions bo;
@@ -948,6 +950,173 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       throw InputError("/track", std::string("found a track the FE model rejects: ") + e.what());
     }
   }
+}
+
+// A group's solver: "solver", or the older "interaction": true | false.
+GroupSolver parse_group_solver(const JsonObject& g) {
+  if (g.has("solver") && g.has("interaction"))
+    throw InputError(g.pointer("interaction"), "found both \"solver\" and \"interaction\", expected one of them");
+  if (!g.has("solver")) return g.boolean_or("interaction", false) ? GroupSolver::interaction : GroupSolver::moving_forces;
+  const std::string s = g.string("solver");
+  if (s == "modal") return GroupSolver::modal;
+  if (s == "interaction") return GroupSolver::interaction;
+  if (s == "moving_forces") return GroupSolver::moving_forces;
+  throw InputError(g.pointer("solver"), "found \"" + s + "\", expected \"modal\", \"interaction\" or \"moving_forces\"");
+}
+
+// A modal group's /trains/*/modal options into grp.modal, normalised into mn.
+void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c, TrainGroup& grp, json& mn) {
+  const json mj = g.has("modal") ? g.at("modal") : json::object();
+  const JsonObject m(mj, g.pointer("modal"));
+  mn = json::object();
+  const double zeta = m.number_or("damping_ratio", c.bridge.damping_ratio, NumberRule::non_negative, "fraction of critical");
+  if (zeta >= 1.0) throw InputError(m.pointer("damping_ratio"), "found " + fmt(zeta) + ", expected < 1");
+  // Inherited from the bridge unless given: kept implicit with uncertain parameters, so that the
+  // normalised campaign's runs still take a sampled /bridge/damping_ratio (older hashes unchanged).
+  if (m.has("damping_ratio") || !uncertain) mn["damping_ratio"] = zeta;
+  if (m.has("cutoff_hz") && m.has("n_modes"))
+    throw InputError(m.pointer("n_modes"), "found both cutoff_hz and n_modes, expected one of them");
+  if (m.has("cutoff_hz")) mn["cutoff_hz"] = m.number("cutoff_hz", NumberRule::positive, "Hz");
+  if (m.has("n_modes")) mn["n_modes"] = m.integer_or("n_modes", 1, 1);
+  const std::string dist = m.string_or("load_distribution", "point_axles");
+  if (dist != "point_axles" && dist != "sleeper_spread")
+    throw InputError(m.pointer("load_distribution"), "found \"" + dist + "\", expected \"point_axles\" or \"sleeper_spread\"");
+  mn["load_distribution"] = dist;
+  mn["steps_per_period"] = m.number_or("steps_per_period", 20.0, NumberRule::positive, "");
+  // Bounds that keep a modal passage's step and mode counts sane (hostile input, docs/reliability.md).
+  if (mn["steps_per_period"].get<double>() > 1000.0)
+    throw InputError(m.pointer("steps_per_period"),
+                     "found " + fmt(mn["steps_per_period"].get<double>()) + ", expected at most 1000");
+  if (mn.contains("n_modes") && mn["n_modes"].get<int>() > 1000)
+    throw InputError(m.pointer("n_modes"), "found " + std::to_string(mn["n_modes"].get<int>()) + ", expected at most 1000 modes");
+  if (mn.contains("cutoff_hz") && mn["cutoff_hz"].get<double>() > 1000.0)
+    throw InputError(m.pointer("cutoff_hz"), "found " + fmt(mn["cutoff_hz"].get<double>()) + ", expected at most 1000 Hz");
+  mn["free_vibration_s"] = m.number_or("free_vibration_s", 0.0, NumberRule::non_negative, "s");
+  m.reject_unknown_keys(keys("/trains/*/modal"));
+  grp.modal.damping_ratio = zeta;
+  if (mn.contains("cutoff_hz")) grp.modal.cutoff_hz = mn["cutoff_hz"].get<double>();
+  if (mn.contains("n_modes")) grp.modal.n_modes = mn["n_modes"].get<int>();
+  grp.modal.distribution =
+      dist == "sleeper_spread" ? eurocode::LoadDistribution::sleeper_spread : eurocode::LoadDistribution::point_axles;
+  grp.modal.steps_per_period = mn["steps_per_period"].get<double>();
+  grp.modal.free_vibration_s = mn["free_vibration_s"].get<double>();
+}
+
+// A group's /trains/*/trains: library names, HSLM sets and inline trains, unique names.
+void parse_group_trains(const JsonObject& g, const std::string& base_dir, TrainGroup& grp, json& gnorm) {
+  const auto& items = g.at("trains");
+  if (!items.is_array() || items.empty())
+    throw InputError(g.pointer("trains"), "found " + describe_json(items) + ", expected a non-empty array of trains");
+  gnorm["trains"] = json::array();
+  std::set<std::string> train_names;
+  for (std::size_t ti = 0; ti < items.size(); ++ti) {
+    const std::string tp = json_pointer_append(g.pointer("trains"), ti);
+    for (auto& e : library_entries(items[ti], tp, grp.solver, base_dir)) {
+      if (e.name.empty() || e.name.find('/') != std::string::npos)
+        throw InputError(tp, "found the train name \"" + e.name + "\", expected a non-empty name without '/'");
+      if (!train_names.insert(e.name).second)
+        throw InputError(tp, "found the train \"" + e.name + "\" twice in group \"" + grp.name + "\", expected unique names");
+      gnorm["trains"].push_back(e.spec);
+      grp.trains.push_back(std::move(e));
+    }
+  }
+}
+
+// One train group /trains/gi, normalised into gnorm; group_names collects the names seen so far.
+TrainGroup parse_train_group(const JsonObject& o, const json& group, std::size_t gi, const Campaign& c,
+                             const std::optional<std::vector<double>>& top_speeds, const std::string& base_dir,
+                             std::set<std::string>& group_names, json& gnorm) {
+  const std::string gp = json_pointer_append("/trains", gi);
+  const JsonObject g(group, gp);
+  TrainGroup grp;
+  grp.name = g.string("name");
+  grp.base_name = grp.name;
+  grp.source_index = static_cast<int>(gi);
+  if ((c.variants.size() > 1 || o.has("uncertain")) && grp.name.find('@') != std::string::npos)
+    throw InputError(g.pointer("name"),
+                     "found \"" + grp.name + "\", expected a name without '@' (it names the bridge variant of a group)");
+  if (grp.name.empty() || grp.name.find('/') != std::string::npos)
+    throw InputError(g.pointer("name"), "found \"" + grp.name + "\", expected a non-empty name without '/'");
+  if (!group_names.insert(grp.name).second)
+    throw InputError(g.pointer("name"), "found \"" + grp.name + "\" twice, expected a unique group name");
+  grp.solver = parse_group_solver(g);
+  gnorm = {{"name", grp.name}, {"solver", to_string(grp.solver)}};
+  if (grp.solver == GroupSolver::interaction && !c.track)
+    throw InputError(gp, "found an interaction group on a bare bridge, expected a \"track\" (the wheels run on the rail)");
+  if (g.has("modal") && grp.solver != GroupSolver::modal)
+    throw InputError(g.pointer("modal"), "found modal options in a \"" + std::string(to_string(grp.solver)) +
+                                             "\" group, expected them only with \"solver\": \"modal\"");
+  if (grp.solver == GroupSolver::modal) parse_modal_options(g, o.has("uncertain"), c, grp, gnorm["modal"]);
+  parse_group_trains(g, base_dir, grp, gnorm);
+  if (g.has("speeds")) {
+    json sn;
+    grp.speeds_m_per_s = parse_speeds(g.at("speeds"), g.pointer("speeds"), c, sn);
+    gnorm["speeds"] = sn;
+  } else if (top_speeds) {
+    grp.speeds_m_per_s = *top_speeds;
+  } else {
+    throw InputError(g.pointer("speeds"), "found no speeds, expected \"speeds\" here or at the top level (/speeds)");
+  }
+  g.reject_unknown_keys(keys("/trains/*"));
+  return grp;
+}
+
+// /trains: every group, and every group again on each bridge variant v ≥ 1 ("<group>@<variant>").
+void parse_train_groups(const JsonObject& o, Campaign& c, const std::string& base_dir, json& norm) {
+  json top_speeds_norm;
+  std::optional<std::vector<double>> top_speeds;
+  if (o.has("speeds")) {
+    top_speeds = parse_speeds(o.at("speeds"), "/speeds", c, top_speeds_norm);
+    norm["speeds"] = top_speeds_norm;
+  }
+  const auto& groups = o.at("trains");
+  if (!groups.is_array() || groups.empty())
+    throw InputError("/trains", "found " + describe_json(groups) + ", expected a non-empty array of train groups");
+  norm["trains"] = json::array();
+  std::set<std::string> group_names;
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    json gnorm;
+    TrainGroup grp = parse_train_group(o, groups[gi], gi, c, top_speeds, base_dir, group_names, gnorm);
+    norm["trains"].push_back(gnorm);
+    for (int v = 1; v < static_cast<int>(c.variants.size()); ++v) {
+      TrainGroup rep = grp;
+      rep.name = grp.name + "@" + c.variants[static_cast<std::size_t>(v)].name;
+      rep.variant = v;
+      c.groups.push_back(std::move(rep));
+    }
+    c.groups.insert(c.groups.end() - static_cast<long>(c.variants.size() - 1), std::move(grp));
+  }
+}
+
+// /start: on the track's approach (its length derived from the longest interaction train) or, by
+// default, the seed's start; written to the normalised form only when not the default, so that the
+// hash of every campaign written before the key stays.
+void parse_start_section(const JsonObject& o, bool any_interaction, Campaign& c, json& norm) {
+  c.start_on_track = parse_start(o, any_interaction, c.track.has_value());
+  if (!c.start_on_track) return;
+  norm["start"] = "on_track";
+  double longest = 0.0;  // the approach holds the longest interaction train
+  for (const TrainGroup& g : c.groups)
+    if (g.solver == GroupSolver::interaction)
+      for (const TrainEntry& e : g.trains) longest = std::max(longest, TrainModel::build(*e.multibody).length_m());
+  c.track->approach_m = on_track_approach_m(*c.track, longest);  // derived: normalised keeps the given one
+}
+
+}  // namespace
+
+Campaign parse_campaign(const json& root, const std::string& base_dir) {
+  Campaign c;
+  const JsonObject o(root, "");
+  json norm = json::object();
+  parse_identity(o, root, c, norm);
+  const char* isec = parse_model_and_solvers(o, root, c, norm);
+  c.track_mass_on_deck_kg_per_m = track_mass_on_deck_kg_per_m(c.track);
+  if (o.has("bounds")) {
+    json bounds_norm;
+    c.variants = parse_bounds(o.at("bounds"), "/bounds", c.track, bounds_norm);
+    norm["bounds"] = bounds_norm;
+  }
+  bridge_frequencies(c);
 
   json checks_norm, out_norm, irr_norm;
   c.checks = parse_checks(o.has("checks") ? o.at("checks") : json::object(), "/checks", c, checks_norm);
@@ -960,145 +1129,17 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   c.irregularities =
       parse_irregularities(o.has("irregularities") ? o.at("irregularities") : json::object(), "/irregularities", c, irr_norm);
   norm["irregularities"] = irr_norm;
+  parse_train_groups(o, c, base_dir, norm);
 
-  json top_speeds_norm;
-  std::optional<std::vector<double>> top_speeds;
-  if (o.has("speeds")) {
-    top_speeds = parse_speeds(o.at("speeds"), "/speeds", c, top_speeds_norm);
-    norm["speeds"] = top_speeds_norm;
-  }
-
-  const auto& groups = o.at("trains");
-  if (!groups.is_array() || groups.empty())
-    throw InputError("/trains", "found " + describe_json(groups) + ", expected a non-empty array of train groups");
-  norm["trains"] = json::array();
-  std::set<std::string> group_names;
-  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-    const std::string gp = json_pointer_append("/trains", gi);
-    const JsonObject g(groups[gi], gp);
-    TrainGroup grp;
-    grp.name = g.string("name");
-    grp.base_name = grp.name;
-    grp.source_index = static_cast<int>(gi);
-    if ((c.variants.size() > 1 || o.has("uncertain")) && grp.name.find('@') != std::string::npos)
-      throw InputError(g.pointer("name"),
-                       "found \"" + grp.name + "\", expected a name without '@' (it names the bridge variant of a group)");
-    if (grp.name.empty() || grp.name.find('/') != std::string::npos)
-      throw InputError(g.pointer("name"), "found \"" + grp.name + "\", expected a non-empty name without '/'");
-    if (!group_names.insert(grp.name).second)
-      throw InputError(g.pointer("name"), "found \"" + grp.name + "\" twice, expected a unique group name");
-    if (g.has("solver") && g.has("interaction"))
-      throw InputError(g.pointer("interaction"), "found both \"solver\" and \"interaction\", expected one of them");
-    if (g.has("solver")) {
-      const std::string s = g.string("solver");
-      if (s == "modal") grp.solver = GroupSolver::modal;
-      else if (s == "interaction") grp.solver = GroupSolver::interaction;
-      else if (s == "moving_forces") grp.solver = GroupSolver::moving_forces;
-      else throw InputError(g.pointer("solver"), "found \"" + s + "\", expected \"modal\", \"interaction\" or \"moving_forces\"");
-    } else {
-      grp.solver = g.boolean_or("interaction", false) ? GroupSolver::interaction : GroupSolver::moving_forces;
-    }
-    json gnorm = {{"name", grp.name}, {"solver", to_string(grp.solver)}};
-    if (grp.solver == GroupSolver::interaction && !c.track)
-      throw InputError(gp, "found an interaction group on a bare bridge, expected a \"track\" (the wheels run on the rail)");
-    if (g.has("modal")) {
-      if (grp.solver != GroupSolver::modal)
-        throw InputError(g.pointer("modal"), "found modal options in a \"" + std::string(to_string(grp.solver)) +
-                                                 "\" group, expected them only with \"solver\": \"modal\"");
-    }
-    if (grp.solver == GroupSolver::modal) {
-      const json mj = g.has("modal") ? g.at("modal") : json::object();
-      const JsonObject m(mj, g.pointer("modal"));
-      json mn = json::object();
-      const double zeta = m.number_or("damping_ratio", c.bridge.damping_ratio, NumberRule::non_negative, "fraction of critical");
-      if (zeta >= 1.0) throw InputError(m.pointer("damping_ratio"), "found " + fmt(zeta) + ", expected < 1");
-      // Inherited from the bridge unless given: kept implicit with uncertain parameters, so that the
-      // normalised campaign's runs still take a sampled /bridge/damping_ratio (older hashes unchanged).
-      if (m.has("damping_ratio") || !o.has("uncertain")) mn["damping_ratio"] = zeta;
-      if (m.has("cutoff_hz") && m.has("n_modes"))
-        throw InputError(m.pointer("n_modes"), "found both cutoff_hz and n_modes, expected one of them");
-      if (m.has("cutoff_hz")) mn["cutoff_hz"] = m.number("cutoff_hz", NumberRule::positive, "Hz");
-      if (m.has("n_modes")) mn["n_modes"] = m.integer_or("n_modes", 1, 1);
-      const std::string dist = m.string_or("load_distribution", "point_axles");
-      if (dist != "point_axles" && dist != "sleeper_spread")
-        throw InputError(m.pointer("load_distribution"),
-                         "found \"" + dist + "\", expected \"point_axles\" or \"sleeper_spread\"");
-      mn["load_distribution"] = dist;
-      mn["steps_per_period"] = m.number_or("steps_per_period", 20.0, NumberRule::positive, "");
-      // Bounds that keep a modal passage's step and mode counts sane (hostile input, docs/reliability.md).
-      if (mn["steps_per_period"].get<double>() > 1000.0)
-        throw InputError(m.pointer("steps_per_period"),
-                         "found " + fmt(mn["steps_per_period"].get<double>()) + ", expected at most 1000");
-      if (mn.contains("n_modes") && mn["n_modes"].get<int>() > 1000)
-        throw InputError(m.pointer("n_modes"),
-                         "found " + std::to_string(mn["n_modes"].get<int>()) + ", expected at most 1000 modes");
-      if (mn.contains("cutoff_hz") && mn["cutoff_hz"].get<double>() > 1000.0)
-        throw InputError(m.pointer("cutoff_hz"), "found " + fmt(mn["cutoff_hz"].get<double>()) + ", expected at most 1000 Hz");
-      mn["free_vibration_s"] = m.number_or("free_vibration_s", 0.0, NumberRule::non_negative, "s");
-      m.reject_unknown_keys(keys("/trains/*/modal"));
-      gnorm["modal"] = mn;
-      grp.modal.damping_ratio = zeta;
-      if (mn.contains("cutoff_hz")) grp.modal.cutoff_hz = mn["cutoff_hz"].get<double>();
-      if (mn.contains("n_modes")) grp.modal.n_modes = mn["n_modes"].get<int>();
-      grp.modal.distribution =
-          dist == "sleeper_spread" ? eurocode::LoadDistribution::sleeper_spread : eurocode::LoadDistribution::point_axles;
-      grp.modal.steps_per_period = mn["steps_per_period"].get<double>();
-      grp.modal.free_vibration_s = mn["free_vibration_s"].get<double>();
-    }
-    const auto& items = g.at("trains");
-    if (!items.is_array() || items.empty())
-      throw InputError(g.pointer("trains"), "found " + describe_json(items) + ", expected a non-empty array of trains");
-    gnorm["trains"] = json::array();
-    std::set<std::string> train_names;
-    for (std::size_t ti = 0; ti < items.size(); ++ti) {
-      const std::string tp = json_pointer_append(g.pointer("trains"), ti);
-      for (auto& e : library_entries(items[ti], tp, grp.solver, base_dir)) {
-        if (e.name.empty() || e.name.find('/') != std::string::npos)
-          throw InputError(tp, "found the train name \"" + e.name + "\", expected a non-empty name without '/'");
-        if (!train_names.insert(e.name).second)
-          throw InputError(tp, "found the train \"" + e.name + "\" twice in group \"" + grp.name + "\", expected unique names");
-        gnorm["trains"].push_back(e.spec);
-        grp.trains.push_back(std::move(e));
-      }
-    }
-    if (g.has("speeds")) {
-      json sn;
-      grp.speeds_m_per_s = parse_speeds(g.at("speeds"), g.pointer("speeds"), c, sn);
-      gnorm["speeds"] = sn;
-    } else if (top_speeds) {
-      grp.speeds_m_per_s = *top_speeds;
-    } else {
-      throw InputError(g.pointer("speeds"), "found no speeds, expected \"speeds\" here or at the top level (/speeds)");
-    }
-    g.reject_unknown_keys(keys("/trains/*"));
-    norm["trains"].push_back(gnorm);
-    // Every group on every bridge variant: a group of its own per bound, "<group>@<variant>".
-    for (int v = 1; v < static_cast<int>(c.variants.size()); ++v) {
-      TrainGroup rep = grp;
-      rep.name = grp.name + "@" + c.variants[static_cast<std::size_t>(v)].name;
-      rep.variant = v;
-      c.groups.push_back(std::move(rep));
-    }
-    c.groups.insert(c.groups.end() - static_cast<long>(c.variants.size() - 1), std::move(grp));
-  }
   c.max_cases = o.integer_or("max_cases", 2000, 1);
   norm["max_cases"] = c.max_cases;
   c.convergence = o.boolean_or("convergence", true);  // issue 19: on by default
   // Only when asked: the check changes summary.json, not a case, and the hash of every campaign written
   // before the key existed stays what it was (their results folders resume).
   if (!c.convergence) norm["convergence"] = false;
-  // "start": only when not the default, so that the hash of every campaign written before the key stays.
   bool any_interaction = false;
   for (const TrainGroup& g : c.groups) any_interaction = any_interaction || g.solver == GroupSolver::interaction;
-  c.start_on_track = parse_start(o, any_interaction, c.track.has_value());
-  if (c.start_on_track) {
-    norm["start"] = "on_track";
-    double longest = 0.0;  // the approach holds the longest interaction train
-    for (const TrainGroup& g : c.groups)
-      if (g.solver == GroupSolver::interaction)
-        for (const TrainEntry& e : g.trains) longest = std::max(longest, TrainModel::build(*e.multibody).length_m());
-    c.track->approach_m = on_track_approach_m(*c.track, longest);  // derived: normalised keeps the given one
-  }
+  parse_start_section(o, any_interaction, c, norm);
   if (o.has("uncertain")) {
     if (c.variants.size() > 1)
       throw InputError("/uncertain",
