@@ -379,18 +379,32 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   }
 }
 
-void campaign_inputs(Builder& b, const RunFolder& f) {
-  const json& c = f.campaign;
-  b.heading("1 Inputs", 2, true);
-  if (c.is_null()) {
-    b.missing("the normalised campaign (campaign.json): the inputs cannot be listed");
-    return;
-  }
-  b.para("As normalised by the campaign parser (every default filled in; source: " + f.campaign_source +
-         "). Units are in the key names (docs/campaign.md).");
-  // Bridge
+// The damping used and why (issue 19): the campaign's ζ is applied as given; beside it the lower bounds
+// of EN 1991-2 Table 6.6 for each bridge type at the longest span, and Eq. (6.13)'s Δζ (moving forces,
+// L < 30 m), so that a checker sees whether ζ is within the code's values.
+std::string damping_text(const json& br) {
+  std::string dz = "the campaign applies damping_ratio as given (" + fmt_percent(number_or(get(br, "damping_ratio"), NAN)) + ")";
+  if (!br.is_object() || !get(br, "spans_m").is_array() || get(br, "spans_m").empty()) return dz;
+  double longest = 0;
+  for (const auto& x : get(br, "spans_m")) longest = std::max(longest, number_or(x, 0));
+  if (!(longest > 0)) return dz;
+  using eurocode::BridgeType;
+  dz += "; EN 1991-2 Table 6.6 lower bounds at L = " + fmt(longest) + " m: steel or composite " +
+        fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::steel_or_composite, longest)) + ", prestressed concrete " +
+        fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::prestressed_concrete, longest)) +
+        ", filler beam or reinforced concrete " +
+        fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::filler_beam_or_reinforced_concrete, longest)) +
+        "; Eq. (6.13) Δζ = " + fmt_percent(eurocode::additional_damping_ratio(longest)) +
+        (longest >= 30 ? " (L ≥ 30 m)"
+                       : " for moving-force groups (L < 30 m; not with interaction, where the vehicles' suspension "
+                         "provides it) — add it to damping_ratio where it applies");
+  return dz;
+}
+
+// 1.1: the normalised bridge, its frequencies and cut-off, the damping, the mass and stiffness bounds.
+void bridge_inputs(Builder& b, const RunFolder& f) {
   b.heading("1.1 Bridge", 3);
-  const json& br = get(c, "bridge");
+  const json& br = get(f.campaign, "bridge");
   auto& bt = b.table("bridge", "", {"key", "value"});
   if (br.is_object())
     for (auto it = br.begin(); it != br.end(); ++it) bt.rows.push_back({it.key(), short_text(it.value())});
@@ -405,27 +419,7 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
     bt.rows.push_back({"n3", fmt(get(sb, "n3_hz")) + " Hz"});
     bt.rows.push_back({"deck-acceleration cut-off", fmt(get(sb, "acceleration_cutoff_hz")) + " Hz"});
   }
-  // The damping used and why (issue 19): the campaign's ζ is applied as given; beside it the lower bounds
-  // of EN 1991-2 Table 6.6 for each bridge type at the longest span, and Eq. (6.13)'s Δζ (moving forces,
-  // L < 30 m), so that a checker sees whether ζ is within the code's values.
-  std::string dz = "the campaign applies damping_ratio as given (" + fmt_percent(number_or(get(br, "damping_ratio"), NAN)) + ")";
-  if (br.is_object() && get(br, "spans_m").is_array() && !get(br, "spans_m").empty()) {
-    double longest = 0;
-    for (const auto& x : get(br, "spans_m")) longest = std::max(longest, number_or(x, 0));
-    if (longest > 0) {
-      using eurocode::BridgeType;
-      dz += "; EN 1991-2 Table 6.6 lower bounds at L = " + fmt(longest) + " m: steel or composite " +
-            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::steel_or_composite, longest)) + ", prestressed concrete " +
-            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::prestressed_concrete, longest)) +
-            ", filler beam or reinforced concrete " +
-            fmt_percent(eurocode::table_6_6_damping_ratio(BridgeType::filler_beam_or_reinforced_concrete, longest)) +
-            "; Eq. (6.13) Δζ = " + fmt_percent(eurocode::additional_damping_ratio(longest)) +
-            (longest >= 30 ? " (L ≥ 30 m)"
-                           : " for moving-force groups (L < 30 m; not with interaction, where the vehicles' suspension "
-                             "provides it) — add it to damping_ratio where it applies");
-    }
-  }
-  bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", dz});
+  bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", damping_text(br)});
   // Mass and stiffness bounds (EN 1991-2 6.4.6.3): every group also ran on each variant.
   const json& bounds = get(f.summary, "bounds");
   if (bounds.is_array() && !bounds.empty()) {
@@ -437,7 +431,10 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
                          fmt(get(v, "EI_factor")), fmt(get(v, "n0_hz")) + " Hz", fmt(get(v, "acceleration_cutoff_hz")) + " Hz",
                          str(get(v, "source"), "")});
   }
-  // Track
+}
+
+// 1.2: the normalised track, or the bare bridge.
+void track_inputs(Builder& b, const json& c) {
   b.heading("1.2 Track", 3);
   const json& tr = get(c, "track");
   if (tr.is_object()) {
@@ -446,30 +443,15 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
   } else {
     b.para("No track: the loads act on the deck (bare bridge).");
   }
-  // Trains
-  b.heading("1.3 Trains and speeds", 3);
-  const json& groups = get(c, "trains");
-  const json& sgroups = get(f.summary, "groups");
-  auto& gt = b.table("groups", "Train groups (speeds as resolved in summary.json)",
-                     {"group", "solver", "trains", "speeds", "irregularity sets"});
-  gt.widths = {10, 12, 38, 22, 14};
-  json axle_panels = json::array();
-  std::set<std::string> drawn;
-  if (sgroups.is_array()) {
-    for (const auto& g : sgroups) {
-      const json& sp = get(g, "speeds_kmh");
-      std::string speeds = "—";
-      if (sp.is_array() && !sp.empty())
-        speeds = std::to_string(sp.size()) + " speeds, " + fmt_sig(number_or(sp.front(), NAN), 5) + " … " +
-                 fmt_sig(number_or(sp.back(), NAN), 5) + " km/h";
-      gt.rows.push_back({str(get(g, "name")), str(get(g, "solver")), short_text(get(g, "trains"), 200), speeds,
-                         short_text(get(g, "band_sets"))});
-    }
-  } else {
-    b.missing("summary.json groups (resolved speeds)");
-  }
+}
+
+// The axle-load table of every group's trains, and the axle diagrams of the first and last train of
+// each group (at most four).
+void axle_loads(Builder& b, const json& groups) {
   auto& at = b.table("axles", "Axle loads of the trains (from the train library, eurocode/trains.hpp)",
                      {"train", "axles", "length (m)", "total load (kN)", "max axle load (kN)"});
+  json axle_panels = json::array();
+  std::set<std::string> drawn;
   if (groups.is_array()) {
     for (const auto& g : groups) {
       const json& ts = get(g, "trains");
@@ -508,7 +490,37 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
   if (!axle_panels.empty())
     b.figure("fig-axles", "Axle diagrams (first and last train of each group).",
              {{"panels", axle_panels}, {"columns", axle_panels.size() > 1 ? 2 : 1}});
-  // Irregularities
+}
+
+// 1.3: the train groups with their resolved speeds, the axle loads.
+void train_inputs(Builder& b, const RunFolder& f) {
+  b.heading("1.3 Trains and speeds", 3);
+  const json& sgroups = get(f.summary, "groups");
+  auto& gt = b.table("groups", "Train groups (speeds as resolved in summary.json)",
+                     {"group", "solver", "trains", "speeds", "irregularity sets"});
+  gt.widths = {10, 12, 38, 22, 14};
+  if (sgroups.is_array()) {
+    for (const auto& g : sgroups) {
+      const json& sp = get(g, "speeds_kmh");
+      std::string speeds = "—";
+      if (sp.is_array() && !sp.empty())
+        speeds = std::to_string(sp.size()) + " speeds, " + fmt_sig(number_or(sp.front(), NAN), 5) + " … " +
+                 fmt_sig(number_or(sp.back(), NAN), 5) + " km/h";
+      gt.rows.push_back({str(get(g, "name")), str(get(g, "solver")), short_text(get(g, "trains"), 200), speeds,
+                         short_text(get(g, "band_sets"))});
+    }
+  } else {
+    b.missing("summary.json groups (resolved speeds)");
+  }
+  axle_loads(b, get(f.campaign, "trains"));
+}
+
+// 1.4 and 1.5: the irregularity section; the solvers, outputs, checks, modal bases and meshes.
+void irregularity_and_solver_inputs(Builder& b, const RunFolder& f) {
+  const json& c = f.campaign;
+  const json& br = get(c, "bridge");
+  const json& tr = get(c, "track");
+  const json& sgroups = get(f.summary, "groups");
   b.heading("1.4 Track irregularities", 3);
   const json& irr = get(c, "irregularities");
   if (irr.is_object()) {
@@ -538,6 +550,21 @@ void campaign_inputs(Builder& b, const RunFolder& f) {
       }
   if (br.is_object()) st.rows.push_back({"bridge mesh", "element_m " + fmt(get(br, "element_m"))});
   if (tr.is_object()) st.rows.push_back({"rail mesh", "rail_element_m " + fmt(get(tr, "rail_element_m"))});
+}
+
+void campaign_inputs(Builder& b, const RunFolder& f) {
+  const json& c = f.campaign;
+  b.heading("1 Inputs", 2, true);
+  if (c.is_null()) {
+    b.missing("the normalised campaign (campaign.json): the inputs cannot be listed");
+    return;
+  }
+  b.para("As normalised by the campaign parser (every default filled in; source: " + f.campaign_source +
+         "). Units are in the key names (docs/campaign.md).");
+  bridge_inputs(b, f);
+  track_inputs(b, c);
+  train_inputs(b, f);
+  irregularity_and_solver_inputs(b, f);
 }
 
 void campaign_screening(Builder& b, const RunFolder& f) {
@@ -1063,19 +1090,13 @@ void verdict_table(Builder& b, const RunFolder& f) {
 // laws, per check the probability of exceedance with its intervals and the characteristic value with its
 // bootstrap interval, the histogram and empirical CDF of the runs' responses with the limit, the
 // convergence of both estimates with the sample count and, with the sensitivity design, Sobol' indices.
-void uncertainty_chapter(Builder& b, const RunFolder& f) {
-  const json& u = get(f.summary, "uncertainty");
-  if (!u.is_object()) return;
-  b.heading("5 Uncertain parameters", 2, true, "uncertainty");
-  b.para("Each run is the campaign with the parameters below set to one draw of a " + str(get(u, "design")) + " design of " +
-         fmt(get(u, "samples")) + " samples (seed " + fmt(get(u, "seed")) + ", " + fmt(get(u, "runs")) + " runs" +
-         (get(u, "sensitivity") == true ? ", pick-freeze design for Sobol' indices" : "") + "); the rail irregularities are " +
-         (str(get(u, "irregularities")) == "join"
-              ? "joined (run n sees realisation n only)"
-              : "crossed (each run's response is the checked statistic over its realisations)") +
-         ". A run's response is what the verdict takes over the nominal groups, taken over the run's own cases. The verdicts of "
-         "§4 remain those of the nominal campaign; these results say how likely the limits are exceeded when the "
-         "parameters vary as stated, and which parameter drives the response.");
+// "[lo, hi]" of a two-number interval, "—" otherwise.
+std::string interval_text(const json& i) {
+  return i.is_array() && i.size() == 2 ? "[" + fmt(i[0]) + ", " + fmt(i[1]) + "]" : std::string("—");
+}
+
+// The uncertain parameters with their laws (summary.json uncertainty.parameters).
+void uncertain_parameters_table(Builder& b, const json& u) {
   auto& pt = b.table("uncertain-parameters", "Uncertain parameters (summary.json uncertainty.parameters)",
                      {"parameter", "JSON pointer", "law", "parameters", "source"});
   pt.widths = {12, 30, 10, 28, 20};
@@ -1086,11 +1107,11 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
     pt.rows.push_back(
         {str(get(p, "name")), str(get(p, "pointer")), str(get(p, "distribution")), law_params, str(get(p, "source"), "—")});
   }
-  const double conf = number_or(get(u, "confidence"), 0.95);
-  const std::string level = fmt_percent(conf);
-  auto interval = [](const json& i) {
-    return i.is_array() && i.size() == 2 ? "[" + fmt(i[0]) + ", " + fmt(i[1]) + "]" : std::string("—");
-  };
+}
+
+// Each check's probability of exceedance and characteristic response, its notes, and the adaptive
+// sampling's stages.
+void uncertainty_estimates(Builder& b, const json& u, const std::string& level) {
   auto& et = b.table("uncertainty-estimates",
                      "Probability of exceeding each limit and the characteristic response (" + level + " intervals)",
                      {"check", "limit", "runs", "exceeding", "P(exceed)", "Wilson", "Clopper-Pearson",
@@ -1099,9 +1120,9 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
   for (const auto& c : get(u, "checks")) {
     const std::string st = str(get(c, "status"), "");
     et.rows.push_back({str(get(c, "id")), fmt(get(c, "limit")) + " " + pretty_unit(str(get(c, "unit"), "")), fmt(get(c, "n")),
-                       fmt(get(c, "n_exceeding")), fmt(get(c, "probability_of_exceedance")), interval(get(c, "wilson")),
-                       interval(get(c, "clopper_pearson")),
-                       fmt(get(c, "characteristic")) + " " + interval(get(c, "characteristic_bootstrap")),
+                       fmt(get(c, "n_exceeding")), fmt(get(c, "probability_of_exceedance")), interval_text(get(c, "wilson")),
+                       interval_text(get(c, "clopper_pearson")),
+                       fmt(get(c, "characteristic")) + " " + interval_text(get(c, "characteristic_bootstrap")),
                        st == "ok"            ? "complete"
                        : st == "not_checked" ? "not checked"
                                              : "INCOMPLETE"});
@@ -1120,7 +1141,141 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
            " (at most " + fmt(get(a, "max_samples")) + " samples): " + stages + " — " +
            (get(a, "reached") == true ? "reached." : "NOT reached: the estimate holds with its wider interval."));
   }
-  const json& names = get(u, "parameters");
+}
+
+// Histogram and empirical CDF of one check's base-sample responses (A, and B with sensitivity: the
+// pick-freeze runs, named with an 'x', left out), with the limit; false if there is no response.
+bool response_distribution(Builder& b, const json& u, const json& c) {
+  const std::string id = str(get(c, "id"));
+  std::vector<double> y;
+  const json& resp = get(c, "responses");
+  const json& runs = get(u, "run_values");
+  for (std::size_t k = 0; k < resp.size(); ++k) {
+    const std::string name = k < runs.size() ? str(get(runs[k], "name"), "") : "";
+    if (resp[k].is_number() && name.find('x') == std::string::npos) y.push_back(resp[k].get<double>());
+  }
+  std::sort(y.begin(), y.end());
+  if (y.empty()) return false;
+  const double limit = number_or(get(c, "limit"), NAN);
+  const double lo = std::min(y.front(), limit), hi = std::max(y.back(), limit);
+  const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(y.size()))), 5, 30);
+  const double w = (hi - lo) / bins > 0 ? (hi - lo) / bins : 1.0;
+  std::vector<double> centres, counts(static_cast<std::size_t>(bins), 0.0);
+  for (int k = 0; k < bins; ++k) centres.push_back(lo + (k + 0.5) * w);
+  for (double v : y) counts[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((v - lo) / w)))] += 1.0;
+  std::vector<double> cdf_x, cdf_y;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    cdf_x.push_back(y[k]);
+    cdf_y.push_back(static_cast<double>(k + 1) / static_cast<double>(y.size()));
+  }
+  const std::string unit = pretty_unit(str(get(c, "unit"), ""));
+  json lim = json::array({{{"x", limit}, {"label", "limit " + fmt(limit) + " " + unit}, {"color", "#d62728"}, {"ls", "--"}}});
+  json panels = json::array();
+  panels.push_back({{"xlabel", id + " response (" + unit + ")"},
+                    {"ylabel", "runs"},
+                    {"series", json::array({{{"x", centres}, {"y", counts}, {"style", "bars"}, {"width", 0.9 * w}}})},
+                    {"vlines", lim},
+                    {"legend", true}});
+  panels.push_back({{"xlabel", id + " response (" + unit + ")"},
+                    {"ylabel", "empirical CDF"},
+                    {"series", json::array({{{"x", cdf_x}, {"y", cdf_y}, {"style", "step"}, {"label", "runs"}}})},
+                    {"vlines", lim},
+                    {"ylim", {0.0, 1.0}}});
+  b.figure("fig-uncertainty-" + id, "Distribution of the runs' " + id + " response with the limit (summary.json uncertainty).",
+           {{"panels", panels}, {"columns", 2}});
+  return true;
+}
+
+// Convergence of one check's two estimates with the sample count, with their intervals.
+void estimate_convergence(Builder& b, const json& u, const json& c, const std::string& level) {
+  const std::string id = str(get(c, "id"));
+  const double limit = number_or(get(c, "limit"), NAN);
+  const std::string unit = pretty_unit(str(get(c, "unit"), ""));
+  std::vector<double> n, p, plo, phi, ch, clo, chi;
+  for (const auto& e : get(c, "convergence")) {
+    n.push_back(number_or(get(e, "n"), NAN));
+    p.push_back(number_or(get(e, "probability_of_exceedance"), NAN));
+    plo.push_back(number_or(get(get(e, "wilson"), 0), NAN));
+    phi.push_back(number_or(get(get(e, "wilson"), 1), NAN));
+    ch.push_back(number_or(get(e, "characteristic"), NAN));
+    clo.push_back(number_or(get(get(e, "characteristic_bootstrap"), 0), NAN));
+    chi.push_back(number_or(get(get(e, "characteristic_bootstrap"), 1), NAN));
+  }
+  json conv = json::array();
+  conv.push_back(
+      {{"xlabel", "runs"},
+       {"ylabel", "P(exceed)"},
+       {"xscale", "log"},
+       {"xticks", n},
+       {"series",
+        json::array({{{"x", n}, {"y", p}, {"lo", plo}, {"hi", phi}, {"style", "interval"}, {"label", "Wilson " + level}}})}});
+  conv.push_back(
+      {{"xlabel", "runs"},
+       {"ylabel", str(get(u, "statistic"), "statistic") + " (" + unit + ")"},
+       {"xscale", "log"},
+       {"xticks", n},
+       {"series",
+        json::array({{{"x", n}, {"y", ch}, {"lo", clo}, {"hi", chi}, {"style", "interval"}, {"label", "bootstrap " + level}}})},
+       {"hlines", json::array({limit_line(limit, "limit")})}});
+  b.figure("fig-uncertainty-convergence-" + id,
+           "Convergence of the probability of exceedance and of the characteristic value of " + id +
+               " with the number of runs (the first n runs of the design).",
+           {{"panels", conv}, {"columns", 2}});
+}
+
+// One check's Sobol' indices, table and figure, or why there are none.
+void sobol_indices(Builder& b, const json& u, const json& c, const std::string& level) {
+  const std::string id = str(get(c, "id"));
+  const json& sens = get(c, "sensitivity");
+  if (sens.is_object() && !get(sens, "first_order").is_array())
+    b.note(id + ": Sobol' indices " + str(get(sens, "status"), "not available"));
+  if (!sens.is_object() || !get(sens, "first_order").is_array()) return;
+  std::vector<std::string> labels;
+  for (const auto& pn : get(u, "parameters")) labels.push_back(str(get(pn, "name")));
+  auto& st = b.table(
+      "sobol-" + id,
+      "Sobol' indices of the " + id + " response (" + level + " bootstrap intervals; " + str(get(sens, "estimators"), "") + ")",
+      {"parameter", "first order", "interval", "total", "interval"});
+  json first = json::array(), total = json::array(), flo = json::array(), fhi = json::array(), tlo = json::array(),
+       thi = json::array();
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    st.rows.push_back({labels[i], fmt(get(get(sens, "first_order"), i)), interval_text(get(get(sens, "first_order_ci"), i)),
+                       fmt(get(get(sens, "total"), i)), interval_text(get(get(sens, "total_ci"), i))});
+    first.push_back(get(get(sens, "first_order"), i));
+    total.push_back(get(get(sens, "total"), i));
+    flo.push_back(get(get(get(sens, "first_order_ci"), i), 0));
+    fhi.push_back(get(get(get(sens, "first_order_ci"), i), 1));
+    tlo.push_back(get(get(get(sens, "total_ci"), i), 0));
+    thi.push_back(get(get(get(sens, "total_ci"), i), 1));
+  }
+  b.figure("fig-sobol-" + id, "Sensitivity of the " + id + " response: first-order and total Sobol' indices.",
+           {{"panels",
+             json::array(
+                 {{{"ylabel", "Sobol' index"},
+                   {"xticklabels", labels},
+                   {"series",
+                    json::array(
+                        {{{"y", first}, {"lo", flo}, {"hi", fhi}, {"style", "grouped"}, {"slot", 0}, {"label", "first order"}},
+                         {{"y", total}, {"lo", tlo}, {"hi", thi}, {"style", "grouped"}, {"slot", 1}, {"label", "total"}}})}}})},
+            {"columns", 1}});
+}
+
+void uncertainty_chapter(Builder& b, const RunFolder& f) {
+  const json& u = get(f.summary, "uncertainty");
+  if (!u.is_object()) return;
+  b.heading("5 Uncertain parameters", 2, true, "uncertainty");
+  b.para("Each run is the campaign with the parameters below set to one draw of a " + str(get(u, "design")) + " design of " +
+         fmt(get(u, "samples")) + " samples (seed " + fmt(get(u, "seed")) + ", " + fmt(get(u, "runs")) + " runs" +
+         (get(u, "sensitivity") == true ? ", pick-freeze design for Sobol' indices" : "") + "); the rail irregularities are " +
+         (str(get(u, "irregularities")) == "join"
+              ? "joined (run n sees realisation n only)"
+              : "crossed (each run's response is the checked statistic over its realisations)") +
+         ". A run's response is what the verdict takes over the nominal groups, taken over the run's own cases. The verdicts of "
+         "§4 remain those of the nominal campaign; these results say how likely the limits are exceeded when the "
+         "parameters vary as stated, and which parameter drives the response.");
+  uncertain_parameters_table(b, u);
+  const std::string level = fmt_percent(number_or(get(u, "confidence"), 0.95));
+  uncertainty_estimates(b, u, level);
   for (const auto& c : get(u, "checks")) {
     const std::string id = str(get(c, "id"));
     if (str(get(c, "status")) == "not_checked") continue;  // said in the notes above
@@ -1128,108 +1283,9 @@ void uncertainty_chapter(Builder& b, const RunFolder& f) {
       b.missing(id + ": the runs' estimates (a run has a failed or unfinished case; see §3.4)");
       continue;
     }
-    // Histogram and empirical CDF of the base sample's responses (A, and B with sensitivity).
-    std::vector<double> y;
-    const json& resp = get(c, "responses");
-    const json& runs = get(u, "run_values");
-    for (std::size_t k = 0; k < resp.size(); ++k) {
-      const std::string name = k < runs.size() ? str(get(runs[k], "name"), "") : "";
-      if (resp[k].is_number() && name.find('x') == std::string::npos) y.push_back(resp[k].get<double>());
-    }
-    std::sort(y.begin(), y.end());
-    if (y.empty()) continue;
-    const double limit = number_or(get(c, "limit"), NAN);
-    const double lo = std::min(y.front(), limit), hi = std::max(y.back(), limit);
-    const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(y.size()))), 5, 30);
-    const double w = (hi - lo) / bins > 0 ? (hi - lo) / bins : 1.0;
-    std::vector<double> centres, counts(static_cast<std::size_t>(bins), 0.0);
-    for (int k = 0; k < bins; ++k) centres.push_back(lo + (k + 0.5) * w);
-    for (double v : y) counts[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((v - lo) / w)))] += 1.0;
-    std::vector<double> cdf_x, cdf_y;
-    for (std::size_t k = 0; k < y.size(); ++k) {
-      cdf_x.push_back(y[k]);
-      cdf_y.push_back(static_cast<double>(k + 1) / static_cast<double>(y.size()));
-    }
-    const std::string unit = pretty_unit(str(get(c, "unit"), ""));
-    json lim = json::array({{{"x", limit}, {"label", "limit " + fmt(limit) + " " + unit}, {"color", "#d62728"}, {"ls", "--"}}});
-    json panels = json::array();
-    panels.push_back({{"xlabel", id + " response (" + unit + ")"},
-                      {"ylabel", "runs"},
-                      {"series", json::array({{{"x", centres}, {"y", counts}, {"style", "bars"}, {"width", 0.9 * w}}})},
-                      {"vlines", lim},
-                      {"legend", true}});
-    panels.push_back({{"xlabel", id + " response (" + unit + ")"},
-                      {"ylabel", "empirical CDF"},
-                      {"series", json::array({{{"x", cdf_x}, {"y", cdf_y}, {"style", "step"}, {"label", "runs"}}})},
-                      {"vlines", lim},
-                      {"ylim", {0.0, 1.0}}});
-    b.figure("fig-uncertainty-" + id, "Distribution of the runs' " + id + " response with the limit (summary.json uncertainty).",
-             {{"panels", panels}, {"columns", 2}});
-    // Convergence of the two estimates with the sample count, with their intervals.
-    std::vector<double> n, p, plo, phi, ch, clo, chi;
-    for (const auto& e : get(c, "convergence")) {
-      n.push_back(number_or(get(e, "n"), NAN));
-      p.push_back(number_or(get(e, "probability_of_exceedance"), NAN));
-      plo.push_back(number_or(get(get(e, "wilson"), 0), NAN));
-      phi.push_back(number_or(get(get(e, "wilson"), 1), NAN));
-      ch.push_back(number_or(get(e, "characteristic"), NAN));
-      clo.push_back(number_or(get(get(e, "characteristic_bootstrap"), 0), NAN));
-      chi.push_back(number_or(get(get(e, "characteristic_bootstrap"), 1), NAN));
-    }
-    json conv = json::array();
-    conv.push_back(
-        {{"xlabel", "runs"},
-         {"ylabel", "P(exceed)"},
-         {"xscale", "log"},
-         {"xticks", n},
-         {"series",
-          json::array({{{"x", n}, {"y", p}, {"lo", plo}, {"hi", phi}, {"style", "interval"}, {"label", "Wilson " + level}}})}});
-    conv.push_back(
-        {{"xlabel", "runs"},
-         {"ylabel", str(get(u, "statistic"), "statistic") + " (" + unit + ")"},
-         {"xscale", "log"},
-         {"xticks", n},
-         {"series",
-          json::array({{{"x", n}, {"y", ch}, {"lo", clo}, {"hi", chi}, {"style", "interval"}, {"label", "bootstrap " + level}}})},
-         {"hlines", json::array({limit_line(limit, "limit")})}});
-    b.figure("fig-uncertainty-convergence-" + id,
-             "Convergence of the probability of exceedance and of the characteristic value of " + id +
-                 " with the number of runs (the first n runs of the design).",
-             {{"panels", conv}, {"columns", 2}});
-    const json& sens = get(c, "sensitivity");
-    if (sens.is_object() && !get(sens, "first_order").is_array())
-      b.note(id + ": Sobol' indices " + str(get(sens, "status"), "not available"));
-    if (sens.is_object() && get(sens, "first_order").is_array()) {
-      std::vector<std::string> labels;
-      for (const auto& pn : names) labels.push_back(str(get(pn, "name")));
-      auto& st = b.table("sobol-" + id,
-                         "Sobol' indices of the " + id + " response (" + level + " bootstrap intervals; " +
-                             str(get(sens, "estimators"), "") + ")",
-                         {"parameter", "first order", "interval", "total", "interval"});
-      json first = json::array(), total = json::array(), flo = json::array(), fhi = json::array(), tlo = json::array(),
-           thi = json::array();
-      for (std::size_t i = 0; i < labels.size(); ++i) {
-        st.rows.push_back({labels[i], fmt(get(get(sens, "first_order"), i)), interval(get(get(sens, "first_order_ci"), i)),
-                           fmt(get(get(sens, "total"), i)), interval(get(get(sens, "total_ci"), i))});
-        first.push_back(get(get(sens, "first_order"), i));
-        total.push_back(get(get(sens, "total"), i));
-        flo.push_back(get(get(get(sens, "first_order_ci"), i), 0));
-        fhi.push_back(get(get(get(sens, "first_order_ci"), i), 1));
-        tlo.push_back(get(get(get(sens, "total_ci"), i), 0));
-        thi.push_back(get(get(get(sens, "total_ci"), i), 1));
-      }
-      b.figure(
-          "fig-sobol-" + id, "Sensitivity of the " + id + " response: first-order and total Sobol' indices.",
-          {{"panels",
-            json::array(
-                {{{"ylabel", "Sobol' index"},
-                  {"xticklabels", labels},
-                  {"series",
-                   json::array(
-                       {{{"y", first}, {"lo", flo}, {"hi", fhi}, {"style", "grouped"}, {"slot", 0}, {"label", "first order"}},
-                        {{"y", total}, {"lo", tlo}, {"hi", thi}, {"style", "grouped"}, {"slot", 1}, {"label", "total"}}})}}})},
-           {"columns", 1}});
-    }
+    if (!response_distribution(b, u, c)) continue;  // no response: no figures
+    estimate_convergence(b, u, c, level);
+    sobol_indices(b, u, c, level);
   }
 }
 
