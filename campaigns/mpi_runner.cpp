@@ -373,8 +373,149 @@ int run_root(const nlohmann::json& root, const RunOptions& opt, int n_ranks) {
 
 // ---- The other ranks: compute what rank 0 hands out ----
 
+// One compute thread's exchange with the worker's main thread (the only one that talks MPI,
+// MPI_THREAD_FUNNELED): the block it is to run, and what it handed in.
+struct WorkerSlot {
+  std::vector<int> assigned;  // the case indices of a block to run, empty: none
+  bool done = false;          // rank 0 has no more for this slot
+  std::optional<std::vector<CaseResult>> result;
+  std::optional<BlockError> error;
+  std::chrono::steady_clock::time_point
+      idle_since;  // handed in its last case (the first wait, rank 0 starting up, is not counted)
+  bool counted = false;
+};
+
+struct WorkerSlots {
+  std::vector<WorkerSlot> slots;
+  std::mutex m;
+  std::condition_variable work_cv, comm_cv;
+  double wait_s = 0.0;  // a compute thread idle between handing in a case and receiving the next
+  std::int32_t n_waits = 0;
+  int finished = 0;  // slots rank 0 (or a stop) has closed
+};
+
+// A compute thread: runs each block its slot is given until the slot is done.
+void compute_blocks(WorkerSlots& w, int t, const Prepared& prepared, const std::vector<Case>& cases) {
+  std::unique_lock<std::mutex> lock(w.m);
+  WorkerSlot& slot = w.slots[static_cast<std::size_t>(t)];
+  while (true) {
+    w.work_cv.wait(lock, [&] { return slot.done || !slot.assigned.empty(); });
+    if (slot.done) return;
+    const std::vector<int> indices = std::move(slot.assigned);
+    slot.assigned.clear();
+    lock.unlock();
+    std::optional<std::vector<CaseResult>> r;
+    std::optional<BlockError> err;
+    try {
+      // An index beyond this rank's expansion (a campaign read differently here) is an error sent to
+      // rank 0, not an exception out of the thread.
+      std::vector<const Case*> block;
+      for (const int index : indices) block.push_back(&cases.at(static_cast<std::size_t>(index)));
+      r = run_case_block(prepared, block);
+    } catch (const InputError& e) {
+      err = BlockError{e.pointer(), std::string(e.what()).substr(e.pointer().size() + 2), true};
+    } catch (const std::exception& e) {
+      err = BlockError{"", e.what(), false};
+    }
+    lock.lock();
+    slot.result = std::move(r);
+    slot.error = std::move(err);
+    slot.idle_since = std::chrono::steady_clock::now();
+    slot.counted = true;
+    w.comm_cv.notify_one();
+  }
+}
+
+// To rank 0: a slot's results or error, and whether it wants another block.
+void send_work(int slot, const std::vector<CaseResult>* r, const BlockError* err, bool more) {
+  Writer w;
+  w.i32(slot);
+  w.u8(static_cast<std::uint8_t>((r ? has_result : 0) | (more ? wants_more : 0) | (err ? has_error : 0) |
+                                 (err && !err->input ? is_failure : 0)));
+  if (r) {
+    w.i32(static_cast<std::int32_t>(r->size()));
+    for (const CaseResult& c : *r) put_result(w, c);
+  }
+  if (err) {
+    w.str(err->pointer);
+    w.str(err->message);
+  }
+  send(w, 0, tag_work);
+}
+
+// Sends what the compute threads handed in; a slot that stops asking (a stop request, an error) is
+// done. True if there was anything.
+bool hand_in(WorkerSlots& w) {
+  bool busy = false;
+  for (std::size_t t = 0; t < w.slots.size(); ++t) {
+    std::optional<std::vector<CaseResult>> r;
+    std::optional<BlockError> err;
+    {
+      std::lock_guard<std::mutex> lock(w.m);
+      if (!w.slots[t].result && !w.slots[t].error) continue;
+      r = std::move(w.slots[t].result);
+      err = std::move(w.slots[t].error);
+      w.slots[t].result.reset();
+      w.slots[t].error.reset();
+    }
+    busy = true;
+    const bool more = !stop_requested().load() && !err;
+    send_work(static_cast<int>(t), r ? &*r : nullptr, err ? &*err : nullptr, more);
+    if (!more) {
+      std::lock_guard<std::mutex> lock(w.m);
+      w.slots[t].done = true;
+      ++w.finished;
+      w.work_cv.notify_all();
+    }
+  }
+  return busy;
+}
+
+// Gives a block rank 0 sent to its slot (an empty one closes the slot). True if one arrived.
+bool take_assignment(WorkerSlots& w) {
+  MPI_Status st;
+  const auto msg = poll(0, tag_assign, st);
+  if (!msg) return false;
+  Reader rd{*msg};
+  const int slot = rd.i32(), n = rd.i32();
+  std::vector<int> block;
+  for (int k = 0; k < n; ++k) block.push_back(rd.i32());
+  std::lock_guard<std::mutex> lock(w.m);
+  WorkerSlot& s = w.slots.at(static_cast<std::size_t>(slot));
+  if (block.empty()) {
+    s.done = true;
+    ++w.finished;
+  } else {
+    s.assigned = std::move(block);
+    if (s.counted) {
+      w.wait_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - s.idle_since).count();
+      ++w.n_waits;
+    }
+  }
+  w.work_cv.notify_all();
+  return true;
+}
+
+// Like rank 0: SIGINT/SIGTERM finish the cases in flight and send them, then stop asking.
+void install_worker_stop_signals() {
+  stop_requested().store(false);
+  struct sigaction sa {};
+  sa.sa_handler = on_worker_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+void send_bye(const std::string& note, double wait_s, std::int32_t n_waits) {
+  Writer w;
+  w.u8(note.empty() ? 0 : has_error);
+  w.f64(wait_s);
+  w.i32(n_waits);
+  if (!note.empty()) w.str(note);
+  send(w, 0, tag_bye);
+}
+
 int run_worker(const nlohmann::json& root, const RunOptions& opt) {
-  using clock = std::chrono::steady_clock;
   std::unique_ptr<Campaign> campaign;
   std::vector<Case> cases;
   std::unique_ptr<Prepared> prepared;
@@ -386,142 +527,29 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
   } catch (const std::exception& e) {
     prepare_error = e.what();  // rank 0 meets the same and reports it; else it is told in the BYE
   }
-  double wait_s = 0.0;  // a compute thread idle between handing in a case and receiving the next
-  std::int32_t n_waits = 0;
-  auto bye = [&](const std::string& note) {
-    Writer w;
-    w.u8(note.empty() ? 0 : has_error);
-    w.f64(wait_s);
-    w.i32(n_waits);
-    if (!note.empty()) w.str(note);
-    send(w, 0, tag_bye);
-  };
   if (!prepared) {
-    bye("could not prepare the campaign: " + prepare_error);
+    send_bye("could not prepare the campaign: " + prepare_error, 0.0, 0);
     return 0;
   }
-
-  // Like rank 0: SIGINT/SIGTERM finish the cases in flight and send them, then stop asking.
-  stop_requested().store(false);
-  struct sigaction sa {};
-  sa.sa_handler = on_worker_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-
+  install_worker_stop_signals();
   // One slot per compute thread; this (the main) thread alone talks MPI (MPI_THREAD_FUNNELED).
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  struct Slot {
-    std::vector<int> assigned;  // the case indices of a block to run, empty: none
-    bool done = false;          // rank 0 has no more for this slot
-    std::optional<std::vector<CaseResult>> result;
-    std::optional<BlockError> error;
-    clock::time_point idle_since;  // handed in its last case (the first wait, rank 0 starting up, is not counted)
-    bool counted = false;
-  };
-  std::vector<Slot> slots(static_cast<std::size_t>(threads));
-  std::mutex m;
-  std::condition_variable work_cv, comm_cv;
+  WorkerSlots w;
+  w.slots.resize(static_cast<std::size_t>(threads));
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      std::unique_lock<std::mutex> lock(m);
-      while (true) {
-        work_cv.wait(lock, [&] { return slots[t].done || !slots[t].assigned.empty(); });
-        if (slots[t].done) return;
-        const std::vector<int> indices = std::move(slots[t].assigned);
-        slots[t].assigned.clear();
-        lock.unlock();
-        std::optional<std::vector<CaseResult>> r;
-        std::optional<BlockError> err;
-        try {
-          // An index beyond this rank's expansion (a campaign read differently here) is an error sent to
-          // rank 0, not an exception out of the thread.
-          std::vector<const Case*> block;
-          for (const int index : indices) block.push_back(&cases.at(static_cast<std::size_t>(index)));
-          r = run_case_block(*prepared, block);
-        } catch (const InputError& e) {
-          err = BlockError{e.pointer(), std::string(e.what()).substr(e.pointer().size() + 2), true};
-        } catch (const std::exception& e) {
-          err = BlockError{"", e.what(), false};
-        }
-        lock.lock();
-        slots[t].result = std::move(r);
-        slots[t].error = std::move(err);
-        slots[t].idle_since = clock::now();
-        slots[t].counted = true;
-        comm_cv.notify_one();
-      }
-    });
-
-  auto ask = [&](int slot, const std::vector<CaseResult>* r, const BlockError* err, bool more) {
-    Writer w;
-    w.i32(slot);
-    w.u8(static_cast<std::uint8_t>((r ? has_result : 0) | (more ? wants_more : 0) | (err ? has_error : 0) |
-                                   (err && !err->input ? is_failure : 0)));
-    if (r) {
-      w.i32(static_cast<std::int32_t>(r->size()));
-      for (const CaseResult& c : *r) put_result(w, c);
-    }
-    if (err) {
-      w.str(err->pointer);
-      w.str(err->message);
-    }
-    send(w, 0, tag_work);
-  };
-  for (int t = 0; t < threads; ++t) ask(t, nullptr, nullptr, true);
-  int finished = 0;
+  for (int t = 0; t < threads; ++t) pool.emplace_back([&, t] { compute_blocks(w, t, *prepared, cases); });
+  for (int t = 0; t < threads; ++t) send_work(t, nullptr, nullptr, true);
   Nap nap;
-  while (finished < threads) {
-    bool busy = false;
-    for (int t = 0; t < threads; ++t) {
-      std::optional<std::vector<CaseResult>> r;
-      std::optional<BlockError> err;
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (!slots[t].result && !slots[t].error) continue;
-        r = std::move(slots[t].result);
-        err = std::move(slots[t].error);
-        slots[t].result.reset();
-        slots[t].error.reset();
-      }
-      busy = true;
-      const bool more = !stop_requested().load() && !err;
-      ask(t, r ? &*r : nullptr, err ? &*err : nullptr, more);
-      if (!more) {
-        std::lock_guard<std::mutex> lock(m);
-        slots[t].done = true;
-        ++finished;
-        work_cv.notify_all();
-      }
-    }
-    MPI_Status st;
-    if (auto msg = poll(0, tag_assign, st)) {
-      busy = true;
-      Reader rd{*msg};
-      const int slot = rd.i32(), n = rd.i32();
-      std::vector<int> block;
-      for (int k = 0; k < n; ++k) block.push_back(rd.i32());
-      std::lock_guard<std::mutex> lock(m);
-      if (block.empty()) {
-        slots[slot].done = true;
-        ++finished;
-      } else {
-        slots[slot].assigned = std::move(block);
-        if (slots[slot].counted) {
-          wait_s += std::chrono::duration<double>(clock::now() - slots[slot].idle_since).count();
-          ++n_waits;
-        }
-      }
-      work_cv.notify_all();
-    }
+  while (w.finished < threads) {
+    bool busy = hand_in(w);
+    busy = take_assignment(w) || busy;
     if (busy) {
       nap.reset();
     } else {
       // Nap, but wake at once when a compute thread hands in a result.
-      std::unique_lock<std::mutex> lock(m);
-      comm_cv.wait_for(lock, nap.d, [&] {
-        for (const auto& sl : slots)
+      std::unique_lock<std::mutex> lock(w.m);
+      w.comm_cv.wait_for(lock, nap.d, [&] {
+        for (const auto& sl : w.slots)
           if (sl.result || sl.error) return true;
         return false;
       });
@@ -529,7 +557,7 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
     }
   }
   for (auto& t : pool) t.join();
-  bye("");
+  send_bye("", w.wait_s, w.n_waits);
   return 0;
 }
 
