@@ -401,9 +401,122 @@ struct CellReduction {
   std::vector<bool> run_complete, run_contact_loss;
 };
 
-// Cells: consecutive cases that differ only in the realisation (the innermost index). Each metric's
-// statistic over the cell's realisations, the envelopes over speed, the governing cells; an uncertain
-// run's cells give its responses only.
+// A car-body column of a passenger vehicle (EN 1990 A2.4.4.3: b_v "in the coaches", fact sheet [Vs]).
+bool passenger_column(const Prepared& p, const Case& k, const std::string& col) {
+  const int veh = metric_vehicle(col);
+  const TrainModel* mb = p.multibody[k.group][k.train].get();
+  return veh >= 0 && mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger;
+}
+
+// The last case of the cell that starts at `first`: consecutive cases that differ only in the
+// realisation (the innermost index).
+std::size_t cell_end(const std::vector<Case>& cases, std::size_t first) {
+  std::size_t last = first;
+  const Case& c0 = cases[first];
+  while (last + 1 < cases.size() && cases[last + 1].group == c0.group && cases[last + 1].train == c0.train &&
+         cases[last + 1].band == c0.band && cases[last + 1].speed == c0.speed)
+    ++last;
+  return last;
+}
+
+// One metric over a cell's finished cases: the values and their case indices.
+struct CellColumn {
+  std::vector<double> v;
+  std::vector<int> idx;
+};
+CellColumn cell_column(const std::vector<const CaseResult*>& by_index, std::size_t first, std::size_t last,
+                       const std::string& col) {
+  CellColumn out;
+  for (std::size_t k = first; k <= last; ++k) {
+    const CaseResult* res = by_index[k];
+    if (!res || res->status != "ok") continue;
+    for (const auto& [name, value] : res->metrics)
+      if (name == col) {
+        out.v.push_back(value);
+        out.idx.push_back(static_cast<int>(k));
+      }
+  }
+  return out;
+}
+
+// The realisations of a cell that lost contact.
+int cell_contact_losses(const std::vector<const CaseResult*>& by_index, std::size_t first, std::size_t last) {
+  int n = 0;
+  for (std::size_t k = first; k <= last; ++k) {
+    const CaseResult* res = by_index[k];
+    if (!res || res->status != "ok") continue;
+    for (const auto& [name, value] : res->metrics)
+      if (name == metric_name::contact_loss && value > 0) ++n;
+  }
+  return n;
+}
+
+// An uncertain run's cell: the column's statistic into the run's response (deck acceleration or
+// passenger comfort, the largest over its cells), its contact loss listed (a run's cases are cases).
+void add_run_response(CellReduction& r, const Prepared& p, const std::vector<Case>& cases, const Case& c0, const std::string& col,
+                      const CellColumn& cc, const Stats& s) {
+  const std::size_t run = static_cast<std::size_t>(p.campaign->groups[c0.group].run);
+  const bool deck = parse_metric_name(col).metric == metric_name::deck_acceleration;
+  if (deck || passenger_column(p, c0, col)) {
+    double& y = r.run_response[deck ? 0 : 1][run];
+    y = std::isnan(y) ? s.statistic : std::max(y, s.statistic);
+  }
+  if (col == metric_name::contact_loss)
+    for (std::size_t q = 0; q < cc.v.size(); ++q)
+      if (cc.v[q] > 0) {
+        r.contact_loss.push_back(cases[static_cast<std::size_t>(cc.idx[q])].key);
+        r.run_contact_loss[run] = true;
+      }
+}
+
+// A cell's statistics of one metric as summary.json writes them.
+json metric_stats_json(const Stats& s, const CheckSpec& checks, const std::vector<Case>& cases) {
+  json mj = {{"mean", s.mean},
+             {"std", s.std},
+             {"min", s.min},
+             {"max", s.max},
+             {"statistic", s.statistic},
+             {"max_case", cases[static_cast<std::size_t>(s.argmax)].key}};
+  for (std::size_t q = 0; q < checks.percentiles.size(); ++q) {
+    std::string name = label(checks.percentiles[q]);
+    name.insert(name.begin(), 'p');  // (not "p" + …: GCC 12 warns -Wrestrict falsely on that, PR 105329)
+    mj[name] = s.percentiles[q];
+  }
+  return mj;
+}
+
+// A nominal cell's metric against the governing cells: the deck acceleration per train and overall,
+// passenger comfort; its contact losses listed.
+void consider_governing(CellReduction& r, const Prepared& p, const std::vector<Case>& cases, const Case& c0,
+                        const std::string& col, const CellColumn& cc, const Stats& s, int cell_contact_loss) {
+  auto consider = [&](Governing& gv) {
+    if (s.statistic > gv.value) {
+      gv.value = s.statistic;
+      gv.group = c0.group;
+      gv.train = c0.train;
+      gv.band = c0.band;
+      gv.speed = c0.speed;
+      gv.case_index = s.argmax;
+      gv.contact_loss_cases = cell_contact_loss;
+      gv.metric = col;
+    }
+  };
+  if (parse_metric_name(col).metric == metric_name::deck_acceleration) {
+    consider(r.gov_train[c0.group][c0.train]);
+    consider(r.gov_all);
+  }
+  // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
+  if (metric_vehicle(col) >= 0) {
+    r.comfort_columns = true;
+    if (passenger_column(p, c0, col)) consider(r.comfort);
+  }
+  if (col == metric_name::contact_loss)
+    for (std::size_t q = 0; q < cc.v.size(); ++q)
+      if (cc.v[q] > 0) r.contact_loss.push_back(cases[static_cast<std::size_t>(cc.idx[q])].key);
+}
+
+// Each metric's statistic over a cell's realisations, the envelopes over speed, the governing cells;
+// an uncertain run's cells give its responses only.
 CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index) {
   const Campaign& c = *p.campaign;
   CellReduction r;
@@ -413,120 +526,47 @@ CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, co
   r.run_response.assign(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));
   r.run_complete.assign(n_runs, true);
   r.run_contact_loss.assign(n_runs, false);
-  // A car-body column of a passenger vehicle (EN 1990 A2.4.4.3: b_v "in the coaches", fact sheet [Vs]).
-  auto passenger_column = [&](const Case& k, const std::string& col) {
-    const int veh = metric_vehicle(col);
-    const TrainModel* mb = p.multibody[k.group][k.train].get();
-    return veh >= 0 && mb && mb->vehicles().at(static_cast<std::size_t>(veh)).role == VehicleRole::passenger;
-  };
   for (std::size_t first = 0; first < cases.size();) {
-    std::size_t last = first;
+    const std::size_t last = cell_end(cases, first);
     const Case& c0 = cases[first];
-    while (last + 1 < cases.size() && cases[last + 1].group == c0.group && cases[last + 1].train == c0.train &&
-           cases[last + 1].band == c0.band && cases[last + 1].speed == c0.speed)
-      ++last;
     const TrainGroup& g = c.groups[c0.group];
     const bool sampled = g.run >= 0;  // an uncertain run's cell: its response only (uncertainty)
-    const std::string band = c0.band < 0 ? "smooth" : c.irregularities.band_sets[c0.band].name;
-    json cell = {{"group", g.name},
-                 {"train", g.trains[c0.train].name},
-                 {"band", band},
-                 {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)},
-                 {"n_expected", last - first + 1}};
     const auto ekey = std::make_tuple(c0.group, c0.train, c0.band);
     if (!sampled && !r.envelopes.count(ekey)) {
       r.envelopes[ekey] = json::object();
       r.envelope_order.push_back(ekey);
     }
-    json scratch_env = json::object();
-    json& env = sampled ? scratch_env : r.envelopes[ekey];
     json metrics = json::object();
-    int n = 0;
-    int cell_contact_loss = 0;  // realisations of this cell that lost contact
-    for (std::size_t k = first; k <= last; ++k) {
-      const CaseResult* res = by_index[k];
-      if (!res || res->status != "ok") continue;
-      for (const auto& [name, value] : res->metrics)
-        if (name == metric_name::contact_loss && value > 0) ++cell_contact_loss;
-    }
+    int n = 0;  // (the count of the cell's last column)
+    const int cell_contact_loss = cell_contact_losses(by_index, first, last);
     for (const auto& col : p.case_columns[c0.group][c0.train]) {
-      std::vector<double> v;
-      std::vector<int> idx;
-      for (std::size_t k = first; k <= last; ++k) {
-        const CaseResult* res = by_index[k];
-        if (!res || res->status != "ok") continue;
-        for (const auto& [name, value] : res->metrics)
-          if (name == col) {
-            v.push_back(value);
-            idx.push_back(static_cast<int>(k));
-          }
-      }
-      n = static_cast<int>(v.size());
-      if (v.empty()) continue;
-      const Stats s = stats_of(v, idx, c.checks);
+      const CellColumn cc = cell_column(by_index, first, last, col);
+      n = static_cast<int>(cc.v.size());
+      if (cc.v.empty()) continue;
+      const Stats s = stats_of(cc.v, cc.idx, c.checks);
       if (sampled) {
-        const bool deck = parse_metric_name(col).metric == metric_name::deck_acceleration;
-        if (deck || passenger_column(c0, col)) {
-          double& y = r.run_response[deck ? 0 : 1][static_cast<std::size_t>(g.run)];
-          y = std::isnan(y) ? s.statistic : std::max(y, s.statistic);
-        }
-        if (col == metric_name::contact_loss)  // a run's cases are cases: their contact loss is listed too
-          for (std::size_t q = 0; q < v.size(); ++q)
-            if (v[q] > 0) {
-              r.contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
-              r.run_contact_loss[static_cast<std::size_t>(g.run)] = true;
-            }
+        add_run_response(r, p, cases, c0, col, cc, s);
         continue;
       }
-      json mj = {{"mean", s.mean},
-                 {"std", s.std},
-                 {"min", s.min},
-                 {"max", s.max},
-                 {"statistic", s.statistic},
-                 {"max_case", cases[static_cast<std::size_t>(s.argmax)].key}};
-      for (std::size_t q = 0; q < c.checks.percentiles.size(); ++q) {
-        std::string name = label(c.checks.percentiles[q]);
-        name.insert(name.begin(), 'p');  // (not "p" + …: GCC 12 warns -Wrestrict falsely on that, PR 105329)
-        mj[name] = s.percentiles[q];
-      }
-      metrics[col] = mj;
+      metrics[col] = metric_stats_json(s, c.checks, cases);
+      json& env = r.envelopes[ekey];
       if (!env.contains(col) || s.statistic > env[col]["statistic"].get<double>())  // ties keep the lower speed
         env[col] = {{"statistic", s.statistic}, {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)}};
-      auto consider = [&](Governing& gv) {
-        if (s.statistic > gv.value) {
-          gv.value = s.statistic;
-          gv.group = c0.group;
-          gv.train = c0.train;
-          gv.band = c0.band;
-          gv.speed = c0.speed;
-          gv.case_index = s.argmax;
-          gv.contact_loss_cases = cell_contact_loss;
-          gv.metric = col;
-        }
-      };
-      if (parse_metric_name(col).metric == metric_name::deck_acceleration) {
-        consider(r.gov_train[c0.group][c0.train]);
-        consider(r.gov_all);
-      }
-      // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
-      if (metric_vehicle(col) >= 0) {
-        r.comfort_columns = true;
-        if (passenger_column(c0, col)) consider(r.comfort);
-      }
-      if (col == metric_name::contact_loss)
-        for (std::size_t q = 0; q < v.size(); ++q)
-          if (v[q] > 0) r.contact_loss.push_back(cases[static_cast<std::size_t>(idx[q])].key);
+      consider_governing(r, p, cases, c0, col, cc, s, cell_contact_loss);
     }
     if (sampled) {
       // A run with a missing or failed case has no response (its estimate would be biased low).
       for (std::size_t k = first; k <= last; ++k)
         if (!by_index[k] || by_index[k]->status != "ok") r.run_complete[static_cast<std::size_t>(g.run)] = false;
-      first = last + 1;
-      continue;
+    } else {
+      r.cells.push_back({{"group", g.name},
+                         {"train", g.trains[c0.train].name},
+                         {"band", c0.band < 0 ? "smooth" : c.irregularities.band_sets[c0.band].name},
+                         {"speed_kmh", eurocode::speed_kmh(c0.speed_m_per_s)},
+                         {"n_expected", last - first + 1},
+                         {"n", n},
+                         {"metrics", metrics}});
     }
-    cell["n"] = n;
-    cell["metrics"] = metrics;
-    r.cells.push_back(cell);
     first = last + 1;
   }
   return r;
