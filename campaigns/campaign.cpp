@@ -227,95 +227,91 @@ json band_json(const psd::Band& b) {
   return json{{"wavelength_m", {b.lambda_min_m, b.lambda_max_m}}};
 }
 
-IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, const Campaign& c, json& norm) {
-  IrregularitySpec s;
-  const JsonObject o(j, ptr);
-  const bool smooth = o.boolean_or("smooth", true);
-  norm = json::object();
-  norm["smooth"] = smooth;
-  if (smooth) s.band_sets.push_back({"smooth", true, {}});
-  if (o.has("psd")) {
-    const auto& p = o.at("psd");
+// /irregularities/psd: a preset's name or {"table": [[n_cycles_per_m, S_m3], …]}.
+void parse_spectrum(const JsonObject& o, IrregularitySpec& s) {
+  const auto& p = o.at("psd");
+  try {
+    if (p.is_string()) {
+      s.spectrum = psd::make_preset(p.get<std::string>());
+      s.psd_name = p.get<std::string>();
+      return;
+    }
+    const JsonObject t(p, o.pointer("psd"));
+    const auto& rows = t.at("table");
+    if (!rows.is_array() || rows.size() < 2)
+      throw InputError(t.pointer("table"), "found " + describe_json(rows) + ", expected >= 2 rows [n_cycles_per_m, S_m3]");
+    std::vector<double> n, S;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const std::string rp = json_pointer_append(t.pointer("table"), k);
+      if (!rows[k].is_array() || rows[k].size() != 2)
+        throw InputError(rp, "found " + describe_json(rows[k]) + ", expected [n_cycles_per_m, S_m3]");
+      n.push_back(checked_number(rows[k][0], rp + "/0", NumberRule::positive, "cycles/m"));
+      S.push_back(checked_number(rows[k][1], rp + "/1", NumberRule::positive, "m³"));
+    }
+    t.reject_unknown_keys({"table"});
+    s.spectrum = psd::make_table(n, S);
+    s.psd_name = "table";
+  } catch (const psd::InvalidInput& e) {
+    rethrow_psd(e, o.pointer("psd"));
+  }
+}
+
+// /irregularities/bands: each entry a band or an array of disjoint bands; distinct sets.
+void parse_band_sets(const JsonObject& o, IrregularitySpec& s, json& norm) {
+  const auto& arr = o.at("bands");
+  if (!arr.is_array() || arr.empty())
+    throw InputError(o.pointer("bands"), "found " + describe_json(arr) + ", expected a non-empty array of band sets");
+  if (!o.has("psd"))
+    throw InputError(o.pointer("bands"), "found band sets without a spectrum, expected \"psd\" next to \"bands\"");
+  norm["bands"] = json::array();
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    const std::string bp = json_pointer_append(o.pointer("bands"), k);
+    BandSet set;
+    set.smooth = false;
+    json nset = json::array();
+    if (arr[k].is_array()) {
+      if (arr[k].empty()) throw InputError(bp, "found an empty band set, expected at least one band");
+      for (std::size_t m = 0; m < arr[k].size(); ++m) set.bands.push_back(parse_band(arr[k][m], json_pointer_append(bp, m)));
+    } else {
+      set.bands.push_back(parse_band(arr[k], bp));
+    }
     try {
-      if (p.is_string()) {
-        s.spectrum = psd::make_preset(p.get<std::string>());
-        s.psd_name = p.get<std::string>();
-      } else {
-        const JsonObject t(p, o.pointer("psd"));
-        const auto& rows = t.at("table");
-        if (!rows.is_array() || rows.size() < 2)
-          throw InputError(t.pointer("table"), "found " + describe_json(rows) + ", expected >= 2 rows [n_cycles_per_m, S_m3]");
-        std::vector<double> n, S;
-        for (std::size_t k = 0; k < rows.size(); ++k) {
-          const std::string rp = json_pointer_append(t.pointer("table"), k);
-          if (!rows[k].is_array() || rows[k].size() != 2)
-            throw InputError(rp, "found " + describe_json(rows[k]) + ", expected [n_cycles_per_m, S_m3]");
-          n.push_back(checked_number(rows[k][0], rp + "/0", NumberRule::positive, "cycles/m"));
-          S.push_back(checked_number(rows[k][1], rp + "/1", NumberRule::positive, "m³"));
-        }
-        t.reject_unknown_keys({"table"});
-        s.spectrum = psd::make_table(n, S);
-        s.psd_name = "table";
-      }
+      psd::validate_band_set(set.bands);
     } catch (const psd::InvalidInput& e) {
-      rethrow_psd(e, o.pointer("psd"));
+      throw InputError(bp, std::string("found overlapping bands, expected disjoint bands: ") + e.what());
     }
-    norm["psd"] = p;
+    for (const auto& b : set.bands) nset.push_back(band_json(b));
+    set.name = band_set_name(set.bands);
+    if (!names.insert(set.name).second) throw InputError(bp, "found the band set " + set.name + " twice, expected distinct sets");
+    norm["bands"].push_back(nset);
+    s.band_sets.push_back(std::move(set));
   }
-  if (o.has("bands")) {
-    const auto& arr = o.at("bands");
-    if (!arr.is_array() || arr.empty())
-      throw InputError(o.pointer("bands"), "found " + describe_json(arr) + ", expected a non-empty array of band sets");
-    if (!o.has("psd"))
-      throw InputError(o.pointer("bands"), "found band sets without a spectrum, expected \"psd\" next to \"bands\"");
-    norm["bands"] = json::array();
-    std::set<std::string> names;
-    for (std::size_t k = 0; k < arr.size(); ++k) {
-      const std::string bp = json_pointer_append(o.pointer("bands"), k);
-      BandSet set;
-      set.smooth = false;
-      json nset = json::array();
-      if (arr[k].is_array()) {
-        if (arr[k].empty()) throw InputError(bp, "found an empty band set, expected at least one band");
-        for (std::size_t m = 0; m < arr[k].size(); ++m) set.bands.push_back(parse_band(arr[k][m], json_pointer_append(bp, m)));
-      } else {
-        set.bands.push_back(parse_band(arr[k], bp));
-      }
-      try {
-        psd::validate_band_set(set.bands);
-      } catch (const psd::InvalidInput& e) {
-        throw InputError(bp, std::string("found overlapping bands, expected disjoint bands: ") + e.what());
-      }
-      for (const auto& b : set.bands) nset.push_back(band_json(b));
-      set.name = band_set_name(set.bands);
-      if (!names.insert(set.name).second)
-        throw InputError(bp, "found the band set " + set.name + " twice, expected distinct sets");
-      norm["bands"].push_back(nset);
-      s.band_sets.push_back(std::move(set));
-    }
-  } else if (o.has("psd")) {
-    throw InputError(o.pointer("bands"), "found a spectrum without bands, expected \"bands\": e.g. [\"D1\", [\"D1\", \"D2\"]]");
-  }
-  if (s.band_sets.empty())
-    throw InputError(o.pointer("smooth"), "found false without random bands, expected at least one band set (smooth or PSD)");
+}
+
+// The target standard deviation: sigma_mm, or an EN 13848 quality class at the line speed; 0 if none.
+double parse_target_sigma_m(const JsonObject& o, const Campaign& c) {
   if (o.has("sigma_mm") && o.has("quality"))
     throw InputError(o.pointer("quality"), "found both sigma_mm and quality, expected one of them");
-  if (o.has("sigma_mm")) {
-    s.sigma_m = o.number("sigma_mm", NumberRule::positive, "mm") * 1e-3;
-  } else if (o.has("quality")) {
-    const JsonObject q = o.object("quality");
-    const std::string cls = q.string("en13848_class");
-    double speed_kmh = 0.0;
-    if (q.has("speed_kmh")) speed_kmh = q.number("speed_kmh", NumberRule::positive, "km/h");
-    else if (c.checks.line_speed_m_per_s) speed_kmh = *c.checks.line_speed_m_per_s * 3.6;
-    else throw InputError(q.pointer("speed_kmh"), "found nothing, expected the line speed (km/h) of the quality class");
-    q.reject_unknown_keys(keys("/irregularities/quality"));
-    try {
-      s.sigma_m = psd::quality_class_sigma_m(cls, speed_kmh);
-    } catch (const psd::InvalidInput& e) {
-      throw InputError(o.pointer("quality"), e.what());
-    }
+  if (o.has("sigma_mm")) return o.number("sigma_mm", NumberRule::positive, "mm") * 1e-3;
+  if (!o.has("quality")) return 0.0;
+  const JsonObject q = o.object("quality");
+  const std::string cls = q.string("en13848_class");
+  double speed_kmh = 0.0;
+  if (q.has("speed_kmh")) speed_kmh = q.number("speed_kmh", NumberRule::positive, "km/h");
+  else if (c.checks.line_speed_m_per_s) speed_kmh = *c.checks.line_speed_m_per_s * 3.6;
+  else throw InputError(q.pointer("speed_kmh"), "found nothing, expected the line speed (km/h) of the quality class");
+  q.reject_unknown_keys(keys("/irregularities/quality"));
+  try {
+    return psd::quality_class_sigma_m(cls, speed_kmh);
+  } catch (const psd::InvalidInput& e) {
+    throw InputError(o.pointer("quality"), e.what());
   }
+}
+
+// /irregularities/scaling (default scale_exact with a target, none without), consistent with the target;
+// returns its name.
+std::string parse_scaling(const JsonObject& o, IrregularitySpec& s) {
   const std::string scaling = o.string_or("scaling", s.sigma_m > 0 ? "scale_exact" : "none");
   if (scaling == "none") s.scaling = psd::Scaling::none;
   else if (scaling == "scale_exact") s.scaling = psd::Scaling::scale_exact;
@@ -325,40 +321,61 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
     throw InputError(o.pointer("scaling"), "found \"" + scaling + "\" without a target, expected sigma_mm or quality");
   if (s.scaling == psd::Scaling::none && s.sigma_m > 0)
     throw InputError(o.pointer("scaling"), "found \"none\" with a target sigma, expected \"scale_exact\" or \"scale_psd\"");
+  return scaling;
+}
+
+// /irregularities/defects: isolated dips and bumps added to each random profile.
+void parse_defects(const JsonObject& o, IrregularitySpec& s, json& norm) {
+  const auto& arr = o.at("defects");
+  if (!arr.is_array()) throw InputError(o.pointer("defects"), "found " + describe_json(arr) + ", expected an array");
+  if (!s.has_random() && !arr.empty())
+    throw InputError(
+        o.pointer("defects"),
+        "found defects without random bands, expected \"psd\" and \"bands\" (defects are added to each random profile)");
+  norm["defects"] = json::array();
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    const JsonObject d(arr[k], json_pointer_append(o.pointer("defects"), k));
+    psd::Defect def;
+    const std::string type = d.string("type");
+    if (type == "dip") def.shape = psd::DefectShape::dip;
+    else if (type == "bump") def.shape = psd::DefectShape::bump;
+    else throw InputError(d.pointer("type"), "found \"" + type + "\", expected \"dip\" or \"bump\"");
+    def.centre_m = d.number("x_m", NumberRule::any, "m");
+    def.length_m = d.number("length_m", NumberRule::positive, "m");
+    def.depth_m = d.number("depth_mm", NumberRule::positive, "mm") * 1e-3;
+    d.reject_unknown_keys(keys("/irregularities/defects/*"));
+    norm["defects"].push_back(
+        {{"type", type}, {"x_m", def.centre_m}, {"length_m", def.length_m}, {"depth_mm", def.depth_m * 1e3}});
+    s.defects.push_back(def);
+  }
+}
+
+IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, const Campaign& c, json& norm) {
+  IrregularitySpec s;
+  const JsonObject o(j, ptr);
+  const bool smooth = o.boolean_or("smooth", true);
+  norm = json::object();
+  norm["smooth"] = smooth;
+  if (smooth) s.band_sets.push_back({"smooth", true, {}});
+  if (o.has("psd")) {
+    parse_spectrum(o, s);
+    norm["psd"] = o.at("psd");
+  }
+  if (o.has("bands")) parse_band_sets(o, s, norm);
+  else if (o.has("psd"))
+    throw InputError(o.pointer("bands"), "found a spectrum without bands, expected \"bands\": e.g. [\"D1\", [\"D1\", \"D2\"]]");
+  if (s.band_sets.empty())
+    throw InputError(o.pointer("smooth"), "found false without random bands, expected at least one band set (smooth or PSD)");
+  s.sigma_m = parse_target_sigma_m(o, c);
+  const std::string scaling = parse_scaling(o, s);
   s.realisations = o.integer_or("realisations", 1, 1);
   if (o.has("seed")) {
-    const auto& sd = o.at("seed");
-    if (!sd.is_number_integer() || sd.get<long long>() < 0)
-      throw InputError(o.pointer("seed"), "found " + describe_json(sd) + ", expected a non-negative integer");
-    s.seed = sd.get<std::uint64_t>();
+    s.seed = o.seed("seed");
   } else if (s.has_random()) {
     throw InputError(o.pointer("seed"), "found nothing, expected the campaign seed (a non-negative integer)");
   }
   s.dx_m = o.number_or("dx_m", 0.05, NumberRule::positive, "m");
-  if (o.has("defects")) {
-    const auto& arr = o.at("defects");
-    if (!arr.is_array()) throw InputError(o.pointer("defects"), "found " + describe_json(arr) + ", expected an array");
-    if (!s.has_random() && !arr.empty())
-      throw InputError(
-          o.pointer("defects"),
-          "found defects without random bands, expected \"psd\" and \"bands\" (defects are added to each random profile)");
-    norm["defects"] = json::array();
-    for (std::size_t k = 0; k < arr.size(); ++k) {
-      const JsonObject d(arr[k], json_pointer_append(o.pointer("defects"), k));
-      psd::Defect def;
-      const std::string type = d.string("type");
-      if (type == "dip") def.shape = psd::DefectShape::dip;
-      else if (type == "bump") def.shape = psd::DefectShape::bump;
-      else throw InputError(d.pointer("type"), "found \"" + type + "\", expected \"dip\" or \"bump\"");
-      def.centre_m = d.number("x_m", NumberRule::any, "m");
-      def.length_m = d.number("length_m", NumberRule::positive, "m");
-      def.depth_m = d.number("depth_mm", NumberRule::positive, "mm") * 1e-3;
-      d.reject_unknown_keys(keys("/irregularities/defects/*"));
-      norm["defects"].push_back(
-          {{"type", type}, {"x_m", def.centre_m}, {"length_m", def.length_m}, {"depth_mm", def.depth_m * 1e3}});
-      s.defects.push_back(def);
-    }
-  }
+  if (o.has("defects")) parse_defects(o, s, norm);
   o.reject_unknown_keys(keys("/irregularities"));
   if (s.has_random()) {
     norm["scaling"] = scaling;

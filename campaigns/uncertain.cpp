@@ -261,16 +261,13 @@ void draw_runs(UncertainSpec& s) {
     }
 }
 
-}  // namespace
-
-UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json& norm) {
-  UncertainSpec s;
-  const JsonObject o(root.at("uncertain"), "/uncertain");
+// /uncertain/parameters: each a numeric key of /bridge, /track or /trains with its law, once, named
+// uniquely.
+void parse_uncertain_parameters(const JsonObject& o, const json& root, UncertainSpec& s, json& norm) {
   const json& params = o.at("parameters");
   if (!params.is_array() || params.empty() || params.size() > static_cast<std::size_t>(max_parameters))
     throw InputError(o.pointer("parameters"), "found " + describe_json(params) + ", expected 1 to " +
                                                   std::to_string(max_parameters) + " uncertain parameters");
-  norm = json::object();
   norm["parameters"] = json::array();
   std::set<std::string> seen, names;
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -299,6 +296,71 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
     norm["parameters"].push_back(pn);
     s.parameters.push_back(std::move(up));
   }
+}
+
+// /uncertain/correlation: a symmetric matrix with 1 on its diagonal, independent parameters with the
+// sensitivity design.
+void parse_uncertain_correlation(const JsonObject& o, UncertainSpec& s, json& norm) {
+  if (s.sensitivity)
+    throw InputError(o.pointer("correlation"),
+                     "found correlated parameters with \"sensitivity\", expected independent ones (Sobol' indices assume "
+                     "independent inputs)");
+  s.correlation = parse_correlation(o.at("correlation"), o.pointer("correlation"), s.parameters.size());
+  for (std::size_t i = 0; i < s.correlation.size(); ++i)
+    for (std::size_t k = 0; k < s.correlation.size(); ++k)
+      if (s.correlation[i][k] != s.correlation[k][i] || (i == k && s.correlation[i][k] != 1.0))
+        throw InputError(json_pointer_append(json_pointer_append(o.pointer("correlation"), i), k),
+                         "found " + fmt(s.correlation[i][k]) + ", expected a symmetric matrix with 1 on its diagonal");
+  norm["correlation"] = s.correlation;
+}
+
+// /uncertain/adaptive: the sample count doubled until the estimate's half width is reached (Sobol'
+// designs only, not with the sensitivity design).
+void parse_adaptive(const JsonObject& o, const std::string& design, UncertainSpec& s, json& norm) {
+  const JsonObject a(o.at("adaptive"), o.pointer("adaptive"));
+  AdaptiveSampling& ad = s.adaptive;
+  ad.enabled = true;
+  if (s.design != Design::sobol)
+    throw InputError(o.pointer("design"), "found \"" + design +
+                                              "\" with \"adaptive\", expected \"sobol\" (the first N points of a Latin "
+                                              "hypercube of 2N are no Latin hypercube)");
+  if (s.sensitivity)
+    throw InputError(o.pointer("sensitivity"),
+                     "found the sensitivity design with \"adaptive\", expected one of them (the pick-freeze design needs its N)");
+  ad.check = a.string_or("check", ad.check);
+  if (ad.check != "deck_acceleration" && ad.check != "passenger_comfort")
+    throw InputError(a.pointer("check"), "found \"" + ad.check + "\", expected \"deck_acceleration\" or \"passenger_comfort\"");
+  ad.estimate = a.string_or("estimate", ad.estimate);
+  if (ad.estimate != "probability_of_exceedance" && ad.estimate != "characteristic")
+    throw InputError(a.pointer("estimate"),
+                     "found \"" + ad.estimate + "\", expected \"probability_of_exceedance\" or \"characteristic\"");
+  ad.half_width = a.number("half_width", NumberRule::positive, ad.estimate == "characteristic" ? "m/s^2" : "");
+  ad.max_samples = a.integer_or("max_samples", s.samples, 2);
+  ad.initial_samples = a.integer_or("initial_samples", std::min(16, ad.max_samples), 2);
+  if (ad.max_samples > max_samples)
+    throw InputError(a.pointer("max_samples"),
+                     "found " + std::to_string(ad.max_samples) + ", expected at most " + std::to_string(max_samples));
+  if (ad.initial_samples > ad.max_samples)
+    throw InputError(a.pointer("initial_samples"), "found " + std::to_string(ad.initial_samples) +
+                                                       ", expected at most max_samples = " + std::to_string(ad.max_samples));
+  if (s.samples > ad.max_samples)
+    throw InputError(o.pointer("samples"), "found " + std::to_string(s.samples) +
+                                               ", expected at most adaptive.max_samples = " + std::to_string(ad.max_samples));
+  a.reject_unknown_keys({"check", "estimate", "half_width", "initial_samples", "max_samples"});
+  norm["adaptive"] = {{"check", ad.check},
+                      {"estimate", ad.estimate},
+                      {"half_width", ad.half_width},
+                      {"initial_samples", ad.initial_samples},
+                      {"max_samples", ad.max_samples}};
+}
+
+}  // namespace
+
+UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json& norm) {
+  UncertainSpec s;
+  const JsonObject o(root.at("uncertain"), "/uncertain");
+  norm = json::object();
+  parse_uncertain_parameters(o, root, s, norm);
   s.samples = o.integer_or("samples", 0, 2);
   if (s.samples > max_samples)
     throw InputError(o.pointer("samples"),
@@ -308,13 +370,7 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
   if (design == "sobol") s.design = Design::sobol;
   else if (design == "lhs") s.design = Design::lhs;
   else throw InputError(o.pointer("design"), "found \"" + design + "\", expected \"sobol\" or \"lhs\"");
-  s.seed = default_seed;
-  if (o.has("seed")) {
-    const auto& sd = o.at("seed");
-    if (!sd.is_number_integer() || sd.get<long long>() < 0)
-      throw InputError(o.pointer("seed"), "found " + describe_json(sd) + ", expected a non-negative integer");
-    s.seed = sd.get<std::uint64_t>();
-  }
+  s.seed = o.has("seed") ? o.seed("seed") : default_seed;
   const std::string irr = o.string_or("irregularities", "cross");
   if (irr != "cross" && irr != "join")
     throw InputError(o.pointer("irregularities"), "found \"" + irr + "\", expected \"cross\" or \"join\"");
@@ -325,19 +381,7 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
     throw InputError(o.pointer("design"), "found " + std::to_string(dims) + " Sobol' dimensions (parameters" +
                                               std::string(s.sensitivity ? " x 2 for the sensitivity design" : "") +
                                               "), expected at most " + std::to_string(max_sobol_dimensions()) + " (or \"lhs\")");
-  if (o.has("correlation")) {
-    if (s.sensitivity)
-      throw InputError(o.pointer("correlation"),
-                       "found correlated parameters with \"sensitivity\", expected independent ones (Sobol' indices assume "
-                       "independent inputs)");
-    s.correlation = parse_correlation(o.at("correlation"), o.pointer("correlation"), s.parameters.size());
-    for (std::size_t i = 0; i < s.correlation.size(); ++i)
-      for (std::size_t k = 0; k < s.correlation.size(); ++k)
-        if (s.correlation[i][k] != s.correlation[k][i] || (i == k && s.correlation[i][k] != 1.0))
-          throw InputError(json_pointer_append(json_pointer_append(o.pointer("correlation"), i), k),
-                           "found " + fmt(s.correlation[i][k]) + ", expected a symmetric matrix with 1 on its diagonal");
-    norm["correlation"] = s.correlation;
-  }
+  if (o.has("correlation")) parse_uncertain_correlation(o, s, norm);
   s.confidence = o.number_or("confidence", 0.95, NumberRule::positive, "");
   if (!(s.confidence < 1.0 && s.confidence >= 0.5))
     throw InputError(o.pointer("confidence"), "found " + fmt(s.confidence) + ", expected a level in [0.5, 1)");
@@ -348,44 +392,7 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
   s.bootstrap = o.integer_or("bootstrap", 1000, 100);
   if (s.bootstrap > 100000)
     throw InputError(o.pointer("bootstrap"), "found " + std::to_string(s.bootstrap) + ", expected at most 100000 resamples");
-  if (o.has("adaptive")) {
-    const JsonObject a(o.at("adaptive"), o.pointer("adaptive"));
-    AdaptiveSampling& ad = s.adaptive;
-    ad.enabled = true;
-    if (s.design != Design::sobol)
-      throw InputError(o.pointer("design"), "found \"" + design +
-                                                "\" with \"adaptive\", expected \"sobol\" (the first N points of a Latin "
-                                                "hypercube of 2N are no Latin hypercube)");
-    if (s.sensitivity)
-      throw InputError(
-          o.pointer("sensitivity"),
-          "found the sensitivity design with \"adaptive\", expected one of them (the pick-freeze design needs its N)");
-    ad.check = a.string_or("check", ad.check);
-    if (ad.check != "deck_acceleration" && ad.check != "passenger_comfort")
-      throw InputError(a.pointer("check"), "found \"" + ad.check + "\", expected \"deck_acceleration\" or \"passenger_comfort\"");
-    ad.estimate = a.string_or("estimate", ad.estimate);
-    if (ad.estimate != "probability_of_exceedance" && ad.estimate != "characteristic")
-      throw InputError(a.pointer("estimate"),
-                       "found \"" + ad.estimate + "\", expected \"probability_of_exceedance\" or \"characteristic\"");
-    ad.half_width = a.number("half_width", NumberRule::positive, ad.estimate == "characteristic" ? "m/s^2" : "");
-    ad.max_samples = a.integer_or("max_samples", s.samples, 2);
-    ad.initial_samples = a.integer_or("initial_samples", std::min(16, ad.max_samples), 2);
-    if (ad.max_samples > max_samples)
-      throw InputError(a.pointer("max_samples"),
-                       "found " + std::to_string(ad.max_samples) + ", expected at most " + std::to_string(max_samples));
-    if (ad.initial_samples > ad.max_samples)
-      throw InputError(a.pointer("initial_samples"), "found " + std::to_string(ad.initial_samples) +
-                                                         ", expected at most max_samples = " + std::to_string(ad.max_samples));
-    if (s.samples > ad.max_samples)
-      throw InputError(o.pointer("samples"), "found " + std::to_string(s.samples) +
-                                                 ", expected at most adaptive.max_samples = " + std::to_string(ad.max_samples));
-    a.reject_unknown_keys({"check", "estimate", "half_width", "initial_samples", "max_samples"});
-    norm["adaptive"] = {{"check", ad.check},
-                        {"estimate", ad.estimate},
-                        {"half_width", ad.half_width},
-                        {"initial_samples", ad.initial_samples},
-                        {"max_samples", ad.max_samples}};
-  }
+  if (o.has("adaptive")) parse_adaptive(o, design, s, norm);
   o.reject_unknown_keys({"parameters", "samples", "design", "seed", "irregularities", "sensitivity", "correlation", "confidence",
                          "characteristic", "bootstrap", "adaptive"});
   norm["samples"] = s.samples;

@@ -125,3 +125,17 @@ TEST_CASE("Numbers in messages: ten significant digits, no trailing zeros", "[in
   CHECK(describe_json(json::array({1, 2})) == "an array of 2");
   CHECK(describe_json(json::object()) == "an object");
 }
+
+TEST_CASE("A seed is a non-negative integer below 2^63, refused at its pointer otherwise", "[input]") {
+  const json j =
+      json::parse(R"({"ok": 12, "big": 9223372036854775807, "neg": -1, "frac": 1.5, "text": "7", "over": 9223372036854775808})");
+  const JsonObject o(j, "/irregularities");
+  CHECK(o.seed("ok") == 12u);
+  CHECK(o.seed("big") == 9223372036854775807ull);
+  for (const char* bad : {"neg", "frac", "text", "over"}) {
+    const InputError e = error_of([&] { (void)o.seed(bad); });
+    CHECK(e.pointer() == std::string("/irregularities/") + bad);
+    CHECK(std::string(e.what()).find("expected a non-negative integer") != std::string::npos);
+  }
+  CHECK(error_of([&] { (void)o.seed("missing"); }).pointer() == "/irregularities/missing");
+}
