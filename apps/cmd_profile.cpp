@@ -51,7 +51,6 @@ struct RunFailure : std::runtime_error {
 };
 
 using psd::ProfileSpec;
-using psd::SpecError;
 
 void write_csv_atomically(const std::string& path, const psd::Profile& p, bool derivatives) {
   namespace fs = std::filesystem;
@@ -146,12 +145,7 @@ json stats_json(const ProfileSpec& s, const psd::SynthesisPlan& plan, const psd:
 int run(const std::string& spec_path, const std::string& out_path, bool stats, bool derivatives) {
   // The one strict reader (input/json_file.hpp): a regular file of bounded size, no NUL, no duplicate
   // key, no 1e999 (issue 18: a folder gave "basic_filebuf::underflow", a FIFO hung).
-  json j;
-  try {
-    j = viaduct::read_json_file(spec_path);
-  } catch (const viaduct::InputError& e) {
-    throw SpecError(spec_path + ": " + (e.pointer().empty() ? std::string(e.what()).substr(2) : std::string(e.what())));
-  }
+  const json j = viaduct::read_json_file(spec_path);
   ProfileSpec s = psd::parse_profile_spec(j);
   s.options.derivatives = derivatives;
   psd::SynthesisPlan plan;
@@ -182,19 +176,8 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("-o,--output", *out, "output CSV: x_m,z_m[,dz_dx,d2z_dx2_per_m]")->required();
   cmd->add_flag("--stats", *stats, "print sigma in D1/D2/D3 and the Welch estimate as JSON");
   cmd->add_flag("--derivatives", *derivatives, "also write z' and z'' (spectral)");
-  cmd->callback([spec, out, stats, derivatives]() {
-    try {
-      run(*spec, *out, *stats, *derivatives);
-      viaduct::cli::command_exit_status() = 0;
-    } catch (const SpecError& e) {
-      std::cerr << "viaduct: input error at " << e.what() << "\n";
-      viaduct::cli::command_exit_status() = 2;  // exit-status contract: 2 = bad input
-    } catch (const psd::InvalidInput& e) {
-      std::cerr << "viaduct: input error at /" << e.what() << "\n";
-      viaduct::cli::command_exit_status() = 2;
-    } catch (const std::exception& e) {
-      std::cerr << "viaduct: run failed: " << e.what() << "\n";
-      viaduct::cli::command_exit_status() = 3;  // 3 = run failed
-    }
-  });
+  // Exit status as every command (apps/run_guarded.cpp): 2 bad input (InputError at its pointer), 3 a
+  // failed run.
+  cmd->callback(
+      [spec, out, stats, derivatives]() { viaduct::cli::run_guarded([&] { return run(*spec, *out, *stats, *derivatives); }); });
 }

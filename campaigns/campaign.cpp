@@ -15,8 +15,8 @@
 #include "eurocode/modal_solver.hpp"
 #include "eurocode/speed_range.hpp"
 #include "eurocode/trains.hpp"
+#include "psd/irregularity_input.hpp"
 #include "psd/errors.hpp"
-#include "psd/quality.hpp"
 
 namespace viaduct::campaigns {
 namespace {
@@ -29,9 +29,6 @@ std::string fmt(double v) {
   s << v;
   return s.str();
 }
-
-// psd reports bad input by field name relative to its spec; campaigns turn it into a JSON pointer.
-[[noreturn]] void rethrow_psd(const psd::InvalidInput& e, const std::string& pointer) { throw InputError(pointer, e.what()); }
 
 const std::vector<std::string>& keys(const std::string& path) { return campaign_keys().at(path); }
 
@@ -200,62 +197,6 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
   return v;
 }
 
-psd::Band parse_band(const json& j, const std::string& ptr) {
-  if (j.is_string()) {
-    try {
-      return psd::band_by_name(j.get<std::string>());
-    } catch (const psd::InvalidInput&) {
-      throw InputError(ptr, "found " + describe_json(j) + ", expected \"D1\", \"D2\", \"D3\" or {\"wavelength_m\": [min, max]}");
-    }
-  }
-  const JsonObject o(j, ptr);
-  const auto& w = o.at("wavelength_m");
-  if (!w.is_array() || w.size() != 2)
-    throw InputError(o.pointer("wavelength_m"), "found " + describe_json(w) + ", expected [lambda_min_m, lambda_max_m]");
-  const double a = checked_number(w[0], o.pointer("wavelength_m") + "/0", NumberRule::positive, "m");
-  const double b = checked_number(w[1], o.pointer("wavelength_m") + "/1", NumberRule::positive, "m");
-  o.reject_unknown_keys(keys("/irregularities/bands/*/*"));
-  try {
-    return psd::user_band(a, b);
-  } catch (const psd::InvalidInput& e) {
-    rethrow_psd(e, o.pointer("wavelength_m"));
-  }
-}
-
-json band_json(const psd::Band& b) {
-  if (b.name == "D1" || b.name == "D2" || b.name == "D3") return b.name;
-  return json{{"wavelength_m", {b.lambda_min_m, b.lambda_max_m}}};
-}
-
-// /irregularities/psd: a preset's name or {"table": [[n_cycles_per_m, S_m3], …]}.
-void parse_spectrum(const JsonObject& o, IrregularitySpec& s) {
-  const auto& p = o.at("psd");
-  try {
-    if (p.is_string()) {
-      s.spectrum = psd::make_preset(p.get<std::string>());
-      s.psd_name = p.get<std::string>();
-      return;
-    }
-    const JsonObject t(p, o.pointer("psd"));
-    const auto& rows = t.at("table");
-    if (!rows.is_array() || rows.size() < 2)
-      throw InputError(t.pointer("table"), "found " + describe_json(rows) + ", expected >= 2 rows [n_cycles_per_m, S_m3]");
-    std::vector<double> n, S;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      const std::string rp = json_pointer_append(t.pointer("table"), k);
-      if (!rows[k].is_array() || rows[k].size() != 2)
-        throw InputError(rp, "found " + describe_json(rows[k]) + ", expected [n_cycles_per_m, S_m3]");
-      n.push_back(checked_number(rows[k][0], rp + "/0", NumberRule::positive, "cycles/m"));
-      S.push_back(checked_number(rows[k][1], rp + "/1", NumberRule::positive, "m³"));
-    }
-    t.reject_unknown_keys({"table"});
-    s.spectrum = psd::make_table(n, S);
-    s.psd_name = "table";
-  } catch (const psd::InvalidInput& e) {
-    rethrow_psd(e, o.pointer("psd"));
-  }
-}
-
 // /irregularities/bands: each entry a band or an array of disjoint bands; distinct sets.
 void parse_band_sets(const JsonObject& o, IrregularitySpec& s, json& norm) {
   const auto& arr = o.at("bands");
@@ -272,16 +213,16 @@ void parse_band_sets(const JsonObject& o, IrregularitySpec& s, json& norm) {
     json nset = json::array();
     if (arr[k].is_array()) {
       if (arr[k].empty()) throw InputError(bp, "found an empty band set, expected at least one band");
-      for (std::size_t m = 0; m < arr[k].size(); ++m) set.bands.push_back(parse_band(arr[k][m], json_pointer_append(bp, m)));
+      for (std::size_t m = 0; m < arr[k].size(); ++m) set.bands.push_back(psd::parse_band(arr[k][m], json_pointer_append(bp, m)));
     } else {
-      set.bands.push_back(parse_band(arr[k], bp));
+      set.bands.push_back(psd::parse_band(arr[k], bp));
     }
     try {
       psd::validate_band_set(set.bands);
     } catch (const psd::InvalidInput& e) {
       throw InputError(bp, std::string("found overlapping bands, expected disjoint bands: ") + e.what());
     }
-    for (const auto& b : set.bands) nset.push_back(band_json(b));
+    for (const auto& b : set.bands) nset.push_back(psd::band_json(b));
     set.name = band_set_name(set.bands);
     if (!names.insert(set.name).second) throw InputError(bp, "found the band set " + set.name + " twice, expected distinct sets");
     norm["bands"].push_back(nset);
@@ -289,65 +230,16 @@ void parse_band_sets(const JsonObject& o, IrregularitySpec& s, json& norm) {
   }
 }
 
-// The target standard deviation: sigma_mm, or an EN 13848 quality class at the line speed; 0 if none.
-double parse_target_sigma_m(const JsonObject& o, const Campaign& c) {
-  if (o.has("sigma_mm") && o.has("quality"))
-    throw InputError(o.pointer("quality"), "found both sigma_mm and quality, expected one of them");
-  if (o.has("sigma_mm")) return o.number("sigma_mm", NumberRule::positive, "mm") * 1e-3;
-  if (!o.has("quality")) return 0.0;
-  const JsonObject q = o.object("quality");
-  const std::string cls = q.string("en13848_class");
-  double speed_kmh = 0.0;
-  if (q.has("speed_kmh")) speed_kmh = q.number("speed_kmh", NumberRule::positive, "km/h");
-  else if (c.checks.line_speed_m_per_s) speed_kmh = *c.checks.line_speed_m_per_s * 3.6;
-  else throw InputError(q.pointer("speed_kmh"), "found nothing, expected the line speed (km/h) of the quality class");
-  q.reject_unknown_keys(keys("/irregularities/quality"));
-  try {
-    return psd::quality_class_sigma_m(cls, speed_kmh);
-  } catch (const psd::InvalidInput& e) {
-    throw InputError(o.pointer("quality"), e.what());
-  }
-}
-
-// /irregularities/scaling (default scale_exact with a target, none without), consistent with the target;
-// returns its name.
-std::string parse_scaling(const JsonObject& o, IrregularitySpec& s) {
-  const std::string scaling = o.string_or("scaling", s.sigma_m > 0 ? "scale_exact" : "none");
-  if (scaling == "none") s.scaling = psd::Scaling::none;
-  else if (scaling == "scale_exact") s.scaling = psd::Scaling::scale_exact;
-  else if (scaling == "scale_psd") s.scaling = psd::Scaling::scale_psd;
-  else throw InputError(o.pointer("scaling"), "found \"" + scaling + "\", expected \"scale_exact\", \"scale_psd\" or \"none\"");
-  if (s.scaling != psd::Scaling::none && !(s.sigma_m > 0))
-    throw InputError(o.pointer("scaling"), "found \"" + scaling + "\" without a target, expected sigma_mm or quality");
-  if (s.scaling == psd::Scaling::none && s.sigma_m > 0)
-    throw InputError(o.pointer("scaling"), "found \"none\" with a target sigma, expected \"scale_exact\" or \"scale_psd\"");
-  return scaling;
-}
-
 // /irregularities/defects: isolated dips and bumps added to each random profile.
 void parse_defects(const JsonObject& o, IrregularitySpec& s, json& norm) {
   const auto& arr = o.at("defects");
-  if (!arr.is_array()) throw InputError(o.pointer("defects"), "found " + describe_json(arr) + ", expected an array");
-  if (!s.has_random() && !arr.empty())
+  if (arr.is_array() && !s.has_random() && !arr.empty())
     throw InputError(
         o.pointer("defects"),
         "found defects without random bands, expected \"psd\" and \"bands\" (defects are added to each random profile)");
+  s.defects = psd::parse_defects(o);
   norm["defects"] = json::array();
-  for (std::size_t k = 0; k < arr.size(); ++k) {
-    const JsonObject d(arr[k], json_pointer_append(o.pointer("defects"), k));
-    psd::Defect def;
-    const std::string type = d.string("type");
-    if (type == "dip") def.shape = psd::DefectShape::dip;
-    else if (type == "bump") def.shape = psd::DefectShape::bump;
-    else throw InputError(d.pointer("type"), "found \"" + type + "\", expected \"dip\" or \"bump\"");
-    def.centre_m = d.number("x_m", NumberRule::any, "m");
-    def.length_m = d.number("length_m", NumberRule::positive, "m");
-    def.depth_m = d.number("depth_mm", NumberRule::positive, "mm") * 1e-3;
-    d.reject_unknown_keys(keys("/irregularities/defects/*"));
-    norm["defects"].push_back(
-        {{"type", type}, {"x_m", def.centre_m}, {"length_m", def.length_m}, {"depth_mm", def.depth_m * 1e3}});
-    s.defects.push_back(def);
-  }
+  for (const psd::Defect& d : s.defects) norm["defects"].push_back(psd::defect_json(d));
 }
 
 IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, const Campaign& c, json& norm) {
@@ -358,7 +250,7 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
   norm["smooth"] = smooth;
   if (smooth) s.band_sets.push_back({"smooth", true, {}});
   if (o.has("psd")) {
-    parse_spectrum(o, s);
+    s.spectrum = psd::parse_spectrum(o, s.psd_name);
     norm["psd"] = o.at("psd");
   }
   if (o.has("bands")) parse_band_sets(o, s, norm);
@@ -366,11 +258,14 @@ IrregularitySpec parse_irregularities(const json& j, const std::string& ptr, con
     throw InputError(o.pointer("bands"), "found a spectrum without bands, expected \"bands\": e.g. [\"D1\", [\"D1\", \"D2\"]]");
   if (s.band_sets.empty())
     throw InputError(o.pointer("smooth"), "found false without random bands, expected at least one band set (smooth or PSD)");
-  s.sigma_m = parse_target_sigma_m(o, c);
-  const std::string scaling = parse_scaling(o, s);
+  std::optional<double> line_speed_kmh;
+  if (c.checks.line_speed_m_per_s) line_speed_kmh = *c.checks.line_speed_m_per_s * 3.6;
+  s.sigma_m = psd::parse_target_sigma_m(o, line_speed_kmh);
+  std::string scaling;
+  s.scaling = psd::parse_scaling(o, s.sigma_m, scaling);
   s.realisations = o.integer_or("realisations", 1, 1);
   if (o.has("seed")) {
-    s.seed = o.seed("seed");
+    s.seed = o.unsigned_integer("seed");
   } else if (s.has_random()) {
     throw InputError(o.pointer("seed"), "found nothing, expected the campaign seed (a non-negative integer)");
   }

@@ -370,7 +370,7 @@ UncertainSpec parse_uncertain(const json& root, std::uint64_t default_seed, json
   if (design == "sobol") s.design = Design::sobol;
   else if (design == "lhs") s.design = Design::lhs;
   else throw InputError(o.pointer("design"), "found \"" + design + "\", expected \"sobol\" or \"lhs\"");
-  s.seed = o.has("seed") ? o.seed("seed") : default_seed;
+  s.seed = o.has("seed") ? o.unsigned_integer("seed") : default_seed;
   const std::string irr = o.string_or("irregularities", "cross");
   if (irr != "cross" && irr != "join")
     throw InputError(o.pointer("irregularities"), "found \"" + irr + "\", expected \"cross\" or \"join\"");

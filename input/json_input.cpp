@@ -85,7 +85,7 @@ int JsonObject::integer_or(const std::string& key, int fallback, int min_value) 
   return j.get<int>();
 }
 
-std::uint64_t JsonObject::seed(const std::string& key) const {
+std::uint64_t JsonObject::unsigned_integer(const std::string& key) const {
   const auto& j = at(key);
   if (!j.is_number_integer() || j.get<long long>() < 0)
     throw InputError(pointer(key), "found " + describe_json(j) + ", expected a non-negative integer");

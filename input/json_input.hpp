@@ -81,8 +81,8 @@ class JsonObject {
   double number(const std::string& key, NumberRule rule, const std::string& unit) const;
   double number_or(const std::string& key, double fallback, NumberRule rule, const std::string& unit) const;
   int integer_or(const std::string& key, int fallback, int min_value) const;
-  // A non-negative integer below 2⁶³ (a random seed); InputError if missing.
-  std::uint64_t seed(const std::string& key) const;
+  // A non-negative integer below 2⁶³ (a random seed, an index); InputError if missing.
+  std::uint64_t unsigned_integer(const std::string& key) const;
   bool boolean_or(const std::string& key, bool fallback) const;
   std::string string(const std::string& key) const;
   std::string string_or(const std::string& key, const std::string& fallback) const;

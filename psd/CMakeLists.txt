@@ -1,10 +1,11 @@
 # psd: track-irregularity spectra, EN 13848 bands and reproducible profile realisations (issue 4).
-# Stands alone: depends on FFTW (and the header-only Random123 Philox and nlohmann-json, for the profile
-# SPEC) and on nothing else of ours.
+# Depends on FFTW, the header-only Random123 Philox and nlohmann-json, and of ours only on the strict JSON
+# input layer (input/: the irregularity sections of campaigns and the profile SPEC are parsed here, once).
 add_library(viaduct_psd STATIC
   bands.cpp
   defects.cpp
   fft.cpp
+  irregularity_input.cpp
   profile_spec.cpp
   quality.cpp
   realisation.cpp
@@ -14,4 +15,4 @@ add_library(viaduct_psd STATIC
   welch.cpp)
 target_include_directories(viaduct_psd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/viaduct>)
-target_link_libraries(viaduct_psd PUBLIC PkgConfig::FFTW3 nlohmann_json::nlohmann_json)
+target_link_libraries(viaduct_psd PUBLIC viaduct_input PkgConfig::FFTW3 nlohmann_json::nlohmann_json)

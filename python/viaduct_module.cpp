@@ -158,12 +158,6 @@ void translate_input_errors(std::exception_ptr p) {
     const std::string what = e.what();
     const std::string rest = what.size() >= e.pointer().size() + 2 ? what.substr(e.pointer().size() + 2) : what;
     set_input_error(pointer, "input error at " + pointer + ": " + rest);
-  } catch (const viaduct::psd::SpecError& e) {
-    // A profile SPEC's message is "<pointer> = <value found>: <expected>".
-    const std::string what = e.what();
-    const std::size_t eq = what.find(" = ");
-    const std::string pointer = !what.empty() && what[0] == '/' && eq != std::string::npos ? what.substr(0, eq) : "/";
-    set_input_error(pointer, "input error at " + what);
   } catch (const viaduct::psd::InvalidInput& e) {
     set_input_error("/" + e.field, std::string("input error at /") + e.what());
   } catch (const viaduct::FieldError& e) {

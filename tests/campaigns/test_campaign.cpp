@@ -6,6 +6,8 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
+#include "psd/profile_spec.hpp"
+#include "psd/spectrum.hpp"
 #include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "helpers.hpp"
@@ -239,4 +241,69 @@ TEST_CASE("\"start\": \"on_track\" lengthens the approach for the longest intera
   } catch (const InputError& e) {
     CHECK(e.pointer() == "/start");
   }
+}
+
+TEST_CASE("A campaign's irregularities and a profile SPEC that say the same thing mean the same thing", "[campaigns][psd]") {
+  // One parser per concept (psd/irregularity_input.hpp, issue 21): the spectrum, bands, σ target,
+  // scaling and defects of /irregularities and of `viaduct profile`'s SPEC come out equal.
+  json c = read_json_file((source_dir / "examples/smoke.json").string());
+  const json table = {{"table", {{0.01, 1e-5}, {0.1, 1e-7}, {1.0, 1e-9}}}};
+  const json defects = {{{"type", "bump"}, {"x_m", 12.5}, {"length_m", 1.5}, {"depth_mm", 0.7}}};
+  for (const json& psd_value : {json("sncf_poor"), table}) {
+    for (const json& target : {json{{"sigma_mm", 0.9}}, json{{"quality", {{"en13848_class", "A"}, {"speed_kmh", 250}}}}}) {
+      json irr = {{"smooth", true},
+                  {"psd", psd_value},
+                  {"bands", {"D1", {{"wavelength_m", {25.0, 60.0}}}}},
+                  {"seed", 7},
+                  {"defects", defects}};
+      json spec = {{"psd", psd_value},  {"bands", {"D1", {{"wavelength_m", {25.0, 60.0}}}}},
+                   {"seed", 7},         {"defects", defects},
+                   {"length_m", 100.0}, {"dx_m", 0.05}};
+      irr.update(target);
+      spec.update(target);  // no "scaling": both default to scale_exact with a target
+      c["irregularities"] = irr;
+      const Campaign camp = parse_campaign(c, (source_dir / "examples").string());
+      const psd::ProfileSpec ps = psd::parse_profile_spec(spec);
+      INFO(irr.dump());
+      CHECK(camp.irregularities.sigma_m == ps.options.target_sigma_m);
+      CHECK(camp.irregularities.sigma_m > 0);
+      CHECK(camp.irregularities.scaling == psd::Scaling::scale_exact);
+      CHECK(ps.options.scaling == psd::Scaling::scale_exact);
+      for (double n : {0.02, 0.05, 0.3})
+        CHECK(psd::evaluate(camp.irregularities.spectrum, n) == psd::evaluate(ps.options.spectrum, n));
+      // The campaign's second band set is the user band; the SPEC's bands are D1 and that band.
+      REQUIRE(camp.irregularities.band_sets.size() == 3);  // smooth, D1, [25, 60] m
+      REQUIRE(ps.options.bands.size() == 2);
+      CHECK(camp.irregularities.band_sets[2].bands[0].lambda_min_m == ps.options.bands[1].lambda_min_m);
+      CHECK(camp.irregularities.band_sets[2].bands[0].lambda_max_m == ps.options.bands[1].lambda_max_m);
+      REQUIRE(camp.irregularities.defects.size() == 1);
+      REQUIRE(ps.defects.size() == 1);
+      CHECK(camp.irregularities.defects[0].shape == ps.defects[0].shape);
+      CHECK(camp.irregularities.defects[0].centre_m == ps.defects[0].centre_m);
+      CHECK(camp.irregularities.defects[0].length_m == ps.defects[0].length_m);
+      CHECK(camp.irregularities.defects[0].depth_m == ps.defects[0].depth_m);
+    }
+  }
+  // The same fault is refused at the same pointer with the same words in both.
+  json bad_irr = c["irregularities"];
+  bad_irr["quality"] = {{"en13848_class", "Z"}, {"speed_kmh", 250}};
+  bad_irr.erase("sigma_mm");
+  c["irregularities"] = bad_irr;
+  json bad_spec = {{"psd", "sncf_poor"}, {"bands", {"D1"}}, {"seed", 7},
+                   {"length_m", 100.0},  {"dx_m", 0.05},    {"quality", {{"en13848_class", "Z"}, {"speed_kmh", 250}}}};
+  std::string campaign_message, spec_message;
+  try {
+    (void)parse_campaign(c, (source_dir / "examples").string());
+  } catch (const InputError& e) {
+    CHECK(e.pointer() == "/irregularities/quality/en13848_class");
+    campaign_message = std::string(e.what()).substr(e.pointer().size());
+  }
+  try {
+    (void)psd::parse_profile_spec(bad_spec);
+  } catch (const InputError& e) {
+    CHECK(e.pointer() == "/quality/en13848_class");
+    spec_message = std::string(e.what()).substr(e.pointer().size());
+  }
+  CHECK_FALSE(campaign_message.empty());
+  CHECK(campaign_message == spec_message);
 }

@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::exception& e) {
     finding("MODEL.json parser", e);
   }
-  // The SPEC of `viaduct profile`: SpecError or the library's InvalidInput are its input errors.
+  // The SPEC of `viaduct profile`: InputError or the library's InvalidInput are its input errors.
   try {
     const viaduct::psd::ProfileSpec spec = viaduct::psd::parse_profile_spec(root);
     const auto& o = spec.options;
@@ -61,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& b : o.bands) longest = std::max(longest, b.lambda_max_m);
     // Plan only what a fuzzing run can hold (the plan itself refuses more than 2^25 samples).
     if ((o.length_m + 2.0 * longest + o.period_m) / o.dx_m < 65536.0) (void)viaduct::psd::make_plan(o);
-  } catch (const viaduct::psd::SpecError&) {
+  } catch (const viaduct::InputError&) {
   } catch (const viaduct::psd::InvalidInput&) {
   } catch (const std::exception& e) {
     finding("profile SPEC parser", e);

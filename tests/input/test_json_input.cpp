@@ -130,12 +130,12 @@ TEST_CASE("A seed is a non-negative integer below 2^63, refused at its pointer o
   const json j =
       json::parse(R"({"ok": 12, "big": 9223372036854775807, "neg": -1, "frac": 1.5, "text": "7", "over": 9223372036854775808})");
   const JsonObject o(j, "/irregularities");
-  CHECK(o.seed("ok") == 12u);
-  CHECK(o.seed("big") == 9223372036854775807ull);
+  CHECK(o.unsigned_integer("ok") == 12u);
+  CHECK(o.unsigned_integer("big") == 9223372036854775807ull);
   for (const char* bad : {"neg", "frac", "text", "over"}) {
-    const InputError e = error_of([&] { (void)o.seed(bad); });
+    const InputError e = error_of([&] { (void)o.unsigned_integer(bad); });
     CHECK(e.pointer() == std::string("/irregularities/") + bad);
     CHECK(std::string(e.what()).find("expected a non-negative integer") != std::string::npos);
   }
-  CHECK(error_of([&] { (void)o.seed("missing"); }).pointer() == "/irregularities/missing");
+  CHECK(error_of([&] { (void)o.unsigned_integer("missing"); }).pointer() == "/irregularities/missing");
 }
