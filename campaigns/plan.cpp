@@ -88,105 +88,63 @@ double free_disk_bytes(const std::string& dir) {
   return ec ? -1.0 : static_cast<double>(sp.available);
 }
 
-}  // namespace
+// What every group's estimate shares: the FE model, the deck's cut-off, the outputs.
+struct PlanContext {
+  const Campaign& c;
+  const StructureModel& fe;
+  double run_length_m, cutoff_hz, n_sections;
+  int threads, block_size;
+};
 
-CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& output_dir, int block_size) {
-  CampaignPlan p;
-  p.n_cases = count_cases(c);
-  p.threads = threads > 0 ? threads : omp_get_max_threads();
-  const StructureModel fe = StructureModel::build(c.bridge, c.track);
-  const double run_length = fe.running_beam().x_end() - fe.running_beam().x_begin();
-  const double cutoff = c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
-                                                             : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
-  const double n_sections = static_cast<double>(c.outputs.sections_m.size());
-  double metrics_per_case = 0.0, history_bytes_per_thread = 0.0, kept_history_bytes = 0.0;
-  for (const auto& g : c.groups) {
-    GroupPlan gp;
-    gp.name = g.name;
-    gp.solver = to_string(g.solver);
-    std::size_t n_band_cases = 0;
-    for (int b : group_band_sets(c, g))
-      n_band_cases += (b < 0 || c.irregularities.band_sets[b].smooth || g.realisation >= 0)  // a joined run: one rail
-                          ? 1
-                          : static_cast<std::size_t>(c.irregularities.realisations);
-    gp.cases = g.trains.size() * g.speeds_m_per_s.size() * n_band_cases;
-    const double v_min = g.speeds_m_per_s.empty() ? 1.0 : g.speeds_m_per_s.front();
-    double steps_sum_per_speed = 0.0;  // Σ over speeds of 1/v, for the total
-    for (double v : g.speeds_m_per_s) steps_sum_per_speed += 1.0 / v;
-    double group_cpu = 0.0;
-    for (const auto& t : g.trains) {
-      std::vector<Axle> axles = t.axles;
-      int vehicle_dofs = 0;
-      if (t.multibody) {
-        const TrainModel mb = TrainModel::build(*t.multibody);
-        if (axles.empty()) axles = mb.static_axle_loads();
-        vehicle_dofs = mb.n_dofs();
-      }
-      const double len = train_length_m(axles);
-      double per_step = 0.0, dt = 0.0, distance = 0.0, free_s = 0.0;
-      double columns = 1.0 + 4.0 * n_sections;
-      if (g.solver == GroupSolver::modal) {
-        // The group's own bridge variant (a lower n0 keeps more modes up to the same cut-off).
-        const std::size_t v = static_cast<std::size_t>(g.variant);
-        const double n0_v = c.variant_n0_hz.size() > v ? c.variant_n0_hz[v] : c.n0_hz;
-        const double cutoff_v = c.outputs.acceleration_cutoff_hz > 0 || c.variant_n3_hz.size() <= v
-                                    ? cutoff
-                                    : eurocode::acceleration_cutoff_hz(n0_v, c.variant_n3_hz[v]);
-        const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_v;
-        const double modes = g.modal.n_modes
-                                 ? *g.modal.n_modes
-                                 : std::max(3.0, c.bridge.spans_m.size() * std::ceil(std::sqrt(f_top / std::max(n0_v, 1e-3))));
-        gp.dofs = static_cast<int>(modes);
-        dt = 1.0 / (g.modal.steps_per_period * f_top);
-        per_step = modal_s_per_mode_axle_step * modes * (static_cast<double>(axles.size()) + n_sections);
-        distance = c.bridge.length_m() + len;
-        free_s = g.modal.free_vibration_s;
-        columns = 0.0;  // the modal solver keeps running peaks only
-      } else {
-        const bool ia = g.solver == GroupSolver::interaction;
-        const SolverSettings& s = ia ? *c.interaction_solver : c.solver;
-        gp.dofs = fe.n_dofs() + (ia ? vehicle_dofs : 0);
-        dt = s.dt_s;
-        // Interaction cases share a step matrix per train and speed (the rail differs); moving-force cases
-        // one per group (runner.hpp blockable).
-        gp.block = ia ? expected_block(block_size, p.threads, n_band_cases, g.trains.size() * g.speeds_m_per_s.size())
-                      : expected_block(block_size, p.threads, gp.cases, 1);
-        per_step = (ia ? interaction_s_per_dof_step : moving_force_s_per_dof_step) * gp.dofs / block_speedup(gp.block);
-        distance = run_length + len;
-        free_s = s.free_vibration_s;
-        if (ia) columns += 2.0 * static_cast<double>(c.outputs.wheels.size());
-      }
-      const double steps_max = (distance / v_min + free_s) / dt;
-      gp.max_steps = std::max(gp.max_steps, steps_max);
-      const double steps_total = (distance * steps_sum_per_speed + free_s * g.speeds_m_per_s.size()) / dt;
-      group_cpu += (steps_total * per_step + per_case_overhead_s * g.speeds_m_per_s.size()) * n_band_cases;
-      history_bytes_per_thread = std::max(history_bytes_per_thread, steps_max * columns * 8.0 * 2.0);  // history + filter copy
-      if (c.outputs.keep_histories && g.solver != GroupSolver::modal)
-        kept_history_bytes += (steps_total * n_band_cases) * columns * 20.0;  // CSV text, 17 digits
-      metrics_per_case = std::max(metrics_per_case, 4.0 * n_sections + (t.multibody ? 2.0 * t.multibody->vehicles.size() : 0.0) +
-                                                        2.0 * static_cast<double>(c.outputs.wheels.size()) + 1.0);
-    }
-    gp.cpu_s = group_cpu;
-    p.cpu_s += group_cpu;
-    p.max_steps = std::max(p.max_steps, gp.max_steps);
-    p.groups.push_back(gp);
+// One train of a group: the cost of one of its time steps, the step and how far and long it runs, the
+// history columns it keeps; the group's DOFs (modes for a modal group) and expected block size.
+struct TrainCost {
+  double per_step_s = 0.0, dt_s = 0.0, distance_m = 0.0, free_vibration_s = 0.0, columns = 0.0;
+  int dofs = 0, block = 1;
+};
+
+TrainCost train_cost(const PlanContext& x, const TrainGroup& g, const std::vector<Axle>& axles, int vehicle_dofs,
+                     std::size_t n_band_cases, std::size_t group_cases) {
+  const Campaign& c = x.c;
+  TrainCost tc;
+  const double len = train_length_m(axles);
+  tc.columns = 1.0 + 4.0 * x.n_sections;
+  if (g.solver == GroupSolver::modal) {
+    // The group's own bridge variant (a lower n0 keeps more modes up to the same cut-off).
+    const std::size_t v = static_cast<std::size_t>(g.variant);
+    const double n0_v = c.variant_n0_hz.size() > v ? c.variant_n0_hz[v] : c.n0_hz;
+    const double cutoff_v = c.outputs.acceleration_cutoff_hz > 0 || c.variant_n3_hz.size() <= v
+                                ? x.cutoff_hz
+                                : eurocode::acceleration_cutoff_hz(n0_v, c.variant_n3_hz[v]);
+    const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_v;
+    const double modes = g.modal.n_modes
+                             ? *g.modal.n_modes
+                             : std::max(3.0, c.bridge.spans_m.size() * std::ceil(std::sqrt(f_top / std::max(n0_v, 1e-3))));
+    tc.dofs = static_cast<int>(modes);
+    tc.dt_s = 1.0 / (g.modal.steps_per_period * f_top);
+    tc.per_step_s = modal_s_per_mode_axle_step * modes * (static_cast<double>(axles.size()) + x.n_sections);
+    tc.distance_m = c.bridge.length_m() + len;
+    tc.free_vibration_s = g.modal.free_vibration_s;
+    tc.columns = 0.0;  // the modal solver keeps running peaks only
+    return tc;
   }
-  const double workers = static_cast<double>(std::max<std::size_t>(1, std::min<std::size_t>(p.n_cases, p.threads)));
-  p.wall_s = p.cpu_s / workers;
-  const double n = static_cast<double>(p.n_cases);
-  // Memory: the shared FE model (sparse matrices and factors, ~1 kB per DOF), each thread's state and
-  // history, the case list, and at the end every row, cases.csv and summary.json in memory at once.
-  const double row_bytes = 160.0 + metrics_per_case * 48.0;
-  // Every bridge variant (bounds, uncertain runs) holds its own FE model and modal bridge (prepare()):
-  // about 250 B per DOF measured (1024 runs of 1232 DOFs: 317 MB), taken twice.
-  const double variant_models = static_cast<double>(c.variants.size() - 1) * fe.n_dofs() * 512.0;
-  p.memory_bytes = 64e6 /* program, libraries, modal bases */ + fe.n_dofs() * 1024.0 + variant_models +
-                   p.threads * (history_bytes_per_thread + fe.n_dofs() * 1024.0) + n * 200.0 /* cases */ +
-                   n * row_bytes /* rows */ + n * metrics_per_case * 26.0 /* cases.csv */ +
-                   n / std::max(1, c.irregularities.realisations) * metrics_per_case * 600.0 /* summary cells */;
-  p.disk_bytes = n * (150.0 + metrics_per_case * 30.0) /* sqlite */ + n * metrics_per_case * 26.0 /* csv */ +
-                 n / std::max(1, c.irregularities.realisations) * metrics_per_case * 250.0 /* summary */ + kept_history_bytes;
+  const bool ia = g.solver == GroupSolver::interaction;
+  const SolverSettings& s = ia ? *c.interaction_solver : c.solver;
+  tc.dofs = x.fe.n_dofs() + (ia ? vehicle_dofs : 0);
+  tc.dt_s = s.dt_s;
+  // Interaction cases share a step matrix per train and speed (the rail differs); moving-force cases
+  // one per group (runner.hpp blockable).
+  tc.block = ia ? expected_block(x.block_size, x.threads, n_band_cases, g.trains.size() * g.speeds_m_per_s.size())
+                : expected_block(x.block_size, x.threads, group_cases, 1);
+  tc.per_step_s = (ia ? interaction_s_per_dof_step : moving_force_s_per_dof_step) * tc.dofs / block_speedup(tc.block);
+  tc.distance_m = x.run_length_m + len;
+  tc.free_vibration_s = s.free_vibration_s;
+  if (ia) tc.columns += 2.0 * static_cast<double>(c.outputs.wheels.size());
+  return tc;
+}
 
+// What the estimate refuses (impossible: it cannot run here) or questions (absurd: --force runs it).
+void check_plan_limits(CampaignPlan& p, const Campaign& c, const std::string& output_dir) {
   if (p.n_cases > static_cast<std::size_t>(INT_MAX))
     p.impossible.push_back("found " + std::to_string(p.n_cases) + " cases, expected at most " + std::to_string(INT_MAX) +
                            " (the case index is a 32-bit integer)");
@@ -210,6 +168,79 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
       p.absurd.push_back("found an estimated " + human_bytes(p.disk_bytes) + " of results, expected at most the " +
                          human_bytes(free) + " free in " + output_dir);
   }
+}
+
+}  // namespace
+
+CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& output_dir, int block_size) {
+  CampaignPlan p;
+  p.n_cases = count_cases(c);
+  p.threads = threads > 0 ? threads : omp_get_max_threads();
+  const StructureModel fe = StructureModel::build(c.bridge, c.track);
+  const PlanContext x{c,
+                      fe,
+                      fe.running_beam().x_end() - fe.running_beam().x_begin(),
+                      c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
+                                                           : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz),
+                      static_cast<double>(c.outputs.sections_m.size()),
+                      p.threads,
+                      block_size};
+  double metrics_per_case = 0.0, history_bytes_per_thread = 0.0, kept_history_bytes = 0.0;
+  for (const auto& g : c.groups) {
+    GroupPlan gp;
+    gp.name = g.name;
+    gp.solver = to_string(g.solver);
+    std::size_t n_band_cases = 0;
+    for (int b : group_band_sets(c, g))
+      n_band_cases += (b < 0 || c.irregularities.band_sets[b].smooth || g.realisation >= 0)  // a joined run: one rail
+                          ? 1
+                          : static_cast<std::size_t>(c.irregularities.realisations);
+    gp.cases = g.trains.size() * g.speeds_m_per_s.size() * n_band_cases;
+    const double v_min = g.speeds_m_per_s.empty() ? 1.0 : g.speeds_m_per_s.front();
+    double steps_sum_per_speed = 0.0;  // Σ over speeds of 1/v, for the total
+    for (double v : g.speeds_m_per_s) steps_sum_per_speed += 1.0 / v;
+    for (const auto& t : g.trains) {
+      std::vector<Axle> axles = t.axles;
+      int vehicle_dofs = 0;
+      if (t.multibody) {
+        const TrainModel mb = TrainModel::build(*t.multibody);
+        if (axles.empty()) axles = mb.static_axle_loads();
+        vehicle_dofs = mb.n_dofs();
+      }
+      const TrainCost tc = train_cost(x, g, axles, vehicle_dofs, n_band_cases, gp.cases);
+      gp.dofs = tc.dofs;
+      if (g.solver != GroupSolver::modal) gp.block = tc.block;
+      const double steps_max = (tc.distance_m / v_min + tc.free_vibration_s) / tc.dt_s;
+      gp.max_steps = std::max(gp.max_steps, steps_max);
+      const double steps_total = (tc.distance_m * steps_sum_per_speed + tc.free_vibration_s * g.speeds_m_per_s.size()) / tc.dt_s;
+      gp.cpu_s += (steps_total * tc.per_step_s + per_case_overhead_s * g.speeds_m_per_s.size()) * n_band_cases;
+      history_bytes_per_thread = std::max(history_bytes_per_thread, steps_max * tc.columns * 8.0 * 2.0);  // history + filter copy
+      if (c.outputs.keep_histories && g.solver != GroupSolver::modal)
+        kept_history_bytes += (steps_total * n_band_cases) * tc.columns * 20.0;  // CSV text, 17 digits
+      metrics_per_case =
+          std::max(metrics_per_case, 4.0 * x.n_sections + (t.multibody ? 2.0 * t.multibody->vehicles.size() : 0.0) +
+                                         2.0 * static_cast<double>(c.outputs.wheels.size()) + 1.0);
+    }
+    p.cpu_s += gp.cpu_s;
+    p.max_steps = std::max(p.max_steps, gp.max_steps);
+    p.groups.push_back(gp);
+  }
+  const double workers = static_cast<double>(std::max<std::size_t>(1, std::min<std::size_t>(p.n_cases, p.threads)));
+  p.wall_s = p.cpu_s / workers;
+  const double n = static_cast<double>(p.n_cases);
+  // Memory: the shared FE model (sparse matrices and factors, ~1 kB per DOF), each thread's state and
+  // history, the case list, and at the end every row, cases.csv and summary.json in memory at once.
+  const double row_bytes = 160.0 + metrics_per_case * 48.0;
+  // Every bridge variant (bounds, uncertain runs) holds its own FE model and modal bridge (prepare()):
+  // about 250 B per DOF measured (1024 runs of 1232 DOFs: 317 MB), taken twice.
+  const double variant_models = static_cast<double>(c.variants.size() - 1) * fe.n_dofs() * 512.0;
+  p.memory_bytes = 64e6 /* program, libraries, modal bases */ + fe.n_dofs() * 1024.0 + variant_models +
+                   p.threads * (history_bytes_per_thread + fe.n_dofs() * 1024.0) + n * 200.0 /* cases */ +
+                   n * row_bytes /* rows */ + n * metrics_per_case * 26.0 /* cases.csv */ +
+                   n / std::max(1, c.irregularities.realisations) * metrics_per_case * 600.0 /* summary cells */;
+  p.disk_bytes = n * (150.0 + metrics_per_case * 30.0) /* sqlite */ + n * metrics_per_case * 26.0 /* csv */ +
+                 n / std::max(1, c.irregularities.realisations) * metrics_per_case * 250.0 /* summary */ + kept_history_bytes;
+  check_plan_limits(p, c, output_dir);
   return p;
 }
 
