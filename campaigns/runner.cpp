@@ -32,6 +32,7 @@
 #include "engine/passage.hpp"
 #include "eurocode/filter.hpp"
 #include "psd/defects.hpp"
+#include "psd/irregularity_input.hpp"
 #include "psd/errors.hpp"
 
 namespace viaduct::campaigns {
@@ -122,89 +123,96 @@ double common_period_m(const Campaign& campaign, double profile_length_m) {
   return std::max(profile_length_m + campaign.irregularities.dx_m, 2.0 * longest);
 }
 
-std::unique_ptr<Prepared> prepare(const Campaign& c) {
-  auto p = std::make_unique<Prepared>();
-  p->campaign = &c;
+namespace {
+
+// The FE model of the bridge and track, the modal groups' bridge, and each bound's, with their cut-offs.
+void prepare_models(const Campaign& c, Prepared& p) {
   try {
-    p->fe = std::make_unique<StructureModel>(StructureModel::build(c.bridge, c.track));
+    p.fe = std::make_unique<StructureModel>(StructureModel::build(c.bridge, c.track));
     // The modal groups' bridge: the deck plus the track's mass (modal_bridge), the mass the FE groups carry.
-    p->bare = std::make_unique<StructureModel>(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt));
+    p.bare = std::make_unique<StructureModel>(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt));
   } catch (const FieldError& e) {
     throw e.input_error("");  // the campaign's bridge and track sit at the root, as in MODEL.json
   } catch (const std::invalid_argument& e) {
     throw InputError(c.track ? "/track" : "/bridge", std::string("found a model the FE engine rejects: ") + e.what());
   }
-  p->acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
-                                                                   : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
+  p.acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
+                                                                  : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
   // Bounds: each variant's FE model, modal bridge and cut-off (its own n0 and n3).
   const int nv = static_cast<int>(c.variants.size());
-  p->variant_fe.resize(static_cast<std::size_t>(nv));
-  p->variant_bare.resize(static_cast<std::size_t>(nv));
-  p->variant_cutoff_hz.assign(static_cast<std::size_t>(nv), p->acceleration_cutoff_hz);
+  p.variant_fe.resize(static_cast<std::size_t>(nv));
+  p.variant_bare.resize(static_cast<std::size_t>(nv));
+  p.variant_cutoff_hz.assign(static_cast<std::size_t>(nv), p.acceleration_cutoff_hz);
   for (int v = 1; v < nv; ++v) {
     try {
-      p->variant_fe[v] = std::make_unique<StructureModel>(StructureModel::build(variant_bridge(c, v), variant_track(c, v)));
-      p->variant_bare[v] = std::make_unique<StructureModel>(
+      p.variant_fe[v] = std::make_unique<StructureModel>(StructureModel::build(variant_bridge(c, v), variant_track(c, v)));
+      p.variant_bare[v] = std::make_unique<StructureModel>(
           StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt));
     } catch (const std::invalid_argument& e) {
       throw InputError("/bounds", std::string("found a bridge variant the FE engine rejects: ") + e.what());
     }
     if (!(c.outputs.acceleration_cutoff_hz > 0))
-      p->variant_cutoff_hz[v] = eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]);
+      p.variant_cutoff_hz[v] = eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]);
   }
-  const BeamMesh& run = p->fe->running_beam();
-  p->profile_x0_m = run.x_begin();
-  const double profile_length = run.x_end() - run.x_begin();
+  p.profile_x0_m = p.fe->running_beam().x_begin();
+}
 
-  p->modal.resize(c.groups.size());
-  p->multibody.resize(c.groups.size());
-  p->case_columns.resize(c.groups.size());
-  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
-    const TrainGroup& g = c.groups[gi];
-    const std::string gp = "/trains/" + std::to_string(g.source_index);
-    if (g.solver == GroupSolver::modal) {
-      eurocode::ModalBasisOptions bo;
-      bo.cutoff_hz = g.modal.cutoff_hz;
-      bo.n_modes = g.modal.n_modes;
-      bo.damping = eurocode::ModalDamping::uniform;
-      bo.damping_ratio = g.modal.damping_ratio;
-      try {
-        p->modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_modal_basis(p->bare_of(g.variant), bo));
-      } catch (const std::invalid_argument& e) {
-        throw InputError(gp + "/modal", std::string("found options the modal solver rejects: ") + e.what());
-      }
-    }
-    p->multibody[gi].resize(g.trains.size());
-    for (std::size_t ti = 0; ti < g.trains.size(); ++ti) {
-      TrainModel* mb = nullptr;
-      if (g.solver == GroupSolver::interaction) {
-        try {
-          p->multibody[gi][ti] = std::make_unique<TrainModel>(TrainModel::build(*g.trains[ti].multibody));
-        } catch (const std::invalid_argument& e) {
-          throw InputError(gp + "/trains", std::string("found a train the vehicle model rejects: ") + e.what());
-        }
-        mb = p->multibody[gi][ti].get();
-        const int nv = static_cast<int>(mb->vehicles().size()), nw = static_cast<int>(mb->wheels().size());
-        if (c.outputs.vehicles)
-          for (std::size_t k = 0; k < c.outputs.vehicles->size(); ++k)
-            if ((*c.outputs.vehicles)[k] >= nv)
-              throw InputError("/outputs/vehicles/" + std::to_string(k),
-                               "found " + std::to_string((*c.outputs.vehicles)[k]) + ", expected a vehicle index < " +
-                                   std::to_string(nv) + " (train " + g.trains[ti].name + ")");
-        for (std::size_t k = 0; k < c.outputs.wheels.size(); ++k)
-          if (c.outputs.wheels[k] >= nw)
-            throw InputError("/outputs/wheels/" + std::to_string(k), "found " + std::to_string(c.outputs.wheels[k]) +
-                                                                         ", expected a wheel index < " + std::to_string(nw) +
-                                                                         " (train " + g.trains[ti].name + ")");
-      }
-      p->case_columns[gi].push_back(metric_column_names(metrics_layout(c, g, mb)));
-      for (const auto& col : p->case_columns[gi].back())
-        if (std::find(p->columns.begin(), p->columns.end(), col) == p->columns.end()) p->columns.push_back(col);
+// An interaction train's multibody model, with the vehicles and wheels the outputs ask for checked
+// against it.
+std::unique_ptr<TrainModel> prepare_train(const Campaign& c, const TrainGroup& g, std::size_t ti, const std::string& gp) {
+  std::unique_ptr<TrainModel> mb;
+  try {
+    mb = std::make_unique<TrainModel>(TrainModel::build(*g.trains[ti].multibody));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(gp + "/trains", std::string("found a train the vehicle model rejects: ") + e.what());
+  }
+  const int nv = static_cast<int>(mb->vehicles().size()), nw = static_cast<int>(mb->wheels().size());
+  if (c.outputs.vehicles)
+    for (std::size_t k = 0; k < c.outputs.vehicles->size(); ++k)
+      if ((*c.outputs.vehicles)[k] >= nv)
+        throw InputError("/outputs/vehicles/" + std::to_string(k), "found " + std::to_string((*c.outputs.vehicles)[k]) +
+                                                                       ", expected a vehicle index < " + std::to_string(nv) +
+                                                                       " (train " + g.trains[ti].name + ")");
+  for (std::size_t k = 0; k < c.outputs.wheels.size(); ++k)
+    if (c.outputs.wheels[k] >= nw)
+      throw InputError("/outputs/wheels/" + std::to_string(k), "found " + std::to_string(c.outputs.wheels[k]) +
+                                                                   ", expected a wheel index < " + std::to_string(nw) +
+                                                                   " (train " + g.trains[ti].name + ")");
+  return mb;
+}
+
+// Group gi: its modal basis, its trains' multibody models, and the metric columns of its cases.
+void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
+  const TrainGroup& g = c.groups[gi];
+  const std::string gp = "/trains/" + std::to_string(g.source_index);
+  if (g.solver == GroupSolver::modal) {
+    eurocode::ModalBasisOptions bo;
+    bo.cutoff_hz = g.modal.cutoff_hz;
+    bo.n_modes = g.modal.n_modes;
+    bo.damping = eurocode::ModalDamping::uniform;
+    bo.damping_ratio = g.modal.damping_ratio;
+    try {
+      p.modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_modal_basis(p.bare_of(g.variant), bo));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(gp + "/modal", std::string("found options the modal solver rejects: ") + e.what());
     }
   }
+  p.multibody[gi].resize(g.trains.size());
+  for (std::size_t ti = 0; ti < g.trains.size(); ++ti) {
+    if (g.solver == GroupSolver::interaction) p.multibody[gi][ti] = prepare_train(c, g, ti, gp);
+    p.case_columns[gi].push_back(metric_column_names(metrics_layout(c, g, p.multibody[gi][ti].get())));
+    for (const auto& col : p.case_columns[gi].back())
+      if (std::find(p.columns.begin(), p.columns.end(), col) == p.columns.end()) p.columns.push_back(col);
+  }
+}
 
+// One synthesis plan per random band set over the running beam; the defects checked against its window
+// now, not in the middle of the run.
+void prepare_plans(const Campaign& c, Prepared& p) {
   const IrregularitySpec& irr = c.irregularities;
-  p->plans.resize(irr.band_sets.size());
+  const BeamMesh& run = p.fe->running_beam();
+  const double profile_length = run.x_end() - run.x_begin();
+  p.plans.resize(irr.band_sets.size());
   const double period = common_period_m(c, profile_length);
   for (std::size_t b = 0; b < irr.band_sets.size(); ++b) {
     if (irr.band_sets[b].smooth) continue;
@@ -217,21 +225,33 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
     po.scaling = irr.scaling;
     po.target_sigma_m = irr.sigma_m;
     try {
-      p->plans[b] = std::make_unique<psd::SynthesisPlan>(psd::make_plan(po));
-      // Defects are validated against the profile window now, not in the middle of the run.
+      p.plans[b] = std::make_unique<psd::SynthesisPlan>(psd::make_plan(po));
       psd::Profile probe;
       probe.dx_m = irr.dx_m;
-      probe.z_m.assign(p->plans[b]->n_out, 0.0);
+      probe.z_m.assign(p.plans[b]->n_out, 0.0);
       std::vector<psd::Defect> shifted = irr.defects;
-      for (auto& d : shifted) d.centre_m -= p->profile_x0_m;
+      for (auto& d : shifted) d.centre_m -= p.profile_x0_m;
       psd::add_defects(shifted, probe);
     } catch (const psd::InvalidInput& e) {
       std::string field = e.field;
       if (field == "length_m" || field == "period_m") field = "dx_m";
       if (field == "wavelength_m") field = "bands";
-      throw InputError("/irregularities/" + field, e.what());
+      psd::rethrow_at(e, "/irregularities/" + field);
     }
   }
+}
+
+}  // namespace
+
+std::unique_ptr<Prepared> prepare(const Campaign& c) {
+  auto p = std::make_unique<Prepared>();
+  p->campaign = &c;
+  prepare_models(c, *p);
+  p->modal.resize(c.groups.size());
+  p->multibody.resize(c.groups.size());
+  p->case_columns.resize(c.groups.size());
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) prepare_group(c, gi, *p);
+  prepare_plans(c, *p);
   return p;
 }
 
