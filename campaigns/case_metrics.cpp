@@ -24,6 +24,7 @@ MetricLocation parse_metric_name(const std::string& name) {
   out.metric = name.substr(0, at);
   if (at == std::string::npos) return out;
   const std::string where = name.substr(at + 1);
+  out.location = where;
   auto value_of = [&](std::string_view tag) -> std::optional<std::string> {
     if (where.rfind(tag, 0) != 0) return std::nullopt;
     return where.substr(tag.size());
@@ -32,6 +33,22 @@ MetricLocation parse_metric_name(const std::string& name) {
   if (const auto v = value_of("vehicle=")) out.vehicle = std::atoi(v->c_str());
   if (const auto w = value_of("wheel=")) out.wheel = std::atoi(w->c_str());
   return out;
+}
+
+std::string metric_unit(const std::string& metric) {
+  auto ends = [&](const char* suffix) {
+    const std::string s(suffix);
+    return metric.size() > s.size() && metric.compare(metric.size() - s.size(), s.size(), s) == 0;
+  };
+  if (ends("_ms2")) return "m/s2";
+  if (ends("_Nm")) return "N·m";
+  if (ends("_N")) return "N";
+  if (ends("_rad")) return "rad";
+  if (ends("_m")) return "m";
+  if (ends("_J")) return "J";
+  if (ends("_s")) return "s";
+  if (ends("_hz")) return "Hz";
+  return "1";
 }
 
 std::vector<std::pair<std::string, double>> metric_columns(const CaseMetrics& m) {

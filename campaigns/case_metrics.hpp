@@ -32,11 +32,15 @@ std::string at_wheel(std::string_view metric, int wheel);      // "contact_min_N
 // A column name taken apart: its metric and where it was measured.
 struct MetricLocation {
   std::string metric;          // the part before '@' (the whole name if none)
+  std::string location;        // the part after it ("x=18", "vehicle=3"; "" if none)
   std::optional<double> x_m;   // "@x="
   std::optional<int> vehicle;  // "@vehicle="
   std::optional<int> wheel;    // "@wheel="
 };
 MetricLocation parse_metric_name(const std::string& name);
+// The unit of a metric from its name's suffix ("_ms2" → "m/s2", "_Nm" → "N·m", "_N", "_rad", "_m", "_J",
+// "_s", "_hz"); "1" for a count or a ratio (contact_loss, dynamic factors).
+std::string metric_unit(const std::string& metric);
 
 // Peaks of one deck section over the passage.
 struct SectionMetrics {

@@ -1,5 +1,7 @@
 #include "campaigns/store.hpp"
 
+#include "campaigns/case_metrics.hpp"
+
 #include "engine/build_info.hpp"
 #include "eurocode/speed_range.hpp"
 
@@ -131,29 +133,13 @@ CREATE VIEW IF NOT EXISTS governing_cases AS
    AND abs(c.speed_kmh - v.governing_speed_kmh) < 1e-9;
 )sql";
 
-// "a_filtered_ms2@x=18" → metric "a_filtered_ms2", location "x=18", unit "m/s2" (from the name's unit suffix).
+// "a_filtered_ms2@x=18" → metric "a_filtered_ms2", location "x=18", unit "m/s2" (campaigns/case_metrics.hpp).
 struct MetricName {
   std::string metric, location, unit;
 };
 MetricName split_metric(const std::string& name) {
-  MetricName m;
-  const std::size_t at = name.find('@');
-  m.metric = name.substr(0, at);
-  m.location = at == std::string::npos ? "" : name.substr(at + 1);
-  auto ends = [&](const char* suffix) {
-    const std::string s(suffix);
-    return m.metric.size() > s.size() && m.metric.compare(m.metric.size() - s.size(), s.size(), s) == 0;
-  };
-  if (ends("_ms2")) m.unit = "m/s2";
-  else if (ends("_Nm")) m.unit = "N·m";
-  else if (ends("_N")) m.unit = "N";
-  else if (ends("_rad")) m.unit = "rad";
-  else if (ends("_m")) m.unit = "m";
-  else if (ends("_J")) m.unit = "J";
-  else if (ends("_s")) m.unit = "s";
-  else if (ends("_hz")) m.unit = "Hz";
-  else m.unit = "1";  // a count or a ratio (contact_loss, dynamic factors)
-  return m;
+  const MetricLocation m = parse_metric_name(name);
+  return {m.metric, m.location, metric_unit(m.metric)};
 }
 
 struct StoredRow {

@@ -1,7 +1,8 @@
 # reports: the Eurocode compliance report (docs/reports.md). Formats what a run folder holds (summary.json,
 # campaign.json, cases.csv, results.sqlite; or a passage's summary.json + history.csv) and computes nothing
-# new. Reads the output files, never links campaigns, so the dependency stays one-way:
-# engine <- eurocode <- campaigns <- reports (by files only).
+# new. Reads the output files; links campaigns privately for the store's reader (campaigns/store.hpp) and
+# the metric names (campaigns/case_metrics.hpp), so the dependency stays one-way:
+# engine <- eurocode <- campaigns <- reports.
 find_package(SQLite3 REQUIRED)
 
 # plots.py is embedded in the library (written to a temporary folder at run time), so an installed
@@ -13,7 +14,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${plots_py})
 file(READ ${plots_py} VIADUCT_PLOTS_PY)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/plots_py.inc "R\"VIADUCT_PY(${VIADUCT_PLOTS_PY})VIADUCT_PY\"\n")
 
-add_library(viaduct_reports STATIC run_folder.cpp document.cpp format.cpp html.cpp plotting.cpp report.cpp)
+add_library(viaduct_reports STATIC run_folder.cpp document.cpp document_common.cpp document_inputs.cpp document_results.cpp
+                                   document_checks.cpp format.cpp html.cpp plotting.cpp report.cpp)
 target_include_directories(viaduct_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(viaduct_reports PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(viaduct_reports PUBLIC viaduct_eurocode viaduct_engine nlohmann_json::nlohmann_json

@@ -31,6 +31,7 @@ TEST_CASE("metric names are read back to their metric and location", "[case_metr
   CHECK(name == "a_filtered_ms2@x=12.3457");  // %.6g: the store's label
   const MetricLocation a = parse_metric_name(name);
   CHECK(a.metric == "a_filtered_ms2");
+  CHECK(a.location == "x=12.3457");
   REQUIRE(a.x_m);
   CHECK(*a.x_m == 12.3457);
   CHECK_FALSE(a.vehicle);
@@ -44,6 +45,7 @@ TEST_CASE("metric names are read back to their metric and location", "[case_metr
   CHECK(*w.wheel == 11);
   const MetricLocation loss = parse_metric_name("contact_loss");
   CHECK(loss.metric == "contact_loss");
+  CHECK(loss.location.empty());
   CHECK_FALSE(loss.x_m);
   CHECK_FALSE(loss.vehicle);
   CHECK_FALSE(loss.wheel);
@@ -55,4 +57,13 @@ TEST_CASE("a stored case's metric is found by name or is absent", "[case_metrics
   CHECK(*stored_metric(stored, "w_m@x=18") == 0.01);
   CHECK(*stored_metric(stored, metric_name::contact_loss) == 0.0);
   CHECK_FALSE(stored_metric(stored, "w_m@x=18.1"));
+}
+
+TEST_CASE("A metric's unit is read from its name's suffix", "[case_metrics]") {
+  CHECK(metric_unit("a_filtered_ms2") == "m/s2");
+  CHECK(metric_unit("M_Nm") == "N·m");
+  CHECK(metric_unit("contact_min_N") == "N");
+  CHECK(metric_unit("w_m") == "m");
+  CHECK(metric_unit("contact_loss") == "1");
+  CHECK(metric_unit("rotation_rad") == "rad");
 }
