@@ -77,9 +77,11 @@ int metric_vehicle(const std::string& name) {
 }  // namespace
 
 bool Summary::any_check_failed() const {
-  // A check that could not be made (incomplete) is no pass either.
+  // A check that could not be made (incomplete) or whose pass is not resolved is no pass either.
   for (const auto& v : verdicts)
-    if (v.status == eurocode::CheckStatus::fail || v.status == eurocode::CheckStatus::incomplete) return true;
+    if (v.status == eurocode::CheckStatus::fail || v.status == eurocode::CheckStatus::incomplete ||
+        v.status == eurocode::CheckStatus::unresolved)
+      return true;
   return false;
 }
 
@@ -777,7 +779,7 @@ std::string xml_escape(const std::string& s) {
 std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verdict>& verdicts) {
   int failures = 0, skipped = 0;
   for (const auto& v : verdicts) {
-    failures += v.status == eurocode::CheckStatus::fail;
+    failures += v.status == eurocode::CheckStatus::fail || v.status == eurocode::CheckStatus::unresolved;
     skipped += v.status == eurocode::CheckStatus::not_checkable_in_planar_model || v.status == eurocode::CheckStatus::not_checked;
   }
   std::ostringstream s;
@@ -792,6 +794,8 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
     else if (v.status == eurocode::CheckStatus::incomplete)
       s << "<error message=\"" << xml_escape("incomplete: cases failed or diverged; " + what + " over the finished cases")
         << "\"/>";
+    else if (v.status == eurocode::CheckStatus::unresolved)
+      s << "<failure message=\"" << xml_escape("unresolved: " + what + "; " + v.note) << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checkable_in_planar_model)
       s << "<skipped message=\"" << xml_escape("not checkable in a planar model: " + v.clause) << "\"/>";
     else if (v.status == eurocode::CheckStatus::not_checked)

@@ -644,12 +644,23 @@ int exit_status_of_current_error(const char* activity) {
 }
 
 // summary.json convergence, and a warning for each check its refinement changed by more than the
-// tolerance: the run is then not resolved for that check, and the title page says so.
-static void add_convergence(nlohmann::json& summary, const nlohmann::json& check) {
+// tolerance (or left without a result): the run is then not resolved for that check, the title page says
+// so, and a pass of that check becomes "unresolved" (a fail stays a fail): never a pass the time step or
+// the mesh cannot stand behind.
+static void add_convergence(Summary& s, const nlohmann::json& check) {
+  nlohmann::json& summary = s.json;
   summary["convergence"] = check;
   if (!check.is_object() || !check.contains("checks")) return;
+  bool changed = false;
   for (const auto& c : check["checks"]) {
     if (c.value("converged", false)) continue;
+    for (eurocode::Verdict& v : s.verdicts)
+      if (v.id == c.value("check", "") && v.status == eurocode::CheckStatus::pass) {
+        v.status = eurocode::CheckStatus::unresolved;
+        v.note = (v.note.empty() ? "" : v.note + "; ") + std::string("its governing case ") + c.value("case", "") +
+                 " is not converged under dt/2 and halved elements (summary.json convergence)";
+        changed = true;
+      }
     const std::string what = c.value("status", "") == "ok"
                                  ? "changes by " + format_number(100.0 * c.value("relative_change", 0.0), 3) + " % (more than " +
                                        format_number(100.0 * convergence_tolerance, 3) + " %)"
@@ -660,6 +671,10 @@ static void add_convergence(nlohmann::json& summary, const nlohmann::json& check
                          " rerun with dt/2 and halved "
                          "elements " +
                          what + ": the time step or the mesh does not resolve it; refine solver.dt_s or the elements"}});
+  }
+  if (changed) {
+    summary["verdicts"] = eurocode::to_json(s.verdicts);
+    summary["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
   }
 }
 
@@ -843,7 +858,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
       const std::map<std::string, CaseResult> governing = rerun_governing_cases(*prepared, cases, summary.json);
       for (const auto& [key, r] : governing)
         if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
-      if (campaign.convergence) add_convergence(summary.json, convergence_check(*prepared, cases, summary.json, governing));
+      if (campaign.convergence) add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
     }
     // What produced these results (issue 19). The one block of summary.json that differs between runs of
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.

@@ -48,6 +48,7 @@ const char* to_string(CheckStatus s) {
     case CheckStatus::incomplete: return "incomplete";
     case CheckStatus::info: return "info";
     case CheckStatus::not_checked: return "not_checked";
+    case CheckStatus::unresolved: return "unresolved";
   }
   return "?";
 }

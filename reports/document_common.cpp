@@ -92,11 +92,12 @@ std::string status_word(const std::string& s) {
   if (s == "incomplete") return "INCOMPLETE (cases failed or diverged)";
   if (s == "info") return "INFO";
   if (s == "not_checked") return "NOT CHECKED";  // no pass/fail: the paragraph above the table says so
+  if (s == "unresolved") return "UNRESOLVED (not converged, §3.4)";
   return s.empty() ? "—" : s;
 }
 std::string status_class(const std::string& s) {
   if (s == "pass") return "pass";
-  if (s == "fail" || s == "incomplete") return "fail";
+  if (s == "fail" || s == "incomplete" || s == "unresolved") return "fail";
   return "na";
 }
 

@@ -168,6 +168,51 @@ TEST_CASE("A governing case that its refinement changes beyond the tolerance is 
                         w["message"].get<std::string>().find("does not resolve it") != std::string::npos);
   CHECK(warned);
   CHECK(s["provenance"]["n_warnings"] == s["warnings"].size());
+  // No pass the step cannot stand behind: the check is "unresolved" (a fail would stay a fail), the run
+  // exits 1 and says it did not pass.
+  const json* deck = nullptr;
+  for (const auto& v : s["verdicts"])
+    if (v["id"] == "deck_acceleration") deck = &v;
+  REQUIRE(deck);
+  INFO(deck->dump());
+  CHECK(((*deck)["status"] == "unresolved" || (*deck)["status"] == "fail"));
+  if ((*deck)["status"] == "unresolved") {
+    CHECK((*deck)["value"].get<double>() <= (*deck)["limit"].get<double>());  // it would have passed
+    CHECK((*deck)["note"].get<std::string>().find("not converged") != std::string::npos);
+  }
+  CHECK(status == 1);
+  CHECK(s["passed"] == false);
   REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report.log") == 0);
-  CHECK(campaign_test::read_file(dir / "out/report.html").find("NOT converged") != std::string::npos);
+  const std::string html = campaign_test::read_file(dir / "out/report.html");
+  CHECK(html.find("NOT converged") != std::string::npos);
+  if ((*deck)["status"] == "unresolved") CHECK(html.find("UNRESOLVED") != std::string::npos);
+}
+
+TEST_CASE("A pass whose governing case is not converged is unresolved, and exits 1", "[campaigns][guards]") {
+  // The same coarse step with a limit the check passes: its pass is what the refinement must confirm.
+  json c = bare_campaign();
+  c["solver"]["dt_s"] = 0.03;
+  c["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", 50.0}, {"source", "test: a limit the check passes"}}},
+                 {"deck_acceleration_direct_fastening_ms2", {{"value", 50.0}, {"source", "test: a limit the check passes"}}}};
+  const fs::path dir = campaign_test::temp_dir("unresolved");
+  campaign_test::write_file(dir / "c.json", c.dump(1));
+  const int status = campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log");
+  INFO(campaign_test::read_file(dir / "log"));
+  const json s = json::parse(campaign_test::read_file(dir / "out/summary.json"));
+  REQUIRE(s["convergence"]["checks"][0]["converged"] == false);
+  const json* deck = nullptr;
+  for (const auto& v : s["verdicts"])
+    if (v["id"] == "deck_acceleration") deck = &v;
+  REQUIRE(deck);
+  CHECK((*deck)["status"] == "unresolved");
+  CHECK(status == 1);
+  CHECK(s["passed"] == false);
+  // The same campaign with the check turned off passes: the status is the convergence check's doing.
+  c["convergence"] = false;
+  campaign_test::write_file(dir / "off.json", c.dump(1));
+  const int off = campaign_test::run_viaduct({"run", (dir / "off.json").string(), "-o", (dir / "off").string()}, dir / "off.log");
+  const json so = json::parse(campaign_test::read_file(dir / "off/summary.json"));
+  for (const auto& v : so["verdicts"])
+    if (v["id"] == "deck_acceleration") CHECK(v["status"] == "pass");
+  CHECK(off == 0);
 }
