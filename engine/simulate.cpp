@@ -72,7 +72,7 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
     const double n1 = M_PI / (2 * L * L) * std::sqrt(bare_in.EI_Nm2[s] / bare_in.mass_kg_per_m[s]);
     const int k = std::max(1, static_cast<int>(std::floor(std::sqrt(f_cut / n1))));
     if (bare_in.element_m > L / (2.0 * k))
-      w.push_back("bridge.element_m = " + format_number(bare_in.element_m) + " m is too coarse for span " +
+      w.push_back("/bridge/element_m = " + format_number(bare_in.element_m) + " m is too coarse for span " +
                   std::to_string(s + 1) + ": its modes up to " + format_number(f_cut) + " Hz have " + std::to_string(k) +
                   " half-waves; use at most " + format_number(L / (2.0 * k)) + " m (two elements per half-wave)");
   }
@@ -84,7 +84,7 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
     const double needed = input.speed_m_per_s / f_vehicle;
     const double approach = structure.track_input()->approach_m;
     if (f_vehicle > 0 && approach < needed)
-      w.push_back("track.approach_m = " + format_number(approach) +
+      w.push_back("/track/approach_m = " + format_number(approach) +
                   " m is shorter than one period of the slowest vehicle mode (" + format_number(f_vehicle) +
                   " Hz) at this speed (" + format_number(needed) +
                   " m): the entry transient has not decayed when the train reaches the bridge");
