@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -170,9 +171,11 @@ struct EnvelopeResult {
   int n_threads = 1;
   double wall_time_s = 0.0;
   bool has(int c) const { return present.empty() || present[static_cast<std::size_t>(c)]; }
+  // A case without a result has no peaks to read: asking for them is a logic_error, never zeros.
   const ModalSectionPeaks& at(int train, int speed, int section) const {
-    return cases[static_cast<std::size_t>(train) * speeds_m_per_s.size() + static_cast<std::size_t>(speed)]
-                [static_cast<std::size_t>(section)];
+    const std::size_t c = static_cast<std::size_t>(train) * speeds_m_per_s.size() + static_cast<std::size_t>(speed);
+    if (!has(static_cast<int>(c))) throw std::logic_error("EnvelopeResult::at: a case without a result");
+    return cases.at(c).at(static_cast<std::size_t>(section));
   }
 };
 

@@ -347,6 +347,12 @@ TEST_CASE("The envelope of stored cases is the solved envelope, and a missing ca
   CHECK(holed.sections[0].acceleration_ms2.value == next);
   CHECK(holed.sections[0].acceleration_ms2.value < top.value);
   CHECK(design_checks(b, holed, in).size() == 9);
+  // The hole has no peaks to read (never zeros); its neighbours do.
+  const int n_speeds = static_cast<int>(holed.speeds_m_per_s.size());
+  CHECK_THROWS_AS(holed.at(gc / n_speeds, gc % n_speeds, 0), std::logic_error);
+  const int other = gc == 0 ? 1 : 0;
+  CHECK(holed.at(other / n_speeds, other % n_speeds, 0).max_abs_acceleration_ms2 ==
+        stored[static_cast<std::size_t>(other)][0].max_abs_acceleration_ms2);
 
   // No case with a result: the checks that need one are there, incomplete and without a value.
   const auto none = design_checks(b, envelope_of_cases(b, eo, stored, std::vector<char>(n, 0)), in);
