@@ -18,29 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string pointer_of(const json& root) {
-  try {
-    (void)parse_campaign(root);
-  } catch (const InputError& e) {
-    return e.pointer();
-  }
-  return "(accepted)";
-}
-
-json run(const json& campaign, const std::string& name, int* status = nullptr) {
-  RunOptions o;
-  o.output_dir = (campaign_test::temp_dir(name) / "out").string();
-  o.quiet = true;
-  const int st = run_campaign_cli(campaign, o);
-  if (status) *status = st;
-  return json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json"));
-}
-
-const json* verdict(const json& s, const std::string& id) {
-  for (const auto& v : s["verdicts"])
-    if (v["id"] == id) return &v;
-  return nullptr;
-}
+using campaign_test::pointer_of;
+using campaign_test::run;
+using campaign_test::verdict;
 
 // The small campaign's modal group alone (fast).
 json modal_only() {

@@ -25,34 +25,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string pointer_of(const json& root) {
-  try {
-    (void)parse_campaign(root);
-  } catch (const InputError& e) {
-    return e.pointer();
-  }
-  return "(accepted)";
-}
-
-std::string message_of(const json& root) {
-  try {
-    (void)parse_campaign(root);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
-json run(const json& campaign, const std::string& name, int* status = nullptr) {
-  RunOptions o;
-  o.output_dir = (campaign_test::temp_dir(name) / "out").string();
-  o.quiet = true;
-  o.threads = 2;
-  const int st = run_campaign_cli(campaign, o);
-  if (status) *status = st;
-  const fs::path summary = fs::path(o.output_dir) / "summary.json";
-  return fs::exists(summary) ? json::parse(campaign_test::read_file(summary)) : json();
-}
+using campaign_test::message_of;
+using campaign_test::pointer_of;
+using campaign_test::run;
 
 // The small campaign's modal group with lognormal damping and a normal EI.
 json uncertain_modal(int samples) {
