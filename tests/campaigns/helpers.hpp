@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -189,22 +190,23 @@ inline int run_viaduct(const std::vector<std::string>& args, const std::filesyst
   return wait_exit(spawn_viaduct(args, log));
 }
 
-// The JSON pointer (or the whole message) a campaign is refused with, "(accepted)" if it parses.
-inline std::string pointer_of(const nlohmann::json& root) {
+// The InputError a campaign is refused with, none if it parses; its pointer or whole message,
+// "(accepted)" if it parses.
+inline std::optional<viaduct::InputError> refusal_of(const nlohmann::json& root) {
   try {
     (void)viaduct::campaigns::parse_campaign(root);
   } catch (const viaduct::InputError& e) {
-    return e.pointer();
+    return e;
   }
-  return "(accepted)";
+  return std::nullopt;
+}
+inline std::string pointer_of(const nlohmann::json& root) {
+  const auto e = refusal_of(root);
+  return e ? e->pointer() : "(accepted)";
 }
 inline std::string message_of(const nlohmann::json& root) {
-  try {
-    (void)viaduct::campaigns::parse_campaign(root);
-  } catch (const viaduct::InputError& e) {
-    return e.what();
-  }
-  return "(accepted)";
+  const auto e = refusal_of(root);
+  return e ? std::string(e->what()) : "(accepted)";
 }
 
 // Runs a campaign in process into temp_dir(name)/out (quiet, two threads): its summary.json, or null
