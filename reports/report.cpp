@@ -12,6 +12,7 @@
 #include "reports/document.hpp"
 #include "reports/html.hpp"
 #include "reports/plotting.hpp"
+#include "reports/temp_dir.hpp"
 #include "reports/run_folder.hpp"
 
 namespace viaduct::reports {
@@ -34,21 +35,6 @@ void write_atomically(const fs::path& path, const std::string& content) {
   }
   fs::rename(tmp, path);
 }
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "viaduct-report-XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("cannot create a temporary folder");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-};
 
 }  // namespace
 
@@ -100,8 +86,8 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& opt) {
       no_plots = "No figures and no PDF: " + why + "; " + install_hint + ".";
       warn(why + "; " + install_hint);
     } else {
-      TempDir tmp;
-      const PlotOutput out = render_with_matplotlib(doc, python, tmp.path, opt.pdf ? dir / "report.pdf" : fs::path());
+      TempDir tmp("viaduct-report");
+      const PlotOutput out = render_with_matplotlib(doc, python, tmp.path(), opt.pdf ? dir / "report.pdf" : fs::path());
       if (!out.ok) {
         no_plots = "No figures and no PDF: plots.py failed (" + out.message.substr(0, 400) + ").";
         warn("plots.py failed: " + out.message);

@@ -11,6 +11,7 @@
 #include "reports/document.hpp"
 #include "reports/html.hpp"
 #include "reports/plotting.hpp"
+#include "reports/temp_dir.hpp"
 
 namespace viaduct::verification {
 namespace fs = std::filesystem;
@@ -146,21 +147,6 @@ reports::Document build(const SuiteResult& s, const std::string& command, const 
   return d;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "viaduct-verify-XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("cannot create a temporary folder");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-};
-
 }  // namespace
 
 std::string format_value(double x) {
@@ -189,9 +175,9 @@ ManualFiles write_manual(const fs::path& dir, const SuiteResult& s, const Manual
     no_plots = "No figures and no PDF: " + why + "; " + install_hint + ".";
     warn(why + "; " + install_hint);
   } else {
-    TempDir tmp;
+    reports::TempDir tmp("viaduct-verify");
     const reports::PlotOutput out =
-        reports::render_with_matplotlib(doc, python, tmp.path, o.pdf ? dir / "verification.pdf" : fs::path());
+        reports::render_with_matplotlib(doc, python, tmp.path(), o.pdf ? dir / "verification.pdf" : fs::path());
     if (!out.ok) {
       no_plots = "No figures and no PDF: plots.py failed (" + out.message.substr(0, 400) + ").";
       warn("plots.py failed: " + out.message);

@@ -9,6 +9,7 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/runner.hpp"
 #include "input/json_input.hpp"
+#include "campaign_helpers.hpp"
 #include "helpers.hpp"
 
 using namespace viaduct;

@@ -16,6 +16,7 @@
 #include "input/json_input.hpp"
 #include "engine/model_json.hpp"
 #include "engine/vehicle.hpp"
+#include "campaign_helpers.hpp"
 #include "helpers.hpp"
 
 using namespace viaduct;
