@@ -98,6 +98,99 @@ std::vector<TrainEntry> library_entries(const json& item, const std::string& ptr
   return out;
 }
 
+namespace {
+
+// {"kmh": [...]}: the speeds as listed (rounded to exact decimals in km/h).
+std::vector<double> listed_speeds(const JsonObject& o, json& normalised) {
+  std::vector<double> v;
+  const auto& arr = o.at("kmh");
+  if (!arr.is_array() || arr.empty())
+    throw InputError(o.pointer("kmh"), "found " + describe_json(arr) + ", expected a non-empty array of speeds > 0 (km/h)");
+  for (std::size_t k = 0; k < arr.size(); ++k)
+    v.push_back(
+        eurocode::round_kmh(checked_number(arr[k], json_pointer_append(o.pointer("kmh"), k), NumberRule::positive, "km/h")) /
+        3.6);
+  normalised["kmh"] = arr;
+  return v;
+}
+
+// {"eurocode": {...}}: EN 1991-2 6.4.6.2's range from min_kmh to max_speed_factor × the line speed,
+// refined around each resonance v = n0·λ/i of HSLM-A1…A10 (every bound's n0).
+std::vector<double> eurocode_speeds(const JsonObject& o, const Campaign& c, json& normalised) {
+  std::vector<double> v;
+  const JsonObject e = o.object("eurocode");
+  eurocode::SpeedRangeOptions so;
+  double line_kmh = 0.0;
+  if (e.has("max_line_speed_kmh")) line_kmh = e.number("max_line_speed_kmh", NumberRule::positive, "km/h");
+  else if (c.checks.line_speed_m_per_s) line_kmh = *c.checks.line_speed_m_per_s * 3.6;
+  else
+    throw InputError(e.pointer("max_line_speed_kmh"),
+                     "found nothing, expected the maximum line speed (km/h) here or in /checks/line_speed_kmh");
+  so.max_line_speed_m_per_s = line_kmh / 3.6;
+  const double min_kmh = e.number_or("min_kmh", 144.0, NumberRule::positive, "km/h");  // 40 m/s, 6.4.6.2
+  so.min_speed_m_per_s = min_kmh / 3.6;
+  so.max_speed_factor = e.number_or("max_speed_factor", 1.2, NumberRule::positive, "");
+  const double step_kmh = e.number_or("step_kmh", 5.0, NumberRule::positive, "km/h");
+  so.step_m_per_s = step_kmh / 3.6;
+  const double refine_step_kmh = e.number_or("refine_step_kmh", 1.0, NumberRule::non_negative, "km/h");
+  const double refine_half_kmh = e.number_or("refine_halfwidth_kmh", 5.0, NumberRule::non_negative, "km/h");
+  so.refine_step_m_per_s = refine_step_kmh / 3.6;
+  so.refine_halfwidth_m_per_s = refine_half_kmh / 3.6;
+  so.max_order = e.integer_or("max_order", 4, 1);
+  if (so.max_order > 100)
+    throw InputError(e.pointer("max_order"), "found " + std::to_string(so.max_order) + ", expected a resonance order <= 100");
+  // Bounded before the range is built (a step of 1e-300 km/h would never end).
+  const double top_kmh = so.max_speed_factor * line_kmh;
+  if (top_kmh > min_kmh && (top_kmh - min_kmh) / step_kmh >= static_cast<double>(max_speeds))
+    throw InputError(e.pointer("step_kmh"), "found " + fmt(step_kmh) + " from " + fmt(min_kmh) + " to " + fmt(top_kmh) +
+                                                " km/h, expected a step giving at most " + std::to_string(max_speeds) +
+                                                " speeds");
+  if (refine_step_kmh > 0 && 2.0 * refine_half_kmh / refine_step_kmh >= static_cast<double>(max_speeds))
+    throw InputError(e.pointer("refine_step_kmh"), "found " + fmt(refine_step_kmh) + " within +/- " + fmt(refine_half_kmh) +
+                                                       " km/h, expected a step giving at most " + std::to_string(max_speeds) +
+                                                       " speeds per resonance");
+  e.reject_unknown_keys(keys("/speeds/eurocode"));
+  // Resonance v = n0·λ/i with λ the coach lengths D of HSLM-A1…A10 (EN 1991-2 6.4.6.3 practice).
+  so.frequencies_hz = c.variant_n0_hz;  // every bound's resonances (the upper mass gives the lowest)
+  so.wavelengths_m = eurocode::hslm_a_wavelengths_m();
+  try {
+    v = eurocode::design_speed_range(so).speeds_m_per_s;
+  } catch (const std::invalid_argument& ex) {
+    throw InputError(o.pointer("eurocode"), std::string("found an empty or invalid range: ") + ex.what());
+  }
+  normalised["eurocode"] = {{"max_line_speed_kmh", line_kmh},
+                            {"min_kmh", min_kmh},
+                            {"max_speed_factor", so.max_speed_factor},
+                            {"step_kmh", step_kmh},
+                            {"refine_step_kmh", refine_step_kmh},
+                            {"refine_halfwidth_kmh", refine_half_kmh},
+                            {"max_order", so.max_order}};
+  return v;
+}
+
+// {"from_kmh", "to_kmh", "step_kmh"}: from + i·step up to `to`.
+std::vector<double> speed_range(const JsonObject& o, json& normalised) {
+  std::vector<double> v;
+  const double from = o.number("from_kmh", NumberRule::positive, "km/h");
+  const double to = o.number("to_kmh", NumberRule::positive, "km/h");
+  const double step = o.number("step_kmh", NumberRule::positive, "km/h");
+  if (to < from)
+    throw InputError(o.pointer("to_kmh"),
+                     "found " + fmt(to) + ", expected >= from_kmh = " + fmt(from) + " (the range would be empty)");
+  // Bounded before the loop: 1…1e300 km/h in steps of 1e-3 overflowed the int and exhausted memory.
+  if ((to - from) / step >= static_cast<double>(max_speeds))
+    throw InputError(o.pointer("step_kmh"), "found " + fmt(step) + " from " + fmt(from) + " to " + fmt(to) +
+                                                " km/h, expected a step giving at most " + std::to_string(max_speeds) +
+                                                " speeds");
+  // Speeds from + i·step up to `to` (inclusive to a relative 1e-9, so 100…400 step 5 includes 400).
+  const int n = static_cast<int>(std::floor((to - from) / step + 1e-9)) + 1;
+  for (int i = 0; i < n; ++i) v.push_back(eurocode::round_kmh(from + i * step) / 3.6);  // exact decimals in km/h
+  normalised = {{"from_kmh", from}, {"to_kmh", to}, {"step_kmh", step}};
+  return v;
+}
+
+}  // namespace
+
 // Speeds: {"kmh": [...]}, {"from_kmh", "to_kmh", "step_kmh"} or {"eurocode": {...}} (EN 1991-2 6.4.6.2).
 std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Campaign& c, json& normalised) {
   const JsonObject o(j, ptr);
@@ -106,82 +199,10 @@ std::vector<double> parse_speeds(const json& j, const std::string& ptr, const Ca
     throw InputError(ptr, "found " + describe_json(j) +
                               ", expected exactly one of {\"kmh\": [...]}, {\"from_kmh\", \"to_kmh\", \"step_kmh\"} or "
                               "{\"eurocode\": {...}}");
-  std::vector<double> v;
   normalised = json::object();
-  if (o.has("kmh")) {
-    const auto& arr = o.at("kmh");
-    if (!arr.is_array() || arr.empty())
-      throw InputError(o.pointer("kmh"), "found " + describe_json(arr) + ", expected a non-empty array of speeds > 0 (km/h)");
-    for (std::size_t k = 0; k < arr.size(); ++k)
-      v.push_back(
-          eurocode::round_kmh(checked_number(arr[k], json_pointer_append(o.pointer("kmh"), k), NumberRule::positive, "km/h")) /
-          3.6);
-    normalised["kmh"] = arr;
-  } else if (o.has("eurocode")) {
-    const JsonObject e = o.object("eurocode");
-    eurocode::SpeedRangeOptions so;
-    double line_kmh = 0.0;
-    if (e.has("max_line_speed_kmh")) line_kmh = e.number("max_line_speed_kmh", NumberRule::positive, "km/h");
-    else if (c.checks.line_speed_m_per_s) line_kmh = *c.checks.line_speed_m_per_s * 3.6;
-    else
-      throw InputError(e.pointer("max_line_speed_kmh"),
-                       "found nothing, expected the maximum line speed (km/h) here or in /checks/line_speed_kmh");
-    so.max_line_speed_m_per_s = line_kmh / 3.6;
-    const double min_kmh = e.number_or("min_kmh", 144.0, NumberRule::positive, "km/h");  // 40 m/s, 6.4.6.2
-    so.min_speed_m_per_s = min_kmh / 3.6;
-    so.max_speed_factor = e.number_or("max_speed_factor", 1.2, NumberRule::positive, "");
-    const double step_kmh = e.number_or("step_kmh", 5.0, NumberRule::positive, "km/h");
-    so.step_m_per_s = step_kmh / 3.6;
-    const double refine_step_kmh = e.number_or("refine_step_kmh", 1.0, NumberRule::non_negative, "km/h");
-    const double refine_half_kmh = e.number_or("refine_halfwidth_kmh", 5.0, NumberRule::non_negative, "km/h");
-    so.refine_step_m_per_s = refine_step_kmh / 3.6;
-    so.refine_halfwidth_m_per_s = refine_half_kmh / 3.6;
-    so.max_order = e.integer_or("max_order", 4, 1);
-    if (so.max_order > 100)
-      throw InputError(e.pointer("max_order"), "found " + std::to_string(so.max_order) + ", expected a resonance order <= 100");
-    // Bounded before the range is built (a step of 1e-300 km/h would never end).
-    const double top_kmh = so.max_speed_factor * line_kmh;
-    if (top_kmh > min_kmh && (top_kmh - min_kmh) / step_kmh >= static_cast<double>(max_speeds))
-      throw InputError(e.pointer("step_kmh"), "found " + fmt(step_kmh) + " from " + fmt(min_kmh) + " to " + fmt(top_kmh) +
-                                                  " km/h, expected a step giving at most " + std::to_string(max_speeds) +
-                                                  " speeds");
-    if (refine_step_kmh > 0 && 2.0 * refine_half_kmh / refine_step_kmh >= static_cast<double>(max_speeds))
-      throw InputError(e.pointer("refine_step_kmh"), "found " + fmt(refine_step_kmh) + " within +/- " + fmt(refine_half_kmh) +
-                                                         " km/h, expected a step giving at most " + std::to_string(max_speeds) +
-                                                         " speeds per resonance");
-    e.reject_unknown_keys(keys("/speeds/eurocode"));
-    // Resonance v = n0·λ/i with λ the coach lengths D of HSLM-A1…A10 (EN 1991-2 6.4.6.3 practice).
-    so.frequencies_hz = c.variant_n0_hz;  // every bound's resonances (the upper mass gives the lowest)
-    so.wavelengths_m = eurocode::hslm_a_wavelengths_m();
-    try {
-      v = eurocode::design_speed_range(so).speeds_m_per_s;
-    } catch (const std::invalid_argument& ex) {
-      throw InputError(o.pointer("eurocode"), std::string("found an empty or invalid range: ") + ex.what());
-    }
-    normalised["eurocode"] = {{"max_line_speed_kmh", line_kmh},
-                              {"min_kmh", min_kmh},
-                              {"max_speed_factor", so.max_speed_factor},
-                              {"step_kmh", step_kmh},
-                              {"refine_step_kmh", refine_step_kmh},
-                              {"refine_halfwidth_kmh", refine_half_kmh},
-                              {"max_order", so.max_order}};
-  } else {
-    const double from = o.number("from_kmh", NumberRule::positive, "km/h");
-    const double to = o.number("to_kmh", NumberRule::positive, "km/h");
-    const double step = o.number("step_kmh", NumberRule::positive, "km/h");
-    if (to < from)
-      throw InputError(o.pointer("to_kmh"),
-                       "found " + fmt(to) + ", expected >= from_kmh = " + fmt(from) + " (the range would be empty)");
-    // Bounded before the loop: 1…1e300 km/h in steps of 1e-3 overflowed the int and exhausted memory.
-    if ((to - from) / step >= static_cast<double>(max_speeds))
-      throw InputError(o.pointer("step_kmh"), "found " + fmt(step) + " from " + fmt(from) + " to " + fmt(to) +
-                                                  " km/h, expected a step giving at most " + std::to_string(max_speeds) +
-                                                  " speeds");
-    // Speeds from + i·step up to `to` (inclusive to a relative 1e-9, so 100…400 step 5 includes 400).
-    const int n = static_cast<int>(std::floor((to - from) / step + 1e-9)) + 1;
-    for (int i = 0; i < n; ++i) v.push_back(eurocode::round_kmh(from + i * step) / 3.6);  // exact decimals in km/h
-    normalised = {{"from_kmh", from}, {"to_kmh", to}, {"step_kmh", step}};
-  }
+  std::vector<double> v = o.has("kmh")        ? listed_speeds(o, normalised)
+                          : o.has("eurocode") ? eurocode_speeds(o, c, normalised)
+                                              : speed_range(o, normalised);
   o.reject_unknown_keys(keys("/speeds"));
   for (std::size_t k = 0; k < v.size(); ++k)
     if (v[k] * 3.6 > max_speed_kmh)
