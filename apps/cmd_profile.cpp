@@ -3,8 +3,8 @@
 // Reads a profile SPEC (format in docs/psd.md), generates realisation `realisation` of campaign
 // `seed` with the psd library and writes x_m,z_m[,dz_dx,d2z_dx2_per_m] as CSV. The file is written
 // atomically (temporary file in the same directory, then rename): on any error no output appears.
-// Bad input prints "viaduct: input error at <JSON pointer> = <value found>: <what was expected>" and
-// exits with status 2; a failed run (output not writable) exits with 3.
+// Bad input prints "viaduct: input error at <JSON pointer>: found <value>, expected <…>" (apps/run_guarded.cpp,
+// as every command) and exits with status 2; a failed run (output not writable) exits with 3.
 // --stats prints JSON to stdout: σ in D1, D2, D3 [mm] measured on the written profile, the PSD's
 // band σ and the Welch estimate against the target S.
 #include <CLI/CLI.hpp>

@@ -1,6 +1,6 @@
 // `viaduct run CAMPAIGN.json -o DIR [--threads N] [--block K] [--resume [--repair]] [--force] [--junit FILE] [--shard i/N]` and
 // `viaduct validate FILE`: the campaign pipeline of campaigns/runner.hpp (docs/campaign.md).
-// Exit status: 0 all checks pass, 1 a check fails, 2 bad input or usage, 3 the run failed.
+// Exit status: 0 all checks pass, 1 a check fails or is unresolved, 2 bad input or usage, 3 the run failed.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>

@@ -241,7 +241,7 @@ void parse_band_sets(const JsonObject& o, IrregularitySpec& s, json& norm) {
     try {
       psd::validate_band_set(set.bands);
     } catch (const psd::InvalidInput& e) {
-      throw InputError(bp, std::string("found overlapping bands, expected disjoint bands: ") + e.what());
+      throw InputError(bp, "found overlapping bands, expected disjoint bands: " + psd::message_without_field(e));
     }
     for (const auto& b : set.bands) nset.push_back(psd::band_json(b));
     set.name = band_set_name(set.bands);

@@ -20,7 +20,7 @@ struct MergeOptions {
   bool quiet = false;
 };
 
-// Exit status as `viaduct run`: 0 every check passes, 1 a check fails, 2 bad input or usage (a shard
+// Exit status as `viaduct run`: 0 every check passes, 1 a check fails or is unresolved, 2 bad input or usage (a shard
 // missing, twice, of another campaign or unfinished), 3 a case failed or the merge could not be written.
 int merge_cli(const std::vector<std::string>& shard_dirs, const MergeOptions& options);
 

@@ -117,7 +117,8 @@ struct RunOptions {
 // The whole pipeline behind `viaduct run` (and `viaduct demo`): parse and validate, expand, refuse too
 // many cases without force, open or resume the store, run the missing cases, export cases.csv and
 // summary.json, optional JUnit. Prints errors as `viaduct: input error at <pointer>: …` on stderr.
-// Returns the exit status: 0 all checks pass, 1 a check fails, 2 bad input or usage, 3 the run failed
+// Returns the exit status: 0 all checks pass, 1 a check fails or is unresolved (not converged), 2 bad
+// input or usage, 3 the run failed
 // (a case failed, the store could not be written, or the run was stopped by SIGINT/SIGTERM).
 int run_campaign_cli(const nlohmann::json& campaign, const RunOptions& options);
 

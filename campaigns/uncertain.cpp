@@ -711,7 +711,10 @@ json uncertainty_json(const Campaign& c, const UncertainResponses& r) {
   for (const UncertainRun& run : s.runs) runs.push_back({{"name", run.name}, {"values", run.values}});
   j["run_values"] = runs;
   j["checks"] = json::array();
-  for (std::size_t q = 0; q < r.ids.size(); ++q) j["checks"].push_back(check_json(j, c, r, q, characteristic));
+  for (std::size_t q = 0; q < r.ids.size(); ++q) {
+    json cj = check_json(j, c, r, q, characteristic);  // (may add j["adaptive"]: no reference into j held)
+    j["checks"].push_back(std::move(cj));
+  }
   return j;
 }
 

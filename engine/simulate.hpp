@@ -15,8 +15,9 @@ PassageResult simulate_passage(const StructureModel& structure, const PassageInp
 // (EN 1990 A2.4.4.2.1(4)P) and ten steps per period (seed §2.6); (2) a bridge mesh with fewer than
 // two elements per half-wave of the highest simply supported mode below f_cut; (3) with interaction, an
 // approach shorter than one period of the slowest vehicle mode at the passage speed (its entry transient
-// has not decayed when the train reaches the bridge); (4) a tensile contact force. A warning about an
-// input names its JSON pointer in MODEL.json and campaigns ("/bridge/element_m = 2 m …").
+// has not decayed when the train reaches the bridge); (4) a tensile contact force. The mesh and approach
+// warnings name their JSON pointer ("/bridge/element_m = 2 m …"); the step's says "dt_s" (it is
+// /solver/dt_s or, for a campaign's interaction groups, /interaction_solver/dt_s).
 std::vector<std::string> passage_warnings(const StructureModel& structure, const PassageInput& input,
                                           const PassageResult& result);
 

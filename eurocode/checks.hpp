@@ -19,8 +19,8 @@ namespace viaduct::eurocode {
 // pass/fail and the exit status.
 // not_checked: configured, but the campaign holds nothing to check (comfort with no passenger vehicle).
 // unresolved: it would pass, but its governing case changes by more than the tolerance when rerun with
-// every time step and element halved (the campaign's convergence check): an under-resolved pass is no
-// pass (a fail stays a fail).
+// every time step and element halved, or that rerun gives no result (the campaign's convergence check):
+// an under-resolved pass is no pass (a fail stays a fail).
 enum class CheckStatus { pass, fail, not_checkable_in_planar_model, incomplete, info, not_checked, unresolved };
 const char* to_string(CheckStatus s);
 

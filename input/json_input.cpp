@@ -87,7 +87,9 @@ int JsonObject::integer_or(const std::string& key, int fallback, int min_value) 
 
 std::uint64_t JsonObject::unsigned_integer(const std::string& key) const {
   const auto& j = at(key);
-  if (!j.is_number_integer() || j.get<long long>() < 0)
+  // Parsed text holds a non-negative whole number as unsigned (to 2⁶⁴ − 1); a json built in C++ may hold it
+  // signed.
+  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<long long>() >= 0))
     throw InputError(pointer(key), "found " + describe_json(j) + ", expected a non-negative integer");
   return j.get<std::uint64_t>();
 }

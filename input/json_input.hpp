@@ -81,7 +81,7 @@ class JsonObject {
   double number(const std::string& key, NumberRule rule, const std::string& unit) const;
   double number_or(const std::string& key, double fallback, NumberRule rule, const std::string& unit) const;
   int integer_or(const std::string& key, int fallback, int min_value) const;
-  // A non-negative integer below 2⁶³ (a random seed, an index); InputError if missing.
+  // A non-negative integer up to 2⁶⁴ − 1 (a random seed, an index); InputError if missing.
   std::uint64_t unsigned_integer(const std::string& key) const;
   bool boolean_or(const std::string& key, bool fallback) const;
   std::string string(const std::string& key) const;

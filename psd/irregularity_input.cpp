@@ -6,12 +6,14 @@ namespace viaduct::psd {
 
 using nlohmann::json;
 
-void rethrow_at(const InvalidInput& e, const std::string& pointer) {
+std::string message_without_field(const InvalidInput& e) {
   // The library names its field first ("psd: unknown PSD preset …"): the pointer says it already.
   std::string w = e.what();
   if (!e.field.empty() && w.rfind(e.field + ": ", 0) == 0) w = w.substr(e.field.size() + 2);
-  throw InputError(pointer, w);
+  return w;
 }
+
+void rethrow_at(const InvalidInput& e, const std::string& pointer) { throw InputError(pointer, message_without_field(e)); }
 
 Spectrum parse_spectrum(const JsonObject& o, std::string& name) {
   const json& p = o.at("psd");

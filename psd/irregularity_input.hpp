@@ -17,6 +17,8 @@
 
 namespace viaduct::psd {
 
+// The library's message without its field, which the caller's pointer says ("bands/1: band D1 …" → "band D1 …").
+std::string message_without_field(const InvalidInput& e);
 // The library's InvalidInput as bad input at `pointer`.
 [[noreturn]] void rethrow_at(const InvalidInput& e, const std::string& pointer);
 

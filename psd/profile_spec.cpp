@@ -37,6 +37,8 @@ ProfileSpec parse_profile_spec(const json& j) {
   // One user band [λmin, λmax], or bands (EN 13848 names or user bands), pairwise disjoint.
   if (o.has("wavelength_m") && o.has("bands"))
     throw InputError(o.pointer("bands"), "found both \"wavelength_m\" and \"bands\", expected one of them");
+  if (!o.has("wavelength_m") && !o.has("bands"))
+    throw InputError("/bands", "found nothing, expected \"bands\" [\"D1\", ...] or \"wavelength_m\" [min, max]");
   if (o.has("wavelength_m")) {
     p.bands = {parse_band(json{{"wavelength_m", o.at("wavelength_m")}}, "")};
   } else {
@@ -48,7 +50,7 @@ ProfileSpec parse_profile_spec(const json& j) {
     try {
       validate_band_set(p.bands);
     } catch (const InvalidInput& e) {
-      throw InputError(o.pointer("bands"), std::string("found overlapping bands, expected disjoint bands: ") + e.what());
+      throw InputError(o.pointer("bands"), "found overlapping bands, expected disjoint bands: " + message_without_field(e));
     }
   }
   p.target_sigma_m = parse_target_sigma_m(o, std::nullopt);

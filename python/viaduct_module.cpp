@@ -407,7 +407,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("run", &run, py::arg("campaign"), py::arg("out"), py::arg("threads") = py::none(), py::arg("resume") = false,
         py::arg("repair") = false, py::arg("force") = false, py::arg("quiet") = true, py::arg("progress") = py::none(),
         "run(campaign, out, threads=None, resume=False, repair=False, force=False, quiet=True, progress=None) -> int\n\n"
-        "The exit status of `viaduct run CAMPAIGN.json -o OUT --no-report`: 0 all checks pass, 1 a check fails,\n"
+        "The exit status of `viaduct run CAMPAIGN.json -o OUT --no-report`: 0 all checks pass, 1 a check fails\n"
+        "or is unresolved,\n"
         "2 refused (a foreign store, too many cases without force, ...; the message is on stderr), 3 the run\n"
         "failed. Use viaduct.run, which also returns OUT/summary.json.");
 }

@@ -34,7 +34,8 @@ def run(campaign, out, threads=None, resume=False, quiet=True, *, repair=False, 
     progress(finished, to_run) after each case this run finishes (from a worker thread, with the GIL); an
     exception raised in it stops the run (finished cases kept) and is raised by run().
 
-    status is the command line's exit status: 0 all checks pass, 1 a check fails, 2 refused (message on
+    status is the command line's exit status: 0 all checks pass, 1 a check fails or is unresolved (its
+    governing case not converged), 2 refused (message on
     stderr), 3 the run failed. summary is OUT/summary.json as a dict when the run completed (status 0 or
     1), else None. A campaign that does not parse raises InputError; Ctrl-C stops the run as it stops the
     command (finished cases kept; continue with resume=True) and raises KeyboardInterrupt. The GIL is

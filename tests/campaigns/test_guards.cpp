@@ -196,7 +196,8 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
                  {"deck_acceleration_direct_fastening_ms2", {{"value", 50.0}, {"source", "test: a limit the check passes"}}}};
   const fs::path dir = campaign_test::temp_dir("unresolved");
   campaign_test::write_file(dir / "c.json", c.dump(1));
-  const int status = campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log");
+  const int status = campaign_test::run_viaduct(
+      {"run", (dir / "c.json").string(), "-o", (dir / "out").string(), "--junit", (dir / "checks.xml").string()}, dir / "log");
   INFO(campaign_test::read_file(dir / "log"));
   const json s = json::parse(campaign_test::read_file(dir / "out/summary.json"));
   REQUIRE(s["convergence"]["checks"][0]["converged"] == false);
@@ -207,12 +208,21 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
   CHECK((*deck)["status"] == "unresolved");
   CHECK(status == 1);
   CHECK(s["passed"] == false);
+  // JUnit: a failure that says why; the report: the status and the title page's reason.
+  CHECK(campaign_test::read_file(dir / "checks.xml").find("<failure message=\"unresolved: ") != std::string::npos);
+  REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string(), "--no-pdf"}, dir / "report.log") == 0);
+  const std::string html = campaign_test::read_file(dir / "out/report.html");
+  CHECK(html.find("UNRESOLVED (not converged") != std::string::npos);
+  CHECK(html.find("NOT PASSED: a check is unresolved") != std::string::npos);
   // The same campaign with the check turned off passes: the status is the convergence check's doing.
   c["convergence"] = false;
   campaign_test::write_file(dir / "off.json", c.dump(1));
   const int off = campaign_test::run_viaduct({"run", (dir / "off.json").string(), "-o", (dir / "off").string()}, dir / "off.log");
   const json so = json::parse(campaign_test::read_file(dir / "off/summary.json"));
+  const json* deck_off = nullptr;
   for (const auto& v : so["verdicts"])
-    if (v["id"] == "deck_acceleration") CHECK(v["status"] == "pass");
+    if (v["id"] == "deck_acceleration") deck_off = &v;
+  REQUIRE(deck_off);
+  CHECK((*deck_off)["status"] == "pass");
   CHECK(off == 0);
 }

@@ -92,7 +92,7 @@ TEST_CASE("Eq. 6.15 is information: it names the governing design effect and nev
       CHECK(v["status"] == "info");
       CHECK(v["note"].get<std::string>().find("governs the design") != std::string::npos);
     }
-    any_fail = any_fail || v["status"] == "fail";
+    any_fail = any_fail || v["status"] == "fail" || v["status"] == "unresolved" || v["status"] == "incomplete";
   }
   CHECK(n == 2);
   CHECK(s["passed"] == !any_fail);

@@ -209,7 +209,8 @@ TEST_CASE("By default the governing case of every verdict taken from a case is r
   CHECK(checks.count("deck_acceleration") == 1);
   bool comfort_checked = false;
   for (const auto& v : s["verdicts"])
-    comfort_checked = comfort_checked || (v["id"] == "passenger_comfort" && (v["status"] == "pass" || v["status"] == "fail"));
+    comfort_checked = comfort_checked || (v["id"] == "passenger_comfort" &&
+                                          (v["status"] == "pass" || v["status"] == "fail" || v["status"] == "unresolved"));
   CHECK(checks.count("passenger_comfort") == (comfort_checked ? 1u : 0u));
   // The governing cases' histories are kept without outputs.keep_histories (the small campaign has none).
   const fs::path db = run_dir(2) / "results.sqlite";
@@ -638,7 +639,7 @@ TEST_CASE("JUnit XML has one test case per verdict and failures as failures", "[
   int fails = 0;
   for (const auto& v : s["verdicts"]) {
     CHECK(xml.find("name=\"" + v["id"].get<std::string>() + "\"") != std::string::npos);
-    fails += v["status"] == "fail";
+    fails += v["status"] == "fail" || v["status"] == "unresolved";  // both a JUnit <failure> and exit 1
   }
   auto count = [&](const std::string& what) {
     int n = 0;

@@ -349,7 +349,7 @@ TEST_CASE("The envelope of stored cases is the solved envelope, and a missing ca
   CHECK(design_checks(b, holed, in).size() == 9);
   // The hole has no peaks to read (never zeros); its neighbours do.
   const int n_speeds = static_cast<int>(holed.speeds_m_per_s.size());
-  CHECK_THROWS_AS(holed.at(gc / n_speeds, gc % n_speeds, 0), std::logic_error);
+  CHECK_THROWS_WITH(holed.at(gc / n_speeds, gc % n_speeds, 0), Catch::Contains("a case without a result"));
   const int other = gc == 0 ? 1 : 0;
   CHECK(holed.at(other / n_speeds, other % n_speeds, 0).max_abs_acceleration_ms2 ==
         stored[static_cast<std::size_t>(other)][0].max_abs_acceleration_ms2);

@@ -126,16 +126,21 @@ TEST_CASE("Numbers in messages: ten significant digits, no trailing zeros", "[in
   CHECK(describe_json(json::object()) == "an object");
 }
 
-TEST_CASE("A seed is a non-negative integer below 2^63, refused at its pointer otherwise", "[input]") {
-  const json j =
-      json::parse(R"({"ok": 12, "big": 9223372036854775807, "neg": -1, "frac": 1.5, "text": "7", "over": 9223372036854775808})");
+TEST_CASE("A seed is a non-negative integer up to 2^64 - 1, refused at its pointer otherwise", "[input]") {
+  const json j = json::parse(
+      R"({"ok": 12, "big": 18446744073709551615, "neg": -1, "frac": 1.5, "text": "7", "over": 18446744073709551616})");
   const JsonObject o(j, "/irregularities");
   CHECK(o.unsigned_integer("ok") == 12u);
-  CHECK(o.unsigned_integer("big") == 9223372036854775807ull);
-  for (const char* bad : {"neg", "frac", "text", "over"}) {
+  CHECK(o.unsigned_integer("big") == 18446744073709551615ull);
+  for (const char* bad : {"neg", "frac", "text", "over"}) {  // 2^64 reads as a floating-point number
     const InputError e = error_of([&] { (void)o.unsigned_integer(bad); });
     CHECK(e.pointer() == std::string("/irregularities/") + bad);
     CHECK(std::string(e.what()).find("expected a non-negative integer") != std::string::npos);
   }
   CHECK(error_of([&] { (void)o.unsigned_integer("missing"); }).pointer() == "/irregularities/missing");
+  // Built in C++, a whole number is signed: taken when >= 0.
+  const json built = {{"seed", 7}, {"neg", -7}};
+  const JsonObject b(built, "");
+  CHECK(b.unsigned_integer("seed") == 7u);
+  CHECK(error_of([&] { (void)b.unsigned_integer("neg"); }).pointer() == "/neg");
 }
