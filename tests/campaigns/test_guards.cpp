@@ -7,6 +7,7 @@
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
 #include "engine/simulate.hpp"
+#include "campaign_helpers.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;
@@ -170,9 +171,7 @@ TEST_CASE("A governing case that its refinement changes beyond the tolerance is 
   CHECK(s["provenance"]["n_warnings"] == s["warnings"].size());
   // No pass the step cannot stand behind: the check is "unresolved" (a fail would stay a fail), the run
   // exits 1 and says it did not pass.
-  const json* deck = nullptr;
-  for (const auto& v : s["verdicts"])
-    if (v["id"] == "deck_acceleration") deck = &v;
+  const json* deck = campaign_test::verdict(s, "deck_acceleration");
   REQUIRE(deck);
   INFO(deck->dump());
   CHECK(((*deck)["status"] == "unresolved" || (*deck)["status"] == "fail"));
@@ -201,9 +200,7 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
   INFO(campaign_test::read_file(dir / "log"));
   const json s = json::parse(campaign_test::read_file(dir / "out/summary.json"));
   REQUIRE(s["convergence"]["checks"][0]["converged"] == false);
-  const json* deck = nullptr;
-  for (const auto& v : s["verdicts"])
-    if (v["id"] == "deck_acceleration") deck = &v;
+  const json* deck = campaign_test::verdict(s, "deck_acceleration");
   REQUIRE(deck);
   CHECK((*deck)["status"] == "unresolved");
   CHECK(status == 1);
@@ -219,9 +216,7 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
   campaign_test::write_file(dir / "off.json", c.dump(1));
   const int off = campaign_test::run_viaduct({"run", (dir / "off.json").string(), "-o", (dir / "off").string()}, dir / "off.log");
   const json so = json::parse(campaign_test::read_file(dir / "off/summary.json"));
-  const json* deck_off = nullptr;
-  for (const auto& v : so["verdicts"])
-    if (v["id"] == "deck_acceleration") deck_off = &v;
+  const json* deck_off = campaign_test::verdict(so, "deck_acceleration");
   REQUIRE(deck_off);
   CHECK((*deck_off)["status"] == "pass");
   CHECK(off == 0);
