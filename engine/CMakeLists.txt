@@ -3,6 +3,7 @@
 add_library(viaduct_engine STATIC
   beam.cpp
   coupled_passage.cpp
+  coupled_solver.cpp
   energy_balance.cpp
   irregularity.cpp
   model_checks.cpp
