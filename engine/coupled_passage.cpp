@@ -14,6 +14,7 @@
 #include "input/json_input.hpp"  // format_number
 #include "engine/modes.hpp"
 #include "engine/newmark.hpp"
+#include "engine/passage_block.hpp"
 #include "engine/section_recorder.hpp"
 #include "engine/sparse_ldlt.hpp"
 
@@ -418,138 +419,163 @@ void check_block(const std::vector<InteractionInput>& in) {
     throw std::invalid_argument("interaction block: the reference solver runs one case at a time");
 }
 
-}  // namespace
-
-std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& structure, const TrainModel& train,
-                                                         const std::vector<InteractionInput>& inputs, bool keep_history) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<InteractionOutcome> out(inputs.size());
-  if (inputs.empty()) return out;
-  if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block)) {  // blocks of at most max_block, in order
-    for (std::size_t at = 0; at < inputs.size(); at += LdltFactor::max_block) {
-      const std::vector<InteractionInput> part(
-          inputs.begin() + static_cast<long>(at),
-          inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
-      auto r = run_interaction_passages(structure, train, part, keep_history);
-      std::move(r.begin(), r.end(), out.begin() + static_cast<long>(at));
-    }
-    return out;
-  }
-  check_block(inputs);
-  const InteractionInput& in = inputs[0];
-  const double v = in.speed_m_per_s;
-  if (!(v > 0)) throw std::invalid_argument("speed must be > 0");
+// The result's fields every case of a block shares: the analysis, the scheme, the duration and steps.
+PassageResult interaction_base(const StructureModel& structure, const TrainModel& train, const InteractionInput& in,
+                               double x_start) {
   const SolverSettings& st = in.solver;
-  const BeamMesh& beam = structure.running_beam();
-  const double x_start = std::isnan(in.start_x_m) ? beam.x_begin() : in.start_x_m;
-
   PassageResult base;
   base.analysis = "interaction";
   base.dofs = structure.n_dofs() + train.n_dofs();
   base.dt_s = st.dt_s;
   base.solver = st;
-  base.speed_m_per_s = v;
+  base.speed_m_per_s = in.speed_m_per_s;
   base.rayleigh = structure.rayleigh();
-  base.duration_s =
-      std::isnan(in.duration_s) ? (beam.x_end() - x_start + train.length_m()) / v + st.free_vibration_s : in.duration_s;
-  {
-    // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
-    const double steps = std::ceil(base.duration_s / st.dt_s - 1e-9);
-    if (!(steps >= 1 && steps <= 2.0e8))
-      throw std::invalid_argument("passage of " + std::to_string(base.duration_s) + " s at dt = " + std::to_string(st.dt_s) +
-                                  " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
-    base.steps = static_cast<int>(steps);
+  base.duration_s = std::isnan(in.duration_s)
+                        ? (structure.running_beam().x_end() - x_start + train.length_m()) / in.speed_m_per_s + st.free_vibration_s
+                        : in.duration_s;
+  base.steps = detail::passage_steps(base.duration_s, st.dt_s);
+  return base;
+}
+
+// One block's run (issue 20): its cases, their interleaved columns and the solver they share. A case
+// that fails leaves the block; the others go on unchanged.
+class InteractionBlock {
+ public:
+  InteractionBlock(const PassageFrame& frame, const std::vector<InteractionInput>& inputs, bool keep_history,
+                   std::vector<InteractionOutcome>& out)
+      : f_(frame),
+        out_(out),
+        k_(static_cast<int>(inputs.size())),
+        solver_(frame.structure, frame.train, inputs[0].reference_rebuild_every_step),
+        cols_(frame.structure.n_dofs(), k_),
+        active_(static_cast<std::size_t>(k_), 0),
+        b_v_(static_cast<std::size_t>(k_)),
+        x_v_(static_cast<std::size_t>(k_)),
+        max_abs_u_(static_cast<std::size_t>(k_), 0.0) {
+    for (int c = 0; c < k_; ++c) cases_.push_back(std::make_unique<InteractionCase>(frame, inputs[c], keep_history));
   }
-  const NewmarkRecurrence recurrence = st.scheme();
+
+  // Each case at rest in its own static equilibrium (its rail under the wheels), solved with the
+  // solver's static coefficients; then the step matrix factorised once for the block.
+  void start() {
+    solver_.set_coefficients(0.0, 0.0);
+    for (int c = 0; c < k_; ++c) {
+      try {
+        cases_[c]->start(solver_, out_[c].result, cols_.U.data(), cols_.W1.data(), cols_.W2.data(), cols_.F.data(), k_, c);
+        active_[c] = 1;
+      } catch (const std::invalid_argument&) {
+        throw;  // an input error is the block's (the same for all its cases)
+      } catch (...) {
+        leave(c);
+      }
+    }
+    const NewmarkRecurrence& rc = f_.recurrence;
+    solver_.set_coefficients(rc.m0, rc.c1, 1 - rc.alpha_m);
+  }
+
+  // The time loop: the wheels placed once per step, each case's right-hand side, one solve of the k
+  // columns, each case's update.
+  void run() {
+    const CoupledSolver::Block blk = block();
+    const IrregularityProfile smooth;
+    for (int step = 1; step <= f_.steps && any_active(); ++step) {
+      solver_.place_wheels(f_.x_start + f_.v * (step * f_.dt), smooth);
+      std::fill(cols_.F.begin(), cols_.F.end(), 0.0);
+      for (int c = 0; c < k_; ++c) try {
+          if (active_[c]) cases_[c]->prepare(solver_, step);
+        } catch (...) {
+          leave(c);
+        }
+      try {
+        solver_.step_block(f_.v, f_.recurrence, blk);
+      } catch (...) {
+        for (int c = 0; c < k_; ++c)
+          if (active_[c]) leave(c);
+      }
+      for (int c = 0; c < k_; ++c) try {
+          if (active_[c]) cases_[c]->finish_step(step, max_abs_u_[c]);
+        } catch (...) {
+          leave(c);
+        }
+    }
+  }
+
+  void finish(double wall_s) {
+    for (int c = 0; c < k_; ++c) {
+      if (!out_[c].error) cases_[c]->finish();
+      out_[c].result.wall_time_s = wall_s / k_;  // the block's time, shared
+    }
+  }
+
+ private:
+  void leave(int c) {
+    out_[c].error = std::current_exception();
+    active_[c] = 0;
+    cols_.zero_column(c);
+  }
+  bool any_active() const { return std::find(active_.begin(), active_.end(), char(1)) != active_.end(); }
+  CoupledSolver::Block block() {
+    for (int c = 0; c < k_; ++c) {
+      b_v_[c] = cases_[c]->vehicle_rhs();
+      x_v_[c] = cases_[c]->vehicle_solution();
+    }
+    CoupledSolver::Block blk;
+    blk.k = k_;
+    blk.F = cols_.F.data();
+    blk.U = cols_.U.data();
+    blk.W1 = cols_.W1.data();
+    blk.W2 = cols_.W2.data();
+    blk.b_v = b_v_.data();
+    blk.x_v = x_v_.data();
+    blk.active = active_.data();
+    blk.max_abs_u = max_abs_u_.data();
+    return blk;
+  }
+
+  const PassageFrame& f_;
+  std::vector<InteractionOutcome>& out_;
+  int k_;
+  CoupledSolver solver_;
+  std::vector<std::unique_ptr<InteractionCase>> cases_;
+  detail::BlockColumns cols_;
+  std::vector<char> active_;  // not std::vector<bool>: the Block reads its data()
+  std::vector<const Eigen::VectorXd*> b_v_;
+  std::vector<Eigen::VectorXd*> x_v_;
+  std::vector<double> max_abs_u_;
+};
+
+}  // namespace
+
+std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& structure, const TrainModel& train,
+                                                         const std::vector<InteractionInput>& inputs, bool keep_history) {
+  if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block))
+    return detail::in_blocks<InteractionOutcome>(inputs, [&](const std::vector<InteractionInput>& part) {
+      return run_interaction_passages(structure, train, part, keep_history);
+    });
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<InteractionOutcome> out(inputs.size());
+  if (inputs.empty()) return out;
+  check_block(inputs);
+  const InteractionInput& in = inputs[0];
+  if (!(in.speed_m_per_s > 0)) throw std::invalid_argument("speed must be > 0");
+  const BeamMesh& beam = structure.running_beam();
+  const double x_start = std::isnan(in.start_x_m) ? beam.x_begin() : in.start_x_m;
+  const PassageResult base = interaction_base(structure, train, in, x_start);
+  const NewmarkRecurrence recurrence = in.solver.scheme();
   const PassageFrame frame{structure,
                            train,
                            recurrence,
-                           v,
-                           st.dt_s,
+                           in.speed_m_per_s,
+                           in.solver.dt_s,
                            x_start,
                            beam.x_begin() + structure.end_transition_m(),
                            beam.x_end() - structure.end_transition_m(),
                            base.steps};
-
-  // Each case starts at rest in its own static equilibrium (its rail under the wheels), solved with
-  // the solver's static coefficients; then the step matrix is factorised once for the block.
-  const int k = static_cast<int>(inputs.size());
-  CoupledSolver solver(structure, train, in.reference_rebuild_every_step);
-  solver.set_coefficients(0.0, 0.0);
-  std::vector<std::unique_ptr<InteractionCase>> cases;
-  for (int c = 0; c < k; ++c) {
-    out[c].result = base;
-    cases.push_back(std::make_unique<InteractionCase>(frame, inputs[c], keep_history));
-  }
-  // The block's structure vectors, n × k interleaved (engine/sparse_ldlt.hpp): state and loads.
-  const std::size_t nk = static_cast<std::size_t>(structure.n_dofs()) * k;
-  std::vector<double> U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), F(nk, 0.0);
-  std::vector<char> active(static_cast<std::size_t>(k), 0);  // not std::vector<bool>: Block reads its data()
-  // A case that leaves the block: its column is zeroed and stays zero (arithmetic on zeros, which the
-  // other columns never read).
-  auto leave = [&](int c) {
-    out[c].error = std::current_exception();
-    active[c] = 0;
-    for (std::size_t at = static_cast<std::size_t>(c); at < nk; at += k) U[at] = W1[at] = W2[at] = 0.0;
-  };
-  for (int c = 0; c < k; ++c) {
-    try {
-      cases[c]->start(solver, out[c].result, U.data(), W1.data(), W2.data(), F.data(), k, c);
-      active[c] = 1;
-    } catch (const std::invalid_argument&) {
-      throw;  // an input error is the block's (the same for all its cases)
-    } catch (...) {
-      leave(c);
-    }
-  }
-  solver.set_coefficients(recurrence.m0, recurrence.c1, 1 - recurrence.alpha_m);
-
-  // The time loop: the wheels placed once per step, each case's right-hand side, one solve of the k
-  // columns, each case's update. A case that fails leaves the block; the others go on unchanged.
-  const IrregularityProfile smooth;
-  std::vector<const Eigen::VectorXd*> b_v(static_cast<std::size_t>(k));
-  std::vector<Eigen::VectorXd*> x_v(static_cast<std::size_t>(k));
-  std::vector<double> max_abs_u(static_cast<std::size_t>(k), 0.0);
-  for (int c = 0; c < k; ++c) {
-    b_v[c] = cases[c]->vehicle_rhs();
-    x_v[c] = cases[c]->vehicle_solution();
-  }
-  CoupledSolver::Block blk;
-  blk.k = k;
-  blk.F = F.data();
-  blk.U = U.data();
-  blk.W1 = W1.data();
-  blk.W2 = W2.data();
-  blk.b_v = b_v.data();
-  blk.x_v = x_v.data();
-  blk.active = active.data();
-  blk.max_abs_u = max_abs_u.data();
-  auto any_active = [&] { return std::find(active.begin(), active.end(), char(1)) != active.end(); };
-  for (int step = 1; step <= base.steps && any_active(); ++step) {
-    solver.place_wheels(x_start + v * (step * st.dt_s), smooth);
-    std::fill(F.begin(), F.end(), 0.0);
-    for (int c = 0; c < k; ++c) try {
-        if (active[c]) cases[c]->prepare(solver, step);
-      } catch (...) {
-        leave(c);
-      }
-    try {
-      solver.step_block(v, recurrence, blk);
-    } catch (...) {
-      for (int c = 0; c < k; ++c)
-        if (active[c]) leave(c);
-    }
-    for (int c = 0; c < k; ++c) try {
-        if (active[c]) cases[c]->finish_step(step, max_abs_u[c]);
-      } catch (...) {
-        leave(c);
-      }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  for (int c = 0; c < k; ++c) {
-    if (!out[c].error) cases[c]->finish();
-    out[c].result.wall_time_s = wall / k;  // the block's time, shared
-  }
+  for (InteractionOutcome& o : out) o.result = base;
+  InteractionBlock block(frame, inputs, keep_history, out);
+  block.start();
+  block.run();
+  block.finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
   return out;
 }
 

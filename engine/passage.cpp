@@ -9,6 +9,7 @@
 
 #include "engine/divergence.hpp"
 #include "engine/newmark.hpp"
+#include "engine/passage_block.hpp"
 #include "engine/section_recorder.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "input/json_input.hpp"
@@ -135,122 +136,151 @@ PassageResult passage_frame(const StructureModel& model, const PassageInput& in)
   res.solver = in.solver;
   const double crossing = passage_duration_s(model, in.axles, in.speed_m_per_s);
   res.duration_s = crossing + in.solver.free_vibration_s;
-  // Bounded before the cast (a step count beyond int returned all-zero peaks, issue 18).
-  const double steps = std::ceil(res.duration_s / in.solver.dt_s - 1e-9);
-  if (!(steps >= 1 && steps <= 2.0e8))
-    throw std::invalid_argument("passage of " + std::to_string(res.duration_s) + " s at dt = " + std::to_string(in.solver.dt_s) +
-                                " s: " + std::to_string(steps) + " steps, expected 1 to 2e8");
-  res.steps = static_cast<int>(steps);
+  res.steps = detail::passage_steps(res.duration_s, in.solver.dt_s);
   return res;
 }
 
-}  // namespace
-
-std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& model, const std::vector<PassageInput>& inputs,
-                                                          bool keep_history) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<MovingForceOutcome> out(inputs.size());
-  if (inputs.empty()) return out;
-  if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block)) {  // blocks of at most max_block, in order
-    for (std::size_t at = 0; at < inputs.size(); at += LdltFactor::max_block) {
-      const std::vector<PassageInput> part(
-          inputs.begin() + static_cast<long>(at),
-          inputs.begin() + static_cast<long>(std::min(inputs.size(), at + LdltFactor::max_block)));
-      auto r = run_moving_force_passages(model, part, keep_history);
-      std::move(r.begin(), r.end(), out.begin() + static_cast<long>(at));
-    }
-    return out;
-  }
+// The block's cases must share the step matrix: the time step and the scheme (issue 20).
+void check_block(const std::vector<PassageInput>& inputs) {
   const SolverSettings& st = inputs[0].solver;
   for (const PassageInput& in : inputs)
     if (in.solver.dt_s != st.dt_s || in.solver.newmark_beta != st.newmark_beta || in.solver.newmark_gamma != st.newmark_gamma ||
         in.solver.alpha_m() != st.alpha_m())
       throw std::invalid_argument("moving-force block: its cases must share the time step and the Newmark scheme");
-  const int k = static_cast<int>(inputs.size()), n = model.n_dofs();
-  std::vector<std::unique_ptr<MovingForceCase>> cases;
-  int steps = 0;
-  for (int c = 0; c < k; ++c) {
-    const PassageInput& in = inputs[c];
-    if (!(in.speed_m_per_s > 0)) throw std::invalid_argument("speed must be > 0");
-    if (in.axles.empty()) throw std::invalid_argument("axles: at least one axle is needed");
-    SectionRecorder recorder(model, in.outputs);
-    cases.push_back(std::make_unique<MovingForceCase>(MovingForceCase{in, std::move(recorder), passage_frame(model, in),
-                                                                      Eigen::VectorXd::Zero(n), 0.0,
-                                                                      std::max(1, in.outputs.history_every), true}));
-    steps = std::max(steps, cases.back()->res.steps);
+}
+
+// One block's run: k cases, any trains and speeds, through one factor (AMD: fewest entries, the
+// fastest full solve) with the state, loads and work vector n × k interleaved. A case that has ended or
+// failed keeps a zero column.
+class MovingForceBlock {
+ public:
+  MovingForceBlock(const StructureModel& model, const std::vector<PassageInput>& inputs, bool keep_history)
+      : model_(model),
+        keep_history_(keep_history),
+        k_(static_cast<int>(inputs.size())),
+        cases_(make_cases(model, inputs)),  // the inputs checked before the factorisation
+        rc_(inputs[0].solver.scheme()),
+        system_(model.mass(), model.damping(), model.stiffness(), rc_),
+        cols_(model.n_dofs(), k_),
+        Z_(cols_.nk, 0.0),
+        worst_(static_cast<std::size_t>(k_), 0.0),
+        x0_(model.running_beam().x_begin()) {
+    for (const auto& m : cases_) steps_ = std::max(steps_, m->res.steps);
   }
 
-  // One system for the block (AMD: fewest entries, the fastest full solve).
-  const NewmarkRecurrence rc = st.scheme();
-  const NewmarkSystem system(model.mass(), model.damping(), model.stiffness(), rc);
-  std::optional<LdltFactor> mass;  // for the initial accelerations, once
-
-  // The state, loads and work vector n × k interleaved (engine/sparse_ldlt.hpp).
-  const std::size_t nk = static_cast<std::size_t>(n) * k;
-  std::vector<double> U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), F(nk, 0.0), Z(nk, 0.0), worst(static_cast<std::size_t>(k), 0.0);
-  const double x0 = model.running_beam().x_begin();
-  auto column_state = [&](int c) { return NewmarkStateView{U.data() + c, W1.data() + c, W2.data() + c, &rc, k}; };
-  auto record = [&](MovingForceCase& m, int c, int step) {
-    std::vector<double>* row = (keep_history && step % m.every == 0) ? &m.res.history.values : nullptr;
-    if (row) row->push_back(m.t);
-    m.recorder.record(column_state(c), row);
-  };
   // Each case at rest, its initial acceleration from M ü₀ = f₀ (NewmarkIntegrator::initialise).
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
-  for (int c = 0; c < k; ++c) {
-    MovingForceCase& m = *cases[c];
-    add_axle_loads(model, m.in.axles, x0, m.f);
-    const Eigen::VectorXd r = m.f - model.damping() * zero - model.stiffness() * zero;
-    Eigen::VectorXd a0 = Eigen::VectorXd::Zero(n);
-    if (r.squaredNorm() != 0.0) {
-      if (!mass) mass.emplace(model.mass(), FillOrdering::amd, "Newmark: mass matrix");
-      mass->solve(r, a0);
-    }
-    const Eigen::VectorXd w1 = rc.m0 * zero + rc.m2 * zero + rc.m3 * a0, w2 = rc.c1 * zero + rc.c4 * zero + rc.c5 * a0;
-    for (int i = 0; i < n; ++i) {
-      W1[static_cast<std::size_t>(i) * k + c] = w1[i];
-      W2[static_cast<std::size_t>(i) * k + c] = w2[i];
-    }
-    if (keep_history) {
-      m.res.history.columns.push_back("t_s");
-      m.recorder.add_columns(m.res.history.columns);
-    }
-    record(m, c, 0);
-  }
-  // The time loop: each case's loads into its column, one solve of the k columns, each case's guard and
-  // records. A case that has ended or failed keeps a zero column.
-  for (int step = 1; step <= steps; ++step) {
-    std::fill(F.begin(), F.end(), 0.0);
+  void start() {
+    const int n = model_.n_dofs(), k = k_;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    std::optional<LdltFactor> mass;  // for the initial accelerations, once
     for (int c = 0; c < k; ++c) {
-      MovingForceCase& m = *cases[c];
-      if (m.active) add_axle_loads(model, m.in.axles, x0 + m.in.speed_m_per_s * step * m.in.solver.dt_s, F.data() + c, k);
-    }
-    system.step(k, rc, F.data(), U.data(), W1.data(), W2.data(), Z.data(), worst.data());
-    for (int c = 0; c < k; ++c) {
-      MovingForceCase& m = *cases[c];
-      if (!m.active) continue;
-      m.t += m.in.solver.dt_s;
-      try {
-        if (!(worst[c] <= divergence_displacement_m))  // also catches NaN
-          throw DivergenceError("moving-force passage diverged (non-finite or unbounded displacement) at t = " +
-                                    std::to_string(m.t) + " s, step " + std::to_string(step),
-                                m.t);
-        record(m, c, step);
-      } catch (...) {
-        out[c].error = std::current_exception();
-        m.active = false;
+      MovingForceCase& m = *cases_[c];
+      add_axle_loads(model_, m.in.axles, x0_, m.f);
+      const Eigen::VectorXd r = m.f - model_.damping() * zero - model_.stiffness() * zero;
+      Eigen::VectorXd a0 = Eigen::VectorXd::Zero(n);
+      if (r.squaredNorm() != 0.0) {
+        if (!mass) mass.emplace(model_.mass(), FillOrdering::amd, "Newmark: mass matrix");
+        mass->solve(r, a0);
       }
-      if (step == m.res.steps) m.active = false;
-      if (!m.active)
-        for (std::size_t at = static_cast<std::size_t>(c); at < nk; at += k) U[at] = W1[at] = W2[at] = 0.0;
+      const Eigen::VectorXd w1 = rc_.m0 * zero + rc_.m2 * zero + rc_.m3 * a0, w2 = rc_.c1 * zero + rc_.c4 * zero + rc_.c5 * a0;
+      for (int i = 0; i < n; ++i) {
+        cols_.W1[static_cast<std::size_t>(i) * k + c] = w1[i];
+        cols_.W2[static_cast<std::size_t>(i) * k + c] = w2[i];
+      }
+      if (keep_history_) {
+        m.res.history.columns.push_back("t_s");
+        m.recorder.add_columns(m.res.history.columns);
+      }
+      record(m, c, 0);
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  for (int c = 0; c < k; ++c) {
-    cases[c]->recorder.write_extremes(cases[c]->res);
-    cases[c]->res.wall_time_s = wall / k;  // the block's time, shared
-    out[c].result = std::move(cases[c]->res);
+
+  // The time loop: each case's loads into its column, one solve of the k columns, each case's guard
+  // and records.
+  void run(std::vector<MovingForceOutcome>& out) {
+    for (int step = 1; step <= steps_; ++step) {
+      std::fill(cols_.F.begin(), cols_.F.end(), 0.0);
+      for (int c = 0; c < k_; ++c) {
+        const MovingForceCase& m = *cases_[c];
+        if (m.active)
+          add_axle_loads(model_, m.in.axles, x0_ + m.in.speed_m_per_s * step * m.in.solver.dt_s, cols_.F.data() + c, k_);
+      }
+      system_.step(k_, rc_, cols_.F.data(), cols_.U.data(), cols_.W1.data(), cols_.W2.data(), Z_.data(), worst_.data());
+      for (int c = 0; c < k_; ++c) finish_step(*cases_[c], c, step, out[c]);
+    }
   }
+
+  void finish(double wall_s, std::vector<MovingForceOutcome>& out) {
+    for (int c = 0; c < k_; ++c) {
+      cases_[c]->recorder.write_extremes(cases_[c]->res);
+      cases_[c]->res.wall_time_s = wall_s / k_;  // the block's time, shared
+      out[c].result = std::move(cases_[c]->res);
+    }
+  }
+
+ private:
+  static std::vector<std::unique_ptr<MovingForceCase>> make_cases(const StructureModel& model,
+                                                                  const std::vector<PassageInput>& inputs) {
+    std::vector<std::unique_ptr<MovingForceCase>> cases;
+    for (const PassageInput& in : inputs) {
+      if (!(in.speed_m_per_s > 0)) throw std::invalid_argument("speed must be > 0");
+      if (in.axles.empty()) throw std::invalid_argument("axles: at least one axle is needed");
+      SectionRecorder recorder(model, in.outputs);
+      cases.push_back(std::make_unique<MovingForceCase>(MovingForceCase{in, std::move(recorder), passage_frame(model, in),
+                                                                        Eigen::VectorXd::Zero(model.n_dofs()), 0.0,
+                                                                        std::max(1, in.outputs.history_every), true}));
+    }
+    return cases;
+  }
+  void record(MovingForceCase& m, int c, int step) {
+    std::vector<double>* row = (keep_history_ && step % m.every == 0) ? &m.res.history.values : nullptr;
+    if (row) row->push_back(m.t);
+    m.recorder.record(cols_.column(c, &rc_), row);
+  }
+  void finish_step(MovingForceCase& m, int c, int step, MovingForceOutcome& out) {
+    if (!m.active) return;
+    m.t += m.in.solver.dt_s;
+    try {
+      if (!(worst_[c] <= divergence_displacement_m))  // also catches NaN
+        throw DivergenceError("moving-force passage diverged (non-finite or unbounded displacement) at t = " +
+                                  std::to_string(m.t) + " s, step " + std::to_string(step),
+                              m.t);
+      record(m, c, step);
+    } catch (...) {
+      out.error = std::current_exception();
+      m.active = false;
+    }
+    if (step == m.res.steps) m.active = false;
+    if (!m.active) cols_.zero_column(c);
+  }
+
+  const StructureModel& model_;
+  bool keep_history_;
+  int k_;
+  std::vector<std::unique_ptr<MovingForceCase>> cases_;
+  NewmarkRecurrence rc_;
+  NewmarkSystem system_;
+  detail::BlockColumns cols_;
+  std::vector<double> Z_, worst_;
+  double x0_;
+  int steps_ = 0;
+};
+
+}  // namespace
+
+std::vector<MovingForceOutcome> run_moving_force_passages(const StructureModel& model, const std::vector<PassageInput>& inputs,
+                                                          bool keep_history) {
+  if (inputs.size() > static_cast<std::size_t>(LdltFactor::max_block))
+    return detail::in_blocks<MovingForceOutcome>(
+        inputs, [&](const std::vector<PassageInput>& part) { return run_moving_force_passages(model, part, keep_history); });
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<MovingForceOutcome> out(inputs.size());
+  if (inputs.empty()) return out;
+  check_block(inputs);
+  MovingForceBlock block(model, inputs, keep_history);
+  block.start();
+  block.run(out);
+  block.finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(), out);
   return out;
 }
 
