@@ -611,76 +611,90 @@ json governing_json(const Campaign& c, const std::vector<Case>& cases, const Cel
 // The Eurocode verdicts of a complete campaign: deck acceleration and passenger comfort over the
 // nominal cells, each modal group's design checks from its stored cases, the dynamic-factor curves
 // (j["dynamic_factors"]) and the checks a planar model cannot make.
-std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::vector<Case>& cases,
-                                                 const std::vector<const CaseResult*>& by_index, const CellReduction& r,
-                                                 json& j) {
+// A governing cell as the verdict names it: group/train/band, speed, section or vehicle (its role),
+// the realisations that lost contact, the bridge variant.
+eurocode::GoverningCase governing_case(const Prepared& p, const Governing& gv) {
   const Campaign& c = *p.campaign;
-  std::vector<eurocode::Verdict> verdicts;
-  auto governing_case = [&](const Governing& gv) {
-    eurocode::GoverningCase gc;
-    const TrainGroup& g = c.groups[gv.group];
-    gc.train = g.name + "/" + g.trains[gv.train].name + "/" +
-               (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
-    gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
-    if (const auto x = parse_metric_name(gv.metric).x_m) gc.x_m = x;
-    if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
-      gc.vehicle = veh;
-      const TrainModel* mb = p.multibody[gv.group][gv.train].get();
-      if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
-    }
-    gc.contact_loss_cases = gv.contact_loss_cases;
-    if (has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
-    return gc;
-  };
-  // A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
-  // model then carries a tensile force the real wheel cannot, docs/interaction.md).
-  auto flag_contact_loss = [](eurocode::Verdict& v) {
-    if (v.governing && v.governing->contact_loss_cases > 0)
-      v.note += "; WARNING: " + std::to_string(v.governing->contact_loss_cases) +
-                " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
-  };
-  if (r.gov_all.found()) {
-    eurocode::Verdict v =
-        eurocode::check_deck_acceleration(r.gov_all.value, c.checks.deck, governing_case(r.gov_all), c.checks.limits);
-    v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
-              " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
-              label(p.acceleration_cutoff_hz) + " Hz" +
-              (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
-              ", modal ones truncated at the modal cut-off";
-    flag_contact_loss(v);
-    verdicts.push_back(v);
-  } else {
+  eurocode::GoverningCase gc;
+  const TrainGroup& g = c.groups[gv.group];
+  gc.train = g.name + "/" + g.trains[gv.train].name + "/" +
+             (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
+  gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
+  if (const auto x = parse_metric_name(gv.metric).x_m) gc.x_m = x;
+  if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
+    gc.vehicle = veh;
+    const TrainModel* mb = p.multibody[gv.group][gv.train].get();
+    if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
+  }
+  gc.contact_loss_cases = gv.contact_loss_cases;
+  if (has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+  return gc;
+}
+
+// A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
+// model then carries a tensile force the real wheel cannot, docs/interaction.md).
+void flag_contact_loss(eurocode::Verdict& v) {
+  if (v.governing && v.governing->contact_loss_cases > 0)
+    v.note += "; WARNING: " + std::to_string(v.governing->contact_loss_cases) +
+              " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
+}
+
+// The deck acceleration over every group (EN 1990 A2.4.4.2.1).
+eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReduction& r) {
+  const Campaign& c = *p.campaign;
+  if (!r.gov_all.found()) {
     // Every campaign records deck accelerations: no governing value means none was finite — said, not
     // dropped (a "mean+infstd" statistic once removed the verdict silently, issue 18).
     eurocode::Verdict v = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
     v.status = eurocode::CheckStatus::incomplete;
     v.has_value = false;
     v.note = "no finite deck acceleration statistic among the cases: the check could not be made";
-    verdicts.push_back(v);
+    return v;
   }
+  eurocode::Verdict v =
+      eurocode::check_deck_acceleration(r.gov_all.value, c.checks.deck, governing_case(p, r.gov_all), c.checks.limits);
+  v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
+            " over realisations; FE accelerations band-limited (all kept up to, removed from 1.2 x) " +
+            label(p.acceleration_cutoff_hz) + " Hz" +
+            (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
+            ", modal ones truncated at the modal cut-off";
+  flag_contact_loss(v);
+  return v;
+}
+
+// Passenger comfort (EN 1990 A2.4.4.3) where car bodies are recorded; configured but without a
+// passenger vehicle among them: not checked, said (and warned), not dropped.
+std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellReduction& r, json& j) {
+  const Campaign& c = *p.campaign;
   if (r.comfort.found()) {
     eurocode::Verdict v =
-        eurocode::check_passenger_comfort(r.comfort.value, c.checks.comfort, governing_case(r.comfort), c.checks.limits);
+        eurocode::check_passenger_comfort(r.comfort.value, c.checks.comfort, governing_case(p, r.comfort), c.checks.limits);
     v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + r.comfort.metric +
               " (passenger vehicles only)";
     flag_contact_loss(v);
-    verdicts.push_back(v);
-  } else if (r.comfort_columns) {
-    // Configured (an interaction group) but no passenger vehicle among the recorded ones: said, not dropped.
-    eurocode::Verdict v;
-    v.id = "passenger_comfort";
-    v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
-    v.unit = "m/s^2";
-    v.clause = "EN 1990 A2.4.4.3, Table A2.9";
-    v.status = eurocode::CheckStatus::not_checked;
-    v.has_value = false;
-    v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
-    v.limit_unverified = false;
-    v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
-    v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
-    j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
-    verdicts.push_back(v);
+    return v;
   }
+  if (!r.comfort_columns) return std::nullopt;
+  eurocode::Verdict v;
+  v.id = "passenger_comfort";
+  v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
+  v.unit = "m/s^2";
+  v.clause = "EN 1990 A2.4.4.3, Table A2.9";
+  v.status = eurocode::CheckStatus::not_checked;
+  v.has_value = false;
+  v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
+  v.limit_unverified = false;
+  v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
+  v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
+  j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
+  return v;
+}
+
+// Each nominal modal group's checks from its stored envelope (EN 1991-2 6.4.6 and EN 1990 A2.4.4.2:
+// eurocode::design_checks), and every FE group's dynamic factors (summary.json "dynamic_factors").
+void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index, json& j,
+                  std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
     if (!p.modal[gi] || c.groups[gi].run >= 0) continue;
     const TrainGroup& g = c.groups[gi];
@@ -691,7 +705,8 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
     const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo);
     j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
     for (auto v : eurocode::design_checks(*p.modal[gi], env, design_check_input(c))) {
-      // Deck acceleration is checked above over every group; the planar-model entries come once below.
+      // The deck acceleration is checked over every group (deck_acceleration_verdict); the planar-model
+      // entries come once (campaign_verdicts).
       if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
       v.id = g.name + "/" + v.id;
       if (has_bounds(c) && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
@@ -701,13 +716,25 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
     if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
       j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
-  for (const auto& v : eurocode::not_checkable_in_planar_model()) verdicts.push_back(v);
-  // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a
-  // repeated id gets the section it was checked at.
+}
+
+// Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a repeated
+// id gets the section it was checked at.
+void make_ids_unique(std::vector<eurocode::Verdict>& verdicts) {
   std::map<std::string, int> seen;
   for (const auto& v : verdicts) ++seen[v.id];
   for (auto& v : verdicts)
     if (seen[v.id] > 1 && v.governing && v.governing->x_m) v.id += "@x=" + label(*v.governing->x_m);
+}
+
+std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::vector<Case>& cases,
+                                                 const std::vector<const CaseResult*>& by_index, const CellReduction& r,
+                                                 json& j) {
+  std::vector<eurocode::Verdict> verdicts{deck_acceleration_verdict(p, r)};
+  if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
+  group_checks(p, cases, by_index, j, verdicts);
+  for (const auto& v : eurocode::not_checkable_in_planar_model()) verdicts.push_back(v);
+  make_ids_unique(verdicts);
   return verdicts;
 }
 

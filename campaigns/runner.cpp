@@ -702,6 +702,88 @@ void report_repair(const std::string& dir, const std::string& what) {
                what.empty() ? (dir + "/results.sqlite: nothing to repair (no store, or a sound one)").c_str() : what.c_str());
 }
 
+namespace {
+
+// max_cases against the campaign's cases, and (adaptive sampling) against its largest stage, before
+// anything is built.
+void check_case_count(const Campaign& campaign, const std::vector<Case>& cases, const RunOptions& opt,
+                      const PipelineSteps& steps) {
+  const AdaptiveSampling& ad = campaign.uncertain.adaptive;
+  if (!ad.enabled) return;
+  // The stages run one after another on this process: shards and MPI ranks could not agree on them.
+  if (!steps.what.empty() || opt.ranks > 1)
+    throw InputError("/uncertain/adaptive", std::string("found adaptive sampling with ") +
+                                                (opt.ranks > 1 ? "MPI ranks" : "--shard") +
+                                                ", expected one process (give a fixed \"samples\" to spread a study)");
+  // max_cases holds for the largest stage, checked before the first one runs.
+  std::size_t per_run = 0;
+  for (const Case& k : cases) per_run += campaign.groups[static_cast<std::size_t>(k.group)].run >= 0;
+  per_run /= std::max<std::size_t>(1, campaign.uncertain.runs.size());
+  const std::size_t most = cases.size() - per_run * campaign.uncertain.runs.size() + per_run * ad.max_samples;
+  if (most > static_cast<std::size_t>(campaign.max_cases) && !opt.force)
+    throw InputError("/max_cases", "found " + std::to_string(campaign.max_cases) + " while max_samples = " +
+                                       std::to_string(ad.max_samples) + " expands to " + std::to_string(most) +
+                                       " cases, expected at least that many (raise max_cases or pass --force)");
+}
+
+// SIGINT/SIGTERM while it lives: no new case starts, the finished ones are kept, and the exports are
+// never left half-done (stop_requested()); the previous handlers come back when it goes.
+class StopOnSignals {
+ public:
+  StopOnSignals() {
+    stop_requested().store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopOnSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
+// The selected cases the store has not finished, longest first.
+std::vector<const Case*> cases_to_run(const std::vector<const Case*>& selected, const Store& store) {
+  const std::set<std::string> done = store.finished_keys();
+  std::vector<const Case*> todo;
+  for (const Case* c : selected)
+    if (!done.count(c->key)) todo.push_back(c);
+  order_longest_first(todo);
+  return todo;
+}
+
+// The case loop over `todo`, each result stored as it comes (the scale-out hook's loop where one is
+// given: campaigns/mpi_runner.cpp); its wall time.
+double run_cases(const Prepared& prepared, const std::vector<const Case*>& todo, std::size_t n_selected, Store& store,
+                 const RunOptions& opt, const PipelineSteps& steps, int n_threads) {
+  Progress progress(n_selected, n_selected - todo.size(), opt.quiet, steps.what);
+  std::string store_error;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t n_stored = 0;
+  const auto store_result = [&](const Case& c, const CaseResult& r) {
+    store.insert(c, *prepared.campaign, r);
+    progress.tick();
+    if (opt.on_case_stored) opt.on_case_stored(++n_stored, todo.size());
+  };
+  if (opt.case_loop) opt.case_loop(prepared, todo, store_result);
+  else store_error = run_case_loop(prepared, todo, n_threads, store_result, opt.block);
+  progress.finish();
+  if (!store_error.empty())
+    throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with " +
+                             steps.resume_hint + ")");
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const PipelineSteps& steps) {
   try {
     if (opt.output_dir.empty()) throw InputError("", "no output folder given, expected -o DIR");
@@ -716,22 +798,7 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
     // needs --force, one this machine cannot hold is refused.
     refuse_absurd_plan(plan_campaign(campaign, opt.threads, opt.output_dir, opt.block), opt.force);
     const std::vector<Case> cases = expand_cases(campaign);
-    if (const AdaptiveSampling& ad = campaign.uncertain.adaptive; ad.enabled) {
-      // The stages run one after another on this process: shards and MPI ranks could not agree on them.
-      if (!steps.what.empty() || opt.ranks > 1)
-        throw InputError("/uncertain/adaptive", std::string("found adaptive sampling with ") +
-                                                    (opt.ranks > 1 ? "MPI ranks" : "--shard") +
-                                                    ", expected one process (give a fixed \"samples\" to spread a study)");
-      // max_cases holds for the largest stage, checked before the first one runs.
-      std::size_t per_run = 0;
-      for (const Case& k : cases) per_run += campaign.groups[static_cast<std::size_t>(k.group)].run >= 0;
-      per_run /= std::max<std::size_t>(1, campaign.uncertain.runs.size());
-      const std::size_t most = cases.size() - per_run * campaign.uncertain.runs.size() + per_run * ad.max_samples;
-      if (most > static_cast<std::size_t>(campaign.max_cases) && !opt.force)
-        throw InputError("/max_cases", "found " + std::to_string(campaign.max_cases) + " while max_samples = " +
-                                           std::to_string(ad.max_samples) + " expands to " + std::to_string(most) +
-                                           " cases, expected at least that many (raise max_cases or pass --force)");
-    }
+    check_case_count(campaign, cases, opt, steps);
     std::vector<const Case*> selected;
     if (steps.select) selected = steps.select(cases);
     else
@@ -745,11 +812,7 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
     if (opt.repair) report_repair(opt.output_dir, repair_store(dir, campaign, selected, selected.size()));
     Store store(dir, campaign, selected.size(), opt.resume);
     if (steps.after_store) steps.after_store(dir);
-    const std::set<std::string> done = store.finished_keys();
-    std::vector<const Case*> todo;
-    for (const Case* c : selected)
-      if (!done.count(c->key)) todo.push_back(c);
-    order_longest_first(todo);
+    const std::vector<const Case*> todo = cases_to_run(selected, store);
 
     const int n_threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
     if (!opt.quiet) {
@@ -759,47 +822,9 @@ int run_pipeline(const nlohmann::json& root, const RunOptions& opt, const Pipeli
       std::fprintf(stderr, "viaduct run: %s — %s (%zu to run) on %d thread%s → %s\n", campaign.name.c_str(), counted.c_str(),
                    todo.size(), n_threads, n_threads == 1 ? "" : "s", opt.output_dir.c_str());
     }
-
-    // SIGINT/SIGTERM from here until the exports are written: no new case starts, the finished ones are
-    // kept, and the exports are never left half-done.
-    stop_requested().store(false);
-    struct sigaction sa {
-    }, old_int{}, old_term{};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-    struct RestoreSignals {
-      struct sigaction i, t;
-      ~RestoreSignals() {
-        sigaction(SIGINT, &i, nullptr);
-        sigaction(SIGTERM, &t, nullptr);
-      }
-    } restore_signals{old_int, old_term};
-
-    Progress progress(selected.size(), selected.size() - todo.size(), opt.quiet, steps.what);
-    std::string store_error;
-    const auto t0 = std::chrono::steady_clock::now();
-    std::size_t n_stored = 0;
-    const auto store_result = [&](const Case& c, const CaseResult& r) {
-      store.insert(c, campaign, r);
-      progress.tick();
-      if (opt.on_case_stored) opt.on_case_stored(++n_stored, todo.size());
-    };
-    if (opt.case_loop) opt.case_loop(*prepared, todo, store_result);  // the scale-out hook (campaigns/mpi_runner.cpp)
-    else store_error = run_case_loop(*prepared, todo, n_threads, store_result, opt.block);
-    progress.finish();
-    if (!store_error.empty())
-      throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with " +
-                               steps.resume_hint + ")");
-    const PipelineRun run{campaign,
-                          cases,
-                          selected,
-                          *prepared,
-                          store,
-                          todo.size(),
-                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                          n_threads};
+    const StopOnSignals stop_on_signals;  // from here until the exports are written
+    const double wall_s = run_cases(*prepared, todo, selected.size(), store, opt, steps, n_threads);
+    const PipelineRun run{campaign, cases, selected, *prepared, store, todo.size(), wall_s, n_threads};
     return steps.exports(run);
   } catch (...) {
     return exit_status_of_current_error("run");

@@ -129,49 +129,80 @@ CsvTable parse_csv(const std::string& text) {
   return t;
 }
 
-RunFolder read_run_folder(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw ReportInputError(dir.string() + ": not a folder (expected the -o DIR of viaduct run or simulate)");
-  RunFolder f;
-  f.dir = dir;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file(ec)) f.files[e.path().filename().string()] = e.file_size(ec);
+namespace {
 
+// summary.json, strictly: present, JSON, an object.
+json read_summary(const fs::path& dir) {
   const auto summary_text = read_text(dir / "summary.json");
   if (!summary_text)
     throw ReportInputError((dir / "summary.json").string() + ": not found (run `viaduct run CAMPAIGN.json -o " + dir.string() +
                            "` or `viaduct simulate` first)");
+  json summary;
   try {
-    f.summary = json::parse(*summary_text);
+    summary = json::parse(*summary_text);
   } catch (const json::exception& e) {
     throw ReportInputError((dir / "summary.json").string() + ": not valid JSON (" + e.what() + ")");
   }
-  if (!f.summary.is_object()) throw ReportInputError((dir / "summary.json").string() + ": expected a JSON object");
+  if (!summary.is_object()) throw ReportInputError((dir / "summary.json").string() + ": expected a JSON object");
+  return summary;
+}
 
-  // A campaign's summary has a schema "viaduct-summary/…" or cells/verdicts; a passage's has "analysis"/"sections".
-  const bool campaign_like = (f.summary.contains("schema") && f.summary["schema"].is_string() &&
-                              f.summary["schema"].get<std::string>().rfind("viaduct-summary", 0) == 0) ||
-                             f.summary.contains("cells") || f.summary.contains("verdicts") || f.files.count("results.sqlite");
-  f.kind = campaign_like ? FolderKind::campaign : FolderKind::passage;
-
-  if (f.kind == FolderKind::passage) {
-    if (const auto h = read_text(dir / "history.csv")) f.history = parse_csv(*h);
-    else f.missing.push_back("history.csv (the passage's time histories): not found, no time-history plots");
-    if (const auto m = read_text(dir / "model.json")) {
-      try {
-        f.model = json::parse(*m);
-      } catch (const json::exception&) {
-        f.missing.push_back("model.json: not valid JSON");
-      }
-    } else {
-      f.missing.push_back(
-          "model.json (the passage's input): not in the folder (`viaduct simulate` does not copy it), "
-          "so the inputs section shows only what summary.json records");
+// A passage's folder (viaduct simulate): its histories and, if there, its model.
+void read_passage_files(const fs::path& dir, RunFolder& f) {
+  if (const auto h = read_text(dir / "history.csv")) f.history = parse_csv(*h);
+  else f.missing.push_back("history.csv (the passage's time histories): not found, no time-history plots");
+  if (const auto m = read_text(dir / "model.json")) {
+    try {
+      f.model = json::parse(*m);
+    } catch (const json::exception&) {
+      f.missing.push_back("model.json: not valid JSON");
     }
-    return f;
+  } else {
+    f.missing.push_back(
+        "model.json (the passage's input): not in the folder (`viaduct simulate` does not copy it), "
+        "so the inputs section shows only what summary.json records");
   }
+}
 
+// The store of a campaign's folder: its meta (and the campaign, if campaign.json gave none), the number
+// of stored cases and the governing case's history. A damaged or unreadable store is named, not read.
+void read_store(const fs::path& dir, RunFolder& f) {
+  try {
+    Sqlite db(dir / "results.sqlite");
+    // A damaged store (structure or a row's checksum) is named in the report, not read (issue 18).
+    if (const std::string damage = campaigns::store_damage(dir / "results.sqlite"); !damage.empty())
+      throw std::runtime_error("the store is damaged (" + damage.substr(0, 300) +
+                               "); repair it with `viaduct run CAMPAIGN.json -o DIR --resume --repair`, or start the "
+                               "campaign afresh in another folder");
+    for (const auto& [k, v] : db.query("SELECT key, value FROM meta")) {
+      if (k != "campaign") {
+        f.store_meta[k] = v;
+      } else if (f.campaign.is_null()) {
+        try {
+          f.campaign = json::parse(v);
+          f.campaign_source = "results.sqlite";
+        } catch (const json::exception&) {
+        }
+      }
+    }
+    const auto n = db.query("SELECT COUNT(*) FROM cases");
+    if (!n.empty()) f.n_stored_cases = static_cast<std::size_t>(std::stoull(n[0].first));
+    // The governing case's history, if the run kept histories (outputs.keep_histories).
+    const json& gov = summary_governing_case(f.summary);
+    if (gov.is_string()) {
+      const auto h = db.query("SELECT key, csv FROM histories WHERE key = ?", gov.get<std::string>());
+      if (!h.empty()) {
+        f.history = parse_csv(h[0].second);
+        f.history_case = h[0].first;
+      }
+    }
+  } catch (const std::exception& e) {
+    f.missing.push_back(std::string("results.sqlite: could not be read (") + e.what() + ")");
+  }
+}
+
+// A campaign's folder: the normalised campaign, cases.csv and the store.
+void read_campaign_files(const fs::path& dir, RunFolder& f) {
   if (const auto c = read_text(dir / "campaign.json")) {
     try {
       f.campaign = json::parse(*c);
@@ -182,49 +213,32 @@ RunFolder read_run_folder(const fs::path& dir) {
   }
   if (const auto c = read_text(dir / "cases.csv")) f.cases = parse_csv(*c);
   else f.missing.push_back("cases.csv (per-case rows and seeds): not found");
-
-  if (f.files.count("results.sqlite")) {
-    try {
-      Sqlite db(dir / "results.sqlite");
-      // A damaged store (structure or a row's checksum) is named in the report, not read (issue 18).
-      if (const std::string damage = campaigns::store_damage(dir / "results.sqlite"); !damage.empty())
-        throw std::runtime_error("the store is damaged (" + damage.substr(0, 300) +
-                                 "); repair it with `viaduct run CAMPAIGN.json -o DIR --resume --repair`, or start the "
-                                 "campaign afresh in another folder");
-      for (const auto& [k, v] : db.query("SELECT key, value FROM meta")) {
-        if (k == "campaign") {
-          if (f.campaign.is_null()) {
-            try {
-              f.campaign = json::parse(v);
-              f.campaign_source = "results.sqlite";
-            } catch (const json::exception&) {
-            }
-          }
-        } else {
-          f.store_meta[k] = v;
-        }
-      }
-      const auto n = db.query("SELECT COUNT(*) FROM cases");
-      if (!n.empty()) f.n_stored_cases = static_cast<std::size_t>(std::stoull(n[0].first));
-      // The governing case's history, if the run kept histories (outputs.keep_histories).
-      const json& gov = summary_governing_case(f.summary);
-      if (gov.is_string()) {
-        const auto h = db.query("SELECT key, csv FROM histories WHERE key = ?", gov.get<std::string>());
-        if (!h.empty()) {
-          f.history = parse_csv(h[0].second);
-          f.history_case = h[0].first;
-        }
-      }
-    } catch (const std::exception& e) {
-      f.missing.push_back(std::string("results.sqlite: could not be read (") + e.what() + ")");
-    }
-  } else {
-    f.missing.push_back("results.sqlite (the store): not found");
-  }
+  if (f.files.count("results.sqlite")) read_store(dir, f);
+  else f.missing.push_back("results.sqlite (the store): not found");
   if (f.campaign.is_null())
     f.missing.push_back(
         "the normalised campaign (campaign.json or results.sqlite meta): not found, so the inputs "
         "section is empty");
+}
+
+}  // namespace
+
+RunFolder read_run_folder(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw ReportInputError(dir.string() + ": not a folder (expected the -o DIR of viaduct run or simulate)");
+  RunFolder f;
+  f.dir = dir;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file(ec)) f.files[e.path().filename().string()] = e.file_size(ec);
+  f.summary = read_summary(dir);
+  // A campaign's summary has a schema "viaduct-summary/…" or cells/verdicts; a passage's has "analysis"/"sections".
+  const bool campaign_like = (f.summary.contains("schema") && f.summary["schema"].is_string() &&
+                              f.summary["schema"].get<std::string>().rfind("viaduct-summary", 0) == 0) ||
+                             f.summary.contains("cells") || f.summary.contains("verdicts") || f.files.count("results.sqlite");
+  f.kind = campaign_like ? FolderKind::campaign : FolderKind::passage;
+  if (f.kind == FolderKind::passage) read_passage_files(dir, f);
+  else read_campaign_files(dir, f);
   return f;
 }
 
