@@ -145,7 +145,8 @@ struct Campaign {
   BridgeInput bridge;
   std::optional<TrackInput> track;
   SolverSettings solver;
-  std::optional<SolverSettings> interaction_solver;  // default: solver with the engine's interaction Newmark
+  std::optional<SolverSettings> interaction_solver;    // default: solver with the engine's interaction Newmark
+  std::string interaction_solver_pointer = "/solver";  // where it came from: "/interaction_solver" if given
   OutputSpec outputs;
   std::vector<TrainGroup> groups;
   IrregularitySpec irregularities;

@@ -36,7 +36,7 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
         in.interaction = true;
       }
       const PassageResult none;  // tensile contact is read from the cases below
-      for (const auto& w : passage_warnings(p.fe_of(g.variant), in, none))
+      for (const auto& w : passage_warnings(p.fe_of(g.variant), in, none, ia ? c.interaction_solver_pointer : "/solver"))
         add(g.name + "/" + t.name + (ia ? " at " + format_number(in.speed_m_per_s * 3.6) + " km/h" : ""), w);
     }
   }

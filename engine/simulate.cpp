@@ -54,8 +54,8 @@ PassageResult simulate_passage(const StructureModel& structure, const PassageInp
   return r;
 }
 
-std::vector<std::string> passage_warnings(const StructureModel& structure, const PassageInput& input,
-                                          const PassageResult& result) {
+std::vector<std::string> passage_warnings(const StructureModel& structure, const PassageInput& input, const PassageResult& result,
+                                          const std::string& solver_pointer) {
   std::vector<std::string> w;
   // Bare-bridge frequencies n₀ and n₃ (the deck alone, as EN 1991-2 §6.4.6 reads them).
   const BridgeInput& bare_in = structure.bridge_input();
@@ -63,7 +63,7 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
   const double n0 = f.front(), n3 = f.back();
   const double f_cut = std::max({30.0, 1.5 * n0, n3});  // EN 1990 A2.4.4.2.1(4)P
   if (input.solver.dt_s > 1.0 / (10.0 * f_cut))
-    w.push_back("dt_s = " + format_number(input.solver.dt_s) + " s is coarser than 1/(10·f_cut) = " +
+    w.push_back(solver_pointer + "/dt_s = " + format_number(input.solver.dt_s) + " s is coarser than 1/(10·f_cut) = " +
                 format_number(1.0 / (10.0 * f_cut)) + " s for f_cut = " + format_number(f_cut) +
                 " Hz (EN 1990 A2.4.4.2.1(4)P): deck accelerations up to the cut-off are not resolved");
   // Highest half-wave number below f_cut on each span, as if simply supported: k² n₁(span) ≤ f_cut.

@@ -3,6 +3,9 @@
 // moving forces (`"interaction": false`), or the coupled train–track–bridge solution. One switch on one
 // model (issue 3): the structure is the same in all three.
 
+#include <string>
+#include <vector>
+
 #include "engine/coupled_passage.hpp"
 #include "engine/passage.hpp"
 
@@ -16,9 +19,9 @@ PassageResult simulate_passage(const StructureModel& structure, const PassageInp
 // two elements per half-wave of the highest simply supported mode below f_cut; (3) with interaction, an
 // approach shorter than one period of the slowest vehicle mode at the passage speed (its entry transient
 // has not decayed when the train reaches the bridge); (4) a tensile contact force. The mesh and approach
-// warnings name their JSON pointer ("/bridge/element_m = 2 m …"); the step's says "dt_s" (it is
-// /solver/dt_s or, for a campaign's interaction groups, /interaction_solver/dt_s).
-std::vector<std::string> passage_warnings(const StructureModel& structure, const PassageInput& input,
-                                          const PassageResult& result);
+// warnings name their JSON pointer ("/bridge/element_m = 2 m …"), the step's under `solver_pointer`
+// (MODEL.json's /solver; a campaign's interaction groups step with /interaction_solver where it is given).
+std::vector<std::string> passage_warnings(const StructureModel& structure, const PassageInput& input, const PassageResult& result,
+                                          const std::string& solver_pointer = "/solver");
 
 }  // namespace viaduct
