@@ -229,128 +229,177 @@ struct Dispatch {
 // input, a store conflict) it only answers "none left", so the workers end. Throws the first error.
 // The blocks are sized as on one process for every thread of the job (threads × ranks: the workers
 // run as many as rank 0, run_campaign_mpi).
-void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, int block_size, bool quiet,
-           const std::function<void(const Case&, const CaseResult&)>& store) {
-  Dispatch d;
-  if (prepared) {
-    d.todo = blocks_for_threads(*prepared, todo, threads * n_ranks, block_size);
-    if (!quiet)
-      std::fprintf(stderr, "viaduct run: MPI: %zu cases in %zu blocks (cases that share a step matrix run together)\n",
-                   todo.size(), d.todo.size());
-  }
-  std::vector<const Case*> by_index;
-  for (const Case* c : todo) {
-    if (static_cast<std::size_t>(c->index) >= by_index.size()) by_index.resize(c->index + 1, nullptr);
-    by_index[c->index] = c;
-  }
-  std::mutex results_m;
-  std::deque<std::pair<const Case*, CaseResult>> local_results;
-  std::vector<std::thread> pool;
-  std::atomic<int> running{0};
-  if (prepared)
-    for (int t = 0; t < threads; ++t) {
-      ++running;
-      pool.emplace_back([&] {
-        while (const Block* b = d.take()) {
-          try {
-            std::vector<CaseResult> r = run_case_block(*prepared, *b);
-            std::lock_guard<std::mutex> lock(results_m);
-            for (std::size_t k = 0; k < r.size(); ++k) local_results.emplace_back((*b)[k], std::move(r[k]));
-          } catch (const std::exception& e) {
-            d.fail(e);
-          }
-        }
-        --running;
-      });
+// Rank 0's side of the job: the blocks handed out to its own threads and the workers' slots, every
+// result stored as it comes (serve).
+class Coordinator {
+ public:
+  Coordinator(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, int block_size,
+              bool quiet, const std::function<void(const Case&, const CaseResult&)>& store)
+      : n_ranks_(n_ranks), prepared_(prepared), quiet_(quiet), store_(store) {
+    if (prepared) {
+      d_.todo = blocks_for_threads(*prepared, todo, threads * n_ranks, block_size);
+      if (!quiet)
+        std::fprintf(stderr, "viaduct run: MPI: %zu cases in %zu blocks (cases that share a step matrix run together)\n",
+                     todo.size(), d_.todo.size());
     }
-  bool store_failed = false;  // after a failed write, the error is what is reported
-  auto store_one = [&](const Case& c, const CaseResult& r) {
-    if (store_failed) return;
-    try {
-      store(c, r);
-    } catch (const std::exception& e) {
-      store_failed = true;
-      d.fail(e);
+    for (const Case* c : todo) {
+      if (static_cast<std::size_t>(c->index) >= by_index_.size()) by_index_.resize(c->index + 1, nullptr);
+      by_index_[c->index] = c;
     }
-  };
+    if (prepared)
+      for (int t = 0; t < threads; ++t) start_thread();
+  }
+  // Left by an exception (a malformed message, a failed send): no block is handed out any more, and the
+  // local threads end their current one and are joined (a joinable thread's destructor would abort).
+  ~Coordinator() {
+    bool joinable = false;
+    for (const auto& t : pool_) joinable = joinable || t.joinable();
+    if (!joinable) return;
+    d_.fail(std::runtime_error("MPI: rank 0 stopped serving"));
+    for (auto& t : pool_)
+      if (t.joinable()) t.join();
+  }
+  Coordinator(const Coordinator&) = delete;
+  Coordinator& operator=(const Coordinator&) = delete;
 
-  int byes = 0;
-  double wait_s = 0.0;  // the workers' time between asking for a case and receiving it
-  long n_waits = 0;
-  Nap nap;
-  std::vector<std::string> worker_notes;
-  while (true) {
-    bool busy = false;
+  // Until every worker has said BYE, the local threads have ended and their results are stored.
+  void run() {
+    Nap nap;
+    while (true) {
+      bool busy = store_local_results();
+      MPI_Status st;
+      if (auto msg = poll(MPI_ANY_SOURCE, MPI_ANY_TAG, st)) {
+        busy = true;
+        Reader rd{*msg};
+        if (st.MPI_TAG == tag_bye) on_bye(rd, st.MPI_SOURCE);
+        else if (st.MPI_TAG == tag_work) on_work(rd, st.MPI_SOURCE);
+      }
+      if (byes_ == n_ranks_ - 1 && running_.load() == 0) {
+        std::lock_guard<std::mutex> lock(results_m_);
+        if (local_results_.empty()) break;
+      }
+      if (busy) nap.reset();
+      else nap();
+    }
+  }
+
+  // The threads joined, the workers' notes and the scheduler's overhead said; throws the first error.
+  void finish() {
+    for (auto& t : pool_) t.join();
+    if (prepared_ && !quiet_) {
+      for (const auto& n : worker_notes_) std::fprintf(stderr, "viaduct run: %s (its share ran on the other ranks)\n", n.c_str());
+      // The scheduler's overhead as a worker sees it: the round trip to rank 0 for its next block.
+      if (n_waits_ > 0)
+        std::fprintf(stderr,
+                     "viaduct run: MPI: %ld hand-outs to %d worker rank%s, %.3f ms wait per block on average "
+                     "(a worker's thread between handing in a block and receiving the next)\n",
+                     n_waits_, n_ranks_ - 1, n_ranks_ == 2 ? "" : "s", wait_s_ / n_waits_ * 1e3);
+    }
+    if (d_.input_error) throw *d_.input_error;
+    if (!d_.error.empty()) throw std::runtime_error(d_.error);
+  }
+
+ private:
+  void start_thread() {
+    ++running_;
+    pool_.emplace_back([this] {
+      while (const Block* b = d_.take()) {
+        try {
+          std::vector<CaseResult> r = run_case_block(*prepared_, *b);
+          std::lock_guard<std::mutex> lock(results_m_);
+          for (std::size_t k = 0; k < r.size(); ++k) local_results_.emplace_back((*b)[k], std::move(r[k]));
+        } catch (const std::exception& e) {
+          d_.fail(e);
+        }
+      }
+      --running_;
+    });
+  }
+  // The local threads' finished results into the store; whether there were any.
+  bool store_local_results() {
+    bool any = false;
     for (;;) {
       std::pair<const Case*, CaseResult> item;
       {
-        std::lock_guard<std::mutex> lock(results_m);
-        if (local_results.empty()) break;
-        item = std::move(local_results.front());
-        local_results.pop_front();
+        std::lock_guard<std::mutex> lock(results_m_);
+        if (local_results_.empty()) break;
+        item = std::move(local_results_.front());
+        local_results_.pop_front();
       }
       store_one(*item.first, item.second);
-      busy = true;
+      any = true;
     }
-    MPI_Status st;
-    if (auto msg = poll(MPI_ANY_SOURCE, MPI_ANY_TAG, st)) {
-      busy = true;
-      Reader rd{*msg};
-      if (st.MPI_TAG == tag_bye) {
-        ++byes;
-        const std::uint8_t flags = rd.u8();
-        wait_s += rd.f64();
-        n_waits += rd.i32();
-        if (flags & has_error) worker_notes.push_back("rank " + std::to_string(st.MPI_SOURCE) + ": " + rd.str());
-      } else if (st.MPI_TAG == tag_work) {
-        const std::int32_t slot = rd.i32();
-        const std::uint8_t flags = rd.u8();
-        std::vector<CaseResult> results;
-        if (flags & has_result)
-          for (std::int32_t k = 0, n = rd.i32(); k < n; ++k) results.push_back(get_result(rd));
-        if (flags & has_error) {
-          const std::string pointer = rd.str(), message = rd.str();
-          if (flags & is_failure) d.fail(std::runtime_error("rank " + std::to_string(st.MPI_SOURCE) + ": " + message));
-          else d.fail(InputError(pointer, message));
-        }
-        // The next block first, then the store's commits: the worker computes meanwhile.
-        if (flags & wants_more) {
-          const Block* b = d.take();
-          Writer w;
-          w.i32(slot);
-          w.i32(b ? static_cast<std::int32_t>(b->size()) : 0);
-          if (b)
-            for (const Case* c : *b) w.i32(c->index);
-          send(w, st.MPI_SOURCE, tag_assign);
-        }
-        for (const CaseResult& r : results) {
-          const Case* c = static_cast<std::size_t>(r.index) < by_index.size() ? by_index[r.index] : nullptr;
-          if (!c || c->key != r.key)
-            d.fail(std::runtime_error("MPI: rank " + std::to_string(st.MPI_SOURCE) + " returned case " + r.key +
-                                      ", which was not handed out"));
-          else store_one(*c, r);
-        }
-      }
-    }
-    if (byes == n_ranks - 1 && running.load() == 0) {
-      std::lock_guard<std::mutex> lock(results_m);
-      if (local_results.empty()) break;
-    }
-    if (busy) nap.reset();
-    else nap();
+    return any;
   }
-  for (auto& t : pool) t.join();
-  if (prepared && !quiet) {
-    for (const auto& n : worker_notes) std::fprintf(stderr, "viaduct run: %s (its share ran on the other ranks)\n", n.c_str());
-    // The scheduler's overhead as a worker sees it: the round trip to rank 0 for its next block.
-    if (n_waits > 0)
-      std::fprintf(stderr,
-                   "viaduct run: MPI: %ld hand-outs to %d worker rank%s, %.3f ms wait per block on average "
-                   "(a worker's thread between handing in a block and receiving the next)\n",
-                   n_waits, n_ranks - 1, n_ranks == 2 ? "" : "s", wait_s / n_waits * 1e3);
+  void store_one(const Case& c, const CaseResult& r) {
+    if (store_failed_) return;  // after a failed write, the error is what is reported
+    try {
+      store_(c, r);
+    } catch (const std::exception& e) {
+      store_failed_ = true;
+      d_.fail(e);
+    }
   }
-  if (d.input_error) throw *d.input_error;
-  if (!d.error.empty()) throw std::runtime_error(d.error);
+  void on_bye(Reader& rd, int source) {
+    ++byes_;
+    const std::uint8_t flags = rd.u8();
+    wait_s_ += rd.f64();
+    n_waits_ += rd.i32();
+    if (flags & has_error) worker_notes_.push_back("rank " + std::to_string(source) + ": " + rd.str());
+  }
+  // A worker's block (its results or its error) and, if it asks, its next block — handed out before
+  // the store's commits, so that the worker computes meanwhile.
+  void on_work(Reader& rd, int source) {
+    const std::int32_t slot = rd.i32();
+    const std::uint8_t flags = rd.u8();
+    std::vector<CaseResult> results;
+    if (flags & has_result)
+      for (std::int32_t k = 0, n = rd.i32(); k < n; ++k) results.push_back(get_result(rd));
+    if (flags & has_error) {
+      const std::string pointer = rd.str(), message = rd.str();
+      if (flags & is_failure) d_.fail(std::runtime_error("rank " + std::to_string(source) + ": " + message));
+      else d_.fail(InputError(pointer, message));
+    }
+    if (flags & wants_more) {
+      const Block* b = d_.take();
+      Writer w;
+      w.i32(slot);
+      w.i32(b ? static_cast<std::int32_t>(b->size()) : 0);
+      if (b)
+        for (const Case* c : *b) w.i32(c->index);
+      send(w, source, tag_assign);
+    }
+    for (const CaseResult& r : results) {
+      const Case* c = static_cast<std::size_t>(r.index) < by_index_.size() ? by_index_[r.index] : nullptr;
+      if (!c || c->key != r.key)
+        d_.fail(
+            std::runtime_error("MPI: rank " + std::to_string(source) + " returned case " + r.key + ", which was not handed out"));
+      else store_one(*c, r);
+    }
+  }
+
+  const int n_ranks_;
+  const Prepared* prepared_;
+  const bool quiet_;
+  const std::function<void(const Case&, const CaseResult&)>& store_;
+  Dispatch d_;
+  std::vector<const Case*> by_index_;
+  std::mutex results_m_;
+  std::deque<std::pair<const Case*, CaseResult>> local_results_;
+  std::vector<std::thread> pool_;
+  std::atomic<int> running_{0};
+  bool store_failed_ = false;
+  int byes_ = 0;
+  double wait_s_ = 0.0;  // the workers' time between asking for a case and receiving it
+  long n_waits_ = 0;
+  std::vector<std::string> worker_notes_;
+};
+
+void serve(int n_ranks, const Prepared* prepared, const std::vector<const Case*>& todo, int threads, int block_size, bool quiet,
+           const std::function<void(const Case&, const CaseResult&)>& store) {
+  Coordinator coordinator(n_ranks, prepared, todo, threads, block_size, quiet, store);
+  coordinator.run();
+  coordinator.finish();
 }
 
 int run_root(const nlohmann::json& root, const RunOptions& opt, int n_ranks) {

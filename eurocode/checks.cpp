@@ -222,6 +222,82 @@ Verdict check_passenger_comfort(double b, ComfortLevel level, std::optional<Gove
   return v;
 }
 
+namespace {
+
+// Eq. (6.15) for one quantity (0: displacement, 1: bending moment): per case, (1 + φ'dyn + φ''/2)·S_train
+// = max|y_dyn| + (φ''/2)·S_train; the verdict is the section and case of highest utilisation against
+// Φ·S_LM71. None where no section has a reference; incomplete where no case has a result.
+std::optional<Verdict> dynamic_factor_verdict(int which, const ModalBasis& basis, const EnvelopeResult& env,
+                                              const std::vector<StaticPeaks>& lm71, const DesignCheckInput& in) {
+  const int nv = static_cast<int>(env.speeds_m_per_s.size()), n_cases = static_cast<int>(env.cases.size());
+  std::optional<Verdict> best;
+  int n_present = 0;
+  for (int c = 0; c < n_cases; ++c) n_present += env.has(c) ? 1 : 0;
+  for (std::size_t s = 0; s < env.sections.size(); ++s) {
+    const double lm = which == 0 ? lm71[s].max_abs_displacement_m : lm71[s].max_abs_moment_Nm;
+    if (!(lm > 0)) continue;
+    for (int c = 0; c < n_cases; ++c) {
+      if (!env.has(c)) continue;  // a failed case: the verdicts over the others are incomplete (the caller's)
+      const int t = c / nv;
+      const double v = env.speeds_m_per_s[c % nv];
+      const double dyn = which == 0 ? env.cases[c][s].max_abs_displacement_m : env.cases[c][s].max_abs_moment_Nm;
+      const double st = which == 0 ? env.static_peaks[t][s].max_abs_displacement_m : env.static_peaks[t][s].max_abs_moment_Nm;
+      if (!(st > 0)) continue;
+      DynamicFactorInput d;
+      d.phi_dyn_prime = phi_dyn_prime(dyn, st);
+      d.phi_double_prime = phi_double_prime(v, in.determinant_length_m, basis.n0_hz);
+      d.train_static_effect = st;
+      d.lm71_static_effect = lm;
+      d.determinant_length_m = in.determinant_length_m;
+      d.maintenance = in.maintenance;
+      d.quantity = which == 0 ? "vertical displacement" : "bending moment";
+      d.unit = which == 0 ? "m" : "N*m";
+      d.governing = GoverningCase{env.train_names[static_cast<std::size_t>(t)], v, env.sections[s].x_m};
+      Verdict vd = check_dynamic_factor(d);
+      if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
+    }
+  }
+  if (!best && n_present == 0) {  // configured, but no case has a result: said, not dropped
+    best = Verdict{};
+    best->id = "dynamic_factor_eq_6_15";
+    best->quantity = std::string(which == 0 ? "vertical displacement" : "bending moment") +
+                     ": (1 + phi'dyn + phi''/2) x train static vs Phi x LM71";
+    best->unit = which == 0 ? "m" : "N*m";
+    best->clause = "EN 1991-2 6.4.6.5 Eq. (6.15)";
+    best->status = CheckStatus::incomplete;
+    best->has_value = false;
+    best->limit_unverified = false;
+    best->note = "no case of the envelope has a result";
+  }
+  if (best) best->id += which == 0 ? "_displacement" : "_moment";
+  return best;
+}
+
+// L/600 under LM71 × Φ × α (EN 1990 A2.4.4.2.3), each section against the span it lies in; the
+// section of highest utilisation.
+Verdict lm71_deflection_verdict(const ModalBasis& basis, const EnvelopeResult& env, const std::vector<StaticPeaks>& lm71,
+                                double Phi, const DesignCheckInput& in) {
+  const auto& spans = basis.model->bridge_input().spans_m;
+  std::optional<Verdict> best;
+  for (std::size_t s = 0; s < env.sections.size(); ++s) {
+    double start = 0.0, span = spans.back();
+    for (double Ls : spans) {
+      if (env.sections[s].x_m <= start + Ls + 1e-9) {
+        span = Ls;
+        break;
+      }
+      start += Ls;
+    }
+    Verdict vd = check_vertical_deflection(Phi * lm71[s].max_abs_displacement_m, span,
+                                           GoverningCase{"LM71", 0.0, env.sections[s].x_m}, in.limits);
+    if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
+  }
+  best->note = "LM71 x alpha = " + std::to_string(in.lm71_alpha) + " x Phi = " + std::to_string(Phi) + ", static";
+  return std::move(*best);
+}
+
+}  // namespace
+
 std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult& env, const DesignCheckInput& in) {
   if (!basis.model) throw std::invalid_argument("design_checks: modal basis without a model");
   if (!(in.determinant_length_m > 0)) throw std::invalid_argument("design_checks: determinant_length_m must be > 0");
@@ -232,79 +308,12 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
   std::vector<double> xs;
   for (const auto& s : env.sections) xs.push_back(s.x_m);
   const auto lm71 = lm71_static_peaks(basis, xs, in.lm71_alpha, in.static_step_m);
-  const int nv = static_cast<int>(env.speeds_m_per_s.size()), n_cases = static_cast<int>(env.cases.size());
-  int n_present = 0;
-  for (int c = 0; c < n_cases; ++c) n_present += env.has(c) ? 1 : 0;
 
   std::vector<Verdict> out;
   out.push_back(check_deck_acceleration(env, in.track, in.limits));
-
-  // Eq. (6.15): per case, (1 + φ'dyn + φ''/2)·S_train = max|y_dyn| + (φ''/2)·S_train; the verdict is the
-  // section and case of highest utilisation against Φ·S_LM71.
-  for (int which = 0; which < 2; ++which) {
-    std::optional<Verdict> best;
-    for (std::size_t s = 0; s < env.sections.size(); ++s) {
-      const double lm = which == 0 ? lm71[s].max_abs_displacement_m : lm71[s].max_abs_moment_Nm;
-      if (!(lm > 0)) continue;
-      for (int c = 0; c < n_cases; ++c) {
-        if (!env.has(c)) continue;  // a failed case: the verdicts over the others are incomplete (the caller's)
-        const int t = c / nv;
-        const double v = env.speeds_m_per_s[c % nv];
-        const double dyn = which == 0 ? env.cases[c][s].max_abs_displacement_m : env.cases[c][s].max_abs_moment_Nm;
-        const double st = which == 0 ? env.static_peaks[t][s].max_abs_displacement_m : env.static_peaks[t][s].max_abs_moment_Nm;
-        if (!(st > 0)) continue;
-        DynamicFactorInput d;
-        d.phi_dyn_prime = phi_dyn_prime(dyn, st);
-        d.phi_double_prime = phi_double_prime(v, in.determinant_length_m, basis.n0_hz);
-        d.train_static_effect = st;
-        d.lm71_static_effect = lm;
-        d.determinant_length_m = in.determinant_length_m;
-        d.maintenance = in.maintenance;
-        d.quantity = which == 0 ? "vertical displacement" : "bending moment";
-        d.unit = which == 0 ? "m" : "N*m";
-        d.governing = GoverningCase{env.train_names[static_cast<std::size_t>(t)], v, env.sections[s].x_m};
-        Verdict vd = check_dynamic_factor(d);
-        if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
-      }
-    }
-    if (!best && n_present == 0) {  // configured, but no case has a result: said, not dropped
-      best = Verdict{};
-      best->id = "dynamic_factor_eq_6_15";
-      best->quantity = std::string(which == 0 ? "vertical displacement" : "bending moment") +
-                       ": (1 + phi'dyn + phi''/2) x train static vs Phi x LM71";
-      best->unit = which == 0 ? "m" : "N*m";
-      best->clause = "EN 1991-2 6.4.6.5 Eq. (6.15)";
-      best->status = CheckStatus::incomplete;
-      best->has_value = false;
-      best->limit_unverified = false;
-      best->note = "no case of the envelope has a result";
-    }
-    if (best) {
-      best->id += which == 0 ? "_displacement" : "_moment";
-      out.push_back(std::move(*best));
-    }
-  }
-
-  // L/600 under LM71 × Φ × α, each section against the span it lies in.
-  {
-    const auto& spans = basis.model->bridge_input().spans_m;
-    std::optional<Verdict> best;
-    for (std::size_t s = 0; s < env.sections.size(); ++s) {
-      double start = 0.0, span = spans.back();
-      for (double Ls : spans) {
-        if (env.sections[s].x_m <= start + Ls + 1e-9) {
-          span = Ls;
-          break;
-        }
-        start += Ls;
-      }
-      Verdict vd = check_vertical_deflection(Phi * lm71[s].max_abs_displacement_m, span,
-                                             GoverningCase{"LM71", 0.0, env.sections[s].x_m}, in.limits);
-      if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
-    }
-    best->note = "LM71 x alpha = " + std::to_string(in.lm71_alpha) + " x Phi = " + std::to_string(Phi) + ", static";
-    out.push_back(std::move(*best));
-  }
+  for (int which = 0; which < 2; ++which)
+    if (auto v = dynamic_factor_verdict(which, basis, env, lm71, in)) out.push_back(std::move(*v));
+  out.push_back(lm71_deflection_verdict(basis, env, lm71, Phi, in));
   for (double x_end : {basis.beam.x_begin(), basis.beam.x_end()}) {
     Verdict vd = check_end_rotation(Phi * lm71_static_rotation_rad(basis, x_end, in.lm71_alpha, in.static_step_m),
                                     DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end}, in.limits);
