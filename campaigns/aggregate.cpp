@@ -662,8 +662,8 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
   return v;
 }
 
-// Passenger comfort (EN 1990 A2.4.4.3) where car bodies are recorded; configured but without a
-// passenger vehicle among them: not checked, said (and warned), not dropped.
+// Passenger comfort (EN 1990 A2.4.4.3) where car bodies are recorded; configured (an interaction group)
+// but without a recorded passenger vehicle: not checked, said (and warned), not dropped.
 std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellReduction& r, json& j) {
   const Campaign& c = *p.campaign;
   if (r.comfort.found()) {
@@ -674,7 +674,11 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
     flag_contact_loss(v);
     return v;
   }
-  if (!r.comfort_columns) return std::nullopt;
+  // Configured wherever a group runs the interaction solver (car bodies exist): not checked, with the
+  // reason, when none is recorded (outputs.vehicles empty) or none is a passenger vehicle.
+  const bool interaction =
+      std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) { return g.solver == GroupSolver::interaction; });
+  if (!r.comfort_columns && !interaction) return std::nullopt;
   eurocode::Verdict v;
   v.id = "passenger_comfort";
   v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
@@ -685,9 +689,23 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
   v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
   v.limit_unverified = false;
   v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
-  v.note = "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked";
+  v.note =
+      r.comfort_columns
+          ? "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked"
+          : "no car body recorded (outputs.vehicles is empty): comfort not checked";
   j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
   return v;
+}
+
+// With a line speed (checks.line_speed_kmh): do the speeds analysed reach the maximum design speed
+// (EN 1991-2 6.4.6.2(1))? The highest speed of any group counts.
+std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c) {
+  if (!c.checks.line_speed_m_per_s) return std::nullopt;
+  double top = 0.0;
+  for (const TrainGroup& g : c.groups)
+    for (double v : g.speeds_m_per_s) top = std::max(top, v);
+  if (!(top > 0)) return std::nullopt;  // no group with speeds: nothing was analysed (the campaign's own error)
+  return eurocode::check_speed_coverage(top, *c.checks.line_speed_m_per_s);
 }
 
 // Each nominal modal group's checks from its stored envelope (EN 1991-2 6.4.6 and EN 1990 A2.4.4.2:
@@ -732,6 +750,7 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
                                                  json& j) {
   std::vector<eurocode::Verdict> verdicts{deck_acceleration_verdict(p, r)};
   if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
+  if (auto v = speed_range_verdict(*p.campaign)) verdicts.push_back(*v);
   group_checks(p, cases, by_index, j, verdicts);
   for (const auto& v : eurocode::not_checkable_in_planar_model()) verdicts.push_back(v);
   make_ids_unique(verdicts);

@@ -284,6 +284,24 @@ const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campa
   return isec;
 }
 
+// A band limit of the FE deck accelerations below EN 1990 A2.4.4.2.1(4)P's max(30 Hz, 1.5 n0, n3) removes
+// response the check must keep (1 Hz turned a 9.8 m/s² fail into a 0.9 m/s² pass): refused; above it,
+// more is kept, which is allowed. Every bridge variant's cut-off counts.
+void check_acceleration_cutoff(const Campaign& c) {
+  const double cut = c.outputs.acceleration_cutoff_hz;
+  if (cut == 0.0) return;  // the EN cut-off of each variant
+  double en = 0.0;
+  for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v)
+    en = std::max(en, eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]));
+  if (cut < en)
+    throw InputError("/outputs/acceleration_cutoff_hz",
+                     "found " + format_number(cut) +
+                         " Hz, expected 0 (the EN 1990 cut-off) or at least the cut-off max(30 Hz, "
+                         "1.5 n0, n3) = " +
+                         format_number(en) + " Hz of this bridge (EN 1990 A2.4.4.2.1(4)P): a lower one removes " +
+                         "deck response the check must keep");
+}
+
 // n0 and n3 of each bridge variant with the track's mass (every group's bridge): Eurocode speed ranges
 // (v = n0·D/i) and the acceleration cut-off; the bare deck's n0 for the record. The FE model of the
 // bridge and track must build.
@@ -493,6 +511,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   if (!limits_norm.empty()) norm["limits"] = limits_norm;
   c.outputs = parse_output_spec(o.has("outputs") ? o.at("outputs") : json::object(), "/outputs", c.bridge, out_norm);
   norm["outputs"] = out_norm;
+  check_acceleration_cutoff(c);
   c.irregularities =
       parse_irregularities(o.has("irregularities") ? o.at("irregularities") : json::object(), "/irregularities", c, irr_norm);
   norm["irregularities"] = irr_norm;

@@ -168,7 +168,7 @@ std::vector<double> eurocode_speeds(const JsonObject& o, const Campaign& c, json
   return v;
 }
 
-// {"from_kmh", "to_kmh", "step_kmh"}: from + i·step up to `to`.
+// {"from_kmh", "to_kmh", "step_kmh"}: from + i·step up to `to`, and `to` itself (both ends included).
 std::vector<double> speed_range(const JsonObject& o, json& normalised) {
   std::vector<double> v;
   const double from = o.number("from_kmh", NumberRule::positive, "km/h");
@@ -185,6 +185,9 @@ std::vector<double> speed_range(const JsonObject& o, json& normalised) {
   // Speeds from + i·step up to `to` (inclusive to a relative 1e-9, so 100…400 step 5 includes 400).
   const int n = static_cast<int>(std::floor((to - from) / step + 1e-9)) + 1;
   for (int i = 0; i < n; ++i) v.push_back(eurocode::round_kmh(from + i * step) / 3.6);  // exact decimals in km/h
+  // A `to` off the step grid is the last speed: 200…275 step 40 ran 200 and 240 only, and passed a
+  // bridge that fails at 275 (docs/campaign.md promises both ends).
+  if (to - (from + (n - 1) * step) > 1e-9 * step) v.push_back(eurocode::round_kmh(to) / 3.6);
   normalised = {{"from_kmh", from}, {"to_kmh", to}, {"step_kmh", step}};
   return v;
 }
@@ -419,6 +422,17 @@ OutputSpec parse_output_spec(const json& j, const std::string& ptr, const Bridge
         throw InputError(json_pointer_append(o.pointer("sections_m"), k),
                          "found " + fmt(s.sections_m[k]) + ", expected a deck section in [0, " + fmt(L) + "] m");
     if (s.sections_m.empty()) throw InputError(o.pointer("sections_m"), "found [], expected at least one deck section");
+    // A deck on rigid bearings does not move over them: sections there alone gave a deck acceleration
+    // and deflection of exactly 0, and a pass.
+    auto at_rigid_support = [&](double x) {
+      for (const BridgeSupport& b : supports_of(bridge))
+        if (b.vertical.kind == SupportStiffness::Kind::rigid && std::abs(x - b.x_m) <= 1e-6 * std::max(1.0, L)) return true;
+      return false;
+    };
+    if (std::all_of(s.sections_m.begin(), s.sections_m.end(), at_rigid_support))
+      throw InputError(o.pointer("sections_m"),
+                       "found only sections over rigid supports (the deck does not move there: every response would be 0), "
+                       "expected at least one section within a span (e.g. mid-span; the default is every mid-span)");
   } else {
     double x = 0.0;
     for (double span : bridge.spans_m) {

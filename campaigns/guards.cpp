@@ -14,6 +14,22 @@ namespace viaduct::campaigns {
 
 using json = nlohmann::json;
 
+namespace {
+
+// Whether some deck section lies in the middle half of a span, where the first modes of that span peak;
+// sections near the supports alone see a fraction of the deck's acceleration.
+bool section_in_a_middle_half(const Campaign& c) {
+  double start = 0.0;
+  for (double span : c.bridge.spans_m) {
+    for (double x : c.outputs.sections_m)
+      if (x >= start + 0.25 * span && x <= start + 0.75 * span) return true;
+    start += span;
+  }
+  return false;
+}
+
+}  // namespace
+
 json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;
   json out = json::array();
@@ -21,6 +37,10 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
   auto add = [&](const std::string& scope, const std::string& message) {
     if (seen.insert(message).second) out.push_back({{"scope", scope}, {"message", message}});
   };
+  if (!section_in_a_middle_half(c))
+    add("outputs",
+        "/outputs/sections_m: no section lies in the middle half of a span, where the deck's first modes peak: "
+        "the deck-acceleration and deflection verdicts may miss the deck's maximum (the default is every mid-span)");
   for (const auto& g : c.groups) {
     if (g.solver == GroupSolver::modal || g.speeds_m_per_s.empty()) continue;  // no FE time step or mesh
     for (const auto& t : g.trains) {

@@ -99,19 +99,6 @@ void check_span_properties(const BridgeInput& b) {
                          " mass_kg_per_m values, expected one value per span (" + std::to_string(n_spans) + ")");
 }
 
-// The bridge's supports; by default rigid vertical, free rotation at every span end (simply supported
-// / continuous).
-std::vector<BridgeSupport> supports_of(const BridgeInput& b) {
-  if (!b.supports.empty()) return b.supports;
-  std::vector<BridgeSupport> supports{{0.0, SupportStiffness::rigid(), SupportStiffness::free()}};
-  double x = 0.0;
-  for (double span : b.spans_m) {
-    x += span;
-    supports.push_back({x, SupportStiffness::rigid(), SupportStiffness::free()});
-  }
-  return supports;
-}
-
 // The rail beam from −approach to L + after, element = sleeper spacing / n, its DOFs numbered first.
 // Its ends are clamped: beyond them the track is the rigid ground that wheels off the model roll on,
 // so a wheel enters and leaves with continuous position and slope (no impulse).
@@ -371,6 +358,17 @@ double StructureModel::bridge_moment(const double* q, int stride, double x_m) co
   double xi = 0.0;
   const int e = bridge_.element_at(x_m, &xi);
   return element_curvature(e, xi);
+}
+
+std::vector<BridgeSupport> supports_of(const BridgeInput& b) {
+  if (!b.supports.empty()) return b.supports;
+  std::vector<BridgeSupport> supports{{0.0, SupportStiffness::rigid(), SupportStiffness::free()}};
+  double x = 0.0;
+  for (double span : b.spans_m) {
+    x += span;
+    supports.push_back({x, SupportStiffness::rigid(), SupportStiffness::free()});
+  }
+  return supports;
 }
 
 }  // namespace viaduct

@@ -78,5 +78,8 @@ class StructureModel {
 
 // Mesh of the bridge beam: spans divided into whole elements of element_m.
 std::vector<double> bridge_node_positions(const BridgeInput& bridge);
+// The bridge's supports: as given, or by default rigid vertical, free rotation at every span end
+// (simply supported / continuous).
+std::vector<BridgeSupport> supports_of(const BridgeInput& b);
 
 }  // namespace viaduct

@@ -198,6 +198,32 @@ Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCas
   return v;
 }
 
+Verdict check_speed_coverage(double highest_speed_m_per_s, double max_line_speed_m_per_s) {
+  if (!(highest_speed_m_per_s > 0) || !(max_line_speed_m_per_s > 0))
+    throw std::invalid_argument("check_speed_coverage: speeds must be > 0");
+  const double top_kmh = speed_kmh(highest_speed_m_per_s);
+  const double design_kmh = speed_kmh(max_design_speed_factor * max_line_speed_m_per_s);
+  Verdict v;
+  v.id = "speed_range";
+  v.quantity = "highest speed analysed vs the maximum design speed (1.2 x maximum line speed)";
+  v.unit = "km/h";
+  v.value = top_kmh;
+  v.limit = design_kmh;
+  v.utilisation = design_kmh / top_kmh;
+  v.clause = "EN 1991-2 6.4.6.2(1)";
+  v.limit_unverified = false;
+  v.limit_source = "EN 1991-2 6.4.6.2(1): maximum design speed = 1.2 x maximum line speed [Vs]";
+  if (top_kmh >= design_kmh * (1 - 1e-9)) {
+    v.status = CheckStatus::pass;
+    return v;
+  }
+  v.status = CheckStatus::incomplete;
+  v.note = "the speeds analysed stop at " + format_ratio(top_kmh) + " km/h, below the maximum design speed " +
+           format_ratio(design_kmh) + " km/h = 1.2 x checks.line_speed_kmh: the dynamic checks above " + format_ratio(top_kmh) +
+           " km/h were not made (extend the speeds, or use {\"eurocode\": {...}})";
+  return v;
+}
+
 const Limit& comfort_limit(ComfortLevel c, const DesignLimits& l) {
   switch (c) {
     case ComfortLevel::very_good: return l.comfort_very_good_ms2;

@@ -112,6 +112,14 @@ double comfort_limit_ms2(ComfortLevel c);  // recommended: 1.0 / 1.3 / 2.0 m/s²
 Verdict check_passenger_comfort(double car_body_acceleration_ms2, ComfortLevel level, std::optional<GoverningCase> g = {},
                                 const DesignLimits& limits = DesignLimits::recommended());
 
+// ---- Speeds analysed, EN 1991-2 6.4.6.2(1) [Vs]: up to the maximum design speed, 1.2 × the maximum
+// line speed (docs: eurocode-and-data.md §2.3) ----
+// Pass when the highest speed analysed reaches 1.2 × the line speed (to a relative 1e-9: the Eurocode
+// range's own top); else incomplete — the dynamic checks above that speed were not made, so no verdict
+// of the campaign is a pass there. Value and limit in km/h; utilisation = limit / value (≤ 1 passes).
+constexpr double max_design_speed_factor = 1.2;  // EN 1991-2 6.4.6.2(1)
+Verdict check_speed_coverage(double highest_speed_m_per_s, double max_line_speed_m_per_s);
+
 // ---- All checks from one modal HSLM / real-train envelope ----
 struct DesignCheckInput {
   TrackForm track = TrackForm::ballasted;

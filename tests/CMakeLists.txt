@@ -19,7 +19,7 @@ function(viaduct_add_tests lib)
   add_executable(tests_${lib} ${sources} $<TARGET_OBJECTS:viaduct_catch_main>)
   target_link_libraries(tests_${lib} PRIVATE viaduct_${lib} Catch2::Catch2 ${ARGN})
   target_compile_definitions(tests_${lib} PRIVATE VIADUCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(tests_${lib} TEST_PREFIX "${lib}: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(tests_${lib} TEST_PREFIX "${lib}: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endfunction()
 
 viaduct_add_tests(input)
@@ -50,7 +50,7 @@ if(app_test_sources)
   target_compile_definitions(tests_apps PRIVATE VIADUCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 VIADUCT_EXE="$<TARGET_FILE:viaduct>")
   add_dependencies(tests_apps viaduct)
-  catch_discover_tests(tests_apps TEST_PREFIX "apps: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(tests_apps TEST_PREFIX "apps: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
   # docs/tutorial.md's commands, run as written (issue 19): the newcomer's path cannot drift.
   add_test(NAME "apps: the tutorial's commands run as docs/tutorial.md says"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/tutorial.sh $<TARGET_FILE:viaduct> ${PROJECT_SOURCE_DIR}/docs/tutorial.md
@@ -69,7 +69,7 @@ if(verification_test_sources)
                              VIADUCT_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output/verification")
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output/verification)
   add_dependencies(tests_verification viaduct)
-  catch_discover_tests(tests_verification TEST_SPEC "~[slow]" TEST_PREFIX "verification: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(tests_verification TEST_SPEC "~[slow]" TEST_PREFIX "verification: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endif()
 
 # MPI (issue 9): `mpirun -np N viaduct run` against the single-process run. Only in an MPI build
@@ -80,5 +80,5 @@ if(VIADUCT_WITH_MPI)
   target_compile_definitions(tests_mpi PRIVATE VIADUCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIADUCT_EXE="$<TARGET_FILE:viaduct>"
                                                VIADUCT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(tests_mpi viaduct)
-  catch_discover_tests(tests_mpi TEST_PREFIX "mpi: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(tests_mpi TEST_PREFIX "mpi: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endif()

@@ -218,7 +218,7 @@ TEST_CASE("Every example campaign validates", "[campaigns][examples]") {
   CHECK(n >= 4);  // smoke, §3 speed sweep, §4.2 wavelength study, HSLM design check
 }
 
-TEST_CASE("\"start\": \"on_track\" lengthens the approach for the longest interaction train and re-parses to itself",
+TEST_CASE("start on_track lengthens the approach for the longest interaction train and re-parses to itself",
           "[campaigns][normalise]") {
   json r = campaign_test::small_campaign();
   const Campaign entering = parse_campaign(r);

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/guards.hpp"
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
 #include "engine/simulate.hpp"
@@ -24,7 +25,7 @@ json bare_campaign() {
  "solver": {"dt_s": 0.002},
  "trains": [{"name": "forces", "trains": [{"name": "two", "axles": [{"offset_m": 0, "load_N": 170000}, {"offset_m": 3, "load_N": 170000}]}]}],
  "speeds": {"kmh": [200, 250]},
- "checks": {"line_speed_kmh": 250}
+ "checks": {"line_speed_kmh": 200}
 })");
 }
 
@@ -228,4 +229,28 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
   REQUIRE(deck_off);
   CHECK((*deck_off)["status"] == "pass");
   CHECK(off == 0);
+}
+
+TEST_CASE("Deck sections only near the supports are warned about and only over rigid supports refused", "[campaigns][guards]") {
+  json c = bare_campaign();
+  c["outputs"] = {{"sections_m", {2.0, 18.5}}};  // within the outer quarters of the 20 m span
+  const fs::path dir = campaign_test::temp_dir("sections-near-supports");
+  campaign_test::write_file(dir / "c.json", c.dump(1));
+  campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string(), "-q", "--no-report"}, dir / "log");
+  const json s = json::parse(campaign_test::read_file(dir / "out/summary.json"));
+  bool warned = false;
+  for (const auto& w : s["warnings"])
+    warned = warned || w["message"].get<std::string>().rfind("/outputs/sections_m: no section lies in the middle half", 0) == 0;
+  CHECK(warned);
+  // With mid-span among them, no such warning.
+  c["outputs"]["sections_m"] = {2.0, 10.0};
+  CHECK(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {}).dump().find("middle half") ==
+        std::string::npos);
+  // Over the rigid bearings alone every response is exactly zero: refused, naming the key.
+  c["outputs"]["sections_m"] = {0.0, 20.0};
+  CHECK(campaign_test::pointer_of(c) == "/outputs/sections_m");
+  // On elastic bearings the deck moves there: accepted.
+  c["bridge"]["supports"] = {{{"x_m", 0.0}, {"vertical", 2.0e9}, {"rotational", "free"}},
+                             {{"x_m", 20.0}, {"vertical", 2.0e9}, {"rotational", "free"}}};
+  CHECK(campaign_test::pointer_of(c) == "(accepted)");
 }

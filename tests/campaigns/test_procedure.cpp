@@ -150,9 +150,52 @@ TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the
   bool warned = false;
   for (const auto& w : s2["warnings"]) warned = warned || w["scope"] == "passenger_comfort";
   CHECK(warned);
+  // No car body recorded at all (outputs.vehicles empty): not checked either, saying why (it was dropped).
+  r["trains"][0]["trains"][0]["train"]["vehicles"][1] = "manchester";
+  r["outputs"]["vehicles"] = json::array();
+  const json s3 = run(r, "comfort-no-bodies");
+  const json* nb = verdict(s3, "passenger_comfort");
+  REQUIRE(nb);
+  CHECK((*nb)["status"] == "not_checked");
+  CHECK((*nb)["note"].get<std::string>().find("outputs.vehicles is empty") != std::string::npos);
   // Roles are checked.
   r["trains"][0]["trains"][0]["train"]["vehicles"][1] = {{"preset", "manchester"}, {"role", "coach"}};
   CHECK(pointer_of(r) == "/trains/0/trains/0/train/vehicles/1/role");
+}
+
+TEST_CASE("The speeds analysed reach 1.2 x the line speed (EN 1991-2 6.4.6.2(1)), or no check passes", "[campaigns][speeds]") {
+  // A range's end is a speed even off the step grid (200…275 step 40 ran 200 and 240 only).
+  json r = modal_only();
+  r["trains"][0]["speeds"] = {{"from_kmh", 200}, {"to_kmh", 275}, {"step_kmh", 40}};
+  const auto v = parse_campaign(r).groups[0].speeds_m_per_s;
+  REQUIRE(v.size() == 3);
+  CHECK(v.back() * 3.6 == Approx(275.0).epsilon(1e-12));
+  r["trains"][0]["speeds"] = {{"from_kmh", 200}, {"to_kmh", 280}, {"step_kmh", 40}};  // on the grid: no extra speed
+  CHECK(parse_campaign(r).groups[0].speeds_m_per_s.size() == 3);
+
+  // Line speed 250 km/h: the maximum design speed is 300 km/h.
+  r["checks"]["line_speed_kmh"] = 250;
+  r["trains"][0]["speeds"] = {{"kmh", {150, 300}}};
+  int status = -1;
+  const json ok = run(r, "speed-range-ok", &status);
+  const json* pass = verdict(ok, "speed_range");
+  REQUIRE(pass);
+  CHECK((*pass)["status"] == "pass");
+  CHECK((*pass)["value"] == 300.0);
+  CHECK((*pass)["limit"] == 300.0);
+  CHECK((*pass)["clause"] == "EN 1991-2 6.4.6.2(1)");
+  // Stopping at 250 km/h: the checks above it were not made — incomplete, exit 1, whatever the deck did.
+  r["trains"][0]["speeds"] = {{"kmh", {150, 250}}};
+  const json short_of = run(r, "speed-range-short", &status);
+  const json* inc = verdict(short_of, "speed_range");
+  REQUIRE(inc);
+  CHECK((*inc)["status"] == "incomplete");
+  CHECK((*inc)["note"].get<std::string>().find("below the maximum design speed 300 km/h") != std::string::npos);
+  CHECK(short_of["passed"] == false);
+  CHECK(status == 1);
+  // Without a line speed there is nothing to compare with: no verdict.
+  r["checks"].erase("line_speed_kmh");
+  CHECK(verdict(run(r, "speed-range-none"), "speed_range") == nullptr);
 }
 
 TEST_CASE("A governing case with contact loss says so on its verdict", "[campaigns][contact]") {

@@ -58,7 +58,7 @@ json resonance_campaign(double damping_ratio) {
  "outputs": {"sections_m": [10.0]},
  "trains": [{"name": "hslm", "solver": "modal", "modal": {"n_modes": 1}, "trains": ["HSLM-A1"],
              "speeds": {"kmh": [280, 295, 310]}}],
- "checks": {"line_speed_kmh": 260},
+ "checks": {"line_speed_kmh": 255},
  "convergence": false
 })");
 }

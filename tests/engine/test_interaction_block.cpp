@@ -107,7 +107,7 @@ TEST_CASE("Cases solved together in a block equal each case solved alone, bit fo
   }
 }
 
-TEST_CASE("A case that fails in a block leaves it; the others finish as if alone", "[engine][interaction][block]") {
+TEST_CASE("A case that fails in a block leaves it and the others finish as if alone", "[engine][interaction][block]") {
   const StructureModel s = bridge_on_track();
   const TrainModel t = three_ice2_vehicles();
   std::vector<InteractionInput> in;

@@ -23,7 +23,7 @@ TEST_CASE("Simply supported beam: mid-span deflection under a central load is PL
   CHECK(m.bridge_moment(u, L / 4) == Approx(P * L / 8).epsilon(1e-9));
 }
 
-TEST_CASE("Fixed-fixed beam: central deflection PL³/(192EI); off-node load through shape functions", "[engine][static]") {
+TEST_CASE("Fixed-fixed beam: central deflection PL³/(192EI) and an off-node load through shape functions", "[engine][static]") {
   const double L = 10.0, EI = 2e9, P = 5e4;
   BridgeInput b = test::simply_supported(L, EI, 5000, 0.5);
   b.supports = {{0.0, SupportStiffness::rigid(), SupportStiffness::rigid()},

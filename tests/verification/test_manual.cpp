@@ -16,7 +16,7 @@
 using namespace viaduct::verification;
 namespace fs = std::filesystem;
 
-TEST_CASE("A check outside its tolerance fails its case; NaN never passes", "[verification][contract]") {
+TEST_CASE("A check outside its tolerance fails its case and NaN never passes", "[verification][contract]") {
   CaseResult r;
   add_check(r, "a", 1.004, 1.0, 0.005);
   add_check(r, "b", 0.9, 1.0, 0.0, Criterion::at_least);
