@@ -107,8 +107,7 @@ TEST_CASE("The example models parse", "[engine][input]") {
   CHECK(vbi.solver.newmark_beta == Approx(0.25 * (20.0 / 19) * (20.0 / 19)));
 }
 
-TEST_CASE("start on_track is for interaction on a track, and lengthens the approach to hold the train",
-          "[engine][input]") {
+TEST_CASE("start on_track is for interaction on a track, and lengthens the approach to hold the train", "[engine][input]") {
   json m = read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/skidtrask_ice2_interaction.json");
   const PassageInput entering = parse_model(m);
   CHECK_FALSE(entering.start_on_track);
