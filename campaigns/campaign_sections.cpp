@@ -93,6 +93,9 @@ std::vector<TrainEntry> library_entries(const json& item, const std::string& ptr
   e.spec = json::object();
   e.spec["name"] = e.name;
   if (o.has("axles")) e.spec["axles"] = item.at("axles");
+  // A library train is normalised to the train the file holds: the hash (and so --resume and merge) sees
+  // its contents, not the file's name — two edits of lib.json merged into one pass before.
+  else if (item.at("train").is_object() && item.at("train").contains("library")) e.spec["train"] = train_json(*e.multibody);
   else e.spec["train"] = item.at("train");
   out.push_back(std::move(e));
   return out;

@@ -493,7 +493,39 @@ std::string without_pointer(const InputError& e) {
 }
 }  // namespace
 
+namespace {
+
+// Each law's support against the input's valid range, whatever the sample drew: with every other
+// parameter at its mean, the law's 1e-6 and 1 − 1e-6 quantiles must give campaigns the parser accepts.
+// A normal damping ratio of mean 0.01 and c.o.v. 0.6 (5 % of it negative) was refused for some seeds
+// and ran and passed for others.
+void check_law_supports(const json& root, const UncertainSpec& s, const std::string& base_dir) {
+  constexpr double tail = 1e-6;
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    for (double u : {tail, 1 - tail}) {
+      UncertainSpec probe = s;
+      UncertainRun run;
+      run.name = "probe";
+      for (const UncertainParameter& p : s.parameters) run.values.push_back(p.distribution.mean());
+      run.values[i] = s.parameters[i].distribution.quantile(u);
+      probe.runs = {run};
+      try {
+        (void)parse_campaign(campaign_of_run(root, probe, 0, base_dir), base_dir);
+      } catch (const InputError& e) {
+        if (e.pointer().rfind("/uncertain", 0) == 0) throw;
+        throw InputError("/uncertain/parameters/" + std::to_string(i),
+                         "found a law that reaches " + s.parameters[i].name + " = " + fmt(run.values[i]) + " (its " +
+                             (u < 0.5 ? std::string("1e-6") : std::string("1 - 1e-6")) + " quantile), which is refused at " +
+                             e.pointer() + ": " + without_pointer(e) +
+                             "; expected a law inside the input's valid range (truncate it with lower/upper)");
+      }
+    }
+}
+
+}  // namespace
+
 void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_dir) {
+  check_law_supports(root, c.uncertain, base_dir);
   // A modal group with its own damping ratio does not take the bridge's: said, since the parameter then
   // varies only the FE groups' damping (sample /trains/<g>/modal/damping_ratio for the modal group).
   for (const UncertainParameter& p : c.uncertain.parameters)

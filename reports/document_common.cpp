@@ -89,7 +89,8 @@ std::string status_word(const std::string& s) {
   if (s == "pass") return "PASS";
   if (s == "fail") return "FAIL";
   if (s == "not_checkable_in_planar_model") return "not checkable (planar model)";
-  if (s == "incomplete") return "INCOMPLETE (cases failed or diverged)";
+  // Cases failed or diverged, no finite value, or speeds short of the maximum design speed: its note says which.
+  if (s == "incomplete") return "INCOMPLETE (not made in full: see its note)";
   if (s == "info") return "INFO";
   if (s == "not_checked") return "NOT CHECKED";  // no pass/fail: the paragraph above the table says so
   if (s == "unresolved") return "UNRESOLVED (not converged, §3.4)";

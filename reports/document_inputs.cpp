@@ -74,7 +74,8 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     st = "warn";
   } else if (get(s, "passed").is_boolean()) {
     const bool passed = get(s, "passed").get<bool>();
-    // Why it did not pass: a check fails, a case failed (checks incomplete), or a pass is unresolved.
+    // Why it did not pass: a check fails, one is incomplete (a case failed, the speeds stop short of the
+    // maximum design speed, …), or a pass is unresolved.
     bool fails = false, unresolved = false;
     for (const auto& v : get(s, "verdicts")) {
       fails = fails || str(get(v, "status")) == "fail" || str(get(v, "status")) == "incomplete";
@@ -82,7 +83,7 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
     }
     overall = passed                 ? "PASS: every check that a planar model can make passes"
               : unresolved && !fails ? "NOT PASSED: a check is unresolved (its governing case is not converged, §3.4)"
-                                     : "FAIL: at least one check fails or a case failed";
+                                     : "FAIL: at least one check fails or could not be made in full (incomplete)";
     st = passed ? "pass" : "fail";
     // A pass with warnings says so on the title page (issue 19); the list is in the numerical guards.
     const std::size_t n_warnings = get(s, "warnings").is_array() ? get(s, "warnings").size() : 0;

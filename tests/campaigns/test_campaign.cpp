@@ -188,6 +188,30 @@ TEST_CASE("The normalised campaign fills every default and re-parses to itself",
   CHECK(parse_campaign(r).hash != h0);
 }
 
+TEST_CASE("A library train's contents are part of the campaign: an edited file is another campaign", "[campaigns][normalise]") {
+  const fs::path dir = campaign_test::temp_dir("library-hash");
+  auto write_library = [&](double body_mass_kg) {
+    const json lib = {
+        {"trains", json::array({{{"name", "T"},
+                                 {"vehicles", json::array({{{"preset", "manchester"}, {"body_mass_kg", body_mass_kg}}})}}})}};
+    campaign_test::write_file(dir / "lib.json", lib.dump(1));
+  };
+  json r = campaign_test::small_campaign();
+  r["trains"][1]["trains"] = json::array({{{"train", {{"library", "lib.json"}, {"name", "T"}}}}});
+  write_library(20000.0);
+  const Campaign a = parse_campaign(r, dir.string());
+  // The normalised campaign holds the train itself (no file needed to re-parse it), and re-parses to itself.
+  const json& spec = a.normalised["trains"][1]["trains"][0]["train"];
+  CHECK(spec.contains("vehicles"));
+  CHECK(!spec.contains("library"));
+  const Campaign again = parse_campaign(a.normalised);
+  CHECK(again.hash == a.hash);
+  // Another body mass in the same file: another hash, so a store of the first refuses the second
+  // (--resume, merge) instead of mixing their cases.
+  write_library(40000.0);
+  CHECK(parse_campaign(r, dir.string()).hash != a.hash);
+}
+
 TEST_CASE("Case keys are unique and do not depend on the order of the groups", "[campaigns][expansion]") {
   json r = campaign_test::small_campaign();
   const auto a = expand_cases(parse_campaign(r));

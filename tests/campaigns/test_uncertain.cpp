@@ -177,12 +177,23 @@ TEST_CASE("Uncertain parameters: bad input names the pointer", "[campaigns][unce
   json name = uncertain_modal(8);
   name["uncertain"]["parameters"][1] = {{"pointer", "/trains/0/name"}, {"distribution", "uniform"}, {"min", 1}, {"max", 2}};
   CHECK(pointer_of(name) == "/uncertain/parameters/1/pointer");
-  // A law that reaches values the bridge cannot have: the run and its values are named.
+  // A law that reaches values the bridge cannot have: the law and the value it reaches are named.
   json negative = uncertain_modal(8);
   negative["uncertain"]["parameters"][0] = {
       {"pointer", "/bridge/damping_ratio"}, {"distribution", "normal"}, {"mean", 0.01}, {"std", 0.02}};
-  CHECK(pointer_of(negative) == "/uncertain/parameters");
+  CHECK(pointer_of(negative) == "/uncertain/parameters/0");
   CHECK_THAT(message_of(negative), Catch::Contains("damping_ratio = -") && Catch::Contains("/bridge/damping_ratio"));
+  // Whatever the sample draws: 5 % of this law is negative, and no seed's runs may decide (some seeds drew
+  // no negative value, ran and passed).
+  negative["uncertain"]["parameters"][0] = {
+      {"pointer", "/bridge/damping_ratio"}, {"distribution", "normal"}, {"mean", 0.01}, {"cov", 0.6}};
+  for (int seed = 1; seed <= 5; ++seed) {
+    negative["uncertain"]["seed"] = seed;
+    CHECK(pointer_of(negative) == "/uncertain/parameters/0");
+  }
+  // Truncated at zero it is accepted.
+  negative["uncertain"]["parameters"][0]["lower"] = 0.0;
+  CHECK(pointer_of(negative) == "(accepted)");
   json samples = uncertain_modal(1);
   CHECK(pointer_of(samples) == "/uncertain/samples");
   json bounds = uncertain_modal(8);
