@@ -659,6 +659,15 @@ void add_estimates(json& cj, json& j, const Campaign& c, const UncertainResponse
   const std::vector<double>& all = r.responses[q];
   const std::uint64_t tag = 0x9e3779b97f4a7c15ull * (q + 1);
   cj.update(estimates(y, r.limits[q], characteristic, s, tag));
+  // An upper fractile p is estimated only when some run lies beyond it, n ≥ 1/(1 − p) (20 runs for p95);
+  // with fewer it is interpolated among the largest runs: said, next to the value.
+  if (characteristic.kind == Statistic::Kind::percentile && characteristic.value > 50.0 && characteristic.value < 100.0) {
+    const double need = std::ceil(1.0 / (1.0 - characteristic.value / 100.0) - 1e-9);
+    if (static_cast<double>(y.size()) < need)
+      cj["characteristic_note"] = "the characteristic value (" + characteristic.name + ") rests on " + std::to_string(y.size()) +
+                                  " runs, fewer than 1/(1 - p) = " + fmt(need) +
+                                  ": it is interpolated among the largest runs, not an estimate of the fractile (raise samples)";
+  }
   double sum = 0.0, ss = 0.0;
   for (double v : y) sum += v;
   const double mean = sum / static_cast<double>(y.size());

@@ -116,7 +116,7 @@ void uncertainty_estimates(Builder& b, const json& u, const std::string& level) 
     et.status.push_back(st == "ok" ? "" : "warn");
   }
   for (const auto& c : get(u, "checks"))
-    for (const char* k : {"note", "variation_note", "contact_loss_note"})
+    for (const char* k : {"note", "variation_note", "contact_loss_note", "characteristic_note"})
       if (get(c, k).is_string()) b.note(str(get(c, "id")) + ": " + str(get(c, k)));
   for (const auto& n : get(u, "notes")) b.note(str(n));
   if (const json& a = get(u, "adaptive"); a.is_object()) {

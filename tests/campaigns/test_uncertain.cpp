@@ -271,6 +271,7 @@ TEST_CASE("Uncertain parameters: the probability of exceedance of a response who
   CHECK(boot[0] <= p95);
   CHECK(p95 <= boot[1]);
   CHECK(p95 > y_median);
+  CHECK(!deck.contains("characteristic_note"));  // 32 runs: at least 1/(1 - 0.95) = 20
   // Convergence: the estimates at n = 8, 16 and the full 32.
   REQUIRE(deck.at("convergence").size() == 3);
   CHECK(deck.at("convergence").back().at("probability_of_exceedance") == deck.at("probability_of_exceedance"));
@@ -523,6 +524,8 @@ TEST_CASE("Uncertain parameters: a response that does not vary has no Sobol' ind
   CHECK(deck["status"] == "ok");
   CHECK(deck["std"].get<double>() < 1e-9 * deck["mean"].get<double>());
   CHECK(deck.contains("variation_note"));
+  // p95 from 16 runs (A and B of 8 each; fewer than 1/(1 - 0.95) = 20): interpolated, and said so.
+  CHECK(deck["characteristic_note"].get<std::string>().find("rests on 16 runs, fewer than 1/(1 - p) = 20") != std::string::npos);
   CHECK(deck["sensitivity"]["status"] == "not computable: the response does not vary");
   bool warned = false;
   for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "uncertain";
