@@ -278,7 +278,6 @@ const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campa
   SolverSettings is = o.has(isec) ? parse_solver(o.at(isec), o.pointer(isec)) : SolverSettings{};
   if (!(o.has(isec) && names_scheme(root[isec]))) default_interaction_scheme(is);
   c.interaction_solver = is;
-  c.interaction_solver_pointer = std::string("/") + isec;
   norm["solver"] = solver_json(c.solver);
   norm["interaction_solver"] = solver_json(*c.interaction_solver);
   return isec;

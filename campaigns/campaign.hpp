@@ -145,8 +145,7 @@ struct Campaign {
   BridgeInput bridge;
   std::optional<TrackInput> track;
   SolverSettings solver;
-  std::optional<SolverSettings> interaction_solver;    // default: solver with the engine's interaction Newmark
-  std::string interaction_solver_pointer = "/solver";  // where it came from: "/interaction_solver" if given
+  std::optional<SolverSettings> interaction_solver;  // default: solver with the engine's interaction Newmark
   OutputSpec outputs;
   std::vector<TrainGroup> groups;
   IrregularitySpec irregularities;

@@ -190,7 +190,9 @@ std::vector<double> speed_range(const JsonObject& o, json& normalised) {
   for (int i = 0; i < n; ++i) v.push_back(eurocode::round_kmh(from + i * step) / 3.6);  // exact decimals in km/h
   // A `to` off the step grid is the last speed: 200…275 step 40 ran 200 and 240 only, and passed a
   // bridge that fails at 275 (docs/campaign.md promises both ends).
-  if (to - (from + (n - 1) * step) > 1e-9 * step) v.push_back(eurocode::round_kmh(to) / 3.6);
+  // (Off the grid by more than its tolerance, and a distinct speed once rounded to exact decimals.)
+  const double end = eurocode::round_kmh(to) / 3.6;
+  if (to - (from + (n - 1) * step) > 1e-9 * step && end > v.back()) v.push_back(end);
   normalised = {{"from_kmh", from}, {"to_kmh", to}, {"step_kmh", step}};
   return v;
 }
@@ -427,8 +429,9 @@ OutputSpec parse_output_spec(const json& j, const std::string& ptr, const Bridge
     if (s.sections_m.empty()) throw InputError(o.pointer("sections_m"), "found [], expected at least one deck section");
     // A deck on rigid bearings does not move over them: sections there alone gave a deck acceleration
     // and deflection of exactly 0, and a pass.
+    const std::vector<BridgeSupport> supports = supports_of(bridge);
     auto at_rigid_support = [&](double x) {
-      for (const BridgeSupport& b : supports_of(bridge))
+      for (const BridgeSupport& b : supports)
         if (b.vertical.kind == SupportStiffness::Kind::rigid && std::abs(x - b.x_m) <= 1e-6 * std::max(1.0, L)) return true;
       return false;
     };

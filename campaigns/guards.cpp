@@ -56,7 +56,9 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
         in.interaction = true;
       }
       const PassageResult none;  // tensile contact is read from the cases below
-      for (const auto& w : passage_warnings(p.fe_of(g.variant), in, none, ia ? c.interaction_solver_pointer : "/solver"))
+      // An interaction group's step is /interaction_solver/dt_s: the key that sets it whether or not the file
+      // has it, and the one the normalised campaign (what merge re-parses) always holds.
+      for (const auto& w : passage_warnings(p.fe_of(g.variant), in, none, ia ? "/interaction_solver" : "/solver"))
         add(g.name + "/" + t.name + (ia ? " at " + format_number(in.speed_m_per_s * 3.6) + " km/h" : ""), w);
     }
   }

@@ -501,14 +501,15 @@ namespace {
 // and ran and passed for others.
 void check_law_supports(const json& root, const UncertainSpec& s, const std::string& base_dir) {
   constexpr double tail = 1e-6;
+  UncertainSpec probe = s;
+  probe.runs.assign(1, UncertainRun{});
+  UncertainRun& run = probe.runs[0];
+  run.name = "probe";
   for (std::size_t i = 0; i < s.parameters.size(); ++i)
     for (double u : {tail, 1 - tail}) {
-      UncertainSpec probe = s;
-      UncertainRun run;
-      run.name = "probe";
+      run.values.clear();
       for (const UncertainParameter& p : s.parameters) run.values.push_back(p.distribution.mean());
       run.values[i] = s.parameters[i].distribution.quantile(u);
-      probe.runs = {run};
       try {
         (void)parse_campaign(campaign_of_run(root, probe, 0, base_dir), base_dir);
       } catch (const InputError& e) {

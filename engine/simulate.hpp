@@ -20,7 +20,7 @@ PassageResult simulate_passage(const StructureModel& structure, const PassageInp
 // approach shorter than one period of the slowest vehicle mode at the passage speed (its entry transient
 // has not decayed when the train reaches the bridge); (4) a tensile contact force. The mesh and approach
 // warnings name their JSON pointer ("/bridge/element_m = 2 m …"), the step's under `solver_pointer`
-// (MODEL.json's /solver; a campaign's interaction groups step with /interaction_solver where it is given).
+// (MODEL.json's /solver; a campaign names /interaction_solver for its interaction groups).
 std::vector<std::string> passage_warnings(const StructureModel& structure, const PassageInput& input, const PassageResult& result,
                                           const std::string& solver_pointer = "/solver");
 

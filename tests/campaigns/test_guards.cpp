@@ -91,10 +91,6 @@ TEST_CASE("Passage warnings reach summary.json and the report, word for word as 
   CHECK(expected[0].rfind("/solver/dt_s = 0.01 s is coarser", 0) == 0);
   CHECK(expected[1].rfind("/bridge/element_m = 5 m is too coarse", 0) == 0);
   CHECK(passage_warnings(model, in, PassageResult{}, "/interaction_solver")[0].rfind("/interaction_solver/dt_s = ", 0) == 0);
-  CHECK(camp.interaction_solver_pointer == "/solver");  // interaction groups step with /solver unless it is given
-  json with_interaction_solver = c;
-  with_interaction_solver["interaction_solver"] = c["solver"];
-  CHECK(campaigns::parse_campaign(with_interaction_solver).interaction_solver_pointer == "/interaction_solver");
   // The passage warnings first; this coarse model also fails its convergence check (a warning of its own).
   json passage = json::array();
   for (const auto& w : s["warnings"])
