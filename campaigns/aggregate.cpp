@@ -697,15 +697,21 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
   return v;
 }
 
-// With a line speed (checks.line_speed_kmh): do the speeds analysed reach the maximum design speed
-// (EN 1991-2 6.4.6.2(1))? The highest speed of any group counts.
+// With a line speed (checks.line_speed_kmh): does every train group's highest speed reach its maximum
+// design speed (EN 1991-2 6.4.6.2(1))? A group on several bridge variants or uncertain runs counts once.
 std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c) {
   if (!c.checks.line_speed_m_per_s) return std::nullopt;
-  double top = 0.0;
-  for (const TrainGroup& g : c.groups)
-    for (double v : g.speeds_m_per_s) top = std::max(top, v);
-  if (!(top > 0)) return std::nullopt;  // no group with speeds: nothing was analysed (the campaign's own error)
-  return eurocode::check_speed_coverage(top, *c.checks.line_speed_m_per_s);
+  std::vector<eurocode::GroupSpeeds> groups;
+  std::map<int, std::size_t> of_source;  // the campaign file's group → its entry
+  for (const TrainGroup& g : c.groups) {
+    if (g.speeds_m_per_s.empty()) continue;
+    const auto [it, fresh] = of_source.try_emplace(g.source_index, groups.size());
+    if (fresh) groups.push_back({g.base_name, 0.0, g.permitted_speed_m_per_s});
+    double& top = groups[it->second].highest_speed_m_per_s;
+    top = std::max(top, g.speeds_m_per_s.back());
+  }
+  if (groups.empty()) return std::nullopt;  // no group with speeds: nothing was analysed (the campaign's own error)
+  return eurocode::check_speed_coverage(groups, *c.checks.line_speed_m_per_s);
 }
 
 // Each nominal modal group's checks from its stored envelope (EN 1991-2 6.4.6 and EN 1990 A2.4.4.2:

@@ -82,7 +82,7 @@ const std::map<std::string, std::vector<std::string>>& campaign_keys() {
        {"pointer", "name", "distribution", "source", "lower", "upper", "mean", "std", "cov", "mu_ln", "sigma_ln", "min", "max"}},
       {"/bounds", {"preset", "variants"}},
       {"/bounds/variants/*", {"name", "mass_factor", "ballast_mass_factor", "EI_factor", "source"}},
-      {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal"}},
+      {"/trains/*", {"name", "solver", "interaction", "trains", "speeds", "modal", "permitted_speed_kmh"}},
       {"/trains/*/trains/*", {"name", "train", "axles"}},
       {"/trains/*/modal", {"damping_ratio", "cutoff_hz", "n_modes", "load_distribution", "steps_per_period", "free_vibration_s"}},
       {"/speeds", {"kmh", "from_kmh", "to_kmh", "step_kmh", "eurocode"}},
@@ -407,6 +407,21 @@ void parse_group_trains(const JsonObject& g, const std::string& base_dir, TrainG
 }
 
 // One train group /trains/gi, normalised into gnorm; group_names collects the names seen so far.
+// A group's "permitted_speed_kmh": real trains only — the universal trains (HSLM) stand for every train the
+// line may carry and run to 1.2 × the line speed (EN 1991-2 6.4.6.2(1)).
+void parse_permitted_speed(const JsonObject& g, TrainGroup& grp, json& gnorm) {
+  if (!g.has("permitted_speed_kmh")) return;
+  const double kmh = g.number("permitted_speed_kmh", NumberRule::positive, "km/h");
+  for (const TrainEntry& t : grp.trains)
+    if (t.name.rfind("HSLM", 0) == 0)
+      throw InputError(g.pointer("permitted_speed_kmh"),
+                       "found " + format_number(kmh) + " km/h in a group with " + t.name +
+                           ", expected none: the HSLM trains run up to 1.2 x the line speed (EN 1991-2 6.4.6.2(1)); "
+                           "give a real train's permitted speed in a group of its own");
+  grp.permitted_speed_m_per_s = kmh / 3.6;
+  gnorm["permitted_speed_kmh"] = kmh;
+}
+
 TrainGroup parse_train_group(const JsonObject& o, const json& group, std::size_t gi, const Campaign& c,
                              const std::optional<std::vector<double>>& top_speeds, const std::string& base_dir,
                              std::set<std::string>& group_names, json& gnorm) {
@@ -441,6 +456,7 @@ TrainGroup parse_train_group(const JsonObject& o, const json& group, std::size_t
   } else {
     throw InputError(g.pointer("speeds"), "found no speeds, expected \"speeds\" here or at the top level (/speeds)");
   }
+  parse_permitted_speed(g, grp, gnorm);
   g.reject_unknown_keys(keys("/trains/*"));
   return grp;
 }

@@ -81,9 +81,12 @@ struct TrainGroup {
   GroupSolver solver = GroupSolver::moving_forces;
   std::vector<TrainEntry> trains;
   std::vector<double> speeds_m_per_s;  // resolved, ascending
-  ModalSpec modal;                     // modal groups only
-  int run = -1;                        // an uncertain run's group (index into Campaign::uncertain.runs); -1 nominal or a bound
-  int realisation = -1;                // "irregularities": "join": the one rail realisation the run's cases see; -1 all
+  // The real trains' maximum permitted speed ("permitted_speed_kmh"): their speeds need reach only
+  // 1.2 × min(it, line speed) (EN 1991-2 6.4.6.2(1)); never with HSLM trains (1.2 × the line speed).
+  std::optional<double> permitted_speed_m_per_s;
+  ModalSpec modal;       // modal groups only
+  int run = -1;          // an uncertain run's group (index into Campaign::uncertain.runs); -1 nominal or a bound
+  int realisation = -1;  // "irregularities": "join": the one rail realisation the run's cases see; -1 all
   // Interaction groups run every band set of `irregularities`; the others run the smooth rail only
   // (a moving force does not feel the rail's irregularity; the modal solver has no rail).
   bool uses_irregularities() const { return solver == GroupSolver::interaction; }

@@ -198,30 +198,72 @@ Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCas
   return v;
 }
 
-Verdict check_speed_coverage(double highest_speed_m_per_s, double max_line_speed_m_per_s) {
-  if (!(highest_speed_m_per_s > 0) || !(max_line_speed_m_per_s > 0))
-    throw std::invalid_argument("check_speed_coverage: speeds must be > 0");
-  const double top_kmh = speed_kmh(highest_speed_m_per_s);
-  const double design_kmh = speed_kmh(max_design_speed_factor * max_line_speed_m_per_s);
+// A group's maximum design speed (km/h): 1.2 x the line speed, or 1.2 x the trains' permitted speed below it.
+static double design_speed_kmh(const GroupSpeeds& g, double line_m_per_s) {
+  const double v = g.permitted_speed_m_per_s ? std::min(*g.permitted_speed_m_per_s, line_m_per_s) : line_m_per_s;
+  return speed_kmh(max_design_speed_factor * v);
+}
+
+static std::string design_basis(const GroupSpeeds& g, double line_m_per_s) {
+  return g.permitted_speed_m_per_s && *g.permitted_speed_m_per_s < line_m_per_s ? "1.2 x the group's permitted_speed_kmh"
+                                                                                : "1.2 x checks.line_speed_kmh";
+}
+
+Verdict check_speed_coverage(const std::vector<GroupSpeeds>& groups, double max_line_speed_m_per_s) {
+  if (groups.empty() || !(max_line_speed_m_per_s > 0))
+    throw std::invalid_argument("check_speed_coverage: no group, or a line speed not > 0");
+  for (const GroupSpeeds& g : groups)
+    if (!(g.highest_speed_m_per_s > 0) || (g.permitted_speed_m_per_s && !(*g.permitted_speed_m_per_s > 0)))
+      throw std::invalid_argument("check_speed_coverage: speeds must be > 0");
+  // The group with the least cover (highest speed / its design speed) governs; the first of equals.
+  std::size_t worst = 0;
+  std::string short_groups;
+  int n_short = 0;
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const double top = speed_kmh(groups[i].highest_speed_m_per_s), design = design_speed_kmh(groups[i], max_line_speed_m_per_s);
+    const double w = speed_kmh(groups[worst].highest_speed_m_per_s) / design_speed_kmh(groups[worst], max_line_speed_m_per_s);
+    if (top / design < w) worst = i;
+    if (top < design * (1 - 1e-9)) {
+      ++n_short;
+      short_groups += std::string(short_groups.empty() ? "" : "; ") + "group \"" + groups[i].group + "\" stops at " +
+                      format_ratio(top) + " km/h, below " + format_ratio(design) +
+                      " km/h = " + design_basis(groups[i], max_line_speed_m_per_s);
+    }
+  }
+  const GroupSpeeds& g = groups[worst];
+  const double top_kmh = speed_kmh(g.highest_speed_m_per_s), design_kmh = design_speed_kmh(g, max_line_speed_m_per_s);
+  const bool permitted = g.permitted_speed_m_per_s && *g.permitted_speed_m_per_s < max_line_speed_m_per_s;
   Verdict v;
   v.id = "speed_range";
-  v.quantity = "highest speed analysed vs the maximum design speed (1.2 x maximum line speed)";
+  v.quantity = groups.size() > 1 || !g.group.empty()
+                   ? "highest speed analysed in each train group vs its maximum design speed (1.2 x maximum line speed, "
+                     "or 1.2 x the real trains' permitted speed)"
+                   : "highest speed analysed vs the maximum design speed (1.2 x maximum line speed)";
   v.unit = "km/h";
   v.value = top_kmh;
   v.limit = design_kmh;
   v.utilisation = design_kmh / top_kmh;
+  if (!g.group.empty()) v.governing = GoverningCase(g.group, g.highest_speed_m_per_s);
   v.clause = "EN 1991-2 6.4.6.2(1)";
   v.limit_unverified = false;
-  v.limit_source = "EN 1991-2 6.4.6.2(1): maximum design speed = 1.2 x maximum line speed [Vs]";
-  if (top_kmh >= design_kmh * (1 - 1e-9)) {
+  v.limit_source = permitted ? "EN 1991-2 6.4.6.2(1): 1.2 x the maximum permitted vehicle speed (real trains) [Vs]"
+                             : "EN 1991-2 6.4.6.2(1): maximum design speed = 1.2 x maximum line speed [Vs]";
+  if (n_short == 0) {
     v.status = CheckStatus::pass;
     return v;
   }
   v.status = CheckStatus::incomplete;
-  v.note = "the speeds analysed stop at " + format_ratio(top_kmh) + " km/h, below the maximum design speed " +
-           format_ratio(design_kmh) + " km/h = 1.2 x checks.line_speed_kmh: the dynamic checks above " + format_ratio(top_kmh) +
-           " km/h were not made (extend the speeds, or use {\"eurocode\": {...}})";
+  v.note = (groups.size() == 1 && g.group.empty()
+                ? "the speeds analysed stop at " + format_ratio(top_kmh) + " km/h, below the maximum design speed " +
+                      format_ratio(design_kmh) + " km/h = " + design_basis(g, max_line_speed_m_per_s)
+                : std::to_string(n_short) + " of " + std::to_string(groups.size()) +
+                      " train groups stop short of their maximum design speed: " + short_groups) +
+           ": the dynamic checks above the speeds analysed were not made (extend the speeds, or use {\"eurocode\": {...}})";
   return v;
+}
+
+Verdict check_speed_coverage(double highest_speed_m_per_s, double max_line_speed_m_per_s) {
+  return check_speed_coverage(std::vector<GroupSpeeds>{{"", highest_speed_m_per_s, std::nullopt}}, max_line_speed_m_per_s);
 }
 
 const Limit& comfort_limit(ComfortLevel c, const DesignLimits& l) {

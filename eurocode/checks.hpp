@@ -113,12 +113,21 @@ Verdict check_passenger_comfort(double car_body_acceleration_ms2, ComfortLevel l
                                 const DesignLimits& limits = DesignLimits::recommended());
 
 // ---- Speeds analysed, EN 1991-2 6.4.6.2(1) [Vs]: up to the maximum design speed, 1.2 × the maximum
-// line speed (docs: eurocode-and-data.md §2.3) ----
-// Pass when the highest speed analysed reaches 1.2 × the line speed (to a relative 1e-9: the Eurocode
-// range's own top); else incomplete — the dynamic checks above that speed were not made, so no verdict
-// of the campaign is a pass there. Value and limit in km/h; utilisation = limit / value (≤ 1 passes).
+// line speed; for real trains 1.2 × their maximum permitted speed (docs: eurocode-and-data.md §2.3) ----
+// Every train group must reach its own design speed: 1.2 × the line speed, or 1.2 × min(line speed,
+// the group's permitted speed) for real trains that may not run at the line speed (a train never runs
+// above the line's speed). Pass when each group's highest speed reaches it (to a relative 1e-9: the
+// Eurocode range's own top); else incomplete — that group's checks above its top speed were not made,
+// so no verdict of the campaign is a pass there. The verdict reports the group with the least cover
+// (value and limit in km/h, utilisation = limit / value, ≤ 1 passes) and names every group short of it.
 constexpr double max_design_speed_factor = 1.2;  // EN 1991-2 6.4.6.2(1)
-Verdict check_speed_coverage(double highest_speed_m_per_s, double max_line_speed_m_per_s);
+struct GroupSpeeds {
+  std::string group;                              // "" for a lone series of speeds
+  double highest_speed_m_per_s = 0.0;             // > 0
+  std::optional<double> permitted_speed_m_per_s;  // real trains' maximum permitted speed, if below the line's
+};
+Verdict check_speed_coverage(const std::vector<GroupSpeeds>& groups, double max_line_speed_m_per_s);
+Verdict check_speed_coverage(double highest_speed_m_per_s, double max_line_speed_m_per_s);  // one series
 
 // ---- All checks from one modal HSLM / real-train envelope ----
 struct DesignCheckInput {

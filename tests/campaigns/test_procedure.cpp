@@ -190,9 +190,39 @@ TEST_CASE("The speeds analysed reach 1.2 x the line speed (EN 1991-2 6.4.6.2(1))
   const json* inc = verdict(short_of, "speed_range");
   REQUIRE(inc);
   CHECK((*inc)["status"] == "incomplete");
-  CHECK((*inc)["note"].get<std::string>().find("below the maximum design speed 300 km/h") != std::string::npos);
+  CHECK((*inc)["note"].get<std::string>().find(
+            "group \"hslm\" stops at 250 km/h, below 300 km/h = 1.2 x checks.line_speed_kmh") != std::string::npos);
   CHECK(short_of["passed"] == false);
   CHECK(status == 1);
+
+  // Every group on its own: an HSLM group reaching 300 km/h does not cover a real train run to 250 km/h
+  // only (the highest speed of any group passed this). The short group governs and is named.
+  json two = campaign_test::small_campaign();
+  two["trains"] = json::array({two["trains"][0], two["trains"][1]});  // hslm to 300, forces (manchester) to 250
+  const json s2 = run(two, "speed-range-two", &status);
+  const json* g2 = verdict(s2, "speed_range");
+  REQUIRE(g2);
+  CHECK((*g2)["status"] == "incomplete");
+  CHECK((*g2)["value"] == 250.0);
+  CHECK((*g2)["governing"]["train"] == "forces");
+  CHECK((*g2)["note"].get<std::string>().find("1 of 2 train groups") != std::string::npos);
+  CHECK(status == 1);
+  // A real train permitted 200 km/h needs 240 km/h only: the run passes the speed range.
+  two["trains"][1]["permitted_speed_kmh"] = 200;
+  const json s3 = run(two, "speed-range-permitted", &status);
+  const json* g3 = verdict(s3, "speed_range");
+  REQUIRE(g3);
+  CHECK((*g3)["status"] == "pass");
+  CHECK((*g3)["governing"]["train"] == "hslm");  // 300 of 300 km/h: the least cover (forces 250 of 240)
+  // A permitted speed above the line speed changes nothing (the train runs at most at the line's speed).
+  two["trains"][1]["permitted_speed_kmh"] = 350;
+  CHECK((*verdict(run(two, "speed-range-permitted-high"), "speed_range"))["status"] == "incomplete");
+  // The HSLM trains stand for every train of the line: no permitted speed of their own.
+  two["trains"][0]["permitted_speed_kmh"] = 200;
+  CHECK(pointer_of(two) == "/trains/0/permitted_speed_kmh");
+  two["trains"][0]["permitted_speed_kmh"] = 0;
+  CHECK(pointer_of(two) == "/trains/0/permitted_speed_kmh");
+
   // Without a line speed there is nothing to compare with: no verdict.
   r["checks"].erase("line_speed_kmh");
   CHECK(verdict(run(r, "speed-range-none"), "speed_range") == nullptr);

@@ -250,3 +250,42 @@ TEST_CASE("Speeds lie on an exact decimal grid in km/h without near-duplicates",
     CHECK(nearest <= 0.3);
   }
 }
+
+TEST_CASE("Speed coverage: every group reaches 1.2 x its speed, the least-covered group governs", "[eurocode][checks][speeds]") {
+  const double line = 250 / 3.6;  // maximum design speed 300 km/h (EN 1991-2 6.4.6.2(1))
+  // One series: the top speed against 1.2 x the line speed, to a relative 1e-9 (299.9999999997 passes).
+  CHECK(check_speed_coverage(300 / 3.6, line).status == CheckStatus::pass);
+  CHECK(check_speed_coverage(300 / 3.6 * (1 - 1e-12), line).status == CheckStatus::pass);
+  CHECK(check_speed_coverage(299 / 3.6, line).status == CheckStatus::incomplete);
+  CHECK(check_speed_coverage(299 / 3.6, line).utilisation == Approx(300.0 / 299.0));
+  // Groups: the HSLM group's 300 km/h does not cover the real train's 250; the real train governs.
+  std::vector<GroupSpeeds> g = {{"hslm", 300 / 3.6, {}}, {"ice", 250 / 3.6, {}}, {"talgo", 280 / 3.6, {}}};
+  Verdict v = check_speed_coverage(g, line);
+  CHECK(v.status == CheckStatus::incomplete);
+  REQUIRE(v.governing);
+  CHECK(v.governing->train == "ice");
+  CHECK(v.value == Approx(250.0));
+  CHECK(v.limit == Approx(300.0));
+  CHECK(v.note.find("2 of 3 train groups") != std::string::npos);
+  CHECK(v.note.find("group \"talgo\" stops at 280 km/h") != std::string::npos);
+  // Permitted speeds below the line's: 1.2 x 200 = 240 and 1.2 x 230 = 276 km/h, both reached.
+  g[1].permitted_speed_m_per_s = 200 / 3.6;
+  g[2].permitted_speed_m_per_s = 230 / 3.6;
+  v = check_speed_coverage(g, line);
+  CHECK(v.status == CheckStatus::pass);
+  CHECK(v.governing->train == "hslm");  // 300/300 = 1 is the least cover (ice 250/240, talgo 280/276)
+  CHECK(v.limit_source.find("maximum line speed") != std::string::npos);
+  g[0].highest_speed_m_per_s = 320 / 3.6;  // now talgo's 280/276 is the least
+  v = check_speed_coverage(g, line);
+  CHECK(v.governing->train == "talgo");
+  CHECK(v.limit == Approx(276.0));
+  CHECK(v.limit_source.find("permitted vehicle speed") != std::string::npos);
+  // ... and above it, the line's speed bounds the train (a permitted 350 km/h still needs 300 km/h).
+  g[2].permitted_speed_m_per_s = 350 / 3.6;
+  v = check_speed_coverage(g, line);
+  CHECK(v.status == CheckStatus::incomplete);
+  CHECK(v.governing->train == "talgo");
+  CHECK(v.limit == Approx(300.0));
+  CHECK_THROWS_AS(check_speed_coverage(std::vector<GroupSpeeds>{}, line), std::invalid_argument);
+  CHECK_THROWS_AS(check_speed_coverage(std::vector<GroupSpeeds>{{"a", 0.0, {}}}, line), std::invalid_argument);
+}
