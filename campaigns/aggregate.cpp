@@ -659,6 +659,24 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
             (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
             ", modal ones truncated at the modal cut-off";
   flag_contact_loss(v);
+  // A span without a section in its middle half was not looked at (a 30 + 12 m deck checked on the 12 m
+  // span alone read 1.10 m/s² where its 30 m span reaches 3.70): never a pass.
+  if (const std::vector<int> unseen = spans_without_middle_section(c);
+      !unseen.empty() && v.status == eurocode::CheckStatus::pass) {
+    v.status = eurocode::CheckStatus::incomplete;
+    std::string list;
+    for (int i : unseen) list += (list.empty() ? "" : ", ") + std::to_string(i + 1);
+    v.note += "; no deck section in the middle half of span " + list + " (outputs.sections_m): the deck acceleration of " +
+              (unseen.size() > 1 ? "those spans" : "that span") + " was not checked";
+  }
+  // A modal group truncated below the EN cut-off (a study's choice) leaves the check unmade: never a pass.
+  for (const TrainGroup& g : c.groups)
+    if (g.solver == GroupSolver::modal && !g.modal.below_en_cutoff.empty() && v.status == eurocode::CheckStatus::pass) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.note += "; group \"" + g.base_name + "\": " + g.modal.below_en_cutoff +
+                ": its deck accelerations miss modes the check must keep — not a compliance check";
+      break;
+    }
   return v;
 }
 

@@ -313,6 +313,7 @@ void bridge_frequencies(Campaign& c) {
           StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt), bo);
       c.variant_n0_hz.push_back(basis.n0_hz);
       c.variant_n3_hz.push_back(basis.n3_hz);
+      c.variant_en_modes.push_back(basis.n_modes());  // the default basis stops at the EN cut-off
       if (v == 0)
         c.bare_n0_hz =
             c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
@@ -349,6 +350,26 @@ GroupSolver parse_group_solver(const JsonObject& g) {
 }
 
 // A modal group's /trains/*/modal options into grp.modal, normalised into mn.
+// A modal group's cutoff_hz or n_modes may keep more modes than EN 1990 A2.4.4.2.1(4)P's max(30 Hz,
+// 1.5 n0, n3); fewer (a 3 x 20 m deck kept to its first mode read 3.20 m/s² where its modes to 30 Hz give
+// a 3.58 fail) are a study, not the check: the reason is kept, and the deck acceleration cannot pass
+// (aggregate.cpp deck_acceleration_verdict). Every bridge variant's cut-off counts.
+std::string modal_truncation_below_en(const Campaign& c, const json& mn) {
+  double en = 0.0;
+  int en_modes = 0;
+  for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v) {
+    en = std::max(en, eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]));
+    en_modes = std::max(en_modes, c.variant_en_modes.at(v));
+  }
+  const std::string en_text = "the EN 1990 A2.4.4.2.1(4)P cut-off max(30 Hz, 1.5 n0, n3) = " + fmt(en) + " Hz";
+  if (mn.contains("cutoff_hz") && mn["cutoff_hz"].get<double>() < en)
+    return "modal.cutoff_hz " + fmt(mn["cutoff_hz"].get<double>()) + " Hz is below " + en_text;
+  if (mn.contains("n_modes") && mn["n_modes"].get<int>() < en_modes)
+    return "modal.n_modes " + std::to_string(mn["n_modes"].get<int>()) + " keeps fewer than the " + std::to_string(en_modes) +
+           " modes up to " + en_text;
+  return "";
+}
+
 void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c, TrainGroup& grp, json& mn) {
   const json mj = g.has("modal") ? g.at("modal") : json::object();
   const JsonObject m(mj, g.pointer("modal"));
@@ -377,6 +398,7 @@ void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c,
     throw InputError(m.pointer("cutoff_hz"), "found " + fmt(mn["cutoff_hz"].get<double>()) + ", expected at most 1000 Hz");
   mn["free_vibration_s"] = m.number_or("free_vibration_s", 0.0, NumberRule::non_negative, "s");
   m.reject_unknown_keys(keys("/trains/*/modal"));
+  grp.modal.below_en_cutoff = modal_truncation_below_en(c, mn);
   grp.modal.damping_ratio = zeta;
   if (mn.contains("cutoff_hz")) grp.modal.cutoff_hz = mn["cutoff_hz"].get<double>();
   if (mn.contains("n_modes")) grp.modal.n_modes = mn["n_modes"].get<int>();

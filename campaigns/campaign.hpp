@@ -54,6 +54,7 @@ struct ModalSpec {
   eurocode::LoadDistribution distribution = eurocode::LoadDistribution::point_axles;
   double steps_per_period = 20.0;
   double free_vibration_s = 0.0;
+  std::string below_en_cutoff;  // why its modes stop short of the EN cut-off ("" when they do not)
 };
 
 // A mass or stiffness bound of the bridge (EN 1991-2 6.4.6.3.1–.3 [M]: the maximum deck acceleration
@@ -160,6 +161,7 @@ struct Campaign {
   // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
   std::vector<BridgeVariant> variants = {BridgeVariant{}};
   std::vector<double> variant_n0_hz, variant_n3_hz;  // per variant, with the track's mass
+  std::vector<int> variant_en_modes;                 // per variant: its modes up to the EN 1990 A2.4.4.2.1(4)P cut-off
   // Uncertain parameters (issue 23): their runs are variants (and groups "<group>@<run>") after the bounds.
   UncertainSpec uncertain;
   // Derived: the frequencies of the bridge as every group sees it (the deck's mass plus the track's

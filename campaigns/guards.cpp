@@ -14,21 +14,20 @@ namespace viaduct::campaigns {
 
 using json = nlohmann::json;
 
-namespace {
+namespace {}  // namespace
 
-// Whether some deck section lies in the middle half of a span, where the first modes of that span peak;
-// sections near the supports alone see a fraction of the deck's acceleration.
-bool section_in_a_middle_half(const Campaign& c) {
+std::vector<int> spans_without_middle_section(const Campaign& c) {
+  std::vector<int> out;
   double start = 0.0;
-  for (double span : c.bridge.spans_m) {
-    for (double x : c.outputs.sections_m)
-      if (x >= start + 0.25 * span && x <= start + 0.75 * span) return true;
+  for (std::size_t i = 0; i < c.bridge.spans_m.size(); ++i) {
+    const double span = c.bridge.spans_m[i];
+    const bool seen = std::any_of(c.outputs.sections_m.begin(), c.outputs.sections_m.end(),
+                                  [&](double x) { return x >= start + 0.25 * span && x <= start + 0.75 * span; });
+    if (!seen) out.push_back(static_cast<int>(i));
     start += span;
   }
-  return false;
+  return out;
 }
-
-}  // namespace
 
 json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;
@@ -37,10 +36,16 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
   auto add = [&](const std::string& scope, const std::string& message) {
     if (seen.insert(message).second) out.push_back({{"scope", scope}, {"message", message}});
   };
-  if (!section_in_a_middle_half(c))
-    add("outputs",
-        "/outputs/sections_m: no section lies in the middle half of a span, where the deck's first modes peak: "
-        "the deck-acceleration and deflection verdicts may miss the deck's maximum (the default is every mid-span)");
+  double start = 0.0;
+  const std::vector<int> unseen = spans_without_middle_section(c);
+  for (std::size_t i = 0, u = 0; i < c.bridge.spans_m.size(); start += c.bridge.spans_m[i], ++i) {
+    if (u >= unseen.size() || unseen[u] != static_cast<int>(i)) continue;
+    ++u;
+    add("outputs", "/outputs/sections_m: no section lies in the middle half of span " + std::to_string(i + 1) + " (" +
+                       format_number(start) + " to " + format_number(start + c.bridge.spans_m[i]) +
+                       " m), where its first modes peak: the deck acceleration cannot pass on sections that miss a "
+                       "span's maximum (the default is every mid-span)");
+  }
   for (const auto& g : c.groups) {
     if (g.solver == GroupSolver::modal || g.speeds_m_per_s.empty()) continue;  // no FE time step or mesh
     for (const auto& t : g.trains) {
@@ -190,6 +195,121 @@ json convergence_check(const Prepared& p, const std::vector<Case>& cases, const 
   j["converged"] = all_converged;
   j["checks"] = checks;
   return j;
+}
+
+namespace {
+
+// The largest deck acceleration over the sections of a case's metrics; nullopt without one.
+std::optional<double> deck_peak(const CaseResult& r) {
+  std::optional<double> out;
+  if (r.status != "ok") return out;
+  for (const auto& [name, v] : r.metrics)
+    if (parse_metric_name(name).metric == metric_name::deck_acceleration && std::isfinite(v)) out = std::max(out.value_or(v), v);
+  return out;
+}
+
+// The cases of each train's curve against speed (speed index → case index), per (group, train): the
+// smooth rail's, or the first band's first realisation where the group has no smooth rail.
+std::map<std::pair<int, int>, std::map<int, std::size_t>> speed_curves(const Campaign& c, const std::vector<Case>& cases) {
+  std::map<std::pair<int, int>, int> band_of;  // the band each curve follows
+  std::map<std::pair<int, int>, std::map<int, std::size_t>> curves;
+  auto smooth = [&](int b) { return b < 0 || c.irregularities.band_sets[static_cast<std::size_t>(b)].smooth; };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& k = cases[i];
+    const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
+    if (g.run >= 0 || k.realisation != 0) continue;  // an uncertain run is one sample, not a design curve
+    const auto key = std::make_pair(k.group, k.train);
+    auto [it, fresh] = band_of.try_emplace(key, k.band);
+    if (!fresh && it->second != k.band && smooth(k.band) && !smooth(it->second)) {  // the smooth rail wins
+      it->second = k.band;
+      curves[key].clear();
+    }
+    if (it->second == k.band) curves[key].emplace(k.speed, i);
+  }
+  return curves;
+}
+
+}  // namespace
+
+json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
+                            double limit_ms2) {
+  const Campaign& c = *p.campaign;
+  std::vector<const CaseResult*> by_index(cases.size(), nullptr);
+  for (const CaseResult& r : results)
+    if (r.index >= 0 && static_cast<std::size_t>(r.index) < cases.size()) by_index[static_cast<std::size_t>(r.index)] = &r;
+  json points = json::array();
+  bool resolved = true;
+  int reruns = 0;
+  for (const auto& [gt, curve] : speed_curves(c, cases)) {
+    std::vector<std::size_t> idx;
+    std::vector<double> v;
+    for (const auto& [speed, i] : curve) {
+      const auto peak = by_index[i] ? deck_peak(*by_index[i]) : std::nullopt;
+      if (!peak) continue;  // a failed case is reported as such elsewhere
+      idx.push_back(i);
+      v.push_back(*peak);
+    }
+    if (idx.size() < 2) continue;
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const bool local_max = (k == 0 || v[k] >= v[k - 1]) && (k + 1 == idx.size() || v[k] >= v[k + 1]);
+      if (!local_max || v[k] < speed_refinement_fraction * limit_ms2) continue;
+      const Case& at = cases[idx[k]];
+      // A pattern search for the peak between the neighbouring speeds: both sides of the best speed at half
+      // the larger gap, halving until the step is below speed_refinement_step_kmh.
+      const double lo = k > 0 ? cases[idx[k - 1]].speed_m_per_s : at.speed_m_per_s;
+      const double hi = k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : at.speed_m_per_s;
+      double best_v = at.speed_m_per_s, best = v[k];
+      std::string status = "ok", message;
+      for (double step = 0.5 * std::max(at.speed_m_per_s - lo, hi - at.speed_m_per_s);
+           step * 3.6 > 0.5 * speed_refinement_step_kmh; step *= 0.5) {
+        const double centre = best_v;
+        for (const double x : {centre - step, centre + step}) {
+          if (x < lo || x > hi || status != "ok") continue;
+          Case mid = at;
+          mid.speed_m_per_s = x;
+          mid.key = at.key + "~" + speed_label_kmh(x);
+          const CaseResult r = run_case(p, mid);
+          ++reruns;
+          const auto peak = deck_peak(r);
+          if (!peak) {
+            status = r.status;
+            message = r.message;
+            best_v = x;
+          } else if (*peak > best) {
+            best = *peak;
+            best_v = x;
+          }
+        }
+      }
+      const double change = (best - v[k]) / v[k];
+      const bool ok = status == "ok" && change <= convergence_tolerance && !(best > limit_ms2);
+      json pt = {
+          {"group", c.groups[static_cast<std::size_t>(at.group)].name},
+          {"train", c.groups[static_cast<std::size_t>(at.group)].trains[static_cast<std::size_t>(at.train)].name},
+          {"band", at.band < 0 ? std::string("smooth") : c.irregularities.band_sets[static_cast<std::size_t>(at.band)].name},
+          {"speed_kmh", at.speed_m_per_s * 3.6},
+          {"value", v[k]},
+          {"refined_speed_kmh", best_v * 3.6},
+          {"status", status},
+          {"resolved", ok}};
+      if (status == "ok") {
+        pt["refined_value"] = best;
+        pt["relative_change"] = change;
+      } else {
+        pt["message"] = message;
+      }
+      resolved = resolved && ok;
+      points.push_back(pt);
+    }
+  }
+  if (points.empty()) return nullptr;
+  return {{"tolerance", convergence_tolerance},
+          {"fraction_of_limit", speed_refinement_fraction},
+          {"step_kmh", speed_refinement_step_kmh},
+          {"limit", limit_ms2},
+          {"reruns", reruns},
+          {"resolved", resolved},
+          {"points", points}};
 }
 
 }  // namespace viaduct::campaigns

@@ -653,18 +653,27 @@ static void add_convergence(Summary& s, const nlohmann::json& check) {
   if (!check.is_object() || !check.contains("checks")) return;
   bool changed = false;
   for (const auto& c : check["checks"]) {
-    if (c.value("converged", false)) continue;
-    for (eurocode::Verdict& v : s.verdicts)
-      if (v.id == c.value("check", "") && v.status == eurocode::CheckStatus::pass) {
-        v.status = eurocode::CheckStatus::unresolved;
-        v.note = (v.note.empty() ? "" : v.note + "; ") + std::string("its governing case ") + c.value("case", "") +
-                 " is not converged under dt/2 and halved elements (summary.json convergence)";
-        changed = true;
-      }
-    const std::string what = c.value("status", "") == "ok"
-                                 ? "changes by " + format_number(100.0 * c.value("relative_change", 0.0), 3) + " % (more than " +
-                                       format_number(100.0 * convergence_tolerance, 3) + " %)"
-                                 : "gave no result (" + c.value("status", "") + ": " + c.value("message", "") + ")";
+    // Within the tolerance but above the limit is no pass either: the refined run is the better estimate.
+    const auto verdict = std::find_if(s.verdicts.begin(), s.verdicts.end(),
+                                      [&](const eurocode::Verdict& v) { return v.id == c.value("check", ""); });
+    const bool above_limit = verdict != s.verdicts.end() && verdict->status == eurocode::CheckStatus::pass &&
+                             c.contains("refined_value") && c["refined_value"].get<double>() > verdict->limit;
+    if (c.value("converged", false) && !above_limit) continue;
+    if (verdict != s.verdicts.end() && verdict->status == eurocode::CheckStatus::pass) {
+      verdict->status = eurocode::CheckStatus::unresolved;
+      verdict->note = (verdict->note.empty() ? "" : verdict->note + "; ") + std::string("its governing case ") +
+                      c.value("case", "") +
+                      (above_limit && c.value("converged", false) ? " exceeds the limit under dt/2 and halved elements"
+                                                                  : " is not converged under dt/2 and halved elements") +
+                      " (summary.json convergence)";
+      changed = true;
+    }
+    const std::string what =
+        c.value("status", "") != "ok" ? "gave no result (" + c.value("status", "") + ": " + c.value("message", "") + ")"
+        : c.value("converged", false) ? "gives " + format_number(c["refined_value"].get<double>(), 4) + ", above the limit " +
+                                            format_number(verdict->limit, 4)
+                                      : "changes by " + format_number(100.0 * c.value("relative_change", 0.0), 3) +
+                                            " % (more than " + format_number(100.0 * convergence_tolerance, 3) + " %)";
     summary["warnings"].push_back(
         {{"scope", "convergence/" + c.value("check", "")},
          {"message", "the governing case " + c.value("case", "") + " of " + c.value("check", "") +
@@ -854,6 +863,42 @@ static void print_uncertainty(const nlohmann::json& s) {
   }
 }
 
+// summary.json speed_refinement (campaigns/guards.hpp), run only when the deck acceleration passes (a fail
+// stays a fail): a peak its midpoints raise by more than the tolerance makes the pass "unresolved" — the
+// speeds analysed do not resolve a resonance (EN 1991-2 6.4.6.2: smaller increments near resonant speeds).
+static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
+                                 const std::vector<CaseResult>& results) {
+  const auto v =
+      std::find_if(s.verdicts.begin(), s.verdicts.end(), [](const eurocode::Verdict& x) { return x.id == "deck_acceleration"; });
+  if (v == s.verdicts.end() || v->status != eurocode::CheckStatus::pass) return;
+  const nlohmann::json check = speed_refinement_check(p, cases, results, v->limit);
+  s.json["speed_refinement"] = check;
+  if (!check.is_object() || check.value("resolved", true)) return;
+  // The unresolved peak found highest (one without a result first) names the place to refine.
+  const nlohmann::json* worst = nullptr;
+  for (const auto& pt : check["points"])
+    if (!pt.value("resolved", false) && (!worst || pt.value("refined_value", INFINITY) > worst->value("refined_value", INFINITY)))
+      worst = &pt;
+  const nlohmann::json& w = *worst;
+  const std::string where = w.value("group", "") + "/" + w.value("train", "") + "/" + w.value("band", "");
+  const std::string what =
+      w.contains("refined_value")
+          ? format_number(w["refined_value"].get<double>(), 4) + " m/s^2 at " + label(w["refined_speed_kmh"].get<double>()) +
+                " km/h, " + format_number(100.0 * w["relative_change"].get<double>(), 3) + " % above the " +
+                format_number(w["value"].get<double>(), 4) + " m/s^2 analysed at " + label(w["speed_kmh"].get<double>()) + " km/h"
+          : "no result at " + label(w["refined_speed_kmh"].get<double>()) + " km/h (" + w.value("status", "") + ")";
+  v->status = eurocode::CheckStatus::unresolved;
+  v->note = (v->note.empty() ? "" : v->note + "; ") + "the speeds analysed do not resolve a resonance peak: " + where +
+            " gives " + what + " (summary.json speed_refinement)";
+  s.json["warnings"].push_back(
+      {{"scope", "speed_refinement/deck_acceleration"},
+       {"message", where + ": the deck acceleration between the speeds analysed reaches " + what +
+                       ": the speeds are too coarse near this resonance; analyse smaller increments there (EN 1991-2 "
+                       "6.4.6.2, e.g. {\"eurocode\": {...}} speeds refined around every resonance)"}});
+  s.json["verdicts"] = eurocode::to_json(s.verdicts);
+  s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
+}
+
 // A whole run's exports: cases.csv, metrics.csv, campaign.json, the summary with its verdicts (the
 // governing cases rerun with histories, their convergence check), provenance, the optional JUnit file.
 static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt) {
@@ -883,7 +928,10 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
       const std::map<std::string, CaseResult> governing = rerun_governing_cases(*prepared, cases, summary.json);
       for (const auto& [key, r] : governing)
         if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
-      if (campaign.convergence) add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
+      if (campaign.convergence) {
+        add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
+        add_speed_refinement(summary, *prepared, cases, results);
+      }
     }
     // What produced these results (issue 19). The one block of summary.json that differs between runs of
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.

@@ -236,8 +236,20 @@ TEST_CASE("Deck sections only near the supports are warned about and only over r
   const json s = json::parse(campaign_test::read_file(dir / "out/summary.json"));
   bool warned = false;
   for (const auto& w : s["warnings"])
-    warned = warned || w["message"].get<std::string>().rfind("/outputs/sections_m: no section lies in the middle half", 0) == 0;
+    warned = warned || w["message"].get<std::string>().rfind(
+                           "/outputs/sections_m: no section lies in the middle half of span 1 (0 to 20 m)", 0) == 0;
   CHECK(warned);
+  // ... and the deck acceleration cannot pass on them.
+  for (const auto& v : s["verdicts"])
+    if (v["id"] == "deck_acceleration") CHECK(v["status"] != "pass");
+  // Two spans, sections in the second only: the first is named, the check is incomplete (it passed).
+  json two = c;
+  two["bridge"]["spans_m"] = {20.0, 12.0};
+  two["outputs"]["sections_m"] = {23.0, 26.0, 29.0};
+  const std::vector<int> unseen = campaigns::spans_without_middle_section(campaigns::parse_campaign(two));
+  CHECK(unseen == std::vector<int>{0});
+  two["outputs"]["sections_m"] = {5.0, 26.0};  // 5 m is the first span's quarter point: in its middle half
+  CHECK(campaigns::spans_without_middle_section(campaigns::parse_campaign(two)).empty());
   // With mid-span among them, no such warning.
   c["outputs"]["sections_m"] = {2.0, 10.0};
   CHECK(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {}).dump().find("middle half") ==

@@ -320,3 +320,95 @@ TEST_CASE("bounds: every group runs on every bridge variant and the verdicts nam
   bad["bounds"] = {{"preset", "en1991-2"}};
   CHECK(pointer_of(bad) == "/bounds/preset");
 }
+
+TEST_CASE("Speeds too coarse for a resonance peak leave the deck acceleration unresolved (EN 1991-2 6.4.6.2)",
+          "[campaigns][speeds][convergence]") {
+  // A 3 x 20 m continuous deck, n0 = 7.85 Hz, ζ = 1 %: HSLM-A3's second-order resonance n0·D/2 = 282.7 km/h.
+  // Every 20 km/h the run reads 3.21 m/s² at 280 km/h; the peak between the speeds is 3.58 (a 0.5 km/h
+  // grid gives 3.579): the limit 4.0 m/s² is met either way, but the analysed curve is 11 % short.
+  json r = json::parse(R"({"schema": "viaduct-campaign/1", "name": "coarse speeds",
+   "bridge": {"spans_m": [20, 20, 20], "EI_Nm2": 4.48e10, "mass_kg_per_m": 11200, "damping_ratio": 0.01, "element_m": 0.5},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A3", "HSLM-A6"]}],
+   "speeds": {"from_kmh": 140, "to_kmh": 300, "step_kmh": 20},
+   "checks": {"line_speed_kmh": 250, "statistic": "max"},
+   "limits": {"deck_acceleration_ballasted_ms2": {"value": 4.0, "source": "test"}}})");
+  int status = -1;
+  const json coarse = run(r, "speed-refine-coarse", &status);
+  const json* v = verdict(coarse, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() == Approx(3.207).epsilon(1e-3));
+  CHECK((*v)["status"] == "unresolved");
+  CHECK((*v)["note"].get<std::string>().find("do not resolve a resonance peak: hslm/HSLM-A3/smooth") != std::string::npos);
+  CHECK(status == 1);
+  const json& sr = coarse["speed_refinement"];
+  CHECK(sr["resolved"] == false);
+  bool found = false;
+  for (const auto& pt : sr["points"])
+    if (pt["train"] == "HSLM-A3" && pt["speed_kmh"].get<double>() == Approx(280.0)) {
+      found = true;
+      CHECK(pt["refined_value"].get<double>() == Approx(3.58).epsilon(2e-3));
+      CHECK(std::abs(pt["refined_speed_kmh"].get<double>() - 282.7) < 1.0);
+      CHECK(pt["resolved"] == false);
+    }
+  CHECK(found);
+  bool warned = false;
+  for (const auto& w : coarse["warnings"]) warned = warned || w["scope"] == "speed_refinement/deck_acceleration";
+  CHECK(warned);
+
+  // Every 1 km/h: the peak is on the grid (3.579 at 283 km/h), the search confirms it — a pass.
+  r["speeds"] = {{"from_kmh", 140}, {"to_kmh", 300}, {"step_kmh", 1}};
+  const json fine = run(r, "speed-refine-fine", &status);
+  CHECK((*verdict(fine, "deck_acceleration"))["status"] == "pass");
+  CHECK(fine["speed_refinement"]["resolved"] == true);
+  for (const auto& pt : fine["speed_refinement"]["points"]) CHECK(pt["relative_change"].get<double>() <= 0.05);
+  CHECK(status == 0);
+
+  // The search stops at the limit too: a peak between the speeds above it is never a pass, whatever the change.
+  r["limits"]["deck_acceleration_ballasted_ms2"]["value"] = 3.57;
+  r["speeds"] = {{"kmh", {281, 284, 300}}};  // 3.41 at 284 km/h, 3.579 at 282.5: +4.8 %, but above 3.57
+  const json near = run(r, "speed-refine-limit", &status);
+  CHECK((*verdict(near, "deck_acceleration"))["status"] == "unresolved");
+  CHECK(status == 1);
+
+  // "convergence": false turns it off with the dt/mesh check.
+  r["convergence"] = false;
+  r["speeds"] = {{"from_kmh", 140}, {"to_kmh", 300}, {"step_kmh", 20}};
+  r["limits"]["deck_acceleration_ballasted_ms2"]["value"] = 4.0;
+  const json off = run(r, "speed-refine-off", &status);
+  CHECK((*verdict(off, "deck_acceleration"))["status"] == "pass");
+  CHECK_FALSE(off.contains("speed_refinement"));
+}
+
+TEST_CASE("A modal group truncated below the EN cut-off is a study: its deck acceleration never passes", "[campaigns][modal]") {
+  // 3 x 20 m, modes 7.85, 10.06, 14.70 Hz below the EN 1990 A2.4.4.2.1(4)P cut-off 30 Hz. At 282.7 km/h
+  // (HSLM-A3's resonance) the first mode alone reads 3.17 m/s², all three 3.58.
+  json r = json::parse(R"({"schema": "viaduct-campaign/1", "name": "truncated modes",
+   "bridge": {"spans_m": [20, 20, 20], "EI_Nm2": 4.48e10, "mass_kg_per_m": 11200, "damping_ratio": 0.01, "element_m": 0.5},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A3"], "modal": {"n_modes": 1}}],
+   "speeds": {"kmh": [282.7, 300]},
+   "checks": {"line_speed_kmh": 250, "statistic": "max"}, "convergence": false})");
+  const Campaign c = parse_campaign(r);
+  REQUIRE(c.variant_en_modes.size() == 1);
+  CHECK(c.variant_en_modes[0] == 3);
+  int status = -1;
+  const json one = run(r, "modal-n1", &status);
+  const json* v = verdict(one, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() == Approx(3.17).epsilon(3e-3));
+  CHECK((*v)["status"] == "incomplete");  // below 3.5, but not the check
+  CHECK((*v)["note"].get<std::string>().find("modal.n_modes 1 keeps fewer than the 3 modes up to the EN 1990") !=
+        std::string::npos);
+  CHECK(status == 1);
+  r["trains"][0]["modal"] = {{"cutoff_hz", 10}};
+  const json cut = run(r, "modal-cut10", &status);
+  CHECK((*verdict(cut, "deck_acceleration"))["status"] == "incomplete");
+  CHECK((*verdict(cut, "deck_acceleration"))["note"].get<std::string>().find("modal.cutoff_hz 10 Hz is below") !=
+        std::string::npos);
+  // Three modes (or a cut-off at or above 30 Hz): the check itself — here a fail at 3.58.
+  r["trains"][0]["modal"] = {{"n_modes", 3}};
+  const json three = run(r, "modal-n3", &status);
+  CHECK((*verdict(three, "deck_acceleration"))["status"] == "fail");
+  CHECK((*verdict(three, "deck_acceleration"))["value"].get<double>() == Approx(3.58).epsilon(3e-3));
+  r["trains"][0]["modal"] = {{"cutoff_hz", 40}};
+  CHECK(parse_campaign(r).groups[0].modal.below_en_cutoff.empty());
+}

@@ -236,7 +236,15 @@ TEST_CASE("Uncertain parameters: the probability of exceedance of a response who
                     {"seed", 3}};
   int status = -1;
   const json s = run(u, "closed-form", &status);
-  CHECK(status == 0);  // the nominal (median) bridge passes the limit Y(ζq) > Y(ζm)
+  // The nominal (median) bridge is below the limit Y(ζq) > Y(ζm); its one mode (n_modes 1, the closed
+  // form's) is a study below the EN cut-off, not the check: incomplete, exit 1.
+  CHECK(status == 1);
+  for (const auto& v : s["verdicts"])
+    if (v["id"] == "deck_acceleration") {
+      CHECK(v["status"] == "incomplete");
+      CHECK(v["value"].get<double>() < limit);
+      CHECK(v["note"].get<std::string>().find("modal.n_modes 1 keeps fewer than the 3 modes") != std::string::npos);
+    }
   const json& unc = s.at("uncertainty");
   const json& deck = unc.at("checks").at(0);
   REQUIRE(deck.at("id") == "deck_acceleration");
@@ -554,7 +562,7 @@ TEST_CASE("Adaptive sampling doubles the Sobol' design until the interval is nar
   CHECK(status == 2);
   u["max_cases"] = 4000;
   const json s = run(u, "adaptive", &status);
-  CHECK(status == 0);
+  CHECK(status == 1);  // one mode: the deck acceleration is incomplete (a study below the EN cut-off)
   const json& a = s["uncertainty"]["adaptive"];
   REQUIRE(a.is_object());
   CHECK(a["reached"] == true);
@@ -584,7 +592,7 @@ TEST_CASE("Adaptive sampling doubles the Sobol' design until the interval is nar
         (fs::temp_directory_path() / ("viaduct-campaign-tests-" + std::to_string(::getpid())) / "adaptive" / "out").string();
     o.quiet = true;
     o.resume = true;
-    CHECK(run_campaign_cli(u, o) == 0);
+    CHECK(run_campaign_cli(u, o) == 1);
     const json again = json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json"));
     CHECK(again["uncertainty"]["checks"] == s["uncertainty"]["checks"]);
     CHECK(again["uncertainty"]["adaptive"] == a);
