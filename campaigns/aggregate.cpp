@@ -732,6 +732,8 @@ std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c) {
   return eurocode::check_speed_coverage(groups, *c.checks.line_speed_m_per_s);
 }
 
+void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
+
 // Each nominal modal group's checks from its stored envelope (EN 1991-2 6.4.6 and EN 1990 A2.4.4.2:
 // eurocode::design_checks), and every FE group's dynamic factors (summary.json "dynamic_factors").
 void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index, json& j,
@@ -758,6 +760,30 @@ void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
     if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
       j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
+  lm71_bridge_checks(p, verdicts);
+}
+
+// The static LM71 checks (L/600, end rotations: EN 1990 A2.4.4.2.3) of every bridge variant that no
+// nominal modal group checks: they belong to the bridge, not to a solver (a campaign of FE groups alone had
+// none and passed a deck at L/565). Ids "bridge/…", "bridge@<variant>/…" on a bound; a static reference
+// computed here, as the modal groups' (docs/campaign.md).
+void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    const bool checked = std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) {
+      return g.solver == GroupSolver::modal && g.run < 0 && g.variant == v && !g.speeds_m_per_s.empty();
+    });
+    if (checked) continue;
+    eurocode::ModalBasisOptions bo;
+    bo.damping_ratio = 0.0;
+    const eurocode::ModalBasis basis = eurocode::build_modal_basis(p.bare_of(v), bo);
+    const std::string prefix = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
+    for (auto vd : eurocode::lm71_checks(basis, c.outputs.sections_m, design_check_input(c))) {
+      vd.id = prefix + vd.id;
+      if (has_bounds(c) && vd.governing) vd.governing->variant = c.variants[static_cast<std::size_t>(v)].name;
+      verdicts.push_back(std::move(vd));
+    }
+  }
 }
 
 // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a repeated

@@ -343,36 +343,57 @@ std::optional<Verdict> dynamic_factor_verdict(int which, const ModalBasis& basis
 
 // L/600 under LM71 × Φ × α (EN 1990 A2.4.4.2.3), each section against the span it lies in; the
 // section of highest utilisation.
-Verdict lm71_deflection_verdict(const ModalBasis& basis, const EnvelopeResult& env, const std::vector<StaticPeaks>& lm71,
+Verdict lm71_deflection_verdict(const ModalBasis& basis, const std::vector<double>& xs, const std::vector<StaticPeaks>& lm71,
                                 double Phi, const DesignCheckInput& in) {
   const auto& spans = basis.model->bridge_input().spans_m;
   std::optional<Verdict> best;
-  for (std::size_t s = 0; s < env.sections.size(); ++s) {
+  for (std::size_t s = 0; s < xs.size(); ++s) {
     double start = 0.0, span = spans.back();
     for (double Ls : spans) {
-      if (env.sections[s].x_m <= start + Ls + 1e-9) {
+      if (xs[s] <= start + Ls + 1e-9) {
         span = Ls;
         break;
       }
       start += Ls;
     }
-    Verdict vd = check_vertical_deflection(Phi * lm71[s].max_abs_displacement_m, span,
-                                           GoverningCase{"LM71", 0.0, env.sections[s].x_m}, in.limits);
+    Verdict vd =
+        check_vertical_deflection(Phi * lm71[s].max_abs_displacement_m, span, GoverningCase{"LM71", 0.0, xs[s]}, in.limits);
     if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
   }
   best->note = "LM71 x alpha = " + std::to_string(in.lm71_alpha) + " x Phi = " + std::to_string(Phi) + ", static";
   return std::move(*best);
 }
 
+// The LM71 checks (L/600 and both deck ends' rotation) from the static peaks at the sections.
+std::vector<Verdict> lm71_verdicts(const ModalBasis& basis, const std::vector<double>& xs, const std::vector<StaticPeaks>& lm71,
+                                   double Phi, const DesignCheckInput& in) {
+  std::vector<Verdict> out;
+  out.push_back(lm71_deflection_verdict(basis, xs, lm71, Phi, in));
+  for (double x_end : {basis.beam.x_begin(), basis.beam.x_end()}) {
+    Verdict vd = check_end_rotation(Phi * lm71_static_rotation_rad(basis, x_end, in.lm71_alpha, in.static_step_m),
+                                    DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end}, in.limits);
+    vd.note += "; LM71 x alpha x Phi, static; assumes the deck end meets an embankment";
+    out.push_back(std::move(vd));
+  }
+  return out;
+}
+
+double dynamic_factor_Phi(const DesignCheckInput& in) {
+  return in.maintenance == TrackMaintenance::careful ? phi_2(in.determinant_length_m) : phi_3(in.determinant_length_m);
+}
+
+void check_design_input(const DesignCheckInput& in) {
+  if (!(in.determinant_length_m > 0)) throw std::invalid_argument("design_checks: determinant_length_m must be > 0");
+  if (!(in.lm71_alpha > 0)) throw std::invalid_argument("design_checks: lm71_alpha must be > 0");
+}
+
 }  // namespace
 
 std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult& env, const DesignCheckInput& in) {
   if (!basis.model) throw std::invalid_argument("design_checks: modal basis without a model");
-  if (!(in.determinant_length_m > 0)) throw std::invalid_argument("design_checks: determinant_length_m must be > 0");
-  if (!(in.lm71_alpha > 0)) throw std::invalid_argument("design_checks: lm71_alpha must be > 0");
+  check_design_input(in);
   if (env.sections.empty() || env.cases.empty()) throw std::invalid_argument("design_checks: empty envelope");
-  const bool careful = in.maintenance == TrackMaintenance::careful;
-  const double Phi = careful ? phi_2(in.determinant_length_m) : phi_3(in.determinant_length_m);
+  const double Phi = dynamic_factor_Phi(in);
   std::vector<double> xs;
   for (const auto& s : env.sections) xs.push_back(s.x_m);
   const auto lm71 = lm71_static_peaks(basis, xs, in.lm71_alpha, in.static_step_m);
@@ -381,15 +402,17 @@ std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult
   out.push_back(check_deck_acceleration(env, in.track, in.limits));
   for (int which = 0; which < 2; ++which)
     if (auto v = dynamic_factor_verdict(which, basis, env, lm71, in)) out.push_back(std::move(*v));
-  out.push_back(lm71_deflection_verdict(basis, env, lm71, Phi, in));
-  for (double x_end : {basis.beam.x_begin(), basis.beam.x_end()}) {
-    Verdict vd = check_end_rotation(Phi * lm71_static_rotation_rad(basis, x_end, in.lm71_alpha, in.static_step_m),
-                                    DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end}, in.limits);
-    vd.note += "; LM71 x alpha x Phi, static; assumes the deck end meets an embankment";
-    out.push_back(std::move(vd));
-  }
+  for (Verdict& v : lm71_verdicts(basis, xs, lm71, Phi, in)) out.push_back(std::move(v));
   for (Verdict& v : not_checkable_in_planar_model()) out.push_back(std::move(v));
   return out;
+}
+
+std::vector<Verdict> lm71_checks(const ModalBasis& basis, const std::vector<double>& sections_m, const DesignCheckInput& in) {
+  if (!basis.model) throw std::invalid_argument("lm71_checks: modal basis without a model");
+  check_design_input(in);
+  if (sections_m.empty()) throw std::invalid_argument("lm71_checks: no section");
+  return lm71_verdicts(basis, sections_m, lm71_static_peaks(basis, sections_m, in.lm71_alpha, in.static_step_m),
+                       dynamic_factor_Phi(in), in);
 }
 
 std::vector<Verdict> not_checkable_in_planar_model() {

@@ -144,6 +144,10 @@ struct DesignCheckInput {
 // (LM71 × Φ × α vs 6.5e-3 rad, ballasted), and the not-checkable entries. Comfort is not included: it
 // needs a car-body acceleration (interaction analysis), see check_passenger_comfort.
 std::vector<Verdict> design_checks(const ModalBasis& basis, const EnvelopeResult& envelope, const DesignCheckInput& in);
+// The static LM71 checks alone — vertical_deflection (L/600, each section against its span) and
+// end_rotation_abutment at both deck ends, under LM71 × α × Φ (EN 1990 A2.4.4.2.3): design_checks' own,
+// for a bridge whose trains ran on another solver (they do not depend on one).
+std::vector<Verdict> lm71_checks(const ModalBasis& basis, const std::vector<double>& sections_m, const DesignCheckInput& in);
 
 // The checks a planar (vertical, one-beam) model cannot make: deck twist (A2.4.4.2.2), transverse
 // deflection and rotation (A2.4.4.2.4, Table A2.8), first lateral frequency >= 1.2 Hz.

@@ -412,3 +412,30 @@ TEST_CASE("A modal group truncated below the EN cut-off is a study: its deck acc
   r["trains"][0]["modal"] = {{"cutoff_hz", 40}};
   CHECK(parse_campaign(r).groups[0].modal.below_en_cutoff.empty());
 }
+
+TEST_CASE("The LM71 deflection and end rotations are checked whatever solver the trains ran on", "[campaigns][lm71]") {
+  // A flexible 20 m deck: L/600 = 33.3 mm, LM71 × Φ gives 35.4 mm — a fail on the modal solver, and (it
+  // passed: no such verdict) the same fail with moving forces alone.
+  json r = json::parse(R"({"schema": "viaduct-campaign/1", "name": "lm71 without a modal group",
+   "bridge": {"spans_m": [20], "EI_Nm2": 8.0e9, "mass_kg_per_m": 30000, "damping_ratio": 0.02, "element_m": 0.5},
+   "trains": [{"name": "forces", "solver": "moving_forces", "trains": ["ICE2"]}],
+   "speeds": {"from_kmh": 100, "to_kmh": 144, "step_kmh": 4},
+   "checks": {"line_speed_kmh": 120, "statistic": "max"}, "convergence": false})");
+  int status = -1;
+  const json fe = run(r, "lm71-fe", &status);
+  const json* d = verdict(fe, "bridge/vertical_deflection");
+  REQUIRE(d);
+  CHECK((*d)["status"] == "fail");
+  CHECK((*d)["limit"].get<double>() == Approx(20.0 / 600));
+  CHECK(verdict(fe, "bridge/end_rotation_abutment@x=0"));
+  CHECK(verdict(fe, "bridge/end_rotation_abutment@x=20"));
+  CHECK(fe["passed"] == false);
+  CHECK(status == 1);
+  // The modal group's own check gives the same number (one static reference), and no "bridge/" copy.
+  r["trains"][0]["solver"] = "modal";
+  const json modal = run(r, "lm71-modal");
+  const json* dm = verdict(modal, "forces/vertical_deflection");
+  REQUIRE(dm);
+  CHECK((*dm)["value"].get<double>() == Approx((*d)["value"].get<double>()).epsilon(1e-12));
+  CHECK(verdict(modal, "bridge/vertical_deflection") == nullptr);
+}
