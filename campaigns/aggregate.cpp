@@ -640,6 +640,24 @@ void flag_contact_loss(eurocode::Verdict& v) {
 }
 
 // The deck acceleration over every group (EN 1990 A2.4.4.2.1).
+// A fractile p over the rail realisations is estimated only from R ≥ 1/(1 − p) of them (20 for p95: one
+// realisation's value stood for the p95 of ICE 2 at 168 km/h, 14 % below the p95 of 20); with fewer it is
+// interpolated among the largest — said on the verdicts the statistic feeds, and warned (summarise).
+// "" when the campaign has no random band set in an interaction group, or enough realisations.
+std::string realisations_note(const Campaign& c) {
+  const Statistic& st = c.checks.statistic;
+  const bool random = c.irregularities.has_random() && std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) {
+                        return g.uses_irregularities() && g.realisation < 0;
+                      });
+  if (!random || st.kind != Statistic::Kind::percentile || !(st.value > 50.0 && st.value < 100.0)) return "";
+  const double need = std::ceil(1.0 / (1.0 - st.value / 100.0) - 1e-9);
+  if (c.irregularities.realisations >= need) return "";
+  return "the " + st.name + " over " + std::to_string(c.irregularities.realisations) +
+         " rail realisations (irregularities.realisations) is interpolated among the largest, not an estimate of the "
+         "fractile: it needs at least 1/(1 - p) = " +
+         std::to_string(static_cast<int>(need)) + " of them";
+}
+
 eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReduction& r) {
   const Campaign& c = *p.campaign;
   if (!r.gov_all.found()) {
@@ -658,6 +676,7 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
             label(p.acceleration_cutoff_hz) + " Hz" +
             (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
             ", modal ones truncated at the modal cut-off";
+  if (const std::string rn = realisations_note(c); !rn.empty()) v.note += "; " + rn;
   flag_contact_loss(v);
   // A span without a section in its middle half was not looked at (a 30 + 12 m deck checked on the 12 m
   // span alone read 1.10 m/s² where its 30 m span reaches 3.70): never a pass.
@@ -689,6 +708,7 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
         eurocode::check_passenger_comfort(r.comfort.value, c.checks.comfort, governing_case(p, r.comfort), c.checks.limits);
     v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + r.comfort.metric +
               " (passenger vehicles only)";
+    if (const std::string rn = realisations_note(c); !rn.empty()) v.note += "; " + rn;
     flag_contact_loss(v);
     return v;
   }
@@ -841,6 +861,8 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   j["failed_cases"] = failed_cases(results);  // "failed" or "diverged", with the message (and time)
   j["warnings"] = campaign_warnings(p, cases, results);
   for (const std::string& n : c.uncertain.notes) j["warnings"].push_back({{"scope", "uncertain"}, {"message", n}});
+  if (const std::string rn = realisations_note(c); !rn.empty())
+    j["warnings"].push_back({{"scope", "irregularities"}, {"message", "/irregularities/realisations: " + rn}});
 
   if (out.complete) out.verdicts = campaign_verdicts(p, cases, by_index, r, j);
   // A verdict over a case set with holes is no verdict: with any failed or diverged case each check that

@@ -375,6 +375,12 @@ CheckSpec parse_checks(const json& j, const std::string& ptr, const Campaign& c,
   if (deck == "ballasted") k.deck = eurocode::TrackForm::ballasted;
   else if (deck == "direct_fastening") k.deck = eurocode::TrackForm::direct_fastening;
   else throw InputError(o.pointer("deck"), "found \"" + deck + "\", expected \"ballasted\" or \"direct_fastening\"");
+  // The 5 m/s² of direct fastening on a track the campaign models as ballasted on the deck would pass what
+  // its own track fails at 3.5 (EN 1990 A2.4.4.2.1(4)P: γ_bt for ballasted track).
+  if (k.deck == eurocode::TrackForm::direct_fastening && c.track && c.track->ballast_on_bridge)
+    throw InputError(o.pointer("deck"),
+                     "found \"direct_fastening\" with a track ballasted on the bridge (/track), expected \"ballasted\" "
+                     "(3.5 m/s², EN 1990 A2.4.4.2.1(4)P), or a track without ballast on the bridge");
   if (o.has("line_speed_kmh")) k.line_speed_m_per_s = o.number("line_speed_kmh", NumberRule::positive, "km/h") / 3.6;
   const std::string comfort = o.string_or("comfort", "very_good");
   if (comfort == "very_good") k.comfort = eurocode::ComfortLevel::very_good;

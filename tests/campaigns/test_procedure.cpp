@@ -439,3 +439,28 @@ TEST_CASE("The LM71 deflection and end rotations are checked whatever solver the
   CHECK((*dm)["value"].get<double>() == Approx((*d)["value"].get<double>()).epsilon(1e-12));
   CHECK(verdict(modal, "bridge/vertical_deflection") == nullptr);
 }
+
+TEST_CASE("A fractile from fewer than 1/(1 - p) rail realisations says so on its verdicts and warns", "[campaigns][statistic]") {
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][2]});  // the interaction group
+  r["trains"][0]["speeds"] = {{"kmh", {150}}};
+  r["irregularities"]["bands"] = {"D1"};
+  r["checks"].erase("line_speed_kmh");
+  r["convergence"] = false;
+  auto noted = [](const json& s) {
+    bool warned = false;
+    for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "irregularities";
+    const json* d = verdict(s, "deck_acceleration");
+    const bool on_verdict = d && (*d)["note"].get<std::string>().find("it needs at least 1/(1 - p) = 20") != std::string::npos;
+    CHECK(warned == on_verdict);
+    return warned && on_verdict;
+  };
+  CHECK(noted(run(r, "realisations-4")));  // p95 from 4
+  r["checks"]["statistic"] = "p75";        // needs 4: enough
+  CHECK_FALSE(noted(run(r, "realisations-4-p75")));
+  r["checks"]["statistic"] = "max";
+  CHECK_FALSE(noted(run(r, "realisations-4-max")));
+  r["checks"].erase("statistic");
+  r["irregularities"]["realisations"] = 20;
+  CHECK_FALSE(noted(run(r, "realisations-20")));
+}
