@@ -278,6 +278,8 @@ void monte_carlo_section(Builder& b, const RunFolder& f) {
 
 // The convergence check (summary.json convergence): one row per verdict taken from a case (issue 19:
 // on by default), or the older single-check form, or the campaign's opt-out.
+void speed_refinement(Builder& b, const RunFolder& f);
+
 void convergence_check(Builder& b, const RunFolder& f) {
   const json& conv = get(f.summary, "convergence");
   if (conv.is_object() && get(conv, "checks").is_array()) {
@@ -319,6 +321,36 @@ void convergence_check(Builder& b, const RunFolder& f) {
   } else if (get(f.campaign, "convergence").is_boolean() && !get(f.campaign, "convergence").get<bool>()) {
     b.note("No convergence check: the campaign turns it off (\"convergence\": false).");
   }
+  speed_refinement(b, f);
+}
+
+// The speed refinement (summary.json speed_refinement): each searched peak, the unresolved ones first.
+void speed_refinement(Builder& b, const RunFolder& f) {
+  const json& sr = get(f.summary, "speed_refinement");
+  if (!sr.is_object() || !get(sr, "points").is_array()) return;
+  auto& t = b.table(
+      "speed-refinement",
+      "Speed refinement (EN 1991-2 6.4.6.2: smaller increments near resonant speeds): each local maximum of "
+      "the deck acceleration against speed of at least " +
+          fmt_sig(100.0 * number_or(get(sr, "fraction_of_limit"), NAN), 3) +
+          " % of the limit searched between its neighbouring speeds down to " + fmt_sig(number_or(get(sr, "step_kmh"), NAN), 3) +
+          " km/h (" + std::to_string(static_cast<int>(number_or(get(sr, "reruns"), 0))) + " reruns); resolved within " +
+          fmt_sig(100.0 * number_or(get(sr, "tolerance"), NAN), 3) + " % and below the limit",
+      {"group / train / rail", "speed (km/h)", "value (m/s²)", "peak at (km/h)", "peak (m/s²)", "change", "result"});
+  for (const bool unresolved_pass : {true, false})
+    for (const auto& pt : get(sr, "points")) {
+      const bool ok = get(pt, "resolved").is_boolean() && get(pt, "resolved").get<bool>();
+      if (ok == unresolved_pass) continue;
+      const bool has = get(pt, "refined_value").is_number();
+      t.rows.push_back({str(get(pt, "group")) + " / " + str(get(pt, "train")) + " / " + str(get(pt, "band")),
+                        fmt_sig(number_or(get(pt, "speed_kmh"), NAN), 5), fmt_sig(number_or(get(pt, "value"), NAN), 4),
+                        fmt_sig(number_or(get(pt, "refined_speed_kmh"), NAN), 5),
+                        has ? fmt_sig(number_or(get(pt, "refined_value"), NAN), 4) : "—",
+                        has ? fmt_sig(100.0 * number_or(get(pt, "relative_change"), NAN), 3) + " %"
+                            : str(get(pt, "status")) + ": " + str(get(pt, "message")),
+                        ok ? "resolved" : "NOT resolved"});
+      t.status.push_back(ok ? "pass" : "warn");
+    }
 }
 
 // 3.4: warnings, failed or diverged cases, the convergence check (summary.json).

@@ -262,3 +262,24 @@ TEST_CASE("Deck sections only near the supports are warned about and only over r
                              {{"x_m", 20.0}, {"vertical", 2.0e9}, {"rotational", "free"}}};
   CHECK(campaign_test::pointer_of(c) == "(accepted)");
 }
+
+TEST_CASE("The report tabulates the speed refinement, the unresolved peaks first", "[campaigns][guards][report]") {
+  const json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "coarse speeds in the report",
+   "bridge": {"spans_m": [20, 20, 20], "EI_Nm2": 4.48e10, "mass_kg_per_m": 11200, "damping_ratio": 0.01, "element_m": 0.5},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A3", "HSLM-A6"]}],
+   "speeds": {"from_kmh": 140, "to_kmh": 300, "step_kmh": 20},
+   "limits": {"deck_acceleration_ballasted_ms2": {"value": 4.0, "source": "test"}}})");
+  const fs::path dir = campaign_test::temp_dir("speed-refinement-report");
+  campaign_test::write_file(dir / "c.json", c.dump(1));
+  const int status = campaign_test::run_viaduct({"run", (dir / "c.json").string(), "-o", (dir / "out").string()}, dir / "log");
+  INFO(campaign_test::read_file(dir / "log"));
+  CHECK(status == 1);
+  CHECK(campaign_test::run_viaduct({"report", (dir / "out").string()}, dir / "report-log") <= 1);
+  const std::string html = campaign_test::read_file(dir / "out/report.html");
+  const auto table = html.find("Speed refinement (EN 1991-2 6.4.6.2");
+  REQUIRE(table != std::string::npos);
+  const auto first = html.find("NOT resolved", table), ok = html.find(">resolved<", table);
+  CHECK(first != std::string::npos);
+  if (ok != std::string::npos) CHECK(first < ok);
+  CHECK(html.find("UNRESOLVED") != std::string::npos);
+}
