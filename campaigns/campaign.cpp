@@ -392,6 +392,13 @@ void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c,
   if (mn["steps_per_period"].get<double>() > 1000.0)
     throw InputError(m.pointer("steps_per_period"),
                      "found " + fmt(mn["steps_per_period"].get<double>()) + ", expected at most 1000");
+  // The peak is read at the time samples: on a 3 x 20 m deck 5 steps per period of the highest mode read
+  // 3.37 m/s², 10 read 3.54, 20 read 3.58 and 40 read 3.59 (the default 20 is within 0.3 %).
+  if (mn["steps_per_period"].get<double>() < 10.0)
+    throw InputError(m.pointer("steps_per_period"),
+                     "found " + fmt(mn["steps_per_period"].get<double>()) +
+                         ", expected at least 10 steps per period of the highest mode kept (fewer under-read the peak "
+                         "between the samples: 5 read 6 % low; the default 20 is within 0.3 % of 40)");
   if (mn.contains("n_modes") && mn["n_modes"].get<int>() > 1000)
     throw InputError(m.pointer("n_modes"), "found " + std::to_string(mn["n_modes"].get<int>()) + ", expected at most 1000 modes");
   if (mn.contains("cutoff_hz") && mn["cutoff_hz"].get<double>() > 1000.0)

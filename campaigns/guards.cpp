@@ -199,12 +199,24 @@ json convergence_check(const Prepared& p, const std::vector<Case>& cases, const 
 
 namespace {
 
-// The largest deck acceleration over the sections of a case's metrics; nullopt without one.
-std::optional<double> deck_peak(const CaseResult& r) {
+// The checked quantity of a case: the largest deck acceleration over the sections, or the largest
+// car-body acceleration over the passenger vehicles (EN 1990 A2.4.4.3); nullopt without one.
+std::optional<double> checked_peak(const Prepared& p, const Case& k, const CaseResult& r, const std::string& check) {
   std::optional<double> out;
   if (r.status != "ok") return out;
-  for (const auto& [name, v] : r.metrics)
-    if (parse_metric_name(name).metric == metric_name::deck_acceleration && std::isfinite(v)) out = std::max(out.value_or(v), v);
+  const TrainModel* mb = check == "passenger_comfort" ? p.multibody[k.group][k.train].get() : nullptr;
+  for (const auto& [name, v] : r.metrics) {
+    if (!std::isfinite(v)) continue;
+    bool counts = false;
+    if (check == "deck_acceleration") {
+      counts = parse_metric_name(name).metric == metric_name::deck_acceleration;
+    } else if (mb) {
+      const MetricLocation m = parse_metric_name(name);
+      counts = m.metric == metric_name::body_acceleration && m.vehicle &&
+               mb->vehicles().at(static_cast<std::size_t>(*m.vehicle)).role == VehicleRole::passenger;
+    }
+    if (counts) out = std::max(out.value_or(v), v);
+  }
   return out;
 }
 
@@ -229,10 +241,43 @@ std::map<std::pair<int, int>, std::map<int, std::size_t>> speed_curves(const Cam
   return curves;
 }
 
+// The peak between a local maximum's neighbouring speeds lo ≤ at ≤ hi: both sides of the best speed at
+// half the larger gap, halving until the step is below speed_refinement_step_kmh.
+struct PeakSearch {
+  double speed_m_per_s, value;
+  std::string status = "ok", message;
+  int reruns = 0;
+};
+PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check) {
+  PeakSearch s{at.speed_m_per_s, value};
+  for (double step = 0.5 * std::max(at.speed_m_per_s - lo, hi - at.speed_m_per_s); step * 3.6 > 0.5 * speed_refinement_step_kmh;
+       step *= 0.5) {
+    const double centre = s.speed_m_per_s;
+    for (const double x : {centre - step, centre + step}) {
+      if (x < lo || x > hi || s.status != "ok") continue;
+      Case mid = at;
+      mid.speed_m_per_s = x;
+      mid.key = at.key + "~" + speed_label_kmh(x);
+      const CaseResult r = run_case(p, mid);
+      ++s.reruns;
+      const auto peak = checked_peak(p, mid, r, check);
+      if (!peak) {
+        s.status = r.status == "ok" ? "no_value" : r.status;
+        s.message = r.message;
+        s.speed_m_per_s = x;
+      } else if (*peak > s.value) {
+        s.value = *peak;
+        s.speed_m_per_s = x;
+      }
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
-                            double limit_ms2) {
+                            const std::vector<std::pair<std::string, double>>& checks) {
   const Campaign& c = *p.campaign;
   std::vector<const CaseResult*> by_index(cases.size(), nullptr);
   for (const CaseResult& r : results)
@@ -240,73 +285,51 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
   json points = json::array();
   bool resolved = true;
   int reruns = 0;
-  for (const auto& [gt, curve] : speed_curves(c, cases)) {
-    std::vector<std::size_t> idx;
-    std::vector<double> v;
-    for (const auto& [speed, i] : curve) {
-      const auto peak = by_index[i] ? deck_peak(*by_index[i]) : std::nullopt;
-      if (!peak) continue;  // a failed case is reported as such elsewhere
-      idx.push_back(i);
-      v.push_back(*peak);
-    }
-    if (idx.size() < 2) continue;
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      const bool local_max = (k == 0 || v[k] >= v[k - 1]) && (k + 1 == idx.size() || v[k] >= v[k + 1]);
-      if (!local_max || v[k] < speed_refinement_fraction * limit_ms2) continue;
-      const Case& at = cases[idx[k]];
-      // A pattern search for the peak between the neighbouring speeds: both sides of the best speed at half
-      // the larger gap, halving until the step is below speed_refinement_step_kmh.
-      const double lo = k > 0 ? cases[idx[k - 1]].speed_m_per_s : at.speed_m_per_s;
-      const double hi = k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : at.speed_m_per_s;
-      double best_v = at.speed_m_per_s, best = v[k];
-      std::string status = "ok", message;
-      for (double step = 0.5 * std::max(at.speed_m_per_s - lo, hi - at.speed_m_per_s);
-           step * 3.6 > 0.5 * speed_refinement_step_kmh; step *= 0.5) {
-        const double centre = best_v;
-        for (const double x : {centre - step, centre + step}) {
-          if (x < lo || x > hi || status != "ok") continue;
-          Case mid = at;
-          mid.speed_m_per_s = x;
-          mid.key = at.key + "~" + speed_label_kmh(x);
-          const CaseResult r = run_case(p, mid);
-          ++reruns;
-          const auto peak = deck_peak(r);
-          if (!peak) {
-            status = r.status;
-            message = r.message;
-            best_v = x;
-          } else if (*peak > best) {
-            best = *peak;
-            best_v = x;
-          }
+  const auto curves = speed_curves(c, cases);
+  for (const auto& [check, limit] : checks)
+    for (const auto& [gt, curve] : curves) {
+      std::vector<std::size_t> idx;
+      std::vector<double> v;
+      for (const auto& [speed, i] : curve)
+        if (const auto peak = by_index[i] ? checked_peak(p, cases[i], *by_index[i], check) : std::nullopt) {
+          idx.push_back(i);  // a failed case is reported as such elsewhere
+          v.push_back(*peak);
         }
+      for (std::size_t k = 0; idx.size() >= 2 && k < idx.size(); ++k) {
+        const bool local_max = (k == 0 || v[k] >= v[k - 1]) && (k + 1 == idx.size() || v[k] >= v[k + 1]);
+        if (!local_max || v[k] < speed_refinement_fraction * limit) continue;
+        const Case& at = cases[idx[k]];
+        const PeakSearch s = search_peak(p, at, v[k], k > 0 ? cases[idx[k - 1]].speed_m_per_s : at.speed_m_per_s,
+                                         k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : at.speed_m_per_s, check);
+        reruns += s.reruns;
+        const double change = (s.value - v[k]) / v[k];
+        const bool ok = s.status == "ok" && change <= convergence_tolerance && !(s.value > limit);
+        const TrainGroup& g = c.groups[static_cast<std::size_t>(at.group)];
+        json pt = {
+            {"check", check},
+            {"limit", limit},
+            {"group", g.name},
+            {"train", g.trains[static_cast<std::size_t>(at.train)].name},
+            {"band", at.band < 0 ? std::string("smooth") : c.irregularities.band_sets[static_cast<std::size_t>(at.band)].name},
+            {"speed_kmh", at.speed_m_per_s * 3.6},
+            {"value", v[k]},
+            {"refined_speed_kmh", s.speed_m_per_s * 3.6},
+            {"status", s.status},
+            {"resolved", ok}};
+        if (s.status == "ok") {
+          pt["refined_value"] = s.value;
+          pt["relative_change"] = change;
+        } else {
+          pt["message"] = s.message;
+        }
+        resolved = resolved && ok;
+        points.push_back(pt);
       }
-      const double change = (best - v[k]) / v[k];
-      const bool ok = status == "ok" && change <= convergence_tolerance && !(best > limit_ms2);
-      json pt = {
-          {"group", c.groups[static_cast<std::size_t>(at.group)].name},
-          {"train", c.groups[static_cast<std::size_t>(at.group)].trains[static_cast<std::size_t>(at.train)].name},
-          {"band", at.band < 0 ? std::string("smooth") : c.irregularities.band_sets[static_cast<std::size_t>(at.band)].name},
-          {"speed_kmh", at.speed_m_per_s * 3.6},
-          {"value", v[k]},
-          {"refined_speed_kmh", best_v * 3.6},
-          {"status", status},
-          {"resolved", ok}};
-      if (status == "ok") {
-        pt["refined_value"] = best;
-        pt["relative_change"] = change;
-      } else {
-        pt["message"] = message;
-      }
-      resolved = resolved && ok;
-      points.push_back(pt);
     }
-  }
   if (points.empty()) return nullptr;
   return {{"tolerance", convergence_tolerance},
           {"fraction_of_limit", speed_refinement_fraction},
           {"step_kmh", speed_refinement_step_kmh},
-          {"limit", limit_ms2},
           {"reruns", reruns},
           {"resolved", resolved},
           {"points", points}};

@@ -50,19 +50,22 @@ nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Cas
 
 // A resonance peak is narrow on a lightly damped deck (ICE 2 on the seed's bridge, ζ = 0.5 %: 1.11 m/s² at
 // 218.7 km/h, 1.02 from a 2 km/h grid, 0.94 from 5 km/h, 0.85 from 25 km/h), so EN 1991-2 6.4.6.2 asks for
-// smaller speed increments near the resonant speeds. Checked from the results (on with "convergence"):
-// on each train's deck-acceleration curve against speed — one per (group, train): its smooth-rail cases,
-// or its first band's first realisation when the group runs no smooth rail; nominal bridge and bounds —
-// every local maximum of at least speed_refinement_fraction × the limit is searched for the peak between
-// its neighbouring speeds (the same case but for the speed; both sides of the best speed at half the larger
-// gap, halved down to speed_refinement_step_kmh). A peak above the analysed maximum by more than
-// convergence_tolerance, or above the limit, means the speeds do not resolve it. Returns {"tolerance",
-// "fraction_of_limit", "step_kmh", "limit", "reruns", "resolved", "points": [{"group", "train", "band",
-// "speed_kmh", "value", "refined_speed_kmh", "refined_value", "relative_change", "status", "resolved"}]}
-// (one point per local maximum), null when no curve has such a maximum and two speeds.
+// smaller speed increments near the resonant speeds. Checked from the results (on with "convergence"),
+// for each (check id, limit) of `checks` — "deck_acceleration" (the largest over the sections) and
+// "passenger_comfort" (the largest over the passenger car bodies): on each train's curve against speed —
+// one per (group, train): its smooth-rail cases, or its first band's first realisation when the group runs
+// no smooth rail; nominal bridge and bounds — every local maximum of at least speed_refinement_fraction ×
+// the limit is searched for the peak between its neighbouring speeds (the same case but for the speed;
+// both sides of the best speed at half the larger gap, halved down to speed_refinement_step_kmh). A peak
+// above the analysed maximum by more than convergence_tolerance, or above the limit, means the speeds do
+// not resolve it. Returns {"tolerance", "fraction_of_limit", "step_kmh", "reruns", "resolved", "points":
+// [{"check", "limit", "group", "train", "band", "speed_kmh", "value", "refined_speed_kmh", "refined_value",
+// "relative_change", "status", "resolved"}]} (one point per local maximum), null when no curve has such a
+// maximum and two speeds.
 inline constexpr double speed_refinement_fraction = 0.5;
 inline constexpr double speed_refinement_step_kmh = 0.5;
 nlohmann::json speed_refinement_check(const Prepared& prepared, const std::vector<Case>& cases,
-                                      const std::vector<CaseResult>& results, double limit_ms2);
+                                      const std::vector<CaseResult>& results,
+                                      const std::vector<std::pair<std::string, double>>& checks);
 
 }  // namespace viaduct::campaigns

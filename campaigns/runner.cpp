@@ -863,38 +863,47 @@ static void print_uncertainty(const nlohmann::json& s) {
   }
 }
 
-// summary.json speed_refinement (campaigns/guards.hpp), run only when the deck acceleration passes (a fail
-// stays a fail): a peak its midpoints raise by more than the tolerance makes the pass "unresolved" — the
-// speeds analysed do not resolve a resonance (EN 1991-2 6.4.6.2: smaller increments near resonant speeds).
+// summary.json speed_refinement (campaigns/guards.hpp), for the deck acceleration and the passenger comfort
+// where they pass (a fail stays a fail): a peak its search raises by more than the tolerance, or above the
+// limit, makes the pass "unresolved" — the speeds analysed do not resolve a resonance (EN 1991-2 6.4.6.2:
+// smaller increments near resonant speeds).
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
                                  const std::vector<CaseResult>& results) {
-  const auto v =
-      std::find_if(s.verdicts.begin(), s.verdicts.end(), [](const eurocode::Verdict& x) { return x.id == "deck_acceleration"; });
-  if (v == s.verdicts.end() || v->status != eurocode::CheckStatus::pass) return;
-  const nlohmann::json check = speed_refinement_check(p, cases, results, v->limit);
+  std::vector<std::pair<std::string, double>> checks;
+  for (const eurocode::Verdict& v : s.verdicts)
+    if ((v.id == "deck_acceleration" || v.id == "passenger_comfort") && v.status == eurocode::CheckStatus::pass)
+      checks.emplace_back(v.id, v.limit);
+  if (checks.empty()) return;
+  const nlohmann::json check = speed_refinement_check(p, cases, results, checks);
   s.json["speed_refinement"] = check;
   if (!check.is_object() || check.value("resolved", true)) return;
-  // The unresolved peak found highest (one without a result first) names the place to refine.
-  const nlohmann::json* worst = nullptr;
-  for (const auto& pt : check["points"])
-    if (!pt.value("resolved", false) && (!worst || pt.value("refined_value", INFINITY) > worst->value("refined_value", INFINITY)))
-      worst = &pt;
-  const nlohmann::json& w = *worst;
-  const std::string where = w.value("group", "") + "/" + w.value("train", "") + "/" + w.value("band", "");
-  const std::string what =
-      w.contains("refined_value")
-          ? format_number(w["refined_value"].get<double>(), 4) + " m/s^2 at " + label(w["refined_speed_kmh"].get<double>()) +
-                " km/h, " + format_number(100.0 * w["relative_change"].get<double>(), 3) + " % above the " +
-                format_number(w["value"].get<double>(), 4) + " m/s^2 analysed at " + label(w["speed_kmh"].get<double>()) + " km/h"
-          : "no result at " + label(w["refined_speed_kmh"].get<double>()) + " km/h (" + w.value("status", "") + ")";
-  v->status = eurocode::CheckStatus::unresolved;
-  v->note = (v->note.empty() ? "" : v->note + "; ") + "the speeds analysed do not resolve a resonance peak: " + where +
-            " gives " + what + " (summary.json speed_refinement)";
-  s.json["warnings"].push_back(
-      {{"scope", "speed_refinement/deck_acceleration"},
-       {"message", where + ": the deck acceleration between the speeds analysed reaches " + what +
-                       ": the speeds are too coarse near this resonance; analyse smaller increments there (EN 1991-2 "
-                       "6.4.6.2, e.g. {\"eurocode\": {...}} speeds refined around every resonance)"}});
+  for (eurocode::Verdict& v : s.verdicts) {
+    // The unresolved peak found highest (one without a result first) names the place to refine.
+    const nlohmann::json* worst = nullptr;
+    for (const auto& pt : check["points"])
+      if (pt.value("check", "") == v.id && !pt.value("resolved", false) &&
+          (!worst || pt.value("refined_value", INFINITY) > worst->value("refined_value", INFINITY)))
+        worst = &pt;
+    if (!worst || v.status != eurocode::CheckStatus::pass) continue;
+    const nlohmann::json& w = *worst;
+    const std::string where = w.value("group", "") + "/" + w.value("train", "") + "/" + w.value("band", "");
+    const std::string what =
+        w.contains("refined_value")
+            ? format_number(w["refined_value"].get<double>(), 4) + " m/s^2 at " + label(w["refined_speed_kmh"].get<double>()) +
+                  " km/h, " + format_number(100.0 * w["relative_change"].get<double>(), 3) + " % above the " +
+                  format_number(w["value"].get<double>(), 4) + " m/s^2 analysed at " + label(w["speed_kmh"].get<double>()) +
+                  " km/h"
+            : "no result at " + label(w["refined_speed_kmh"].get<double>()) + " km/h (" + w.value("status", "") + ")";
+    v.status = eurocode::CheckStatus::unresolved;
+    v.note = (v.note.empty() ? "" : v.note + "; ") + "the speeds analysed do not resolve a resonance peak: " + where + " gives " +
+             what + " (summary.json speed_refinement)";
+    s.json["warnings"].push_back(
+        {{"scope", "speed_refinement/" + v.id},
+         {"message", where + ": the " + (v.id == "deck_acceleration" ? "deck" : "passenger car-body") +
+                         " acceleration between the speeds analysed reaches " + what +
+                         ": the speeds are too coarse near this resonance; analyse smaller increments there (EN 1991-2 "
+                         "6.4.6.2, e.g. {\"eurocode\": {...}} speeds refined around every resonance)"}});
+  }
   s.json["verdicts"] = eurocode::to_json(s.verdicts);
   s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
 }

@@ -331,18 +331,19 @@ void speed_refinement(Builder& b, const RunFolder& f) {
   auto& t = b.table(
       "speed-refinement",
       "Speed refinement (EN 1991-2 6.4.6.2: smaller increments near resonant speeds): each local maximum of "
-      "the deck acceleration against speed of at least " +
+      "the deck (and passenger car-body) acceleration against speed of at least " +
           fmt_sig(100.0 * number_or(get(sr, "fraction_of_limit"), NAN), 3) +
           " % of the limit searched between its neighbouring speeds down to " + fmt_sig(number_or(get(sr, "step_kmh"), NAN), 3) +
           " km/h (" + std::to_string(static_cast<int>(number_or(get(sr, "reruns"), 0))) + " reruns); resolved within " +
           fmt_sig(100.0 * number_or(get(sr, "tolerance"), NAN), 3) + " % and below the limit",
-      {"group / train / rail", "speed (km/h)", "value (m/s²)", "peak at (km/h)", "peak (m/s²)", "change", "result"});
+      {"check", "group / train / rail", "speed (km/h)", "value (m/s²)", "peak at (km/h)", "peak (m/s²)", "change", "result"});
   for (const bool unresolved_pass : {true, false})
     for (const auto& pt : get(sr, "points")) {
       const bool ok = get(pt, "resolved").is_boolean() && get(pt, "resolved").get<bool>();
       if (ok == unresolved_pass) continue;
       const bool has = get(pt, "refined_value").is_number();
-      t.rows.push_back({str(get(pt, "group")) + " / " + str(get(pt, "train")) + " / " + str(get(pt, "band")),
+      t.rows.push_back({str(get(pt, "check")),
+                        str(get(pt, "group")) + " / " + str(get(pt, "train")) + " / " + str(get(pt, "band")),
                         fmt_sig(number_or(get(pt, "speed_kmh"), NAN), 5), fmt_sig(number_or(get(pt, "value"), NAN), 4),
                         fmt_sig(number_or(get(pt, "refined_speed_kmh"), NAN), 5),
                         has ? fmt_sig(number_or(get(pt, "refined_value"), NAN), 4) : "—",

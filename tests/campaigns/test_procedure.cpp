@@ -464,3 +464,25 @@ TEST_CASE("A fractile from fewer than 1/(1 - p) rail realisations says so on its
   r["irregularities"]["realisations"] = 20;
   CHECK_FALSE(noted(run(r, "realisations-20")));
 }
+
+TEST_CASE("The speed refinement searches the passenger comfort's peaks too", "[campaigns][speeds][convergence]") {
+  json r = campaign_test::small_campaign();
+  r["trains"] = json::array({r["trains"][2]});  // manchester, interaction, 150 and 250 km/h
+  r["irregularities"] = {{"smooth", true}};
+  r["checks"].erase("line_speed_kmh");
+  r["limits"] = {{"comfort_very_good_ms2", {{"value", 0.3}, {"source", "test: half of it below the car body's 0.16"}}}};
+  int status = -1;
+  const json s = run(r, "speed-refine-comfort", &status);
+  REQUIRE(s["speed_refinement"].is_object());
+  bool comfort = false;
+  for (const auto& pt : s["speed_refinement"]["points"])
+    if (pt["check"] == "passenger_comfort") {
+      comfort = true;
+      CHECK(pt["limit"] == 0.3);
+      CHECK(pt["refined_speed_kmh"].get<double>() >= 150.0);
+      CHECK(pt["refined_speed_kmh"].get<double>() <= 250.0);
+      CHECK(pt["refined_value"].get<double>() >= pt["value"].get<double>());
+    }
+  CHECK(comfort);
+  CHECK(s["speed_refinement"]["reruns"].get<int>() >= 2);
+}
