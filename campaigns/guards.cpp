@@ -277,14 +277,18 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
 }  // namespace
 
 json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
-                            const std::vector<std::pair<std::string, double>>& checks) {
+                            const std::vector<std::pair<std::string, double>>& checks, int n_threads) {
   const Campaign& c = *p.campaign;
   std::vector<const CaseResult*> by_index(cases.size(), nullptr);
   for (const CaseResult& r : results)
     if (r.index >= 0 && static_cast<std::size_t>(r.index) < cases.size()) by_index[static_cast<std::size_t>(r.index)] = &r;
-  json points = json::array();
-  bool resolved = true;
-  int reruns = 0;
+  // The local maxima to search, in (check, curve, speed) order: the points' order whatever the threads.
+  struct Task {
+    std::string check;
+    double limit, value, lo, hi;
+    std::size_t at;
+  };
+  std::vector<Task> tasks;
   const auto curves = speed_curves(c, cases);
   for (const auto& [check, limit] : checks)
     for (const auto& [gt, curve] : curves) {
@@ -298,34 +302,47 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
       for (std::size_t k = 0; idx.size() >= 2 && k < idx.size(); ++k) {
         const bool local_max = (k == 0 || v[k] >= v[k - 1]) && (k + 1 == idx.size() || v[k] >= v[k + 1]);
         if (!local_max || v[k] < speed_refinement_fraction * limit) continue;
-        const Case& at = cases[idx[k]];
-        const PeakSearch s = search_peak(p, at, v[k], k > 0 ? cases[idx[k - 1]].speed_m_per_s : at.speed_m_per_s,
-                                         k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : at.speed_m_per_s, check);
-        reruns += s.reruns;
-        const double change = (s.value - v[k]) / v[k];
-        const bool ok = s.status == "ok" && change <= convergence_tolerance && !(s.value > limit);
-        const TrainGroup& g = c.groups[static_cast<std::size_t>(at.group)];
-        json pt = {
-            {"check", check},
-            {"limit", limit},
-            {"group", g.name},
-            {"train", g.trains[static_cast<std::size_t>(at.train)].name},
-            {"band", at.band < 0 ? std::string("smooth") : c.irregularities.band_sets[static_cast<std::size_t>(at.band)].name},
-            {"speed_kmh", at.speed_m_per_s * 3.6},
-            {"value", v[k]},
-            {"refined_speed_kmh", s.speed_m_per_s * 3.6},
-            {"status", s.status},
-            {"resolved", ok}};
-        if (s.status == "ok") {
-          pt["refined_value"] = s.value;
-          pt["relative_change"] = change;
-        } else {
-          pt["message"] = s.message;
-        }
-        resolved = resolved && ok;
-        points.push_back(pt);
+        const double here = cases[idx[k]].speed_m_per_s;
+        tasks.push_back({check, limit, v[k], k > 0 ? cases[idx[k - 1]].speed_m_per_s : here,
+                         k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : here, idx[k]});
       }
     }
+  std::vector<PeakSearch> found(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, n_threads))
+  for (int t = 0; t < static_cast<int>(tasks.size()); ++t) {
+    const Task& k = tasks[static_cast<std::size_t>(t)];
+    found[static_cast<std::size_t>(t)] = search_peak(p, cases[k.at], k.value, k.lo, k.hi, k.check);
+  }
+  json points = json::array();
+  bool resolved = true;
+  int reruns = 0;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const Task& k = tasks[t];
+    const PeakSearch& s = found[t];
+    const Case& at = cases[k.at];
+    reruns += s.reruns;
+    const double change = (s.value - k.value) / k.value;
+    const bool ok = s.status == "ok" && change <= convergence_tolerance && !(s.value > k.limit);
+    const TrainGroup& g = c.groups[static_cast<std::size_t>(at.group)];
+    json pt = {{"check", k.check},
+               {"limit", k.limit},
+               {"group", g.name},
+               {"train", g.trains[static_cast<std::size_t>(at.train)].name},
+               {"band", at.band < 0 ? std::string("smooth") : c.irregularities.band_sets[static_cast<std::size_t>(at.band)].name},
+               {"speed_kmh", at.speed_m_per_s * 3.6},
+               {"value", k.value},
+               {"refined_speed_kmh", s.speed_m_per_s * 3.6},
+               {"status", s.status},
+               {"resolved", ok}};
+    if (s.status == "ok") {
+      pt["refined_value"] = s.value;
+      pt["relative_change"] = change;
+    } else {
+      pt["message"] = s.message;
+    }
+    resolved = resolved && ok;
+    points.push_back(pt);
+  }
   if (points.empty()) return nullptr;
   return {{"tolerance", convergence_tolerance},
           {"fraction_of_limit", speed_refinement_fraction},

@@ -61,11 +61,11 @@ nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Cas
 // not resolve it. Returns {"tolerance", "fraction_of_limit", "step_kmh", "reruns", "resolved", "points":
 // [{"check", "limit", "group", "train", "band", "speed_kmh", "value", "refined_speed_kmh", "refined_value",
 // "relative_change", "status", "resolved"}]} (one point per local maximum), null when no curve has such a
-// maximum and two speeds.
+// maximum and two speeds. The searches run on n_threads (the points and values do not depend on it).
 inline constexpr double speed_refinement_fraction = 0.5;
 inline constexpr double speed_refinement_step_kmh = 0.5;
 nlohmann::json speed_refinement_check(const Prepared& prepared, const std::vector<Case>& cases,
                                       const std::vector<CaseResult>& results,
-                                      const std::vector<std::pair<std::string, double>>& checks);
+                                      const std::vector<std::pair<std::string, double>>& checks, int n_threads = 1);
 
 }  // namespace viaduct::campaigns

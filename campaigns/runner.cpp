@@ -868,13 +868,13 @@ static void print_uncertainty(const nlohmann::json& s) {
 // limit, makes the pass "unresolved" — the speeds analysed do not resolve a resonance (EN 1991-2 6.4.6.2:
 // smaller increments near resonant speeds).
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
-                                 const std::vector<CaseResult>& results) {
+                                 const std::vector<CaseResult>& results, int n_threads) {
   std::vector<std::pair<std::string, double>> checks;
   for (const eurocode::Verdict& v : s.verdicts)
     if ((v.id == "deck_acceleration" || v.id == "passenger_comfort") && v.status == eurocode::CheckStatus::pass)
       checks.emplace_back(v.id, v.limit);
   if (checks.empty()) return;
-  const nlohmann::json check = speed_refinement_check(p, cases, results, checks);
+  const nlohmann::json check = speed_refinement_check(p, cases, results, checks, n_threads);
   s.json["speed_refinement"] = check;
   if (!check.is_object() || check.value("resolved", true)) return;
   for (eurocode::Verdict& v : s.verdicts) {
@@ -939,7 +939,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
         if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
       if (campaign.convergence) {
         add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
-        add_speed_refinement(summary, *prepared, cases, results);
+        add_speed_refinement(summary, *prepared, cases, results, n_threads);
       }
     }
     // What produced these results (issue 19). The one block of summary.json that differs between runs of

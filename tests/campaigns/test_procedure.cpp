@@ -354,6 +354,18 @@ TEST_CASE("Speeds too coarse for a resonance peak leave the deck acceleration un
   bool warned = false;
   for (const auto& w : coarse["warnings"]) warned = warned || w["scope"] == "speed_refinement/deck_acceleration";
   CHECK(warned);
+  // The searches run on the run's threads: one thread gives the same summary (provenance aside).
+  {
+    RunOptions o;
+    o.output_dir = (campaign_test::temp_dir("speed-refine-coarse-1") / "out").string();
+    o.quiet = true;
+    o.threads = 1;
+    CHECK(run_campaign_cli(r, o) == 1);
+    json one = json::parse(campaign_test::read_file(fs::path(o.output_dir) / "summary.json")), two = coarse;
+    one.erase("provenance");
+    two.erase("provenance");
+    CHECK(one == two);
+  }
 
   // Every 1 km/h: the peak is on the grid (3.579 at 283 km/h), the search confirms it — a pass.
   r["speeds"] = {{"from_kmh", 140}, {"to_kmh", 300}, {"step_kmh", 1}};
