@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace viaduct::campaigns {
@@ -701,8 +702,30 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
 
 // Passenger comfort (EN 1990 A2.4.4.3) where car bodies are recorded; configured (an interaction group)
 // but without a recorded passenger vehicle: not checked, said (and warned), not dropped.
+// The passenger vehicles of the interaction trains that outputs.vehicles leaves unrecorded, per train
+// ("Eurostar: 2, 3, …"; "" when every one is recorded): EN 1990 A2.4.4.3 holds b_v in every coach.
+std::string unrecorded_passengers(const Prepared& p) {
+  const Campaign& c = *p.campaign;
+  if (!c.outputs.vehicles) return "";
+  std::set<std::string> seen;
+  std::string out;
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
+    for (std::size_t ti = 0; ti < c.groups[gi].trains.size(); ++ti) {
+      const TrainModel* mb = p.multibody[gi][ti].get();
+      if (!mb || c.groups[gi].solver != GroupSolver::interaction || !seen.insert(c.groups[gi].trains[ti].name).second) continue;
+      std::string list;
+      for (std::size_t k = 0; k < mb->vehicles().size(); ++k)
+        if (mb->vehicles()[k].role == VehicleRole::passenger &&
+            std::find(c.outputs.vehicles->begin(), c.outputs.vehicles->end(), static_cast<int>(k)) == c.outputs.vehicles->end())
+          list += (list.empty() ? "" : ", ") + std::to_string(k);
+      if (!list.empty()) out += (out.empty() ? "" : "; ") + c.groups[gi].trains[ti].name + ": " + list;
+    }
+  return out;
+}
+
 std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellReduction& r, json& j) {
   const Campaign& c = *p.campaign;
+  const std::string unrecorded = unrecorded_passengers(p);
   if (r.comfort.found()) {
     eurocode::Verdict v =
         eurocode::check_passenger_comfort(r.comfort.value, c.checks.comfort, governing_case(p, r.comfort), c.checks.limits);
@@ -710,6 +733,14 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
               " (passenger vehicles only)";
     if (const std::string rn = realisations_note(c); !rn.empty()) v.note += "; " + rn;
     flag_contact_loss(v);
+    // A subset of the coaches is no pass (Eurostar's cars 0, 1, 18, 19 read 0.17 m/s² where car 8 reaches 1.11).
+    if (!unrecorded.empty() && v.status == eurocode::CheckStatus::pass) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.note += "; passenger vehicles not recorded (outputs.vehicles), comfort not checked in them: " + unrecorded;
+      j["warnings"].push_back({{"scope", "passenger_comfort"},
+                               {"message", "/outputs/vehicles leaves passenger vehicles unrecorded (" + unrecorded +
+                                               "): comfort is checked in every coach (EN 1990 A2.4.4.3)"}});
+    }
     return v;
   }
   // Configured wherever a group runs the interaction solver (car bodies exist): not checked, with the
@@ -722,15 +753,18 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
   v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
   v.unit = "m/s^2";
   v.clause = "EN 1990 A2.4.4.3, Table A2.9";
-  v.status = eurocode::CheckStatus::not_checked;
+  // Passenger vehicles exist but none is recorded: the check was not made (incomplete, no pass); trains
+  // without a passenger vehicle (power cars, freight) have no comfort check (not_checked).
+  v.status = unrecorded.empty() ? eurocode::CheckStatus::not_checked : eurocode::CheckStatus::incomplete;
   v.has_value = false;
   v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
   v.limit_unverified = false;
   v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
-  v.note =
-      r.comfort_columns
-          ? "no passenger vehicle among the recorded car bodies (outputs.vehicles and the vehicles' role): comfort not checked"
-          : "no car body recorded (outputs.vehicles is empty): comfort not checked";
+  v.note = !unrecorded.empty() ? std::string(r.comfort_columns ? "no passenger vehicle among the recorded car bodies"
+                                                               : "no car body recorded (outputs.vehicles is empty)") +
+                                     ": comfort not checked in the passenger vehicles " + unrecorded + " (outputs.vehicles)"
+           : r.comfort_columns ? "no passenger vehicle among the recorded car bodies (the vehicles' role): comfort not checked"
+                               : "no car body recorded: comfort not checked";
   j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
   return v;
 }

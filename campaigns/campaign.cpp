@@ -73,7 +73,7 @@ const std::map<std::string, std::vector<std::string>>& campaign_keys() {
   static const std::map<std::string, std::vector<std::string>> k = {
       {"",
        {"schema", "name", "description", "bridge", "track", "solver", "interaction_solver", "outputs", "trains", "speeds",
-        "irregularities", "checks", "max_cases", "convergence", "start", "limits", "bounds", "uncertain"}},
+        "irregularities", "checks", "max_cases", "convergence", "speed_refinement", "start", "limits", "bounds", "uncertain"}},
       {"/uncertain",
        {"parameters", "samples", "design", "seed", "irregularities", "sensitivity", "correlation", "confidence", "characteristic",
         "bootstrap", "adaptive"}},
@@ -567,6 +567,10 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   // Only when asked: the check changes summary.json, not a case, and the hash of every campaign written
   // before the key existed stays what it was (their results folders resume).
   if (!c.convergence) norm["convergence"] = false;
+  // EN 1991-2 6.4.6.2's search between the speeds (campaigns/guards.hpp): on unless turned off, kept out
+  // of the normalised campaign when on (older hashes unchanged).
+  c.speed_refinement = o.boolean_or("speed_refinement", true);
+  if (!c.speed_refinement) norm["speed_refinement"] = false;
   bool any_interaction = false;
   for (const TrainGroup& g : c.groups) any_interaction = any_interaction || g.solver == GroupSolver::interaction;
   parse_start_section(o, any_interaction, c, norm);

@@ -155,8 +155,9 @@ struct Campaign {
   IrregularitySpec irregularities;
   CheckSpec checks;
   int max_cases = 2000;
-  bool start_on_track = false;  // "start": "on_track": interaction trains stand on the rail at t = 0
-  bool convergence = true;      // rerun the verdicts' governing cases with dt/2 and a finer mesh (campaigns/guards.hpp)
+  bool start_on_track = false;   // "start": "on_track": interaction trains stand on the rail at t = 0
+  bool speed_refinement = true;  // search the peaks between the speeds analysed (campaigns/guards.hpp)
+  bool convergence = true;       // rerun the verdicts' governing cases with dt/2 and a finer mesh (campaigns/guards.hpp)
   // Bridge variants (mass and stiffness bounds, "bounds"): [0] is the bridge as given; every group runs
   // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
   std::vector<BridgeVariant> variants = {BridgeVariant{}};

@@ -8,6 +8,8 @@
 #include <set>
 
 #include "input/json_input.hpp"
+#include "eurocode/speed_range.hpp"
+#include "eurocode/trains.hpp"
 #include "engine/simulate.hpp"
 
 namespace viaduct::campaigns {
@@ -248,8 +250,23 @@ struct PeakSearch {
   std::string status = "ok", message;
   int reruns = 0;
 };
-PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check) {
+// A predicted resonance (value NaN: not analysed) is run at its speed first, and searched only if that
+// reaches `floor` (the local maxima's threshold).
+PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check,
+                       double floor = 0.0) {
   PeakSearch s{at.speed_m_per_s, value};
+  if (std::isnan(value)) {
+    const CaseResult r = run_case(p, at);
+    ++s.reruns;
+    const auto peak = checked_peak(p, at, r, check);
+    if (!peak) {
+      s.status = r.status == "ok" ? "no_value" : r.status;
+      s.message = r.message;
+      return s;
+    }
+    s.value = *peak;
+    if (s.value < floor) return s;
+  }
   for (double step = 0.5 * std::max(at.speed_m_per_s - lo, hi - at.speed_m_per_s); step * 3.6 > 0.5 * speed_refinement_step_kmh;
        step *= 0.5) {
     const double centre = s.speed_m_per_s;
@@ -274,10 +291,38 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
   return s;
 }
 
+// The predicted resonances v = n0·D/i (i ≤ 4; n0 of the curve's bridge variant with the track's mass, D
+// of its HSLM train: EN 1991-2 6.4.6.3 practice, as the Eurocode speeds refine) from 40 m/s (EN 1991-2
+// 6.4.6.2 [M], or the lowest speed analysed if lower) to the highest speed analysed, with no speed analysed
+// within speed_refinement_step_kmh of them: what a local maximum of the analysed curve cannot show
+// (speeds 144, 200, 240 km/h read 1.98 m/s² where HSLM-A7's resonance at 174 km/h gives 3.55). Real
+// trains have no single D: their curves are searched at their local maxima only.
+std::vector<eurocode::ResonantSpeed> unanalysed_resonances(const Campaign& c, const std::vector<Case>& cases,
+                                                           const std::vector<std::size_t>& idx) {
+  const Case& k = cases[idx.front()];
+  const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
+  const std::string& name = g.trains[static_cast<std::size_t>(k.train)].name;
+  const auto& table = eurocode::hslm_a_table();
+  const auto row = std::find_if(table.begin(), table.end(), [&](const eurocode::HslmAParameters& h) { return h.name == name; });
+  if (row == table.end() || g.trains[static_cast<std::size_t>(k.train)].spec != json(name)) return {};
+  const double lo = std::min(40.0, cases[idx.front()].speed_m_per_s), hi = cases[idx.back()].speed_m_per_s;
+  const double n0 = c.variant_n0_hz.at(static_cast<std::size_t>(g.variant));
+  std::vector<eurocode::ResonantSpeed> out;
+  for (int i = 1; i <= 4; ++i) {
+    const double v = n0 * row->coach_length_m / i;
+    if (v < lo || v > hi) continue;
+    const bool analysed = std::any_of(idx.begin(), idx.end(), [&](std::size_t j) {
+      return std::abs(cases[j].speed_m_per_s - v) * 3.6 <= speed_refinement_step_kmh;
+    });
+    if (!analysed) out.push_back({v, n0, row->coach_length_m, i, true});
+  }
+  return out;
+}
+
 }  // namespace
 
 json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
-                            const std::vector<std::pair<std::string, double>>& checks, int n_threads) {
+                            const std::vector<RefinedCheck>& checks, int n_threads) {
   const Campaign& c = *p.campaign;
   std::vector<const CaseResult*> by_index(cases.size(), nullptr);
   for (const CaseResult& r : results)
@@ -285,12 +330,13 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
   // The local maxima to search, in (check, curve, speed) order: the points' order whatever the threads.
   struct Task {
     std::string check;
-    double limit, value, lo, hi;
+    double limit, verdict_value, value, lo, hi;
     std::size_t at;
+    std::optional<eurocode::ResonantSpeed> resonance;  // a predicted resonance between or beside the speeds analysed
   };
   std::vector<Task> tasks;
   const auto curves = speed_curves(c, cases);
-  for (const auto& [check, limit] : checks)
+  for (const auto& [check, limit, verdict_value] : checks)
     for (const auto& [gt, curve] : curves) {
       std::vector<std::size_t> idx;
       std::vector<double> v;
@@ -303,15 +349,28 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
         const bool local_max = (k == 0 || v[k] >= v[k - 1]) && (k + 1 == idx.size() || v[k] >= v[k + 1]);
         if (!local_max || v[k] < speed_refinement_fraction * limit) continue;
         const double here = cases[idx[k]].speed_m_per_s;
-        tasks.push_back({check, limit, v[k], k > 0 ? cases[idx[k - 1]].speed_m_per_s : here,
-                         k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : here, idx[k]});
+        tasks.push_back({check, limit, verdict_value, v[k], k > 0 ? cases[idx[k - 1]].speed_m_per_s : here,
+                         k + 1 < idx.size() ? cases[idx[k + 1]].speed_m_per_s : here, idx[k], std::nullopt});
+      }
+      if (idx.empty()) continue;
+      const double top = *std::max_element(v.begin(), v.end());
+      for (const eurocode::ResonantSpeed& res : unanalysed_resonances(c, cases, idx)) {
+        const double w = speed_refinement_window_kmh / 3.6;
+        tasks.push_back({check, limit, verdict_value, top, res.speed_m_per_s - w, res.speed_m_per_s + w, idx.front(), res});
       }
     }
   std::vector<PeakSearch> found(tasks.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, n_threads))
   for (int t = 0; t < static_cast<int>(tasks.size()); ++t) {
     const Task& k = tasks[static_cast<std::size_t>(t)];
-    found[static_cast<std::size_t>(t)] = search_peak(p, cases[k.at], k.value, k.lo, k.hi, k.check);
+    if (!k.resonance) {
+      found[static_cast<std::size_t>(t)] = search_peak(p, cases[k.at], k.value, k.lo, k.hi, k.check);
+      continue;
+    }
+    Case at = cases[k.at];  // the curve's case at the resonance's speed
+    at.speed_m_per_s = k.resonance->speed_m_per_s;
+    at.key = cases[k.at].key + "~" + speed_label_kmh(at.speed_m_per_s);
+    found[static_cast<std::size_t>(t)] = search_peak(p, at, NAN, k.lo, k.hi, k.check, speed_refinement_fraction * k.limit);
   }
   json points = json::array();
   bool resolved = true;
@@ -322,18 +381,24 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
     const Case& at = cases[k.at];
     reruns += s.reruns;
     const double change = (s.value - k.value) / k.value;
-    const bool ok = s.status == "ok" && change <= convergence_tolerance && !(s.value > k.limit);
+    const double baseline = std::max(k.value, k.verdict_value);
+    const bool ok = s.status == "ok" && s.value <= baseline * (1 + convergence_tolerance) && !(s.value > k.limit);
     const TrainGroup& g = c.groups[static_cast<std::size_t>(at.group)];
     json pt = {{"check", k.check},
                {"limit", k.limit},
+               {"verdict_value", k.verdict_value},
                {"group", g.name},
                {"train", g.trains[static_cast<std::size_t>(at.train)].name},
                {"band", at.band < 0 ? std::string("smooth") : c.irregularities.band_sets[static_cast<std::size_t>(at.band)].name},
-               {"speed_kmh", at.speed_m_per_s * 3.6},
+               {"speed_kmh", k.resonance ? k.resonance->speed_m_per_s * 3.6 : at.speed_m_per_s * 3.6},
                {"value", k.value},
                {"refined_speed_kmh", s.speed_m_per_s * 3.6},
                {"status", s.status},
                {"resolved", ok}};
+    if (k.resonance)
+      pt["resonance"] = {{"frequency_hz", k.resonance->frequency_hz},
+                         {"wavelength_m", k.resonance->wavelength_m},
+                         {"order", k.resonance->order}};
     if (s.status == "ok") {
       pt["refined_value"] = s.value;
       pt["relative_change"] = change;

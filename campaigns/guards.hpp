@@ -58,14 +58,27 @@ nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Cas
 // the limit is searched for the peak between its neighbouring speeds (the same case but for the speed;
 // both sides of the best speed at half the larger gap, halved down to speed_refinement_step_kmh). A peak
 // above the analysed maximum by more than convergence_tolerance, or above the limit, means the speeds do
-// not resolve it. Returns {"tolerance", "fraction_of_limit", "step_kmh", "reruns", "resolved", "points":
-// [{"check", "limit", "group", "train", "band", "speed_kmh", "value", "refined_speed_kmh", "refined_value",
+// not resolve it — unless the peak stays within the tolerance of the verdict's own value, which it then
+// cannot change (a small local maximum refined upwards below the governing one). Returns {"tolerance", "fraction_of_limit", "step_kmh", "reruns", "resolved", "points":
+// [{"check", "limit", "verdict_value", "group", "train", "band", "speed_kmh", "value", "refined_speed_kmh", "refined_value",
 // "relative_change", "status", "resolved"}]} (one point per local maximum), null when no curve has such a
 // maximum and two speeds. The searches run on n_threads (the points and values do not depend on it).
 inline constexpr double speed_refinement_fraction = 0.5;
 inline constexpr double speed_refinement_step_kmh = 0.5;
+// Besides the local maxima, each predicted resonance v = n0·D/i of an HSLM train (i ≤ 4) that no speed
+// analysed lies within speed_refinement_step_kmh of — from 40 m/s (EN 1991-2 6.4.6.2 [M]) to the highest
+// speed analysed — is run at its speed and, if that reaches the fraction of the limit, searched within
+// ± speed_refinement_window_kmh (n0 is the bridge's with the track's mass: the peak lies near, not at it);
+// its point ("resonance": {frequency_hz, wavelength_m, order}) compares the peak with the curve's largest
+// analysed value.
+inline constexpr double speed_refinement_window_kmh = 5.0;
+struct RefinedCheck {
+  std::string id;  // "deck_acceleration" or "passenger_comfort"
+  double limit = 0.0;
+  double value = 0.0;  // the verdict's value: a peak found below it (within the tolerance) changes nothing
+};
 nlohmann::json speed_refinement_check(const Prepared& prepared, const std::vector<Case>& cases,
-                                      const std::vector<CaseResult>& results,
-                                      const std::vector<std::pair<std::string, double>>& checks, int n_threads = 1);
+                                      const std::vector<CaseResult>& results, const std::vector<RefinedCheck>& checks,
+                                      int n_threads = 1);
 
 }  // namespace viaduct::campaigns

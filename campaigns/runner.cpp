@@ -869,10 +869,10 @@ static void print_uncertainty(const nlohmann::json& s) {
 // smaller increments near resonant speeds).
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
                                  const std::vector<CaseResult>& results, int n_threads) {
-  std::vector<std::pair<std::string, double>> checks;
+  std::vector<RefinedCheck> checks;
   for (const eurocode::Verdict& v : s.verdicts)
     if ((v.id == "deck_acceleration" || v.id == "passenger_comfort") && v.status == eurocode::CheckStatus::pass)
-      checks.emplace_back(v.id, v.limit);
+      checks.push_back({v.id, v.limit, v.value});
   if (checks.empty()) return;
   const nlohmann::json check = speed_refinement_check(p, cases, results, checks, n_threads);
   s.json["speed_refinement"] = check;
@@ -887,12 +887,16 @@ static void add_speed_refinement(Summary& s, const Prepared& p, const std::vecto
     if (!worst || v.status != eurocode::CheckStatus::pass) continue;
     const nlohmann::json& w = *worst;
     const std::string where = w.value("group", "") + "/" + w.value("train", "") + "/" + w.value("band", "");
+    const std::string where_found =
+        w.contains("resonance") ? " (near the resonance n0·D/" + std::to_string(w["resonance"].value("order", 0)) + " = " +
+                                      label(w["speed_kmh"].get<double>()) + " km/h, not among the speeds analysed)"
+                                : " (between the speeds analysed next to " + label(w["speed_kmh"].get<double>()) +
+                                      " km/h, which read " + format_number(w["value"].get<double>(), 4) + " m/s^2)";
     const std::string what =
         w.contains("refined_value")
             ? format_number(w["refined_value"].get<double>(), 4) + " m/s^2 at " + label(w["refined_speed_kmh"].get<double>()) +
-                  " km/h, " + format_number(100.0 * w["relative_change"].get<double>(), 3) + " % above the " +
-                  format_number(w["value"].get<double>(), 4) + " m/s^2 analysed at " + label(w["speed_kmh"].get<double>()) +
-                  " km/h"
+                  " km/h" + where_found + ", against the verdict's " + format_number(v.value, 4) + " m/s^2 and the limit " +
+                  format_number(v.limit, 4)
             : "no result at " + label(w["refined_speed_kmh"].get<double>()) + " km/h (" + w.value("status", "") + ")";
     v.status = eurocode::CheckStatus::unresolved;
     v.note = (v.note.empty() ? "" : v.note + "; ") + "the speeds analysed do not resolve a resonance peak: " + where + " gives " +
@@ -937,9 +941,15 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
       const std::map<std::string, CaseResult> governing = rerun_governing_cases(*prepared, cases, summary.json);
       for (const auto& [key, r] : governing)
         if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
-      if (campaign.convergence) {
-        add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
+      if (campaign.convergence) add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
+      if (campaign.speed_refinement) {
         add_speed_refinement(summary, *prepared, cases, results, n_threads);
+      } else {
+        summary.json["warnings"].push_back({{"scope", "speed_refinement"},
+                                            {"message",
+                                             "\"speed_refinement\": false: the peaks between the speeds analysed "
+                                             "were not searched (EN 1991-2 6.4.6.2: smaller increments near "
+                                             "resonant speeds)"}});
       }
     }
     // What produced these results (issue 19). The one block of summary.json that differs between runs of

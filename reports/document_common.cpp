@@ -93,7 +93,8 @@ std::string status_word(const std::string& s) {
   if (s == "incomplete") return "INCOMPLETE (not made in full: see its note)";
   if (s == "info") return "INFO";
   if (s == "not_checked") return "NOT CHECKED";  // no pass/fail: the paragraph above the table says so
-  if (s == "unresolved") return "UNRESOLVED (not converged, §3.4)";
+  // Not converged under dt/2 and a finer mesh, or a resonance peak between the speeds: its note says which.
+  if (s == "unresolved") return "UNRESOLVED (not resolved by the checks of §3.4: see its note)";
   return s.empty() ? "—" : s;
 }
 std::string status_class(const std::string& s) {

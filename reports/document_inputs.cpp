@@ -82,7 +82,8 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
       unresolved = unresolved || str(get(v, "status")) == "unresolved";
     }
     overall = passed                 ? "PASS: every check that a planar model can make passes"
-              : unresolved && !fails ? "NOT PASSED: a check is unresolved (its governing case is not converged, §3.4)"
+              : unresolved && !fails ? "NOT PASSED: a check is unresolved (not converged under dt/2 and a finer mesh, or "
+                                       "a resonance peak between the speeds analysed: §3.4)"
                                      : "FAIL: at least one check fails or could not be made in full (incomplete)";
     st = passed ? "pass" : "fail";
     // A pass with warnings says so on the title page (issue 19); the list is in the numerical guards.

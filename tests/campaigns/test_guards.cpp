@@ -214,7 +214,7 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
   CHECK(campaign_test::read_file(dir / "checks.xml").find("<failure message=\"unresolved: ") != std::string::npos);
   REQUIRE(campaign_test::run_viaduct({"report", (dir / "out").string(), "--no-pdf"}, dir / "report.log") == 0);
   const std::string html = campaign_test::read_file(dir / "out/report.html");
-  CHECK(html.find("UNRESOLVED (not converged") != std::string::npos);
+  CHECK(html.find("UNRESOLVED (not resolved by the checks of §3.4") != std::string::npos);
   CHECK(html.find("NOT PASSED: a check is unresolved") != std::string::npos);
   // The same campaign with the check turned off passes: the status is the convergence check's doing.
   c["convergence"] = false;

@@ -150,14 +150,34 @@ TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the
   bool warned = false;
   for (const auto& w : s2["warnings"]) warned = warned || w["scope"] == "passenger_comfort";
   CHECK(warned);
-  // No car body recorded at all (outputs.vehicles empty): not checked either, saying why (it was dropped).
+  // No car body recorded at all (outputs.vehicles empty) though the train has a passenger vehicle: the
+  // check was not made — incomplete (no pass), saying why and which vehicle.
   r["trains"][0]["trains"][0]["train"]["vehicles"][1] = "manchester";
   r["outputs"]["vehicles"] = json::array();
-  const json s3 = run(r, "comfort-no-bodies");
+  int status = -1;
+  const json s3 = run(r, "comfort-no-bodies", &status);
   const json* nb = verdict(s3, "passenger_comfort");
   REQUIRE(nb);
-  CHECK((*nb)["status"] == "not_checked");
+  CHECK((*nb)["status"] == "incomplete");
   CHECK((*nb)["note"].get<std::string>().find("outputs.vehicles is empty") != std::string::npos);
+  CHECK((*nb)["note"].get<std::string>().find("passenger vehicles mixed: 1") != std::string::npos);
+  CHECK(status == 1);
+  // The locomotive alone recorded: the same (a subset that misses every coach).
+  r["outputs"]["vehicles"] = json::array({0});
+  CHECK((*verdict(run(r, "comfort-loco-only"), "passenger_comfort"))["status"] == "incomplete");
+  // Three coaches, the middle one left out: a pass on the other two is no pass.
+  r["trains"][0]["trains"][0]["train"]["vehicles"] = json::array({"manchester", "manchester", "manchester"});
+  r["outputs"]["vehicles"] = json::array({0, 2});
+  const json sub = run(r, "comfort-subset", &status);
+  const json* vs = verdict(sub, "passenger_comfort");
+  REQUIRE(vs);
+  CHECK((*vs)["has_value"] != false);
+  CHECK((*vs)["status"] != "pass");
+  CHECK((*vs)["note"].get<std::string>().find(
+            "passenger vehicles not recorded (outputs.vehicles), comfort not checked in them: mixed: 1") != std::string::npos);
+  r["outputs"].erase("vehicles");  // all recorded (the default)
+  CHECK((*verdict(run(r, "comfort-all"), "passenger_comfort"))["note"].get<std::string>().find("not recorded") ==
+        std::string::npos);
   // Roles are checked.
   r["trains"][0]["trains"][0]["train"]["vehicles"][1] = {{"preset", "manchester"}, {"role", "coach"}};
   CHECK(pointer_of(r) == "/trains/0/trains/0/train/vehicles/1/role");
@@ -382,13 +402,24 @@ TEST_CASE("Speeds too coarse for a resonance peak leave the deck acceleration un
   CHECK((*verdict(near, "deck_acceleration"))["status"] == "unresolved");
   CHECK(status == 1);
 
-  // "convergence": false turns it off with the dt/mesh check.
+  // An EN procedure, not a numerical study: "convergence": false leaves it on ...
   r["convergence"] = false;
   r["speeds"] = {{"from_kmh", 140}, {"to_kmh", 300}, {"step_kmh", 20}};
   r["limits"]["deck_acceleration_ballasted_ms2"]["value"] = 4.0;
+  const json noconv = run(r, "speed-refine-noconv", &status);
+  CHECK((*verdict(noconv, "deck_acceleration"))["status"] == "unresolved");
+  CHECK(status == 1);
+  // ... "speed_refinement": false turns it off, said in a warning.
+  r["speed_refinement"] = false;
   const json off = run(r, "speed-refine-off", &status);
   CHECK((*verdict(off, "deck_acceleration"))["status"] == "pass");
   CHECK_FALSE(off.contains("speed_refinement"));
+  bool said = false;
+  for (const auto& w : off["warnings"]) said = said || w["scope"] == "speed_refinement";
+  CHECK(said);
+  CHECK(parse_campaign(r).normalised["speed_refinement"] == false);
+  r.erase("speed_refinement");
+  CHECK_FALSE(parse_campaign(r).normalised.contains("speed_refinement"));  // on: older hashes unchanged
 }
 
 TEST_CASE("A modal group truncated below the EN cut-off is a study: its deck acceleration never passes", "[campaigns][modal]") {
@@ -497,4 +528,35 @@ TEST_CASE("The speed refinement searches the passenger comfort's peaks too", "[c
     }
   CHECK(comfort);
   CHECK(s["speed_refinement"]["reruns"].get<int>() >= 2);
+}
+
+TEST_CASE("A resonance of an HSLM train that no speed analysed comes near is run and searched",
+          "[campaigns][speeds][convergence]") {
+  // The seed's 36 m bridge on a 200 km/h line, HSLM-A at 240 km/h only: 1.98 m/s², a pass with speed_range
+  // met — but HSLM-A7's resonance n0·D/2 = 174 km/h gives 3.54 (the Eurocode speeds fail at 3.545).
+  json r = json::parse(R"({"schema": "viaduct-campaign/1", "name": "one speed",
+   "bridge": {"spans_m": [36.0], "EI_Nm2": 1.722e11, "mass_kg_per_m": 15575, "damping_ratio": 0.005, "element_m": 0.6},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A"]}],
+   "speeds": {"kmh": [240]}, "checks": {"line_speed_kmh": 200}, "convergence": false})");
+  int status = -1;
+  const json one = run(r, "resonance-one-speed", &status);
+  const json* v = verdict(one, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() == Approx(1.976).epsilon(2e-3));
+  CHECK((*v)["status"] == "unresolved");
+  CHECK(status == 1);
+  bool a7 = false;
+  for (const auto& pt : one["speed_refinement"]["points"])
+    if (pt["train"] == "HSLM-A7" && pt.contains("resonance") && pt["resonance"]["order"] == 2) {
+      a7 = true;
+      CHECK(pt["refined_value"].get<double>() > 3.5);
+      CHECK(pt["resolved"] == false);
+    }
+  CHECK(a7);
+  // The Eurocode speeds sample every resonance: nothing to add (the bridge fails there, as it should).
+  r["speeds"] = {{"eurocode", {{"max_line_speed_kmh", 200}}}};
+  const json en = run(r, "resonance-en-speeds", &status);
+  CHECK((*verdict(en, "deck_acceleration"))["status"] == "fail");
+  const Campaign c = parse_campaign(r);
+  CHECK(c.groups[0].speeds_m_per_s.front() == Approx(40.0));
 }
