@@ -48,6 +48,21 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
                        " m), where its first modes peak: the deck acceleration cannot pass on sections that miss a "
                        "span's maximum (the default is every mid-span)");
   }
+  // A real train has no single coach length to predict its resonances from (the speed refinement searches
+  // its curve's local maxima only): a coarse series is said (practice ≤ 5 km/h, fact sheet §2.3).
+  for (const auto& g : c.groups) {
+    if (g.run >= 0 || g.variant != 0 || g.speeds_m_per_s.size() < 2) continue;
+    const bool real =
+        std::any_of(g.trains.begin(), g.trains.end(), [](const TrainEntry& t) { return t.name.rfind("HSLM", 0) != 0; });
+    double gap = 0.0;
+    for (std::size_t i = 1; i < g.speeds_m_per_s.size(); ++i)
+      gap = std::max(gap, (g.speeds_m_per_s[i] - g.speeds_m_per_s[i - 1]) * 3.6);
+    if (real && gap > max_real_train_speed_step_kmh * (1 + 1e-9))
+      add("trains/" + g.base_name, "/trains/" + std::to_string(g.source_index) + "/speeds: steps up to " + format_number(gap, 4) +
+                                       " km/h for real trains, whose resonances are searched only at the local maxima of "
+                                       "the speeds analysed: analyse every 5 km/h or finer (practice; EN 1991-2 6.4.6.2 asks "
+                                       "for smaller increments near resonant speeds)");
+  }
   for (const auto& g : c.groups) {
     if (g.solver == GroupSolver::modal || g.speeds_m_per_s.empty()) continue;  // no FE time step or mesh
     for (const auto& t : g.trains) {
@@ -380,7 +395,7 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
     const PeakSearch& s = found[t];
     const Case& at = cases[k.at];
     reruns += s.reruns;
-    const double change = (s.value - k.value) / k.value;
+    const double change = k.value > 0 ? (s.value - k.value) / k.value : (s.value > 0 ? INFINITY : 0.0);
     const double baseline = std::max(k.value, k.verdict_value);
     const bool ok = s.status == "ok" && s.value <= baseline * (1 + convergence_tolerance) && !(s.value > k.limit);
     const TrainGroup& g = c.groups[static_cast<std::size_t>(at.group)];
@@ -401,7 +416,7 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
                          {"order", k.resonance->order}};
     if (s.status == "ok") {
       pt["refined_value"] = s.value;
-      pt["relative_change"] = change;
+      if (std::isfinite(change)) pt["relative_change"] = change;
     } else {
       pt["message"] = s.message;
     }

@@ -72,6 +72,9 @@ inline constexpr double speed_refinement_step_kmh = 0.5;
 // its point ("resonance": {frequency_hz, wavelength_m, order}) compares the peak with the curve's largest
 // analysed value.
 inline constexpr double speed_refinement_window_kmh = 5.0;
+// Above this step between the speeds of a group with real trains, campaign_warnings says so (practice,
+// fact sheet §2.3: "≤ 5 km/h"; EN 1991-2 fixes no step).
+inline constexpr double max_real_train_speed_step_kmh = 5.0;
 struct RefinedCheck {
   std::string id;  // "deck_acceleration" or "passenger_comfort"
   double limit = 0.0;

@@ -91,10 +91,12 @@ TEST_CASE("Passage warnings reach summary.json and the report, word for word as 
   CHECK(expected[0].rfind("/solver/dt_s = 0.01 s is coarser", 0) == 0);
   CHECK(expected[1].rfind("/bridge/element_m = 5 m is too coarse", 0) == 0);
   CHECK(passage_warnings(model, in, PassageResult{}, "/interaction_solver")[0].rfind("/interaction_solver/dt_s = ", 0) == 0);
-  // The passage warnings first; this coarse model also fails its convergence check (a warning of its own).
+  // The passage warnings; this coarse model also fails its convergence check, and its two speeds 50 km/h
+  // apart are a coarse series for a real train (warnings of their own).
   json passage = json::array();
   for (const auto& w : s["warnings"])
-    if (w["scope"].get<std::string>().rfind("convergence/", 0) != 0) passage.push_back(w);
+    if (w["scope"].get<std::string>().rfind("convergence/", 0) != 0 && w["scope"].get<std::string>().rfind("trains/", 0) != 0)
+      passage.push_back(w);
   REQUIRE(passage.size() == expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) {
     CHECK(passage[k]["message"] == expected[k]);
@@ -282,4 +284,19 @@ TEST_CASE("The report tabulates the speed refinement, the unresolved peaks first
   CHECK(first != std::string::npos);
   if (ok != std::string::npos) CHECK(first < ok);
   CHECK(html.find("UNRESOLVED") != std::string::npos);
+}
+
+TEST_CASE("A coarse series of speeds for real trains is warned about", "[campaigns][guards][speeds]") {
+  json c = campaign_test::small_campaign();
+  c["trains"] = json::array({c["trains"][0], c["trains"][1]});  // hslm every 25 km/h, manchester at 150 and 250
+  auto says = [](const json& w) {
+    return w.dump().find("/trains/1/speeds: steps up to 100 km/h for real trains") != std::string::npos;
+  };
+  const json w = campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {});
+  CHECK(says(w));
+  CHECK(w.dump().find("/trains/0/speeds") == std::string::npos);  // HSLM: its resonances are predicted and searched
+  c["trains"][1]["speeds"] = {{"from_kmh", 150}, {"to_kmh", 250}, {"step_kmh", 5}};
+  CHECK_FALSE(says(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {})));
+  CHECK(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {}).dump().find("/trains/1/speeds") ==
+        std::string::npos);
 }
