@@ -171,7 +171,7 @@ TEST_CASE("Passenger comfort is checked on passenger vehicles only and names the
   const json sub = run(r, "comfort-subset", &status);
   const json* vs = verdict(sub, "passenger_comfort");
   REQUIRE(vs);
-  CHECK((*vs)["has_value"] != false);
+  CHECK((vs->contains("value") && (*vs)["value"].is_number()));
   CHECK((*vs)["status"] != "pass");
   CHECK((*vs)["note"].get<std::string>().find(
             "passenger vehicles not recorded (outputs.vehicles), comfort not checked in them: mixed: 1") != std::string::npos);
