@@ -270,15 +270,24 @@ struct PeakSearch {
 PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check,
                        double floor = 0.0) {
   PeakSearch s{at.speed_m_per_s, value};
-  if (std::isnan(value)) {
-    const CaseResult r = run_case(p, at);
+  // The case at speed x: its value, or nullopt with the status and message kept.
+  auto run_at = [&](double x) -> std::optional<double> {
+    Case k = at;
+    k.speed_m_per_s = x;
+    if (x != at.speed_m_per_s) k.key = at.key + "~" + speed_label_kmh(x);
+    const CaseResult r = run_case(p, k);
     ++s.reruns;
-    const auto peak = checked_peak(p, at, r, check);
+    const auto peak = checked_peak(p, k, r, check);
     if (!peak) {
       s.status = r.status == "ok" ? "no_value" : r.status;
       s.message = r.message;
-      return s;
+      s.speed_m_per_s = x;
     }
+    return peak;
+  };
+  if (std::isnan(value)) {
+    const auto peak = run_at(at.speed_m_per_s);
+    if (!peak) return s;
     s.value = *peak;
     if (s.value < floor) return s;
   }
@@ -287,17 +296,7 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
     const double centre = s.speed_m_per_s;
     for (const double x : {centre - step, centre + step}) {
       if (x < lo || x > hi || s.status != "ok") continue;
-      Case mid = at;
-      mid.speed_m_per_s = x;
-      mid.key = at.key + "~" + speed_label_kmh(x);
-      const CaseResult r = run_case(p, mid);
-      ++s.reruns;
-      const auto peak = checked_peak(p, mid, r, check);
-      if (!peak) {
-        s.status = r.status == "ok" ? "no_value" : r.status;
-        s.message = r.message;
-        s.speed_m_per_s = x;
-      } else if (*peak > s.value) {
+      if (const auto peak = run_at(x); peak && *peak > s.value) {
         s.value = *peak;
         s.speed_m_per_s = x;
       }
