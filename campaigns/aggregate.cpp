@@ -330,6 +330,7 @@ void summary_head(const Prepared& p, const std::vector<Case>& cases, const std::
       {"n0_hz", c.n0_hz},
       {"n3_hz", c.n3_hz},
       {"acceleration_cutoff_hz", p.acceleration_cutoff_hz},
+      {"free_vibration_min_s", free_vibration_floor_s(c, 0)},  // every case runs at least this after its last axle
       {"bare_deck_n0_hz", c.bare_n0_hz},
       {"track_mass_on_deck_kg_per_m", c.track_mass_on_deck_kg_per_m},
       {"mass_note", c.track ? "n0, n3 and the modal groups use the deck's mass plus the track's (rails, sleepers, ballast on the "

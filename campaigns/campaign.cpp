@@ -533,6 +533,12 @@ void parse_start_section(const JsonObject& o, bool any_interaction, Campaign& c,
 
 }  // namespace
 
+double free_vibration_floor_s(const Campaign& c, int variant) {
+  const auto v = static_cast<std::size_t>(variant);
+  const double n0 = v < c.variant_n0_hz.size() ? c.variant_n0_hz[v] : c.n0_hz;
+  return n0 > 0 ? 1.0 / n0 : 0.0;
+}
+
 Campaign parse_campaign(const json& root, const std::string& base_dir) {
   Campaign c;
   const JsonObject o(root, "");

@@ -183,6 +183,13 @@ double track_mass_on_deck_kg_per_m(const std::optional<TrackInput>& track);
 // as its own DOFs (EN 1991-2 6.4.6.3.2: the mass includes ballast and track). Counted once either way.
 BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track);
 
+// The least free vibration a case runs after its last axle leaves the model: one period of the lowest
+// bending mode of its bridge variant (with the track's mass). After the train has left, each mode decays,
+// so a section's free-vibration maximum comes within half a period: on six single spans (10–45 m,
+// n0 2.2–8 Hz, ζ 0.5–2 %, HSLM-A, 144–420 km/h) half a period read every cell as 10 periods did, and none
+// read up to 27 % low (HSLM-A3 at 184 km/h on 30 m). free_vibration_s adds more, never less.
+double free_vibration_floor_s(const Campaign& c, int variant);
+
 // Bounds were given (variants beyond the nominal bridge that are not uncertain runs).
 inline bool has_bounds(const Campaign& c) { return c.variants.size() > 1 && !c.uncertain.enabled(); }
 

@@ -269,7 +269,7 @@ struct PeakSearch {
 // reaches `floor` (the local maxima's threshold).
 PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check,
                        double floor = 0.0) {
-  PeakSearch s{at.speed_m_per_s, value};
+  PeakSearch s{at.speed_m_per_s, value, "ok", "", 0};
   // The case at speed x: its value, or nullopt with the status and message kept.
   auto run_at = [&](double x) -> std::optional<double> {
     Case k = at;

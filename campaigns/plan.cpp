@@ -124,7 +124,7 @@ TrainCost train_cost(const PlanContext& x, const TrainGroup& g, const std::vecto
     tc.dt_s = 1.0 / (g.modal.steps_per_period * f_top);
     tc.per_step_s = modal_s_per_mode_axle_step * modes * (static_cast<double>(axles.size()) + x.n_sections);
     tc.distance_m = c.bridge.length_m() + len;
-    tc.free_vibration_s = g.modal.free_vibration_s;
+    tc.free_vibration_s = std::max(g.modal.free_vibration_s, free_vibration_floor_s(c, g.variant));
     tc.columns = 0.0;  // the modal solver keeps running peaks only
     return tc;
   }
@@ -138,7 +138,7 @@ TrainCost train_cost(const PlanContext& x, const TrainGroup& g, const std::vecto
                 : expected_block(x.block_size, x.threads, group_cases, 1);
   tc.per_step_s = (ia ? interaction_s_per_dof_step : moving_force_s_per_dof_step) * tc.dofs / block_speedup(tc.block);
   tc.distance_m = x.run_length_m + len;
-  tc.free_vibration_s = s.free_vibration_s;
+  tc.free_vibration_s = std::max(s.free_vibration_s, free_vibration_floor_s(c, g.variant));
   if (ia) tc.columns += 2.0 * static_cast<double>(c.outputs.wheels.size());
   return tc;
 }

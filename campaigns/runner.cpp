@@ -269,13 +269,15 @@ IrregularityProfile case_profile(const Prepared& p, const Case& c, psd::Profile*
 
 namespace {
 
-// The band limit reaches half its length past the last sample: run at least that much free vibration
-// so that the passage's end is filtered like its middle (eurocode/filter.hpp).
-SolverSettings with_filter_tail(const Prepared& p, const TrainGroup& g, SolverSettings s) {
+// The free vibration after the last axle: at least a period of the lowest mode (free_vibration_floor_s),
+// and at least the band limit's half-length, which reaches that far past the last sample, so that the
+// passage's end is filtered like its middle (eurocode/filter.hpp).
+SolverSettings with_free_vibration_tail(const Prepared& p, const TrainGroup& g, SolverSettings s) {
   eurocode::BandLimit bl;
   bl.cutoff_hz = p.cutoff_of(g.variant);
   bl.sample_rate_hz = 1.0 / s.dt_s;
-  s.free_vibration_s = std::max(s.free_vibration_s, eurocode::band_limit_half_length_s(bl));
+  s.free_vibration_s =
+      std::max({s.free_vibration_s, eurocode::band_limit_half_length_s(bl), free_vibration_floor_s(*p.campaign, g.variant)});
   return s;
 }
 
@@ -294,7 +296,7 @@ PassageInput moving_force_input(const Prepared& p, const Case& cs) {
   in.track = variant_track(c, g.variant);
   in.axles = g.trains[cs.train].axles;
   in.speed_m_per_s = cs.speed_m_per_s;
-  in.solver = with_filter_tail(p, g, c.solver);
+  in.solver = with_free_vibration_tail(p, g, c.solver);
   in.outputs = fe_outputs(c);
   return in;
 }
@@ -304,7 +306,7 @@ InteractionInput interaction_input(const Prepared& p, const Case& cs) {
   const TrainGroup& g = c.groups[cs.group];
   InteractionInput in;
   in.speed_m_per_s = cs.speed_m_per_s;
-  in.solver = with_filter_tail(p, g, *c.interaction_solver);
+  in.solver = with_free_vibration_tail(p, g, *c.interaction_solver);
   in.outputs = fe_outputs(c);
   in.outputs.wheel_histories = c.outputs.wheels;
   in.irregularity = case_profile(p, cs);
@@ -388,7 +390,7 @@ eurocode::ModalRunOptions modal_run_options(const Campaign& c, const TrainGroup&
   eurocode::ModalRunOptions mo;
   mo.sections_m = c.outputs.sections_m;
   mo.steps_per_period = g.modal.steps_per_period;
-  mo.free_vibration_s = g.modal.free_vibration_s;
+  mo.free_vibration_s = std::max(g.modal.free_vibration_s, free_vibration_floor_s(c, g.variant));
   mo.distribution = g.modal.distribution;
   mo.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
   return mo;

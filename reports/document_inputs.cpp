@@ -155,6 +155,9 @@ void bridge_inputs(Builder& b, const RunFolder& f) {
           {"track mass on the deck (rails, sleepers, ballast)", fmt(get(sb, "track_mass_on_deck_kg_per_m")) + " kg/m"});
     bt.rows.push_back({"n3", fmt(get(sb, "n3_hz")) + " Hz"});
     bt.rows.push_back({"deck-acceleration cut-off", fmt(get(sb, "acceleration_cutoff_hz")) + " Hz"});
+    if (get(sb, "free_vibration_min_s").is_number())
+      bt.rows.push_back(
+          {"free vibration after the last axle (at least 1/n0 of each variant)", fmt(get(sb, "free_vibration_min_s")) + " s"});
   }
   bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", damping_text(br)});
   // Mass and stiffness bounds (EN 1991-2 6.4.6.3): every group also ran on each variant.

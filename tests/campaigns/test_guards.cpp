@@ -8,6 +8,9 @@
 #include "campaigns/expansion.hpp"
 #include "campaigns/runner.hpp"
 #include "engine/simulate.hpp"
+#include "eurocode/modal_solver.hpp"
+
+#include <cmath>
 #include "campaign_helpers.hpp"
 #include "helpers.hpp"
 
@@ -299,4 +302,67 @@ TEST_CASE("A coarse series of speeds for real trains is warned about", "[campaig
   CHECK_FALSE(says(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {})));
   CHECK(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {}).dump().find("/trains/1/speeds") ==
         std::string::npos);
+}
+
+TEST_CASE("Every case runs at least a period of the lowest mode of free vibration after its last axle",
+          "[campaigns][guards][free_vibration]") {
+  // 45 m, n0 = 2.2 Hz, ζ 0.5 %: HSLM-A1 at 168 km/h leaves the deck swinging harder than while on it.
+  const double L = 45.0, n0 = 2.2, m = 45000.0;
+  const double EI = std::pow(2.0 * n0 * L * L / M_PI, 2) * m;  // n0 = π/(2L²)·√(EI/m)
+  json c = {{"schema", "viaduct-campaign/1"},
+            {"name", "test: free vibration"},
+            {"bridge", {{"spans_m", {L}}, {"EI_Nm2", EI}, {"mass_kg_per_m", m}, {"damping_ratio", 0.005}, {"element_m", L / 40}}},
+            {"outputs", {{"sections_m", {L / 4, L / 2, 3 * L / 4}}}},
+            {"solver", {{"dt_s", 0.002}}},
+            {"trains", json::array()},
+            {"speeds", {{"kmh", {168}}}},
+            {"checks", {{"line_speed_kmh", 140}}},
+            {"speed_refinement", false},
+            {"convergence", false}};
+  auto modal = [&](const std::string& name, double fv) {
+    return json{{"name", name}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}, {"modal", {{"free_vibration_s", fv}}}};
+  };
+  c["trains"] = {
+      modal("stop", 0.0), modal("long", 10.0 / n0), {{"name", "fe"}, {"solver", "moving_forces"}, {"trains", {"HSLM-A1"}}}};
+  json c_long = c;
+  c_long["solver"]["free_vibration_s"] = 10.0 / n0;
+
+  auto results = [](const json& cj) {
+    const campaigns::Campaign camp = campaigns::parse_campaign(cj);
+    const auto prepared = campaigns::prepare(camp);
+    std::vector<campaigns::CaseResult> r;
+    for (const auto& cs : campaigns::expand_cases(camp)) r.push_back(campaigns::run_case(*prepared, cs));
+    return r;
+  };
+  const auto r = results(c), r_long = results(c_long);
+  REQUIRE(r.size() == 3);
+  auto metric = [](const campaigns::CaseResult& cr, const std::string& name) {
+    for (const auto& [k, v] : cr.metrics)
+      if (k == name) return v;
+    FAIL("no metric " << name);
+    return 0.0;
+  };
+  // The modal case asked for no free vibration reads what ten periods read; so does the FE case.
+  for (const auto& [k, v] : r[1].metrics) {
+    INFO(k);
+    CHECK(metric(r[0], k) == Approx(v).epsilon(0.005));
+  }
+  for (const auto& [k, v] : r_long[2].metrics) {
+    INFO(k);
+    CHECK(metric(r[2], k) == Approx(v).epsilon(0.005));
+  }
+  // What the floor keeps: the same passage stopped with its last axle reads far lower.
+  const campaigns::Campaign camp = campaigns::parse_campaign(c);
+  const auto prepared = campaigns::prepare(camp);
+  eurocode::ModalRunOptions mo = campaigns::modal_run_options(camp, camp.groups[0]);
+  CHECK(mo.free_vibration_s == Approx(1.0 / camp.n0_hz));
+  mo.free_vibration_s = 0.0;
+  const auto& train = camp.groups[0].trains[0];
+  const auto stopped = eurocode::run_modal_passage(*prepared->modal[0], train.axles, 168.0 / 3.6, mo);
+  double a_stopped = 0.0;
+  for (const auto& s : stopped.sections) a_stopped = std::max(a_stopped, s.max_abs_acceleration_ms2);
+  double a_long = 0.0;
+  for (const auto& [k, v] : r[1].metrics)
+    if (k.rfind("a_", 0) == 0) a_long = std::max(a_long, v);
+  CHECK(a_long > 1.15 * a_stopped);
 }
