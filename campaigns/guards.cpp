@@ -48,8 +48,9 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
                        " m), where its first modes peak: the deck acceleration cannot pass on sections that miss a "
                        "span's maximum (the default is every mid-span)");
   }
-  // A real train has no single coach length to predict its resonances from (the speed refinement searches
-  // its curve's local maxima only): a coarse series is said (practice ≤ 5 km/h, fact sheet §2.3).
+  // A real train's resonances are predicted from its load spectrum and the first mode only (the speed
+  // refinement searches them and its curve's local maxima): a coarse series is said (practice ≤ 5 km/h,
+  // fact sheet §2.3).
   for (const auto& g : c.groups) {
     if (g.run >= 0 || g.variant != 0 || g.speeds_m_per_s.size() < 2) continue;
     const bool real =
@@ -60,7 +61,8 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
     if (real && gap > max_real_train_speed_step_kmh * (1 + 1e-9))
       add("trains/" + g.base_name, "/trains/" + std::to_string(g.source_index) + "/speeds: steps up to " + format_number(gap, 4) +
                                        " km/h for real trains, whose resonances are searched only at the local maxima of "
-                                       "the speeds analysed: analyse every 5 km/h or finer (practice; EN 1991-2 6.4.6.2 asks "
+                                       "the speeds analysed and at the first mode's resonances with the peaks of their load "
+                                       "spectra: analyse every 5 km/h or finer (practice; EN 1991-2 6.4.6.2 asks "
                                        "for smaller increments near resonant speeds)");
   }
   for (const auto& g : c.groups) {
@@ -305,30 +307,46 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
   return s;
 }
 
-// The predicted resonances v = n0·D/i (i ≤ 4; n0 of the curve's bridge variant with the track's mass, D
-// of its HSLM train: EN 1991-2 6.4.6.3 practice, as the Eurocode speeds refine) from 40 m/s (EN 1991-2
-// 6.4.6.2 [M], or the lowest speed analysed if lower) to the highest speed analysed, with no speed analysed
-// within speed_refinement_step_kmh of them: what a local maximum of the analysed curve cannot show
-// (speeds 144, 200, 240 km/h read 1.98 m/s² where HSLM-A7's resonance at 174 km/h gives 3.55). Real
-// trains have no single D: their curves are searched at their local maxima only.
-std::vector<eurocode::ResonantSpeed> unanalysed_resonances(const Campaign& c, const std::vector<Case>& cases,
+// The predicted resonances of a curve's train on its bridge variant (n0 with the track's mass) from
+// 40 m/s (EN 1991-2 6.4.6.2 [M], or the lowest speed analysed if lower) to the highest speed analysed,
+// with no speed analysed within speed_refinement_step_kmh of them: what a local maximum of the analysed
+// curve cannot show (speeds 144, 200, 240 km/h read 1.98 m/s² where HSLM-A7's resonance at 174 km/h gives
+// 3.55). An HSLM train's are v = n0·D/i (i ≤ 4, D of Table 6.3: EN 1991-2 6.4.6.3 practice, as the
+// Eurocode speeds refine); a real train, with coaches of several lengths, has no single D: its are
+// v = n0·λ at the peaks λ of its load spectrum (eurocode::train_resonance_wavelengths, order 1).
+std::vector<eurocode::ResonantSpeed> unanalysed_resonances(const Prepared& p, const std::vector<Case>& cases,
                                                            const std::vector<std::size_t>& idx) {
+  const Campaign& c = *p.campaign;
   const Case& k = cases[idx.front()];
   const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
-  const std::string& name = g.trains[static_cast<std::size_t>(k.train)].name;
-  const auto& table = eurocode::hslm_a_table();
-  const auto row = std::find_if(table.begin(), table.end(), [&](const eurocode::HslmAParameters& h) { return h.name == name; });
-  if (row == table.end() || g.trains[static_cast<std::size_t>(k.train)].spec != json(name)) return {};
+  const TrainEntry& train = g.trains[static_cast<std::size_t>(k.train)];
   const double lo = std::min(40.0, cases[idx.front()].speed_m_per_s), hi = cases[idx.back()].speed_m_per_s;
   const double n0 = c.variant_n0_hz.at(static_cast<std::size_t>(g.variant));
+  std::vector<eurocode::ResonantSpeed> candidates;
+  const auto& table = eurocode::hslm_a_table();
+  const auto row =
+      std::find_if(table.begin(), table.end(), [&](const eurocode::HslmAParameters& h) { return h.name == train.name; });
+  if (row != table.end() && train.spec == json(train.name)) {
+    for (int i = 1; i <= 4; ++i) candidates.push_back({n0 * row->coach_length_m / i, n0, row->coach_length_m, i, true});
+  } else {
+    const TrainModel* mb = p.multibody[static_cast<std::size_t>(k.group)][static_cast<std::size_t>(k.train)].get();
+    const std::vector<Axle> axles = mb ? mb->static_axle_loads() : train.axles;
+    // A peak worth a run: a main peak of the spectrum (at least a quarter of a coherent train's load; the
+    // side lobes of N equal coaches stay below 0.22 of theirs: ICE 2's 0.12–0.14 beside its 0.29–0.49
+    // peaks), or clearly more than the analysed speeds already load the first mode with.
+    double analysed = 0.0;
+    for (std::size_t j : idx) analysed = std::max(analysed, eurocode::train_load_spectrum(axles, cases[j].speed_m_per_s / n0));
+    for (const auto& w : eurocode::train_resonance_wavelengths(axles, lo / n0, hi / n0))
+      if (w.amplitude >= 0.25 || w.amplitude > 1.5 * analysed)
+        candidates.push_back({n0 * w.wavelength_m, n0, w.wavelength_m, 1, true});
+  }
   std::vector<eurocode::ResonantSpeed> out;
-  for (int i = 1; i <= 4; ++i) {
-    const double v = n0 * row->coach_length_m / i;
-    if (v < lo || v > hi) continue;
+  for (const auto& r : candidates) {
+    if (r.speed_m_per_s < lo || r.speed_m_per_s > hi) continue;
     const bool analysed = std::any_of(idx.begin(), idx.end(), [&](std::size_t j) {
-      return std::abs(cases[j].speed_m_per_s - v) * 3.6 <= speed_refinement_step_kmh;
+      return std::abs(cases[j].speed_m_per_s - r.speed_m_per_s) * 3.6 <= speed_refinement_step_kmh;
     });
-    if (!analysed) out.push_back({v, n0, row->coach_length_m, i, true});
+    if (!analysed) out.push_back(r);
   }
   return out;
 }
@@ -368,7 +386,7 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
       }
       if (idx.empty()) continue;
       const double top = *std::max_element(v.begin(), v.end());
-      for (const eurocode::ResonantSpeed& res : unanalysed_resonances(c, cases, idx)) {
+      for (const eurocode::ResonantSpeed& res : unanalysed_resonances(p, cases, idx)) {
         const double w = speed_refinement_window_kmh / 3.6;
         tasks.push_back({check, limit, verdict_value, top, res.speed_m_per_s - w, res.speed_m_per_s + w, idx.front(), res});
       }

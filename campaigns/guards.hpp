@@ -65,7 +65,8 @@ nlohmann::json convergence_check(const Prepared& prepared, const std::vector<Cas
 // maximum and two speeds. The searches run on n_threads (the points and values do not depend on it).
 inline constexpr double speed_refinement_fraction = 0.5;
 inline constexpr double speed_refinement_step_kmh = 0.5;
-// Besides the local maxima, each predicted resonance v = n0·D/i of an HSLM train (i ≤ 4) that no speed
+// Besides the local maxima, each predicted resonance — v = n0·D/i of an HSLM train (i ≤ 4), v = n0·λ at
+// the peaks λ of a real train's load spectrum (eurocode::train_resonance_wavelengths) — that no speed
 // analysed lies within speed_refinement_step_kmh of — from 40 m/s (EN 1991-2 6.4.6.2 [M]) to the highest
 // speed analysed — is run at its speed and, if that reaches the fraction of the limit, searched within
 // ± speed_refinement_window_kmh (n0 is the bridge's with the track's mass: the peak lies near, not at it);

@@ -109,4 +109,55 @@ nlohmann::json to_json(const SpeedRange& r) {
   return j;
 }
 
+double train_load_spectrum(const std::vector<Axle>& axles, double lambda_m) {
+  double re = 0.0, im = 0.0, total = 0.0;
+  for (const Axle& a : axles) {
+    const double phase = 2.0 * M_PI * a.offset_m / lambda_m;
+    re += a.load_N * std::cos(phase);
+    im += a.load_N * std::sin(phase);
+    total += a.load_N;
+  }
+  return total > 0 ? std::hypot(re, im) / total : 0.0;
+}
+
+std::vector<TrainWavelength> train_resonance_wavelengths(const std::vector<Axle>& axles, double lambda_min_m, double lambda_max_m,
+                                                         double fraction_of_largest, int max_count) {
+  std::vector<TrainWavelength> out;
+  if (axles.empty() || !(lambda_min_m > 0) || !(lambda_max_m > lambda_min_m) || max_count < 1) return out;
+  // A geometric grid fine against the narrowest peak: N coaches at λ = D/i are about 1/(N·i) wide
+  // (relative); 2·10⁻⁴ resolves N·i up to 500. At most 10⁵ points (a range of e^20).
+  const double ratio = 1.0 + 2e-4;
+  const int n = std::min(100000, static_cast<int>(std::ceil(std::log(lambda_max_m / lambda_min_m) / std::log(ratio))) + 1);
+  std::vector<double> lam(static_cast<std::size_t>(n)), amp(lam.size());
+  for (int k = 0; k < n; ++k) {
+    lam[k] = k + 1 == n ? lambda_max_m : lambda_min_m * std::pow(ratio, k);
+    amp[k] = train_load_spectrum(axles, lam[k]);
+  }
+  const double largest = *std::max_element(amp.begin(), amp.end());
+  for (int k = 1; k + 1 < n; ++k) {
+    if (!(amp[k] > amp[k - 1] && amp[k] >= amp[k + 1]) || amp[k] < fraction_of_largest * largest) continue;
+    // Golden-section search on the bracket [λ_{k−1}, λ_{k+1}] (A is smooth there).
+    double a = lam[k - 1], b = lam[k + 1];
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double f1 = train_load_spectrum(axles, x1), f2 = train_load_spectrum(axles, x2);
+    for (int it = 0; it < 60 && b - a > 1e-12 * b; ++it) {
+      if (f1 < f2) {
+        a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = train_load_spectrum(axles, x2);
+      } else {
+        b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = train_load_spectrum(axles, x1);
+      }
+    }
+    const double x = 0.5 * (a + b);
+    out.push_back({x, std::max(amp[k], train_load_spectrum(axles, x))});
+  }
+  // The largest max_count, then in increasing λ.
+  std::stable_sort(out.begin(), out.end(),
+                   [](const TrainWavelength& p, const TrainWavelength& q) { return p.amplitude > q.amplitude; });
+  if (out.size() > static_cast<std::size_t>(max_count)) out.resize(static_cast<std::size_t>(max_count));
+  std::sort(out.begin(), out.end(),
+            [](const TrainWavelength& p, const TrainWavelength& q) { return p.wavelength_m < q.wavelength_m; });
+  return out;
+}
+
 }  // namespace viaduct::eurocode

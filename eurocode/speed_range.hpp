@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "engine/model_input.hpp"
+
 namespace viaduct::eurocode {
 
 struct SpeedRangeOptions {
@@ -55,5 +57,21 @@ double round_kmh(double kmh);
 
 // The λ = D of HSLM-A1 … A10 (Table 6.3), for SpeedRangeOptions::wavelengths_m.
 std::vector<double> hslm_a_wavelengths_m();
+
+// The wavelengths at which a train's axles load a mode in step: the local maxima of its load spectrum
+// A(λ) = |Σ_j P_j·exp(2πi·x_j/λ)| / Σ_j P_j (x_j the axle offsets) on [λ_min, λ_max]. N equal coaches of
+// length D peak at λ = D/i (EN 1991-2 6.4.6.3 practice: v = n0·D/i), with side lobes of about 2/(3π) of
+// the peak between; a real train's coaches of several lengths give peaks of their own. The resonance of
+// a mode of frequency n at speed v reads the train at λ = v/n. Kept: maxima of at least
+// `fraction_of_largest` × the largest A on the interval (its ends included, so that the side lobes beside a
+// peak just outside stay out), at most `max_count` of the largest, in increasing λ.
+struct TrainWavelength {
+  double wavelength_m = 0.0;
+  double amplitude = 0.0;  // A(λ), 0…1
+};
+std::vector<TrainWavelength> train_resonance_wavelengths(const std::vector<Axle>& axles, double lambda_min_m, double lambda_max_m,
+                                                         double fraction_of_largest = 0.5, int max_count = 6);
+// A(λ) of train_resonance_wavelengths.
+double train_load_spectrum(const std::vector<Axle>& axles, double lambda_m);
 
 }  // namespace viaduct::eurocode

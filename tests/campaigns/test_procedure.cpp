@@ -524,7 +524,9 @@ TEST_CASE("The speed refinement searches the passenger comfort's peaks too", "[c
       CHECK(pt["limit"] == 0.3);
       CHECK(pt["refined_speed_kmh"].get<double>() >= 150.0);
       CHECK(pt["refined_speed_kmh"].get<double>() <= 250.0);
-      CHECK(pt["refined_value"].get<double>() >= pt["value"].get<double>());
+      // A local maximum's search starts from its value; a predicted resonance's point compares with the
+      // curve's largest value instead (it runs its own speed).
+      if (!pt.contains("resonance")) CHECK(pt["refined_value"].get<double>() >= pt["value"].get<double>());
     }
   CHECK(comfort);
   CHECK(s["speed_refinement"]["reruns"].get<int>() >= 2);
@@ -559,4 +561,47 @@ TEST_CASE("A resonance of an HSLM train that no speed analysed comes near is run
   CHECK((*verdict(en, "deck_acceleration"))["status"] == "fail");
   const Campaign c = parse_campaign(r);
   CHECK(c.groups[0].speeds_m_per_s.front() == Approx(40.0));
+}
+
+TEST_CASE("A real train's resonance that no speed analysed comes near is run and searched at its load spectrum's peaks",
+          "[campaigns][speeds][convergence]") {
+  // 15 m, n0 = 3.41 Hz, ζ 1 %, TalgoAV on a 200 km/h line at 200, 220 and 240 km/h: 1.44 m/s² at most, a
+  // pass — but its single axles every 13.14 m resonate near n0·13.05 m = 160 km/h (its spectrum's peak,
+  // power cars included): a 2 km/h sweep from 144 km/h reads 4.23 m/s² at 160 km/h, a fail.
+  const double L = 15.0, n0 = 3.41, m = 60000.0;
+  json r = {{"schema", "viaduct-campaign/1"},
+            {"name", "real train resonance"},
+            {"bridge",
+             {{"spans_m", {L}},
+              {"EI_Nm2", std::pow(2.0 * n0 * L * L / M_PI, 2) * m},
+              {"mass_kg_per_m", m},
+              {"damping_ratio", 0.01},
+              {"element_m", 0.5}}},
+            {"outputs", {{"sections_m", {L / 2}}}},
+            {"trains", {{{"name", "talgo"}, {"solver", "modal"}, {"trains", {"TalgoAV"}}}}},
+            {"speeds", {{"kmh", {200, 220, 240}}}},
+            {"checks", {{"line_speed_kmh", 200}}},
+            {"convergence", false}};
+  int status = -1;
+  const json s = run(r, "real-train-resonance", &status);
+  const json* v = verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() < 1.75);  // below half the limit: no local maximum to search
+  CHECK((*v)["status"] == "unresolved");
+  CHECK(status == 1);
+  double found = 0.0, at = 0.0;
+  for (const auto& pt : s["speed_refinement"]["points"])
+    if (pt.contains("resonance") && pt.contains("refined_value") && pt["refined_value"].get<double>() > found) {
+      found = pt["refined_value"].get<double>();
+      at = pt["refined_speed_kmh"].get<double>();
+      CHECK(pt["resonance"]["wavelength_m"].get<double>() == Approx(13.14).epsilon(0.01));
+    }
+  // The independent reference: the same train swept every 1 km/h over 150…170 km/h.
+  r["speeds"] = {{"from_kmh", 150}, {"to_kmh", 170}, {"step_kmh", 1}};
+  r["speed_refinement"] = false;
+  const json sweep = run(r, "real-train-resonance-sweep", &status);
+  const double peak = (*verdict(sweep, "deck_acceleration"))["value"].get<double>();
+  CHECK(peak > 3.5);
+  CHECK(found == Approx(peak).epsilon(0.01));
+  CHECK(at == Approx(160.0).margin(2.0));
 }

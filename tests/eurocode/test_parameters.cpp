@@ -6,6 +6,12 @@
 #include "eurocode/frequency_limits.hpp"
 #include "eurocode/screening.hpp"
 #include "eurocode/speed_range.hpp"
+#include "eurocode/trains.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
 
 using namespace viaduct::eurocode;
 
@@ -88,6 +94,45 @@ TEST_CASE("Speed range runs from 40 m/s to 1.2 V and contains the resonant speed
   }
   o.max_line_speed_m_per_s = 30.0;
   CHECK_THROWS_AS(design_speed_range(o), std::invalid_argument);
+}
+
+TEST_CASE("A train's resonance wavelengths are the peaks of its load spectrum: D/i for equal coaches", "[eurocode][speeds]") {
+  // Ten equal loads every D = 20 m: A(λ) = |sin(πND/λ) / (N·sin(πD/λ))| (a Dirichlet kernel), 1 at λ = D/i
+  // and below 0.23 between (its largest side lobe, ≈ 1/(N·sin(3π/2N))).
+  std::vector<viaduct::Axle> comb;
+  for (int j = 0; j < 10; ++j) comb.push_back({20.0 * j, 1.0e5});
+  const auto w = train_resonance_wavelengths(comb, 4.5, 25.0);
+  REQUIRE(w.size() == 4);
+  for (int i = 1; i <= 4; ++i) {
+    CHECK(w[static_cast<std::size_t>(4 - i)].wavelength_m == Approx(20.0 / i).epsilon(1e-7));  // a flat top: √ε
+    CHECK(w[static_cast<std::size_t>(4 - i)].amplitude == Approx(1.0).epsilon(1e-9));
+  }
+  const double lobe = std::abs(std::sin(M_PI * 10 * 1.5 / 10) / (10 * std::sin(M_PI * 1.5 / 10)));  // λ = D/1.15
+  CHECK(train_load_spectrum(comb, 20.0 / 1.15) == Approx(lobe).epsilon(0.02));
+  CHECK(lobe < 0.23);
+  // Between the peaks only side lobes (an interval away from every D/i, its ends low too); an interval
+  // ending on a peak's flank keeps them out (they fall below half of its end).
+  const auto lobes = train_resonance_wavelengths(comb, 11.5, 17.0);
+  REQUIRE_FALSE(lobes.empty());
+  for (const auto& l : lobes) CHECK(l.amplitude < 0.25);
+  CHECK(train_resonance_wavelengths(comb, 11.0, 19.0).empty());
+  // The Talgo's single axles every 13.14 m (IAPF Annex C.2) govern its spectrum; the ICE 2's coaches every
+  // 26.40 m give D, D/3 and D/4 (its bogie centres 19 m apart weaken D/2).
+  auto near = [](const std::vector<TrainWavelength>& t, double lambda) {
+    return std::any_of(t.begin(), t.end(),
+                       [&](const TrainWavelength& x) { return std::abs(x.wavelength_m / lambda - 1) < 0.01; });
+  };
+  const auto talgo = train_resonance_wavelengths(find_train("TalgoAV")->axles, 5.0, 40.0);
+  REQUIRE_FALSE(talgo.empty());
+  const auto top =
+      std::max_element(talgo.begin(), talgo.end(), [](const auto& a, const auto& b) { return a.amplitude < b.amplitude; });
+  CHECK(top->wavelength_m == Approx(13.14).epsilon(0.01));
+  const auto ice = train_resonance_wavelengths(find_train("ICE2")->axles, 5.0, 40.0);
+  CHECK(near(ice, 26.40));
+  CHECK(near(ice, 26.40 / 3));
+  CHECK(near(ice, 26.40 / 4));
+  CHECK(train_resonance_wavelengths({}, 5.0, 40.0).empty());
+  CHECK(train_resonance_wavelengths(comb, 40.0, 5.0).empty());
 }
 
 TEST_CASE("Figure 6.9 screening answers required / not required / cannot decide", "[eurocode][screening]") {
