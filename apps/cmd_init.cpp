@@ -121,7 +121,10 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
            json::array({{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}, {"modal", {{"damping_ratio", zeta}}}}})},
           {"speeds", {{"eurocode", {{"max_line_speed_kmh", o.line_speed_kmh}}}}},
           {"checks",
-           {{"deck", o.deck}, {"line_speed_kmh", o.line_speed_kmh}, {"statistic", "max"}, {"determinant_length_m", longest}}},
+           {{"deck", o.deck == "ballasted" ? "ballasted" : "direct_fastening"},
+            {"line_speed_kmh", o.line_speed_kmh},
+            {"statistic", "max"},
+            {"determinant_length_m", longest}}},
           {"max_cases", 20000}};
 }
 

@@ -828,7 +828,11 @@ void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdi
     const bool checked = std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) {
       return g.solver == GroupSolver::modal && g.run < 0 && g.variant == v && !g.speeds_m_per_s.empty();
     });
-    if (checked) continue;
+    // An uncertain run's variant is one sample, not a bridge to verify: the verdicts stay the nominal
+    // campaign's (docs/uncertainty.md).
+    const bool sample =
+        std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) { return g.variant == v && g.run >= 0; });
+    if (checked || sample) continue;
     eurocode::ModalBasisOptions bo;
     bo.damping_ratio = 0.0;
     const eurocode::ModalBasis basis = eurocode::build_modal_basis(p.bare_of(v), bo);

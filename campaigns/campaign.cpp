@@ -28,7 +28,10 @@ using namespace detail;
 Statistic parse_statistic(const std::string& s, const std::string& ptr) {
   Statistic st;
   st.name = s;
-  const std::string expected = ", expected \"mean\", \"max\", \"pNN\" (0 <= NN <= 100) or \"mean+Kstd\"";
+  // Upper fractiles only: a check's value is a characteristic one (EN 1990 4.1.2(1): a 95 % fractile), and
+  // below the median a response is exceeded more often than not ("p0", the least realisation, passed a deck
+  // whose five realisations reached 0.80 at 0.56 m/s²).
+  const std::string expected = ", expected \"mean\", \"max\", \"pNN\" (50 <= NN <= 100) or \"mean+Kstd\"";
   if (s == "mean") {
     st.kind = Statistic::Kind::mean;
   } else if (s == "max") {
@@ -36,7 +39,7 @@ Statistic parse_statistic(const std::string& s, const std::string& ptr) {
   } else if (s.size() > 1 && s[0] == 'p') {
     char* end = nullptr;
     const double p = std::strtod(s.c_str() + 1, &end);
-    if (*end != '\0' || !(p >= 0.0 && p <= 100.0)) throw InputError(ptr, "found \"" + s + "\"" + expected);
+    if (*end != '\0' || !(p >= 50.0 && p <= 100.0)) throw InputError(ptr, "found \"" + s + "\"" + expected);
     st.kind = Statistic::Kind::percentile;
     st.value = p;
   } else if (s.rfind("mean+", 0) == 0 && s.size() > 8 && s.substr(s.size() - 3) == "std") {

@@ -869,6 +869,29 @@ static void print_uncertainty(const nlohmann::json& s) {
 // where they pass (a fail stays a fail): a peak its search raises by more than the tolerance, or above the
 // limit, makes the pass "unresolved" — the speeds analysed do not resolve a resonance (EN 1991-2 6.4.6.2:
 // smaller increments near resonant speeds).
+// A searched peak above the limit is a result, not a doubt, where its curve is the checked value itself —
+// the smooth rail's one realisation, or the statistic "max" (a rail realisation cannot exceed the maximum):
+// the check fails there, with that value (a resonance at 259 km/h read 5.11 m/s² beside a verdict of 3.09).
+// Elsewhere the curve follows one realisation, whose value the statistic over all may not reach: the
+// verdict stays unresolved, its value the analysed one.
+static void refined_above_limit(eurocode::Verdict& v, const nlohmann::json& w, const Campaign& c) {
+  if (!w.contains("refined_value") || !(w["refined_value"].get<double>() > v.limit)) return;
+  const std::string band = w.value("band", "");
+  const bool smooth = band == "smooth" || std::any_of(c.irregularities.band_sets.begin(), c.irregularities.band_sets.end(),
+                                                      [&](const auto& b) { return b.name == band && b.smooth; });
+  if (!smooth && c.checks.statistic.kind != Statistic::Kind::max) return;
+  v.status = eurocode::CheckStatus::fail;
+  v.value = w["refined_value"].get<double>();
+  v.utilisation = v.value / v.limit;
+  eurocode::GoverningCase gc;
+  gc.train = w.value("group", "") + "/" + w.value("train", "") + "/" + band;
+  gc.speed_m_per_s = w["refined_speed_kmh"].get<double>() / 3.6;
+  for (const TrainGroup& g : c.groups)
+    if (g.name == w.value("group", "") && has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+  v.governing = gc;
+  v.note += "; the value is the speed refinement's peak (its section is the largest of the sections recorded)";
+}
+
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
                                  const std::vector<CaseResult>& results, int n_threads) {
   std::vector<RefinedCheck> checks;
@@ -889,11 +912,14 @@ static void add_speed_refinement(Summary& s, const Prepared& p, const std::vecto
     if (!worst || v.status != eurocode::CheckStatus::pass) continue;
     const nlohmann::json& w = *worst;
     const std::string where = w.value("group", "") + "/" + w.value("train", "") + "/" + w.value("band", "");
-    const std::string where_found =
-        w.contains("resonance") ? " (near the resonance n0·D/" + std::to_string(w["resonance"].value("order", 0)) + " = " +
-                                      label(w["speed_kmh"].get<double>()) + " km/h, not among the speeds analysed)"
-                                : " (between the speeds analysed next to " + label(w["speed_kmh"].get<double>()) +
-                                      " km/h, which read " + format_number(w["value"].get<double>(), 4) + " m/s^2)";
+    const std::string where_found = w.contains("resonance")
+                                        ? " (near the resonance n0·λ/" + std::to_string(w["resonance"].value("order", 0)) +
+                                              " = " + format_number(w["resonance"].value("frequency_hz", 0.0), 4) + " Hz × " +
+                                              format_number(w["resonance"].value("wavelength_m", 0.0), 4) + " m/" +
+                                              std::to_string(w["resonance"].value("order", 0)) + " = " +
+                                              label(w["speed_kmh"].get<double>()) + " km/h, not among the speeds analysed)"
+                                        : " (between the speeds analysed next to " + label(w["speed_kmh"].get<double>()) +
+                                              " km/h, which read " + format_number(w["value"].get<double>(), 4) + " m/s^2)";
     const std::string what =
         w.contains("refined_value")
             ? format_number(w["refined_value"].get<double>(), 4) + " m/s^2 at " + label(w["refined_speed_kmh"].get<double>()) +
@@ -903,6 +929,7 @@ static void add_speed_refinement(Summary& s, const Prepared& p, const std::vecto
     v.status = eurocode::CheckStatus::unresolved;
     v.note = (v.note.empty() ? "" : v.note + "; ") + "the speeds analysed do not resolve a resonance peak: " + where + " gives " +
              what + " (summary.json speed_refinement)";
+    refined_above_limit(v, w, *p.campaign);
     s.json["warnings"].push_back(
         {{"scope", "speed_refinement/" + v.id},
          {"message", where + ": the " + (v.id == "deck_acceleration" ? "deck" : "passenger car-body") +

@@ -238,4 +238,10 @@ TEST_CASE("viaduct init writes a valid starter campaign and refuses bad options 
   CHECK(type.status == 2);
   CHECK(type.err.find("input error at --bridge-type") != std::string::npos);
   CHECK(slurp(file) == before);
+  // --deck ballastless: a campaign that validates, checked against the 5 m/s² limit of direct fastening.
+  const Run bl = viaduct(base + " --n0 5.2 --deck ballastless --force");
+  INFO(bl.err);
+  REQUIRE(bl.status == 0);
+  CHECK(json::parse(slurp(file))["checks"]["deck"] == "direct_fastening");
+  CHECK(viaduct("validate " + file).status == 0);
 }

@@ -398,8 +398,14 @@ TEST_CASE("Speeds too coarse for a resonance peak leave the deck acceleration un
   // The search stops at the limit too: a peak between the speeds above it is never a pass, whatever the change.
   r["limits"]["deck_acceleration_ballasted_ms2"]["value"] = 3.57;
   r["speeds"] = {{"kmh", {281, 284, 300}}};  // 3.41 at 284 km/h, 3.579 at 282.5: +4.8 %, but above 3.57
+  // A smooth-rail curve is the checked value itself: the searched peak above the limit fails the check,
+  // with its value and speed.
   const json near = run(r, "speed-refine-limit", &status);
-  CHECK((*verdict(near, "deck_acceleration"))["status"] == "unresolved");
+  const json& nv = *verdict(near, "deck_acceleration");
+  CHECK(nv["status"] == "fail");
+  CHECK(nv["value"].get<double>() == Approx(3.58).epsilon(4e-3));  // 3.579 on a 0.5 km/h grid
+  CHECK(std::abs(nv["governing"]["speed_kmh"].get<double>() - 282.7) < 1.0);
+  CHECK(nv["governing"]["train"] == "hslm/HSLM-A3/smooth");
   CHECK(status == 1);
 
   // An EN procedure, not a numerical study: "convergence": false leaves it on ...
@@ -544,8 +550,9 @@ TEST_CASE("A resonance of an HSLM train that no speed analysed comes near is run
   const json one = run(r, "resonance-one-speed", &status);
   const json* v = verdict(one, "deck_acceleration");
   REQUIRE(v);
-  CHECK((*v)["value"].get<double>() == Approx(1.976).epsilon(2e-3));
-  CHECK((*v)["status"] == "unresolved");
+  CHECK((*v)["status"] == "fail");  // the resonance's peak, above the limit, on the smooth rail
+  CHECK((*v)["value"].get<double>() > 3.5);
+  CHECK((*v)["governing"]["train"] == "hslm/HSLM-A7/smooth");
   CHECK(status == 1);
   bool a7 = false;
   for (const auto& pt : one["speed_refinement"]["points"])
@@ -586,8 +593,7 @@ TEST_CASE("A real train's resonance that no speed analysed comes near is run and
   const json s = run(r, "real-train-resonance", &status);
   const json* v = verdict(s, "deck_acceleration");
   REQUIRE(v);
-  CHECK((*v)["value"].get<double>() < 1.75);  // below half the limit: no local maximum to search
-  CHECK((*v)["status"] == "unresolved");
+  CHECK((*v)["status"] == "fail");  // the resonance's peak, above the limit, on the smooth rail
   CHECK(status == 1);
   double found = 0.0, at = 0.0;
   for (const auto& pt : s["speed_refinement"]["points"])
@@ -604,4 +610,10 @@ TEST_CASE("A real train's resonance that no speed analysed comes near is run and
   CHECK(peak > 3.5);
   CHECK(found == Approx(peak).epsilon(0.01));
   CHECK(at == Approx(160.0).margin(2.0));
+  CHECK((*v)["value"].get<double>() == found);
+  // Speeds analysed at 200, 220 and 240 km/h read 1.44 m/s² at most: below half the limit, no local
+  // maximum to search — the spectrum's peak is what found it.
+  double analysed = 0.0;
+  for (const auto& pt : s["speed_refinement"]["points"]) analysed = std::max(analysed, pt["value"].get<double>());
+  CHECK(analysed < 1.75);
 }

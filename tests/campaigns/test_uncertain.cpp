@@ -286,6 +286,11 @@ TEST_CASE("Uncertain parameters: the probability of exceedance of a response who
   // The nominal verdicts are the nominal bridge's alone.
   CHECK(governing_deck_acceleration(s) == Approx(y_median).epsilon(1e-12));
   CHECK(s["groups"].size() == 1);
+  // No run's bridge gets verdicts of its own (its LM71 checks once added 3 per run, deciding the exit).
+  for (const auto& v : s["verdicts"]) {
+    INFO(v["id"]);
+    CHECK(v["id"].get<std::string>().rfind("bridge@", 0) != 0);
+  }
 }
 
 TEST_CASE("Uncertain parameters: the normalised campaign re-parses to the same runs", "[campaigns][uncertain][normalise]") {

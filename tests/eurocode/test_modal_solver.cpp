@@ -405,6 +405,20 @@ TEST_CASE("Design checks from an HSLM envelope give every verdict with its gover
   const auto j = to_json(v);
   CHECK(j.size() == 9);
   CHECK(j[0]["governing"]["train"].get<std::string>().rfind("HSLM-A", 0) == 0);
+  // Direct fastening: the end rotation's default limit is a ballasted-track rule, so it is not checked
+  // unless the campaign gives the authority's limit (then compared as given).
+  in.track = TrackForm::direct_fastening;
+  auto df = lm71_checks(b, {10.0}, in);
+  REQUIRE(df.size() == 3);
+  CHECK(df[0].status == v[3].status);  // L/600 holds for any track
+  for (int k = 1; k < 3; ++k) {
+    CHECK(df[static_cast<std::size_t>(k)].id == "end_rotation_abutment");
+    CHECK(df[static_cast<std::size_t>(k)].status == CheckStatus::not_checked);
+    CHECK(df[static_cast<std::size_t>(k)].value == Approx(v[static_cast<std::size_t>(3 + k)].value));
+  }
+  in.limits.end_rotation_abutment_rad = {0.5 * v[4].value, "test: an authority's value", false, true};
+  df = lm71_checks(b, {10.0}, in);
+  CHECK(df[1].status == CheckStatus::fail);
 }
 
 TEST_CASE("The docs/eurocode.md example runs end to end", "[eurocode][checks]") {
