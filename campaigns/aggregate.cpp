@@ -690,6 +690,13 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
     v.note += "; no deck section in the middle half of span " + list + " (outputs.sections_m): the deck acceleration of " +
               (unseen.size() > 1 ? "those spans" : "that span") + " was not checked";
   }
+  // FE modes the Rayleigh fit over-damps below the cut-off under-read the FE groups' accelerations.
+  if (const auto over = rayleigh_overdamped_modes(p); !over.empty() && v.status == eurocode::CheckStatus::pass) {
+    v.status = eurocode::CheckStatus::incomplete;
+    v.note += "; the FE model's Rayleigh damping gives mode " + std::to_string(over.front().mode) + " (" +
+              label(over.front().frequency_hz) + " Hz) ζ = " + label(100 * over.front().damping_ratio) + " % for " +
+              label(100 * over.front().target_ratio) + " % (warnings): the FE deck accelerations are under-read";
+  }
   // A modal group truncated below the EN cut-off (a study's choice) leaves the check unmade: never a pass.
   for (const TrainGroup& g : c.groups)
     if (g.solver == GroupSolver::modal && !g.modal.below_en_cutoff.empty() && v.status == eurocode::CheckStatus::pass) {

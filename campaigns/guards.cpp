@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <set>
 
 #include "input/json_input.hpp"
+#include "eurocode/modal_solver.hpp"
 #include "eurocode/speed_range.hpp"
 #include "eurocode/trains.hpp"
 #include "engine/simulate.hpp"
@@ -27,6 +29,35 @@ std::vector<int> spans_without_middle_section(const Campaign& c) {
                                   [&](double x) { return x >= start + 0.25 * span && x <= start + 0.75 * span; });
     if (!seen) out.push_back(static_cast<int>(i));
     start += span;
+  }
+  return out;
+}
+
+std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& p) {
+  const Campaign& c = *p.campaign;
+  std::vector<OverdampedMode> out;
+  std::set<int> variants;
+  for (const TrainGroup& g : c.groups)
+    if (g.solver != GroupSolver::modal && !g.speeds_m_per_s.empty()) variants.insert(g.variant);
+  for (int v : variants) {
+    const StructureModel& bare = p.bare_of(v);
+    const RayleighFit& fe = p.fe_of(v).rayleigh();
+    const RayleighFit& own = bare.rayleigh();
+    if (!(own.beta_s > 0) || !(fe.target_ratio > 0)) continue;
+    eurocode::ModalBasisOptions bo;
+    bo.damping_ratio = 0.0;
+    bo.cutoff_hz = p.cutoff_of(v);
+    const eurocode::ModalBasis basis = eurocode::build_modal_basis(bare, bo);
+    for (int k = 0; k < basis.n_modes(); ++k) {
+      // The deck's modal mass and stiffness φᵀM_Bφ, φᵀK_Bφ from the bare deck's own fit
+      // φᵀCφ = α φᵀM_Bφ + β φᵀK_Bφ, then the FE model's α and β on them: ζ = φᵀCφ / (2ω), φᵀMφ = 1.
+      const Eigen::VectorXd phi = basis.shapes.col(k);
+      const double m_b = phi.dot(bare.bridge_mass() * phi);
+      const double k_b = (phi.dot(bare.damping() * phi) - own.alpha_per_s * m_b) / own.beta_s;
+      const double zeta = (fe.alpha_per_s * m_b + fe.beta_s * k_b) / (2.0 * basis.omega_rad_s[k]);
+      if (zeta > rayleigh_overdamping_factor * fe.target_ratio)
+        out.push_back({v, k + 1, basis.frequencies_hz[k], zeta, fe.target_ratio});
+    }
   }
   return out;
 }
@@ -65,6 +96,15 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
                                        "spectra: analyse every 5 km/h or finer (practice; EN 1991-2 6.4.6.2 asks "
                                        "for smaller increments near resonant speeds)");
   }
+  for (const OverdampedMode& m : rayleigh_overdamped_modes(p))
+    add("bridge", "/bridge/rayleigh_modes: the FE model's Rayleigh damping gives mode " + std::to_string(m.mode) + " (" +
+                      format_number(m.frequency_hz, 4) + " Hz" +
+                      (has_bounds(c) ? ", " + c.variants[static_cast<std::size_t>(m.variant)].name : std::string()) +
+                      ") ζ = " + format_number(100 * m.damping_ratio, 3) + " % for the bridge's " +
+                      format_number(100 * m.target_ratio, 3) + " %, above " + format_number(rayleigh_overdamping_factor, 2) +
+                      " × it, below the acceleration cut-off: its response is under-read and the FE deck acceleration "
+                      "cannot pass; fit the damping at modes that bracket the kept ones (rayleigh_modes) or use the "
+                      "modal solver (one ζ per mode)");
   for (const auto& g : c.groups) {
     if (g.solver == GroupSolver::modal || g.speeds_m_per_s.empty()) continue;  // no FE time step or mesh
     for (const auto& t : g.trains) {
@@ -447,6 +487,54 @@ json speed_refinement_check(const Prepared& p, const std::vector<Case>& cases, c
           {"reruns", reruns},
           {"resolved", resolved},
           {"points", points}};
+}
+
+json damping_bracket_check(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
+                           double verdict_value, double limit) {
+  const Campaign& c = *p.campaign;
+  // The FE (moving-force or interaction) case with the largest deck acceleration.
+  const CaseResult* best = nullptr;
+  double top = -1.0;
+  for (const CaseResult& r : results) {
+    if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
+    const Case& k = cases[static_cast<std::size_t>(r.index)];
+    const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
+    if (g.solver == GroupSolver::modal || g.run >= 0) continue;
+    if (const auto v = checked_peak(p, k, r, "deck_acceleration"); v && *v > top) top = *v, best = &r;
+  }
+  if (!best) return nullptr;
+  const Case& k = cases[static_cast<std::size_t>(best->index)];
+  const int variant = c.groups[static_cast<std::size_t>(k.group)].variant;
+  eurocode::ModalBasisOptions bo;
+  bo.damping_ratio = 0.0;
+  bo.cutoff_hz = p.cutoff_of(variant);
+  const int kept = eurocode::build_modal_basis(p.bare_of(variant), bo).n_modes();
+  if (!(c.bridge.damping_ratio > 0) || kept <= c.bridge.rayleigh_mode_j) return nullptr;
+  Campaign bracket = c;
+  bracket.bridge.rayleigh_mode_i = 1;
+  bracket.bridge.rayleigh_mode_j = kept;
+  json j = {{"rayleigh_modes", {c.bridge.rayleigh_mode_i, c.bridge.rayleigh_mode_j}},
+            {"bracketing_rayleigh_modes", {1, kept}},
+            {"case", k.key},
+            {"value", top},
+            {"tolerance", convergence_tolerance}};
+  std::optional<double> v;
+  try {
+    const std::unique_ptr<Prepared> q = prepare(bracket);
+    const CaseResult r = run_case(*q, k);
+    j["status"] = r.status;
+    if (r.status != "ok") j["message"] = r.message;
+    v = checked_peak(*q, k, r, "deck_acceleration");
+  } catch (const std::exception& e) {  // the fit finds fewer bridge modes in the track model than asked
+    j["status"] = "failed";
+    j["message"] = e.what();
+  }
+  if (v) {
+    j["refined_value"] = *v;
+    j["relative_change"] = top > 0 ? (*v - top) / top : 0.0;
+  }
+  j["resolved"] = v && *v <= std::max(top, verdict_value) * (1 + convergence_tolerance) && !(*v > limit);
+  return j;
 }
 
 }  // namespace viaduct::campaigns

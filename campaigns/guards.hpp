@@ -19,6 +19,30 @@ namespace viaduct::campaigns {
 // acceleration is then not checked on that span (campaign_warnings warns; the verdict cannot pass).
 std::vector<int> spans_without_middle_section(const Campaign& campaign);
 
+// The modes up to the acceleration cut-off that the FE model's Rayleigh damping (fitted at its
+// rayleigh_modes) damps more than rayleigh_overdamping_factor × the bridge's ζ, per bridge variant an FE
+// or interaction group runs on: their response is under-read (on elastic bearings a fit through the
+// pitching mode gave a 39 Hz bending mode 10 % for 2 %, and HSLM-A2 2.15 m/s² where ζ = 2 % on every mode
+// gives 4.02). A simple span's third mode gets 1.9 × through modes 1 and 2: allowed.
+struct OverdampedMode {
+  int variant = 0;
+  int mode = 0;  // 1-based, of the deck with the track's mass
+  double frequency_hz = 0.0, damping_ratio = 0.0, target_ratio = 0.0;
+};
+inline constexpr double rayleigh_overdamping_factor = 2.0;
+std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& prepared);
+
+// The Rayleigh damping of the FE models is fitted at two modes (bridge.rayleigh_modes, default 1 and 2);
+// the kept modes above the second are damped more than the bridge's ζ (a simple span's third 1.9 ×), which
+// under-reads them (elastic bearings, HSLM-A2: 2.63 m/s² with the default fit, 3.83 fitted at modes 1 and
+// 3, 4.02 with ζ on every mode). The FE groups' largest deck acceleration case is rerun with the damping
+// fitted at the first mode and the highest bridge mode up to the acceleration cut-off, which damps no
+// kept mode more than ζ. Returns {"rayleigh_modes", "bracketing_rayleigh_modes", "case", "status",
+// "value", "refined_value", "relative_change", "resolved"} (resolved: within convergence_tolerance of
+// `verdict_value` and not above `limit`), null when no FE case ran or the fit already brackets them.
+nlohmann::json damping_bracket_check(const Prepared& prepared, const std::vector<Case>& cases,
+                                     const std::vector<CaseResult>& results, double verdict_value, double limit);
+
 // [{"scope": "<group>/<train>", "message"}] — the same message once, with the first scope that raised
 // it; the approach is checked at the group's highest speed (the longest transient in metres). Tensile
 // contact comes from the cases' contact_loss metric (one warning counting the cases).

@@ -892,6 +892,36 @@ static void refined_above_limit(eurocode::Verdict& v, const nlohmann::json& w, c
   v.note += "; the value is the speed refinement's peak (its section is the largest of the sections recorded)";
 }
 
+// A passing deck acceleration whose FE case the damping fit under-reads (guards.hpp damping_bracket_check)
+// is unresolved, with a warning.
+static void add_damping_check(Summary& s, const Prepared& p, const std::vector<Case>& cases,
+                              const std::vector<CaseResult>& results) {
+  const auto v = std::find_if(s.verdicts.begin(), s.verdicts.end(), [](const eurocode::Verdict& x) {
+    return x.id == "deck_acceleration" && x.status == eurocode::CheckStatus::pass;
+  });
+  if (v == s.verdicts.end()) return;
+  const nlohmann::json check = damping_bracket_check(p, cases, results, v->value, v->limit);
+  if (!check.is_object()) return;
+  s.json["damping_check"] = check;
+  if (check.value("resolved", false)) return;
+  const std::string modes = "[1, " + std::to_string(check["bracketing_rayleigh_modes"][1].get<int>()) + "]";
+  const std::string what = check.contains("refined_value")
+                               ? "reads " + format_number(check["refined_value"].get<double>(), 4) + " m/s^2 against " +
+                                     format_number(check["value"].get<double>(), 4) + " with the fit at modes " +
+                                     check["rayleigh_modes"].dump()
+                               : "gave no result (" + check.value("status", "") + ": " + check.value("message", "") + ")";
+  v->status = eurocode::CheckStatus::unresolved;
+  v->note += "; its largest FE case " + check.value("case", "") + " with the Rayleigh damping fitted at modes " + modes +
+             " (no kept mode damped above ζ) " + what + " (summary.json damping_check)";
+  s.json["warnings"].push_back(
+      {{"scope", "damping/deck_acceleration"},
+       {"message", "the FE case " + check.value("case", "") + " with bridge.rayleigh_modes " + modes + " " + what +
+                       ": the damping fit over-damps modes below the acceleration cut-off; set rayleigh_modes to " + modes +
+                       " (EN 1991-2 6.4.6.3.1: the bridge's ζ for the modes kept) or check with the modal solver"}});
+  s.json["verdicts"] = eurocode::to_json(s.verdicts);
+  s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
+}
+
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
                                  const std::vector<CaseResult>& results, int n_threads) {
   std::vector<RefinedCheck> checks;
@@ -971,6 +1001,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
       for (const auto& [key, r] : governing)
         if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
       if (campaign.convergence) add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
+      add_damping_check(summary, *prepared, cases, results);
       if (campaign.speed_refinement) {
         add_speed_refinement(summary, *prepared, cases, results, n_threads);
       } else {

@@ -279,6 +279,7 @@ void monte_carlo_section(Builder& b, const RunFolder& f) {
 // The convergence check (summary.json convergence): one row per verdict taken from a case (issue 19:
 // on by default), or the older single-check form, or the campaign's opt-out.
 void speed_refinement(Builder& b, const RunFolder& f);
+void damping_check(Builder& b, const RunFolder& f);
 
 void convergence_check(Builder& b, const RunFolder& f) {
   const json& conv = get(f.summary, "convergence");
@@ -322,6 +323,26 @@ void convergence_check(Builder& b, const RunFolder& f) {
     b.note("No convergence check: the campaign turns it off (\"convergence\": false).");
   }
   speed_refinement(b, f);
+  damping_check(b, f);
+}
+
+// The damping fit check (summary.json damping_check): the FE groups' largest deck acceleration with the
+// Rayleigh damping bracketing every mode up to the cut-off.
+void damping_check(Builder& b, const RunFolder& f) {
+  const json& d = get(f.summary, "damping_check");
+  if (!d.is_object()) return;
+  const bool ok = get(d, "resolved").is_boolean() && get(d, "resolved").get<bool>();
+  const std::string modes = get(d, "rayleigh_modes").dump(), bracket = get(d, "bracketing_rayleigh_modes").dump();
+  if (get(d, "refined_value").is_number())
+    b.para("Damping fit check: the FE case " + str(get(d, "case")) + " reads " + fmt_sig(number_or(get(d, "value"), NAN), 4) +
+           " m/s² with the Rayleigh damping fitted at modes " + modes + " and " +
+           fmt_sig(number_or(get(d, "refined_value"), NAN), 4) + " m/s² fitted at modes " + bracket +
+           ", which damps no mode up to the acceleration cut-off above the bridge's ζ (" +
+           fmt_sig(100.0 * number_or(get(d, "relative_change"), NAN), 3) + " %): " +
+           (ok ? "the fit does not change the check." : "NOT resolved — the deck acceleration is unresolved (warnings)."));
+  else
+    b.para("Damping fit check: the rerun of " + str(get(d, "case")) + " with the damping fitted at modes " + bracket +
+           " gave no result (" + str(get(d, "status")) + ": " + str(get(d, "message")) + ").");
 }
 
 // The speed refinement (summary.json speed_refinement): each searched peak, the unresolved ones first.

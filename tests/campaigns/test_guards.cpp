@@ -366,3 +366,72 @@ TEST_CASE("Every case runs at least a period of the lowest mode of free vibratio
     if (k.rfind("a_", 0) == 0) a_long = std::max(a_long, v);
   CHECK(a_long > 1.15 * a_stopped);
 }
+
+TEST_CASE("An FE deck acceleration the Rayleigh fit under-reads is rerun with the damping bracketing the kept modes",
+          "[campaigns][guards][damping]") {
+  // 20 m on elastic bearings (2·10⁹ N/m), ζ 2 %: modes 8.4 (bending), 23.6 (pitching on the bearings) and
+  // 39.4 Hz (bending, at the cut-off). Fitted at modes 1 and 2 the third gets 3.7 %; HSLM-A2 at 270 km/h
+  // reads 2.15 m/s², fitted at 1 and 3 (no kept mode above 2 %) 3.35, and the modal solver with 2 % on
+  // every mode 4.02.
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: damping fit",
+   "bridge": {"spans_m": [20.0], "EI_Nm2": 1.2e11, "mass_kg_per_m": 20000, "damping_ratio": 0.02, "element_m": 0.5,
+     "supports": [{"x_m": 0.0, "vertical": 2.0e9, "rotational": "free"}, {"x_m": 20.0, "vertical": 2.0e9, "rotational": "free"}]},
+   "trains": [{"name": "g", "solver": "moving_forces", "trains": ["HSLM-A2"]}],
+   "speeds": {"kmh": [270]}, "solver": {"dt_s": 0.0005},
+   "checks": {"deck": "ballasted", "statistic": "max"}, "convergence": false, "speed_refinement": false})");
+  int status = -1;
+  const json s = campaign_test::run(c, "damping-default", &status);
+  const json* v = campaign_test::verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() == Approx(2.152).epsilon(2e-3));
+  CHECK((*v)["status"] == "unresolved");
+  CHECK(status == 1);
+  const json& d = s.at("damping_check");
+  CHECK(d["rayleigh_modes"] == json::array({1, 2}));
+  CHECK(d["bracketing_rayleigh_modes"] == json::array({1, 3}));
+  CHECK(d["resolved"] == false);
+  const double bracketed = d["refined_value"].get<double>();
+  CHECK(bracketed > 1.5 * (*v)["value"].get<double>());
+  bool warned = false;
+  for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "damping/deck_acceleration";
+  CHECK(warned);
+  // The fit the check suggests: the same value as the rerun, a pass, nothing more to rerun.
+  c["bridge"]["rayleigh_modes"] = {1, 3};
+  const json fit = campaign_test::run(c, "damping-bracketed", &status);
+  CHECK((*campaign_test::verdict(fit, "deck_acceleration"))["value"].get<double>() == Approx(bracketed).epsilon(1e-12));
+  CHECK((*campaign_test::verdict(fit, "deck_acceleration"))["status"] == "pass");
+  CHECK_FALSE(fit.contains("damping_check"));
+  CHECK(status == 0);
+  // The independent side: the modal solver, ζ on every mode, reads at least the bracketed fit.
+  c["trains"][0]["solver"] = "modal";
+  const json modal = campaign_test::run(c, "damping-modal", &status);
+  CHECK((*campaign_test::verdict(modal, "deck_acceleration"))["value"].get<double>() >= bracketed);
+  CHECK_FALSE(modal.contains("damping_check"));
+}
+
+TEST_CASE("A Rayleigh fit that damps a kept mode more than twice the bridge's ratio leaves the deck acceleration incomplete",
+          "[campaigns][guards][damping]") {
+  // A simple span fitted at modes 2 and 3 (4 n0 and 9 n0): mode 1 gets ζ (ω2ω3/ω1 + ω1)/(ω2 + ω3) = 37/13 ζ.
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: damping fit 2-3",
+   "bridge": {"spans_m": [20.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01, "element_m": 1.0,
+              "rayleigh_modes": [2, 3]},
+   "trains": [{"name": "forces", "trains": ["HSLM-A1"]}],
+   "speeds": {"kmh": [150]}, "solver": {"dt_s": 0.001},
+   "checks": {"line_speed_kmh": 120, "statistic": "max"}, "convergence": false})");
+  const campaigns::Campaign camp = campaigns::parse_campaign(c);
+  const auto over = campaigns::rayleigh_overdamped_modes(*campaigns::prepare(camp));
+  REQUIRE(over.size() == 1);
+  CHECK(over[0].mode == 1);
+  CHECK(over[0].damping_ratio == Approx(0.01 * 37.0 / 13.0).epsilon(0.02));  // the FE frequencies are not exactly 4 and 9 n0
+  int status = -1;
+  const json s = campaign_test::run(c, "damping-overdamped", &status);
+  const json* v = campaign_test::verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["status"] == "incomplete");
+  CHECK(s["warnings"].dump().find("/bridge/rayleigh_modes: the FE model's Rayleigh damping gives mode 1") != std::string::npos);
+  CHECK(status == 1);
+  // The default fit at modes 1 and 2 damps mode 3 1.9 × (37/13 for the lowest, (4/9 + 9)/5 for the third):
+  // below the factor.
+  c["bridge"].erase("rayleigh_modes");
+  CHECK(campaigns::rayleigh_overdamped_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
+}
