@@ -231,9 +231,37 @@ static std::vector<StaticPeak> fe_static_peaks(const StructureModel& model, cons
 // φ'dyn against speed for an FE group (moving forces or interaction): each train's static FE peaks and
 // the cells' peak statistic per speed, from the smooth rail's cells when the group has them, else the
 // group's first band (issue 19: the dynamic factor for every group, not the modal ones only).
-static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const json& cells) {
+eurocode::DesignCheckInput design_check_input(const Campaign& c);
+
+// An FE group's dynamic factors φ'dyn per train, section and speed (summary.json "dynamic_factors"), and
+// its Eq. (6.15) verdicts (EN 1991-2 6.4.6.5, status info) from them, as a modal group's design_checks
+// gives: (1 + φ'dyn + φ''/2)·S_train against Φ·S_LM71 (LM71 on the deck with the track's mass), the
+// section, train and speed of highest utilisation, for displacement and bending moment.
+static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const json& cells,
+                                    std::vector<eurocode::Verdict>& verdicts) {
   const Campaign& c = *p.campaign;
   const TrainGroup& g = c.groups[gi];
+  const eurocode::DesignCheckInput in = design_check_input(c);
+  eurocode::ModalBasisOptions bo;
+  bo.damping_ratio = 0.0;
+  const eurocode::ModalBasis basis = eurocode::build_modal_basis(p.bare_of(g.variant), bo);
+  const auto lm71 = eurocode::lm71_static_peaks(basis, c.outputs.sections_m, in.lm71_alpha, in.static_step_m);
+  std::optional<eurocode::Verdict> best[2];
+  auto consider = [&](int which, double phi_dyn, double stat, double lm, double v, const std::string& train, double x) {
+    if (!(stat > 0) || !(lm > 0)) return;
+    eurocode::DynamicFactorInput d;
+    d.phi_dyn_prime = phi_dyn;
+    d.phi_double_prime = eurocode::phi_double_prime(v, in.determinant_length_m, basis.n0_hz);
+    d.train_static_effect = stat;
+    d.lm71_static_effect = lm;
+    d.determinant_length_m = in.determinant_length_m;
+    d.maintenance = in.maintenance;
+    d.quantity = which == 0 ? "vertical displacement" : "bending moment";
+    d.unit = which == 0 ? "m" : "N*m";
+    d.governing = eurocode::GoverningCase{train, v, x};
+    eurocode::Verdict vd = eurocode::check_dynamic_factor(d);
+    if (!best[which] || vd.utilisation > best[which]->utilisation) best[which] = std::move(vd);
+  };
   std::string band;
   for (const auto& cell : cells)
     if (cell["group"] == g.name && (band.empty() || cell["band"] == "smooth")) band = cell["band"].get<std::string>();
@@ -259,6 +287,13 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
             const json& mt = cell["metrics"];
             if (mt.contains(wk) && stat[k].w_m > 0) dw = mt[wk]["statistic"].get<double>() / stat[k].w_m - 1.0;
             if (mt.contains(mk) && stat[k].M_Nm > 0) dm = mt[mk]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
+            const std::string where = g.name + "/" + t.name + "/" + band;
+            if (dw.is_number())
+              consider(0, dw.get<double>(), stat[k].w_m, lm71[k].max_abs_displacement_m, v.get<double>() / 3.6, where,
+                       c.outputs.sections_m[k]);
+            if (dm.is_number())
+              consider(1, dm.get<double>(), stat[k].M_Nm, lm71[k].max_abs_moment_Nm, v.get<double>() / 3.6, where,
+                       c.outputs.sections_m[k]);
           }
         w.push_back(dw);
         m.push_back(dm);
@@ -270,6 +305,16 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
                           {"phi_dyn_M", m}});
     }
     trains.push_back({{"train", t.name}, {"sections", sections}});
+  }
+  for (int which = 0; which < 2; ++which) {
+    if (!best[which]) continue;
+    best[which]->id = g.name + "/dynamic_factor_eq_6_15" + (which == 0 ? "_displacement" : "_moment");
+    if (has_bounds(c) && best[which]->governing)
+      best[which]->governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+    best[which]->note += std::string("; FE group: φ'dyn from the ") +
+                         (band == "smooth" ? "smooth rail" : "band " + band + "'s statistic") +
+                         " over the FE static effect of its axles, LM71 on the deck with the track's mass";
+    verdicts.push_back(std::move(*best[which]));
   }
   return {{"group", g.name},
           {"band", band},
@@ -821,7 +866,7 @@ void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::
   }
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
     if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
-      j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"]));
+      j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"], verdicts));
   lm71_bridge_checks(p, verdicts);
 }
 

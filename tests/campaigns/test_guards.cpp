@@ -435,3 +435,32 @@ TEST_CASE("A Rayleigh fit that damps a kept mode more than twice the bridge's ra
   c["bridge"].erase("rayleigh_modes");
   CHECK(campaigns::rayleigh_overdamped_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
 }
+
+TEST_CASE("FE groups get Eq. 6.15 verdicts of their own, as modal groups do", "[campaigns][guards][eq615]") {
+  // The same train on the same deck through both solvers: the FE group's (1 + φ'dyn + φ''/2)·S_train
+  // and Φ·S_LM71 agree with the modal group's (a campaign of FE groups alone had no Eq. 6.15 entry).
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: eq 6.15 FE",
+   "bridge": {"spans_m": [20.0], "EI_Nm2": 5.1866666666666664e10, "mass_kg_per_m": 50000, "damping_ratio": 0.02, "element_m": 0.5},
+   "trains": [{"name": "fe", "solver": "moving_forces", "trains": ["HSLM-A1"]},
+              {"name": "modal", "solver": "modal", "trains": ["HSLM-A1"]}],
+   "speeds": {"kmh": [250, 260]}, "solver": {"dt_s": 0.001},
+   "checks": {"deck": "ballasted", "statistic": "max", "determinant_length_m": 20, "maintenance": "standard"},
+   "convergence": false, "speed_refinement": false})");
+  const json s = campaign_test::run(c, "eq615-fe");
+  for (const std::string q : {"displacement", "moment"}) {
+    INFO(q);
+    const json* fe = campaign_test::verdict(s, "fe/dynamic_factor_eq_6_15_" + q);
+    const json* modal = campaign_test::verdict(s, "modal/dynamic_factor_eq_6_15_" + q);
+    REQUIRE(fe);
+    REQUIRE(modal);
+    CHECK((*fe)["status"] == "info");
+    CHECK((*fe)["limit"].get<double>() == Approx((*modal)["limit"].get<double>()).epsilon(1e-9));
+    CHECK((*fe)["value"].get<double>() == Approx((*modal)["value"].get<double>()).epsilon(0.03));
+    CHECK((*fe)["governing"]["speed_kmh"] == (*modal)["governing"]["speed_kmh"]);
+  }
+  // FE groups alone: the entries are there.
+  c["trains"] = json::array({c["trains"][0]});
+  const json fe_only = campaign_test::run(c, "eq615-fe-only");
+  CHECK(campaign_test::verdict(fe_only, "fe/dynamic_factor_eq_6_15_displacement"));
+  CHECK(campaign_test::verdict(fe_only, "fe/dynamic_factor_eq_6_15_moment"));
+}
