@@ -96,6 +96,23 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
                                        "spectra: analyse every 5 km/h or finer (practice; EN 1991-2 6.4.6.2 asks "
                                        "for smaller increments near resonant speeds)");
   }
+  // A bare deck's end on an elastic bearing: each axle appears there from nowhere (no rail spreads it onto
+  // the deck), a jolt of P over the end node's mass that the FE mesh decides (158 m/s² at x = 0 on 3.5e9
+  // N/m, 177 filtered with the mesh and dt halved; the modal solver 5.6, the span 4.3).
+  const bool fe_groups =
+      std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) { return g.solver != GroupSolver::modal; });
+  if (!c.track && fe_groups)
+    for (const BridgeSupport& s : c.bridge.supports) {
+      // The entry end (trains run from x = 0); where they leave, the same model converges (4.19 m/s² either mesh).
+      if (s.x_m > 1e-9 || s.vertical.kind == SupportStiffness::Kind::rigid) continue;
+      for (double x : c.outputs.sections_m)
+        if (std::abs(x - s.x_m) <= c.bridge.element_m * (1 + 1e-9))
+          add("outputs", "/outputs/sections_m: the section at x = " + format_number(x) +
+                             " m lies over the elastic bearing where the trains enter a bare deck (x = " + format_number(s.x_m) +
+                             " m), where every axle arrives from nowhere: its FE acceleration is a jolt "
+                             "that the mesh decides, not the deck's response; model the track (\"track\"), or read the "
+                             "deck acceleration one element or more inside the span");
+    }
   for (const OverdampedMode& m : rayleigh_overdamped_modes(p))
     add("bridge", "/bridge/rayleigh_modes: the FE model's Rayleigh damping gives mode " + std::to_string(m.mode) + " (" +
                       format_number(m.frequency_hz, 4) + " Hz" +

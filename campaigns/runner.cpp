@@ -328,7 +328,8 @@ CaseMetrics passage_metrics(const Prepared& p, const Case& cs, const PassageResu
   for (std::size_t s = 0; s < m.sections.size(); ++s) {
     SectionMetrics& sm = m.sections[s];
     sm.raw_acceleration_ms2 = res.sections[s].max_abs_acceleration_ms2;
-    sm.deck_acceleration_ms2 = eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant));
+    sm.deck_acceleration_ms2 =
+        eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant), true);
     sm.displacement_m = res.sections[s].max_abs_displacement_m;
     sm.bending_moment_Nm = res.sections[s].max_abs_bending_moment_Nm;
   }

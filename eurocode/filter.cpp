@@ -89,6 +89,7 @@ std::vector<double> band_limited(const std::vector<double>& x, const BandLimit& 
   auto at = [&](long i) {  // x extended by odd reflection, for any i
     const long N = static_cast<long>(n);
     if (i < 0) {
+      if (d.at_rest_before) return 0.0;
       const long j = std::min(-i, N - 1);
       return 2.0 * x[0] - x[static_cast<std::size_t>(j)];
     }
@@ -115,7 +116,7 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-double filtered_peak(const History& h, const std::string& column, double cutoff_hz) {
+double filtered_peak(const History& h, const std::string& column, double cutoff_hz, bool at_rest_before) {
   const std::size_t nc = h.columns.size(), nr = h.n_rows();
   std::size_t it = nc, ic = nc;
   for (std::size_t c = 0; c < nc; ++c) {
@@ -131,6 +132,7 @@ double filtered_peak(const History& h, const std::string& column, double cutoff_
   BandLimit d;
   d.cutoff_hz = cutoff_hz;
   d.sample_rate_hz = 1.0 / dt;
+  d.at_rest_before = at_rest_before;
   return max_abs(band_limited(x, d));
 }
 

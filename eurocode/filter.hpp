@@ -32,6 +32,10 @@ struct BandLimit {
   double sample_rate_hz = 1000.0;  // f_s of the history
   double transition_ratio = 1.2;   // stop-band edge / f_cut, > 1
   double attenuation_db = 60.0;    // A: pass-band ripple and stop-band gain δ = 10^(−A/20)
+  // The signal was 0 before its first sample (a passage from rest): its start is padded with zeros, the
+  // true past, instead of reflected, so the first sample is filtered like any other (an axle appearing
+  // over an elastic bearing at t = 0 left its one-sample spike, 158 m/s² doubling with the mesh).
+  bool at_rest_before = false;
 };
 
 // The symmetric taps h[0..M] (h[−k] = h[k]), sum normalised to 1 (DC gain exactly 1). Empty when
@@ -53,6 +57,6 @@ double max_abs(const std::vector<double>& v);
 // Peak |a| of one column of an FE passage history (engine run_moving_force_passage, e.g. "a_ms2@x=10")
 // band-limited at cutoff_hz; the sample rate comes from the t_s column, which must be uniform
 // (history_every constant). Throws std::invalid_argument for an unknown column or < 2 rows.
-double filtered_peak(const History& history, const std::string& column, double cutoff_hz);
+double filtered_peak(const History& history, const std::string& column, double cutoff_hz, bool at_rest_before = false);
 
 }  // namespace viaduct::eurocode

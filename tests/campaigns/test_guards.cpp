@@ -464,3 +464,19 @@ TEST_CASE("FE groups get Eq. 6.15 verdicts of their own, as modal groups do", "[
   CHECK(campaign_test::verdict(fe_only, "fe/dynamic_factor_eq_6_15_displacement"));
   CHECK(campaign_test::verdict(fe_only, "fe/dynamic_factor_eq_6_15_moment"));
 }
+
+TEST_CASE("A section over the elastic bearing where the trains enter a bare deck is warned about", "[campaigns][guards]") {
+  json c = bare_campaign();
+  c["bridge"]["supports"] = json::parse(R"([{"x_m": 0.0, "vertical": 3.5e9, "rotational": "free"},
+                                           {"x_m": 20.0, "vertical": 3.5e9, "rotational": "free"}])");
+  c["outputs"] = {{"sections_m", {0.0, 10.0, 20.0}}};
+  auto warned_at = [&](const json& cj, const std::string& x) {
+    const json w = campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(cj)), {}, {});
+    return w.dump().find("the section at x = " + x + " m lies over the elastic bearing") != std::string::npos;
+  };
+  CHECK(warned_at(c, "0"));
+  CHECK_FALSE(warned_at(c, "10"));
+  CHECK_FALSE(warned_at(c, "20"));  // where the trains leave, the same model converges
+  c["bridge"]["supports"][0]["vertical"] = "rigid";
+  CHECK_FALSE(warned_at(c, "0"));
+}

@@ -81,3 +81,27 @@ TEST_CASE("Band limit: sinusoids come out with the designed gain and zero phase"
   CHECK_THROWS(band_limit_taps({-1.0, fs}));
   CHECK_THROWS(band_limit_taps({30.0, fs, 1.0}));
 }
+
+TEST_CASE("Band limit of a signal at rest before its first sample: the start is padded with zeros", "[eurocode][filter]") {
+  BandLimit d;
+  d.cutoff_hz = 30.0;
+  d.sample_rate_hz = 2000.0;
+  const auto h = band_limit_taps(d);
+  REQUIRE(h.size() > 10);
+  // A unit step from sample 0: reflected (odd, about the first sample) it stays 1 there; from rest its
+  // first sample is h0 + Σ_{k≥1} h_k = (1 + h0)/2 (the taps sum to h0 + 2 Σ h_k = 1), and it reaches 1
+  // once the taps are past the start.
+  const std::vector<double> step(4 * h.size(), 1.0);
+  CHECK(band_limited(step, d)[0] == Approx(1.0).epsilon(1e-12));
+  d.at_rest_before = true;
+  const auto rest = band_limited(step, d);
+  CHECK(rest[0] == Approx(0.5 * (1.0 + h[0])).epsilon(1e-12));
+  CHECK(rest[2 * h.size()] == Approx(1.0).epsilon(1e-9));
+  // A one-sample spike at t = 0 (an axle appearing over an elastic bearing): from rest it comes out as
+  // the taps, h0 times itself; reflected it stayed whole.
+  std::vector<double> spike(4 * h.size(), 0.0);
+  spike[0] = 100.0;
+  CHECK(max_abs(band_limited(spike, d)) == Approx(100.0 * h[0]).epsilon(1e-12));
+  d.at_rest_before = false;
+  CHECK(band_limited(spike, d)[0] == Approx(100.0).epsilon(1e-12));
+}
