@@ -735,6 +735,13 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
     v.note += "; no deck section in the middle half of span " + list + " (outputs.sections_m): the deck acceleration of " +
               (unseen.size() > 1 ? "those spans" : "that span") + " was not checked";
   }
+  // A mode of the deck on its bearings that the sections do not see: its acceleration was not checked.
+  if (const auto unseen = unseen_bearing_modes(p); !unseen.empty() && v.status == eurocode::CheckStatus::pass) {
+    v.status = eurocode::CheckStatus::incomplete;
+    v.note += "; mode " + std::to_string(unseen.front().mode) + " (" + label(unseen.front().frequency_hz) +
+              " Hz) peaks over the elastic bearing at x = " + label(unseen.front().x_m) +
+              " m, which no section sees (warnings): the deck acceleration there was not checked";
+  }
   // FE modes the Rayleigh fit over-damps below the cut-off under-read the FE groups' accelerations.
   if (const auto over = rayleigh_overdamped_modes(p); !over.empty() && v.status == eurocode::CheckStatus::pass) {
     v.status = eurocode::CheckStatus::incomplete;

@@ -12,6 +12,7 @@
 #include "eurocode/modal_solver.hpp"
 #include "eurocode/speed_range.hpp"
 #include "eurocode/trains.hpp"
+#include "engine/beam.hpp"
 #include "engine/simulate.hpp"
 
 namespace viaduct::campaigns {
@@ -29,6 +30,33 @@ std::vector<int> spans_without_middle_section(const Campaign& c) {
                                   [&](double x) { return x >= start + 0.25 * span && x <= start + 0.75 * span; });
     if (!seen) out.push_back(static_cast<int>(i));
     start += span;
+  }
+  return out;
+}
+
+std::vector<UnseenBearingMode> unseen_bearing_modes(const Prepared& p) {
+  const Campaign& c = *p.campaign;
+  std::vector<UnseenBearingMode> out;
+  std::vector<double> elastic;
+  for (const BridgeSupport& s : c.bridge.supports)
+    if (s.vertical.kind == SupportStiffness::Kind::elastic) elastic.push_back(s.x_m);
+  if (elastic.empty() || c.outputs.sections_m.empty()) return out;
+  eurocode::ModalBasisOptions bo;
+  bo.damping_ratio = 0.0;
+  bo.cutoff_hz = p.cutoff_of(0);
+  const eurocode::ModalBasis basis = eurocode::build_modal_basis(p.bare_of(0), bo);
+  auto w = [&](int k, double x) {
+    return std::abs(beam_field_at(basis.beam, x, BeamField::displacement).evaluate(basis.shapes.col(k)));
+  };
+  for (int k = 0; k < basis.n_modes(); ++k) {
+    double peak = 0.0, x_peak = 0.0;
+    for (double x : basis.beam.node_x)
+      if (const double a = w(k, x); a > peak) peak = a, x_peak = x;
+    const bool at_bearing = std::any_of(elastic.begin(), elastic.end(),
+                                        [&](double xs) { return std::abs(xs - x_peak) <= c.bridge.element_m * (1 + 1e-9); });
+    double seen = 0.0;
+    for (double x : c.outputs.sections_m) seen = std::max(seen, w(k, x));
+    if (at_bearing && peak > 0 && seen < 0.5 * peak) out.push_back({k + 1, basis.frequencies_hz[k], x_peak, seen / peak});
   }
   return out;
 }
@@ -113,6 +141,12 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
                              "that the mesh decides, not the deck's response; model the track (\"track\"), or read the "
                              "deck acceleration one element or more inside the span");
     }
+  for (const UnseenBearingMode& m : unseen_bearing_modes(p))
+    add("outputs", "/outputs/sections_m: mode " + std::to_string(m.mode) + " (" + format_number(m.frequency_hz, 4) +
+                       " Hz) moves the deck most over its elastic bearing at x = " + format_number(m.x_m) +
+                       " m, and the sections see it at " + format_number(100 * m.seen, 3) +
+                       " % of that: the deck acceleration cannot pass; add sections near the bearings (one element or "
+                       "more inside the span where the trains enter)");
   for (const OverdampedMode& m : rayleigh_overdamped_modes(p))
     add("bridge", "/bridge/rayleigh_modes: the FE model's Rayleigh damping gives mode " + std::to_string(m.mode) + " (" +
                       format_number(m.frequency_hz, 4) + " Hz" +

@@ -19,6 +19,17 @@ namespace viaduct::campaigns {
 // acceleration is then not checked on that span (campaign_warnings warns; the verdict cannot pass).
 std::vector<int> spans_without_middle_section(const Campaign& campaign);
 
+// The modes up to the acceleration cut-off (the deck with the track's mass, nominal bridge) that move the
+// deck most over an elastic support and that the sections see at less than half of that: a deck pitching
+// or bouncing on its bearings has its largest acceleration there, and a mid-span section sits at its node
+// (20 m on 3.5·10⁹ N/m bearings: 3.01 m/s² at mid-span passed, 4.34 at x = 17.5 m and 6.27 at the end).
+// Simple spans on rigid supports never qualify (their modes are 0 over the supports).
+struct UnseenBearingMode {
+  int mode = 0;                                      // 1-based
+  double frequency_hz = 0.0, x_m = 0.0, seen = 0.0;  // where it peaks; the sections' largest |φ| over that
+};
+std::vector<UnseenBearingMode> unseen_bearing_modes(const Prepared& prepared);
+
 // The modes up to the acceleration cut-off that the FE model's Rayleigh damping (fitted at its
 // rayleigh_modes) damps more than rayleigh_overdamping_factor × the bridge's ζ, per bridge variant an FE
 // or interaction group runs on: their response is under-read (on elastic bearings a fit through the

@@ -370,12 +370,14 @@ TEST_CASE("Every case runs at least a period of the lowest mode of free vibratio
 TEST_CASE("An FE deck acceleration the Rayleigh fit under-reads is rerun with the damping bracketing the kept modes",
           "[campaigns][guards][damping]") {
   // 20 m on elastic bearings (2·10⁹ N/m), ζ 2 %: modes 8.4 (bending), 23.6 (pitching on the bearings) and
-  // 39.4 Hz (bending, at the cut-off). Fitted at modes 1 and 2 the third gets 3.7 %; HSLM-A2 at 270 km/h
-  // reads 2.15 m/s², fitted at 1 and 3 (no kept mode above 2 %) 3.35, and the modal solver with 2 % on
-  // every mode 4.02.
+  // 39.4 Hz (bending, at the cut-off, largest at the deck ends). Fitted at modes 1 and 2 the third gets
+  // 3.7 %: HSLM-A2 at 270 km/h reads 7.33 m/s² at the exit end; fitted at modes 1 and 3 (no kept mode
+  // above 2 %) 10.69, and the modal solver with 2 % on every mode 10.80.
   json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: damping fit",
    "bridge": {"spans_m": [20.0], "EI_Nm2": 1.2e11, "mass_kg_per_m": 20000, "damping_ratio": 0.02, "element_m": 0.5,
      "supports": [{"x_m": 0.0, "vertical": 2.0e9, "rotational": "free"}, {"x_m": 20.0, "vertical": 2.0e9, "rotational": "free"}]},
+   "outputs": {"sections_m": [10.0, 17.5, 20.0]},
+   "limits": {"deck_acceleration_ballasted_ms2": {"value": 12.0, "source": "test: above both fits"}},
    "trains": [{"name": "g", "solver": "moving_forces", "trains": ["HSLM-A2"]}],
    "speeds": {"kmh": [270]}, "solver": {"dt_s": 0.0005},
    "checks": {"deck": "ballasted", "statistic": "max"}, "convergence": false, "speed_refinement": false})");
@@ -383,7 +385,7 @@ TEST_CASE("An FE deck acceleration the Rayleigh fit under-reads is rerun with th
   const json s = campaign_test::run(c, "damping-default", &status);
   const json* v = campaign_test::verdict(s, "deck_acceleration");
   REQUIRE(v);
-  CHECK((*v)["value"].get<double>() == Approx(2.152).epsilon(2e-3));
+  CHECK((*v)["value"].get<double>() == Approx(7.33).epsilon(3e-3));
   CHECK((*v)["status"] == "unresolved");
   CHECK(status == 1);
   const json& d = s.at("damping_check");
@@ -391,7 +393,7 @@ TEST_CASE("An FE deck acceleration the Rayleigh fit under-reads is rerun with th
   CHECK(d["bracketing_rayleigh_modes"] == json::array({1, 3}));
   CHECK(d["resolved"] == false);
   const double bracketed = d["refined_value"].get<double>();
-  CHECK(bracketed > 1.5 * (*v)["value"].get<double>());
+  CHECK(bracketed > 1.4 * (*v)["value"].get<double>());
   bool warned = false;
   for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "damping/deck_acceleration";
   CHECK(warned);
@@ -402,10 +404,10 @@ TEST_CASE("An FE deck acceleration the Rayleigh fit under-reads is rerun with th
   CHECK((*campaign_test::verdict(fit, "deck_acceleration"))["status"] == "pass");
   CHECK_FALSE(fit.contains("damping_check"));
   CHECK(status == 0);
-  // The independent side: the modal solver, ζ on every mode, reads at least the bracketed fit.
+  // The independent side: the modal solver, ζ on every mode, agrees with the bracketed fit.
   c["trains"][0]["solver"] = "modal";
   const json modal = campaign_test::run(c, "damping-modal", &status);
-  CHECK((*campaign_test::verdict(modal, "deck_acceleration"))["value"].get<double>() >= bracketed);
+  CHECK((*campaign_test::verdict(modal, "deck_acceleration"))["value"].get<double>() == Approx(bracketed).epsilon(0.03));
   CHECK_FALSE(modal.contains("damping_check"));
 }
 
@@ -479,4 +481,37 @@ TEST_CASE("A section over the elastic bearing where the trains enter a bare deck
   CHECK_FALSE(warned_at(c, "20"));  // where the trains leave, the same model converges
   c["bridge"]["supports"][0]["vertical"] = "rigid";
   CHECK_FALSE(warned_at(c, "0"));
+}
+
+TEST_CASE("A deck mode that peaks over an elastic bearing and that no section sees leaves the deck acceleration incomplete",
+          "[campaigns][guards][bearings]") {
+  // 20 m, 35 t/m on 3.5·10⁹ N/m bearings, HSLM-A (modal): the mid-span section alone read 3.01 m/s², a
+  // pass, where x = 17.5 m reaches 4.34 and the deck end 6.27 (the third mode, 39.4 Hz, peaks at the end).
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: bearings",
+   "bridge": {"spans_m": [20.0], "EI_Nm2": 2.1e11, "mass_kg_per_m": 35000, "damping_ratio": 0.02, "element_m": 0.5,
+     "supports": [{"x_m": 0.0, "vertical": 3.5e9, "rotational": "free"}, {"x_m": 20.0, "vertical": 3.5e9, "rotational": "free"}]},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A"]}],
+   "speeds": {"from_kmh": 150, "to_kmh": 360, "step_kmh": 10},
+   "checks": {"deck": "ballasted", "statistic": "max", "line_speed_kmh": 300}, "convergence": false, "speed_refinement": false})");
+  const auto unseen = campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c)));
+  REQUIRE(unseen.size() == 1);
+  CHECK(unseen[0].frequency_hz == Approx(39.44).epsilon(2e-3));
+  CHECK(unseen[0].x_m == 20.0);
+  int status = -1;
+  const json s = campaign_test::run(c, "bearings-mid", &status);
+  const json* v = campaign_test::verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() < 3.5);
+  CHECK((*v)["status"] == "incomplete");
+  CHECK(status == 1);
+  // Sections over the span's last quarter see it: the check is made — and fails, as the end reads more.
+  c["outputs"] = {{"sections_m", {2.5, 10.0, 17.5, 20.0}}};
+  CHECK(campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
+  const json all = campaign_test::run(c, "bearings-all", &status);
+  CHECK((*campaign_test::verdict(all, "deck_acceleration"))["status"] == "fail");
+  CHECK((*campaign_test::verdict(all, "deck_acceleration"))["value"].get<double>() > 3.5);
+  // Rigid supports: nothing to see over them.
+  c["bridge"].erase("supports");
+  c["outputs"] = {{"sections_m", {10.0}}};
+  CHECK(campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
 }
