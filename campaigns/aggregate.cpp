@@ -249,17 +249,7 @@ static json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const jso
   std::optional<eurocode::Verdict> best[2];
   auto consider = [&](int which, double phi_dyn, double stat, double lm, double v, const std::string& train, double x) {
     if (!(stat > 0) || !(lm > 0)) return;
-    eurocode::DynamicFactorInput d;
-    d.phi_dyn_prime = phi_dyn;
-    d.phi_double_prime = eurocode::phi_double_prime(v, in.determinant_length_m, basis.n0_hz);
-    d.train_static_effect = stat;
-    d.lm71_static_effect = lm;
-    d.determinant_length_m = in.determinant_length_m;
-    d.maintenance = in.maintenance;
-    d.quantity = which == 0 ? "vertical displacement" : "bending moment";
-    d.unit = which == 0 ? "m" : "N*m";
-    d.governing = eurocode::GoverningCase{train, v, x};
-    eurocode::Verdict vd = eurocode::check_dynamic_factor(d);
+    eurocode::Verdict vd = eurocode::eq_6_15_candidate(which == 1, phi_dyn, stat, lm, basis.n0_hz, {train, v, x}, in);
     if (!best[which] || vd.utilisation > best[which]->utilisation) best[which] = std::move(vd);
   };
   std::string band;

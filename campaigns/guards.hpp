@@ -32,9 +32,9 @@ std::vector<UnseenBearingMode> unseen_bearing_modes(const Prepared& prepared);
 
 // The modes up to the acceleration cut-off that the FE model's Rayleigh damping (fitted at its
 // rayleigh_modes) damps more than rayleigh_overdamping_factor × the bridge's ζ, per bridge variant an FE
-// or interaction group runs on: their response is under-read (on elastic bearings a fit through the
-// pitching mode gave a 39 Hz bending mode 10 % for 2 %, and HSLM-A2 2.15 m/s² where ζ = 2 % on every mode
-// gives 4.02). A simple span's third mode gets 1.9 × through modes 1 and 2: allowed.
+// or interaction group runs on: their response is under-read (a simple span fitted at modes 2 and 3 gives
+// mode 1 37/13 ζ). A simple span's third mode gets 1.9 × through modes 1 and 2: allowed here, and measured
+// by damping_bracket_check.
 struct OverdampedMode {
   int variant = 0;
   int mode = 0;  // 1-based, of the deck with the track's mass

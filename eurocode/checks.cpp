@@ -290,6 +290,21 @@ Verdict check_passenger_comfort(double b, ComfortLevel level, std::optional<Gove
   return v;
 }
 
+Verdict eq_6_15_candidate(bool moment, double phi_dyn, double train_static, double lm71_static, double n0_hz,
+                          GoverningCase governing, const DesignCheckInput& in) {
+  DynamicFactorInput d;
+  d.phi_dyn_prime = phi_dyn;
+  d.phi_double_prime = phi_double_prime(governing.speed_m_per_s, in.determinant_length_m, n0_hz);
+  d.train_static_effect = train_static;
+  d.lm71_static_effect = lm71_static;
+  d.determinant_length_m = in.determinant_length_m;
+  d.maintenance = in.maintenance;
+  d.quantity = moment ? "bending moment" : "vertical displacement";
+  d.unit = moment ? "N*m" : "m";
+  d.governing = std::move(governing);
+  return check_dynamic_factor(d);
+}
+
 namespace {
 
 // Eq. (6.15) for one quantity (0: displacement, 1: bending moment): per case, (1 + φ'dyn + φ''/2)·S_train
@@ -311,17 +326,8 @@ std::optional<Verdict> dynamic_factor_verdict(int which, const ModalBasis& basis
       const double dyn = which == 0 ? env.cases[c][s].max_abs_displacement_m : env.cases[c][s].max_abs_moment_Nm;
       const double st = which == 0 ? env.static_peaks[t][s].max_abs_displacement_m : env.static_peaks[t][s].max_abs_moment_Nm;
       if (!(st > 0)) continue;
-      DynamicFactorInput d;
-      d.phi_dyn_prime = phi_dyn_prime(dyn, st);
-      d.phi_double_prime = phi_double_prime(v, in.determinant_length_m, basis.n0_hz);
-      d.train_static_effect = st;
-      d.lm71_static_effect = lm;
-      d.determinant_length_m = in.determinant_length_m;
-      d.maintenance = in.maintenance;
-      d.quantity = which == 0 ? "vertical displacement" : "bending moment";
-      d.unit = which == 0 ? "m" : "N*m";
-      d.governing = GoverningCase{env.train_names[static_cast<std::size_t>(t)], v, env.sections[s].x_m};
-      Verdict vd = check_dynamic_factor(d);
+      Verdict vd = eq_6_15_candidate(which == 1, phi_dyn_prime(dyn, st), st, lm, basis.n0_hz,
+                                     GoverningCase{env.train_names[static_cast<std::size_t>(t)], v, env.sections[s].x_m}, in);
       if (!best || vd.utilisation > best->utilisation) best = std::move(vd);
     }
   }

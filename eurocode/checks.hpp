@@ -138,6 +138,12 @@ struct DesignCheckInput {
   double static_step_m = 0.05;  // LM71 placement step
   DesignLimits limits = DesignLimits::recommended();
 };
+// One candidate of Eq. (6.15) (check_dynamic_factor) for a case at a section: displacement, or bending
+// moment when `moment`; φ'' of Annex C at the governing speed with n0; LΦ, Φ and the limits from `in`.
+// Every solver's groups compare their cases through it.
+Verdict eq_6_15_candidate(bool moment, double phi_dyn_prime, double train_static_effect, double lm71_static_effect, double n0_hz,
+                          GoverningCase governing, const DesignCheckInput& in);
+
 // Deck acceleration (max over sections), Eq. 6.15 from displacements and from bending moments (the
 // section of highest utilisation; φ'' of Annex C at the governing speed with n₀ of the basis),
 // deflection L/600 (LM71 × Φ × α, each section against its own span), end rotation at both bridge ends
