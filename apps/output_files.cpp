@@ -45,13 +45,14 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
   s["steps"] = r.steps;
   s["dt_s"] = r.dt_s;
   // The time integrator the passage ran with (docs/interaction.md): Newmark β, γ, or Bossak from ρ∞.
-  json ti = {{"scheme", r.solver.bossak ? "bossak" : "newmark"},
+  json ti = {{"scheme", scheme_name(r.solver.family)},
              {"newmark_beta", r.solver.newmark_beta},
              {"newmark_gamma", r.solver.newmark_gamma}};
-  if (r.solver.bossak) {
+  if (r.solver.family != TimeScheme::newmark) {
     ti["rho_infinity"] = r.solver.rho_infinity;
     ti["alpha_m"] = r.solver.alpha_m();
   }
+  if (r.solver.alpha_f() != 0.0) ti["alpha_f"] = r.solver.alpha_f();
   s["time_integration"] = ti;
   s["duration_s"] = r.duration_s;
   s["speed_kmh"] = r.speed_m_per_s * 3.6;

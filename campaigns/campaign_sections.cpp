@@ -530,8 +530,8 @@ json track_json(const std::optional<TrackInput>& t) {
 
 json solver_json(const SolverSettings& s) {
   json j = {{"dt_s", s.dt_s}, {"free_vibration_s", s.free_vibration_s}};
-  if (s.bossak) {
-    j["scheme"] = "bossak";
+  if (s.family != TimeScheme::newmark) {
+    j["scheme"] = scheme_name(s.family);
     j["rho_infinity"] = s.rho_infinity;
   } else {
     j["newmark_beta"] = s.newmark_beta;

@@ -407,7 +407,7 @@ class InteractionCase {
 void check_block(const std::vector<InteractionInput>& in) {
   auto same_solver = [](const SolverSettings& a, const SolverSettings& b) {
     return a.dt_s == b.dt_s && a.newmark_beta == b.newmark_beta && a.newmark_gamma == b.newmark_gamma &&
-           a.alpha_m() == b.alpha_m() && a.free_vibration_s == b.free_vibration_s;
+           a.alpha_m() == b.alpha_m() && a.alpha_f() == b.alpha_f() && a.free_vibration_s == b.free_vibration_s;
   };
   auto same_or_nan = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
   for (const InteractionInput& x : in)
@@ -562,6 +562,9 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
   const double x_start = std::isnan(in.start_x_m) ? beam.x_begin() : in.start_x_m;
   const PassageResult base = interaction_base(structure, train, in, x_start);
   const NewmarkRecurrence recurrence = in.solver.scheme();
+  if (recurrence.alpha_f != 0.0)  // the contact is written at t_{n+1} (check_interaction_scheme refuses it at input)
+    throw std::invalid_argument(std::string("interaction: the scheme \"") + scheme_name(in.solver.family) +
+                                "\" balances the stiffness at the alpha_f point, which the wheel-rail contact is not");
   const PassageFrame frame{structure,
                            train,
                            recurrence,

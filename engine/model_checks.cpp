@@ -57,11 +57,18 @@ void check_step_resolves_bridge(double dt_s, double n0_hz, const std::string& dt
 
 void check_interaction_scheme(const SolverSettings& s, double element_m, double max_speed_m_per_s,
                               const std::string& solver_pointer) {
+  // The wheels' rigid contact is written at t_{n+1} (engine/coupled_solver.hpp); a scheme that balances the
+  // stiffness at the α_f point would need it there too — not implemented, so not run even with "force".
+  if (s.alpha_f() != 0.0)
+    throw InputError(solver_pointer + "/scheme", std::string("found \"") + scheme_name(s.family) +
+                                                     "\", expected \"bossak\" or \"newmark\" for an interaction passage: the "
+                                                     "wheel-rail contact is not balanced at the alpha_f point of \"" +
+                                                     scheme_name(s.family) + "\" (moving-force passages take it)");
   if (s.force) return;
   const std::string why = " (docs/interaction.md; \"force\": true in the solver runs it anyway, under the energy guard)";
   // Bossak (the default): second order, damps near Nyquist; measured over 4 trains × 100–400 km/h ×
   // 0.1–0.3 m rail elements against the converged solution (docs/interaction.md).
-  if (s.bossak) {
+  if (s.bossak()) {
     if (s.rho_infinity > max_interaction_rho_infinity + 1e-12 || s.rho_infinity < min_interaction_rho_infinity - 1e-12)
       throw InputError(solver_pointer + "/rho_infinity",
                        "found " + format_number(s.rho_infinity) + ", expected " + format_number(min_interaction_rho_infinity) +
@@ -91,7 +98,7 @@ void check_interaction_scheme(const SolverSettings& s, double element_m, double 
             " s: at " + format_number(max_speed_m_per_s * 3.6) + " km/h the wheels cross a " + format_number(element_m) +
             " m rail element in " + format_number(nu > 0 ? 1 / nu : 0, 3) + " steps (nu = v dt/h = " + format_number(nu, 3) +
             "), at least " + format_number(1 / nu_max, 3) + " are needed (nu <= " + format_number(nu_max, 3) + ") with the " +
-            (s.bossak ? "Bossak" : "Newmark") + " scheme" + why);
+            (s.bossak() ? "Bossak" : "Newmark") + " scheme" + why);
 }
 
 void check_profile_covers_rail(double profile_begin_m, double profile_end_m, double rail_begin_m, double rail_end_m,

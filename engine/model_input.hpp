@@ -82,6 +82,18 @@ struct Axle {
   double load_N = 0.0;    // downward static load (> 0)
 };
 
+// The time integrator's family (SolverSettings::family).
+enum class TimeScheme { newmark, bossak, hht, generalised_alpha };
+// Its name in the input and outputs: "newmark", "bossak", "hht", "generalised_alpha".
+inline const char* scheme_name(TimeScheme s) {
+  switch (s) {
+    case TimeScheme::bossak: return "bossak";
+    case TimeScheme::hht: return "hht";
+    case TimeScheme::generalised_alpha: return "generalised_alpha";
+    default: return "newmark";
+  }
+}
+
 struct SolverSettings {
   double dt_s = 1e-3;
   // Interaction passages default to the Bossak scheme with ρ∞ = 0.9 instead (α_m = −1/19, γ = 0.5526,
@@ -94,16 +106,32 @@ struct SolverSettings {
   // Run an interaction passage whose step or scheme check_interaction_scheme refuses (the energy guard of
   // the passage still applies: a run that creates energy ends as diverged).
   bool force = false;
-  // "scheme": "bossak" (else "newmark"): the Wood–Bossak–Zienkiewicz α-method with the high-frequency
-  // spectral radius ρ∞ as given; set_bossak (engine/model_json.hpp) sets β and γ from it.
-  bool bossak = false;
+  // "scheme" (engine/model_json.cpp parse_scheme): "newmark" (β, γ as given) or one of the generalised-α
+  // family named by its high-frequency spectral radius ρ∞ (Chung & Hulbert 1993), which sets β, γ and the
+  // α's (set_scheme, engine/model_json.hpp):
+  //   "bossak"  Wood–Bossak–Zienkiewicz: α_m = (ρ∞ − 1)/(ρ∞ + 1), α_f = 0;
+  //   "hht"     Hilber–Hughes–Taylor: α_m = 0, α_f = (1 − ρ∞)/(1 + ρ∞);
+  //   "generalised_alpha"  Chung–Hulbert: α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1);
+  // each with γ = ½ − α_m + α_f, β = (1 − α_m + α_f)²/4: second order, unconditionally stable.
+  TimeScheme family = TimeScheme::newmark;
   double rho_infinity = 1.0;
-  // Its α_m (engine/newmark_recurrence.hpp): 0 = plain Newmark; < 0 balances the inertia at
+  bool bossak() const { return family == TimeScheme::bossak; }
+  // The inertia's α_m (engine/newmark_recurrence.hpp): 0 = Newmark and HHT; < 0 balances the inertia at
   // (1 − α_m) ü_{n+1} + α_m ü_n.
-  double alpha_m() const { return bossak ? (rho_infinity - 1) / (rho_infinity + 1) : 0.0; }
-  // The scheme these settings name: the one place β, γ and α_m become the integrator's constants
+  double alpha_m() const {
+    const double r = rho_infinity;
+    return family == TimeScheme::bossak              ? (r - 1) / (r + 1)
+           : family == TimeScheme::generalised_alpha ? (2 * r - 1) / (r + 1)
+                                                     : 0.0;
+  }
+  // The stiffness, damping and load's α_f: 0 = Newmark and Bossak.
+  double alpha_f() const {
+    const double r = rho_infinity;
+    return family == TimeScheme::hht ? (1 - r) / (1 + r) : family == TimeScheme::generalised_alpha ? r / (r + 1) : 0.0;
+  }
+  // The scheme these settings name: the one place β, γ and the α's become the integrator's constants
   // (engine/newmark.hpp). Throws std::invalid_argument for a scheme the recurrence refuses.
-  NewmarkRecurrence scheme() const { return NewmarkRecurrence(dt_s, newmark_beta, newmark_gamma, alpha_m()); }
+  NewmarkRecurrence scheme() const { return NewmarkRecurrence(dt_s, newmark_beta, newmark_gamma, alpha_m(), alpha_f()); }
 };
 
 struct OutputRequest {

@@ -1,5 +1,6 @@
 #include "engine/model_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -195,27 +196,40 @@ std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointe
   return axles;
 }
 
-// "scheme": "newmark" (β, γ as given) or "bossak": the Wood–Bossak–Zienkiewicz α-method with its
-// high-frequency spectral radius ρ∞ (engine/newmark_recurrence.hpp): α_m = (ρ∞ − 1)/(ρ∞ + 1),
-// γ = ½ − α_m, β = (1 − α_m)²/4 (Wood, Bossak & Zienkiewicz 1980): second order, dissipative near Nyquist.
+// "scheme": "newmark" (β, γ as given) or a member of the generalised-α family with its high-frequency
+// spectral radius ρ∞ (engine/newmark_recurrence.hpp, SolverSettings::family): "bossak" (Wood, Bossak &
+// Zienkiewicz 1980), "hht" (Hilber, Hughes & Taylor 1977), "generalised_alpha" (Chung & Hulbert 1993):
+// second order, dissipative near Nyquist.
 void parse_scheme(const JsonObject& o, SolverSettings& s) {
   const std::string scheme = o.string_or("scheme", "newmark");
-  if (scheme != "newmark" && scheme != "bossak")
-    throw InputError(o.pointer("scheme"), "found \"" + scheme + "\", expected \"newmark\" or \"bossak\"");
-  if (scheme == "newmark") {
+  const TimeScheme families[] = {TimeScheme::newmark, TimeScheme::bossak, TimeScheme::hht, TimeScheme::generalised_alpha};
+  const TimeScheme* family =
+      std::find_if(std::begin(families), std::end(families), [&](TimeScheme f) { return scheme == scheme_name(f); });
+  if (family == std::end(families))
+    throw InputError(o.pointer("scheme"),
+                     "found \"" + scheme + "\", expected \"newmark\", \"bossak\", \"hht\" or \"generalised_alpha\"");
+  if (*family == TimeScheme::newmark) {
     if (o.has("rho_infinity"))
       throw InputError(o.pointer("rho_infinity"),
-                       "found it with the scheme \"newmark\", expected it only with \"scheme\": \"bossak\"");
+                       "found it with the scheme \"newmark\", expected it only with \"scheme\": "
+                       "\"bossak\", \"hht\" or \"generalised_alpha\"");
     return;
   }
   for (const char* k : {"newmark_beta", "newmark_gamma"})
     if (o.has(k))
-      throw InputError(o.pointer(k), "found it with the scheme \"bossak\", expected none: rho_infinity sets beta and gamma");
+      throw InputError(o.pointer(k),
+                       "found it with the scheme \"" + scheme + "\", expected none: rho_infinity sets beta and gamma");
   const double rho = o.number_or("rho_infinity", default_rho_infinity, NumberRule::positive, "");
   if (rho < min_rho_infinity || rho > 1.0)
     throw InputError(o.pointer("rho_infinity"), "found " + format_number(rho) + ", expected " + format_number(min_rho_infinity) +
                                                     " to 1 (1: the trapezoidal rule, no numerical damping)");
-  set_bossak(s, rho);
+  if (*family == TimeScheme::generalised_alpha && rho > max_generalised_alpha_rho_infinity)
+    throw InputError(o.pointer("rho_infinity"),
+                     "found " + format_number(rho) + ", expected " + format_number(min_rho_infinity) + " to " +
+                         format_number(max_generalised_alpha_rho_infinity) +
+                         " for \"generalised_alpha\" (towards 1 it becomes the midpoint rule, whose acceleration the "
+                         "solver cannot recover; \"newmark\" or \"hht\" with rho_infinity 1 has no numerical damping)");
+  set_scheme(s, *family, rho);
 }
 
 bool names_scheme(const nlohmann::json& j) {
@@ -224,12 +238,17 @@ bool names_scheme(const nlohmann::json& j) {
 
 void default_interaction_scheme(SolverSettings& s) { set_bossak(s, default_rho_infinity); }
 
-void set_bossak(SolverSettings& s, double rho_infinity) {
-  s.bossak = true;
-  s.rho_infinity = rho_infinity;
-  const double alpha_m = s.alpha_m();
-  s.newmark_gamma = 0.5 - alpha_m;
-  s.newmark_beta = 0.25 * (1 - alpha_m) * (1 - alpha_m);
+void set_bossak(SolverSettings& s, double rho_infinity) { set_scheme(s, TimeScheme::bossak, rho_infinity); }
+
+// γ = ½ − α_m + α_f, β = (1 − α_m + α_f)²/4 (Chung & Hulbert 1993, Eqs. 17 and 20): second order, and
+// for the Bossak case (α_f = 0) γ = ½ − α_m, β = (1 − α_m)²/4 as Wood, Bossak & Zienkiewicz give it.
+void set_scheme(SolverSettings& s, TimeScheme family, double rho_infinity) {
+  s.family = family;
+  s.rho_infinity = family == TimeScheme::newmark ? 1.0 : rho_infinity;
+  if (family == TimeScheme::newmark) return;
+  const double alpha_m = s.alpha_m(), alpha_f = s.alpha_f();
+  s.newmark_gamma = 0.5 - alpha_m + alpha_f;
+  s.newmark_beta = 0.25 * (1 - alpha_m + alpha_f) * (1 - alpha_m + alpha_f);
 }
 
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer) {

@@ -18,10 +18,16 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer);
 std::optional<TrackInput> parse_track(const nlohmann::json& j, const std::string& pointer);
 std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointer);
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer);
-// "scheme": "bossak" (engine/model_json.cpp parse_scheme): ρ∞ from 0.5 (strong damping near Nyquist) to 1.
+// "scheme": "bossak", "hht" or "generalised_alpha" (engine/model_json.cpp parse_scheme): ρ∞ from 0.5
+// (strong damping near Nyquist) to 1.
 inline constexpr double default_rho_infinity = 0.9;
 inline constexpr double min_rho_infinity = 0.5;
-void set_bossak(SolverSettings& s, double rho_infinity);
+// Generalised-α at ρ∞ → 1 tends to the midpoint rule (α_m = α_f = ½), whose state (u, w₁, w₂) no longer
+// determines ü (engine/newmark_recurrence.hpp: det → 0); at 0.95 the recovered ü keeps 9 digits.
+inline constexpr double max_generalised_alpha_rho_infinity = 0.95;
+// β, γ and the family's α's from ρ∞ (SolverSettings::family).
+void set_scheme(SolverSettings& s, TimeScheme family, double rho_infinity);
+void set_bossak(SolverSettings& s, double rho_infinity);  // set_scheme(s, TimeScheme::bossak, ρ∞)
 // Whether a solver section names its scheme (scheme, newmark_beta or newmark_gamma): if not, interaction
 // passages take default_interaction_scheme: Bossak with ρ∞ = default_rho_infinity (docs/interaction.md).
 bool names_scheme(const nlohmann::json& solver_section);

@@ -60,7 +60,7 @@ void NewmarkSystem::backward_update(int k, double* Z, const NewmarkRecurrence& r
 NewmarkIntegrator::NewmarkIntegrator(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
                                      const Eigen::SparseMatrix<double>& K, const NewmarkRecurrence& scheme)
     : M_(M), C_(C), K_(K), scheme_(scheme), system_(M, C, K, scheme) {
-  u_ = w_ = w2_ = rhs_ = Eigen::VectorXd::Zero(K.rows());
+  u_ = w_ = w2_ = rhs_ = f_prev_ = f_alpha_ = Eigen::VectorXd::Zero(K.rows());
 }
 
 void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0, const Eigen::VectorXd& f0) {
@@ -74,11 +74,18 @@ void NewmarkIntegrator::initialise(const Eigen::VectorXd& u0, const Eigen::Vecto
   }
   const NewmarkRecurrence& c = scheme_;
   w_ = c.m0 * u_ + c.m2 * v0 + c.m3 * a0;
-  w2_ = c.c1 * u_ + c.c4 * v0 + c.c5 * a0;
+  w2_ = c.c1 * u_ + c.d4 * v0 + c.d5 * a0;
+  f_prev_ = f0;
 }
 
 void NewmarkIntegrator::step(const Eigen::VectorXd& f_next) {
-  system_.step(1, scheme_, f_next.data(), u_.data(), w_.data(), w2_.data(), rhs_.data(), &max_abs_displacement_);
+  const double* f = f_next.data();
+  if (scheme_.alpha_f != 0.0) {  // the load at the α_f point, f_{n+1−α_f} = (1 − α_f) f_{n+1} + α_f f_n
+    f_alpha_ = (1 - scheme_.alpha_f) * f_next + scheme_.alpha_f * f_prev_;
+    f_prev_ = f_next;
+    f = f_alpha_.data();
+  }
+  system_.step(1, scheme_, f, u_.data(), w_.data(), w2_.data(), rhs_.data(), &max_abs_displacement_);
   t_ += scheme_.dt_s;
 }
 

@@ -12,8 +12,9 @@
 //     same recurrence (NewmarkRecurrence::advance, their state kept as (u, u̇, ü)).
 //   * NewmarkIntegrator: one column of it with an owned state, for a structure on its own.
 // β = 1/4, γ = 1/2 is the average-acceleration (trapezoidal) rule: unconditionally stable, second-order,
-// energy-conserving for undamped linear systems. β = 1/6, γ = 1/2 is linear acceleration. A new scheme of
-// the family is a NewmarkRecurrence (its m0, m2, m3 and k[8]) and a test.
+// energy-conserving for undamped linear systems. β = 1/6, γ = 1/2 is linear acceleration. Bossak, HHT-α
+// and generalised-α are the same recurrence with their α_m, α_f (engine/newmark_recurrence.hpp; the loads
+// then at the α_f point). A new scheme of the family is its constants in NewmarkRecurrence and a test.
 
 #include <Eigen/Sparse>
 #include <vector>
@@ -86,7 +87,7 @@ class NewmarkSystem {
   // what steps the reference solver's structure (engine/coupled_passage.cpp).
   static void update(const NewmarkRecurrence& r, double* u, double* w1, double* w2, int p, double s) {
     const double u_old = u[p], a = w1[p], b = w2[p];
-    u[p] = s;
+    u[p] = r.displacement(s, u_old);
     w1[p] = r.k[0] * s + r.k[1] * u_old + r.k[2] * a + r.k[3] * b;
     w2[p] = r.k[4] * s + r.k[5] * u_old + r.k[6] * a + r.k[7] * b;
   }
@@ -107,7 +108,7 @@ class NewmarkIntegrator {
 
   // Sets u₀, u̇₀ and solves M ü₀ = f₀ − C u̇₀ − K u₀ for a consistent initial acceleration.
   void initialise(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0, const Eigen::VectorXd& f0);
-  // Advances one step to t + dt with the load f(t + dt).
+  // Advances one step to t + dt with the load f(t + dt) (and, for α_f > 0, the last step's f(t)).
   void step(const Eigen::VectorXd& f_next);
 
   double time() const { return t_; }
@@ -128,6 +129,7 @@ class NewmarkIntegrator {
   NewmarkRecurrence scheme_;
   NewmarkSystem system_;  // K_eff = L D Lᵀ once (AMD); a step solves in place, allocating nothing
   Eigen::VectorXd u_, w_, w2_, rhs_;
+  Eigen::VectorXd f_prev_, f_alpha_;  // the last load and the α_f-point load (α_f > 0 only)
   double t_ = 0.0;
   double max_abs_displacement_ = 0.0;
 };

@@ -145,7 +145,7 @@ void check_block(const std::vector<PassageInput>& inputs) {
   const SolverSettings& st = inputs[0].solver;
   for (const PassageInput& in : inputs)
     if (in.solver.dt_s != st.dt_s || in.solver.newmark_beta != st.newmark_beta || in.solver.newmark_gamma != st.newmark_gamma ||
-        in.solver.alpha_m() != st.alpha_m())
+        in.solver.alpha_m() != st.alpha_m() || in.solver.alpha_f() != st.alpha_f())
       throw std::invalid_argument("moving-force block: its cases must share the time step and the Newmark scheme");
 }
 
@@ -164,6 +164,8 @@ class MovingForceBlock {
         cols_(model.n_dofs(), k_),
         Z_(cols_.nk, 0.0),
         worst_(static_cast<std::size_t>(k_), 0.0),
+        F_prev_(rc_.alpha_f != 0.0 ? cols_.nk : 0, 0.0),
+        F_alpha_(F_prev_.size(), 0.0),
         x0_(model.running_beam().x_begin()) {
     for (const auto& m : cases_) steps_ = std::max(steps_, m->res.steps);
   }
@@ -176,13 +178,15 @@ class MovingForceBlock {
     for (int c = 0; c < k; ++c) {
       MovingForceCase& m = *cases_[c];
       add_axle_loads(model_, m.in.axles, x0_, m.f);
+      if (rc_.alpha_f != 0.0)
+        for (int i = 0; i < n; ++i) F_prev_[static_cast<std::size_t>(i) * k + c] = m.f[i];
       const Eigen::VectorXd r = m.f - model_.damping() * zero - model_.stiffness() * zero;
       Eigen::VectorXd a0 = Eigen::VectorXd::Zero(n);
       if (r.squaredNorm() != 0.0) {
         if (!mass) mass.emplace(model_.mass(), FillOrdering::amd, "Newmark: mass matrix");
         mass->solve(r, a0);
       }
-      const Eigen::VectorXd w1 = rc_.m0 * zero + rc_.m2 * zero + rc_.m3 * a0, w2 = rc_.c1 * zero + rc_.c4 * zero + rc_.c5 * a0;
+      const Eigen::VectorXd w1 = rc_.m0 * zero + rc_.m2 * zero + rc_.m3 * a0, w2 = rc_.c1 * zero + rc_.d4 * zero + rc_.d5 * a0;
       for (int i = 0; i < n; ++i) {
         cols_.W1[static_cast<std::size_t>(i) * k + c] = w1[i];
         cols_.W2[static_cast<std::size_t>(i) * k + c] = w2[i];
@@ -205,7 +209,7 @@ class MovingForceBlock {
         if (m.active)
           add_axle_loads(model_, m.in.axles, x0_ + m.in.speed_m_per_s * step * m.in.solver.dt_s, cols_.F.data() + c, k_);
       }
-      system_.step(k_, rc_, cols_.F.data(), cols_.U.data(), cols_.W1.data(), cols_.W2.data(), Z_.data(), worst_.data());
+      system_.step(k_, rc_, alpha_point_loads(), cols_.U.data(), cols_.W1.data(), cols_.W2.data(), Z_.data(), worst_.data());
       for (int c = 0; c < k_; ++c) finish_step(*cases_[c], c, step, out[c]);
     }
   }
@@ -219,6 +223,19 @@ class MovingForceBlock {
   }
 
  private:
+  // The loads the step balances: f_{n+1} (α_f = 0), else f_{n+1−α_f} = (1 − α_f) f_{n+1} + α_f f_n
+  // (engine/newmark_recurrence.hpp), f_n kept from the last step (at t = 0 the loads start() applied). A case
+  // that has ended has a zero column in both.
+  const double* alpha_point_loads() {
+    if (rc_.alpha_f == 0.0) return cols_.F.data();
+    const double af = rc_.alpha_f;
+    for (std::size_t i = 0; i < cols_.F.size(); ++i) {
+      const double next = cols_.F[i];
+      F_alpha_[i] = (1 - af) * next + af * F_prev_[i];
+      F_prev_[i] = next;
+    }
+    return F_alpha_.data();
+  }
   static std::vector<std::unique_ptr<MovingForceCase>> make_cases(const StructureModel& model,
                                                                   const std::vector<PassageInput>& inputs) {
     std::vector<std::unique_ptr<MovingForceCase>> cases;
@@ -251,7 +268,11 @@ class MovingForceBlock {
       m.active = false;
     }
     if (step == m.res.steps) m.active = false;
-    if (!m.active) cols_.zero_column(c);
+    if (!m.active) {
+      cols_.zero_column(c);
+      for (std::size_t at = static_cast<std::size_t>(c); at < F_prev_.size(); at += static_cast<std::size_t>(k_))
+        F_prev_[at] = 0.0;
+    }
   }
 
   const StructureModel& model_;
@@ -262,6 +283,7 @@ class MovingForceBlock {
   NewmarkSystem system_;
   detail::BlockColumns cols_;
   std::vector<double> Z_, worst_;
+  std::vector<double> F_prev_, F_alpha_;  // α_f > 0: the last step's loads, and the α_f-point loads
   double x0_;
   int steps_ = 0;
 };

@@ -59,10 +59,13 @@ inline void backward_row(const FactorArrays& a, double* __restrict Z, int j, dou
   for (int c = 0; c < K; ++c) zj[c] = s[c];
 }
 
-template <int K>
+// AlphaF: the step solved for the α_f-point displacement s (engine/newmark_recurrence.hpp), u' = ku0 s + ku1 u;
+// without it u' = s, the arithmetic of plain Newmark and Bossak.
+template <int K, bool AlphaF>
 void backward_newmark_k(const FactorArrays& a, double* __restrict Z, const NewmarkRecurrence& r, double* __restrict U,
                         double* __restrict W1, double* __restrict W2, double* worst) {
   const double k0 = r.k[0], k1 = r.k[1], k2 = r.k[2], k3 = r.k[3], k4 = r.k[4], k5 = r.k[5], k6 = r.k[6], k7 = r.k[7];
+  const double ku0 = r.ku[0], ku1 = r.ku[1];
   double wc[K];
   for (int c = 0; c < K; ++c) wc[c] = 0.0;
   for (int j = a.n - 1; j >= 0; --j) {
@@ -73,10 +76,11 @@ void backward_newmark_k(const FactorArrays& a, double* __restrict Z, const Newma
     const std::size_t p = static_cast<std::size_t>(a.perm[j]) * K;
     for (int c = 0; c < K; ++c) {
       const double u_old = U[p + c], w1 = W1[p + c], w2 = W2[p + c];
-      U[p + c] = s[c];
+      const double u_new = AlphaF ? ku0 * s[c] + ku1 * u_old : s[c];
+      U[p + c] = u_new;
       W1[p + c] = k0 * s[c] + k1 * u_old + k2 * w1 + k3 * w2;
       W2[p + c] = k4 * s[c] + k5 * u_old + k6 * w1 + k7 * w2;
-      const double m = __builtin_fabs(s[c]);      // a builtin: no out-of-line std::abs shared between the two files
+      const double m = __builtin_fabs(u_new);     // a builtin: no out-of-line std::abs shared between the two files
       wc[c] = (m > wc[c] || m != m) ? m : wc[c];  // a NaN, once seen, stays
     }
   }
@@ -122,9 +126,15 @@ void forward_newmark_any(int k, const FactorArrays& a, const double* F, const do
 }
 void backward_newmark_any(int k, const FactorArrays& a, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
                           double* worst) {
-#define CALL(K) backward_newmark_k<K>(a, Z, r, U, W1, W2, worst)
-  VIADUCT_BLOCK_DISPATCH(CALL)
+  if (r.alpha_f == 0.0) {
+#define CALL(K) backward_newmark_k<K, false>(a, Z, r, U, W1, W2, worst)
+    VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL
+  } else {
+#define CALL(K) backward_newmark_k<K, true>(a, Z, r, U, W1, W2, worst)
+    VIADUCT_BLOCK_DISPATCH(CALL)
+#undef CALL
+  }
 }
 void backward_any(int k, const FactorArrays& a, double* Z, double* X) {
 #define CALL(K) backward_k<K>(a, Z, X)

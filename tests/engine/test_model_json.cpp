@@ -101,7 +101,7 @@ TEST_CASE("The example models parse", "[engine][input]") {
   CHECK(vbi.interaction);
   // The interaction default (SolverSettings): Bossak with ρ∞ = 0.9, α_m = (ρ∞ − 1)/(ρ∞ + 1) = −1/19,
   // γ = ½ − α_m, β = (1 − α_m)²/4 (Wood, Bossak & Zienkiewicz 1980).
-  CHECK(vbi.solver.bossak);
+  CHECK(vbi.solver.bossak());
   CHECK(vbi.solver.alpha_m() == Approx(-1.0 / 19));
   CHECK(vbi.solver.newmark_gamma == Approx(0.5 + 1.0 / 19));
   CHECK(vbi.solver.newmark_beta == Approx(0.25 * (20.0 / 19) * (20.0 / 19)));

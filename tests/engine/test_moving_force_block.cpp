@@ -23,12 +23,12 @@ std::vector<Axle> train(int n, double spacing, double load) {
   return a;
 }
 
-PassageInput input(int c, double beta, double gamma, bool bossak) {
+PassageInput input(int c, double beta, double gamma, TimeScheme family) {
   PassageInput in;
   in.axles = train(4 + 3 * c, 18.0 + 1.5 * c, 170e3 + 5e3 * c);
   in.speed_m_per_s = (160.0 + 35.0 * c) / 3.6;
   in.solver = {5e-4, beta, gamma, 0.0};
-  if (bossak) set_bossak(in.solver, 0.9);
+  if (family != TimeScheme::newmark) set_scheme(in.solver, family, 0.9);
   in.outputs.sections_m = {6.0, 12.0};
   in.outputs.rail_sections_m = {3.0};
   return in;
@@ -40,11 +40,13 @@ TEST_CASE("Moving-force cases solved together equal each case solved alone, bit 
   std::optional<TrackInput> track = track_preset("zhai2004");
   track->approach_m = track->after_m = 6.0;
   const StructureModel s = StructureModel::build(test::simply_supported(24.0, 3e10, 18000, 0.6, 0.01), track);
-  for (const auto& [beta, gamma, bossak] :
-       {std::tuple{0.2525, 0.505, false}, std::tuple{0.25, 0.5, false}, std::tuple{0.25, 0.5, true}}) {
-    INFO("beta " << beta << " gamma " << gamma << (bossak ? " Bossak" : ""));
+  for (const auto& [beta, gamma, family] :
+       {std::tuple{0.2525, 0.505, TimeScheme::newmark}, std::tuple{0.25, 0.5, TimeScheme::newmark},
+        std::tuple{0.25, 0.5, TimeScheme::bossak}, std::tuple{0.25, 0.5, TimeScheme::hht},
+        std::tuple{0.25, 0.5, TimeScheme::generalised_alpha}}) {
+    INFO("beta " << beta << " gamma " << gamma << " " << scheme_name(family));
     std::vector<PassageInput> in;
-    for (int c = 0; c < 5; ++c) in.push_back(input(c, beta, gamma, bossak));
+    for (int c = 0; c < 5; ++c) in.push_back(input(c, beta, gamma, family));
     const auto block = run_moving_force_passages(s, in, true);
     REQUIRE(block.size() == in.size());
     std::size_t longest = 0, shortest = 1u << 30;
@@ -75,7 +77,7 @@ TEST_CASE("Moving-force cases solved together equal each case solved alone, bit 
 
 TEST_CASE("A moving-force block refuses cases with different time steps", "[engine][passage][block]") {
   const StructureModel s = StructureModel::build(test::simply_supported(24.0, 3e10, 18000, 0.6, 0.01), std::nullopt);
-  std::vector<PassageInput> in{input(0, 0.25, 0.5, false), input(1, 0.25, 0.5, false)};
+  std::vector<PassageInput> in{input(0, 0.25, 0.5, TimeScheme::newmark), input(1, 0.25, 0.5, TimeScheme::newmark)};
   in[1].solver.dt_s *= 2;
   CHECK_THROWS_AS(run_moving_force_passages(s, in), std::invalid_argument);
 }
