@@ -797,7 +797,6 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
   // reason, when none is recorded (outputs.vehicles empty) or none is a passenger vehicle.
   const bool interaction =
       std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) { return g.solver == GroupSolver::interaction; });
-  if (!r.comfort_columns && !interaction) return std::nullopt;
   eurocode::Verdict v;
   v.id = "passenger_comfort";
   v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
@@ -810,6 +809,14 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
   v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
   v.limit_unverified = false;
   v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
+  if (!r.comfort_columns && !interaction) {
+    // No car body anywhere: comfort (a configured check of every campaign) is reported as not made.
+    v.status = eurocode::CheckStatus::not_checked;
+    v.note =
+        "no group runs the interaction solver (no car body): comfort is not checked; the deflection route of EN 1990 "
+        "A2.4.4.3.2 (Fig. A2.3) is not implemented";
+    return v;
+  }
   v.note = !unrecorded.empty() ? std::string(r.comfort_columns ? "no passenger vehicle among the recorded car bodies"
                                                                : "no car body recorded (outputs.vehicles is empty)") +
                                      ": comfort not checked in the passenger vehicles " + unrecorded + " (outputs.vehicles)"
@@ -819,10 +826,35 @@ std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellRe
   return v;
 }
 
+// Without a line speed nothing tells whether the speeds analysed reach the maximum design speed: the check
+// is not made (not_checked, with a warning that says up to which speed the other verdicts hold). One speed
+// of 100 km/h passed a bridge whose HSLM-A1 resonance at 162 km/h reads 4.97 m/s² (sixth review).
+eurocode::Verdict speed_range_not_checked(const Campaign& c, json& j) {
+  double top = 0.0;
+  for (const TrainGroup& g : c.groups)
+    if (!g.speeds_m_per_s.empty()) top = std::max(top, g.speeds_m_per_s.back());
+  eurocode::Verdict v;
+  v.id = "speed_range";
+  v.quantity = "highest speed analysed vs the maximum design speed (1.2 x maximum line speed)";
+  v.unit = "km/h";
+  v.value = top * 3.6;
+  v.has_value = top > 0;
+  v.clause = "EN 1991-2 6.4.6.2(1)";
+  v.limit_unverified = false;
+  v.limit_source = "EN 1991-2 6.4.6.2(1): maximum design speed = 1.2 x maximum line speed [Vs]";
+  v.status = eurocode::CheckStatus::not_checked;
+  v.note =
+      "no checks.line_speed_kmh: whether the speeds reach 1.2 x the line's maximum speed is not checked; the other "
+      "verdicts hold for speeds up to " +
+      label(top * 3.6) + " km/h only";
+  j["warnings"].push_back({{"scope", "speed_range"}, {"message", v.note}});
+  return v;
+}
+
 // With a line speed (checks.line_speed_kmh): does every train group's highest speed reach its maximum
 // design speed (EN 1991-2 6.4.6.2(1))? A group on several bridge variants or uncertain runs counts once.
-std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c) {
-  if (!c.checks.line_speed_m_per_s) return std::nullopt;
+std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j) {
+  if (!c.checks.line_speed_m_per_s) return speed_range_not_checked(c, j);
   std::vector<eurocode::GroupSpeeds> groups;
   std::map<int, std::size_t> of_source;  // the campaign file's group → its entry
   for (const TrainGroup& g : c.groups) {
@@ -908,7 +940,7 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
                                                  json& j) {
   std::vector<eurocode::Verdict> verdicts{deck_acceleration_verdict(p, r)};
   if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
-  if (auto v = speed_range_verdict(*p.campaign)) verdicts.push_back(*v);
+  if (auto v = speed_range_verdict(*p.campaign, j)) verdicts.push_back(*v);
   group_checks(p, cases, by_index, j, verdicts);
   for (const auto& v : eurocode::not_checkable_in_planar_model()) verdicts.push_back(v);
   make_ids_unique(verdicts);
@@ -951,6 +983,12 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   for (const std::string& n : c.uncertain.notes) j["warnings"].push_back({{"scope", "uncertain"}, {"message", n}});
   if (const std::string rn = realisations_note(c); !rn.empty())
     j["warnings"].push_back({{"scope", "irregularities"}, {"message", "/irregularities/realisations: " + rn}});
+  // The campaign models one deck between two abutments: no joint between decks is checked.
+  if (c.checks.limits.end_rotation_between_decks_rad.overridden)
+    j["warnings"].push_back({{"scope", "limits"},
+                             {"message",
+                              "limits.end_rotation_between_decks_rad is given but no check uses it: the campaign "
+                              "models one deck between abutments (no deck-to-deck joint)"}});
 
   if (out.complete) out.verdicts = campaign_verdicts(p, cases, by_index, r, j);
   // A verdict over a case set with holes is no verdict: with any failed or diverged case each check that

@@ -378,7 +378,9 @@ void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c,
   const JsonObject m(mj, g.pointer("modal"));
   mn = json::object();
   const double zeta = m.number_or("damping_ratio", c.bridge.damping_ratio, NumberRule::non_negative, "fraction of critical");
-  if (zeta >= 1.0) throw InputError(m.pointer("damping_ratio"), "found " + fmt(zeta) + ", expected < 1");
+  if (zeta >= max_damping_ratio)  // 0.9 passed a bridge at 0.67 m/s² that fails at 27 with its own 1 %
+    throw InputError(m.pointer("damping_ratio"), "found " + fmt(zeta) + ", expected a fraction of critical below " +
+                                                     fmt(max_damping_ratio) + " (0.01 means 1 %)");
   // Inherited from the bridge unless given: kept implicit with uncertain parameters, so that the
   // normalised campaign's runs still take a sampled /bridge/damping_ratio (older hashes unchanged).
   if (m.has("damping_ratio") || !uncertain) mn["damping_ratio"] = zeta;

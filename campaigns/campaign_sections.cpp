@@ -405,11 +405,22 @@ CheckSpec parse_checks(const json& j, const std::string& ptr, const Campaign& c,
   double longest = 0.0;
   for (double s : c.bridge.spans_m) longest = std::max(longest, s);
   k.determinant_length_m = o.number_or("determinant_length_m", longest, NumberRule::positive, "m");
+  // EN 1991-2 Table 6.2: L_Φ is a span, k × the mean span of a continuous deck (k ≤ 1.5: at most the deck's
+  // length) or a fraction of a span; Φ2 = 1.44/(√L_Φ − 0.2) + 0.82 needs L_Φ > 0.04 m (Eq. 6.4).
+  if (k.determinant_length_m < 1.0 || k.determinant_length_m > c.bridge.length_m() * (1 + 1e-9))
+    throw InputError(o.pointer("determinant_length_m"), "found " + fmt(k.determinant_length_m) +
+                                                            " m, expected 1 m to the deck's length " + fmt(c.bridge.length_m()) +
+                                                            " m (EN 1991-2 Table 6.2)");
   const std::string maint = o.string_or("maintenance", "careful");
   if (maint == "careful") k.maintenance = eurocode::TrackMaintenance::careful;
   else if (maint == "standard") k.maintenance = eurocode::TrackMaintenance::standard;
   else throw InputError(o.pointer("maintenance"), "found \"" + maint + "\", expected \"careful\" or \"standard\"");
   k.lm71_alpha = o.number_or("lm71_alpha", 1.0, NumberRule::positive, "");
+  // EN 1991-2 6.3.2(3): α is one of 0.75, 0.83, 0.91, 1.00, 1.10, 1.21, 1.33, 1.46 (unverified); 0.01 shrank
+  // the LM71 deflection and rotation 100-fold.
+  if (k.lm71_alpha < 0.75 - 1e-9 || k.lm71_alpha > 1.46 + 1e-9)
+    throw InputError(o.pointer("lm71_alpha"),
+                     "found " + fmt(k.lm71_alpha) + ", expected a classification factor from 0.75 to 1.46 (EN 1991-2 6.3.2(3))");
   o.reject_unknown_keys(keys("/checks"));
   norm = {{"deck", deck},
           {"comfort", comfort},

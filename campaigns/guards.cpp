@@ -587,4 +587,88 @@ json damping_bracket_check(const Prepared& p, const std::vector<Case>& cases, co
   return j;
 }
 
+// The deck points the coverage rerun reads: every bridge node but those over rigid vertical supports (the
+// deck does not move there) and, on a bare deck, those within an element of an elastic bearing where the
+// trains enter (each axle arrives there from nowhere: a jolt the FE mesh decides, 67 and 13 m/s² at 0 and
+// 0.5 m beside the span's 10.7; campaign_warnings names sections there), thinned to at most
+// max_coverage_sections evenly.
+static std::vector<double> coverage_sections(const Campaign& c) {
+  const BridgeInput& bridge = c.bridge;
+  std::vector<double> rigid;
+  bool entry_bearing = false;  // a bare deck on an elastic bearing at x = 0
+  for (const BridgeSupport& s : supports_of(bridge)) {
+    if (s.vertical.kind == SupportStiffness::Kind::rigid) rigid.push_back(s.x_m);
+    else if (!c.track && s.x_m <= 1e-9) entry_bearing = true;
+  }
+  std::vector<double> xs;
+  for (double x : bridge_node_positions(bridge))
+    if (std::none_of(rigid.begin(), rigid.end(), [&](double r) { return std::abs(r - x) < 1e-9 * (1 + std::abs(x)); }) &&
+        !(entry_bearing && x <= bridge.element_m * (1 + 1e-9)))
+      xs.push_back(x);
+  const std::size_t stride = (xs.size() + max_coverage_sections - 1) / max_coverage_sections;
+  std::vector<double> out;
+  for (std::size_t i = 0; i < xs.size(); i += std::max<std::size_t>(1, stride)) out.push_back(xs[i]);
+  return out;
+}
+
+json section_coverage_check(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results,
+                            double verdict_value, double limit) {
+  const Campaign& c = *p.campaign;
+  // Each group's case with the largest deck acceleration at the campaign's sections (sampled runs excluded:
+  // their bridge differs from run to run).
+  std::map<int, std::pair<double, const CaseResult*>> top;
+  for (const CaseResult& r : results) {
+    if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
+    const Case& k = cases[static_cast<std::size_t>(r.index)];
+    if (c.groups[static_cast<std::size_t>(k.group)].run >= 0) continue;
+    if (const auto v = checked_peak(p, k, r, "deck_acceleration"); v && (!top.count(k.group) || *v > top[k.group].first))
+      top[k.group] = {*v, &r};
+  }
+  if (top.empty()) return nullptr;
+  Campaign everywhere = c;
+  everywhere.outputs.sections_m = coverage_sections(c);
+  json j = {{"sections", everywhere.outputs.sections_m.size()}, {"tolerance", convergence_tolerance}, {"cases", json::array()}};
+  std::unique_ptr<Prepared> q;
+  try {
+    q = prepare(everywhere);
+  } catch (const std::exception& e) {
+    j["status"] = "failed";
+    j["message"] = e.what();
+    j["resolved"] = false;
+    return j;
+  }
+  bool resolved = true;
+  for (const auto& [group, best] : top) {
+    const Case& k = cases[static_cast<std::size_t>(best.second->index)];
+    json e = {{"group", c.groups[static_cast<std::size_t>(group)].name}, {"case", k.key}, {"value", best.first}};
+    const CaseResult r = run_case(*q, k);
+    e["status"] = r.status;
+    if (r.status != "ok") e["message"] = r.message;
+    // The largest deck acceleration over the deck and where.
+    std::optional<double> v, x;
+    for (const auto& [name, value] : r.metrics) {
+      const MetricLocation m = parse_metric_name(name);
+      if (m.metric == metric_name::deck_acceleration && std::isfinite(value) && (!v || value > *v)) v = value, x = m.x_m;
+    }
+    bool ok = false;
+    if (v) {
+      e["refined_value"] = *v;
+      if (x) e["x_m"] = *x;
+      e["relative_change"] = best.first > 0 ? (*v - best.first) / best.first : 0.0;
+      // A group far below the verdict cannot change it by its sections (ICE 2 at 0.48 m/s² beside HSLM's 3.25).
+      ok = *v <= std::max(best.first, verdict_value) * (1 + convergence_tolerance) && !(*v > limit);
+    }
+    // Its value decides the statistic itself where the case is the smooth rail (or the modal solver's), or
+    // the statistic is the maximum: above the limit there, the check fails.
+    const bool smooth =
+        k.band < 0 || c.irregularities.band_sets.empty() || c.irregularities.band_sets[static_cast<std::size_t>(k.band)].smooth;
+    e["decisive"] = smooth || c.checks.statistic.kind == Statistic::Kind::max;
+    e["resolved"] = ok;
+    resolved = resolved && ok;
+    j["cases"].push_back(e);
+  }
+  j["resolved"] = resolved;
+  return j;
+}
+
 }  // namespace viaduct::campaigns

@@ -54,6 +54,18 @@ std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& prepared);
 nlohmann::json damping_bracket_check(const Prepared& prepared, const std::vector<Case>& cases,
                                      const std::vector<CaseResult>& results, double verdict_value, double limit);
 
+// The deck acceleration is read at the campaign's sections only (outputs.sections_m): a section at 5.5 m of
+// a 20 m span passed at 3.34 m/s² where mid-span reads 4.02, and sections at 10 and 17.5 m of a deck on
+// elastic bearings passed at 3.31 where x = 19.5 m reads 4.41 (sixth review). Each group's case with the
+// largest deck acceleration is rerun with sections at every deck node off the rigid supports (at most
+// max_coverage_sections, evenly): {"sections", "tolerance", "cases": [{"group", "case", "value", "status",
+// "refined_value", "x_m", "relative_change", "decisive", "resolved"}], "resolved"} (resolved: within
+// convergence_tolerance of its value, or of `verdict_value` where that is higher, and not above `limit`),
+// null when no case has a deck acceleration.
+inline constexpr std::size_t max_coverage_sections = 120;
+nlohmann::json section_coverage_check(const Prepared& prepared, const std::vector<Case>& cases,
+                                      const std::vector<CaseResult>& results, double verdict_value, double limit);
+
 // [{"scope": "<group>/<train>", "message"}] — the same message once, with the first scope that raised
 // it; the approach is checked at the group's highest speed (the longest transient in metres). Tensile
 // contact comes from the cases' contact_loss metric (one warning counting the cases).

@@ -923,6 +923,53 @@ static void add_damping_check(Summary& s, const Prepared& p, const std::vector<C
   s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
 }
 
+// A passing deck acceleration that the sections under-read (guards.hpp section_coverage_check): a fail where
+// the rerun over the whole deck exceeds the limit in a case that decides the statistic, else unresolved,
+// with a warning naming where the deck reads more.
+static void add_section_check(Summary& s, const Prepared& p, const std::vector<Case>& cases,
+                              const std::vector<CaseResult>& results) {
+  const auto v = std::find_if(s.verdicts.begin(), s.verdicts.end(), [](const eurocode::Verdict& x) {
+    return x.id == "deck_acceleration" && x.status == eurocode::CheckStatus::pass;
+  });
+  if (v == s.verdicts.end()) return;
+  const nlohmann::json check = section_coverage_check(p, cases, results, v->value, v->limit);
+  if (!check.is_object()) return;
+  s.json["section_check"] = check;
+  if (check.value("resolved", false)) return;
+  const nlohmann::json* worst = nullptr;  // the unresolved case read highest (one without a result first)
+  for (const auto& e : check["cases"])
+    if (!e.value("resolved", false) &&
+        (!worst || !e.contains("refined_value") ||
+         (worst->contains("refined_value") && e["refined_value"].get<double>() > (*worst)["refined_value"].get<double>())))
+      worst = &e;
+  std::string what = "the rerun over the deck gave no result (" + check.value("message", "") + ")";
+  if (worst && worst->contains("refined_value")) {
+    const double refined = (*worst)["refined_value"].get<double>();
+    const std::string at = worst->contains("x_m") ? " at x = " + format_number((*worst)["x_m"].get<double>(), 4) + " m" : "";
+    what = "its case " + worst->value("case", "") + " reads " + format_number(refined, 4) + " m/s^2" + at + " against " +
+           format_number((*worst)["value"].get<double>(), 4) + " at the sections";
+    if (refined > v->limit && worst->value("decisive", false)) {
+      v->status = eurocode::CheckStatus::fail;
+      v->value = refined;
+      v->utilisation = refined / v->limit;
+      if (v->governing && worst->contains("x_m")) v->governing->x_m = (*worst)["x_m"].get<double>();
+      v->note += "; the value is the rerun's over every deck node (summary.json section_check): " + what;
+    }
+  } else if (worst) {
+    what = "its case " + worst->value("case", "") + " gave no result over the deck (" + worst->value("status", "") + ": " +
+           worst->value("message", "") + ")";
+  }
+  if (v->status == eurocode::CheckStatus::pass) {
+    v->status = eurocode::CheckStatus::unresolved;
+    v->note += "; rerun with sections at every deck node, " + what + " (summary.json section_check)";
+  }
+  s.json["warnings"].push_back({{"scope", "sections/deck_acceleration"},
+                                {"message", "outputs.sections_m does not cover the deck's largest acceleration: " + what +
+                                                "; add sections there (EN 1990 A2.4.4.2.1: the peak over the deck)"}});
+  s.json["verdicts"] = eurocode::to_json(s.verdicts);
+  s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
+}
+
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
                                  const std::vector<CaseResult>& results, int n_threads) {
   std::vector<RefinedCheck> checks;
@@ -1003,6 +1050,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
         if (r.status == "ok" && !r.history_csv.empty()) store.insert_history(key, r.history_csv);
       if (campaign.convergence) add_convergence(summary, convergence_check(*prepared, cases, summary.json, governing));
       add_damping_check(summary, *prepared, cases, results);
+      add_section_check(summary, *prepared, cases, results);
       if (campaign.speed_refinement) {
         add_speed_refinement(summary, *prepared, cases, results, n_threads);
       } else {

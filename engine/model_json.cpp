@@ -50,10 +50,17 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
   b.spans_m = o.numbers("spans_m", NumberRule::positive, "m");
   b.EI_Nm2 = per_span(o, "EI_Nm2", b.spans_m.size(), "N·m²");
   b.mass_kg_per_m = per_span(o, "mass_kg_per_m", b.spans_m.size(), "kg/m");
+  // A span below 2 m is a culvert, not a bridge span (0.5 m gave n0 = 8 kHz and a 72 kHz cut-off).
+  for (std::size_t i = 0; i < b.spans_m.size(); ++i)
+    if (b.spans_m[i] < min_span_m)
+      throw InputError(json_pointer_append(o.pointer("spans_m"), i), "found " + format_number(b.spans_m[i]) +
+                                                                         " m, expected a span of at least " +
+                                                                         format_number(min_span_m) + " m (spans are in m)");
   b.damping_ratio = o.number_or("damping_ratio", 0.0, NumberRule::non_negative, "fraction of critical");
-  if (b.damping_ratio >= 0.2)
+  if (b.damping_ratio >= max_damping_ratio)
     throw InputError(o.pointer("damping_ratio"), "found " + format_number(b.damping_ratio) +
-                                                     ", expected a fraction of critical below 0.2 (0.005 means 0.5 %)");
+                                                     ", expected a fraction of critical below " +
+                                                     format_number(max_damping_ratio) + " (0.005 means 0.5 %)");
   if (o.has("rayleigh_modes")) {
     const auto& r = o.at("rayleigh_modes");
     if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() || r[0].get<int>() < 1 ||
@@ -95,6 +102,20 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
       sup.rotational = parse_support_stiffness(s, "rotational", SupportStiffness::free(), "N·m/rad");
       s.reject_unknown_keys({"x_m", "vertical", "rotational"});
       b.supports.push_back(sup);
+    }
+    // Listed supports replace the defaults: a span end between two spans without one would silently drop
+    // a pier (spans [25, 25] supported at 0 and 50 m ran as one 50 m span, n0 = 1.48 Hz).
+    double x_end = 0.0;
+    for (std::size_t i = 0; i + 1 < b.spans_m.size(); ++i) {
+      x_end += b.spans_m[i];
+      const bool supported = std::any_of(b.supports.begin(), b.supports.end(), [&](const BridgeSupport& sup) {
+        return std::abs(sup.x_m - x_end) <= 1e-6 * std::max(1.0, L);
+      });
+      if (!supported)
+        throw InputError(sp, "found no support at x = " + format_number(x_end) + " m, where spans " + std::to_string(i) +
+                                 " and " + std::to_string(i + 1) +
+                                 " of /bridge/spans_m meet: expected a support at every span end "
+                                 "between two spans (listed supports replace the defaults; one span without a pier is one span)");
     }
   }
   o.reject_unknown_keys({"spans_m", "EI_Nm2", "mass_kg_per_m", "damping_ratio", "rayleigh_modes", "element_m", "supports"});
@@ -188,6 +209,9 @@ std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointe
       throw InputError(a.pointer("offset_m"), "found " + format_number(ax.offset_m) + " m, expected a train at most " +
                                                   format_number(max_train_length_m) + " m long");
     ax.load_N = a.number("load_N", NumberRule::positive, "N");
+    if (ax.load_N < min_axle_load_N)  // 170 N for 170 kN passed a bridge at 0.001 m/s²
+      throw InputError(a.pointer("load_N"), "found " + format_number(ax.load_N) + " N, expected an axle load of at least " +
+                                                format_number(min_axle_load_N) + " N (loads are in N: 170 kN is 170000)");
     if (ax.load_N > 2e6)  // 200 t on one axle: beyond any railway vehicle (LM71 has 250 kN)
       throw InputError(a.pointer("load_N"), "found " + format_number(ax.load_N) + " N, expected an axle load of at most 2e6 N");
     a.reject_unknown_keys({"offset_m", "load_N"});

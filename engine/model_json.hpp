@@ -21,6 +21,11 @@ SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer)
 // "scheme": "bossak", "hht" or "generalised_alpha" (engine/model_json.cpp parse_scheme): ρ∞ from 0.5
 // (strong damping near Nyquist) to 1.
 inline constexpr double default_rho_infinity = 0.9;
+// Input bounds outside any railway bridge: a span of 2 m (a culvert below), a damping ratio of 10 % (EN 1991-2
+// Table 6.6 gives 0.5–4 %, Δζ of Eq. 6.13 adds at most about 0.5 %), an axle of 10 kN (a loaded wagon has 50–250 kN).
+inline constexpr double min_span_m = 2.0;
+inline constexpr double max_damping_ratio = 0.1;
+inline constexpr double min_axle_load_N = 1e4;
 inline constexpr double min_rho_infinity = 0.5;
 // Generalised-α at ρ∞ → 1 tends to the midpoint rule (α_m = α_f = ½), whose state (u, w₁, w₂) no longer
 // determines ü (engine/newmark_recurrence.hpp: det → 0); at 0.95 the recovered ü keeps 9 digits.

@@ -370,11 +370,21 @@ Verdict lm71_deflection_verdict(const ModalBasis& basis, const std::vector<doubl
   return std::move(*best);
 }
 
-// The LM71 checks (L/600 and both deck ends' rotation) from the static peaks at the sections.
+// The LM71 checks (L/600 and both deck ends' rotation) from the static peaks at the sections. L/600 is read
+// at the sections and at every deck node: a static solve, cheap, and a deflection is no less at a node no
+// section lies on (sections at 5.5 m of a 20 m span passed at 28.8 mm where mid-span reads 37.7 > 33.3).
 std::vector<Verdict> lm71_verdicts(const ModalBasis& basis, const std::vector<double>& xs, const std::vector<StaticPeaks>& lm71,
                                    double Phi, const DesignCheckInput& in) {
   std::vector<Verdict> out;
-  out.push_back(lm71_deflection_verdict(basis, xs, lm71, Phi, in));
+  std::vector<double> nodes;
+  for (double x : basis.beam.node_x)
+    if (x > basis.beam.x_begin() && x < basis.beam.x_end()) nodes.push_back(x);
+  std::vector<double> all = xs;
+  std::vector<StaticPeaks> all_peaks = lm71;
+  const std::vector<StaticPeaks> at_nodes = lm71_static_peaks(basis, nodes, in.lm71_alpha, in.static_step_m);
+  all.insert(all.end(), nodes.begin(), nodes.end());
+  all_peaks.insert(all_peaks.end(), at_nodes.begin(), at_nodes.end());
+  out.push_back(lm71_deflection_verdict(basis, all, all_peaks, Phi, in));
   for (double x_end : {basis.beam.x_begin(), basis.beam.x_end()}) {
     Verdict vd = check_end_rotation(Phi * lm71_static_rotation_rad(basis, x_end, in.lm71_alpha, in.static_step_m),
                                     DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end}, in.limits);

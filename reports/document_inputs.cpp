@@ -86,6 +86,10 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
                                        "a resonance peak between the speeds analysed: §3.4)"
                                      : "FAIL: at least one check fails or could not be made in full (incomplete)";
     st = passed ? "pass" : "fail";
+    // Without a line speed the speed range is not checked: a pass holds up to the speeds analysed only.
+    for (const auto& v : get(s, "verdicts"))
+      if (passed && str(get(v, "id")) == "speed_range" && str(get(v, "status")) == "not_checked")
+        overall += " — up to " + str(get(v, "value")) + " km/h only: the speed range is not checked (no line speed)";
     // A pass with warnings says so on the title page (issue 19); the list is in the numerical guards.
     const std::size_t n_warnings = get(s, "warnings").is_array() ? get(s, "warnings").size() : 0;
     if (n_warnings > 0)

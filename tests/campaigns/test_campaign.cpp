@@ -135,7 +135,7 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
   accepted["/solver"] = keys_from_unknown_key_error([] { parse_solver(json{{"zzz", 1}}, "/solver"); });
   accepted["/interaction_solver"] = accepted["/solver"];
   accepted["/trains/*/trains/*/axles/*"] = keys_from_unknown_key_error([] {
-    parse_axles(json::array({{{"offset_m", 0}, {"load_N", 1}, {"zzz", 1}}}), "/axles");
+    parse_axles(json::array({{{"offset_m", 0}, {"load_N", 1e5}, {"zzz", 1}}}), "/axles");
   });
   std::set<std::string> train = keys_from_unknown_key_error([] {
     parse_train(json{{"vehicles", {"manchester"}}, {"zzz", 1}}, "/train");

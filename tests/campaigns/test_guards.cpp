@@ -221,8 +221,12 @@ TEST_CASE("A pass whose governing case is not converged is unresolved, and exits
   const std::string html = campaign_test::read_file(dir / "out/report.html");
   CHECK(html.find("UNRESOLVED (not resolved by the checks of §3.4") != std::string::npos);
   CHECK(html.find("NOT PASSED: a check is unresolved") != std::string::npos);
-  // The same campaign with the check turned off passes: the status is the convergence check's doing.
+  // The same campaign with the check turned off passes: the status is the convergence check's doing (with
+  // sections on every node: at 0.03 s the deck's largest acceleration is at 7 m, which the coverage check
+  // would otherwise leave unresolved).
   c["convergence"] = false;
+  c["outputs"]["sections_m"] = json::array();
+  for (int x = 1; x < 20; ++x) c["outputs"]["sections_m"].push_back(x);
   campaign_test::write_file(dir / "off.json", c.dump(1));
   const int off = campaign_test::run_viaduct({"run", (dir / "off.json").string(), "-o", (dir / "off").string()}, dir / "off.log");
   const json so = json::parse(campaign_test::read_file(dir / "off/summary.json"));
@@ -514,4 +518,57 @@ TEST_CASE("A deck mode that peaks over an elastic bearing and that no section se
   c["bridge"].erase("supports");
   c["outputs"] = {{"sections_m", {10.0}}};
   CHECK(campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
+}
+
+TEST_CASE("Sections that miss the deck's largest acceleration or deflection do not pass", "[campaigns][guards][sections]") {
+  // Sixth review: one section at 5.5 m of a 20 m span (n0 5 Hz, ζ 1.3 %) passed HSLM-A1 at 3.34 m/s², where
+  // mid-span reads 4.02 at 162 km/h. The group's largest case is rerun with sections at every node.
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: sections",
+   "bridge": {"spans_m": [20.0], "EI_Nm2": 2.43e10, "mass_kg_per_m": 15000, "damping_ratio": 0.013, "element_m": 0.5},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A1"]}],
+   "speeds": {"from_kmh": 144, "to_kmh": 200, "step_kmh": 1}, "checks": {"line_speed_kmh": 160},
+   "outputs": {"sections_m": [5.5]}})");
+  int status = -1;
+  const json s = campaign_test::run(c, "sections-quarter", &status);
+  const json* v = campaign_test::verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  const json& k = s.at("section_check");
+  REQUIRE(k["cases"].size() == 1);
+  CHECK(k["cases"][0]["value"].get<double>() == Approx(3.34).epsilon(3e-3));  // at 5.5 m
+  CHECK(k["cases"][0]["refined_value"].get<double>() == Approx(4.02).epsilon(3e-3));
+  CHECK(std::abs(k["cases"][0]["x_m"].get<double>() - 10.0) <= 1.0);
+  CHECK((*v)["status"] == "fail");
+  CHECK((*v)["value"].get<double>() == k["cases"][0]["refined_value"].get<double>());
+  CHECK(status == 1);
+  bool warned = false;
+  for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "sections/deck_acceleration";
+  CHECK(warned);
+  // With mid-span among the sections the campaign fails by itself, at what the rerun found.
+  c["outputs"]["sections_m"] = {5.5, 10.0};
+  const json mid = campaign_test::run(c, "sections-mid", &status);
+  CHECK((*campaign_test::verdict(mid, "deck_acceleration"))["status"] == "fail");
+  CHECK((*campaign_test::verdict(mid, "deck_acceleration"))["value"].get<double>() ==
+        Approx(k["cases"][0]["refined_value"].get<double>()).epsilon(2e-3));
+  CHECK_FALSE(mid.contains("section_check"));  // only a pass is rerun
+  // A limit above it: the pass at 5.5 m alone is unresolved (4.02 against 3.34 at the section).
+  c["outputs"]["sections_m"] = {5.5};
+  c["limits"] = {{"deck_acceleration_ballasted_ms2", {{"value", 5.0}, {"source", "test: above both"}}}};
+  const json above = campaign_test::run(c, "sections-unresolved", &status);
+  CHECK((*campaign_test::verdict(above, "deck_acceleration"))["status"] == "unresolved");
+  CHECK(above.at("section_check")["resolved"] == false);
+  CHECK(status == 1);
+  c.erase("limits");
+  // L/600 is read at every node: a softer deck (EI 7.5e9, ζ 2 %) at 100–120 km/h passed at 28.8 mm from the
+  // section at 5.5 m, where mid-span deflects 37.7 mm > 33.3.
+  c["bridge"]["EI_Nm2"] = 7.5e9;
+  c["bridge"]["damping_ratio"] = 0.02;
+  c["speeds"] = {{"kmh", {100, 110, 120}}};
+  c["checks"]["line_speed_kmh"] = 100;
+  c["outputs"]["sections_m"] = {5.5};
+  const json soft = campaign_test::run(c, "sections-deflection", &status);
+  const json* d = campaign_test::verdict(soft, "hslm/vertical_deflection");
+  REQUIRE(d);
+  CHECK((*d)["status"] == "fail");
+  CHECK((*d)["value"].get<double>() == Approx(0.0377).epsilon(3e-3));
+  CHECK(std::abs((*d)["governing"]["x_m"].get<double>() - 10.0) <= 0.5);
 }

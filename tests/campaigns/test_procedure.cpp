@@ -243,9 +243,21 @@ TEST_CASE("The speeds analysed reach 1.2 x the line speed (EN 1991-2 6.4.6.2(1))
   two["trains"][0]["permitted_speed_kmh"] = 0;
   CHECK(pointer_of(two) == "/trains/0/permitted_speed_kmh");
 
-  // Without a line speed there is nothing to compare with: no verdict.
+  // Without a line speed there is nothing to compare with: not checked, saying up to which speed the other
+  // verdicts hold, with a warning and on the title page (one speed of 100 km/h passed a bridge whose
+  // resonance lay at 162 km/h).
   r["checks"].erase("line_speed_kmh");
-  CHECK(verdict(run(r, "speed-range-none"), "speed_range") == nullptr);
+  const json none = run(r, "speed-range-none");
+  const json* sr = verdict(none, "speed_range");
+  REQUIRE(sr != nullptr);
+  CHECK((*sr)["status"] == "not_checked");
+  CHECK((*sr)["note"].get<std::string>().find("no checks.line_speed_kmh") != std::string::npos);
+  double top = 0.0;
+  for (const auto& g : parse_campaign(r).groups) top = std::max(top, g.speeds_m_per_s.back() * 3.6);
+  CHECK((*sr)["value"].get<double>() == Approx(top));
+  bool warned = false;
+  for (const auto& w : none["warnings"]) warned = warned || w["scope"] == "speed_range";
+  CHECK(warned);
 }
 
 TEST_CASE("A governing case with contact loss says so on its verdict", "[campaigns][contact]") {
@@ -616,4 +628,24 @@ TEST_CASE("A real train's resonance that no speed analysed comes near is run and
   double analysed = 0.0;
   for (const auto& pt : s["speed_refinement"]["points"]) analysed = std::max(analysed, pt["value"].get<double>());
   CHECK(analysed < 1.75);
+}
+
+TEST_CASE("Comfort without a car body and an unused between-decks limit are said, not dropped", "[campaigns][comfort]") {
+  // checks.comfort of a campaign without interaction groups: no car body, so not checked — with the reason
+  // (sixth review: no verdict and no warning at all).
+  json r = modal_only();
+  r["checks"]["comfort"] = "good";
+  r["limits"] = {{"end_rotation_between_decks_rad", {{"value", 5e-3}, {"source", "project rule 7"}}}};
+  int status = -1;
+  const json s = run(r, "comfort-modal", &status);
+  const json* v = verdict(s, "passenger_comfort");
+  REQUIRE(v);
+  CHECK((*v)["status"] == "not_checked");
+  CHECK((*v)["note"].get<std::string>().find("no car body") != std::string::npos);
+  CHECK(status == 1);  // not checked is no failure: the deck acceleration (17.7 m/s² here) decides
+  bool warned = false;
+  for (const auto& w : s["warnings"])
+    warned = warned || (w["scope"] == "limits" &&
+                        w["message"].get<std::string>().find("end_rotation_between_decks_rad") != std::string::npos);
+  CHECK(warned);
 }
