@@ -1020,6 +1020,19 @@ std::string xml_escape(const std::string& s) {
 }
 }  // namespace
 
+// The HSLM-A trains of A1 … A10 that no group runs, when some group runs one ("" when none or all run).
+std::string missing_hslm_a(const Campaign& c) {
+  std::set<std::string> run;
+  for (const TrainGroup& g : c.groups)
+    for (const TrainEntry& t : g.trains)
+      if (t.name.rfind("HSLM-A", 0) == 0) run.insert(t.name);
+  if (run.empty()) return "";
+  std::string missing;
+  for (int i = 1; i <= 10; ++i)
+    if (!run.count("HSLM-A" + std::to_string(i))) missing += (missing.empty() ? "" : ", ") + ("A" + std::to_string(i));
+  return missing;
+}
+
 std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verdict>& verdicts) {
   int failures = 0, skipped = 0;
   for (const auto& v : verdicts) {

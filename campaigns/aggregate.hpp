@@ -44,5 +44,8 @@ eurocode::DesignCheckInput design_check_input(const Campaign& campaign);
 
 // JUnit XML: one test case per verdict (fail → <failure>, not checkable → <skipped>).
 std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verdict>& verdicts);
+// The HSLM-A trains of A1 … A10 ("A3, A7") that no group runs when some group runs one; "" when none or all
+// run (EN 1991-2 Table 6.4: the HSLM check is the set of ten).
+std::string missing_hslm_a(const Campaign& campaign);
 
 }  // namespace viaduct::campaigns

@@ -970,6 +970,27 @@ static void add_section_check(Summary& s, const Prepared& p, const std::vector<C
   s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
 }
 
+// HSLM-A is the set of ten (EN 1991-2 Table 6.4, 6.4.6.1.1): a campaign that runs some of them has not
+// made the HSLM check (Annex E's choice of one critical train is not implemented): its passing deck
+// acceleration is incomplete — after the reruns, which still say what the trains run give. HSLM-A1 alone
+// passed a 20 m / 4.3 Hz span at 2.46 m/s² that HSLM-A3 fails at 7.56 (sixth review).
+static void add_hslm_set_check(Summary& s, const Campaign& c) {
+  const std::string missing = missing_hslm_a(c);
+  if (missing.empty()) return;
+  for (eurocode::Verdict& v : s.verdicts)
+    if (v.id == "deck_acceleration" && v.status == eurocode::CheckStatus::pass) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.note += "; HSLM-A without " + missing +
+                ": EN 1991-2 Table 6.4 asks for every one of HSLM-A1 to A10 (Annex E's critical train is not implemented)";
+      s.json["warnings"].push_back({{"scope", "trains"},
+                                    {"message", "HSLM-A without " + missing +
+                                                    ": the deck acceleration is not the EN 1991-2 HSLM check (Table 6.4: "
+                                                    "HSLM-A1 to A10) and cannot pass"}});
+      s.json["verdicts"] = eurocode::to_json(s.verdicts);
+      s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
+    }
+}
+
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,
                                  const std::vector<CaseResult>& results, int n_threads) {
   std::vector<RefinedCheck> checks;
@@ -1060,6 +1081,7 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
                                              "were not searched (EN 1991-2 6.4.6.2: smaller increments near "
                                              "resonant speeds)"}});
       }
+      add_hslm_set_check(summary, campaign);
     }
     // What produced these results (issue 19). The one block of summary.json that differs between runs of
     // the same campaign (date, host, threads, ranks): byte comparisons of results leave it out.

@@ -45,6 +45,12 @@ inline nlohmann::json run(const nlohmann::json& campaign, const std::string& nam
   return std::filesystem::exists(summary) ? nlohmann::json::parse(read_file(summary)) : nlohmann::json();
 }
 
+// A deck acceleration that passes but for the campaign running only some of HSLM-A1 … A10 (incomplete with
+// that note alone: EN 1991-2 Table 6.4), as the tests' one- or two-train HSLM campaigns do.
+inline bool pass_but_for_hslm_set(const nlohmann::json& v) {
+  return v.value("status", "") == "incomplete" && v.value("note", "").find("HSLM-A without") != std::string::npos;
+}
+
 // The verdict of summary.json with this id, null if none.
 inline const nlohmann::json* verdict(const nlohmann::json& s, const std::string& id) {
   for (const auto& v : s["verdicts"])

@@ -405,9 +405,9 @@ TEST_CASE("An FE deck acceleration the Rayleigh fit under-reads is rerun with th
   c["bridge"]["rayleigh_modes"] = {1, 3};
   const json fit = campaign_test::run(c, "damping-bracketed", &status);
   CHECK((*campaign_test::verdict(fit, "deck_acceleration"))["value"].get<double>() == Approx(bracketed).epsilon(1e-12));
-  CHECK((*campaign_test::verdict(fit, "deck_acceleration"))["status"] == "pass");
+  CHECK(campaign_test::pass_but_for_hslm_set(*campaign_test::verdict(fit, "deck_acceleration")));  // HSLM-A2 alone
   CHECK_FALSE(fit.contains("damping_check"));
-  CHECK(status == 0);
+  CHECK(status == 1);
   // The independent side: the modal solver, ζ on every mode, agrees with the bracketed fit.
   c["trains"][0]["solver"] = "modal";
   const json modal = campaign_test::run(c, "damping-modal", &status);
@@ -571,4 +571,32 @@ TEST_CASE("Sections that miss the deck's largest acceleration or deflection do n
   CHECK((*d)["status"] == "fail");
   CHECK((*d)["value"].get<double>() == Approx(0.0377).epsilon(3e-3));
   CHECK(std::abs((*d)["governing"]["x_m"].get<double>() - 10.0) <= 0.5);
+}
+
+TEST_CASE("Some of HSLM-A1 ... A10 are not the HSLM check: no pass", "[campaigns][guards][hslm]") {
+  // Sixth review: HSLM-A1 alone passed a 20 m / 4.3 Hz span at 2.46 m/s² that HSLM-A3 fails at 7.56
+  // (EN 1991-2 Table 6.4: the ten trains; Annex E's single critical train is not implemented).
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: hslm set",
+   "bridge": {"spans_m": [20.0], "EI_Nm2": 1.8e10, "mass_kg_per_m": 15000, "damping_ratio": 0.015, "element_m": 0.5},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A1"]}],
+   "speeds": {"kmh": [150, 160, 170, 180, 192]}, "checks": {"line_speed_kmh": 160}, "speed_refinement": false,
+   "convergence": false})");
+  int status = -1;
+  const json one = campaign_test::run(c, "hslm-one", &status);
+  const json* v = campaign_test::verdict(one, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() < 3.5);  // what HSLM-A1 gives at these speeds passes by itself
+  CHECK(campaign_test::pass_but_for_hslm_set(*v));
+  CHECK((*v)["note"].get<std::string>().find("A2, A3, A4, A5, A6, A7, A8, A9, A10") != std::string::npos);
+  CHECK(status == 1);
+  bool warned = false;
+  for (const auto& w : one["warnings"]) warned = warned || w["scope"] == "trains";
+  CHECK(warned);
+  // The ten: the check is made, and HSLM-A1's pass was no answer.
+  c["trains"][0]["trains"] = {"HSLM-A"};
+  const json ten = campaign_test::run(c, "hslm-ten", &status);
+  const json* t = campaign_test::verdict(ten, "deck_acceleration");
+  REQUIRE(t);
+  CHECK((*t)["note"].get<std::string>().find("HSLM-A without") == std::string::npos);
+  CHECK((*t)["value"].get<double>() > (*v)["value"].get<double>());
 }

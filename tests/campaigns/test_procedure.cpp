@@ -402,10 +402,10 @@ TEST_CASE("Speeds too coarse for a resonance peak leave the deck acceleration un
   // Every 1 km/h: the peak is on the grid (3.579 at 283 km/h), the search confirms it — a pass.
   r["speeds"] = {{"from_kmh", 140}, {"to_kmh", 300}, {"step_kmh", 1}};
   const json fine = run(r, "speed-refine-fine", &status);
-  CHECK((*verdict(fine, "deck_acceleration"))["status"] == "pass");
+  CHECK(campaign_test::pass_but_for_hslm_set(*verdict(fine, "deck_acceleration")));  // HSLM-A3 alone: the set decides
   CHECK(fine["speed_refinement"]["resolved"] == true);
   for (const auto& pt : fine["speed_refinement"]["points"]) CHECK(pt["relative_change"].get<double>() <= 0.05);
-  CHECK(status == 0);
+  CHECK(status == 1);
 
   // The search stops at the limit too: a peak between the speeds above it is never a pass, whatever the change.
   r["limits"]["deck_acceleration_ballasted_ms2"]["value"] = 3.57;
@@ -430,7 +430,7 @@ TEST_CASE("Speeds too coarse for a resonance peak leave the deck acceleration un
   // ... "speed_refinement": false turns it off, said in a warning.
   r["speed_refinement"] = false;
   const json off = run(r, "speed-refine-off", &status);
-  CHECK((*verdict(off, "deck_acceleration"))["status"] == "pass");
+  CHECK(campaign_test::pass_but_for_hslm_set(*verdict(off, "deck_acceleration")));
   CHECK_FALSE(off.contains("speed_refinement"));
   bool said = false;
   for (const auto& w : off["warnings"]) said = said || w["scope"] == "speed_refinement";
