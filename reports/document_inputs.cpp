@@ -123,8 +123,15 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
 // The damping used and why (issue 19): the campaign's ζ is applied as given; beside it the lower bounds
 // of EN 1991-2 Table 6.6 for each bridge type at the longest span, and Eq. (6.13)'s Δζ (moving forces,
 // L < 30 m), so that a checker sees whether ζ is within the code's values.
-std::string damping_text(const json& br) {
+std::string damping_text(const json& br, const json& groups) {
   std::string dz = "the campaign applies damping_ratio as given (" + fmt_percent(number_or(get(br, "damping_ratio"), NAN)) + ")";
+  // A modal group's own ζ (modal.damping_ratio) decides its deck accelerations: named where it differs.
+  if (groups.is_array())
+    for (const auto& g : groups) {
+      const json& z = get(get(g, "modal"), "damping_ratio");
+      if (z.is_number() && z.get<double>() != number_or(get(br, "damping_ratio"), NAN))
+        dz += "; modal group " + str(get(g, "name")) + ": " + fmt_percent(z.get<double>()) + " (modal.damping_ratio)";
+    }
   if (!br.is_object() || !get(br, "spans_m").is_array() || get(br, "spans_m").empty()) return dz;
   double longest = 0;
   for (const auto& x : get(br, "spans_m")) longest = std::max(longest, number_or(x, 0));
@@ -163,7 +170,7 @@ void bridge_inputs(Builder& b, const RunFolder& f) {
       bt.rows.push_back(
           {"free vibration after the last axle (at least 1/n0 of each variant)", fmt(get(sb, "free_vibration_min_s")) + " s"});
   }
-  bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", damping_text(br)});
+  bt.rows.push_back({"damping used (ζ, Table 6.6, Δζ)", damping_text(br, get(f.campaign, "trains"))});
   // Mass and stiffness bounds (EN 1991-2 6.4.6.3): every group also ran on each variant.
   const json& bounds = get(f.summary, "bounds");
   if (bounds.is_array() && !bounds.empty()) {
