@@ -61,11 +61,13 @@ void moving_force_passage(benchmark::State& state, double approach_m, double rai
 }
 
 // The floor of a moving-force step: one pair of triangular solves with the prefactorised effective matrix.
-// Issue 20: k moving-force passages on one model (the seed track, 1 404 DOFs), speeds 200, 210, … km/h
-// (so different lengths), one at a time and then as one block in the same iteration.
+// Issue 20: k moving-force passages on one model, speeds 200, 210, … km/h (so different lengths), one at a
+// time and then as one block in the same iteration. moving_force_block/<approach>/<k>: approach 30 m, the
+// seed track (0.2 m rail elements, 1 404 DOFs); 105 m with 0.1 m rail elements, 5 860 DOFs.
 void moving_force_block(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  const PassageInput in = seed_model(30.0, 0.2);
+  const int k = static_cast<int>(state.range(1));
+  const double approach_m = static_cast<double>(state.range(0));
+  const PassageInput in = seed_model(approach_m, approach_m > 30.0 ? 0.1 : 0.2);
   const StructureModel model = StructureModel::build(in.bridge, in.track);
   std::vector<PassageInput> cases(static_cast<std::size_t>(k), in);
   for (int c = 0; c < k; ++c) cases[c].speed_m_per_s = (200.0 + 10.0 * c) / 3.6;
@@ -83,6 +85,7 @@ void moving_force_block(benchmark::State& state) {
   state.counters["alone_ns_per_dof_step"] = alone * per;
   state.counters["block_ns_per_dof_step_per_case"] = block * per;
   state.counters["speedup"] = alone / block;
+  state.counters["dofs"] = model.n_dofs();
 }
 
 void triangular_solves_floor(benchmark::State& state, double approach_m, double rail_element_m) {
@@ -117,5 +120,5 @@ BENCHMARK_CAPTURE(triangular_solves_floor, seed_track_30m_approach_0p2m_rail, 30
 BENCHMARK_CAPTURE(triangular_solves_floor, about_6000_dofs_105m_approach_0p1m_rail, 105.0, 0.1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(triangular_solves_floor, about_12000_dofs_300m_approach_0p1m_rail, 300.0, 0.1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(assembly)->Unit(benchmark::kMillisecond);
-BENCHMARK(moving_force_block)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(moving_force_block)->ArgsProduct({{30, 105}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

@@ -27,6 +27,7 @@
 #include "engine/newmark.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"
+#include "engine/substitution_kernels.hpp"
 #include "engine/train_model.hpp"
 
 using namespace viaduct;
@@ -228,14 +229,15 @@ void kernels_sets(benchmark::State& state) {
   const NewmarkSystem f(s.mass(), s.damping(), s.stiffness(), r, FillOrdering::metis);
   const kernels::FactorArrays a = f.arrays();
   const std::size_t nk = static_cast<std::size_t>(f.size()) * k;
-  std::vector<double> F(nk, 1e-3), U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), Z(nk), worst(static_cast<std::size_t>(k));
-  const kernels::KernelSet* sets[2] = {&kernels::build_kernels(), kernels::avx2_kernels()};
-  double cpu[2] = {0.0, 0.0};
+  // Cache-line aligned, as the blocks' vectors are (kernels::BlockVector).
+  kernels::BlockVector F(nk, 1e-3), U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), Z(nk);
+  std::vector<double> worst(static_cast<std::size_t>(k));
+  const std::vector<const kernels::KernelSet*> sets = kernels::kernel_sets();  // build, avx2, avx512 (what this CPU runs)
+  std::vector<double> cpu(sets.size(), 0.0);
   constexpr int steps = 200;
   for (auto _ : state)
     for (int round = 0; round < 5; ++round)
-      for (int m = 0; m < 2; ++m) {
-        if (!sets[m]) continue;
+      for (std::size_t m = 0; m < sets.size(); ++m) {
         const double t0 = cpu_seconds();
         for (int i = 0; i < steps; ++i) {
           sets[m]->forward_newmark(k, a, F.data(), W1.data(), W2.data(), Z.data());
@@ -245,10 +247,9 @@ void kernels_sets(benchmark::State& state) {
         benchmark::DoNotOptimize(U.data());
       }
   const double per = 1e9 / (static_cast<double>(state.iterations()) * 5 * steps * k * f.size());
-  state.counters["build_ns_per_dof_step_per_column"] = cpu[0] * per;
-  if (sets[1]) {
-    state.counters["avx2_ns_per_dof_step_per_column"] = cpu[1] * per;
-    state.counters["build_over_avx2"] = cpu[0] / cpu[1];
+  for (std::size_t m = 0; m < sets.size(); ++m) {
+    state.counters[std::string(sets[m]->name) + "_ns_per_dof_step_per_column"] = cpu[m] * per;
+    if (m > 0) state.counters[std::string("build_over_") + sets[m]->name] = cpu[0] / cpu[m];
   }
 }
 

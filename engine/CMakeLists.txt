@@ -21,15 +21,35 @@ add_library(viaduct_engine STATIC
   vehicle_presets.cpp)
 target_include_directories(viaduct_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/viaduct>)
-# The substitution kernels once more with AVX2 (no FMA: the same bits), chosen at run time on CPUs that
-# have it (engine/substitution_kernels.hpp); the build's own -march stays the portable default.
+# The substitution kernels once more with AVX2 and with AVX-512 (no FMA, no contraction: the same bits),
+# chosen at run time on CPUs that have them (engine/substitution_kernels.hpp); the build's own -march
+# stays the portable default.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-mavx2 VIADUCT_HAVE_MAVX2)
+check_cxx_compiler_flag("-mavx512f -mprefer-vector-width=512" VIADUCT_HAVE_MAVX512F)
+# GCC turns a row's k-value copy (z_j = s) into a call of memmove, once per row and step: 7.7 % of a
+# block of 8 interaction cases (perf, bench_interaction block_only). Copies stay inline in the kernels.
+check_cxx_compiler_flag(-fno-tree-loop-distribute-patterns VIADUCT_HAVE_NO_LOOP_PATTERNS)
+set(kernel_options "")
+if(VIADUCT_HAVE_NO_LOOP_PATTERNS)
+  set(kernel_options "-fno-tree-loop-distribute-patterns")
+endif()
+set(kernel_sets "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND VIADUCT_HAVE_MAVX2)
   target_sources(viaduct_engine PRIVATE substitution_kernels_avx2.cpp)
-  set_source_files_properties(substitution_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
-  set_source_files_properties(substitution_kernels.cpp PROPERTIES COMPILE_DEFINITIONS VIADUCT_AVX2_KERNELS)
+  set_source_files_properties(substitution_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx2;-mno-fma;-ffp-contract=off;${kernel_options}")
+  list(APPEND kernel_sets VIADUCT_AVX2_KERNELS)
+  if(VIADUCT_HAVE_MAVX512F)
+    # 512-bit vectors (GCC prefers 256 by default): a block of 8 columns is one register per entry.
+    target_sources(viaduct_engine PRIVATE substitution_kernels_avx512.cpp)
+    set_source_files_properties(substitution_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                                "-mavx512f;-mno-fma;-ffp-contract=off;-mprefer-vector-width=512;${kernel_options}")
+    list(APPEND kernel_sets VIADUCT_AVX512_KERNELS)
+  endif()
 endif()
+set_source_files_properties(substitution_kernels.cpp PROPERTIES COMPILE_OPTIONS "${kernel_options}" COMPILE_DEFINITIONS
+                            "${kernel_sets}")
 target_link_libraries(viaduct_engine PUBLIC viaduct_input Eigen3::Eigen Spectra::Spectra viaduct_suitesparse
                                             nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 

@@ -75,8 +75,7 @@ CoupledSolver::CoupledSolver(const StructureModel& s, const TrainModel& t, bool 
   position_in_on_.assign(nw, -1);
   const int ns = s.n_dofs(), nv = t.n_dofs();
   z_.resize(static_cast<std::size_t>(ns) * LdltFactor::max_block);
-  y_.resize(nv);
-  rhs_v_.resize(nv);
+  for (auto* v : {&vb_, &vz_, &vy_}) v->assign(static_cast<std::size_t>(nv) * LdltFactor::max_block, 0.0);
 }
 
 void CoupledSolver::set_coefficients(double a0, double a1, double inertia) {
@@ -174,13 +173,18 @@ void CoupledSolver::solve_block(double v, const Block& blk, const NewmarkRecurre
   compute_terms(v);
   const int r = static_cast<int>(on_.size()), ns = s_.n_dofs();
   auto active = [&](int c) { return !blk.active || blk.active[c]; };
+  // Condense the vehicles, the k columns in one solve: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
+  const int nv = t_.n_dofs();
+  for (int c = 0; c < k; ++c)
+    for (int i = 0; i < nv; ++i) vb_[static_cast<std::size_t>(i) * k + c] = active(c) ? (*blk.b_v[c])[i] : 0.0;
+  vehicle_.forward_block(k, vb_.data(), vz_.data());
+  vehicle_.backward_block(k, vz_.data(), vy_.data());
   for (int c = 0; c < k; ++c) {
     if (!active(c)) continue;
-    // Condense the vehicles: y = A_VV⁻¹ b_v; b = b_s + Σ α_a N_a (T_aᵀ y).
-    vehicle_.solve(*blk.b_v[c], y_);
+    const NewmarkStateView::Strided y{vy_.data() + c, k};
     for (int j : on_) {
       const WheelPlace& p = places_[j];
-      const double fj = wheel_terms_[j].alpha * point_value(t_.wheels()[j].attachment, y_);
+      const double fj = wheel_terms_[j].alpha * point_value(t_.wheels()[j].attachment, y);
       for (int i = 0; i < 4; ++i)
         if (p.dof[i] >= 0) blk.F[static_cast<std::size_t>(p.dof[i]) * k + c] += p.N[i] * fj;
     }
@@ -194,13 +198,24 @@ void CoupledSolver::solve_block(double v, const Block& blk, const NewmarkRecurre
   if (r > 0) woodbury(z, k);
   if (rec) system_.backward_update(k, z, *rec, blk.U, blk.W1, blk.W2, blk.max_abs_u);
   else system_.backward(k, z, blk.X);
-  // Back-substitute the vehicles: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
+  // Back-substitute the vehicles, again in one solve: x_v = A_VV⁻¹ (b_v + Σ_a T_a (R_a·x_s)).
   for (int c = 0; c < k; ++c) {
     if (!active(c)) continue;
     const NewmarkStateView::Strided xs{(rec ? blk.U : blk.X) + c, k};
-    rhs_v_ = *blk.b_v[c];
-    for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, xs), rhs_v_);
-    vehicle_.solve(rhs_v_, *blk.x_v[c]);
+    for (int j : on_) {
+      const VehiclePoint& a = t_.wheels()[j].attachment;
+      const double value = dot4(wheel_terms_[j].R, places_[j].dof, xs);
+      for (int i = 0; i < 2; ++i)  // add_attachment, into column c
+        if (a.dof[i] >= 0) vb_[static_cast<std::size_t>(a.dof[i]) * k + c] += a.weight[i] * value;
+    }
+  }
+  vehicle_.forward_block(k, vb_.data(), vz_.data());
+  vehicle_.backward_block(k, vz_.data(), vy_.data());
+  for (int c = 0; c < k; ++c) {
+    if (!active(c)) continue;
+    Eigen::VectorXd& x = *blk.x_v[c];
+    x.resize(nv);
+    for (int i = 0; i < nv; ++i) x[i] = vy_[static_cast<std::size_t>(i) * k + c];
   }
 }
 

@@ -13,6 +13,7 @@
 #include "engine/newmark.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"
+#include "engine/substitution_kernels.hpp"
 #include "engine/train_model.hpp"
 
 namespace viaduct::detail {
@@ -34,7 +35,8 @@ double dot4(const std::array<double, 4>& w, const std::array<int, 4>& dof, const
   return s;
 }
 
-inline double point_value(const VehiclePoint& p, const Eigen::VectorXd& q) {
+template <class Vec>  // an Eigen vector or a column of an interleaved block (NewmarkStateView::Strided)
+double point_value(const VehiclePoint& p, const Vec& q) {
   double s = 0.0;
   for (int i = 0; i < 2; ++i)
     if (p.dof[i] >= 0) s += p.weight[i] * q[p.dof[i]];
@@ -127,8 +129,9 @@ class CoupledSolver {
   std::vector<double> blocks_;
   std::vector<long> block_stamp_;
   std::vector<double> small_, phi_r_, small_rhs_, r_dot_x0_;
-  std::vector<double> z_;  // k columns interleaved
-  Eigen::VectorXd y_, rhs_v_, zero_s_, f_static_;
+  kernels::BlockVector z_;             // k columns interleaved
+  kernels::BlockVector vb_, vz_, vy_;  // the vehicles' right-hand sides, forward half and solution: k columns interleaved
+  Eigen::VectorXd zero_s_, f_static_;
 };
 
 }  // namespace viaduct::detail

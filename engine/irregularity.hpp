@@ -28,15 +28,16 @@ class IrregularityProfile {
   }
   // (CSV files are read by the input layer: engine/model_json.hpp read_irregularity_csv.)
 
-  bool smooth() const { return z_.empty(); }
+  bool smooth() const { return n_ == 0; }
   // The sampled range [x_begin, x_end]; both 0 for a smooth rail.
-  double x_begin() const { return z_.empty() ? 0.0 : x0_; }
-  double x_end() const { return z_.empty() ? 0.0 : x0_ + dx_ * static_cast<double>(z_.size() - 1); }
+  double x_begin() const { return n_ == 0 ? 0.0 : x0_; }
+  double x_end() const { return n_ == 0 ? 0.0 : x0_ + dx_ * static_cast<double>(n_ - 1); }
   ProfileValue at(double x_m) const;
 
  private:
   double x0_ = 0.0, dx_ = 1.0;
-  std::vector<double> z_, m_;  // samples and spline second derivatives
+  int n_ = 0;               // samples
+  std::vector<double> zm_;  // sample i and its spline second derivative at 2i, 2i + 1: one cache line per lookup
 };
 
 }  // namespace viaduct

@@ -282,8 +282,9 @@ class MovingForceBlock {
   NewmarkRecurrence rc_;
   NewmarkSystem system_;
   detail::BlockColumns cols_;
-  std::vector<double> Z_, worst_;
-  std::vector<double> F_prev_, F_alpha_;  // α_f > 0: the last step's loads, and the α_f-point loads
+  kernels::BlockVector Z_;
+  std::vector<double> worst_;
+  kernels::BlockVector F_prev_, F_alpha_;  // α_f > 0: the last step's loads, and the α_f-point loads
   double x0_;
   int steps_ = 0;
 };

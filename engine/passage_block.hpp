@@ -12,6 +12,7 @@
 
 #include "engine/newmark_recurrence.hpp"
 #include "engine/sparse_ldlt.hpp"
+#include "engine/substitution_kernels.hpp"
 
 namespace viaduct::detail {
 
@@ -46,7 +47,7 @@ struct BlockColumns {
       : k(k_cases), nk(static_cast<std::size_t>(n) * k_cases), U(nk, 0.0), W1(nk, 0.0), W2(nk, 0.0), F(nk, 0.0) {}
   int k;
   std::size_t nk;
-  std::vector<double> U, W1, W2, F;
+  kernels::BlockVector U, W1, W2, F;
 
   NewmarkStateView column(int c, const NewmarkRecurrence* r) const { return {U.data() + c, W1.data() + c, W2.data() + c, r, k}; }
   // A case that leaves the block (ended or failed): its state zeroed, and zero it stays — arithmetic on

@@ -156,6 +156,11 @@ static void check_block(int k) {
                                 std::to_string(LdltFactor::max_block));
 }
 
+void LdltFactor::forward_block(int k, const double* B, double* Z) const {
+  check_block(k);
+  kernels::kernels().forward(k, arrays(), B, Z);
+}
+
 void LdltFactor::backward_block(int k, double* Z, double* X) const {
   check_block(k);
   kernels::kernels().backward(k, arrays(), Z, X);

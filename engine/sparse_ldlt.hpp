@@ -38,6 +38,7 @@ class LdltFactor {
   // Z permuted, X in the original numbering); each column bit for bit as if solved alone. The Newmark
   // step's fused halves over the same factor are NewmarkSystem's (engine/newmark.hpp).
   static constexpr int max_block = 16;
+  void forward_block(int k, const double* B, double* Z) const;  // forward(): B original, Z permuted
   void backward_block(int k, double* Z, double* X) const;
   // Σ_d y_over_d[d] z[node[d]] = (A⁻¹ b)_p for the path of p and z = forward(b).
   static double path_sum(const int* node, const double* y_over_d, int depth, const Eigen::VectorXd& z) {

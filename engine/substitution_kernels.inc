@@ -39,9 +39,29 @@ void forward_newmark_k(const FactorArrays& a, const double* __restrict F, const 
   }
 }
 
-// Row j of the backward substitution: s = Z_j D_j⁻¹ − Σ L_ij Z_i, the parent (first entry) last.
+// z = L⁻¹ P b by rows (LdltFactor::forward_block): the arithmetic of the right-looking one-column forward
+// (each row's entries in ascending column order).
 template <int K>
-inline void backward_row(const FactorArrays& a, double* __restrict Z, int j, double* s) {
+void forward_k(const FactorArrays& a, const double* __restrict B, double* __restrict Z) {
+  for (int k = 0; k < a.n; ++k) {
+    double s[K];
+    const double* bk = B + static_cast<std::size_t>(a.perm[k]) * K;
+    for (int c = 0; c < K; ++c) s[c] = bk[c];
+    for (int q = a.Rp[k]; q < a.Rp[k + 1]; ++q) {
+      const double l = a.Rx[q];
+      const double* y = Z + static_cast<std::size_t>(a.Rj[q]) * K;
+      for (int c = 0; c < K; ++c) s[c] -= l * y[c];
+    }
+    double* out = Z + static_cast<std::size_t>(k) * K;
+    for (int c = 0; c < K; ++c) out[c] = s[c];
+  }
+}
+
+// Row j of the backward substitution: s = Z_j D_j⁻¹ − Σ L_ij Z_i, the parent (first entry) last. Always
+// inlined: out of line (GCC's choice for k < 16) s went through memory and a call per row — a block of 8
+// columns then cost more per column than one of 4 (bench_interaction kernels_sets).
+template <int K>
+[[gnu::always_inline]] inline void backward_row(const FactorArrays& a, double* __restrict Z, int j, double* s) {
   const int first = a.Lp[j];
   const double dj = a.dinv[j];
   double* zj = Z + static_cast<std::size_t>(j) * K;
@@ -66,25 +86,31 @@ void backward_newmark_k(const FactorArrays& a, double* __restrict Z, const Newma
                         double* __restrict W1, double* __restrict W2, double* worst) {
   const double k0 = r.k[0], k1 = r.k[1], k2 = r.k[2], k3 = r.k[3], k4 = r.k[4], k5 = r.k[5], k6 = r.k[6], k7 = r.k[7];
   const double ku0 = r.ku[0], ku1 = r.ku[1];
-  double wc[K];
-  for (int c = 0; c < K; ++c) wc[c] = 0.0;
+  // max |u'| per column, and whether a NaN was seen (then the column's worst is NaN): a max and a flag,
+  // no branch in the column loop.
+  double wc[K], nan_seen[K];
+  for (int c = 0; c < K; ++c) wc[c] = 0.0, nan_seen[c] = 0.0;
   for (int j = a.n - 1; j >= 0; --j) {
     double s[K];
     backward_row<K>(a, Z, j, s);
     // The update of DOF perm[j] (NewmarkSystem::update, engine/newmark.hpp) does not feed the chain: it runs while the
     // next row waits for s.
     const std::size_t p = static_cast<std::size_t>(a.perm[j]) * K;
+    // Kept a loop: completely unrolled (GCC's choice for small k) it stayed scalar; as a loop it is
+    // vectorised — 3.1 → 2.1 ns per DOF-step per column at k = 8 (bench_interaction kernels_sets, AVX2).
+#pragma GCC unroll 1
     for (int c = 0; c < K; ++c) {
       const double u_old = U[p + c], w1 = W1[p + c], w2 = W2[p + c];
       const double u_new = AlphaF ? ku0 * s[c] + ku1 * u_old : s[c];
       U[p + c] = u_new;
       W1[p + c] = k0 * s[c] + k1 * u_old + k2 * w1 + k3 * w2;
       W2[p + c] = k4 * s[c] + k5 * u_old + k6 * w1 + k7 * w2;
-      const double m = __builtin_fabs(u_new);     // a builtin: no out-of-line std::abs shared between the two files
-      wc[c] = (m > wc[c] || m != m) ? m : wc[c];  // a NaN, once seen, stays
+      const double m = __builtin_fabs(u_new);  // a builtin: no out-of-line std::abs shared between the files
+      wc[c] = m > wc[c] ? m : wc[c];
+      nan_seen[c] = m != m ? 1.0 : nan_seen[c];
     }
   }
-  for (int c = 0; c < K; ++c) worst[c] = wc[c];
+  for (int c = 0; c < K; ++c) worst[c] = nan_seen[c] != 0.0 ? __builtin_nan("") : wc[c];
 }
 
 template <int K>
@@ -135,6 +161,11 @@ void backward_newmark_any(int k, const FactorArrays& a, double* Z, const Newmark
     VIADUCT_BLOCK_DISPATCH(CALL)
 #undef CALL
   }
+}
+void forward_any(int k, const FactorArrays& a, const double* B, double* Z) {
+#define CALL(K) forward_k<K>(a, B, Z)
+  VIADUCT_BLOCK_DISPATCH(CALL)
+#undef CALL
 }
 void backward_any(int k, const FactorArrays& a, double* Z, double* X) {
 #define CALL(K) backward_k<K>(a, Z, X)

@@ -9,7 +9,7 @@ namespace {
 
 // Named for substitution_kernels.cpp, which alone decides whether the CPU may run it.
 const KernelSet& avx2_kernel_set() {
-  static const KernelSet set{"avx2", &forward_newmark_any, &backward_newmark_any, &backward_any};
+  static const KernelSet set{"avx2", &forward_newmark_any, &backward_newmark_any, &backward_any, &forward_any};
   return set;
 }
 

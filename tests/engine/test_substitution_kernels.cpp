@@ -1,7 +1,8 @@
-// The substitution kernels (engine/substitution_kernels.hpp): the AVX2 set gives the build's bits, and
+// The substitution kernels (engine/substitution_kernels.hpp): the AVX2 and AVX-512 sets give the build's bits, and
 // k interleaved columns give each column's one-column result, on a real track–bridge step matrix.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -57,11 +58,12 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
       StructureModel::build(test::simply_supported(12.0, 1.722e10, 15575, 0.6, 0.01), track_preset("zhai2004"));
   const NewmarkRecurrence r(4e-4, 0.2525, 0.505);
   const NewmarkSystem f(s.mass(), s.damping(), s.stiffness(), r, FillOrdering::metis);
+  const NewmarkRecurrence r_alpha(4e-4, 0.3025, 0.6, 0.0, 0.1);  // HHT-α, α_f = 0.1 (Hilber et al. 1977)
+  const NewmarkSystem f_alpha(s.mass(), s.damping(), s.stiffness(), r_alpha, FillOrdering::metis);
   const int n = f.size();
   std::mt19937_64 rng(20);
   std::uniform_real_distribution<double> d(-1.0, 1.0);
-  std::vector<const kernels::KernelSet*> sets{&kernels::build_kernels()};
-  if (kernels::avx2_kernels()) sets.push_back(kernels::avx2_kernels());
+  const std::vector<const kernels::KernelSet*> sets = kernels::kernel_sets();
   INFO("sets: " << sets.size() << ", chosen: " << kernels::kernels().name);
   for (int k : {1, 2, 3, 8, 16}) {
     INFO("k = " << k);
@@ -70,7 +72,7 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
     for (auto* v : {&F, &U, &W1, &W2})
       for (double& x : *v) x = d(rng) * 1e-3;
     const Outputs ref = run(kernels::build_kernels(), f, r, k, F, U, W1, W2);
-    // Every instruction set: the same bits.
+    // Every instruction set: the same bits, for Newmark and for generalised-α (the α_f-point update).
     for (const auto* set : sets) {
       INFO(set->name);
       const Outputs o = run(*set, f, r, k, F, U, W1, W2);
@@ -80,6 +82,12 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
       CHECK(same_bits(o.W2, ref.W2));
       CHECK(same_bits(o.X, ref.X));
       CHECK(same_bits(o.worst, ref.worst));
+      const Outputs ga = run(*set, f_alpha, r_alpha, k, F, U, W1, W2),
+                    ga_ref = run(kernels::build_kernels(), f_alpha, r_alpha, k, F, U, W1, W2);
+      CHECK(same_bits(ga.U, ga_ref.U));
+      CHECK(same_bits(ga.W1, ga_ref.W1));
+      CHECK(same_bits(ga.W2, ga_ref.W2));
+      CHECK(same_bits(ga.worst, ga_ref.worst));
     }
     // Every column: the one-column kernels on that column alone.
     for (int c = 0; c < k; ++c) {
@@ -88,6 +96,18 @@ TEST_CASE("Substitution kernels: every column of a block is its one-column resul
       CHECK(same_bits(one.W2, column(ref.W2, k, c)));
       CHECK(same_bits(one.X, column(ref.X, k, c)));
       CHECK(one.worst[0] == ref.worst[c]);
+    }
+    // A NaN in one column: that column's worst is NaN on every set, the others' unchanged.
+    if (k > 1) {
+      std::vector<double> F_nan = F;
+      F_nan[static_cast<std::size_t>(n / 2) * k + 1] = std::nan("");
+      for (const auto* set : sets) {
+        INFO(set->name);
+        const Outputs o = run(*set, f, r, k, F_nan, U, W1, W2);
+        CHECK(std::isnan(o.worst[1]));
+        for (int c = 0; c < k; ++c)
+          if (c != 1) CHECK(o.worst[c] == ref.worst[c]);
+      }
     }
     // And the solve is a solve: X = A⁻¹ (F + M W1 + C W2) for column 0, to rounding.
     const std::vector<double> x0 = column(ref.X, k, 0), w10 = column(W1, k, 0), w20 = column(W2, k, 0);
