@@ -851,10 +851,12 @@ eurocode::Verdict speed_range_not_checked(const Campaign& c, json& j) {
   return v;
 }
 
-// With a line speed (checks.line_speed_kmh): does every train group's highest speed reach its maximum
-// design speed (EN 1991-2 6.4.6.2(1))? A group on several bridge variants or uncertain runs counts once.
+// With a line speed (checks.line_speed_kmh, else a {"eurocode": …} range's max_line_speed_kmh): does every
+// train group's highest speed reach its maximum design speed (EN 1991-2 6.4.6.2(1))? A group on several
+// bridge variants or uncertain runs counts once. (A range of 1.0 × its own line speed was a pass.)
 std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j) {
-  if (!c.checks.line_speed_m_per_s) return speed_range_not_checked(c, j);
+  const std::optional<double> line = c.checks.line_speed_m_per_s ? c.checks.line_speed_m_per_s : c.speeds_line_speed_m_per_s;
+  if (!line) return speed_range_not_checked(c, j);
   std::vector<eurocode::GroupSpeeds> groups;
   std::map<int, std::size_t> of_source;  // the campaign file's group → its entry
   for (const TrainGroup& g : c.groups) {
@@ -865,7 +867,7 @@ std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j)
     top = std::max(top, g.speeds_m_per_s.back());
   }
   if (groups.empty()) return std::nullopt;  // no group with speeds: nothing was analysed (the campaign's own error)
-  return eurocode::check_speed_coverage(groups, *c.checks.line_speed_m_per_s);
+  return eurocode::check_speed_coverage(groups, *line);
 }
 
 void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
@@ -1031,6 +1033,13 @@ std::string missing_hslm_a(const Campaign& c) {
   for (int i = 1; i <= 10; ++i)
     if (!run.count("HSLM-A" + std::to_string(i))) missing += (missing.empty() ? "" : ", ") + ("A" + std::to_string(i));
   return missing;
+}
+
+bool short_span_under_hslm_a(const Campaign& c) {
+  bool hslm_a = false;
+  for (const TrainGroup& g : c.groups)
+    for (const TrainEntry& t : g.trains) hslm_a = hslm_a || t.name.rfind("HSLM-A", 0) == 0;
+  return hslm_a && c.bridge.spans_m.size() == 1 && c.bridge.spans_m[0] < 7.0;  // EN 1991-2 Table 6.4
 }
 
 std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verdict>& verdicts) {

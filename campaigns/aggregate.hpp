@@ -47,5 +47,7 @@ std::string junit_xml(const Campaign& campaign, const std::vector<eurocode::Verd
 // The HSLM-A trains of A1 … A10 ("A3, A7") that no group runs when some group runs one; "" when none or all
 // run (EN 1991-2 Table 6.4: the HSLM check is the set of ten).
 std::string missing_hslm_a(const Campaign& campaign);
+// Some group runs HSLM-A on a single span shorter than 7 m, which EN 1991-2 Table 6.4 checks with HSLM-B.
+bool short_span_under_hslm_a(const Campaign& campaign);
 
 }  // namespace viaduct::campaigns

@@ -496,12 +496,20 @@ TrainGroup parse_train_group(const JsonObject& o, const json& group, std::size_t
 }
 
 // /trains: every group, and every group again on each bridge variant v ≥ 1 ("<group>@<variant>").
+// A {"eurocode": …} speed range's line speed, kept for the speed_range check (Campaign::speeds_line_speed_m_per_s).
+void note_line_speed(const json& speeds_norm, Campaign& c) {
+  if (!speeds_norm.contains("eurocode")) return;
+  const double v = speeds_norm["eurocode"]["max_line_speed_kmh"].get<double>() / 3.6;
+  c.speeds_line_speed_m_per_s = std::max(v, c.speeds_line_speed_m_per_s.value_or(0.0));
+}
+
 void parse_train_groups(const JsonObject& o, Campaign& c, const std::string& base_dir, json& norm) {
   json top_speeds_norm;
   std::optional<std::vector<double>> top_speeds;
   if (o.has("speeds")) {
     top_speeds = parse_speeds(o.at("speeds"), "/speeds", c, top_speeds_norm);
     norm["speeds"] = top_speeds_norm;
+    note_line_speed(top_speeds_norm, c);
   }
   const auto& groups = o.at("trains");
   if (!groups.is_array() || groups.empty())
@@ -511,6 +519,7 @@ void parse_train_groups(const JsonObject& o, Campaign& c, const std::string& bas
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     json gnorm;
     TrainGroup grp = parse_train_group(o, groups[gi], gi, c, top_speeds, base_dir, group_names, gnorm);
+    if (gnorm.contains("speeds")) note_line_speed(gnorm["speeds"], c);
     norm["trains"].push_back(gnorm);
     for (int v = 1; v < static_cast<int>(c.variants.size()); ++v) {
       TrainGroup rep = grp;

@@ -154,6 +154,9 @@ struct Campaign {
   std::vector<TrainGroup> groups;
   IrregularitySpec irregularities;
   CheckSpec checks;
+  // The largest max_line_speed_kmh of a {"eurocode": …} speed range (top level or a group's): the
+  // speed_range check's line speed when checks.line_speed_kmh is absent (EN 1991-2 6.4.6.2(1)).
+  std::optional<double> speeds_line_speed_m_per_s;
   int max_cases = 2000;
   bool start_on_track = false;   // "start": "on_track": interaction trains stand on the rail at t = 0
   bool speed_refinement = true;  // search the peaks between the speeds analysed (campaigns/guards.hpp)

@@ -974,21 +974,37 @@ static void add_section_check(Summary& s, const Prepared& p, const std::vector<C
 // made the HSLM check (Annex E's choice of one critical train is not implemented): its passing deck
 // acceleration is incomplete — after the reruns, which still say what the trains run give. HSLM-A1 alone
 // passed a 20 m / 4.3 Hz span at 2.46 m/s² that HSLM-A3 fails at 7.56 (sixth review).
-static void add_hslm_set_check(Summary& s, const Campaign& c) {
-  const std::string missing = missing_hslm_a(c);
-  if (missing.empty()) return;
+// A passing deck acceleration that is not the EN 1991-2 HSLM check becomes incomplete, with the reason.
+static void not_the_hslm_check(Summary& s, const std::string& note, const std::string& warning) {
   for (eurocode::Verdict& v : s.verdicts)
     if (v.id == "deck_acceleration" && v.status == eurocode::CheckStatus::pass) {
       v.status = eurocode::CheckStatus::incomplete;
-      v.note += "; HSLM-A without " + missing +
-                ": EN 1991-2 Table 6.4 asks for every one of HSLM-A1 to A10 (Annex E's critical train is not implemented)";
-      s.json["warnings"].push_back({{"scope", "trains"},
-                                    {"message", "HSLM-A without " + missing +
-                                                    ": the deck acceleration is not the EN 1991-2 HSLM check (Table 6.4: "
-                                                    "HSLM-A1 to A10) and cannot pass"}});
+      v.note += "; " + note;
+      s.json["warnings"].push_back({{"scope", "trains"}, {"message", warning}});
       s.json["verdicts"] = eurocode::to_json(s.verdicts);
       s.json["passed"] = s.complete && s.n_failed == 0 && !s.any_check_failed();
     }
+}
+
+static void add_hslm_set_check(Summary& s, const Campaign& c) {
+  const std::string missing = missing_hslm_a(c);
+  if (!missing.empty())
+    not_the_hslm_check(
+        s,
+        "HSLM-A without " + missing +
+            ": EN 1991-2 Table 6.4 asks for every one of HSLM-A1 to A10 (Annex E's critical train is not implemented)",
+        "HSLM-A without " + missing +
+            ": the deck acceleration is not the EN 1991-2 HSLM check (Table 6.4: HSLM-A1 to A10) and cannot pass");
+  // EN 1991-2 6.4.6.1.1 Table 6.4: a simply supported span shorter than 7 m is checked with HSLM-B
+  // (Fig. 6.13), which the library does not hold (a 5 m span passed HSLM-A at 2.36 m/s² where an HSLM-B
+  // of 20 forces at 2.5 m reads 6.63: seventh review).
+  if (short_span_under_hslm_a(c))
+    not_the_hslm_check(s,
+                       "a simple span of " + format_number(c.bridge.spans_m[0]) +
+                           " m < 7 m: EN 1991-2 Table 6.4 asks for HSLM-B (Fig. 6.13), not HSLM-A, and HSLM-B is not in the "
+                           "train library",
+                       "a simple span under 7 m: EN 1991-2 Table 6.4 checks it with HSLM-B (Fig. 6.13), not HSLM-A; the "
+                       "deck acceleration cannot pass on HSLM-A");
 }
 
 static void add_speed_refinement(Summary& s, const Prepared& p, const std::vector<Case>& cases,

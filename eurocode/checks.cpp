@@ -206,7 +206,7 @@ static double design_speed_kmh(const GroupSpeeds& g, double line_m_per_s) {
 
 static std::string design_basis(const GroupSpeeds& g, double line_m_per_s) {
   return g.permitted_speed_m_per_s && *g.permitted_speed_m_per_s < line_m_per_s ? "1.2 x the group's permitted_speed_kmh"
-                                                                                : "1.2 x checks.line_speed_kmh";
+                                                                                : "1.2 x the maximum line speed";
 }
 
 Verdict check_speed_coverage(const std::vector<GroupSpeeds>& groups, double max_line_speed_m_per_s) {

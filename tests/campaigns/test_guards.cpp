@@ -600,3 +600,30 @@ TEST_CASE("Some of HSLM-A1 ... A10 are not the HSLM check: no pass", "[campaigns
   CHECK((*t)["note"].get<std::string>().find("HSLM-A without") == std::string::npos);
   CHECK((*t)["value"].get<double>() > (*v)["value"].get<double>());
 }
+
+TEST_CASE("A simple span under 7 m on HSLM-A is not the HSLM check: no pass", "[campaigns][guards][hslm]") {
+  // Seventh review: a 5 m span (19.9 Hz) passed HSLM-A at 2.36 m/s², where an HSLM-B of 20 forces of
+  // 170 kN at 2.5 m reads 6.63 — EN 1991-2 6.4.6.1.1 Table 6.4 checks L < 7 m with HSLM-B (Fig. 6.13).
+  json c = json::parse(R"({"schema": "viaduct-campaign/1", "name": "test: short span",
+   "bridge": {"spans_m": [5.0], "EI_Nm2": 4.0e9, "mass_kg_per_m": 40000, "damping_ratio": 0.02, "element_m": 0.25},
+   "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A"]}],
+   "speeds": {"eurocode": {"max_line_speed_kmh": 160}}, "checks": {"line_speed_kmh": 160}})");
+  int status = -1;
+  const json s = campaign_test::run(c, "hslm-short-span", &status);
+  const json* v = campaign_test::verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() < 3.5);  // HSLM-A alone would pass
+  CHECK((*v)["status"] == "incomplete");
+  CHECK((*v)["note"].get<std::string>().find("asks for HSLM-B") != std::string::npos);
+  CHECK(s["passed"] == false);
+  CHECK(status == 1);
+  bool warned = false;
+  for (const auto& w : s["warnings"]) warned = warned || w["scope"] == "trains";
+  CHECK(warned);
+  // At 7 m the span is HSLM-A's: no such note.
+  c["bridge"]["spans_m"] = {7.0};
+  const json seven = campaign_test::run(c, "hslm-seven-m", &status);
+  const json* t = campaign_test::verdict(seven, "deck_acceleration");
+  REQUIRE(t);
+  CHECK((*t)["note"].get<std::string>().find("HSLM-B") == std::string::npos);
+}

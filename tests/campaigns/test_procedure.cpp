@@ -211,7 +211,7 @@ TEST_CASE("The speeds analysed reach 1.2 x the line speed (EN 1991-2 6.4.6.2(1))
   REQUIRE(inc);
   CHECK((*inc)["status"] == "incomplete");
   CHECK((*inc)["note"].get<std::string>().find(
-            "group \"hslm\" stops at 250 km/h, below 300 km/h = 1.2 x checks.line_speed_kmh") != std::string::npos);
+            "group \"hslm\" stops at 250 km/h, below 300 km/h = 1.2 x the maximum line speed") != std::string::npos);
   CHECK(short_of["passed"] == false);
   CHECK(status == 1);
 
@@ -258,6 +258,19 @@ TEST_CASE("The speeds analysed reach 1.2 x the line speed (EN 1991-2 6.4.6.2(1))
   bool warned = false;
   for (const auto& w : none["warnings"]) warned = warned || w["scope"] == "speed_range";
   CHECK(warned);
+
+  // The line speed of a {"eurocode": …} range is the line speed: a range of 1.0 x 150 km/h stops short of
+  // 180 km/h — incomplete, exit 1 (it was not_checked, and the deck's pass at 150 km/h exited 0, where
+  // 1.2 x 150 fails at 7.39 m/s²: seventh review).
+  r["trains"][0]["speeds"] = {{"eurocode", {{"max_line_speed_kmh", 150}, {"max_speed_factor", 1.0}}}};
+  const json own = run(r, "speed-range-eurocode-line", &status);
+  const json* eo = verdict(own, "speed_range");
+  REQUIRE(eo != nullptr);
+  CHECK((*eo)["status"] == "incomplete");
+  CHECK((*eo)["limit"] == Approx(180.0));
+  CHECK(status == 1);
+  r["trains"][0]["speeds"]["eurocode"]["max_speed_factor"] = 1.2;
+  CHECK((*verdict(run(r, "speed-range-eurocode-line-ok"), "speed_range"))["status"] == "pass");
 }
 
 TEST_CASE("A governing case with contact loss says so on its verdict", "[campaigns][contact]") {
