@@ -495,7 +495,6 @@ TrainGroup parse_train_group(const JsonObject& o, const json& group, std::size_t
   return grp;
 }
 
-// /trains: every group, and every group again on each bridge variant v ≥ 1 ("<group>@<variant>").
 // A {"eurocode": …} speed range's line speed, kept for the speed_range check (Campaign::speeds_line_speed_m_per_s).
 void note_line_speed(const json& speeds_norm, Campaign& c) {
   if (!speeds_norm.contains("eurocode")) return;
@@ -503,6 +502,7 @@ void note_line_speed(const json& speeds_norm, Campaign& c) {
   c.speeds_line_speed_m_per_s = std::max(v, c.speeds_line_speed_m_per_s.value_or(0.0));
 }
 
+// /trains: every group, and every group again on each bridge variant v ≥ 1 ("<group>@<variant>").
 void parse_train_groups(const JsonObject& o, Campaign& c, const std::string& base_dir, json& norm) {
   json top_speeds_norm;
   std::optional<std::vector<double>> top_speeds;

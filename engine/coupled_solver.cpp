@@ -96,7 +96,7 @@ void CoupledSolver::set_coefficients(double a0, double a1, double inertia) {
   Eigen::VectorXd e(nv), col(nv);
   for (int j = 0; j < nw; ++j) {
     e.setZero();
-    add_attachment(wheels[j].attachment, 1.0, e);
+    add_attachment(wheels[j].attachment, 1.0, e.data(), 1);
     vehicle_.solve(e, col);
     for (int l = 0; l < nw; ++l) G_(l, j) = point_value(wheels[l].attachment, col);
   }
@@ -202,12 +202,7 @@ void CoupledSolver::solve_block(double v, const Block& blk, const NewmarkRecurre
   for (int c = 0; c < k; ++c) {
     if (!active(c)) continue;
     const NewmarkStateView::Strided xs{(rec ? blk.U : blk.X) + c, k};
-    for (int j : on_) {
-      const VehiclePoint& a = t_.wheels()[j].attachment;
-      const double value = dot4(wheel_terms_[j].R, places_[j].dof, xs);
-      for (int i = 0; i < 2; ++i)  // add_attachment, into column c
-        if (a.dof[i] >= 0) vb_[static_cast<std::size_t>(a.dof[i]) * k + c] += a.weight[i] * value;
-    }
+    for (int j : on_) add_attachment(t_.wheels()[j].attachment, dot4(wheel_terms_[j].R, places_[j].dof, xs), vb_.data() + c, k);
   }
   vehicle_.forward_block(k, vb_.data(), vz_.data());
   vehicle_.backward_block(k, vz_.data(), vy_.data());
@@ -305,9 +300,9 @@ CoupledSolver::WheelTerms CoupledSolver::terms_of(int j, double v) const {
   return out;
 }
 
-void CoupledSolver::add_attachment(const VehiclePoint& p, double value, Eigen::VectorXd& x) {
+void CoupledSolver::add_attachment(const VehiclePoint& p, double value, double* x, int stride) {
   for (int i = 0; i < 2; ++i)
-    if (p.dof[i] >= 0) x[p.dof[i]] += p.weight[i] * value;
+    if (p.dof[i] >= 0) x[static_cast<std::ptrdiff_t>(p.dof[i]) * stride] += p.weight[i] * value;
 }
 
 void CoupledSolver::update_paths(int j) {

@@ -100,7 +100,8 @@ class CoupledSolver {
   // and eliminated once; its right-hand sides and the correction are per column.
   void woodbury(double* z, int k);
   WheelTerms terms_of(int j, double v) const;
-  static void add_attachment(const VehiclePoint& p, double value, Eigen::VectorXd& x);
+  // x[dof · stride] += weight · value at the point's DOFs (stride k: one column of an interleaved block).
+  static void add_attachment(const VehiclePoint& p, double value, double* x, int stride);
   // The elimination-tree paths of the DOFs under wheel j, recomputed when it enters another element.
   void update_paths(int j);
   // (A₀⁻¹) between the DOFs under wheels ja (rows) and jb (columns), 4 × 4 row-major.
