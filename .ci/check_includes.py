@@ -14,13 +14,14 @@ import tempfile
 ALLOWED = {
     "input": set(),
     "engine": {"input"},
+    "model_file": {"input", "engine"},
     "psd": {"input"},
     "eurocode": {"input", "engine"},
-    "campaigns": {"input", "engine", "psd", "eurocode"},
-    "reports": {"input", "engine", "psd", "eurocode", "campaigns"},
-    "verification": {"input", "engine", "psd", "eurocode", "campaigns", "reports"},
-    "apps": {"input", "engine", "psd", "eurocode", "campaigns", "reports", "verification"},
-    "python": {"input", "engine", "psd", "eurocode", "campaigns", "reports", "verification"},
+    "campaigns": {"input", "engine", "model_file", "psd", "eurocode"},
+    "reports": {"input", "engine", "model_file", "psd", "eurocode", "campaigns"},
+    "verification": {"input", "engine", "model_file", "psd", "eurocode", "campaigns", "reports"},
+    "apps": {"input", "engine", "model_file", "psd", "eurocode", "campaigns", "reports", "verification"},
+    "python": {"input", "engine", "model_file", "psd", "eurocode", "campaigns", "reports", "verification"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([A-Za-z0-9_]+)/')
 SOURCES = (".cpp", ".hpp", ".inc", ".h")

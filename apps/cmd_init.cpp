@@ -21,7 +21,7 @@
 #include "campaigns/store.hpp"
 #include "commands.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"
 #include "engine/vehicle.hpp"

@@ -17,7 +17,7 @@
 #include "commands.hpp"
 #include "input/json_input.hpp"
 #include "input/output_safety.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 
 void add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Run a campaign (docs/campaign.md): every case, aggregated and checked");

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/simulate.hpp"
 #include "input/json_input.hpp"
 #include "output_files.hpp"

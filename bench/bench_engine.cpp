@@ -6,7 +6,7 @@
 #include <ctime>
 #include <fstream>
 
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 

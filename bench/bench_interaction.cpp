@@ -23,7 +23,7 @@
 #include <string>
 
 #include "engine/coupled_passage.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/newmark.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "engine/structure.hpp"

@@ -4,7 +4,7 @@ find_package(SQLite3 REQUIRED)
 add_library(viaduct_campaigns STATIC campaign.cpp campaign_sections.cpp expansion.cpp runner.cpp store.cpp aggregate.cpp
                               plan.cpp output_lock.cpp guards.cpp case_metrics.cpp sampling.cpp estimators.cpp uncertain.cpp)
 target_include_directories(viaduct_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(viaduct_campaigns PUBLIC viaduct_engine viaduct_psd viaduct_eurocode SQLite::SQLite3
+target_link_libraries(viaduct_campaigns PUBLIC viaduct_engine viaduct_model_file viaduct_psd viaduct_eurocode SQLite::SQLite3
                                                OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 # Scale-out (docs/cluster.md): shards of a campaign and their merge.
 target_sources(viaduct_campaigns PRIVATE shard.cpp merge.cpp)

@@ -11,7 +11,7 @@
 
 #include "engine/coupled_passage.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/structure.hpp"
 #include "engine/train_model.hpp"
 #include "eurocode/modal_solver.hpp"
@@ -301,7 +301,7 @@ const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campa
   norm["track"] = track_json(c.track);
   // A section or dt_s left out is "auto" (issue 38): chosen once the bridge's frequencies are known.
   c.solver = parse_solver(o.has("solver") ? o.at("solver") : json::object(), "/solver");
-  // As MODEL.json (engine/model_json.cpp): interaction passages default to the Bossak scheme (ρ∞ = 0.9)
+  // As MODEL.json (model_file/model_json.cpp): interaction passages default to the Bossak scheme (ρ∞ = 0.9)
   // unless their solver section names them (SolverSettings explains the numerical dissipation). The
   // interaction solver is `interaction_solver` if given, else `solver`.
   const char* isec = o.has("interaction_solver") ? "interaction_solver" : "solver";
@@ -695,7 +695,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   choose_time_steps(c);
   check_campaign_extent(c, root, isec);
   // Last, once the file is otherwise valid: the interaction step against the fastest interaction case
-  // (engine/model_json.hpp, docs/interaction.md).
+  // (model_file/model_json.hpp, docs/interaction.md).
   for (const TrainGroup& g : c.groups)
     if (g.solver == GroupSolver::interaction && !g.speeds_m_per_s.empty())
       check_interaction_scheme(case_solver(c, g, *std::max_element(g.speeds_m_per_s.begin(), g.speeds_m_per_s.end())),

@@ -6,7 +6,7 @@
 // found and what was expected), the normalised form (every default filled in) and its hash.
 //
 // The `bridge`, `track`, `solver` sections and the trains (`train`, `axles`) are read by the MODEL.json
-// parsers of engine/model_json.hpp, so one passage and one campaign read alike.
+// parsers of model_file/model_json.hpp, so one passage and one campaign read alike.
 
 #include <cstdint>
 #include <map>

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "engine/coupled_passage.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/structure.hpp"
 #include "engine/vehicle.hpp"
 #include "engine/train_model.hpp"

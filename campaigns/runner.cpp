@@ -29,7 +29,7 @@
 #include "engine/coupled_passage.hpp"
 #include "input/json_input.hpp"
 #include "input/units.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/passage.hpp"
 #include "eurocode/filter.hpp"
 #include "psd/defects.hpp"

@@ -9,7 +9,7 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/estimators.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 
 namespace viaduct::campaigns {
 namespace {

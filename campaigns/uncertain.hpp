@@ -85,7 +85,7 @@ struct UncertainSpec {
 UncertainSpec parse_uncertain(const nlohmann::json& root, std::uint64_t default_seed, nlohmann::json& norm);
 
 // The campaign as written with run r's values set (the "uncertain" section removed). A pointer through a
-// preset or library train, or a preset vehicle, addresses its inline form (engine/model_json.hpp
+// preset or library train, or a preset vehicle, addresses its inline form (model_file/model_json.hpp
 // train_json), which replaces it in the copy; a missing last key is added (a default made explicit).
 nlohmann::json campaign_of_run(const nlohmann::json& root, const UncertainSpec& spec, std::size_t r, const std::string& base_dir);
 

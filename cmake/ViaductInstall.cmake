@@ -9,7 +9,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # The same names inside the build tree, so code written against the package links here unchanged.
-foreach(lib input engine psd eurocode campaigns reports verification)
+foreach(lib input engine model_file psd eurocode campaigns reports verification)
   add_library(viaduct::${lib} ALIAS viaduct_${lib})
 endforeach()
 

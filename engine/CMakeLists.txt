@@ -7,7 +7,6 @@ add_library(viaduct_engine STATIC
   energy_balance.cpp
   irregularity.cpp
   model_checks.cpp
-  model_json.cpp
   modes.cpp
   newmark.cpp
   passage.cpp

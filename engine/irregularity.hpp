@@ -26,7 +26,7 @@ class IrregularityProfile {
     for (int i = 0; i < n; ++i) z.push_back(f(x0 + i * dx));
     return IrregularityProfile(x0, dx, std::move(z));
   }
-  // (CSV files are read by the input layer: engine/model_json.hpp read_irregularity_csv.)
+  // (CSV files are read above the engine: model_file/model_json.hpp read_irregularity_csv.)
 
   bool smooth() const { return n_ == 0; }
   // The sampled range [x_begin, x_end]; both 0 for a smooth rail.

@@ -40,7 +40,7 @@ struct BridgeInput {
   double element_m = 0.5;
   // What mass_kg_per_m holds (issue 38: the track's mass was counted twice): true, ballast and track
   // with the structure; false, the structure alone (a track model adds its own). Unset: not stated.
-  // settle_track_mass (engine/model_json.hpp) turns a stated `true` beside a track model into the
+  // settle_track_mass (model_file/model_json.hpp) turns a stated `true` beside a track model into the
   // structure's mass, so that the engine always sees the structure alone under a modelled track.
   std::optional<bool> mass_includes_track;
 
@@ -111,9 +111,9 @@ struct SolverSettings {
   // Run an interaction passage whose step or scheme check_interaction_scheme refuses (the energy guard of
   // the passage still applies: a run that creates energy ends as diverged).
   bool force = false;
-  // "scheme" (engine/model_json.cpp parse_scheme): "newmark" (β, γ as given) or one of the generalised-α
+  // "scheme" (model_file/model_json.cpp parse_scheme): "newmark" (β, γ as given) or one of the generalised-α
   // family named by its high-frequency spectral radius ρ∞ (Chung & Hulbert 1993), which sets β, γ and the
-  // α's (set_scheme, engine/model_json.hpp):
+  // α's (set_scheme, model_file/model_json.hpp):
   //   "bossak"  Wood–Bossak–Zienkiewicz: α_m = (ρ∞ − 1)/(ρ∞ + 1), α_f = 0;
   //   "hht"     Hilber–Hughes–Taylor: α_m = 0, α_f = (1 − ρ∞)/(1 + ρ∞);
   //   "generalised_alpha"  Chung–Hulbert: α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1);
@@ -152,6 +152,13 @@ struct OutputRequest {
   int history_every = 1;                // keep every n-th step in history.csv
 };
 
+// A rail irregularity sampled on a uniform grid (MODEL.json's /irregularity/csv, read strictly by
+// model_file/model_json.hpp read_irregularity_csv): z_m[i] at x0_m + i·dx_m.
+struct IrregularitySamples {
+  double x0_m = 0.0, dx_m = 0.0;
+  std::vector<double> z_m;
+};
+
 // Everything one passage needs: moving forces (`axles`, or a train's static axle loads) or the
 // coupled vehicle–structure solution (`train` with interaction).
 struct PassageInput {
@@ -161,7 +168,8 @@ struct PassageInput {
   std::optional<TrainInput> train;  // multibody train
   bool interaction = false;         // with a train: solve the coupled system (else its static axle loads)
   bool start_on_track = false;      // interaction: the whole train on the rail at t = 0 ("start": "on_track")
-  std::string irregularity_csv;     // empty: smooth rail; else a CSV x_m,z_m (uniform grid)
+  std::string irregularity_csv;     // empty: smooth rail; else a CSV x_m,z_m (uniform grid), named in messages
+  IrregularitySamples irregularity;  // its samples (interaction only: moving forces do not read the rail)
   double speed_m_per_s = 0.0;
   SolverSettings solver;
   OutputRequest outputs;

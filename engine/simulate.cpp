@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "engine/model_checks.hpp"
 #include "engine/modes.hpp"
 #include "engine/train_model.hpp"
 
@@ -34,7 +34,7 @@ PassageResult run(const StructureModel& structure, const PassageInput& input, bo
   in.outputs = input.outputs;
   if (input.start_on_track) in.start_x_m = on_track_start_x_m(structure, train);
   if (!input.irregularity_csv.empty()) {
-    const IrregularityCsv csv = read_irregularity_csv(input.irregularity_csv, "/irregularity/csv");
+    const IrregularitySamples& csv = input.irregularity;
     in.irregularity = IrregularityProfile(csv.x0_m, csv.dx_m, csv.z_m);
     // Every wheel runs the whole rail: a profile that does not cover it would be a smooth rail in part.
     const BeamMesh& rail = structure.running_beam();

@@ -10,7 +10,7 @@ pybind11_add_module(viaduct_python_core MODULE NO_EXTRAS viaduct_module.cpp
                     ${PROJECT_SOURCE_DIR}/apps/run_guarded.cpp)
 set_target_properties(viaduct_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${viaduct_python_dir})
 target_include_directories(viaduct_python_core PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-target_link_libraries(viaduct_python_core PRIVATE viaduct_campaigns viaduct_psd viaduct_eurocode viaduct_engine
+target_link_libraries(viaduct_python_core PRIVATE viaduct_campaigns viaduct_model_file viaduct_psd viaduct_eurocode viaduct_engine
                                                   nlohmann_json::nlohmann_json CLI11::CLI11)
 
 # The package's Python files, copied into the build tree whenever they change.

@@ -28,7 +28,7 @@
 #include "engine/build_info.hpp"
 #include "input/json_file.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/simulate.hpp"
 #include "engine/train_model.hpp"
 #include "engine/vehicle.hpp"

@@ -23,7 +23,10 @@ function(viaduct_add_tests lib)
 endfunction()
 
 viaduct_add_tests(input)
-viaduct_add_tests(engine)
+# The engine's tests read many of their models as MODEL.json: they link the layer that parses it
+# (model_file/ sits above engine/, which cannot include it: .ci/check_includes.py).
+viaduct_add_tests(engine viaduct_model_file)
+viaduct_add_tests(model_file)
 viaduct_add_tests(psd)
 viaduct_add_tests(eurocode)
 viaduct_add_tests(campaigns)

@@ -5,6 +5,6 @@
 add_library(viaduct_verification STATIC case.cpp reference.cpp suite.cpp report.cpp
   beams.cpp moving_force.cpp interaction.cpp modal.cpp procedure.cpp psd_cases.cpp seed.cpp uncertainty.cpp)
 target_include_directories(viaduct_verification PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(viaduct_verification PUBLIC viaduct_engine viaduct_psd viaduct_eurocode viaduct_campaigns viaduct_reports
+target_link_libraries(viaduct_verification PUBLIC viaduct_engine viaduct_model_file viaduct_psd viaduct_eurocode viaduct_campaigns viaduct_reports
                                            nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
 target_compile_definitions(viaduct_verification PRIVATE VIADUCT_VERSION="${PROJECT_VERSION}")

@@ -9,7 +9,7 @@
 #include "psd/profile_spec.hpp"
 #include "psd/spectrum.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "helpers.hpp"
 
 using namespace viaduct;

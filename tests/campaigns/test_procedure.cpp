@@ -8,7 +8,7 @@
 #include "campaigns/aggregate.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/plan.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "campaigns/runner.hpp"
 #include "input/json_input.hpp"
 #include "campaign_helpers.hpp"

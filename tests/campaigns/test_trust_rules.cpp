@@ -7,7 +7,7 @@
 
 #include "campaigns/aggregate.hpp"
 #include "campaigns/campaign.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "campaign_helpers.hpp"
 #include "helpers.hpp"
 

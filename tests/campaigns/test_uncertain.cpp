@@ -15,7 +15,7 @@
 #include "campaigns/runner.hpp"
 #include "campaigns/sampling.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/vehicle.hpp"
 #include "campaign_helpers.hpp"
 #include "helpers.hpp"

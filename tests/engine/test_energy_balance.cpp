@@ -6,7 +6,7 @@
 #include "engine/coupled_passage.hpp"
 #include "engine/divergence.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/modes.hpp"
 #include "engine/track_presets.hpp"
 #include "engine/train_model.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/coupled_passage.hpp"
-#include "engine/model_json.hpp"  // set_bossak
+#include "model_file/model_json.hpp"  // set_bossak
 #include "engine/modes.hpp"
 #include "engine/passage.hpp"
 #include "engine/track_presets.hpp"

@@ -7,7 +7,7 @@
 
 #include "engine/coupled_passage.hpp"
 #include "engine/divergence.hpp"
-#include "engine/model_json.hpp"  // set_bossak
+#include "model_file/model_json.hpp"  // set_bossak
 #include "engine/track_presets.hpp"
 #include "engine/train_model.hpp"
 #include "test_helpers.hpp"

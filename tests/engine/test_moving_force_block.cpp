@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cstring>
 
-#include "engine/model_json.hpp"  // set_bossak
+#include "model_file/model_json.hpp"  // set_bossak
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"

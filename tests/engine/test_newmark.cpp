@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/newmark.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"

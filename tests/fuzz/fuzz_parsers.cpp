@@ -14,7 +14,7 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/expansion.hpp"
 #include "input/json_input.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "psd/profile_spec.hpp"
 
 namespace {

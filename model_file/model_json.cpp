@@ -1,4 +1,4 @@
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -675,9 +675,9 @@ PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir
   // No dt given (issue 38): 1/(120 f_cut) of the bare deck, and for interaction at most ν·h and, on a CSV
   // profile, 1/200 of its curvature wavelength per step.
   // An explicit step is held to the same wavelength rule (refused, as ν is, unless "force").
-  const double wavelength = p.interaction && !p.irregularity_csv.empty()
-                                ? curvature_wavelength_m(read_irregularity_csv(p.irregularity_csv, "/irregularity/csv"))
-                                : 0.0;
+  if (p.interaction && !p.irregularity_csv.empty())
+    p.irregularity = read_irregularity_csv(p.irregularity_csv, "/irregularity/csv");
+  const double wavelength = p.irregularity.z_m.empty() ? 0.0 : curvature_wavelength_m(p.irregularity);
   if (p.solver.dt_auto)
     choose_step(p.solver, bare_deck_cutoff_hz(p.bridge), p.speed_m_per_s,
                 p.interaction ? interaction_step_m(interaction_element_m(p.bridge, p.track), wavelength) : 0.0);

@@ -29,7 +29,7 @@ double settle_track_mass(BridgeInput& bridge, const std::optional<TrackInput>& t
 double track_mass_on_deck_kg_per_m(const std::optional<TrackInput>& track);
 std::vector<Axle> parse_axles(const nlohmann::json& j, const std::string& pointer);
 SolverSettings parse_solver(const nlohmann::json& j, const std::string& pointer);
-// "scheme": "bossak", "hht" or "generalised_alpha" (engine/model_json.cpp parse_scheme): ρ∞ from 0.5
+// "scheme": "bossak", "hht" or "generalised_alpha" (model_file/model_json.cpp parse_scheme): ρ∞ from 0.5
 // (strong damping near Nyquist) to 1.
 inline constexpr double default_rho_infinity = 0.9;
 // Input bounds outside any railway bridge: a span of 2 m (a culvert below), a damping ratio of 10 % (EN 1991-2
@@ -74,10 +74,7 @@ nlohmann::json train_json(const TrainInput& t);
 PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir = "");
 // An irregularity CSV read strictly: header "x_m,z_m", then rows of exactly two finite numbers (no
 // trailing text, no third column), at least 4 rows on a uniform x grid. InputError at `pointer`.
-struct IrregularityCsv {
-  double x0_m = 0.0, dx_m = 0.0;
-  std::vector<double> z_m;
-};
+using IrregularityCsv = IrregularitySamples;
 IrregularityCsv read_irregularity_csv(const std::string& path, const std::string& pointer);
 // The same from the file's text (`path` names it in messages): what the fuzzer feeds.
 IrregularityCsv parse_irregularity_csv(const std::string& text, const std::string& path, const std::string& pointer);

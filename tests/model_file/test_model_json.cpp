@@ -9,7 +9,7 @@
 
 #include "input/json_input.hpp"
 #include "engine/model_checks.hpp"
-#include "engine/model_json.hpp"
+#include "model_file/model_json.hpp"
 #include "engine/train_model.hpp"
 
 using namespace viaduct;
