@@ -2,7 +2,7 @@
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(viaduct ${app_sources})
 target_link_libraries(viaduct PRIVATE viaduct_engine viaduct_model_file viaduct_psd viaduct_eurocode viaduct_campaigns viaduct_reports viaduct_verification CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(viaduct PRIVATE viaduct_campaigns_mpi)  # mpirun -np N viaduct run (campaigns/mpi_runner.hpp)
+target_link_libraries(viaduct PRIVATE viaduct_campaigns_mpi)  # mpirun -np N viaduct run (campaigns/run/mpi_runner.hpp)
 target_compile_definitions(viaduct PRIVATE VIADUCT_VERSION="${PROJECT_VERSION}")
 foreach(cmd profile trains run report plan)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)

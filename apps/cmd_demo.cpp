@@ -2,7 +2,7 @@
 // (examples/smoke.json: the seed paper's 36 m Skidträsk bridge under the HSLM-A1…A10 modal envelope, and
 // ICE 2 as multibody vehicles with D1 irregularities), through the same pipeline as `viaduct run`.
 #include "commands.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/run/runner.hpp"
 #include "output_files.hpp"
 
 namespace viaduct::cli {

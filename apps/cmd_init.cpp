@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/store.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/store/store.hpp"
 #include "commands.hpp"
 #include "input/json_input.hpp"
 #include "model_file/model_json.hpp"
@@ -64,7 +64,7 @@ double common_element_m(const std::vector<double>& spans) {
 }
 
 // The deck's first bending frequency as the campaign computes it (the modes of the FE beam over every
-// span, campaigns/campaign.cpp bridge_frequencies): for a chain of spans the single-span formula is wrong.
+// span, campaigns/file/campaign.cpp bridge_frequencies): for a chain of spans the single-span formula is wrong.
 // Also the number of its modes up to the EN cut-off max(30 Hz, 1.5 n0, n3) (EN 1990 A2.4.4.2.1(4)P).
 struct DeckModes {
   double n0_hz = 0;
@@ -100,6 +100,8 @@ std::vector<int> passenger_vehicles(const std::string& train) {
   return out;
 }
 
+// Long on purpose: the starter campaign written key by key in the order the file reads, each choice beside
+// the reason it records in `why` — split, the file's order and its reasons would live in different places.
 json starter(const InitOptions& o, std::vector<std::string>& why) {
   using viaduct::format_number;
   if (o.spans_m.empty())

@@ -1,11 +1,11 @@
 // `viaduct merge DIR... -o OUT [--junit FILE]`: the shards of `viaduct run --shard i/N` combined into one
-// store and the exports of the whole campaign (campaigns/merge.hpp, docs/cluster.md).
+// store and the exports of the whole campaign (campaigns/run/merge.hpp, docs/cluster.md).
 #include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
 
-#include "campaigns/merge.hpp"
+#include "campaigns/run/merge.hpp"
 #include "commands.hpp"
 
 void add_merge_command(CLI::App& app) {

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <limits>
 
-#include "campaigns/campaign.hpp"
+#include "campaigns/file/campaign.hpp"
 #include "commands.hpp"
 #include "engine/coupled_passage.hpp"
 #include "input/json_input.hpp"
@@ -59,7 +59,7 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
     const int nb = std::min(request.n_modes, bare.n_dofs() - 1);
     out["bridge_alone_frequencies_hz"] = compute_modes(bare.stiffness(), bare.mass(), nb).frequencies_hz;
     // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
-    // (campaigns/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
+    // (campaigns/file/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
     const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
     out["modal_groups_frequencies_hz"] =
         compute_modes(lumped.stiffness(), lumped.mass(), std::min(request.n_modes, lumped.n_dofs() - 1)).frequencies_hz;

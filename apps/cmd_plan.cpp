@@ -1,12 +1,12 @@
 // `viaduct plan CAMPAIGN.json [--threads N] [--block K] [-o DIR] [--json]`: cases, time, memory and disk of a
-// campaign before it runs (campaigns/plan.hpp), and whether `viaduct run` would start it.
+// campaign before it runs (campaigns/run/plan.hpp), and whether `viaduct run` would start it.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <string>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/plan.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/run/plan.hpp"
 #include "commands.hpp"
 #include "input/output_safety.hpp"
 

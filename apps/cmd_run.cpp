@@ -1,5 +1,5 @@
 // `viaduct run CAMPAIGN.json -o DIR [--threads N] [--block K] [--resume [--repair]] [--force] [--junit FILE] [--shard i/N]` and
-// `viaduct validate FILE`: the campaign pipeline of campaigns/runner.hpp (docs/campaign.md).
+// `viaduct validate FILE`: the campaign pipeline of campaigns/run/runner.hpp (docs/campaign.md).
 // Exit status: 0 all checks pass, 1 a check fails or is unresolved, 2 bad input or usage, 3 the run failed.
 #include <CLI/CLI.hpp>
 
@@ -8,12 +8,12 @@
 #include <iostream>
 #include <string>
 
-#include "campaigns/aggregate.hpp"
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/mpi_runner.hpp"
-#include "campaigns/runner.hpp"
-#include "campaigns/shard.hpp"
+#include "campaigns/procedure/summarise.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/mpi_runner.hpp"
+#include "campaigns/run/runner.hpp"
+#include "campaigns/run/shard.hpp"
 #include "commands.hpp"
 #include "input/json_input.hpp"
 #include "input/output_safety.hpp"

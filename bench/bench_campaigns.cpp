@@ -1,5 +1,5 @@
 // The seed's §4.2 wavelength study at reduced size through the whole campaign pipeline
-// (campaigns/runner.hpp: parse, expand, prepare, OpenMP over cases, SQLite store, exports, checks):
+// (campaigns/run/runner.hpp: parse, expand, prepare, OpenMP over cases, SQLite store, exports, checks):
 // cases per minute on 1 and 2 threads, parallel efficiency, and peak memory per thread.
 //
 // Reduced: 3 realisations × 4 band sets (smooth, D1, D1+D2, D1+D2+D3; the smooth set has one) × 7 speeds
@@ -16,7 +16,7 @@
 #include <map>
 #include <sys/resource.h>
 
-#include "campaigns/runner.hpp"
+#include "campaigns/run/runner.hpp"
 
 namespace {
 

@@ -122,7 +122,7 @@ struct SolverSettings {
   double rho_infinity = 1.0;
   // "dt_s" absent or "auto" in the input (issue 38): the step is chosen from the model — the highest mode
   // kept, the speed and the rail (engine/model_checks.hpp choose_step) — and dt_rule says how; dt_s then holds
-  // the chosen step (a campaign's interaction step is per case speed: campaigns/campaign.hpp).
+  // the chosen step (a campaign's interaction step is per case speed: campaigns/file/campaign.hpp).
   bool dt_auto = false;
   std::string dt_rule;
   bool bossak() const { return family == TimeScheme::bossak; }
@@ -163,12 +163,12 @@ struct IrregularitySamples {
 // coupled vehicle–structure solution (`train` with interaction).
 struct PassageInput {
   BridgeInput bridge;
-  std::optional<TrackInput> track;  // nullopt: the bare bridge, loads directly on the deck
-  std::vector<Axle> axles;          // moving forces; empty when a train is given
-  std::optional<TrainInput> train;  // multibody train
-  bool interaction = false;         // with a train: solve the coupled system (else its static axle loads)
-  bool start_on_track = false;      // interaction: the whole train on the rail at t = 0 ("start": "on_track")
-  std::string irregularity_csv;     // empty: smooth rail; else a CSV x_m,z_m (uniform grid), named in messages
+  std::optional<TrackInput> track;   // nullopt: the bare bridge, loads directly on the deck
+  std::vector<Axle> axles;           // moving forces; empty when a train is given
+  std::optional<TrainInput> train;   // multibody train
+  bool interaction = false;          // with a train: solve the coupled system (else its static axle loads)
+  bool start_on_track = false;       // interaction: the whole train on the rail at t = 0 ("start": "on_track")
+  std::string irregularity_csv;      // empty: smooth rail; else a CSV x_m,z_m (uniform grid), named in messages
   IrregularitySamples irregularity;  // its samples (interaction only: moving forces do not read the rail)
   double speed_m_per_s = 0.0;
   SolverSettings solver;

@@ -40,6 +40,8 @@
 
 using namespace viaduct;
 
+// Long on purpose: one main read top to bottom, each step of the engineer's check in turn (the walkthrough
+// the consumer build compiles against the installed package).
 int main() {
   // ---------------------------------------------------------------------------------------------------------
   // Step 1. The bridge.

@@ -66,10 +66,12 @@ VehicleInput parse_vehicle(const nlohmann::json& j, const std::string& pointer, 
 
 // The inline JSON of a vehicle and of a train (every key written, one entry per vehicle, no repeat):
 // parse_vehicle / parse_train read them back to the same input. Used to address a preset's parameters
-// by JSON pointer (campaigns/uncertain.hpp).
+// by JSON pointer (campaigns/file/uncertain.hpp).
 nlohmann::json vehicle_json(const VehicleInput& v);
 nlohmann::json train_json(const TrainInput& t);
 
+// A relative file name in the model (a train library, an irregularity CSV) against base_dir.
+std::string resolve_model_path(const std::string& base_dir, const std::string& path);
 // base_dir: the folder relative file names in the model (irregularity CSV, train library) refer to.
 PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir = "");
 // An irregularity CSV read strictly: header "x_m,z_m", then rows of exactly two finite numbers (no

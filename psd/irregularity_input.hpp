@@ -1,6 +1,6 @@
 #pragma once
 // The irregularity concepts as JSON input, one parser each (issue 21), shared by a campaign's
-// /irregularities section (campaigns/campaign.cpp) and the SPEC of `viaduct profile`
+// /irregularities section (campaigns/file/campaign.cpp) and the SPEC of `viaduct profile`
 // (psd/profile_spec.hpp): the spectrum, a band, the σ target (sigma_mm or an EN 13848 quality class),
 // the scaling and the isolated defects. Errors are InputError at the value's JSON pointer
 // (input/json_input.hpp); the library's own InvalidInput is rethrown there too.

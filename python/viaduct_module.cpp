@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/runner.hpp"
-#include "campaigns/shard.hpp"
-#include "campaigns/store.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/run/runner.hpp"
+#include "campaigns/run/shard.hpp"
+#include "campaigns/store/store.hpp"
 #include "commands.hpp"
 #include "engine/build_info.hpp"
 #include "input/json_file.hpp"
@@ -338,7 +338,7 @@ int run(const py::object& campaign, const std::string& out, std::optional<int> t
   {
     py::gil_scoped_release unlocked;
     // One campaign run at a time in a process: the stop flag and the SIGINT/SIGTERM handlers are the
-    // process's (campaigns/runner.hpp stop_requested), so a second run() waits, the GIL released, for the
+    // process's (campaigns/cases/cases.hpp stop_requested), so a second run() waits, the GIL released, for the
     // first (a campaign keeps every core busy anyway; simulate() calls do run side by side).
     const std::lock_guard<std::mutex> one_run_at_a_time(run_mutex());
     const KeepSignalHandlers python_handlers;

@@ -1,7 +1,7 @@
 # reports: the Eurocode compliance report (docs/reports.md). Formats what a run folder holds (summary.json,
 # campaign.json, cases.csv, results.sqlite; or a passage's summary.json + history.csv) and computes nothing
-# new. Reads the output files; links campaigns privately for the store's reader (campaigns/store.hpp) and
-# the metric names (campaigns/case_metrics.hpp), so the dependency stays one-way:
+# new. Reads the output files; links campaigns privately for the store's reader (campaigns/store/store.hpp) and
+# the metric names (campaigns/cases/case_metrics.hpp), so the dependency stays one-way:
 # engine <- eurocode <- campaigns <- reports.
 find_package(SQLite3 REQUIRED)
 

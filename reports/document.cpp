@@ -15,7 +15,7 @@
 #include "eurocode/frequency_limits.hpp"
 #include "eurocode/screening.hpp"
 #include "eurocode/trains.hpp"
-#include "campaigns/case_metrics.hpp"
+#include "campaigns/cases/case_metrics.hpp"
 #include "reports/document_parts.hpp"
 #include "reports/format.hpp"
 

@@ -9,7 +9,7 @@
 #include <map>
 #include <set>
 
-#include "campaigns/case_metrics.hpp"
+#include "campaigns/cases/case_metrics.hpp"
 #include "eurocode/checks.hpp"
 #include "eurocode/damping.hpp"
 #include "eurocode/frequency_limits.hpp"
@@ -23,6 +23,8 @@ namespace viaduct::reports::detail {
 using json = nlohmann::json;
 
 // ================================================================ campaign report
+// Long on purpose: the title page in the order it prints (outcome, verdicts, what was not checked, the
+// inputs' identity), so that the page and its code read alike.
 void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
   const json& s = f.summary;
   const json& c = f.campaign;

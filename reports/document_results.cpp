@@ -9,7 +9,7 @@
 #include <map>
 #include <set>
 
-#include "campaigns/case_metrics.hpp"
+#include "campaigns/cases/case_metrics.hpp"
 #include "eurocode/checks.hpp"
 #include "eurocode/damping.hpp"
 #include "eurocode/frequency_limits.hpp"

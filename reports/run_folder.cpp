@@ -1,6 +1,6 @@
 #include "reports/run_folder.hpp"
 
-#include "campaigns/store.hpp"
+#include "campaigns/store/store.hpp"
 
 #include <sqlite3.h>
 

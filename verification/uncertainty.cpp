@@ -4,12 +4,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "campaigns/aggregate.hpp"
-#include "campaigns/campaign.hpp"
-#include "campaigns/estimators.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/runner.hpp"
-#include "campaigns/sampling.hpp"
+#include "campaigns/procedure/summarise.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/statistics/estimators.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/runner.hpp"
+#include "campaigns/statistics/sampling.hpp"
 #include "input/json_input.hpp"
 #include "verification/groups.hpp"
 

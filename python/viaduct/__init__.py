@@ -78,7 +78,7 @@ def load(run_dir):
     (id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_*, note). A run
     with uncertain parameters (docs/uncertainty.md) adds "uncertain_runs" (run, parameter, pointer,
     value), "uncertain_responses" (check_id, run, value) and "uncertainty" (check_id, estimate, value,
-    lower, upper, n). The store's schema is campaigns/store.cpp's; the file is opened read-only. Every
+    lower, upper, n). The store's schema is campaigns/store/store.cpp's; the file is opened read-only. Every
     table carries its rows' checksum column (a viaduct-results/2 store's tidy tables have none).
 
     The store is verified first, as ``viaduct run --resume`` and ``viaduct report`` verify it: a damaged

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/run/runner.hpp"
 #include "helpers.hpp"
 #include "input/json_input.hpp"
 

@@ -3,9 +3,9 @@
 
 #include <set>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/runner.hpp"
 #include "psd/profile_spec.hpp"
 #include "psd/spectrum.hpp"
 #include "input/json_input.hpp"

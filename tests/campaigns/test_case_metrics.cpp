@@ -1,7 +1,7 @@
-// The typed metrics record (campaigns/case_metrics.hpp): its columns, their names and reading them back.
+// The typed metrics record (campaigns/cases/case_metrics.hpp): its columns, their names and reading them back.
 #include <catch2/catch.hpp>
 
-#include "campaigns/case_metrics.hpp"
+#include "campaigns/cases/case_metrics.hpp"
 
 using namespace viaduct::campaigns;
 

@@ -3,10 +3,10 @@
 // reruns the governing case with dt/2 and a mesh twice as fine.
 #include <catch2/catch.hpp>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/guards.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/procedure/guards.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/runner.hpp"
 #include "engine/simulate.hpp"
 #include "eurocode/modal_solver.hpp"
 

@@ -3,10 +3,10 @@
 // campaign before it starts.
 #include <catch2/catch.hpp>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/plan.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/plan.hpp"
+#include "campaigns/run/runner.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;

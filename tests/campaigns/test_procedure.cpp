@@ -5,11 +5,11 @@
 
 #include <cmath>
 
-#include "campaigns/aggregate.hpp"
-#include "campaigns/campaign.hpp"
-#include "campaigns/plan.hpp"
+#include "campaigns/procedure/summarise.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/run/plan.hpp"
 #include "model_file/model_json.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/run/runner.hpp"
 #include "input/json_input.hpp"
 #include "campaign_helpers.hpp"
 #include "helpers.hpp"

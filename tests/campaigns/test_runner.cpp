@@ -5,11 +5,11 @@
 #include <cmath>
 #include <set>
 
-#include "campaigns/aggregate.hpp"
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/runner.hpp"
-#include "campaigns/store.hpp"
+#include "campaigns/procedure/summarise.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/runner.hpp"
+#include "campaigns/store/store.hpp"
 #include "engine/build_info.hpp"
 #include "engine/train_model.hpp"
 #include "eurocode/modal_solver.hpp"

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/runner.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/runner.hpp"
 #include "engine/model_checks.hpp"
 #include "eurocode/modal_solver.hpp"
 #include "eurocode/trains.hpp"

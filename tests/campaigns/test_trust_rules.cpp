@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "campaigns/aggregate.hpp"
-#include "campaigns/campaign.hpp"
+#include "campaigns/procedure/summarise.hpp"
+#include "campaigns/file/campaign.hpp"
 #include "model_file/model_json.hpp"
 #include "campaign_helpers.hpp"
 #include "helpers.hpp"

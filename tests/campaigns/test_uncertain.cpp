@@ -8,12 +8,12 @@
 #include <cmath>
 #include <fstream>
 
-#include "campaigns/aggregate.hpp"
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
-#include "campaigns/plan.hpp"
-#include "campaigns/runner.hpp"
-#include "campaigns/sampling.hpp"
+#include "campaigns/procedure/summarise.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
+#include "campaigns/run/plan.hpp"
+#include "campaigns/run/runner.hpp"
+#include "campaigns/statistics/sampling.hpp"
 #include "input/json_input.hpp"
 #include "model_file/model_json.hpp"
 #include "engine/vehicle.hpp"

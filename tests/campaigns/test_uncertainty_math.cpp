@@ -1,4 +1,4 @@
-// The mathematics of uncertainty campaigns (campaigns/sampling.hpp, campaigns/estimators.hpp), checked
+// The mathematics of uncertainty campaigns (campaigns/statistics/sampling.hpp, campaigns/statistics/estimators.hpp), checked
 // against what this code did not produce: SciPy's Sobol' points, ndtri, binomtest and truncnorm, NumPy's
 // percentile, the net property of digital sequences, the Ishigami function's closed-form indices and
 // numerical integration of the densities.
@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/estimators.hpp"
-#include "campaigns/sampling.hpp"
+#include "campaigns/statistics/estimators.hpp"
+#include "campaigns/statistics/sampling.hpp"
 
 using namespace viaduct::campaigns;
 

@@ -11,8 +11,8 @@
 #include <exception>
 #include <string>
 
-#include "campaigns/campaign.hpp"
-#include "campaigns/expansion.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/file/expansion.hpp"
 #include "input/json_input.hpp"
 #include "model_file/model_json.hpp"
 #include "psd/profile_spec.hpp"

@@ -115,7 +115,7 @@ def test_an_error_in_progress_stops_the_run_and_resume_finishes_it(tiny_campaign
 
     with pytest.raises(RuntimeError, match="enough"):
         viaduct.run(tiny_campaign, tmp_path / "stopped", threads=1, progress=stop_after_two)
-    # Cases of one block (campaigns/runner.hpp) finish together: the run stops after that block.
+    # Cases of one block (campaigns/cases/cases.hpp) finish together: the run stops after that block.
     assert 2 <= len(viaduct.load(tmp_path / "stopped")["cases"]) < TINY_CAMPAIGN_CASES
     status, summary = viaduct.run(tiny_campaign, tmp_path / "stopped", resume=True)
     assert status == runs["status"] and results(summary) == results(runs["summary"])

@@ -1,0 +1,547 @@
+#include "campaigns/cases/cases.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "campaigns/cases/case_metrics.hpp"
+#include "engine/coupled_passage.hpp"
+#include "engine/divergence.hpp"
+#include "engine/passage.hpp"
+#include "eurocode/filter.hpp"
+#include "input/json_input.hpp"
+#include "model_file/model_json.hpp"
+#include "psd/defects.hpp"
+#include "psd/errors.hpp"
+#include "psd/irregularity_input.hpp"
+
+namespace viaduct::campaigns {
+namespace {
+
+// A case's metrics record with the group's and train's shape, values zero: the columns every case of
+// that (group, train) stores, whatever its outcome.
+CaseMetrics metrics_layout(const Campaign& c, const TrainGroup& g, const TrainModel* mb) {
+  CaseMetrics m;
+  for (double x : c.outputs.sections_m) {
+    SectionMetrics s;
+    s.x_m = x;
+    if (g.solver != GroupSolver::modal) s.raw_acceleration_ms2 = 0.0;
+    m.sections.push_back(s);
+  }
+  if (g.solver == GroupSolver::interaction && mb) {
+    std::vector<int> vehicles;
+    if (c.outputs.vehicles) vehicles = *c.outputs.vehicles;
+    else
+      for (int k = 0; k < static_cast<int>(mb->vehicles().size()); ++k) vehicles.push_back(k);
+    for (int v : vehicles) {
+      VehicleMetrics vm;
+      vm.vehicle = v;
+      if (!mb->vehicles()[v].bogie_z.empty()) vm.bogie_acceleration_ms2 = 0.0;
+      m.vehicles.push_back(vm);
+    }
+    for (int w : c.outputs.wheels) m.wheels.push_back(WheelMetrics{w, 0.0, 0.0});
+    m.contact_loss = false;
+  }
+  return m;
+}
+
+std::string history_csv(const History& h) {
+  std::ostringstream s;
+  for (std::size_t k = 0; k < h.columns.size(); ++k) s << (k ? "," : "") << h.columns[k];
+  s << "\n";
+  char buf[40];
+  const std::size_t nc = h.columns.size();
+  for (std::size_t r = 0; r < h.n_rows(); ++r) {
+    for (std::size_t k = 0; k < nc; ++k) {
+      std::snprintf(buf, sizeof buf, "%.17g", h.values[r * nc + k]);
+      s << (k ? "," : "") << buf;
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+// A modal passage's histories in the FE history's column names, so that the report reads both alike.
+std::string modal_history_csv(const eurocode::ModalPassageResult& res, const std::vector<double>& sections_m) {
+  std::ostringstream s;
+  s << "t_s";
+  for (const auto q : {metric_name::displacement, metric_name::raw_acceleration, metric_name::bending_moment})
+    for (double x : sections_m) s << "," << metric_name::at_section(q, x);
+  s << "\n";
+  char buf[40];
+  const auto& h = res.history;
+  for (std::size_t r = 0; r < h.t_s.size(); ++r) {
+    std::snprintf(buf, sizeof buf, "%.17g", h.t_s[r]);
+    s << buf;
+    for (const auto* q : {&h.displacement_m, &h.acceleration_ms2, &h.moment_Nm})
+      for (std::size_t k = 0; k < sections_m.size(); ++k) {
+        std::snprintf(buf, sizeof buf, ",%.17g", (*q)[k][r]);
+        s << buf;
+      }
+    s << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace
+
+std::atomic<bool>& stop_requested() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+double common_period_m(const Campaign& campaign, double profile_length_m) {
+  double longest = psd::band_D1().lambda_max_m;  // the scaling band
+  for (const auto& s : campaign.irregularities.band_sets)
+    if (!s.smooth) longest = std::max(longest, psd::longest_wavelength_m(s.bands));
+  return std::max(profile_length_m + campaign.irregularities.dx_m, 2.0 * longest);
+}
+
+namespace {
+
+// The FE model of the bridge and track, the modal groups' bridge, and each bound's, with their cut-offs.
+void prepare_models(const Campaign& c, Prepared& p) {
+  try {
+    p.fe = std::make_unique<StructureModel>(StructureModel::build(c.bridge, c.track));
+    // The modal groups' bridge: the deck plus the track's mass (modal_bridge), the mass the FE groups carry.
+    p.bare = std::make_unique<StructureModel>(StructureModel::build(modal_bridge(c.bridge, c.track), std::nullopt));
+  } catch (const FieldError& e) {
+    throw e.input_error("");  // the campaign's bridge and track sit at the root, as in MODEL.json
+  } catch (const std::invalid_argument& e) {
+    throw InputError(c.track ? "/track" : "/bridge", std::string("found a model the FE engine rejects: ") + e.what());
+  }
+  p.acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
+                                                                  : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
+  // Bounds: each variant's FE model, modal bridge and cut-off (its own n0 and n3).
+  const int nv = static_cast<int>(c.variants.size());
+  p.variant_fe.resize(static_cast<std::size_t>(nv));
+  p.variant_bare.resize(static_cast<std::size_t>(nv));
+  p.variant_cutoff_hz.assign(static_cast<std::size_t>(nv), p.acceleration_cutoff_hz);
+  for (int v = 1; v < nv; ++v) {
+    try {
+      p.variant_fe[v] = std::make_unique<StructureModel>(StructureModel::build(variant_bridge(c, v), variant_track(c, v)));
+      p.variant_bare[v] = std::make_unique<StructureModel>(
+          StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt));
+    } catch (const std::invalid_argument& e) {
+      throw InputError("/bounds", std::string("found a bridge variant the FE engine rejects: ") + e.what());
+    }
+    if (!(c.outputs.acceleration_cutoff_hz > 0))
+      p.variant_cutoff_hz[v] = eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]);
+  }
+  p.profile_x0_m = p.fe->running_beam().x_begin();
+}
+
+// An interaction train's multibody model, with the vehicles and wheels the outputs ask for checked
+// against it.
+std::unique_ptr<TrainModel> prepare_train(const Campaign& c, const TrainGroup& g, std::size_t ti, const std::string& gp) {
+  std::unique_ptr<TrainModel> mb;
+  try {
+    mb = std::make_unique<TrainModel>(TrainModel::build(*g.trains[ti].multibody));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(gp + "/trains", std::string("found a train the vehicle model rejects: ") + e.what());
+  }
+  const int nv = static_cast<int>(mb->vehicles().size()), nw = static_cast<int>(mb->wheels().size());
+  if (c.outputs.vehicles)
+    for (std::size_t k = 0; k < c.outputs.vehicles->size(); ++k)
+      if ((*c.outputs.vehicles)[k] >= nv)
+        throw InputError("/outputs/vehicles/" + std::to_string(k), "found " + std::to_string((*c.outputs.vehicles)[k]) +
+                                                                       ", expected a vehicle index < " + std::to_string(nv) +
+                                                                       " (train " + g.trains[ti].name + ")");
+  for (std::size_t k = 0; k < c.outputs.wheels.size(); ++k)
+    if (c.outputs.wheels[k] >= nw)
+      throw InputError("/outputs/wheels/" + std::to_string(k), "found " + std::to_string(c.outputs.wheels[k]) +
+                                                                   ", expected a wheel index < " + std::to_string(nw) +
+                                                                   " (train " + g.trains[ti].name + ")");
+  return mb;
+}
+
+// Group gi: its modal basis, its trains' multibody models, and the metric columns of its cases.
+void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
+  const TrainGroup& g = c.groups[gi];
+  const std::string gp = "/trains/" + std::to_string(g.source_index);
+  if (g.solver == GroupSolver::modal) {
+    eurocode::ModalBasisOptions bo;
+    bo.cutoff_hz = g.modal.cutoff_hz;
+    bo.n_modes = g.modal.n_modes;
+    bo.damping = eurocode::ModalDamping::uniform;
+    bo.damping_ratio = g.modal.damping_ratio;
+    try {
+      p.modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_modal_basis(p.bare_of(g.variant), bo));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(gp + "/modal", std::string("found options the modal solver rejects: ") + e.what());
+    }
+  }
+  p.multibody[gi].resize(g.trains.size());
+  for (std::size_t ti = 0; ti < g.trains.size(); ++ti) {
+    if (g.solver == GroupSolver::interaction) p.multibody[gi][ti] = prepare_train(c, g, ti, gp);
+    p.case_columns[gi].push_back(metric_column_names(metrics_layout(c, g, p.multibody[gi][ti].get())));
+    for (const auto& col : p.case_columns[gi].back())
+      if (std::find(p.columns.begin(), p.columns.end(), col) == p.columns.end()) p.columns.push_back(col);
+  }
+}
+
+// One synthesis plan per random band set over the running beam; the defects checked against its window
+// now, not in the middle of the run.
+void prepare_plans(const Campaign& c, Prepared& p) {
+  const IrregularitySpec& irr = c.irregularities;
+  const BeamMesh& run = p.fe->running_beam();
+  const double profile_length = run.x_end() - run.x_begin();
+  p.plans.resize(irr.band_sets.size());
+  const double period = common_period_m(c, profile_length);
+  for (std::size_t b = 0; b < irr.band_sets.size(); ++b) {
+    if (irr.band_sets[b].smooth) continue;
+    psd::ProfileOptions po;
+    po.spectrum = irr.spectrum;
+    po.bands = irr.band_sets[b].bands;
+    po.length_m = profile_length;
+    po.dx_m = irr.dx_m;
+    po.period_m = period;
+    po.scaling = irr.scaling;
+    po.target_sigma_m = irr.sigma_m;
+    try {
+      p.plans[b] = std::make_unique<psd::SynthesisPlan>(psd::make_plan(po));
+      psd::Profile probe;
+      probe.dx_m = irr.dx_m;
+      probe.z_m.assign(p.plans[b]->n_out, 0.0);
+      std::vector<psd::Defect> shifted = irr.defects;
+      for (auto& d : shifted) d.centre_m -= p.profile_x0_m;
+      psd::add_defects(shifted, probe);
+    } catch (const psd::InvalidInput& e) {
+      std::string field = e.field;
+      if (field == "length_m" || field == "period_m") field = "dx_m";
+      if (field == "wavelength_m") field = "bands";
+      psd::rethrow_at(e, "/irregularities/" + field);
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Prepared> prepare(const Campaign& c) {
+  auto p = std::make_unique<Prepared>();
+  p->campaign = &c;
+  prepare_models(c, *p);
+  p->modal.resize(c.groups.size());
+  p->multibody.resize(c.groups.size());
+  p->case_columns.resize(c.groups.size());
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) prepare_group(c, gi, *p);
+  prepare_plans(c, *p);
+  return p;
+}
+
+IrregularityProfile case_profile(const Prepared& p, const Case& c, psd::Profile* scratch) {
+  if (c.band < 0 || p.campaign->irregularities.band_sets[c.band].smooth) return {};
+  psd::Profile local;
+  psd::Profile& prof = scratch ? *scratch : local;
+  // Realisation k of the campaign seed: the same phases at every speed and in every nested set.
+  psd::realise(*p.plans[c.band], c.seed, static_cast<std::uint64_t>(c.realisation), prof);
+  std::vector<psd::Defect> shifted = p.campaign->irregularities.defects;
+  for (auto& d : shifted) d.centre_m -= p.profile_x0_m;  // psd's window starts at 0, the rail at x0
+  psd::add_defects(shifted, prof);
+  return IrregularityProfile(p.profile_x0_m, prof.dx_m, prof.z_m);
+}
+
+namespace {
+
+// The free vibration after the last axle: at least a period of the lowest mode (free_vibration_floor_s),
+// and at least the band limit's half-length, which reaches that far past the last sample, so that the
+// passage's end is filtered like its middle (eurocode/filter.hpp).
+SolverSettings with_free_vibration_tail(const Prepared& p, const TrainGroup& g, SolverSettings s) {
+  eurocode::BandLimit bl;
+  bl.cutoff_hz = p.cutoff_of(g.variant);
+  bl.sample_rate_hz = 1.0 / s.dt_s;
+  s.free_vibration_s =
+      std::max({s.free_vibration_s, eurocode::band_limit_half_length_s(bl), free_vibration_floor_s(*p.campaign, g.variant)});
+  return s;
+}
+
+OutputRequest fe_outputs(const Campaign& c) {
+  OutputRequest out;
+  out.sections_m = c.outputs.sections_m;
+  out.history_every = 1;  // the band limit needs every step
+  return out;
+}
+
+PassageInput moving_force_input(const Prepared& p, const Case& cs) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  PassageInput in;
+  in.bridge = variant_bridge(c, g.variant);
+  in.track = variant_track(c, g.variant);
+  in.axles = g.trains[cs.train].axles;
+  in.speed_m_per_s = cs.speed_m_per_s;
+  in.solver = with_free_vibration_tail(p, g, c.solver);
+  in.outputs = fe_outputs(c);
+  return in;
+}
+
+InteractionInput interaction_input(const Prepared& p, const Case& cs) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  InteractionInput in;
+  in.speed_m_per_s = cs.speed_m_per_s;
+  in.solver = with_free_vibration_tail(p, g, case_solver(c, g, cs.speed_m_per_s));
+  in.outputs = fe_outputs(c);
+  in.outputs.wheel_histories = c.outputs.wheels;
+  in.irregularity = case_profile(p, cs);
+  if (c.start_on_track) in.start_x_m = on_track_start_x_m(p.fe_of(g.variant), *p.multibody[cs.group][cs.train]);
+  return in;
+}
+
+// A finite-element or interaction passage's metrics record.
+CaseMetrics passage_metrics(const Prepared& p, const Case& cs, const PassageResult& res) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  const TrainModel* mb = g.solver == GroupSolver::interaction ? p.multibody[cs.group][cs.train].get() : nullptr;
+  CaseMetrics m = metrics_layout(c, g, mb);
+  // Deck acceleration: raw, and band-limited at the EN 1990 A2.4.4.2.1(4)P cut-off
+  // (eurocode/filter.hpp), so FE peaks are held against the limit as the modal truncation is.
+  std::vector<std::size_t> acc_cols;
+  for (std::size_t k = 0; k < res.history.columns.size(); ++k)
+    if (res.history.columns[k].rfind(std::string(metric_name::raw_acceleration) + "@x=", 0) == 0) acc_cols.push_back(k);
+  for (std::size_t s = 0; s < m.sections.size(); ++s) {
+    SectionMetrics& sm = m.sections[s];
+    sm.raw_acceleration_ms2 = res.sections[s].max_abs_acceleration_ms2;
+    sm.deck_acceleration_ms2 =
+        eurocode::filtered_peak(res.history, res.history.columns[acc_cols[s]], p.cutoff_of(g.variant), true);
+    sm.displacement_m = res.sections[s].max_abs_displacement_m;
+    sm.bending_moment_Nm = res.sections[s].max_abs_bending_moment_Nm;
+  }
+  for (VehicleMetrics& v : m.vehicles) {
+    v.body_acceleration_ms2 = res.vehicles[v.vehicle].max_abs_body_acceleration_ms2;
+    if (v.bogie_acceleration_ms2) v.bogie_acceleration_ms2 = res.vehicles[v.vehicle].max_abs_bogie_acceleration_ms2;
+  }
+  // Contact extremes: the engine's own (PassageResult::wheels), over the zone simulate reports —
+  // on the running beam outside its end transitions, which are numerical buffers.
+  for (WheelMetrics& w : m.wheels) {
+    w.min_contact_force_N = res.wheels[w.wheel].min_contact_force_N;
+    w.max_contact_force_N = res.wheels[w.wheel].max_contact_force_N;
+  }
+  if (m.contact_loss) m.contact_loss = res.contact_loss.occurred;
+  return m;
+}
+
+// A modal passage's metrics record: the truncation at the cut-off is its band limit.
+CaseMetrics modal_metrics(const Prepared& p, const Case& cs, const eurocode::ModalPassageResult& res) {
+  const Campaign& c = *p.campaign;
+  CaseMetrics m = metrics_layout(c, c.groups[cs.group], nullptr);
+  for (std::size_t s = 0; s < m.sections.size(); ++s) {
+    m.sections[s].deck_acceleration_ms2 = res.sections[s].max_abs_acceleration_ms2;
+    m.sections[s].displacement_m = res.sections[s].max_abs_displacement_m;
+    m.sections[s].bending_moment_Nm = res.sections[s].max_abs_moment_Nm;
+  }
+  return m;
+}
+
+// The case's metrics from its record, or the exception being handled as its status: bad input
+// rethrown; a non-finite or unbounded state "diverged" with the time, never a number
+// (docs/reliability.md); other numerical outcomes (singular matrix, …) "failed" (style.md rule 9).
+void set_metrics(const Prepared& p, const Case& cs, const CaseMetrics& m, CaseResult& r) {
+  r.metrics = metric_columns(m);
+  const auto& cols = p.case_columns[cs.group][cs.train];
+  bool same = r.metrics.size() == cols.size();
+  for (std::size_t k = 0; same && k < cols.size(); ++k) same = r.metrics[k].first == cols[k];
+  if (!same) throw std::logic_error("case " + cs.key + ": its metrics are not its group's columns");
+}
+void set_error(CaseResult& r) {
+  try {
+    throw;
+  } catch (const InputError&) {
+    throw;
+  } catch (const DivergenceError& e) {
+    r.status = "diverged";
+    r.message = e.what();
+    r.metrics.clear();
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.message = e.what();
+    r.metrics.clear();
+  }
+}
+
+}  // namespace
+
+eurocode::ModalRunOptions modal_run_options(const Campaign& c, const TrainGroup& g) {
+  eurocode::ModalRunOptions mo;
+  mo.sections_m = c.outputs.sections_m;
+  mo.steps_per_period = g.modal.steps_per_period;
+  mo.free_vibration_s = std::max(g.modal.free_vibration_s, free_vibration_floor_s(c, g.variant));
+  mo.distribution = g.modal.distribution;
+  mo.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
+  return mo;
+}
+
+CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[cs.group];
+  const TrainEntry& train = g.trains[cs.train];
+  CaseResult r;
+  r.index = cs.index;
+  r.key = cs.key;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    CaseMetrics metrics;
+    if (g.solver == GroupSolver::modal) {
+      eurocode::ModalRunOptions mo = modal_run_options(c, g);
+      mo.keep_history = keep_history;
+      const auto res = eurocode::run_modal_passage(*p.modal[cs.group], train.axles, cs.speed_m_per_s, mo);
+      metrics = modal_metrics(p, cs, res);
+      if (keep_history) r.history_csv = modal_history_csv(res, c.outputs.sections_m);
+    } else {
+      PassageResult res;
+      if (g.solver == GroupSolver::moving_forces) {
+        res = run_moving_force_passage(p.fe_of(g.variant), moving_force_input(p, cs), true);
+      } else {
+        res = run_interaction_passage(p.fe_of(g.variant), *p.multibody[cs.group][cs.train], interaction_input(p, cs), true);
+      }
+      metrics = passage_metrics(p, cs, res);
+      if (c.outputs.keep_histories || keep_history) r.history_csv = history_csv(res.history);
+    }
+    set_metrics(p, cs, metrics, r);
+  } catch (...) {
+    set_error(r);
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+bool blockable(const Prepared& p, const Case& a, const Case& b) {
+  if (a.group != b.group) return false;
+  switch (p.campaign->groups[a.group].solver) {
+    case GroupSolver::interaction: return a.train == b.train && a.speed_m_per_s == b.speed_m_per_s;
+    case GroupSolver::moving_forces: return true;  // one model and time step: any train and speed
+    default: return false;
+  }
+}
+
+std::vector<CaseResult> run_case_block(const Prepared& p, const std::vector<const Case*>& block) {
+  std::vector<CaseResult> out(block.size());
+  const GroupSolver solver = p.campaign->groups[block[0]->group].solver;
+  if (block.size() == 1 || (solver != GroupSolver::interaction && solver != GroupSolver::moving_forces)) {
+    for (std::size_t k = 0; k < block.size(); ++k) out[k] = run_case(p, *block[k]);
+    return out;
+  }
+  for (const Case* c : block)
+    if (!blockable(p, *block[0], *c)) throw std::logic_error("run_case_block: cases that do not share a step matrix");
+  const Case& first = *block[0];
+  const StructureModel& model = p.fe_of(p.campaign->groups[first.group].variant);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < block.size(); ++k) {
+    out[k].index = block[k]->index;
+    out[k].key = block[k]->key;
+  }
+  // Each case's passage, or the exception it ended with.
+  std::vector<std::pair<PassageResult, std::exception_ptr>> res(block.size());
+  try {
+    if (solver == GroupSolver::interaction) {
+      std::vector<InteractionInput> in;
+      for (const Case* c : block) in.push_back(interaction_input(p, *c));
+      auto r = run_interaction_passages(model, *p.multibody[first.group][first.train], in, true);
+      for (std::size_t k = 0; k < r.size(); ++k) res[k] = {std::move(r[k].result), r[k].error};
+    } else {
+      std::vector<PassageInput> in;
+      for (const Case* c : block) in.push_back(moving_force_input(p, *c));
+      auto r = run_moving_force_passages(model, in, true);
+      for (std::size_t k = 0; k < r.size(); ++k) res[k] = {std::move(r[k].result), r[k].error};
+    }
+  } catch (...) {
+    for (auto& r : out) set_error(r);  // the block's own failure (rethrows bad input)
+    return out;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool keep = p.campaign->outputs.keep_histories;
+  for (std::size_t k = 0; k < block.size(); ++k) {
+    CaseResult& r = out[k];
+    try {
+      if (res[k].second) std::rethrow_exception(res[k].second);
+      set_metrics(p, *block[k], passage_metrics(p, *block[k], res[k].first), r);
+      if (keep) r.history_csv = history_csv(res[k].first.history);
+    } catch (...) {
+      set_error(r);
+    }
+    r.wall_time_s = wall / static_cast<double>(block.size());
+  }
+  return out;
+}
+
+std::vector<std::vector<const Case*>> form_blocks(const Prepared& p, const std::vector<const Case*>& todo, int block_size) {
+  std::vector<std::vector<const Case*>> blocks;
+  std::vector<bool> taken(todo.size(), false);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    if (taken[i]) continue;
+    std::vector<const Case*> b{todo[i]};
+    taken[i] = true;
+    for (std::size_t j = i + 1; j < todo.size() && static_cast<int>(b.size()) < block_size; ++j)
+      if (!taken[j] && blockable(p, *todo[i], *todo[j])) {
+        b.push_back(todo[j]);
+        taken[j] = true;
+      }
+    blocks.push_back(std::move(b));
+  }
+  return blocks;
+}
+
+void order_longest_first(std::vector<const Case*>& todo) {
+  std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
+}
+
+std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepared, const std::vector<const Case*>& todo,
+                                                         int n_threads, int block_size) {
+  // The default block size shrinks (halving) until there are at least two blocks per thread, so that a
+  // small campaign still keeps every thread busy; an explicit size is taken as given. Results do not
+  // depend on it (each case is bit-identical to it alone).
+  int k = block_size < 1 ? default_block_size : block_size;
+  auto blocks = form_blocks(prepared, todo, k);
+  while (block_size < 1 && k > 1 && blocks.size() < 2 * static_cast<std::size_t>(std::max(1, n_threads))) {
+    k = (k + 1) / 2;
+    blocks = form_blocks(prepared, todo, k);
+  }
+  return blocks;
+}
+
+std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
+                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size) {
+  std::atomic<bool> abort_loop{false};
+  bool input_error = false;
+  std::string input_error_ptr, input_error_msg, store_error;
+  const auto blocks = blocks_for_threads(prepared, todo, n_threads, block_size);
+  const int n_blocks = static_cast<int>(blocks.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
+  for (int i = 0; i < n_blocks; ++i) {
+    if (stop_requested().load() || abort_loop.load()) continue;
+    std::vector<CaseResult> r;
+    try {
+      r = run_case_block(prepared, blocks[i]);
+    } catch (const InputError& e) {
+#pragma omp critical(viaduct_campaign_store)
+      {
+        input_error = true;
+        abort_loop.store(true);
+        input_error_ptr = e.pointer();
+        input_error_msg = std::string(e.what()).substr(e.pointer().size() + 2);
+      }
+      continue;
+    }
+    // A block's cases are stored together, in the block's order.
+#pragma omp critical(viaduct_campaign_store)
+    {
+      try {
+        for (std::size_t k = 0; k < r.size() && store_error.empty(); ++k) store(*blocks[i][k], r[k]);
+      } catch (const std::exception& e) {
+        store_error = e.what();
+        abort_loop.store(true);
+      }
+    }
+  }
+  if (input_error) throw InputError(input_error_ptr, input_error_msg);
+  return store_error;
+}
+
+}  // namespace viaduct::campaigns

@@ -1,0 +1,210 @@
+#include "campaigns/procedure/dynamic_factors.hpp"
+
+#include "campaigns/cases/case_metrics.hpp"
+#include "engine/passage.hpp"
+#include "engine/sparse_ldlt.hpp"
+#include "eurocode/frequency_limits.hpp"
+#include "eurocode/screening.hpp"
+#include "eurocode/speed_range.hpp"
+#include "input/json_input.hpp"
+#include "input/output_safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace viaduct::campaigns {
+
+using json = nlohmann::json;
+
+// φ'dyn = max|y_dyn|/y_stat − 1 (EN 1991-2 6.4.6.5(3)) against speed, per train and section, from the
+// modal envelope's peaks and each train's static peaks (issue 19: the report's dynamic factor curves).
+nlohmann::json dynamic_factors_json(const std::string& group, const eurocode::EnvelopeResult& env) {
+  nlohmann::json speeds = nlohmann::json::array();
+  for (double v : env.speeds_m_per_s) speeds.push_back(eurocode::speed_kmh(v));
+  nlohmann::json trains = nlohmann::json::array();
+  for (std::size_t t = 0; t < env.train_names.size(); ++t) {
+    nlohmann::json sections = nlohmann::json::array();
+    const auto& stat = env.static_peaks.at(t);
+    for (std::size_t k = 0; k < stat.size(); ++k) {
+      nlohmann::json w = nlohmann::json::array(), m = nlohmann::json::array();
+      for (std::size_t v = 0; v < env.speeds_m_per_s.size(); ++v) {
+        if (!env.has(static_cast<int>(t * env.speeds_m_per_s.size() + v))) {  // a failed case: null, as for FE groups
+          w.push_back(nullptr);
+          m.push_back(nullptr);
+          continue;
+        }
+        const eurocode::ModalSectionPeaks& pk = env.at(static_cast<int>(t), static_cast<int>(v), static_cast<int>(k));
+        w.push_back(stat[k].max_abs_displacement_m > 0
+                        ? nlohmann::json(pk.max_abs_displacement_m / stat[k].max_abs_displacement_m - 1.0)
+                        : nlohmann::json());
+        m.push_back(stat[k].max_abs_moment_Nm > 0 ? nlohmann::json(pk.max_abs_moment_Nm / stat[k].max_abs_moment_Nm - 1.0)
+                                                  : nlohmann::json());
+      }
+      sections.push_back({{"x_m", stat[k].x_m},
+                          {"static_w_m", stat[k].max_abs_displacement_m},
+                          {"static_M_Nm", stat[k].max_abs_moment_Nm},
+                          {"phi_dyn_w", w},
+                          {"phi_dyn_M", m}});
+    }
+    trains.push_back({{"train", env.train_names[t]}, {"sections", sections}});
+  }
+  return {{"group", group}, {"speeds_kmh", speeds}, {"trains", trains}};
+}
+
+// A modal group's envelope from its stored cases (the case loop solved them; aggregation only reads):
+// per (train, speed) the per-section maxima a_filtered_ms2, w_m and M_Nm that run_case stored from
+// run_modal_passage, bit for bit; a case without a result (failed, or not run yet) is absent.
+eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vector<Case>& cases,
+                                               const std::vector<const CaseResult*>& by_index, int gi,
+                                               const eurocode::EnvelopeOptions& eo) {
+  const Campaign& c = *p.campaign;
+  const std::size_t nv = eo.speeds_m_per_s.size(), n = eo.trains.size() * nv;
+  std::vector<std::vector<eurocode::ModalSectionPeaks>> peaks(n);
+  std::vector<char> present(n, 0);
+  for (const Case& cs : cases) {
+    const CaseResult* r = by_index[static_cast<std::size_t>(cs.index)];
+    if (cs.group != gi || !r || r->status != "ok") continue;
+    const std::size_t slot = static_cast<std::size_t>(cs.train) * nv + static_cast<std::size_t>(cs.speed);
+    if (present[slot]) continue;  // one smooth case per train and speed
+    auto value = [&](std::string_view metric, double x) {
+      const std::string name = metric_name::at_section(metric, x);
+      if (const auto v = stored_metric(r->metrics, name)) return *v;
+      throw std::logic_error("stored modal case " + cs.key + " has no " + name);
+    };
+    for (double x : c.outputs.sections_m) {
+      eurocode::ModalSectionPeaks s;
+      s.x_m = x;
+      s.max_abs_acceleration_ms2 = value(metric_name::deck_acceleration, x);
+      s.max_abs_displacement_m = value(metric_name::displacement, x);
+      s.max_abs_moment_Nm = value(metric_name::bending_moment, x);
+      peaks[slot].push_back(s);
+    }
+    present[slot] = 1;
+  }
+  return eurocode::envelope_of_cases(*p.modal[static_cast<std::size_t>(gi)], eo, std::move(peaks), std::move(present));
+}
+
+// The static peaks of a train's axle loads crept over an FE model (K u = f at lead positions 0.1 m apart,
+// every position with an axle on the running beam): max |w| and max |M| of the deck at each section.
+struct StaticPeak {
+  double w_m = 0.0, M_Nm = 0.0;
+};
+static std::vector<StaticPeak> fe_static_peaks(const StructureModel& model, const std::vector<Axle>& axles,
+                                               const std::vector<double>& sections_m) {
+  LdltFactor stiffness(model.stiffness(), FillOrdering::amd, "static peaks: K");
+  std::vector<DofCombination> w;
+  for (double x : sections_m) w.push_back(beam_field_at(model.bridge_beam(), x, BeamField::displacement));
+  std::vector<StaticPeak> peak(sections_m.size());
+  double last = 0.0;
+  for (const Axle& a : axles) last = std::max(last, a.offset_m);
+  const BeamMesh& rail = model.running_beam();
+  constexpr double step_m = 0.1;  // the peak of a piecewise-cubic influence sum: (0.1 m / L)² off at most
+  Eigen::VectorXd f(model.n_dofs()), u(model.n_dofs());
+  const int n = static_cast<int>(std::ceil((rail.x_end() - rail.x_begin() + last) / step_m));
+  for (int i = 0; i <= n; ++i) {
+    f.setZero();
+    add_axle_loads(model, axles, rail.x_begin() + i * step_m, f);
+    stiffness.solve(f, u);
+    for (std::size_t k = 0; k < sections_m.size(); ++k) {
+      peak[k].w_m = std::max(peak[k].w_m, std::abs(w[k].evaluate(u)));
+      peak[k].M_Nm = std::max(peak[k].M_Nm, std::abs(model.bridge_moment(u, sections_m[k])));
+    }
+  }
+  return peak;
+}
+
+// An FE group's dynamic factors φ'dyn per train, section and speed (summary.json "dynamic_factors"), and
+// its Eq. (6.15) verdicts (EN 1991-2 6.4.6.5, status info) from them, as a modal group's design_checks
+// gives: (1 + φ'dyn + φ''/2)·S_train against Φ·S_LM71 (LM71 on the deck with the track's mass), the
+// section, train and speed of highest utilisation, for displacement and bending moment.
+json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const json& cells, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  const TrainGroup& g = c.groups[gi];
+  const eurocode::DesignCheckInput in = design_check_input(c);
+  eurocode::ModalBasisOptions bo;
+  bo.damping_ratio = 0.0;
+  const eurocode::ModalBasis basis = eurocode::build_modal_basis(p.bare_of(g.variant), bo);
+  const auto lm71 = eurocode::lm71_static_peaks(basis, c.outputs.sections_m, in.lm71_alpha, in.static_step_m);
+  std::optional<eurocode::Verdict> best[2];
+  auto consider = [&](int which, double phi_dyn, double stat, double lm, double v, const std::string& train, double x) {
+    if (!(stat > 0) || !(lm > 0)) return;
+    eurocode::Verdict vd = eurocode::eq_6_15_candidate(which == 1, phi_dyn, stat, lm, basis.n0_hz, {train, v, x}, in);
+    if (!best[which] || vd.utilisation > best[which]->utilisation) best[which] = std::move(vd);
+  };
+  std::string band;
+  for (const auto& cell : cells)
+    if (cell["group"] == g.name && (band.empty() || cell["band"] == "smooth")) band = cell["band"].get<std::string>();
+  json speeds = json::array();
+  for (double v : g.speeds_m_per_s) speeds.push_back(eurocode::speed_kmh(v));
+  json trains = json::array();
+  for (std::size_t ti = 0; ti < g.trains.size(); ++ti) {
+    const TrainEntry& t = g.trains[ti];
+    // An interaction train's static loads are its wheels' (the multibody model's static contact forces).
+    std::vector<Axle> axles = t.axles;
+    if (const TrainModel* mb = p.multibody[gi][ti].get(); axles.empty() && mb)
+      for (const Wheel& w : mb->wheels()) axles.push_back({w.offset_m, w.static_load_N});
+    const std::vector<StaticPeak> stat = fe_static_peaks(p.fe_of(g.variant), axles, c.outputs.sections_m);
+    json sections = json::array();
+    for (std::size_t k = 0; k < stat.size(); ++k) {
+      const std::string wk = metric_name::at_section(metric_name::displacement, c.outputs.sections_m[k]);
+      const std::string mk = metric_name::at_section(metric_name::bending_moment, c.outputs.sections_m[k]);
+      json w = json::array(), m = json::array();
+      for (const auto& v : speeds) {
+        json dw, dm;  // null where the cell is missing (a failed case)
+        for (const auto& cell : cells)
+          if (cell["group"] == g.name && cell["train"] == t.name && cell["band"] == band && cell["speed_kmh"] == v) {
+            const json& mt = cell["metrics"];
+            if (mt.contains(wk) && stat[k].w_m > 0) dw = mt[wk]["statistic"].get<double>() / stat[k].w_m - 1.0;
+            if (mt.contains(mk) && stat[k].M_Nm > 0) dm = mt[mk]["statistic"].get<double>() / stat[k].M_Nm - 1.0;
+            const std::string where = g.name + "/" + t.name + "/" + band;
+            if (dw.is_number())
+              consider(0, dw.get<double>(), stat[k].w_m, lm71[k].max_abs_displacement_m, v.get<double>() / 3.6, where,
+                       c.outputs.sections_m[k]);
+            if (dm.is_number())
+              consider(1, dm.get<double>(), stat[k].M_Nm, lm71[k].max_abs_moment_Nm, v.get<double>() / 3.6, where,
+                       c.outputs.sections_m[k]);
+          }
+        w.push_back(dw);
+        m.push_back(dm);
+      }
+      sections.push_back({{"x_m", c.outputs.sections_m[k]},
+                          {"static_w_m", stat[k].w_m},
+                          {"static_M_Nm", stat[k].M_Nm},
+                          {"phi_dyn_w", w},
+                          {"phi_dyn_M", m}});
+    }
+    trains.push_back({{"train", t.name}, {"sections", sections}});
+  }
+  for (int which = 0; which < 2; ++which) {
+    if (!best[which]) continue;
+    best[which]->id = g.name + "/dynamic_factor_eq_6_15" + (which == 0 ? "_displacement" : "_moment");
+    if (has_bounds(c) && best[which]->governing)
+      best[which]->governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+    best[which]->note += std::string("; FE group: φ'dyn from the ") +
+                         (band == "smooth" ? "smooth rail" : "band " + band + "'s statistic") +
+                         " over the FE static effect of its axles, LM71 on the deck with the track's mass";
+    verdicts.push_back(std::move(*best[which]));
+  }
+  return {{"group", g.name},
+          {"band", band},
+          {"static", "the train's axle loads crept over the FE model, 0.1 m apart"},
+          {"speeds_kmh", speeds},
+          {"trains", trains}};
+}
+
+eurocode::DesignCheckInput design_check_input(const Campaign& c) {
+  eurocode::DesignCheckInput ci;
+  ci.track = c.checks.deck;
+  ci.determinant_length_m = c.checks.determinant_length_m;
+  ci.maintenance = c.checks.maintenance;
+  ci.lm71_alpha = c.checks.lm71_alpha;
+  ci.limits = c.checks.limits;
+  return ci;
+}
+
+}  // namespace viaduct::campaigns

@@ -1,0 +1,28 @@
+#pragma once
+// EN 1991-2 6.4.6.5: the dynamic factors φ'dyn against speed (summary.json "dynamic_factors") and the
+// Eq. (6.15) comparisons they feed — for a modal group from its stored cases' envelope, for an FE group
+// from its cells and each train's static FE peaks.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "campaigns/cases/cases.hpp"
+#include "eurocode/checks.hpp"
+
+namespace viaduct::campaigns {
+
+// The modal design checks' settings from the campaign's checks (deck, LΦ, maintenance, α, limits).
+eurocode::DesignCheckInput design_check_input(const Campaign& campaign);
+
+// φ'dyn = max|y_dyn|/y_stat − 1 per train and section against speed, from a modal envelope.
+nlohmann::json dynamic_factors_json(const std::string& group, const eurocode::EnvelopeResult& env);
+// A modal group's envelope from its stored cases (the case loop solved them; aggregation only reads).
+eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vector<Case>& cases,
+                                               const std::vector<const CaseResult*>& by_index, int gi,
+                                               const eurocode::EnvelopeOptions& eo);
+// An FE group's dynamic factors per train, section and speed, and its Eq. (6.15) verdicts (status info).
+nlohmann::json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const nlohmann::json& cells,
+                                       std::vector<eurocode::Verdict>& verdicts);
+
+}  // namespace viaduct::campaigns

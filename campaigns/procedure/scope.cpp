@@ -1,0 +1,76 @@
+#include "campaigns/procedure/scope.hpp"
+
+#include "campaigns/cases/case_metrics.hpp"
+#include "engine/passage.hpp"
+#include "engine/sparse_ldlt.hpp"
+#include "eurocode/frequency_limits.hpp"
+#include "eurocode/screening.hpp"
+#include "eurocode/speed_range.hpp"
+#include "input/json_input.hpp"
+#include "input/output_safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace viaduct::campaigns {
+
+// The HSLM-A trains of A1 … A10 that no group runs, when some group runs one ("" when none or all run).
+std::string missing_hslm_a(const Campaign& c) {
+  std::set<std::string> run;
+  for (const TrainGroup& g : c.groups)
+    for (const TrainEntry& t : g.trains)
+      if (t.name.rfind("HSLM-A", 0) == 0) run.insert(t.name);
+  if (run.empty()) return "";
+  std::string missing;
+  for (int i = 1; i <= 10; ++i)
+    if (!run.count("HSLM-A" + std::to_string(i))) missing += (missing.empty() ? "" : ", ") + ("A" + std::to_string(i));
+  return missing;
+}
+
+bool short_span_under_hslm_a(const Campaign& c) {
+  bool hslm_a = false;
+  for (const TrainGroup& g : c.groups)
+    for (const TrainEntry& t : g.trains) hslm_a = hslm_a || t.name.rfind("HSLM-A", 0) == 0;
+  return hslm_a && c.bridge.spans_m.size() == 1 && c.bridge.spans_m[0] < 7.0;  // EN 1991-2 Table 6.4
+}
+
+std::string damping_above_table_6_6(const Campaign& c, nlohmann::json* groups) {
+  std::string above;
+  for (const TrainGroup& g : c.groups) {
+    if (g.run >= 0 || g.speeds_m_per_s.empty()) continue;
+    const double zeta = g.solver == GroupSolver::modal ? g.modal.damping_ratio : variant_bridge(c, g.variant).damping_ratio;
+    const auto kind = g.solver == GroupSolver::interaction ? eurocode::AnalysisKind::vehicle_bridge_interaction
+                                                           : eurocode::AnalysisKind::moving_force;
+    const double bound = eurocode::max_damping_without_source(c.bridge_type, c.bridge.spans_m, kind);
+    if (groups) groups->push_back({{"group", g.name}, {"damping_ratio", zeta}, {"max_without_source", bound}});
+    if (zeta > bound * (1.0 + 1e-9) && above.find(g.base_name + " ") == std::string::npos)
+      above += (above.empty() ? "" : "; ") + g.base_name + " ζ = " + label(100.0 * zeta) + " % > " + label(100.0 * bound) + " %";
+  }
+  return above;
+}
+
+std::vector<std::string> checks_it_cannot_make(const Campaign& c) {
+  std::vector<std::string> out;
+  const bool interaction =
+      std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) { return g.solver == GroupSolver::interaction; });
+  if (!interaction)
+    out.push_back(
+        "passenger_comfort: no group runs the interaction solver (no car body); add a real passenger train "
+        "with \"interaction\": true on a track model");
+  if (!c.checks.line_speed_m_per_s && !c.speeds_line_speed_m_per_s)
+    out.push_back("speed_range: no line speed; give checks.line_speed_kmh");
+  if (const std::string above = damping_above_table_6_6(c); !above.empty() && c.damping_source.empty())
+    out.push_back("deck_acceleration: damping above EN 1991-2 Table 6.6 + Δζ (" + above + "); give bridge.damping_source");
+  if (const std::string missing = missing_hslm_a(c); !missing.empty())
+    out.push_back("deck_acceleration: HSLM-A without " + missing + " (EN 1991-2 Table 6.4: all ten)");
+  if (short_span_under_hslm_a(c))
+    out.push_back("deck_acceleration: a simple span under 7 m is checked with HSLM-B (EN 1991-2 Table 6.4), not in the library");
+  return out;
+}
+
+}  // namespace viaduct::campaigns

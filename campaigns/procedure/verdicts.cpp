@@ -1,0 +1,336 @@
+#include "campaigns/procedure/verdicts.hpp"
+
+#include "campaigns/procedure/dynamic_factors.hpp"
+#include "campaigns/procedure/guards.hpp"
+#include "campaigns/cases/case_metrics.hpp"
+#include "engine/passage.hpp"
+#include "engine/sparse_ldlt.hpp"
+#include "eurocode/frequency_limits.hpp"
+#include "eurocode/screening.hpp"
+#include "eurocode/speed_range.hpp"
+#include "input/json_input.hpp"
+#include "input/output_safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace viaduct::campaigns {
+
+using json = nlohmann::json;
+
+namespace {
+
+// A governing cell as the verdict names it: group/train/band, speed, section or vehicle (its role),
+// the realisations that lost contact, the bridge variant.
+eurocode::GoverningCase governing_case(const Prepared& p, const Governing& gv) {
+  const Campaign& c = *p.campaign;
+  eurocode::GoverningCase gc;
+  const TrainGroup& g = c.groups[gv.group];
+  gc.train = g.name + "/" + g.trains[gv.train].name + "/" +
+             (gv.band < 0 ? std::string("smooth") : c.irregularities.band_sets[gv.band].name);
+  gc.speed_m_per_s = g.speeds_m_per_s[gv.speed];
+  if (const auto x = parse_metric_name(gv.metric).x_m) gc.x_m = x;
+  if (const int veh = metric_vehicle(gv.metric); veh >= 0) {
+    gc.vehicle = veh;
+    const TrainModel* mb = p.multibody[gv.group][gv.train].get();
+    if (mb) gc.vehicle_role = to_string(mb->vehicles().at(static_cast<std::size_t>(veh)).role);
+  }
+  gc.contact_loss_cases = gv.contact_loss_cases;
+  if (has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+  return gc;
+}
+
+// A governing cell where wheels left the rail: the value holds, but the verdict says so (the contact
+// model then carries a tensile force the real wheel cannot, docs/interaction.md).
+void flag_contact_loss(eurocode::Verdict& v) {
+  if (v.governing && v.governing->contact_loss_cases > 0)
+    v.note += "; WARNING: " + std::to_string(v.governing->contact_loss_cases) +
+              " realisation(s) of the governing case lost wheel-rail contact (contact_loss_cases)";
+}
+
+// The deck acceleration over every group (EN 1990 A2.4.4.2.1).
+// A fractile p over the rail realisations is estimated only from R ≥ 1/(1 − p) of them (20 for p95: one
+// realisation's value stood for the p95 of ICE 2 at 168 km/h, 14 % below the p95 of 20); with fewer it is
+// interpolated among the largest — said on the verdicts the statistic feeds, and warned (summarise).
+// "" when the campaign has no random band set in an interaction group, or enough realisations.
+}  // namespace
+
+std::string realisations_note(const Campaign& c) {
+  // (public: summarise warns with it)
+  const Statistic& st = c.checks.statistic;
+  const bool random = c.irregularities.has_random() && std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) {
+                        return g.uses_irregularities() && g.realisation < 0;
+                      });
+  if (!random || st.kind != Statistic::Kind::percentile || !(st.value > 50.0 && st.value < 100.0)) return "";
+  const double need = std::ceil(1.0 / (1.0 - st.value / 100.0) - 1e-9);
+  if (c.irregularities.realisations >= need) return "";
+  return "the " + st.name + " over " + std::to_string(c.irregularities.realisations) +
+         " rail realisations (irregularities.realisations) is interpolated among the largest, not an estimate of the "
+         "fractile: it needs at least 1/(1 - p) = " +
+         std::to_string(static_cast<int>(need)) + " of them";
+}
+
+namespace {
+
+eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReduction& r) {
+  const Campaign& c = *p.campaign;
+  if (!r.gov_all.found()) {
+    // Every campaign records deck accelerations: no governing value means none was finite — said, not
+    // dropped (a "mean+infstd" statistic once removed the verdict silently, issue 18).
+    eurocode::Verdict v = eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
+    v.status = eurocode::CheckStatus::incomplete;
+    v.has_value = false;
+    v.note = "no finite deck acceleration statistic among the cases: the check could not be made";
+    return v;
+  }
+  eurocode::Verdict v =
+      eurocode::check_deck_acceleration(r.gov_all.value, c.checks.deck, governing_case(p, r.gov_all), c.checks.limits);
+  v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name +
+            " over realisations; FE accelerations band-limited (all kept up to 1.2 x, removed from 1.5 x the cut-off) " +
+            label(p.acceleration_cutoff_hz) + " Hz" +
+            (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
+            ", modal ones truncated at the modal cut-off";
+  if (const std::string rn = realisations_note(c); !rn.empty()) v.note += "; " + rn;
+  flag_contact_loss(v);
+  // A span without a section in its middle half was not looked at (a 30 + 12 m deck checked on the 12 m
+  // span alone read 1.10 m/s² where its 30 m span reaches 3.70): never a pass.
+  if (const std::vector<int> unseen = spans_without_middle_section(c);
+      !unseen.empty() && v.status == eurocode::CheckStatus::pass) {
+    v.status = eurocode::CheckStatus::incomplete;
+    std::string list;
+    for (int i : unseen) list += (list.empty() ? "" : ", ") + std::to_string(i + 1);
+    v.note += "; no deck section in the middle half of span " + list + " (outputs.sections_m): the deck acceleration of " +
+              (unseen.size() > 1 ? "those spans" : "that span") + " was not checked";
+  }
+  // A mode of the deck on its bearings that the sections do not see: its acceleration was not checked.
+  if (const auto unseen = unseen_bearing_modes(p); !unseen.empty() && v.status == eurocode::CheckStatus::pass) {
+    v.status = eurocode::CheckStatus::incomplete;
+    v.note += "; mode " + std::to_string(unseen.front().mode) + " (" + label(unseen.front().frequency_hz) +
+              " Hz) peaks over the elastic bearing at x = " + label(unseen.front().x_m) +
+              " m, which no section sees (warnings): the deck acceleration there was not checked";
+  }
+  // FE modes the Rayleigh fit over-damps below the cut-off under-read the FE groups' accelerations.
+  if (const auto over = rayleigh_overdamped_modes(p); !over.empty() && v.status == eurocode::CheckStatus::pass) {
+    v.status = eurocode::CheckStatus::incomplete;
+    v.note += "; the FE model's Rayleigh damping gives mode " + std::to_string(over.front().mode) + " (" +
+              label(over.front().frequency_hz) + " Hz) ζ = " + label(100 * over.front().damping_ratio) + " % for " +
+              label(100 * over.front().target_ratio) + " % (warnings): the FE deck accelerations are under-read";
+  }
+  // A modal group truncated below the EN cut-off (a study's choice) leaves the check unmade: never a pass.
+  for (const TrainGroup& g : c.groups)
+    if (g.solver == GroupSolver::modal && !g.modal.below_en_cutoff.empty() && v.status == eurocode::CheckStatus::pass) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.note += "; group \"" + g.base_name + "\": " + g.modal.below_en_cutoff +
+                ": its deck accelerations miss modes the check must keep — not a compliance check";
+      break;
+    }
+  return v;
+}
+
+// Passenger comfort (EN 1990 A2.4.4.3) where car bodies are recorded; configured (an interaction group)
+// but without a recorded passenger vehicle: not checked, said (and warned), not dropped.
+// The passenger vehicles of the interaction trains that outputs.vehicles leaves unrecorded, per train
+// ("Eurostar: 2, 3, …"; "" when every one is recorded): EN 1990 A2.4.4.3 holds b_v in every coach.
+std::string unrecorded_passengers(const Prepared& p) {
+  const Campaign& c = *p.campaign;
+  if (!c.outputs.vehicles) return "";
+  std::set<std::string> seen;
+  std::string out;
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
+    for (std::size_t ti = 0; ti < c.groups[gi].trains.size(); ++ti) {
+      const TrainModel* mb = p.multibody[gi][ti].get();
+      if (!mb || c.groups[gi].solver != GroupSolver::interaction || !seen.insert(c.groups[gi].trains[ti].name).second) continue;
+      std::string list;
+      for (std::size_t k = 0; k < mb->vehicles().size(); ++k)
+        if (mb->vehicles()[k].role == VehicleRole::passenger &&
+            std::find(c.outputs.vehicles->begin(), c.outputs.vehicles->end(), static_cast<int>(k)) == c.outputs.vehicles->end())
+          list += (list.empty() ? "" : ", ") + std::to_string(k);
+      if (!list.empty()) out += (out.empty() ? "" : "; ") + c.groups[gi].trains[ti].name + ": " + list;
+    }
+  return out;
+}
+
+std::optional<eurocode::Verdict> comfort_verdict(const Prepared& p, const CellReduction& r, json& j) {
+  const Campaign& c = *p.campaign;
+  const std::string unrecorded = unrecorded_passengers(p);
+  if (r.comfort.found()) {
+    eurocode::Verdict v =
+        eurocode::check_passenger_comfort(r.comfort.value, c.checks.comfort, governing_case(p, r.comfort), c.checks.limits);
+    v.note += (v.note.empty() ? "" : "; ") + std::string("statistic ") + c.checks.statistic.name + ", " + r.comfort.metric +
+              " (passenger vehicles only)";
+    if (const std::string rn = realisations_note(c); !rn.empty()) v.note += "; " + rn;
+    flag_contact_loss(v);
+    // A subset of the coaches is no pass (Eurostar's cars 0, 1, 18, 19 read 0.17 m/s² where car 8 reaches 1.11).
+    if (!unrecorded.empty() && v.status == eurocode::CheckStatus::pass) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.note += "; passenger vehicles not recorded (outputs.vehicles), comfort not checked in them: " + unrecorded;
+      j["warnings"].push_back({{"scope", "passenger_comfort"},
+                               {"message", "/outputs/vehicles leaves passenger vehicles unrecorded (" + unrecorded +
+                                               "): comfort is checked in every coach (EN 1990 A2.4.4.3)"}});
+    }
+    return v;
+  }
+  // Configured wherever a group runs the interaction solver (car bodies exist): not checked, with the
+  // reason, when none is recorded (outputs.vehicles empty) or none is a passenger vehicle.
+  const bool interaction =
+      std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) { return g.solver == GroupSolver::interaction; });
+  eurocode::Verdict v;
+  v.id = "passenger_comfort";
+  v.quantity = "peak vertical car-body acceleration b_v (passenger vehicles)";
+  v.unit = "m/s^2";
+  v.clause = "EN 1990 A2.4.4.3, Table A2.9";
+  // Passenger vehicles exist but none is recorded: the check was not made (incomplete, no pass); trains
+  // without a passenger vehicle (power cars, freight) have no comfort check (not_checked).
+  v.status = unrecorded.empty() ? eurocode::CheckStatus::not_checked : eurocode::CheckStatus::incomplete;
+  v.has_value = false;
+  v.limit = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).value;
+  v.limit_unverified = false;
+  v.limit_source = eurocode::comfort_limit(c.checks.comfort, c.checks.limits).source;
+  if (!r.comfort_columns && !interaction) {
+    // No car body anywhere: comfort (a configured check of every campaign) is reported as not made.
+    v.status = eurocode::CheckStatus::not_checked;
+    v.note =
+        "no group runs the interaction solver (no car body): comfort is not checked; the deflection route of EN 1990 "
+        "A2.4.4.3.2 (Fig. A2.3) is not implemented";
+    return v;
+  }
+  v.note = !unrecorded.empty() ? std::string(r.comfort_columns ? "no passenger vehicle among the recorded car bodies"
+                                                               : "no car body recorded (outputs.vehicles is empty)") +
+                                     ": comfort not checked in the passenger vehicles " + unrecorded + " (outputs.vehicles)"
+           : r.comfort_columns ? "no passenger vehicle among the recorded car bodies (the vehicles' role): comfort not checked"
+                               : "no car body recorded: comfort not checked";
+  j["warnings"].push_back({{"scope", "passenger_comfort"}, {"message", v.note}});
+  return v;
+}
+
+// Without a line speed nothing tells whether the speeds analysed reach the maximum design speed: the check
+// is not made (not_checked, with a warning that says up to which speed the other verdicts hold). One speed
+// of 100 km/h passed a bridge whose HSLM-A1 resonance at 162 km/h reads 4.97 m/s² (sixth review).
+eurocode::Verdict speed_range_not_checked(const Campaign& c, json& j) {
+  double top = 0.0;
+  for (const TrainGroup& g : c.groups)
+    if (!g.speeds_m_per_s.empty()) top = std::max(top, g.speeds_m_per_s.back());
+  eurocode::Verdict v;
+  v.id = "speed_range";
+  v.quantity = "highest speed analysed vs the maximum design speed (1.2 x maximum line speed)";
+  v.unit = "km/h";
+  v.value = top * 3.6;
+  v.has_value = top > 0;
+  v.clause = "EN 1991-2 6.4.6.2(1)";
+  v.limit_unverified = false;
+  v.limit_source = "EN 1991-2 6.4.6.2(1): maximum design speed = 1.2 x maximum line speed [Vs]";
+  v.status = eurocode::CheckStatus::not_checked;
+  v.note =
+      "no checks.line_speed_kmh: whether the speeds reach 1.2 x the line's maximum speed is not checked; the other "
+      "verdicts hold for speeds up to " +
+      label(top * 3.6) + " km/h only";
+  j["warnings"].push_back({{"scope", "speed_range"}, {"message", v.note}});
+  return v;
+}
+
+// With a line speed (checks.line_speed_kmh, else a {"eurocode": …} range's max_line_speed_kmh): does every
+// train group's highest speed reach its maximum design speed (EN 1991-2 6.4.6.2(1))? A group on several
+// bridge variants or uncertain runs counts once. (A range of 1.0 × its own line speed was a pass.)
+std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j) {
+  const std::optional<double> line = c.checks.line_speed_m_per_s ? c.checks.line_speed_m_per_s : c.speeds_line_speed_m_per_s;
+  if (!line) return speed_range_not_checked(c, j);
+  std::vector<eurocode::GroupSpeeds> groups;
+  std::map<int, std::size_t> of_source;  // the campaign file's group → its entry
+  for (const TrainGroup& g : c.groups) {
+    if (g.speeds_m_per_s.empty()) continue;
+    const auto [it, fresh] = of_source.try_emplace(g.source_index, groups.size());
+    if (fresh) groups.push_back({g.base_name, 0.0, g.permitted_speed_m_per_s});
+    double& top = groups[it->second].highest_speed_m_per_s;
+    top = std::max(top, g.speeds_m_per_s.back());
+  }
+  if (groups.empty()) return std::nullopt;  // no group with speeds: nothing was analysed (the campaign's own error)
+  return eurocode::check_speed_coverage(groups, *line);
+}
+
+void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
+
+// Each nominal modal group's checks from its stored envelope (EN 1991-2 6.4.6 and EN 1990 A2.4.4.2:
+// eurocode::design_checks), and every FE group's dynamic factors (summary.json "dynamic_factors").
+void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index, json& j,
+                  std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
+    if (!p.modal[gi] || c.groups[gi].run >= 0) continue;
+    const TrainGroup& g = c.groups[gi];
+    eurocode::EnvelopeOptions eo;
+    for (const auto& t : g.trains) eo.trains.push_back({t.name, t.axles});
+    eo.speeds_m_per_s = g.speeds_m_per_s;
+    eo.run = modal_run_options(c, g);
+    const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo);
+    j["dynamic_factors"].push_back(dynamic_factors_json(g.name, env));
+    for (auto v : eurocode::design_checks(*p.modal[gi], env, design_check_input(c))) {
+      // The deck acceleration is checked over every group (deck_acceleration_verdict); the planar-model
+      // entries come once (campaign_verdicts).
+      if (v.id == "deck_acceleration" || v.status == eurocode::CheckStatus::not_checkable_in_planar_model) continue;
+      v.id = g.name + "/" + v.id;
+      if (has_bounds(c) && v.governing) v.governing->variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+      verdicts.push_back(v);
+    }
+  }
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
+    if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
+      j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"], verdicts));
+  lm71_bridge_checks(p, verdicts);
+}
+
+// The static LM71 checks (L/600, end rotations: EN 1990 A2.4.4.2.3) of every bridge variant that no
+// nominal modal group checks: they belong to the bridge, not to a solver (a campaign of FE groups alone had
+// none and passed a deck at L/565). Ids "bridge/…", "bridge@<variant>/…" on a bound; a static reference
+// computed here, as the modal groups' (docs/campaign.md).
+void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    const bool checked = std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) {
+      return g.solver == GroupSolver::modal && g.run < 0 && g.variant == v && !g.speeds_m_per_s.empty();
+    });
+    // An uncertain run's variant is one sample, not a bridge to verify: the verdicts stay the nominal
+    // campaign's (docs/uncertainty.md).
+    const bool sample =
+        std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) { return g.variant == v && g.run >= 0; });
+    if (checked || sample) continue;
+    eurocode::ModalBasisOptions bo;
+    bo.damping_ratio = 0.0;
+    const eurocode::ModalBasis basis = eurocode::build_modal_basis(p.bare_of(v), bo);
+    const std::string prefix = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
+    for (auto vd : eurocode::lm71_checks(basis, c.outputs.sections_m, design_check_input(c))) {
+      vd.id = prefix + vd.id;
+      if (has_bounds(c) && vd.governing) vd.governing->variant = c.variants[static_cast<std::size_t>(v)].name;
+      verdicts.push_back(std::move(vd));
+    }
+  }
+}
+
+// Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a repeated
+// id gets the section it was checked at.
+void make_ids_unique(std::vector<eurocode::Verdict>& verdicts) {
+  std::map<std::string, int> seen;
+  for (const auto& v : verdicts) ++seen[v.id];
+  for (auto& v : verdicts)
+    if (seen[v.id] > 1 && v.governing && v.governing->x_m) v.id += "@x=" + label(*v.governing->x_m);
+}
+
+}  // namespace
+
+std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::vector<Case>& cases,
+                                                 const std::vector<const CaseResult*>& by_index, const CellReduction& r,
+                                                 json& j) {
+  std::vector<eurocode::Verdict> verdicts{deck_acceleration_verdict(p, r)};
+  if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
+  if (auto v = speed_range_verdict(*p.campaign, j)) verdicts.push_back(*v);
+  group_checks(p, cases, by_index, j, verdicts);
+  for (const auto& v : eurocode::not_checkable_in_planar_model()) verdicts.push_back(v);
+  make_ids_unique(verdicts);
+  return verdicts;
+}
+
+}  // namespace viaduct::campaigns

@@ -1,0 +1,378 @@
+#include "campaigns/store/store.hpp"
+
+#include "campaigns/store/store_rows.hpp"
+
+#include "campaigns/cases/case_metrics.hpp"
+
+#include "engine/build_info.hpp"
+#include "input/output_safety.hpp"
+#include "eurocode/speed_range.hpp"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <ctime>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <optional>
+#include <tuple>
+#include <sstream>
+
+namespace viaduct::campaigns {
+using namespace store_rows;
+
+void Store::exec(const std::string& sql) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw std::runtime_error("sqlite: " + msg);
+  }
+}
+
+Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::size_t n_cases, bool resume) {
+  const std::filesystem::path file = file_ = dir / "results.sqlite";
+  // Never through a link, and never a file that is not a Viaduct store (issue 38: both were taken over).
+  refuse_unsafe_store_files(file);
+  const bool existed = std::filesystem::exists(file);
+  if (existed) refuse_not_a_store(file);
+  else refuse_other_outputs(dir);
+  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOFOLLOW, nullptr) !=
+      SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw std::runtime_error("cannot open " + file.string() + ": " + msg);
+  }
+  // A constructor that throws runs no destructor: close the connection here (LeakSanitizer found it
+  // open after "holds the results of another campaign" in the in-process tests).
+  struct CloseOnThrow {
+    sqlite3*& db;
+    int pending = std::uncaught_exceptions();
+    ~CloseOnThrow() {
+      if (std::uncaught_exceptions() > pending) {
+        sqlite3_close(db);
+        db = nullptr;
+      }
+    }
+  } close_on_throw{db_};
+  sqlite3_busy_timeout(db_, 10000);
+  // An existing store is checked before anything reads or writes it (8 KB of random bytes in a finished
+  // store used to end in "UNIQUE constraint failed" on every --resume, issue 18).
+  if (existed) {
+    std::string schema;
+    try {
+      Statement q(db_, "SELECT value FROM meta WHERE key = 'schema'");
+      if (sqlite3_step(q.s) == SQLITE_ROW) schema = q.column_text(0);
+    } catch (const std::exception&) {
+    }
+    refuse_foreign(file, "", schema, campaign);
+    if (const std::string damage = damage_of(db_); !damage.empty()) throw StoreDamaged(damaged_message(file, damage));
+  }
+  // WAL with synchronous=NORMAL: a committed case survives the process being killed (only an OS crash
+  // can lose the last commits); one fsync per checkpoint instead of one per case.
+  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  // The schema and the meta rows in one transaction: a run killed while it creates the store leaves a
+  // file without tables (taken as new by the next run), never half a schema.
+  exec("BEGIN IMMEDIATE");
+  exec(schema_sql);
+  std::string hash;
+  {
+    Statement q(db_, "SELECT value FROM meta WHERE key = 'campaign_hash'");
+    if (sqlite3_step(q.s) == SQLITE_ROW) hash = q.column_text(0);
+  }
+  const bool fresh = hash.empty();
+  // Rows without the meta that says whose they are (never written so: meta goes in with the schema) are
+  // not adopted into this campaign's store.
+  if (fresh && !finished_keys().empty())
+    throw StoreDamaged(damaged_message(file, "cases stored without the campaign they belong to (no campaign_hash in meta)"));
+  if (fresh) {
+    Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+    for (const auto& [k, v] : std::map<std::string, std::string>{{"schema", results_schema},
+                                                                 {"campaign_hash", campaign.hash},
+                                                                 {"campaign", campaign.normalised.dump()},
+                                                                 {"n_cases", std::to_string(n_cases)},
+                                                                 {"viaduct_version", build_info().version},
+                                                                 {"git_revision", build_info().git_revision},
+                                                                 {"created_utc", utc_now()}}) {
+      sqlite3_reset(ins.s);
+      ins.text(1, k);
+      ins.text(2, v);
+      if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    }
+  }
+  exec("COMMIT");
+  if (fresh) return;
+  refuse_foreign(file, hash, "", campaign);
+  const std::size_t n_done = finished_keys().size();
+  if (existed && n_done < n_cases && n_done > 0 && !resume)
+    throw StoreConflict(file.string() + " holds a stopped run of this campaign (" + std::to_string(n_done) + " of " +
+                        std::to_string(n_cases) + " cases): pass --resume to continue it, or use another folder");
+}
+
+Store::~Store() { sqlite3_close(db_); }
+
+std::set<std::string> Store::finished_keys() const {
+  std::set<std::string> keys;
+  Statement q(db_, "SELECT key FROM cases");
+  while (sqlite3_step(q.s) == SQLITE_ROW) keys.insert(q.column_text(0));
+  return keys;
+}
+
+void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r) {
+  const TrainGroup& g = campaign.groups[c.group];
+  nlohmann::json m = nlohmann::json::array();
+  for (const auto& [name, value] : r.metrics) m.push_back({name, value});  // ordered; doubles round-trip exactly
+  in_transaction([&] {
+    const std::string group = g.name, train = g.trains[c.train].name;
+    const std::string band = c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name;
+    const double speed = eurocode::speed_kmh(c.speed_m_per_s);
+    const std::string metrics = m.dump();
+    const std::string sum = row_checksum(c.index, c.key, group, train, band, speed, c.realisation,
+                                         static_cast<sqlite3_int64>(c.seed), r.status, r.message, metrics, r.wall_time_s);
+    Statement ins(db_, std::string("INSERT INTO cases(") + row_columns + ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    sqlite3_bind_int(ins.s, 1, c.index);
+    ins.text(2, c.key);
+    ins.text(3, group);
+    ins.text(4, train);
+    ins.text(5, band);
+    sqlite3_bind_double(ins.s, 6, speed);
+    sqlite3_bind_int(ins.s, 7, c.realisation);
+    sqlite3_bind_int64(ins.s, 8, static_cast<sqlite3_int64>(c.seed));
+    ins.text(9, r.status);
+    ins.text(10, r.message);
+    ins.text(11, metrics);
+    sqlite3_bind_double(ins.s, 12, r.wall_time_s);
+    ins.text(13, sum);
+    if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    // The tidy rows are derived from the case's: any left by a row removed by hand are replaced.
+    Statement stale(db_, "DELETE FROM metrics WHERE case_id = ?");
+    sqlite3_bind_int(stale.s, 1, c.index);
+    if (sqlite3_step(stale.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    Statement tidy(db_, "INSERT INTO metrics(case_id, metric, location, value, unit, checksum) VALUES (?, ?, ?, ?, ?, ?)");
+    for (const auto& [name, value] : r.metrics) {
+      const MetricName mn = split_metric(name);
+      sqlite3_reset(tidy.s);
+      sqlite3_bind_int(tidy.s, 1, c.index);
+      tidy.text(2, mn.metric);
+      tidy.text(3, mn.location);
+      if (std::isfinite(value)) sqlite3_bind_double(tidy.s, 4, value);
+      else sqlite3_bind_null(tidy.s, 4);
+      tidy.text(5, mn.unit);
+      tidy.text(6, tidy_checksum(c.index, mn.metric, mn.location, value, mn.unit));
+      if (sqlite3_step(tidy.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    }
+    if (!r.history_csv.empty()) write_history(c.key, r.history_csv);
+  });
+}
+
+void Store::in_transaction(const std::function<void()>& body) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    body();
+    exec("COMMIT");
+  } catch (...) {
+    // Not exec(): after SQLITE_FULL SQLite may have rolled back already, and the error of a second
+    // ROLLBACK would replace the one that tells the user the disk is full.
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+void Store::write_history(const std::string& key, const std::string& csv) {
+  Statement h(db_, "INSERT OR REPLACE INTO histories(key, csv, checksum) VALUES (?, ?, ?)");
+  h.text(1, key);
+  h.text(2, csv);
+  h.text(3, history_checksum(key, csv));
+  if (sqlite3_step(h.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+}
+
+std::vector<CaseResult> Store::load() const { return rows_of(db_, file_, false); }
+
+void Store::insert_history(const std::string& key, const std::string& csv) {
+  in_transaction([&] { write_history(key, csv); });
+}
+
+// The uncertainty results of summary.json as tables (tidy: one row per run and parameter, per run and
+// check, per check and estimate).
+void Store::record_uncertainty(const nlohmann::json& u) {
+  using json = nlohmann::json;
+  exec(R"sql(
+CREATE TABLE IF NOT EXISTS uncertain_runs(run TEXT NOT NULL, parameter TEXT NOT NULL, pointer TEXT NOT NULL,
+  value REAL NOT NULL, checksum TEXT, PRIMARY KEY(run, parameter));
+CREATE TABLE IF NOT EXISTS uncertain_responses(check_id TEXT NOT NULL, run TEXT NOT NULL, value REAL, checksum TEXT,
+  PRIMARY KEY(check_id, run));
+CREATE TABLE IF NOT EXISTS uncertainty(check_id TEXT NOT NULL, estimate TEXT NOT NULL, value REAL, lower REAL,
+  upper REAL, n INTEGER, checksum TEXT, PRIMARY KEY(check_id, estimate));
+DELETE FROM uncertain_runs; DELETE FROM uncertain_responses; DELETE FROM uncertainty;)sql");
+  auto step = [&](Statement& st, const char* table) {
+    if (sqlite3_step(st.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    seal_last_row(db_, sealed_table(table));
+  };
+  auto real_or_null = [](Statement& st, int i, const json& x) {
+    if (x.is_number()) sqlite3_bind_double(st.s, i, x.get<double>());
+    else sqlite3_bind_null(st.s, i);
+  };
+  Statement runs(db_, "INSERT INTO uncertain_runs(run, parameter, pointer, value) VALUES (?, ?, ?, ?)");
+  const json& params = u.at("parameters");
+  for (const json& r : u.at("run_values"))
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      sqlite3_reset(runs.s);
+      runs.text(1, r.at("name").get<std::string>());
+      runs.text(2, params[i].at("name").get<std::string>());
+      runs.text(3, params[i].at("pointer").get<std::string>());
+      sqlite3_bind_double(runs.s, 4, r.at("values").at(i).get<double>());
+      step(runs, "uncertain_runs");
+    }
+  Statement resp(db_, "INSERT INTO uncertain_responses(check_id, run, value) VALUES (?, ?, ?)");
+  Statement est(db_, "INSERT INTO uncertainty(check_id, estimate, value, lower, upper, n) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const json& ch : u.at("checks")) {
+    const std::string id = ch.at("id").get<std::string>();
+    const json& y = ch.at("responses");
+    const json& rv = u.at("run_values");
+    for (std::size_t r = 0; r < y.size(); ++r) {
+      sqlite3_reset(resp.s);
+      resp.text(1, id);
+      resp.text(2, rv.at(r).at("name").get<std::string>());
+      real_or_null(resp, 3, y[r]);
+      step(resp, "uncertain_responses");
+    }
+    auto row = [&](const std::string& name, const json& value, const json& interval) {
+      sqlite3_reset(est.s);
+      est.text(1, id);
+      est.text(2, name);
+      real_or_null(est, 3, value);
+      real_or_null(est, 4, interval.is_array() ? interval[0] : json());
+      real_or_null(est, 5, interval.is_array() ? interval[1] : json());
+      real_or_null(est, 6, ch.value("n", json()));
+      step(est, "uncertainty");
+    };
+    if (ch.at("status") != "ok") continue;
+    row("probability_of_exceedance", ch["probability_of_exceedance"], ch["wilson"]);
+    row("probability_of_exceedance_clopper_pearson", ch["probability_of_exceedance"], ch["clopper_pearson"]);
+    row("characteristic_" + u.at("statistic").get<std::string>(), ch["characteristic"], ch["characteristic_bootstrap"]);
+    row("mean", ch["mean"], json());
+    row("std", ch["std"], json());
+    if (ch.contains("sensitivity") && ch["sensitivity"].contains("first_order"))  // else "not computable"
+      for (std::size_t i = 0; i < params.size(); ++i) {
+        const std::string name = params[i].at("name").get<std::string>();
+        row("first_order:" + name, ch["sensitivity"]["first_order"][i], ch["sensitivity"]["first_order_ci"][i]);
+        row("total:" + name, ch["sensitivity"]["total"][i], ch["sensitivity"]["total_ci"][i]);
+      }
+  }
+}
+
+void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts, const nlohmann::json& uncertainty) {
+  using json = nlohmann::json;
+  in_transaction([&] {
+    Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+    for (const auto& [k, v] : std::map<std::string, std::string>{{"last_run", provenance.dump()},
+                                                                 {"last_run_utc", provenance.value("date_utc", "")}}) {
+      sqlite3_reset(ins.s);
+      ins.text(1, k);
+      ins.text(2, v);
+      if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    }
+    // The verdicts of this export, as summary.json has them (one row per check).
+    exec("DELETE FROM verdicts");
+    Statement v(db_,
+                "INSERT INTO verdicts(id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_cell,"
+                " governing_speed_kmh, governing_variant, governing_x_m, governing_vehicle, note)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    auto text_of = [](const json& o, const char* k) {
+      return o.is_object() && o.contains(k) && o[k].is_string() ? o[k].get<std::string>() : std::string();
+    };
+    auto number = [&](int i, const json& o, const char* k) {
+      if (o.is_object() && o.contains(k) && o[k].is_number()) sqlite3_bind_double(v.s, i, o[k].get<double>());
+      else sqlite3_bind_null(v.s, i);
+    };
+    auto text_or_null = [&](int i, const json& o, const char* k) {
+      if (o.is_object() && o.contains(k) && o[k].is_string()) v.text(i, o[k].get<std::string>());
+      else sqlite3_bind_null(v.s, i);
+    };
+    for (const json& d : verdicts.is_array() ? verdicts : json::array()) {
+      const json& g = d.contains("governing") ? d["governing"] : json();
+      sqlite3_reset(v.s);
+      v.text(1, text_of(d, "id"));
+      v.text(2, text_of(d, "status"));
+      number(3, d, "value");
+      number(4, d, "limit");
+      v.text(5, text_of(d, "unit"));
+      number(6, d, "utilisation");
+      v.text(7, text_of(d, "clause"));
+      v.text(8, text_of(d, "limit_source"));
+      text_or_null(9, g, "train");
+      number(10, g, "speed_kmh");
+      text_or_null(11, g, "variant");
+      number(12, g, "x_m");
+      number(13, g, "vehicle");
+      v.text(14, text_of(d, "note"));
+      if (sqlite3_step(v.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+      seal_last_row(db_, sealed_table("verdicts"));
+    }
+    if (uncertainty.is_object()) record_uncertainty(uncertainty);
+  });
+}
+
+std::string Store::stored_campaign() const {
+  Statement q(db_, "SELECT value FROM meta WHERE key = 'campaign'");
+  return sqlite3_step(q.s) == SQLITE_ROW ? q.column_text(0) : "";
+}
+
+std::string cases_csv(const Campaign& campaign, const std::vector<Case>& cases, const std::vector<std::string>& columns,
+                      const std::vector<CaseResult>& results) {
+  std::ostringstream s;
+  s << "index,key,group,train,band,speed_kmh,realisation,seed,status";
+  for (const auto& c : columns) s << "," << csv_field(c);
+  s << "\n";
+  for (const auto& r : results) {
+    const Case& c = cases.at(static_cast<std::size_t>(r.index));
+    const TrainGroup& g = campaign.groups[c.group];
+    s << c.index << "," << csv_field(c.key) << "," << csv_field(g.name) << "," << csv_field(g.trains[c.train].name) << ","
+      << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << ","
+      << num(eurocode::speed_kmh(c.speed_m_per_s)) << "," << c.realisation << "," << c.seed << "," << r.status;
+    std::map<std::string, double> m(r.metrics.begin(), r.metrics.end());
+    for (const auto& col : columns) {
+      s << ",";
+      if (auto it = m.find(col); it != m.end()) s << num(it->second);
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string metrics_csv(const Campaign& campaign, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
+  std::ostringstream s;
+  s << "case_id,key,group,train,band,speed_kmh,realisation,metric,location,value,unit\n";
+  for (const auto& r : results) {
+    const Case& c = cases.at(static_cast<std::size_t>(r.index));
+    const TrainGroup& g = campaign.groups[c.group];
+    std::ostringstream lead;
+    lead << c.index << "," << csv_field(c.key) << "," << csv_field(g.name) << "," << csv_field(g.trains[c.train].name) << ","
+         << csv_field(c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name) << ","
+         << num(eurocode::speed_kmh(c.speed_m_per_s)) << "," << c.realisation << ",";
+    const std::string l = lead.str();
+    for (const auto& [name, value] : r.metrics) {
+      const MetricName m = split_metric(name);
+      s << l << csv_field(m.metric) << "," << csv_field(m.location) << "," << (std::isfinite(value) ? num(value) : "") << ","
+        << csv_field(m.unit) << "\n";
+    }
+  }
+  return s.str();
+}
+
+// One implementation for every output file (input/output_safety.hpp): a temporary only Viaduct makes,
+// never written through a link.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+  viaduct::write_file_atomically(path, content);
+}
+
+}  // namespace viaduct::campaigns
