@@ -41,6 +41,19 @@ if(TARGET tests_reports)
   target_link_libraries(tests_reports PRIVATE SQLite::SQLite3)  # the report-against-store test reads the store
   add_dependencies(tests_reports viaduct)
 endif()
+# The HTML that people read, in a real browser (issue 41 item 4, docs/reports.md "Tests"): report.html of a
+# real run and verification.html opened in headless Chromium (Debian's chromium, driven by
+# tests/reports/browser_check.mjs with Debian's nodejs): no console error, no failed request, every figure
+# loaded, the headings, the printed PDF's page count; and the check's own self-test on a page broken on
+# purpose. A missing node or chromium fails them, naming the package (CI installs debian-packages.txt).
+function(viaduct_browser_test page name)
+  add_test(NAME "reports: ${name}" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reports/browser_test.sh ${page} $<TARGET_FILE:viaduct>
+                                           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/browser/${page})
+  set_tests_properties("reports: ${name}" PROPERTIES TIMEOUT 240 LABELS browser)
+endfunction()
+viaduct_browser_test(report "report.html of a real run in headless Chromium: no console error, every figure loaded, printed pages")
+viaduct_browser_test(verification "verification.html in headless Chromium: no console error, every figure loaded, printed pages")
+viaduct_browser_test(self-test "the browser check catches a broken page (console error, failed request, image, heading, blank page)")
 
 # Command-line tests: run the built `viaduct` program on example files.
 file(GLOB app_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
