@@ -1,5 +1,6 @@
 #include "reports/html.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace viaduct::reports {
@@ -48,8 +49,23 @@ std::string html_escape(const std::string& s) {
 }
 
 namespace {
+// A table cell's text, escaped, with each word longer than 30 bytes (a JSON value, a file list, a case
+// key) allowed to break anywhere: one such word set its column's least width, widened the table past
+// the printed page and Chromium cut the page at its margin (issue 41, the browser test).
+std::string cell_html(const std::string& text) {
+  std::string out;
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find(' ', at), text.size());
+    const std::string word = html_escape(text.substr(at, end - at));
+    out += end - at > 30 ? "<span class=\"long\">" + word + "</span>" : word;
+    if (end < text.size()) out += ' ';
+    at = end + 1;
+  }
+  return out;
+}
+
 constexpr const char* css = R"CSS(
-body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;font-size:14px;line-height:1.45;color:#1a1a1a;max-width:1050px;margin:24px auto;padding:0 18px}
+body{overflow-wrap:break-word;font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;font-size:14px;line-height:1.45;color:#1a1a1a;max-width:1050px;margin:24px auto;padding:0 18px}
 h1{color:#12355b;font-size:26px;border-bottom:2px solid #12355b;padding-bottom:4px}
 h2{color:#12355b;font-size:20px;border-bottom:1px solid #12355b;margin-top:36px}
 h3{font-size:16px;margin-top:22px}
@@ -61,12 +77,12 @@ tr.pass td{background:#eef8ee}
 tr.fail td{background:#f8d0d0;font-weight:bold}
 tr.na td{background:#f2f2f2;color:#555}
 tr.warn td{background:#fff0c8}
-td.result{white-space:nowrap}
 .note{background:#fff6dc;border-left:4px solid #d9a400;padding:5px 10px;margin:8px 0;font-size:13px}
 figure{margin:12px 0 20px 0}
 figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-style:italic;font-size:12.5px;color:#333}
 pre{font-size:11px;background:#f6f8fa;border:1px solid #ddd;padding:8px;overflow-x:auto;white-space:pre-wrap}
+.long{overflow-wrap:anywhere}
 .noplot{border:1px dashed #aaa;padding:18px;color:#666;background:#fafafa}
 @media print{h2{page-break-before:always}}
 )CSS";
@@ -94,14 +110,14 @@ std::string render_html(const Document& doc, const std::map<std::string, std::st
         if (!b.caption.empty()) h << "<caption>" << html_escape(b.caption) << "</caption>\n";
         if (!b.header.empty()) {
           h << "<tr>";
-          for (const auto& c : b.header) h << "<th>" << html_escape(c) << "</th>";
+          for (const auto& c : b.header) h << "<th>" << cell_html(c) << "</th>";
           h << "</tr>\n";
         }
         for (std::size_t r = 0; r < b.rows.size(); ++r) {
           const std::string st = r < b.status.size() ? b.status[r] : "";
           h << (st.empty() ? "<tr>" : "<tr class=\"" + st + "\">");
           for (std::size_t k = 0; k < b.rows[r].size(); ++k)
-            h << (k + 1 == b.rows[r].size() && !st.empty() ? "<td class=\"result\">" : "<td>") << html_escape(b.rows[r][k])
+            h << (k + 1 == b.rows[r].size() && !st.empty() ? "<td class=\"result\">" : "<td>") << cell_html(b.rows[r][k])
               << "</td>";
           h << "</tr>\n";
         }

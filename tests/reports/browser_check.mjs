@@ -8,7 +8,8 @@
 // failed or reached outside file:/data: (the page must stand alone); an <img> not loaded (naturalWidth 0)
 // or a <figure> without one; fewer figures than --min-figures; a --heading missing among the h1/h2/h3;
 // a printed page count outside [--min-pages, --max-pages] (each h2 starts a page, reports/html.cpp's
-// print rule, so never fewer than the h2s + 1); a printed page with no text and no image (a blank page).
+// print rule, so never fewer than the h2s + 1); a printed page with no text and no image (a blank page);
+// a printed word cut off at the edge of the page (too wide a table or line).
 //
 // Chromium is driven over its DevTools protocol on a pipe (--remote-debugging-pipe: JSON messages ended
 // by NUL on file descriptors 3 and 4), with nothing but Node's own modules: no npm package to install.
@@ -169,19 +170,35 @@ try {
   for (const h of opt.headings) if (!page.headings.includes(h)) problems.push(`heading missing: "${h}" (the page has: ${page.headings.join(' | ')})`);
 
   // Print to PDF as a reader's "Print" would (A4, backgrounds: the PASS/FAIL row colours).
-  const { data } = await tab('Page.printToPDF', { paperWidth: 8.27, paperHeight: 11.69, printBackground: true });
+  const margin = 0.4;  // inches, Chromium's default, said here so that the printable area is known
+  const { data } = await tab('Page.printToPDF', {
+    paperWidth: 8.27, paperHeight: 11.69, printBackground: true,
+    marginLeft: margin, marginRight: margin, marginTop: margin, marginBottom: margin,
+  });
   writeFileSync(opt.pdf, Buffer.from(data, 'base64'));
-  const info = execFileSync('pdfinfo', [opt.pdf], { encoding: 'utf8' });
+  // poppler's notes on stderr ("no word list" for a page that is one figure) are kept out of the log.
+  const poppler = (tool, ...a) => execFileSync(tool, [...a, opt.pdf, ...(tool === 'pdftotext' ? ['-'] : [])],
+                                               { encoding: 'utf8', maxBuffer: 256 << 20, stdio: ['ignore', 'pipe', 'pipe'] });
+  const info = poppler('pdfinfo');
   const pages = Number(/^Pages:\s+(\d+)/m.exec(info)[1]);
   const minPages = Math.max(opt.minPages, page.h2 + 1);
   if (pages < minPages || pages > opt.maxPages) problems.push(`printed ${pages} pages, expected ${minPages}–${opt.maxPages}`);
   // A page with neither a letter (pdftotext: pages end in form feeds) nor an image (pdfimages -list: its
   // page number first) is blank: a page break too many.
-  const text = execFileSync('pdftotext', ['-layout', opt.pdf, '-'], { encoding: 'utf8', maxBuffer: 64 << 20 }).split('\f');
-  const withImage = new Set(execFileSync('pdfimages', ['-list', opt.pdf], { encoding: 'utf8' })
+  const text = poppler('pdftotext', '-layout').split('\f');
+  const withImage = new Set(poppler('pdfimages', '-list')
     .split('\n').slice(2).map((l) => Number(l.trim().split(/\s+/)[0])));
   for (let k = 1; k <= pages; ++k)
     if (!/\p{L}/u.test(text[k - 1] ?? '') && !withImage.has(k)) problems.push(`printed page ${k} is blank`);
+  // Chromium shrinks a page that is too wide (smaller text), up to a limit, then cuts it at the margin:
+  // no printed word may reach past the printable area (pdftotext -bbox: each word's box, in points).
+  const boxes = poppler('pdftotext', '-bbox');
+  let pageNo = 0, right = Infinity;
+  for (const m of boxes.matchAll(/<page width="([\d.]+)"|<word xMin="([\d.-]+)" yMin="[\d.-]+" xMax="([\d.-]+)"[^>]*>([^<]*)/g)) {
+    if (m[1]) { ++pageNo; right = Number(m[1]) - 72 * margin; continue; }
+    if (Number(m[3]) > right + 1 || Number(m[2]) < 72 * margin - 1)
+      problems.push(`printed page ${pageNo}: "${m[4]}" cut off at the page's edge (x ${Number(m[2]).toFixed(0)}–${Number(m[3]).toFixed(0)} pt, printable to ${right.toFixed(0)})`);
+  }
 
   console.log(`browser_check: ${opt.page}: ${page.images.length} images, ${page.figures.length} figures, ` +
               `${page.headings.length} headings, ${requests.size} requests, printed ${pages} pages to ${opt.pdf}`);

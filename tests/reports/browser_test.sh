@@ -3,7 +3,7 @@
 # Chromium (docs/reports.md, "Tests").
 #   browser_test.sh report       VIADUCT SOURCE_DIR OUT   report.html of a run of browser_campaign.json
 #   browser_test.sh verification VIADUCT SOURCE_DIR OUT   verification.html of five fast verification groups
-#   browser_test.sh self-test    VIADUCT SOURCE_DIR OUT   browser_broken.html: every problem must be named
+#   browser_test.sh self-test    VIADUCT SOURCE_DIR OUT   browser_broken.html: each of its faults must be named
 # A missing node, chromium or poppler fails the test saying what to install: CI installs them
 # (debian-packages.txt), so a skip would hide a machine that cannot run the test.
 set -eu
@@ -48,7 +48,7 @@ self-test)
                'failed request: file:.*no-such-figure.png' 'request outside the page: http://127.0.0.1:9' \
                'image not loaded (naturalWidth 0): "a file that is not there"' 'figure fig-not-drawn has no image' \
                '3 figures, expected at least 4' 'heading missing: "1 Inputs"' 'printed 3 pages, expected 1–2' \
-               'printed page 2 is blank'; do
+               'printed page 2 is blank' 'printed page 1: ".*" cut off at the page.s edge'; do
     grep -q -- "$fault" "$out/log" || { echo "browser test: the check did not report: $fault" >&2; exit 1; }
   done
   ;;

@@ -107,6 +107,22 @@ TEST_CASE("The HTML holds its figures as data URIs and escapes text", "[reports]
   CHECK(html.find("http") == std::string::npos);
 }
 
+TEST_CASE("A table cell's long word may break anywhere; its short words and the result column wrap as text", "[reports][html]") {
+  // Issue 41: a 1 000-character JSON value in the appendix's meta table, and a nowrap result column holding
+  // a sentence, made the tables 1 950 px wide at A4's 717; the printed page was cut at its margin.
+  Document doc{"t", "footer", {}, {}, {}};
+  const std::string json_value = "{\"build\":\"Release\",\"date_utc\":\"2026-12-24T15:44:49Z\",\"host\":\"vm\"}";
+  Block table{Block::Type::table, 2,  false,  "", "tab-x", "", {"item", "value"}, {{"last_run", json_value + " & more"}},
+              {"pass"},           {}, nullptr};
+  doc.blocks.push_back(table);
+  const std::string html = render_html(doc, {});
+  CHECK(html.find("<td>last_run</td><td class=\"result\"><span class=\"long\">{&quot;build&quot;:&quot;Release&quot;,") !=
+        std::string::npos);
+  CHECK(html.find("host&quot;:&quot;vm&quot;}</span> &amp; more</td>") != std::string::npos);
+  CHECK(html.find(".long{overflow-wrap:anywhere}") != std::string::npos);
+  CHECK(html.find("nowrap") == std::string::npos);
+}
+
 TEST_CASE("Every figure legend sits outside the axes, never over the data (plots.py)", "[reports][plots]") {
   // Issue 38: "upper left" legends covered the failing peaks. The script draws one- and two-column figures
   // with a peak in the top left corner and asserts no legend overlaps any axes nor leaves the figure.
