@@ -44,8 +44,9 @@ endif()
 # The HTML that people read, in a real browser (issue 41 item 4, docs/reports.md "Tests"): report.html of a
 # real run and verification.html opened in headless Chromium (Debian's chromium, driven by
 # tests/reports/browser_check.mjs with Debian's nodejs): no console error, no failed request, every figure
-# loaded, the headings, the printed PDF's page count; and the check's own self-test on a page broken on
-# purpose. A missing node or chromium fails them, naming the package (CI installs debian-packages.txt).
+# loaded, the headings, the printed PDF's page count, no blank page, no word cut off at the margin; and the
+# check's own self-test on a page broken on purpose. A missing node or chromium fails them, naming the
+# package (CI installs debian-packages.txt).
 function(viaduct_browser_test page name)
   add_test(NAME "reports: ${name}" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reports/browser_test.sh ${page} $<TARGET_FILE:viaduct>
                                            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/browser/${page})
