@@ -63,6 +63,11 @@ DofCombination beam_field_at(const BeamMesh& beam, double x, BeamField field) {
   const HermiteShape s = hermite_shape(xi, h);
   DofCombination c;
   c.dof = beam.element_dofs(e);
+  if (beam.is_joint(e)) {
+    if (field == BeamField::displacement) c.weight = {1 - xi, 0.0, xi, 0.0};
+    if (field == BeamField::slope) c.weight = {-1 / h, 0.0, 1 / h, 0.0};
+    return c;  // curvature: zero
+  }
   const auto& w = field == BeamField::displacement ? s.N : field == BeamField::slope ? s.dN : s.ddN;
   c.weight = w;
   return c;

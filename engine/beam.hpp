@@ -3,6 +3,7 @@
 // w is positive upwards; loads from gravity are negative.
 
 #include <array>
+#include <cstddef>
 #include <vector>
 
 namespace viaduct {
@@ -29,6 +30,11 @@ struct BeamMesh {
   std::vector<double> mu;  // per element, kg/m
   std::vector<int> w_dof;  // per node
   std::vector<int> theta_dof;
+  // Per element, 1 where it is a joint gap between two decks of a viaduct (issue 39): no stiffness or mass,
+  // and a field inside it interpolates the two deck ends' displacements linearly (no rotation, no
+  // curvature). Empty: no joint.
+  std::vector<char> joint;
+  bool is_joint(int e) const { return !joint.empty() && joint[static_cast<std::size_t>(e)] != 0; }
 
   int n_nodes() const { return static_cast<int>(node_x.size()); }
   int n_elements() const { return n_nodes() - 1; }
@@ -57,6 +63,8 @@ struct DofCombination {
 };
 
 enum class BeamField { displacement, slope, curvature };
+// In a joint element (BeamMesh::joint) the field is the straight line between the two deck ends'
+// displacements: a sleeper or a wheel over the gap rests on both ends, shared by distance.
 DofCombination beam_field_at(const BeamMesh& beam, double x, BeamField field);
 
 }  // namespace viaduct

@@ -552,6 +552,12 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
     return detail::in_blocks<InteractionOutcome>(inputs, [&](const std::vector<InteractionInput>& part) {
       return run_interaction_passages(structure, train, part, keep_history);
     });
+  // A bare viaduct (issue 39): the wheels would run on the decks themselves, over the joint gaps' break in
+  // the running surface, which no contact model here describes; with a track they run on the rail.
+  if (!structure.has_track() && structure.n_decks() > 1)
+    throw std::invalid_argument("interaction on a viaduct of " + std::to_string(structure.n_decks()) +
+                                " decks needs a track: without one the wheels would run over the joint gaps on the decks "
+                                "(moving forces run on a bare viaduct; give \"track\" for interaction)");
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<InteractionOutcome> out(inputs.size());
   if (inputs.empty()) return out;

@@ -119,6 +119,12 @@ void check_interaction_scheme(const SolverSettings& s, double element_m, double 
 double fe_step_s(double cutoff_hz) { return 1.0 / (steps_per_cutoff_period * cutoff_hz); }
 
 double bare_deck_cutoff_hz(const BridgeInput& bridge) {
+  if (bridge.deck_spans.size() > 1) {  // a viaduct: the highest of its decks', each alone
+    double f_cut = 0.0;
+    for (std::size_t d = 0; d < bridge.deck_spans.size(); ++d)
+      f_cut = std::max(f_cut, bare_deck_cutoff_hz(deck_alone(bridge, static_cast<int>(d))));
+    return f_cut;
+  }
   BridgeInput bare = bridge;
   bare.damping_ratio = 0.0;
   const StructureModel m = StructureModel::build(bare, std::nullopt);

@@ -43,10 +43,19 @@ struct BridgeInput {
   // settle_track_mass (engine/model_json.hpp) turns a stated `true` beside a track model into the
   // structure's mass, so that the engine always sees the structure alone under a modelled track.
   std::optional<bool> mass_includes_track;
+  // A viaduct (issue 39): the spans above, in order along the line, form consecutive decks of
+  // deck_spans[d] spans each (their sum the number of spans), each deck a beam of its own (no continuity
+  // of displacement or rotation across a joint), joint_gap_m between one deck's end and the next one's
+  // start. x (supports, sections) is measured along the line from the first deck's start. Empty: one deck,
+  // every span continuous (the single-deck bridge of before).
+  std::vector<int> deck_spans;
+  double joint_gap_m = 0.0;
 
+  int n_decks() const { return deck_spans.empty() ? 1 : static_cast<int>(deck_spans.size()); }
   double length_m() const {
     double l = 0.0;
     for (double s : spans_m) l += s;
+    if (deck_spans.size() > 1) l += joint_gap_m * static_cast<double>(deck_spans.size() - 1);
     return l;
   }
 };

@@ -53,6 +53,9 @@ SectionRecorder::SectionRecorder(const StructureModel& model, const OutputReques
     if (x < -tol || x > L + tol)
       throw std::invalid_argument("outputs.sections_m[" + std::to_string(k) + "] = " + format_number(x) +
                                   ": expected a bridge section within [0, " + format_number(L) + "] m");
+    if (model.n_decks() > 1 && model.deck_at(std::clamp(x, 0.0, L)) < 0)
+      throw std::invalid_argument("outputs.sections_m[" + std::to_string(k) + "] = " + format_number(x) +
+                                  ": expected a section on a deck, not in a joint gap between two decks");
     sections_.push_back({beam_field_at(bridge, std::clamp(x, 0.0, L), BeamField::displacement), x});
   }
   for (size_t k = 0; k < in.rail_sections_m.size(); ++k) {

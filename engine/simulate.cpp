@@ -13,11 +13,19 @@ namespace viaduct {
 
 namespace {
 // The deck alone (no track, no damping), as EN 1991-2 §6.4.6 reads n₀ and n₃: its n lowest frequencies.
-std::vector<double> bare_deck_frequencies_hz(const StructureModel& structure, int n) {
-  BridgeInput bare_in = structure.bridge_input();
+std::vector<double> bare_deck_frequencies_hz(const BridgeInput& deck, int n) {
+  BridgeInput bare_in = deck;
   bare_in.damping_ratio = 0.0;
   const StructureModel bare = StructureModel::build(bare_in, std::nullopt);
   return compute_modes(bare.stiffness(), bare.mass(), std::min(n, bare.n_dofs() - 1)).frequencies_hz;
+}
+// Each deck's (a viaduct's decks each alone, as they are designed; one deck otherwise).
+std::vector<std::vector<double>> each_deck_frequencies_hz(const StructureModel& structure, int n) {
+  const BridgeInput& b = structure.bridge_input();
+  if (structure.n_decks() == 1) return {bare_deck_frequencies_hz(b, n)};
+  std::vector<std::vector<double>> f;
+  for (int d = 0; d < structure.n_decks(); ++d) f.push_back(bare_deck_frequencies_hz(deck_alone(b, d), n));
+  return f;
 }
 
 PassageResult run(const StructureModel& structure, const PassageInput& input, bool keep_history) {
@@ -48,7 +56,9 @@ PassageResult run(const StructureModel& structure, const PassageInput& input, bo
 PassageResult simulate_passage(const StructureModel& structure, const PassageInput& input, bool keep_history) {
   // A step of more than a quarter period of the deck's first mode resolves no dynamics at all (dt 0.5 s
   // gave 2 steps and a zero response with exit 0, issue 18). The bare deck's n0 (the highest).
-  check_step_resolves_bridge(input.solver.dt_s, bare_deck_frequencies_hz(structure, 1).front(), "/solver/dt_s");
+  double n0 = 0.0;  // of a viaduct, its stiffest deck's
+  for (const auto& f : each_deck_frequencies_hz(structure, 1)) n0 = std::max(n0, f.front());
+  check_step_resolves_bridge(input.solver.dt_s, n0, "/solver/dt_s");
   PassageResult r = run(structure, input, keep_history);
   r.warnings = passage_warnings(structure, input, r);
   return r;
@@ -59,9 +69,11 @@ std::vector<std::string> passage_warnings(const StructureModel& structure, const
   std::vector<std::string> w;
   // Bare-bridge frequencies n₀ and n₃ (the deck alone, as EN 1991-2 §6.4.6 reads them).
   const BridgeInput& bare_in = structure.bridge_input();
-  const std::vector<double> f = bare_deck_frequencies_hz(structure, 3);
-  const double n0 = f.front(), n3 = f.back();
-  const double f_cut = std::max({30.0, 1.5 * n0, n3});  // EN 1990 A2.4.4.2.1(4)P
+  double f_cut = 0.0;  // a viaduct's: the highest of its decks'
+  for (const auto& f : each_deck_frequencies_hz(structure, 3)) {
+    const double n0 = f.front(), n3 = f.back();
+    f_cut = std::max(f_cut, std::max({30.0, 1.5 * n0, n3}));  // EN 1990 A2.4.4.2.1(4)P
+  }
   // The measured convergence rule (issue 38, docs/engine.md "Time step"): 1 ms read a deck on elastic
   // bearings 7.6 % high at 300 km/h under the former 1/(10·f_cut) rule, silently.
   if (input.solver.dt_s > fe_step_s(f_cut) * (1 + 1e-9))

@@ -62,6 +62,7 @@ std::vector<double> bridge_node_positions(const BridgeInput& bridge) {
   if (bridge.spans_m.empty()) throw FieldError("bridge", "/spans_m", "found none, expected at least one span");
   if (!(bridge.element_m > 0))
     throw FieldError("bridge", "/element_m", "found " + format_number(bridge.element_m) + ", expected > 0");
+  const std::vector<DeckExtent> decks = deck_extents(bridge);
   std::vector<double> x{0.0};
   double start = 0.0;
   for (size_t s = 0; s < bridge.spans_m.size(); ++s) {
@@ -77,8 +78,75 @@ std::vector<double> bridge_node_positions(const BridgeInput& bridge) {
     }
     for (long i = 1; i <= n; ++i) x.push_back(start + L * static_cast<double>(i) / static_cast<double>(n));
     start += L;
+    // A viaduct: the next deck starts a joint gap further on, its first node apart from this deck's last.
+    if (std::find_if(decks.begin(), decks.end(), [&](const DeckExtent& d) { return d.first_span == int(s) + 1; }) !=
+        decks.end()) {
+      start += bridge.joint_gap_m;
+      x.push_back(start);
+    }
   }
   return x;
+}
+
+std::vector<DeckExtent> deck_extents(const BridgeInput& b) {
+  const int n_spans = static_cast<int>(b.spans_m.size());
+  std::vector<int> counts = b.deck_spans;
+  if (counts.empty()) counts.push_back(n_spans);
+  int total = 0;
+  for (std::size_t d = 0; d < counts.size(); ++d) {
+    if (counts[d] < 1)
+      throw FieldError("bridge", "/decks/" + std::to_string(d) + "/spans_m",
+                       "found " + std::to_string(counts[d]) + " spans, expected at least one span per deck");
+    total += counts[d];
+  }
+  if (total != n_spans)
+    throw FieldError("bridge", "/decks",
+                     "found decks of " + std::to_string(total) + " spans in all, expected the " + std::to_string(n_spans) +
+                         " spans of the bridge");
+  if (counts.size() > 1 && !(b.joint_gap_m >= min_joint_gap_m))
+    throw FieldError("bridge", "/joint_gap_m",
+                     "found " + format_number(b.joint_gap_m) + " m, expected at least " + format_number(min_joint_gap_m) +
+                         " m between two decks (deck ends in contact are one continuous deck, not a joint)");
+  std::vector<DeckExtent> decks;
+  double x = 0.0;
+  int span = 0;
+  for (std::size_t d = 0; d < counts.size(); ++d) {
+    DeckExtent e;
+    e.x_begin_m = x;
+    e.first_span = span;
+    e.n_spans = counts[d];
+    for (int k = 0; k < counts[d]; ++k) x += b.spans_m[static_cast<std::size_t>(span++)];
+    e.x_end_m = x;
+    decks.push_back(e);
+    x += b.joint_gap_m;
+  }
+  return decks;
+}
+
+BridgeInput deck_alone(const BridgeInput& b, int d) {
+  const std::vector<DeckExtent> decks = deck_extents(b);
+  const DeckExtent& e = decks.at(static_cast<std::size_t>(d));
+  BridgeInput one = b;
+  one.deck_spans.clear();
+  one.joint_gap_m = 0.0;
+  auto part = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin() + e.first_span, v.begin() + e.first_span + e.n_spans);
+  };
+  one.spans_m = part(b.spans_m);
+  one.EI_Nm2 = part(b.EI_Nm2);
+  one.mass_kg_per_m = part(b.mass_kg_per_m);
+  one.supports.clear();
+  const double tol = 1e-6 * std::max(1.0, b.length_m());
+  for (const BridgeSupport& sup : b.supports)
+    if (sup.x_m >= e.x_begin_m - tol && sup.x_m <= e.x_end_m + tol) {
+      BridgeSupport local = sup;
+      local.x_m = std::clamp(sup.x_m - e.x_begin_m, 0.0, e.x_end_m - e.x_begin_m);
+      one.supports.push_back(local);
+    }
+  if (!b.supports.empty() && one.supports.empty())
+    throw FieldError("bridge", "/decks/" + std::to_string(d) + "/supports",
+                     "found none on deck " + std::to_string(d + 1) + ", expected its supports (a deck without supports falls)");
+  return one;
 }
 
 namespace {
@@ -86,8 +154,9 @@ namespace {
 // DOF numbering and the matrices' triplets while a model is assembled.
 struct Assembly {
   int next = 0;
-  Triplets tm, tk, tc;  // everything but the deck beam: mass, stiffness, damping (the track)
-  Triplets tmb, tkb;    // the deck beam's mass and stiffness (Rayleigh damping is fitted on them)
+  Triplets tm, tk, tc;                       // everything but the deck beam: mass, stiffness, damping (the track)
+  Triplets tmb, tkb;                         // the deck beam's mass and stiffness (Rayleigh damping is fitted on them)
+  std::vector<Triplets> deck_tmb, deck_tkb;  // a viaduct's: each deck's own
   int new_dof() { return next++; }
 };
 
@@ -119,9 +188,39 @@ BeamMesh rail_mesh(const TrackInput& tr, double L, Assembly& a) {
 }
 
 // The deck beam's nodes and each element's span properties (no DOFs yet).
-BeamMesh bridge_mesh(const BridgeInput& b) {
+BeamMesh bridge_mesh(const BridgeInput& b, std::vector<DeckExtent>& decks) {
   BeamMesh bridge;
   bridge.node_x = bridge_node_positions(b);
+  if (decks.size() > 1) {
+    // A viaduct: each element takes its span's properties; between two decks a joint element (none).
+    bridge.joint.assign(static_cast<std::size_t>(bridge.n_elements()), 0);
+    std::size_t d = 0;
+    int span = 0;
+    double span_end = b.spans_m[0];
+    decks[0].first_node = 0;
+    for (int e = 0; e < bridge.n_elements(); ++e) {
+      const double xm = 0.5 * (bridge.node_x[e] + bridge.node_x[e + 1]);
+      if (xm > decks[d].x_end_m) {  // the joint after deck d
+        decks[d].last_node = e;
+        decks[d + 1].first_node = e + 1;
+        bridge.joint[static_cast<std::size_t>(e)] = 1;
+        bridge.EI.push_back(0.0);
+        bridge.mu.push_back(0.0);
+        ++d;
+        span = decks[d].first_span;
+        span_end = decks[d].x_begin_m + b.spans_m[static_cast<std::size_t>(span)];
+        continue;
+      }
+      while (xm > span_end && span + 1 < decks[d].first_span + decks[d].n_spans)
+        span_end += b.spans_m[static_cast<std::size_t>(++span)];
+      bridge.EI.push_back(b.EI_Nm2[static_cast<std::size_t>(span)]);
+      bridge.mu.push_back(b.mass_kg_per_m[static_cast<std::size_t>(span)]);
+    }
+    decks.back().last_node = bridge.n_nodes() - 1;
+    return bridge;
+  }
+  decks[0].first_node = 0;
+  decks[0].last_node = bridge.n_nodes() - 1;
   double span_end = b.spans_m[0];
   int span = 0;
   for (int e = 0; e < bridge.n_elements(); ++e) {
@@ -162,12 +261,22 @@ std::vector<int> number_bridge_dofs(const BridgeInput& b, const std::vector<Brid
 
 // The deck's consistent mass and stiffness, and the elastic supports' springs.
 void add_bridge(const BeamMesh& bridge, const std::vector<BridgeSupport>& supports, const std::vector<int>& support_node,
-                Assembly& a) {
+                const std::vector<DeckExtent>& decks, Assembly& a) {
+  if (decks.size() > 1) a.deck_tmb.resize(decks.size()), a.deck_tkb.resize(decks.size());
+  std::size_t d = 0;
   for (int e = 0; e < bridge.n_elements(); ++e) {
+    if (bridge.is_joint(e)) {  // no stiffness, no mass: the decks meet only through the track
+      ++d;
+      continue;
+    }
     const double h = bridge.node_x[e + 1] - bridge.node_x[e];
     const auto dofs = bridge.element_dofs(e);
     add_element(a.tmb, dofs, beam_element_consistent_mass(bridge.mu[e], h));
     add_element(a.tkb, dofs, beam_element_stiffness(bridge.EI[e], h));
+    if (decks.size() > 1) {  // each deck's own, for its own Rayleigh damping
+      add_element(a.deck_tmb[d], dofs, beam_element_consistent_mass(bridge.mu[e], h));
+      add_element(a.deck_tkb[d], dofs, beam_element_stiffness(bridge.EI[e], h));
+    }
   }
   for (size_t k = 0; k < supports.size(); ++k) {
     const int node = support_node[k];
@@ -306,6 +415,38 @@ RayleighFit fit_rayleigh(const SparseMatrix& K, const SparseMatrix& M, const Spa
   return fit;
 }
 
+// A viaduct's decks are beams of their own: each must stand on its supports (a deck without any falls,
+// one with a single bearing and no clamp turns about it).
+void check_each_deck_supported(const std::vector<DeckExtent>& decks, const std::vector<BridgeSupport>& supports,
+                               double node_tol) {
+  for (std::size_t d = 0; d < decks.size(); ++d) {
+    int vertical = 0, rotational = 0;
+    for (const BridgeSupport& sup : supports)
+      if (sup.x_m >= decks[d].x_begin_m - node_tol && sup.x_m <= decks[d].x_end_m + node_tol) {
+        vertical += sup.vertical.kind != SupportStiffness::Kind::free;
+        rotational += sup.rotational.kind != SupportStiffness::Kind::free;
+      }
+    if (vertical >= 2 || (vertical >= 1 && rotational >= 1)) continue;
+    throw FieldError("bridge", "/decks/" + std::to_string(d) + "/supports",
+                     "found " + std::to_string(vertical) + " vertical and " + std::to_string(rotational) +
+                         " rotational restraint(s) on deck " + std::to_string(d + 1) +
+                         ": a mechanism, expected at least two vertical supports or one clamped support");
+  }
+}
+
+bool same_stiffness(const SupportStiffness& a, const SupportStiffness& b) { return a.kind == b.kind && a.value == b.value; }
+
+bool same_deck(const BridgeInput& a, const BridgeInput& b) {
+  if (a.spans_m != b.spans_m || a.EI_Nm2 != b.EI_Nm2 || a.mass_kg_per_m != b.mass_kg_per_m ||
+      a.supports.size() != b.supports.size())
+    return false;
+  for (std::size_t k = 0; k < a.supports.size(); ++k)
+    if (a.supports[k].x_m != b.supports[k].x_m || !same_stiffness(a.supports[k].vertical, b.supports[k].vertical) ||
+        !same_stiffness(a.supports[k].rotational, b.supports[k].rotational))
+      return false;
+  return true;
+}
+
 }  // namespace
 
 StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::optional<TrackInput>& track) {
@@ -318,11 +459,21 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   const std::vector<BridgeSupport> supports = supports_of(bridge_in);
   const double node_tol = 1e-6 * std::max(1.0, L);
   Assembly a;
+  s.decks_ = deck_extents(bridge_in);
+  if (track && s.decks_.size() > 1 && !(bridge_in.joint_gap_m < track->sleeper_spacing_m))
+    throw FieldError("bridge", "/joint_gap_m",
+                     "found " + format_number(bridge_in.joint_gap_m) + " m, expected less than the track's sleeper spacing (" +
+                         format_number(track->sleeper_spacing_m) +
+                         " m): the model rests a sleeper over a joint on both deck ends through its ballast, which holds "
+                         "while no more than one sleeper lies over the gap");
   // DOFs: the rail's first, then the deck's, then each sleeper's and ballast's.
   if (track) s.rail_ = rail_mesh(*track, L, a);
-  s.bridge_ = bridge_mesh(bridge_in);
+  s.bridge_ = bridge_mesh(bridge_in, s.decks_);
   const std::vector<int> support_node = number_bridge_dofs(bridge_in, supports, node_tol, s.bridge_, a);
-  add_bridge(s.bridge_, supports, support_node, a);
+  if (s.decks_.size() > 1) check_each_deck_supported(s.decks_, supports, node_tol);
+  s.supports_ = supports;
+  s.support_node_ = support_node;
+  add_bridge(s.bridge_, supports, support_node, s.decks_, a);
   if (track) {
     const double transition = checked_end_transition_m(*track, node_tol);
     s.end_transition_m_ = std::max(0.0, transition);
@@ -336,10 +487,133 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   s.M_ = to_sparse(n, a.tm) + s.M_bridge_;
   s.K_ = to_sparse(n, a.tk) + K_bridge;
   const SparseMatrix C_track = to_sparse(n, a.tc);
-  s.rayleigh_ = fit_rayleigh(s.K_, s.M_, s.M_bridge_, K_bridge, bridge_in, s.has_track_);
-  s.C_ = C_track + s.rayleigh_.alpha_per_s * s.M_bridge_ + s.rayleigh_.beta_s * K_bridge;
+  if (s.decks_.size() == 1) {
+    s.rayleigh_ = fit_rayleigh(s.K_, s.M_, s.M_bridge_, K_bridge, bridge_in, s.has_track_);
+    s.deck_rayleigh_ = {s.rayleigh_};
+    s.C_ = C_track + s.rayleigh_.alpha_per_s * s.M_bridge_ + s.rayleigh_.beta_s * K_bridge;
+  } else {
+    // A viaduct: each deck's α, β fitted on it as the single-deck bridge it would be under the same track
+    // (the chain's modes come in near-equal groups, one per deck, on which one fit is ill-posed), then
+    // C_B = Σ (α_d M_Bd + β_d K_Bd). Decks alike share one fit.
+    std::vector<BridgeInput> alone;
+    s.C_ = C_track;
+    for (int d = 0; d < static_cast<int>(s.decks_.size()); ++d) {
+      alone.push_back(deck_alone(bridge_in, d));
+      std::size_t same = 0;
+      while (same < alone.size() - 1 && !same_deck(alone[same], alone.back())) ++same;
+      s.deck_rayleigh_.push_back(same < alone.size() - 1 ? s.deck_rayleigh_[same]
+                                                         : StructureModel::build(alone.back(), track).rayleigh());
+      const RayleighFit& f = s.deck_rayleigh_.back();
+      s.C_ += f.alpha_per_s * to_sparse(n, a.deck_tmb[static_cast<std::size_t>(d)]) +
+              f.beta_s * to_sparse(n, a.deck_tkb[static_cast<std::size_t>(d)]);
+    }
+    s.rayleigh_ = s.deck_rayleigh_.front();
+  }
   s.C_.makeCompressed();
   return s;
+}
+
+int StructureModel::deck_at(double x_m) const {
+  const double tol = 1e-9 * std::max(1.0, bridge_.x_end());
+  for (std::size_t d = 0; d < decks_.size(); ++d)
+    if (x_m >= decks_[d].x_begin_m - tol && x_m <= decks_[d].x_end_m + tol) return static_cast<int>(d);
+  return -1;
+}
+
+namespace {
+double element_shear(const BeamMesh& beam, int e, const Vector& q) {
+  const double h = beam.node_x[e + 1] - beam.node_x[e];
+  // w''' of the cubic: (12 w1 + 6h θ1 − 12 w2 + 6h θ2) / h³
+  const std::array<double, 4> dddN{12 / (h * h * h), 6 / (h * h), -12 / (h * h * h), 6 / (h * h)};
+  const auto dofs = beam.element_dofs(e);
+  double c = 0.0;
+  for (int i = 0; i < 4; ++i)
+    if (dofs[i] >= 0) c += dddN[i] * q[dofs[i]];
+  return beam.EI[e] * c;
+}
+double dof_value(const Vector& q, int dof) { return dof >= 0 ? q[dof] : 0.0; }
+}  // namespace
+
+double StructureModel::bridge_shear(const Vector& q, double x_m, bool from_left) const {
+  const double tol = 1e-9 * std::max(1.0, bridge_.x_end());
+  const int node = bridge_.node_at(x_m, tol);
+  int e = 0;
+  if (node >= 0) {
+    e = from_left ? node - 1 : node;
+    e = std::clamp(e, 0, bridge_.n_elements() - 1);
+  } else {
+    double xi = 0.0;
+    e = bridge_.element_at(x_m, &xi);
+  }
+  if (bridge_.is_joint(e)) return 0.0;  // nothing is carried across a joint
+  return element_shear(bridge_, e, q);
+}
+
+std::vector<double> StructureModel::support_reactions(const Vector& q, const std::vector<DeckLoad>& loads) const {
+  std::vector<double> r;
+  for (std::size_t k = 0; k < supports_.size(); ++k) {
+    const int node = support_node_[k];
+    if (supports_[k].vertical.kind == SupportStiffness::Kind::elastic) {
+      r.push_back(-supports_[k].vertical.value * dof_value(q, bridge_.w_dof[node]));
+      continue;
+    }
+    if (supports_[k].vertical.kind == SupportStiffness::Kind::free) {
+      r.push_back(0.0);
+      continue;
+    }
+    // Rigid: the w row of K_e·u_e of the deck elements at the node (the force the deck needs there) less
+    // the loads' consistent share at the removed DOF (what the support takes straight from the load).
+    double force = 0.0;
+    for (int e : {node - 1, node}) {
+      if (e < 0 || e >= bridge_.n_elements() || bridge_.is_joint(e)) continue;
+      const double h = bridge_.node_x[e + 1] - bridge_.node_x[e];
+      const ElementMatrix ke = beam_element_stiffness(bridge_.EI[e], h);
+      const auto dofs = bridge_.element_dofs(e);
+      const int row = e == node ? 0 : 2;
+      for (int c = 0; c < 4; ++c) force += ke[4 * row + c] * dof_value(q, dofs[c]);
+    }
+    for (const DeckLoad& p : loads) {
+      if (!bridge_.contains(p.x_m)) continue;
+      double xi = 0.0;
+      const int e = bridge_.element_at(p.x_m, &xi);
+      const DofCombination nw = beam_field_at(bridge_, p.x_m, BeamField::displacement);
+      if (e == node) force += p.load_N * nw.weight[0];
+      if (e + 1 == node) force += p.load_N * nw.weight[2];
+    }
+    // With a track the loads reach the deck through the sub-ballast (or the under-sleeper pads): the
+    // share of those springs' forces at the removed DOF goes straight to the support too.
+    if (has_track_)
+      for (const SleeperRecord& sl : sleepers_) {
+        if (!sl.on_bridge) continue;
+        double xi = 0.0;
+        const int e = bridge_.element_at(sl.x_m, &xi);
+        if (e != node && e + 1 != node) continue;
+        const DofCombination below = beam_field_at(bridge_, sl.x_m, BeamField::displacement);
+        const bool ballast = sl.ballast_dof >= 0;
+        const double k = ballast ? track_input_->subballast_stiffness_N_per_m : track_input_->under_sleeper_pad_stiffness_N_per_m;
+        const double above = q[ballast ? sl.ballast_dof : sl.sleeper_dof];
+        force -= k * (above - below.evaluate(q)) * below.weight[e == node ? 0 : 2];
+      }
+    r.push_back(force);
+  }
+  return r;
+}
+
+std::vector<DeckEnds> StructureModel::deck_ends(const Vector& q) const {
+  std::vector<DeckEnds> ends;
+  for (const DeckExtent& d : decks_)
+    ends.push_back({dof_value(q, bridge_.w_dof[d.first_node]), dof_value(q, bridge_.theta_dof[d.first_node]),
+                    dof_value(q, bridge_.w_dof[d.last_node]), dof_value(q, bridge_.theta_dof[d.last_node])});
+  return ends;
+}
+
+std::vector<JointState> StructureModel::joint_states(const Vector& q) const {
+  const std::vector<DeckEnds> ends = deck_ends(q);
+  std::vector<JointState> joints;
+  for (std::size_t d = 0; d + 1 < decks_.size(); ++d)
+    joints.push_back({static_cast<int>(d), decks_[d].x_end_m, decks_[d + 1].x_begin_m,
+                      ends[d].theta_end_rad - ends[d + 1].theta_begin_rad, ends[d + 1].w_begin_m - ends[d].w_end_m});
+  return joints;
 }
 
 double StructureModel::bridge_moment(const double* q, int stride, double x_m) const {
@@ -354,7 +628,11 @@ double StructureModel::bridge_moment(const double* q, int stride, double x_m) co
       if (dofs[i] >= 0) c += sh.ddN[i] * q[static_cast<std::ptrdiff_t>(dofs[i]) * stride];
     return bridge_.EI[e] * c;
   };
-  if (node > 0 && node < bridge_.n_nodes() - 1) return 0.5 * (element_curvature(node - 1, 1.0) + element_curvature(node, 0.0));
+  if (node > 0 && node < bridge_.n_nodes() - 1) {
+    if (bridge_.is_joint(node)) return element_curvature(node - 1, 1.0);  // a deck's last node: its side alone
+    if (bridge_.is_joint(node - 1)) return element_curvature(node, 0.0);  // a deck's first node
+    return 0.5 * (element_curvature(node - 1, 1.0) + element_curvature(node, 0.0));
+  }
   double xi = 0.0;
   const int e = bridge_.element_at(x_m, &xi);
   return element_curvature(e, xi);
@@ -362,6 +640,18 @@ double StructureModel::bridge_moment(const double* q, int stride, double x_m) co
 
 std::vector<BridgeSupport> supports_of(const BridgeInput& b) {
   if (!b.supports.empty()) return b.supports;
+  if (b.deck_spans.size() > 1) {  // a viaduct: every span end of every deck
+    std::vector<BridgeSupport> supports;
+    for (const DeckExtent& d : deck_extents(b)) {
+      double x = d.x_begin_m;
+      supports.push_back({x, SupportStiffness::rigid(), SupportStiffness::free()});
+      for (int k = 0; k < d.n_spans; ++k) {
+        x += b.spans_m[static_cast<std::size_t>(d.first_span + k)];
+        supports.push_back({x, SupportStiffness::rigid(), SupportStiffness::free()});
+      }
+    }
+    return supports;
+  }
   std::vector<BridgeSupport> supports{{0.0, SupportStiffness::rigid(), SupportStiffness::free()}};
   double x = 0.0;
   for (double span : b.spans_m) {

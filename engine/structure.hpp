@@ -33,6 +33,42 @@ struct SleeperRecord {
   bool on_bridge;
 };
 
+// One deck of the line (a viaduct's, issue 39; a single-deck bridge has one): where it lies on the x axis
+// and which of BridgeInput::spans_m it holds.
+struct DeckExtent {
+  double x_begin_m = 0.0;
+  double x_end_m = 0.0;
+  int first_span = 0;
+  int n_spans = 0;
+  int first_node = 0;  // its first and last node in the bridge mesh
+  int last_node = 0;
+};
+
+// A vertical point load on the deck (downward positive), for the support reactions of a static state.
+struct DeckLoad {
+  double x_m = 0.0;
+  double load_N = 0.0;
+};
+
+// The two deck ends at a joint in a state q (issue 39): the rotation between the decks θ₁ + θ₂ =
+// θ_end(left deck) − θ_begin(right deck) (θ = w', positive when both decks sag towards the joint, the
+// kink the track over it takes), and the step of the right deck's end over the left one's (EN 1991-2
+// 6.5.4.5.2's deck-end vertical displacement relative to the neighbour).
+struct JointState {
+  int left_deck = 0;  // 0-based; the right deck is left_deck + 1
+  double x_left_m = 0.0, x_right_m = 0.0;
+  double rotation_rad = 0.0;
+  double step_m = 0.0;  // w_begin(right) − w_end(left)
+};
+
+// A deck's ends in a state q: displacement w (m, up positive) and rotation θ = w' (rad) at its first and
+// last node. At an abutment the embankment neither moves nor rotates: θ and w there are the deck's
+// rotation and displacement relative to it.
+struct DeckEnds {
+  double w_begin_m = 0.0, theta_begin_rad = 0.0;
+  double w_end_m = 0.0, theta_end_rad = 0.0;
+};
+
 class StructureModel {
  public:
   // Validates what the JSON layer cannot (mesh fits, supports at nodes) and throws std::invalid_argument.
@@ -59,10 +95,35 @@ class StructureModel {
   // Mass matrix of the bridge beam alone (zero elsewhere): used to tell bridge-dominated modes apart.
   const SparseMatrix& bridge_mass() const { return M_bridge_; }
 
-  // Bending moment M = EI·w'' at a bridge section (sagging positive); at a node the mean of both sides.
+  // Bending moment M = EI·w'' at a bridge section (sagging positive); at a node the mean of both sides
+  // (the deck's side alone at a deck end next to a joint).
   double bridge_moment(const Vector& q, double x_m) const { return bridge_moment(q.data(), 1, x_m); }
   // The same of a state whose entry p is q[p · stride] (one column of interleaved states).
   double bridge_moment(const double* q, int stride, double x_m) const;
+
+  // ---- A viaduct's decks (issue 39; one deck for a single-deck bridge) ----
+  const std::vector<DeckExtent>& decks() const { return decks_; }
+  int n_decks() const { return static_cast<int>(decks_.size()); }
+  // The deck holding x (its ends included), or −1 in a joint gap or off the bridge.
+  int deck_at(double x_m) const;
+  // Each deck's own Rayleigh fit (a viaduct fits each deck as the single-deck bridge it would be under the
+  // same track: one fit on the chain would meet n nearly equal frequencies); rayleigh() is the first's.
+  const std::vector<RayleighFit>& deck_rayleigh() const { return deck_rayleigh_; }
+
+  // ---- Static load effects of a state q (issue 39) ----
+  // Shear force V = dM/dx = EI·w''' (N) at x: M sagging positive, so V > 0 where M rises along x (the
+  // left part pushed up). Constant over an element (cubic w): exact between loads when the loads act at
+  // nodes, as under a static point load at a node. At a node the element on the right, or on the left with
+  // from_left; the jump of V at a support is its reaction.
+  double bridge_shear(const Vector& q, double x_m, bool from_left = false) const;
+  // The vertical force on the deck from each support (supports_of order; N, upward positive: negative is
+  // uplift, the bearing pulling the deck down) in the static state q under the point loads `loads` (the
+  // loads q answers): at a rigid support the nodal forces of its elements K_e·u_e less the share of the
+  // loads the removed DOF carried, at an elastic one −k·w. Static only: inertia and damping forces of a
+  // dynamic state are not in it.
+  std::vector<double> support_reactions(const Vector& q, const std::vector<DeckLoad>& loads = {}) const;
+  std::vector<DeckEnds> deck_ends(const Vector& q) const;
+  std::vector<JointState> joint_states(const Vector& q) const;
 
  private:
   int n_dofs_ = 0;
@@ -74,6 +135,10 @@ class StructureModel {
   double end_transition_m_ = 0.0;
   BridgeInput bridge_input_;
   std::optional<TrackInput> track_input_;
+  std::vector<DeckExtent> decks_;
+  std::vector<RayleighFit> deck_rayleigh_;
+  std::vector<BridgeSupport> supports_;
+  std::vector<int> support_node_;
 };
 
 // Mesh of the bridge beam: spans divided into whole elements of element_m.
@@ -81,5 +146,15 @@ std::vector<double> bridge_node_positions(const BridgeInput& bridge);
 // The bridge's supports: as given, or by default rigid vertical, free rotation at every span end
 // (simply supported / continuous).
 std::vector<BridgeSupport> supports_of(const BridgeInput& b);
+
+// The shortest joint gap between two decks: two deck ends closer than this are one deck or a hinge,
+// neither of which a viaduct's joint is (mesh nodes closer than this would be one node).
+inline constexpr double min_joint_gap_m = 1e-3;
+// The decks of a bridge along the line (first_node/last_node left 0), checked: deck_spans positive and
+// adding up to the spans, and a joint gap of at least min_joint_gap_m between decks (FieldError).
+std::vector<DeckExtent> deck_extents(const BridgeInput& b);
+// Deck d alone as a single-deck bridge (x from its own start, its supports shifted), with the bridge's
+// damping and mesh.
+BridgeInput deck_alone(const BridgeInput& b, int d);
 
 }  // namespace viaduct

@@ -1,0 +1,58 @@
+// Issue 39: a chain of three simply supported 25 m decks under HSLM-A moving forces, each deck's
+// mid-span response against the same deck analysed alone (a bare viaduct: the decks share nothing, so
+// each must read as its own single-span bridge, only later in time).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "engine/model_checks.hpp"
+#include "engine/passage.hpp"
+#include "engine/structure.hpp"
+#include "eurocode/trains.hpp"
+
+using namespace viaduct;
+
+TEST_CASE("Three simply supported decks under HSLM-A1 read as each deck alone, within 1 %", "[eurocode][viaduct]") {
+  constexpr double L = 25.0, gap = 0.1, mu = 15000.0, zeta = 0.02;
+  const std::vector<double> EI{4.0e10, 5.5e10, 4.0e10};  // deck 2 stiffer: its own Rayleigh fit and response
+  BridgeInput chain;
+  chain.spans_m.assign(3, L);
+  chain.EI_Nm2 = EI;
+  chain.mass_kg_per_m.assign(3, mu);
+  chain.deck_spans = {1, 1, 1};
+  chain.joint_gap_m = gap;
+  chain.damping_ratio = zeta;
+  chain.element_m = 0.5;
+  // Near resonance of decks 1 and 3: n0 = π/(2L²)·√(EI/μ) = 4.10 Hz, v = n0·D = 4.10 × 18 m.
+  const double n0 = M_PI / (2 * L * L) * std::sqrt(EI[0] / mu);
+  const double v = n0 * 18.0;
+  PassageInput in;
+  in.bridge = chain;
+  in.axles = eurocode::hslm_a_axles(1);
+  in.speed_m_per_s = v;
+  in.solver.dt_s = fe_step_s(bare_deck_cutoff_hz(chain));
+  in.solver.free_vibration_s = 0.5;
+  for (int d = 0; d < 3; ++d) in.outputs.sections_m.push_back(d * (L + gap) + L / 2);
+  const StructureModel viaduct = StructureModel::build(chain, std::nullopt);
+  REQUIRE(viaduct.deck_rayleigh().size() == 3);
+  const PassageResult r = run_moving_force_passage(viaduct, in, false);
+
+  for (int d = 0; d < 3; ++d) {
+    PassageInput one = in;
+    one.bridge = deck_alone(chain, d);
+    one.outputs.sections_m = {L / 2};
+    // The chain's deck d keeps vibrating while the train crosses the decks after it.
+    one.solver.free_vibration_s = in.solver.free_vibration_s + (2 - d) * (L + gap) / v;
+    const StructureModel alone = StructureModel::build(one.bridge, std::nullopt);
+    const PassageResult ra = run_moving_force_passage(alone, one, false);
+    INFO("deck " << d + 1 << ": in the chain " << r.sections[d].max_abs_acceleration_ms2 << " m/s², "
+                 << r.sections[d].max_abs_displacement_m << " m; alone " << ra.sections[0].max_abs_acceleration_ms2 << " m/s², "
+                 << ra.sections[0].max_abs_displacement_m << " m");
+    CHECK(viaduct.deck_rayleigh()[d].alpha_per_s == Approx(alone.rayleigh().alpha_per_s).epsilon(1e-12));
+    CHECK(r.sections[d].max_abs_acceleration_ms2 == Approx(ra.sections[0].max_abs_acceleration_ms2).epsilon(0.01));
+    CHECK(r.sections[d].max_abs_displacement_m == Approx(ra.sections[0].max_abs_displacement_m).epsilon(0.01));
+    CHECK(r.sections[d].max_bending_moment_Nm == Approx(ra.sections[0].max_bending_moment_Nm).epsilon(0.01));
+  }
+  // The resonant decks answer far above the static: the check is not between two zeros.
+  CHECK(r.sections[0].max_abs_acceleration_ms2 > 2.0);
+  CHECK(r.sections[0].max_abs_acceleration_ms2 > 1.5 * r.sections[1].max_abs_acceleration_ms2);
+}
