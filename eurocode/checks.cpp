@@ -207,6 +207,33 @@ Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCas
   return v;
 }
 
+Verdict check_deck_end_displacement(double step_m, DeckEnd end, std::optional<GoverningCase> g, const DesignLimits& l) {
+  const bool abut = end == DeckEnd::abutment;
+  const std::string what =
+      abut ? "deck end vertical displacement relative to the embankment" : "vertical displacement between the ends of two decks";
+  const std::string clause = "EN 1991-2 6.5.4.5.2";
+  if (l.deck_end_displacement_m) {
+    Verdict v = compare(abut ? "deck_end_displacement_abutment" : "deck_end_displacement_between_decks", what, "m",
+                        std::abs(step_m), *l.deck_end_displacement_m, clause, std::move(g));
+    v.note = "the limit depends on the maximum line speed: the campaign's value is the one for its line";
+    return v;
+  }
+  Verdict v;
+  v.id = abut ? "deck_end_displacement_abutment" : "deck_end_displacement_between_decks";
+  v.quantity = what;
+  v.unit = "m";
+  v.value = std::abs(step_m);
+  v.governing = std::move(g);
+  v.clause = clause;
+  v.status = CheckStatus::not_checked;
+  v.limit_unverified = true;
+  v.limit_source = "none: the clause's values (3 mm up to 160 km/h, 2 mm above, from memory) are not confirmed";
+  v.note =
+      "give limits.deck_end_displacement_m with its source (EN 1991-2 6.5.4.5.2 as read, a National Annex or the "
+      "railway's rule) to check it";
+  return v;
+}
+
 // A group's maximum design speed (km/h): 1.2 x the line speed, or 1.2 x the trains' permitted speed below it.
 static double design_speed_kmh(const GroupSpeeds& g, double line_m_per_s) {
   const double v = g.permitted_speed_m_per_s ? std::min(*g.permitted_speed_m_per_s, line_m_per_s) : line_m_per_s;

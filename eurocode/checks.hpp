@@ -104,6 +104,13 @@ enum class DeckEnd { abutment, between_decks };
 Verdict check_end_rotation(double rotation_rad, DeckEnd end, std::optional<GoverningCase> g = {},
                            const DesignLimits& limits = DesignLimits::recommended());
 
+// Deck-end vertical displacement relative to the adjacent construction, EN 1991-2 6.5.4.5.2 (issue 39):
+// |step| (m) at an abutment (the deck end's own w) or a joint (JointState::step_m) against
+// limits.deck_end_displacement_m, which has no default (the clause's values are unconfirmed, see
+// limits.hpp): not_checked, with the value shown, until the campaign gives the limit and its source.
+Verdict check_deck_end_displacement(double step_m, DeckEnd end, std::optional<GoverningCase> g = {},
+                                    const DesignLimits& limits = DesignLimits::recommended());
+
 // ---- Passenger comfort, EN 1990 A2.4.4.3, Table A2.9 [Vs]: car-body vertical acceleration b_v ----
 // b_v is measured in the passenger vehicles: callers pass the largest over passenger vehicles only.
 enum class ComfortLevel { very_good, good, acceptable };

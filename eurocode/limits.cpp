@@ -57,6 +57,7 @@ PlausibleRange plausible_range(const std::string& key) {
   if (key.rfind("deck_acceleration", 0) == 0) return {0.5, 50.0, "m/s^2 (3.5 for 3.5 m/s^2, not 0.36 g or 3500 mm/s^2)"};
   if (key == "deflection_span_ratio") return {100.0, 5000.0, "the span over the deflection (600 for L/600, not 1/600)"};
   if (ends("_rad")) return {1e-3, 2e-2, "rad (6.5e-3 for 6.5 mrad)"};
+  if (key == "deck_end_displacement_m") return {2e-4, 2e-2, "m (2e-3 for 2 mm)"};
   if (key.rfind("comfort", 0) == 0) return {0.3, 5.0, "m/s^2 (1.0 for 1.0 m/s^2)"};
   return {0.0, std::numeric_limits<double>::infinity(), ""};
 }

@@ -5,6 +5,7 @@
 // ../shared/reference/eurocode-and-data.md ([Vs] there → false here, with the confirming source named).
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,13 @@ struct DesignLimits {
   Limit comfort_very_good_ms2;                   // b_v, EN 1990 Table A2.9
   Limit comfort_good_ms2;
   Limit comfort_acceptable_ms2;
+  // Vertical displacement of a deck end relative to the adjacent construction (the embankment or the next
+  // deck) under variable actions, EN 1991-2 6.5.4.5.2 (issue 39). The fact sheet has it from memory only
+  // ([M?]: 3 mm for a line speed up to 160 km/h, 2 mm above) and no stored source confirms the clause's
+  // values, so there is no default: the campaign gives the value for its line speed with its source
+  // (`deck_end_displacement_m` in "limits"); without one the check is not_checked. Not among keys(): a
+  // limit without a value has no place in summary.json's "limits".
+  std::optional<Limit> deck_end_displacement_m;
 
   // The EN recommended values with their confirming sources (fact sheet, verification status); the end
   // rotations, which EN leaves to the relevant authority, a railway authority's rule.

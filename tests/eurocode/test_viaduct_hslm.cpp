@@ -7,6 +7,8 @@
 #include "engine/model_checks.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
+#include "eurocode/checks.hpp"
+#include "eurocode/limits.hpp"
 #include "eurocode/trains.hpp"
 
 using namespace viaduct;
@@ -55,4 +57,55 @@ TEST_CASE("Three simply supported decks under HSLM-A1 read as each deck alone, w
   // The resonant decks answer far above the static: the check is not between two zeros.
   CHECK(r.sections[0].max_abs_acceleration_ms2 > 2.0);
   CHECK(r.sections[0].max_abs_acceleration_ms2 > 1.5 * r.sections[1].max_abs_acceleration_ms2);
+}
+
+TEST_CASE("The deck-end displacement of EN 1991-2 6.5.4.5.2 is checked only against a limit given with its source",
+          "[eurocode][viaduct]") {
+  using namespace viaduct::eurocode;
+  // No default: the clause's values are unconfirmed in the stored sources.
+  const Verdict none = check_deck_end_displacement(1.5e-3, DeckEnd::between_decks);
+  CHECK(none.status == CheckStatus::not_checked);
+  CHECK(none.value == Approx(1.5e-3));
+  CHECK(none.limit_unverified);
+  CHECK(none.note.find("limits.deck_end_displacement_m") != std::string::npos);
+  DesignLimits l = DesignLimits::recommended();
+  l.deck_end_displacement_m = Limit{2e-3, "project rule P-7 (line speed above 160 km/h)", false, true};
+  CHECK(check_deck_end_displacement(-1.5e-3, DeckEnd::between_decks, {}, l).status == CheckStatus::pass);
+  CHECK(check_deck_end_displacement(2.5e-3, DeckEnd::abutment, {}, l).status == CheckStatus::fail);
+  CHECK(check_deck_end_displacement(2.5e-3, DeckEnd::abutment, {}, l).limit_source ==
+        "project rule P-7 (line speed above 160 km/h)");
+  const PlausibleRange r = plausible_range("deck_end_displacement_m");
+  CHECK(r.lo <= 2e-3);
+  CHECK(r.hi >= 3e-3);
+  CHECK(r.hi < 1.0);  // 2 typed for 2 mm is refused
+  // The limit without a value has no place in summary.json.
+  CHECK_FALSE(to_json(DesignLimits::recommended()).contains("deck_end_displacement_m"));
+}
+
+TEST_CASE("theta1 + theta2 of two decks under LM71's 80 kN/m is qL³/12EI, checked against 10e-3 rad", "[eurocode][viaduct]") {
+  using namespace viaduct::eurocode;
+  BridgeInput b;
+  b.spans_m = {25.0, 25.0};
+  b.EI_Nm2 = {4.0e10, 4.0e10};
+  b.mass_kg_per_m = {15000.0, 15000.0};
+  b.deck_spans = {1, 1};
+  b.joint_gap_m = 0.1;
+  b.element_m = 0.5;
+  const StructureModel m = StructureModel::build(b, std::nullopt);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(m.n_dofs());
+  const double q = 80e3;
+  const BeamMesh& deck = m.bridge_beam();
+  for (int e = 0; e < deck.n_elements(); ++e) {
+    if (deck.is_joint(e)) continue;
+    const double mid = 0.5 * (deck.node_x[e] + deck.node_x[e + 1]);
+    add_axle_loads(m, {{0.0, q * (deck.node_x[e + 1] - deck.node_x[e])}}, mid, f);
+  }
+  const Eigen::VectorXd u = static_displacement(m, f);
+  const double theta12 = m.joint_states(u).at(0).rotation_rad;
+  // Element-midpoint loads stand for the uniform load within (h/L)² of its end rotation.
+  CHECK(theta12 == Approx(q * std::pow(25.0, 3) / (12 * 4.0e10)).epsilon(1e-3));  // 2.6e-3 rad
+  const Verdict v = check_end_rotation(theta12, DeckEnd::between_decks);
+  CHECK(v.id == "end_rotation_between_decks");
+  CHECK(v.status == CheckStatus::pass);
+  CHECK(v.utilisation == Approx(theta12 / 10e-3));
 }
