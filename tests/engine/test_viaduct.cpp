@@ -1,12 +1,15 @@
 // Viaducts (issue 39): decks of their own under one continuous track, and the static load effects a
 // design check reads from a state (end rotations, θ₁ + θ₂ at a joint, the deck-end step, shear, reactions
 // with uplift) against simply supported and continuous beam statics.
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "engine/coupled_passage.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"
+#include "engine/train_model.hpp"
 #include "input/json_input.hpp"
 #include "test_helpers.hpp"
 
@@ -244,4 +247,177 @@ TEST_CASE("A sleeper over a joint rests on both deck ends, shared by distance", 
   CHECK(c.weight[1] == 0.0);
   CHECK(c.weight[3] == 0.0);
   CHECK(beam_field_at(deck, 25.1, BeamField::curvature).weight[0] == 0.0);
+}
+
+namespace {
+// Mid-span deflection of a simply supported beam while a constant force P crosses it at v (t from its
+// entry, 0 ≤ t ≤ L/v): the modal series of Frýba (1999) §1.3, each mode solved in closed form (as
+// tests/engine/test_moving_force.cpp), with Rayleigh's ζₙ = α/(2ωₙ) + βωₙ/2.
+double fryba_midspan(double t, double P, double v, double span, double ei, double m, double alpha_r, double beta_r) {
+  double w = 0.0;
+  for (int n = 1; n <= 199; n += 2) {
+    const double s = std::sin(n * M_PI / 2);
+    const double wn = std::pow(n * M_PI / span, 2) * std::sqrt(ei / m);
+    const double z = alpha_r / (2 * wn) + beta_r * wn / 2;
+    if (z >= 0.99) continue;
+    const double W = n * M_PI * v / span, F = 2 * P / (m * span);
+    const double D = std::pow(wn * wn - W * W, 2) + std::pow(2 * z * wn * W, 2);
+    const double qp = F * ((wn * wn - W * W) * std::sin(W * t) - 2 * z * wn * W * std::cos(W * t)) / D;
+    const double qp0 = -F * 2 * z * wn * W / D, dqp0 = F * (wn * wn - W * W) * W / D;
+    const double wd = wn * std::sqrt(1 - z * z);
+    const double A = -qp0, B = (z * wn * A - dqp0) / wd;
+    w -= s * (qp + std::exp(-z * wn * t) * (A * std::cos(wd * t) + B * std::sin(wd * t)));
+  }
+  return w;
+}
+}  // namespace
+
+TEST_CASE("A force crossing three bare decks follows Frýba's single-span series on each deck in turn",
+          "[engine][viaduct][moving_force]") {
+  BridgeInput b = chain(3);
+  b.damping_ratio = 0.02;
+  const double P = 2e5, n1 = M_PI / (2 * L * L) * std::sqrt(EI / mu), v = 0.3 * 2 * n1 * L;  // α = v/(2 n1 L) = 0.3
+  PassageInput in;
+  in.bridge = b;
+  in.axles = {{0.0, P}};
+  in.speed_m_per_s = v;
+  in.solver.dt_s = 1.0 / (n1 * 2000);
+  for (int d = 0; d < 3; ++d) in.outputs.sections_m.push_back(deck_start(d) + L / 2);
+  const StructureModel m = StructureModel::build(b, std::nullopt);
+  const PassageResult r = run_moving_force_passage(m, in);
+  const auto& hist = r.history;
+  const std::size_t nc = hist.columns.size();
+  for (int d = 0; d < 3; ++d) {
+    const RayleighFit& fit = m.deck_rayleigh()[d];
+    double fe_peak = 0.0, ref_peak = 0.0, worst = 0.0;
+    for (std::size_t row = 0; row < hist.n_rows(); ++row) {
+      const double t = hist.values[row * nc] - deck_start(d) / v;  // since the force entered deck d
+      if (t < 0 || t > L / v) continue;
+      const double w_fe = hist.values[row * nc + 1 + 4 * d];
+      const double w_ref = fryba_midspan(t, P, v, L, EI, mu, fit.alpha_per_s, fit.beta_s);
+      fe_peak = std::max(fe_peak, std::abs(w_fe));
+      ref_peak = std::max(ref_peak, std::abs(w_ref));
+      worst = std::max(worst, std::abs(w_fe - w_ref));
+    }
+    INFO("deck " << d + 1 << ": FE " << fe_peak << " m, series " << ref_peak << " m, worst difference " << worst << " m");
+    CHECK(fe_peak == Approx(ref_peak).epsilon(0.01));
+    CHECK(worst < 0.01 * ref_peak);
+  }
+}
+
+TEST_CASE("Interaction on a viaduct without a track is refused: the wheels would run over the joints", "[engine][viaduct]") {
+  const StructureModel m = StructureModel::build(chain(2), std::nullopt);
+  const TrainModel t = TrainModel::build({"t", "", {test::sprung_mass(20000, 2000, 2e6, 0.0)}});
+  InteractionInput in;
+  in.speed_m_per_s = 50;
+  in.solver.dt_s = 1e-4;
+  CHECK_THROWS_WITH(run_interaction_passage(m, t, in, false), Catch::Contains("needs a track"));
+}
+
+namespace {
+// An independent static model of two simply supported decks under a continuous rail (written here
+// apart from engine/structure.cpp): one dense stiffness matrix over the rail's and decks' (w, θ), each
+// sleeper's pad, ballast and sub-ballast condensed into one spring in series from the rail node to the
+// ground or the deck — to the deck's cubic at the sleeper's x on a deck, to the straight line between the
+// two deck ends over the gap. Rigid bearings at the deck ends, rail clamped at both ends, no transitions.
+struct ReferenceChain {
+  double spacing, rail_h, x0, gap_, deck_h;
+  int n_rail, n_deck;  // nodes of the rail, of one deck
+  Eigen::MatrixXd K;
+  Eigen::VectorXd f;
+  int rail_w(int i) const { return 2 * i; }
+  int deck_dof(int d, int i, int k) const { return 2 * n_rail + 2 * (d * n_deck + i) + k; }
+  double deck_x(int d, int i) const { return d * (L + gap_) + i * deck_h; }
+};
+
+void add_beam_element(Eigen::MatrixXd& K, const std::array<int, 4>& dof, double ei, double len) {
+  const double a = ei / (len * len * len);
+  const double k[4][4] = {{12 * a, 6 * len * a, -12 * a, 6 * len * a},
+                          {6 * len * a, 4 * len * len * a, -6 * len * a, 2 * len * len * a},
+                          {-12 * a, -6 * len * a, 12 * a, -6 * len * a},
+                          {6 * len * a, 2 * len * len * a, -6 * len * a, 4 * len * len * a}};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) K(dof[r], dof[c]) += k[r][c];
+}
+
+// Where the sleeper at x rests: (dof, weight) pairs of the deck field, empty for the ground.
+std::vector<std::pair<int, double>> below(const ReferenceChain& c, double x) {
+  for (int d = 0; d < 2; ++d) {
+    const double a = c.deck_x(d, 0), b = c.deck_x(d, c.n_deck - 1);
+    if (x > a + 1e-9 && x < b - 1e-9) {
+      const int e = std::min(c.n_deck - 2, static_cast<int>((x - a) / c.deck_h));
+      const double xi = (x - c.deck_x(d, e)) / c.deck_h, hh = c.deck_h;
+      const double N[4] = {1 - 3 * xi * xi + 2 * xi * xi * xi, hh * (xi - 2 * xi * xi + xi * xi * xi),
+                           3 * xi * xi - 2 * xi * xi * xi, hh * (xi * xi * xi - xi * xi)};
+      return {{c.deck_dof(d, e, 0), N[0]},
+              {c.deck_dof(d, e, 1), N[1]},
+              {c.deck_dof(d, e + 1, 0), N[2]},
+              {c.deck_dof(d, e + 1, 1), N[3]}};
+    }
+  }
+  const double end1 = c.deck_x(0, c.n_deck - 1), start2 = c.deck_x(1, 0);
+  if (x >= end1 - 1e-9 && x <= start2 + 1e-9) {
+    const double t = (x - end1) / (start2 - end1);
+    return {{c.deck_dof(0, c.n_deck - 1, 0), 1 - t}, {c.deck_dof(1, 0, 0), t}};
+  }
+  return {};
+}
+}  // namespace
+
+TEST_CASE("Two decks under a continuous track match an independent static model of the chain", "[engine][viaduct][track]") {
+  TrackInput t = track_preset("zhai2004");
+  t.end_transition_m = 0.0;
+  t.approach_m = 10.35;  // a sleeper then falls at x = 25.05, over the joint gap [25, 25.1]
+  t.after_m = 10.0;
+  const StructureModel m = StructureModel::build(chain(2), t);
+  const double P = 2e5;
+  ReferenceChain c{t.sleeper_spacing_m, t.sleeper_spacing_m / 3, -t.approach_m, gap, h, 0, 0, {}, {}};
+  const int gaps = static_cast<int>(std::ceil((t.approach_m + 2 * L + gap + t.after_m) / t.sleeper_spacing_m - 1e-9));
+  c.n_rail = 3 * gaps + 1;
+  c.n_deck = static_cast<int>(std::lround(L / h)) + 1;
+  const int n = 2 * c.n_rail + 4 * c.n_deck;
+  c.K = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e + 1 < c.n_rail; ++e) add_beam_element(c.K, {2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3}, t.rail_EI_Nm2, c.rail_h);
+  for (int d = 0; d < 2; ++d)
+    for (int e = 0; e + 1 < c.n_deck; ++e)
+      add_beam_element(c.K, {c.deck_dof(d, e, 0), c.deck_dof(d, e, 1), c.deck_dof(d, e + 1, 0), c.deck_dof(d, e + 1, 1)}, EI, h);
+  const double k_series =
+      1.0 / (1.0 / t.pad_stiffness_N_per_m + 1.0 / t.ballast_stiffness_N_per_m + 1.0 / t.subballast_stiffness_N_per_m);
+  bool one_in_gap = false;
+  for (int i = 0; i < c.n_rail; i += 3) {
+    const double x = c.x0 + i * c.rail_h;
+    std::vector<std::pair<int, double>> terms{{c.rail_w(i), 1.0}};
+    for (auto [dof, w] : below(c, x)) terms.push_back({dof, -w});
+    one_in_gap = one_in_gap || (x > L && x < L + gap);
+    for (auto [r, wr] : terms)
+      for (auto [s, ws] : terms) c.K(r, s) += k_series * wr * ws;
+  }
+  REQUIRE(one_in_gap);
+  // Constraints: the rail's clamped ends, the decks' rigid bearings (w at both ends).
+  std::vector<int> fixed{0, 1, 2 * (c.n_rail - 1), 2 * (c.n_rail - 1) + 1};
+  for (int d = 0; d < 2; ++d) fixed.push_back(c.deck_dof(d, 0, 0)), fixed.push_back(c.deck_dof(d, c.n_deck - 1, 0));
+  for (int dof : fixed) {
+    c.K.row(dof).setZero();
+    c.K.col(dof).setZero();
+    c.K(dof, dof) = 1.0;
+  }
+  const int load_node = static_cast<int>(std::lround((12.45 - c.x0) / c.rail_h));  // a rail node on deck 1
+  REQUIRE(c.x0 + load_node * c.rail_h == Approx(12.45));
+  c.f = Eigen::VectorXd::Zero(n);
+  c.f[c.rail_w(load_node)] = -P;
+  const Eigen::VectorXd ref = c.K.ldlt().solve(c.f);
+
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(m.n_dofs());
+  add_axle_loads(m, {{0.0, P}}, 12.45, f);
+  const Eigen::VectorXd u = static_displacement(m, f);
+  const int mid = (c.n_deck - 1) / 2;
+  for (int d = 0; d < 2; ++d) {
+    INFO("deck " << d + 1);
+    CHECK(w_at(m, u, deck_start(d) + L / 2) == Approx(ref[c.deck_dof(d, mid, 0)]).epsilon(1e-8));
+    CHECK(m.deck_ends(u)[d].theta_begin_rad == Approx(ref[c.deck_dof(d, 0, 1)]).epsilon(1e-8));
+  }
+  const int over_gap = static_cast<int>(std::lround((25.05 - c.x0) / c.rail_h));
+  CHECK(beam_field_at(m.rail_beam(), 25.05, BeamField::displacement).evaluate(u) ==
+        Approx(ref[c.rail_w(over_gap)]).epsilon(1e-8));
+  CHECK(ref[c.deck_dof(1, mid, 0)] != 0.0);  // the reference couples the decks too
 }
