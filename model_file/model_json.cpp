@@ -42,20 +42,136 @@ std::vector<double> per_span(const JsonObject& o, const std::string& key, std::s
   return v;
 }
 
+// A viaduct's "decks" (issue 39): each {spans_m, EI_Nm2, mass_kg_per_m, supports, continuity}, x from its
+// own start, "joint_gap_m" between two decks; flattened into what the engine reads (spans in order,
+// deck_spans, supports on the line's x). Keys shared by every deck stay at the bridge's top. Each deck's
+// magnitudes and supports are checked as a bridge of its own, at its pointer.
+struct DeckSupportAt {
+  std::string pointer;  // its x_m
+  int deck = 0;
+  double x_local_m = 0.0;
+};
+
+void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>& support_at) {
+  const std::string dp = o.pointer("decks");
+  const auto& arr = o.at("decks");
+  if (!arr.is_array() || arr.empty())
+    throw InputError(dp, "found " + describe_json(arr) + ", expected a non-empty array of decks");
+  if (arr.size() > max_decks)
+    throw InputError(dp, "found " + std::to_string(arr.size()) + " decks, expected at most " + std::to_string(max_decks));
+  for (const char* key : {"spans_m", "EI_Nm2", "mass_kg_per_m", "supports", "continuity"})
+    if (o.has(key))
+      throw InputError(o.pointer(key),
+                       std::string("found beside \"decks\", expected it in each deck (\"decks\": [{\"") + key + "\": …}, …])");
+  if (arr.size() > 1) {
+    b.joint_gap_m = o.number("joint_gap_m", NumberRule::any, "m");
+    if (!(b.joint_gap_m >= min_joint_gap_m))
+      throw InputError(o.pointer("joint_gap_m"), "found " + format_number(b.joint_gap_m) +
+                                                     " m, expected a joint gap of at least " + format_number(min_joint_gap_m) +
+                                                     " m between two decks (a negative gap would make the decks overlap; deck "
+                                                     "ends in contact are one continuous deck, not a joint)");
+    if (b.joint_gap_m > max_joint_gap_m)
+      throw InputError(o.pointer("joint_gap_m"),
+                       "found " + format_number(b.joint_gap_m) + " m, expected at most " + format_number(max_joint_gap_m) +
+                           " m: a track bridges an expansion joint of centimetres (under a track the gap must also be "
+                           "shorter than the sleeper spacing)");
+  } else if (o.has("joint_gap_m")) {
+    (void)o.number("joint_gap_m", NumberRule::non_negative, "m");  // one deck: no joint
+  }
+  double x0 = 0.0;
+  for (std::size_t d = 0; d < arr.size(); ++d) {
+    const JsonObject k(arr[d], json_pointer_append(dp, d));
+    BridgeInput deck;
+    deck.spans_m = k.numbers("spans_m", NumberRule::positive, "m");
+    deck.EI_Nm2 = per_span(k, "EI_Nm2", deck.spans_m.size(), "N·m²");
+    deck.mass_kg_per_m = per_span(k, "mass_kg_per_m", deck.spans_m.size(), "kg/m");
+    for (std::size_t i = 0; i < deck.spans_m.size(); ++i)
+      if (deck.spans_m[i] < min_span_m)
+        throw InputError(json_pointer_append(k.pointer("spans_m"), i), "found " + format_number(deck.spans_m[i]) +
+                                                                           " m, expected a span of at least " +
+                                                                           format_number(min_span_m) + " m (spans are in m)");
+    const std::size_t n = deck.spans_m.size();
+    if (n > 1 && !(k.has("continuity") && k.string("continuity") == "continuous"))
+      throw InputError(k.pointer("continuity"),
+                       (k.has("continuity") ? "found \"" + k.string("continuity") + "\"" : std::string("missing")) +
+                           ", expected \"continuous\" for a deck of " + std::to_string(n) +
+                           " spans (simply supported spans with joints between them are decks of their own)");
+    if (n == 1 && k.has("continuity") && k.string("continuity") != "continuous" && k.string("continuity") != "simply_supported")
+      throw InputError(k.pointer("continuity"),
+                       "found \"" + k.string("continuity") + "\", expected \"simply_supported\" or \"continuous\" (one span)");
+    const double Ld = deck.length_m();
+    if (k.has("supports")) {
+      const auto& sarr = k.at("supports");
+      const std::string sp = k.pointer("supports");
+      if (!sarr.is_array() || sarr.empty())
+        throw InputError(sp, "found " + describe_json(sarr) +
+                                 ", expected a non-empty array of supports (a deck without supports falls; omit the key for "
+                                 "rigid bearings at its span ends)");
+      for (std::size_t q = 0; q < sarr.size(); ++q) {
+        const JsonObject so(sarr[q], json_pointer_append(sp, q));
+        BridgeSupport sup;
+        sup.x_m = so.number("x_m", NumberRule::any, "m");
+        if (sup.x_m < -1e-9 * Ld || sup.x_m > Ld * (1 + 1e-9))
+          throw InputError(so.pointer("x_m"), "found " + format_number(sup.x_m) + ", expected a point of deck " +
+                                                  std::to_string(d + 1) + " in [0, " + format_number(Ld) +
+                                                  "] m (x from the deck's own start)");
+        sup.vertical = parse_support_stiffness(so, "vertical", SupportStiffness::rigid(), "N/m");
+        sup.rotational = parse_support_stiffness(so, "rotational", SupportStiffness::free(), "N·m/rad");
+        so.reject_unknown_keys({"x_m", "vertical", "rotational"});
+        deck.supports.push_back(sup);
+        support_at.push_back({so.pointer("x_m"), static_cast<int>(d), sup.x_m});
+      }
+      double x_end = 0.0;
+      for (std::size_t i = 0; i + 1 < n; ++i) {
+        x_end += deck.spans_m[i];
+        const bool supported = std::any_of(deck.supports.begin(), deck.supports.end(), [&](const BridgeSupport& sup) {
+          return std::abs(sup.x_m - x_end) <= 1e-6 * std::max(1.0, Ld);
+        });
+        if (!supported)
+          throw InputError(sp, "found no support at x = " + format_number(x_end) + " m of deck " + std::to_string(d + 1) +
+                                   ", where two of its spans meet: expected a support at every span end between two spans");
+      }
+    }
+    k.reject_unknown_keys({"spans_m", "EI_Nm2", "mass_kg_per_m", "supports", "continuity"});
+    check_bridge_meaning(deck, json_pointer_append(dp, d));
+    const std::vector<BridgeSupport> supports = supports_of(deck);  // the listed ones, or a bearing at every span end
+    for (BridgeSupport sup : supports) {
+      sup.x_m += x0;
+      b.supports.push_back(sup);
+    }
+    b.spans_m.insert(b.spans_m.end(), deck.spans_m.begin(), deck.spans_m.end());
+    b.EI_Nm2.insert(b.EI_Nm2.end(), deck.EI_Nm2.begin(), deck.EI_Nm2.end());
+    b.mass_kg_per_m.insert(b.mass_kg_per_m.end(), deck.mass_kg_per_m.begin(), deck.mass_kg_per_m.end());
+    b.deck_spans.push_back(static_cast<int>(n));
+    x0 += Ld + b.joint_gap_m;
+  }
+  if (arr.size() == 1) b.deck_spans.clear();  // one deck: the bridge of before
+}
+
 }  // namespace
 
-BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
+BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer, bool allow_decks) {
   const JsonObject o(j, pointer);
   BridgeInput b;
-  b.spans_m = o.numbers("spans_m", NumberRule::positive, "m");
-  b.EI_Nm2 = per_span(o, "EI_Nm2", b.spans_m.size(), "N·m²");
-  b.mass_kg_per_m = per_span(o, "mass_kg_per_m", b.spans_m.size(), "kg/m");
-  // A span below 2 m is a culvert, not a bridge span (0.5 m gave n0 = 8 kHz and a 72 kHz cut-off).
-  for (std::size_t i = 0; i < b.spans_m.size(); ++i)
-    if (b.spans_m[i] < min_span_m)
-      throw InputError(json_pointer_append(o.pointer("spans_m"), i), "found " + format_number(b.spans_m[i]) +
-                                                                         " m, expected a span of at least " +
-                                                                         format_number(min_span_m) + " m (spans are in m)");
+  std::vector<DeckSupportAt> deck_support_at;
+  const bool decks = o.has("decks");
+  if (decks && !allow_decks)
+    throw InputError(o.pointer("decks"),
+                     "found a viaduct of decks, expected one deck (\"spans_m\"): campaigns and this command do "
+                     "not check viaducts yet (issue 39); `viaduct simulate` runs one from MODEL.json");
+  if (decks) {
+    parse_decks(o, b, deck_support_at);
+  } else {
+    b.spans_m = o.numbers("spans_m", NumberRule::positive, "m");
+    b.EI_Nm2 = per_span(o, "EI_Nm2", b.spans_m.size(), "N·m²");
+    b.mass_kg_per_m = per_span(o, "mass_kg_per_m", b.spans_m.size(), "kg/m");
+    // A span below 2 m is a culvert, not a bridge span (0.5 m gave n0 = 8 kHz and a 72 kHz cut-off).
+    for (std::size_t i = 0; i < b.spans_m.size(); ++i)
+      if (b.spans_m[i] < min_span_m)
+        throw InputError(json_pointer_append(o.pointer("spans_m"), i), "found " + format_number(b.spans_m[i]) +
+                                                                           " m, expected a span of at least " +
+                                                                           format_number(min_span_m) + " m (spans are in m)");
+  }
   b.damping_ratio = o.number_or("damping_ratio", 0.0, NumberRule::non_negative, "fraction of critical");
   if (b.damping_ratio >= max_damping_ratio)
     throw InputError(o.pointer("damping_ratio"), "found " + format_number(b.damping_ratio) +
@@ -82,6 +198,29 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer) {
     throw e.input_error(pointer);
   }
   const double L = b.length_m();
+  if (decks) {
+    // Each listed support at a node of its deck's mesh (x from the deck's start).
+    for (const DeckSupportAt& at : deck_support_at) {
+      bool at_node = false;
+      for (double x : bridge_node_positions(deck_alone(b, at.deck)))
+        at_node = at_node || std::abs(x - at.x_local_m) <= 1e-6 * std::max(1.0, L);
+      if (!at_node)
+        throw InputError(at.pointer, "found " + format_number(at.x_local_m) +
+                                         ", expected a node of the deck's mesh (a multiple of element_m = " +
+                                         format_number(b.element_m) + " from a span end)");
+    }
+    for (const char* key : {"bridge_type", "damping_source"})
+      if (o.has(key)) (void)o.string(key);
+    if (o.has("mass_includes_track")) {
+      const auto& m = o.at("mass_includes_track");
+      if (!m.is_boolean())
+        throw InputError(o.pointer("mass_includes_track"), "found " + describe_json(m) + ", expected true or false");
+      b.mass_includes_track = m.get<bool>();
+    }
+    o.reject_unknown_keys({"decks", "joint_gap_m", "damping_ratio", "rayleigh_modes", "element_m", "mass_includes_track",
+                           "bridge_type", "damping_source"});
+    return b;  // each deck's meaning checked in parse_decks
+  }
   if (o.has("supports")) {
     const auto& arr = o.at("supports");
     const std::string sp = o.pointer("supports");
@@ -417,6 +556,24 @@ OutputRequest parse_outputs(const nlohmann::json& j, const std::string& pointer,
         throw InputError(
             json_pointer_append(o.pointer("sections_m"), k),
             "found " + format_number(out.sections_m[k]) + ", expected a bridge section within [0, " + format_number(L) + "] m");
+    if (bridge.deck_spans.size() > 1) {  // a viaduct: on a deck, not in a joint gap
+      const std::vector<DeckExtent> decks = deck_extents(bridge);
+      for (std::size_t k = 0; k < out.sections_m.size(); ++k) {
+        const double x = out.sections_m[k], tol = 1e-9 * std::max(1.0, L);
+        if (std::none_of(decks.begin(), decks.end(),
+                         [&](const DeckExtent& d) { return x >= d.x_begin_m - tol && x <= d.x_end_m + tol; }))
+          throw InputError(json_pointer_append(o.pointer("sections_m"), k),
+                           "found " + format_number(x) + ", expected a section on a deck, not in a joint gap between two decks");
+      }
+    }
+  } else if (bridge.deck_spans.size() > 1) {  // a viaduct: the mid-span of every span of every deck
+    for (const DeckExtent& d : deck_extents(bridge)) {
+      double x = d.x_begin_m;
+      for (int k = 0; k < d.n_spans; ++k) {
+        const double s = bridge.spans_m[static_cast<std::size_t>(d.first_span + k)];
+        out.sections_m.push_back(x + s / 2), x += s;
+      }
+    }
   } else {
     double x = 0.0;
     for (double s : bridge.spans_m) out.sections_m.push_back(x + s / 2), x += s;
@@ -641,8 +798,15 @@ double curvature_wavelength_m(const IrregularityCsv& csv) {
 PassageInput parse_model(const nlohmann::json& root, const std::string& base_dir) {
   const JsonObject o(root, "");
   PassageInput p;
-  p.bridge = parse_bridge(o.at("bridge"), o.pointer("bridge"));
+  p.bridge = parse_bridge(o.at("bridge"), o.pointer("bridge"), true);
   p.track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
+  // A viaduct's joint under a track (issue 39): the model rests a sleeper over the gap on both deck ends.
+  if (p.track && p.bridge.deck_spans.size() > 1 && !(p.bridge.joint_gap_m < p.track->sleeper_spacing_m))
+    throw InputError("/bridge/joint_gap_m", "found " + format_number(p.bridge.joint_gap_m) +
+                                                " m, expected less than the track's sleeper spacing (" +
+                                                format_number(p.track->sleeper_spacing_m) +
+                                                " m): the model rests a sleeper over a joint on both deck ends through its "
+                                                "ballast, which holds while no more than one sleeper lies over the gap");
   (void)settle_track_mass(p.bridge, p.track, o.pointer("bridge"), false);
   if (o.has("train") == o.has("axles"))
     throw InputError(o.has("train") ? "/axles" : "/train", "expected exactly one of \"axles\" (moving forces) or \"train\"");
