@@ -99,3 +99,12 @@ TEST_CASE("Bad decks are refused at their pointer", "[model_file][viaduct]") {
   // Campaigns, modes and init read one deck: a viaduct there is refused, not checked as one deck.
   CHECK_THROWS_WITH(parse_bridge(viaduct_model()["bridge"], "/bridge"), Catch::Contains("not check viaducts yet"));
 }
+
+TEST_CASE("The example viaduct parses as three decks under the track", "[model_file][viaduct]") {
+  const PassageInput p = parse_model(read_json_file(std::string(VIADUCT_SOURCE_DIR) + "/examples/viaduct_three_decks.json"));
+  CHECK(p.bridge.deck_spans == std::vector<int>{1, 1, 1});
+  CHECK(p.bridge.length_m() == Approx(75.2));
+  REQUIRE(p.track);
+  CHECK(p.bridge.joint_gap_m < p.track->sleeper_spacing_m);
+  CHECK(p.outputs.rail_sections_m.size() == 2);
+}
