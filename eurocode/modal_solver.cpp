@@ -91,10 +91,12 @@ struct FieldTable {
 
   bool uniform = false;  // equal elements: the element index is found by division, not search
   double h_uniform = 0.0;
+  std::vector<char> joint;  // a viaduct's joint elements (BeamMesh::joint): a load there is shared linearly
 
   void build(const BeamMesh& beam, const std::vector<const Eigen::VectorXd*>& fields) {
     n_cols = static_cast<int>(fields.size());
     node_x = beam.node_x;
+    joint = beam.joint;
     const int ne = beam.n_elements();
     h_uniform = (node_x.back() - node_x.front()) / ne;
     uniform = true;
@@ -120,7 +122,8 @@ struct FieldTable {
     e = std::clamp(e, 0, static_cast<int>(node_x.size()) - 2);
     const double h = node_x[e + 1] - node_x[e];
     const double xi = (x - node_x[e]) / h, xi2 = xi * xi, xi3 = xi2 * xi;
-    const double N0 = 1 - 3 * xi2 + 2 * xi3, N1 = h * (xi - 2 * xi2 + xi3), N2 = 3 * xi2 - 2 * xi3, N3 = h * (xi3 - xi2);
+    double N0 = 1 - 3 * xi2 + 2 * xi3, N1 = h * (xi - 2 * xi2 + xi3), N2 = 3 * xi2 - 2 * xi3, N3 = h * (xi3 - xi2);
+    if (!joint.empty() && joint[static_cast<std::size_t>(e)]) N0 = 1 - xi, N1 = 0.0, N2 = xi, N3 = 0.0;  // over a joint gap
     const double* k0 = &coef[static_cast<std::size_t>(e) * n_cols * 4];
     const double *k1 = k0 + n_cols, *k2 = k1 + n_cols, *k3 = k2 + n_cols;
     const double a0 = load * N0, a1 = load * N1, a2 = load * N2, a3 = load * N3;
@@ -459,6 +462,49 @@ double lm71_static_rotation_rad(const ModalBasis& basis, double x_m, double alph
   FieldTable table;
   table.build(beam, {&g});
   return alpha * lm71_max_effect(table, 0, beam.x_begin(), beam.x_end(), h);
+}
+
+std::vector<DeckEndEffects> lm71_deck_end_effects(const StructureModel& model, double alpha, double h) {
+  if (!(alpha > 0) || !(h > 0)) throw std::invalid_argument("lm71_deck_end_effects: alpha and step must be > 0");
+  const BeamMesh& deck = model.bridge_beam();
+  const int n = model.n_dofs();
+  // The unit combinations of the deck DOFs each effect reads; its influence line is K⁻¹ of it (Maxwell–Betti).
+  auto unit = [&](std::initializer_list<std::pair<int, double>> terms) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    for (auto [dof, w] : terms)
+      if (dof >= 0) e[dof] += w;
+    return e;
+  };
+  const std::vector<DeckExtent>& decks = model.decks();
+  std::vector<DeckEndEffects> out;
+  std::vector<Eigen::VectorXd> lines;
+  const DeckExtent &first = decks.front(), &last = decks.back();
+  out.push_back({-1, first.x_begin_m});
+  lines.push_back(unit({{deck.theta_dof[first.first_node], 1.0}}));
+  lines.push_back(unit({{deck.w_dof[first.first_node], 1.0}}));
+  for (std::size_t d = 0; d + 1 < decks.size(); ++d) {
+    out.push_back({static_cast<int>(d), decks[d].x_end_m});
+    const int a = decks[d].last_node, b = decks[d + 1].first_node;
+    lines.push_back(unit({{deck.theta_dof[a], 1.0}, {deck.theta_dof[b], -1.0}}));  // θ₁ + θ₂
+    lines.push_back(unit({{deck.w_dof[b], 1.0}, {deck.w_dof[a], -1.0}}));          // the step
+  }
+  out.push_back({static_cast<int>(decks.size()) - 1, last.x_end_m});
+  out.back().abutment = true;
+  out.front().abutment = true;
+  lines.push_back(unit({{deck.theta_dof[last.last_node], 1.0}}));
+  lines.push_back(unit({{deck.w_dof[last.last_node], 1.0}}));
+  std::vector<Eigen::VectorXd> g;
+  for (const Eigen::VectorXd& e : lines) g.push_back(static_displacement(model, e));
+  std::vector<const Eigen::VectorXd*> cols;
+  for (const Eigen::VectorXd& v : g) cols.push_back(&v);
+  const BeamMesh& running = model.running_beam();  // the loads stand on the rail under a track
+  FieldTable table;
+  table.build(running, cols);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k].rotation_rad = alpha * lm71_max_effect(table, static_cast<int>(2 * k), running.x_begin(), running.x_end(), h);
+    out[k].displacement_m = alpha * lm71_max_effect(table, static_cast<int>(2 * k + 1), running.x_begin(), running.x_end(), h);
+  }
+  return out;
 }
 
 std::vector<double> deck_sections(const BridgeInput& bridge, int n_per_span) {

@@ -127,6 +127,21 @@ std::vector<StaticPeaks> lm71_static_peaks(const ModalBasis& basis, const std::v
 // check of EN 1990 A2.4.4.2.3 (multiply by Φ as that clause requires).
 double lm71_static_rotation_rad(const ModalBasis& basis, double x_m, double alpha = 1.0, double step_m = 0.05);
 
+// A viaduct's deck ends under LM71 × α, static (issue 39), on the FE model itself (a bare viaduct, or
+// one under its track: the loads then stand on the rail and the track's coupling of the decks is in it):
+// at each abutment the max |θ| and |w| of the deck end (the embankment does not move), at each joint the max
+// |θ₁ + θ₂| (JointState::rotation_rad) and the max |step| between the two deck ends, each over every
+// position of the LM71 group with the uniform load where adverse (as lm71_static_peaks). Multiply by Φ for
+// EN 1990 A2.4.4.2.3; the step is the deck-end displacement of EN 1991-2 6.5.4.5.2.
+struct DeckEndEffects {
+  int left_deck = -1;  // the joint after this deck (0-based); at the first abutment −1, at the last the last deck
+  double x_m = 0.0;    // the (left) deck end
+  bool abutment = false;
+  double rotation_rad = 0.0;
+  double displacement_m = 0.0;
+};
+std::vector<DeckEndEffects> lm71_deck_end_effects(const StructureModel& model, double alpha = 1.0, double step_m = 0.05);
+
 // Deck sections every span/n_per_span inside each span (supports excluded): a default set for envelopes.
 std::vector<double> deck_sections(const BridgeInput& bridge, int n_per_span);
 

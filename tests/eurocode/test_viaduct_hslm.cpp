@@ -109,3 +109,91 @@ TEST_CASE("theta1 + theta2 of two decks under LM71's 80 kN/m is qL³/12EI, check
   CHECK(v.status == CheckStatus::pass);
   CHECK(v.utilisation == Approx(theta12 / 10e-3));
 }
+
+namespace {
+// LM71 (4 × 250 kN at 1.6 m, 80 kN/m beyond 0.8 m of the outer forces) over an influence line that is
+// nowhere negative: the group's first force at a, scanned in steps of 1 cm, the uniform load everywhere
+// but [a − 0.8, a + 5.6]. il(x) the line, area(x0, x1) its integral (closed form).
+template <class IL, class Area>
+double lm71_hand_max(IL il, Area area, double x_begin, double x_end) {
+  double best = 0.0;
+  for (double a = x_begin - 6.4; a <= x_end + 0.8; a += 0.01) {
+    double e = 0.0;
+    for (int k = 0; k < 4; ++k) e += 250e3 * il(a + 1.6 * k);
+    e += 80e3 * (area(x_begin, x_end) - area(std::max(x_begin, a - 0.8), std::min(x_end, a + 5.6)));
+    best = std::max(best, e);
+  }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("LM71 at a joint: theta1 + theta2 and the deck-end step against simply supported influence lines",
+          "[eurocode][viaduct]") {
+  constexpr double L = 25.0, gap = 0.1, EI = 4.0e10;
+  BridgeInput b;
+  b.spans_m = {L, L};
+  b.EI_Nm2 = {EI, EI};
+  b.mass_kg_per_m = {15000.0, 15000.0};
+  b.deck_spans = {1, 1};
+  b.joint_gap_m = gap;
+  b.element_m = 0.5;
+  const StructureModel rigid = StructureModel::build(b, std::nullopt);
+  const std::vector<eurocode::DeckEndEffects> e = eurocode::lm71_deck_end_effects(rigid);
+  REQUIRE(e.size() == 3);  // two abutments and the joint
+  CHECK(e[0].abutment);
+  CHECK(e[1].left_deck == 0);
+  CHECK(e[2].abutment);
+  // θ₁ + θ₂ for a unit load at x: on deck 1 x(L² − x²)/(6EIL), on deck 2 (b from its far end) b(L² − b²)/(6EIL).
+  auto il = [&](double x) {
+    if (x >= 0 && x <= L) return x * (L * L - x * x) / (6 * EI * L);
+    const double s = x - (L + gap);
+    if (s >= 0 && s <= L) return (L - s) * (L * L - (L - s) * (L - s)) / (6 * EI * L);
+    return 0.0;  // the gap: both deck ends on rigid bearings
+  };
+  auto F1 = [&](double x) { return (L * L * x * x / 2 - x * x * x * x / 4) / (6 * EI * L); };  // ∫₀ˣ on deck 1
+  auto area = [&](double x0, double x1) {
+    if (x1 <= x0) return 0.0;
+    double s = 0.0;
+    const double a0 = std::clamp(x0, 0.0, L), a1 = std::clamp(x1, 0.0, L);
+    s += F1(a1) - F1(a0);
+    const double b0 = std::clamp(x0 - (L + gap), 0.0, L), b1 = std::clamp(x1 - (L + gap), 0.0, L);
+    s += F1(L - b0) - F1(L - b1);  // deck 2 is deck 1 mirrored
+    return s;
+  };
+  const double hand = lm71_hand_max(il, area, 0.0, 2 * L + gap);
+  INFO("theta1 + theta2: FE " << e[1].rotation_rad << " rad, hand " << hand << " rad");
+  CHECK(e[1].rotation_rad == Approx(hand).epsilon(1e-5));
+  CHECK(e[1].rotation_rad > 80e3 * std::pow(L, 3) / (12 * EI));  // more than the uniform load alone
+  CHECK(e[1].displacement_m < 1e-12);                            // rigid bearings
+  // The abutment reads as the deck alone (the modal solver's basis of one deck).
+  const StructureModel one = StructureModel::build(deck_alone(b, 0), std::nullopt);
+  eurocode::ModalBasisOptions bo;
+  bo.n_modes = 2;
+  const eurocode::ModalBasis basis = eurocode::build_modal_basis(one, bo);
+  CHECK(e[0].rotation_rad == Approx(eurocode::lm71_static_rotation_rad(basis, 0.0)).epsilon(1e-9));
+
+  // Elastic bearings k at the deck ends: the step w_begin(2) − w_end(1) has the line x/(Lk) on deck 1 (and
+  // its mirror image, of the other sign, on deck 2): the adverse part is one deck.
+  const double k = 2e9;
+  for (double x : {0.0, L, L + gap, 2 * L + gap})
+    b.supports.push_back({x, SupportStiffness::elastic(k), SupportStiffness::free()});
+  const StructureModel elastic = StructureModel::build(b, std::nullopt);
+  const std::vector<eurocode::DeckEndEffects> s = eurocode::lm71_deck_end_effects(elastic);
+  // Over the gap a load is shared by the two deck ends: the line falls straight from 1/k to −1/k.
+  auto il_step = [&](double x) {
+    if (x >= 0 && x <= L) return x / (L * k);
+    if (x > L && x < L + gap) return (1 - 2 * (x - L) / gap) / k;
+    return 0.0;  // deck 2 (the other sign) is not adverse
+  };
+  auto area_step = [&](double x0, double x1) {
+    const double a0 = std::clamp(x0, 0.0, L), a1 = std::clamp(x1, 0.0, L);
+    double s = a1 > a0 ? (a1 * a1 - a0 * a0) / (2 * L * k) : 0.0;
+    const double g0 = std::clamp(x0, L, L + gap / 2), g1 = std::clamp(x1, L, L + gap / 2);  // the gap's positive half
+    auto G = [&](double x) { return ((x - L) - (x - L) * (x - L) / gap) / k; };
+    if (g1 > g0) s += G(g1) - G(g0);
+    return s;
+  };
+  const double hand_step = lm71_hand_max(il_step, area_step, 0.0, L + gap / 2);
+  INFO("step: FE " << s[1].displacement_m << " m, hand " << hand_step << " m");
+  CHECK(s[1].displacement_m == Approx(hand_step).epsilon(1e-5));  // ≈ 0.75 mm
+}
