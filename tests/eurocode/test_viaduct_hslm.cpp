@@ -7,6 +7,7 @@
 #include "engine/model_checks.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
+#include "engine/track_presets.hpp"
 #include "eurocode/checks.hpp"
 #include "eurocode/limits.hpp"
 #include "eurocode/trains.hpp"
@@ -196,4 +197,40 @@ TEST_CASE("LM71 at a joint: theta1 + theta2 and the deck-end step against simply
   const double hand_step = lm71_hand_max(il_step, area_step, 0.0, L + gap / 2);
   INFO("step: FE " << s[1].displacement_m << " m, hand " << hand_step << " m");
   CHECK(s[1].displacement_m == Approx(hand_step).epsilon(1e-5));  // ≈ 0.75 mm
+}
+
+TEST_CASE("Under a track the decks of a viaduct answer a little differently than each deck alone", "[eurocode][viaduct][track]") {
+  // The track's coupling of the decks (the effect the FE and interaction groups show): the middle of three
+  // 25 m decks near resonance under HSLM-A1 as moving forces, in the chain and alone under the same track.
+  constexpr double L = 25.0, EI = 4.0e10, mu = 15000.0;
+  BridgeInput chain;
+  chain.spans_m.assign(3, L);
+  chain.EI_Nm2.assign(3, EI);
+  chain.mass_kg_per_m.assign(3, mu);
+  chain.deck_spans = {1, 1, 1};
+  chain.joint_gap_m = 0.1;
+  chain.damping_ratio = 0.02;
+  chain.element_m = 0.5;
+  TrackInput t = track_preset("zhai2004");
+  const double v = M_PI / (2 * L * L) * std::sqrt(EI / mu) * 18.0;
+  PassageInput in;
+  in.bridge = chain;
+  in.track = t;
+  in.axles = eurocode::hslm_a_axles(1);
+  in.speed_m_per_s = v;
+  in.solver.dt_s = fe_step_s(bare_deck_cutoff_hz(chain));
+  in.outputs.sections_m = {L + 0.1 + L / 2};
+  const PassageResult r = run_moving_force_passage(StructureModel::build(chain, t), in, false);
+  PassageInput one = in;
+  one.bridge = deck_alone(chain, 1);
+  one.outputs.sections_m = {L / 2};
+  one.solver.free_vibration_s = (L + 0.1) / v;
+  const PassageResult ra = run_moving_force_passage(StructureModel::build(one.bridge, t), one, false);
+  const double chain_a = r.sections[0].max_abs_acceleration_ms2, alone_a = ra.sections[0].max_abs_acceleration_ms2;
+  const double chain_w = r.sections[0].max_abs_displacement_m, alone_w = ra.sections[0].max_abs_displacement_m;
+  INFO("middle deck: in the chain " << chain_a << " m/s², " << chain_w << " m; alone " << alone_a << " m/s², " << alone_w
+                                    << " m");
+  CHECK(std::abs(chain_a / alone_a - 1) > 1e-4);  // the neighbours are felt through the rail and ballast
+  CHECK(std::abs(chain_a / alone_a - 1) < 0.2);   // but a deck stays mostly itself
+  CHECK(std::abs(chain_w / alone_w - 1) < 0.1);
 }
