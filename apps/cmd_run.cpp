@@ -11,6 +11,7 @@
 #include "campaigns/procedure/summarise.hpp"
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
+#include "campaigns/run/line.hpp"
 #include "campaigns/run/mpi_runner.hpp"
 #include "campaigns/run/runner.hpp"
 #include "campaigns/run/shard.hpp"
@@ -48,6 +49,16 @@ void add_run_command(CLI::App& app) {
       opt.base_dir = std::filesystem::path(file).parent_path().string();
       // Scale-out (docs/cluster.md): a shard, or one rank of an MPI job, or the whole run here.
       namespace vc = viaduct::campaigns;
+      // A line (docs/campaign.md, "A whole line"): each bridge run as alone, with its report.
+      if (vc::is_line_campaign(root)) {
+        if (!shard.empty() || vc::launched_by_mpi())
+          throw viaduct::InputError(shard.empty() ? "mpirun" : "--shard",
+                                    "found a line campaign, expected one process without --shard (a line runs its "
+                                    "bridges one after another)");
+        return vc::run_line_cli(root, opt, [](const std::string& dir, int status) {
+          return no_report ? status : viaduct::cli::finish_with_report(dir, status, opt.quiet);
+        });
+      }
       if (!shard.empty()) {
         const vc::ShardSpec spec = vc::parse_shard(shard);
         if (vc::launched_by_mpi() && vc::launcher_world_size() > 1)
@@ -71,6 +82,23 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("file", file, "CAMPAIGN.json")->required();
   cmd->callback([] {
     viaduct::cli::run_guarded([] {
+      namespace vc = viaduct::campaigns;
+      const nlohmann::json root = viaduct::read_json_file(file);
+      if (vc::is_line_campaign(root)) {  // every bridge's campaign, as `viaduct run` validates them before the first
+        vc::RunOptions o;
+        o.base_dir = std::filesystem::path(file).parent_path().string();
+        const std::vector<vc::LineBridge> bridges = vc::line_bridges(root, o.base_dir);
+        vc::validate_line(bridges, o);
+        std::printf("%s: valid line of %zu bridges (%s)\n", file.c_str(), bridges.size(), viaduct::campaigns::campaign_schema);
+        for (const vc::LineBridge& b : bridges) {
+          const vc::Campaign c = vc::parse_campaign(b.campaign, o.base_dir);
+          std::printf("  %s (km %s): %zu cases, hash %s\n", b.name.c_str(), viaduct::format_number(b.chainage_km).c_str(),
+                      vc::count_cases(c), c.hash.c_str());
+          for (const std::string& why : vc::checks_it_cannot_make(c))
+            std::printf("    cannot pass: %s\n", viaduct::printable(why).c_str());
+        }
+        return 0;
+      }
       const viaduct::campaigns::Campaign c = viaduct::campaigns::read_campaign_file(file);
       // Also what only the built models can tell (vehicle/wheel indices, the irregularity grid).
       (void)viaduct::campaigns::prepare(c);

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "campaigns/run/line.hpp"
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
 #include "campaigns/run/runner.hpp"
@@ -122,6 +123,9 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
   // What the parsers accept: the campaign's own sections, then the MODEL.json sections it reuses.
   std::map<std::string, std::set<std::string>> accepted;
   for (const auto& [path, keys] : campaign_keys()) accepted[path] = {keys.begin(), keys.end()};
+  accepted[""].insert("bridges");  // a line (campaigns/run/line.hpp): its table and its rows' columns
+  accepted["/bridges"] = {"csv"};
+  accepted["/bridges/*"] = {line_columns().begin(), line_columns().end()};
   accepted["/trains/*/speeds"] = accepted["/speeds"];  // a group's own speeds read alike
   accepted["/trains/*/speeds/eurocode"] = accepted["/speeds/eurocode"];
   accepted["/bridge"] = keys_from_unknown_key_error([] {
@@ -234,6 +238,7 @@ TEST_CASE("Every example campaign validates", "[campaigns][examples][slow]") {
     const json root = read_json_file(e.path().string());
     if (root.value("schema", "") != campaign_schema) continue;
     INFO(e.path().string());
+    if (is_line_campaign(root)) continue;  // a line: tests/campaigns/test_line.cpp validates its bridges
     const Campaign c = read_campaign_file(e.path().string());
     CHECK_NOTHROW(prepare(c));
     CHECK(count_cases(c) <= static_cast<std::size_t>(c.max_cases));

@@ -54,6 +54,7 @@ TEST_CASE("Every malformed campaign of the hostile list gets its exact error lin
   for (const auto& [file, message] : messages.items()) {
     INFO(file);
     const fs::path log = out / (file + ".log");
+    fs::create_directories(log.parent_path());  // a line's files are in bad/line/
     CHECK(campaign_test::run_viaduct({"run", (bad / file).string(), "-o", (out / "o").string(), "-q"}, log) == 2);
     CHECK(first_line(log) == message.get<std::string>());
     CHECK(!fs::exists(out / "o" / "results.sqlite"));

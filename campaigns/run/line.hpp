@@ -1,0 +1,59 @@
+#pragma once
+// A whole line in one campaign (issue 41): a campaign whose `bridge` is a table of bridges, `"bridges"` —
+// inline rows or `{"csv": "bridges.csv"}` beside the file — and whose trains, speeds, bounds, checks and
+// irregularities are shared. Each bridge's campaign is the shared part with its row as `bridge` (and its
+// own line speed where the row gives one); every one is validated before any runs, then each is run by the
+// one pipeline into DIR/bridges/<name>/, exactly as `viaduct run` runs it alone. The line gets
+// DIR/line_summary.json and DIR/line.csv: each bridge's outcome, governing check, utilisation, train and
+// speed, and the line's outcome — "pass" only if every bridge passes (docs/campaign.md, "A whole line").
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "campaigns/run/runner.hpp"
+
+namespace viaduct::campaigns {
+
+inline constexpr const char* line_summary_schema = "viaduct-line-summary/1";
+
+// The columns of a bridge row, in the order line.csv and `viaduct init --line` write them.
+const std::vector<std::string>& line_columns();
+
+struct LineBridge {
+  std::string name;
+  double chainage_km = 0;
+  std::string row;          // where the row is, for messages: "/bridges/3" or "bridges.csv row 4"
+  nlohmann::json campaign;  // the bridge's own campaign: what `viaduct run` would run alone
+  nlohmann::json columns;   // the row's columns as given (a CSV's converted), for messages
+  std::string csv;          // the CSV's name as the line file gives it; "" inline
+  std::size_t index = 0;    // the row's index in the table (0-based)
+};
+
+// True for a campaign file with a table of bridges (a JSON object with "bridges").
+bool is_line_campaign(const nlohmann::json& root);
+
+// Reads the table (a CSV relative to base_dir) and builds each bridge's campaign; InputError naming the row
+// and column ("/bridges/3/mass_kg_per_m", "bridges.csv row 4, column mass_kg_per_m") for a missing,
+// non-numeric or unknown column, a name given twice, an empty table. Does not parse the campaigns.
+std::vector<LineBridge> line_bridges(const nlohmann::json& root, const std::string& base_dir);
+
+// Every bridge's campaign parsed, counted against max_cases (unless force), planned and its models built, as
+// `viaduct run` would before its first case: an error names the bridge's row (its column where the fault
+// is in the row). Nothing is written.
+void validate_line(const std::vector<LineBridge>& bridges, const RunOptions& options);
+
+// `viaduct run LINE.json -o DIR`: validates every bridge, then runs each into DIR/bridges/<name>/ (with
+// --resume each resumes), `after_bridge(dir, status)` called after each (the report; returns the status),
+// and writes DIR/line_summary.json and DIR/line.csv. Returns the exit status: 0 every bridge passes, 1 the
+// line fails or is incomplete, 2 bad input, 3 a bridge's run failed or the line was stopped.
+int run_line_cli(const nlohmann::json& root, const RunOptions& options,
+                 const std::function<int(const std::string& dir, int status)>& after_bridge);
+
+// The line's summary from each bridge's folder (its summary.json and run status; -1: not run).
+nlohmann::json line_summary(const nlohmann::json& root, const std::vector<LineBridge>& bridges, const std::vector<int>& statuses,
+                            const std::string& output_dir);
+std::string line_csv(const nlohmann::json& summary);
+
+}  // namespace viaduct::campaigns

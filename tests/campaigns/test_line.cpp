@@ -1,0 +1,236 @@
+// A whole line in one campaign (issue 41, campaigns/run/line.hpp): each bridge run as alone, the line's
+// summary and its outcome rule, the table's bad input named at its row and column.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "campaigns/run/line.hpp"
+#include "helpers.hpp"
+#include "input/json_input.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace viaduct::campaigns;
+using viaduct::InputError;
+
+namespace {
+
+const fs::path source_dir = VIADUCT_SOURCE_DIR;
+
+// The shared part: two HSLM trains on the modal solver, a few speeds (fast); no interaction group, so that
+// comfort is not checked and no bridge can pass (the HSLM set is not whole either).
+json shared_part() {
+  return json::parse(R"({
+ "schema": "viaduct-campaign/1",
+ "name": "test line",
+ "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A1", "HSLM-A4"]}],
+ "speeds": {"eurocode": {"max_line_speed_kmh": 250, "step_kmh": 25, "refine_step_kmh": 5}},
+ "checks": {"line_speed_kmh": 250, "statistic": "max"},
+ "convergence": false
+})");
+}
+
+json three_bridges() {
+  return json::parse(R"([
+ {"name": "A", "chainage_km": 1.5, "spans_m": 20, "EI_Nm2": 1.5e11, "mass_kg_per_m": 15000, "damping_ratio": 0.01,
+  "bridge_type": "prestressed_concrete"},
+ {"name": "B", "chainage_km": 4.25, "spans_m": [15], "EI_Nm2": 6.0e10, "mass_kg_per_m": 12000, "damping_ratio": 0.015},
+ {"name": "C", "chainage_km": 7, "spans_m": [25], "n0_hz": 5.5, "mass_kg_per_m": 18000, "damping_ratio": 0.01,
+  "line_speed_kmh": 200}
+])");
+}
+
+// What an engineer would write to run one bridge of the line alone.
+json alone(const json& row) {
+  json c = shared_part();
+  c["name"] = "test line: " + row["name"].get<std::string>();
+  json b = {{"spans_m", row["spans_m"].is_array() ? row["spans_m"] : json::array({row["spans_m"]})},
+            {"mass_kg_per_m", row["mass_kg_per_m"]},
+            {"damping_ratio", row["damping_ratio"]}};
+  if (row.contains("bridge_type")) b["bridge_type"] = row["bridge_type"];
+  if (row.contains("EI_Nm2")) b["EI_Nm2"] = row["EI_Nm2"];
+  else {  // a simple span: n0 = π/(2L²)·√(EI/m)
+    const double L = b["spans_m"][0].get<double>(), m = row["mass_kg_per_m"].get<double>(), n0 = row["n0_hz"].get<double>();
+    b["EI_Nm2"] = m * std::pow(2.0 * n0 * L * L / M_PI, 2);
+  }
+  c["bridge"] = b;
+  if (row.contains("line_speed_kmh")) {
+    c["checks"]["line_speed_kmh"] = row["line_speed_kmh"];
+    c["speeds"]["eurocode"]["max_line_speed_kmh"] = row["line_speed_kmh"];
+  }
+  return c;
+}
+
+std::string pointer_of(const json& root, const std::string& base_dir = "") {
+  try {
+    validate_line(line_bridges(root, base_dir), RunOptions{});
+  } catch (const InputError& e) {
+    return e.pointer();
+  }
+  return "(accepted)";
+}
+
+}  // namespace
+
+TEST_CASE("A line's bridges give the bytes of each bridge run alone; the line is no pass; --resume resumes each",
+          "[campaigns][line]") {
+  const fs::path out = campaign_test::temp_dir("line");
+  json line = shared_part();
+  line["bridges"] = three_bridges();
+  campaign_test::write_file(out / "line.json", line.dump(1));
+  const fs::path dir = out / "line-out";
+  CHECK(campaign_test::run_viaduct({"run", (out / "line.json").string(), "-o", dir.string(), "--threads", "2"},
+                                   out / "line.log") == 1);
+  INFO(campaign_test::read_file(out / "line.log"));
+  for (const json& row : three_bridges()) {
+    const std::string name = row["name"].get<std::string>();
+    INFO(name);
+    campaign_test::write_file(out / (name + ".json"), alone(row).dump(1));
+    const fs::path solo = out / ("alone-" + name);
+    CHECK(campaign_test::run_viaduct({"run", (out / (name + ".json")).string(), "-o", solo.string(), "--threads", "1"},
+                                     out / (name + ".log")) == 1);
+    const fs::path in_line = dir / "bridges" / name;
+    REQUIRE(fs::exists(in_line / "cases.csv"));
+    CHECK(campaign_test::read_file(in_line / "cases.csv") == campaign_test::read_file(solo / "cases.csv"));
+    CHECK(campaign_test::summary_results(in_line / "summary.json") == campaign_test::summary_results(solo / "summary.json"));
+    CHECK(campaign_test::read_file(in_line / "campaign.json") == campaign_test::read_file(solo / "campaign.json"));
+  }
+  // The row's own line speed reached the bridge's checks.
+  const json c = json::parse(campaign_test::read_file(dir / "bridges/C/campaign.json"));
+  CHECK(c["checks"]["line_speed_kmh"] == 200);
+  const json s = json::parse(campaign_test::read_file(dir / "line_summary.json"));
+  CHECK(s["schema"] == line_summary_schema);
+  CHECK(s["outcome"] == "incomplete");  // comfort not checked, HSLM set not whole: no bridge passes
+  CHECK(s["passed"] == false);
+  REQUIRE(s["bridges"].size() == 3);
+  CHECK(s["bridges"][1]["name"] == "B");
+  CHECK(s["bridges"][1]["chainage_km"] == 4.25);
+  CHECK(s["bridges"][1]["outcome"] == "incomplete");
+  CHECK(s["bridges"][1]["governing_check"] == "deck_acceleration");  // not the speed range's coverage
+  CHECK(s["bridges"][1]["utilisation"].is_number());
+  const std::string csv = campaign_test::read_file(dir / "line.csv");
+  CHECK(csv.rfind("name,chainage_km,outcome,exit_status,governing_check,utilisation,", 0) == 0);
+  CHECK(csv.find("\nB,4.25,incomplete,1,") != std::string::npos);
+
+  // --resume: a bridge's folder lost, the line resumed — the bridge runs again, every output as before.
+  const std::string before = campaign_test::read_file(dir / "bridges/B/cases.csv");
+  const std::string line_before = campaign_test::read_file(dir / "line.csv");
+  fs::remove_all(dir / "bridges/B");
+  CHECK(campaign_test::run_viaduct({"run", (out / "line.json").string(), "-o", dir.string(), "--resume", "-q"},
+                                   out / "resume.log") == 1);
+  CHECK(campaign_test::read_file(dir / "bridges/B/cases.csv") == before);
+  CHECK(campaign_test::read_file(dir / "line.csv") == line_before);
+  // validate: the line and each bridge.
+  CHECK(campaign_test::run_viaduct({"validate", (out / "line.json").string()}, out / "validate.log") == 0);
+  CHECK(campaign_test::read_file(out / "validate.log").find("valid line of 3 bridges") != std::string::npos);
+}
+
+TEST_CASE("A bridge that fails a check makes the line fail; the line passes only if every bridge does", "[campaigns][line]") {
+  const fs::path out = campaign_test::temp_dir("line-fail");
+  json line = shared_part();
+  // A soft 20 m deck (n0 ≈ 3 Hz, v = n0·D at 194–290 km/h): HSLM-A resonances far above 3.5 m/s².
+  line["bridges"] = json::parse(R"([
+ {"name": "stiff", "chainage_km": 1, "spans_m": 20, "EI_Nm2": 1.5e11, "mass_kg_per_m": 15000, "damping_ratio": 0.01},
+ {"name": "soft", "chainage_km": 2, "spans_m": 20, "EI_Nm2": 8.75e9, "mass_kg_per_m": 15000, "damping_ratio": 0.005}
+])");
+  campaign_test::write_file(out / "line.json", line.dump(1));
+  CHECK(campaign_test::run_viaduct({"run", (out / "line.json").string(), "-o", (out / "o").string(), "-q"}, out / "log") == 1);
+  const json s = json::parse(campaign_test::read_file(out / "o/line_summary.json"));
+  CHECK(s["bridges"][1]["outcome"] == "fail");
+  CHECK(s["outcome"] == "fail");
+  CHECK(s["governing"]["name"] == "soft");
+
+  // The rule itself, on folders made by hand: pass only when every bridge passed with exit 0.
+  const fs::path d = out / "rule";
+  std::vector<LineBridge> bridges;
+  for (const char* n : {"p1", "p2", "p3"}) {
+    bridges.push_back({n, 1.0, "/bridges/0", json::object(), json::object(), "", 0});
+    fs::create_directories(d / "bridges" / n);
+    campaign_test::write_file(d / "bridges" / n / "summary.json",
+                              R"({"outcome": "pass", "verdicts": [{"id": "deck_acceleration", "status": "pass",
+                                 "utilisation": 0.5, "value": 1.75, "limit": 3.5, "unit": "m/s^2",
+                                 "governing": {"train": "HSLM-A1", "speed_kmh": 200}}]})");
+  }
+  CHECK(line_summary(json::object(), bridges, {0, 0, 0}, d.string())["outcome"] == "pass");
+  CHECK(line_summary(json::object(), bridges, {0, 0, 3}, d.string())["outcome"] == "incomplete");   // a run failed
+  CHECK(line_summary(json::object(), bridges, {0, 0, -1}, d.string())["outcome"] == "incomplete");  // not run
+  CHECK(line_summary(json::object(), bridges, {0, 1, 0}, d.string())["outcome"] == "incomplete");   // exit 1 is no pass
+  const json one = line_summary(json::object(), bridges, {0, 0, 0}, d.string());
+  CHECK(one["bridges"][0]["governing_check"] == "deck_acceleration");
+  CHECK(one["bridges"][0]["train"] == "HSLM-A1");
+  CHECK(one["bridges"][0]["speed_kmh"] == 200);
+}
+
+TEST_CASE("A line's bad table is refused at its row and column, exit 2, nothing written", "[campaigns][line][input]") {
+  const fs::path out = campaign_test::temp_dir("line-bad");
+  const auto with = [](const json& rows) {
+    json l = shared_part();
+    l["bridges"] = rows;
+    return l;
+  };
+  json rows = three_bridges();
+  rows[1].erase("mass_kg_per_m");
+  CHECK(pointer_of(with(rows)) == "/bridges/1/mass_kg_per_m");  // a missing column
+  rows = three_bridges();
+  rows[2]["mass_kg_per_m"] = "heavy";
+  CHECK(pointer_of(with(rows)) == "/bridges/2/mass_kg_per_m");  // not a number
+  rows = three_bridges();
+  rows[2]["name"] = "a";  // the same folder as "A" on a case-blind file system
+  CHECK(pointer_of(with(rows)) == "/bridges/2/name");
+  rows = three_bridges();
+  rows[0]["colour"] = "red";
+  CHECK(pointer_of(with(rows)) == "/bridges/0/colour");  // an unknown column
+  CHECK(pointer_of(with(json::array())) == "/bridges");  // an empty table
+  rows = three_bridges();
+  rows[1]["mass_kg_per_m"] = -5;  // refused by the bridge's own parser, named at the row
+  CHECK(pointer_of(with(rows)) == "/bridges/1/mass_kg_per_m");
+  rows = three_bridges();
+  rows[1]["name"] = "../B";
+  CHECK(pointer_of(with(rows)) == "/bridges/1/name");  // a name is a folder, never a path
+  rows = three_bridges();
+  rows[1]["n0_hz"] = 4.0;  // both EI and n0
+  CHECK(pointer_of(with(rows)) == "/bridges/1/n0_hz");
+  rows = three_bridges();
+  rows[2]["line_speed_kmh"] = -200;
+  CHECK(pointer_of(with(rows)) == "/bridges/2/line_speed_kmh");
+
+  // A CSV: the file's row (data rows from 1) and column.
+  const auto csv_line = [&](const std::string& text) {
+    campaign_test::write_file(out / "bridges.csv", text);
+    json l = shared_part();
+    l["bridges"] = {{"csv", "bridges.csv"}};
+    return pointer_of(l, out.string());
+  };
+  const std::string header = "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio\n";
+  CHECK(csv_line(header + "A,1,20,2e10,15000,0.01\nB,2,15;15,9e9,12x,0.01\n") == "bridges.csv row 2, column mass_kg_per_m");
+  CHECK(csv_line(header + "A,1,20,2e10,15000,0.01\nB,2,15,9e9,,0.01\n") == "bridges.csv row 2, column mass_kg_per_m");
+  CHECK(csv_line(header + "A,1,20,2e10,15000,0.01\nA,2,15,9e9,12000,0.01\n") == "bridges.csv row 2, column name");
+  CHECK(csv_line("name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio,colour\n") == "bridges.csv header, column 7");
+  CHECK(csv_line("name,chainage_km,spans_m,EI_Nm2,damping_ratio\nA,1,20,2e10,0.01\n") == "bridges.csv header");
+  CHECK(csv_line(header) == "bridges.csv");
+  CHECK(csv_line(header + "A,1,20,2e10,15000\n") == "bridges.csv row 1");  // a cell short
+  CHECK(csv_line(header + "A,1,20,2e10,15000,0.01\n") == "(accepted)");
+
+  // Through the program: exit 2, the message names the place, and the output folder is never made.
+  rows = three_bridges();
+  rows[2]["mass_kg_per_m"] = "heavy";
+  campaign_test::write_file(out / "bad.json", with(rows).dump(1));
+  CHECK(campaign_test::run_viaduct({"run", (out / "bad.json").string(), "-o", (out / "o").string()}, out / "log") == 2);
+  CHECK(campaign_test::read_file(out / "log").rfind("viaduct: input error at /bridges/2/mass_kg_per_m: found \"heavy\"", 0) == 0);
+  CHECK(!fs::exists(out / "o"));
+  CHECK(campaign_test::run_viaduct({"validate", (out / "bad.json").string()}, out / "log") == 2);
+}
+
+TEST_CASE("The example line validates: at least 20 bridges from its CSV", "[campaigns][line][examples]") {
+  const fs::path file = source_dir / "examples/line_hslm_check.json";
+  const json root = json::parse(campaign_test::read_file(file));
+  REQUIRE(is_line_campaign(root));
+  const std::vector<LineBridge> bridges = line_bridges(root, (source_dir / "examples").string());
+  CHECK(bridges.size() >= 20);
+  RunOptions o;
+  o.base_dir = (source_dir / "examples").string();
+  CHECK_NOTHROW(validate_line(bridges, o));
+}
