@@ -114,6 +114,9 @@ TEST_CASE("A line's bridges give the bytes of each bridge run alone; the line is
   const std::string csv = campaign_test::read_file(dir / "line.csv");
   CHECK(csv.rfind("name,chainage_km,outcome,exit_status,governing_check,utilisation,", 0) == 0);
   CHECK(csv.find("\nB,4.25,incomplete,1,") != std::string::npos);
+  const std::string html = campaign_test::read_file(dir / "line_report.html");
+  CHECK(html.find("<a href=\"bridges/C/report.html\">") != std::string::npos);  // each bridge's own report
+  CHECK(html.find("<figure id=\"utilisation\"><img") != std::string::npos);   // utilisation against chainage
 
   // --resume: a bridge's folder lost, the line resumed — the bridge runs again, every output as before.
   const std::string before = campaign_test::read_file(dir / "bridges/B/cases.csv");
