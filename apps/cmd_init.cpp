@@ -4,6 +4,8 @@
 // speed and a comfort group (ICE 2 with interaction), every check it needs to pass (docs/tutorial.md). Every value
 // it chooses is explained in the campaign's description and on stdout; the file is parsed back before it
 // is written (a starter that `viaduct run` refuses is never written). Exit 0 written, 2 bad options.
+// `viaduct init --line bridges.csv -o LINE.json --line-speed KMH`: the same, shared, over a CSV of bridges
+// (docs/campaign.md, "A whole line").
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -18,6 +20,7 @@
 
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
+#include "campaigns/run/line.hpp"
 #include "campaigns/store/store.hpp"
 #include "commands.hpp"
 #include "input/json_input.hpp"
@@ -38,6 +41,7 @@ struct InitOptions {
   std::vector<double> spans_m;
   double mass_kg_per_m = 0, EI_Nm2 = 0, n0_hz = 0, line_speed_kmh = 0;
   bool force = false;
+  std::string line_csv;  // --line: a starter line campaign over the bridges of this CSV
 };
 
 eu::BridgeType bridge_type_of(const std::string& s) {
@@ -248,6 +252,106 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
           {"max_cases", 20000}};
 }
 
+// `viaduct init --line bridges.csv`: the shared part of `starter` — HSLM-A on the modal solver over the
+// EN 1991-2 6.4.6.2 speeds, the ICE 2 comfort group on the Zhai 2004 track, the checks — with the bridges of
+// the CSV (docs/campaign.md, "A whole line"). The comfort speeds run from the lowest line speed of the line
+// (--line-speed and every row's line_speed_kmh) to 1.2 × the highest, so that every bridge's speed range is
+// covered; each bridge's data (EI or n0, damping, continuity, mass_includes_track) are its row's.
+json line_starter(const InitOptions& o, const std::string& csv_ref, const std::vector<double>& row_speeds,
+                  std::vector<std::string>& why) {
+  using viaduct::format_number;
+  if (!(o.line_speed_kmh >= 40 && o.line_speed_kmh <= 500))
+    throw viaduct::InputError("--line-speed",
+                              "found " + format_number(o.line_speed_kmh) + ", expected the line speed, 40 to 500 km/h");
+  const bool ballasted = o.deck == "ballasted";
+  if (!ballasted && o.deck != "direct_fastening" && o.deck != "ballastless" && o.deck != "slab_track")
+    throw viaduct::InputError("--deck", "found \"" + o.deck + "\", expected ballasted or direct_fastening (slab track)");
+  double v_low = o.line_speed_kmh, v_high = o.line_speed_kmh;
+  for (double v : row_speeds) {
+    v_low = std::min(v_low, v);
+    v_high = std::max(v_high, v);
+  }
+  const double v_max = 1.2 * v_high;
+  const json track = ballasted ? json{{"preset", "zhai2004"}} : json{{"preset", "zhai2004"}, {"ballast_on_bridge", false}};
+  const std::optional<viaduct::TrackInput> t = viaduct::parse_track(track, "/track");
+  const double rail_element_m = t->sleeper_spacing_m / t->rail_elements_per_sleeper;
+  // ν = v·dt/h ≤ 0.2 at the fastest speed (docs/interaction.md), rounded down to 0.01 ms, as for one bridge.
+  const double dt = std::floor(0.2 * rail_element_m / (v_max / 3.6) * 1e5) / 1e5;
+  const std::vector<int> coaches = passenger_vehicles(comfort_train);
+  const double approach_m = std::max(30.0, 10.0 * std::ceil(v_max / 3.6 / slowest_vehicle_mode_hz(comfort_train) / 10.0));
+  json track_json = track;
+  track_json["approach_m"] = approach_m;
+  std::vector<double> comfort_kmh;
+  for (double v = v_low; v < v_max - 1e-9; v += 5.0) comfort_kmh.push_back(v);
+  comfort_kmh.push_back(v_max);
+  why.push_back("bridges: the rows of " + csv_ref + ", each run as its own campaign into DIR/bridges/<name>/");
+  why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, 1.5 n0, n3)");
+  why.push_back(std::string("comfort: ") + comfort_train + " as multibody vehicles (interaction, Zhai 2004 track" +
+                (ballasted ? "" : " without ballast on the deck") + ") every 5 km/h from " + format_number(v_low) + " to 1.2 × " +
+                format_number(v_high) + " km/h (the line's lowest and highest line speeds), its " +
+                std::to_string(coaches.size()) + " passenger coaches recorded (EN 1990 A2.4.4.3); interaction dt = " +
+                format_number(dt * 1e3) + " ms, approach " + format_number(approach_m) + " m");
+  why.push_back("speeds: EN 1991-2 6.4.6.2, from 40 m/s to 1.2 × the line speed (" + format_number(o.line_speed_kmh) +
+                " km/h, or a row's line_speed_kmh), refined around every resonance");
+  why.push_back("the rows need mass_includes_track (with the track model) and, for several spans, continuity");
+  std::string description =
+      "Starter line campaign written by `viaduct init --line`: EN 1991-2 §6.4.6 dynamic check of every "
+      "bridge of the line under HSLM-A, with comfort. ";
+  for (const auto& w : why) description += w + ". ";
+  return {{"schema", viaduct::campaigns::campaign_schema},
+          {"name", o.name.empty() ? "line: HSLM-A, " + format_number(o.line_speed_kmh) + " km/h" : o.name},
+          {"description", description},
+          {"bridges", {{"csv", csv_ref}}},
+          {"track", track_json},
+          {"interaction_solver", {{"dt_s", dt}}},
+          {"outputs", {{"vehicles", coaches}}},
+          {"trains",
+           json::array(
+               {{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}},
+                {{"name", "comfort"}, {"interaction", true}, {"trains", {comfort_train}}, {"speeds", {{"kmh", comfort_kmh}}}}})},
+          {"speeds", {{"eurocode", {{"max_line_speed_kmh", o.line_speed_kmh}}}}},
+          {"checks",
+           {{"deck", ballasted ? "ballasted" : "direct_fastening"},
+            {"line_speed_kmh", o.line_speed_kmh},
+            {"comfort", "very_good"},
+            {"statistic", "max"}}},
+          {"max_cases", 20000}};
+}
+
+// --line: the CSV's rows read (their faults named at row and column), the line starter validated whole
+// (every bridge's campaign, as `viaduct run` will) and only then written.
+void write_line_starter(const InitOptions& o) {
+  namespace vc = viaduct::campaigns;
+  for (const auto& [given, flag] : std::vector<std::pair<bool, const char*>>{{!o.spans_m.empty(), "--spans"},
+                                                                             {o.mass_kg_per_m != 0, "--mass"},
+                                                                             {o.EI_Nm2 != 0, "--EI"},
+                                                                             {o.n0_hz != 0, "--n0"},
+                                                                             {!o.bridge_type.empty(), "--bridge-type"},
+                                                                             {!o.continuity.empty(), "--continuity"}})
+    if (given)
+      throw viaduct::InputError(flag, std::string("found ") + flag + " with --line, expected each bridge's data in its row");
+  const std::filesystem::path out_dir = std::filesystem::absolute(o.output).parent_path();
+  std::error_code ec;
+  std::filesystem::path ref = std::filesystem::relative(std::filesystem::absolute(o.line_csv), out_dir, ec);
+  if (ec || ref.empty()) ref = std::filesystem::absolute(o.line_csv);
+  // The rows' own line speeds, for the comfort group's speeds (the rows are read again, strictly, below).
+  const json probe = {{"schema", vc::campaign_schema}, {"bridges", {{"csv", ref.string()}}}};
+  std::vector<double> row_speeds;
+  for (const vc::LineBridge& b : vc::line_bridges(probe, out_dir.string()))
+    if (b.columns.contains("line_speed_kmh")) row_speeds.push_back(b.columns["line_speed_kmh"].get<double>());
+  std::vector<std::string> why;
+  const json line = line_starter(o, ref.string(), row_speeds, why);
+  vc::RunOptions ro;
+  ro.base_dir = out_dir.string();
+  const std::vector<vc::LineBridge> bridges = vc::line_bridges(line, ro.base_dir);
+  vc::validate_line(bridges, ro);
+  vc::write_file_atomically(o.output, line.dump(1) + "\n");
+  std::printf("viaduct init: wrote %s (a line of %zu bridges from %s)\n", o.output.c_str(), bridges.size(), ref.c_str());
+  for (const auto& w : why) std::printf("  %s\n", w.c_str());
+  std::printf("next: viaduct validate %s, then viaduct run %s -o DIR (docs/campaign.md, \"A whole line\")\n", o.output.c_str(),
+              o.output.c_str());
+}
+
 }  // namespace
 
 void add_init_command(CLI::App& app) {
@@ -255,22 +359,27 @@ void add_init_command(CLI::App& app) {
       "init", "Write a starter campaign for one bridge: HSLM-A, the line speed, ICE 2 comfort (docs/tutorial.md)");
   static InitOptions o;
   cmd->add_option("-o,--output", o.output, "the campaign file to write")->required();
-  cmd->add_option("--spans", o.spans_m, "span lengths in m, e.g. 20,20")->delimiter(',')->required();
-  cmd->add_option("--mass", o.mass_kg_per_m, "deck mass per metre including ballast and track, kg/m (not t/m)")->required();
+  cmd->add_option("--spans", o.spans_m, "span lengths in m, e.g. 20,20 (not with --line)")->delimiter(',');
+  cmd->add_option("--mass", o.mass_kg_per_m, "deck mass per metre including ballast and track, kg/m (not t/m)");
   cmd->add_option("--EI", o.EI_Nm2, "bending stiffness, N·m² (or --n0)");
   cmd->add_option("--n0", o.n0_hz, "first bending frequency, Hz (or --EI)");
   cmd->add_option("--bridge-type", o.bridge_type,
-                  "steel_or_composite, prestressed_concrete or filler_beam_or_reinforced_concrete (Table 6.6)")
-      ->required();
+                  "steel_or_composite, prestressed_concrete or filler_beam_or_reinforced_concrete (Table 6.6)");
   cmd->add_option("--line-speed", o.line_speed_kmh, "maximum line speed, km/h")->required();
   cmd->add_option("--deck", o.deck, "ballasted (3.5 m/s²) or direct_fastening (slab track, 5 m/s²; ballastless accepted)");
   cmd->add_option("--continuity", o.continuity, "with several spans: continuous (one deck over the piers)");
   cmd->add_option("--name", o.name, "campaign name");
   cmd->add_flag("--force", o.force, "overwrite an existing file");
+  cmd->add_option("--line", o.line_csv,
+                  "a CSV of bridges (docs/campaign.md, \"A whole line\"): write a starter line campaign over them");
   cmd->callback([] {
     viaduct::cli::run_guarded([] {
       if (std::filesystem::exists(o.output) && !o.force)
         throw viaduct::InputError("-o", "found an existing " + o.output + ", expected a new file (or --force to overwrite it)");
+      if (!o.line_csv.empty()) {
+        write_line_starter(o);
+        return 0;
+      }
       std::vector<std::string> why;
       const json c = starter(o, why);
       // Parsed back as `viaduct run` will parse it: a starter is a valid campaign or it is not written.

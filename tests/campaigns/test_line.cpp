@@ -116,7 +116,7 @@ TEST_CASE("A line's bridges give the bytes of each bridge run alone; the line is
   CHECK(csv.find("\nB,4.25,incomplete,1,") != std::string::npos);
   const std::string html = campaign_test::read_file(dir / "line_report.html");
   CHECK(html.find("<a href=\"bridges/C/report.html\">") != std::string::npos);  // each bridge's own report
-  CHECK(html.find("<figure id=\"utilisation\"><img") != std::string::npos);   // utilisation against chainage
+  CHECK(html.find("<figure id=\"utilisation\"><img") != std::string::npos);     // utilisation against chainage
 
   // --resume: a bridge's folder lost, the line resumed — the bridge runs again, every output as before.
   const std::string before = campaign_test::read_file(dir / "bridges/B/cases.csv");
@@ -236,4 +236,32 @@ TEST_CASE("The example line validates: at least 20 bridges from its CSV", "[camp
   RunOptions o;
   o.base_dir = (source_dir / "examples").string();
   CHECK_NOTHROW(validate_line(bridges, o));
+}
+
+TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that validates; a bad row writes nothing",
+          "[campaigns][line][init]") {
+  const fs::path out = campaign_test::temp_dir("line-init");
+  campaign_test::write_file(out / "bridges.csv",
+                            "name,chainage_km,spans_m,n0_hz,mass_kg_per_m,mass_includes_track,bridge_type,damping_ratio,"
+                            "line_speed_kmh\nB1,1.2,20,6,18000,true,prestressed_concrete,0.01,\n"
+                            "B2,3.4,15,8,15000,true,prestressed_concrete,0.0135,160\n");
+  const std::string line = (out / "line.json").string();
+  CHECK(campaign_test::run_viaduct({"init", "--line", (out / "bridges.csv").string(), "-o", line, "--line-speed", "200"},
+                                   out / "init.log") == 0);
+  const json l = json::parse(campaign_test::read_file(line));
+  CHECK(l["bridges"]["csv"] == "bridges.csv");  // beside the line file
+  CHECK(l["trains"][0]["trains"] == json::array({"HSLM-A"}));
+  CHECK(l["trains"][1]["interaction"] == true);             // the comfort group, as for one bridge
+  CHECK(l["trains"][1]["speeds"]["kmh"].front() == 160.0);  // the lowest line speed of the line (B2's)
+  CHECK(l["trains"][1]["speeds"]["kmh"].back() == 240.0);   // to 1.2 × the highest
+  CHECK(campaign_test::run_viaduct({"validate", line}, out / "validate.log") == 0);
+  // A row without mass_includes_track (the track model needs it): named, exit 2, no file.
+  campaign_test::write_file(out / "short.csv",
+                            "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio\nB1,1,20,2e10,18000,0.01\n");
+  CHECK(campaign_test::run_viaduct(
+            {"init", "--line", (out / "short.csv").string(), "-o", (out / "l2.json").string(), "--line-speed", "200"},
+            out / "bad.log") == 2);
+  CHECK(campaign_test::read_file(out / "bad.log")
+            .rfind("viaduct: input error at short.csv row 1, column mass_includes_track:", 0) == 0);
+  CHECK(!fs::exists(out / "l2.json"));
 }
