@@ -543,6 +543,23 @@ int run_line_cli(const json& root, const RunOptions& opt, const std::function<in
                        "DIR/bridges/<name>/summary.json, the line's in DIR/line_summary.json");
     bridges = line_bridges(root, opt.base_dir);
     validate_line(bridges, opt);  // every bridge before any runs
+    // A bridge's folder holding another campaign's results (the line changed since it ran) is refused before
+    // any bridge runs, not found at that bridge with the line half run again.
+    for (const LineBridge& b : bridges) {
+      const std::filesystem::path held = dir / "bridges" / b.name / "campaign.json";
+      if (!std::filesystem::exists(held.parent_path() / "results.sqlite") || !std::filesystem::exists(held)) continue;
+      std::string old_hash;
+      try {
+        old_hash = parse_campaign(read_json_file(held.string()), opt.base_dir).hash;
+      } catch (const std::exception&) {
+        continue;  // the store itself decides (a damaged or foreign folder is refused there)
+      }
+      const std::string hash = parse_campaign(b.campaign, opt.base_dir).hash;
+      if (old_hash != hash)
+        throw InputError("-o", "found " + held.parent_path().string() + " holding another campaign (hash " + old_hash +
+                                   ", bridge " + b.name + "'s is " + hash +
+                                   "), expected this line's results or none: use another folder for a changed line");
+    }
     if (std::filesystem::exists(dir / "results.sqlite"))
       throw InputError("-o",
                        "found " + opt.output_dir + "/results.sqlite, a campaign's folder, expected a new folder or a line's");
@@ -563,7 +580,8 @@ int run_line_cli(const json& root, const RunOptions& opt, const std::function<in
       int status = run_whole_campaign_cli(b.campaign, o);
       if (after_bridge) status = after_bridge(o.output_dir, status);
       statuses[i] = status;
-      if (status == 2 || (status == 3 && stop_requested().load())) break;  // a folder refused, or stopped: no further bridge
+      if (status == 2) return 2;                          // a bridge's folder refused: the line's files are left as they were
+      if (status == 3 && stop_requested().load()) break;  // stopped: no further bridge starts
     }
     const json summary = line_summary(root, bridges, statuses, opt.output_dir);
     write_file_atomically(dir / "line_summary.json", summary.dump(1) + "\n");
@@ -579,7 +597,6 @@ int run_line_cli(const json& root, const RunOptions& opt, const std::function<in
                     r["utilisation"].is_number() ? format_number(r["utilisation"].get<double>(), 3).c_str() : "");
       std::printf("  outputs in %s/ (line_summary.json, line.csv, line_report.html, bridges/<name>/)\n", opt.output_dir.c_str());
     }
-    if (std::find(statuses.begin(), statuses.end(), 2) != statuses.end()) return 2;
     for (int s : statuses)
       if (s == 3 || s < 0) return 3;
     return summary["passed"].get<bool>() ? 0 : 1;

@@ -126,6 +126,13 @@ TEST_CASE("A line's bridges give the bytes of each bridge run alone; the line is
                                    out / "resume.log") == 1);
   CHECK(campaign_test::read_file(dir / "bridges/B/cases.csv") == before);
   CHECK(campaign_test::read_file(dir / "line.csv") == line_before);
+  // A changed line into the same folder: refused before any bridge runs, every file left as it was.
+  json changed = line;
+  changed["checks"]["statistic"] = "mean";
+  campaign_test::write_file(out / "changed.json", changed.dump(1));
+  CHECK(campaign_test::run_viaduct({"run", (out / "changed.json").string(), "-o", dir.string(), "-q"}, out / "changed.log") == 2);
+  CHECK(campaign_test::read_file(out / "changed.log").find("holding another campaign") != std::string::npos);
+  CHECK(campaign_test::read_file(dir / "line.csv") == line_before);
   // validate: the line and each bridge.
   CHECK(campaign_test::run_viaduct({"validate", (out / "line.json").string()}, out / "validate.log") == 0);
   CHECK(campaign_test::read_file(out / "validate.log").find("valid line of 3 bridges") != std::string::npos);
