@@ -87,6 +87,7 @@ void add_validate_command(CLI::App& app) {
       if (vc::is_line_campaign(root)) {  // every bridge's campaign, as `viaduct run` validates them before the first
         vc::RunOptions o;
         o.base_dir = std::filesystem::path(file).parent_path().string();
+        o.force = true;  // as for one campaign: more cases than max_cases is a note here, a refusal of `run`
         const std::vector<vc::LineBridge> bridges = vc::line_bridges(root, o.base_dir);
         vc::validate_line(bridges, o);
         std::printf("%s: valid line of %zu bridges (%s)\n", file.c_str(), bridges.size(), viaduct::campaigns::campaign_schema);
@@ -94,6 +95,8 @@ void add_validate_command(CLI::App& app) {
           const vc::Campaign c = vc::parse_campaign(b.campaign, o.base_dir);
           std::printf("  %s (km %s): %zu cases, hash %s\n", b.name.c_str(), viaduct::format_number(b.chainage_km).c_str(),
                       vc::count_cases(c), c.hash.c_str());
+          if (vc::count_cases(c) > static_cast<std::size_t>(c.max_cases))
+            std::printf("    note: more cases than max_cases (%d): `viaduct run` needs --force\n", c.max_cases);
           for (const std::string& why : vc::checks_it_cannot_make(c))
             std::printf("    cannot pass: %s\n", viaduct::printable(why).c_str());
         }
