@@ -3,9 +3,9 @@
 
 #include <set>
 
-#include "campaigns/run/line.hpp"
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
+#include "campaigns/run/line.hpp"
 #include "campaigns/run/runner.hpp"
 #include "psd/profile_spec.hpp"
 #include "psd/spectrum.hpp"
