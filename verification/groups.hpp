@@ -13,4 +13,5 @@ std::vector<VerificationCase> seed_cases();          // seed.cpp
 std::vector<VerificationCase> modal_cases();         // modal.cpp
 std::vector<VerificationCase> procedure_cases();     // procedure.cpp
 std::vector<VerificationCase> uncertainty_cases();   // uncertainty.cpp
+std::vector<VerificationCase> viaduct_cases();       // viaducts.cpp
 }  // namespace viaduct::verification

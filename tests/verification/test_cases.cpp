@@ -50,6 +50,10 @@ VERIFICATION_CASE("modal.vs_fe_bare_bridge", "")
 VERIFICATION_CASE("modal.hslm_envelope_independent", "")
 VERIFICATION_CASE("procedure.band_limit_keeps_n3", "")
 VERIFICATION_CASE("procedure.modal_track_mass", "")
+VERIFICATION_CASE("viaduct.three_decks_hslm", "[viaduct]")
+VERIFICATION_CASE("viaduct.joint_rotation_and_step", "[viaduct]")
+VERIFICATION_CASE("viaduct.reactions_and_shear", "[viaduct]")
+VERIFICATION_CASE("viaduct.track_coupling", "[viaduct]")
 VERIFICATION_CASE("psd.band_variance", "")
 VERIFICATION_CASE("psd.welch_spectrum", "")
 VERIFICATION_CASE("seed.s3_ice2_resonance", "[seed]")
@@ -77,6 +81,10 @@ TEST_CASE("Every case of the suite has its test above, and ids are unique", "[ve
                                         "modal.hslm_envelope_independent",
                                         "procedure.band_limit_keeps_n3",
                                         "procedure.modal_track_mass",
+                                        "viaduct.three_decks_hslm",
+                                        "viaduct.joint_rotation_and_step",
+                                        "viaduct.reactions_and_shear",
+                                        "viaduct.track_coupling",
                                         "psd.band_variance",
                                         "psd.welch_spectrum",
                                         "seed.s3_ice2_resonance",
