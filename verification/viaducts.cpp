@@ -196,8 +196,11 @@ CaseResult joint_rotation_and_step() {
       s += F1(L - b0) - F1(L - b1);  // deck 2 is deck 1 mirrored
       return s;
     };
-    add_check(r, "θ1 + θ2 under LM71 [mrad] (influence lines by hand)", e[1].rotation_rad * 1e3,
-              lm71_hand_max(il, area, 0.0, 2 * L + gap) * 1e3, 1e-4);
+    const double hand = lm71_hand_max(il, area, 0.0, 2 * L + gap);
+    add_check(r, "θ1 + θ2 under LM71 [mrad] (influence lines by hand)", e[1].rotation_rad * 1e3, hand * 1e3, 1e-4);
+    // α = 1.33, a classification factor of EN 1991-2 6.3.2(3): the static state is linear in it.
+    add_check(r, "θ1 + θ2 under LM71 × 1.33 [mrad]", eurocode::lm71_deck_end_effects(rigid, 1.33)[1].rotation_rad * 1e3,
+              1.33 * hand * 1e3, 1e-4);
 
     const double k = 2e9;
     for (double x : {0.0, L, L + gap, 2 * L + gap})
@@ -221,6 +224,9 @@ CaseResult joint_rotation_and_step() {
     add_check(r, "deck-end step under LM71 [mm], bearings k = 2e9 N/m (influence line by hand)", s[1].displacement_m * 1e3,
               lm71_hand_max(il_step, area_step, 0.0, L + gap / 2) * 1e3, 1e-4);
   }
+  r.note =
+      "The uniform load is applied as nodal loads q·h (q·h/2 at the deck ends, h = 0.5 m): their end rotation is "
+      "the uniform load's less (h/L)² ≈ 4e-4 — the 0.04 % of the qL³/12EI and qL³/24EI checks.";
   return r;
 }
 
@@ -326,7 +332,8 @@ CaseResult track_coupling() {
   r.purpose =
       "Two simply supported 25 m decks (EI 1e11 N·m², joint gap 0.1 m) under the continuous zhai2004 track, a "
       "200 kN static wheel load on the rail at 12.45 m (deck 1): the rail and ballast carry part of it over the "
-      "joint, so the unloaded deck 2 deflects too; a sleeper stands over the gap.";
+      "joint, so the unloaded deck 2 moves too (it rises here, by a fraction of a micrometre: the rail lifts beyond "
+      "the load); a sleeper stands over the gap.";
   r.reference =
       "An independent dense static FE of the same chain written in verification/viaducts.cpp: rail and deck "
       "Hermite beams, each sleeper's pad, ballast and sub-ballast as one spring in series to the deck's cubic "
