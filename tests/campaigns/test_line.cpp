@@ -75,7 +75,7 @@ std::string pointer_of(const json& root, const std::string& base_dir = "") {
 
 }  // namespace
 
-TEST_CASE("A line's bridges give the bytes of each bridge run alone; the line is no pass; --resume resumes each",
+TEST_CASE("A line's bridges give the bytes of each bridge run alone, the line is no pass, --resume resumes each",
           "[campaigns][line]") {
   const fs::path out = campaign_test::temp_dir("line");
   json line = shared_part();
@@ -138,7 +138,7 @@ TEST_CASE("A line's bridges give the bytes of each bridge run alone; the line is
   CHECK(campaign_test::read_file(out / "validate.log").find("valid line of 3 bridges") != std::string::npos);
 }
 
-TEST_CASE("A bridge that fails a check makes the line fail; the line passes only if every bridge does", "[campaigns][line]") {
+TEST_CASE("A bridge that fails a check makes the line fail, the line passes only if every bridge does", "[campaigns][line]") {
   const fs::path out = campaign_test::temp_dir("line-fail");
   json line = shared_part();
   // A soft 20 m deck (n0 ≈ 3 Hz, v = n0·D at 194–290 km/h): HSLM-A resonances far above 3.5 m/s².
@@ -245,7 +245,7 @@ TEST_CASE("The example line validates: at least 20 bridges from its CSV", "[camp
   CHECK_NOTHROW(validate_line(bridges, o));
 }
 
-TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that validates; a bad row writes nothing",
+TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that validates, and a bad row writes nothing",
           "[campaigns][line][init]") {
   const fs::path out = campaign_test::temp_dir("line-init");
   campaign_test::write_file(out / "bridges.csv",

@@ -107,7 +107,7 @@ TEST_CASE("The HTML holds its figures as data URIs and escapes text", "[reports]
   CHECK(html.find("http") == std::string::npos);
 }
 
-TEST_CASE("A table cell's long word may break anywhere; its short words and the result column wrap as text", "[reports][html]") {
+TEST_CASE("A table cell's long word may break anywhere, its short words and the result column wrap as text", "[reports][html]") {
   // Issue 41: a 1 000-character JSON value in the appendix's meta table, and a nowrap result column holding
   // a sentence, made the tables 1 950 px wide at A4's 717; the printed page was cut at its margin.
   Document doc{"t", "footer", {}, {}, {}};
