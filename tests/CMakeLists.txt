@@ -57,6 +57,7 @@ function(viaduct_browser_test page name)
 endfunction()
 viaduct_browser_test(report "report.html of a real run in headless Chromium: no console error, every figure loaded, printed pages")
 viaduct_browser_test(verification "verification.html in headless Chromium: no console error, every figure loaded, printed pages")
+viaduct_browser_test(line "line_report.html of a line of three bridges in headless Chromium: the utilisation figure, the table, printed pages")
 viaduct_browser_test(self-test "the browser check catches a broken page (console error, failed request, image, heading, blank page)")
 
 # Command-line tests: run the built `viaduct` program on example files.

@@ -111,7 +111,9 @@ std::string line_report_html(const json& summary) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Line report: " + html_escape(name) +
                   "</title><style>body{font-family:sans-serif;margin:2em;max-width:60em}table{border-collapse:collapse}"
                   "td,th{border:1px solid #999;padding:2px 6px;text-align:left}td.num{text-align:right}"
-                  ".fail{color:#c00}.pass{color:#2a7}.other{color:#b60}</style></head><body>\n";
+                  ".fail{color:#c00}.pass{color:#2a7}.other{color:#b60}"
+                  // Each section on a page of its own in print, as the compliance report (reports/html.cpp).
+                  "@media print{h2{page-break-before:always}tr{break-inside:avoid}}</style></head><body>\n";
   const std::string outcome = summary["outcome"].get<std::string>();
   const std::string cls = outcome == "pass" ? "pass" : outcome == "fail" ? "fail" : "other";
   h += "<h1>Line report: " + html_escape(name) + "</h1>\n<p>Line outcome: <strong class=\"" + cls + "\">" + html_escape(outcome) +

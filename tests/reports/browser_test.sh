@@ -3,6 +3,7 @@
 # Chromium (docs/reports.md, "Tests").
 #   browser_test.sh report       VIADUCT SOURCE_DIR OUT   report.html of a run of browser_campaign.json
 #   browser_test.sh verification VIADUCT SOURCE_DIR OUT   verification.html of five fast verification groups
+#   browser_test.sh line         VIADUCT SOURCE_DIR OUT   line_report.html of a run of browser_line.json
 #   browser_test.sh self-test    VIADUCT SOURCE_DIR OUT   browser_broken.html: each of its faults must be named
 # A missing node, chromium or poppler fails the test saying what to install: CI installs them
 # (debian-packages.txt), so a skip would hide a machine that cannot run the test.
@@ -36,6 +37,14 @@ verification)
     --max-pages $((2 * $(pages "$out/verification.pdf"))) \
     --heading "Viaduct verification manual" --heading "Beam frequencies" --heading "Moving forces" \
     --heading "Vehicle–bridge interaction" --heading "Eurocode procedure" --heading "Track irregularities"
+  ;;
+line)
+  # A line of three bridges (issue 41): its line_report.html — the utilisation figure (inline SVG) and the
+  # bridges' table, each section on a page in print. Not a pass (exit 1: no comfort check), the page whole.
+  "$viaduct" run "$src/tests/reports/browser_line.json" -o "$out/line" -q --threads 2 --no-report || [ $? -eq 1 ]
+  exec node "$check" "$out/line/line_report.html" --pdf "$out/line/line-browser.pdf" --min-figures 1 --max-pages 3 \
+    --heading "Line report: browser check: a line of three bridges" --heading "Utilisation against chainage" \
+    --heading "Bridges"
   ;;
 self-test)
   # The check must fail on a broken page, and name each of its faults.
