@@ -206,7 +206,10 @@ json inline_row(const json& row, const RowPlace& place) {
   if (!row.is_object())
     throw InputError(place.row(), "found " + std::string(row.type_name()) + ", expected a bridge row (an object)");
   json out = json::object();
-  for (const auto& [key, v] : row.items()) {
+  for (const auto& item : row.items()) {
+    // Not a structured binding: clang 14 (the sanitizer build) cannot capture one in the lambda.
+    const std::string& key = item.key();
+    const json& v = item.value();
     const auto it = std::find_if(columns().begin(), columns().end(), [&](const Column& c) { return c.name == key; });
     if (it == columns().end()) throw InputError(place.at(key), "found an unknown column, expected one of " + column_names());
     if (v.is_null()) continue;
