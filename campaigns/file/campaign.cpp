@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -289,8 +290,32 @@ json bridge_design_data(const JsonObject& o, Campaign& c) {
   return bridge;
 }
 
+// A viaduct (issue 39) runs its FE groups over the whole chain; what is not made per deck yet is refused at
+// its pointer rather than computed as if the chain were one deck (docs/campaign.md, "Viaducts").
+void refuse_on_viaduct(const JsonObject& o, const Campaign& c) {
+  if (c.bridge.n_decks() < 2) return;
+  const std::string decks = std::to_string(c.bridge.n_decks());
+  for (const TrainGroup& g : c.groups) {
+    const std::string gp = "/trains/" + std::to_string(g.source_index);
+    if (g.solver == GroupSolver::modal)
+      throw InputError(gp + "/solver", "found \"modal\" on a viaduct of " + decks +
+                                           " decks, expected \"moving_forces\" or \"interaction\": the modal solver runs "
+                                           "one deck; run each deck as its own campaign, or use moving_forces / "
+                                           "interaction which run the whole chain");
+    if (g.solver == GroupSolver::interaction && !c.track)
+      throw InputError(gp + "/solver", "found \"interaction\" on a bare viaduct of " + decks +
+                                           " decks, expected \"moving_forces\" or a /track: the wheels cross the joints "
+                                           "on the track's rail");
+  }
+  for (const char* key : {"bounds", "uncertain"})
+    if (o.has(key))
+      throw InputError(std::string("/") + key, "found \"" + std::string(key) + "\" on a viaduct of " + decks +
+                                                   " decks, expected it on one deck: bounds and uncertain parameters are not "
+                                                   "applied per deck yet (issue 39)");
+}
+
 const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campaign& c, json& norm) {
-  c.bridge = parse_bridge(bridge_design_data(o, c), o.pointer("bridge"));
+  c.bridge = parse_bridge(bridge_design_data(o, c), o.pointer("bridge"), true);  // a viaduct too (issue 39)
   c.track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
   c.mass_given_kg_per_m = c.bridge.mass_kg_per_m;
   c.mass_given_includes_track = c.track && c.bridge.mass_includes_track.value_or(false);
@@ -339,14 +364,29 @@ void bridge_frequencies(Campaign& c) {
     try {
       eurocode::ModalBasisOptions bo;
       bo.damping_ratio = 0.0;
-      const eurocode::ModalBasis basis = eurocode::build_modal_basis(
-          StructureModel::build(modal_bridge(variant_bridge(c, v), variant_track(c, v)), std::nullopt), bo);
-      c.variant_n0_hz.push_back(basis.n0_hz);
-      c.variant_n3_hz.push_back(basis.n3_hz);
+      const BridgeInput mb = modal_bridge(variant_bridge(c, v), variant_track(c, v));
+      const eurocode::ModalBasis basis = eurocode::build_modal_basis(StructureModel::build(mb, std::nullopt), bo);
+      double n0 = basis.n0_hz, n3 = basis.n3_hz;
+      // A viaduct (issue 39): n0 and n3 are each deck's own, not the chain's (three equal decks share n0, and
+      // the chain's third mode is the third deck's first: a cut-off of 1.5 n0 for 9 n0). The lowest n0 and the
+      // highest n3 over the decks: the EN 1990 A2 cut-off max(30, 1.5 n0, n3) keeps every deck's modes.
+      if (mb.n_decks() > 1) {
+        n0 = std::numeric_limits<double>::infinity();
+        n3 = 0.0;
+        for (int d = 0; d < mb.n_decks(); ++d) {
+          const eurocode::ModalBasis one =
+              eurocode::build_modal_basis(StructureModel::build(deck_alone(mb, d), std::nullopt), bo);
+          n0 = std::min(n0, one.n0_hz);
+          n3 = std::max(n3, one.n3_hz);
+        }
+      }
+      c.variant_n0_hz.push_back(n0);
+      c.variant_n3_hz.push_back(n3);
       c.variant_en_modes.push_back(basis.n_modes());  // the default basis stops at the EN cut-off
       if (v == 0)
-        c.bare_n0_hz =
-            c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
+        c.bare_n0_hz = c.track && mb.n_decks() < 2
+                           ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz
+                           : n0;
     } catch (const FieldError& e) {
       if (v == 0) throw e.input_error("");  // the nominal bridge and track, as written at the root
       throw InputError("/bounds", std::string("found a bridge the FE model rejects: ") + e.what());
@@ -456,6 +496,7 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
       parse_irregularities(o.has("irregularities") ? o.at("irregularities") : json::object(), "/irregularities", c, irr_norm);
   norm["irregularities"] = irr_norm;
   parse_train_groups(o, c, base_dir, norm);
+  refuse_on_viaduct(o, c);
 
   c.max_cases = o.integer_or("max_cases", 2000, 1);
   norm["max_cases"] = c.max_cases;

@@ -197,6 +197,10 @@ struct Campaign {
 // the modal groups analyse the same mass as the FE and interaction groups, whose track model carries it
 // as its own DOFs (EN 1991-2 6.4.6.3.2: the mass includes ballast and track). Counted once either way.
 BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track);
+// A viaduct's spans along the line (issue 39): the x of each span's start (the joint gaps counted), and the
+// deck (0-based) a section x lies on (0 on one deck).
+std::vector<double> span_starts_m(const BridgeInput& b);
+int deck_of(const BridgeInput& b, double x_m);
 
 // The least free vibration a case runs after its last axle leaves the model: one period of the lowest
 // bending mode of its bridge variant (with the track's mass). After the train has left, each mode decays,

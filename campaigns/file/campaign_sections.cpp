@@ -432,6 +432,12 @@ CheckSpec parse_checks(const json& j, const std::string& ptr, const Campaign& c,
   }
   double longest = 0.0;
   for (double s : c.bridge.spans_m) longest = std::max(longest, s);
+  // A viaduct: each deck's own L_Φ (its longest span) is used where a check is made per deck; one number for
+  // the chain would give a short deck the long deck's smaller Φ.
+  if (c.bridge.n_decks() > 1 && o.has("determinant_length_m"))
+    throw InputError(o.pointer("determinant_length_m"),
+                     "found a determinant length on a viaduct of " + std::to_string(c.bridge.n_decks()) +
+                         " decks, expected none: each deck's L_Φ is its own longest span (EN 1991-2 Table 6.2)");
   k.determinant_length_m = o.number_or("determinant_length_m", longest, NumberRule::positive, "m");
   // EN 1991-2 Table 6.2: L_Φ is a span, k × the mean span of a continuous deck (k ≤ 1.5: at most the deck's
   // length) or a fraction of a span; Φ2 = 1.44/(√L_Φ − 0.2) + 0.82 needs L_Φ > 0.04 m (Eq. 6.4).
@@ -487,11 +493,9 @@ OutputSpec parse_output_spec(const json& j, const std::string& ptr, const Bridge
                        "found only sections over rigid supports (the deck does not move there: every response would be 0), "
                        "expected at least one section within a span (e.g. mid-span; the default is every mid-span)");
   } else {
-    double x = 0.0;
-    for (double span : bridge.spans_m) {
-      s.sections_m.push_back(x + 0.5 * span);  // the mid-span of every span, as MODEL.json
-      x += span;
-    }
+    const std::vector<double> starts = span_starts_m(bridge);
+    for (std::size_t i = 0; i < bridge.spans_m.size(); ++i)
+      s.sections_m.push_back(starts[i] + 0.5 * bridge.spans_m[i]);  // every span's mid-span (a viaduct's: every deck's)
   }
   for (const char* key : {"vehicles", "wheels"}) {
     if (!o.has(key)) continue;
@@ -522,7 +526,34 @@ OutputSpec parse_output_spec(const json& j, const std::string& ptr, const Bridge
   return s;
 }
 
+// A viaduct in the form parse_bridge reads back ("decks", each deck's supports from its own start).
+json viaduct_json(const BridgeInput& b) {
+  json decks = json::array();
+  auto stiff = [](const SupportStiffness& s) -> json {
+    if (s.kind == SupportStiffness::Kind::rigid) return "rigid";
+    if (s.kind == SupportStiffness::Kind::free) return "free";
+    return s.value;
+  };
+  for (int d = 0; d < b.n_decks(); ++d) {
+    const BridgeInput one = deck_alone(b, d);
+    json k = {{"spans_m", one.spans_m}, {"EI_Nm2", one.EI_Nm2}, {"mass_kg_per_m", one.mass_kg_per_m}};
+    if (one.spans_m.size() > 1) k["continuity"] = "continuous";
+    k["supports"] = json::array();
+    for (const auto& s : supports_of(one))
+      k["supports"].push_back({{"x_m", s.x_m}, {"vertical", stiff(s.vertical)}, {"rotational", stiff(s.rotational)}});
+    decks.push_back(k);
+  }
+  json j = {{"decks", decks},
+            {"joint_gap_m", b.joint_gap_m},
+            {"damping_ratio", b.damping_ratio},
+            {"rayleigh_modes", {b.rayleigh_mode_i, b.rayleigh_mode_j}},
+            {"element_m", b.element_m}};
+  if (b.mass_includes_track) j["mass_includes_track"] = *b.mass_includes_track;
+  return j;
+}
+
 json bridge_json(const BridgeInput& b) {
+  if (b.deck_spans.size() > 1) return viaduct_json(b);
   json j = {{"spans_m", b.spans_m},
             {"EI_Nm2", b.EI_Nm2},
             {"mass_kg_per_m", b.mass_kg_per_m},
@@ -586,3 +617,35 @@ json solver_json(const SolverSettings& s) {
 }
 
 }  // namespace viaduct::campaigns::detail
+
+namespace viaduct::campaigns {
+
+std::vector<double> span_starts_m(const BridgeInput& b) {
+  std::vector<double> out;
+  double x = 0.0;
+  if (b.deck_spans.size() < 2) {
+    for (double span : b.spans_m) {
+      out.push_back(x);
+      x += span;
+    }
+    return out;
+  }
+  for (const DeckExtent& d : deck_extents(b)) {
+    x = d.x_begin_m;
+    for (int i = d.first_span; i < d.first_span + d.n_spans; ++i) {
+      out.push_back(x);
+      x += b.spans_m[static_cast<std::size_t>(i)];
+    }
+  }
+  return out;
+}
+
+int deck_of(const BridgeInput& b, double x_m) {
+  if (b.deck_spans.size() < 2) return 0;
+  const std::vector<DeckExtent> decks = deck_extents(b);
+  for (std::size_t d = 0; d < decks.size(); ++d)
+    if (x_m <= decks[d].x_end_m + 0.5 * b.joint_gap_m) return static_cast<int>(d);
+  return static_cast<int>(decks.size()) - 1;
+}
+
+}  // namespace viaduct::campaigns

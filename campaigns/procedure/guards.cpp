@@ -22,13 +22,12 @@ namespace {}  // namespace
 
 std::vector<int> spans_without_middle_section(const Campaign& c) {
   std::vector<int> out;
-  double start = 0.0;
+  const std::vector<double> starts = span_starts_m(c.bridge);  // a viaduct's joint gaps counted
   for (std::size_t i = 0; i < c.bridge.spans_m.size(); ++i) {
-    const double span = c.bridge.spans_m[i];
+    const double span = c.bridge.spans_m[i], start = starts[i];
     const bool seen = std::any_of(c.outputs.sections_m.begin(), c.outputs.sections_m.end(),
                                   [&](double x) { return x >= start + 0.25 * span && x <= start + 0.75 * span; });
     if (!seen) out.push_back(static_cast<int>(i));
-    start += span;
   }
   return out;
 }
@@ -98,11 +97,12 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
   auto add = [&](const std::string& scope, const std::string& message) {
     if (seen.insert(message).second) out.push_back({{"scope", scope}, {"message", message}});
   };
-  double start = 0.0;
   const std::vector<int> unseen = spans_without_middle_section(c);
-  for (std::size_t i = 0, u = 0; i < c.bridge.spans_m.size(); start += c.bridge.spans_m[i], ++i) {
+  const std::vector<double> starts = span_starts_m(c.bridge);
+  for (std::size_t i = 0, u = 0; i < c.bridge.spans_m.size(); ++i) {
     if (u >= unseen.size() || unseen[u] != static_cast<int>(i)) continue;
     ++u;
+    const double start = starts[i];
     add("outputs", "/outputs/sections_m: no section lies in the middle half of span " + std::to_string(i + 1) + " (" +
                        format_number(start) + " to " + format_number(start + c.bridge.spans_m[i]) +
                        " m), where its first modes peak: the deck acceleration cannot pass on sections that miss a "

@@ -213,7 +213,7 @@ static void add_hslm_set_check(Summary& s, const Campaign& c) {
   // of 20 forces at 2.5 m reads 6.63: seventh review).
   if (short_span_under_hslm_a(c))
     not_the_hslm_check(s,
-                       "a simple span of " + format_number(c.bridge.spans_m[0]) +
+                       "a simple span of " + format_number(short_simple_span_m(c)) +
                            " m < 7 m: EN 1991-2 Table 6.4 asks for HSLM-B (Fig. 6.13), not HSLM-A, and HSLM-B is not in the "
                            "train library",
                        "a simple span under 7 m: EN 1991-2 Table 6.4 checks it with HSLM-B (Fig. 6.13), not HSLM-A; the "
@@ -243,9 +243,12 @@ static void add_damping_source_check(Summary& s, const Campaign& c) {
     s.record_outcome();
     return;
   }
-  const std::string why = "damping above EN 1991-2 Table 6.6 + Δζ for the deck (" + type + ", longest span " +
-                          format_number(*std::max_element(c.bridge.spans_m.begin(), c.bridge.spans_m.end())) + " m): " + above +
-                          ", without bridge.damping_source";
+  const std::string why =
+      "damping above EN 1991-2 Table 6.6 + Δζ for the deck (" + type +
+      (c.bridge.n_decks() > 1
+           ? std::string(", the strictest of the viaduct's decks")
+           : ", longest span " + format_number(*std::max_element(c.bridge.spans_m.begin(), c.bridge.spans_m.end())) + " m") +
+      "): " + above + ", without bridge.damping_source";
   for (eurocode::Verdict& v : s.verdicts)
     if (v.id == "deck_acceleration" && v.status == eurocode::CheckStatus::pass) {
       v.status = eurocode::CheckStatus::incomplete;

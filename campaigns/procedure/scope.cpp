@@ -2,6 +2,7 @@
 
 #include "campaigns/cases/case_metrics.hpp"
 #include "engine/passage.hpp"
+#include "engine/structure.hpp"
 #include "engine/sparse_ldlt.hpp"
 #include "eurocode/frequency_limits.hpp"
 #include "eurocode/screening.hpp"
@@ -32,11 +33,29 @@ std::string missing_hslm_a(const Campaign& c) {
   return missing;
 }
 
+double short_simple_span_m(const Campaign& c) {
+  // A viaduct (issue 39): any deck of a single span under 7 m (each deck is a bridge of its own).
+  for (int d = 0; d < c.bridge.n_decks(); ++d) {
+    const BridgeInput one = c.bridge.n_decks() > 1 ? deck_alone(c.bridge, d) : c.bridge;
+    if (one.spans_m.size() == 1 && one.spans_m[0] < 7.0) return one.spans_m[0];  // EN 1991-2 Table 6.4
+  }
+  return 0.0;
+}
+
 bool short_span_under_hslm_a(const Campaign& c) {
   bool hslm_a = false;
   for (const TrainGroup& g : c.groups)
     for (const TrainEntry& t : g.trains) hslm_a = hslm_a || t.name.rfind("HSLM-A", 0) == 0;
-  return hslm_a && c.bridge.spans_m.size() == 1 && c.bridge.spans_m[0] < 7.0;  // EN 1991-2 Table 6.4
+  return hslm_a && short_simple_span_m(c) > 0.0;  // EN 1991-2 Table 6.4
+}
+
+// Table 6.6's bound for the bridge: a viaduct's strictest deck (each deck's own spans; issue 39).
+static double damping_bound(const Campaign& c, eurocode::AnalysisKind kind) {
+  if (c.bridge.n_decks() < 2) return damping_bound(c, kind);
+  double bound = std::numeric_limits<double>::infinity();
+  for (int d = 0; d < c.bridge.n_decks(); ++d)
+    bound = std::min(bound, eurocode::max_damping_without_source(c.bridge_type, deck_alone(c.bridge, d).spans_m, kind));
+  return bound;
 }
 
 std::string damping_above_table_6_6(const Campaign& c, nlohmann::json* groups) {

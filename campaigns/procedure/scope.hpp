@@ -15,6 +15,8 @@ namespace viaduct::campaigns {
 // run (EN 1991-2 Table 6.4: the HSLM check is the set of ten).
 std::string missing_hslm_a(const Campaign& campaign);
 // Some group runs HSLM-A on a single span shorter than 7 m, which EN 1991-2 Table 6.4 checks with HSLM-B.
+// The span of a deck of one span under 7 m (a viaduct: any deck), else 0.
+double short_simple_span_m(const Campaign& campaign);
 bool short_span_under_hslm_a(const Campaign& campaign);
 // Each nominal group whose ζ exceeds EN 1991-2 Table 6.6 + Δζ for the bridge's type and longest span
 // ("hslm ζ = 3 % > 1.3 %; …"), "" when none does: without bridge.damping_source its deck acceleration

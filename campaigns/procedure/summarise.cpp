@@ -101,8 +101,8 @@ Summary summarise(const Prepared& p, const std::vector<Case>& cases, const std::
   for (const std::string& n : c.uncertain.notes) j["warnings"].push_back({{"scope", "uncertain"}, {"message", n}});
   if (const std::string rn = realisations_note(c); !rn.empty())
     j["warnings"].push_back({{"scope", "irregularities"}, {"message", "/irregularities/realisations: " + rn}});
-  // The campaign models one deck between two abutments: no joint between decks is checked.
-  if (c.checks.limits.end_rotation_between_decks_rad.overridden)
+  // One deck between two abutments: no joint between decks is checked (a viaduct checks each joint).
+  if (c.checks.limits.end_rotation_between_decks_rad.overridden && c.bridge.n_decks() < 2)
     j["warnings"].push_back({{"scope", "limits"},
                              {"message",
                               "limits.end_rotation_between_decks_rad is given but no check uses it: the campaign "

@@ -5,6 +5,8 @@
 #include "campaigns/cases/case_metrics.hpp"
 #include "engine/passage.hpp"
 #include "engine/sparse_ldlt.hpp"
+#include "engine/structure.hpp"
+#include "eurocode/modal_solver.hpp"
 #include "eurocode/frequency_limits.hpp"
 #include "eurocode/screening.hpp"
 #include "eurocode/speed_range.hpp"
@@ -96,6 +98,10 @@ eurocode::Verdict deck_acceleration_verdict(const Prepared& p, const CellReducti
             (has_bounds(c) ? std::string(" (nominal bridge; each bound at its own, summary.json bounds)") : std::string()) +
             ", modal ones truncated at the modal cut-off";
   if (const std::string rn = realisations_note(c); !rn.empty()) v.note += "; " + rn;
+  // A viaduct (issue 39): the max over every deck's sections; the governing section's deck named.
+  if (c.bridge.n_decks() > 1 && v.governing && v.governing->x_m)
+    v.note += "; viaduct of " + std::to_string(c.bridge.n_decks()) + " decks, the whole chain in each FE case: governs on deck " +
+              std::to_string(deck_of(c.bridge, *v.governing->x_m) + 1);
   flag_contact_loss(v);
   // A span without a section in its middle half was not looked at (a 30 + 12 m deck checked on the 12 m
   // span alone read 1.10 m/s² where its 30 m span reaches 3.70): never a pass.
@@ -253,6 +259,8 @@ std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j)
 }
 
 void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
+void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
+void fe_dynamic_factors_not_checked(const Campaign& c, std::vector<eurocode::Verdict>& verdicts);
 
 // Each nominal modal group's checks from its stored envelope (EN 1991-2 6.4.6 and EN 1990 A2.4.4.2:
 // eurocode::design_checks), and every FE group's dynamic factors (summary.json "dynamic_factors").
@@ -277,10 +285,126 @@ void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::
       verdicts.push_back(v);
     }
   }
+  if (c.bridge.n_decks() > 1) {  // a viaduct (issue 39): no modal group (refused), the static checks per deck
+    fe_dynamic_factors_not_checked(c, verdicts);
+    lm71_viaduct_checks(p, verdicts);
+    return;
+  }
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi)
     if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
       j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"], verdicts));
   lm71_bridge_checks(p, verdicts);
+}
+
+// A viaduct's FE groups: φ'dyn and Eq. (6.15) need each deck's own static reference, n0 and L_Φ, which the
+// chain's single ones are not (a 20 m deck beside a 30 m one took the 30 m deck's smaller Φ): not made yet.
+void fe_dynamic_factors_not_checked(const Campaign& c, std::vector<eurocode::Verdict>& verdicts) {
+  for (const TrainGroup& g : c.groups) {
+    if (g.speeds_m_per_s.empty() || g.run >= 0) continue;
+    eurocode::Verdict v;
+    v.id = g.name + "/dynamic_factor";
+    v.quantity = "phi'dyn and the EN 1991-2 Eq. (6.15) design effects";
+    v.clause = "EN 1991-2 6.4.6.5 Eq. (6.15)";
+    v.status = eurocode::CheckStatus::not_checked;
+    v.has_value = false;
+    v.note =
+        "a viaduct: the dynamic factors are not formed per deck yet (each deck's static reference, n0 and L_Phi); "
+        "not computed over the chain as if it were one deck";
+    verdicts.push_back(std::move(v));
+  }
+}
+
+// A deck's own Φ (EN 1991-2 6.4.5.2, Eq. 6.4 / 6.5) with L_Φ its longest span (Table 6.2: a simply supported
+// deck's span; a continuous deck's as the single-deck default), and the deck's own check input.
+eurocode::DesignCheckInput deck_check_input(const Campaign& c, int d) {
+  eurocode::DesignCheckInput in = design_check_input(c);
+  const BridgeInput one = deck_alone(c.bridge, d);
+  in.determinant_length_m = *std::max_element(one.spans_m.begin(), one.spans_m.end());
+  return in;
+}
+
+// A viaduct's static LM71 checks (EN 1990 A2.4.4.2.3) per deck and per joint (issue 39), on the bare
+// structure (the decks then carry LM71 alone, the track's coupling left out as in the single-deck checks):
+// each deck alone for its L/600 under its own Φ and, at the viaduct's two abutments, its end rotation;
+// each joint's θ1 + θ2 and step from lm71_deck_end_effects × the larger Φ of its two decks (the shorter
+// deck's: Φ falls with L_Φ).
+void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  const std::vector<DeckExtent> decks = deck_extents(c.bridge);
+  const int n = static_cast<int>(decks.size());
+  eurocode::ModalBasisOptions bo;
+  bo.damping_ratio = 0.0;
+  std::vector<double> Phi(decks.size());
+  for (int d = 0; d < n; ++d) {
+    const DeckExtent& e = decks[static_cast<std::size_t>(d)];
+    const eurocode::DesignCheckInput in = deck_check_input(c, d);
+    Phi[static_cast<std::size_t>(d)] = in.maintenance == eurocode::TrackMaintenance::careful
+                                           ? eurocode::phi_2(in.determinant_length_m)   // EN 1991-2 Eq. (6.4)
+                                           : eurocode::phi_3(in.determinant_length_m);  // EN 1991-2 Eq. (6.5)
+    std::vector<double> local;
+    for (double x : c.outputs.sections_m)
+      if (x >= e.x_begin_m - 1e-9 && x <= e.x_end_m + 1e-9) local.push_back(x - e.x_begin_m);
+    const std::string prefix = "bridge/deck" + std::to_string(d + 1) + "/";
+    if (local.empty()) {
+      eurocode::Verdict v;
+      v.id = prefix + "vertical_deflection";
+      v.quantity = "max vertical deck deflection under LM71 x Phi (x alpha)";
+      v.clause = "EN 1990 A2.4.4.2.3(1)";
+      v.status = eurocode::CheckStatus::not_checked;
+      v.has_value = false;
+      v.note = "no section on deck " + std::to_string(d + 1) + " (outputs.sections_m): its deflection was not checked";
+      verdicts.push_back(std::move(v));
+      continue;
+    }
+    const BridgeInput one = deck_alone(modal_bridge(c.bridge, c.track), d);
+    const StructureModel model = StructureModel::build(one, std::nullopt);  // the basis points at it
+    const eurocode::ModalBasis basis = eurocode::build_modal_basis(model, bo);
+    for (auto vd : eurocode::lm71_checks(basis, local, in)) {
+      if (vd.governing && vd.governing->x_m) *vd.governing->x_m += e.x_begin_m;
+      if (vd.id == "end_rotation_abutment") {
+        // Only the viaduct's two ends meet an embankment; a deck end at a joint is checked as θ1 + θ2 below.
+        const double x = vd.governing && vd.governing->x_m ? *vd.governing->x_m : 0.0;
+        const bool first = d == 0 && std::abs(x - e.x_begin_m) < 1e-6, last = d == n - 1 && std::abs(x - e.x_end_m) < 1e-6;
+        if (!first && !last) continue;
+      }
+      vd.id = prefix + vd.id;
+      vd.note +=
+          "; deck " + std::to_string(d + 1) + " alone, L_Phi = " + label(in.determinant_length_m) + " m (its longest span)";
+      verdicts.push_back(std::move(vd));
+    }
+  }
+  const std::vector<eurocode::DeckEndEffects> ends =
+      eurocode::lm71_deck_end_effects(p.bare_of(0), c.checks.lm71_alpha, design_check_input(c).static_step_m);
+  for (const eurocode::DeckEndEffects& de : ends) {
+    if (de.abutment) continue;  // the abutments' rotation is above, per deck
+    const std::size_t l = static_cast<std::size_t>(de.left_deck);
+    const double phi = std::max(Phi[l], Phi[l + 1]);
+    const std::string joint = "joint" + std::to_string(de.left_deck + 1) + "-" + std::to_string(de.left_deck + 2);
+    const std::string how = "LM71 x alpha x Phi, static, bare decks; Phi = " + label(phi) +
+                            " (EN 1991-2 6.4.5.2, the larger of the two decks' Phi" +
+                            (c.checks.maintenance == eurocode::TrackMaintenance::careful ? "2" : "3") +
+                            ", each with L_Phi its longest span) between decks " + std::to_string(de.left_deck + 1) + " and " +
+                            std::to_string(de.left_deck + 2);
+    eurocode::Verdict vr = eurocode::check_end_rotation(phi * de.rotation_rad, eurocode::DeckEnd::between_decks,
+                                                        eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
+    vr.id = "bridge/" + joint + "/" + vr.id;
+    vr.note += "; " + how;
+    // The 10e-3 rad default is a ballasted-track rule (EN 1990 A2.4.4.2.3 leaves it to the authority).
+    if (c.checks.deck != eurocode::TrackForm::ballasted && !c.checks.limits.end_rotation_between_decks_rad.overridden) {
+      vr.status = eurocode::CheckStatus::not_checked;
+      vr.utilisation = 0.0;
+      vr.note =
+          "direct fastening: the default limit is for ballasted track; give limits.end_rotation_between_decks_rad "
+          "with its source to check it; " +
+          vr.note;
+    }
+    verdicts.push_back(std::move(vr));
+    eurocode::Verdict vs = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::between_decks,
+                                                                 eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
+    vs.id = "bridge/" + joint + "/" + vs.id;
+    vs.note += "; " + how;
+    verdicts.push_back(std::move(vs));
+  }
 }
 
 // The static LM71 checks (L/600, end rotations: EN 1990 A2.4.4.2.3) of every bridge variant that no

@@ -97,6 +97,11 @@ Stats stats_of(const std::vector<double>& v, const std::vector<int>& idx, const 
 // EN 1991-2 §6.4.4: where n0 lies on Figure 6.10 for the longest span, and the Figure 6.9 answer when the
 // campaign gives the maximum line speed (the report reads both; it computes no result of its own).
 json screening_json(const Campaign& c) {
+  // A viaduct (issue 39): Fig. 6.10 and 6.9 hold per deck, with each deck's own n0; the chain's single n0
+  // and longest span are no deck's. Not made yet: said, not computed as one deck.
+  if (c.bridge.n_decks() > 1)
+    return {{"not_checked", "a viaduct of " + std::to_string(c.bridge.n_decks()) +
+                                " decks: EN 1991-2 Fig. 6.10 and 6.9 are not assessed per deck yet"}};
   double span = 0.0;
   for (double L : c.bridge.spans_m) span = std::max(span, L);
   json s = {{"figure_6_10", eurocode::to_json(eurocode::assess_first_frequency(span, c.n0_hz))},
