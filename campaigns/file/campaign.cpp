@@ -302,10 +302,6 @@ void refuse_on_viaduct(const JsonObject& o, const Campaign& c) {
                                            " decks, expected \"moving_forces\" or \"interaction\": the modal solver runs "
                                            "one deck; run each deck as its own campaign, or use moving_forces / "
                                            "interaction which run the whole chain");
-    if (g.solver == GroupSolver::interaction && !c.track)
-      throw InputError(gp + "/solver", "found \"interaction\" on a bare viaduct of " + decks +
-                                           " decks, expected \"moving_forces\" or a /track: the wheels cross the joints "
-                                           "on the track's rail");
   }
   for (const char* key : {"bounds", "uncertain"})
     if (o.has(key))
@@ -377,6 +373,7 @@ void bridge_frequencies(Campaign& c) {
           const eurocode::ModalBasis one =
               eurocode::build_modal_basis(StructureModel::build(deck_alone(mb, d), std::nullopt), bo);
           n0 = std::min(n0, one.n0_hz);
+          if (v == 0) c.deck_n0_hz.push_back(one.n0_hz);
           n3 = std::max(n3, one.n3_hz);
         }
       }

@@ -172,6 +172,7 @@ struct Campaign {
   // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
   std::vector<BridgeVariant> variants = {BridgeVariant{}};
   std::vector<double> variant_n0_hz, variant_n3_hz;  // per variant, with the track's mass
+  std::vector<double> deck_n0_hz;                    // a viaduct (issue 39): each deck's own n0 alone, with the track's mass
   std::vector<int> variant_en_modes;                 // per variant: its modes up to the EN 1990 A2.4.4.2.1(4)P cut-off
   // Uncertain parameters (issue 23): their runs are variants (and groups "<group>@<run>") after the bounds.
   UncertainSpec uncertain;

@@ -104,24 +104,29 @@ std::vector<eurocode::ResonantSpeed> unanalysed_resonances(const Prepared& p, co
   const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
   const TrainEntry& train = g.trains[static_cast<std::size_t>(k.train)];
   const double lo = std::min(40.0, cases[idx.front()].speed_m_per_s), hi = cases[idx.back()].speed_m_per_s;
-  const double n0 = c.variant_n0_hz.at(static_cast<std::size_t>(g.variant));
+  // A viaduct (issue 39): every deck's own n0 predicts resonances (a deck stiffer than the lowest resonates
+  // at speeds the lowest n0 does not name).
+  std::vector<double> n0s{c.variant_n0_hz.at(static_cast<std::size_t>(g.variant))};
+  if (g.variant == 0 && !c.deck_n0_hz.empty()) n0s = c.deck_n0_hz;
   std::vector<eurocode::ResonantSpeed> candidates;
-  const auto& table = eurocode::hslm_a_table();
-  const auto row =
-      std::find_if(table.begin(), table.end(), [&](const eurocode::HslmAParameters& h) { return h.name == train.name; });
-  if (row != table.end() && train.spec == json(train.name)) {
-    for (int i = 1; i <= 4; ++i) candidates.push_back({n0 * row->coach_length_m / i, n0, row->coach_length_m, i, true});
-  } else {
-    const TrainModel* mb = p.multibody[static_cast<std::size_t>(k.group)][static_cast<std::size_t>(k.train)].get();
-    const std::vector<Axle> axles = mb ? mb->static_axle_loads() : train.axles;
-    // A peak worth a run: a main peak of the spectrum (at least a quarter of a coherent train's load; the
-    // side lobes of N equal coaches stay below 0.22 of theirs: ICE 2's 0.12–0.14 beside its 0.29–0.49
-    // peaks), or clearly more than the analysed speeds already load the first mode with.
-    double analysed = 0.0;
-    for (std::size_t j : idx) analysed = std::max(analysed, eurocode::train_load_spectrum(axles, cases[j].speed_m_per_s / n0));
-    for (const auto& w : eurocode::train_resonance_wavelengths(axles, lo / n0, hi / n0))
-      if (w.amplitude >= 0.25 || w.amplitude > 1.5 * analysed)
-        candidates.push_back({n0 * w.wavelength_m, n0, w.wavelength_m, 1, true});
+  for (const double n0 : n0s) {
+    const auto& table = eurocode::hslm_a_table();
+    const auto row =
+        std::find_if(table.begin(), table.end(), [&](const eurocode::HslmAParameters& h) { return h.name == train.name; });
+    if (row != table.end() && train.spec == json(train.name)) {
+      for (int i = 1; i <= 4; ++i) candidates.push_back({n0 * row->coach_length_m / i, n0, row->coach_length_m, i, true});
+    } else {
+      const TrainModel* mb = p.multibody[static_cast<std::size_t>(k.group)][static_cast<std::size_t>(k.train)].get();
+      const std::vector<Axle> axles = mb ? mb->static_axle_loads() : train.axles;
+      // A peak worth a run: a main peak of the spectrum (at least a quarter of a coherent train's load; the
+      // side lobes of N equal coaches stay below 0.22 of theirs: ICE 2's 0.12–0.14 beside its 0.29–0.49
+      // peaks), or clearly more than the analysed speeds already load the first mode with.
+      double analysed = 0.0;
+      for (std::size_t j : idx) analysed = std::max(analysed, eurocode::train_load_spectrum(axles, cases[j].speed_m_per_s / n0));
+      for (const auto& w : eurocode::train_resonance_wavelengths(axles, lo / n0, hi / n0))
+        if (w.amplitude >= 0.25 || w.amplitude > 1.5 * analysed)
+          candidates.push_back({n0 * w.wavelength_m, n0, w.wavelength_m, 1, true});
+    }
   }
   std::vector<eurocode::ResonantSpeed> out;
   for (const auto& r : candidates) {
