@@ -66,23 +66,30 @@ std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& p) {
   for (const TrainGroup& g : c.groups)
     if (g.solver != GroupSolver::modal && !g.speeds_m_per_s.empty()) variants.insert(g.variant);
   for (int v : variants) {
-    const StructureModel& bare = p.bare_of(v);
-    const RayleighFit& fe = p.fe_of(v).rayleigh();
-    const RayleighFit& own = bare.rayleigh();
-    if (!(own.beta_s > 0) || !(fe.target_ratio > 0)) continue;
-    eurocode::ModalBasisOptions bo;
-    bo.damping_ratio = 0.0;
-    bo.cutoff_hz = p.cutoff_of(v);
-    const eurocode::ModalBasis basis = eurocode::build_modal_basis(bare, bo);
-    for (int k = 0; k < basis.n_modes(); ++k) {
-      // The deck's modal mass and stiffness φᵀM_Bφ, φᵀK_Bφ from the bare deck's own fit
-      // φᵀCφ = α φᵀM_Bφ + β φᵀK_Bφ, then the FE model's α and β on them: ζ = φᵀCφ / (2ω), φᵀMφ = 1.
-      const Eigen::VectorXd phi = basis.shapes.col(k);
-      const double m_b = phi.dot(bare.bridge_mass() * phi);
-      const double k_b = (phi.dot(bare.damping() * phi) - own.alpha_per_s * m_b) / own.beta_s;
-      const double zeta = (fe.alpha_per_s * m_b + fe.beta_s * k_b) / (2.0 * basis.omega_rad_s[k]);
-      if (zeta > rayleigh_overdamping_factor * fe.target_ratio)
-        out.push_back({v, k + 1, basis.frequencies_hz[k], zeta, fe.target_ratio});
+    // A viaduct (issue 39): each deck has its own fit (StructureModel::deck_rayleigh), so each deck alone
+    // is looked at with its own α, β; one deck: the bridge itself.
+    const int n_decks = c.bridge.n_decks();
+    for (int d = 0; d < n_decks; ++d) {
+      std::optional<StructureModel> alone;
+      if (n_decks > 1) alone = StructureModel::build(deck_alone(modal_bridge(c.bridge, c.track), d), std::nullopt);
+      const StructureModel& bare = n_decks > 1 ? *alone : p.bare_of(v);
+      const RayleighFit& fe = n_decks > 1 ? p.fe_of(v).deck_rayleigh().at(static_cast<std::size_t>(d)) : p.fe_of(v).rayleigh();
+      const RayleighFit& own = bare.rayleigh();
+      if (!(own.beta_s > 0) || !(fe.target_ratio > 0)) continue;
+      eurocode::ModalBasisOptions bo;
+      bo.damping_ratio = 0.0;
+      bo.cutoff_hz = p.cutoff_of(v);
+      const eurocode::ModalBasis basis = eurocode::build_modal_basis(bare, bo);
+      for (int k = 0; k < basis.n_modes(); ++k) {
+        // The deck's modal mass and stiffness φᵀM_Bφ, φᵀK_Bφ from the bare deck's own fit
+        // φᵀCφ = α φᵀM_Bφ + β φᵀK_Bφ, then the FE model's α and β on them: ζ = φᵀCφ / (2ω), φᵀMφ = 1.
+        const Eigen::VectorXd phi = basis.shapes.col(k);
+        const double m_b = phi.dot(bare.bridge_mass() * phi);
+        const double k_b = (phi.dot(bare.damping() * phi) - own.alpha_per_s * m_b) / own.beta_s;
+        const double zeta = (fe.alpha_per_s * m_b + fe.beta_s * k_b) / (2.0 * basis.omega_rad_s[k]);
+        if (zeta > rayleigh_overdamping_factor * fe.target_ratio)
+          out.push_back({v, k + 1, basis.frequencies_hz[k], zeta, fe.target_ratio});
+      }
     }
   }
   return out;

@@ -135,6 +135,22 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
     parse_bridge(json{{"spans_m", 10}, {"EI_Nm2", 1e9}, {"mass_kg_per_m", 1e3}, {"supports", {{{"x_m", 0}, {"zzz", 1}}}}},
                  "/bridge");
   });
+  // A viaduct's bridge (issue 39): its own keys beside the deck's, each deck's keys and its supports'.
+  const json deck = {{"spans_m", 10}, {"EI_Nm2", 1e9}, {"mass_kg_per_m", 1e3}};
+  const std::set<std::string> viaduct = keys_from_unknown_key_error([&] {
+    parse_bridge(json{{"decks", {deck, deck}}, {"joint_gap_m", 0.1}, {"zzz", 1}}, "/bridge", true);
+  });
+  accepted["/bridge"].insert(viaduct.begin(), viaduct.end());
+  json odd = deck;
+  odd["zzz"] = 1;
+  accepted["/bridge/decks/*"] = keys_from_unknown_key_error([&] {
+    parse_bridge(json{{"decks", {deck, odd}}, {"joint_gap_m", 0.1}}, "/bridge", true);
+  });
+  json odd_support = deck;
+  odd_support["supports"] = {{{"x_m", 0}, {"zzz", 1}}};
+  accepted["/bridge/decks/*/supports/*"] = keys_from_unknown_key_error([&] {
+    parse_bridge(json{{"decks", {deck, odd_support}}, {"joint_gap_m", 0.1}}, "/bridge", true);
+  });
   accepted["/track"] = keys_from_unknown_key_error([] { parse_track(json{{"zzz", 1}}, "/track"); });
   accepted["/solver"] = keys_from_unknown_key_error([] { parse_solver(json{{"zzz", 1}}, "/solver"); });
   accepted["/interaction_solver"] = accepted["/solver"];
