@@ -87,6 +87,7 @@ TEST_CASE("A viaduct's moving-force campaign names the deck and checks theta1 + 
   const json* joint = verdict(s, "bridge/joint1-2/end_rotation_between_decks");
   REQUIRE(joint);
   CHECK((*joint)["value"].get<double>() == Approx(phi3 * e[1].rotation_rad).epsilon(1e-9));
+  CHECK((*joint)["value"].get<double>() == Approx(1.18 * 3.083e-3).epsilon(5e-4));           // docs/eurocode.md's hand value
   CHECK((*joint)["value"].get<double>() > phi3 * 80e3 * std::pow(25.0, 3) / (12 * 4.0e10));  // more than q alone
   CHECK((*joint)["limit"].get<double>() == Approx(10e-3));
   CHECK((*joint)["status"] == "pass");
