@@ -380,10 +380,17 @@ void bridge_frequencies(Campaign& c) {
       c.variant_n0_hz.push_back(n0);
       c.variant_n3_hz.push_back(n3);
       c.variant_en_modes.push_back(basis.n_modes());  // the default basis stops at the EN cut-off
-      if (v == 0)
-        c.bare_n0_hz = c.track && mb.n_decks() < 2
-                           ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz
-                           : n0;
+      if (v == 0 && mb.n_decks() > 1) {
+        c.bare_n0_hz = c.track ? std::numeric_limits<double>::infinity() : n0;
+        if (c.track)  // the structure alone: each deck without the track's mass
+          for (int d = 0; d < mb.n_decks(); ++d)
+            c.bare_n0_hz =
+                std::min(c.bare_n0_hz,
+                         eurocode::build_modal_basis(StructureModel::build(deck_alone(c.bridge, d), std::nullopt), bo).n0_hz);
+      } else if (v == 0) {
+        c.bare_n0_hz =
+            c.track ? eurocode::build_modal_basis(StructureModel::build(c.bridge, std::nullopt), bo).n0_hz : basis.n0_hz;
+      }
     } catch (const FieldError& e) {
       if (v == 0) throw e.input_error("");  // the nominal bridge and track, as written at the root
       throw InputError("/bounds", std::string("found a bridge the FE model rejects: ") + e.what());

@@ -48,6 +48,29 @@ TEST_CASE("A viaduct campaign: every deck's mid-span by default and the decks in
   CHECK(campaigns::parse_campaign(wider).hash != c.hash);
 }
 
+TEST_CASE("Three decks of 20, 30 and 20 m: each deck's mid-span, its deck named from x, each deck's own n0",
+          "[campaigns][viaduct]") {
+  json three = two_decks();
+  three["bridge"]["decks"] = {three["bridge"]["decks"][0], three["bridge"]["decks"][0], three["bridge"]["decks"][0]};
+  three["bridge"]["decks"][0]["spans_m"] = {20.0};
+  three["bridge"]["decks"][1]["spans_m"] = {30.0};
+  three["bridge"]["decks"][2]["spans_m"] = {20.0};
+  const campaigns::Campaign c = campaigns::parse_campaign(three);
+  REQUIRE(c.outputs.sections_m.size() == 3);
+  CHECK(c.outputs.sections_m[1] == Approx(20.1 + 15.0));
+  CHECK(c.outputs.sections_m[2] == Approx(50.2 + 10.0));
+  CHECK(campaigns::deck_of(c.bridge, c.outputs.sections_m[0]) == 0);
+  CHECK(campaigns::deck_of(c.bridge, c.outputs.sections_m[1]) == 1);
+  CHECK(campaigns::deck_of(c.bridge, c.outputs.sections_m[2]) == 2);
+  // A simply supported deck's n0 = (π/2L²)·√(EI/m): the 30 m deck's, the 20 m decks' (2.25 × it).
+  REQUIRE(c.deck_n0_hz.size() == 3);
+  const double n30 = M_PI / (2 * 30.0 * 30.0) * std::sqrt(4.0e10 / 15000.0);
+  CHECK(c.deck_n0_hz[1] == Approx(n30).epsilon(2e-3));
+  CHECK(c.deck_n0_hz[0] == Approx(2.25 * n30).epsilon(2e-3));
+  CHECK(c.n0_hz == Approx(c.deck_n0_hz[1]));
+  CHECK(c.bare_n0_hz == Approx(c.deck_n0_hz[1]));  // a bare viaduct: the same decks
+}
+
 TEST_CASE("A viaduct refuses what it cannot check per deck: a modal group, a bare interaction, one L_Phi",
           "[campaigns][viaduct]") {
   json modal = two_decks();
