@@ -207,6 +207,17 @@ Verdict check_end_rotation(double theta, DeckEnd end, std::optional<GoverningCas
   return v;
 }
 
+void end_rotation_for_track(Verdict& v, TrackForm track, DeckEnd end, const DesignLimits& l) {
+  const bool given =
+      end == DeckEnd::abutment ? l.end_rotation_abutment_rad.overridden : l.end_rotation_between_decks_rad.overridden;
+  if (track == TrackForm::ballasted || given) return;
+  v.status = CheckStatus::not_checked;
+  v.utilisation = 0.0;
+  v.note = std::string("direct fastening: the default limit is for ballasted track; give limits.") +
+           (end == DeckEnd::abutment ? "end_rotation_abutment_rad" : "end_rotation_between_decks_rad") +
+           " with its source (the relevant authority's value, EN 1990 A2.4.4.2.3) to check it; " + v.note;
+}
+
 Verdict check_deck_end_displacement(double step_m, DeckEnd end, std::optional<GoverningCase> g, const DesignLimits& l) {
   const bool abut = end == DeckEnd::abutment;
   const std::string what =
@@ -425,16 +436,7 @@ std::vector<Verdict> lm71_verdicts(const ModalBasis& basis, const std::vector<do
     Verdict vd = check_end_rotation(Phi * lm71_static_rotation_rad(basis, x_end, in.lm71_alpha, in.static_step_m),
                                     DeckEnd::abutment, GoverningCase{"LM71", 0.0, x_end}, in.limits);
     vd.note += "; LM71 x alpha x Phi, static; assumes the deck end meets an embankment";
-    // The 6.5e-3 rad default is a ballasted-track rule (EN 1990 A2.4.4.2.3 leaves the value to the
-    // relevant authority): a direct-fastening deck is checked only against a limit the campaign gives.
-    if (in.track != TrackForm::ballasted && !in.limits.end_rotation_abutment_rad.overridden) {
-      vd.status = CheckStatus::not_checked;
-      vd.utilisation = 0.0;
-      vd.note =
-          "direct fastening: the default limit is for ballasted track; give limits.end_rotation_abutment_rad "
-          "with its source (the relevant authority's value, EN 1990 A2.4.4.2.3) to check it; " +
-          vd.note;
-    }
+    end_rotation_for_track(vd, in.track, DeckEnd::abutment, in.limits);
     out.push_back(std::move(vd));
   }
   return out;

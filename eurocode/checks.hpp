@@ -103,6 +103,10 @@ Verdict check_vertical_deflection(double max_deflection_m, double span_m, std::o
 enum class DeckEnd { abutment, between_decks };
 Verdict check_end_rotation(double rotation_rad, DeckEnd end, std::optional<GoverningCase> g = {},
                            const DesignLimits& limits = DesignLimits::recommended());
+// The end-rotation defaults are ballasted-track rules (EN 1990 A2.4.4.2.3 leaves the values to the
+// relevant authority): on a direct-fastening deck a verdict against a default limit becomes not_checked,
+// its note naming the key to give; with a given limit, or ballasted track, v is left as it is.
+void end_rotation_for_track(Verdict& v, TrackForm track, DeckEnd end, const DesignLimits& limits);
 
 // Deck-end vertical displacement relative to the adjacent construction, EN 1991-2 6.5.4.5.2 (issue 39):
 // |step| (m) at an abutment (the deck end's own w) or a joint (JointState::step_m) against

@@ -42,6 +42,19 @@ std::vector<double> per_span(const JsonObject& o, const std::string& key, std::s
   return v;
 }
 
+// A deck's spans_m, EI_Nm2 and mass_kg_per_m (one value or one per span). A span below 2 m is a culvert, not
+// a bridge span (0.5 m gave n0 = 8 kHz and a 72 kHz cut-off).
+void read_spans(const JsonObject& o, BridgeInput& b) {
+  b.spans_m = o.numbers("spans_m", NumberRule::positive, "m");
+  b.EI_Nm2 = per_span(o, "EI_Nm2", b.spans_m.size(), "N·m²");
+  b.mass_kg_per_m = per_span(o, "mass_kg_per_m", b.spans_m.size(), "kg/m");
+  for (std::size_t i = 0; i < b.spans_m.size(); ++i)
+    if (b.spans_m[i] < min_span_m)
+      throw InputError(json_pointer_append(o.pointer("spans_m"), i), "found " + format_number(b.spans_m[i]) +
+                                                                         " m, expected a span of at least " +
+                                                                         format_number(min_span_m) + " m (spans are in m)");
+}
+
 // A viaduct's "decks" (issue 39): each {spans_m, EI_Nm2, mass_kg_per_m, supports, continuity}, x from its
 // own start, "joint_gap_m" between two decks; flattened into what the engine reads (spans in order,
 // deck_spans, supports on the line's x). Keys shared by every deck stay at the bridge's top. Each deck's
@@ -82,14 +95,7 @@ void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>
   for (std::size_t d = 0; d < arr.size(); ++d) {
     const JsonObject k(arr[d], json_pointer_append(dp, d));
     BridgeInput deck;
-    deck.spans_m = k.numbers("spans_m", NumberRule::positive, "m");
-    deck.EI_Nm2 = per_span(k, "EI_Nm2", deck.spans_m.size(), "N·m²");
-    deck.mass_kg_per_m = per_span(k, "mass_kg_per_m", deck.spans_m.size(), "kg/m");
-    for (std::size_t i = 0; i < deck.spans_m.size(); ++i)
-      if (deck.spans_m[i] < min_span_m)
-        throw InputError(json_pointer_append(k.pointer("spans_m"), i), "found " + format_number(deck.spans_m[i]) +
-                                                                           " m, expected a span of at least " +
-                                                                           format_number(min_span_m) + " m (spans are in m)");
+    read_spans(k, deck);
     const std::size_t n = deck.spans_m.size();
     if (n > 1 && !(k.has("continuity") && k.string("continuity") == "continuous"))
       throw InputError(k.pointer("continuity"),
@@ -164,15 +170,7 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer, bo
   if (decks) {
     parse_decks(o, b, deck_support_at);
   } else {
-    b.spans_m = o.numbers("spans_m", NumberRule::positive, "m");
-    b.EI_Nm2 = per_span(o, "EI_Nm2", b.spans_m.size(), "N·m²");
-    b.mass_kg_per_m = per_span(o, "mass_kg_per_m", b.spans_m.size(), "kg/m");
-    // A span below 2 m is a culvert, not a bridge span (0.5 m gave n0 = 8 kHz and a 72 kHz cut-off).
-    for (std::size_t i = 0; i < b.spans_m.size(); ++i)
-      if (b.spans_m[i] < min_span_m)
-        throw InputError(json_pointer_append(o.pointer("spans_m"), i), "found " + format_number(b.spans_m[i]) +
-                                                                           " m, expected a span of at least " +
-                                                                           format_number(min_span_m) + " m (spans are in m)");
+    read_spans(o, b);
   }
   b.damping_ratio = o.number_or("damping_ratio", 0.0, NumberRule::non_negative, "fraction of critical");
   if (b.damping_ratio >= max_damping_ratio)

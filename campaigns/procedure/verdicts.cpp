@@ -389,15 +389,7 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
                                                         eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
     vr.id = "bridge/" + joint + "/" + vr.id;
     vr.note += "; " + how;
-    // The 10e-3 rad default is a ballasted-track rule (EN 1990 A2.4.4.2.3 leaves it to the authority).
-    if (c.checks.deck != eurocode::TrackForm::ballasted && !c.checks.limits.end_rotation_between_decks_rad.overridden) {
-      vr.status = eurocode::CheckStatus::not_checked;
-      vr.utilisation = 0.0;
-      vr.note =
-          "direct fastening: the default limit is for ballasted track; give limits.end_rotation_between_decks_rad "
-          "with its source to check it; " +
-          vr.note;
-    }
+    eurocode::end_rotation_for_track(vr, c.checks.deck, eurocode::DeckEnd::between_decks, c.checks.limits);
     verdicts.push_back(std::move(vr));
     eurocode::Verdict vs = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::between_decks,
                                                                  eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);

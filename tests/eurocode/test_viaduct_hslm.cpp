@@ -234,3 +234,24 @@ TEST_CASE("Under a track the decks of a viaduct answer a little differently than
   CHECK(std::abs(chain_a / alone_a - 1) < 0.2);   // but a deck stays mostly itself
   CHECK(std::abs(chain_w / alone_w - 1) < 0.1);
 }
+
+TEST_CASE("On a direct-fastening deck theta1 + theta2 is checked only against a limit the campaign gives",
+          "[eurocode][viaduct]") {
+  using namespace viaduct::eurocode;
+  // EN 1990 A2.4.4.2.3 leaves the limit to the authority; the 10e-3 rad default is a ballasted-track rule.
+  DesignLimits limits = DesignLimits::recommended();
+  Verdict v = check_end_rotation(4e-3, DeckEnd::between_decks, {}, limits);
+  REQUIRE(v.status == CheckStatus::pass);
+  Verdict ballasted = v;
+  end_rotation_for_track(ballasted, TrackForm::ballasted, DeckEnd::between_decks, limits);
+  CHECK(ballasted.status == CheckStatus::pass);
+  end_rotation_for_track(v, TrackForm::direct_fastening, DeckEnd::between_decks, limits);
+  CHECK(v.status == CheckStatus::not_checked);
+  CHECK(v.note.find("limits.end_rotation_between_decks_rad") != std::string::npos);
+  // A given limit is checked, whatever the track: 4e-3 rad against 3e-3 fails.
+  limits.end_rotation_between_decks_rad.value = 3e-3;
+  limits.end_rotation_between_decks_rad.overridden = true;
+  Verdict given = check_end_rotation(4e-3, DeckEnd::between_decks, {}, limits);
+  end_rotation_for_track(given, TrackForm::direct_fastening, DeckEnd::between_decks, limits);
+  CHECK(given.status == CheckStatus::fail);
+}
