@@ -40,20 +40,20 @@ NewmarkSystem::NewmarkSystem(const Eigen::SparseMatrix<double>& A, const Eigen::
                              const Eigen::SparseMatrix<double>& C, FillOrdering ordering, const char* what)
     : factor_(A, ordering, what), rows_(M, C, factor_.permutation()) {}
 
-static void check_block(int k) {
+static void check_newmark_block(int k) {
   if (k < 1 || k > NewmarkSystem::max_block)
     throw std::invalid_argument("NewmarkSystem: block of " + std::to_string(k) + " columns, expected 1 to " +
                                 std::to_string(NewmarkSystem::max_block));
 }
 
 void NewmarkSystem::forward(int k, const double* F, const double* W1, const double* W2, double* Z) const {
-  check_block(k);
+  check_newmark_block(k);
   kernels::kernels().forward_newmark(k, arrays(), F, W1, W2, Z);
 }
 
 void NewmarkSystem::backward_update(int k, double* Z, const NewmarkRecurrence& r, double* U, double* W1, double* W2,
                                     double* worst) const {
-  check_block(k);
+  check_newmark_block(k);
   kernels::kernels().backward_newmark(k, factor_.arrays(), Z, r, U, W1, W2, worst);
 }
 

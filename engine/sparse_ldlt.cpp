@@ -150,19 +150,19 @@ void LdltFactor::backward(Eigen::VectorXd& z, Eigen::VectorXd& x) const {
 
 // ---- k right-hand sides (issue 20): engine/substitution_kernels.hpp, the AVX2 set where the CPU has it.
 
-static void check_block(int k) {
+static void check_ldlt_block(int k) {
   if (k < 1 || k > LdltFactor::max_block)
     throw std::invalid_argument("LdltFactor: block of " + std::to_string(k) + " columns, expected 1 to " +
                                 std::to_string(LdltFactor::max_block));
 }
 
 void LdltFactor::forward_block(int k, const double* B, double* Z) const {
-  check_block(k);
+  check_ldlt_block(k);
   kernels::kernels().forward(k, arrays(), B, Z);
 }
 
 void LdltFactor::backward_block(int k, double* Z, double* X) const {
-  check_block(k);
+  check_ldlt_block(k);
   kernels::kernels().backward(k, arrays(), Z, X);
 }
 

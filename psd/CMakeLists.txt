@@ -13,9 +13,6 @@ add_library(viaduct_psd STATIC
   spectrum.cpp
   variance.cpp
   welch.cpp)
-# Compiled file by file even in a unity build (CMAKE_UNITY_BUILD, CI's sanitizer stage): small, and its files
-# each keep a file-local two_pi and number formatter.
-set_target_properties(viaduct_psd PROPERTIES UNITY_BUILD OFF)
 target_include_directories(viaduct_psd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/viaduct>)
 target_link_libraries(viaduct_psd PUBLIC viaduct_input PkgConfig::FFTW3 nlohmann_json::nlohmann_json)

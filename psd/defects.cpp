@@ -5,18 +5,13 @@
 #include <numbers>
 
 #include "psd/errors.hpp"
+#include "psd/spectrum.hpp"
 
 namespace viaduct::psd {
 
 namespace {
-constexpr double two_pi = 2.0 * std::numbers::pi;
 double sign(const Defect& d) { return d.shape == DefectShape::dip ? -1.0 : 1.0; }
 bool inside(const Defect& d, double x) { return std::abs(x - d.centre_m) <= 0.5 * d.length_m; }
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 }  // namespace
 
 double defect_z(const Defect& d, double x) {
@@ -40,15 +35,16 @@ void add_defects(const std::vector<Defect>& defects, Profile& p) {
     const Defect& d = defects[i];
     const std::string f = "defects/" + std::to_string(i);
     if (!(std::isfinite(d.depth_m) && d.depth_m > 0.0))
-      throw InvalidInput(f + "/depth_mm", num(d.depth_m * 1e3) + ": must be > 0 mm");
+      throw InvalidInput(f + "/depth_mm", message_number(d.depth_m * 1e3) + ": must be > 0 mm");
     if (!(std::isfinite(d.length_m) && d.length_m >= min_samples_per_wavelength * p.dx_m))
-      throw InvalidInput(f + "/length_m", num(d.length_m) + ": must be >= " + num(min_samples_per_wavelength) +
-                                              " * dx_m = " + num(min_samples_per_wavelength * p.dx_m) + " m (sampling rule)");
+      throw InvalidInput(f + "/length_m",
+                         message_number(d.length_m) + ": must be >= " + message_number(min_samples_per_wavelength) +
+                             " * dx_m = " + message_number(min_samples_per_wavelength * p.dx_m) + " m (sampling rule)");
     if (!(std::isfinite(d.centre_m) && d.centre_m - 0.5 * d.length_m >= 0.0 && d.centre_m + 0.5 * d.length_m <= L))
-      throw InvalidInput(f + "/x_m", num(d.centre_m) +
+      throw InvalidInput(f + "/x_m", message_number(d.centre_m) +
                                          ": defect [x - length/2, x + length/2]"
                                          " must lie inside [0, " +
-                                         num(L) + "] m");
+                                         message_number(L) + "] m");
   }
   const bool der = !p.dz_dx.empty();
   for (const auto& d : defects)

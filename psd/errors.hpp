@@ -5,6 +5,7 @@
 // parameter with the same spelling as the spec keys of `viaduct profile` (e.g. "dx_m",
 // "sigma_mm", "bands/1", "defects/0/length_m") so a front end can turn it into a JSON pointer
 // ("/" + field). Programmer errors (broken invariants) are assertions, not exceptions.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -15,5 +16,12 @@ struct InvalidInput : std::invalid_argument {
   InvalidInput(std::string field_, const std::string& message)
       : std::invalid_argument(field_ + ": " + message), field(std::move(field_)) {}
 };
+
+// A number as the messages print it: 6 significant digits (printf's %g).
+inline std::string message_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 }  // namespace viaduct::psd

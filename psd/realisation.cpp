@@ -11,18 +11,11 @@
 #include "psd/errors.hpp"
 #include "psd/fft.hpp"
 #include "psd/variance.hpp"
+#include "psd/spectrum.hpp"
 
 namespace viaduct::psd {
 
 namespace {
-constexpr double two_pi = 2.0 * std::numbers::pi;
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 // Bins of band b on a grid of n_fft samples at dx, and the PSD power of their cells (gain included).
 void band_bins(const Spectrum& s, const Band& b, std::size_t n_fft, double dx, double gain, std::vector<std::size_t>& bins,
                std::vector<double>& amplitude) {
@@ -34,9 +27,9 @@ void band_bins(const Spectrum& s, const Band& b, std::size_t n_fft, double dx, d
   for (std::size_t k = k_first; k <= k_last; ++k)
     if (contains(b, freq(k))) in.push_back(k);
   if (in.empty())
-    throw InvalidInput("length_m", "band " + b.name + " [" + num(b.lambda_min_m) + ", " + num(b.lambda_max_m) +
-                                       "] m contains no frequency bin of the " + num(P) +
-                                       " m synthesis period: increase length_m or period_m");
+    throw InvalidInput("length_m", "band " + b.name + " [" + message_number(b.lambda_min_m) + ", " +
+                                       message_number(b.lambda_max_m) + "] m contains no frequency bin of the " +
+                                       message_number(P) + " m synthesis period: increase length_m or period_m");
   for (std::size_t i = 0; i < in.size(); ++i) {
     const double lo = i == 0 ? n_lo(b) : 0.5 * (freq(in[i - 1]) + freq(in[i]));
     const double hi = i + 1 == in.size() ? n_hi(b) : 0.5 * (freq(in[i]) + freq(in[i + 1]));
@@ -107,55 +100,60 @@ double phase(std::uint64_t seed, std::uint64_t realisation, std::uint64_t bin) {
 }
 
 void check_sampling(double dx, double lambda_min) {
-  if (!(std::isfinite(dx) && dx > 0.0)) throw InvalidInput("dx_m", num(dx) + ": must be > 0 m");
+  if (!(std::isfinite(dx) && dx > 0.0)) throw InvalidInput("dx_m", message_number(dx) + ": must be > 0 m");
   const double dx_max = lambda_min / min_samples_per_wavelength;
   if (dx > dx_max * (1.0 + 1e-12))
-    throw InvalidInput("dx_m", num(dx) + " m: sampling rule dx <= lambda_min/" + num(min_samples_per_wavelength) + " = " +
-                                   num(dx_max) + " m (lambda_min = " + num(lambda_min) + " m)");
+    throw InvalidInput("dx_m", message_number(dx) + " m: sampling rule dx <= lambda_min/" +
+                                   message_number(min_samples_per_wavelength) + " = " + message_number(dx_max) +
+                                   " m (lambda_min = " + message_number(lambda_min) + " m)");
 }
 
 SynthesisPlan make_plan(const ProfileOptions& o) {
   validate_band_set(o.bands, "bands");
-  if (!(std::isfinite(o.length_m) && o.length_m > 0.0)) throw InvalidInput("length_m", num(o.length_m) + ": must be > 0 m");
+  if (!(std::isfinite(o.length_m) && o.length_m > 0.0))
+    throw InvalidInput("length_m", message_number(o.length_m) + ": must be > 0 m");
   double lambda_min = shortest_wavelength_m(o.bands);
   double lambda_max = longest_wavelength_m(o.bands);
   if (o.scaling != Scaling::none) {
     if (!(std::isfinite(o.target_sigma_m) && o.target_sigma_m > 0.0))
-      throw InvalidInput("sigma_mm", num(o.target_sigma_m * 1e3) + ": target sigma must be > 0 mm");
+      throw InvalidInput("sigma_mm", message_number(o.target_sigma_m * 1e3) + ": target sigma must be > 0 mm");
     lambda_min = std::min(lambda_min, o.scaling_band.lambda_min_m);
     lambda_max = std::max(lambda_max, o.scaling_band.lambda_max_m);
   }
   check_sampling(o.dx_m, lambda_min);
   if (!(std::isfinite(o.period_m) && o.period_m >= 0.0))
-    throw InvalidInput("period_m", num(o.period_m) + ": must be >= 0 m (0 = automatic)");
+    throw InvalidInput("period_m", message_number(o.period_m) + ": must be >= 0 m (0 = automatic)");
 
   SynthesisPlan p;
   p.options = o;
   p.n_out = static_cast<std::size_t>(std::llround(o.length_m / o.dx_m)) + 1;
   if (p.n_out > (std::size_t{1} << 28))
-    throw InvalidInput("length_m", num(o.length_m) + " m at dx " + num(o.dx_m) + " m: more than 2^28 samples");
+    throw InvalidInput("length_m",
+                       message_number(o.length_m) + " m at dx " + message_number(o.dx_m) + " m: more than 2^28 samples");
   double P = o.period_m > 0.0 ? o.period_m : std::max(o.length_m + o.dx_m, 2.0 * lambda_max);
   if (o.period_m > 0.0 && o.period_m < lambda_max)
-    throw InvalidInput("period_m", num(o.period_m) + " m: must be >= the longest synthesised wavelength " + num(lambda_max) +
-                                       " m (or 0 = automatic)");
+    throw InvalidInput("period_m", message_number(o.period_m) + " m: must be >= the longest synthesised wavelength " +
+                                       message_number(lambda_max) + " m (or 0 = automatic)");
   // Bounded before anything is allocated: a period of 1e15 m or a wavelength of 1e12 m asked for
   // gigabytes in seconds (issue 18). 2^25 samples = 1 678 km at 5 cm.
   if (!(P / o.dx_m <= static_cast<double>(std::size_t{1} << 25)))
-    throw InvalidInput(
-        o.period_m > 0.0 ? "period_m" : "wavelength_m",
-        num(P) + " m period at dx " + num(o.dx_m) + " m: more than 2^25 samples (a shorter period or longest wavelength)");
+    throw InvalidInput(o.period_m > 0.0 ? "period_m" : "wavelength_m",
+                       message_number(P) + " m period at dx " + message_number(o.dx_m) +
+                           " m: more than 2^25 samples (a shorter period or longest wavelength)");
   const std::size_t n_min = static_cast<std::size_t>(std::ceil(P / o.dx_m - 1e-9));
   if (n_min < p.n_out)
-    throw InvalidInput("period_m", num(o.period_m) + " m: must be >= length_m + dx_m = " + num(o.length_m + o.dx_m) + " m");
+    throw InvalidInput("period_m", message_number(o.period_m) +
+                                       " m: must be >= length_m + dx_m = " + message_number(o.length_m + o.dx_m) + " m");
   p.n_fft = detail::next_fast_size(n_min);
   p.period_m = static_cast<double>(p.n_fft) * o.dx_m;
 
   // Domain of a tabulated S must cover every synthesised band.
   for (std::size_t i = 0; i < o.bands.size(); ++i)
     if (n_lo(o.bands[i]) < domain_lo(o.spectrum) || n_hi(o.bands[i]) > domain_hi(o.spectrum))
-      throw InvalidInput("psd", "table covers n = [" + num(domain_lo(o.spectrum)) + ", " + num(domain_hi(o.spectrum)) +
-                                    "] cycles/m but band " + o.bands[i].name + " needs [" + num(n_lo(o.bands[i])) + ", " +
-                                    num(n_hi(o.bands[i])) + "]");
+      throw InvalidInput("psd", "table covers n = [" + message_number(domain_lo(o.spectrum)) + ", " +
+                                    message_number(domain_hi(o.spectrum)) + "] cycles/m but band " + o.bands[i].name +
+                                    " needs [" + message_number(n_lo(o.bands[i])) + ", " + message_number(n_hi(o.bands[i])) +
+                                    "]");
 
   if (o.scaling == Scaling::scale_psd) {
     const double v = variance(o.spectrum, o.scaling_band);

@@ -5,12 +5,11 @@
 #include <numbers>
 
 #include "psd/fft.hpp"
+#include "psd/spectrum.hpp"
 
 namespace viaduct::psd {
 
 namespace {
-constexpr double two_pi = 2.0 * std::numbers::pi;
-
 // Forward transform of z into a fresh buffer.
 void forward(const std::vector<double>& z, detail::ComplexBuffer& X) {
   const std::size_t N = z.size();

@@ -10,7 +10,6 @@
 namespace viaduct::psd {
 
 namespace {
-constexpr double two_pi = 2.0 * std::numbers::pi;
 
 Spectrum german(const std::string& name, double A_v) {
   Spectrum s;

@@ -19,10 +19,14 @@
 //     the value at n = k/(N dx) in m³ and halves it to build the two-sided DFT spectrum).
 // The Chinese TB/T 3352-2014 spectrum is NOT provided: its constants (fact sheet §5.4) are flagged
 // [M?] and could not be verified in an independent source. Use a table (make_table) instead.
+#include <numbers>
 #include <string>
 #include <vector>
 
 namespace viaduct::psd {
+
+// Radians per cycle: Ω = 2π n, the factor between the sources' two variables above.
+inline constexpr double two_pi = 2.0 * std::numbers::pi;
 
 // Which literature formula a Spectrum evaluates.
 enum class Form {
