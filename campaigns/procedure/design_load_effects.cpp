@@ -15,16 +15,18 @@ using json = nlohmann::json;
 
 namespace {
 
-// Which effect of a dynamic_factors section entry: its static reference, its φ'dyn per speed, the output key.
-struct SectionEffect {
-  const char *static_key, *phi_key, *value_key;
+// Which effect of a dynamic_factors train entry: its list ("sections" or "supports"), its static reference,
+// its φ'dyn per speed, the output's keys; `smallest`: a support's uplift (the static reference < 0, the most
+// negative value governs) rather than the largest positive effect.
+struct TrainEffect {
+  const char *list_key, *static_key, *phi_key, *value_key, *static_out_key;
+  bool smallest = false;
 };
 
-// The trains' side of Eq. (6.15) at a section: max over the nominal groups' trains and speeds of
-// (1 + φ'dyn + φ''/2)·S_train, φ'' from EN 1991-2 Annex C at the speed. A viaduct's deck (deck ≥ 0,
-// issue 39): φ'' with the deck's own n0 (the entry's deck_n0_hz) and L_Φ.
-json train_design_effect(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck,
-                         const SectionEffect& e) {
+// The trains' side of Eq. (6.15) at x: over the nominal groups' trains and speeds the most unfavourable
+// (1 + φ'dyn + φ''/2)·S_train, φ'' from EN 1991-2 Annex C at the speed. A viaduct's deck (deck ≥ 0, issue
+// 39): φ'' with the deck's own n0 (the entry's deck_n0_hz) and L_Φ; its sections and supports matched by x.
+json train_design_effect(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck, const TrainEffect& e) {
   json best;  // null: no group has a dynamic value here
   for (const json& g : dynamic_factors) {
     const std::size_t k_n0 = deck < 0 ? 0 : static_cast<std::size_t>(deck);
@@ -34,70 +36,53 @@ json train_design_effect(const Campaign& c, const json& dynamic_factors, double 
     const auto group = std::find_if(c.groups.begin(), c.groups.end(), [&](const TrainGroup& t) { return t.name == g["group"]; });
     if (group == c.groups.end() || group->variant != 0 || group->run >= 0) continue;  // the nominal bridge's groups
     const double n0 = n0_of.get<double>();
-    for (const json& t : g["trains"])
-      for (const json& s : t["sections"]) {
+    for (const json& t : g["trains"]) {
+      if (!t.contains(e.list_key)) continue;  // a store of before: no supports
+      for (const json& s : t[e.list_key]) {
         if (std::abs(s["x_m"].get<double>() - x) > 1e-9 * std::max(1.0, x) || !s.contains(e.phi_key)) continue;
         const double stat = s[e.static_key].get<double>();
-        if (!(stat > 0)) continue;
+        if (e.smallest ? !(stat < 0) : !(stat > 0)) continue;
         const json& phi = s[e.phi_key];
         for (std::size_t k = 0; k < phi.size() && k < g["speeds_kmh"].size(); ++k) {
           if (!phi[k].is_number()) continue;  // a failed case
           const double v_kmh = g["speeds_kmh"][k].get<double>();
           const double pp = eurocode::phi_double_prime(v_kmh / 3.6, L_phi, n0);  // EN 1991-2 Annex C
           const double value = (1.0 + phi[k].get<double>() + 0.5 * pp) * stat;   // EN 1991-2 Eq. (6.15)
-          if (best.is_null() || value > best[e.value_key].get<double>())
-            best = {{e.value_key, value}, {"group", g["group"]},    {"train", t["train"]}, {"speed_kmh", v_kmh},
-                    {"phi_dyn", phi[k]},  {"phi_double_prime", pp}, {e.static_key, stat}};
+          const bool worse =
+              best.is_null() || (e.smallest ? value < best[e.value_key].get<double>() : value > best[e.value_key].get<double>());
+          if (worse)
+            best = {{e.value_key, value}, {"group", g["group"]},    {"train", t["train"]},   {"speed_kmh", v_kmh},
+                    {"phi_dyn", phi[k]},  {"phi_double_prime", pp}, {e.static_out_key, stat}};
         }
       }
+    }
   }
   return best;
 }
 
 json train_design_moment(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck) {
-  return train_design_effect(c, dynamic_factors, x, L_phi, deck, {"static_M_Nm", "phi_dyn_M", "moment_Nm"});
+  return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                             {"sections", "static_M_Nm", "phi_dyn_M", "moment_Nm", "static_M_Nm"});
 }
 
 }  // namespace
 
 // Issue 39 item 3: the trains' side of Eq. (6.15) for |V| at a section, as train_design_moment's for |M|:
 // max over the nominal groups' trains and speeds of (1 + φ'dyn + φ''/2)·V_train, φ'dyn from phi_dyn_V.
-json train_design_shear(const Campaign& c, const json& dynamic_factors, double x, double L_phi) {
-  return train_design_effect(c, dynamic_factors, x, L_phi, -1, {"static_V_N", "phi_dyn_V", "shear_N"});
+json train_design_shear(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck) {
+  return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                             {"sections", "static_V_N", "phi_dyn_V", "shear_N", "static_V_N"});
 }
 
 // The same for the reaction of the support at x: its largest (φ'dyn of R_max over the train's static
 // R_max > 0) or, uplift, its smallest ((1 + φ'dyn + φ''/2)·R_min where the train's static R_min < 0, the
 // most negative governing). Matched by x, so a viaduct's deck needs only its supports' entries.
-json train_design_reaction(const Campaign& c, const json& dynamic_factors, double x, double L_phi, bool smallest) {
-  json best;
-  const char* phi_key = smallest ? "phi_dyn_R_min" : "phi_dyn_R_max";
-  const char* stat_key = smallest ? "static_R_min_N" : "static_R_max_N";
-  for (const json& g : dynamic_factors) {
-    if (!g.contains("n0_hz")) continue;
-    const auto group = std::find_if(c.groups.begin(), c.groups.end(), [&](const TrainGroup& t) { return t.name == g["group"]; });
-    if (group == c.groups.end() || group->variant != 0 || group->run >= 0) continue;
-    const double n0 = g["n0_hz"].get<double>();
-    for (const json& t : g["trains"]) {
-      if (!t.contains("supports")) continue;
-      for (const json& s : t["supports"]) {
-        if (std::abs(s["x_m"].get<double>() - x) > 1e-9 * std::max(1.0, x)) continue;
-        const double stat = s[stat_key].get<double>();
-        if (smallest ? !(stat < 0) : !(stat > 0)) continue;
-        const json& phi = s[phi_key];
-        for (std::size_t k = 0; k < phi.size() && k < g["speeds_kmh"].size(); ++k) {
-          if (!phi[k].is_number()) continue;
-          const double v_kmh = g["speeds_kmh"][k].get<double>();
-          const double pp = eurocode::phi_double_prime(v_kmh / 3.6, L_phi, n0);  // EN 1991-2 Annex C
-          const double value = (1.0 + phi[k].get<double>() + 0.5 * pp) * stat;   // EN 1991-2 Eq. (6.15)
-          if (best.is_null() || (smallest ? value < best["reaction_N"].get<double>() : value > best["reaction_N"].get<double>()))
-            best = {{"reaction_N", value}, {"group", g["group"]},    {"train", t["train"]}, {"speed_kmh", v_kmh},
-                    {"phi_dyn", phi[k]},   {"phi_double_prime", pp}, {"static_R_N", stat}};
-        }
-      }
-    }
-  }
-  return best;
+json train_design_reaction(const Campaign& c, const json& dynamic_factors, double x, double L_phi, bool smallest, int deck) {
+  if (smallest)
+    return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                               {"supports", "static_R_min_N", "phi_dyn_R_min", "reaction_N", "static_R_N", true});
+  return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                             {"supports", "static_R_max_N", "phi_dyn_R_max", "reaction_N", "static_R_N", false});
 }
 
 namespace {
@@ -157,13 +142,12 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
         if ((*it)["shear_N"].get<double>() > V_static) V_static = (*it)["shear_N"].get<double>(), V_from = it.key();
       }
       const json train = train_design_moment(c, dynamic_factors, x, L_phi, viaduct ? static_cast<int>(d) : -1);
-      // Issue 39 item 3: the design shear as the moment (a viaduct's decks: not formed per deck yet).
-      const json train_V = viaduct ? json() : train_design_shear(c, dynamic_factors, x, L_phi);
+      // Issue 39 item 3: the design shear as the moment (a viaduct's deck: its own factors, n0 and L_Φ).
+      const json train_V = train_design_shear(c, dynamic_factors, x, L_phi, viaduct ? static_cast<int>(d) : -1);
       json design = {{"shear_static_models_N", V_static}};
       if (train_V.is_null()) {
         design["shear_N"] = nullptr;
-        design["shear_note"] = viaduct ? "a viaduct: the dynamic factors are not formed per deck yet (not_checked)"
-                                       : "no group recorded a dynamic shear with a static reference here";
+        design["shear_note"] = "no group recorded a dynamic shear with a static reference here";
       } else {
         const bool trains_govern = train_V["shear_N"].get<double>() > V_static;
         design["shear_N"] = std::max(train_V["shear_N"].get<double>(), V_static);
@@ -200,9 +184,10 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
       }
       const double x = sup[k].x_m + e.x_begin_m;
       // Issue 39 item 3: the design reactions, the greater of the trains' Eq. (6.15) and Φ × the models.
-      const json train_max = viaduct ? json() : train_design_reaction(c, dynamic_factors, x, L_phi, false);
-      const json train_min = viaduct ? json() : train_design_reaction(c, dynamic_factors, x, L_phi, true);
-      json design;  // null: no group recorded a dynamic reaction here (or a viaduct, not per deck yet)
+      const int deck = viaduct ? static_cast<int>(d) : -1;
+      const json train_max = train_design_reaction(c, dynamic_factors, x, L_phi, false, deck);
+      const json train_min = train_design_reaction(c, dynamic_factors, x, L_phi, true, deck);
+      json design;  // null: no group recorded a dynamic reaction here
       if (!train_max.is_null()) {
         const bool max_trains = train_max["reaction_N"].get<double>() > R_max;
         const bool min_trains = !train_min.is_null() && train_min["reaction_N"].get<double>() < R_min;
@@ -225,10 +210,8 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
                           {"trains_max", train_max},
                           {"trains_min", train_min},
                           {"design", design},
-                          {"note", design.is_null() ? (viaduct ? "live load alone (no permanent load); a viaduct: the dynamic "
-                                                                 "factors are not formed per deck yet (not_checked)"
-                                                               : "live load alone (no permanent load); no group recorded a "
-                                                                 "dynamic reaction with a static reference here")
+                          {"note", design.is_null() ? "live load alone (no permanent load); no group recorded a "
+                                                      "dynamic reaction with a static reference here"
                                                     : "live load alone (no permanent load): the bearing's design takes the "
                                                       "permanent load with it; a train's min enters Eq. (6.15) where its "
                                                       "static reaction is an uplift (continuous decks)"}});

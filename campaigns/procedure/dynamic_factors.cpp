@@ -120,7 +120,8 @@ eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vec
 eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vector<Case>& cases,
                                                const std::vector<const CaseResult*>& by_index, int gi,
                                                const eurocode::EnvelopeOptions& eo, const eurocode::ModalBasis& basis,
-                                               const std::vector<double>& stored_sections_m, bool with_supports) {
+                                               const std::vector<double>& stored_sections_m, bool with_supports,
+                                               const std::vector<int>& stored_supports) {
   (void)p;  // the cases and their rows are all it reads
   const std::size_t nv = eo.speeds_m_per_s.size(), n = eo.trains.size() * nv;
   std::vector<std::vector<eurocode::ModalSectionPeaks>> peaks(n);
@@ -149,8 +150,10 @@ eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vec
       peaks[slot].push_back(s);
     }
     for (std::size_t k = 0; k < bearings.size(); ++k) {
-      const auto mx = stored_metric(r->metrics, metric_name::at_support(metric_name::reaction_max, static_cast<int>(k)));
-      const auto up = stored_metric(r->metrics, metric_name::at_support(metric_name::reaction_uplift, static_cast<int>(k)));
+      // A viaduct's deck alone (issue 39): its support k is the chain's support stored_supports[k].
+      const int stored = stored_supports.empty() ? static_cast<int>(k) : stored_supports.at(k);
+      const auto mx = stored_metric(r->metrics, metric_name::at_support(metric_name::reaction_max, stored));
+      const auto up = stored_metric(r->metrics, metric_name::at_support(metric_name::reaction_uplift, stored));
       if (!mx || !up) break;  // a store of before
       supports[slot].push_back({bearings[k].x_m, *mx, -*up});
     }

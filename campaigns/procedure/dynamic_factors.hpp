@@ -32,11 +32,14 @@ eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vec
                                                const std::vector<const CaseResult*>& by_index, int gi,
                                                const eurocode::EnvelopeOptions& eo);
 // The same over a basis of its own (a viaduct's deck alone, issue 39): the cases' metrics stored at
-// stored_sections_m (x along the line), read as eo.run.sections_m (the same sections on the basis's beam).
+// stored_sections_m (x along the line), read as eo.run.sections_m (the same sections on the basis's beam);
+// with_supports: the reactions too, the basis's support k read from the cases' support stored_supports[k]
+// (the chain's supports_of index; empty: k itself).
 eurocode::EnvelopeResult stored_modal_envelope(const Prepared& p, const std::vector<Case>& cases,
                                                const std::vector<const CaseResult*>& by_index, int gi,
                                                const eurocode::EnvelopeOptions& eo, const eurocode::ModalBasis& basis,
-                                               const std::vector<double>& stored_sections_m, bool with_supports = false);
+                                               const std::vector<double>& stored_sections_m, bool with_supports = false,
+                                               const std::vector<int>& stored_supports = {});
 // An FE group's dynamic factors per train, section and speed, and its Eq. (6.15) verdicts (status info).
 nlohmann::json fe_dynamic_factors_json(const Prepared& p, std::size_t gi, const nlohmann::json& cells,
                                        std::vector<eurocode::Verdict>& verdicts);

@@ -337,6 +337,7 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
   bo.damping_ratio = g.modal.damping_ratio;
   json entry;
   json deck_n0 = json::array();  // each deck's n0, its φ'' in design_load_effects (null: a deck without sections)
+  const std::vector<BridgeSupport> chain_supports = supports_of(c.bridge);
   for (int d = 0; d < static_cast<int>(decks.size()); ++d) {
     const DeckExtent& e = decks[static_cast<std::size_t>(d)];
     deck_n0.push_back(nullptr);
@@ -352,7 +353,16 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
     eo.speeds_m_per_s = g.speeds_m_per_s;
     eo.run = modal_run_options(c, g);
     eo.run.sections_m = local;
-    const eurocode::EnvelopeResult env = stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo, basis, line);
+    // The deck's supports in the chain's supports_of order (the cases stored every support of the chain).
+    std::vector<int> stored_supports;
+    for (const BridgeSupport& s : model.supports()) {
+      const auto at = std::find_if(chain_supports.begin(), chain_supports.end(), [&](const BridgeSupport& b) {
+        return std::abs(b.x_m - (s.x_m + e.x_begin_m)) <= 1e-6 * std::max(1.0, e.x_end_m);
+      });
+      stored_supports.push_back(at == chain_supports.end() ? -1 : static_cast<int>(at - chain_supports.begin()));
+    }
+    const eurocode::EnvelopeResult env =
+        stored_modal_envelope(p, cases, by_index, static_cast<int>(gi), eo, basis, line, true, stored_supports);
     const eurocode::DesignCheckInput in = deck_check_input(c, d);
     const std::string deck = "deck" + std::to_string(d + 1);
     for (auto v : eurocode::design_checks(basis, env, in)) {
@@ -366,17 +376,28 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
       verdicts.push_back(std::move(v));
     }
     json part = dynamic_factors_json(g.name, env);
-    for (json& t : part["trains"])
+    for (json& t : part["trains"]) {
       for (std::size_t k = 0; k < t["sections"].size(); ++k) {
         t["sections"][k]["x_m"] = line[k];
         t["sections"][k]["deck"] = d + 1;
       }
+      // Issue 39: the deck's supports along the line, by the chain's index (design_load_effects matches by x).
+      for (std::size_t k = 0; k < t.value("supports", json::array()).size(); ++k) {
+        json& sup = t["supports"][k];
+        sup["x_m"] = sup["x_m"].get<double>() + e.x_begin_m;
+        sup["support"] = stored_supports[k];
+        sup["deck"] = d + 1;
+      }
+    }
     if (entry.is_null()) {
       entry = std::move(part);
       continue;
     }
-    for (std::size_t t = 0; t < part["trains"].size(); ++t)
+    for (std::size_t t = 0; t < part["trains"].size(); ++t) {
       for (const json& s : part["trains"][t]["sections"]) entry["trains"][t]["sections"].push_back(s);
+      if (part["trains"][t].contains("supports"))
+        for (const json& s : part["trains"][t]["supports"]) entry["trains"][t]["supports"].push_back(s);
+    }
   }
   if (entry.is_null()) entry = {{"group", g.name}, {"speeds_kmh", json::array()}, {"trains", json::array()}};
   entry["deck_n0_hz"] = deck_n0;

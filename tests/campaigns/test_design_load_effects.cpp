@@ -187,9 +187,30 @@ double trains_moment_by_hand(const json& df, double x, double L, double n0) {
     }
   return trains;
 }
+// The same for any effect of a train entry's list ("sections" or "supports"): the most unfavourable
+// (1 + φ'dyn + φ''/2)·S_stat (the largest; `smallest`: the most negative where S_stat < 0); 0 if none.
+double trains_effect_by_hand(const json& df, const char* list, const char* phi_key, const char* stat_key, double x, double L,
+                             double n0, bool smallest) {
+  double best = 0.0;
+  for (const json& t : df["trains"])
+    for (const json& ts : t[list]) {
+      if (std::abs(ts["x_m"].get<double>() - x) > 1e-9) continue;
+      const double stat = ts[stat_key].get<double>();
+      if (smallest ? !(stat < 0) : !(stat > 0)) continue;
+      for (std::size_t k = 0; k < df["speeds_kmh"].size(); ++k) {
+        if (!ts[phi_key][k].is_number()) continue;
+        const double v = df["speeds_kmh"][k].get<double>() / 3.6, a = std::min(v / 22.0, 1.0);
+        const double pp = std::max(
+            0.0, a / 100 * (56 * std::exp(-(L / 10) * (L / 10)) + 50 * (L * n0 / 80 - 1) * std::exp(-(L / 20) * (L / 20))));
+        const double value = (1 + ts[phi_key][k].get<double>() + pp / 2) * stat;
+        best = smallest ? std::min(best, value) : std::max(best, value);
+      }
+    }
+  return best;
+}
 }  // namespace
 
-TEST_CASE("A viaduct's design moments per deck: each deck's sections, its own L_Phi and n0, by hand from the stored maxima",
+TEST_CASE("A viaduct's design moments, shear and reactions per deck: its own sections, supports, L_Phi and n0, by hand",
           "[campaigns][design_load_effects][eq615][viaduct]") {
   const campaigns::Campaign c = campaigns::parse_campaign(two_deck_viaduct());
   const json s = campaign_test::run(two_deck_viaduct(), "design-load-effects-viaduct");
@@ -219,10 +240,49 @@ TEST_CASE("A viaduct's design moments per deck: each deck's sections, its own L_
         statics = std::max({statics, m["sagging_moment_Nm"].get<double>(), m["hogging_moment_Nm"].get<double>()});
       CHECK(sec["design"]["moment_Nm"].get<double>() == Approx(std::max(trains, statics)).epsilon(1e-12));
       CHECK(sec["status"] == "info");
+      // The design shear as the moment, from phi_dyn_V with the deck's own L_Φ and n0.
+      const double trains_V = trains_effect_by_hand(df, "sections", "phi_dyn_V", "static_V_N", x, L, n0, false);
+      REQUIRE(trains_V > 0);
+      REQUIRE(sec["trains_shear"].is_object());
+      CHECK(sec["trains_shear"]["shear_N"].get<double>() == Approx(trains_V).epsilon(1e-9));
+      CHECK(sec["design"]["shear_N"].get<double>() ==
+            Approx(std::max(trains_V, sec["design"]["shear_static_models_N"].get<double>())).epsilon(1e-12));
+      ++formed;
+    }
+    // Each deck's two bearings: the chain's supports 2d and 2d + 1 (the cases store the chain's index),
+    // their design reactions by hand from the deck's own entries.
+    REQUIRE(decks[d]["supports"].size() == 2);
+    for (const json& sup : decks[d]["supports"]) {
+      const double x = sup["x_m"].get<double>();
+      const double R_max = trains_effect_by_hand(df, "supports", "phi_dyn_R_max", "static_R_max_N", x, L, n0, false);
+      REQUIRE(R_max > 0);
+      REQUIRE(sup["design"].is_object());
+      CHECK(sup["trains_max"]["reaction_N"].get<double>() == Approx(R_max).epsilon(1e-9));
+      CHECK(sup["design"]["reaction_max_N"].get<double>() ==
+            Approx(std::max(R_max, sup["reaction_max_N"].get<double>())).epsilon(1e-12));
+      // A simply supported deck: no static uplift, the design minimum is the models' (none: 0).
+      CHECK(sup["trains_min"].is_null());
+      CHECK(sup["design"]["uplift"] == false);
       ++formed;
     }
   }
-  CHECK(formed == 6);
+  CHECK(formed == 10);
+  // The deck's support entries read the chain's stored reactions: (1 + φ'dyn)·R_stat is the cell's R_max_N at
+  // that support and speed (deck 2's first bearing is the chain's support 2, not the deck's own 0).
+  int read = 0;
+  for (const json& sup : df["trains"][0]["supports"]) {
+    const int k = sup["support"].get<int>();
+    CHECK(campaigns::deck_of(c.bridge, sup["x_m"].get<double>()) == sup["deck"].get<int>() - 1);
+    for (const json& cell : s["cells"])
+      for (std::size_t v = 0; v < df["speeds_kmh"].size(); ++v)
+        if (cell["band"] == "smooth" && cell["speed_kmh"] == df["speeds_kmh"][v]) {
+          const double stored = cell["metrics"]["R_max_N@support=" + std::to_string(k)]["statistic"].get<double>();
+          CHECK((1 + sup["phi_dyn_R_max"][v].get<double>()) * sup["static_R_max_N"].get<double>() ==
+                Approx(stored).epsilon(1e-9));
+          ++read;
+        }
+  }
+  CHECK(read == 4 * 2);
 }
 
 TEST_CASE("Issue 39 item 3: FE and modal groups record the same dynamic shear and reactions, and both reach Eq. 6.15",

@@ -182,7 +182,16 @@ TEST_CASE("A viaduct's moving-force campaign names the deck and checks theta1 + 
       CHECK(sec["status"] == "info");
       CHECK(sec["trains"]["group"] == "hslm");
       CHECK(sec["design"]["moment_Nm"].is_number());
+      CHECK(sec["design"]["shear_N"].is_number());  // the shear and reactions too (the chain's FE entries)
     }
+  for (const json& deck : s["design_load_effects"]["decks"]) {
+    REQUIRE(deck["supports"].size() == 2);
+    for (const json& sup : deck["supports"]) {
+      REQUIRE(sup["design"].is_object());
+      CHECK(sup["trains_max"]["group"] == "hslm");
+      CHECK(sup["design"]["reaction_max_N"].get<double>() >= sup["trains_max"]["reaction_N"].get<double>());
+    }
+  }
   // Track continuity (summary.json): bare decks share no DOF, so each deck in the chain reads as alone.
   REQUIRE(s["track_continuity"]["decks"].size() == 2);
   for (const json& d : s["track_continuity"]["decks"])
