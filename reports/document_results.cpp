@@ -547,6 +547,18 @@ void design_shear_and_reactions_tables(Builder& b, const json& d, const std::str
                       str(get(de, "reaction_min_governed_by"), "–"),
                       get(de, "uplift").is_boolean() ? (get(de, "uplift").get<bool>() ? "yes" : "no") : "–"});
   }
+  // Issue 39: the bearing's uplift against its permanent reaction (summaries of before: none, no table).
+  const json& first = get(d, "supports").is_array() && !get(d, "supports").empty() ? get(d, "supports")[0] : json();
+  if (!get(first, "bearing_uplift").is_object()) return;
+  auto& u = b.table("bearing-uplift-" + fmt(get(d, "deck")),
+                    deck + ": bearing uplift, min(R permanent + R traffic) (characteristic, no partial factors)",
+                    {"x (m)", "permanent R", "traffic's smallest R", "from", "net smallest R", "uplift"});
+  for (const auto& sup : get(d, "supports")) {
+    const json& up = get(sup, "bearing_uplift");
+    u.rows.push_back({fmt(get(sup, "x_m")), kilo(get(up, "permanent_reaction_N")), kilo(get(up, "traffic_min_N")),
+                      str(get(up, "traffic_min_from"), "–"), kilo(get(up, "net_min_N")),
+                      get(up, "uplift").is_boolean() ? (get(up, "uplift").get<bool>() ? "yes" : "no") : "–"});
+  }
 }
 
 // EN 1991-2 Eq. (6.15)'s design load effects per deck section and the static models' reactions per support

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "campaigns/cases/case_metrics.hpp"
 #include "campaigns/procedure/dynamic_factors.hpp"
+#include "engine/passage.hpp"
+#include "engine/train_model.hpp"  // standard_gravity
 #include "eurocode/checks.hpp"
 #include "eurocode/speed_range.hpp"
 #include "eurocode/static_load_models.hpp"
@@ -87,6 +90,68 @@ json train_design_reaction(const Campaign& c, const json& dynamic_factors, doubl
 
 namespace {
 
+// The permanent load's reactions (supports_of order, N, upward positive) for the bearing uplift: g × the
+// deck's mass per metre in the model (the bare deck's: the structure with the track's mass, per span or
+// segment), static on the deck alone, as point loads at the middles of strips of at most 0.05 m (exact for
+// a simply supported deck's straight influence line, (0.05 m / L)² off on a continuous one's).
+std::vector<double> dle_permanent_reactions(const StructureModel& model, const BridgeInput& one) {
+  std::vector<DeckLoad> loads;
+  double x = 0.0;
+  for (std::size_t s = 0; s < one.spans_m.size(); ++s) {
+    const std::vector<SpanSegment> pieces = s < one.segments.size() && !one.segments[s].empty()
+                                                ? one.segments[s]
+                                                : std::vector<SpanSegment>{{one.spans_m[s], one.EI_Nm2[s], one.mass_kg_per_m[s]}};
+    for (const SpanSegment& piece : pieces) {
+      const int n = std::max(1, static_cast<int>(std::ceil(piece.length_m / 0.05)));
+      const double h = piece.length_m / n;
+      for (int i = 0; i < n; ++i) loads.push_back({x + (i + 0.5) * h, piece.mass_kg_per_m * standard_gravity * h});
+      x += piece.length_m;
+    }
+  }
+  std::vector<Axle> axles;  // the strips as one standing train, its lead at the deck's end
+  for (const DeckLoad& l : loads) axles.push_back({x - l.x_m, l.load_N});
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model.n_dofs());
+  add_axle_loads(model, axles, x, f);
+  return model.support_reactions(static_displacement(model, f), loads);
+}
+
+// The most negative dynamic reaction a nominal group's train recorded at the support x (dynamic_R_min_N at
+// any speed: a simply supported deck's free vibration after the train, outside Eq. 6.15), with where; null
+// if none.
+json dle_dynamic_minimum(const Campaign& c, const json& dynamic_factors, double x) {
+  json best;
+  for (const json& g : dynamic_factors) {
+    const auto group = std::find_if(c.groups.begin(), c.groups.end(), [&](const TrainGroup& t) { return t.name == g["group"]; });
+    if (group == c.groups.end() || group->variant != 0 || group->run >= 0) continue;  // the nominal bridge's groups
+    for (const json& t : g["trains"])
+      for (const json& s : t.value("supports", json::array())) {
+        if (std::abs(s["x_m"].get<double>() - x) > 1e-9 * std::max(1.0, x)) continue;
+        const json& mins = s["dynamic_R_min_N"];
+        for (std::size_t k = 0; k < mins.size() && k < g["speeds_kmh"].size(); ++k)
+          if (mins[k].is_number() && (best.is_null() || mins[k].get<double>() < best["reaction_N"].get<double>()))
+            best = {{"reaction_N", mins[k]}, {"group", g["group"]}, {"train", t["train"]}, {"speed_kmh", g["speeds_kmh"][k]}};
+      }
+  }
+  return best;
+}
+
+// A bearing's uplift (issue 39): the permanent reaction against the most unfavourable minimum of the traffic
+// (the design minimum of Eq. 6.15 / Φ × the models, and the trains' dynamic minima as recorded).
+json dle_bearing_uplift(double permanent_N, double design_min_N, const std::string& design_from, const json& dynamic_min) {
+  double traffic = std::min(0.0, design_min_N);
+  std::string from = design_min_N < 0 ? design_from + " (design minimum)" : "no uplift of the traffic";
+  if (dynamic_min.is_object() && dynamic_min["reaction_N"].get<double>() < traffic) {
+    traffic = dynamic_min["reaction_N"].get<double>();
+    from = dynamic_min["group"].get<std::string>() + "/" + dynamic_min["train"].get<std::string>() + " at " +
+           label(dynamic_min["speed_kmh"].get<double>()) + " km/h (dynamic minimum)";
+  }
+  return {{"permanent_reaction_N", permanent_N},
+          {"traffic_min_N", traffic},
+          {"traffic_min_from", from},
+          {"net_min_N", permanent_N + traffic},
+          {"uplift", permanent_N + traffic < 0}};
+}
+
 json models_json(const std::vector<eurocode::StaticLoadEffects>& fx, std::size_t k, double Phi, bool section) {
   json out = json::object();
   for (const eurocode::StaticLoadEffects& e : fx) {
@@ -112,6 +177,7 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
   const std::vector<DeckExtent> decks = deck_extents(c.bridge);
   const bool viaduct = decks.size() > 1;
   json out_decks = json::array();
+  json worst_uplift;  // the support of least net minimum reaction
   for (std::size_t d = 0; d < decks.size(); ++d) {
     const DeckExtent& e = decks[d];
     const BridgeInput one = viaduct ? deck_alone(p.bare_of(0).bridge_input(), static_cast<int>(d)) : p.bare_of(0).bridge_input();
@@ -174,6 +240,7 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
     }
     json supports = json::array();
     const std::vector<BridgeSupport> sup = supports_of(one);
+    const std::vector<double> permanent = dle_permanent_reactions(model, one);
     for (std::size_t k = 0; k < sup.size(); ++k) {
       json st = models_json(fx, k, Phi, false);
       double R_max = 0.0, R_min = 0.0;
@@ -202,7 +269,19 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
                               : (R_min < 0 ? min_from + " x Phi" : "no uplift")},
                   {"uplift", d_min < 0}};
       }
+      const json uplift = design.is_null() ? dle_bearing_uplift(permanent[k], R_min, R_min < 0 ? min_from + " x Phi" : "",
+                                                                dle_dynamic_minimum(c, dynamic_factors, x))
+                                           : dle_bearing_uplift(permanent[k], design["reaction_min_N"].get<double>(),
+                                                                design["reaction_min_governed_by"].get<std::string>(),
+                                                                dle_dynamic_minimum(c, dynamic_factors, x));
+      if (worst_uplift.is_null() || uplift["net_min_N"].get<double>() < worst_uplift["net_min_N"].get<double>()) {
+        worst_uplift = uplift;
+        worst_uplift["deck"] = d + 1;
+        worst_uplift["x_m"] = x;
+      }
       supports.push_back({{"x_m", x},
+                          {"permanent_reaction_N", permanent[k]},
+                          {"bearing_uplift", uplift},
                           {"static", st},
                           {"reaction_max_N", R_max},
                           {"reaction_min_N", R_min},
@@ -234,7 +313,17 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
            "design value = the greater of (1 + phi'dyn + phi''/2) x the train's static effect and Phi x (LM71, SW/0 "
            "on continuous decks, SW/2 for heavy traffic) x alpha (SW/2 not x alpha); static models on each bare deck "
            "alone, magnitudes; informative (it selects the governing effect, no pass/fail)"},
-          {"decks", out_decks}};
+          {"decks", out_decks},
+          {"bearing_uplift",
+           {{"status", "info"},
+            {"worst", worst_uplift},
+            {"uplift", worst_uplift.is_object() && worst_uplift["uplift"].get<bool>()},
+            {"note",
+             "min(R_permanent + R_traffic) >= 0 at every bearing: R_permanent = g x the deck's mass per metre in the "
+             "model (the structure with the track's), static on each bare deck alone; R_traffic the most unfavourable "
+             "minimum of the design reaction (Eq. 6.15, Phi x the models) and of the trains' dynamic minima as recorded "
+             "(a deck's free vibration after the train); characteristic values, no partial factors: the bearing's "
+             "design applies its own partial factors"}}}};
 }
 
 }  // namespace viaduct::campaigns

@@ -138,7 +138,21 @@ TEST_CASE("Eq. 6.15 design moments of a small campaign against a hand computatio
     CHECK(sup["design"]["reaction_min_N"].get<double>() ==
           Approx(std::min(R_min, sup["reaction_min_N"].get<double>())).epsilon(1e-12));
     CHECK(sup["design"]["uplift"] == (j != 1));
+    // The bearing uplift against the permanent load: g × 15 000 kg/m on 2 × 25 m continuous, 3/8 qL at the ends,
+    // 10/8 qL at the pier (closed form), plus the most unfavourable traffic minimum (design or dynamic).
+    const double q = 15000 * 9.81, R_g = (j == 1 ? 10.0 / 8 : 3.0 / 8) * q * 25.0;
+    CHECK(sup["permanent_reaction_N"].get<double>() == Approx(R_g).epsilon(1e-6));
+    double traffic = std::min(0.0, sup["design"]["reaction_min_N"].get<double>());
+    for (const json& t : df["trains"])
+      for (const json& m : t["supports"][j]["dynamic_R_min_N"]) traffic = std::min(traffic, m.get<double>());
+    const json& up = sup["bearing_uplift"];
+    CHECK(up["traffic_min_N"].get<double>() == Approx(traffic).epsilon(1e-12));
+    CHECK(up["net_min_N"].get<double>() == Approx(sup["permanent_reaction_N"].get<double>() + traffic).epsilon(1e-12));
+    CHECK(up["uplift"] == false);  // the end bearings' −Φ·171 kN against 3/8 qL = 1 380 kN
   }
+  CHECK(dle["bearing_uplift"]["status"] == "info");
+  CHECK(dle["bearing_uplift"]["uplift"] == false);
+  CHECK(dle["bearing_uplift"]["worst"]["x_m"].get<double>() != Approx(25.0));  // an end bearing, not the pier
   // The Eq. 6.15 verdict stays informative (.ci/run's contract).
   const json* eq = campaign_test::verdict(s, "hslm/dynamic_factor_eq_6_15_moment");
   REQUIRE(eq);
@@ -263,6 +277,16 @@ TEST_CASE("A viaduct's design moments, shear and reactions per deck: its own sec
       // A simply supported deck: no static uplift, the design minimum is the models' (none: 0).
       CHECK(sup["trains_min"].is_null());
       CHECK(sup["design"]["uplift"] == false);
+      // Its bearing uplift: g·m·L/2 against the trains' dynamic minimum (the free vibration after the train).
+      CHECK(sup["permanent_reaction_N"].get<double>() == Approx(15000 * 9.81 * L / 2).epsilon(1e-9));
+      double traffic = 0.0;
+      for (const json& t : df["trains"])
+        for (const json& ts : t["supports"])
+          if (std::abs(ts["x_m"].get<double>() - x) < 1e-9)
+            for (const json& m : ts["dynamic_R_min_N"]) traffic = std::min(traffic, m.get<double>());
+      CHECK(traffic < 0);  // the deck rebounds: the live load's reaction turns negative
+      CHECK(sup["bearing_uplift"]["traffic_min_N"].get<double>() == Approx(traffic).epsilon(1e-12));
+      CHECK(sup["bearing_uplift"]["net_min_N"].get<double>() == Approx(15000 * 9.81 * L / 2 + traffic).epsilon(1e-9));
       ++formed;
     }
   }

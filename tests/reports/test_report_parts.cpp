@@ -242,3 +242,31 @@ TEST_CASE("A viaduct's track continuity: each deck's peak in the chain and alone
   for (const std::string& m : od.missing) said = said || m.find("summary.json track_continuity") != std::string::npos;
   CHECK(said);
 }
+
+TEST_CASE("A deck's bearing uplift: the permanent reaction against the traffic's smallest, as stored", "[reports][viaduct]") {
+  const fs::path d = fresh_dir("bearing-uplift");
+  const nlohmann::json up = {{"permanent_reaction_N", 3001909.4},
+                             {"traffic_min_N", -79397.4},
+                             {"traffic_min_from", "moving_forces/ICE2 (design minimum)"},
+                             {"net_min_N", 2922512.0},
+                             {"uplift", false}};
+  const nlohmann::json deck = {{"deck", 1},
+                               {"Phi", 1.1},
+                               {"determinant_length_m", 36.0},
+                               {"alpha", 1.0},
+                               {"load_models", {"LM71"}},
+                               {"sections", nlohmann::json::array()},
+                               {"supports", {{{"x_m", 0.0}, {"bearing_uplift", up}, {"design", nullptr}}}}};
+  const nlohmann::json summary = {{"schema", "viaduct-summary/1"},
+                                  {"cells", nlohmann::json::array()},
+                                  {"groups", nlohmann::json::array()},
+                                  {"design_load_effects", {{"note", "n"}, {"decks", {deck}}}}};
+  write(d / "summary.json", summary.dump());
+  const Document doc = build_document(read_run_folder(d), {});
+  const Block* table = nullptr;
+  for (const Block& b : doc.blocks)
+    if (b.id == "bearing-uplift-1") table = &b;
+  REQUIRE(table);
+  REQUIRE(table->rows.size() == 1);
+  CHECK(table->rows[0] == std::vector<std::string>{"0", "3002", "-79.4", "moving_forces/ICE2 (design minimum)", "2923", "no"});
+}
