@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "campaigns/cases/case_metrics.hpp"
 #include "campaigns/procedure/dynamic_factors.hpp"
+#include "engine/passage.hpp"
+#include "engine/train_model.hpp"  // standard_gravity
 #include "eurocode/checks.hpp"
 #include "eurocode/speed_range.hpp"
 #include "eurocode/static_load_models.hpp"
@@ -15,16 +18,18 @@ using json = nlohmann::json;
 
 namespace {
 
-// Which effect of a dynamic_factors section entry: its static reference, its φ'dyn per speed, the output key.
-struct SectionEffect {
-  const char *static_key, *phi_key, *value_key;
+// Which effect of a dynamic_factors train entry: its list ("sections" or "supports"), its static reference,
+// its φ'dyn per speed, the output's keys; `smallest`: a support's uplift (the static reference < 0, the most
+// negative value governs) rather than the largest positive effect.
+struct TrainEffect {
+  const char *list_key, *static_key, *phi_key, *value_key, *static_out_key;
+  bool smallest = false;
 };
 
-// The trains' side of Eq. (6.15) at a section: max over the nominal groups' trains and speeds of
-// (1 + φ'dyn + φ''/2)·S_train, φ'' from EN 1991-2 Annex C at the speed. A viaduct's deck (deck ≥ 0,
-// issue 39): φ'' with the deck's own n0 (the entry's deck_n0_hz) and L_Φ.
-json train_design_effect(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck,
-                         const SectionEffect& e) {
+// The trains' side of Eq. (6.15) at x: over the nominal groups' trains and speeds the most unfavourable
+// (1 + φ'dyn + φ''/2)·S_train, φ'' from EN 1991-2 Annex C at the speed. A viaduct's deck (deck ≥ 0, issue
+// 39): φ'' with the deck's own n0 (the entry's deck_n0_hz) and L_Φ; its sections and supports matched by x.
+json train_design_effect(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck, const TrainEffect& e) {
   json best;  // null: no group has a dynamic value here
   for (const json& g : dynamic_factors) {
     const std::size_t k_n0 = deck < 0 ? 0 : static_cast<std::size_t>(deck);
@@ -34,65 +39,23 @@ json train_design_effect(const Campaign& c, const json& dynamic_factors, double 
     const auto group = std::find_if(c.groups.begin(), c.groups.end(), [&](const TrainGroup& t) { return t.name == g["group"]; });
     if (group == c.groups.end() || group->variant != 0 || group->run >= 0) continue;  // the nominal bridge's groups
     const double n0 = n0_of.get<double>();
-    for (const json& t : g["trains"])
-      for (const json& s : t["sections"]) {
+    for (const json& t : g["trains"]) {
+      if (!t.contains(e.list_key)) continue;  // a store of before: no supports
+      for (const json& s : t[e.list_key]) {
         if (std::abs(s["x_m"].get<double>() - x) > 1e-9 * std::max(1.0, x) || !s.contains(e.phi_key)) continue;
         const double stat = s[e.static_key].get<double>();
-        if (!(stat > 0)) continue;
+        if (e.smallest ? !(stat < 0) : !(stat > 0)) continue;
         const json& phi = s[e.phi_key];
         for (std::size_t k = 0; k < phi.size() && k < g["speeds_kmh"].size(); ++k) {
           if (!phi[k].is_number()) continue;  // a failed case
           const double v_kmh = g["speeds_kmh"][k].get<double>();
           const double pp = eurocode::phi_double_prime(v_kmh / 3.6, L_phi, n0);  // EN 1991-2 Annex C
           const double value = (1.0 + phi[k].get<double>() + 0.5 * pp) * stat;   // EN 1991-2 Eq. (6.15)
-          if (best.is_null() || value > best[e.value_key].get<double>())
-            best = {{e.value_key, value}, {"group", g["group"]},    {"train", t["train"]}, {"speed_kmh", v_kmh},
-                    {"phi_dyn", phi[k]},  {"phi_double_prime", pp}, {e.static_key, stat}};
-        }
-      }
-  }
-  return best;
-}
-
-json train_design_moment(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck) {
-  return train_design_effect(c, dynamic_factors, x, L_phi, deck, {"static_M_Nm", "phi_dyn_M", "moment_Nm"});
-}
-
-}  // namespace
-
-// Issue 39 item 3: the trains' side of Eq. (6.15) for |V| at a section, as train_design_moment's for |M|:
-// max over the nominal groups' trains and speeds of (1 + φ'dyn + φ''/2)·V_train, φ'dyn from phi_dyn_V.
-json train_design_shear(const Campaign& c, const json& dynamic_factors, double x, double L_phi) {
-  return train_design_effect(c, dynamic_factors, x, L_phi, -1, {"static_V_N", "phi_dyn_V", "shear_N"});
-}
-
-// The same for the reaction of the support at x: its largest (φ'dyn of R_max over the train's static
-// R_max > 0) or, uplift, its smallest ((1 + φ'dyn + φ''/2)·R_min where the train's static R_min < 0, the
-// most negative governing). Matched by x, so a viaduct's deck needs only its supports' entries.
-json train_design_reaction(const Campaign& c, const json& dynamic_factors, double x, double L_phi, bool smallest) {
-  json best;
-  const char* phi_key = smallest ? "phi_dyn_R_min" : "phi_dyn_R_max";
-  const char* stat_key = smallest ? "static_R_min_N" : "static_R_max_N";
-  for (const json& g : dynamic_factors) {
-    if (!g.contains("n0_hz")) continue;
-    const auto group = std::find_if(c.groups.begin(), c.groups.end(), [&](const TrainGroup& t) { return t.name == g["group"]; });
-    if (group == c.groups.end() || group->variant != 0 || group->run >= 0) continue;
-    const double n0 = g["n0_hz"].get<double>();
-    for (const json& t : g["trains"]) {
-      if (!t.contains("supports")) continue;
-      for (const json& s : t["supports"]) {
-        if (std::abs(s["x_m"].get<double>() - x) > 1e-9 * std::max(1.0, x)) continue;
-        const double stat = s[stat_key].get<double>();
-        if (smallest ? !(stat < 0) : !(stat > 0)) continue;
-        const json& phi = s[phi_key];
-        for (std::size_t k = 0; k < phi.size() && k < g["speeds_kmh"].size(); ++k) {
-          if (!phi[k].is_number()) continue;
-          const double v_kmh = g["speeds_kmh"][k].get<double>();
-          const double pp = eurocode::phi_double_prime(v_kmh / 3.6, L_phi, n0);  // EN 1991-2 Annex C
-          const double value = (1.0 + phi[k].get<double>() + 0.5 * pp) * stat;   // EN 1991-2 Eq. (6.15)
-          if (best.is_null() || (smallest ? value < best["reaction_N"].get<double>() : value > best["reaction_N"].get<double>()))
-            best = {{"reaction_N", value}, {"group", g["group"]},    {"train", t["train"]}, {"speed_kmh", v_kmh},
-                    {"phi_dyn", phi[k]},   {"phi_double_prime", pp}, {"static_R_N", stat}};
+          const bool worse =
+              best.is_null() || (e.smallest ? value < best[e.value_key].get<double>() : value > best[e.value_key].get<double>());
+          if (worse)
+            best = {{e.value_key, value}, {"group", g["group"]},    {"train", t["train"]},   {"speed_kmh", v_kmh},
+                    {"phi_dyn", phi[k]},  {"phi_double_prime", pp}, {e.static_out_key, stat}};
         }
       }
     }
@@ -100,7 +63,94 @@ json train_design_reaction(const Campaign& c, const json& dynamic_factors, doubl
   return best;
 }
 
+json train_design_moment(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck) {
+  return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                             {"sections", "static_M_Nm", "phi_dyn_M", "moment_Nm", "static_M_Nm"});
+}
+
+}  // namespace
+
+// Issue 39 item 3: the trains' side of Eq. (6.15) for |V| at a section, as train_design_moment's for |M|:
+// max over the nominal groups' trains and speeds of (1 + φ'dyn + φ''/2)·V_train, φ'dyn from phi_dyn_V.
+json train_design_shear(const Campaign& c, const json& dynamic_factors, double x, double L_phi, int deck) {
+  return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                             {"sections", "static_V_N", "phi_dyn_V", "shear_N", "static_V_N"});
+}
+
+// The same for the reaction of the support at x: its largest (φ'dyn of R_max over the train's static
+// R_max > 0) or, uplift, its smallest ((1 + φ'dyn + φ''/2)·R_min where the train's static R_min < 0, the
+// most negative governing). Matched by x, so a viaduct's deck needs only its supports' entries.
+json train_design_reaction(const Campaign& c, const json& dynamic_factors, double x, double L_phi, bool smallest, int deck) {
+  if (smallest)
+    return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                               {"supports", "static_R_min_N", "phi_dyn_R_min", "reaction_N", "static_R_N", true});
+  return train_design_effect(c, dynamic_factors, x, L_phi, deck,
+                             {"supports", "static_R_max_N", "phi_dyn_R_max", "reaction_N", "static_R_N", false});
+}
+
 namespace {
+
+// The permanent load's reactions (supports_of order, N, upward positive) for the bearing uplift: g × the
+// deck's mass per metre in the model (the bare deck's: the structure with the track's mass, per span or
+// segment), static on the deck alone, as point loads at the middles of strips of at most 0.05 m (exact for
+// a simply supported deck's straight influence line, (0.05 m / L)² off on a continuous one's).
+std::vector<double> dle_permanent_reactions(const StructureModel& model, const BridgeInput& one) {
+  std::vector<DeckLoad> loads;
+  double x = 0.0;
+  for (std::size_t s = 0; s < one.spans_m.size(); ++s) {
+    const std::vector<SpanSegment> pieces = s < one.segments.size() && !one.segments[s].empty()
+                                                ? one.segments[s]
+                                                : std::vector<SpanSegment>{{one.spans_m[s], one.EI_Nm2[s], one.mass_kg_per_m[s]}};
+    for (const SpanSegment& piece : pieces) {
+      const int n = std::max(1, static_cast<int>(std::ceil(piece.length_m / 0.05)));
+      const double h = piece.length_m / n;
+      for (int i = 0; i < n; ++i) loads.push_back({x + (i + 0.5) * h, piece.mass_kg_per_m * standard_gravity * h});
+      x += piece.length_m;
+    }
+  }
+  std::vector<Axle> axles;  // the strips as one standing train, its lead at the deck's end
+  for (const DeckLoad& l : loads) axles.push_back({x - l.x_m, l.load_N});
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model.n_dofs());
+  add_axle_loads(model, axles, x, f);
+  return model.support_reactions(static_displacement(model, f), loads);
+}
+
+// The most negative dynamic reaction a nominal group's train recorded at the support x (dynamic_R_min_N at
+// any speed: a simply supported deck's free vibration after the train, outside Eq. 6.15), with where; null
+// if none.
+json dle_dynamic_minimum(const Campaign& c, const json& dynamic_factors, double x) {
+  json best;
+  for (const json& g : dynamic_factors) {
+    const auto group = std::find_if(c.groups.begin(), c.groups.end(), [&](const TrainGroup& t) { return t.name == g["group"]; });
+    if (group == c.groups.end() || group->variant != 0 || group->run >= 0) continue;  // the nominal bridge's groups
+    for (const json& t : g["trains"])
+      for (const json& s : t.value("supports", json::array())) {
+        if (std::abs(s["x_m"].get<double>() - x) > 1e-9 * std::max(1.0, x)) continue;
+        const json& mins = s["dynamic_R_min_N"];
+        for (std::size_t k = 0; k < mins.size() && k < g["speeds_kmh"].size(); ++k)
+          if (mins[k].is_number() && (best.is_null() || mins[k].get<double>() < best["reaction_N"].get<double>()))
+            best = {{"reaction_N", mins[k]}, {"group", g["group"]}, {"train", t["train"]}, {"speed_kmh", g["speeds_kmh"][k]}};
+      }
+  }
+  return best;
+}
+
+// A bearing's uplift (issue 39): the permanent reaction against the most unfavourable minimum of the traffic
+// (the design minimum of Eq. 6.15 / Φ × the models, and the trains' dynamic minima as recorded).
+json dle_bearing_uplift(double permanent_N, double design_min_N, const std::string& design_from, const json& dynamic_min) {
+  double traffic = std::min(0.0, design_min_N);
+  std::string from = design_min_N < 0 ? design_from + " (design minimum)" : "no uplift of the traffic";
+  if (dynamic_min.is_object() && dynamic_min["reaction_N"].get<double>() < traffic) {
+    traffic = dynamic_min["reaction_N"].get<double>();
+    from = dynamic_min["group"].get<std::string>() + "/" + dynamic_min["train"].get<std::string>() + " at " +
+           label(dynamic_min["speed_kmh"].get<double>()) + " km/h (dynamic minimum)";
+  }
+  return {{"permanent_reaction_N", permanent_N},
+          {"traffic_min_N", traffic},
+          {"traffic_min_from", from},
+          {"net_min_N", permanent_N + traffic},
+          {"uplift", permanent_N + traffic < 0}};
+}
 
 json models_json(const std::vector<eurocode::StaticLoadEffects>& fx, std::size_t k, double Phi, bool section) {
   json out = json::object();
@@ -127,6 +177,7 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
   const std::vector<DeckExtent> decks = deck_extents(c.bridge);
   const bool viaduct = decks.size() > 1;
   json out_decks = json::array();
+  json worst_uplift;  // the support of least net minimum reaction
   for (std::size_t d = 0; d < decks.size(); ++d) {
     const DeckExtent& e = decks[d];
     const BridgeInput one = viaduct ? deck_alone(p.bare_of(0).bridge_input(), static_cast<int>(d)) : p.bare_of(0).bridge_input();
@@ -157,13 +208,12 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
         if ((*it)["shear_N"].get<double>() > V_static) V_static = (*it)["shear_N"].get<double>(), V_from = it.key();
       }
       const json train = train_design_moment(c, dynamic_factors, x, L_phi, viaduct ? static_cast<int>(d) : -1);
-      // Issue 39 item 3: the design shear as the moment (a viaduct's decks: not formed per deck yet).
-      const json train_V = viaduct ? json() : train_design_shear(c, dynamic_factors, x, L_phi);
+      // Issue 39 item 3: the design shear as the moment (a viaduct's deck: its own factors, n0 and L_Φ).
+      const json train_V = train_design_shear(c, dynamic_factors, x, L_phi, viaduct ? static_cast<int>(d) : -1);
       json design = {{"shear_static_models_N", V_static}};
       if (train_V.is_null()) {
         design["shear_N"] = nullptr;
-        design["shear_note"] = viaduct ? "a viaduct: the dynamic factors are not formed per deck yet (not_checked)"
-                                       : "no group recorded a dynamic shear with a static reference here";
+        design["shear_note"] = "no group recorded a dynamic shear with a static reference here";
       } else {
         const bool trains_govern = train_V["shear_N"].get<double>() > V_static;
         design["shear_N"] = std::max(train_V["shear_N"].get<double>(), V_static);
@@ -190,6 +240,7 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
     }
     json supports = json::array();
     const std::vector<BridgeSupport> sup = supports_of(one);
+    const std::vector<double> permanent = dle_permanent_reactions(model, one);
     for (std::size_t k = 0; k < sup.size(); ++k) {
       json st = models_json(fx, k, Phi, false);
       double R_max = 0.0, R_min = 0.0;
@@ -200,9 +251,10 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
       }
       const double x = sup[k].x_m + e.x_begin_m;
       // Issue 39 item 3: the design reactions, the greater of the trains' Eq. (6.15) and Φ × the models.
-      const json train_max = viaduct ? json() : train_design_reaction(c, dynamic_factors, x, L_phi, false);
-      const json train_min = viaduct ? json() : train_design_reaction(c, dynamic_factors, x, L_phi, true);
-      json design;  // null: no group recorded a dynamic reaction here (or a viaduct, not per deck yet)
+      const int deck = viaduct ? static_cast<int>(d) : -1;
+      const json train_max = train_design_reaction(c, dynamic_factors, x, L_phi, false, deck);
+      const json train_min = train_design_reaction(c, dynamic_factors, x, L_phi, true, deck);
+      json design;  // null: no group recorded a dynamic reaction here
       if (!train_max.is_null()) {
         const bool max_trains = train_max["reaction_N"].get<double>() > R_max;
         const bool min_trains = !train_min.is_null() && train_min["reaction_N"].get<double>() < R_min;
@@ -217,7 +269,19 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
                               : (R_min < 0 ? min_from + " x Phi" : "no uplift")},
                   {"uplift", d_min < 0}};
       }
+      const json uplift = design.is_null() ? dle_bearing_uplift(permanent[k], R_min, R_min < 0 ? min_from + " x Phi" : "",
+                                                                dle_dynamic_minimum(c, dynamic_factors, x))
+                                           : dle_bearing_uplift(permanent[k], design["reaction_min_N"].get<double>(),
+                                                                design["reaction_min_governed_by"].get<std::string>(),
+                                                                dle_dynamic_minimum(c, dynamic_factors, x));
+      if (worst_uplift.is_null() || uplift["net_min_N"].get<double>() < worst_uplift["net_min_N"].get<double>()) {
+        worst_uplift = uplift;
+        worst_uplift["deck"] = d + 1;
+        worst_uplift["x_m"] = x;
+      }
       supports.push_back({{"x_m", x},
+                          {"permanent_reaction_N", permanent[k]},
+                          {"bearing_uplift", uplift},
                           {"static", st},
                           {"reaction_max_N", R_max},
                           {"reaction_min_N", R_min},
@@ -225,10 +289,8 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
                           {"trains_max", train_max},
                           {"trains_min", train_min},
                           {"design", design},
-                          {"note", design.is_null() ? (viaduct ? "live load alone (no permanent load); a viaduct: the dynamic "
-                                                                 "factors are not formed per deck yet (not_checked)"
-                                                               : "live load alone (no permanent load); no group recorded a "
-                                                                 "dynamic reaction with a static reference here")
+                          {"note", design.is_null() ? "live load alone (no permanent load); no group recorded a "
+                                                      "dynamic reaction with a static reference here"
                                                     : "live load alone (no permanent load): the bearing's design takes the "
                                                       "permanent load with it; a train's min enters Eq. (6.15) where its "
                                                       "static reaction is an uplift (continuous decks)"}});
@@ -251,7 +313,17 @@ json design_load_effects_json(const Prepared& p, const json& dynamic_factors) {
            "design value = the greater of (1 + phi'dyn + phi''/2) x the train's static effect and Phi x (LM71, SW/0 "
            "on continuous decks, SW/2 for heavy traffic) x alpha (SW/2 not x alpha); static models on each bare deck "
            "alone, magnitudes; informative (it selects the governing effect, no pass/fail)"},
-          {"decks", out_decks}};
+          {"decks", out_decks},
+          {"bearing_uplift",
+           {{"status", "info"},
+            {"worst", worst_uplift},
+            {"uplift", worst_uplift.is_object() && worst_uplift["uplift"].get<bool>()},
+            {"note",
+             "min(R_permanent + R_traffic) >= 0 at every bearing: R_permanent = g x the deck's mass per metre in the "
+             "model (the structure with the track's), static on each bare deck alone; R_traffic the most unfavourable "
+             "minimum of the design reaction (Eq. 6.15, Phi x the models) and of the trains' dynamic minima as recorded "
+             "(a deck's free vibration after the train); characteristic values, no partial factors: the bearing's "
+             "design applies its own partial factors"}}}};
 }
 
 }  // namespace viaduct::campaigns
