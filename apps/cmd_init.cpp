@@ -42,6 +42,10 @@ struct InitOptions {
   std::vector<double> spans_m;
   double mass_kg_per_m = 0, EI_Nm2 = 0, n0_hz = 0, line_speed_kmh = 0;
   double joint_gap_m = 0.1;  // --continuity simply_supported: the joint at every pier (issue 39)
+  // A deck with torsion and several tracks (issue 40): bridge.GJ_Nm2, torsional_inertia_kgm2_per_m,
+  // deck_width_m and the tracks' eccentricities.
+  double GJ_Nm2 = 0, torsional_inertia_kgm2_per_m = 0, deck_width_m = 0;
+  std::vector<double> tracks_m;
   bool force = false;
   std::string line_csv;  // --line: a starter line campaign over the bridges of this CSV
 };
@@ -263,6 +267,32 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
     bridge["joint_gap_m"] = o.joint_gap_m;
   }
   if (kept > 2) bridge["rayleigh_modes"] = {1, kept};
+  // A deck with torsion (issue 40): its keys as the campaign reads them (each deck's GJ and I_p on a viaduct),
+  // and the HSLM group on the FE model (a modal group loads the deck's axis only and is refused there).
+  const bool torsion = o.GJ_Nm2 != 0;
+  if (!torsion && (o.torsional_inertia_kgm2_per_m != 0 || o.deck_width_m != 0 || !o.tracks_m.empty()))
+    throw viaduct::InputError("--GJ", "missing, expected --GJ (N·m²) with --torsional-inertia, --deck-width and --tracks");
+  if (torsion && o.torsional_inertia_kgm2_per_m == 0)
+    throw viaduct::InputError("--torsional-inertia", "missing beside --GJ, expected the deck's mass polar moment, kg·m²/m");
+  if (torsion && o.deck_width_m == 0)
+    throw viaduct::InputError("--deck-width", "missing beside --GJ, expected the deck's width, m");
+  if (torsion) {
+    for (json* d : viaduct_of_decks ? std::vector<json*>{} : std::vector<json*>{&bridge})
+      (*d)["GJ_Nm2"] = o.GJ_Nm2, (*d)["torsional_inertia_kgm2_per_m"] = o.torsional_inertia_kgm2_per_m;
+    if (viaduct_of_decks)
+      for (json& d : bridge["decks"]) d["GJ_Nm2"] = o.GJ_Nm2, d["torsional_inertia_kgm2_per_m"] = o.torsional_inertia_kgm2_per_m;
+    bridge["deck_width_m"] = o.deck_width_m;
+    if (!o.tracks_m.empty()) {
+      bridge["tracks"] = json::array();
+      for (double e : o.tracks_m) bridge["tracks"].push_back({{"eccentricity_m", e}});
+    }
+    why.push_back("a deck with torsion (GJ = " + format_number(o.GJ_Nm2) +
+                  " N·m², I_p = " + format_number(o.torsional_inertia_kgm2_per_m) + " kg·m²/m, " +
+                  std::to_string(std::max<std::size_t>(1, o.tracks_m.size())) +
+                  " track(s), each loaded in turn): HSLM-A as moving forces on the FE model (the modal solver loads the "
+                  "deck's axis only), the deck twist static and dynamic (docs/campaign.md, \"Torsion and several tracks\")");
+  }
+  const std::string hslm_solver = torsion ? "moving_forces" : "modal";
   json checks = {{"deck", ballasted ? "ballasted" : "direct_fastening"},
                  {"line_speed_kmh", o.line_speed_kmh},
                  {"comfort", "very_good"},
@@ -278,7 +308,7 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
           {"outputs", {{"vehicles", coaches}}},
           {"trains",
            json::array(
-               {{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}},
+               {{{"name", "hslm"}, {"solver", hslm_solver}, {"trains", {"HSLM-A"}}},
                 {{"name", "comfort"}, {"interaction", true}, {"trains", {comfort_train}}, {"speeds", {{"kmh", comfort_kmh}}}}})},
           {"speeds", {{"eurocode", {{"max_line_speed_kmh", o.line_speed_kmh}}}}},
           {"checks", checks},
@@ -404,6 +434,13 @@ void add_init_command(CLI::App& app) {
                   "required with several spans: continuous (one deck over the piers) or simply_supported (a viaduct: a "
                   "deck per span, a joint at every pier)");
   cmd->add_option("--joint-gap", o.joint_gap_m, "with --continuity simply_supported: the joint gap at the piers, m (0.1)");
+  cmd->add_option("--GJ", o.GJ_Nm2, "a deck with torsion (issue 40): its torsional stiffness GJ, N·m²");
+  cmd->add_option("--torsional-inertia", o.torsional_inertia_kgm2_per_m,
+                  "with --GJ: the deck's mass polar moment per metre (ballast and tracks included), kg·m²/m");
+  cmd->add_option("--deck-width", o.deck_width_m, "with --GJ: the deck's width, m");
+  cmd->add_option("--tracks", o.tracks_m,
+                  "with --GJ: the tracks' eccentricities, m, e.g. --tracks=-2.35,2.35 (default one on the axis)")
+      ->delimiter(',');
   cmd->add_option("--name", o.name, "campaign name");
   cmd->add_flag("--force", o.force, "overwrite an existing file");
   cmd->add_option("--line", o.line_csv,

@@ -86,6 +86,20 @@ SectionRecorder::SectionRecorder(const StructureModel& model, const OutputReques
       reaction_.push_back(model.reaction_probe(k));
       support_extremes_.push_back({model.supports()[static_cast<std::size_t>(k)].x_m, 0.0, 0.0});
     }
+  if (bridge.has_twist()) {
+    constexpr double base_m = 3.0;  // EN 1990 A2.4.4.2.2(2): the twist over a length of 3 m
+    std::vector<double> starts;
+    for (double x : bridge.node_x)
+      for (double a : {x, x - base_m})
+        if (a >= -tol && a + base_m <= L + tol &&
+            (model.n_decks() < 2 ||
+             (model.deck_at(std::max(a, 0.0)) >= 0 && model.deck_at(std::max(a, 0.0)) == model.deck_at(std::min(a + base_m, L)))))
+          starts.push_back(std::clamp(a, 0.0, L - base_m));
+    std::sort(starts.begin(), starts.end());
+    starts.erase(std::unique(starts.begin(), starts.end(), [&](double a, double b) { return std::abs(a - b) <= tol; }),
+                 starts.end());
+    for (double a : starts) twist_windows_.push_back({twist_at(bridge, a, 1.0), twist_at(bridge, a + base_m, 1.0), a});
+  }
   reads_loads_ = !model.has_track() && (in.shear || in.reactions);
   force_histories_ = in.force_histories;
   section_extremes_.resize(sections_.size());
@@ -140,6 +154,10 @@ void SectionRecorder::record(const NewmarkStateView& state, std::vector<double>*
   }
   if (row)
     for (const TwistCombination& t : phi_) row->push_back(t.evaluate(a));
+  for (const TwistWindow& w : twist_windows_) {
+    const double d = std::abs(w.end.evaluate(u) - w.begin.evaluate(u));
+    if (d > max_twist_3m_rad_) max_twist_3m_rad_ = d, max_twist_3m_x_m_ = w.x_m;
+  }
   if (!shear_left_.empty() || !reaction_.empty()) record_forces(state, force_histories_ ? row : nullptr);
 }
 
@@ -171,6 +189,8 @@ void SectionRecorder::write_extremes(PassageResult& r) const {
   r.supports = support_extremes_;
   r.shear = !shear_left_.empty();
   r.rail_sections = rail_extremes_;
+  r.max_twist_3m_rad = max_twist_3m_rad_;
+  r.max_twist_3m_x_m = max_twist_3m_x_m_;
 }
 
 namespace {

@@ -79,10 +79,14 @@ struct PassageResult {
   RayleighFit rayleigh;
   std::vector<SectionExtremes> sections;
   std::vector<SectionExtremes> rail_sections;  // displacement fields only
-  std::vector<SupportExtremes> supports;       // OutputRequest::reactions only, supports_of order
-  bool shear = false;                          // OutputRequest::shear was asked: the sections' shear fields hold it
-  std::vector<VehicleExtremes> vehicles;       // interaction passages only
-  std::vector<WheelExtremes> wheels;           // interaction passages only, in running order
+  // A deck with torsion (issue 40): max over the passage and every 3 m window [x, x + 3 m] on one deck of
+  // |φ(x + 3 m) − φ(x)| (rad; the rails' twist over 3 m is the gauge times it), and that window's x. 0 on a
+  // planar deck.
+  double max_twist_3m_rad = 0.0, max_twist_3m_x_m = 0.0;
+  std::vector<SupportExtremes> supports;  // OutputRequest::reactions only, supports_of order
+  bool shear = false;                     // OutputRequest::shear was asked: the sections' shear fields hold it
+  std::vector<VehicleExtremes> vehicles;  // interaction passages only
+  std::vector<WheelExtremes> wheels;      // interaction passages only, in running order
   ContactLoss contact_loss;
   EnergyBalance energy;  // interaction passages only (engine/energy_balance.hpp)
   // Numerical guards (simulate.hpp): dt too coarse, mesh too coarse, approach too short, tensile contact.

@@ -37,6 +37,15 @@ class SectionRecorder {
   // and φ itself (e = 1): its acceleration φ̈ is the history's "twist_a_rad_s2@x=…" (after the rail's columns),
   // from which a campaign reads any other line of the deck, w + e'·φ = (w + e·φ) + (e' − e)·φ.
   std::vector<TwistCombination> phi_;
+  // The rails' twist over 3 m (EN 1990 A2.4.4.2.2), issue 40: φ(x + 3 m) − φ(x) on every window of one deck
+  // starting at a node or a node − 3 m (φ is linear in an element, so those hold its extremes), its
+  // largest |·| over the passage and the window's start. Empty on a planar deck: nothing is read.
+  struct TwistWindow {
+    TwistCombination begin, end;
+    double x_m;
+  };
+  std::vector<TwistWindow> twist_windows_;
+  double max_twist_3m_rad_ = 0.0, max_twist_3m_x_m_ = 0.0;
   std::vector<SectionExtremes> section_extremes_, rail_extremes_;
   // Issue 39 item 3: per section its shear on the left and right (empty probes: nothing asked), per
   // support its reaction; the loads on the deck this step.

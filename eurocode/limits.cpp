@@ -56,6 +56,10 @@ const std::vector<std::pair<std::string, std::optional<Limit> DesignLimits::*>>&
       {"transverse_angle_rad", &DesignLimits::transverse_angle_rad},
       {"transverse_radius_single_deck_m", &DesignLimits::transverse_radius_single_deck_m},
       {"transverse_radius_multi_deck_m", &DesignLimits::transverse_radius_multi_deck_m},
+      {"deck_twist_t1_mm_per_3m", &DesignLimits::deck_twist_t1_mm_per_3m},
+      {"deck_twist_t2_mm_per_3m", &DesignLimits::deck_twist_t2_mm_per_3m},
+      {"deck_twist_t3_mm_per_3m", &DesignLimits::deck_twist_t3_mm_per_3m},
+      {"deck_twist_total_mm_per_3m", &DesignLimits::deck_twist_total_mm_per_3m},
   };
   return k;
 }
@@ -73,6 +77,8 @@ PlausibleRange plausible_range(const std::string& key) {
   // (Table A2.8 as recalled: 1 700 to 17 500 m).
   if (key == "lateral_frequency_hz") return {0.3, 10.0, "Hz (1.2 for 1.2 Hz)"};
   if (key.rfind("transverse_radius", 0) == 0) return {500.0, 1e5, "m (14000 for 14 km)"};
+  // Issue 40: a twist of 0.3 to 20 mm per 3 m (EN's t3 1.5 to tT 7.5 mm/3m; mm, not m).
+  if (key.rfind("deck_twist", 0) == 0) return {0.3, 20.0, "mm per 3 m (4.5 for 4.5 mm/3m, not 0.0045)"};
   if (key.rfind("comfort", 0) == 0) return {0.3, 5.0, "m/s^2 (1.0 for 1.0 m/s^2)"};
   return {0.0, std::numeric_limits<double>::infinity(), ""};
 }

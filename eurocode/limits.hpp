@@ -47,6 +47,15 @@ struct DesignLimits {
   std::optional<Limit> transverse_angle_rad;
   std::optional<Limit> transverse_radius_single_deck_m;
   std::optional<Limit> transverse_radius_multi_deck_m;
+  // EN 1990 A2.4.4.2.2's deck twist limits t1 / t2 / t3 (V <= 120 / 120-200 / > 200 km/h) and the total tT
+  // (issue 40). These do have EN recommended values ([Vs], campaigns/procedure/deck_twist.cpp holds them):
+  // optional here so that a campaign without a deck with torsion lists none; given (a National Annex or a
+  // project's value with its source), they replace that default in deck_twist, deck_twist_dynamic and
+  // deck_twist_total.
+  std::optional<Limit> deck_twist_t1_mm_per_3m;
+  std::optional<Limit> deck_twist_t2_mm_per_3m;
+  std::optional<Limit> deck_twist_t3_mm_per_3m;
+  std::optional<Limit> deck_twist_total_mm_per_3m;
   // The optional limits above (no default), by key, in a fixed order (deck_end_displacement_m first).
   static const std::vector<std::pair<std::string, std::optional<Limit> DesignLimits::*>>& optional_keys();
 

@@ -5,7 +5,8 @@
 //   * every answer carries `unverified = true` and the chain of boxes it followed;
 //   * where the chart needs (v/n₀)lim, the caller may supply it (read from Table F.1/F.2); without it the
 //     answer is `cannot_decide`;
-//   * where the chart needs the torsional frequency n_T and it is not given, the answer is `cannot_decide`.
+//   * where the chart needs the torsional frequency n_T and it is not given, the answer is `cannot_decide`;
+//   * where n_T is given and n_T <= 1.2 n0, never `not_required` (issue 40), whichever branch was followed.
 
 #include <nlohmann/json.hpp>
 #include <optional>

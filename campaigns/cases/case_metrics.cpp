@@ -91,6 +91,7 @@ std::vector<std::pair<std::string, double>> metric_columns(const CaseMetrics& m)
     out.emplace_back(n::at_support(n::reaction_max, r.support), r.max_reaction_N);
     out.emplace_back(n::at_support(n::reaction_uplift, r.support), std::max(0.0, -r.min_reaction_N));
   }
+  if (m.deck_twist_m) out.emplace_back(std::string(n::deck_twist), *m.deck_twist_m);
   return out;
 }
 

@@ -25,6 +25,9 @@ inline constexpr std::string_view contact_max = "contact_max_N";
 inline constexpr std::string_view contact_loss = "contact_loss";  // 1 if a contact force turned tensile
 // A deck with torsion (issue 40): band-limited |a| at the deck's edges, w + e·φ at e = ±width/2.
 inline constexpr std::string_view edge_acceleration = "a_edge_filtered_ms2";
+// A deck with torsion, FE and interaction groups (issue 40): the rails' twist over 3 m under the loaded
+// track, gauge × max |φ(x + 3 m) − φ(x)| over the passage and the deck (m; EN 1990 A2.4.4.2.2).
+inline constexpr std::string_view deck_twist = "deck_twist_m";
 // Issue 39 item 3: max |V| at a section (the greater side at a node), a support's max and min reaction.
 inline constexpr std::string_view shear = "V_N";
 inline constexpr std::string_view reaction_max = "R_max_N";
@@ -93,10 +96,12 @@ struct CaseMetrics {
   std::vector<WheelMetrics> wheels;      // interaction only: outputs.wheels
   std::optional<bool> contact_loss;      // interaction only
   std::vector<SupportMetrics> supports;  // every support of the bridge
+  std::optional<double> deck_twist_m;    // a deck with torsion, FE and interaction only (issue 40)
 };
 
 // The record as the store keeps it: named columns in cases.csv order (sections, then vehicles,
-// wheels and contact loss; then, issue 39 item 3, the sections' shear and the supports' reactions).
+// wheels and contact loss; then, issue 39 item 3, the sections' shear and the supports' reactions; then,
+// issue 40, the deck twist).
 std::vector<std::pair<std::string, double>> metric_columns(const CaseMetrics& m);
 std::vector<std::string> metric_column_names(const CaseMetrics& m);
 

@@ -14,6 +14,7 @@
 #include "campaigns/cases/case_metrics.hpp"
 #include "engine/coupled_passage.hpp"
 #include "engine/divergence.hpp"
+#include "engine/modes.hpp"
 #include "engine/passage.hpp"
 #include "eurocode/filter.hpp"
 #include "input/json_input.hpp"
@@ -43,6 +44,7 @@ CaseMetrics metrics_layout(const Campaign& c, const TrainGroup& g, const TrainMo
   }
   const int n_supports = static_cast<int>(supports_of(variant_bridge(c, g.variant)).size());
   for (int k = 0; k < n_supports; ++k) m.supports.push_back(SupportMetrics{k, 0.0, 0.0});
+  if (g.solver != GroupSolver::modal && c.bridge.has_torsion()) m.deck_twist_m = 0.0;  // issue 40
   if (g.solver == GroupSolver::interaction && mb) {
     std::vector<int> vehicles;
     if (c.outputs.vehicles) vehicles = *c.outputs.vehicles;
@@ -385,6 +387,8 @@ CaseMetrics passage_metrics(const Prepared& p, const Case& cs, const PassageResu
     w.max_contact_force_N = res.wheels[w.wheel].max_contact_force_N;
   }
   if (m.contact_loss) m.contact_loss = res.contact_loss.occurred;
+  // The rails' twist over 3 m (issue 40): rails at e ± s/2 differ by s·φ, so their twist is s·Δφ.
+  if (m.deck_twist_m) m.deck_twist_m = c.gauge_m * res.max_twist_3m_rad;
   return m;
 }
 
@@ -431,6 +435,17 @@ void set_error(CaseResult& r) {
 }
 
 }  // namespace
+
+std::optional<TorsionalMode> lowest_torsional_mode(const StructureModel& m, int n_modes) {
+  if (m.deck_twist_mass().rows() == 0) return std::nullopt;
+  const int n = std::min(n_modes, m.n_dofs() - 1);
+  const ModalResult modes = compute_modes(m.stiffness(), m.mass(), n);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::VectorXd phi = modes.shapes.col(k);
+    if (phi.dot(m.deck_twist_mass() * phi) > 0.5) return TorsionalMode{modes.frequencies_hz[static_cast<std::size_t>(k)], k + 1};
+  }
+  return std::nullopt;
+}
 
 eurocode::ModalRunOptions modal_run_options(const Campaign& c, const TrainGroup& g) {
   eurocode::ModalRunOptions mo;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,15 @@ struct Prepared {
 // Throws InputError (a pointer into the campaign) for what only the built models can tell: vehicle or
 // wheel indices beyond a train, an irregularity grid that breaks the sampling rule, …
 std::unique_ptr<Prepared> prepare(const Campaign& campaign);
+
+// A deck with torsion (issue 40): the lowest of a model's n_modes lowest modes with more than half its energy
+// in the deck's twist (EN 1991-2 Fig. 6.9's n_T), its frequency and 1-based number; none without torsion or
+// among those.
+struct TorsionalMode {
+  double frequency_hz = 0.0;
+  int mode = 0;
+};
+std::optional<TorsionalMode> lowest_torsional_mode(const StructureModel& model, int n_modes = 24);
 
 // The modal solver's options for a group's passages (sections, steps per period, free vibration, load
 // distribution): what run_case solves and stores, and what the summary's envelope of those stored cases

@@ -165,6 +165,9 @@ BridgeInput variant_bridge(const Campaign& c, int v) {
   BridgeInput b = c.bridge;
   for (double& m : b.mass_kg_per_m) m *= bv.mass_factor;
   for (double& ei : b.EI_Nm2) ei *= bv.EI_factor;
+  // A deck with torsion (issue 40): the mass polar moment with the mass, the same ratio (the mass bounds of
+  // EN 1991-2 6.4.6.3.2 move the deck's mass, which carries its polar moment with it; GJ stays).
+  for (double& ip : b.torsional_inertia_kgm2_per_m) ip *= bv.mass_factor;
   for (auto& span : b.segments)
     for (SpanSegment& s : span) s.mass_kg_per_m *= bv.mass_factor, s.EI_Nm2 *= bv.EI_factor;
   return b;

@@ -352,7 +352,14 @@ void read_limit_overrides(const json& j, const std::string& ptr, eurocode::Desig
     const bool rad = key.size() > 4 && key.compare(key.size() - 4, 4, "_rad") == 0;
     const bool m = key.size() > 2 && key.compare(key.size() - 2, 2, "_m") == 0;
     const bool hz = key.size() > 3 && key.compare(key.size() - 3, 3, "_hz") == 0;
-    lim.value = l.number("value", rule, ms2 ? "m/s^2" : rad ? "rad" : m ? "m" : hz ? "Hz" : "(span / deflection)");
+    const bool twist = key.rfind("deck_twist", 0) == 0;  // issue 40: mm per 3 m
+    lim.value = l.number("value", rule,
+                         ms2     ? "m/s^2"
+                         : rad   ? "rad"
+                         : m     ? "m"
+                         : hz    ? "Hz"
+                         : twist ? "mm/3m"
+                                 : "(span / deflection)");
     const eurocode::PlausibleRange range = eurocode::plausible_range(key);
     if (lim.value < range.lo || lim.value > range.hi)
       throw InputError(l.pointer("value"), "found " + fmt(lim.value) + ", expected a value in [" + fmt(range.lo) + ", " +
@@ -374,7 +381,7 @@ void read_limit_overrides(const json& j, const std::string& ptr, eurocode::Desig
     if (o.has(key)) read(key, limits.*member);
   }
   // EN 1991-2 6.5.4.5.2's deck-end displacement and EN 1990 A2.4.4.2.4's lateral limits (issue 40) have no
-  // default (eurocode/limits.hpp): read when given.
+  // default (eurocode/limits.hpp): read when given; so are the twist limits, whose default the twist check holds.
   for (const auto& [key, member] : eurocode::DesignLimits::optional_keys()) {
     allowed.push_back(key);
     if (!o.has(key)) continue;

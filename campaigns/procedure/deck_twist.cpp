@@ -23,7 +23,50 @@ constexpr const char* twist_source =
 // EN 1991-2 Fig. 6.9 [Vs]: the box "n_T > 1.2 n0" (else a dynamic analysis including torsion).
 constexpr double torsion_ratio = 1.2;
 
-double twist_limit_mm(double line_kmh) { return line_kmh <= 120.0 ? t1_mm : line_kmh <= 200.0 ? t2_mm : t3_mm; }
+// The limit by the speed class, EN's or the campaign's "limits" (deck_twist_t1/t2/t3_mm_per_3m), with its source.
+struct TwistLimit {
+  double value_mm = 0.0;
+  std::string source;
+  bool overridden = false;
+};
+TwistLimit twist_limit(const Campaign& c, double line_kmh) {
+  const eurocode::DesignLimits& l = c.checks.limits;
+  const std::optional<eurocode::Limit>& given = line_kmh <= 120.0   ? l.deck_twist_t1_mm_per_3m
+                                                : line_kmh <= 200.0 ? l.deck_twist_t2_mm_per_3m
+                                                                    : l.deck_twist_t3_mm_per_3m;
+  if (given) return {given->value, given->source, true};
+  return {line_kmh <= 120.0 ? t1_mm : line_kmh <= 200.0 ? t2_mm : t3_mm, twist_source, false};
+}
+void set_twist_limit(eurocode::Verdict& v, const TwistLimit& lim) {
+  v.limit = lim.value_mm;
+  v.limit_source = lim.source;
+  v.limit_overridden = lim.overridden;
+  v.limit_unverified = false;
+}
+
+// The speed that classes the twist limit (km/h): the line's maximum speed; without one the fastest speed
+// analysed (≥ the line speed). Its words for the note.
+struct TwistSpeedClass {
+  double v_m_per_s = 0.0, v_kmh = 0.0;
+  std::string from;
+};
+TwistSpeedClass twist_speed_class(const Campaign& c) {
+  const std::optional<double> line = c.checks.line_speed_m_per_s ? c.checks.line_speed_m_per_s : c.speeds_line_speed_m_per_s;
+  double v = line.value_or(0.0);
+  if (!line)
+    for (const TrainGroup& g : c.groups)
+      if (!g.speeds_m_per_s.empty()) v = std::max(v, g.speeds_m_per_s.back());
+  const double v_kmh = v * 3.6;
+  return {v, v_kmh,
+          line ? "the line speed " + label(v_kmh) + " km/h"
+               : "the fastest speed analysed, " + label(v_kmh) + " km/h (no line speed given)"};
+}
+
+bool has_fe_group(const Campaign& c) {
+  for (const TrainGroup& g : c.groups)
+    if (g.solver != GroupSolver::modal) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -100,41 +143,35 @@ std::vector<eurocode::Verdict> twist_verdicts(const Prepared& p) {
       }
     }
   }
-  // The speed class from the line's maximum speed; without one the fastest speed analysed (≥ the line speed).
-  const std::optional<double> line = c.checks.line_speed_m_per_s ? c.checks.line_speed_m_per_s : c.speeds_line_speed_m_per_s;
-  double v = line.value_or(0.0);
-  if (!line)
-    for (const TrainGroup& g : c.groups)
-      if (!g.speeds_m_per_s.empty()) v = std::max(v, g.speeds_m_per_s.back());
-  const double v_kmh = v * 3.6;
+  const TwistSpeedClass sc = twist_speed_class(c);
+  const double v_kmh = sc.v_kmh;
   eurocode::Verdict tv;
   tv.id = "deck_twist";
   tv.quantity = "deck twist t over 3 m: gauge x the deck's rotation over 3 m under " + from + " x Phi x alpha";
   tv.unit = "mm/3m";
   tv.value = t;
-  tv.limit = twist_limit_mm(v_kmh);
+  set_twist_limit(tv, twist_limit(c, v_kmh));
   tv.utilisation = t / tv.limit;
   tv.status = t <= tv.limit ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail;
   tv.clause = "EN 1990 A2.4.4.2.2: t1 4.5 / t2 3.0 / t3 1.5 mm/3m for V <= 120 / 120-200 / > 200 km/h";
-  tv.limit_unverified = false;
-  tv.limit_source = twist_source;
-  tv.governing = eurocode::GoverningCase(from, v, x);
+  tv.governing = eurocode::GoverningCase(from, sc.v_m_per_s, x);
   tv.note = "static: " + from + " (the worst of LM71" + std::string(c.bridge.spans_m.size() > 1 ? ", SW/0" : "") +
             (c.checks.heavy_traffic ? ", SW/2" : "") + ") x alpha " + label(c.checks.lm71_alpha) + " x Phi " + label(Phi_used) +
             " on the tracks on one side of the axis (sum of |e| = " + label(e_worst) +
             " m: the twist is linear in the torque), " + "gauge s = " + label(c.gauge_m) + " m, window from x = " + label(x) +
             " m" + (c.bridge.n_decks() > 1 ? " on deck " + std::to_string(deck_of_peak + 1) : std::string()) +
-            ", each deck bare on fork supports; speed class from " +
-            (line ? "the line speed " + label(v_kmh) + " km/h"
-                  : "the fastest speed analysed, " + label(v_kmh) + " km/h (no line speed given)") +
-            "; the dynamic twist (HSLM) is not checked";
+            ", each deck bare on fork supports; speed class from " + sc.from +
+            (has_fe_group(c) ? "; the dynamic twist of the FE and interaction groups: deck_twist_dynamic"
+                             : "; the dynamic twist is not checked (no FE or interaction group: a modal one does not "
+                               "record the twist)");
   std::vector<eurocode::Verdict> out{tv};
   if (c.checks.track_twist_mm_per_3m) {
     eurocode::Verdict tt = tv;
     tt.id = "deck_twist_total";
     tt.quantity = "total twist over 3 m: the track's own (checks.track_twist_mm_per_3m) + the deck's";
     tt.value = *c.checks.track_twist_mm_per_3m + t;
-    tt.limit = total_mm;
+    const std::optional<eurocode::Limit>& given = c.checks.limits.deck_twist_total_mm_per_3m;
+    set_twist_limit(tt, given ? TwistLimit{given->value, given->source, true} : TwistLimit{total_mm, twist_source, false});
     tt.utilisation = tt.value / tt.limit;
     tt.status = tt.value <= tt.limit ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail;
     tt.clause = "EN 1990 A2.4.4.2.2: tT 7.5 mm/3m (the track's twist without traffic plus the deck's)";
@@ -180,6 +217,96 @@ eurocode::Verdict torsional_frequency_verdict(const Prepared& p) {
 }
 
 }  // namespace
+
+eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::optional<eurocode::GoverningCase> governing) {
+  const Campaign& c = *p.campaign;
+  const TwistSpeedClass sc = twist_speed_class(c);
+  eurocode::Verdict v;
+  v.id = "deck_twist_dynamic";
+  v.quantity =
+      "deck twist t over 3 m from the dynamic analysis: the rails' level difference over 3 m under the loaded "
+      "track, max over the passage";
+  v.unit = "mm/3m";
+  v.value = twist_m * 1e3;
+  set_twist_limit(v, twist_limit(c, sc.v_kmh));
+  v.utilisation = v.value / v.limit;
+  v.status = v.value <= v.limit ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail;
+  v.clause = "EN 1990 A2.4.4.2.2: t1 4.5 / t2 3.0 / t3 1.5 mm/3m for V <= 120 / 120-200 / > 200 km/h";
+  v.governing = std::move(governing);
+  v.note = "statistic " + c.checks.statistic.name + " over realisations of gauge s = " + label(c.gauge_m) +
+           " m x max |phi(x + 3 m) - phi(x)| over the passage and every 3 m window on one deck (w + e·phi at the two "
+           "rails), the FE and interaction groups' trains as run (no Phi, no alpha), each track loaded in turn; "
+           "speed class from " +
+           sc.from + "; modal groups do not record it";
+  return v;
+}
+
+void deflection_under_tracks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  if (!c.bridge.has_torsion() || c.bridge.n_decks() > 1) return;
+  const eurocode::DesignCheckInput in = design_check_input(c);
+  const double Phi = in.maintenance == eurocode::TrackMaintenance::careful ? eurocode::phi_2(in.determinant_length_m)
+                                                                           : eurocode::phi_3(in.determinant_length_m);
+  const eurocode::VerticalLoadModel lm71 = eurocode::load_model_71();
+  const std::vector<double> ecc = track_eccentricities_m(c);
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    const std::string id = (v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/") +
+                           std::string("vertical_deflection");
+    const auto it = std::find_if(verdicts.begin(), verdicts.end(), [&](const eurocode::Verdict& vd) { return vd.id == id; });
+    if (it == verdicts.end()) continue;
+    const BridgeInput given = variant_bridge(c, v);
+    eurocode::Verdict best;
+    int best_track = -1;
+    for (std::size_t k = 0; k < ecc.size(); ++k) {
+      BridgeInput b = given;
+      b.track_eccentricity_m = {ecc[k]};
+      b.loaded_track = 0;
+      const StructureModel m = StructureModel::build(b, std::nullopt);
+      const BeamMesh& beam = m.bridge_beam();
+      const std::vector<double>& xs = beam.node_x;
+      LdltFactor chol(m.stiffness(), FillOrdering::amd, "deflection_under_tracks: K");
+      // Influence lines of w + e·φ at every interior node from a unit load on the track at every node.
+      std::vector<std::vector<double>> y(xs.size(), std::vector<double>(xs.size(), 0.0));
+      Eigen::VectorXd f(m.n_dofs()), u(m.n_dofs());
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        f.setZero();
+        add_axle_loads(m, {{0.0, 1.0}}, xs[i], f);
+        chol.solve(f, u);
+        for (std::size_t j = 1; j + 1 < xs.size(); ++j)
+          y[j][i] = beam_field_at(beam, xs[j], BeamField::displacement).evaluate(u) + twist_at(beam, xs[j], ecc[k]).evaluate(u);
+      }
+      for (std::size_t j = 1; j + 1 < xs.size(); ++j) {
+        std::vector<eurocode::InfluenceKnot> line(xs.size());
+        for (std::size_t i = 0; i < xs.size(); ++i) line[i] = {xs[i], y[j][i]};
+        const double d = Phi * in.lm71_alpha *
+                         std::max(eurocode::max_load_effect(line, lm71, 1.0, in.static_step_m),
+                                  eurocode::max_load_effect(line, lm71, -1.0, in.static_step_m));
+        double start = 0.0, span = given.spans_m.back();
+        for (double Ls : given.spans_m) {
+          if (xs[j] <= start + Ls + 1e-9) {
+            span = Ls;
+            break;
+          }
+          start += Ls;
+        }
+        eurocode::Verdict vd =
+            eurocode::check_vertical_deflection(d, span, eurocode::GoverningCase{"LM71", 0.0, xs[j]}, c.checks.limits);
+        if (best_track < 0 || vd.utilisation > best.utilisation) best = std::move(vd), best_track = static_cast<int>(k);
+      }
+    }
+    if (best_track < 0 || !(best.utilisation > it->utilisation)) {
+      it->note += "; a deck with torsion: w + e·phi under each track (LM71 on it) reads no more than the axis";
+      continue;
+    }
+    best.id = it->id;
+    if (it->governing && best.governing) best.governing->variant = it->governing->variant;
+    best.note = "LM71 x alpha = " + label(in.lm71_alpha) + " x Phi = " + label(Phi) +
+                ", static, on one track at a time, read under it (w + e·phi, a deck with torsion): governs under track " +
+                std::to_string(best_track) + " (e = " + label(ecc[static_cast<std::size_t>(best_track)]) + " m), the axis read " +
+                label(it->value) + " m";
+    *it = std::move(best);
+  }
+}
 
 std::vector<eurocode::Verdict> torsion_verdicts(const Prepared& p) {
   if (!p.campaign->bridge.has_torsion()) return {};

@@ -10,6 +10,7 @@
 // Static: on each bare deck alone (fork supports, no track model: the loads stand on the deck at e), by
 // influence lines of the twist over every 3 m window from a unit load at every node.
 
+#include <optional>
 #include <vector>
 
 #include "campaigns/cases/cases.hpp"
@@ -20,6 +21,19 @@ namespace viaduct::campaigns {
 
 // Empty for a planar deck (deck_twist stays not_checkable_in_planar_model).
 std::vector<eurocode::Verdict> torsion_verdicts(const Prepared& p);
+
+// deck_twist_dynamic, EN 1990 A2.4.4.2.2 (the twist "from the dynamic analysis where it applies"): the
+// largest statistic over the cells of the FE and interaction groups' deck_twist_m (the rails' twist over
+// 3 m under the loaded track, w + e·φ at the two rails, max over the passage and the deck: the real trains
+// and HSLM as run, neither Φ nor α), against the same t1 / t2 / t3 as deck_twist.
+eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::optional<eurocode::GoverningCase> governing);
+
+// EN 1990 A2.4.4.2.3(1) on a deck with torsion (issue 40): the deflection "along any track" is w + e·φ under
+// the loaded track, LM71 × Φ × α on one track at a time (as the planar check loads one). Replaces the value
+// of each single deck's "bridge/vertical_deflection" ("bridge@<variant>/…") by the worst over the tracks and
+// the deck's nodes where it is larger (the bare deck's bending is the planar check's: uncoupled from the
+// twist); a planar deck or a viaduct (its per-deck checks stay on the axis) is left as it is.
+void deflection_under_tracks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
 
 // The largest twist over 3 m (mm/3m) of one bare deck with torsion under `load` (× α where classified) on a
 // line at eccentricity e_m, without Φ; the window's start in x_m. Exposed for tests and `viaduct verify`.

@@ -504,9 +504,12 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
   if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
   if (auto v = speed_range_verdict(*p.campaign, j)) verdicts.push_back(*v);
   group_checks(p, cases, by_index, j, verdicts);
+  deflection_under_tracks(p, verdicts);  // issue 40: L/600 under the loaded track, w + e·φ
   // A deck with torsion (issue 40): its twist and torsional frequency, no longer beyond the model.
   const std::vector<eurocode::Verdict> torsion = torsion_verdicts(p);
   verdicts.insert(verdicts.end(), torsion.begin(), torsion.end());
+  if (!torsion.empty() && r.twist.found())
+    verdicts.push_back(dynamic_twist_verdict(p, r.twist.value, governing_case(p, r.twist)));
   for (const auto& v : eurocode::not_checkable_in_planar_model())
     if (torsion.empty() || v.id != "deck_twist") verdicts.push_back(v);
   lateral_verdicts(*p.campaign, verdicts, j);  // issue 40: the lateral ones, where bridge.EI_lateral_Nm2 is given

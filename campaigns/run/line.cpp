@@ -27,7 +27,7 @@ namespace {
 
 using json = nlohmann::json;
 
-enum class Kind { text, number, spans, boolean };
+enum class Kind { text, number, spans, boolean, tracks };
 struct Column {
   std::string name;
   Kind kind;
@@ -50,6 +50,11 @@ const std::vector<Column>& columns() {
       {"damping_ratio", Kind::number, true, "a number (the damping ratio, e.g. 0.01 for 1 %)"},
       {"element_m", Kind::number, false, "a number (m, the bridge's element length)"},
       {"line_speed_kmh", Kind::number, false, "a number (km/h, this bridge's line speed)"},
+      // A deck with torsion and several tracks (issue 40), as bridge.GJ_Nm2, … (docs/campaign.md).
+      {"GJ_Nm2", Kind::number, false, "a number (N·m², the deck's torsional stiffness)"},
+      {"torsional_inertia_kgm2_per_m", Kind::number, false, "a number (kg·m²/m, the deck's mass polar moment)"},
+      {"deck_width_m", Kind::number, false, "a number (m)"},
+      {"tracks", Kind::tracks, false, "the tracks' eccentricities in m, e.g. -2.35;2.35 (inline: a number or an array)"},
   };
   return c;
 }
@@ -134,7 +139,8 @@ json cell_value(const Column& c, const std::string& cell, const std::string& whe
       if (cell == "true") return true;
       if (cell == "false") return false;
       throw InputError(where, "found " + quoted(cell) + ", expected " + c.expected);
-    case Kind::spans: {
+    case Kind::spans:
+    case Kind::tracks: {
       json spans = json::array();
       std::size_t from = 0;
       for (;;) {
@@ -222,7 +228,7 @@ json inline_row(const json& row, const RowPlace& place) {
     if (!ok)
       throw InputError(place.at(key),
                        "found " + (v.is_string() ? quoted(v.get<std::string>()) : v.dump()) + ", expected " + it->expected);
-    out[key] = it->kind == Kind::spans && v.is_number() ? json::array({v}) : v;
+    out[key] = (it->kind == Kind::spans || it->kind == Kind::tracks) && v.is_number() ? json::array({v}) : v;
   }
   return out;
 }
@@ -253,6 +259,7 @@ double ei_from_n0(json bridge, double n0) {
     bridge.erase("mass_includes_track");
     bridge.erase("bridge_type");
     bridge.erase("damping_ratio");
+    for (const char* k : {"GJ_Nm2", "torsional_inertia_kgm2_per_m", "deck_width_m", "tracks"}) bridge.erase(k);  // bending only
     eurocode::ModalBasisOptions bo;
     bo.damping_ratio = 0.0;
     const eurocode::ModalBasis basis =
@@ -420,9 +427,13 @@ std::vector<LineBridge> line_bridges(const json& root, const std::string& base_d
                                              "), expected a name of its own for every bridge (its folder bridges/<name>)");
     const double chainage = row["chainage_km"].get<double>();
     json bridge = json::object();
-    for (const char* k :
-         {"spans_m", "continuity", "EI_Nm2", "mass_kg_per_m", "mass_includes_track", "bridge_type", "damping_ratio", "element_m"})
+    for (const char* k : {"spans_m", "continuity", "EI_Nm2", "mass_kg_per_m", "mass_includes_track", "bridge_type",
+                          "damping_ratio", "element_m", "GJ_Nm2", "torsional_inertia_kgm2_per_m", "deck_width_m"})
       if (row.contains(k)) bridge[k] = row[k];
+    if (row.contains("tracks")) {  // issue 40: the eccentricities, as bridge.tracks
+      bridge["tracks"] = json::array();
+      for (const json& e : row["tracks"]) bridge["tracks"].push_back({{"eccentricity_m", e}});
+    }
     json c = shared;
     c["name"] = line_name.empty() ? name : line_name + ": " + name;
     try {

@@ -97,11 +97,13 @@ Stats stats_of(const std::vector<double>& v, const std::vector<int>& idx, const 
 
 // EN 1991-2 §6.4.4: where n0 lies on Figure 6.10 for the longest span, and the Figure 6.9 answer when the
 // campaign gives the maximum line speed (the report reads both; it computes no result of its own).
-json screening_of(const Campaign& c, const BridgeInput& bridge, double n0_hz) {
+// A deck with torsion (issue 40): its lowest torsional frequency n_T, which Fig. 6.9 reads too.
+json screening_of(const Campaign& c, const BridgeInput& bridge, double n0_hz, std::optional<double> torsional_hz) {
   double span = 0.0;
   for (double L : bridge.spans_m) span = std::max(span, L);
   json s = {{"figure_6_10", eurocode::to_json(eurocode::assess_first_frequency(span, n0_hz))},
             {"continuous", bridge.spans_m.size() > 1}};
+  if (torsional_hz) s["torsional_frequency_hz"] = *torsional_hz;
   if (!c.checks.line_speed_m_per_s) return s;
   s["line_speed_kmh"] = eurocode::speed_kmh(*c.checks.line_speed_m_per_s);
   eurocode::ScreeningInput in;
@@ -109,6 +111,7 @@ json screening_of(const Campaign& c, const BridgeInput& bridge, double n0_hz) {
   in.n0_hz = n0_hz;
   in.max_line_speed_m_per_s = *c.checks.line_speed_m_per_s;
   in.continuous = bridge.spans_m.size() > 1;
+  in.torsion_frequency_hz = torsional_hz;
   try {
     s["figure_6_9"] = eurocode::to_json(eurocode::dynamic_analysis_required(in));
   } catch (const std::invalid_argument& e) {
@@ -117,20 +120,35 @@ json screening_of(const Campaign& c, const BridgeInput& bridge, double n0_hz) {
   return s;
 }
 
-json screening_json(const Campaign& c) {
+std::optional<double> torsional_hz_of(const StructureModel& m) {
+  const std::optional<TorsionalMode> t = lowest_torsional_mode(m);
+  return t ? std::optional<double>(t->frequency_hz) : std::nullopt;
+}
+
+}  // namespace
+
+// n_T of a deck with torsion: the FE model as the first track loads it (the torsional_frequency verdict's), a
+// viaduct's decks each alone and bare (the polar moment holds the track's, docs/campaign.md).
+json screening_json(const Prepared& p) {
+  const Campaign& c = *p.campaign;
   // A viaduct (issue 39): Fig. 6.10 and 6.9 per deck, each deck alone with its own longest span and n0 (with
   // the track's mass, as the single deck's), under "decks"; the chain's single n0 and span are no deck's.
   if (c.bridge.n_decks() > 1) {
     json decks = json::array();
     for (int d = 0; d < c.bridge.n_decks() && d < static_cast<int>(c.deck_n0_hz.size()); ++d) {
-      json s = screening_of(c, deck_alone(c.bridge, d), c.deck_n0_hz[static_cast<std::size_t>(d)]);
+      const BridgeInput one = deck_alone(c.bridge, d);
+      const std::optional<double> nT =
+          one.has_torsion() ? torsional_hz_of(StructureModel::build(one, std::nullopt)) : std::optional<double>();
+      json s = screening_of(c, one, c.deck_n0_hz[static_cast<std::size_t>(d)], nT);
       s["deck"] = d + 1;
       decks.push_back(std::move(s));
     }
     return {{"decks", decks}};
   }
-  return screening_of(c, c.bridge, c.n0_hz);
+  return screening_of(c, c.bridge, c.n0_hz, c.bridge.has_torsion() ? torsional_hz_of(p.fe_of(0)) : std::nullopt);
 }
+
+namespace {
 
 // summary.json "uncertainty" (campaigns/file/uncertain.hpp): the runs' responses to the deck acceleration
 // and (with car bodies recorded) the passenger comfort checks, against the same limits as the verdicts.
@@ -199,7 +217,7 @@ void summary_head(const Prepared& p, const std::vector<Case>& cases, const std::
                       "the deck); the FE and interaction groups carry the same track mass as their track model's DOFs: "
                       "counted once"}};
   j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
-  j["screening"] = screening_json(c);
+  j["screening"] = screening_json(p);
   if (has_bounds(c)) {
     j["bounds"] = json::array();
     for (std::size_t v = 0; v < c.variants.size(); ++v) {
@@ -373,6 +391,7 @@ void consider_governing(CellReduction& r, const Prepared& p, const std::vector<C
     consider(r.gov_train[c0.group][c0.train]);
     consider(r.gov_all);
   }
+  if (col == metric_name::deck_twist) consider(r.twist);  // issue 40
   // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
   if (metric_vehicle(col) >= 0) {
     r.comfort_columns = true;

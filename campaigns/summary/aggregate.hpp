@@ -44,6 +44,7 @@ struct CellReduction {
   std::vector<std::tuple<int, int, int>> envelope_order;
   std::vector<std::vector<Governing>> gov_train;  // [group][train]: the deck acceleration's governing cell
   Governing gov_all, comfort;
+  Governing twist;               // a deck with torsion (issue 40): the dynamic deck twist's governing cell (FE, interaction)
   bool comfort_columns = false;  // car-body accelerations exist (interaction), passenger or not
   std::vector<std::string> contact_loss;
   // Uncertain runs: [0] deck acceleration, [1] passenger comfort, per run (NaN: no value yet).
@@ -55,6 +56,10 @@ struct CellReduction {
 int metric_vehicle(const std::string& name);
 // A car-body column of a passenger vehicle (EN 1990 A2.4.4.3: b_v "in the coaches", fact sheet [Vs]).
 bool passenger_column(const Prepared& p, const Case& k, const std::string& col);
+
+// summary.json "screening" (EN 1991-2 6.4.4): Fig. 6.10 for the longest span and, with the line speed, the
+// Fig. 6.9 answer, each deck of a viaduct alone; a deck with torsion's n_T read by Fig. 6.9 (issue 40).
+nlohmann::json screening_json(const Prepared& p);
 
 // results: stored rows, in case order (Store::load); by_index: the row of each case (null: not run).
 // Writes summary.json's head (what ran, frequencies, limits, bounds, screening), "groups", "cells",

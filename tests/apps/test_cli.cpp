@@ -410,3 +410,33 @@ TEST_CASE("viaduct run exits 3 when its report could not draw the figures, never
   INFO(log);
   CHECK(log.find("the figures could not be drawn") != std::string::npos);
 }
+
+// Issue 40: a deck with torsion and several tracks from init's options; the HSLM group on the FE model.
+TEST_CASE("viaduct init takes a deck with torsion and its tracks", "[apps][cli][init][torsion]") {
+  const fs::path dir = scratch("init-torsion");
+  const std::string file = (dir / "bridge.json").string();
+  fs::remove(file);
+  const std::string base = "init -o " + file +
+                           " --spans 25 --mass 15000 --EI 3.8e10 --bridge-type prestressed_concrete --line-speed 180 "
+                           "--GJ 1.35e10 --torsional-inertia 150000";
+  const Run ok = viaduct(base + " --deck-width 12 --tracks=-2.35,2.35");
+  INFO(ok.out + ok.err);
+  REQUIRE(ok.status == 0);
+  const json c = json::parse(slurp(file));
+  CHECK(c["bridge"]["GJ_Nm2"] == 1.35e10);
+  CHECK(c["bridge"]["torsional_inertia_kgm2_per_m"] == 150000.0);
+  CHECK(c["bridge"]["deck_width_m"] == 12.0);
+  CHECK(c["bridge"]["tracks"] == json::parse(R"([{"eccentricity_m": -2.35}, {"eccentricity_m": 2.35}])"));
+  CHECK(c["trains"][0]["solver"] == "moving_forces");
+  // Without the width, or tracks without GJ: refused at the option, nothing written.
+  fs::remove(file);
+  const Run no_width = viaduct(base);
+  CHECK(no_width.status == 2);
+  CHECK(no_width.err.find("input error at --deck-width") != std::string::npos);
+  const Run no_gj = viaduct("init -o " + file +
+                            " --spans 25 --mass 15000 --EI 3.8e10 --bridge-type prestressed_concrete --line-speed 180 "
+                            "--tracks=-2.35,2.35");
+  CHECK(no_gj.status == 2);
+  CHECK(no_gj.err.find("input error at --GJ") != std::string::npos);
+  CHECK_FALSE(fs::exists(file));
+}

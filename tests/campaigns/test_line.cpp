@@ -354,3 +354,36 @@ TEST_CASE("A line's shards merged give the whole line's bytes, and a shard folde
     CHECK(campaign_test::summary_results(m / "summary.json") == campaign_test::summary_results(w / "summary.json"));
   }
 }
+
+TEST_CASE("A line's rows take a deck with torsion: GJ, I_p, the deck's width and the tracks (issue 40)",
+          "[campaigns][line][torsion]") {
+  const fs::path out = campaign_test::temp_dir("line-torsion");
+  json l = shared_part();
+  l["trains"][0]["solver"] = "moving_forces";  // a deck with torsion takes no modal group
+  l["bridges"] = json::parse(R"([
+ {"name": "T", "chainage_km": 1, "spans_m": 25, "EI_Nm2": 3.8e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01,
+  "GJ_Nm2": 1.35e10, "torsional_inertia_kgm2_per_m": 150000, "deck_width_m": 12, "tracks": [-2.35, 2.35]}
+])");
+  const std::vector<LineBridge> b = line_bridges(l, "");
+  REQUIRE(b.size() == 1);
+  const json& bridge = b[0].campaign["bridge"];
+  CHECK(bridge["GJ_Nm2"] == 1.35e10);
+  CHECK(bridge["tracks"] == json::parse(R"([{"eccentricity_m": -2.35}, {"eccentricity_m": 2.35}])"));
+  CHECK(pointer_of(l) == "(accepted)");
+  CHECK(parse_campaign(b[0].campaign).groups.size() == 2);  // each track loaded in turn
+  // Refused at the row's column as the campaign refuses it: tracks on one another, GJ without I_p.
+  l["bridges"][0]["tracks"] = {-1.0, 1.0};
+  CHECK(pointer_of(l).rfind("/bridges/0/tracks", 0) == 0);
+  l["bridges"][0]["tracks"] = {-2.35, 2.35};
+  l["bridges"][0].erase("torsional_inertia_kgm2_per_m");
+  CHECK(pointer_of(l) == "/bridges/0/torsional_inertia_kgm2_per_m");
+  // A CSV: the eccentricities as "e1;e2".
+  campaign_test::write_file(out / "bridges.csv",
+                            "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio,GJ_Nm2,torsional_inertia_kgm2_per_m,"
+                            "deck_width_m,tracks\nT,1,25,3.8e10,15000,0.01,1.35e10,150000,12,-2.35;2.35\n");
+  json c = shared_part();
+  c["trains"][0]["solver"] = "moving_forces";
+  c["bridges"] = {{"csv", "bridges.csv"}};
+  CHECK(pointer_of(c, out.string()) == "(accepted)");
+  CHECK(line_bridges(c, out.string())[0].campaign["bridge"]["tracks"].size() == 2);
+}

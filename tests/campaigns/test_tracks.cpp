@@ -12,8 +12,11 @@
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
 #include "campaigns/procedure/deck_twist.hpp"
+#include "campaigns/procedure/dynamic_factors.hpp"
 #include "campaigns/procedure/guards.hpp"
+#include "campaigns/summary/aggregate.hpp"
 #include "eurocode/checks.hpp"
+#include "eurocode/modal_solver.hpp"
 #include "helpers.hpp"
 #include "input/json_file.hpp"
 
@@ -144,6 +147,19 @@ TEST_CASE("Deck twist of a simply supported deck under an eccentric LM71 against
   CHECK(vt[1].value == Approx(7.4 + v[0].value));  // 7.4 + 0.22 > 7.5
   CHECK(vt[1].status == eurocode::CheckStatus::fail);
   CHECK(campaigns::torsion_verdicts(*campaigns::prepare(campaigns::parse_campaign(planar(double_track())))).empty());
+  // The twist limits from "limits" (a National Annex's or a project's, with its source): t2 and tT replaced.
+  root["limits"]["deck_twist_t2_mm_per_3m"] = {{"value", 0.2}, {"source", "project rule 7"}};
+  root["limits"]["deck_twist_total_mm_per_3m"] = {{"value", 8.0}, {"source", "project rule 8"}};
+  const auto vl = campaigns::torsion_verdicts(*campaigns::prepare(campaigns::parse_campaign(root)));
+  CHECK(vl[0].limit == 0.2);
+  CHECK(vl[0].limit_overridden);
+  CHECK(vl[0].limit_source == "project rule 7");
+  CHECK(vl[0].status == eurocode::CheckStatus::fail);  // 0.22 > 0.2
+  CHECK(vl[1].limit == 8.0);
+  CHECK(vl[1].status == eurocode::CheckStatus::pass);
+  CHECK(campaigns::dynamic_twist_verdict(*campaigns::prepare(campaigns::parse_campaign(root)), 1e-4, std::nullopt).limit == 0.2);
+  root["limits"]["deck_twist_t2_mm_per_3m"]["value"] = 0.003;  // metres typed for mm
+  CHECK(campaign_test::pointer_of(root) == "/limits/deck_twist_t2_mm_per_3m/value");
 }
 
 // [slow]: two campaigns run with their post-run reruns (damping bracket, sections at every node); measured
@@ -171,6 +187,16 @@ TEST_CASE("A torsional resonance governs the double-track deck's acceleration, n
   // The twist is a verdict now, and the planar deck's stays beyond its model.
   CHECK((*campaign_test::verdict(s, "deck_twist"))["status"] == "pass");
   CHECK((*campaign_test::verdict(flat, "deck_twist"))["status"] == "not_checkable_in_planar_model");
+  // The dynamic twist (issue 40 item 3): the governing cell's, named with its loaded track; none on a planar deck.
+  const json* dt = campaign_test::verdict(s, "deck_twist_dynamic");
+  REQUIRE(dt);
+  CHECK((*dt)["value"].get<double>() > 0.0);
+  CHECK((*dt)["limit"] == 3.0);
+  CHECK((*dt)["governing"].contains("loaded_track"));
+  CHECK(campaign_test::verdict(flat, "deck_twist_dynamic") == nullptr);
+  // Fig. 6.9 reads n_T (issue 40): 6 Hz > 1.2 n0 = 4.8 Hz here.
+  CHECK(s["screening"]["torsional_frequency_hz"].get<double>() == Approx(6.0).epsilon(5e-3));
+  CHECK(!flat["screening"].contains("torsional_frequency_hz"));
   CHECK(campaign_test::verdict(flat, "torsional_frequency") == nullptr);
 }
 
@@ -193,6 +219,42 @@ TEST_CASE("Each loaded track's cases: the same alone as in a block, and the two 
   CHECK(at(block[0], "a_edge_filtered_ms2@x=12.5,y=-6") == Approx(at(block[1], "a_edge_filtered_ms2@x=12.5,y=6")).epsilon(1e-9));
   // The edge on the loaded side moves more than the track's line (the twist adds e·φ further out).
   CHECK(at(block[0], "a_edge_filtered_ms2@x=12.5,y=-6") > at(block[0], "a_filtered_ms2@x=12.5"));
+  // The rails' twist over 3 m from the passage (issue 40 item 3): recorded in every case, the same for either
+  // track on a symmetric deck, at 195 km/h (the torsional resonance) above the static twist of the train's
+  // heaviest axle standing still.
+  REQUIRE(campaigns::stored_metric(block[0].metrics, "deck_twist_m"));
+  CHECK(at(block[0], "deck_twist_m") == Approx(at(block[1], "deck_twist_m")).epsilon(1e-9));
+  const double L = 25.0, P = 170e3;  // HSLM-A1: 170 kN axles (EN 1991-2 Table E.1)
+  const double static_one_axle = c.gauge_m * 3 * P * 2.35 / 1.35e10 * (1 - 3 / L);
+  INFO("dynamic twist " << at(block[0], "deck_twist_m") * 1e3 << " mm/3m, one axle standing " << static_one_axle * 1e3);
+  CHECK(at(block[0], "deck_twist_m") > 2 * static_one_axle);
+  // Its verdict against the static one's limits (line speed 180 km/h: t2 = 3.0 mm/3m).
+  const eurocode::Verdict v = campaigns::dynamic_twist_verdict(*p, at(block[0], "deck_twist_m"), std::nullopt);
+  CHECK(v.id == "deck_twist_dynamic");
+  CHECK(v.value == Approx(1e3 * at(block[0], "deck_twist_m")));
+  CHECK(v.limit == 3.0);
+  CHECK(v.status == (v.value <= 3.0 ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail));
+  CHECK(campaigns::dynamic_twist_verdict(*p, 3.01e-3, std::nullopt).status == eurocode::CheckStatus::fail);
+  // A planar deck's cases have no twist column.
+  const campaigns::Campaign flat = campaigns::parse_campaign(planar(double_track({195})));
+  const auto pf = campaigns::prepare(flat);
+  CHECK_FALSE(campaigns::stored_metric(campaigns::run_case(*pf, campaigns::expand_cases(flat)[0]).metrics, "deck_twist_m"));
+}
+
+TEST_CASE("The mass bounds scale the deck's polar moment with its mass", "[campaigns][torsion][bounds]") {
+  json root = double_track({195});
+  root["bounds"] = {{"variants", {{{"name", "heavy"}, {"mass_factor", 1.2}, {"source", "test"}}}}};
+  const campaigns::Campaign c = campaigns::parse_campaign(root);
+  CHECK(campaigns::variant_bridge(c, 1).torsional_inertia_kgm2_per_m.at(0) == Approx(1.2 * 150000));
+  CHECK(campaigns::variant_bridge(c, 1).GJ_Nm2.at(0) == 1.35e10);
+  CHECK(campaigns::track_bridge(c, 1, 1).torsional_inertia_kgm2_per_m.at(0) == Approx(1.2 * 150000));
+  // The heavy deck's torsional frequency: (1/2L)·sqrt(GJ/(1.2 I_p)) = 6 Hz / sqrt(1.2).
+  const auto p = campaigns::prepare(c);
+  const auto nominal = campaigns::lowest_torsional_mode(p->fe_of(0)), heavy = campaigns::lowest_torsional_mode(p->fe_of(1));
+  REQUIRE(nominal);
+  REQUIRE(heavy);
+  CHECK(nominal->frequency_hz == Approx(6.0).epsilon(5e-3));
+  CHECK(heavy->frequency_hz == Approx(nominal->frequency_hz / std::sqrt(1.2)).epsilon(1e-6));
 }
 
 TEST_CASE("A torsional mode far below n0, which the Rayleigh fit on the bending modes over-damps, is found",
@@ -208,5 +270,47 @@ TEST_CASE("A torsional mode far below n0, which the Rayleigh fit on the bending 
   CHECK(over[0].torsional);
   CHECK(over[0].damping_ratio == Approx(2.4375 * 0.01).epsilon(1e-2));
   // The example's 6 Hz torsional mode gets 0.75 ζ: not over-damped.
-  CHECK(campaigns::rayleigh_overdamped_modes(*campaigns::prepare(campaigns::parse_campaign(double_track({195})))).empty());
+  const campaigns::Campaign ex = campaigns::parse_campaign(double_track({195}));
+  const auto pex = campaigns::prepare(ex);
+  CHECK(campaigns::rayleigh_overdamped_modes(*pex).empty());
+  // Fig. 6.9 reads n_T (issue 40): V = 180 km/h <= 200 and n0 = 4 Hz within Fig. 6.10 would need no dynamic
+  // analysis; n_T = 1.5 Hz <= 1.2 n0 does. The example's n_T = 6 Hz > 4.8 Hz keeps the chart's answer.
+  const json s = campaigns::screening_json(*p);
+  CHECK(s["torsional_frequency_hz"].get<double>() == Approx(1.5).epsilon(5e-3));
+  CHECK(s["figure_6_9"]["decision"] == "required");
+  CHECK(s["figure_6_9"]["reason"].get<std::string>().rfind("n_T <= 1.2 n0", 0) == 0);
+  CHECK(campaigns::screening_json(*pex)["figure_6_9"]["decision"] == "not_required");
+}
+
+TEST_CASE("L/600 on a deck with torsion reads w + e·φ under the loaded track", "[campaigns][torsion][deflection]") {
+  const campaigns::Campaign c = campaigns::parse_campaign(double_track({195}));
+  const auto p = campaigns::prepare(c);
+  eurocode::ModalBasisOptions bo;
+  bo.damping_ratio = 0.0;
+  const eurocode::ModalBasis basis = eurocode::build_modal_basis(p->bare_of(0), bo);
+  const eurocode::DesignCheckInput in = campaigns::design_check_input(c);
+  std::vector<eurocode::Verdict> v = eurocode::lm71_checks(basis, c.outputs.sections_m, in);
+  for (auto& vd : v) vd.id = "bridge/" + vd.id;
+  const auto it =
+      std::find_if(v.begin(), v.end(), [](const eurocode::Verdict& vd) { return vd.id == "bridge/vertical_deflection"; });
+  REQUIRE(it != v.end());
+  const double axis = it->value;
+  campaigns::deflection_under_tracks(*p, v);
+  // Hand: fork supports, the twist at mid-span per unit torque at a is min(a, L − a)/(2 GJ); LM71 centred there
+  // (both lines symmetric and concave): 4 × 250 kN at ±0.8, ±2.4 m and 80 kN/m beyond 3.2 m, times e² (the
+  // load's torque P·e read at e), × Φ × α, added to the axis's bending.
+  const double L = 25.0, GJ = 1.35e10, e = 2.35;
+  const double T = 250e3 * (L - 3.2) + 80e3 * std::pow(L / 2 - 3.2, 2) / 2;
+  const double Phi = in.maintenance == eurocode::TrackMaintenance::careful ? eurocode::phi_2(in.determinant_length_m)
+                                                                           : eurocode::phi_3(in.determinant_length_m);
+  INFO("axis " << axis << " m, under the track " << it->value << " m");
+  CHECK(it->value == Approx(axis + Phi * in.lm71_alpha * e * e * T / GJ).epsilon(2e-3));
+  CHECK(it->value > 1.15 * axis);
+  CHECK(*it->governing->x_m == Approx(12.5));
+  CHECK(it->note.find("governs under track") != std::string::npos);
+  // A planar deck's is left as it is.
+  const campaigns::Campaign flat = campaigns::parse_campaign(planar(double_track({195})));
+  std::vector<eurocode::Verdict> vf = v;
+  campaigns::deflection_under_tracks(*campaigns::prepare(flat), vf);
+  CHECK(vf[static_cast<std::size_t>(it - v.begin())].value == it->value);
 }

@@ -258,3 +258,28 @@ TEST_CASE("The deck's twist over 3 m under an eccentric LM71 matches the hand ca
     CHECK(1.435 * std::abs(theta3) * 1e3 == Approx(1.435 * std::abs(theta_hand) * 1e3).epsilon(1e-9));
   }
 }
+
+TEST_CASE("The passage's twist over 3 m: a slow eccentric moving force gives the static influence line's peak",
+          "[engine][torsion][twist]") {
+  // Fork supports: a torque T = P·e at a twists the window [x, x + 3] by (T/GJ)·(clamp(a − x, 0, 3) − 3a/L);
+  // its largest |·| over a and x is 3·(T/GJ)·(1 − 3/L), the force at a = 3 m on the window [0, 3] (or its
+  // mirror at L − 3). A force crossing at 1 m/s (α = v/(2 f_T1 L) = 0.0014) reads it quasi-statically.
+  PassageInput in;
+  in.bridge = torsion_deck(L / 40, 0.02);
+  const double P = 1e5;
+  in.axles = {{0.0, P}};
+  in.speed_m_per_s = 1.0;
+  in.solver.dt_s = 0.005;
+  in.outputs.sections_m = {L / 2};
+  const StructureModel m = StructureModel::build(in.bridge, std::nullopt);
+  const PassageResult r = run_moving_force_passage(m, in, false);
+  const double hand = 3 * P * e / GJ * (1 - 3 / L);
+  INFO("max |Δθ| over 3 m " << r.max_twist_3m_rad << " rad at x = " << r.max_twist_3m_x_m << ", hand " << hand);
+  CHECK(r.max_twist_3m_rad == Approx(hand).epsilon(5e-3));
+  CHECK((r.max_twist_3m_x_m == Approx(0.0).margin(1e-9) || r.max_twist_3m_x_m == Approx(L - 3)));
+  // A planar deck records none; its other results are those of before (the recorder reads nothing more).
+  PassageInput flat = in;
+  flat.bridge = test::simply_supported(L, EI, mu, L / 40, 0.02);
+  const PassageResult rf = run_moving_force_passage(StructureModel::build(flat.bridge, std::nullopt), flat, false);
+  CHECK(rf.max_twist_3m_rad == 0.0);
+}

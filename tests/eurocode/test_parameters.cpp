@@ -350,3 +350,28 @@ TEST_CASE("Speed coverage: every group reaches 1.2 x its speed, the least-covere
   CHECK_THROWS_AS(check_speed_coverage(std::vector<GroupSpeeds>{}, line), std::invalid_argument);
   CHECK_THROWS_AS(check_speed_coverage(std::vector<GroupSpeeds>{{"a", 0.0, {}}}, line), std::invalid_argument);
 }
+
+TEST_CASE("Figure 6.9: a deck with n_T <= 1.2 n0 takes no 'not required' route (issue 40)", "[eurocode][screening][torsion]") {
+  ScreeningInput in;
+  in.span_m = 20;
+  in.n0_hz = 6.0;  // within [4.0, 10.08]
+  in.max_line_speed_m_per_s = 160 / 3.6;
+  for (bool continuous : {false, true}) {  // both V <= 200 km/h routes to "not required"
+    in.continuous = continuous;
+    in.torsion_frequency_hz.reset();
+    CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
+    in.torsion_frequency_hz = 7.2;  // = 1.2 n0: not above it
+    const ScreeningResult r = dynamic_analysis_required(in);
+    CHECK(r.decision == ScreeningDecision::required);
+    CHECK(r.reason.rfind("n_T <= 1.2 n0", 0) == 0);
+    CHECK(r.path.back().find("n_T = 7.2 Hz") == 0);
+    in.torsion_frequency_hz = 7.3;  // above: the route of before
+    CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
+  }
+  // V > 200 km/h with (v/n0)lim given: the n_T box as before.
+  in.continuous = false;
+  in.max_line_speed_m_per_s = 300 / 3.6;
+  in.v_over_n0_limit_m = 20.0;
+  in.torsion_frequency_hz = 7.0;
+  CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::required);
+}
