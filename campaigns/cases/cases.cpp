@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <queue>
 #include <set>
 #include <sstream>
 
@@ -568,6 +569,39 @@ void order_longest_first(std::vector<const Case*>& todo) {
   std::stable_sort(todo.begin(), todo.end(), [](const Case* a, const Case* b) { return a->speed_m_per_s < b->speed_m_per_s; });
 }
 
+namespace {
+
+// The relative cost per case of a case in a block of k (bench/RESULTS.md issue 20, interaction blocks on
+// the seed model: 16.6, 10.4, 6.59, 4.64, 3.97 ns per DOF-step per case at k = 1, 2, 4, 8, 16), linear in
+// log2 k between them. Only the schedule's estimate: which block runs where changes no result.
+double tail_block_case_cost(std::size_t k) {
+  static constexpr double cost[] = {16.6, 10.4, 6.59, 4.64, 3.97};
+  const double l = std::log2(static_cast<double>(std::max<std::size_t>(1, k)));
+  if (l >= 4) return cost[4];
+  const int i = static_cast<int>(l);
+  return cost[i] + (l - i) * (cost[i + 1] - cost[i]);
+}
+
+// The longest thread's time, estimated, when n_threads take the blocks in order, each the next block as
+// it becomes free (the case loop's dynamic schedule): a case's passage lasts ∝ 1 / its speed (the same
+// train over the same bridge and track; a modal case or a speed of 0 counts as 1).
+double tail_estimated_makespan(const std::vector<std::vector<const Case*>>& blocks, int n_threads) {
+  std::priority_queue<double, std::vector<double>, std::greater<double>> free_at;
+  for (int t = 0; t < n_threads; ++t) free_at.push(0.0);
+  double longest = 0.0;
+  for (const auto& b : blocks) {
+    double cost = 0.0;
+    for (const Case* c : b) cost += c->speed_m_per_s > 0 ? 1.0 / c->speed_m_per_s : 1.0;
+    const double end = free_at.top() + cost * tail_block_case_cost(b.size());
+    free_at.pop();
+    free_at.push(end);
+    longest = std::max(longest, end);
+  }
+  return longest;
+}
+
+}  // namespace
+
 std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepared, const std::vector<const Case*>& todo,
                                                          int n_threads, int block_size) {
   // The default block size shrinks (halving) until there are at least two blocks per thread, so that a
@@ -578,6 +612,19 @@ std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepare
   while (block_size < 1 && k > 1 && blocks.size() < 2 * static_cast<std::size_t>(std::max(1, n_threads))) {
     k = (k + 1) / 2;
     blocks = form_blocks(prepared, todo, k);
+  }
+  // The tail (issue 41): 5 blocks of 16 on 2 threads leave one thread idle through the last block. The
+  // last block is halved (its first half, then its second, in its order) while that shortens the
+  // estimated longest thread: a block of 8 costs more per case than one of 16, so only where an idle
+  // thread takes the other half.
+  while (block_size < 1 && n_threads > 1 && !blocks.empty() && blocks.back().size() > 1) {
+    auto split = blocks;
+    std::vector<const Case*>& last = split.back();
+    std::vector<const Case*> second(last.begin() + static_cast<std::ptrdiff_t>((last.size() + 1) / 2), last.end());
+    last.resize((last.size() + 1) / 2);
+    split.push_back(std::move(second));
+    if (!(tail_estimated_makespan(split, n_threads) < tail_estimated_makespan(blocks, n_threads))) break;
+    blocks = std::move(split);
   }
   return blocks;
 }

@@ -103,8 +103,8 @@ bool blockable(const Prepared& prepared, const Case& a, const Case& b);
 // The cases in todo's order as blocks of at most block_size blockable cases (a block keeps the place of
 // its first case, so longest-first scheduling holds).
 std::vector<std::vector<const Case*>> form_blocks(const Prepared& prepared, const std::vector<const Case*>& todo, int block_size);
-// form_blocks with block_size, or for 0 default_block_size halved until there are at least two blocks per
-// thread (n_threads: every thread the blocks are shared by, across ranks too).
+// form_blocks with block_size, or for 0 default_block_size halved until there are at least two blocks per thread (n_threads:
+// every thread, across ranks too), then the last block halved while that shortens the estimated longest thread (issue 41).
 std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepared, const std::vector<const Case*>& todo,
                                                          int n_threads, int block_size);
 // Runs a block's cases (run_case for a single case or a modal block); results in its order. keep_history

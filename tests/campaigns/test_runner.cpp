@@ -107,6 +107,43 @@ TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics o
   }
 }
 
+TEST_CASE("The case loop's tail: the last block halved where a thread would idle, its cases as in the whole block",
+          "[campaigns][runner][block]") {
+  // Issue 41: five blocks of 9 (one train, five speeds, the smooth rail + 2 bands x 4 realisations) on 2
+  // threads leave one thread idle through the last; its halves (5 + 4) go to both threads. Results must
+  // not depend on it: each case of a half comes out bit for bit as in the whole block.
+  json j = campaign_test::small_campaign();
+  j["trains"] = json::array({j["trains"][2]});
+  j["trains"][0]["speeds"]["kmh"] = {150, 170, 190, 210, 230};
+  const Campaign c = parse_campaign(j);
+  const auto p = prepare(c);
+  const std::vector<Case> cases = expand_cases(c);
+  std::vector<const Case*> todo;
+  for (const Case& k : cases) todo.push_back(&k);
+  order_longest_first(todo);
+  const auto whole = form_blocks(*p, todo, default_block_size);
+  REQUIRE(whole.size() == 5);
+  CHECK(blocks_for_threads(*p, todo, 1, 0) == whole);  // one thread: nothing to fill
+  CHECK(blocks_for_threads(*p, todo, 2, 9) == whole);  // an explicit size is taken as given
+  const auto tail = blocks_for_threads(*p, todo, 2, 0);
+  REQUIRE(tail.size() == 6);
+  for (std::size_t b = 0; b < 4; ++b) CHECK(tail[b] == whole[b]);
+  std::vector<const Case*> halves = tail[4];
+  halves.insert(halves.end(), tail[5].begin(), tail[5].end());
+  CHECK(halves == whole[4]);
+  CHECK(tail[4].size() == 5);
+  const std::vector<CaseResult> together = run_case_block(*p, whole[4]);
+  std::vector<CaseResult> apart = run_case_block(*p, tail[4]);
+  for (CaseResult& r : run_case_block(*p, tail[5])) apart.push_back(std::move(r));
+  REQUIRE(apart.size() == together.size());
+  for (std::size_t k = 0; k < apart.size(); ++k) {
+    INFO(together[k].key);
+    CHECK(together[k].status == "ok");
+    CHECK(apart[k].key == together[k].key);
+    CHECK(apart[k].metrics == together[k].metrics);
+  }
+}
+
 // [slow]: 59 s under the sanitizers (2026-12-25, -d yes; CI's sanitizer stage runs ~[slow]; ctest runs it).
 TEST_CASE("summary.json and the store name what produced the results (provenance)", "[campaigns][runner][provenance][slow]") {
   for (int threads : {1, 2}) {
