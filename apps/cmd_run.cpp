@@ -52,14 +52,21 @@ void add_run_command(CLI::App& app) {
       namespace vc = viaduct::campaigns;
       // A line (docs/campaign.md, "A whole line"): each bridge run as alone, with its report.
       if (vc::is_line_campaign(root)) {
-        if (vc::launched_by_mpi())
-          throw viaduct::InputError("mpirun",
-                                    "found a line campaign under mpirun, expected one process (a line runs its bridges "
-                                    "one after another; spread it over machines with --shard i/N and `viaduct merge`)");
-        if (!shard.empty()) return vc::run_line_shard_cli(root, opt, vc::parse_shard(shard));  // no report: a shard is no line
-        const int status = vc::run_line_cli(root, opt, [](const std::string& dir, int s) {
+        if (!shard.empty()) {
+          if (vc::launched_by_mpi() && vc::launcher_world_size() > 1)
+            throw viaduct::InputError("--shard", "found --shard " + shard +
+                                                     " under mpirun, expected one of them: an MPI run spreads the "
+                                                     "whole line's bridges over its ranks");
+          return vc::run_line_shard_cli(root, opt, vc::parse_shard(shard));  // no report: a shard is no line
+        }
+        const auto after_bridge = [](const std::string& dir, int s) {
           return no_report ? s : viaduct::cli::finish_with_report(dir, s, opt.quiet);
-        });
+        };
+        // Under mpirun: one MPI lifetime for the whole line, whole bridges handed out to the ranks longest first.
+        bool root_rank = true;
+        const int status = vc::launched_by_mpi() ? vc::run_line_mpi(root, opt, after_bridge, root_rank)
+                                                 : vc::run_line_cli(root, opt, after_bridge);
+        if (!root_rank) return status;
         return no_report ? status : viaduct::cli::finish_with_report(opt.output_dir, status, opt.quiet, true);
       }
       if (!shard.empty()) {

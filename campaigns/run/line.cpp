@@ -620,7 +620,30 @@ int finish_line(const json& root, const std::vector<LineBridge>& bridges, const 
 
 }  // namespace
 
-int run_line_cli(const json& root, const RunOptions& opt, const std::function<int(const std::string&, int)>& after_bridge) {
+int run_line_bridge(const std::vector<LineBridge>& bridges, std::size_t i, const RunOptions& opt,
+                    const std::function<int(const std::string&, int)>& after_bridge) {
+  const LineBridge& b = bridges.at(i);
+  RunOptions o = opt;
+  o.output_dir = (std::filesystem::path(opt.output_dir) / "bridges" / b.name).string();
+  if (!opt.quiet)
+    std::fprintf(stderr, "viaduct run: line: bridge %zu of %zu, %s at km %s\n", i + 1, bridges.size(), b.name.c_str(),
+                 format_number(b.chainage_km).c_str());
+  const int status = run_whole_campaign_cli(b.campaign, o);
+  return after_bridge ? after_bridge(o.output_dir, status) : status;
+}
+
+std::vector<std::size_t> longest_first(const std::vector<LineBridge>& bridges, const RunOptions& opt) {
+  std::vector<double> cpu_s(bridges.size(), 0.0);
+  for (std::size_t i = 0; i < bridges.size(); ++i)
+    cpu_s[i] = plan_campaign(parse_campaign(bridges[i].campaign, opt.base_dir), 1, "", opt.block).cpu_s;
+  std::vector<std::size_t> order(bridges.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cpu_s[a] > cpu_s[b]; });
+  return order;
+}
+
+int run_line_cli(const json& root, const RunOptions& opt, const std::function<int(const std::string&, int)>& after_bridge,
+                 const LineSchedule& schedule) {
   std::vector<LineBridge> bridges;
   const std::filesystem::path dir(opt.output_dir);
   try {
@@ -632,19 +655,18 @@ int run_line_cli(const json& root, const RunOptions& opt, const std::function<in
   try {
     std::filesystem::create_directories(dir / "bridges");
     const OutputLock lock(dir);  // a second line run on this folder is refused; each bridge locks its own
-    for (std::size_t i = 0; i < bridges.size(); ++i) {
-      const LineBridge& b = bridges[i];
-      RunOptions o = opt;
-      o.output_dir = (dir / "bridges" / b.name).string();
-      if (!opt.quiet)
-        std::fprintf(stderr, "viaduct run: line: bridge %zu of %zu, %s at km %s\n", i + 1, bridges.size(), b.name.c_str(),
-                     format_number(b.chainage_km).c_str());
-      int status = run_whole_campaign_cli(b.campaign, o);
-      if (after_bridge) status = after_bridge(o.output_dir, status);
-      statuses[i] = status;
-      if (status == 2) return 2;                          // a bridge's folder refused: the line's files are left as they were
-      if (status == 3 && stop_requested().load()) break;  // stopped: no further bridge starts
+    const auto run_one = [&](std::size_t i) { return run_line_bridge(bridges, i, opt, after_bridge); };
+    if (schedule) {
+      schedule(bridges, statuses, run_one);
+    } else {
+      for (std::size_t i = 0; i < bridges.size(); ++i) {
+        statuses[i] = run_one(i);
+        if (statuses[i] == 2) break;                             // a bridge's folder refused
+        if (statuses[i] == 3 && stop_requested().load()) break;  // stopped: no further bridge starts
+      }
     }
+    for (const int status : statuses)
+      if (status == 2) return 2;  // a bridge's folder refused: the line's files are left as they were
     return finish_line(root, bridges, statuses, opt.output_dir, opt.quiet);
   } catch (...) {
     return exit_status_of_current_error("run");

@@ -56,8 +56,24 @@ LinePlan plan_line(const nlohmann::json& root, const std::vector<LineBridge>& br
 // --resume each resumes), `after_bridge(dir, status)` called after each (the report; returns the status),
 // and writes DIR/line_summary.json and DIR/line.csv. Returns the exit status: 0 every bridge passes, 1 the
 // line fails or is incomplete, 2 bad input, 3 a bridge's run failed or the line was stopped.
+//
+// `schedule` (MPI, campaigns/run/mpi_runner.hpp) decides where the bridges run, once every bridge is validated
+// and the line's folder locked: it calls run_one(i) for the bridges this process runs and fills statuses[i]
+// (-1: not run) for all; empty: every bridge here, one after another in the line's order. A bridge runs alone
+// in its own folder whichever process runs it, so its bytes do not depend on the schedule.
+using LineSchedule = std::function<void(const std::vector<LineBridge>& bridges, std::vector<int>& statuses,
+                                        const std::function<int(std::size_t i)>& run_one)>;
 int run_line_cli(const nlohmann::json& root, const RunOptions& options,
-                 const std::function<int(const std::string& dir, int status)>& after_bridge);
+                 const std::function<int(const std::string& dir, int status)>& after_bridge, const LineSchedule& schedule = {});
+
+// Bridge i run into DIR/bridges/<name>/ as `viaduct run` runs its campaign alone, then after_bridge (the
+// report): its exit status. What run_line_cli does for each bridge, and an MPI rank for a bridge handed to it.
+int run_line_bridge(const std::vector<LineBridge>& bridges, std::size_t i, const RunOptions& options,
+                    const std::function<int(const std::string& dir, int status)>& after_bridge);
+
+// The bridges' indices longest first by the plan's estimate (plan_campaign's one-thread CPU seconds; the
+// line's order among equals): the order in which MPI hands them out (Graham's longest-processing-time rule).
+std::vector<std::size_t> longest_first(const std::vector<LineBridge>& bridges, const RunOptions& options);
 
 // `viaduct run LINE.json --shard i/N -o DIR` (docs/cluster.md): every bridge validated, then shard i of N of
 // each bridge's cases (campaigns/run/shard.hpp: round robin over its expansion, so every shard holds its share

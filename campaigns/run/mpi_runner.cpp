@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "campaigns/run/line.hpp"
 #include "campaigns/run/shard.hpp"
 
 #ifdef VIADUCT_WITH_MPI
@@ -60,6 +61,17 @@ int run_campaign_mpi(const nlohmann::json& campaign, const RunOptions& options, 
   std::fprintf(stderr,
                "viaduct: input error at mpirun: found %d processes, expected 1: this viaduct is built without "
                "MPI (configure with -DVIADUCT_WITH_MPI=ON), or split the campaign with --shard i/N\n",
+               n);
+  return 2;
+}
+
+int run_line_mpi(const nlohmann::json& line, const RunOptions& options, const LineReportHook& after_bridge, bool& is_root) {
+  is_root = true;
+  const int n = launcher_world_size();
+  if (n <= 1) return run_line_cli(line, options, after_bridge);
+  std::fprintf(stderr,
+               "viaduct: input error at mpirun: found %d processes, expected 1: this viaduct is built without "
+               "MPI (configure with -DVIADUCT_WITH_MPI=ON), or split the line with --shard i/N\n",
                n);
   return 2;
 }
@@ -489,58 +501,56 @@ int run_worker(const nlohmann::json& root, const RunOptions& opt) {
 
 }  // namespace
 
-int run_campaign_mpi(const nlohmann::json& root, const RunOptions& opt, bool& is_root) {
+namespace {
+
+// The start of the job's one MPI lifetime (MPI_Init_thread), whatever it runs: a campaign or a line's
+// campaigns one after another over the same communicator. Sets rank, size and the threads per rank in `o`;
+// returns -1 to go on, else the exit status (every rank alike, MPI already finalized).
+int start_mpi_world(const RunOptions& opt, RunOptions& o, int& rank, int& size) {
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  is_root = rank == 0;
-  int status = 0;
   // The ranks on one host share its cores (issue 18): by default each takes its share; an explicit
   // --threads beyond the command line's bound per host, max(64, 4 × cores), is refused on every rank alike
   // (decided from the busiest host, so that no rank waits for one that stopped).
-  RunOptions o = opt;
-  {
-    MPI_Comm host;
-    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &host);
-    int local = 1;
-    MPI_Comm_size(host, &local);
-    MPI_Comm_free(&host);
-    const int cores = std::max(1, omp_get_num_procs());
-    const int bound = std::max(64, 4 * cores);
-    const bool refuse = o.threads > 0 && static_cast<long>(o.threads) * local > bound;
-    int mine = refuse ? rank : size, first_refusing = size;  // one message: the lowest refusing rank's
-    MPI_Allreduce(&mine, &first_refusing, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-    if (first_refusing < size) {
-      if (rank == first_refusing)
-        std::fprintf(stderr,
-                     "viaduct: input error at --threads: found %d threads × %d ranks on this host = %ld, expected at "
-                     "most %d (max(64, 4 × %d cores)): fewer ranks per host or fewer threads\n",
-                     o.threads, local, static_cast<long>(o.threads) * local, bound, cores);
-      MPI_Finalize();
-      return 2;
-    }
-    if (o.threads == 0 && local > 1) {
-      o.threads = std::max(1, cores / local);
-      if (rank == 0 && !o.quiet)
-        std::fprintf(stderr, "viaduct run: MPI: %d ranks share this host's %d cores: %d thread%s each (--threads overrides)\n",
-                     local, cores, o.threads, o.threads == 1 ? "" : "s");
-    }
+  o = opt;
+  MPI_Comm host;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &host);
+  int local = 1;
+  MPI_Comm_size(host, &local);
+  MPI_Comm_free(&host);
+  const int cores = std::max(1, omp_get_num_procs());
+  const int bound = std::max(64, 4 * cores);
+  const bool refuse = o.threads > 0 && static_cast<long>(o.threads) * local > bound;
+  int mine = refuse ? rank : size, first_refusing = size;  // one message: the lowest refusing rank's
+  MPI_Allreduce(&mine, &first_refusing, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first_refusing < size) {
+    if (rank == first_refusing)
+      std::fprintf(stderr,
+                   "viaduct: input error at --threads: found %d threads × %d ranks on this host = %ld, expected at "
+                   "most %d (max(64, 4 × %d cores)): fewer ranks per host or fewer threads\n",
+                   o.threads, local, static_cast<long>(o.threads) * local, bound, cores);
+    MPI_Finalize();
+    return 2;
+  }
+  if (o.threads == 0 && local > 1) {
+    o.threads = std::max(1, cores / local);
+    if (rank == 0 && !o.quiet)
+      std::fprintf(stderr, "viaduct run: MPI: %d ranks share this host's %d cores: %d thread%s each (--threads overrides)\n",
+                   local, cores, o.threads, o.threads == 1 ? "" : "s");
   }
   if (provided < MPI_THREAD_FUNNELED) {
     if (rank == 0) std::fprintf(stderr, "viaduct: run failed: the MPI library offers no thread support (MPI_THREAD_FUNNELED)\n");
-    status = 3;
-  } else if (size == 1) {
-    status = run_whole_campaign_cli(root, o);
-  } else if (rank == 0) {
-    status = run_root(root, o, size);
-  } else {
-    RunOptions quiet = o;
-    quiet.quiet = true;
-    status = run_worker(root, quiet);
+    MPI_Finalize();
+    return 3;
   }
-  // Every rank exits with rank 0's status; the workers wait without spinning while rank 0 exports.
+  return -1;
+}
+
+// The end of the job's MPI lifetime: every rank exits with rank 0's status; the others wait without
+// spinning while rank 0 exports.
+int finish_mpi_world(int status) {
   MPI_Request req;
   MPI_Ibcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD, &req);
   for (int done = 0;;) {
@@ -550,6 +560,183 @@ int run_campaign_mpi(const nlohmann::json& root, const RunOptions& opt, bool& is
   }
   MPI_Finalize();
   return status;
+}
+
+// ---- A line (issue 41): whole bridges handed out longest first, each run by one rank alone ----
+//
+// LINE_ASK (worker → rank 0): the bridge it ran last (-1: none) and its exit status, and whether it wants
+// another. LINE_BRIDGE (rank 0 → worker): the next bridge's index, -1 when none is left (or the line stops).
+
+// Rank 0's side: its own bridges on a compute thread (the main thread alone talks MPI, MPI_THREAD_FUNNELED),
+// the workers served from the same longest-first queue until each has been told "none left".
+void schedule_line_bridges(int n_ranks, const std::vector<LineBridge>& bridges, std::vector<int>& statuses,
+                           const std::function<int(std::size_t)>& run_one, const RunOptions& opt) {
+  const std::vector<std::size_t> order = longest_first(bridges, opt);
+  std::mutex m;
+  std::size_t next = 0;
+  bool halted = false;  // a bridge's folder refused (exit 2) or the run stopped: no further bridge starts
+  const auto take = [&]() -> long {
+    std::lock_guard<std::mutex> lock(m);
+    if (halted || stop_requested().load() || next >= order.size()) return -1;
+    return static_cast<long>(order[next++]);
+  };
+  const auto record = [&](std::size_t i, int status) {
+    std::lock_guard<std::mutex> lock(m);
+    statuses.at(i) = status;
+    if (status == 2 || (status == 3 && stop_requested().load())) halted = true;
+  };
+  std::atomic<bool> local_done{false};
+  std::thread local([&] {
+    for (long i; (i = take()) >= 0;) {
+      int status = 3;
+      try {
+        status = run_one(static_cast<std::size_t>(i));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "viaduct: run failed: bridge %s: %s\n", bridges[static_cast<std::size_t>(i)].name.c_str(), e.what());
+      }
+      record(static_cast<std::size_t>(i), status);
+    }
+    local_done.store(true);
+  });
+  int closed = 0;
+  Nap nap;
+  while (closed < n_ranks - 1 || !local_done.load()) {
+    MPI_Status st;
+    if (auto msg = poll(MPI_ANY_SOURCE, tag_line_ask, st)) {
+      nap.reset();
+      Reader rd{*msg};
+      const std::int32_t ran = rd.i32(), status = rd.i32();
+      const bool more = rd.u8() != 0;
+      if (ran >= 0 && static_cast<std::size_t>(ran) < bridges.size()) record(static_cast<std::size_t>(ran), status);
+      if (!more) {
+        ++closed;
+        continue;
+      }
+      const long i = take();
+      if (i < 0) ++closed;
+      else if (!opt.quiet)
+        std::fprintf(stderr, "viaduct run: line: bridge %ld of %zu, %s, to rank %d\n", i + 1, bridges.size(),
+                     bridges[static_cast<std::size_t>(i)].name.c_str(), st.MPI_SOURCE);
+      Writer w;
+      w.i32(static_cast<std::int32_t>(i));
+      send(w, st.MPI_SOURCE, tag_line_bridge);
+    } else {
+      nap();
+    }
+  }
+  local.join();
+}
+
+// Tells every worker that asks "none left" (rank 0 refused the line before its first bridge).
+void release_line_workers(int n_ranks) {
+  Nap nap;
+  for (int closed = 0; closed < n_ranks - 1;) {
+    MPI_Status st;
+    if (auto msg = poll(MPI_ANY_SOURCE, tag_line_ask, st)) {
+      Reader rd{*msg};
+      (void)rd.i32();
+      (void)rd.i32();
+      ++closed;
+      if (rd.u8() == 0) continue;
+      Writer w;
+      w.i32(-1);
+      send(w, st.MPI_SOURCE, tag_line_bridge);
+    } else {
+      nap();
+    }
+  }
+}
+
+// A worker: asks for a bridge, runs it alone into its folder (its own threads, its own store), hands in
+// its status with the next ask, until rank 0 has none left.
+void run_line_worker(const nlohmann::json& line, const RunOptions& opt, const LineReportHook& after_bridge) {
+  std::vector<LineBridge> bridges;
+  try {
+    bridges = line_bridges(line, opt.base_dir);
+  } catch (const std::exception&) {
+    // rank 0 reads the same table, reports it and hands out nothing
+  }
+  install_worker_stop_signals();
+  std::int32_t ran = -1, status = 0;
+  for (;;) {
+    const bool more = !stop_requested().load();
+    Writer w;
+    w.i32(ran);
+    w.i32(status);
+    w.u8(more ? 1 : 0);
+    send(w, 0, tag_line_ask);
+    if (!more) return;
+    Nap nap;
+    std::optional<std::vector<char>> msg;
+    MPI_Status st;
+    while (!(msg = poll(0, tag_line_bridge, st))) nap();
+    Reader rd{*msg};
+    const std::int32_t i = rd.i32();
+    if (i < 0) return;
+    ran = i;
+    if (static_cast<std::size_t>(i) >= bridges.size()) {
+      std::fprintf(stderr, "viaduct: run failed: MPI: bridge %d handed out, this rank read %zu bridges\n", i + 1, bridges.size());
+      status = 3;
+      continue;
+    }
+    try {
+      status = run_line_bridge(bridges, static_cast<std::size_t>(i), opt, after_bridge);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "viaduct: run failed: bridge %s: %s\n", bridges[static_cast<std::size_t>(i)].name.c_str(), e.what());
+      status = 3;
+    }
+  }
+}
+
+}  // namespace
+
+int run_campaign_mpi(const nlohmann::json& root, const RunOptions& opt, bool& is_root) {
+  RunOptions o;
+  int rank = 0, size = 1;
+  const int refused = start_mpi_world(opt, o, rank, size);
+  is_root = rank == 0;
+  if (refused >= 0) return refused;
+  int status = 0;
+  if (size == 1) {
+    status = run_whole_campaign_cli(root, o);
+  } else if (rank == 0) {
+    status = run_root(root, o, size);
+  } else {
+    RunOptions quiet = o;
+    quiet.quiet = true;
+    status = run_worker(root, quiet);
+  }
+  return finish_mpi_world(status);
+}
+
+int run_line_mpi(const nlohmann::json& line, const RunOptions& opt, const LineReportHook& after_bridge, bool& is_root) {
+  RunOptions o;
+  int rank = 0, size = 1;
+  const int refused = start_mpi_world(opt, o, rank, size);
+  is_root = rank == 0;
+  if (refused >= 0) return refused;
+  int status = 0;
+  if (size == 1) {
+    status = run_line_cli(line, o, after_bridge);
+  } else if (rank == 0) {
+    o.ranks = 1;  // each bridge runs on one rank alone: its summary.json as a single process's
+    if (!o.quiet)
+      std::fprintf(stderr, "viaduct run: MPI line, %d ranks × %d thread%s: whole bridges handed out longest first\n", size,
+                   o.threads > 0 ? o.threads : omp_get_max_threads(), o.threads == 1 ? "" : "s");
+    bool scheduled = false;
+    status = run_line_cli(
+        line, o, after_bridge,
+        [&](const std::vector<LineBridge>& bridges, std::vector<int>& statuses, const std::function<int(std::size_t)>& run_one) {
+          scheduled = true;
+          schedule_line_bridges(size, bridges, statuses, run_one, o);
+        });
+    if (!scheduled) release_line_workers(size);
+  } else {
+    RunOptions quiet = o;
+    quiet.quiet = true;
+    run_line_worker(line, quiet, after_bridge);
+  }
+  return finish_mpi_world(status);
 }
 
 #endif

@@ -14,7 +14,9 @@
 // A rank that dies takes the job down (mpirun stops every rank); the store keeps every case committed
 // so far, and `mpirun … viaduct run … --resume` hands out only the cases not stored.
 
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "campaigns/run/runner.hpp"
 
@@ -31,5 +33,16 @@ bool built_with_mpi();
 // run_campaign_cli); `is_root` tells the caller whether it is rank 0 (the one to write the report).
 // Without VIADUCT_WITH_MPI: one process runs run_campaign_cli, several are refused (exit 2).
 int run_campaign_mpi(const nlohmann::json& campaign, const RunOptions& options, bool& is_root);
+
+// `mpirun -np N viaduct run LINE.json -o DIR` (issue 41): one MPI lifetime for the whole line. Rank 0
+// validates every bridge and locks DIR as run_line_cli does, then hands out whole bridges longest first
+// (the plan's estimate) to whichever rank asks, itself included; a rank runs its bridge alone into
+// DIR/bridges/<name>/ — its own store, threads, post-run reruns, exports and, through after_bridge, report —
+// so every bridge's bytes are those of the one-process line run. Rank 0 then writes line_summary.json and
+// line.csv from the folders. DIR must be on a file system every rank sees (a cluster's shared one). Every
+// rank returns rank 0's status; is_root as run_campaign_mpi's. Without VIADUCT_WITH_MPI: run_line_cli, or
+// several processes refused (exit 2).
+using LineReportHook = std::function<int(const std::string& dir, int status)>;
+int run_line_mpi(const nlohmann::json& line, const RunOptions& options, const LineReportHook& after_bridge, bool& is_root);
 
 }  // namespace viaduct::campaigns

@@ -24,6 +24,8 @@ namespace viaduct::campaigns::mpi_wire {
 // message it sends. A block (issue 20: cases that share a step matrix, run through one time loop) is the
 // unit handed out, so a rank's columns come out bit-identical to the case run alone, as on one process.
 constexpr int tag_work = 1, tag_assign = 2, tag_bye = 3;
+// A line (mpi_runner.cpp): LINE_ASK (worker → rank 0) and LINE_BRIDGE (rank 0 → worker), whole bridges.
+constexpr int tag_line_ask = 4, tag_line_bridge = 5;
 // has_error carries a JSON pointer and a message; with is_failure it is a run failure (exit 3), not bad
 // input (exit 2).
 constexpr std::uint8_t has_result = 1, wants_more = 2, has_error = 4, is_failure = 8;

@@ -1,5 +1,6 @@
 // `mpirun -np N viaduct run` (issue 9) against the single-process run of the same campaign: byte-identical
-// cases.csv and summary.json, and a rank killed mid-run then --resume gives the uninterrupted run's store.
+// cases.csv and summary.json, and a rank killed mid-run then --resume gives the uninterrupted run's store;
+// the same for a line (issue 41: whole bridges handed out to the ranks).
 // Built only with -DVIADUCT_WITH_MPI=ON; runs the built program under the mpirun CMake found.
 #include <catch2/catch.hpp>
 
@@ -240,5 +241,127 @@ TEST_CASE("A rank killed mid-run, then --resume under mpirun, gives the uninterr
     CHECK(stored_rows(out / "results.sqlite") == stored_rows(whole / "results.sqlite"));
     CHECK(read_file(out / "cases.csv") == read_file(whole / "cases.csv"));
     CHECK(summary_results(out / "summary.json") == summary_results(whole / "summary.json"));
+  }
+}
+
+namespace {
+
+// A line of four small bridges (issue 41): HSLM-A1 on the modal solver at a few speeds; spans of
+// 15 to 30 m, so that the longest-first order (the longest span first) is not the line's.
+json small_line() {
+  return json::parse(R"({
+ "schema": "viaduct-campaign/1",
+ "name": "test: MPI line",
+ "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A1"]}],
+ "speeds": {"eurocode": {"max_line_speed_kmh": 250, "step_kmh": 25, "refine_step_kmh": 5}},
+ "checks": {"line_speed_kmh": 250, "statistic": "max"},
+ "convergence": false,
+ "bridges": [
+  {"name": "A", "chainage_km": 1.5, "spans_m": 20, "EI_Nm2": 1.5e11, "mass_kg_per_m": 15000, "damping_ratio": 0.01},
+  {"name": "B", "chainage_km": 4.25, "spans_m": [15], "EI_Nm2": 6.0e10, "mass_kg_per_m": 12000, "damping_ratio": 0.015},
+  {"name": "C", "chainage_km": 7, "spans_m": [25], "n0_hz": 5.5, "mass_kg_per_m": 18000, "damping_ratio": 0.01,
+   "line_speed_kmh": 200},
+  {"name": "D", "chainage_km": 9.5, "spans_m": [30], "n0_hz": 4.5, "mass_kg_per_m": 16000, "damping_ratio": 0.01}
+ ]
+})");
+}
+
+}  // namespace
+
+// [slow]: two whole line runs, one of them under mpirun (measured: 7.9 s wall at load average 13 on 2 cores).
+TEST_CASE("mpirun -np 2 on a line hands out whole bridges and gives the one-process line's bytes",
+          "[mpi][campaigns][line][slow]") {
+  const fs::path dir = campaign_test::temp_dir("mpi-line");
+  const fs::path file = dir / "line.json";
+  campaign_test::write_file(file, small_line().dump(1));
+  const fs::path single = dir / "single", ranks = dir / "ranks";
+  const int status = campaign_test::run_viaduct({"run", file.string(), "-o", single.string(), "--threads", "2", "--no-report"},
+                                                dir / "single.log");
+  INFO(read_file(dir / "single.log"));
+  REQUIRE((status == 0 || status == 1));
+  CHECK(mpirun(2, {"run", file.string(), "-o", ranks.string(), "--threads", "1"}, dir / "ranks.log") == status);
+  const std::string log = read_file(dir / "ranks.log");
+  INFO(log);
+  CHECK(log.find("MPI line, 2 ranks") != std::string::npos);
+  CHECK(log.find(", to rank 1") != std::string::npos);  // the worker ran a bridge of its own
+  CHECK(read_file(ranks / "line_summary.json") == read_file(single / "line_summary.json"));
+  CHECK(read_file(ranks / "line.csv") == read_file(single / "line.csv"));
+  for (const char* b : {"A", "B", "C", "D"}) {
+    INFO("bridge " << b);
+    const fs::path one = single / "bridges" / b, many = ranks / "bridges" / b;
+    REQUIRE(fs::exists(many / "cases.csv"));
+    CHECK(read_file(many / "cases.csv") == read_file(one / "cases.csv"));
+    CHECK(summary_results(many / "summary.json") == summary_results(one / "summary.json"));
+    CHECK(stored_rows(many / "results.sqlite") == stored_rows(one / "results.sqlite"));
+  }
+}
+
+TEST_CASE("A bad bridge row under mpirun exits 2 on every rank with one message and no bridge run",
+          "[mpi][campaigns][line][input]") {
+  const fs::path dir = campaign_test::temp_dir("mpi-line-bad");
+  json line = small_line();
+  line["bridges"][2]["mass_kg_per_m"] = "heavy";
+  const fs::path file = dir / "line.json";
+  campaign_test::write_file(file, line.dump(1));
+  CHECK(mpirun(2, {"run", file.string(), "-o", (dir / "out").string()}, dir / "bad.log") == 2);
+  const std::string log = read_file(dir / "bad.log");
+  INFO(log);
+  const std::string needle = "input error at /bridges/2/mass_kg_per_m";
+  REQUIRE(log.find(needle) != std::string::npos);
+  CHECK(log.find(needle, log.find(needle) + 1) == std::string::npos);  // rank 0 alone reports
+  CHECK(!fs::exists(dir / "out" / "bridges" / "A" / "results.sqlite"));
+  CHECK(!fs::exists(dir / "out" / "line_summary.json"));
+}
+
+// [slow]: three line runs of FE moving-force cases (measured: 20 s wall at load average 13 on 2 cores, ≈ 7 CPU-s).
+TEST_CASE("A rank killed mid-line, then --resume under mpirun, gives the one-process line's bytes",
+          "[mpi][campaigns][line][resume][slow]") {
+  const fs::path dir = campaign_test::temp_dir("mpi-line-kill");
+  // Two bridges of slow_campaign's FE moving forces, 21 cases each: each rank runs one, and a kill lands
+  // in both.
+  json line = slow_campaign();
+  line.erase("bridge");
+  line["name"] = "test: MPI line kill and resume";
+  line["trains"][0]["speeds"]["step_kmh"] = 7.5;
+  line["convergence"] = false;  // the post-run reruns are not what this test is about
+  line["bridges"] = json::parse(R"([
+ {"name": "P", "chainage_km": 1, "spans_m": [20], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01, "element_m": 0.5,
+  "mass_includes_track": false},
+ {"name": "Q", "chainage_km": 2, "spans_m": [18], "EI_Nm2": 1.8e10, "mass_kg_per_m": 14000, "damping_ratio": 0.01, "element_m": 0.5,
+  "mass_includes_track": false}
+])");
+  const fs::path file = dir / "line.json";
+  campaign_test::write_file(file, line.dump(1));
+  const fs::path whole = dir / "whole", out = dir / "killed";
+  const int status = campaign_test::run_viaduct({"run", file.string(), "-o", whole.string(), "--threads", "1", "--no-report"},
+                                                dir / "whole.log");
+  INFO(read_file(dir / "whole.log"));
+  REQUIRE((status == 0 || status == 1));
+  const std::size_t n_cases = stored_rows(whole / "bridges" / "P" / "results.sqlite").size() +
+                              stored_rows(whole / "bridges" / "Q" / "results.sqlite").size();
+  REQUIRE(n_cases == 42);
+
+  const pid_t launcher = spawn_mpirun(2, {"run", file.string(), "-o", out.string(), "--threads", "1"}, dir / "killed.log");
+  const auto stored = [&](const char* b) { return stored_rows(out / "bridges" / b / "results.sqlite").size(); };
+  const auto t0 = std::chrono::steady_clock::now();
+  while ((stored("P") < 3 || stored("Q") < 3) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const pid_t rank = rank_pid(launcher, 1);
+  REQUIRE(rank > 0);
+  ::kill(rank, SIGKILL);
+  CHECK(campaign_test::wait_exit(launcher) != 0);  // mpirun takes the job down
+  ::kill(-launcher, SIGKILL);
+  const std::size_t kept = stored("P") + stored("Q");
+  CHECK(kept >= 6);
+  CHECK(kept < n_cases);  // really mid-line
+  CHECK(!fs::exists(out / "line_summary.json"));
+  CHECK(mpirun(2, {"run", file.string(), "-o", out.string(), "--threads", "1", "--resume"}, dir / "resume.log") == status);
+  INFO(read_file(dir / "resume.log"));
+  CHECK(read_file(out / "line_summary.json") == read_file(whole / "line_summary.json"));
+  CHECK(read_file(out / "line.csv") == read_file(whole / "line.csv"));
+  for (const char* b : {"P", "Q"}) {
+    INFO("bridge " << b);
+    CHECK(stored_rows(out / "bridges" / b / "results.sqlite") == stored_rows(whole / "bridges" / b / "results.sqlite"));
+    CHECK(read_file(out / "bridges" / b / "cases.csv") == read_file(whole / "bridges" / b / "cases.csv"));
   }
 }
