@@ -56,6 +56,8 @@ struct Prepared {
 // Throws InputError (a pointer into the campaign) for what only the built models can tell: vehicle or
 // wheel indices beyond a train, an irregularity grid that breaks the sampling rule, …
 std::unique_ptr<Prepared> prepare(const Campaign& campaign);
+// Prepared keeps a pointer to its campaign: a temporary campaign would dangle (ASan found it twice in tests).
+std::unique_ptr<Prepared> prepare(Campaign&& campaign) = delete;
 
 // A deck with torsion (issue 40): the lowest of a model's n_modes lowest modes with more than half its energy
 // in the deck's twist (EN 1991-2 Fig. 6.9's n_T), its frequency and 1-based number; none without torsion or

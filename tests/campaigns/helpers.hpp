@@ -11,10 +11,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "campaigns/cases/cases.hpp"
+#include "campaigns/file/campaign.hpp"
 
 namespace campaign_test {
 
@@ -183,6 +187,19 @@ inline int wait_exit(pid_t pid) {
 
 inline int run_viaduct(const std::vector<std::string>& args, const std::filesystem::path& log) {
   return wait_exit(spawn_viaduct(args, log));
+}
+
+// A campaign parsed and prepared, kept together: a Prepared points at its Campaign (prepare refuses a
+// temporary), so *parse_and_prepare(j) is safe within one expression and as a named object.
+struct ParsedAndPrepared {
+  std::unique_ptr<viaduct::campaigns::Campaign> campaign;
+  std::unique_ptr<viaduct::campaigns::Prepared> prepared;
+  const viaduct::campaigns::Prepared& operator*() const { return *prepared; }
+};
+inline ParsedAndPrepared parse_and_prepare(const nlohmann::json& j) {
+  auto c = std::make_unique<viaduct::campaigns::Campaign>(viaduct::campaigns::parse_campaign(j));
+  auto p = viaduct::campaigns::prepare(*c);
+  return {std::move(c), std::move(p)};
 }
 
 }  // namespace campaign_test

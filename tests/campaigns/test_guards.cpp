@@ -269,7 +269,7 @@ TEST_CASE("Deck sections only near the supports are warned about and only over r
   CHECK(campaigns::spans_without_middle_section(campaigns::parse_campaign(two)).empty());
   // With mid-span among them, no such warning.
   c["outputs"]["sections_m"] = {2.0, 10.0};
-  CHECK(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {}).dump().find("middle half") ==
+  CHECK(campaigns::campaign_warnings(*campaign_test::parse_and_prepare(c), {}, {}).dump().find("middle half") ==
         std::string::npos);
   // Over the rigid bearings alone every response is exactly zero: refused, naming the key.
   c["outputs"]["sections_m"] = {0.0, 20.0};
@@ -307,12 +307,12 @@ TEST_CASE("A coarse series of speeds for real trains is warned about", "[campaig
   auto says = [](const json& w) {
     return w.dump().find("/trains/1/speeds: steps up to 100 km/h for real trains") != std::string::npos;
   };
-  const json w = campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {});
+  const json w = campaigns::campaign_warnings(*campaign_test::parse_and_prepare(c), {}, {});
   CHECK(says(w));
   CHECK(w.dump().find("/trains/0/speeds") == std::string::npos);  // HSLM: its resonances are predicted and searched
   c["trains"][1]["speeds"] = {{"from_kmh", 150}, {"to_kmh", 250}, {"step_kmh", 5}};
-  CHECK_FALSE(says(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {})));
-  CHECK(campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(c)), {}, {}).dump().find("/trains/1/speeds") ==
+  CHECK_FALSE(says(campaigns::campaign_warnings(*campaign_test::parse_and_prepare(c), {}, {})));
+  CHECK(campaigns::campaign_warnings(*campaign_test::parse_and_prepare(c), {}, {}).dump().find("/trains/1/speeds") ==
         std::string::npos);
 }
 
@@ -456,7 +456,7 @@ TEST_CASE("A Rayleigh fit that damps a kept mode more than twice the bridge's ra
   // The default fit at modes 1 and 2 damps mode 3 1.9 × (37/13 for the lowest, (4/9 + 9)/5 for the third):
   // below the factor.
   c["bridge"].erase("rayleigh_modes");
-  CHECK(campaigns::rayleigh_overdamped_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
+  CHECK(campaigns::rayleigh_overdamped_modes(*campaign_test::parse_and_prepare(c)).empty());
 }
 
 TEST_CASE("FE groups get Eq. 6.15 verdicts of their own, as modal groups do", "[campaigns][guards][eq615]") {
@@ -494,7 +494,7 @@ TEST_CASE("A section over the elastic bearing where the trains enter a bare deck
                                            {"x_m": 20.0, "vertical": 3.5e9, "rotational": "free"}])");
   c["outputs"] = {{"sections_m", {0.0, 10.0, 20.0}}};
   auto warned_at = [&](const json& cj, const std::string& x) {
-    const json w = campaigns::campaign_warnings(*campaigns::prepare(campaigns::parse_campaign(cj)), {}, {});
+    const json w = campaigns::campaign_warnings(*campaign_test::parse_and_prepare(cj), {}, {});
     return w.dump().find("the section at x = " + x + " m lies over the elastic bearing") != std::string::npos;
   };
   CHECK(warned_at(c, "0"));
@@ -514,7 +514,7 @@ TEST_CASE("A deck mode that peaks over an elastic bearing and that no section se
    "trains": [{"name": "hslm", "solver": "modal", "trains": ["HSLM-A"]}],
    "speeds": {"from_kmh": 150, "to_kmh": 360, "step_kmh": 10},
    "checks": {"deck": "ballasted", "statistic": "max", "line_speed_kmh": 300}, "convergence": false, "speed_refinement": false})");
-  const auto unseen = campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c)));
+  const auto unseen = campaigns::unseen_bearing_modes(*campaign_test::parse_and_prepare(c));
   REQUIRE(unseen.size() == 1);
   CHECK(unseen[0].frequency_hz == Approx(39.44).epsilon(2e-3));
   CHECK(unseen[0].x_m == 20.0);
@@ -527,14 +527,14 @@ TEST_CASE("A deck mode that peaks over an elastic bearing and that no section se
   CHECK(status == 1);
   // Sections over the span's last quarter see it: the check is made — and fails, as the end reads more.
   c["outputs"] = {{"sections_m", {2.5, 10.0, 17.5, 20.0}}};
-  CHECK(campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
+  CHECK(campaigns::unseen_bearing_modes(*campaign_test::parse_and_prepare(c)).empty());
   const json all = campaign_test::run(c, "bearings-all", &status);
   CHECK((*campaign_test::verdict(all, "deck_acceleration"))["status"] == "fail");
   CHECK((*campaign_test::verdict(all, "deck_acceleration"))["value"].get<double>() > 3.5);
   // Rigid supports: nothing to see over them.
   c["bridge"].erase("supports");
   c["outputs"] = {{"sections_m", {10.0}}};
-  CHECK(campaigns::unseen_bearing_modes(*campaigns::prepare(campaigns::parse_campaign(c))).empty());
+  CHECK(campaigns::unseen_bearing_modes(*campaign_test::parse_and_prepare(c)).empty());
 }
 
 TEST_CASE("Sections that miss the deck's largest acceleration or deflection do not pass", "[campaigns][guards][sections]") {

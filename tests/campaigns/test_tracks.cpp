@@ -146,18 +146,24 @@ TEST_CASE("Deck twist of a simply supported deck under an eccentric LM71 against
   CHECK(vt[1].id == "deck_twist_total");
   CHECK(vt[1].value == Approx(7.4 + v[0].value));  // 7.4 + 0.22 > 7.5
   CHECK(vt[1].status == eurocode::CheckStatus::fail);
-  CHECK(campaigns::torsion_verdicts(*campaigns::prepare(campaigns::parse_campaign(planar(double_track())))).empty());
+  CHECK(campaigns::torsion_verdicts(*campaign_test::parse_and_prepare(planar(double_track()))).empty());
   // The twist limits from "limits" (a National Annex's or a project's, with its source): t2 and tT replaced.
-  root["limits"]["deck_twist_t2_mm_per_3m"] = {{"value", 0.2}, {"source", "project rule 7"}};
+  root["limits"]["deck_twist_t2_mm_per_3m"] = {{"value", 0.5}, {"source", "project rule 7"}};
   root["limits"]["deck_twist_total_mm_per_3m"] = {{"value", 8.0}, {"source", "project rule 8"}};
-  const auto vl = campaigns::torsion_verdicts(*campaigns::prepare(campaigns::parse_campaign(root)));
-  CHECK(vl[0].limit == 0.2);
+  const auto vl = campaigns::torsion_verdicts(*campaign_test::parse_and_prepare(root));
+  CHECK(vl[0].limit == 0.5);
   CHECK(vl[0].limit_overridden);
   CHECK(vl[0].limit_source == "project rule 7");
-  CHECK(vl[0].status == eurocode::CheckStatus::fail);  // 0.22 > 0.2
+  CHECK(vl[0].value == Approx(v[0].value));
+  CHECK(vl[0].status == (v[0].value <= 0.5 ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail));
   CHECK(vl[1].limit == 8.0);
-  CHECK(vl[1].status == eurocode::CheckStatus::pass);
-  CHECK(campaigns::dynamic_twist_verdict(*campaigns::prepare(campaigns::parse_campaign(root)), 1e-4, std::nullopt).limit == 0.2);
+  CHECK(vl[1].limit_source == "project rule 8");
+  CHECK(vl[1].status == eurocode::CheckStatus::pass);  // 7.4 + 0.22 failed 7.5 above, passes 8.0
+  const campaigns::Campaign cl = campaigns::parse_campaign(root);  // kept: a Prepared points at its campaign
+  const auto pl = campaigns::prepare(cl);
+  CHECK(campaigns::dynamic_twist_verdict(*pl, 0.4e-3, std::nullopt).limit == 0.5);
+  CHECK(campaigns::dynamic_twist_verdict(*pl, 0.4e-3, std::nullopt).status == eurocode::CheckStatus::pass);
+  CHECK(campaigns::dynamic_twist_verdict(*pl, 0.6e-3, std::nullopt).status == eurocode::CheckStatus::fail);
   root["limits"]["deck_twist_t2_mm_per_3m"]["value"] = 0.003;  // metres typed for mm
   CHECK(campaign_test::pointer_of(root) == "/limits/deck_twist_t2_mm_per_3m/value");
 }

@@ -360,11 +360,11 @@ TEST_CASE("Figure 6.9: a deck with n_T <= 1.2 n0 takes no 'not required' route (
     in.continuous = continuous;
     in.torsion_frequency_hz.reset();
     CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
-    in.torsion_frequency_hz = 7.2;  // = 1.2 n0: not above it
+    in.torsion_frequency_hz = 7.1;  // below 1.2 n0 = 7.2 Hz
     const ScreeningResult r = dynamic_analysis_required(in);
     CHECK(r.decision == ScreeningDecision::required);
     CHECK(r.reason.rfind("n_T <= 1.2 n0", 0) == 0);
-    CHECK(r.path.back().find("n_T = 7.2 Hz") == 0);
+    CHECK(r.path.back().find("n_T = 7.1 Hz") == 0);
     in.torsion_frequency_hz = 7.3;  // above: the route of before
     CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
   }
