@@ -318,7 +318,8 @@ static int write_whole_run_exports(const PipelineRun& run, const RunOptions& opt
     summary.json["provenance"] = run_provenance_of(campaign, summary, n_threads, opt);
     store.record_export(summary.json["provenance"],
                         summary.json.contains("verdicts") ? summary.json["verdicts"] : nlohmann::json(),
-                        summary.json.contains("uncertainty") ? summary.json["uncertainty"] : nlohmann::json());
+                        summary.json.contains("uncertainty") ? summary.json["uncertainty"] : nlohmann::json(),
+                        summary.json.contains("design_load_effects") ? summary.json["design_load_effects"] : nlohmann::json());
     write_file_atomically(dir / "summary.json", summary.json.dump(1) + "\n");
     if (!opt.junit_path.empty()) write_file_atomically(opt.junit_path, junit_xml(campaign, summary.verdicts));
 

@@ -270,7 +270,89 @@ DELETE FROM uncertain_runs; DELETE FROM uncertain_responses; DELETE FROM uncerta
   }
 }
 
-void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts, const nlohmann::json& uncertainty) {
+// Issue 39 item 3: summary.json's design_load_effects as a tidy table, one row per deck and section and per
+// deck and support (the Eq. (6.15) design values as summary.json has them, never recomputed), replaced at
+// every export (a resume or a merge rewrites it from its summary, never appends to it).
+void Store::record_design_load_effects(const nlohmann::json& dle) {
+  using json = nlohmann::json;
+  if (dle.is_object())
+    exec(R"sql(
+CREATE TABLE IF NOT EXISTS design_load_effects(kind TEXT NOT NULL, deck INTEGER NOT NULL, x_m REAL NOT NULL,
+  design_moment_Nm REAL, moment_governed_by TEXT, design_shear_N REAL, shear_governed_by TEXT,
+  models_moment_Nm REAL, models_shear_N REAL,
+  design_reaction_max_N REAL, reaction_max_governed_by TEXT, design_reaction_min_N REAL, reaction_min_governed_by TEXT,
+  uplift INTEGER, models_reaction_max_N REAL, models_reaction_min_N REAL, permanent_reaction_N REAL,
+  bearing_net_min_N REAL, bearing_uplift INTEGER, status TEXT NOT NULL, note TEXT NOT NULL, checksum TEXT,
+  PRIMARY KEY(kind, deck, x_m));)sql");
+  if (!has_table(db_, "design_load_effects")) return;
+  exec("DELETE FROM design_load_effects");
+  if (!dle.is_object() || !dle.contains("decks") || !dle["decks"].is_array()) return;
+  Statement ins(db_,
+                "INSERT INTO design_load_effects(kind, deck, x_m, design_moment_Nm, moment_governed_by, design_shear_N,"
+                " shear_governed_by, models_moment_Nm, models_shear_N, design_reaction_max_N, reaction_max_governed_by,"
+                " design_reaction_min_N, reaction_min_governed_by, uplift, models_reaction_max_N, models_reaction_min_N,"
+                " permanent_reaction_N, bearing_net_min_N, bearing_uplift, status, note)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  // A member of o, by name: a number, a string or a boolean, else NULL.
+  auto bind = [&](int i, const json& o, const char* k) {
+    const json* x = o.is_object() && o.contains(k) ? &o[k] : nullptr;
+    if (x && x->is_number()) sqlite3_bind_double(ins.s, i, x->get<double>());
+    else if (x && x->is_string()) ins.text(i, x->get<std::string>());
+    else if (x && x->is_boolean()) sqlite3_bind_int(ins.s, i, x->get<bool>() ? 1 : 0);
+    else sqlite3_bind_null(ins.s, i);
+  };
+  auto insert_row = [&] {
+    if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    seal_last_row(db_, sealed_table("design_load_effects"));
+  };
+  for (const json& deck : dle["decks"]) {
+    const json none = json::object();
+    for (const json& sec : deck.value("sections", json::array())) {
+      const json& d = sec.contains("design") && sec["design"].is_object() ? sec["design"] : none;
+      sqlite3_reset(ins.s);
+      sqlite3_clear_bindings(ins.s);
+      ins.text(1, "section");
+      bind(2, deck, "deck");
+      bind(3, sec, "x_m");
+      bind(4, d, "moment_Nm");
+      bind(5, d, "moment_governed_by");
+      bind(6, d, "shear_N");
+      bind(7, d, "shear_governed_by");
+      bind(8, sec, "static_moment_Nm");
+      bind(9, d, "shear_static_models_N");
+      bind(20, sec, "status");
+      std::string note = d.value("moment_note", "");
+      if (d.contains("shear_note")) note += (note.empty() ? "" : "; ") + d["shear_note"].get<std::string>();
+      ins.text(21, note);
+      insert_row();
+    }
+    for (const json& sup : deck.value("supports", json::array())) {
+      const json& d = sup.contains("design") && sup["design"].is_object() ? sup["design"] : none;
+      const json& up = sup.contains("bearing_uplift") ? sup["bearing_uplift"] : none;
+      sqlite3_reset(ins.s);
+      sqlite3_clear_bindings(ins.s);
+      ins.text(1, "support");
+      bind(2, deck, "deck");
+      bind(3, sup, "x_m");
+      bind(10, d, "reaction_max_N");
+      bind(11, d, "reaction_max_governed_by");
+      bind(12, d, "reaction_min_N");
+      bind(13, d, "reaction_min_governed_by");
+      bind(14, d, "uplift");
+      bind(15, sup, "reaction_max_N");
+      bind(16, sup, "reaction_min_N");
+      bind(17, sup, "permanent_reaction_N");
+      bind(18, up, "net_min_N");
+      bind(19, up, "uplift");
+      ins.text(20, sup.contains("design") && sup["design"].is_object() ? "info" : "not_checked");
+      bind(21, sup, "note");
+      insert_row();
+    }
+  }
+}
+
+void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts, const nlohmann::json& uncertainty,
+                          const nlohmann::json& design_load_effects) {
   using json = nlohmann::json;
   in_transaction([&] {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
@@ -319,6 +401,7 @@ void Store::record_export(const nlohmann::json& provenance, const nlohmann::json
       seal_last_row(db_, sealed_table("verdicts"));
     }
     if (uncertainty.is_object()) record_uncertainty(uncertainty);
+    record_design_load_effects(design_load_effects);
   });
 }
 

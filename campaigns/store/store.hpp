@@ -10,6 +10,11 @@
 //   verdicts(id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_cell,
 //            governing_speed_kmh, governing_variant, governing_x_m, governing_vehicle, note, checksum)   at export
 //   histories(key, csv, checksum)   the verdicts' governing cases always; every FE case with outputs.keep_histories
+//   design_load_effects(kind, deck, x_m, design_moment_Nm, moment_governed_by, design_shear_N, shear_governed_by,
+//            models_moment_Nm, models_shear_N, design_reaction_max_N, reaction_max_governed_by,
+//            design_reaction_min_N, reaction_min_governed_by, uplift, models_reaction_max_N,
+//            models_reaction_min_N, permanent_reaction_N, bearing_net_min_N, bearing_uplift, status, note,
+//            checksum)   at export (issue 39): summary.json's Eq. (6.15) design values per deck section and support
 //   views case_metrics (metrics with their case), envelope (max per group, train, band, metric,
 //   location, with its case and speed), governing_cases (each verdict's governing cell's cases)
 // Each finished case is committed in its own transaction (WAL journal), so a killed run loses at most
@@ -73,14 +78,18 @@ class Store {
   // With uncertain parameters (summary.json "uncertainty", issue 23) also the tables uncertain_runs(run,
   // parameter, pointer, value), uncertain_responses(check_id, run, value) and uncertainty(check_id,
   // estimate, value, lower, upper, n), replaced likewise.
+  // With summary.json "design_load_effects" (issue 39) also the table design_load_effects (one row per deck
+  // and section, kind "section", and per deck and support, kind "support"), replaced likewise.
   void record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts,
-                     const nlohmann::json& uncertainty = nlohmann::json());
+                     const nlohmann::json& uncertainty = nlohmann::json(),
+                     const nlohmann::json& design_load_effects = nlohmann::json());
 
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
   void exec(const std::string& sql) const;
   void record_uncertainty(const nlohmann::json& uncertainty);
+  void record_design_load_effects(const nlohmann::json& design_load_effects);
   void in_transaction(const std::function<void()>& body);  // BEGIN IMMEDIATE … COMMIT, rolled back on a throw
   void write_history(const std::string& key, const std::string& csv);
 };

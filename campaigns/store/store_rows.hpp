@@ -132,7 +132,7 @@ inline std::string stored_row_checksum(const Statement& q, int n) {
   return c.hex();
 }
 
-// The tidy tables written at export (verdicts, the uncertainty tables) and the columns their checksum
+// The tidy tables written at export (verdicts, the uncertainty tables, the design load effects) and the columns their checksum
 // covers; each row is sealed when written (seal_last_row) and verified by damage_of.
 struct TidyTable {
   const char* name;
@@ -147,6 +147,12 @@ constexpr TidyTable sealed_tables[] = {
     {"uncertain_runs", "run, parameter, pointer, value", 2},
     {"uncertain_responses", "check_id, run, value", 2},
     {"uncertainty", "check_id, estimate, value, lower, upper, n", 2},
+    {"design_load_effects",
+     "kind, deck, x_m, design_moment_Nm, moment_governed_by, design_shear_N, shear_governed_by, models_moment_Nm, "
+     "models_shear_N, design_reaction_max_N, reaction_max_governed_by, design_reaction_min_N, reaction_min_governed_by, "
+     "uplift, models_reaction_max_N, models_reaction_min_N, permanent_reaction_N, bearing_net_min_N, bearing_uplift, status, "
+     "note",
+     3},
 };
 inline int column_count(const char* columns) {
   int n = 1;

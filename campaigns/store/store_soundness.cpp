@@ -152,9 +152,11 @@ std::string damage_of(sqlite3* db) {
       Statement q(db, std::string("SELECT ") + t.columns + ", checksum FROM " + t.name + " ORDER BY rowid");
       const int n = column_count(t.columns);
       while (sqlite3_step(q.s) == SQLITE_ROW)
-        if (stored_row_checksum(q, n) != q.column_text(n))
-          tidy_note(std::string("table ") + t.name + ", row " + q.column_text(0) +
-                    (t.key_columns > 1 ? ", " + q.column_text(1) : "") + ": wrong checksum");
+        if (stored_row_checksum(q, n) != q.column_text(n)) {
+          std::string row = q.column_text(0);
+          for (int k = 1; k < t.key_columns; ++k) row += ", " + q.column_text(k);
+          tidy_note(std::string("table ") + t.name + ", row " + row + ": wrong checksum");
+        }
     }
     std::string damage;
     if (bad > 0) damage = std::to_string(bad) + " row" + (bad == 1 ? "" : "s") + " with a wrong checksum, the first " + first;
@@ -275,9 +277,18 @@ void refuse_not_a_store(const std::filesystem::path& file) {
   if (schema.rfind("viaduct-results/", 0) == 0) return;
   // Only Viaduct's tables and nothing in meta: a run killed while it created its store (the later checks
   // refuse rows that say nothing of their campaign).
-  static const std::set<std::string> ours = {"meta",         "cases",          "histories",           "metrics",
-                                             "verdicts",     "uncertain_runs", "uncertain_responses", "uncertainty",
-                                             "case_metrics", "envelope",       "governing_cases"};
+  static const std::set<std::string> ours = {"meta",
+                                             "cases",
+                                             "histories",
+                                             "metrics",
+                                             "verdicts",
+                                             "uncertain_runs",
+                                             "uncertain_responses",
+                                             "uncertainty",
+                                             "design_load_effects",
+                                             "case_metrics",
+                                             "envelope",
+                                             "governing_cases"};
   const bool only_ours = std::all_of(tables.begin(), tables.end(), [](const std::string& t) { return ours.count(t) > 0; });
   if (only_ours && !meta_rows) return;
   std::string list;

@@ -7,6 +7,7 @@
 
 #include "campaign_helpers.hpp"
 #include "campaigns/file/campaign.hpp"
+#include "campaigns/store/store.hpp"
 #include "eurocode/checks.hpp"
 #include "helpers.hpp"
 
@@ -28,6 +29,95 @@ json continuous_deck() {
           {"trains", {{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}, {"speeds", {{"kmh", {200, 250}}}}}}},
           {"checks", {{"deck", "ballasted"}, {"line_speed_kmh", 200}}},
           {"convergence", false}};
+}
+
+// The store campaign_test::run(…, name) left (temp_dir(name) would empty the folder).
+std::filesystem::path dle_run_store(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("viaduct-campaign-tests-" + std::to_string(::getpid())) / name / "out" /
+         "results.sqlite";
+}
+
+// Every row of a store's design_load_effects table (issue 39: the SQLite side of Eq. 6.15), keyed by
+// "kind deck x_m", each column as SQLite returns it (a number, a text or null).
+std::map<std::string, json> stored_design_rows(const std::filesystem::path& db) {
+  std::map<std::string, json> rows;
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  REQUIRE(sqlite3_prepare_v2(h, "SELECT * FROM design_load_effects", -1, &st, nullptr) == SQLITE_OK);
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    json r = json::object();
+    for (int i = 0; i < sqlite3_column_count(st); ++i) {
+      const std::string name = sqlite3_column_name(st, i);
+      switch (sqlite3_column_type(st, i)) {
+        case SQLITE_INTEGER: r[name] = static_cast<long long>(sqlite3_column_int64(st, i)); break;
+        case SQLITE_FLOAT: r[name] = sqlite3_column_double(st, i); break;
+        case SQLITE_NULL: r[name] = nullptr; break;
+        default: r[name] = reinterpret_cast<const char*>(sqlite3_column_text(st, i)); break;
+      }
+    }
+    const std::string key = r["kind"].get<std::string>() + " " + std::to_string(r["deck"].get<long long>()) + " " +
+                            json(r["x_m"].get<double>()).dump();
+    CHECK(rows.count(key) == 0);  // one row per deck and section / support
+    rows[key] = r;
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return rows;
+}
+
+// The store's design_load_effects rows are summary.json's values, member for member (the doubles exactly,
+// as both are written from the same numbers), one row for each section and support of every deck.
+void check_store_design_rows(const std::filesystem::path& db, const json& dle) {
+  const std::map<std::string, json> rows = stored_design_rows(db);
+  std::size_t n = 0;
+  auto same = [](const json& stored, const json& o, const char* k) {
+    INFO(k);
+    const json want = o.is_object() && o.contains(k) ? o[k] : json();
+    if (want.is_boolean()) CHECK(stored == (want.get<bool>() ? 1 : 0));
+    else if (want.is_number()) CHECK(stored.get<double>() == want.get<double>());
+    else CHECK(stored == want);
+  };
+  for (const json& deck : dle["decks"]) {
+    const std::string d = std::to_string(deck["deck"].get<int>());
+    for (const json& sec : deck["sections"]) {
+      const std::string key = "section " + d + " " + json(sec["x_m"].get<double>()).dump();
+      INFO(key);
+      REQUIRE(rows.count(key) == 1);
+      const json& r = rows.at(key);
+      same(r["design_moment_Nm"], sec["design"], "moment_Nm");
+      same(r["moment_governed_by"], sec["design"], "moment_governed_by");
+      same(r["design_shear_N"], sec["design"], "shear_N");
+      same(r["shear_governed_by"], sec["design"], "shear_governed_by");
+      same(r["models_moment_Nm"], sec, "static_moment_Nm");
+      same(r["models_shear_N"], sec["design"], "shear_static_models_N");
+      same(r["status"], sec, "status");
+      CHECK(r["design_reaction_max_N"].is_null());
+      CHECK(r["design_moment_Nm"].is_number());  // these campaigns' groups record every section
+      ++n;
+    }
+    for (const json& sup : deck["supports"]) {
+      const std::string key = "support " + d + " " + json(sup["x_m"].get<double>()).dump();
+      INFO(key);
+      REQUIRE(rows.count(key) == 1);
+      const json& r = rows.at(key);
+      same(r["design_reaction_max_N"], sup["design"], "reaction_max_N");
+      same(r["reaction_max_governed_by"], sup["design"], "reaction_max_governed_by");
+      same(r["design_reaction_min_N"], sup["design"], "reaction_min_N");
+      same(r["reaction_min_governed_by"], sup["design"], "reaction_min_governed_by");
+      same(r["uplift"], sup["design"], "uplift");
+      same(r["models_reaction_max_N"], sup, "reaction_max_N");
+      same(r["models_reaction_min_N"], sup, "reaction_min_N");
+      same(r["permanent_reaction_N"], sup, "permanent_reaction_N");
+      same(r["bearing_net_min_N"], sup["bearing_uplift"], "net_min_N");
+      same(r["bearing_uplift"], sup["bearing_uplift"], "uplift");
+      CHECK(r["status"] == "info");
+      CHECK(r["design_moment_Nm"].is_null());
+      ++n;
+    }
+  }
+  CHECK(rows.size() == n);
+  CHECK(campaigns::store_damage(db).empty());  // every row sealed
 }
 }  // namespace
 
@@ -157,6 +247,8 @@ TEST_CASE("Eq. 6.15 design moments of a small campaign against a hand computatio
   const json* eq = campaign_test::verdict(s, "hslm/dynamic_factor_eq_6_15_moment");
   REQUIRE(eq);
   CHECK((*eq)["status"] == "info");
+  // The design values in results.sqlite (issue 39 item 3): summary.json's, row for row.
+  check_store_design_rows(dle_run_store("design-load-effects"), dle);
 }
 
 TEST_CASE("checks.heavy_traffic adds SW/2 (not x alpha) and leaves every other campaign's hash alone",
@@ -307,6 +399,55 @@ TEST_CASE("A viaduct's design moments, shear and reactions per deck: its own sec
         }
   }
   CHECK(read == 4 * 2);
+  // The design values in results.sqlite, per deck (issue 39 item 3): summary.json's, row for row.
+  check_store_design_rows(dle_run_store("design-load-effects-viaduct"), s["design_load_effects"]);
+}
+
+TEST_CASE("The design_load_effects table is rewritten at every export, never appended, and its rows are sealed",
+          "[campaigns][design_load_effects][store]") {
+  const campaigns::Campaign c = campaigns::parse_campaign(continuous_deck());
+  const std::filesystem::path dir = campaign_test::temp_dir("design-load-effects-store");
+  const json sec = {{"x_m", 12.5},
+                    {"static_moment_Nm", 2.0e6},
+                    {"design",
+                     {{"moment_Nm", 3.0e6},
+                      {"moment_governed_by", "hslm/A1"},
+                      {"shear_N", 4.0e5},
+                      {"shear_governed_by", "LM71 x Phi"},
+                      {"shear_static_models_N", 3.5e5}}},
+                    {"status", "info"}};
+  const json sup = {{"x_m", 0.0},
+                    {"reaction_max_N", 9.0e5},
+                    {"reaction_min_N", -1.0e5},
+                    {"permanent_reaction_N", 1.4e6},
+                    {"bearing_uplift", {{"net_min_N", 1.3e6}, {"uplift", false}}},
+                    {"design", nullptr},
+                    {"note", "n"}};
+  json dle = {{"decks", {{{"deck", 1}, {"sections", {sec}}, {"supports", {sup}}}}}};
+  {
+    campaigns::Store store(dir, c, 0, false);
+    store.record_export(json::object(), json::array(), json(), dle);
+    store.record_export(json::object(), json::array(), json(), dle);  // a resume's or a merge's export again
+  }
+  const std::filesystem::path db = dir / "results.sqlite";
+  CHECK(campaign_test::sqlite_text(db, "SELECT COUNT(*) FROM design_load_effects") == "2");
+  CHECK(campaign_test::sqlite_double(db, "SELECT design_moment_Nm FROM design_load_effects WHERE kind = 'section'") == 3.0e6);
+  CHECK(campaign_test::sqlite_text(db, "SELECT status FROM design_load_effects WHERE kind = 'support'") == "not_checked");
+  CHECK(campaign_test::sqlite_text(db, "SELECT design_reaction_max_N IS NULL FROM design_load_effects WHERE kind = 'support'") ==
+        "1");
+  CHECK(campaign_test::sqlite_double(db, "SELECT bearing_net_min_N FROM design_load_effects WHERE kind = 'support'") == 1.3e6);
+  CHECK(campaigns::store_damage(db).empty());
+  // A changed design value is damage, named by its row.
+  CHECK(campaign_test::exec_sql(db, "UPDATE design_load_effects SET design_moment_Nm = 3.1e6 WHERE kind = 'section'").empty());
+  CHECK(campaigns::store_damage(db).find("table design_load_effects, row section, 1, 12.5: wrong checksum") != std::string::npos);
+  // An export without the design values (a stopped run) leaves no stale rows.
+  CHECK(campaign_test::exec_sql(db, "DELETE FROM design_load_effects").empty());
+  {
+    campaigns::Store store(dir, c, 0, false);
+    store.record_export(json::object(), json::array(), json(), dle);
+    store.record_export(json::object(), json::array());
+  }
+  CHECK(campaign_test::sqlite_text(db, "SELECT COUNT(*) FROM design_load_effects") == "0");
 }
 
 TEST_CASE("Issue 39 item 3: FE and modal groups record the same dynamic shear and reactions, and both reach Eq. 6.15",
