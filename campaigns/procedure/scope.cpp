@@ -90,7 +90,8 @@ std::vector<std::string> checks_it_cannot_make(const Campaign& c) {
   if (c.bridge.n_decks() > 1) {  // a viaduct (issue 39, docs/campaign.md "Viaducts")
     if (!c.checks.limits.deck_end_displacement_m)
       out.push_back(
-          "bridge/joint*/deck_end_displacement_between_decks: EN 1991-2 6.5.4.5.2 has no default limit; give "
+          "bridge/joint*/deck_end_displacement_between_decks, bridge/deck*/deck_end_displacement_abutment: EN 1991-2 "
+          "6.5.4.5.2 has no default limit; give "
           "limits.deck_end_displacement_m with its source");
   }
   if (c.bridge.has_lateral()) {  // EN 1990 A2.4.4.2.4 (issue 40): limits without a default, actions without one

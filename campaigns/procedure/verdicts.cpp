@@ -280,6 +280,7 @@ std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j)
 
 void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
 void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
+void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
 json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index,
                                 std::size_t gi, std::vector<eurocode::Verdict>& verdicts);
 
@@ -316,7 +317,10 @@ void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::
     if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
       j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"], verdicts));
   if (c.bridge.n_decks() > 1) lm71_viaduct_checks(p, verdicts);  // a viaduct (issue 39): the static checks per deck and joint
-  else lm71_bridge_checks(p, verdicts);
+  else {
+    lm71_bridge_checks(p, verdicts);
+    single_deck_end_displacement_checks(p, verdicts);  // issue 39: where the limit is given
+  }
   j["design_load_effects"] = design_load_effects_json(p, j["dynamic_factors"]);  // issue 39: Eq. (6.15) per section
 }
 
@@ -457,7 +461,19 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
   const std::vector<eurocode::DeckEndEffects> ends =
       eurocode::lm71_deck_end_effects(p.bare_of(0), c.checks.lm71_alpha, design_check_input(c).static_step_m);
   for (const eurocode::DeckEndEffects& de : ends) {
-    if (de.abutment) continue;  // the abutments' rotation is above, per deck
+    if (de.abutment) {
+      // The abutments' rotation is above, per deck; their end displacement relative to the embankment
+      // (EN 1991-2 6.5.4.5.2 applies at an abutment as at a joint), the deck's own Φ: as the joints'.
+      const int d = de.left_deck < 0 ? 0 : de.left_deck;
+      const double phi = Phi[static_cast<std::size_t>(d)];
+      eurocode::Verdict va = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::abutment,
+                                                                   eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
+      va.id = "bridge/deck" + std::to_string(d + 1) + "/" + va.id;
+      va.note += "; LM71 x alpha x Phi, static, bare deck; Phi = " + label(phi) + " (EN 1991-2 6.4.5.2, deck " +
+                 std::to_string(d + 1) + "'s, L_Phi its longest span); the deck end's own w, the embankment taken as fixed";
+      verdicts.push_back(std::move(va));
+      continue;
+    }
     const std::size_t l = static_cast<std::size_t>(de.left_deck);
     const double phi = std::max(Phi[l], Phi[l + 1]);
     const std::string joint = "joint" + std::to_string(de.left_deck + 1) + "-" + std::to_string(de.left_deck + 2);
@@ -503,6 +519,37 @@ void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdi
       vd.id = prefix + vd.id;
       if (has_bounds(c) && vd.governing) vd.governing->variant = c.variants[static_cast<std::size_t>(v)].name;
       verdicts.push_back(std::move(vd));
+    }
+  }
+}
+
+// A single deck's end displacement at its abutments (EN 1991-2 6.5.4.5.2, issue 39): the deck end's own w
+// under LM71 x alpha x Phi, static on the bare deck, the embankment taken as fixed — checked where the
+// campaign gives limits.deck_end_displacement_m with its source. Without it no verdict: the clause's values
+// are unconfirmed (eurocode/limits.hpp), and a not_checked one would make every single deck's run
+// incomplete (a viaduct's joints are not_checked without it already, and its abutments with them). Ids
+// "bridge/deck_end_displacement_abutment@x=…" (make_ids_unique), per bridge variant as lm71_bridge_checks.
+void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  if (!c.checks.limits.deck_end_displacement_m) return;
+  const eurocode::DesignCheckInput in = design_check_input(c);
+  const double phi = in.maintenance == eurocode::TrackMaintenance::careful
+                         ? eurocode::phi_2(in.determinant_length_m)   // Eq. (6.4)
+                         : eurocode::phi_3(in.determinant_length_m);  // Eq. (6.5)
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    const bool sample =  // an uncertain run's variant is one sample, not a bridge to verify (lm71_bridge_checks)
+        std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) { return g.variant == v && g.run >= 0; });
+    if (sample) continue;
+    const std::string prefix = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
+    for (const eurocode::DeckEndEffects& de :
+         eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, in.static_step_m)) {
+      eurocode::Verdict va = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::abutment,
+                                                                   eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
+      va.id = prefix + va.id;
+      if (has_bounds(c) && va.governing) va.governing->variant = c.variants[static_cast<std::size_t>(v)].name;
+      va.note += "; LM71 x alpha x Phi, static, bare deck; Phi = " + label(phi) +
+                 " (EN 1991-2 6.4.5.2); the deck end's own w, the embankment taken as fixed";
+      verdicts.push_back(std::move(va));
     }
   }
 }

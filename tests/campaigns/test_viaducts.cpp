@@ -327,12 +327,37 @@ TEST_CASE("A viaduct's joint step: checked against limits.deck_end_displacement_
   const double step = phi3 * e[1].displacement_m;
   CHECK(step == Approx(1.18 * 0.753e-3).epsilon(2e-3));
   const std::string id = "bridge/joint1-2/deck_end_displacement_between_decks";
+  // The abutments (EN 1991-2 6.5.4.5.2 at a deck end next to the embankment as at a joint): the deck end's own
+  // w = R_max / k by hand, R_max = LM71 with its first axle over the bearing, the 80 kN/m from 0.8 m past
+  // the fourth axle to the far end (simply supported 25 m: 1 506.2 kN), × Φ3.
+  const double L = 25.0, a_sum = 0.0 + 1.6 + 3.2 + 4.8, u0 = 4.8 + 0.8;
+  const double R_max = 250e3 * (4 - a_sum / L) + 80e3 * ((L - u0) - (L * L - u0 * u0) / (2 * L));
+  CHECK(R_max == Approx(1506.2e3).epsilon(1e-4));
+  const double abut = phi3 * R_max / 2e9;
+  CHECK(phi3 * e[0].displacement_m == Approx(abut).epsilon(2e-3));
+  const std::vector<std::string> abutments{"bridge/deck1/deck_end_displacement_abutment",
+                                           "bridge/deck2/deck_end_displacement_abutment"};
   {  // without the limit: its value, not_checked (the clause's 3 mm / 2 mm are not confirmed)
     const json s = campaign_test::run(soft, "viaduct-step-none");
     const json* v = verdict(s, id);
     REQUIRE(v);
     CHECK((*v)["status"] == "not_checked");
     CHECK((*v)["value"].get<double>() == Approx(step).epsilon(1e-9));
+    for (const std::string& a : abutments) {
+      INFO(a);
+      const json* va = verdict(s, a);
+      REQUIRE(va);
+      CHECK((*va)["status"] == "not_checked");
+      // Within 4e-3: LM71 is placed every 0.05 m (checks.static_step_m); at the far end (x = 50.1 m) that
+      // misses the first-axle-over-the-bearing position by a part of a step (0.34 % low, seen), never above.
+      CHECK((*va)["value"].get<double>() == Approx(abut).epsilon(4e-3));
+      CHECK((*va)["value"].get<double>() <= abut * (1 + 1e-9));
+      CHECK((*va)["note"].get<std::string>().find("limits.deck_end_displacement_m") != std::string::npos);
+      CHECK((*va)["clause"] == "EN 1991-2 6.5.4.5.2");
+    }
+    // At the first and the last deck end only (the deck ends at the joint are the joint's step).
+    CHECK((*verdict(s, abutments[0]))["governing"]["x_m"].get<double>() == Approx(0.0).margin(1e-9));
+    CHECK((*verdict(s, abutments[1]))["governing"]["x_m"].get<double>() == Approx(50.1));
   }
   for (const double limit : {2e-3, 0.5e-3}) {  // 2 mm passes the 0.89 mm step, 0.5 mm fails it
     json given = soft;
@@ -345,6 +370,14 @@ TEST_CASE("A viaduct's joint step: checked against limits.deck_end_displacement_
     CHECK((*v)["limit"].get<double>() == limit);
     CHECK((*v)["limit_source"] == "the railway's rule for this line (test)");
     CHECK(s["limits"]["deck_end_displacement_m"]["value"] == limit);
+    for (const std::string& a : abutments) {  // the abutments against the same limit
+      INFO(a);
+      const json* va = verdict(s, a);
+      REQUIRE(va);
+      CHECK((*va)["status"] == (limit > abut ? "pass" : "fail"));
+      CHECK((*va)["value"].get<double>() == Approx(abut).epsilon(4e-3));
+      CHECK((*va)["limit"].get<double>() == limit);
+    }
   }
   // Its source is mandatory, as every limit's; a value in mm is refused at its pointer.
   json unsourced = soft;
@@ -353,6 +386,53 @@ TEST_CASE("A viaduct's joint step: checked against limits.deck_end_displacement_
   json in_mm = soft;
   in_mm["limits"]["deck_end_displacement_m"] = {{"value", 2.0}, {"source", "2 mm typed as 2"}};
   CHECK(pointer_of(in_mm) == "/limits/deck_end_displacement_m/value");
+}
+
+TEST_CASE("A single deck's end displacement at its abutments: checked when the limit is given, no verdict without",
+          "[campaigns][viaduct][deck_end]") {
+  // One 25 m deck on 2 GN/m bearings, HSLM-A1 on the modal solver at one speed (a second of CPU).
+  json one = {{"schema", "viaduct-campaign/1"},
+              {"name", "one deck on bearings"},
+              {"bridge",
+               {{"spans_m", {25.0}},
+                {"EI_Nm2", 4.0e10},
+                {"mass_kg_per_m", 15000},
+                {"damping_ratio", 0.01},
+                {"element_m", 0.5},
+                {"supports", {{{"x_m", 0.0}, {"vertical", 2e9}}, {{"x_m", 25.0}, {"vertical", 2e9}}}}}},
+              {"trains", {{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}, {"speeds", {{"kmh", {200}}}}}}},
+              {"checks", {{"deck", "ballasted"}, {"line_speed_kmh", 160}}},
+              {"convergence", false}};
+  // By hand (as the joint-step test): R_max = 1 506.2 kN at either bearing, w = R_max / k, × Φ3(25 m).
+  const double L = 25.0, u0 = 5.6, phi3 = 2.16 / (std::sqrt(L) - 0.2) + 0.73;
+  const double R_max = 250e3 * (4 - 9.6 / L) + 80e3 * ((L - u0) - (L * L - u0 * u0) / (2 * L));
+  const double w = phi3 * R_max / 2e9;
+  auto abutment_verdicts = [](const json& s) {
+    std::vector<json> out;
+    for (const json& v : s["verdicts"])
+      if (v["id"].get<std::string>().rfind("bridge/deck_end_displacement_abutment", 0) == 0) out.push_back(v);
+    return out;
+  };
+  {  // without the limit: no verdict (the clause's values are unconfirmed; a single deck's outcome is unchanged)
+    const json s = campaign_test::run(one, "single-deck-end-none");
+    CHECK(abutment_verdicts(s).empty());
+  }
+  one["limits"]["deck_end_displacement_m"] = {{"value", 0.8e-3}, {"source", "the railway's rule for this line (test)"}};
+  const json s = campaign_test::run(one, "single-deck-end-limit");
+  const std::vector<json> v = abutment_verdicts(s);
+  REQUIRE(v.size() == 2);  // both ends, ids made unique by their x
+  CHECK(v[0]["id"] != v[1]["id"]);
+  for (const json& a : v) {
+    INFO(a.dump());
+    // Within 4e-3: the LM71 positions are scanned every 0.05 m (checks.static_step_m), which at x = 25 m
+    // misses the exact first-axle-over-the-bearing position by a part of a step (0.34 % low, seen).
+    CHECK(a["value"].get<double>() == Approx(w).epsilon(4e-3));
+    CHECK(a["value"].get<double>() <= w * (1 + 1e-9));     // a scan never exceeds the true maximum
+    CHECK(a["status"] == (w < 0.8e-3 ? "pass" : "fail"));  // 0.89 mm against 0.8 mm: fails
+    CHECK(a["limit_source"] == "the railway's rule for this line (test)");
+  }
+  CHECK(w > 0.8e-3);
+  CHECK(s["outcome"] == "fail");
 }
 
 TEST_CASE("A campaign's deck of segments: normalised with them, the track's mass on each, its own hash",
