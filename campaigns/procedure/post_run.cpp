@@ -7,6 +7,7 @@
 #include "campaigns/cases/case_metrics.hpp"
 #include "campaigns/procedure/guards.hpp"
 #include "campaigns/procedure/track_continuity.hpp"
+#include "campaigns/procedure/verdicts.hpp"
 #include "eurocode/damping.hpp"
 #include "input/json_input.hpp"
 
@@ -402,6 +403,10 @@ void post_run_checks(Summary& summary, const Prepared& prepared, const std::vect
   }
   add_hslm_set_check(summary, campaign);
   add_damping_source_check(summary, campaign);
+  if (campaign.bridge.n_decks() > 1) {  // issue 39: each deck's deck acceleration after the campaign's checks
+    reconcile_deck_accelerations(campaign, summary.verdicts);
+    summary.record_outcome();
+  }
   if (campaign.bridge.n_decks() > 1) {  // issue 39: each deck in the chain vs alone (informative)
     if (reruns.continuity_error) std::rethrow_exception(reruns.continuity_error);
     if (!reruns.continuity.is_null()) summary.json["track_continuity"] = reruns.continuity;

@@ -554,6 +554,30 @@ void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode
   }
 }
 
+// A viaduct's deck acceleration per deck (issue 39): "bridge/deck<d>/deck_acceleration", the largest over
+// the deck's own sections of every group's nominal cells (r.gov_deck), against the campaign's limit; the
+// campaign's "deck_acceleration" (the largest over every deck) stays the contract. A deck without a section
+// has no value: incomplete. Statuses follow reconcile_deck_accelerations.
+std::vector<eurocode::Verdict> per_deck_acceleration_verdicts(const Prepared& p, const CellReduction& r) {
+  const Campaign& c = *p.campaign;
+  std::vector<eurocode::Verdict> out;
+  for (std::size_t d = 0; d < r.gov_deck.size(); ++d) {
+    const Governing& gv = r.gov_deck[d];
+    eurocode::Verdict v = gv.found()
+                              ? eurocode::check_deck_acceleration(gv.value, c.checks.deck, governing_case(p, gv), c.checks.limits)
+                              : eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
+    v.id = "bridge/deck" + std::to_string(d + 1) + "/deck_acceleration";
+    if (!gv.found()) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.has_value = false;
+      v.utilisation = 0.0;
+    }
+    flag_contact_loss(v);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a repeated
 // id gets the section it was checked at.
 void make_ids_unique(std::vector<eurocode::Verdict>& verdicts) {
@@ -569,6 +593,7 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
                                                  const std::vector<const CaseResult*>& by_index, const CellReduction& r,
                                                  json& j) {
   std::vector<eurocode::Verdict> verdicts{deck_acceleration_verdict(p, r)};
+  for (auto& v : per_deck_acceleration_verdicts(p, r)) verdicts.push_back(std::move(v));  // a viaduct's (issue 39)
   if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
   if (auto v = speed_range_verdict(*p.campaign, j)) verdicts.push_back(*v);
   group_checks(p, cases, by_index, j, verdicts);
@@ -582,7 +607,65 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
     if (torsion.empty() || v.id != "deck_twist") verdicts.push_back(v);
   lateral_verdicts(*p.campaign, verdicts, j);  // issue 40: the lateral ones, where bridge.EI_lateral_Nm2 is given
   make_ids_unique(verdicts);
+  reconcile_deck_accelerations(*p.campaign, verdicts);
   return verdicts;
+}
+
+// The per-deck deck accelerations against the campaign's (issue 39). The campaign's verdict is the one its
+// post-run checks (speed refinement, the sections' coverage, the damping bracket, the HSLM set, the damping
+// source) examine and may raise or downgrade; a deck's own stored maximum can show a fail by itself, but a
+// pass only as far as those checks went:
+//   the deck the campaign's verdict governs on takes its value, governing case and status;
+//   another deck above the limit fails; at or below it, it passes where the campaign's verdict passes,
+//   takes the campaign's status where that is incomplete or unresolved (the reason holds for every deck), and
+//   is unresolved where the campaign's fails on another deck (the post-run checks run on a passing verdict
+//   only: this deck's peaks between the speeds analysed were not searched).
+// Idempotent: called when the verdicts are formed and after the post-run checks.
+void reconcile_deck_accelerations(const Campaign& c, std::vector<eurocode::Verdict>& verdicts) {
+  if (c.bridge.n_decks() < 2) return;
+  const auto all =
+      std::find_if(verdicts.begin(), verdicts.end(), [](const eurocode::Verdict& v) { return v.id == "deck_acceleration"; });
+  if (all == verdicts.end()) return;
+  const std::vector<DeckExtent> decks = deck_extents(c.bridge);
+  const int governs_on = all->has_value && all->governing && all->governing->x_m ? deck_of(c.bridge, *all->governing->x_m) : -1;
+  for (std::size_t d = 0; d < decks.size(); ++d) {
+    const std::string id = "bridge/deck" + std::to_string(d + 1) + "/deck_acceleration";
+    const auto v = std::find_if(verdicts.begin(), verdicts.end(), [&](const eurocode::Verdict& x) { return x.id == id; });
+    if (v == verdicts.end()) continue;
+    const std::string where = "deck " + std::to_string(d + 1) + " (x " + label(decks[d].x_begin_m) + " to " +
+                              label(decks[d].x_end_m) + " m): the largest over its sections of every group";
+    if (!v->has_value) {
+      v->status = eurocode::CheckStatus::incomplete;
+      v->note = where + ": no finite deck acceleration on this deck (no section on it, outputs.sections_m): not checked";
+      continue;
+    }
+    const std::string was = to_string(all->status);
+    if (static_cast<int>(d) == governs_on) {
+      v->value = all->value;
+      v->utilisation = all->utilisation;
+      v->governing = all->governing;
+      v->status = all->status;
+      v->note = where + "; the campaign's deck_acceleration governs on this deck: its value and status (" + was +
+                "), post-run checks included";
+      continue;
+    }
+    v->utilisation = v->value / v->limit;
+    v->note = where;
+    if (v->value > v->limit) {
+      v->status = eurocode::CheckStatus::fail;
+    } else if (all->status == eurocode::CheckStatus::pass) {
+      v->status = eurocode::CheckStatus::pass;
+      v->note += "; the campaign's deck_acceleration passes, post-run checks included";
+    } else if (all->status == eurocode::CheckStatus::fail) {
+      v->status = eurocode::CheckStatus::unresolved;
+      v->note += "; below the limit at the speeds analysed, but the campaign's deck_acceleration fails on deck " +
+                 std::to_string(governs_on + 1) +
+                 ": the post-run checks a pass needs (speed refinement, sections, damping bracket) were not made";
+    } else {
+      v->status = all->status;
+      v->note += "; as the campaign's deck_acceleration (" + was + "), whose reason holds for every deck";
+    }
+  }
 }
 
 }  // namespace viaduct::campaigns

@@ -19,6 +19,12 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
                                                  const std::vector<const CaseResult*>& by_index, const CellReduction& r,
                                                  nlohmann::json& j);
 
+// A viaduct's "bridge/deck<d>/deck_acceleration" verdicts (issue 39) against the campaign's "deck_acceleration"
+// (the one the post-run checks examine): the deck it governs on takes its value and status; another deck
+// fails above the limit and otherwise passes only where the campaign's passes (docs/campaign.md "Viaducts").
+// Idempotent; post_run_checks calls it again after its checks.
+void reconcile_deck_accelerations(const Campaign& c, std::vector<eurocode::Verdict>& verdicts);
+
 // A fractile p over the rail realisations is estimated only from R ≥ 1/(1 − p) of them; with fewer the note
 // the verdicts carry and summarise warns with. "" when the campaign has enough (or no random band set).
 std::string realisations_note(const Campaign& c);

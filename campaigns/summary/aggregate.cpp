@@ -390,6 +390,11 @@ void consider_governing(CellReduction& r, const Prepared& p, const std::vector<C
   if (parse_metric_name(col).metric == metric_name::deck_acceleration) {
     consider(r.gov_train[c0.group][c0.train]);
     consider(r.gov_all);
+    if (!r.gov_deck.empty())  // a viaduct (issue 39): each deck's own, its sections found by x along the line
+      if (const auto x = parse_metric_name(col).x_m) {
+        const int d = deck_of(p.campaign->bridge, *x);
+        if (d >= 0 && d < static_cast<int>(r.gov_deck.size())) consider(r.gov_deck[static_cast<std::size_t>(d)]);
+      }
   }
   if (col == metric_name::deck_twist) consider(r.twist);  // issue 40
   // Passenger comfort: b_v in the passenger vehicles only (EN 1990 A2.4.4.3; fact sheet [Vs]).
@@ -408,6 +413,7 @@ CellReduction reduce_cells(const Prepared& p, const std::vector<Case>& cases, co
   const Campaign& c = *p.campaign;
   CellReduction r;
   r.gov_train.resize(c.groups.size());
+  if (c.bridge.n_decks() > 1) r.gov_deck.resize(static_cast<std::size_t>(c.bridge.n_decks()));
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) r.gov_train[gi].resize(c.groups[gi].trains.size());
   const std::size_t n_runs = c.uncertain.runs.size();
   r.run_response.assign(2, std::vector<double>(n_runs, std::numeric_limits<double>::quiet_NaN()));

@@ -44,8 +44,9 @@ struct CellReduction {
   std::vector<std::tuple<int, int, int>> envelope_order;
   std::vector<std::vector<Governing>> gov_train;  // [group][train]: the deck acceleration's governing cell
   Governing gov_all, comfort;
-  Governing twist;               // a deck with torsion (issue 40): the dynamic deck twist's governing cell (FE, interaction)
-  bool comfort_columns = false;  // car-body accelerations exist (interaction), passenger or not
+  std::vector<Governing> gov_deck;  // a viaduct (issue 39): the deck acceleration's governing cell per deck, by section x
+  Governing twist;                  // a deck with torsion (issue 40): the dynamic deck twist's governing cell (FE, interaction)
+  bool comfort_columns = false;     // car-body accelerations exist (interaction), passenger or not
   std::vector<std::string> contact_loss;
   // Uncertain runs: [0] deck acceleration, [1] passenger comfort, per run (NaN: no value yet).
   std::vector<std::vector<double>> run_response;

@@ -1,5 +1,6 @@
 // A campaign on a viaduct of simply supported decks (issue 39): the FE groups run the whole chain, each
 // check is made per deck and per joint or said not made, and what cannot be made per deck is refused.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -289,6 +290,7 @@ TEST_CASE("A viaduct's modal group: the dynamic factors per deck, each with its 
   CHECK((*acc)["note"].get<std::string>().find("each deck alone in a modal one: governs on deck 1") != std::string::npos);
   CHECK_FALSE(verdict(s, "hslm/dynamic_factor"));                       // made, per deck
   CHECK_FALSE(verdict(s, "hslm/dynamic_factor_eq_6_15_displacement"));  // never the chain as one deck
+  std::vector<double> deck_peaks;
   for (int d = 0; d < 2; ++d) {
     const json alone = campaign_test::run(deck_alone_campaign(d), "viaduct-modal-deck" + std::to_string(d + 1));
     for (const char* which : {"displacement", "moment"}) {
@@ -303,7 +305,26 @@ TEST_CASE("A viaduct's modal group: the dynamic factors per deck, each with its 
     }
     // Its L/600 the bridge's per deck, as for FE groups.
     CHECK(verdict(s, "bridge/deck" + std::to_string(d + 1) + "/vertical_deflection"));
+    // Its deck acceleration (issue 39): the largest of the deck-alone campaign's cells over its sections, a run
+    // of its own; the campaign's deck_acceleration the largest of the decks'.
+    const json* acc_d = verdict(s, "bridge/deck" + std::to_string(d + 1) + "/deck_acceleration");
+    REQUIRE(acc_d);
+    double alone_peak = 0.0;
+    for (const json& cell : alone["cells"])
+      for (const auto& [name, m] : cell["metrics"].items())
+        if (campaigns::parse_metric_name(name).metric == campaigns::metric_name::deck_acceleration)
+          alone_peak = std::max(alone_peak, m["statistic"].get<double>());
+    REQUIRE(alone_peak > 0);
+    CHECK((*acc_d)["value"].get<double>() == Approx(alone_peak).epsilon(3e-3));
+    CHECK((*acc_d)["limit"] == (*acc)["limit"]);
+    CHECK(campaigns::deck_of(campaigns::parse_campaign(modal_viaduct()).bridge, (*acc_d)["governing"]["x_m"].get<double>()) == d);
+    CHECK((*acc_d)["value"].get<double>() <= (*acc)["value"].get<double>());
+    deck_peaks.push_back((*acc_d)["value"].get<double>());
+    // The status: above the limit a fail on its own; the governing deck's the campaign's.
+    if ((*acc_d)["value"].get<double>() > (*acc)["limit"].get<double>()) CHECK((*acc_d)["status"] == "fail");
+    if (d == 0) CHECK((*acc_d)["status"] == (*acc)["status"]);  // governs on deck 1 (above)
   }
+  CHECK(*std::max_element(deck_peaks.begin(), deck_peaks.end()) == (*acc)["value"].get<double>());
   // φ'dyn of every deck's sections in the group's entry, each named with its deck.
   REQUIRE(s["dynamic_factors"].size() == 1);
   const json& sections = s["dynamic_factors"][0]["trains"][0]["sections"];
