@@ -280,6 +280,7 @@ std::optional<eurocode::Verdict> speed_range_verdict(const Campaign& c, json& j)
 
 void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
 void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
+void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
 json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& cases, const std::vector<const CaseResult*>& by_index,
                                 std::size_t gi, std::vector<eurocode::Verdict>& verdicts);
 
@@ -316,7 +317,10 @@ void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::
     if (!p.modal[gi] && !c.groups[gi].speeds_m_per_s.empty() && c.groups[gi].run < 0)
       j["dynamic_factors"].push_back(fe_dynamic_factors_json(p, gi, j["cells"], verdicts));
   if (c.bridge.n_decks() > 1) lm71_viaduct_checks(p, verdicts);  // a viaduct (issue 39): the static checks per deck and joint
-  else lm71_bridge_checks(p, verdicts);
+  else {
+    lm71_bridge_checks(p, verdicts);
+    single_deck_end_displacement_checks(p, verdicts);  // issue 39: where the limit is given
+  }
   j["design_load_effects"] = design_load_effects_json(p, j["dynamic_factors"]);  // issue 39: Eq. (6.15) per section
 }
 
@@ -457,7 +461,19 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
   const std::vector<eurocode::DeckEndEffects> ends =
       eurocode::lm71_deck_end_effects(p.bare_of(0), c.checks.lm71_alpha, design_check_input(c).static_step_m);
   for (const eurocode::DeckEndEffects& de : ends) {
-    if (de.abutment) continue;  // the abutments' rotation is above, per deck
+    if (de.abutment) {
+      // The abutments' rotation is above, per deck; their end displacement relative to the embankment
+      // (EN 1991-2 6.5.4.5.2 applies at an abutment as at a joint), the deck's own Φ: as the joints'.
+      const int d = de.left_deck < 0 ? 0 : de.left_deck;
+      const double phi = Phi[static_cast<std::size_t>(d)];
+      eurocode::Verdict va = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::abutment,
+                                                                   eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
+      va.id = "bridge/deck" + std::to_string(d + 1) + "/" + va.id;
+      va.note += "; LM71 x alpha x Phi, static, bare deck; Phi = " + label(phi) + " (EN 1991-2 6.4.5.2, deck " +
+                 std::to_string(d + 1) + "'s, L_Phi its longest span); the deck end's own w, the embankment taken as fixed";
+      verdicts.push_back(std::move(va));
+      continue;
+    }
     const std::size_t l = static_cast<std::size_t>(de.left_deck);
     const double phi = std::max(Phi[l], Phi[l + 1]);
     const std::string joint = "joint" + std::to_string(de.left_deck + 1) + "-" + std::to_string(de.left_deck + 2);
@@ -507,6 +523,61 @@ void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdi
   }
 }
 
+// A single deck's end displacement at its abutments (EN 1991-2 6.5.4.5.2, issue 39): the deck end's own w
+// under LM71 x alpha x Phi, static on the bare deck, the embankment taken as fixed — checked where the
+// campaign gives limits.deck_end_displacement_m with its source. Without it no verdict: the clause's values
+// are unconfirmed (eurocode/limits.hpp), and a not_checked one would make every single deck's run
+// incomplete (a viaduct's joints are not_checked without it already, and its abutments with them). Ids
+// "bridge/deck_end_displacement_abutment@x=…" (make_ids_unique), per bridge variant as lm71_bridge_checks.
+void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  const Campaign& c = *p.campaign;
+  if (!c.checks.limits.deck_end_displacement_m) return;
+  const eurocode::DesignCheckInput in = design_check_input(c);
+  const double phi = in.maintenance == eurocode::TrackMaintenance::careful
+                         ? eurocode::phi_2(in.determinant_length_m)   // Eq. (6.4)
+                         : eurocode::phi_3(in.determinant_length_m);  // Eq. (6.5)
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    const bool sample =  // an uncertain run's variant is one sample, not a bridge to verify (lm71_bridge_checks)
+        std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) { return g.variant == v && g.run >= 0; });
+    if (sample) continue;
+    const std::string prefix = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
+    for (const eurocode::DeckEndEffects& de :
+         eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, in.static_step_m)) {
+      eurocode::Verdict va = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::abutment,
+                                                                   eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
+      va.id = prefix + va.id;
+      if (has_bounds(c) && va.governing) va.governing->variant = c.variants[static_cast<std::size_t>(v)].name;
+      va.note += "; LM71 x alpha x Phi, static, bare deck; Phi = " + label(phi) +
+                 " (EN 1991-2 6.4.5.2); the deck end's own w, the embankment taken as fixed";
+      verdicts.push_back(std::move(va));
+    }
+  }
+}
+
+// A viaduct's deck acceleration per deck (issue 39): "bridge/deck<d>/deck_acceleration", the largest over
+// the deck's own sections of every group's nominal cells (r.gov_deck), against the campaign's limit; the
+// campaign's "deck_acceleration" (the largest over every deck) stays the contract. A deck without a section
+// has no value: incomplete. Statuses follow reconcile_deck_accelerations.
+std::vector<eurocode::Verdict> per_deck_acceleration_verdicts(const Prepared& p, const CellReduction& r) {
+  const Campaign& c = *p.campaign;
+  std::vector<eurocode::Verdict> out;
+  for (std::size_t d = 0; d < r.gov_deck.size(); ++d) {
+    const Governing& gv = r.gov_deck[d];
+    eurocode::Verdict v = gv.found()
+                              ? eurocode::check_deck_acceleration(gv.value, c.checks.deck, governing_case(p, gv), c.checks.limits)
+                              : eurocode::check_deck_acceleration(0.0, c.checks.deck, std::nullopt, c.checks.limits);
+    v.id = "bridge/deck" + std::to_string(d + 1) + "/deck_acceleration";
+    if (!gv.found()) {
+      v.status = eurocode::CheckStatus::incomplete;
+      v.has_value = false;
+      v.utilisation = 0.0;
+    }
+    flag_contact_loss(v);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 // Verdict ids are keys (JUnit test names): design_checks names both end rotations alike, so a repeated
 // id gets the section it was checked at.
 void make_ids_unique(std::vector<eurocode::Verdict>& verdicts) {
@@ -522,6 +593,7 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
                                                  const std::vector<const CaseResult*>& by_index, const CellReduction& r,
                                                  json& j) {
   std::vector<eurocode::Verdict> verdicts{deck_acceleration_verdict(p, r)};
+  for (auto& v : per_deck_acceleration_verdicts(p, r)) verdicts.push_back(std::move(v));  // a viaduct's (issue 39)
   if (auto v = comfort_verdict(p, r, j)) verdicts.push_back(*v);
   if (auto v = speed_range_verdict(*p.campaign, j)) verdicts.push_back(*v);
   group_checks(p, cases, by_index, j, verdicts);
@@ -535,7 +607,65 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
     if (torsion.empty() || v.id != "deck_twist") verdicts.push_back(v);
   lateral_verdicts(*p.campaign, verdicts, j);  // issue 40: the lateral ones, where bridge.EI_lateral_Nm2 is given
   make_ids_unique(verdicts);
+  reconcile_deck_accelerations(*p.campaign, verdicts);
   return verdicts;
+}
+
+// The per-deck deck accelerations against the campaign's (issue 39). The campaign's verdict is the one its
+// post-run checks (speed refinement, the sections' coverage, the damping bracket, the HSLM set, the damping
+// source) examine and may raise or downgrade; a deck's own stored maximum can show a fail by itself, but a
+// pass only as far as those checks went:
+//   the deck the campaign's verdict governs on takes its value, governing case and status;
+//   another deck above the limit fails; at or below it, it passes where the campaign's verdict passes,
+//   takes the campaign's status where that is incomplete or unresolved (the reason holds for every deck), and
+//   is unresolved where the campaign's fails on another deck (the post-run checks run on a passing verdict
+//   only: this deck's peaks between the speeds analysed were not searched).
+// Idempotent: called when the verdicts are formed and after the post-run checks.
+void reconcile_deck_accelerations(const Campaign& c, std::vector<eurocode::Verdict>& verdicts) {
+  if (c.bridge.n_decks() < 2) return;
+  const auto all =
+      std::find_if(verdicts.begin(), verdicts.end(), [](const eurocode::Verdict& v) { return v.id == "deck_acceleration"; });
+  if (all == verdicts.end()) return;
+  const std::vector<DeckExtent> decks = deck_extents(c.bridge);
+  const int governs_on = all->has_value && all->governing && all->governing->x_m ? deck_of(c.bridge, *all->governing->x_m) : -1;
+  for (std::size_t d = 0; d < decks.size(); ++d) {
+    const std::string id = "bridge/deck" + std::to_string(d + 1) + "/deck_acceleration";
+    const auto v = std::find_if(verdicts.begin(), verdicts.end(), [&](const eurocode::Verdict& x) { return x.id == id; });
+    if (v == verdicts.end()) continue;
+    const std::string where = "deck " + std::to_string(d + 1) + " (x " + label(decks[d].x_begin_m) + " to " +
+                              label(decks[d].x_end_m) + " m): the largest over its sections of every group";
+    if (!v->has_value) {
+      v->status = eurocode::CheckStatus::incomplete;
+      v->note = where + ": no finite deck acceleration on this deck (no section on it, outputs.sections_m): not checked";
+      continue;
+    }
+    const std::string was = to_string(all->status);
+    if (static_cast<int>(d) == governs_on) {
+      v->value = all->value;
+      v->utilisation = all->utilisation;
+      v->governing = all->governing;
+      v->status = all->status;
+      v->note = where + "; the campaign's deck_acceleration governs on this deck: its value and status (" + was +
+                "), post-run checks included";
+      continue;
+    }
+    v->utilisation = v->value / v->limit;
+    v->note = where;
+    if (v->value > v->limit) {
+      v->status = eurocode::CheckStatus::fail;
+    } else if (all->status == eurocode::CheckStatus::pass) {
+      v->status = eurocode::CheckStatus::pass;
+      v->note += "; the campaign's deck_acceleration passes, post-run checks included";
+    } else if (all->status == eurocode::CheckStatus::fail) {
+      v->status = eurocode::CheckStatus::unresolved;
+      v->note += "; below the limit at the speeds analysed, but the campaign's deck_acceleration fails on deck " +
+                 std::to_string(governs_on + 1) +
+                 ": the post-run checks a pass needs (speed refinement, sections, damping bracket) were not made";
+    } else {
+      v->status = all->status;
+      v->note += "; as the campaign's deck_acceleration (" + was + "), whose reason holds for every deck";
+    }
+  }
 }
 
 }  // namespace viaduct::campaigns
