@@ -319,7 +319,7 @@ void group_checks(const Prepared& p, const std::vector<Case>& cases, const std::
   if (c.bridge.n_decks() > 1) lm71_viaduct_checks(p, verdicts);  // a viaduct (issue 39): the static checks per deck and joint
   else {
     lm71_bridge_checks(p, verdicts);
-    single_deck_end_displacement_checks(p, verdicts);  // issue 39: where the limit is given
+    single_deck_end_displacement_checks(p, verdicts);  // issue 39: where the deck ends move
   }
   j["design_load_effects"] = design_load_effects_json(p, j["dynamic_factors"]);  // issue 39: Eq. (6.15) per section
 }
@@ -531,7 +531,6 @@ void lm71_bridge_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdi
 // "bridge/deck_end_displacement_abutment@x=…" (make_ids_unique), per bridge variant as lm71_bridge_checks.
 void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
   const Campaign& c = *p.campaign;
-  if (!c.checks.limits.deck_end_displacement_m) return;
   const eurocode::DesignCheckInput in = design_check_input(c);
   const double phi = in.maintenance == eurocode::TrackMaintenance::careful
                          ? eurocode::phi_2(in.determinant_length_m)   // Eq. (6.4)
@@ -541,8 +540,13 @@ void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode
         std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) { return g.variant == v && g.run >= 0; });
     if (sample) continue;
     const std::string prefix = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
-    for (const eurocode::DeckEndEffects& de :
-         eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, in.static_step_m)) {
+    const std::vector<eurocode::DeckEndEffects> ends = eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, in.static_step_m);
+    // Deck ends on rigid bearings do not move: nothing to check. On elastic bearings (or past a bearing)
+    // they do, and without the limit the check is not_checked, naming its key: the run is incomplete.
+    if (!c.checks.limits.deck_end_displacement_m &&
+        std::all_of(ends.begin(), ends.end(), [](const eurocode::DeckEndEffects& de) { return de.displacement_m == 0.0; }))
+      continue;
+    for (const eurocode::DeckEndEffects& de : ends) {
       eurocode::Verdict va = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::abutment,
                                                                    eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
       va.id = prefix + va.id;

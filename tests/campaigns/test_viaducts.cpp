@@ -409,7 +409,7 @@ TEST_CASE("A viaduct's joint step: checked against limits.deck_end_displacement_
   CHECK(pointer_of(in_mm) == "/limits/deck_end_displacement_m/value");
 }
 
-TEST_CASE("A single deck's end displacement at its abutments: checked when the limit is given, no verdict without",
+TEST_CASE("A single deck's end displacement at its abutments: checked against the limit, not_checked without, none on rigid bearings",
           "[campaigns][viaduct][deck_end]") {
   // One 25 m deck on 2 GN/m bearings, HSLM-A1 on the modal solver at one speed (a second of CPU).
   json one = {{"schema", "viaduct-campaign/1"},
@@ -434,9 +434,22 @@ TEST_CASE("A single deck's end displacement at its abutments: checked when the l
       if (v["id"].get<std::string>().rfind("bridge/deck_end_displacement_abutment", 0) == 0) out.push_back(v);
     return out;
   };
-  {  // without the limit: no verdict (the clause's values are unconfirmed; a single deck's outcome is unchanged)
+  {  // without the limit (the clause's values are unconfirmed: no default): not_checked at both ends, naming
+     // the key, so the run is incomplete, never a pass that skipped the check
     const json s = campaign_test::run(one, "single-deck-end-none");
-    CHECK(abutment_verdicts(s).empty());
+    const std::vector<json> v = abutment_verdicts(s);
+    REQUIRE(v.size() == 2);
+    for (const json& a : v) {
+      CHECK(a["status"] == "not_checked");
+      CHECK(a["value"].get<double>() == Approx(w).epsilon(4e-3));
+      CHECK(a["note"].get<std::string>().find("limits.deck_end_displacement_m") != std::string::npos);
+    }
+    CHECK(s["outcome"] != "pass");
+  }
+  {  // on rigid bearings the deck's ends do not move: nothing to check, no verdict
+    json rigid = one;
+    rigid["bridge"].erase("supports");
+    CHECK(abutment_verdicts(campaign_test::run(rigid, "single-deck-end-rigid")).empty());
   }
   one["limits"]["deck_end_displacement_m"] = {{"value", 0.8e-3}, {"source", "the railway's rule for this line (test)"}};
   const json s = campaign_test::run(one, "single-deck-end-limit");
