@@ -279,6 +279,13 @@ void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>
       throw InputError(k.pointer("EI_lateral_Nm2"), std::string(deck.has_lateral() ? "found" : "missing") + " on deck " +
                                                         std::to_string(d + 1) +
                                                         ", expected EI_lateral_Nm2 on every deck of a viaduct or on none");
+    // One damping for the whole viaduct (one Rayleigh fit on its bending modes, one Table 6.6 row): a deck's own
+    // would be silently a different model, so it is refused by name rather than as an unknown key.
+    for (const char* key : {"damping_ratio", "damping_source", "bridge_type", "rayleigh_modes"})
+      if (k.has(key))
+        throw InputError(k.pointer(key), std::string("found in a deck, expected \"") + key +
+                                             "\" once beside \"decks\": one value for every deck of the viaduct (damping "
+                                             "and bridge type per deck are not modelled)");
     k.reject_unknown_keys(
         keys_with({"spans_m", "EI_Nm2", "mass_kg_per_m", "segments", "supports", "continuity", "EI_lateral_Nm2"}, allow_torsion,
                   {"GJ_Nm2", "torsional_inertia_kgm2_per_m"}));
