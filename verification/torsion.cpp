@@ -13,6 +13,7 @@
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 #include "eurocode/filter.hpp"
+#include "eurocode/trains.hpp"
 #include "verification/groups.hpp"
 
 namespace viaduct::verification {
@@ -213,6 +214,189 @@ CaseResult lm71_twist() {
   return r;
 }
 
+// The double-track 25 m deck of examples/double_track_torsion.json (issue 40 item 4): an open twin-girder
+// deck whose first torsional frequency (6 Hz) puts its second-order resonance v = n_T·D/2 at 194 km/h
+// under HSLM-A1 (D = 18 m), where no bending resonance lies (n0·D = 259, n0·D/2 = 130 km/h).
+struct DoubleTrackDeck {
+  double L = 25.0, EI = 3.8e10, mu = 15000.0, GJ = 1.35e10, Ip = 1.5e5, e = 2.35;
+};
+
+BridgeInput double_track_deck(bool torsion, double element_m = 0.5) {
+  const DoubleTrackDeck d;
+  BridgeInput b;
+  b.spans_m = {d.L};
+  b.EI_Nm2 = {d.EI};
+  b.mass_kg_per_m = {d.mu};
+  b.damping_ratio = 0.01;                        // EN 1991-2 Table 6.6: prestressed concrete, L ≥ 20 m
+  b.element_m = element_m;                       // the example's 0.5 m
+  b.rayleigh_mode_i = 1, b.rayleigh_mode_j = 3;  // the example's rayleigh_modes [1, 3]
+  if (torsion) {
+    b.GJ_Nm2 = {d.GJ};
+    b.torsional_inertia_kgm2_per_m = {d.Ip};
+    b.track_eccentricity_m = {-d.e, d.e};
+    b.loaded_track = 1;
+  }
+  return b;
+}
+
+// Free damped vibration of one mode over tau from state s.
+ModeState free_mode_after(const ModeState& s, double tau, double w, double z) {
+  const double wd = w * std::sqrt(1 - z * z), ex = std::exp(-z * w * tau);
+  const double A = s.q, B = (s.dq + z * w * s.q) / wd, c = std::cos(wd * tau), sn = std::sin(wd * tau);
+  const double q = ex * (A * c + B * sn), dq = ex * ((-z * w * A + wd * B) * c + (-z * w * B - wd * A) * sn);
+  return {q, dq, -2 * z * w * dq - w * w * q};
+}
+
+// A train of moving forces on the track at e of a simply supported deck with torsion: w + e·θ at x and its
+// acceleration at t = 0, dt, 2dt, ... (the leading axle enters at t = 0). Each mode is the sum of the
+// closed-form responses of the axles on the deck (forced_mode, from rest at the axle's entry) and one
+// free vibration that gathers, exactly, the states the axles left it at their exit (linear superposition:
+// the modal series of series_under_track for a whole train, at the cost of the axles on the deck only).
+// n_bending bending modes (2P/μL) sin(nπ(vt − d)/L), n_torsion torsional ones (2Pe/I_pL) sin(kπ(vt − d)/L),
+// damped by α/2ω + βω/2.
+struct TrainSeries {
+  std::vector<double> w, a;
+};
+TrainSeries train_series_under_track(const DoubleTrackDeck& d, const std::vector<Axle>& axles, double v, double x, double dt,
+                                     std::size_t n_steps, int n_bending, int n_torsion, double alpha_r, double beta_r) {
+  TrainSeries out;
+  out.w.assign(n_steps, 0.0), out.a.assign(n_steps, 0.0);
+  const double T = d.L / v;
+  struct Mode {
+    double w, z, F_per_N, shape, W;  // shape × the factor from the mode's coordinate to w + e·θ
+  };
+  std::vector<Mode> modes;
+  for (int n = 1; n <= n_bending; ++n) {
+    const double wb = std::pow(n * M_PI / d.L, 2) * std::sqrt(d.EI / d.mu);
+    modes.push_back(
+        {wb, alpha_r / (2 * wb) + beta_r * wb / 2, 2 / (d.mu * d.L), std::sin(n * M_PI * x / d.L), n * M_PI * v / d.L});
+  }
+  for (int k = 1; k <= n_torsion; ++k) {
+    const double wt = k * M_PI / d.L * std::sqrt(d.GJ / d.Ip);
+    modes.push_back({wt, alpha_r / (2 * wt) + beta_r * wt / 2, 2 * d.e / (d.Ip * d.L), d.e * std::sin(k * M_PI * x / d.L),
+                     k * M_PI * v / d.L});
+  }
+  for (const Mode& m : modes) {
+    if (!(m.z < 0.99)) continue;  // over-damped: its share is below the tolerance (as series_under_track)
+    ModeState free{0, 0, 0};
+    double t_free = 0.0;  // the time `free` holds
+    std::size_t next_exit = 0;
+    for (std::size_t i = 0; i < n_steps; ++i) {
+      const double t = static_cast<double>(i) * dt;
+      // The axles that left the deck by t hand their state to the free vibration.
+      while (next_exit < axles.size() && axles[next_exit].offset_m / v + T <= t) {
+        const double t_exit = axles[next_exit].offset_m / v + T;
+        free = free_mode_after(free, t_exit - t_free, m.w, m.z);
+        t_free = t_exit;
+        const ModeState s = forced_mode(T, m.F_per_N * axles[next_exit].load_N, m.W, m.w, m.z);
+        free.q += s.q, free.dq += s.dq;
+        ++next_exit;
+      }
+      ModeState sum = free_mode_after(free, t - t_free, m.w, m.z);
+      for (std::size_t j = next_exit; j < axles.size(); ++j) {
+        const double t_in = axles[j].offset_m / v;
+        if (t_in > t) break;  // offsets ascend
+        const ModeState s = forced_mode(t - t_in, m.F_per_N * axles[j].load_N, m.W, m.w, m.z);
+        sum.q += s.q, sum.ddq += s.ddq;
+      }
+      out.w[i] -= m.shape * sum.q, out.a[i] -= m.shape * sum.ddq;
+    }
+  }
+  return out;
+}
+
+CaseResult double_track_resonance() {
+  CaseResult r;
+  const DoubleTrackDeck d;
+  const double n0 = M_PI / (2 * d.L * d.L) * std::sqrt(d.EI / d.mu), nT = std::sqrt(d.GJ / d.Ip) / (2 * d.L);
+  r.purpose =
+      "The double-track 25 m deck of examples/double_track_torsion.json (EI = 3.8·10¹⁰ N·m², 15 000 kg/m, "
+      "GJ = 1.35·10¹⁰ N·m², I_p = 1.5·10⁵ kg·m²/m: n₀ = 4 Hz, n_T = 6 Hz; tracks at e = ±2.35 m, ζ = 1 % Rayleigh at "
+      "bending modes 1 and 3) under HSLM-A1 on track 1 at 195 km/h, its second-order torsional resonance "
+      "n_T·D/2: the FE deck acceleration under the loaded track, w + e·θ, band-limited at max(30 Hz, 1.5 n₀, n₃) "
+      "= 36 Hz, against a modal series of bending and torsional modes: on the example's 0.5 m elements within 2 % "
+      "(its mesh reads the peak about 1 % low), on 0.25 m within 1 %; and the same deck without torsion (planar, "
+      "read on its axis) well below it: a torsional resonance governs the deck acceleration.";
+  r.reference =
+      "Modal series written here for a whole train: each of 15 bending and 120 torsional sine modes the sum of the "
+      "closed-form responses of the axles on the deck, from rest at each axle's entry, and of one exact free "
+      "vibration that gathers the states the axles leave at their exit (30 and 240 modes change the peaks by "
+      "< 0.01 %); the FE model's α, β; the same zero-phase band limit on both (eurocode/filter.hpp).";
+  r.source =
+      "Frýba L. (1999), Vibration of Solids and Structures under Moving Loads, 3rd ed., §1.3 (bending), the same for "
+      "the twist; HSLM-A1: EN 1991-2 Table 6.3 [V2]; one track loaded: EN 1991-2 6.4.6; cut-off: EN 1990 "
+      "A2.4.4.2.1(4)P [Vs]";
+  const std::vector<Axle> axles = eurocode::hslm_a_axles(1);
+  const double v = 195.0 / 3.6, dt = 5e-4;
+  PassageInput in;
+  in.bridge = double_track_deck(true);
+  in.axles = axles;
+  in.speed_m_per_s = v;
+  in.solver.dt_s = dt;
+  in.solver.free_vibration_s = 0.5;
+  in.outputs.sections_m = {d.L / 2, d.L / 4};
+  const StructureModel m = StructureModel::build(in.bridge, std::nullopt);
+  const PassageResult res = run_moving_force_passage(m, in);
+  PassageInput flat_in = in;
+  flat_in.bridge = double_track_deck(false);
+  const StructureModel flat_m = StructureModel::build(flat_in.bridge, std::nullopt);
+  const PassageResult flat = run_moving_force_passage(flat_m, flat_in);
+  // max(30 Hz, 1.5 n0, n3): the third bending mode 9 n0 = 36 Hz above the third torsional one 3 n_T = 18 Hz.
+  eurocode::BandLimit lp{std::max({30.0, 1.5 * n0, 9 * n0, 3 * nT}), 1.0 / dt};
+  lp.at_rest_before = true;
+  const auto& h = res.history;
+  const std::size_t nc = h.columns.size(), rows = h.n_rows();
+  if (std::abs(h.values[nc] - dt) > 1e-12 * dt) throw std::runtime_error("the FE history is not sampled every step");
+  // The example's mesh (0.5 m) within 2 %, its halved mesh within 1 % (the FE converging on the series).
+  PassageInput fine_in = in;
+  fine_in.bridge = double_track_deck(true, 0.25);
+  fine_in.outputs.sections_m = {d.L / 2};
+  const PassageResult fine = run_moving_force_passage(StructureModel::build(fine_in.bridge, std::nullopt), fine_in);
+  Plot p{"Acceleration under the loaded track at mid-span, HSLM-A1 at 195 km/h, ≤ 36 Hz", "t [s]", "a [m/s²]"};
+  double torsion_peak = 0.0;
+  for (int s = 0; s < 2; ++s) {
+    const double x = in.outputs.sections_m[static_cast<std::size_t>(s)];
+    const TrainSeries ref =
+        train_series_under_track(d, axles, v, x, dt, rows, 15, 120, m.rayleigh().alpha_per_s, m.rayleigh().beta_s);
+    std::vector<double> fe_a;
+    double fe_w = 0, ref_w = 0;
+    for (std::size_t row = 0; row < rows; ++row) {
+      fe_a.push_back(h.values[row * nc + 3 + 4 * s]);
+      fe_w = std::max(fe_w, std::abs(h.values[row * nc + 1 + 4 * s])), ref_w = std::max(ref_w, std::abs(ref.w[row]));
+    }
+    const std::vector<double> fa = eurocode::band_limited(fe_a, lp), ra = eurocode::band_limited(ref.a, lp);
+    const std::string at = s == 0 ? "x = L/2" : "x = L/4";
+    add_check(r, "peak |a| ≤ 36 Hz under the loaded track, " + at + ", h = 0.5 m [m/s²]", eurocode::max_abs(fa),
+              eurocode::max_abs(ra), 0.02);
+    add_check(r, "peak |w| under the loaded track, " + at + ", h = 0.5 m [mm]", fe_w * 1e3, ref_w * 1e3, 0.01);
+    if (s == 0) {
+      torsion_peak = eurocode::max_abs(fa);
+      const auto& fh = fine.history;
+      const std::size_t fnc = fh.columns.size();
+      if (fh.n_rows() != rows) throw std::runtime_error("the two meshes' histories differ in length");
+      std::vector<double> fine_a;
+      for (std::size_t row = 0; row < rows; ++row) fine_a.push_back(fh.values[row * fnc + 3]);
+      add_check(r, "peak |a| ≤ 36 Hz under the loaded track, x = L/2, h = 0.25 m [m/s²]",
+                eurocode::max_abs(eurocode::band_limited(fine_a, lp)), eurocode::max_abs(ra), 0.01);
+      Curve fe_c{"FE, w + e·θ"}, ref_c{"modal series", true};
+      for (std::size_t k = 0; k < rows; k += 10)
+        fe_c.x.push_back(h.values[k * nc]), fe_c.y.push_back(fa[k]), ref_c.x.push_back(h.values[k * nc]),
+            ref_c.y.push_back(ra[k]);
+      p.curves = {fe_c, ref_c};
+    }
+  }
+  const auto& fh = flat.history;
+  std::vector<double> flat_a;
+  for (std::size_t row = 0; row < fh.n_rows(); ++row) flat_a.push_back(fh.values[row * fh.columns.size() + 3]);
+  const double flat_peak = eurocode::max_abs(eurocode::band_limited(flat_a, lp));
+  // Torsion governs: the planar deck's mid-span peak under 60 % of the torsional deck's (about 1.3 against 3).
+  add_check(r, "planar deck's peak |a(L/2)| / the deck with torsion's", flat_peak / torsion_peak, 0.6, 0.0, Criterion::at_most);
+  r.plots.push_back(p);
+  r.note = "Planar deck (no twist DOF, read on its axis): peak |a(L/2)| ≤ 36 Hz = " + std::to_string(flat_peak) +
+           " m/s²; with torsion, under the loaded track: " + std::to_string(torsion_peak) + " m/s².";
+  return r;
+}
+
 }  // namespace
 
 std::vector<VerificationCase> torsion_cases() {
@@ -221,6 +405,8 @@ std::vector<VerificationCase> torsion_cases() {
       {"torsion.eccentric_moving_force", "An eccentric moving force vs bending and torsional modes", group, false,
        eccentric_moving_force},
       {"torsion.lm71_twist", "Deck twist over 3 m under an eccentric LM71", group, false, lm71_twist},
+      {"torsion.double_track_resonance", "A double-track deck where a torsional resonance governs", group, false,
+       double_track_resonance},
   };
 }
 
