@@ -128,8 +128,8 @@ void prepare_models(const Campaign& c, Prepared& p) {
   } catch (const std::invalid_argument& e) {
     throw InputError(c.track ? "/track" : "/bridge", std::string("found a model the FE engine rejects: ") + e.what());
   }
-  p.acceleration_cutoff_hz = c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
-                                                                  : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz);
+  p.acceleration_cutoff_hz =
+      c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz : en_acceleration_cutoff_hz(c, 0);
   // Bounds: each variant's FE model, modal bridge and cut-off (its own n0 and n3).
   const int nv = static_cast<int>(c.variants.size());
   p.variant_fe.resize(static_cast<std::size_t>(nv));
@@ -143,8 +143,7 @@ void prepare_models(const Campaign& c, Prepared& p) {
     } catch (const std::invalid_argument& e) {
       throw InputError("/bounds", std::string("found a bridge variant the FE engine rejects: ") + e.what());
     }
-    if (!(c.outputs.acceleration_cutoff_hz > 0))
-      p.variant_cutoff_hz[v] = eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]);
+    if (!(c.outputs.acceleration_cutoff_hz > 0)) p.variant_cutoff_hz[v] = en_acceleration_cutoff_hz(c, v);
   }
   // A deck of several tracks (issue 40): each variant's model with each further track loaded.
   if (n_tracks(c) > 1) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "engine/coupled_passage.hpp"
+#include "engine/modes.hpp"
 #include "input/json_input.hpp"
 #include "model_file/model_json.hpp"
 #include "engine/structure.hpp"
@@ -159,6 +160,12 @@ BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInp
   return b;
 }
 
+double en_acceleration_cutoff_hz(const Campaign& c, int v) {
+  const std::size_t i = static_cast<std::size_t>(v);
+  const double n3_t = i < c.variant_n3_torsion_hz.size() ? c.variant_n3_torsion_hz[i] : 0.0;
+  return eurocode::acceleration_cutoff_hz(c.variant_n0_hz.at(i), std::max(c.variant_n3_hz.at(i), n3_t));
+}
+
 BridgeInput variant_bridge(const Campaign& c, int v) {
   const BridgeVariant& bv = c.variants.at(static_cast<std::size_t>(v));
   if (bv.overrides) return bv.bridge;
@@ -188,7 +195,7 @@ void check_campaign_extent(const Campaign& c, const json& root, const std::strin
   const double n0_max = *std::max_element(c.variant_n0_hz.begin(), c.variant_n0_hz.end());
   double cutoff_max = 0.0;  // the highest EN cut-off of any variant: the modal solver's top frequency
   for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v)
-    cutoff_max = std::max(cutoff_max, eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]));
+    cutoff_max = std::max(cutoff_max, en_acceleration_cutoff_hz(c, static_cast<int>(v)));
   const double rail = c.bridge.length_m() + (c.track ? c.track->approach_m + c.track->after_m : 0.0);
   for (const TrainGroup& g : c.groups) {
     if (g.speeds_m_per_s.empty() || g.variant != 0) continue;  // variants share the nominal geometry
@@ -352,8 +359,7 @@ void check_acceleration_cutoff(const Campaign& c) {
   const double cut = c.outputs.acceleration_cutoff_hz;
   if (cut == 0.0) return;  // the EN cut-off of each variant
   double en = 0.0;
-  for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v)
-    en = std::max(en, eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]));
+  for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v) en = std::max(en, en_acceleration_cutoff_hz(c, static_cast<int>(v)));
   if (cut < en)
     throw InputError("/outputs/acceleration_cutoff_hz",
                      "found " + format_number(cut) +
@@ -361,6 +367,34 @@ void check_acceleration_cutoff(const Campaign& c) {
                          "1.5 n0, n3) = " +
                          format_number(en) + " Hz of this bridge (EN 1990 A2.4.4.2.1(4)P): a lower one removes " +
                          "deck response the check must keep");
+}
+
+// A deck with torsion (issue 40): the third of the lowest modes with more than half their energy in the
+// deck's twist (as lowest_torsional_mode, campaigns/cases/cases.hpp, picks n_T), of the FE model as track 0
+// loads it; a viaduct's decks each alone and bare (their polar moment holds the track's), the highest. 0 on a
+// planar deck, or where the model has fewer than three such modes.
+double third_torsional_of_model(const StructureModel& m) {
+  if (m.deck_twist_mass().rows() == 0) return 0.0;
+  for (int n = 24;; n *= 2) {
+    const int k_max = std::min(n, m.n_dofs() - 1);
+    const ModalResult modes = compute_modes(m.stiffness(), m.mass(), k_max);
+    int found = 0;
+    for (int k = 0; k < k_max; ++k) {
+      const Eigen::VectorXd phi = modes.shapes.col(k);
+      if (phi.dot(m.deck_twist_mass() * phi) > 0.5 && ++found == 3) return modes.frequencies_hz[static_cast<std::size_t>(k)];
+    }
+    if (k_max == m.n_dofs() - 1) return 0.0;
+  }
+}
+
+double third_torsional_hz(const Campaign& c, int v) {
+  const BridgeInput b = track_bridge(c, v, 0);
+  if (!b.has_torsion()) return 0.0;
+  if (b.n_decks() == 1) return third_torsional_of_model(StructureModel::build(b, variant_track(c, v)));
+  double f = 0.0;
+  for (int d = 0; d < b.n_decks(); ++d)
+    f = std::max(f, third_torsional_of_model(StructureModel::build(deck_alone(b, d), std::nullopt)));
+  return f;
 }
 
 // n0 and n3 of each bridge variant with the track's mass (every group's bridge): Eurocode speed ranges
@@ -393,6 +427,7 @@ void bridge_frequencies(Campaign& c) {
       }
       c.variant_n0_hz.push_back(n0);
       c.variant_n3_hz.push_back(n3);
+      c.variant_n3_torsion_hz.push_back(third_torsional_hz(c, v));
       // The default basis stops at the EN cut-off (a viaduct's: each deck's own, as its modal groups keep them).
       c.variant_en_modes.push_back(en_modes);
       if (v == 0 && mb.n_decks() > 1) {
@@ -437,6 +472,8 @@ static void choose_time_steps(Campaign& c) {
   double f_cut = c.outputs.acceleration_cutoff_hz;
   for (int v = 0; v < static_cast<int>(c.variants.size()); ++v)
     f_cut = std::max(f_cut, bare_deck_cutoff_hz(bending_deck(variant_bridge(c, v))));
+  // A deck with torsion (issue 40): its third torsional mode is in the cut-off (en_acceleration_cutoff_hz).
+  for (double n3_t : c.variant_n3_torsion_hz) f_cut = std::max(f_cut, n3_t);
   double shortest = 0.0;
   auto take = [&](double lambda) {
     if (lambda > 0) shortest = shortest > 0 ? std::min(shortest, lambda) : lambda;

@@ -181,8 +181,11 @@ struct Campaign {
   // on every variant, as a group of its own named "<group>@<variant>" (docs/eurocode.md).
   std::vector<BridgeVariant> variants = {BridgeVariant{}};
   std::vector<double> variant_n0_hz, variant_n3_hz;  // per variant, with the track's mass
-  std::vector<double> deck_n0_hz;                    // a viaduct (issue 39): each deck's own n0 alone, with the track's mass
-  std::vector<int> variant_en_modes;                 // per variant: its modes up to the EN 1990 A2.4.4.2.1(4)P cut-off
+  // A deck with torsion (issue 40), per variant: its third torsional frequency (the third mode with most of its
+  // energy in the deck's twist), 0 without torsion; with n3 in the cut-off (en_acceleration_cutoff_hz).
+  std::vector<double> variant_n3_torsion_hz;
+  std::vector<double> deck_n0_hz;     // a viaduct (issue 39): each deck's own n0 alone, with the track's mass
+  std::vector<int> variant_en_modes;  // per variant: its modes up to the EN 1990 A2.4.4.2.1(4)P cut-off
   // Uncertain parameters (issue 23): their runs are variants (and groups "<group>@<run>") after the bounds.
   UncertainSpec uncertain;
   // Derived: the frequencies of the bridge as every group sees it (the deck's mass plus the track's
@@ -213,6 +216,11 @@ struct Campaign {
 // A deck with torsion (issue 40): its bending alone (the twist DOFs dropped; the bare deck's bending and
 // torsion are uncoupled), for n0, n3, the EN cut-off and the modal groups' bridge (modal_bridge drops them too).
 BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInput>& track);
+// EN 1990 A2.4.4.2.1(4)P's cut-off max(30 Hz, 1.5 n0, n3) of variant v. A deck with torsion (issue 40): n3
+// the higher of its third bending and its third torsional frequency, so that three modes of each kind of
+// the member's vertical motion under a track, w and e·φ, are kept (never below the planar deck's cut-off;
+// docs/eurocode.md). A planar deck: acceleration_cutoff_hz(n0, n3) exactly.
+double en_acceleration_cutoff_hz(const Campaign& c, int v);
 BridgeInput bending_deck(const BridgeInput& bridge);
 // A viaduct's spans along the line (issue 39): the x of each span's start (the joint gaps counted), and the
 // deck (0-based) a section x lies on (0 on one deck).

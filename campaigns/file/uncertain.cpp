@@ -574,6 +574,7 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
     c.variants.push_back(v);
     c.variant_n0_hz.push_back(rc.n0_hz);
     c.variant_n3_hz.push_back(rc.n3_hz);
+    c.variant_n3_torsion_hz.push_back(rc.variant_n3_torsion_hz.empty() ? 0.0 : rc.variant_n3_torsion_hz[0]);
     const int vi = static_cast<int>(c.variants.size()) - 1;
     for (std::size_t g = 0; g < n_groups; ++g) {
       TrainGroup grp = rc.groups.at(g);

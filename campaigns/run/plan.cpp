@@ -137,10 +137,9 @@ TrainCost train_cost(const PlanContext& x, const TrainGroup& g, const std::vecto
   if (g.solver == GroupSolver::modal) {
     // The group's own bridge variant (a lower n0 keeps more modes up to the same cut-off).
     const std::size_t v = static_cast<std::size_t>(g.variant);
-    const double n0_v = c.variant_n0_hz.size() > v ? c.variant_n0_hz[v] : c.n0_hz;
     const double cutoff_v = c.outputs.acceleration_cutoff_hz > 0 || c.variant_n3_hz.size() <= v
                                 ? x.cutoff_hz
-                                : eurocode::acceleration_cutoff_hz(n0_v, c.variant_n3_hz[v]);
+                                : en_acceleration_cutoff_hz(c, static_cast<int>(v));
     const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_v;
     const double modes = modes_the_run_keeps(c, g);
     tc.dofs = static_cast<int>(modes);
@@ -205,8 +204,7 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
   const PlanContext x{c,
                       fe,
                       fe.running_beam().x_end() - fe.running_beam().x_begin(),
-                      c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz
-                                                           : eurocode::acceleration_cutoff_hz(c.n0_hz, c.n3_hz),
+                      c.outputs.acceleration_cutoff_hz > 0 ? c.outputs.acceleration_cutoff_hz : en_acceleration_cutoff_hz(c, 0),
                       static_cast<double>(c.outputs.sections_m.size()),
                       p.threads,
                       block_size};

@@ -216,6 +216,13 @@ void summary_head(const Prepared& p, const std::vector<Case>& cases, const std::
                       "n0, n3 and the modal groups use the structure's mass plus the track's (rails, sleepers, ballast on "
                       "the deck); the FE and interaction groups carry the same track mass as their track model's DOFs: "
                       "counted once"}};
+  // A deck with torsion (issue 40): its third torsional frequency beside n3, both in the cut-off (n3 the higher).
+  if (c.bridge.has_torsion() && !c.variant_n3_torsion_hz.empty()) {
+    j["bridge"]["n3_torsion_hz"] = c.variant_n3_torsion_hz[0];
+    j["bridge"]["cutoff_note"] =
+        "max(30 Hz, 1.5 n0, n3) with n3 the higher of the third bending (n3_hz) and the third torsional (n3_torsion_hz) "
+        "frequency: three modes of each of w and e·phi under a track kept (docs/eurocode.md)";
+  }
   j["limits"] = eurocode::to_json(c.checks.limits);  // every limit used, with its source (issue 17)
   j["screening"] = screening_json(p);
   if (has_bounds(c)) {

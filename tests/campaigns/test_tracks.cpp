@@ -314,3 +314,37 @@ TEST_CASE("L/600 on a deck with torsion reads w + e·φ under the loaded track",
   campaigns::deflection_under_tracks(*campaigns::prepare(flat), vf);
   CHECK(vf[static_cast<std::size_t>(it - v.begin())].value == it->value);
 }
+
+TEST_CASE("A deck with torsion: its third torsional frequency beside n3 in the EN cut-off, a planar deck's unchanged",
+          "[campaigns][torsion][cutoff]") {
+  // The example's deck: n3 = 9 n0 = 36 Hz in bending above 3 n_T = 18 Hz: the cut-off the planar deck's.
+  const campaigns::Campaign ex = campaigns::parse_campaign(double_track({195}));
+  const campaigns::Campaign flat = campaigns::parse_campaign(planar(double_track({195})));
+  REQUIRE(ex.variant_n3_torsion_hz.size() == 1);
+  CHECK(ex.variant_n3_torsion_hz[0] == Approx(3 * 6.0).epsilon(5e-3));  // (3/2L)·√(GJ/I_p), 0.5 m elements
+  CHECK(flat.variant_n3_torsion_hz.at(0) == 0.0);
+  const double planar_cut = eurocode::acceleration_cutoff_hz(flat.n0_hz, flat.n3_hz);
+  CHECK(campaigns::prepare(flat)->acceleration_cutoff_hz == planar_cut);  // bit for bit
+  CHECK(campaigns::prepare(ex)->acceleration_cutoff_hz == planar_cut);
+  // A torsionally stiffer deck: n_T = 15 Hz, its third torsional mode 45 Hz above the third bending one.
+  const double L = 25.0, Ip = 150000.0, nT = 15.0;
+  json stiff = double_track({195});
+  stiff["bridge"]["GJ_Nm2"] = std::pow(2 * L * nT, 2) * Ip;
+  const campaigns::Campaign s = campaigns::parse_campaign(stiff);
+  CHECK(s.n3_hz == Approx(flat.n3_hz));  // n3 stays the bending one
+  REQUIRE(s.variant_n3_torsion_hz.size() == 1);
+  CHECK(s.variant_n3_torsion_hz[0] == Approx(3 * nT).epsilon(5e-3));
+  CHECK(s.variant_n3_torsion_hz[0] > planar_cut);
+  const auto ps = campaigns::prepare(s);
+  CHECK(ps->acceleration_cutoff_hz == s.variant_n3_torsion_hz[0]);
+  CHECK(campaigns::en_acceleration_cutoff_hz(s, 0) == s.variant_n3_torsion_hz[0]);
+  // A band limit below it is refused there, as below the bending cut-off (the planar deck takes it).
+  stiff["outputs"]["acceleration_cutoff_hz"] = 40.0;
+  CHECK(campaign_test::pointer_of(stiff) == "/outputs/acceleration_cutoff_hz");
+  json flat40 = planar(double_track({195}));
+  flat40["outputs"]["acceleration_cutoff_hz"] = 40.0;
+  CHECK(campaign_test::pointer_of(flat40) == "(accepted)");
+  // The time step resolves it (1/(120 f_cut) of the highest cut-off).
+  CHECK(s.solver.dt_s <= 1.0 / (120 * s.variant_n3_torsion_hz[0]) * (1 + 1e-12));
+  CHECK(flat.solver.dt_s > s.solver.dt_s);
+}
