@@ -11,8 +11,56 @@ namespace viaduct::campaigns {
 
 using json = nlohmann::json;
 
+namespace {
+// In place of the planar model's two lateral entries, where the first stood.
+void replace_planar_lateral_entries(std::vector<eurocode::Verdict>& verdicts, const std::vector<eurocode::Verdict>& out) {
+  auto planar = [](const eurocode::Verdict& v) {
+    return v.status == eurocode::CheckStatus::not_checkable_in_planar_model &&
+           (v.id == "lateral_frequency" || v.id == "transverse_deflection");
+  };
+  auto at = std::find_if(verdicts.begin(), verdicts.end(), planar);
+  const std::ptrdiff_t pos = at - verdicts.begin();
+  verdicts.erase(std::remove_if(verdicts.begin(), verdicts.end(), planar), verdicts.end());
+  verdicts.insert(verdicts.begin() + std::min<std::ptrdiff_t>(pos, static_cast<std::ptrdiff_t>(verdicts.size())), out.begin(),
+                  out.end());
+}
+
+// A deck with torsion but no EI_lateral_Nm2 (issue 40): the model is no longer planar, so the lateral checks
+// are inputs missing, not beyond the model: not_checked, the note naming the keys that make them.
+std::vector<eurocode::Verdict> lateral_inputs_missing(const Campaign& c) {
+  const bool multi = c.bridge.n_decks() > 1;
+  eurocode::Verdict f;
+  f.id = "lateral_frequency";
+  f.quantity = "first lateral natural frequency of the span";
+  f.unit = "Hz";
+  f.clause = "EN 1990 A2.4.4.2.4(3)";
+  f.status = eurocode::CheckStatus::not_checked;
+  f.has_value = false;
+  f.limit_unverified = true;
+  f.note =
+      "no bridge.EI_lateral_Nm2: give the deck's lateral bending stiffness (one per span) and limits.lateral_frequency_hz "
+      "with its source to check it";
+  eurocode::Verdict t;
+  t.id = "transverse_deflection";
+  t.quantity = "change of angle and radius of curvature of the deck in plan";
+  t.unit = "rad, m";
+  t.clause = "EN 1990 A2.4.4.2.4(2), Table A2.8";
+  t.status = eurocode::CheckStatus::not_checked;
+  t.has_value = false;
+  t.limit_unverified = true;
+  t.note = std::string(
+               "no bridge.EI_lateral_Nm2: give the deck's lateral bending stiffness (one per span), the lateral "
+               "actions (checks.lateral_actions) and limits.transverse_angle_rad and limits.") +
+           (multi ? "transverse_radius_multi_deck_m" : "transverse_radius_single_deck_m") + " with their sources to check it";
+  return {f, t};
+}
+}  // namespace
+
 void lateral_verdicts(const Campaign& c, std::vector<eurocode::Verdict>& verdicts, json& j) {
-  if (!c.bridge.has_lateral()) return;
+  if (!c.bridge.has_lateral()) {
+    if (c.bridge.has_torsion()) replace_planar_lateral_entries(verdicts, lateral_inputs_missing(c));
+    return;
+  }
   const BridgeInput lateral = lateral_beam(c.bridge, c.track_mass_on_deck_kg_per_m);
   const int n = lateral.n_decks();
   const bool viaduct = n > 1;
@@ -102,16 +150,7 @@ void lateral_verdicts(const Campaign& c, std::vector<eurocode::Verdict>& verdict
     }
   }
   j["lateral"] = lat;
-  // In place of the planar model's two entries, where the first stood.
-  auto planar = [](const eurocode::Verdict& v) {
-    return v.status == eurocode::CheckStatus::not_checkable_in_planar_model &&
-           (v.id == "lateral_frequency" || v.id == "transverse_deflection");
-  };
-  auto at = std::find_if(verdicts.begin(), verdicts.end(), planar);
-  const std::ptrdiff_t pos = at - verdicts.begin();
-  verdicts.erase(std::remove_if(verdicts.begin(), verdicts.end(), planar), verdicts.end());
-  verdicts.insert(verdicts.begin() + std::min<std::ptrdiff_t>(pos, static_cast<std::ptrdiff_t>(verdicts.size())), out.begin(),
-                  out.end());
+  replace_planar_lateral_entries(verdicts, out);
 }
 
 }  // namespace viaduct::campaigns

@@ -13,8 +13,10 @@
 
 namespace viaduct::campaigns {
 
-// Without EI_lateral_Nm2 nothing changes (the not_checkable_in_planar_model entries "lateral_frequency" and
-// "transverse_deflection" stay). With it those two entries are replaced, where the first stood, by the
+// Without EI_lateral_Nm2 on a planar deck nothing changes (the not_checkable_in_planar_model entries
+// "lateral_frequency" and "transverse_deflection" stay); on a deck with torsion (GJ_Nm2) they become
+// not_checked, their notes naming bridge.EI_lateral_Nm2 and the limit keys (inputs missing, not beyond the
+// model). With it those two entries are replaced, where the first stood, by the
 // lateral verdicts ("lateral_frequency", "transverse_angle_abutment", "transverse_radius" on one deck;
 // "bridge/deck<d>/…" and "bridge/joint<d>-<d+1>/transverse_angle_between_decks" on a viaduct), each
 // not_checked where its limit or the lateral actions are missing; j (summary.json) receives "lateral".

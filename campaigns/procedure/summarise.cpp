@@ -56,6 +56,9 @@ std::string how_to_supply(const eurocode::Verdict& v) {
     return "give limits.end_rotation_abutment_rad (and _between_decks_rad) with the railway authority's value and its "
            "source";
   if (says("cut-off") || says("n_modes")) return "keep every mode up to the EN 1990 A2.4.4.2.1(4)P cut-off";
+  if (says("no bridge.EI_lateral_Nm2"))  // issue 40: a deck with torsion, no lateral stiffness (lateral_verdicts.cpp)
+    return "give bridge.EI_lateral_Nm2 (the deck's lateral bending stiffness), and the limits and lateral actions the note "
+           "names, each with its source";
   if (says("checks.lateral_actions"))  // issue 40: the lateral checks (campaigns/procedure/lateral_verdicts.hpp)
     return "give checks.lateral_actions (nosing EN 1991-2 6.5.2, wind, centrifugal), each with its value and source";
   if (id.find("lateral_frequency") != std::string::npos || id.find("transverse_") != std::string::npos)

@@ -200,3 +200,48 @@ TEST_CASE("Lateral checks: what PASS means — a missing lateral limit makes the
   planar.verdicts = eurocode::not_checkable_in_planar_model();
   CHECK(planar.outcome() == "pass");  // as before: PASS of the checks made
 }
+
+TEST_CASE("Lateral checks: a deck with torsion but no EI_lateral_Nm2 reports them as missing inputs, not as planar",
+          "[campaigns][lateral][torsion]") {
+  json in = one_deck();
+  in["bridge"]["GJ_Nm2"] = 6e10;
+  in["bridge"]["torsional_inertia_kgm2_per_m"] = 1.2e5;
+  in["bridge"]["tracks"] = {{{"eccentricity_m", -2.35}}, {{"eccentricity_m", 2.35}}};
+  in["bridge"]["deck_width_m"] = 12.0;
+  in["trains"][0]["solver"] = "moving_forces";  // a deck with torsion takes no modal group
+  const campaigns::Campaign c = campaigns::parse_campaign(in);
+  json j;
+  const auto v = lateral_of(c, j);
+  REQUIRE(v.size() == 3);
+  CHECK(v[0].id == "deck_twist");  // the planar list's order kept (torsion_verdicts replace this one in a run)
+  const eurocode::Verdict* f = find(v, "lateral_frequency");
+  const eurocode::Verdict* t = find(v, "transverse_deflection");
+  REQUIRE(f);
+  REQUIRE(t);
+  CHECK(f == &v[1]);
+  for (const eurocode::Verdict* x : {f, t}) {
+    CHECK(x->status == eurocode::CheckStatus::not_checked);
+    CHECK_FALSE(x->has_value);
+    CHECK(x->note.find("bridge.EI_lateral_Nm2") != std::string::npos);
+  }
+  CHECK(f->note.find("limits.lateral_frequency_hz") != std::string::npos);
+  CHECK(t->note.find("limits.transverse_angle_rad") != std::string::npos);
+  CHECK(t->note.find("limits.transverse_radius_single_deck_m") != std::string::npos);
+  CHECK(t->note.find("checks.lateral_actions") != std::string::npos);
+  CHECK_FALSE(j.contains("lateral"));
+  campaigns::Summary s;
+  s.complete = true;
+  s.verdicts = v;
+  s.record_outcome();
+  CHECK(s.outcome() == "incomplete");
+  int named = 0;
+  for (const json& m : s.json["missing_checks"])
+    if (m["check"] == "lateral_frequency" || m["check"] == "transverse_deflection")
+      named += m["how"].get<std::string>().find("bridge.EI_lateral_Nm2") != std::string::npos;
+  CHECK(named == 2);
+  CHECK(s.json["not_checkable_in_planar_model"] == json::array({"deck_twist"}));
+  // A planar deck keeps the planar entries (bit for bit as before).
+  json pj;
+  for (const auto& x : lateral_of(campaigns::parse_campaign(one_deck()), pj))
+    CHECK(x.status == eurocode::CheckStatus::not_checkable_in_planar_model);
+}
