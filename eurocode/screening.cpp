@@ -28,14 +28,15 @@ ScreeningResult dynamic_analysis_required(const ScreeningInput& in) {
   if (!(in.span_m > 0) || !(in.n0_hz > 0) || !(in.max_line_speed_m_per_s > 0))
     throw std::invalid_argument("dynamic_analysis_required: span, n0 and line speed must be > 0");
   ScreeningResult r;
-  // EN 1991-2 Fig. 6.9 [M?]: the box n_T > 1.2 n0. A deck whose torsional frequency is known and not above
-  // 1.2 n0 takes no "not required" route, whichever branch led there (issue 40: the V <= 200 km/h branches as
-  // recalled do not ask n_T; a torsional mode that close to n0 is the dynamic analysis's to read).
+  // EN 1991-2 Fig. 6.9 [Vs] (the fact sheet's verification table: "torsion check n_T > 1.2 n0"): the box
+  // n_T > 1.2 n0. A deck whose torsional frequency is known and not above 1.2 n0 takes no "not required"
+  // route, whichever branch led there (issue 40: the V <= 200 km/h branches as recalled do not ask n_T; a
+  // torsional mode that close to n0 is the dynamic analysis's to read).
   auto done = [&](ScreeningDecision d, std::string why) {
     if (d == ScreeningDecision::not_required && in.torsion_frequency_hz && !(*in.torsion_frequency_hz > 1.2 * in.n0_hz)) {
       r.path.push_back("n_T = " + num(*in.torsion_frequency_hz) + " Hz <= 1.2 n0 = " + num(1.2 * in.n0_hz) + " Hz");
       d = ScreeningDecision::required;
-      why = "n_T <= 1.2 n0: dynamic analysis including torsion (Fig. 6.9 [M?]), not the route \"" + why + "\"";
+      why = "n_T <= 1.2 n0: dynamic analysis including torsion (Fig. 6.9 [Vs]), not the route \"" + why + "\"";
     }
     r.decision = d;
     r.reason = std::move(why);
@@ -100,7 +101,7 @@ ScreeningResult dynamic_analysis_required(const ScreeningInput& in) {
   const double nT = *in.torsion_frequency_hz;
   r.path.push_back("n_T = " + num(nT) + " Hz vs 1.2 n0 = " + num(1.2 * in.n0_hz) + " Hz");
   if (!(nT > 1.2 * in.n0_hz))
-    return done(ScreeningDecision::required, "n_T <= 1.2 n0: dynamic analysis including torsion (Fig. 6.9 [M?])");
+    return done(ScreeningDecision::required, "n_T <= 1.2 n0: dynamic analysis including torsion (Fig. 6.9 [Vs])");
   const double v_over_n0 = in.max_line_speed_m_per_s / in.n0_hz;
   if (!in.v_over_n0_limit_m) {
     r.path.push_back("(v/n0)lim not given");

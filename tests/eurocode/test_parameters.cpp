@@ -368,10 +368,16 @@ TEST_CASE("Figure 6.9: a deck with n_T <= 1.2 n0 takes no 'not required' route (
     in.torsion_frequency_hz = 7.3;  // above: the route of before
     CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::not_required);
   }
-  // V > 200 km/h with (v/n0)lim given: the n_T box as before.
+  // The torsion box labelled as the fact sheet's verification table marks it ("torsion check n_T > 1.2 n0" [Vs]).
+  const std::string box = "n_T <= 1.2 n0: dynamic analysis including torsion (Fig. 6.9 [Vs])";
   in.continuous = false;
+  in.torsion_frequency_hz = 6.0;  // well below 1.2 n0 = 7.2 Hz
+  CHECK(dynamic_analysis_required(in).reason.rfind(box, 0) == 0);
+  // V > 200 km/h with (v/n0)lim given: the n_T box as before.
   in.max_line_speed_m_per_s = 300 / 3.6;
   in.v_over_n0_limit_m = 20.0;
   in.torsion_frequency_hz = 7.0;
-  CHECK(dynamic_analysis_required(in).decision == ScreeningDecision::required);
+  const ScreeningResult high = dynamic_analysis_required(in);
+  CHECK(high.decision == ScreeningDecision::required);
+  CHECK(high.reason == box);
 }
