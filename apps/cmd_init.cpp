@@ -46,6 +46,8 @@ struct InitOptions {
   // deck_width_m and the tracks' eccentricities.
   double GJ_Nm2 = 0, torsional_inertia_kgm2_per_m = 0, deck_width_m = 0;
   std::vector<double> tracks_m;
+  // The deck's lateral bending stiffness (issue 40): bridge.EI_lateral_Nm2, for EN 1990 A2.4.4.2.4's checks.
+  double EI_lateral_Nm2 = 0;
   bool force = false;
   std::string line_csv;  // --line: a starter line campaign over the bridges of this CSV
 };
@@ -292,6 +294,18 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
                   " track(s), each loaded in turn): HSLM-A as moving forces on the FE model (the modal solver loads the "
                   "deck's axis only), the deck twist static and dynamic (docs/campaign.md, \"Torsion and several tracks\")");
   }
+  // The deck's lateral bending stiffness (issue 40): on the bridge, or on every deck of a viaduct.
+  if (o.EI_lateral_Nm2 < 0 || !std::isfinite(o.EI_lateral_Nm2))
+    throw viaduct::InputError(
+        "--EI-lateral", "found " + format_number(o.EI_lateral_Nm2) + ", expected the deck's lateral bending stiffness > 0, N·m²");
+  if (o.EI_lateral_Nm2 != 0) {
+    if (viaduct_of_decks)
+      for (json& d : bridge["decks"]) d["EI_lateral_Nm2"] = o.EI_lateral_Nm2;
+    else bridge["EI_lateral_Nm2"] = o.EI_lateral_Nm2;
+    why.push_back("the deck's lateral bending stiffness EI_lateral = " + format_number(o.EI_lateral_Nm2) +
+                  " N·m²: the first lateral frequency checked (EN 1990 A2.4.4.2.4(3)) once limits.lateral_frequency_hz is "
+                  "given with its source");
+  }
   const std::string hslm_solver = torsion ? "moving_forces" : "modal";
   json checks = {{"deck", ballasted ? "ballasted" : "direct_fastening"},
                  {"line_speed_kmh", o.line_speed_kmh},
@@ -438,6 +452,8 @@ void add_init_command(CLI::App& app) {
   cmd->add_option("--torsional-inertia", o.torsional_inertia_kgm2_per_m,
                   "with --GJ: the deck's mass polar moment per metre (ballast and tracks included), kg·m²/m");
   cmd->add_option("--deck-width", o.deck_width_m, "with --GJ: the deck's width, m");
+  cmd->add_option("--EI-lateral", o.EI_lateral_Nm2,
+                  "the deck's lateral bending stiffness (issue 40: EN 1990 A2.4.4.2.4's lateral checks), N·m²");
   cmd->add_option("--tracks", o.tracks_m,
                   "with --GJ: the tracks' eccentricities, m, e.g. --tracks=-2.35,2.35 (default one on the axis)")
       ->delimiter(',');

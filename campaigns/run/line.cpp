@@ -55,6 +55,8 @@ const std::vector<Column>& columns() {
       {"torsional_inertia_kgm2_per_m", Kind::number, false, "a number (kg·m²/m, the deck's mass polar moment)"},
       {"deck_width_m", Kind::number, false, "a number (m)"},
       {"tracks", Kind::tracks, false, "the tracks' eccentricities in m, e.g. -2.35;2.35 (inline: a number or an array)"},
+      // The deck's lateral bending stiffness (issue 40), as bridge.EI_lateral_Nm2: EN 1990 A2.4.4.2.4's checks.
+      {"EI_lateral_Nm2", Kind::number, false, "a number (N·m², the deck's lateral bending stiffness)"},
   };
   return c;
 }
@@ -259,7 +261,8 @@ double ei_from_n0(json bridge, double n0) {
     bridge.erase("mass_includes_track");
     bridge.erase("bridge_type");
     bridge.erase("damping_ratio");
-    for (const char* k : {"GJ_Nm2", "torsional_inertia_kgm2_per_m", "deck_width_m", "tracks"}) bridge.erase(k);  // bending only
+    for (const char* k : {"GJ_Nm2", "torsional_inertia_kgm2_per_m", "deck_width_m", "tracks", "EI_lateral_Nm2"})
+      bridge.erase(k);  // bending only
     eurocode::ModalBasisOptions bo;
     bo.damping_ratio = 0.0;
     const eurocode::ModalBasis basis =
@@ -427,8 +430,9 @@ std::vector<LineBridge> line_bridges(const json& root, const std::string& base_d
                                              "), expected a name of its own for every bridge (its folder bridges/<name>)");
     const double chainage = row["chainage_km"].get<double>();
     json bridge = json::object();
-    for (const char* k : {"spans_m", "continuity", "EI_Nm2", "mass_kg_per_m", "mass_includes_track", "bridge_type",
-                          "damping_ratio", "element_m", "GJ_Nm2", "torsional_inertia_kgm2_per_m", "deck_width_m"})
+    for (const char* k :
+         {"spans_m", "continuity", "EI_Nm2", "mass_kg_per_m", "mass_includes_track", "bridge_type", "damping_ratio", "element_m",
+          "GJ_Nm2", "torsional_inertia_kgm2_per_m", "deck_width_m", "EI_lateral_Nm2"})
       if (row.contains(k)) bridge[k] = row[k];
     if (row.contains("tracks")) {  // issue 40: the eccentricities, as bridge.tracks
       bridge["tracks"] = json::array();

@@ -428,8 +428,19 @@ TEST_CASE("viaduct init takes a deck with torsion and its tracks", "[apps][cli][
   CHECK(c["bridge"]["deck_width_m"] == 12.0);
   CHECK(c["bridge"]["tracks"] == json::parse(R"([{"eccentricity_m": -2.35}, {"eccentricity_m": 2.35}])"));
   CHECK(c["trains"][0]["solver"] == "moving_forces");
-  // Without the width, or tracks without GJ: refused at the option, nothing written.
+  CHECK_FALSE(c["bridge"].contains("EI_lateral_Nm2"));
+  // The lateral bending stiffness beside them (EN 1990 A2.4.4.2.4's checks); a negative one refused at its option.
   fs::remove(file);
+  const Run lateral = viaduct(base + " --deck-width 12 --tracks=-2.35,2.35 --EI-lateral 5e11");
+  INFO(lateral.out + lateral.err);
+  REQUIRE(lateral.status == 0);
+  CHECK(json::parse(slurp(file))["bridge"]["EI_lateral_Nm2"] == 5e11);
+  fs::remove(file);
+  const Run bad_lateral = viaduct(base + " --deck-width 12 --EI-lateral -5e11");
+  CHECK(bad_lateral.status == 2);
+  CHECK(bad_lateral.err.find("input error at --EI-lateral") != std::string::npos);
+  CHECK_FALSE(fs::exists(file));
+  // Without the width, or tracks without GJ: refused at the option, nothing written.
   const Run no_width = viaduct(base);
   CHECK(no_width.status == 2);
   CHECK(no_width.err.find("input error at --deck-width") != std::string::npos);

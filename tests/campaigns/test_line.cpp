@@ -387,3 +387,35 @@ TEST_CASE("A line's rows take a deck with torsion: GJ, I_p, the deck's width and
   CHECK(pointer_of(c, out.string()) == "(accepted)");
   CHECK(line_bridges(c, out.string())[0].campaign["bridge"]["tracks"].size() == 2);
 }
+
+TEST_CASE("A line's rows and CSV take the deck's lateral bending stiffness EI_lateral_Nm2 (issue 40)",
+          "[campaigns][line][lateral]") {
+  const fs::path out = campaign_test::temp_dir("line-lateral");
+  json l = shared_part();
+  l["bridges"] = json::parse(R"([
+ {"name": "A", "chainage_km": 1, "spans_m": 25, "EI_Nm2": 3.8e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01,
+  "EI_lateral_Nm2": 5e11},
+ {"name": "B", "chainage_km": 2, "spans_m": 25, "EI_Nm2": 3.8e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01}
+])");
+  const std::vector<LineBridge> b = line_bridges(l, "");
+  REQUIRE(b.size() == 2);
+  CHECK(b[0].campaign["bridge"]["EI_lateral_Nm2"] == 5e11);
+  CHECK_FALSE(b[1].campaign["bridge"].contains("EI_lateral_Nm2"));
+  CHECK(parse_campaign(b[0].campaign).bridge.EI_lateral_Nm2 == std::vector<double>{5e11});
+  CHECK(pointer_of(l) == "(accepted)");
+  // Refused at the row's column as the campaign refuses it.
+  l["bridges"][0]["EI_lateral_Nm2"] = -5e11;
+  CHECK(pointer_of(l) == "/bridges/0/EI_lateral_Nm2");
+  // A row deriving EI from n0_hz keeps it too (n0 is read on the bending deck alone).
+  l["bridges"][0]["EI_lateral_Nm2"] = 5e11;
+  l["bridges"][0].erase("EI_Nm2");
+  l["bridges"][0]["n0_hz"] = 4.0;
+  CHECK(line_bridges(l, "")[0].campaign["bridge"]["EI_lateral_Nm2"] == 5e11);
+  campaign_test::write_file(out / "bridges.csv",
+                            "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio,EI_lateral_Nm2\n"
+                            "A,1,25,3.8e10,15000,0.01,5e11\n");
+  json c = shared_part();
+  c["bridges"] = {{"csv", "bridges.csv"}};
+  CHECK(pointer_of(c, out.string()) == "(accepted)");
+  CHECK(line_bridges(c, out.string())[0].campaign["bridge"]["EI_lateral_Nm2"] == 5e11);
+}
