@@ -540,7 +540,8 @@ void single_deck_end_displacement_checks(const Prepared& p, std::vector<eurocode
         std::any_of(c.groups.begin(), c.groups.end(), [&](const TrainGroup& g) { return g.variant == v && g.run >= 0; });
     if (sample) continue;
     const std::string prefix = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
-    const std::vector<eurocode::DeckEndEffects> ends = eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, in.static_step_m);
+    const std::vector<eurocode::DeckEndEffects> ends =
+        eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, in.static_step_m);
     // Deck ends on rigid bearings do not move: nothing to check. On elastic bearings (or past a bearing)
     // they do, and without the limit the check is not_checked, naming its key: the run is incomplete.
     if (!c.checks.limits.deck_end_displacement_m &&

@@ -158,7 +158,7 @@ TEST_CASE("Deck twist of a simply supported deck under an eccentric LM71 against
   CHECK(vl[0].status == (v[0].value <= 0.5 ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail));
   CHECK(vl[1].limit == 8.0);
   CHECK(vl[1].limit_source == "project rule 8");
-  CHECK(vl[1].status == eurocode::CheckStatus::pass);  // 7.4 + 0.22 failed 7.5 above, passes 8.0
+  CHECK(vl[1].status == eurocode::CheckStatus::pass);              // 7.4 + 0.22 failed 7.5 above, passes 8.0
   const campaigns::Campaign cl = campaigns::parse_campaign(root);  // kept: a Prepared points at its campaign
   const auto pl = campaigns::prepare(cl);
   CHECK(campaigns::dynamic_twist_verdict(*pl, 0.4e-3, std::nullopt).limit == 0.5);

@@ -409,8 +409,9 @@ TEST_CASE("A viaduct's joint step: checked against limits.deck_end_displacement_
   CHECK(pointer_of(in_mm) == "/limits/deck_end_displacement_m/value");
 }
 
-TEST_CASE("A single deck's end displacement at its abutments: checked against the limit, not_checked without, none on rigid bearings",
-          "[campaigns][viaduct][deck_end]") {
+TEST_CASE(
+    "A single deck's end displacement at its abutments: checked against the limit, not_checked without, none on rigid bearings",
+    "[campaigns][viaduct][deck_end]") {
   // One 25 m deck on 2 GN/m bearings, HSLM-A1 on the modal solver at one speed (a second of CPU).
   json one = {{"schema", "viaduct-campaign/1"},
               {"name", "one deck on bearings"},
