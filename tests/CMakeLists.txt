@@ -100,6 +100,7 @@ if(VIADUCT_WITH_MPI)
   target_link_libraries(tests_mpi PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json SQLite::SQLite3)
   target_compile_definitions(tests_mpi PRIVATE VIADUCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIADUCT_EXE="$<TARGET_FILE:viaduct>"
                                                VIADUCT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  set_target_properties(tests_mpi PROPERTIES UNITY_BUILD OFF)  # as the other test programs
   add_dependencies(tests_mpi viaduct)
   catch_discover_tests(tests_mpi TEST_PREFIX "mpi: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endif()

@@ -17,9 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/cases/cases.hpp"
-#include "campaigns/file/campaign.hpp"
-
 namespace campaign_test {
 
 // 20 m bridge on a 40 m track: two HSLM trains on the modal solver (14 cases), a multibody coach's axle
@@ -187,19 +184,6 @@ inline int wait_exit(pid_t pid) {
 
 inline int run_viaduct(const std::vector<std::string>& args, const std::filesystem::path& log) {
   return wait_exit(spawn_viaduct(args, log));
-}
-
-// A campaign parsed and prepared, kept together: a Prepared points at its Campaign (prepare refuses a
-// temporary), so *parse_and_prepare(j) is safe within one expression and as a named object.
-struct ParsedAndPrepared {
-  std::unique_ptr<viaduct::campaigns::Campaign> campaign;
-  std::unique_ptr<viaduct::campaigns::Prepared> prepared;
-  const viaduct::campaigns::Prepared& operator*() const { return *prepared; }
-};
-inline ParsedAndPrepared parse_and_prepare(const nlohmann::json& j) {
-  auto c = std::make_unique<viaduct::campaigns::Campaign>(viaduct::campaigns::parse_campaign(j));
-  auto p = viaduct::campaigns::prepare(*c);
-  return {std::move(c), std::move(p)};
 }
 
 }  // namespace campaign_test

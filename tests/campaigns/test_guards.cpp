@@ -13,6 +13,7 @@
 #include <cmath>
 #include "campaign_helpers.hpp"
 #include "helpers.hpp"
+#include "prepared.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;

@@ -18,6 +18,7 @@
 #include "eurocode/checks.hpp"
 #include "eurocode/modal_solver.hpp"
 #include "helpers.hpp"
+#include "prepared.hpp"
 #include "input/json_file.hpp"
 
 using namespace viaduct;
