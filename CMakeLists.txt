@@ -19,8 +19,9 @@ option(VIADUCT_WITH_MPI "Build viaduct run for MPI (OpenMPI from Debian: libopen
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # Unity build by default: each library's files compiled in batches of 8 (CMake's UNITY_BUILD), which about
-# halves a clean build on 2 cores (CI builds twice from scratch); the test programs keep one file per unit
-# (tests/CMakeLists.txt). File-local helpers must therefore have names unique within their library.
+# halves a clean build on 2 cores (CI builds twice from scratch); the library test programs and tests/mpi keep
+# one file per unit (tests/CMakeLists.txt: their files share helper names). File-local helpers must
+# therefore have names unique within their library.
 # -DCMAKE_UNITY_BUILD=OFF for file-by-file builds while editing one file of a large batch.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)

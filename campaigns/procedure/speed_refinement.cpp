@@ -43,13 +43,19 @@ std::map<std::pair<int, int>, std::map<int, std::size_t>> speed_curves(const Cam
   return curves;
 }
 
+}  // namespace
+
 // The peak between a local maximum's neighbouring speeds lo ≤ at ≤ hi: both sides of the best speed at
-// half the larger gap, halving until the step is below speed_refinement_step_kmh.
+// half the larger gap, halving until the step is below speed_refinement_step_kmh. Outside the anonymous
+// namespace: SpeedRefinement::Impl holds them (in a unity build GCC would warn, -Wsubobject-linkage).
 struct PeakSearch {
   double speed_m_per_s, value;
   std::string status = "ok", message;
   int reruns = 0;
 };
+
+namespace {
+
 // A predicted resonance (value NaN: not analysed) is run at its speed first, and searched only if that
 // reaches `floor` (the local maxima's threshold).
 PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check,
