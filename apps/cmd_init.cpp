@@ -186,6 +186,7 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
   const double dzeta = eu::additional_damping_ratio(longest);
   why.push_back("damping_ratio = " + format_number(zeta) + ": EN 1991-2 Table 6.6 lower bound for " + o.bridge_type +
                 " at L = " + format_number(longest) + " m, for every group" +
+                (viaduct_of_decks ? std::string(" (a shorter deck its own at its span)") : std::string()) +
                 (dzeta > 0 ? "; Eq. (6.13)'s Δζ = " + format_number(dzeta) + " (L < 30 m) is not added, the conservative choice"
                            : "; Δζ = 0 for L ≥ 30 m (Eq. 6.13)"));
   why.push_back("element_m = " + format_number(element) + ": divides every span, at most 1 m and L/20");
@@ -263,7 +264,12 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
   if (o.spans_m.size() > 1) bridge["continuity"] = "continuous";
   if (viaduct_of_decks) {  // a deck per span (docs/campaign.md, "Viaducts")
     json decks = json::array();
-    for (double L : o.spans_m) decks.push_back({{"spans_m", {L}}, {"EI_Nm2", EI}, {"mass_kg_per_m", o.mass_kg_per_m}});
+    for (double L : o.spans_m) {
+      decks.push_back({{"spans_m", {L}}, {"EI_Nm2", EI}, {"mass_kg_per_m", o.mass_kg_per_m}});
+      // A shorter deck's own Table 6.6 lower bound, above the longest's (issue 39: damping per deck).
+      if (const double own = std::round(eu::table_6_6_damping_ratio(type, L) * 1e6) / 1e6; own != zeta)
+        decks.back()["damping_ratio"] = own;
+    }
     for (const char* key : {"spans_m", "EI_Nm2", "mass_kg_per_m", "continuity"}) bridge.erase(key);
     bridge["decks"] = decks;
     bridge["joint_gap_m"] = o.joint_gap_m;

@@ -50,6 +50,14 @@ nlohmann::json passage_summary_json(const StructureModel& model, const PassageRe
                    {"beta_s", r.rayleigh.beta_s},
                    {"target_damping_ratio", r.rayleigh.target_ratio},
                    {"fitted_at_hz", {r.rayleigh.frequency_i_hz, r.rayleigh.frequency_j_hz}}};
+  if (model.n_decks() > 1) {  // a viaduct (issue 39): each deck's own fit, for its own ratio
+    s["deck_rayleigh"] = json::array();
+    for (const RayleighFit& f : model.deck_rayleigh())
+      s["deck_rayleigh"].push_back({{"alpha_per_s", f.alpha_per_s},
+                                    {"beta_s", f.beta_s},
+                                    {"target_damping_ratio", f.target_ratio},
+                                    {"fitted_at_hz", {f.frequency_i_hz, f.frequency_j_hz}}});
+  }
   json sections = json::array();
   for (const auto& e : r.sections)
     sections.push_back({{"x_m", e.x_m},

@@ -2,6 +2,7 @@
 // Plain input structs of one passage (MODEL.json): SI units throughout, the unit in each name.
 // Parsing and validation live in model_json.hpp; these structs carry no invariants of their own.
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,20 @@ struct BridgeInput {
   // every span continuous (the single-deck bridge of before).
   std::vector<int> deck_spans;
   double joint_gap_m = 0.0;
+  // A viaduct's damping per deck (issue 39): deck_damping_ratio[d] the ratio deck d's own Rayleigh fit
+  // (C_B = Σ α_d M_Bd + β_d K_Bd, each deck fitted alone) is made for, one per deck. Empty: every deck
+  // damping_ratio (a single deck always reads damping_ratio).
+  std::vector<double> deck_damping_ratio;
+  double damping_ratio_of_deck(int d) const {
+    return deck_damping_ratio.empty() ? damping_ratio : deck_damping_ratio.at(static_cast<std::size_t>(d));
+  }
+  // The largest ratio any deck is damped at (0: an undamped bridge).
+  double largest_damping_ratio() const {
+    double z = damping_ratio;
+    if (!deck_damping_ratio.empty()) z = 0.0;
+    for (double r : deck_damping_ratio) z = std::max(z, r);
+    return z;
+  }
   // Torsion and several tracks (issue 40). GJ_Nm2 (Saint-Venant torsional stiffness) and
   // torsional_inertia_kgm2_per_m (the deck's mass polar moment about its axis per metre), one per span,
   // both or neither: given, the deck beam gains a twist DOF φ per node (linear), restrained at every support

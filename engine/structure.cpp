@@ -150,6 +150,8 @@ BridgeInput deck_alone(const BridgeInput& b, int d) {
   BridgeInput one = b;
   one.deck_spans.clear();
   one.joint_gap_m = 0.0;
+  one.damping_ratio = b.damping_ratio_of_deck(d);  // its own ratio (issue 39)
+  one.deck_damping_ratio.clear();
   auto part = [&](const std::vector<double>& v) {
     return std::vector<double>(v.begin() + e.first_span, v.begin() + e.first_span + e.n_spans);
   };
@@ -559,7 +561,7 @@ bool same_stiffness(const SupportStiffness& a, const SupportStiffness& b) { retu
 bool same_deck(const BridgeInput& a, const BridgeInput& b) {
   if (a.spans_m != b.spans_m || a.EI_Nm2 != b.EI_Nm2 || a.mass_kg_per_m != b.mass_kg_per_m ||
       a.supports.size() != b.supports.size() || a.segments.size() != b.segments.size() || a.GJ_Nm2 != b.GJ_Nm2 ||
-      a.torsional_inertia_kgm2_per_m != b.torsional_inertia_kgm2_per_m)
+      a.torsional_inertia_kgm2_per_m != b.torsional_inertia_kgm2_per_m || a.damping_ratio != b.damping_ratio)
     return false;
   for (std::size_t s = 0; s < a.segments.size(); ++s) {
     if (a.segments[s].size() != b.segments[s].size()) return false;
@@ -588,6 +590,10 @@ StructureModel StructureModel::build(const BridgeInput& bridge_in, const std::op
   const double node_tol = 1e-6 * std::max(1.0, L);
   Assembly a;
   s.decks_ = deck_extents(bridge_in);
+  if (!bridge_in.deck_damping_ratio.empty() && bridge_in.deck_damping_ratio.size() != s.decks_.size())
+    throw FieldError("bridge", "/decks",
+                     "found " + std::to_string(bridge_in.deck_damping_ratio.size()) + " damping ratios, expected one per deck (" +
+                         std::to_string(s.decks_.size()) + ")");
   if (track && s.decks_.size() > 1 && !(bridge_in.joint_gap_m < track->sleeper_spacing_m))
     throw FieldError("bridge", "/joint_gap_m",
                      "found " + format_number(bridge_in.joint_gap_m) + " m, expected less than the track's sleeper spacing (" +

@@ -218,8 +218,8 @@ inline constexpr double min_joint_gap_m = 1e-3;
 // The decks of a bridge along the line (first_node/last_node left 0), checked: deck_spans positive and
 // adding up to the spans, and a joint gap of at least min_joint_gap_m between decks (FieldError).
 std::vector<DeckExtent> deck_extents(const BridgeInput& b);
-// Deck d alone as a single-deck bridge (x from its own start, its supports shifted), with the bridge's
-// damping and mesh.
+// Deck d alone as a single-deck bridge (x from its own start, its supports shifted), with its own damping
+// ratio (damping_ratio_of_deck), the bridge's Rayleigh modes and mesh.
 BridgeInput deck_alone(const BridgeInput& b, int d);
 
 }  // namespace viaduct

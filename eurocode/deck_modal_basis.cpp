@@ -25,7 +25,13 @@ ModalBasis build_deck_modal_basis(const StructureModel& model, const ModalBasisO
   const BeamMesh& chain = model.bridge_beam();
   for (int d = 0; d < model.n_decks(); ++d) {
     const StructureModel one = StructureModel::build(deck_alone(model.bridge_input(), d), std::nullopt);
-    const ModalBasis alone = build_modal_basis(one, o);
+    ModalBasisOptions own = o;  // the deck's own ζ (issue 39)
+    if (!o.deck_damping_ratios.empty()) {
+      if (o.deck_damping_ratios.size() != static_cast<std::size_t>(model.n_decks()))
+        throw std::invalid_argument("build_deck_modal_basis: expected one damping ratio per deck");
+      own.damping_ratio = o.deck_damping_ratios[static_cast<std::size_t>(d)];
+    }
+    const ModalBasis alone = build_modal_basis(one, own);
     b.n0_hz = std::min(b.n0_hz, alone.n0_hz);
     b.n3_hz = std::max(b.n3_hz, alone.n3_hz);
     b.cutoff_hz = std::max(b.cutoff_hz, alone.cutoff_hz);

@@ -40,6 +40,9 @@ struct ModalBasisOptions {
   std::optional<int> n_modes;       // keep exactly the n lowest modes instead of a cut-off
   ModalDamping damping = ModalDamping::uniform;
   double damping_ratio = 0.0;  // for ModalDamping::uniform, fraction of critical, 0 <= ζ < 1
+  // A viaduct's uniform ζ per deck (issue 39, build_deck_modal_basis), one per deck; empty: damping_ratio on
+  // every deck.
+  std::vector<double> deck_damping_ratios;
 };
 
 // Immutable once built; shared read-only by all threads of an envelope.

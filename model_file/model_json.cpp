@@ -191,7 +191,18 @@ std::vector<std::string> keys_with(std::vector<std::string> keys, bool allow_tor
   return keys;
 }
 
-void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>& support_at, bool allow_torsion) {
+// A damping ratio (fraction of critical) at o's "damping_ratio".
+double read_damping_ratio(const JsonObject& o) {
+  const double z = o.number("damping_ratio", NumberRule::non_negative, "fraction of critical");
+  if (z >= max_damping_ratio)
+    throw InputError(o.pointer("damping_ratio"), "found " + format_number(z) + ", expected a fraction of critical below " +
+                                                     format_number(max_damping_ratio) + " (0.005 means 0.5 %)");
+  return z;
+}
+
+// deck_zeta: each deck's own damping ratio where it gives one (issue 39).
+void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>& support_at, bool allow_torsion,
+                 std::vector<std::optional<double>>& deck_zeta) {
   const std::string dp = o.pointer("decks");
   const auto& arr = o.at("decks");
   if (!arr.is_array() || arr.empty())
@@ -218,6 +229,7 @@ void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>
     (void)o.number("joint_gap_m", NumberRule::non_negative, "m");  // one deck: no joint
   }
   double x0 = 0.0;
+  deck_zeta.assign(arr.size(), std::nullopt);
   for (std::size_t d = 0; d < arr.size(); ++d) {
     const JsonObject k(arr[d], json_pointer_append(dp, d));
     BridgeInput deck;
@@ -279,16 +291,19 @@ void parse_decks(const JsonObject& o, BridgeInput& b, std::vector<DeckSupportAt>
       throw InputError(k.pointer("EI_lateral_Nm2"), std::string(deck.has_lateral() ? "found" : "missing") + " on deck " +
                                                         std::to_string(d + 1) +
                                                         ", expected EI_lateral_Nm2 on every deck of a viaduct or on none");
-    // One damping for the whole viaduct (one Rayleigh fit on its bending modes, one Table 6.6 row): a deck's own
-    // would be silently a different model, so it is refused by name rather than as an unknown key.
-    for (const char* key : {"damping_ratio", "damping_source", "bridge_type", "rayleigh_modes"})
-      if (k.has(key))
-        throw InputError(k.pointer(key), std::string("found in a deck, expected \"") + key +
-                                             "\" once beside \"decks\": one value for every deck of the viaduct (damping "
-                                             "and bridge type per deck are not modelled)");
-    k.reject_unknown_keys(
-        keys_with({"spans_m", "EI_Nm2", "mass_kg_per_m", "segments", "supports", "continuity", "EI_lateral_Nm2"}, allow_torsion,
-                  {"GJ_Nm2", "torsional_inertia_kgm2_per_m"}));
+    // A deck's own damping (issue 39): its ratio for its own Rayleigh fit, its Table 6.6 row and the damping's
+    // source (those two the campaign reads); the bridge's beside "decks" for the decks that give none. The
+    // Rayleigh modes are one pair for every deck (each deck's fit at its own modes i and j).
+    if (k.has("rayleigh_modes"))
+      throw InputError(k.pointer("rayleigh_modes"),
+                       "found in a deck, expected \"rayleigh_modes\" once beside \"decks\": one pair of modes for every "
+                       "deck of the viaduct (each deck's Rayleigh fit at its own modes i and j)");
+    if (k.has("damping_ratio")) deck_zeta[d] = read_damping_ratio(k);
+    for (const char* key : {"bridge_type", "damping_source"})
+      if (k.has(key)) (void)k.string(key);
+    k.reject_unknown_keys(keys_with({"spans_m", "EI_Nm2", "mass_kg_per_m", "segments", "supports", "continuity", "EI_lateral_Nm2",
+                                     "damping_ratio", "bridge_type", "damping_source"},
+                                    allow_torsion, {"GJ_Nm2", "torsional_inertia_kgm2_per_m"}));
     check_bridge_meaning(deck, json_pointer_append(dp, d));
     const std::vector<BridgeSupport> supports = supports_of(deck);  // the listed ones, or a bearing at every span end
     for (BridgeSupport sup : supports) {
@@ -326,6 +341,7 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer, bo
                        "found a deck with torsion and tracks, expected a planar deck: this command does not check "
                        "torsion yet (issue 40); a campaign's bridge, `viaduct simulate` and `viaduct modes` take it");
   std::vector<DeckSupportAt> deck_support_at;
+  std::vector<std::optional<double>> deck_zeta;
   const bool decks = o.has("decks");
   if (decks && !allow_decks)
     throw InputError(o.pointer("decks"),
@@ -337,17 +353,20 @@ BridgeInput parse_bridge(const nlohmann::json& j, const std::string& pointer, bo
       if (o.has(key))
         throw InputError(o.pointer(key),
                          std::string("found beside \"decks\", expected it in each deck (\"decks\": [{\"") + key + "\": …}, …])");
-    parse_decks(o, b, deck_support_at, allow_torsion);
+    parse_decks(o, b, deck_support_at, allow_torsion, deck_zeta);
   } else {
     read_spans(o, b);
     read_torsion(o, b);
   }
   read_tracks(o, b);
-  b.damping_ratio = o.number_or("damping_ratio", 0.0, NumberRule::non_negative, "fraction of critical");
-  if (b.damping_ratio >= max_damping_ratio)
-    throw InputError(o.pointer("damping_ratio"), "found " + format_number(b.damping_ratio) +
-                                                     ", expected a fraction of critical below " +
-                                                     format_number(max_damping_ratio) + " (0.005 means 0.5 %)");
+  b.damping_ratio = o.has("damping_ratio") ? read_damping_ratio(o) : 0.0;
+  // A viaduct of which some deck gives its own ratio (issue 39): every deck's, the bridge's where it gives none.
+  if (std::any_of(deck_zeta.begin(), deck_zeta.end(), [](const std::optional<double>& z) { return z.has_value(); }))
+    for (const std::optional<double>& z : deck_zeta) b.deck_damping_ratio.push_back(z.value_or(b.damping_ratio));
+  if (b.deck_damping_ratio.size() == 1) {  // one deck: its ratio is the bridge's
+    b.damping_ratio = b.deck_damping_ratio.front();
+    b.deck_damping_ratio.clear();
+  }
   if (o.has("rayleigh_modes")) {
     const auto& r = o.at("rayleigh_modes");
     if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() || r[0].get<int>() < 1 ||

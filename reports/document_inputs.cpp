@@ -135,6 +135,31 @@ void campaign_title(Builder& b, const RunFolder& f, const DocumentOptions& o) {
 // The damping used and why (issue 19): the campaign's ζ is applied as given; beside it the lower bounds
 // of EN 1991-2 Table 6.6 for each bridge type at the longest span, and Eq. (6.13)'s Δζ (moving forces,
 // L < 30 m), so that a checker sees whether ζ is within the code's values.
+// A viaduct's decks (issue 39), each with its own ratio, Table 6.6 row and longest span.
+std::string viaduct_damping_text(const json& br) {
+  std::string out = "; each deck has its own Rayleigh fit, fitted on the deck alone";
+  const json& decks = get(br, "decks");
+  for (std::size_t d = 0; d < decks.size(); ++d) {
+    const json& k = decks[d];
+    double longest = 0;
+    if (get(k, "spans_m").is_array())
+      for (const auto& x : get(k, "spans_m")) longest = std::max(longest, number_or(x, 0));
+    const json& own = get(k, "damping_ratio");
+    const double zeta = number_or(own.is_number() ? own : get(br, "damping_ratio"), NAN);
+    const std::string type = str(get(k, "bridge_type"), str(get(br, "bridge_type"), ""));
+    out += "; deck " + std::to_string(d + 1) + " (longest span " + fmt(longest) + " m): ζ = " + fmt_percent(zeta);
+    if (!(longest > 0)) continue;
+    for (auto row : {eurocode::BridgeType::steel_or_composite, eurocode::BridgeType::prestressed_concrete,
+                     eurocode::BridgeType::filler_beam_or_reinforced_concrete})
+      if (type == eurocode::to_string(row))
+        out += ", Table 6.6 for " + type + " " + fmt_percent(eurocode::table_6_6_damping_ratio(row, longest)) +
+               (longest < 30 ? " + Δζ " + fmt_percent(eurocode::additional_damping_ratio(longest)) + " (moving forces)" : "");
+    if (!get(k, "damping_source").is_null() || !get(br, "damping_source").is_null())
+      out += ", source: " + str(get(k, "damping_source"), str(get(br, "damping_source"), ""));
+  }
+  return out;
+}
+
 std::string damping_text(const json& br, const json& groups) {
   std::string dz = "the campaign applies damping_ratio as given (" + fmt_percent(number_or(get(br, "damping_ratio"), NAN)) + ")";
   // A modal group's own ζ (modal.damping_ratio) decides its deck accelerations: named where it differs.
@@ -144,6 +169,7 @@ std::string damping_text(const json& br, const json& groups) {
       if (z.is_number() && z.get<double>() != number_or(get(br, "damping_ratio"), NAN))
         dz += "; modal group " + str(get(g, "name")) + ": " + fmt_percent(z.get<double>()) + " (modal.damping_ratio)";
     }
+  if (get(br, "decks").is_array() && get(br, "decks").size() > 1) return dz + viaduct_damping_text(br);
   if (!br.is_object() || !get(br, "spans_m").is_array() || get(br, "spans_m").empty()) return dz;
   double longest = 0;
   for (const auto& x : get(br, "spans_m")) longest = std::max(longest, number_or(x, 0));

@@ -195,6 +195,7 @@ void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
     bo.n_modes = g.modal.n_modes;
     bo.damping = eurocode::ModalDamping::uniform;
     bo.damping_ratio = g.modal.damping_ratio;
+    bo.deck_damping_ratios = g.modal.deck_damping_ratios;
     try {
       // A viaduct's: each deck alone (issue 39), the decks' modes on the chain's DOFs.
       p.modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_deck_modal_basis(p.bare_of(g.variant), bo));

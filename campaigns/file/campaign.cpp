@@ -166,6 +166,14 @@ double en_acceleration_cutoff_hz(const Campaign& c, int v) {
   return eurocode::acceleration_cutoff_hz(c.variant_n0_hz.at(i), std::max(c.variant_n3_hz.at(i), n3_t));
 }
 
+std::optional<eurocode::BridgeType> bridge_type_of_deck(const Campaign& c, int d) {
+  return c.deck_bridge_type.empty() ? c.bridge_type : c.deck_bridge_type.at(static_cast<std::size_t>(d));
+}
+
+const std::string& damping_source_of_deck(const Campaign& c, int d) {
+  return c.deck_damping_source.empty() ? c.damping_source : c.deck_damping_source.at(static_cast<std::size_t>(d));
+}
+
 BridgeInput variant_bridge(const Campaign& c, int v) {
   const BridgeVariant& bv = c.variants.at(static_cast<std::size_t>(v));
   if (bv.overrides) return bv.bridge;
@@ -287,27 +295,47 @@ void parse_identity(const JsonObject& o, const json& root, Campaign& c, json& no
 // from ("interaction_solver" if given, else "solver").
 // The bridge's design keys that the engine does not read (its Table 6.6 row, a damping's source; the
 // engine's parser only takes them as strings): read and checked here.
+// The Table 6.6 row and the damping's source of a bridge or of one deck of a viaduct (issue 39).
+void read_damping_design(const JsonObject& b, std::optional<eurocode::BridgeType>& type, std::string& source) {
+  if (b.has("bridge_type")) {
+    const std::string t = b.string("bridge_type");
+    std::string names;
+    std::optional<eurocode::BridgeType> found;
+    for (auto row : {eurocode::BridgeType::steel_or_composite, eurocode::BridgeType::prestressed_concrete,
+                     eurocode::BridgeType::filler_beam_or_reinforced_concrete}) {
+      if (t == eurocode::to_string(row)) found = row;
+      names += (names.empty() ? "\"" : ", \"") + std::string(eurocode::to_string(row)) + "\"";
+    }
+    type = found;
+    if (!type)
+      throw InputError(b.pointer("bridge_type"), "found \"" + t + "\", expected one of " + names + " (EN 1991-2 Table 6.6)");
+  }
+  if (b.has("damping_source")) {
+    source = b.string("damping_source");
+    if (source.empty())
+      throw InputError(b.pointer("damping_source"),
+                       "found \"\", expected the source of the damping (a measurement, the authority's value)");
+  }
+}
+
 json bridge_design_data(const JsonObject& o, Campaign& c) {
   json bridge = o.at("bridge");
   if (!bridge.is_object()) return bridge;  // parse_bridge names what is wrong
   const JsonObject b(bridge, o.pointer("bridge"));
-  if (b.has("bridge_type")) {
-    const std::string t = b.string("bridge_type");
-    std::string names;
-    for (auto type : {eurocode::BridgeType::steel_or_composite, eurocode::BridgeType::prestressed_concrete,
-                      eurocode::BridgeType::filler_beam_or_reinforced_concrete}) {
-      if (t == eurocode::to_string(type)) c.bridge_type = type;
-      names += (names.empty() ? "\"" : ", \"") + std::string(eurocode::to_string(type)) + "\"";
+  read_damping_design(b, c.bridge_type, c.damping_source);
+  // A viaduct's decks, each its own row and source or the bridge's (issue 39).
+  if (b.has("decks") && b.at("decks").is_array() && b.at("decks").size() == 1 && b.at("decks")[0].is_object())
+    read_damping_design(JsonObject(b.at("decks")[0], json_pointer_append(b.pointer("decks"), 0)), c.bridge_type,
+                        c.damping_source);  // one deck: the bridge
+  else if (b.has("decks") && b.at("decks").is_array())
+    for (std::size_t d = 0; d < b.at("decks").size(); ++d) {
+      if (!b.at("decks")[d].is_object()) break;  // parse_bridge names what is wrong
+      std::optional<eurocode::BridgeType> type = c.bridge_type;
+      std::string source = c.damping_source;
+      read_damping_design(JsonObject(b.at("decks")[d], json_pointer_append(b.pointer("decks"), d)), type, source);
+      c.deck_bridge_type.push_back(type);
+      c.deck_damping_source.push_back(source);
     }
-    if (!c.bridge_type)
-      throw InputError(b.pointer("bridge_type"), "found \"" + t + "\", expected one of " + names + " (EN 1991-2 Table 6.6)");
-  }
-  if (b.has("damping_source")) {
-    c.damping_source = b.string("damping_source");
-    if (c.damping_source.empty())
-      throw InputError(b.pointer("damping_source"),
-                       "found \"\", expected the source of the damping (a measurement, the authority's value)");
-  }
   return bridge;
 }
 
@@ -337,6 +365,11 @@ const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campa
   check_deck_tracks(c, given, norm["bridge"]);
   if (c.bridge_type) norm["bridge"]["bridge_type"] = eurocode::to_string(*c.bridge_type);
   if (!c.damping_source.empty()) norm["bridge"]["damping_source"] = c.damping_source;
+  for (std::size_t d = 0; d < c.deck_bridge_type.size(); ++d) {  // a deck's own (issue 39): where it differs
+    json& deck = norm["bridge"]["decks"][d];
+    if (c.deck_bridge_type[d] != c.bridge_type) deck["bridge_type"] = eurocode::to_string(*c.deck_bridge_type[d]);
+    if (c.deck_damping_source[d] != c.damping_source) deck["damping_source"] = c.deck_damping_source[d];
+  }
   norm["track"] = track_json(c.track);
   // A section or dt_s left out is "auto" (issue 38): chosen once the bridge's frequencies are known.
   c.solver = parse_solver(o.has("solver") ? o.at("solver") : json::object(), "/solver");

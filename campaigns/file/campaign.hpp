@@ -50,7 +50,10 @@ struct TrainEntry {
 
 // Options of the bare-bridge modal solver (eurocode/modal_solver.hpp) for a modal group.
 struct ModalSpec {
-  double damping_ratio = 0.0;       // uniform modal ζ; default the bridge's damping_ratio
+  double damping_ratio = 0.0;  // uniform modal ζ; default the bridge's damping_ratio
+  // A viaduct whose decks give their own ratios (issue 39) and a group that names none: each deck's, one
+  // per deck (ModalBasisOptions::deck_damping_ratios); empty: damping_ratio on every deck.
+  std::vector<double> deck_damping_ratios;
   std::optional<double> cutoff_hz;  // default EN 1990 A2.4.4.2.1(4)P max(30 Hz, 1.5 n0, n3)
   std::optional<int> n_modes;
   eurocode::LoadDistribution distribution = eurocode::LoadDistribution::point_axles;
@@ -199,6 +202,11 @@ struct Campaign {
   // whether it held ballast and track (bridge.mass_kg_per_m is then the structure's alone).
   std::optional<eurocode::BridgeType> bridge_type;
   std::string damping_source;
+  // A viaduct's deck's own Table 6.6 row and damping source (issue 39: bridge.decks[d].bridge_type,
+  // .damping_source), one per deck, each the bridge's where the deck gives none; empty on one deck. Read
+  // them through bridge_type_of_deck and damping_source_of_deck.
+  std::vector<std::optional<eurocode::BridgeType>> deck_bridge_type;
+  std::vector<std::string> deck_damping_source;
   std::vector<double> mass_given_kg_per_m;
   bool mass_given_includes_track = false;
   // A deck with torsion (issue 40, campaigns/file/tracks.hpp): its width (its edges at ±width/2) and the
@@ -221,6 +229,10 @@ BridgeInput modal_bridge(const BridgeInput& bridge, const std::optional<TrackInp
 // the member's vertical motion under a track, w and e·φ, are kept (never below the planar deck's cut-off;
 // docs/eurocode.md). A planar deck: acceleration_cutoff_hz(n0, n3) exactly.
 double en_acceleration_cutoff_hz(const Campaign& c, int v);
+
+// Deck d's Table 6.6 row and damping source (issue 39): its own on a viaduct where it gives them, else the bridge's.
+std::optional<eurocode::BridgeType> bridge_type_of_deck(const Campaign& c, int d);
+const std::string& damping_source_of_deck(const Campaign& c, int d);
 BridgeInput bending_deck(const BridgeInput& bridge);
 // A viaduct's spans along the line (issue 39): the x of each span's start (the joint gaps counted), and the
 // deck (0-based) a section x lies on (0 on one deck).

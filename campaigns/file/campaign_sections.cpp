@@ -652,6 +652,7 @@ json viaduct_json(const BridgeInput& b) {
     if (one.has_lateral()) k["EI_lateral_Nm2"] = one.EI_lateral_Nm2;  // issue 40: only when given (the hash of before)
     if (one.spans_m.size() > 1) k["continuity"] = "continuous";
     torsion_json(one, k, false);
+    if (!b.deck_damping_ratio.empty()) k["damping_ratio"] = one.damping_ratio;  // issue 39: only when given
     k["supports"] = json::array();
     for (const auto& s : supports_of(one))
       k["supports"].push_back({{"x_m", s.x_m}, {"vertical", stiff(s.vertical)}, {"rotational", stiff(s.rotational)}});

@@ -111,6 +111,7 @@ void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c,
   m.reject_unknown_keys(keys("/trains/*/modal"));
   grp.modal.below_en_cutoff = modal_truncation_below_en(c, mn);
   grp.modal.damping_ratio = zeta;
+  if (!m.has("damping_ratio")) grp.modal.deck_damping_ratios = c.bridge.deck_damping_ratio;  // issue 39
   if (mn.contains("cutoff_hz")) grp.modal.cutoff_hz = mn["cutoff_hz"].get<double>();
   if (mn.contains("n_modes")) grp.modal.n_modes = mn["n_modes"].get<int>();
   grp.modal.distribution =

@@ -406,8 +406,13 @@ json damping_bracket_rerun(const Prepared& p, const std::vector<Case>& cases, co
   eurocode::ModalBasisOptions bo;
   bo.damping_ratio = 0.0;
   bo.cutoff_hz = p.cutoff_of(variant);
-  const int kept = eurocode::build_modal_basis(p.bare_of(variant), bo).n_modes();
-  if (!(c.bridge.damping_ratio > 0) || kept <= c.bridge.rayleigh_mode_j) return nullptr;
+  int kept = 0;
+  const StructureModel& bare = p.bare_of(variant);
+  if (bare.n_decks() < 2) kept = eurocode::build_modal_basis(bare, bo).n_modes();
+  for (int d = 0; bare.n_decks() > 1 && d < bare.n_decks(); ++d)  // a viaduct: each deck's own fit (issue 39)
+    kept = std::max(
+        kept, eurocode::build_modal_basis(StructureModel::build(deck_alone(bare.bridge_input(), d), std::nullopt), bo).n_modes());
+  if (!(c.bridge.largest_damping_ratio() > 0) || kept <= c.bridge.rayleigh_mode_j) return nullptr;
   Campaign bracket = c;
   bracket.bridge.rayleigh_mode_i = 1;
   bracket.bridge.rayleigh_mode_j = kept;

@@ -230,30 +230,54 @@ static void add_hslm_set_check(Summary& s, const Campaign& c) {
 // limits override does: without one a passing deck acceleration is incomplete (ζ 3 % on a 40 m prestressed
 // span passed at 1.99 m/s² where Table 6.6's 1 % fails at 4.21: issue 38). Nominal groups and bounds only:
 // an uncertain run's ζ is a sample of the distribution the campaign states.
+static std::string type_text(const std::optional<eurocode::BridgeType>& t) {
+  return t ? std::string(eurocode::to_string(*t)) : "bridge_type not given: the row that allows the most, filler beam / RC";
+}
+
+// A viaduct (issue 39): each deck's own Table 6.6 row and damping source, as the summary records them.
+static nlohmann::json deck_damping_rules(const Campaign& c) {
+  nlohmann::json decks = nlohmann::json::array();
+  for (int d = 0; c.bridge.n_decks() > 1 && d < c.bridge.n_decks(); ++d)
+    decks.push_back({{"deck", d + 1},
+                     {"bridge_type", type_text(bridge_type_of_deck(c, d))},
+                     {"damping_ratio", c.bridge.damping_ratio_of_deck(d)},
+                     {"source", damping_source_of_deck(c, d)}});
+  return decks;
+}
+
 static void add_damping_source_check(Summary& s, const Campaign& c) {
   nlohmann::json groups = nlohmann::json::array();
   const std::string above = damping_above_table_6_6(c, &groups);
-  const std::string type = c.bridge_type ? std::string(eurocode::to_string(*c.bridge_type))
-                                         : "bridge_type not given: the row that allows the most, filler beam / RC";
+  const std::string unsourced = damping_above_table_6_6(c, nullptr, true);
+  const bool viaduct = c.bridge.n_decks() > 1;
+  const std::string type = type_text(c.bridge_type);
   s.json["damping_rule"] = {{"bridge_type", type},
                             {"groups", groups},
                             {"source", c.damping_source},
                             {"clause", "EN 1991-2 6.4.6.3.1, Table 6.6 + Eq. (6.13) (Δζ for moving forces only)"}};
+  if (viaduct) s.json["damping_rule"]["decks"] = deck_damping_rules(c);
   if (above.empty()) return;
-  if (!c.damping_source.empty()) {
+  if (unsourced.empty()) {  // every deck above the table has its source
+    std::string sources = c.damping_source;
+    if (viaduct) {
+      sources.clear();
+      for (int d = 0; d < c.bridge.n_decks(); ++d)
+        if (!damping_source_of_deck(c, d).empty())
+          sources += (sources.empty() ? "deck " : "; deck ") + std::to_string(d + 1) + ": " + damping_source_of_deck(c, d);
+    }
     for (eurocode::Verdict& v : s.verdicts)
       if (v.id == "deck_acceleration")
         v.note += (v.note.empty() ? "" : "; ") + std::string("damping above EN 1991-2 Table 6.6 + Δζ (") + above +
-                  ") from bridge.damping_source: " + c.damping_source;
+                  ") from bridge." + (viaduct ? "decks[d]." : "") + "damping_source: " + sources;
     s.record_outcome();
     return;
   }
   const std::string why =
-      "damping above EN 1991-2 Table 6.6 + Δζ for the deck (" + type +
-      (c.bridge.n_decks() > 1
-           ? std::string(", the strictest of the viaduct's decks")
-           : ", longest span " + format_number(*std::max_element(c.bridge.spans_m.begin(), c.bridge.spans_m.end())) + " m") +
-      "): " + above + ", without bridge.damping_source";
+      "damping above EN 1991-2 Table 6.6 + Δζ for the deck (" +
+      (viaduct ? std::string("each deck's own row and span")
+               : type + ", longest span " + format_number(*std::max_element(c.bridge.spans_m.begin(), c.bridge.spans_m.end())) +
+                     " m") +
+      "): " + unsourced + ", without bridge.damping_source";
   for (eurocode::Verdict& v : s.verdicts)
     if (v.id == "deck_acceleration" && v.status == eurocode::CheckStatus::pass) {
       v.status = eurocode::CheckStatus::incomplete;
@@ -264,6 +288,21 @@ static void add_damping_source_check(Summary& s, const Campaign& c) {
                                                 ": give the damping's source (a measurement, the authority's value) in "
                                                 "bridge.damping_source, or use at most the Table 6.6 value (6.4.6.3.1)"}});
   s.record_outcome();
+}
+
+// A viaduct (issue 39): each deck damped above its own Table 6.6 row without a source is incomplete on its
+// own account (after reconcile_deck_accelerations, which gives the other decks the campaign's status).
+static void mark_unsourced_deck_damping(Summary& s, const Campaign& c) {
+  for (int d = 0; d < c.bridge.n_decks(); ++d) {
+    const std::string above = damping_above_table_6_6(c, nullptr, true, d);
+    for (eurocode::Verdict& v : s.verdicts)
+      if (!above.empty() && v.id == "bridge/deck" + std::to_string(d + 1) + "/deck_acceleration" &&
+          v.status != eurocode::CheckStatus::fail) {
+        if (v.status == eurocode::CheckStatus::pass) v.status = eurocode::CheckStatus::incomplete;
+        v.note += (v.note.empty() ? "" : "; ") + std::string("damping above EN 1991-2 Table 6.6 + Δζ for this deck (") + above +
+                  "), without its source (bridge.damping_source or bridge.decks[d].damping_source)";
+      }
+  }
 }
 
 // The verdicts the speed refinement searches for: the passing deck acceleration and comfort.
@@ -405,6 +444,7 @@ void post_run_checks(Summary& summary, const Prepared& prepared, const std::vect
   add_damping_source_check(summary, campaign);
   if (campaign.bridge.n_decks() > 1) {  // issue 39: each deck's deck acceleration after the campaign's checks
     reconcile_deck_accelerations(campaign, summary.verdicts);
+    mark_unsourced_deck_damping(summary, campaign);
     summary.record_outcome();
   }
   if (campaign.bridge.n_decks() > 1) {  // issue 39: each deck in the chain vs alone (informative)

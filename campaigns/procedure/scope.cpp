@@ -49,26 +49,32 @@ bool short_span_under_hslm_a(const Campaign& c) {
   return hslm_a && short_simple_span_m(c) > 0.0;  // EN 1991-2 Table 6.4
 }
 
-// Table 6.6's bound for the bridge: a viaduct's strictest deck (each deck's own spans; issue 39).
-static double damping_bound(const Campaign& c, eurocode::AnalysisKind kind) {
-  if (c.bridge.n_decks() < 2) return damping_bound(c, kind);
-  double bound = std::numeric_limits<double>::infinity();
-  for (int d = 0; d < c.bridge.n_decks(); ++d)
-    bound = std::min(bound, eurocode::max_damping_without_source(c.bridge_type, deck_alone(c.bridge, d).spans_m, kind));
-  return bound;
-}
-
-std::string damping_above_table_6_6(const Campaign& c, nlohmann::json* groups) {
+std::string damping_above_table_6_6(const Campaign& c, nlohmann::json* groups, bool unsourced_only, int only_deck) {
   std::string above;
+  const int n_decks = c.bridge.n_decks();
   for (const TrainGroup& g : c.groups) {
     if (g.run >= 0 || g.speeds_m_per_s.empty()) continue;
-    const double zeta = g.solver == GroupSolver::modal ? g.modal.damping_ratio : variant_bridge(c, g.variant).damping_ratio;
     const auto kind = g.solver == GroupSolver::interaction ? eurocode::AnalysisKind::vehicle_bridge_interaction
                                                            : eurocode::AnalysisKind::moving_force;
-    const double bound = eurocode::max_damping_without_source(c.bridge_type, c.bridge.spans_m, kind);
-    if (groups) groups->push_back({{"group", g.name}, {"damping_ratio", zeta}, {"max_without_source", bound}});
-    if (zeta > bound * (1.0 + 1e-9) && above.find(g.base_name + " ") == std::string::npos)
-      above += (above.empty() ? "" : "; ") + g.base_name + " ζ = " + label(100.0 * zeta) + " % > " + label(100.0 * bound) + " %";
+    const BridgeInput bridge = variant_bridge(c, g.variant);
+    // A viaduct's decks each with their own ratio, row, spans and source (issue 39); one deck: the bridge.
+    for (int d = 0; d < n_decks; ++d) {
+      if (only_deck >= 0 && d != only_deck) continue;
+      const std::size_t i = static_cast<std::size_t>(d);
+      const double zeta = g.solver != GroupSolver::modal        ? bridge.damping_ratio_of_deck(d)
+                          : g.modal.deck_damping_ratios.empty() ? g.modal.damping_ratio
+                                                                : g.modal.deck_damping_ratios.at(i);
+      const double bound = eurocode::max_damping_without_source(
+          bridge_type_of_deck(c, d), n_decks > 1 ? deck_alone(c.bridge, d).spans_m : c.bridge.spans_m, kind);
+      if (groups) {
+        groups->push_back({{"group", g.name}, {"damping_ratio", zeta}, {"max_without_source", bound}});
+        if (n_decks > 1) groups->back()["deck"] = d + 1;
+      }
+      if (unsourced_only && !damping_source_of_deck(c, d).empty()) continue;
+      const std::string who = g.base_name + (n_decks > 1 ? " deck " + std::to_string(d + 1) : std::string()) + " ";
+      if (zeta > bound * (1.0 + 1e-9) && above.find(who) == std::string::npos)
+        above += (above.empty() ? "" : "; ") + who + "ζ = " + label(100.0 * zeta) + " % > " + label(100.0 * bound) + " %";
+    }
   }
   return above;
 }
@@ -83,8 +89,9 @@ std::vector<std::string> checks_it_cannot_make(const Campaign& c) {
         "with \"interaction\": true on a track model");
   if (!c.checks.line_speed_m_per_s && !c.speeds_line_speed_m_per_s)
     out.push_back("speed_range: no line speed; give checks.line_speed_kmh");
-  if (const std::string above = damping_above_table_6_6(c); !above.empty() && c.damping_source.empty())
-    out.push_back("deck_acceleration: damping above EN 1991-2 Table 6.6 + Δζ (" + above + "); give bridge.damping_source");
+  if (const std::string above = damping_above_table_6_6(c, nullptr, true); !above.empty())
+    out.push_back("deck_acceleration: damping above EN 1991-2 Table 6.6 + Δζ (" + above + "); give bridge.damping_source" +
+                  (c.bridge.n_decks() > 1 ? " or the deck's own (bridge.decks[d].damping_source)" : ""));
   if (const std::string missing = missing_hslm_a(c); !missing.empty())
     out.push_back("deck_acceleration: HSLM-A without " + missing + " (EN 1991-2 Table 6.4: all ten)");
   if (c.bridge.n_decks() > 1) {  // a viaduct (issue 39, docs/campaign.md "Viaducts")

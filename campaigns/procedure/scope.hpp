@@ -20,8 +20,12 @@ double short_simple_span_m(const Campaign& campaign);
 bool short_span_under_hslm_a(const Campaign& campaign);
 // Each nominal group whose ζ exceeds EN 1991-2 Table 6.6 + Δζ for the bridge's type and longest span
 // ("hslm ζ = 3 % > 1.3 %; …"), "" when none does: without bridge.damping_source its deck acceleration
-// cannot pass. `groups` (if given) receives {"group", "damping_ratio", "max_without_source"} per group.
-std::string damping_above_table_6_6(const Campaign& campaign, nlohmann::json* groups = nullptr);
+// cannot pass. A viaduct: deck by deck, each with its own ratio, row, spans and source (issue 39; "hslm
+// deck 2 ζ = …"). `groups` (if given) receives {"group", "damping_ratio", "max_without_source"} per group
+// (and "deck" on a viaduct); unsourced_only: only the decks without a damping source; only_deck >= 0: that
+// deck alone.
+std::string damping_above_table_6_6(const Campaign& campaign, nlohmann::json* groups = nullptr, bool unsourced_only = false,
+                                    int only_deck = -1);
 // What a campaign cannot pass before it runs, each with how to make it (viaduct validate, plan): the
 // required checks it holds nothing for (comfort, speed range), damping without a source, the HSLM set.
 std::vector<std::string> checks_it_cannot_make(const Campaign& campaign);

@@ -339,6 +339,7 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
   bo.cutoff_hz = g.modal.cutoff_hz;
   bo.n_modes = g.modal.n_modes;
   bo.damping_ratio = g.modal.damping_ratio;
+  bo.deck_damping_ratios = g.modal.deck_damping_ratios;
   json entry;
   json deck_n0 = json::array();  // each deck's n0, its φ'' in design_load_effects (null: a deck without sections)
   const std::vector<BridgeSupport> chain_supports = supports_of(c.bridge);

@@ -123,6 +123,7 @@ double modes_the_run_keeps(const Campaign& c, const TrainGroup& g) {
   bo.cutoff_hz = g.modal.cutoff_hz;
   bo.n_modes = g.modal.n_modes;
   bo.damping_ratio = g.modal.damping_ratio;
+  bo.deck_damping_ratios = g.modal.deck_damping_ratios;
   return eurocode::build_deck_modal_basis(
              StructureModel::build(modal_bridge(variant_bridge(c, g.variant), variant_track(c, g.variant)), std::nullopt), bo)
       .n_modes();

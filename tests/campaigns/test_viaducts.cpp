@@ -9,6 +9,7 @@
 #include "campaigns/cases/cases.hpp"
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
+#include "campaigns/procedure/scope.hpp"
 #include "campaigns/procedure/track_continuity.hpp"
 #include "engine/structure.hpp"
 #include "eurocode/modal_solver.hpp"
@@ -573,4 +574,107 @@ TEST_CASE("Track continuity: each deck's peak in the chain beside the same case 
   json single = one;
   const campaigns::Campaign sc = campaigns::parse_campaign(single);
   CHECK(campaigns::track_continuity_rerun(*campaigns::prepare(sc), campaigns::expand_cases(sc), {}).is_null());
+}
+
+// Issue 39: each deck its own damping ratio, Table 6.6 row and damping source.
+TEST_CASE("A viaduct's decks each damped at their own ratio: each deck's modal cases equal its own campaign's",
+          "[campaigns][viaduct]") {
+  json v = modal_viaduct();
+  v["bridge"]["decks"][1]["damping_ratio"] = 0.025;  // deck 1 takes the bridge's 1 %
+  const campaigns::Campaign chain = campaigns::parse_campaign(v);
+  REQUIRE(chain.bridge.deck_damping_ratio == std::vector<double>{0.01, 0.025});
+  CHECK(chain.normalised["bridge"]["decks"][1]["damping_ratio"] == 0.025);
+  CHECK(campaigns::parse_campaign(chain.normalised).hash == chain.hash);  // the normalised form re-parses alike
+  CHECK(chain.hash != campaigns::parse_campaign(modal_viaduct()).hash);
+  const auto on_chain = case_metrics_of(chain);
+  const double deck_start[2] = {0.0, 25.1};
+  for (int d = 0; d < 2; ++d) {
+    json alone = deck_alone_campaign(d);
+    alone["bridge"]["damping_ratio"] = d == 0 ? 0.01 : 0.025;
+    const campaigns::Campaign one = campaigns::parse_campaign(alone);
+    const auto metrics = case_metrics_of(one);
+    REQUIRE(metrics.size() == on_chain.size());
+    for (const double x : one.outputs.sections_m)
+      for (std::size_t k = 0; k < metrics.size(); ++k) {
+        const auto a = campaigns::stored_metric(metrics[k],
+                                                campaigns::metric_name::at_section(campaigns::metric_name::deck_acceleration, x));
+        const auto b = campaigns::stored_metric(
+            on_chain[k], campaigns::metric_name::at_section(campaigns::metric_name::deck_acceleration, x + deck_start[d]));
+        REQUIRE(a);
+        REQUIRE(b);
+        CHECK(*b == Approx(*a).epsilon(3e-3));
+      }
+  }
+  // Deck 2 at the bridge's 1 % instead reads another (larger) acceleration: the ratio reached its deck.
+  const auto at_one = case_metrics_of(campaigns::parse_campaign(modal_viaduct()));
+  const auto mid2 = campaigns::metric_name::at_section(campaigns::metric_name::deck_acceleration, 25.1 + 10.0);
+  double ratio = 0.0;
+  for (std::size_t k = 0; k < at_one.size(); ++k)
+    ratio = std::max(ratio, *campaigns::stored_metric(at_one[k], mid2) / *campaigns::stored_metric(on_chain[k], mid2));
+  CHECK(ratio > 1.05);
+}
+
+TEST_CASE("A viaduct's damping above Table 6.6 is judged deck by deck, each with its own row, span and source",
+          "[campaigns][viaduct]") {
+  json v = modal_viaduct();  // deck 1 25 m, deck 2 20 m, the bridge's 1.05 % on both
+  v["bridge"]["damping_ratio"] = 0.0105;
+  v["bridge"]["bridge_type"] = "prestressed_concrete";
+  // EN 1991-2 Table 6.6 + Eq. (6.13): prestressed 25 m 1 % + Δζ 0.0675/1.1319 = 0.06 % = 1.06 % (1.05 % within
+  // it); steel or composite 20 m 0.5 % + Δζ 0.118/0.398 = 0.30 % = 0.80 % (1.05 % above it).
+  CHECK(campaigns::damping_above_table_6_6(campaigns::parse_campaign(v)).empty());
+  v["bridge"]["decks"][1]["bridge_type"] = "steel_or_composite";
+  const campaigns::Campaign steel = campaigns::parse_campaign(v);
+  CHECK(steel.normalised["bridge"]["decks"][1]["bridge_type"] == "steel_or_composite");
+  CHECK_FALSE(steel.normalised["bridge"]["decks"][0].contains("bridge_type"));
+  const std::string above = campaigns::damping_above_table_6_6(steel);
+  INFO(above);
+  CHECK(above.find("hslm deck 2 ζ = 1.05 % > 0.79") != std::string::npos);
+  CHECK(above.find("deck 1") == std::string::npos);
+  bool named = false;
+  for (const std::string& s : campaigns::checks_it_cannot_make(steel))
+    named = named || s.find("hslm deck 2") != std::string::npos;
+  CHECK(named);
+  // Its own ratio within the row, or its own source: nothing without a source.
+  json own = v;
+  own["bridge"]["decks"][1]["damping_ratio"] = 0.007;
+  CHECK(campaigns::damping_above_table_6_6(campaigns::parse_campaign(own)).empty());
+  json sourced = v;
+  sourced["bridge"]["decks"][1]["damping_source"] = "measured on the deck, report 12";
+  const campaigns::Campaign s = campaigns::parse_campaign(sourced);
+  CHECK_FALSE(campaigns::damping_above_table_6_6(s).empty());
+  CHECK(campaigns::damping_above_table_6_6(s, nullptr, true).empty());
+  // A deck's row spelled wrong is refused at its pointer; the Rayleigh modes stay one pair for all.
+  json bad = v;
+  bad["bridge"]["decks"][1]["bridge_type"] = "timber";
+  CHECK(pointer_of(bad) == "/bridge/decks/1/bridge_type");
+  bad = v;
+  bad["bridge"]["decks"][0]["rayleigh_modes"] = {1, 3};
+  CHECK(pointer_of(bad) == "/bridge/decks/0/rayleigh_modes");
+  bad = v;
+  bad["bridge"]["decks"][0]["damping_ratio"] = 0.6;
+  CHECK(pointer_of(bad) == "/bridge/decks/0/damping_ratio");
+}
+
+TEST_CASE("A viaduct run: the deck damped above its row without a source is incomplete on its own account",
+          "[campaigns][viaduct][slow]") {
+  json v = modal_viaduct();
+  v["bridge"]["damping_ratio"] = 0.0105;
+  v["bridge"]["bridge_type"] = "prestressed_concrete";
+  v["bridge"]["decks"][1]["bridge_type"] = "steel_or_composite";
+  const json s = campaign_test::run(v, "viaduct-deck-damping");
+  REQUIRE(s.is_object());
+  const json& rule = s["damping_rule"];
+  REQUIRE(rule["decks"].size() == 2);
+  CHECK(rule["decks"][1]["bridge_type"] == "steel_or_composite");
+  CHECK(rule["decks"][0]["bridge_type"] == "prestressed_concrete");
+  const json* deck2 = verdict(s, "bridge/deck2/deck_acceleration");
+  const json* deck1 = verdict(s, "bridge/deck1/deck_acceleration");
+  const json* all = verdict(s, "deck_acceleration");
+  REQUIRE(deck1);
+  REQUIRE(deck2);
+  REQUIRE(all);
+  CHECK((*deck2)["status"] != "pass");
+  CHECK((*deck2)["note"].get<std::string>().find("for this deck (hslm deck 2") != std::string::npos);
+  CHECK((*deck1)["note"].get<std::string>().find("for this deck") == std::string::npos);
+  CHECK((*all)["status"] != "pass");
 }

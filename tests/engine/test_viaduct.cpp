@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/coupled_passage.hpp"
+#include "engine/modes.hpp"
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 #include "engine/track_presets.hpp"
@@ -420,4 +421,47 @@ TEST_CASE("Two decks under a continuous track match an independent static model 
   CHECK(beam_field_at(m.rail_beam(), 25.05, BeamField::displacement).evaluate(u) ==
         Approx(ref[c.rail_w(over_gap)]).epsilon(1e-8));
   CHECK(ref[c.deck_dof(1, mid, 0)] != 0.0);  // the reference couples the decks too
+}
+
+// Issue 39: each deck its own damping ratio. The chain's bare decks share no DOF, so each of its modes lies
+// on one deck; its modal damping φᵀCφ / (2ω) (φᵀMφ = 1), read from the assembled C, is that deck's ratio at
+// the two modes its own Rayleigh fit is made at (1 and 2).
+TEST_CASE("Each deck of a viaduct damped at its own ratio: the chain's modes on deck d have its zeta at modes 1 and 2",
+          "[engine][viaduct]") {
+  BridgeInput b = chain(2);
+  b.spans_m = {25.0, 20.0};  // unlike decks: no two modes of equal frequency
+  b.damping_ratio = 0.01;
+  b.deck_damping_ratio = {0.01, 0.03};
+  const StructureModel m = StructureModel::build(b, std::nullopt);
+  REQUIRE(m.deck_rayleigh().size() == 2);
+  CHECK(m.deck_rayleigh()[0].target_ratio == 0.01);
+  CHECK(m.deck_rayleigh()[1].target_ratio == 0.03);
+  const ModalResult modes = compute_modes(m.stiffness(), m.mass(), 6);
+  int seen[2] = {0, 0};
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::VectorXd phi = modes.shapes.col(k);
+    double on[2] = {0.0, 0.0};
+    for (int d = 0; d < 2; ++d)
+      for (int n = m.decks()[d].first_node; n <= m.decks()[d].last_node; ++n)
+        if (const int dof = m.bridge_beam().w_dof[static_cast<std::size_t>(n)]; dof >= 0) on[d] += phi[dof] * phi[dof];
+    const int d = on[1] > on[0] ? 1 : 0;
+    REQUIRE(on[1 - d] < 1e-12 * on[d]);  // a mode of one deck
+    if (++seen[d] > 2) continue;         // the fit's modes 1 and 2 of that deck
+    const double zeta = phi.dot(m.damping() * phi) / (2 * 2 * M_PI * modes.frequencies_hz[static_cast<std::size_t>(k)]);
+    INFO("mode " << k + 1 << " (" << modes.frequencies_hz[static_cast<std::size_t>(k)] << " Hz) on deck " << d + 1);
+    CHECK(zeta == Approx(b.deck_damping_ratio[static_cast<std::size_t>(d)]).epsilon(1e-6));
+  }
+  CHECK(seen[0] >= 2);
+  CHECK(seen[1] >= 2);
+  // Equal ratios given per deck are the bridge's one ratio, bit for bit.
+  BridgeInput same = b, one = b;
+  same.deck_damping_ratio = {0.02, 0.02};
+  one.deck_damping_ratio.clear();
+  one.damping_ratio = 0.02;
+  const StructureModel a = StructureModel::build(same, std::nullopt), c = StructureModel::build(one, std::nullopt);
+  CHECK((Eigen::MatrixXd(a.damping()) - Eigen::MatrixXd(c.damping())).norm() == 0.0);
+  // One ratio per deck or none.
+  BridgeInput wrong = b;
+  wrong.deck_damping_ratio = {0.01};
+  CHECK_THROWS_WITH(StructureModel::build(wrong, std::nullopt), Catch::Contains("expected one per deck"));
 }
