@@ -86,7 +86,10 @@ def load(run_dir):
     (id, status, value, limit_value, unit, utilisation, clause, limit_source, governing_*, note). A run
     with uncertain parameters (docs/uncertainty.md) adds "uncertain_runs" (run, parameter, pointer,
     value), "uncertain_responses" (check_id, run, value) and "uncertainty" (check_id, estimate, value,
-    lower, upper, n). The store's schema is campaigns/store/store.cpp's; the file is opened read-only. Every
+    lower, upper, n). A run with design load effects (summary.json "design_load_effects", issue 39) adds
+    "design_load_effects": one row per deck and section (kind "section": the Eq. (6.15) design moment and
+    shear, each's governing model) and per deck and support (kind "support": the design reactions, uplift,
+    the permanent reaction and the bearing's net minimum), ordered by kind, deck and x_m. The store's schema is campaigns/store/store.cpp's; the file is opened read-only. Every
     table carries its rows' checksum column (a viaduct-results/2 store's tidy tables have none).
 
     The store is verified first, as ``viaduct run --resume`` and ``viaduct report`` verify it: a damaged
@@ -110,7 +113,8 @@ def load(run_dir):
             "verdicts": pd.read_sql_query("SELECT * FROM verdicts ORDER BY id", con),
         }
         tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
-        for name, order in (("uncertain_runs", "rowid"), ("uncertain_responses", "rowid"), ("uncertainty", "rowid")):
+        for name, order in (("uncertain_runs", "rowid"), ("uncertain_responses", "rowid"), ("uncertainty", "rowid"),
+                            ("design_load_effects", "kind, deck, x_m")):
             if name in tables:
                 frames[name] = pd.read_sql_query(f"SELECT * FROM {name} ORDER BY {order}", con)
         return frames

@@ -74,8 +74,20 @@ def test_a_refused_run_returns_status_2(runs, tiny_campaign, tmp_path):
 
 def test_load_reads_the_store(runs):
     tables = viaduct.load(runs["dir"] / "py")
-    assert set(tables) == {"cases", "metrics", "verdicts"}
+    assert set(tables) - {"design_load_effects"} == {"cases", "metrics", "verdicts"}
     cases, metrics, verdicts = tables["cases"], tables["metrics"], tables["verdicts"]
+    # Issue 39: the design values as summary.json holds them, one row per deck and section.
+    dle = runs["summary"].get("design_load_effects")
+    if isinstance(dle, dict) and dle.get("decks"):
+        rows = tables["design_load_effects"]
+        sections = rows[rows["kind"] == "section"]
+        want = [(d["deck"], s["x_m"], s.get("design", {}).get("moment_Nm")) for d in dle["decks"] for s in d.get("sections", [])]
+        assert len(sections) == len(want)
+        for (deck, x, m), (_, row) in zip(sorted(want, key=lambda w: (w[0], w[1])), sections.iterrows()):
+            assert row["deck"] == deck and row["x_m"] == x
+            assert (m is None and row["design_moment_Nm"] != row["design_moment_Nm"]) or row["design_moment_Nm"] == m
+    else:
+        assert "design_load_effects" not in tables
     assert len(cases) == TINY_CAMPAIGN_CASES
     assert list(cases["idx"]) == list(range(len(cases))) or len(set(cases["idx"])) == TINY_CAMPAIGN_CASES
     assert set(metrics["case_id"]) == set(cases["idx"])
