@@ -161,6 +161,29 @@ std::string damping_text(const json& br, const json& groups) {
   return dz;
 }
 
+// A deck with torsion or a lateral stiffness (issue 40): its first torsional frequency n_T (summary.json
+// screening, or screening.decks on a viaduct) and its first lateral frequency (summary.json lateral.decks),
+// beside n0 and n3; a planar deck has neither and gets no row.
+void beyond_bending_rows(Block& bt, const json& summary) {
+  const json& sc = get(summary, "screening");
+  if (get(sc, "torsional_frequency_hz").is_number())
+    bt.rows.push_back({"n_T (first torsional frequency)", fmt(get(sc, "torsional_frequency_hz")) + " Hz"});
+  const json& sd = get(sc, "decks");
+  if (sd.is_array())
+    for (const auto& d : sd)
+      if (get(d, "torsional_frequency_hz").is_number())
+        bt.rows.push_back({"deck " + fmt(get(d, "deck")) + ": n_T (first torsional frequency, deck alone)",
+                           fmt(get(d, "torsional_frequency_hz")) + " Hz"});
+  const json& ld = get(get(summary, "lateral"), "decks");
+  if (!ld.is_array()) return;
+  const bool viaduct = ld.size() > 1;
+  for (const auto& d : ld)
+    if (get(d, "first_lateral_frequency_hz").is_number())
+      bt.rows.push_back({(viaduct ? "deck " + fmt(get(d, "deck")) + ": " : std::string()) + "first lateral frequency" +
+                             (viaduct ? " (deck alone)" : ""),
+                         fmt(get(d, "first_lateral_frequency_hz")) + " Hz"});
+}
+
 // 1.1: the normalised bridge, its frequencies and cut-off, the damping, the mass and stiffness bounds.
 void bridge_inputs(Builder& b, const RunFolder& f) {
   b.heading("1.1 Bridge", 3);
@@ -177,6 +200,9 @@ void bridge_inputs(Builder& b, const RunFolder& f) {
       bt.rows.push_back(
           {"track mass on the deck (rails, sleepers, ballast)", fmt(get(sb, "track_mass_on_deck_kg_per_m")) + " kg/m"});
     bt.rows.push_back({"n3", fmt(get(sb, "n3_hz")) + " Hz"});
+    if (get(sb, "n3_torsion_hz").is_number())
+      bt.rows.push_back({"n3 of torsion (third torsional frequency, in the cut-off)", fmt(get(sb, "n3_torsion_hz")) + " Hz"});
+    beyond_bending_rows(bt, f.summary);
     bt.rows.push_back({"deck-acceleration cut-off", fmt(get(sb, "acceleration_cutoff_hz")) + " Hz"});
     if (get(sb, "free_vibration_min_s").is_number())
       bt.rows.push_back(

@@ -270,3 +270,53 @@ TEST_CASE("A deck's bearing uplift: the permanent reaction against the traffic's
   REQUIRE(table->rows.size() == 1);
   CHECK(table->rows[0] == std::vector<std::string>{"0", "3002", "-79.4", "moving_forces/ICE2 (design minimum)", "2923", "no"});
 }
+
+namespace {
+// The bridge table's rows whose key holds `word`, as "key = value".
+std::vector<std::string> bridge_rows_with(const Document& doc, const std::string& word) {
+  std::vector<std::string> out;
+  for (const Block& b : doc.blocks)
+    if (b.id == "bridge")
+      for (const auto& r : b.rows)
+        if (r[0].find(word) != std::string::npos) out.push_back(r[0] + " = " + r[1]);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("The bridge table shows n_T and the first lateral frequency where the deck has them", "[reports][torsion]") {
+  // Issue 40: the table showed n0 and n3 only; the torsional and lateral frequencies are summary.json's.
+  const fs::path d = fresh_dir("torsion-bridge-table");
+  nlohmann::json summary = {{"schema", "viaduct-summary/1"},
+                            {"cells", nlohmann::json::array()},
+                            {"groups", nlohmann::json::array()},
+                            {"bridge", {{"n0_hz", 4.5}, {"n3_hz", 40.5}, {"acceleration_cutoff_hz", 40.5}}}};
+  write(d / "campaign.json", R"({"bridge": {"spans_m": [25.0]}})");  // the inputs chapter needs the campaign
+  // A planar deck: no row beyond bending.
+  write(d / "summary.json", summary.dump());
+  const Document planar = build_document(read_run_folder(d), {});
+  CHECK(bridge_rows_with(planar, "n0 (first").size() == 1);  // the table is there
+  CHECK(bridge_rows_with(planar, "torsion").empty());
+  CHECK(bridge_rows_with(planar, "lateral").empty());
+  // One deck with torsion and EI_lateral_Nm2.
+  summary["bridge"]["n3_torsion_hz"] = 51.25;
+  summary["screening"] = {{"torsional_frequency_hz", 7.125}};
+  summary["lateral"] = {{"decks", {{{"deck", 1}, {"first_lateral_frequency_hz", 3.375}}}}};
+  write(d / "summary.json", summary.dump());
+  const Document one = build_document(read_run_folder(d), {});
+  CHECK(bridge_rows_with(one, "torsional") ==
+        std::vector<std::string>{"n3 of torsion (third torsional frequency, in the cut-off) = 51.25 Hz",
+                                 "n_T (first torsional frequency) = 7.125 Hz"});
+  CHECK(bridge_rows_with(one, "lateral") == std::vector<std::string>{"first lateral frequency = 3.375 Hz"});
+  // A viaduct: each deck's own, from screening.decks and lateral.decks.
+  summary["screening"] = {
+      {"decks", {{{"deck", 1}, {"torsional_frequency_hz", 7.125}}, {{"deck", 2}, {"torsional_frequency_hz", 9.5}}}}};
+  summary["lateral"] = {
+      {"decks", {{{"deck", 1}, {"first_lateral_frequency_hz", 3.375}}, {{"deck", 2}, {"first_lateral_frequency_hz", 4.25}}}}};
+  summary["bridge"].erase("n3_torsion_hz");
+  write(d / "summary.json", summary.dump());
+  const Document via = build_document(read_run_folder(d), {});
+  CHECK(bridge_rows_with(via, "n_T") == std::vector<std::string>{"deck 1: n_T (first torsional frequency, deck alone) = 7.125 Hz",
+                                                                 "deck 2: n_T (first torsional frequency, deck alone) = 9.5 Hz"});
+  CHECK(bridge_rows_with(via, "lateral") == std::vector<std::string>{"deck 1: first lateral frequency (deck alone) = 3.375 Hz",
+                                                                     "deck 2: first lateral frequency (deck alone) = 4.25 Hz"});
+}
