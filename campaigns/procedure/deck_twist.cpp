@@ -113,53 +113,55 @@ TwistPeak deck_twist_peak(const BridgeInput& deck, double e_m, double gauge_m, c
 
 namespace {
 
-// EN 1990 A2.4.4.2.2: the worst twist over the decks and the load models, × Φ.
-std::vector<eurocode::Verdict> twist_verdicts(const Prepared& p) {
-  const Campaign& c = *p.campaign;
-  const eurocode::DesignCheckInput in = design_check_input(c);
-  // The tracks loaded together that twist the deck most: φ is linear in the torque P·e and one placement is
-  // the worst for every track (the same influence line × e), so those on one side of the axis, Σe.
-  double right = 0.0, left = 0.0;
-  for (double e : track_eccentricities_m(c)) (e > 0 ? right : left) += std::abs(e);
-  const double e_worst = std::max(right, left);
-  double t = 0.0, x = 0.0, Phi_used = 1.0;
+// EN 1990 A2.4.4.2.2 on one deck: the worst twist over the load models, × Φ; x on the line's axis.
+struct DeckTwistPeak {
+  double t_mm = 0.0, x_m = 0.0, Phi = 1.0;
   std::string from;
-  int deck_of_peak = 0;
-  for (int d = 0; d < c.bridge.n_decks(); ++d) {
-    const BridgeInput one = c.bridge.n_decks() > 1 ? deck_alone(c.bridge, d) : c.bridge;
-    // Φ as the design load effects take it (EN 1991-2 6.4.5.2: Eq. 6.4 Φ2 careful maintenance, Eq. 6.5 Φ3).
-    const double L_phi =
-        c.bridge.n_decks() > 1 ? *std::max_element(one.spans_m.begin(), one.spans_m.end()) : in.determinant_length_m;
-    const double Phi = in.maintenance == eurocode::TrackMaintenance::careful ? eurocode::phi_2(L_phi) : eurocode::phi_3(L_phi);
-    // EN 1991-2 6.3.3 / 6.8.1: SW/0 on a continuous deck, SW/2 on a line for heavy traffic (not × α).
-    std::vector<eurocode::VerticalLoadModel> models{eurocode::load_model_71()};
-    if (one.spans_m.size() > 1) models.push_back(eurocode::load_model_sw0());
-    if (c.checks.heavy_traffic) models.push_back(eurocode::load_model_sw2());
-    for (const auto& lm : models) {
-      const TwistPeak pk = deck_twist_peak(one, e_worst, c.gauge_m, lm, c.checks.lm71_alpha, in.static_step_m);
-      if (Phi * pk.twist_mm_per_3m > t) {
-        t = Phi * pk.twist_mm_per_3m, Phi_used = Phi, from = lm.name, deck_of_peak = d;
-        x = pk.x_m + (c.bridge.n_decks() > 1 ? deck_extents(c.bridge)[static_cast<std::size_t>(d)].x_begin_m : 0.0);
-      }
+};
+DeckTwistPeak deck_twist_of(const Campaign& c, int d, double e_worst) {
+  const eurocode::DesignCheckInput in = design_check_input(c);
+  const bool viaduct = c.bridge.n_decks() > 1;
+  const BridgeInput one = viaduct ? deck_alone(c.bridge, d) : c.bridge;
+  // Φ as the design load effects take it (EN 1991-2 6.4.5.2: Eq. 6.4 Φ2 careful maintenance, Eq. 6.5 Φ3).
+  const double L_phi = viaduct ? *std::max_element(one.spans_m.begin(), one.spans_m.end()) : in.determinant_length_m;
+  const double Phi = in.maintenance == eurocode::TrackMaintenance::careful ? eurocode::phi_2(L_phi) : eurocode::phi_3(L_phi);
+  // EN 1991-2 6.3.3 / 6.8.1: SW/0 on a continuous deck, SW/2 on a line for heavy traffic (not × α).
+  std::vector<eurocode::VerticalLoadModel> models{eurocode::load_model_71()};
+  if (one.spans_m.size() > 1) models.push_back(eurocode::load_model_sw0());
+  if (c.checks.heavy_traffic) models.push_back(eurocode::load_model_sw2());
+  DeckTwistPeak out;
+  out.Phi = Phi;
+  for (const auto& lm : models) {
+    const TwistPeak pk = deck_twist_peak(one, e_worst, c.gauge_m, lm, c.checks.lm71_alpha, in.static_step_m);
+    if (Phi * pk.twist_mm_per_3m > out.t_mm) {
+      out.t_mm = Phi * pk.twist_mm_per_3m, out.from = lm.name;
+      out.x_m = pk.x_m + (viaduct ? deck_extents(c.bridge)[static_cast<std::size_t>(d)].x_begin_m : 0.0);
     }
   }
+  return out;
+}
+
+// deck_twist (and deck_twist_total) of a peak; deck >= 0 names the deck of a viaduct it lies on.
+std::vector<eurocode::Verdict> twist_verdicts_of(const Campaign& c, const DeckTwistPeak& pk, double e_worst, int deck,
+                                                 const std::string& id_prefix, const std::string& scope) {
+  const double t = pk.t_mm;
   const TwistSpeedClass sc = twist_speed_class(c);
   const double v_kmh = sc.v_kmh;
   eurocode::Verdict tv;
-  tv.id = "deck_twist";
-  tv.quantity = "deck twist t over 3 m: gauge x the deck's rotation over 3 m under " + from + " x Phi x alpha";
+  tv.id = id_prefix + "deck_twist";
+  tv.quantity = "deck twist t over 3 m: gauge x the deck's rotation over 3 m under " + pk.from + " x Phi x alpha";
   tv.unit = "mm/3m";
   tv.value = t;
   set_twist_limit(tv, twist_limit(c, v_kmh));
   tv.utilisation = t / tv.limit;
   tv.status = t <= tv.limit ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail;
   tv.clause = "EN 1990 A2.4.4.2.2: t1 4.5 / t2 3.0 / t3 1.5 mm/3m for V <= 120 / 120-200 / > 200 km/h";
-  tv.governing = eurocode::GoverningCase(from, sc.v_m_per_s, x);
-  tv.note = "static: " + from + " (the worst of LM71" + std::string(c.bridge.spans_m.size() > 1 ? ", SW/0" : "") +
-            (c.checks.heavy_traffic ? ", SW/2" : "") + ") x alpha " + label(c.checks.lm71_alpha) + " x Phi " + label(Phi_used) +
+  tv.governing = eurocode::GoverningCase(pk.from, sc.v_m_per_s, pk.x_m);
+  tv.note = scope + "static: " + pk.from + " (the worst of LM71" + std::string(c.bridge.spans_m.size() > 1 ? ", SW/0" : "") +
+            (c.checks.heavy_traffic ? ", SW/2" : "") + ") x alpha " + label(c.checks.lm71_alpha) + " x Phi " + label(pk.Phi) +
             " on the tracks on one side of the axis (sum of |e| = " + label(e_worst) +
-            " m: the twist is linear in the torque), " + "gauge s = " + label(c.gauge_m) + " m, window from x = " + label(x) +
-            " m" + (c.bridge.n_decks() > 1 ? " on deck " + std::to_string(deck_of_peak + 1) : std::string()) +
+            " m: the twist is linear in the torque), " + "gauge s = " + label(c.gauge_m) +
+            " m, window from x = " + label(pk.x_m) + " m" + (deck >= 0 ? " on deck " + std::to_string(deck + 1) : std::string()) +
             ", each deck bare on fork supports; speed class from " + sc.from +
             (has_fe_group(c) ? "; the dynamic twist of the FE and interaction groups: deck_twist_dynamic"
                              : "; the dynamic twist is not checked (no FE or interaction group: a modal one does not "
@@ -167,7 +169,7 @@ std::vector<eurocode::Verdict> twist_verdicts(const Prepared& p) {
   std::vector<eurocode::Verdict> out{tv};
   if (c.checks.track_twist_mm_per_3m) {
     eurocode::Verdict tt = tv;
-    tt.id = "deck_twist_total";
+    tt.id = id_prefix + "deck_twist_total";
     tt.quantity = "total twist over 3 m: the track's own (checks.track_twist_mm_per_3m) + the deck's";
     tt.value = *c.checks.track_twist_mm_per_3m + t;
     const std::optional<eurocode::Limit>& given = c.checks.limits.deck_twist_total_mm_per_3m;
@@ -175,24 +177,48 @@ std::vector<eurocode::Verdict> twist_verdicts(const Prepared& p) {
     tt.utilisation = tt.value / tt.limit;
     tt.status = tt.value <= tt.limit ? eurocode::CheckStatus::pass : eurocode::CheckStatus::fail;
     tt.clause = "EN 1990 A2.4.4.2.2: tT 7.5 mm/3m (the track's twist without traffic plus the deck's)";
-    tt.note = "track " + label(*c.checks.track_twist_mm_per_3m) + " + deck " + label(t) + " mm/3m";
+    tt.note = scope + "track " + label(*c.checks.track_twist_mm_per_3m) + " + deck " + label(t) + " mm/3m";
     out.push_back(tt);
   }
   return out;
 }
 
-// EN 1991-2 Fig. 6.9: n_T > 1.2 n0, the deck's lowest torsional mode (most of its energy in the deck's twist)
-// of the FE model as the first track loads it, against n0 of its bending (with the track's mass).
-eurocode::Verdict torsional_frequency_verdict(const Prepared& p) {
+// EN 1990 A2.4.4.2.2: the worst twist over the decks and the load models, × Φ ("deck_twist"); a viaduct's
+// each deck's too ("bridge/deck<d>/deck_twist", as its other per-deck verdicts).
+std::vector<eurocode::Verdict> twist_verdicts(const Prepared& p) {
   const Campaign& c = *p.campaign;
-  const StructureModel& m = p.fe_of(0);
+  // The tracks loaded together that twist the deck most: φ is linear in the torque P·e and one placement is
+  // the worst for every track (the same influence line × e), so those on one side of the axis, Σe.
+  double right = 0.0, left = 0.0;
+  for (double e : track_eccentricities_m(c)) (e > 0 ? right : left) += std::abs(e);
+  const double e_worst = std::max(right, left);
+  const int n = c.bridge.n_decks();
+  std::vector<DeckTwistPeak> peaks;
+  int worst = 0;
+  for (int d = 0; d < n; ++d) {
+    peaks.push_back(deck_twist_of(c, d, e_worst));
+    if (peaks.back().t_mm > peaks[static_cast<std::size_t>(worst)].t_mm) worst = d;
+  }
+  std::vector<eurocode::Verdict> out =
+      twist_verdicts_of(c, peaks[static_cast<std::size_t>(worst)], e_worst, n > 1 ? worst : -1, "", "");
+  if (n > 1)
+    for (int d = 0; d < n; ++d)
+      for (auto& v : twist_verdicts_of(c, peaks[static_cast<std::size_t>(d)], e_worst, d,
+                                       "bridge/deck" + std::to_string(d + 1) + "/", "deck " + std::to_string(d + 1) + " alone: "))
+        out.push_back(std::move(v));
+  return out;
+}
+
+// EN 1991-2 Fig. 6.9: n_T > 1.2 n0, the deck's lowest torsional mode (most of its energy in the deck's twist)
+// of the FE model m (the first track loading it), against n0 of its bending (with the track's mass).
+eurocode::Verdict torsional_frequency_verdict(const StructureModel& m, double n0_hz) {
   const int n = std::min(24, m.n_dofs() - 1);
   const ModalResult modes = compute_modes(m.stiffness(), m.mass(), n);
   eurocode::Verdict v;
   v.id = "torsional_frequency";
   v.quantity = "lowest torsional frequency n_T against 1.2 n0 (Fig. 6.9's torsion box)";
   v.unit = "Hz";
-  v.limit = torsion_ratio * c.n0_hz;
+  v.limit = torsion_ratio * n0_hz;
   v.clause = "EN 1991-2 6.4.4 Fig. 6.9: n_T > 1.2 n0, else a dynamic analysis including torsion";
   v.limit_unverified = false;
   v.limit_source = "EN 1991-2 Fig. 6.9 (fact sheet [Vs])";
@@ -202,7 +228,7 @@ eurocode::Verdict torsional_frequency_verdict(const Prepared& p) {
     if (m.deck_twist_mass().rows() > 0 && phi.dot(m.deck_twist_mass() * phi) > 0.5) {
       v.value = modes.frequencies_hz[k];
       v.utilisation = v.limit / v.value;
-      v.note = "n_T = " + label(v.value) + " Hz (mode " + std::to_string(k + 1) + " of the FE model), n0 = " + label(c.n0_hz) +
+      v.note = "n_T = " + label(v.value) + " Hz (mode " + std::to_string(k + 1) + " of the FE model), n0 = " + label(n0_hz) +
                " Hz: " +
                (v.value > v.limit ? "n_T > 1.2 n0" : "n_T <= 1.2 n0, Fig. 6.9 asks for a dynamic analysis including torsion") +
                "; this campaign's FE groups include the torsion (w + e·phi under every track) either way";
@@ -214,6 +240,23 @@ eurocode::Verdict torsional_frequency_verdict(const Prepared& p) {
            label(modes.frequencies_hz.back()) + " Hz): n_T is higher" +
            (modes.frequencies_hz.back() > v.limit ? ", above 1.2 n0" : "");
   return v;
+}
+
+// A viaduct's: each deck alone under the same track as the FE model (the first track loading it), against
+// its own n0 (Campaign::deck_n0_hz), "bridge/deck<d>/torsional_frequency".
+std::vector<eurocode::Verdict> deck_torsional_frequency_verdicts(const Prepared& p) {
+  const Campaign& c = *p.campaign;
+  std::vector<eurocode::Verdict> out;
+  if (c.bridge.n_decks() < 2) return out;
+  const StructureModel& chain = p.fe_of(0);
+  for (int d = 0; d < c.bridge.n_decks() && d < static_cast<int>(c.deck_n0_hz.size()); ++d) {
+    const StructureModel one = StructureModel::build(deck_alone(chain.bridge_input(), d), chain.track_input());
+    eurocode::Verdict v = torsional_frequency_verdict(one, c.deck_n0_hz[static_cast<std::size_t>(d)]);
+    v.id = "bridge/deck" + std::to_string(d + 1) + "/" + v.id;
+    v.note = "deck " + std::to_string(d + 1) + " alone: " + v.note;
+    out.push_back(std::move(v));
+  }
+  return out;
 }
 
 }  // namespace
@@ -241,77 +284,122 @@ eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::
   return v;
 }
 
+namespace {
+
+// The worst L/600 of one deck (bare, fork supports) under LM71 x Phi x alpha on each track in turn, read
+// under it (w + e·phi) at every interior node; best_track −1 where there is no interior node.
+struct DeflectionUnderTrack {
+  eurocode::Verdict verdict;
+  int track = -1;
+};
+DeflectionUnderTrack worst_deflection_under_tracks(const Campaign& c, const BridgeInput& given, double Phi,
+                                                   const eurocode::DesignCheckInput& in) {
+  const eurocode::VerticalLoadModel lm71 = eurocode::load_model_71();
+  const std::vector<double> ecc = track_eccentricities_m(c);
+  DeflectionUnderTrack best;
+  for (std::size_t k = 0; k < ecc.size(); ++k) {
+    BridgeInput b = given;
+    b.track_eccentricity_m = {ecc[k]};
+    b.loaded_track = 0;
+    const StructureModel m = StructureModel::build(b, std::nullopt);
+    const BeamMesh& beam = m.bridge_beam();
+    const std::vector<double>& xs = beam.node_x;
+    LdltFactor chol(m.stiffness(), FillOrdering::amd, "deflection_under_tracks: K");
+    // Influence lines of w + e·φ at every interior node from a unit load on the track at every node.
+    std::vector<std::vector<double>> y(xs.size(), std::vector<double>(xs.size(), 0.0));
+    Eigen::VectorXd f(m.n_dofs()), u(m.n_dofs());
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      f.setZero();
+      add_axle_loads(m, {{0.0, 1.0}}, xs[i], f);
+      chol.solve(f, u);
+      for (std::size_t j = 1; j + 1 < xs.size(); ++j)
+        y[j][i] = beam_field_at(beam, xs[j], BeamField::displacement).evaluate(u) + twist_at(beam, xs[j], ecc[k]).evaluate(u);
+    }
+    for (std::size_t j = 1; j + 1 < xs.size(); ++j) {
+      std::vector<eurocode::InfluenceKnot> line(xs.size());
+      for (std::size_t i = 0; i < xs.size(); ++i) line[i] = {xs[i], y[j][i]};
+      const double d = Phi * in.lm71_alpha *
+                       std::max(eurocode::max_load_effect(line, lm71, 1.0, in.static_step_m),
+                                eurocode::max_load_effect(line, lm71, -1.0, in.static_step_m));
+      double start = 0.0, span = given.spans_m.back();
+      for (double Ls : given.spans_m) {
+        if (xs[j] <= start + Ls + 1e-9) {
+          span = Ls;
+          break;
+        }
+        start += Ls;
+      }
+      eurocode::Verdict vd =
+          eurocode::check_vertical_deflection(d, span, eurocode::GoverningCase{"LM71", 0.0, xs[j]}, c.checks.limits);
+      if (best.track < 0 || vd.utilisation > best.verdict.utilisation)
+        best.verdict = std::move(vd), best.track = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
+// Puts the worst under the tracks in place of the axis' verdict *it where it is larger; x_shift_m moves its
+// governing x from the deck's own axis to the line's (a viaduct's deck), where names the deck.
+void replace_by_deflection_under_tracks(const Campaign& c, std::vector<eurocode::Verdict>::iterator it, DeflectionUnderTrack best,
+                                        double Phi, double lm71_alpha, double x_shift_m, const std::string& where) {
+  if (best.track < 0 || !(best.verdict.utilisation > it->utilisation)) {
+    it->note += "; a deck with torsion: w + e·phi under each track (LM71 on it) reads no more than the axis" + where;
+    return;
+  }
+  const std::vector<double> ecc = track_eccentricities_m(c);
+  eurocode::Verdict& v = best.verdict;
+  v.id = it->id;
+  if (v.governing && v.governing->x_m) *v.governing->x_m += x_shift_m;
+  if (it->governing && v.governing) v.governing->variant = it->governing->variant;
+  v.note = "LM71 x alpha = " + label(lm71_alpha) + " x Phi = " + label(Phi) +
+           ", static, on one track at a time, read under it (w + e·phi, a deck with torsion): governs under track " +
+           std::to_string(best.track) + " (e = " + label(ecc[static_cast<std::size_t>(best.track)]) + " m), the axis read " +
+           label(it->value) + " m" + where;
+  *it = std::move(v);
+}
+
+}  // namespace
+
 void deflection_under_tracks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
   const Campaign& c = *p.campaign;
-  if (!c.bridge.has_torsion() || c.bridge.n_decks() > 1) return;
+  if (!c.bridge.has_torsion()) return;
+  auto find = [&](const std::string& id) {
+    return std::find_if(verdicts.begin(), verdicts.end(), [&](const eurocode::Verdict& vd) { return vd.id == id; });
+  };
+  if (c.bridge.n_decks() > 1) {
+    // A viaduct (lm71_viaduct_checks): each deck alone, bare, its own Phi (its longest span), the nominal bridge.
+    const std::vector<DeckExtent> decks = deck_extents(c.bridge);
+    for (int d = 0; d < c.bridge.n_decks(); ++d) {
+      const auto it = find("bridge/deck" + std::to_string(d + 1) + "/vertical_deflection");
+      if (it == verdicts.end() || !it->has_value) continue;  // no section on it: not_checked already
+      const eurocode::DesignCheckInput in = deck_check_input(c, d);
+      const double Phi = in.maintenance == eurocode::TrackMaintenance::careful
+                             ? eurocode::phi_2(in.determinant_length_m)   // EN 1991-2 Eq. (6.4)
+                             : eurocode::phi_3(in.determinant_length_m);  // EN 1991-2 Eq. (6.5)
+      replace_by_deflection_under_tracks(c, it, worst_deflection_under_tracks(c, deck_alone(variant_bridge(c, 0), d), Phi, in),
+                                         Phi, in.lm71_alpha, decks[static_cast<std::size_t>(d)].x_begin_m,
+                                         "; deck " + std::to_string(d + 1) + " alone");
+    }
+    return;
+  }
   const eurocode::DesignCheckInput in = design_check_input(c);
   const double Phi = in.maintenance == eurocode::TrackMaintenance::careful ? eurocode::phi_2(in.determinant_length_m)
                                                                            : eurocode::phi_3(in.determinant_length_m);
-  const eurocode::VerticalLoadModel lm71 = eurocode::load_model_71();
-  const std::vector<double> ecc = track_eccentricities_m(c);
   for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
     const std::string id = (v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/") +
                            std::string("vertical_deflection");
-    const auto it = std::find_if(verdicts.begin(), verdicts.end(), [&](const eurocode::Verdict& vd) { return vd.id == id; });
+    const auto it = find(id);
     if (it == verdicts.end()) continue;
-    const BridgeInput given = variant_bridge(c, v);
-    eurocode::Verdict best;
-    int best_track = -1;
-    for (std::size_t k = 0; k < ecc.size(); ++k) {
-      BridgeInput b = given;
-      b.track_eccentricity_m = {ecc[k]};
-      b.loaded_track = 0;
-      const StructureModel m = StructureModel::build(b, std::nullopt);
-      const BeamMesh& beam = m.bridge_beam();
-      const std::vector<double>& xs = beam.node_x;
-      LdltFactor chol(m.stiffness(), FillOrdering::amd, "deflection_under_tracks: K");
-      // Influence lines of w + e·φ at every interior node from a unit load on the track at every node.
-      std::vector<std::vector<double>> y(xs.size(), std::vector<double>(xs.size(), 0.0));
-      Eigen::VectorXd f(m.n_dofs()), u(m.n_dofs());
-      for (std::size_t i = 0; i < xs.size(); ++i) {
-        f.setZero();
-        add_axle_loads(m, {{0.0, 1.0}}, xs[i], f);
-        chol.solve(f, u);
-        for (std::size_t j = 1; j + 1 < xs.size(); ++j)
-          y[j][i] = beam_field_at(beam, xs[j], BeamField::displacement).evaluate(u) + twist_at(beam, xs[j], ecc[k]).evaluate(u);
-      }
-      for (std::size_t j = 1; j + 1 < xs.size(); ++j) {
-        std::vector<eurocode::InfluenceKnot> line(xs.size());
-        for (std::size_t i = 0; i < xs.size(); ++i) line[i] = {xs[i], y[j][i]};
-        const double d = Phi * in.lm71_alpha *
-                         std::max(eurocode::max_load_effect(line, lm71, 1.0, in.static_step_m),
-                                  eurocode::max_load_effect(line, lm71, -1.0, in.static_step_m));
-        double start = 0.0, span = given.spans_m.back();
-        for (double Ls : given.spans_m) {
-          if (xs[j] <= start + Ls + 1e-9) {
-            span = Ls;
-            break;
-          }
-          start += Ls;
-        }
-        eurocode::Verdict vd =
-            eurocode::check_vertical_deflection(d, span, eurocode::GoverningCase{"LM71", 0.0, xs[j]}, c.checks.limits);
-        if (best_track < 0 || vd.utilisation > best.utilisation) best = std::move(vd), best_track = static_cast<int>(k);
-      }
-    }
-    if (best_track < 0 || !(best.utilisation > it->utilisation)) {
-      it->note += "; a deck with torsion: w + e·phi under each track (LM71 on it) reads no more than the axis";
-      continue;
-    }
-    best.id = it->id;
-    if (it->governing && best.governing) best.governing->variant = it->governing->variant;
-    best.note = "LM71 x alpha = " + label(in.lm71_alpha) + " x Phi = " + label(Phi) +
-                ", static, on one track at a time, read under it (w + e·phi, a deck with torsion): governs under track " +
-                std::to_string(best_track) + " (e = " + label(ecc[static_cast<std::size_t>(best_track)]) + " m), the axis read " +
-                label(it->value) + " m";
-    *it = std::move(best);
+    replace_by_deflection_under_tracks(c, it, worst_deflection_under_tracks(c, variant_bridge(c, v), Phi, in), Phi, in.lm71_alpha,
+                                       0.0, "");
   }
 }
 
 std::vector<eurocode::Verdict> torsion_verdicts(const Prepared& p) {
   if (!p.campaign->bridge.has_torsion()) return {};
   std::vector<eurocode::Verdict> out = twist_verdicts(p);
-  out.push_back(torsional_frequency_verdict(p));
+  out.push_back(torsional_frequency_verdict(p.fe_of(0), p.campaign->n0_hz));
+  for (auto& v : deck_torsional_frequency_verdicts(p)) out.push_back(std::move(v));
   return out;
 }
 

@@ -7,6 +7,9 @@
 //     tT = 7.5 mm/3m;
 //   * torsional_frequency, EN 1991-2 Fig. 6.9: the lowest torsional frequency n_T against 1.2 n0 (info: the
 //     chart's box; a campaign with torsion makes the dynamic analysis including torsion either way).
+// A viaduct: deck_twist (deck_twist_total) the worst over its decks, torsional_frequency the chain's, and each
+// deck's alone beside them, "bridge/deck<d>/deck_twist" ("…/deck_twist_total") and
+// "bridge/deck<d>/torsional_frequency" (the deck alone under the track against its own n0).
 // Static: on each bare deck alone (fork supports, no track model: the loads stand on the deck at e), by
 // influence lines of the twist over every 3 m window from a unit load at every node.
 
@@ -32,7 +35,8 @@ eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::
 // the loaded track, LM71 × Φ × α on one track at a time (as the planar check loads one). Replaces the value
 // of each single deck's "bridge/vertical_deflection" ("bridge@<variant>/…") by the worst over the tracks and
 // the deck's nodes where it is larger (the bare deck's bending is the planar check's: uncoupled from the
-// twist); a planar deck or a viaduct (its per-deck checks stay on the axis) is left as it is.
+// twist); on a viaduct each deck's "bridge/deck<d>/vertical_deflection" the same way, the deck alone under
+// its own Φ (lm71_viaduct_checks'); a planar deck is left as it is.
 void deflection_under_tracks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts);
 
 // The largest twist over 3 m (mm/3m) of one bare deck with torsion under `load` (× α where classified) on a

@@ -94,19 +94,24 @@ std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& p) {
     }
     // A deck with torsion (issue 40): the Rayleigh law fitted on bending modes damps a torsional mode ω of the
     // FE model by α/(2ω) + βω/2 too (C_φ = α M_φ + β K_φ, docs/engine.md): far below n0 that is more than ζ.
-    if (n_decks == 1 && c.bridge.has_torsion()) {
-      const StructureModel& m = p.fe_of(v);
-      const RayleighFit& fe = m.rayleigh();
-      const ModalResult modes = compute_modes(m.stiffness(), m.mass(), std::min(24, m.n_dofs() - 1));
-      for (int k = 0; k < static_cast<int>(modes.frequencies_hz.size()) && modes.frequencies_hz[k] <= p.cutoff_of(v); ++k) {
-        const Eigen::VectorXd phi = modes.shapes.col(k);
-        if (!(phi.dot(m.deck_twist_mass() * phi) > 0.5)) continue;  // not a torsional mode
-        const double w = 2 * M_PI * modes.frequencies_hz[k];
-        const double zeta = fe.alpha_per_s / (2 * w) + fe.beta_s * w / 2;
-        if (fe.target_ratio > 0 && zeta > rayleigh_overdamping_factor * fe.target_ratio)
-          out.push_back({v, k + 1, modes.frequencies_hz[k], zeta, fe.target_ratio, true});
+    // A viaduct: each deck alone under the same track, whose fit is the one the chain gives that deck's twist
+    // (StructureModel::deck_rayleigh: each deck fitted as the single-deck bridge it would be).
+    if (c.bridge.has_torsion())
+      for (int d = 0; d < n_decks; ++d) {
+        std::optional<StructureModel> alone;
+        if (n_decks > 1) alone = StructureModel::build(deck_alone(p.fe_of(v).bridge_input(), d), p.fe_of(v).track_input());
+        const StructureModel& m = n_decks > 1 ? *alone : p.fe_of(v);
+        const RayleighFit& fe = m.rayleigh();
+        const ModalResult modes = compute_modes(m.stiffness(), m.mass(), std::min(24, m.n_dofs() - 1));
+        for (int k = 0; k < static_cast<int>(modes.frequencies_hz.size()) && modes.frequencies_hz[k] <= p.cutoff_of(v); ++k) {
+          const Eigen::VectorXd phi = modes.shapes.col(k);
+          if (!(phi.dot(m.deck_twist_mass() * phi) > 0.5)) continue;  // not a torsional mode
+          const double w = 2 * M_PI * modes.frequencies_hz[k];
+          const double zeta = fe.alpha_per_s / (2 * w) + fe.beta_s * w / 2;
+          if (fe.target_ratio > 0 && zeta > rayleigh_overdamping_factor * fe.target_ratio)
+            out.push_back({v, k + 1, modes.frequencies_hz[k], zeta, fe.target_ratio, true, n_decks > 1 ? d : -1});
+        }
       }
-    }
   }
   return out;
 }
@@ -174,6 +179,7 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
   for (const OverdampedMode& m : rayleigh_overdamped_modes(p))
     add("bridge",
         std::string("/bridge/rayleigh_modes: the FE model's Rayleigh damping gives ") +
+            (m.deck >= 0 ? "deck " + std::to_string(m.deck + 1) + " (alone) " : std::string()) +
             (m.torsional ? "its torsional mode " : "mode ") + std::to_string(m.mode) + " (" + format_number(m.frequency_hz, 4) +
             " Hz" + (has_bounds(c) ? ", " + c.variants[static_cast<std::size_t>(m.variant)].name : std::string()) +
             ") ζ = " + format_number(100 * m.damping_ratio, 3) + " % for the bridge's " + format_number(100 * m.target_ratio, 3) +

@@ -37,12 +37,14 @@ std::vector<UnseenBearingMode> unseen_bearing_modes(const Prepared& prepared);
 // or interaction group runs on: their response is under-read (a simple span fitted at modes 2 and 3 gives
 // mode 1 37/13 ζ). A simple span's third mode gets 1.9 × through modes 1 and 2: allowed here, and measured
 // by damping_bracket_check.
-// A deck with torsion (issue 40): its torsional modes up to the cut-off too (mode: of the FE model).
+// A deck with torsion (issue 40): its torsional modes up to the cut-off too (mode: of the FE model), on a
+// viaduct each deck's, alone under the same track with its own fit (deck: 0-based).
 struct OverdampedMode {
   int variant = 0;
   int mode = 0;  // 1-based, of the deck with the track's mass
   double frequency_hz = 0.0, damping_ratio = 0.0, target_ratio = 0.0;
   bool torsional = false;
+  int deck = -1;  // a viaduct's torsional mode: the deck alone it was found on; −1 the bridge's
 };
 inline constexpr double rayleigh_overdamping_factor = 2.0;
 std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& prepared);

@@ -1,0 +1,191 @@
+// A viaduct of decks with torsion (issue 40 on issue 39's chains): the checks a single deck with torsion
+// makes — the over-damped torsional modes, L/600 read under the loaded track, the deck twist and n_T — made
+// per deck of the chain; and a track model with an interaction group on a deck with torsion.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "campaign_helpers.hpp"
+#include "campaigns/file/campaign.hpp"
+#include "campaigns/procedure/guards.hpp"
+#include "eurocode/checks.hpp"
+#include "helpers.hpp"
+#include "prepared.hpp"
+
+using namespace viaduct;
+using json = nlohmann::json;
+
+namespace {
+
+// Two decks of the example double-track deck's section (examples/double_track_torsion.json: EI 3.8e10,
+// 15 000 kg/m, I_p 150 000 kg·m²/m, tracks at ±2.35 m, bare, ζ 1 %, Rayleigh at bending modes 1 and 3):
+// deck 1 of 25 m with its GJ (n_T = 6 Hz), deck 2 of 20 m torsionally soft, n_T = (1/2L)·√(GJ/I_p) = 2.5 Hz
+// with GJ = (2·20·2.5)²·150 000 = 1.5e9 N·m², far below its n0 = 4·(25/20)² = 6.25 Hz.
+constexpr double tv_L1 = 25.0, tv_L2 = 20.0, tv_GJ1 = 1.35e10, tv_GJ2 = 1.5e9, tv_Ip = 150000.0, tv_e = 2.35;
+
+json torsion_viaduct() {
+  const json d1 = {{"spans_m", {tv_L1}},
+                   {"EI_Nm2", 3.8e10},
+                   {"mass_kg_per_m", 15000},
+                   {"GJ_Nm2", tv_GJ1},
+                   {"torsional_inertia_kgm2_per_m", tv_Ip}};
+  json d2 = d1;
+  d2["spans_m"] = {tv_L2};
+  d2["GJ_Nm2"] = tv_GJ2;
+  return {{"schema", "viaduct-campaign/1"},
+          {"name", "two decks with torsion"},
+          {"bridge",
+           {{"decks", {d1, d2}},
+            {"joint_gap_m", 0.1},
+            {"damping_ratio", 0.01},
+            {"element_m", 0.5},
+            {"rayleigh_modes", {1, 3}},
+            {"tracks", {{{"eccentricity_m", -tv_e}}, {{"eccentricity_m", tv_e}}}},
+            {"deck_width_m", 12.0}}},
+          // One coach's axle loads (a short passage): the checks read here are static or modal.
+          {"trains", {{{"name", "coach"}, {"solver", "moving_forces"}, {"trains", {{{"train", "manchester"}}}}}}},
+          {"speeds", {{"kmh", {195}}}},
+          {"checks", {{"deck", "ballasted"}, {"line_speed_kmh", 180}}},
+          {"convergence", false},
+          {"speed_refinement", false}};
+}
+
+// One deck of it as a single-deck campaign (its checks made and verified in test_tracks.cpp).
+json torsion_deck_alone(int d) {
+  json c = torsion_viaduct();
+  const json deck = c["bridge"]["decks"][static_cast<std::size_t>(d)];
+  c["bridge"].erase("decks");
+  c["bridge"].erase("joint_gap_m");
+  for (auto it = deck.begin(); it != deck.end(); ++it) c["bridge"][it.key()] = it.value();
+  return c;
+}
+
+json without_torsion(json c) {
+  for (auto& d : c["bridge"]["decks"])
+    for (const char* k : {"GJ_Nm2", "torsional_inertia_kgm2_per_m"}) d.erase(k);
+  c["bridge"].erase("tracks");
+  c["bridge"].erase("deck_width_m");
+  return c;
+}
+
+// Hand: the mid-span reading w + e·φ of a simply supported deck on fork supports under LM71 (4 × 250 kN at
+// 1.6 m, 80 kN/m beyond 0.8 m of the outer axles) on the track at e, its first axle at a (EN 1991-2 6.3.2).
+// At mid-span w per unit load at a ≤ L/2 is a(3L² − 4a²)/(48 EI), φ·e per unit load e²·a/(2 GJ) (symmetric
+// in a ↔ L − a); the uniform load's share over [0, b] integrates them: (3L²b²/2 − b⁴)/(48 EI), e² b²/(4 GJ).
+double lm71_midspan_under_track(double L, double EI, double GJ, double e, double a) {
+  const double P = 250e3, q = 80e3;
+  auto inf = [&](double x) {
+    if (x <= 0 || x >= L) return 0.0;
+    const double s = std::min(x, L - x);
+    return s * (3 * L * L - 4 * s * s) / (48 * EI) + e * e * s / (2 * GJ);
+  };
+  auto part = [&](double b) {  // ∫ over [0, b] of the half influence line, b ≤ L/2
+    b = std::clamp(b, 0.0, L / 2);
+    return (1.5 * L * L * b * b - b * b * b * b) / (48 * EI) + e * e * b * b / (4 * GJ);
+  };
+  double r = 0.0;
+  for (double o : {0.0, 1.6, 3.2, 4.8}) r += P * inf(a + o);
+  const double l = a - 0.8, rr = a + 4.8 + 0.8;  // the uniform load outside [l, rr], which holds mid-span
+  return r + q * (part(l) + part(L - rr));
+}
+
+// Its maximum over the train's placements (the twist's line is a tent, so the worst puts an axle right at
+// mid-span, not the train centred: the uniform load's gap then sits lower on it).
+double lm71_midspan_worst(double L, double EI, double GJ, double e) {
+  double best = 0.0;
+  for (double a = L / 2 - 4.8; a <= L / 2 + 1e-9; a += 1e-3) best = std::max(best, lm71_midspan_under_track(L, EI, GJ, e, a));
+  return best;
+}
+
+double number(const json* v, const char* key) {
+  REQUIRE(v);
+  return (*v)[key].get<double>();
+}
+
+}  // namespace
+
+TEST_CASE("A viaduct with torsion: a deck's over-damped torsional mode is found on it, with its own fit",
+          "[campaigns][torsion][viaduct]") {
+  const campaigns::Campaign c = campaigns::parse_campaign(torsion_viaduct());
+  const auto p = campaigns::prepare(c);
+  const auto over = campaigns::rayleigh_overdamped_modes(*p);
+  // Hand: deck 2 alone, bare, fitted at its bending modes 1 and 3, f1 = (π/2L²)·√(EI/m), f3 = 9 f1:
+  // ζ(f) = ζ (f1 f3 / f + f) / (f1 + f3) at f = n_T = 2.5 Hz, 2.29 ζ > 2 ζ. Deck 1's 6 Hz mode under its
+  // 4 and 36 Hz fit gets 0.75 ζ: not over-damped.
+  const double f1 = M_PI / (2 * tv_L2 * tv_L2) * std::sqrt(3.8e10 / 15000.0), f3 = 9 * f1;
+  const double nT = std::sqrt(tv_GJ2 / tv_Ip) / (2 * tv_L2);
+  const double zeta = 0.01 * (f1 * f3 / nT + nT) / (f1 + f3);
+  std::vector<campaigns::OverdampedMode> torsional;
+  std::copy_if(over.begin(), over.end(), std::back_inserter(torsional), [](const auto& m) { return m.torsional; });
+  REQUIRE(torsional.size() == 1);
+  CHECK(torsional[0].deck == 1);
+  CHECK(torsional[0].frequency_hz == Approx(nT).epsilon(5e-3));
+  CHECK(torsional[0].damping_ratio == Approx(zeta).epsilon(1e-2));
+  // The same deck as a single-deck campaign finds the same mode with the same ζ (one deck: deck −1).
+  const campaigns::Campaign one = campaigns::parse_campaign(torsion_deck_alone(1));
+  const auto single = campaigns::rayleigh_overdamped_modes(*campaigns::prepare(one));
+  REQUIRE(single.size() == 1);
+  CHECK(single[0].deck == -1);
+  CHECK(single[0].damping_ratio == Approx(torsional[0].damping_ratio).epsilon(1e-9));
+  // Deck 1 stiff enough: none on the viaduct of two such decks.
+  json stiff = torsion_viaduct();
+  stiff["bridge"]["decks"][1]["GJ_Nm2"] = tv_GJ1;
+  const campaigns::Campaign cs = campaigns::parse_campaign(stiff);
+  const auto none = campaigns::rayleigh_overdamped_modes(*campaigns::prepare(cs));
+  CHECK(std::none_of(none.begin(), none.end(), [](const auto& m) { return m.torsional; }));
+}
+
+// Three campaigns of two 1-speed, 2-case moving-force runs: about 3 s of CPU.
+TEST_CASE("A viaduct with torsion: L/600 under the loaded track, the deck twist and n_T per deck",
+          "[campaigns][torsion][viaduct]") {
+  const json s = campaign_test::run(torsion_viaduct(), "torsion-viaduct");
+  const json flat = campaign_test::run(without_torsion(torsion_viaduct()), "torsion-viaduct-planar");
+  const json alone2 = campaign_test::run(torsion_deck_alone(1), "torsion-viaduct-deck2");
+  REQUIRE(s.is_object());
+  REQUIRE(flat.is_object());
+  REQUIRE(alone2.is_object());
+  const campaigns::Campaign c = campaigns::parse_campaign(torsion_viaduct());
+
+  // L/600 (EN 1990 A2.4.4.2.3(1)) of each deck, read under the loaded track at mid-span, by hand × Φ3 or Φ2
+  // (its own L_Φ = L) × α; above the planar viaduct's (its axis, bending alone).
+  const double L[2] = {tv_L1, tv_L2}, GJ[2] = {tv_GJ1, tv_GJ2}, x_mid[2] = {tv_L1 / 2, tv_L1 + 0.1 + tv_L2 / 2};
+  for (int d = 0; d < 2; ++d) {
+    const std::string id = "bridge/deck" + std::to_string(d + 1) + "/vertical_deflection";
+    const json* w = campaign_test::verdict(s, id);
+    const double Phi =
+        c.checks.maintenance == eurocode::TrackMaintenance::careful ? eurocode::phi_2(L[d]) : eurocode::phi_3(L[d]);
+    const double hand = Phi * c.checks.lm71_alpha * lm71_midspan_worst(L[d], 3.8e10, GJ[d], tv_e);
+    const double axis = number(campaign_test::verdict(flat, id), "value");
+    INFO("deck " << d + 1 << ": axis " << axis << " m, under the track " << number(w, "value") << " m, hand " << hand);
+    CHECK(number(w, "value") == Approx(hand).epsilon(2e-3));
+    CHECK(number(w, "value") > 1.1 * axis);
+    CHECK((*w)["governing"]["x_m"].get<double>() == Approx(x_mid[d]));  // on the line's axis
+    CHECK((*w)["note"].get<std::string>().find("governs under track") != std::string::npos);
+  }
+  // Deck 2's is that of deck 2 alone as a single-deck campaign.
+  CHECK(number(campaign_test::verdict(s, "bridge/deck2/vertical_deflection"), "value") ==
+        Approx(number(campaign_test::verdict(alone2, "bridge/vertical_deflection"), "value")).epsilon(1e-9));
+
+  // The deck twist (EN 1990 A2.4.4.2.2): each deck's, deck 2's that of deck 2 alone, the viaduct's the worst.
+  const double t1 = number(campaign_test::verdict(s, "bridge/deck1/deck_twist"), "value");
+  const double t2 = number(campaign_test::verdict(s, "bridge/deck2/deck_twist"), "value");
+  CHECK(t2 == Approx(number(campaign_test::verdict(alone2, "deck_twist"), "value")).epsilon(1e-9));
+  CHECK(t2 > t1);  // GJ 9 × smaller
+  CHECK(number(campaign_test::verdict(s, "deck_twist"), "value") == t2);
+  CHECK((*campaign_test::verdict(s, "bridge/deck2/deck_twist"))["limit"] == 3.0);  // t2, 120 < V <= 200 km/h
+
+  // n_T per deck against 1.2 × its own n0: (1/2L)·√(GJ/I_p), 6 and 2.5 Hz.
+  const json* f1 = campaign_test::verdict(s, "bridge/deck1/torsional_frequency");
+  const json* f2 = campaign_test::verdict(s, "bridge/deck2/torsional_frequency");
+  CHECK(number(f1, "value") == Approx(std::sqrt(tv_GJ1 / tv_Ip) / (2 * tv_L1)).epsilon(5e-3));
+  CHECK(number(f2, "value") == Approx(std::sqrt(tv_GJ2 / tv_Ip) / (2 * tv_L2)).epsilon(5e-3));
+  CHECK(number(f2, "limit") == Approx(1.2 * c.deck_n0_hz[1]));
+
+  // The over-damped torsional mode of deck 2 is warned about, named with its deck, and the deck acceleration
+  // cannot pass.
+  bool warned = false;
+  for (const auto& w : s["warnings"])
+    warned = warned || w["message"].get<std::string>().find("deck 2 (alone) its torsional mode") != std::string::npos;
+  CHECK(warned);
+  CHECK((*campaign_test::verdict(s, "deck_acceleration"))["status"] != "pass");
+}
