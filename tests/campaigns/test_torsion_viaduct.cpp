@@ -1,6 +1,6 @@
 // A viaduct of decks with torsion (issue 40 on issue 39's chains): the checks a single deck with torsion
 // makes — the over-damped torsional modes, L/600 read under the loaded track, the deck twist and n_T — made
-// per deck of the chain; and a track model with an interaction group on a deck with torsion.
+// per deck of the chain; and a track model with an interaction group on a deck with torsion (issue 40).
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -188,4 +188,62 @@ TEST_CASE("A viaduct with torsion: L/600 under the loaded track, the deck twist 
     warned = warned || w["message"].get<std::string>().find("deck 2 (alone) its torsional mode") != std::string::npos;
   CHECK(warned);
   CHECK((*campaign_test::verdict(s, "deck_acceleration"))["status"] != "pass");
+}
+
+// A track model (zhai2004) and an interaction group on a deck with torsion, which only bench rows ran: a 15 m
+// deck, one coach at one speed on each track in turn, 1 m elements; about 1 s of CPU for both campaigns.
+TEST_CASE("A track model and an interaction group on a deck with torsion: complete, the loaded track above the axis",
+          "[campaigns][torsion][interaction]") {
+  const json root = json::parse(R"({
+ "schema": "viaduct-campaign/1",
+ "name": "interaction on a deck with torsion",
+ "bridge": {"mass_includes_track": false, "spans_m": [15.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 12000, "damping_ratio": 0.01,
+            "element_m": 1.0, "GJ_Nm2": 4.0e9, "torsional_inertia_kgm2_per_m": 100000,
+            "tracks": [{"eccentricity_m": -2.35}, {"eccentricity_m": 2.35}], "deck_width_m": 12.0},
+ "track": {"preset": "zhai2004", "approach_m": 10, "after_m": 10},
+ "interaction_solver": {"dt_s": 0.0002},
+ "trains": [{"name": "ia", "interaction": true, "trains": ["manchester"], "speeds": {"kmh": [150]}}],
+ "checks": {"line_speed_kmh": 160},
+ "convergence": false, "speed_refinement": false
+})");
+  const json s = campaign_test::run(root, "torsion-interaction");
+  json flat_root = root;
+  for (const char* k : {"GJ_Nm2", "torsional_inertia_kgm2_per_m", "tracks", "deck_width_m"}) flat_root["bridge"].erase(k);
+  const json flat = campaign_test::run(flat_root, "torsion-interaction-planar");
+  REQUIRE(s.is_object());
+  REQUIRE(flat.is_object());
+  CHECK(s["complete"] == true);
+  CHECK(s["n_cases"] == 2);  // each track loaded in turn
+  CHECK(s["n_finished"] == 2);
+  CHECK(s["n_failed"] == 0);
+  CHECK(s["n_diverged"] == 0);
+  REQUIRE(s["cells"].size() == 2);
+  auto stat = [](const json& cell, const std::string& name) {
+    REQUIRE(cell["metrics"].contains(name));
+    return cell["metrics"][name]["statistic"].get<double>();
+  };
+  const json& c0 = s["cells"][0];
+  const json& c1 = s["cells"][1];
+  REQUIRE(c0["group"] == "ia@track0");
+  const double loaded = stat(c0, "a_filtered_ms2@x=7.5"), other = stat(c0, "a_filtered_ms2@x=7.5,track=1");
+  const double axis = stat(flat["cells"][0], "a_filtered_ms2@x=7.5");
+  INFO("under the loaded track " << loaded << ", under the other " << other << ", the planar deck's axis " << axis << " m/s2");
+  CHECK(std::isfinite(loaded));
+  CHECK(loaded > 0.0);
+  // The axis's ẅ is the mean of the two tracks' ẅ ± e·φ̈ (tracks at ±e, a linear filter), so max |axis| is at
+  // most (loaded + other)/2: the loaded track above the other one is above its own deck's axis, and above the
+  // planar deck's (the same bending without the torque).
+  CHECK(loaded > 1.2 * other);
+  CHECK(loaded > 1.5 * axis);  // measured 0.371 against 0.128 m/s² (the other track 0.201)
+  // Tracks at ±2.35 m on a symmetric deck: track 1 loaded mirrors track 0 loaded.
+  REQUIRE(c1["group"] == "ia@track1");
+  CHECK(stat(c1, "a_filtered_ms2@x=7.5") == Approx(loaded).epsilon(1e-9));
+  CHECK(stat(c1, "a_filtered_ms2@x=7.5,track=0") == Approx(other).epsilon(1e-9));
+  // The deck acceleration verdict (the largest over sections and tracks read) names its loaded track; the
+  // dynamic twist is recorded.
+  const json* v = campaign_test::verdict(s, "deck_acceleration");
+  REQUIRE(v);
+  CHECK((*v)["value"].get<double>() >= loaded);
+  CHECK((*v)["governing"].contains("loaded_track"));
+  CHECK(campaign_test::verdict(s, "deck_twist_dynamic") != nullptr);
 }
