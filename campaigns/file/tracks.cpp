@@ -34,8 +34,11 @@ BridgeInput track_bridge(const Campaign& c, int v, int k) {
   b.loaded_track = k;
   // The structure's polar moment is the given one less the loaded track's m·e² where the given one held the
   // track (settle_track_mass took track 0's off): track k's instead.
+  // An uncertain run's bridge (a variant that overrides) took its own track's m·e0² off: its m, not the nominal.
   if (c.mass_given_includes_track) {
-    const double m = c.track_mass_on_deck_kg_per_m, e0 = b.track_eccentricity_m[0], ek = b.track_eccentricity_m[k];
+    const BridgeVariant& bv = c.variants.at(static_cast<std::size_t>(v));
+    const double m = bv.overrides ? track_mass_on_deck_kg_per_m(bv.track) : c.track_mass_on_deck_kg_per_m;
+    const double e0 = b.track_eccentricity_m[0], ek = b.track_eccentricity_m[k];
     for (double& ip : b.torsional_inertia_kgm2_per_m) ip += m * (e0 * e0 - ek * ek);
   }
   return b;
@@ -129,10 +132,9 @@ void expand_track_groups(const JsonObject& o, Campaign& c) {
                        "a track at e (w + e·φ)");
   const int n = n_tracks(c);
   if (n < 2) return;
-  if (o.has("uncertain"))
-    throw InputError("/uncertain", "found uncertain parameters on a deck of " + std::to_string(n) +
-                                       " tracks, expected them on a deck of one track: the uncertain runs are not "
-                                       "repeated per loaded track yet (issue 40)");
+  // An uncertain study's runs parse the campaign without "uncertain": each run's groups are expanded here
+  // too, each loaded track in turn (add_uncertain_runs names them <group>@<run>@track<k>).
+  (void)o;
   std::vector<TrainGroup> groups;
   for (const TrainGroup& g : c.groups) {
     if (g.base_name.find('@') != std::string::npos)

@@ -578,7 +578,9 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
     const int vi = static_cast<int>(c.variants.size()) - 1;
     for (std::size_t g = 0; g < n_groups; ++g) {
       TrainGroup grp = rc.groups.at(g);
-      grp.name = grp.base_name + "@" + run.name;
+      // A deck of several tracks (issue 40): the run's group of each loaded track, named as a bound's
+      // (<group>@<variant>@track<k>): "hslm@u3@track1".
+      grp.name = grp.base_name + "@" + run.name + grp.name.substr(grp.base_name.size());
       grp.variant = vi;
       grp.run = static_cast<int>(r);
       grp.realisation = run.realisation;

@@ -247,3 +247,85 @@ TEST_CASE("A track model and an interaction group on a deck with torsion: comple
   CHECK((*v)["governing"].contains("loaded_track"));
   CHECK(campaign_test::verdict(s, "deck_twist_dynamic") != nullptr);
 }
+
+// Issue 40: the uncertain runs on a deck of two tracks, each run's groups once per loaded track.
+TEST_CASE("Uncertain parameters on a deck of two tracks: each run's groups per loaded track, its own polar moment",
+          "[campaigns][torsion][uncertain]") {
+  json root = json::parse(R"({
+ "schema": "viaduct-campaign/1",
+ "name": "uncertain on a double-track deck",
+ "bridge": {"mass_includes_track": true, "spans_m": [15.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01,
+            "element_m": 1.0, "GJ_Nm2": 4.0e9, "torsional_inertia_kgm2_per_m": 150000,
+            "tracks": [{"eccentricity_m": -1.0}, {"eccentricity_m": 3.0}], "deck_width_m": 12.0},
+ "track": {"preset": "zhai2004", "approach_m": 10, "after_m": 10},
+ "trains": [{"name": "coach", "solver": "moving_forces", "trains": [{"train": "manchester"}], "speeds": {"kmh": [150]}}],
+ "checks": {"line_speed_kmh": 160},
+ "convergence": false, "speed_refinement": false,
+ "uncertain": {"parameters": [{"pointer": "/track/ballast_mass_kg", "distribution": "uniform", "min": 150, "max": 450}],
+               "samples": 2}
+})");
+  const campaigns::Campaign c = campaigns::parse_campaign(root);
+  REQUIRE(c.uncertain.runs.size() == 2);
+  std::vector<std::string> names;
+  for (const auto& g : c.groups) names.push_back(g.name);
+  CHECK(names == std::vector<std::string>{"coach@track0", "coach@track1", "coach@u0@track0", "coach@u0@track1", "coach@u1@track0",
+                                          "coach@u1@track1"});
+  for (std::size_t r = 0; r < 2; ++r) {
+    // Each run is the campaign with its values: its loaded track k's bridge is that campaign's own (the given
+    // polar moment less the run's track mass × e_k², mass_includes_track), not the nominal track mass's.
+    const campaigns::Campaign rc = campaigns::parse_campaign(campaigns::campaign_of_run(root, c.uncertain, r, ""));
+    for (int k = 0; k < 2; ++k) {
+      const campaigns::TrainGroup& g = c.groups[2 + 2 * r + static_cast<std::size_t>(k)];
+      CHECK(g.run == static_cast<int>(r));
+      CHECK(g.loaded_track == k);
+      const BridgeInput b = campaigns::track_bridge(c, g.variant, k);
+      const double e = k == 0 ? -1.0 : 3.0;
+      CHECK(b.loaded_track == k);
+      CHECK(b.torsional_inertia_kgm2_per_m.at(0) == Approx(150000 - rc.track_mass_on_deck_kg_per_m * e * e).epsilon(1e-12));
+      CHECK(b.torsional_inertia_kgm2_per_m.at(0) == Approx(campaigns::track_bridge(rc, 0, k).torsional_inertia_kgm2_per_m.at(0)));
+    }
+    CHECK(rc.track_mass_on_deck_kg_per_m != c.track_mass_on_deck_kg_per_m);  // the ballast's mass was sampled
+  }
+}
+
+// Its responses: each run's deck acceleration the largest over both loaded tracks, as that run's campaign alone
+// (one time step for all: an uncertain study's is its stiffest run's).
+TEST_CASE("Uncertain runs on a deck of two tracks: each run's deck acceleration over both loaded tracks",
+          "[campaigns][torsion][uncertain]") {
+  json root = json::parse(R"({
+ "schema": "viaduct-campaign/1",
+ "name": "uncertain EI on a bare double-track deck",
+ "bridge": {"spans_m": [15.0], "EI_Nm2": 2.0e10, "mass_kg_per_m": 15000, "damping_ratio": 0.01,
+            "element_m": 1.0, "GJ_Nm2": 4.0e9, "torsional_inertia_kgm2_per_m": 150000,
+            "tracks": [{"eccentricity_m": -1.0}, {"eccentricity_m": 3.0}], "deck_width_m": 12.0},
+ "solver": {"dt_s": 0.0001},
+ "trains": [{"name": "coach", "solver": "moving_forces", "trains": [{"train": "manchester"}], "speeds": {"kmh": [150]}}],
+ "checks": {"line_speed_kmh": 160},
+ "convergence": false, "speed_refinement": false,
+ "uncertain": {"parameters": [{"pointer": "/bridge/EI_Nm2", "distribution": "uniform", "min": 1.5e10, "max": 2.5e10}],
+               "samples": 2}
+})");
+  const json s = campaign_test::run(root, "torsion-uncertain");
+  REQUIRE(s.is_object());
+  CHECK(s["complete"] == true);
+  CHECK(s["n_cases"] == 6);  // 2 tracks × (nominal + 2 runs)
+  const json& deck = s["uncertainty"]["checks"][0];
+  REQUIRE(deck["responses"].size() == 2);
+  const campaigns::Campaign c = campaigns::parse_campaign(root);
+  for (std::size_t r = 0; r < 2; ++r) {
+    const json alone =
+        campaign_test::run(campaigns::campaign_of_run(root, c.uncertain, r, ""), "torsion-uncertain-run" + std::to_string(r));
+    REQUIRE(alone.is_object());
+    // Its cells' largest deck acceleration over sections and the tracks read (a response is the cases' own,
+    // before any post-run rerun), each track loaded in turn: the larger with the track at e = 3 m loaded.
+    double largest[2] = {0.0, 0.0};
+    for (const auto& cell : alone["cells"]) {
+      const int k = cell["group"] == "coach@track1" ? 1 : 0;
+      for (auto it = cell["metrics"].begin(); it != cell["metrics"].end(); ++it)
+        if (it.key().rfind("a_filtered_ms2@", 0) == 0) largest[k] = std::max(largest[k], it.value()["statistic"].get<double>());
+    }
+    INFO("run " << r << ": track 0 loaded " << largest[0] << ", track 1 loaded " << largest[1] << " m/s2");
+    CHECK(largest[1] > largest[0]);
+    CHECK(deck["responses"][r].get<double>() == Approx(std::max(largest[0], largest[1])).epsilon(1e-12));
+  }
+}
