@@ -18,6 +18,7 @@ ModalBasis build_deck_modal_basis(const StructureModel& model, const ModalBasisO
   struct Mode {
     double f, omega, zeta;
     Eigen::VectorXd shape;
+    char torsional;  // issue 40: ModalBasis::torsional (0 on a planar deck)
   };
   std::vector<Mode> modes;
   ModalBasis b;
@@ -29,6 +30,7 @@ ModalBasis build_deck_modal_basis(const StructureModel& model, const ModalBasisO
     b.n0_hz = std::min(b.n0_hz, alone.n0_hz);
     b.n3_hz = std::max(b.n3_hz, alone.n3_hz);
     b.cutoff_hz = std::max(b.cutoff_hz, alone.cutoff_hz);
+    b.n3_torsion_hz = std::max(b.n3_torsion_hz, alone.n3_torsion_hz);
     // The deck's nodes are the chain's first_node … last_node, shifted by its start (bridge_node_positions).
     const DeckExtent& e = model.decks()[static_cast<std::size_t>(d)];
     const BeamMesh& beam = one.bridge_beam();
@@ -41,12 +43,20 @@ ModalBasis build_deck_modal_basis(const StructureModel& model, const ModalBasisO
         if ((a < 0) != (c < 0)) throw std::logic_error("build_deck_modal_basis: deck supports unlike in the chain");
         if (a >= 0) dof.emplace_back(a, c);
       }
+      if (beam.has_twist() != chain.has_twist())
+        throw std::logic_error("build_deck_modal_basis: deck torsion unlike in the chain");
+      if (beam.has_twist()) {  // issue 40: the deck's twist DOFs
+        const int a = beam.twist_dof[i], c = chain.twist_dof[n];
+        if ((a < 0) != (c < 0)) throw std::logic_error("build_deck_modal_basis: deck fork supports unlike in the chain");
+        if (a >= 0) dof.emplace_back(a, c);
+      }
     }
     if (static_cast<int>(dof.size()) != one.n_dofs())
       throw std::logic_error("build_deck_modal_basis: deck " + std::to_string(d + 1) + " has DOFs off its beam");
     for (int k = 0; k < alone.n_modes(); ++k) {
       Mode m{alone.frequencies_hz[static_cast<std::size_t>(k)], alone.omega_rad_s[static_cast<std::size_t>(k)],
-             alone.damping_ratios[static_cast<std::size_t>(k)], Eigen::VectorXd::Zero(model.n_dofs())};
+             alone.damping_ratios[static_cast<std::size_t>(k)], Eigen::VectorXd::Zero(model.n_dofs()),
+             alone.torsional.empty() ? char{0} : alone.torsional[static_cast<std::size_t>(k)]};
       // The chain's M is the decks' blocks: φᵀMφ = 1 on the deck is φᵀMφ = 1 on the chain.
       for (const auto& [a, c] : dof) m.shape[c] = alone.shapes(a, k);
       modes.push_back(std::move(m));
@@ -59,6 +69,7 @@ ModalBasis build_deck_modal_basis(const StructureModel& model, const ModalBasisO
     b.frequencies_hz.push_back(modes[k].f);
     b.omega_rad_s.push_back(modes[k].omega);
     b.damping_ratios.push_back(modes[k].zeta);
+    if (chain.has_twist()) b.torsional.push_back(modes[k].torsional);
     b.shapes.col(static_cast<Eigen::Index>(k)) = modes[k].shape;
   }
   if (o.n_modes) b.cutoff_hz = 0.0;

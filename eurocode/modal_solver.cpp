@@ -52,12 +52,25 @@ Recurrence make_recurrence(double w, double z, double dt) {
   return r;
 }
 
-// Linear functionals on the DOF vector of the bare bridge: displacement and bending moment at x.
+// Linear functionals on the DOF vector of the bare bridge: displacement and bending moment at x. On a deck
+// with torsion (issue 40) the displacement is read under the loaded track, w + e·φ (SectionRecorder's).
 Eigen::VectorXd displacement_functional(const BeamMesh& beam, int n_dofs, double x) {
   Eigen::VectorXd e = Eigen::VectorXd::Zero(n_dofs);
   const DofCombination c = beam_field_at(beam, x, BeamField::displacement);
   for (int i = 0; i < 4; ++i)
     if (c.dof[i] >= 0) e[c.dof[i]] += c.weight[i];
+  const TwistCombination t = twist_at(beam, x, beam.eccentricity_m);  // no terms on a planar deck
+  for (int i = 0; i < 2; ++i)
+    if (t.dof[i] >= 0) e[t.dof[i]] += t.weight[i];
+  return e;
+}
+
+// The deck's twist φ at x (issue 40): the unit-eccentricity part of a line's w + y·φ.
+Eigen::VectorXd twist_functional(const BeamMesh& beam, int n_dofs, double x) {
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n_dofs);
+  const TwistCombination t = twist_at(beam, x, 1.0);
+  for (int i = 0; i < 2; ++i)
+    if (t.dof[i] >= 0) e[t.dof[i]] += t.weight[i];
   return e;
 }
 
@@ -90,6 +103,9 @@ struct FieldTable {
   int n_cols = 0;
   std::vector<double> node_x;
   std::vector<double> coef;  // [(e·4 + i)·n_cols + c]: columns contiguous for the inner loop
+  // A deck with torsion (issue 40): a load stands on the loaded track's line at e, so it also meets the
+  // twist, e·φ linear in the element: [(e·2 + i)·n_cols + c] = e·(nodal φ of column c). Empty: planar.
+  std::vector<double> twist_coef;
 
   bool uniform = false;  // equal elements: the element index is found by division, not search
   double h_uniform = 0.0;
@@ -117,6 +133,16 @@ struct FieldTable {
         for (int i = 0; i < 4; ++i)
           coef[(static_cast<std::size_t>(e) * 4 + i) * n_cols + c] = dofs[i] >= 0 ? (*fields[c])[dofs[i]] : 0.0;
     }
+    twist_coef.clear();
+    if (!beam.has_twist()) return;
+    twist_coef.assign(static_cast<std::size_t>(ne) * n_cols * 2, 0.0);
+    for (int e = 0; e < ne; ++e)
+      for (int i = 0; i < 2; ++i) {
+        const int dof = beam.twist_dof[static_cast<std::size_t>(e + i)];
+        if (dof < 0) continue;  // a fork support
+        for (int c = 0; c < n_cols; ++c)
+          twist_coef[(static_cast<std::size_t>(e) * 2 + i) * n_cols + c] = beam.eccentricity_m * (*fields[c])[dof];
+      }
   }
   // out[c] += load · field_c(x), x within the beam.
   void accumulate(double x, double load, double* out) const {
@@ -136,6 +162,12 @@ struct FieldTable {
     const double *k1 = k0 + n_cols, *k2 = k1 + n_cols, *k3 = k2 + n_cols;
     const double a0 = load * N0, a1 = load * N1, a2 = load * N2, a3 = load * N3;
     for (int c = 0; c < n_cols; ++c) out[c] += a0 * k0[c] + a1 * k1[c] + a2 * k2[c] + a3 * k3[c];
+    if (!twist_coef.empty()) {  // the torque P·e (issue 40), φ linear in the element
+      const double* t0 = &twist_coef[static_cast<std::size_t>(e) * n_cols * 2];
+      const double* t1 = t0 + n_cols;
+      const double b0 = load * (1 - xi), b1 = load * xi;
+      for (int c = 0; c < n_cols; ++c) out[c] += b0 * t0[c] + b1 * t1[c];
+    }
     for (const Step& s : steps)
       if (s.element == e && xi < s.xi) out[s.col] += load;
   }
@@ -183,6 +215,9 @@ struct Prepared {
   bool with_static = false;
   Eigen::MatrixXd phi_w;  // [section][mode]
   Eigen::MatrixXd phi_m;
+  // ModalRunOptions::lines_m (issue 40): each section's twist φ per mode, and the lines' y − e.
+  Eigen::MatrixXd phi_t;
+  std::vector<double> line_offsets;
   // Issue 39 item 3 (with_static only): each section's shear on its left and right, each support's
   // reaction: their columns in the table (static influence lines) and their modal coefficients
   // V_k = ℓ_uᵀφ_k − ω_k² ℓ_aᵀφ_k (DeckForceProbe's stiffness and inertia forms; the damping force taken as
@@ -200,7 +235,7 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> probe_forms(const DeckForceProbe& p,
 }
 
 Prepared prepare(const ModalBasis& basis, const std::vector<double>& sections, bool with_static, bool shear = false,
-                 bool reactions = false, bool one_side = false) {
+                 bool reactions = false, bool one_side = false, const std::vector<double>& lines = {}) {
   if ((shear || reactions) && !with_static)
     throw std::invalid_argument("modal passage: shear and reactions need the static correction (static_correction)");
   if (!basis.model) throw std::invalid_argument("modal basis without a model");
@@ -214,6 +249,14 @@ Prepared prepare(const ModalBasis& basis, const std::vector<double>& sections, b
   p.with_static = with_static;
   p.phi_w.resize(p.n_sections, p.n_modes);
   p.phi_m.resize(p.n_sections, p.n_modes);
+  if (!lines.empty()) {
+    if (!beam.has_twist()) throw std::invalid_argument("modal passage: lines across the deck need a deck with torsion (GJ_Nm2)");
+    p.phi_t.resize(p.n_sections, p.n_modes);
+    for (double y : lines) {
+      if (!std::isfinite(y)) throw std::invalid_argument("modal passage: a line across the deck must be finite");
+      p.line_offsets.push_back(y - beam.eccentricity_m);
+    }
+  }
   std::vector<Eigen::VectorXd> infl;
   for (int s = 0; s < p.n_sections; ++s) {
     const double x = sections[s];
@@ -224,6 +267,7 @@ Prepared prepare(const ModalBasis& basis, const std::vector<double>& sections, b
     const Eigen::VectorXd m = moment_functional(beam, n, xc);
     p.phi_w.row(s) = (basis.shapes.transpose() * e).transpose();
     p.phi_m.row(s) = (basis.shapes.transpose() * m).transpose();
+    if (!lines.empty()) p.phi_t.row(s) = (basis.shapes.transpose() * twist_functional(beam, n, xc)).transpose();
     if (with_static) {
       // Maxwell–Betti: the response functional ℓᵀu to a unit load at x is (K⁻¹ℓ)(x).
       infl.push_back(static_displacement(*basis.model, e));
@@ -330,6 +374,7 @@ ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, c
   r.steps = steps;
   r.sections.resize(ns);
   for (int s = 0; s < ns; ++s) r.sections[s].x_m = sections[s];
+  for (int s = 0; s < ns; ++s) r.sections[s].line_acceleration_ms2.assign(prep.line_offsets.size(), 0.0);
   for (double x : prep.support_x) r.supports.push_back({x, 0.0, 0.0});
   if (keep_history) {
     r.history.displacement_m.assign(ns, {});
@@ -345,6 +390,10 @@ ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, c
   for (int s = 0; s < ns; ++s)
     for (int k = 0; k < nm; ++k) cw[s * nm + k] = prep.phi_w(s, k), cm[s * nm + k] = prep.phi_m(s, k);
   for (int k = 0; k < nm; ++k) inv_w2[k] = 1.0 / rec[k].w2;
+  const std::size_t nl = prep.line_offsets.size();
+  std::vector<double> ct(nl ? cw.size() : 0);  // issue 40: the sections' twist coefficients, lines_m only
+  for (int s = 0; nl && s < ns; ++s)
+    for (int k = 0; k < nm; ++k) ct[s * nm + k] = prep.phi_t(s, k);
   // The shear and reaction coefficients row-major too (issue 39 item 3; empty when not asked).
   auto rows_of = [&](const Eigen::MatrixXd& phi) {
     std::vector<double> out(static_cast<std::size_t>(phi.rows()) * nm);
@@ -375,6 +424,13 @@ ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, c
       e.max_abs_moment_Nm = std::max(e.max_abs_moment_Nm, std::abs(m));
       e.max_moment_Nm = std::max(e.max_moment_Nm, m);
       e.min_moment_Nm = std::min(e.min_moment_Nm, m);
+      if (nl) {  // the other lines y (issue 40): (w + e·φ)¨ + (y − e)·φ̈
+        double at = 0;
+        const double* pt = &ct[s * nm];
+        for (int k = 0; k < nm; ++k) at += pt[k] * qdd[k];
+        for (std::size_t l = 0; l < nl; ++l)
+          e.line_acceleration_ms2[l] = std::max(e.line_acceleration_ms2[l], std::abs(a + prep.line_offsets[l] * at));
+      }
       if (keep_history) {
         r.history.displacement_m[s].push_back(w);
         r.history.acceleration_ms2[s].push_back(a);
@@ -426,6 +482,42 @@ double acceleration_cutoff_hz(double n0_hz, double n3_hz) {
   return std::max({30.0, 1.5 * n0_hz, n3_hz});  // EN 1990 A2.4.4.2.1(4)P [M]
 }
 
+bool is_torsional_mode(const StructureModel& model, const Eigen::VectorXd& phi) {
+  const SparseMatrix& twist = model.deck_twist_mass();
+  if (twist.rows() == 0) return false;
+  return phi.dot(twist * phi) > 0.5 * phi.dot(model.mass() * phi);
+}
+
+namespace {
+// A deck with torsion (issue 40): its lowest modes, enough of them for the basis — n0 and n3 the bending
+// modes' (EN 1990 A2.4.4.2.1(4)P speaks of the deck's bending; the torsional ones would crowd them out), the
+// third torsional one found for the cut-off max(30 Hz, 1.5 n0, max(n3, n3,T)) (campaigns' en_acceleration_cutoff_hz),
+// and every mode up to the cut-off (or the n_modes lowest) computed. Sets b.n0_hz, n3_hz, n3_torsion_hz.
+ModalResult torsion_deck_modes(const StructureModel& model, const ModalBasisOptions& o, ModalBasis& b) {
+  const int max_modes = model.n_dofs() - 1;
+  int m = std::min(o.n_modes ? std::max(*o.n_modes, 8) : 8, max_modes);
+  for (;;) {
+    ModalResult modes = compute_modes(model.stiffness(), model.mass(), m);
+    std::vector<double> bending, torsion;
+    for (int k = 0; k < m; ++k)
+      (is_torsional_mode(model, modes.shapes.col(k)) ? torsion : bending)
+          .push_back(modes.frequencies_hz[static_cast<std::size_t>(k)]);
+    const bool all = m == max_modes;
+    if ((bending.size() >= 3 && torsion.size() >= 3) || all) {
+      if (bending.empty()) throw std::invalid_argument("build_modal_basis: the deck has no bending mode");
+      b.n0_hz = bending[0];
+      b.n3_hz = bending[std::min<std::size_t>(2, bending.size() - 1)];
+      b.n3_torsion_hz = torsion.size() >= 3 ? torsion[2] : 0.0;
+      const double top = o.n_modes     ? 0.0
+                         : o.cutoff_hz ? *o.cutoff_hz
+                                       : acceleration_cutoff_hz(b.n0_hz, std::max(b.n3_hz, b.n3_torsion_hz));
+      if (all || (o.n_modes ? m >= *o.n_modes : modes.frequencies_hz.back() > top)) return modes;
+    }
+    m = std::min(2 * m, max_modes);
+  }
+}
+}  // namespace
+
 ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOptions& o) {
   if (model.has_track()) throw std::invalid_argument("build_modal_basis: the modal solver works on the bare bridge (no track)");
   if (o.damping == ModalDamping::uniform && !(o.damping_ratio >= 0 && o.damping_ratio < 1))
@@ -437,16 +529,22 @@ ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOption
     throw std::invalid_argument("build_modal_basis: n_modes must be in [1, " + std::to_string(max_modes) + "]");
   if (o.cutoff_hz && !(*o.cutoff_hz > 0)) throw std::invalid_argument("build_modal_basis: cutoff_hz must be > 0");
 
-  int m = o.n_modes ? std::max(*o.n_modes, std::min(3, max_modes)) : std::min(8, max_modes);
-  ModalResult modes = compute_modes(model.stiffness(), model.mass(), m);
   ModalBasis b;
-  b.n0_hz = modes.frequencies_hz[0];
-  b.n3_hz = modes.frequencies_hz[std::min<std::size_t>(2, modes.frequencies_hz.size() - 1)];
-  int keep = 0;
+  int m = 0, keep = 0;
+  ModalResult modes;
+  if (model.deck_twist_mass().rows() > 0) {
+    modes = torsion_deck_modes(model, o, b);
+    m = static_cast<int>(modes.frequencies_hz.size());
+  } else {
+    m = o.n_modes ? std::max(*o.n_modes, std::min(3, max_modes)) : std::min(8, max_modes);
+    modes = compute_modes(model.stiffness(), model.mass(), m);
+    b.n0_hz = modes.frequencies_hz[0];
+    b.n3_hz = modes.frequencies_hz[std::min<std::size_t>(2, modes.frequencies_hz.size() - 1)];
+  }
   if (o.n_modes) {
     keep = *o.n_modes;
   } else {
-    b.cutoff_hz = o.cutoff_hz ? *o.cutoff_hz : acceleration_cutoff_hz(b.n0_hz, b.n3_hz);
+    b.cutoff_hz = o.cutoff_hz ? *o.cutoff_hz : acceleration_cutoff_hz(b.n0_hz, std::max(b.n3_hz, b.n3_torsion_hz));
     while (modes.frequencies_hz.back() <= b.cutoff_hz && m < max_modes) {
       m = std::min(2 * m, max_modes);
       modes = compute_modes(model.stiffness(), model.mass(), m);
@@ -456,6 +554,8 @@ ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOption
   }
   b.frequencies_hz.assign(modes.frequencies_hz.begin(), modes.frequencies_hz.begin() + keep);
   b.shapes = modes.shapes.leftCols(keep);
+  if (model.deck_twist_mass().rows() > 0)
+    for (int k = 0; k < keep; ++k) b.torsional.push_back(is_torsional_mode(model, b.shapes.col(k)) ? 1 : 0);
   const RayleighFit& ray = model.rayleigh();
   for (double fhz : b.frequencies_hz) {
     const double w = 2 * M_PI * fhz;
@@ -474,7 +574,7 @@ ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOption
 
 ModalPassageResult run_modal_passage(const ModalBasis& basis, const std::vector<Axle>& axles, double v,
                                      const ModalRunOptions& o) {
-  const Prepared prep = prepare(basis, o.sections_m, o.static_correction, o.shear, o.reactions, true);
+  const Prepared prep = prepare(basis, o.sections_m, o.static_correction, o.shear, o.reactions, true, o.lines_m);
   return run_prepared(basis, prep, load_points(axles, o.distribution, o.sleeper_spacing_m), v, o, o.sections_m, o.keep_history);
 }
 

@@ -14,8 +14,14 @@
 // with y_static,FE from exact FE influence lines (K⁻¹ of the same model), so they converge with few
 // modes; acceleration is Σₖ φₖ q̈ₖ over the kept modes only.
 // Time: t = 0 when the leading axle is at the bridge's left end (x = 0), as in run_moving_force_passage.
+// A deck with torsion (issue 40, BridgeInput::has_torsion): the basis holds its bending and its torsional
+// modes (uncoupled on the bare deck) up to the cut-off; the loads stand on the loaded track's line at
+// e = BeamMesh::eccentricity_m, fₖ = Σ (−Pⱼ)(φₖ,w(xⱼ) + e·φₖ,θ(xⱼ)) (a force P and a torque P·e, as the FE
+// solvers load it), and displacement and acceleration are read there too, w + e·θ (the static correction's
+// influence lines K⁻¹ of that functional); moments, shear and reactions stay the bending ones.
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -30,14 +36,20 @@ namespace viaduct::eurocode {
 // EN 1990 A2.4.4.2.1(4)P [M]: modes up to the greatest of 30 Hz, 1.5·n₀ and n₃.
 double acceleration_cutoff_hz(double n0_hz, double n3_hz);
 
+// A deck's mode is torsional when more than half of its M-norm lies in the deck's twist mass
+// (StructureModel::deck_twist_mass; as engine bridge_dominated_modes and campaigns' n_T tell them apart).
+bool is_torsional_mode(const StructureModel& model, const Eigen::VectorXd& phi);
+
 enum class ModalDamping {
   uniform,            // the same ζ for every mode (EN 1991-2 Table 6.6 + Δζ practice)
   rayleigh_of_model,  // ζₖ = α/(2ωₖ) + βωₖ/2 with the model's Rayleigh fit (as the FE solver sees it)
 };
 
 struct ModalBasisOptions {
-  std::optional<double> cutoff_hz;  // default: acceleration_cutoff_hz(n₀, n₃) of the model
-  std::optional<int> n_modes;       // keep exactly the n lowest modes instead of a cut-off
+  // default: acceleration_cutoff_hz(n₀, n₃) of the model; on a deck with torsion (issue 40)
+  // acceleration_cutoff_hz(n₀, max(n₃, n₃,T)), n₃,T its third torsional mode (the campaign's cut-off)
+  std::optional<double> cutoff_hz;
+  std::optional<int> n_modes;  // keep exactly the n lowest modes instead of a cut-off
   ModalDamping damping = ModalDamping::uniform;
   double damping_ratio = 0.0;  // for ModalDamping::uniform, fraction of critical, 0 <= ζ < 1
 };
@@ -49,6 +61,11 @@ struct ModalBasis {
   std::vector<double> damping_ratios;
   double n0_hz = 0.0, n3_hz = 0.0;  // first and third bending frequencies of the model
   double cutoff_hz = 0.0;           // the cut-off applied (0 when n_modes was given)
+  // A deck with torsion (issue 40): per kept mode 1 where it is torsional (is_torsional_mode), and the third
+  // torsional frequency of the model (0 with fewer than three, or on a planar deck, where `torsional` is empty).
+  std::vector<char> torsional;
+  double n3_torsion_hz = 0.0;
+  int n_torsional_modes() const { return static_cast<int>(std::count(torsional.begin(), torsional.end(), 1)); }
   int n_modes() const { return static_cast<int>(frequencies_hz.size()); }
   Eigen::MatrixXd shapes;  // n_dofs × n_modes, φᵀMφ = 1
   // The bridge beam (copied from the model) and the model it came from, for influence lines.
@@ -89,6 +106,10 @@ struct ModalRunOptions {
   // influence lines plus the modal series of the rest, as w and M); off, neither is computed.
   bool shear = false;
   bool reactions = false;
+  // A deck with torsion (issue 40): further lines y across the deck (m from its axis: the other tracks, the
+  // edges) whose vertical acceleration w + y·θ each section also records, in this order
+  // (ModalSectionPeaks::line_acceleration_ms2). Refused on a planar deck.
+  std::vector<double> lines_m;
 };
 
 struct ModalSectionPeaks {
@@ -102,6 +123,8 @@ struct ModalSectionPeaks {
   // ModalRunOptions::shear: max |V|, over a support the greater of its two sides, elsewhere V(x⁺) (the two
   // differ only while a load stands exactly on the section).
   double max_abs_shear_N = 0.0;
+  // ModalRunOptions::lines_m: max |w + y·θ| (acceleration, m/s²) on each line, over the kept modes.
+  std::vector<double> line_acceleration_ms2;
 };
 
 // A support's vertical force on the deck (N, upward positive; min < 0 is the live load's uplift).
