@@ -85,7 +85,8 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
     out["bridge_alone_frequencies_hz"] = compute_modes(bare.stiffness(), bare.mass(), nb).frequencies_hz;
     // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
     // (campaigns/file/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
-    // Not for a deck with torsion (issue 40): campaigns refuse it, and the lumped track's m·e² is not in it.
+    // Not for a deck with torsion (issue 40): a campaign's modal groups there add each loaded track's m·e² to the
+    // polar moment (campaigns::modal_track_bridge), per track, which this list does not model.
     if (!bridge.has_torsion()) {
       const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
       out["modal_groups_frequencies_hz"] =

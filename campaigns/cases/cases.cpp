@@ -35,7 +35,7 @@ CaseMetrics metrics_layout(const Campaign& c, const TrainGroup& g, const TrainMo
     SectionMetrics s;
     s.x_m = x;
     if (g.solver != GroupSolver::modal) s.raw_acceleration_ms2 = 0.0;
-    if (g.solver != GroupSolver::modal && c.bridge.has_torsion()) {  // issue 40: the other tracks and the edges
+    if (c.bridge.has_torsion()) {  // issue 40: the other tracks and the edges (a modal group's too)
       for (int k = 0; k < n_tracks(c); ++k)
         if (k != g.loaded_track) s.other_track_acceleration_ms2.emplace_back(k, 0.0);
       s.edge_acceleration_ms2 = {{-c.deck_width_m / 2, 0.0}, {c.deck_width_m / 2, 0.0}};
@@ -158,6 +158,20 @@ void prepare_models(const Campaign& c, Prepared& p) {
         }
     }
   }
+  // A deck with torsion (issue 40): the modal groups' decks, each variant with each track loaded.
+  const bool any_modal =
+      std::any_of(c.groups.begin(), c.groups.end(), [](const TrainGroup& g) { return g.solver == GroupSolver::modal; });
+  if (c.bridge.has_torsion() && any_modal) {
+    p.modal_track.resize(static_cast<std::size_t>(nv));
+    for (int v = 0; v < nv; ++v)
+      for (int k = 0; k < n_tracks(c); ++k) try {
+          p.modal_track[v].push_back(
+              std::make_unique<StructureModel>(StructureModel::build(modal_track_bridge(c, v, k), std::nullopt)));
+        } catch (const std::invalid_argument& e) {
+          throw InputError(n_tracks(c) > 1 ? "/bridge/tracks/" + std::to_string(k) : std::string("/bridge"),
+                           std::string("found a modal deck with this track loaded that the FE engine rejects: ") + e.what());
+        }
+  }
   p.profile_x0_m = p.fe->running_beam().x_begin();
 }
 
@@ -197,7 +211,7 @@ void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
     bo.damping_ratio = g.modal.damping_ratio;
     try {
       // A viaduct's: each deck alone (issue 39), the decks' modes on the chain's DOFs.
-      p.modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_deck_modal_basis(p.bare_of(g.variant), bo));
+      p.modal[gi] = std::make_unique<eurocode::ModalBasis>(eurocode::build_deck_modal_basis(p.modal_of(g), bo));
     } catch (const std::invalid_argument& e) {
       throw InputError(gp + "/modal", std::string("found options the modal solver rejects: ") + e.what());
     }
@@ -401,6 +415,12 @@ CaseMetrics modal_metrics(const Prepared& p, const Case& cs, const eurocode::Mod
     m.sections[s].displacement_m = res.sections[s].max_abs_displacement_m;
     m.sections[s].bending_moment_Nm = res.sections[s].max_abs_moment_Nm;
     m.sections[s].shear_N = res.sections[s].max_abs_shear_N;
+    // A deck with torsion (issue 40): the other tracks, then the edges (modal_run_options' lines_m order).
+    const std::vector<double>& lines = res.sections[s].line_acceleration_ms2;
+    std::size_t l = 0;
+    for (auto& track : m.sections[s].other_track_acceleration_ms2) track.second = lines.at(l++);
+    for (auto& edge : m.sections[s].edge_acceleration_ms2) edge.second = lines.at(l++);
+    if (l != lines.size()) throw std::logic_error("modal_metrics: the lines across the deck are not the metrics'");
   }
   for (SupportMetrics& r : m.supports)
     r.max_reaction_N = res.supports.at(static_cast<std::size_t>(r.support)).max_reaction_N,
@@ -455,6 +475,13 @@ eurocode::ModalRunOptions modal_run_options(const Campaign& c, const TrainGroup&
   mo.distribution = g.modal.distribution;
   mo.sleeper_spacing_m = c.track ? c.track->sleeper_spacing_m : 0.6;
   mo.shear = mo.reactions = true;  // issue 39 item 3
+  if (c.bridge.has_torsion()) {    // issue 40: the other tracks and the edges, as metrics_layout lists them
+    const std::vector<double> e = track_eccentricities_m(c);
+    for (int k = 0; k < n_tracks(c); ++k)
+      if (k != g.loaded_track) mo.lines_m.push_back(e[static_cast<std::size_t>(k)]);
+    mo.lines_m.push_back(-c.deck_width_m / 2);
+    mo.lines_m.push_back(c.deck_width_m / 2);
+  }
   return mo;
 }
 

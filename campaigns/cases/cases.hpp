@@ -45,6 +45,13 @@ struct Prepared {
                                : *track_fe.at(static_cast<std::size_t>(g.variant)).at(static_cast<std::size_t>(g.loaded_track));
   }
   const StructureModel& bare_of(int v) const { return v == 0 ? *bare : *variant_bare.at(static_cast<std::size_t>(v)); }
+  // A deck with torsion (issue 40): variant v's modal deck with track k loaded at [v][k] (modal_track_bridge),
+  // the modal groups' bridge; empty on a planar deck, whose modal groups run on bare_of.
+  std::vector<std::vector<std::unique_ptr<StructureModel>>> modal_track;
+  const StructureModel& modal_of(const TrainGroup& g) const {
+    if (modal_track.empty()) return bare_of(g.variant);
+    return *modal_track.at(static_cast<std::size_t>(g.variant)).at(static_cast<std::size_t>(g.loaded_track));
+  }
   double cutoff_of(int v) const { return v == 0 ? acceleration_cutoff_hz : variant_cutoff_hz.at(static_cast<std::size_t>(v)); }
   std::vector<std::string> columns;                                 // every metric column of the campaign, first-appearance order
   std::vector<std::vector<std::vector<std::string>>> case_columns;  // [group][train]: that case's metrics

@@ -428,6 +428,12 @@ void bridge_frequencies(Campaign& c) {
       c.variant_n0_hz.push_back(n0);
       c.variant_n3_hz.push_back(n3);
       c.variant_n3_torsion_hz.push_back(third_torsional_hz(c, v));
+      // A deck with torsion (issue 40): the modal groups keep its torsional modes too, each track loaded in turn.
+      if (c.bridge.has_torsion())
+        for (int k = 0; k < n_tracks(c); ++k)
+          en_modes = std::max(
+              en_modes,
+              eurocode::build_deck_modal_basis(StructureModel::build(modal_track_bridge(c, v, k), std::nullopt), bo).n_modes());
       // The default basis stops at the EN cut-off (a viaduct's: each deck's own, as its modal groups keep them).
       c.variant_en_modes.push_back(en_modes);
       if (v == 0 && mb.n_decks() > 1) {

@@ -254,6 +254,11 @@ std::optional<TrackInput> variant_track(const Campaign& c, int v);
 int n_tracks(const Campaign& c);
 std::vector<double> track_eccentricities_m(const Campaign& c);
 BridgeInput track_bridge(const Campaign& c, int v, int k);
+// The modal groups' deck with torsion and track k loaded (issue 40): track_bridge(c, v, k) with the track's
+// mass as superimposed mass (as modal_bridge) and its polar moment m·e_k² about the deck's axis (the FE
+// model's track layers at e_k carry both; the lumped deck leaves out their coupling m·e_k of w and φ, as a
+// planar deck's modal groups leave out the track's own DOFs). A planar deck: modal_bridge.
+BridgeInput modal_track_bridge(const Campaign& c, int v, int k);
 
 // Parses and validates a campaign. base_dir resolves relative file names (train libraries).
 // Throws InputError naming the JSON pointer.

@@ -41,6 +41,17 @@ BridgeInput track_bridge(const Campaign& c, int v, int k) {
   return b;
 }
 
+BridgeInput modal_track_bridge(const Campaign& c, int v, int k) {
+  if (!c.bridge.has_torsion()) return modal_bridge(variant_bridge(c, v), variant_track(c, v));
+  BridgeInput b = track_bridge(c, v, k);
+  const double m = track_mass_on_deck_kg_per_m(variant_track(c, v)), e = b.loaded_eccentricity_m();
+  for (double& mu : b.mass_kg_per_m) mu += m;
+  for (auto& span : b.segments)
+    for (SpanSegment& s : span) s.mass_kg_per_m += m;
+  for (double& ip : b.torsional_inertia_kgm2_per_m) ip += m * e * e;
+  return b;
+}
+
 namespace detail {
 
 // Standard gauge 1 435 mm, the rails' distance s in EN 1990 A2.4.4.2.2's twist over 3 m (Figure A2.1: s
@@ -121,12 +132,8 @@ void check_deck_tracks(Campaign& c, const BridgeInput& given, json& bridge_norm)
 
 void expand_track_groups(const JsonObject& o, Campaign& c) {
   if (!c.bridge.has_torsion()) return;
-  for (const TrainGroup& g : c.groups)
-    if (g.solver == GroupSolver::modal)
-      throw InputError("/trains/" + std::to_string(g.source_index) + "/solver",
-                       "found \"modal\" on a deck with torsion, expected \"moving_forces\" or \"interaction\": the modal "
-                       "solver loads the deck's axis (no torque, no torsional mode excited) and reads it there, not under "
-                       "a track at e (w + e·φ)");
+  // Modal groups too (issue 40): the modal solver loads the deck on the loaded track's line and reads it there,
+  // with the deck's torsional modes (eurocode/modal_solver.hpp, modal_track_bridge).
   const int n = n_tracks(c);
   if (n < 2) return;
   if (o.has("uncertain"))

@@ -20,8 +20,8 @@ nlohmann::json read_deck_tracks(const nlohmann::json& bridge, const std::string&
 // included) lies on it, and a deck without torsion reads neither key. Writes the keys into the normalised
 // bridge.
 void check_deck_tracks(Campaign& c, const BridgeInput& given, nlohmann::json& bridge_norm);
-// After parse_train_groups: modal groups refused on a deck with torsion; with two tracks or more every group
-// runs once per loaded track, "<group>@track<k>".
+// After parse_train_groups: with two tracks or more every group (modal ones too) runs once per loaded track,
+// "<group>@track<k>".
 void expand_track_groups(const JsonObject& o, Campaign& c);
 
 }  // namespace viaduct::campaigns::detail

@@ -45,7 +45,7 @@ std::string modal_truncation_below_en(const Campaign& c, const json& mn) {
   double en = 0.0;
   int en_modes = 0;
   for (std::size_t v = 0; v < c.variant_n0_hz.size(); ++v) {
-    en = std::max(en, eurocode::acceleration_cutoff_hz(c.variant_n0_hz[v], c.variant_n3_hz[v]));
+    en = std::max(en, en_acceleration_cutoff_hz(c, static_cast<int>(v)));  // a deck with torsion: its n3,T too
     en_modes = std::max(en_modes, c.variant_en_modes.at(v));
   }
   // A viaduct's n_modes is each deck's (eurocode::build_deck_modal_basis): held against the deck needing most.
@@ -54,7 +54,7 @@ std::string modal_truncation_below_en(const Campaign& c, const json& mn) {
     eurocode::ModalBasisOptions bo;
     for (int d = 0; d < c.bridge.n_decks(); ++d)
       en_modes = std::max(en_modes, eurocode::build_modal_basis(
-                                        StructureModel::build(deck_alone(modal_bridge(c.bridge, c.track), d), std::nullopt), bo)
+                                        StructureModel::build(deck_alone(modal_track_bridge(c, 0, 0), d), std::nullopt), bo)
                                         .n_modes());
   }
   const std::string en_text = "the EN 1990 A2.4.4.2.1(4)P cut-off max(30 Hz, 1.5 n0, n3) = " + fmt(en) + " Hz";

@@ -205,7 +205,7 @@ eurocode::Verdict torsional_frequency_verdict(const Prepared& p) {
       v.note = "n_T = " + label(v.value) + " Hz (mode " + std::to_string(k + 1) + " of the FE model), n0 = " + label(c.n0_hz) +
                " Hz: " +
                (v.value > v.limit ? "n_T > 1.2 n0" : "n_T <= 1.2 n0, Fig. 6.9 asks for a dynamic analysis including torsion") +
-               "; this campaign's FE groups include the torsion (w + e·phi under every track) either way";
+               "; this campaign's FE and modal groups include the torsion (w + e·phi under every track) either way";
       return v;
     }
   }

@@ -180,10 +180,11 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
             " %, above " + format_number(rayleigh_overdamping_factor, 2) +
             " × it, below the acceleration cut-off: its response is under-read and the FE deck acceleration "
             "cannot pass; " +
-            (m.torsional ? std::string("a deck with torsion: the fit is on its bending modes, a torsional mode far below n0 "
-                                       "is damped more (issue 40); no modal solver reads the torsion")
-                         : std::string("fit the damping at modes that bracket the kept ones (rayleigh_modes) or use the "
-                                       "modal solver (one ζ per mode)")));
+            (m.torsional
+                 ? std::string("a deck with torsion: the fit is on its bending modes, a torsional mode far below n0 "
+                               "is damped more (issue 40); or a modal group (one ζ per mode, its torsional modes included)")
+                 : std::string("fit the damping at modes that bracket the kept ones (rayleigh_modes) or use the "
+                               "modal solver (one ζ per mode)")));
   for (const auto& g : c.groups) {
     if (g.solver == GroupSolver::modal || g.speeds_m_per_s.empty()) continue;  // no FE time step or mesh
     for (const auto& t : g.trains) {

@@ -123,8 +123,8 @@ double modes_the_run_keeps(const Campaign& c, const TrainGroup& g) {
   bo.cutoff_hz = g.modal.cutoff_hz;
   bo.n_modes = g.modal.n_modes;
   bo.damping_ratio = g.modal.damping_ratio;
-  return eurocode::build_deck_modal_basis(
-             StructureModel::build(modal_bridge(variant_bridge(c, g.variant), variant_track(c, g.variant)), std::nullopt), bo)
+  return eurocode::build_deck_modal_basis(StructureModel::build(modal_track_bridge(c, g.variant, g.loaded_track), std::nullopt),
+                                          bo)
       .n_modes();
 }
 

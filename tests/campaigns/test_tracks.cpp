@@ -355,3 +355,78 @@ TEST_CASE("A deck with torsion: its third torsional frequency beside n3 in the E
   CHECK(s.solver.dt_s <= 1.0 / (120 * s.variant_n3_torsion_hz[0]) * (1 + 1e-12));
   CHECK(flat.solver.dt_s > s.solver.dt_s);
 }
+
+TEST_CASE("Modal groups on a deck with torsion: each track loaded in turn, read under it as the FE groups read it",
+          "[campaigns][torsion][modal]") {
+  // The refusal of before lifted (issue 40 item 1): the example with a modal group beside its FE one.
+  json j = double_track({195});
+  j["trains"].push_back({{"name", "modal"}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}});
+  // The FE groups' Rayleigh damping at the first torsional mode (the fit is on bending modes 1 and 3, 1 % at 4
+  // and 36 Hz: 0.75 % at n_T = 6 Hz), given to the modal group as its one ζ: both damp the torsional resonance
+  // alike, the modal group's bending modes then a little less than the fit's (1 % at n0).
+  const campaigns::Campaign c0 = campaigns::parse_campaign(j);
+  REQUIRE(c0.groups.size() == 4);
+  CHECK(c0.groups[2].name == "modal@track0");
+  CHECK(c0.groups[3].name == "modal@track1");
+  CHECK(c0.groups[3].loaded_track == 1);
+  CHECK(c0.groups[3].solver == campaigns::GroupSolver::modal);
+  const auto p0 = campaigns::prepare(c0);
+  const auto nT = campaigns::lowest_torsional_mode(*p0->fe, 24);
+  REQUIRE(nT);
+  const double w = 2 * M_PI * nT->frequency_hz;
+  const double zeta_T = p0->fe->rayleigh().alpha_per_s / (2 * w) + p0->fe->rayleigh().beta_s * w / 2;
+  CHECK(zeta_T == Approx(0.0075).epsilon(0.01));
+  j["trains"][1]["modal"] = {{"damping_ratio", zeta_T}};
+  const campaigns::Campaign c = campaigns::parse_campaign(j);
+  const auto p = campaigns::prepare(c);
+  // Each modal group's basis: its bending and torsional modes to the cut-off, n0 the bending one.
+  for (std::size_t g : {2, 3}) {
+    REQUIRE(p->modal[g]);
+    CHECK(p->modal[g]->n_torsional_modes() >= 3);
+    CHECK(p->modal[g]->n0_hz == Approx(c.n0_hz).epsilon(1e-6));
+    CHECK(p->modal[g]->cutoff_hz == Approx(p->acceleration_cutoff_hz).epsilon(1e-9));
+  }
+  const std::vector<campaigns::Case> cases = campaigns::expand_cases(c);
+  REQUIRE(cases.size() == 4);
+  std::vector<campaigns::CaseResult> r;
+  for (const campaigns::Case& cs : cases) {
+    r.push_back(campaigns::run_case(*p, cs));
+    REQUIRE(r.back().status == "ok");
+  }
+  auto at = [](const campaigns::CaseResult& x, const std::string& name) {
+    const auto v = campaigns::stored_metric(x.metrics, name);
+    REQUIRE(v);
+    return *v;
+  };
+  // The modal cases read what the FE cases read, under the loaded track, the other track and the edges: at
+  // mid-span, where the torsional resonance governs, within 4 % (3.06 against 2.95 m/s²: the damping, one ζ
+  // against the fit's per mode; with the same damping the two solvers agree within 0.4 %, tests/eurocode
+  // test_modal_torsion.cpp). Undamped they differ more: the FE's band limit passes part of the modes between
+  // the cut-off and 1.5 times it (here the sixth torsional one, 36.2 Hz), which the modal truncation drops.
+  for (int k = 0; k < 2; ++k) {
+    const campaigns::CaseResult &fe = r[static_cast<std::size_t>(k)], &md = r[static_cast<std::size_t>(2 + k)];
+    const std::string other = "a_filtered_ms2@x=12.5,track=" + std::to_string(1 - k);
+    INFO("track " << k << ": FE " << at(fe, "a_filtered_ms2@x=12.5") << ", modal " << at(md, "a_filtered_ms2@x=12.5"));
+    CHECK(at(md, "a_filtered_ms2@x=12.5") == Approx(at(fe, "a_filtered_ms2@x=12.5")).epsilon(0.04));
+    CHECK(at(md, "w_m@x=12.5") == Approx(at(fe, "w_m@x=12.5")).epsilon(0.01));
+    CHECK(at(md, other) == Approx(at(fe, other)).epsilon(0.05));
+    for (const char* y : {"-6", "6"}) {
+      const std::string edge = std::string("a_edge_filtered_ms2@x=12.5,y=") + y;
+      CHECK(at(md, edge) == Approx(at(fe, edge)).epsilon(0.05));
+    }
+    // The twist is the FE groups' (deck_twist_dynamic): a modal case records none, never a 0 that would pass.
+    CHECK_FALSE(campaigns::stored_metric(md.metrics, "deck_twist_m"));
+  }
+  CHECK(at(r[2], "a_filtered_ms2@x=12.5") > 2.5);  // the torsional resonance, about 3 m/s²
+  // Tracks at ±2.35 m on a symmetric deck: the modal cases mirror each other as the FE ones do.
+  CHECK(at(r[2], "a_filtered_ms2@x=12.5,track=1") == Approx(at(r[3], "a_filtered_ms2@x=12.5,track=0")).epsilon(1e-9));
+  CHECK(at(r[2], "a_edge_filtered_ms2@x=12.5,y=-6") == Approx(at(r[3], "a_edge_filtered_ms2@x=12.5,y=6")).epsilon(1e-9));
+  // A planar deck's modal group reads its axis: far below the torsional deck's reading under its track.
+  json flat = planar(double_track({195}));
+  flat["trains"] = {{{"name", "modal"}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}, {"modal", {{"damping_ratio", zeta_T}}}}};
+  const campaigns::Campaign cf = campaigns::parse_campaign(flat);
+  const auto pf = campaigns::prepare(cf);
+  const campaigns::CaseResult rf = campaigns::run_case(*pf, campaigns::expand_cases(cf).at(0));
+  CHECK(at(rf, "a_filtered_ms2@x=12.5") < 0.6 * at(r[2], "a_filtered_ms2@x=12.5"));
+  CHECK_FALSE(campaigns::stored_metric(rf.metrics, "a_edge_filtered_ms2@x=12.5,y=6"));
+}
