@@ -13,6 +13,7 @@
 #include "engine/passage.hpp"
 #include "engine/structure.hpp"
 #include "eurocode/filter.hpp"
+#include "eurocode/modal_solver.hpp"
 #include "eurocode/trains.hpp"
 #include "verification/groups.hpp"
 
@@ -397,6 +398,75 @@ CaseResult double_track_resonance() {
   return r;
 }
 
+// The modal solver on the same deck (issue 40 item 1): its basis of bending and torsional modes to the cut-off,
+// the loads on the loaded track's line (force and torque P·e), read there, w + e·θ.
+CaseResult double_track_modal() {
+  CaseResult r;
+  const DoubleTrackDeck d;
+  r.purpose =
+      "The modal solver (eurocode/modal_solver.hpp) on the double-track 25 m deck of examples/double_track_torsion.json "
+      "under HSLM-A1 on track 1 at 195 km/h, its torsional resonance: its basis keeps the bending and the torsional "
+      "modes up to max(30 Hz, 1.5 n₀, max(n₃, n₃,T)) = 36 Hz (n₀ and n₃ the bending ones), the axles load the "
+      "deck on the loaded track's line (a force and a torque P·e) and it is read there, w + e·θ, with the FE "
+      "model's Rayleigh damping on every mode. The peak acceleration under the loaded track at mid-span against "
+      "the modal series of the same modes (independent of both solvers) and against the FE moving-force solver "
+      "band-limited at the cut-off; the displacement (static correction) against the series of 15 bending and "
+      "120 torsional modes.";
+  r.reference =
+      "The modal series of torsion.double_track_resonance (train_series_under_track, closed form per mode and "
+      "axle), with as many bending and torsional sine modes as the basis keeps for the acceleration (the "
+      "solver's truncation is the code's band limit) and 15 + 120 for the displacement; the FE passage of the "
+      "same deck (dt = 0.5 ms) band-limited at the cut-off (eurocode/filter.hpp).";
+  r.source =
+      "Frýba L. (1999), Vibration of Solids and Structures under Moving Loads, 3rd ed., §1.3 (bending), the same for "
+      "the twist; HSLM-A1: EN 1991-2 Table 6.3 [V2]; cut-off: EN 1990 A2.4.4.2.1(4)P [Vs]";
+  const std::vector<Axle> axles = eurocode::hslm_a_axles(1);
+  const double v = 195.0 / 3.6, dt = 5e-4;
+  for (double h : {0.5, 0.25}) {
+    const StructureModel m = StructureModel::build(double_track_deck(true, h), std::nullopt);
+    eurocode::ModalBasisOptions bo;
+    bo.damping = eurocode::ModalDamping::rayleigh_of_model;
+    const eurocode::ModalBasis b = eurocode::build_modal_basis(m, bo);
+    eurocode::ModalRunOptions o;
+    o.sections_m = {d.L / 2};
+    o.dt_s = dt;
+    o.free_vibration_s = 0.5;
+    const eurocode::ModalPassageResult md = eurocode::run_modal_passage(b, axles, v, o);
+    const int n_t = b.n_torsional_modes(), n_b = b.n_modes() - n_t;
+    const std::size_t rows = static_cast<std::size_t>(md.steps) + 1;
+    const TrainSeries kept =
+        train_series_under_track(d, axles, v, d.L / 2, dt, rows, n_b, n_t, m.rayleigh().alpha_per_s, m.rayleigh().beta_s);
+    const std::string at = "h = " + std::string(h == 0.5 ? "0.5" : "0.25") + " m";
+    add_check(r,
+              "peak |a(L/2)| under the loaded track, " + at + ", modal solver vs series of its " + std::to_string(n_b) +
+                  " bending + " + std::to_string(n_t) + " torsional modes [m/s²]",
+              md.sections[0].max_abs_acceleration_ms2, eurocode::max_abs(kept.a), h == 0.5 ? 0.02 : 0.01);
+    if (h == 0.25) continue;
+    const TrainSeries all =
+        train_series_under_track(d, axles, v, d.L / 2, dt, rows, 15, 120, m.rayleigh().alpha_per_s, m.rayleigh().beta_s);
+    add_check(r, "peak |w(L/2)| under the loaded track, " + at + ", modal solver (static correction) vs series [mm]",
+              md.sections[0].max_abs_displacement_m * 1e3, eurocode::max_abs(all.w) * 1e3, 0.01);
+    PassageInput in;
+    in.bridge = m.bridge_input();
+    in.axles = axles;
+    in.speed_m_per_s = v;
+    in.solver.dt_s = dt;
+    in.solver.free_vibration_s = 0.5;
+    in.outputs.sections_m = {d.L / 2};
+    const PassageResult fe = run_moving_force_passage(m, in);
+    std::vector<double> fe_a;
+    const std::size_t nc = fe.history.columns.size();
+    for (std::size_t row = 0; row < fe.history.n_rows(); ++row) fe_a.push_back(fe.history.values[row * nc + 3]);
+    eurocode::BandLimit lp{b.cutoff_hz, 1.0 / dt};
+    lp.at_rest_before = true;
+    add_check(r, "peak |a(L/2)| under the loaded track, " + at + ", modal solver vs FE band-limited at the cut-off [m/s²]",
+              md.sections[0].max_abs_acceleration_ms2, eurocode::max_abs(eurocode::band_limited(fe_a, lp)), 0.01);
+    r.note = "Basis on 0.5 m elements: " + std::to_string(n_b) + " bending and " + std::to_string(n_t) + " torsional modes to " +
+             std::to_string(b.cutoff_hz) + " Hz (n0 = " + std::to_string(b.n0_hz) + " Hz).";
+  }
+  return r;
+}
+
 }  // namespace
 
 std::vector<VerificationCase> torsion_cases() {
@@ -407,6 +477,8 @@ std::vector<VerificationCase> torsion_cases() {
       {"torsion.lm71_twist", "Deck twist over 3 m under an eccentric LM71", group, false, lm71_twist},
       {"torsion.double_track_resonance", "A double-track deck where a torsional resonance governs", group, false,
        double_track_resonance},
+      {"torsion.double_track_modal", "The modal solver with torsional modes on the double-track deck", group, false,
+       double_track_modal},
   };
 }
 

@@ -172,3 +172,34 @@ TEST_CASE("Modal solver on a deck with torsion matches the FE moving-force solve
   of.lines_m = {1.0};
   CHECK_THROWS_AS(run_modal_passage(bf, axles, v, of), std::invalid_argument);
 }
+
+TEST_CASE("A viaduct of decks with torsion: each deck's bending and torsional modes on the chain", "[eurocode][modal][torsion]") {
+  // Two equal decks with a 0.1 m joint: the basis holds each deck's modes (build_deck_modal_basis), twist DOFs
+  // placed on the chain's, and a passage reads deck 1 as the deck alone (the bare decks share no DOF).
+  BridgeInput chain = torsion_deck(true);
+  chain.spans_m = {L, L};
+  chain.EI_Nm2 = {EI, EI};
+  chain.mass_kg_per_m = {mu, mu};
+  chain.GJ_Nm2 = {GJ, GJ};
+  chain.torsional_inertia_kgm2_per_m = {Ip, Ip};
+  chain.deck_spans = {1, 1};
+  chain.joint_gap_m = 0.1;
+  const StructureModel mc = StructureModel::build(chain, std::nullopt);
+  const StructureModel m1 = StructureModel::build(torsion_deck(true), std::nullopt);
+  ModalBasisOptions bo;
+  bo.damping_ratio = 0.01;
+  const ModalBasis bc = build_deck_modal_basis(mc, bo), b1 = build_modal_basis(m1, bo);
+  CHECK(bc.n_modes() == 2 * b1.n_modes());
+  CHECK(bc.n_torsional_modes() == 2 * b1.n_torsional_modes());
+  CHECK(bc.n3_torsion_hz == Approx(b1.n3_torsion_hz).epsilon(1e-9));
+  ModalRunOptions o;
+  o.sections_m = {L / 2};
+  o.lines_m = {-e};
+  const auto axles = hslm_a_axles(1);
+  const ModalPassageResult rc = run_modal_passage(bc, axles, 195 / 3.6, o), r1 = run_modal_passage(b1, axles, 195 / 3.6, o);
+  CHECK(rc.dt_s == Approx(r1.dt_s).epsilon(1e-9));
+  CHECK(rc.sections[0].max_abs_acceleration_ms2 == Approx(r1.sections[0].max_abs_acceleration_ms2).epsilon(1e-6));
+  CHECK(rc.sections[0].line_acceleration_ms2[0] == Approx(r1.sections[0].line_acceleration_ms2[0]).epsilon(1e-6));
+  CHECK(rc.sections[0].max_abs_displacement_m == Approx(r1.sections[0].max_abs_displacement_m).epsilon(1e-6));
+  CHECK(r1.sections[0].max_abs_acceleration_ms2 > 2.0);  // the torsional resonance
+}

@@ -58,6 +58,7 @@ VERIFICATION_CASE("torsion.frequencies", "[torsion]")
 VERIFICATION_CASE("torsion.eccentric_moving_force", "[torsion]")
 VERIFICATION_CASE("torsion.lm71_twist", "[torsion]")
 VERIFICATION_CASE("torsion.double_track_resonance", "[torsion]")
+VERIFICATION_CASE("torsion.double_track_modal", "[torsion][modal]")
 VERIFICATION_CASE("lateral.frequencies", "[lateral]")
 VERIFICATION_CASE("lateral.static", "[lateral]")
 VERIFICATION_CASE("psd.band_variance", "")
@@ -95,6 +96,7 @@ TEST_CASE("Every case of the suite has its test above, and ids are unique", "[ve
                                         "torsion.eccentric_moving_force",
                                         "torsion.lm71_twist",
                                         "torsion.double_track_resonance",
+                                        "torsion.double_track_modal",
                                         "lateral.frequencies",
                                         "lateral.static",
                                         "psd.band_variance",
