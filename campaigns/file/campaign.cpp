@@ -345,11 +345,12 @@ json bridge_design_data(const JsonObject& o, Campaign& c) {
 void refuse_on_viaduct(const JsonObject& o, const Campaign& c) {
   if (c.bridge.n_decks() < 2) return;
   const std::string decks = std::to_string(c.bridge.n_decks());
-  for (const char* key : {"bounds", "uncertain"})
-    if (o.has(key))
-      throw InputError(std::string("/") + key, "found \"" + std::string(key) + "\" on a viaduct of " + decks +
-                                                   " decks, expected it on one deck: bounds and uncertain parameters are not "
-                                                   "applied per deck yet (issue 39)");
+  // The mass and stiffness bounds (EN 1991-2 6.4.6.3.2) apply to every deck alike, each deck's checks made on
+  // every variant; an uncertain parameter of a viaduct would need its pointer per deck.
+  if (o.has("uncertain"))
+    throw InputError("/uncertain", "found \"uncertain\" on a viaduct of " + decks +
+                                       " decks, expected it on one deck: uncertain parameters are not sampled per deck yet "
+                                       "(issue 39)");
 }
 
 const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campaign& c, json& norm) {
@@ -449,11 +450,13 @@ void bridge_frequencies(Campaign& c) {
         n0 = std::numeric_limits<double>::infinity();
         n3 = 0.0;
         en_modes = 0;
+        c.variant_deck_n0_hz.resize(static_cast<std::size_t>(v) + 1);
         for (int d = 0; d < mb.n_decks(); ++d) {
           const eurocode::ModalBasis one =
               eurocode::build_modal_basis(StructureModel::build(deck_alone(mb, d), std::nullopt), bo);
           n0 = std::min(n0, one.n0_hz);
           if (v == 0) c.deck_n0_hz.push_back(one.n0_hz);
+          c.variant_deck_n0_hz[static_cast<std::size_t>(v)].push_back(one.n0_hz);
           n3 = std::max(n3, one.n3_hz);
           en_modes += one.n_modes();
         }

@@ -187,7 +187,9 @@ struct Campaign {
   // A deck with torsion (issue 40), per variant: its third torsional frequency (the third mode with most of its
   // energy in the deck's twist), 0 without torsion; with n3 in the cut-off (en_acceleration_cutoff_hz).
   std::vector<double> variant_n3_torsion_hz;
-  std::vector<double> deck_n0_hz;     // a viaduct (issue 39): each deck's own n0 alone, with the track's mass
+  std::vector<double> deck_n0_hz;  // a viaduct (issue 39): each deck's own n0 alone, with the track's mass
+  // ... and each bridge variant's (the mass and stiffness bounds on a viaduct), [v][d]; [0] is deck_n0_hz.
+  std::vector<std::vector<double>> variant_deck_n0_hz;
   std::vector<int> variant_en_modes;  // per variant: its modes up to the EN 1990 A2.4.4.2.1(4)P cut-off
   // Uncertain parameters (issue 23): their runs are variants (and groups "<group>@<run>") after the bounds.
   UncertainSpec uncertain;

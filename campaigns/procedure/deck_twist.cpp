@@ -367,19 +367,21 @@ void deflection_under_tracks(const Prepared& p, std::vector<eurocode::Verdict>& 
     return std::find_if(verdicts.begin(), verdicts.end(), [&](const eurocode::Verdict& vd) { return vd.id == id; });
   };
   if (c.bridge.n_decks() > 1) {
-    // A viaduct (lm71_viaduct_checks): each deck alone, bare, its own Phi (its longest span), the nominal bridge.
+    // A viaduct (lm71_viaduct_checks): each deck alone, bare, its own Phi (its longest span), every bridge variant.
     const std::vector<DeckExtent> decks = deck_extents(c.bridge);
-    for (int d = 0; d < c.bridge.n_decks(); ++d) {
-      const auto it = find("bridge/deck" + std::to_string(d + 1) + "/vertical_deflection");
-      if (it == verdicts.end() || !it->has_value) continue;  // no section on it: not_checked already
-      const eurocode::DesignCheckInput in = deck_check_input(c, d);
-      const double Phi = in.maintenance == eurocode::TrackMaintenance::careful
-                             ? eurocode::phi_2(in.determinant_length_m)   // EN 1991-2 Eq. (6.4)
-                             : eurocode::phi_3(in.determinant_length_m);  // EN 1991-2 Eq. (6.5)
-      replace_by_deflection_under_tracks(c, it, worst_deflection_under_tracks(c, deck_alone(variant_bridge(c, 0), d), Phi, in),
-                                         Phi, in.lm71_alpha, decks[static_cast<std::size_t>(d)].x_begin_m,
-                                         "; deck " + std::to_string(d + 1) + " alone");
-    }
+    for (int v = 0; v < static_cast<int>(c.variants.size()); ++v)
+      for (int d = 0; d < c.bridge.n_decks(); ++d) {
+        const auto it = find((v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/") + "deck" +
+                             std::to_string(d + 1) + "/vertical_deflection");
+        if (it == verdicts.end() || !it->has_value) continue;  // no section on it: not_checked already
+        const eurocode::DesignCheckInput in = deck_check_input(c, d);
+        const double Phi = in.maintenance == eurocode::TrackMaintenance::careful
+                               ? eurocode::phi_2(in.determinant_length_m)   // EN 1991-2 Eq. (6.4)
+                               : eurocode::phi_3(in.determinant_length_m);  // EN 1991-2 Eq. (6.5)
+        replace_by_deflection_under_tracks(c, it, worst_deflection_under_tracks(c, deck_alone(variant_bridge(c, v), d), Phi, in),
+                                           Phi, in.lm71_alpha, decks[static_cast<std::size_t>(d)].x_begin_m,
+                                           "; deck " + std::to_string(d + 1) + " alone");
+      }
     return;
   }
   const eurocode::DesignCheckInput in = design_check_input(c);

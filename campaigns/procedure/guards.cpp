@@ -72,7 +72,8 @@ std::vector<OverdampedMode> rayleigh_overdamped_modes(const Prepared& p) {
     const int n_decks = c.bridge.n_decks();
     for (int d = 0; d < n_decks; ++d) {
       std::optional<StructureModel> alone;
-      if (n_decks > 1) alone = StructureModel::build(deck_alone(modal_bridge(c.bridge, c.track), d), std::nullopt);
+      if (n_decks > 1)  // the variant's own deck (a bound)
+        alone = StructureModel::build(deck_alone(modal_bridge(variant_bridge(c, v), variant_track(c, v)), d), std::nullopt);
       const StructureModel& bare = n_decks > 1 ? *alone : p.bare_of(v);
       const RayleighFit& fe = n_decks > 1 ? p.fe_of(v).deck_rayleigh().at(static_cast<std::size_t>(d)) : p.fe_of(v).rayleigh();
       const RayleighFit& own = bare.rayleigh();

@@ -113,7 +113,9 @@ std::vector<eurocode::ResonantSpeed> unanalysed_resonances(const Prepared& p, co
   // A viaduct (issue 39): every deck's own n0 predicts resonances (a deck stiffer than the lowest resonates
   // at speeds the lowest n0 does not name).
   std::vector<double> n0s{c.variant_n0_hz.at(static_cast<std::size_t>(g.variant))};
-  if (g.variant == 0 && !c.deck_n0_hz.empty()) n0s = c.deck_n0_hz;
+  if (static_cast<std::size_t>(g.variant) < c.variant_deck_n0_hz.size() &&
+      !c.variant_deck_n0_hz[static_cast<std::size_t>(g.variant)].empty())
+    n0s = c.variant_deck_n0_hz[static_cast<std::size_t>(g.variant)];  // a bound's own decks too
   std::vector<eurocode::ResonantSpeed> candidates;
   for (const double n0 : n0s) {
     const auto& table = eurocode::hslm_a_table();

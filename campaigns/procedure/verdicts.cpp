@@ -350,7 +350,9 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
     for (double x : c.outputs.sections_m)
       if (x >= e.x_begin_m - 1e-9 && x <= e.x_end_m + 1e-9) line.push_back(x), local.push_back(x - e.x_begin_m);
     if (line.empty()) continue;  // lm71_viaduct_checks says the deck has no section
-    const StructureModel model = StructureModel::build(deck_alone(modal_bridge(c.bridge, c.track), d), std::nullopt);
+    // The group's own bridge variant (a bound) and loaded track, as its cases ran.
+    const StructureModel model =
+        StructureModel::build(deck_alone(modal_track_bridge(c, g.variant, g.loaded_track), d), std::nullopt);
     const eurocode::ModalBasis basis = eurocode::build_modal_basis(model, bo);
     deck_n0.back() = basis.n0_hz;
     eurocode::EnvelopeOptions eo;
@@ -413,9 +415,19 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
 // structure (the decks then carry LM71 alone, the track's coupling left out as in the single-deck checks):
 // each deck alone for its L/600 under its own Φ and, at the viaduct's two abutments, its end rotation;
 // each joint's θ1 + θ2 and step from lm71_deck_end_effects × the larger Φ of its two decks (the shorter
-// deck's: Φ falls with L_Φ).
+// deck's: Φ falls with L_Φ). Every bridge variant (the bounds: "bridge@<variant>/…"), as lm71_bridge_checks.
+void lm71_viaduct_variant_checks(const Prepared& p, int v, std::vector<eurocode::Verdict>& verdicts);
+
 void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
+  for (int v = 0; v < static_cast<int>(p.campaign->variants.size()); ++v) lm71_viaduct_variant_checks(p, v, verdicts);
+}
+
+void lm71_viaduct_variant_checks(const Prepared& p, int v, std::vector<eurocode::Verdict>& verdicts) {
   const Campaign& c = *p.campaign;
+  const std::string bridge = v == 0 ? "bridge/" : "bridge@" + c.variants[static_cast<std::size_t>(v)].name + "/";
+  auto variant_named = [&](eurocode::Verdict& vd) {
+    if (has_bounds(c) && vd.governing) vd.governing->variant = c.variants[static_cast<std::size_t>(v)].name;
+  };
   const std::vector<DeckExtent> decks = deck_extents(c.bridge);
   const int n = static_cast<int>(decks.size());
   eurocode::ModalBasisOptions bo;
@@ -430,7 +442,7 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
     std::vector<double> local;
     for (double x : c.outputs.sections_m)
       if (x >= e.x_begin_m - 1e-9 && x <= e.x_end_m + 1e-9) local.push_back(x - e.x_begin_m);
-    const std::string prefix = "bridge/deck" + std::to_string(d + 1) + "/";
+    const std::string prefix = bridge + "deck" + std::to_string(d + 1) + "/";
     if (local.empty()) {
       eurocode::Verdict v;
       v.id = prefix + "vertical_deflection";
@@ -442,7 +454,7 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
       verdicts.push_back(std::move(v));
       continue;
     }
-    const BridgeInput one = deck_alone(modal_bridge(c.bridge, c.track), d);
+    const BridgeInput one = deck_alone(modal_bridge(variant_bridge(c, v), variant_track(c, v)), d);
     const StructureModel model = StructureModel::build(one, std::nullopt);  // the basis points at it
     const eurocode::ModalBasis basis = eurocode::build_modal_basis(model, bo);
     for (auto vd : eurocode::lm71_checks(basis, local, in)) {
@@ -456,11 +468,12 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
       vd.id = prefix + vd.id;
       vd.note +=
           "; deck " + std::to_string(d + 1) + " alone, L_Phi = " + label(in.determinant_length_m) + " m (its longest span)";
+      variant_named(vd);
       verdicts.push_back(std::move(vd));
     }
   }
   const std::vector<eurocode::DeckEndEffects> ends =
-      eurocode::lm71_deck_end_effects(p.bare_of(0), c.checks.lm71_alpha, design_check_input(c).static_step_m);
+      eurocode::lm71_deck_end_effects(p.bare_of(v), c.checks.lm71_alpha, design_check_input(c).static_step_m);
   for (const eurocode::DeckEndEffects& de : ends) {
     if (de.abutment) {
       // The abutments' rotation is above, per deck; their end displacement relative to the embankment
@@ -469,9 +482,10 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
       const double phi = Phi[static_cast<std::size_t>(d)];
       eurocode::Verdict va = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::abutment,
                                                                    eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
-      va.id = "bridge/deck" + std::to_string(d + 1) + "/" + va.id;
+      va.id = bridge + "deck" + std::to_string(d + 1) + "/" + va.id;
       va.note += "; LM71 x alpha x Phi, static, bare deck; Phi = " + label(phi) + " (EN 1991-2 6.4.5.2, deck " +
                  std::to_string(d + 1) + "'s, L_Phi its longest span); the deck end's own w, the embankment taken as fixed";
+      variant_named(va);
       verdicts.push_back(std::move(va));
       continue;
     }
@@ -485,14 +499,16 @@ void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verd
                             std::to_string(de.left_deck + 2);
     eurocode::Verdict vr = eurocode::check_end_rotation(phi * de.rotation_rad, eurocode::DeckEnd::between_decks,
                                                         eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
-    vr.id = "bridge/" + joint + "/" + vr.id;
+    vr.id = bridge + joint + "/" + vr.id;
     vr.note += "; " + how;
     eurocode::end_rotation_for_track(vr, c.checks.deck, eurocode::DeckEnd::between_decks, c.checks.limits);
+    variant_named(vr);
     verdicts.push_back(std::move(vr));
     eurocode::Verdict vs = eurocode::check_deck_end_displacement(phi * de.displacement_m, eurocode::DeckEnd::between_decks,
                                                                  eurocode::GoverningCase{"LM71", 0.0, de.x_m}, c.checks.limits);
-    vs.id = "bridge/" + joint + "/" + vs.id;
+    vs.id = bridge + joint + "/" + vs.id;
     vs.note += "; " + how;
+    variant_named(vs);
     verdicts.push_back(std::move(vs));
   }
 }

@@ -92,6 +92,9 @@ TEST_CASE("A viaduct refuses what it cannot check per deck: a bare interaction, 
   bare["trains"][0]["solver"] = "interaction";
   bare["trains"][0]["trains"] = {"ICE2"};
   CHECK(pointer_of(bare) == "/trains/0");  // as on one deck: the wheels run on the rail
+  json uncertain = two_decks();
+  uncertain["uncertain"] = {{"parameters", json::array()}};
+  CHECK(pointer_of(uncertain) == "/uncertain");
   json lphi = two_decks();
   lphi["checks"]["determinant_length_m"] = 25.0;
   CHECK(pointer_of(lphi) == "/checks/determinant_length_m");
@@ -677,4 +680,37 @@ TEST_CASE("A viaduct run: the deck damped above its row without a source is inco
   CHECK((*deck2)["note"].get<std::string>().find("for this deck (hslm deck 2") != std::string::npos);
   CHECK((*deck1)["note"].get<std::string>().find("for this deck") == std::string::npos);
   CHECK((*all)["status"] != "pass");
+}
+
+// Issue 39: the mass and stiffness bounds (EN 1991-2 6.4.6.3.2) on a viaduct, every deck's checks on every
+// variant. A variant scales K by EI_factor and M by mass_factor: each deck's n0 by √(EI/m) exactly, its static
+// LM71 effects by 1/EI exactly.
+TEST_CASE("A viaduct's bounds: each deck's n0 and static checks on every variant, scaled as EI and mass are",
+          "[campaigns][viaduct][slow]") {
+  json v = modal_viaduct();
+  v["bounds"] = {{"variants", {{{"name", "soft"}, {"mass_factor", 1.1}, {"EI_factor", 0.9}, {"source", "a test bound"}}}}};
+  v["limits"] = {{"deck_end_displacement_m", {{"value", 2e-3}, {"source", "the railway's rule for this line (test)"}}}};
+  const campaigns::Campaign c = campaigns::parse_campaign(v);
+  REQUIRE(c.variants.size() == 2);
+  REQUIRE(c.variant_deck_n0_hz.size() == 2);
+  for (std::size_t d = 0; d < 2; ++d)
+    CHECK(c.variant_deck_n0_hz[1][d] == Approx(c.variant_deck_n0_hz[0][d] * std::sqrt(0.9 / 1.1)).epsilon(1e-9));
+  CHECK(c.variant_deck_n0_hz[0] == c.deck_n0_hz);
+  const json s = campaign_test::run(v, "viaduct-bounds");
+  REQUIRE(s.is_object());
+  for (const std::string id : {"deck1/vertical_deflection", "deck2/vertical_deflection", "joint1-2/end_rotation_between_decks",
+                               "deck1/end_rotation_abutment"}) {
+    const json* nominal = verdict(s, "bridge/" + id);
+    const json* soft = verdict(s, "bridge@soft/" + id);
+    INFO(id);
+    REQUIRE(nominal);
+    REQUIRE(soft);
+    CHECK((*soft)["value"].get<double>() == Approx((*nominal)["value"].get<double>() / 0.9).epsilon(1e-6));
+    CHECK((*soft)["governing"]["variant"] == "soft");
+  }
+  // The bound's groups ran on each deck (their deck accelerations count in every deck's verdict).
+  bool soft_group = false;
+  for (const json& g : s["dynamic_factors"]) soft_group = soft_group || g["group"] == "hslm@soft";
+  CHECK(soft_group);
+  CHECK(verdict(s, "hslm@soft/deck2/dynamic_factor_eq_6_15_displacement"));
 }
