@@ -339,20 +339,6 @@ json bridge_design_data(const JsonObject& o, Campaign& c) {
   return bridge;
 }
 
-// A viaduct (issue 39) runs its FE groups over the whole chain and its modal groups on each deck alone; what
-// is not made per deck yet is refused at its pointer rather than computed as if the chain were one deck
-// (docs/campaign.md, "Viaducts").
-void refuse_on_viaduct(const JsonObject& o, const Campaign& c) {
-  if (c.bridge.n_decks() < 2) return;
-  const std::string decks = std::to_string(c.bridge.n_decks());
-  // The mass and stiffness bounds (EN 1991-2 6.4.6.3.2) apply to every deck alike, each deck's checks made on
-  // every variant; an uncertain parameter of a viaduct would need its pointer per deck.
-  if (o.has("uncertain"))
-    throw InputError("/uncertain", "found \"uncertain\" on a viaduct of " + decks +
-                                       " decks, expected it on one deck: uncertain parameters are not sampled per deck yet "
-                                       "(issue 39)");
-}
-
 const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campaign& c, json& norm) {
   // A viaduct too (issue 39); a deck with torsion and tracks (issue 40, campaigns/file/tracks.hpp).
   c.bridge = parse_bridge(read_deck_tracks(bridge_design_data(o, c), o.pointer("bridge"), c), o.pointer("bridge"), true, true);
@@ -597,7 +583,6 @@ Campaign parse_campaign(const json& root, const std::string& base_dir) {
   norm["irregularities"] = irr_norm;
   parse_train_groups(o, c, base_dir, norm);
   expand_track_groups(o, c);
-  refuse_on_viaduct(o, c);
 
   c.max_cases = o.integer_or("max_cases", 2000, 1);
   norm["max_cases"] = c.max_cases;

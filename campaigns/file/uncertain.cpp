@@ -168,6 +168,28 @@ std::string refusal_of(const std::vector<std::string>& t, const json& root) {
   const bool mass = ends_with(leaf, "_kg") || ends_with(leaf, "_kg_per_m");
   const bool stiffness_or_damping = ends_with(leaf, "_N_per_m") || ends_with(leaf, "_Ns_per_m") || ends_with(leaf, "_Nm2");
   std::size_t g = 0, k = 0;
+  if (t[0] == "bridge" && t.size() >= 4 && t[1] == "decks") {
+    // A viaduct's deck (issue 39): /bridge/decks/<d>/ EI_Nm2, mass_kg_per_m (or one span's), damping_ratio, a
+    // support's stiffness, as a single bridge's.
+    std::size_t d = 0;
+    const json* deck = root.contains("bridge") && root["bridge"].is_object() && root["bridge"].contains("decks") &&
+                               root["bridge"]["decks"].is_array() && index_of(t[2], d) && d < root["bridge"]["decks"].size()
+                           ? &root["bridge"]["decks"][d]
+                           : nullptr;
+    if (!deck) return "not a deck of the viaduct";
+    const std::vector<std::string> rest(t.begin() + 2, t.end());  // as the bridge's: [<d>, key, …]
+    const bool per_span = rest.size() == 3 && index_of(rest[2], k);
+    if ((rest.size() == 2 || per_span) && (rest[1] == "EI_Nm2" || rest[1] == "mass_kg_per_m"))
+      return deck->is_object() && deck->contains("segments")
+                 ? "EI_Nm2 or mass_kg_per_m of a deck given as \"segments\" (its EI and mass are per segment, which "
+                   "uncertain parameters do not sample yet)"
+                 : "";
+    if (rest.size() == 2 && rest[1] == "damping_ratio") return "";
+    if (rest.size() == 4 && rest[1] == "supports" && index_of(rest[2], k) && (rest[3] == "vertical" || rest[3] == "rotational"))
+      return "";
+    return "a deck key other than EI_Nm2, mass_kg_per_m, damping_ratio or a support's stiffness (geometry and meshes "
+           "cannot be uncertain: the runs share the nominal rail, sections and defects)";
+  }
   if (t[0] == "bridge") {
     const bool per_span = t.size() == 3 && index_of(t[2], k);
     if ((t.size() == 2 || per_span) && (t[1] == "EI_Nm2" || t[1] == "mass_kg_per_m")) {
@@ -575,6 +597,7 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
     c.variant_n0_hz.push_back(rc.n0_hz);
     c.variant_n3_hz.push_back(rc.n3_hz);
     c.variant_n3_torsion_hz.push_back(rc.variant_n3_torsion_hz.empty() ? 0.0 : rc.variant_n3_torsion_hz[0]);
+    if (!c.variant_deck_n0_hz.empty()) c.variant_deck_n0_hz.push_back(rc.deck_n0_hz);  // a viaduct's decks (issue 39)
     const int vi = static_cast<int>(c.variants.size()) - 1;
     for (std::size_t g = 0; g < n_groups; ++g) {
       TrainGroup grp = rc.groups.at(g);

@@ -419,7 +419,12 @@ json viaduct_modal_group_checks(const Prepared& p, const std::vector<Case>& case
 void lm71_viaduct_variant_checks(const Prepared& p, int v, std::vector<eurocode::Verdict>& verdicts);
 
 void lm71_viaduct_checks(const Prepared& p, std::vector<eurocode::Verdict>& verdicts) {
-  for (int v = 0; v < static_cast<int>(p.campaign->variants.size()); ++v) lm71_viaduct_variant_checks(p, v, verdicts);
+  const Campaign& c = *p.campaign;
+  for (int v = 0; v < static_cast<int>(c.variants.size()); ++v) {
+    // An uncertain run's variant is one sample, not a bridge to verify (as lm71_bridge_checks).
+    if (c.variants[static_cast<std::size_t>(v)].run >= 0) continue;
+    lm71_viaduct_variant_checks(p, v, verdicts);
+  }
 }
 
 void lm71_viaduct_variant_checks(const Prepared& p, int v, std::vector<eurocode::Verdict>& verdicts) {

@@ -92,9 +92,6 @@ TEST_CASE("A viaduct refuses what it cannot check per deck: a bare interaction, 
   bare["trains"][0]["solver"] = "interaction";
   bare["trains"][0]["trains"] = {"ICE2"};
   CHECK(pointer_of(bare) == "/trains/0");  // as on one deck: the wheels run on the rail
-  json uncertain = two_decks();
-  uncertain["uncertain"] = {{"parameters", json::array()}};
-  CHECK(pointer_of(uncertain) == "/uncertain");
   json lphi = two_decks();
   lphi["checks"]["determinant_length_m"] = 25.0;
   CHECK(pointer_of(lphi) == "/checks/determinant_length_m");
@@ -713,4 +710,42 @@ TEST_CASE("A viaduct's bounds: each deck's n0 and static checks on every variant
   for (const json& g : s["dynamic_factors"]) soft_group = soft_group || g["group"] == "hslm@soft";
   CHECK(soft_group);
   CHECK(verdict(s, "hslm@soft/deck2/dynamic_factor_eq_6_15_displacement"));
+}
+
+// Issue 39: an uncertain parameter of one deck of a viaduct (/bridge/decks/<d>/…). Each run's deck 2 has the
+// sampled EI and deck 1 the nominal one: each run's deck n0 is the nominal's × √(EI_run / EI), deck 1's equal.
+TEST_CASE("A viaduct's uncertain deck: each run's sampled EI on its own deck, its n0 scaled as the square root",
+          "[campaigns][viaduct][uncertain]") {
+  json v = modal_viaduct();
+  v["uncertain"] = {{"parameters",
+                     {{{"pointer", "/bridge/decks/1/EI_Nm2"},
+                       {"name", "EI2"},
+                       {"distribution", "normal"},
+                       {"mean", 4.0e10},
+                       {"cov", 0.1},
+                       {"lower", 3.2e10},
+                       {"upper", 4.8e10}}}},
+                    {"samples", 4}};
+  const campaigns::Campaign c = campaigns::parse_campaign(v);
+  REQUIRE(c.uncertain.runs.size() == 4);
+  REQUIRE(c.variant_deck_n0_hz.size() == 5);
+  for (std::size_t r = 0; r < 4; ++r) {
+    const double ei = c.uncertain.runs[r].values[0];
+    const BridgeInput b = campaigns::variant_bridge(c, static_cast<int>(r) + 1);
+    CHECK(b.EI_Nm2 == std::vector<double>{4.0e10, ei});
+    CHECK(c.variant_deck_n0_hz[r + 1][0] == Approx(c.deck_n0_hz[0]).epsilon(1e-12));
+    CHECK(c.variant_deck_n0_hz[r + 1][1] == Approx(c.deck_n0_hz[1] * std::sqrt(ei / 4.0e10)).epsilon(1e-9));
+  }
+  // A deck's geometry cannot be uncertain; a deck that is not there is refused.
+  json bad = v;
+  bad["uncertain"]["parameters"][0]["pointer"] = "/bridge/decks/1/spans_m";
+  CHECK(pointer_of(bad) == "/uncertain/parameters/0/pointer");
+  bad["uncertain"]["parameters"][0]["pointer"] = "/bridge/decks/5/EI_Nm2";
+  CHECK(pointer_of(bad) == "/uncertain/parameters/0/pointer");
+  // The run: complete, the static checks the nominal bridge's only (a run is a sample, not a bridge to verify).
+  const json s = campaign_test::run(v, "viaduct-uncertain");
+  REQUIRE(s.is_object());
+  CHECK(verdict(s, "bridge/deck2/vertical_deflection"));
+  for (const json& vd : s["verdicts"]) CHECK(vd["id"].get<std::string>().find("@u") == std::string::npos);
+  REQUIRE(s.contains("uncertainty"));
 }
