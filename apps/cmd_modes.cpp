@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "campaigns/file/campaign.hpp"
+#include "eurocode/modal_solver.hpp"
 #include "commands.hpp"
 #include "engine/coupled_passage.hpp"
 #include "engine/lateral.hpp"
@@ -20,10 +21,54 @@
 
 namespace viaduct::cli {
 
+namespace {
+
+bool modes_root_is_campaign(const nlohmann::json& root) {
+  return root.is_object() && root.contains("schema") && root["schema"].is_string() &&
+         root["schema"].get<std::string>() == campaigns::campaign_schema;
+}
+
+// A campaign's /bridge as MODEL.json reads it: deck_width_m and gauge_m are the campaign's keys
+// (campaigns/file/tracks.hpp, validated by parse_campaign), which no frequency reads.
+nlohmann::json modes_bridge_of(const nlohmann::json& root) {
+  nlohmann::json bridge = root.at("bridge");
+  if (modes_root_is_campaign(root) && bridge.is_object()) bridge.erase("deck_width_m"), bridge.erase("gauge_m");
+  return bridge;
+}
+
+// MODEL.json's modal groups' deck with track k loaded (issue 40), as campaigns::modal_track_bridge makes a
+// campaign's: the settled structure (settle_track_mass took the loaded track's m·e_L² off where the given polar
+// moment held the track) with track k's instead, then the track's mass on the deck and its m·e_k².
+BridgeInput modes_modal_track_deck(const BridgeInput& settled, const std::optional<TrackInput>& track, bool given_includes_track,
+                                   int k) {
+  BridgeInput b = settled;
+  const double eL = settled.loaded_eccentricity_m();
+  b.loaded_track = k;
+  const double m = track_mass_on_deck_kg_per_m(track), ek = b.loaded_eccentricity_m();
+  if (given_includes_track)
+    for (double& ip : b.torsional_inertia_kgm2_per_m) ip += m * (eL * eL - ek * ek);
+  for (double& mu : b.mass_kg_per_m) mu += m;
+  for (auto& span : b.segments)
+    for (SpanSegment& s : span) s.mass_kg_per_m += m;
+  for (double& ip : b.torsional_inertia_kgm2_per_m) ip += m * ek * ek;
+  return b;
+}
+
+std::vector<std::string> modes_kinds_of(const StructureModel& model, const Eigen::MatrixXd& shapes) {
+  std::vector<std::string> kinds;
+  for (int k = 0; k < shapes.cols(); ++k)
+    kinds.push_back(eurocode::is_torsional_mode(model, shapes.col(k)) ? "torsional" : "bending");
+  return kinds;
+}
+
+}  // namespace
+
 nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_dir, const ModesRequest& request) {
   const JsonObject o(root, "");
-  BridgeInput bridge = parse_bridge(o.at("bridge"), o.pointer("bridge"), false, /*allow_torsion=*/true);
+  if (!o.has("bridge")) (void)o.at("bridge");  // names the missing key
+  BridgeInput bridge = parse_bridge(modes_bridge_of(root), o.pointer("bridge"), false, /*allow_torsion=*/true);
   const std::optional<TrackInput> track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
+  const bool given_includes_track = track && bridge.mass_includes_track.value_or(false);
   (void)settle_track_mass(bridge, track, o.pointer("bridge"), false);
   const StructureModel model = StructureModel::build(bridge, track);
   const int n = std::min(request.n_modes, model.n_dofs() - 1);
@@ -85,12 +130,41 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
     out["bridge_alone_frequencies_hz"] = compute_modes(bare.stiffness(), bare.mass(), nb).frequencies_hz;
     // What a campaign's modal (HSLM) groups analyse: the deck with the track's mass, no track DOFs
     // (campaigns/file/campaign.hpp modal_bridge); its n0 agrees with the track model's bridge mode.
-    // Not for a deck with torsion (issue 40): a campaign's modal groups there add each loaded track's m·e² to the
-    // polar moment (campaigns::modal_track_bridge), per track, which this list does not model.
     if (!bridge.has_torsion()) {
       const StructureModel lumped = StructureModel::build(campaigns::modal_bridge(bridge, track), std::nullopt);
       out["modal_groups_frequencies_hz"] =
           compute_modes(lumped.stiffness(), lumped.mass(), std::min(request.n_modes, lumped.n_dofs() - 1)).frequencies_hz;
+    } else {
+      // A deck with torsion (issue 40): the modal groups run once per loaded track, each on the deck with the
+      // track's mass and its m·e_k² about the deck's axis (campaigns::modal_track_bridge), bending and
+      // torsional modes kept alike up to the cut-off (eurocode/modal_solver.hpp). A campaign's own decks
+      // (parse_campaign validates it, deck_width_m and gauge_m too); MODEL.json's the same arithmetic.
+      // modal_groups_frequencies_hz: the loaded track's n lowest (MODEL.json's loaded_track; a campaign's
+      // track 0), each labelled in modal_groups_mode_kinds; modal_groups_tracks: per track what its modal
+      // basis keeps, up to the EN cut-off max(30 Hz, 1.5 n0, max(n3, n3,T)) (A2.4.4.2.1(4)P [M]).
+      std::optional<campaigns::Campaign> campaign;
+      if (modes_root_is_campaign(root)) campaign = campaigns::parse_campaign(root, base_dir);
+      const int n_tracks = bridge.track_eccentricity_m.empty() ? 1 : static_cast<int>(bridge.track_eccentricity_m.size());
+      const int loaded = campaign ? 0 : bridge.loaded_track;
+      nlohmann::json per_track = nlohmann::json::array();
+      for (int k = 0; k < n_tracks; ++k) {
+        const BridgeInput deck = campaign ? campaigns::modal_track_bridge(*campaign, 0, k)
+                                          : modes_modal_track_deck(bridge, track, given_includes_track, k);
+        const StructureModel lumped = StructureModel::build(deck, std::nullopt);
+        if (k == loaded) {
+          const ModalResult low =
+              compute_modes(lumped.stiffness(), lumped.mass(), std::min(request.n_modes, lumped.n_dofs() - 1));
+          out["modal_groups_frequencies_hz"] = low.frequencies_hz;
+          out["modal_groups_mode_kinds"] = modes_kinds_of(lumped, low.shapes);
+        }
+        const eurocode::ModalBasis basis = eurocode::build_deck_modal_basis(lumped, eurocode::ModalBasisOptions{});
+        per_track.push_back({{"track", k},
+                             {"eccentricity_m", deck.loaded_eccentricity_m()},
+                             {"en_cutoff_hz", basis.cutoff_hz},
+                             {"frequencies_hz", basis.frequencies_hz},
+                             {"mode_kinds", modes_kinds_of(lumped, basis.shapes)}});
+      }
+      out["modal_groups_tracks"] = per_track;
     }
     out["track_mass_on_deck_kg_per_m"] = track_mass_on_deck_kg_per_m(track);
   }

@@ -402,9 +402,11 @@ PYBIND11_MODULE(_core, m) {
         "Natural frequencies of a MODEL.json's structure, as `viaduct modes MODEL.json -n N [--train-at-m X]\n"
         "[--sweep-m FROM,TO,STEP] [--shapes]` prints them (the same dict): frequencies_hz and bridge_mass_fraction\n"
         "of track + bridge, bridge_alone_frequencies_hz and modal_groups_frequencies_hz with a track, the Rayleigh\n"
-        "fit; train_at_m parks the model's train (leading wheel at x, m), sweep_m=(from_m, to_m, step_m) sweeps\n"
-        "it along the bridge (bridge frequency against Fryba's concentrated-mass estimate); shapes adds the\n"
-        "deck's mode shapes. Raises InputError (with .pointer) for bad input.");
+        "fit (a deck with torsion: modal_groups_mode_kinds labels each modal-group mode bending or torsional,\n"
+        "modal_groups_tracks lists them per loaded track up to the EN cut-off); train_at_m parks the model's\n"
+        "train (leading wheel at x, m), sweep_m=(from_m, to_m, step_m) sweeps it along the bridge (bridge\n"
+        "frequency against Fryba's concentrated-mass estimate); shapes adds the deck's mode shapes.\n"
+        "Raises InputError (with .pointer) for bad input.");
   m.def("trains", &train_names,
         "trains() -> list of str\n\n"
         "The built-in train names of `viaduct trains`: the axle-list library (HSLM-A1 ... A10 of EN 1991-2\n"

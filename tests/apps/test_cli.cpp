@@ -2,6 +2,7 @@
 // exit statuses, and bad input refused with the JSON pointer, nothing half-written.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -184,6 +186,106 @@ TEST_CASE("viaduct modes prints frequencies as JSON, with a parked train and a s
   CHECK(parked < j["frequencies_hz"][0].get<double>());
   CHECK(parked > j["parked"]["fryba_concentrated_mass_hz"].get<double>());
   CHECK(j["sweep"].size() == 3);
+}
+
+// Issue 40: on a deck with torsion and a track model the modal groups' modes are listed too, bending and
+// torsional each labelled, per loaded track; the same from MODEL.json and from a campaign of the same deck.
+TEST_CASE("viaduct modes lists the modal groups' bending and torsional modes on a deck with torsion",
+          "[apps][cli][modes][torsion]") {
+  const fs::path dir = scratch("modes-torsion");
+  const double L = 25.0, EI = 3.8e10, mu = 15000, GJ = 1.35e10, Ip = 150000;
+  const std::vector<double> e = {-2.35, 1.0};  // unequal: each loaded track's m·e² differs
+  const json bridge = {{"spans_m", {L}},
+                       {"EI_Nm2", EI},
+                       {"mass_kg_per_m", mu},
+                       {"damping_ratio", 0.01},
+                       {"element_m", 0.5},
+                       {"mass_includes_track", false},
+                       {"GJ_Nm2", GJ},
+                       {"torsional_inertia_kgm2_per_m", Ip},
+                       {"tracks", {{{"eccentricity_m", e[0]}}, {{"eccentricity_m", e[1]}}}}};
+  json model = {{"bridge", bridge}, {"track", {{"preset", "zhai2004"}}}};
+  model["bridge"]["loaded_track"] = 1;
+  const Run m = viaduct("modes " + write_json(dir, "model.json", model).string() + " -n 4");
+  INFO(m.err);
+  REQUIRE(m.status == 0);
+  const json jm = json::parse(m.out);
+  // The modal deck of track k (campaigns::modal_track_bridge): mass μ + m_track, polar moment I_p + m_track·e_k²,
+  // bending and torsion uncoupled on it: f_1 = (π/2L²)·√(EI/μ'), f_T,j = (j/2L)·√(GJ/I_p') (simply supported,
+  // fork supports), the torsional ones on the 0.5 m mesh of linear elements with a consistent mass exactly
+  // ω_h² = (6/h²)(GJ/I_p')(1 − cos κ)/(2 + cos κ), κ = jπh/L (tests/engine/test_torsion.cpp), the bending
+  // ones (Hermite elements) within 1e-3 of the continuous j²·f_1 up to the cut-off.
+  const double mt = jm["track_mass_on_deck_kg_per_m"].get<double>();
+  REQUIRE(mt > 0);
+  const double f_bending = M_PI / (2 * L * L) * std::sqrt(EI / (mu + mt)), h = 0.5;
+  auto f_torsion = [&](int j, double ek) {
+    const double kappa = j * M_PI * h / L;
+    return std::sqrt(6 / (h * h) * GJ / (Ip + mt * ek * ek) * (1 - std::cos(kappa)) / (2 + std::cos(kappa))) / (2 * M_PI);
+  };
+  // The loaded track's (1) n lowest, labelled: f_1, f_T1, f_T2, then the second bending mode 4·f_1.
+  REQUIRE(jm["modal_groups_frequencies_hz"].size() == 4);
+  CHECK(jm["modal_groups_mode_kinds"] == json::array({"bending", "torsional", "torsional", "bending"}));
+  CHECK(jm["modal_groups_frequencies_hz"][0].get<double>() == Approx(f_bending).epsilon(1e-4));
+  CHECK(jm["modal_groups_frequencies_hz"][1].get<double>() == Approx(f_torsion(1, e[1])).epsilon(1e-8));
+  CHECK(jm["modal_groups_frequencies_hz"][2].get<double>() == Approx(f_torsion(2, e[1])).epsilon(1e-8));
+  CHECK(jm["modal_groups_frequencies_hz"][3].get<double>() == Approx(4 * f_bending).epsilon(1e-3));
+  // Per track, what its modal basis keeps up to the EN cut-off max(30 Hz, 1.5 n0, max(n3, n3,T)).
+  REQUIRE(jm["modal_groups_tracks"].size() == 2);
+  for (int k = 0; k < 2; ++k) {
+    const json& t = jm["modal_groups_tracks"][k];
+    INFO("track " << k);
+    CHECK(t["eccentricity_m"].get<double>() == e[k]);
+    const double cutoff = std::max({30.0, 1.5 * f_bending, 9 * f_bending, f_torsion(3, e[k])});
+    CHECK(t["en_cutoff_hz"].get<double>() == Approx(cutoff).epsilon(1e-3));
+    REQUIRE(t["frequencies_hz"].size() == t["mode_kinds"].size());
+    int bending = 0, torsional = 0;
+    for (std::size_t i = 0; i < t["frequencies_hz"].size(); ++i) {
+      const double f = t["frequencies_hz"][i].get<double>();
+      CHECK(f <= t["en_cutoff_hz"].get<double>() * (1 + 1e-12));
+      if (t["mode_kinds"][i] == "bending") {
+        ++bending;
+        CHECK(f == Approx(bending * bending * f_bending).epsilon(1e-3));
+      } else {
+        ++torsional;
+        CHECK(f == Approx(f_torsion(torsional, e[k])).epsilon(1e-8));
+      }
+    }
+    CHECK(bending == 3);  // 1, 4, 9 f_1 ≤ 9 f_1
+    int below = 0;        // every torsional mode up to the cut-off kept
+    while (f_torsion(below + 1, e[k]) <= t["en_cutoff_hz"].get<double>() * (1 + 1e-9)) ++below;
+    CHECK(torsional == below);
+  }
+  CHECK(jm["modal_groups_tracks"][0]["frequencies_hz"][1].get<double>() <
+        jm["modal_groups_tracks"][1]["frequencies_hz"][1].get<double>());  // |e_0| > |e_1|: more polar moment
+  // A campaign of the same deck (deck_width_m, its key, read there): the campaign's own modal decks, the same
+  // lists bit for bit; its modal groups' track 0 first.
+  json campaign = {{"schema", "viaduct-campaign/1"},
+                   {"name", "modes of a deck with torsion"},
+                   {"bridge", bridge},
+                   {"track", {{"preset", "zhai2004"}}},
+                   {"trains", {{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}}}},
+                   {"speeds", {{"kmh", {200}}}}};
+  campaign["bridge"]["deck_width_m"] = 12.0;
+  campaign["bridge"]["bridge_type"] = "prestressed_concrete";
+  const Run c = viaduct("modes " + write_json(dir, "campaign.json", campaign).string() + " -n 4");
+  INFO(c.err);
+  REQUIRE(c.status == 0);
+  const json jc = json::parse(c.out);
+  CHECK(jc["modal_groups_tracks"] == jm["modal_groups_tracks"]);
+  CHECK(jc["modal_groups_frequencies_hz"][1].get<double>() == Approx(f_torsion(1, e[0])).epsilon(1e-8));
+  CHECK(jc["frequencies_hz"] != jm["frequencies_hz"]);  // the track model's: track 0 loaded, not track 1
+  // The campaign's deck checked as the campaign is: a track off the deck refused at its pointer.
+  campaign["bridge"]["deck_width_m"] = 5.0;
+  const Run off = viaduct("modes " + write_json(dir, "off.json", campaign).string() + " -n 4");
+  CHECK(off.status == 2);
+  CHECK(off.err.find("input error at /bridge/tracks/0/eccentricity_m") != std::string::npos);
+  // A planar deck: no labels, no per-track lists (its output as before).
+  const Run planar = viaduct("modes " + example("skidtrask_ice2_interaction.json") + " -n 2");
+  REQUIRE(planar.status == 0);
+  const json jp = json::parse(planar.out);
+  CHECK(jp.contains("modal_groups_frequencies_hz"));
+  CHECK_FALSE(jp.contains("modal_groups_mode_kinds"));
+  CHECK_FALSE(jp.contains("modal_groups_tracks"));
 }
 
 TEST_CASE("viaduct demo runs the embedded default campaign end to end", "[apps][cli][demo]") {
