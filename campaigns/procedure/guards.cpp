@@ -187,8 +187,10 @@ json campaign_warnings(const Prepared& p, const std::vector<Case>& cases, const 
             " × it, below the acceleration cut-off: its response is under-read and the FE deck acceleration "
             "cannot pass; " +
             (m.torsional
-                 ? std::string("a deck with torsion: the fit is on its bending modes, a torsional mode far below n0 "
-                               "is damped more (issue 40); or a modal group (one ζ per mode, its torsional modes included)")
+                 ? std::string("a deck with torsion: the FE groups' Rayleigh fit is on its bending modes (rayleigh_modes "
+                               "counts those) and damps a torsional mode at ω by α/(2ω) + βω/2, more than ζ far below n0 "
+                               "(issue 40); a modal group runs the torsional modes too, each with its one ζ per mode (the "
+                               "group's modal.damping_ratio, the bridge's by default)")
                  : std::string("fit the damping at modes that bracket the kept ones (rayleigh_modes) or use the "
                                "modal solver (one ζ per mode)")));
   for (const auto& g : c.groups) {

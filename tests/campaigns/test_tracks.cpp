@@ -276,6 +276,13 @@ TEST_CASE("A torsional mode far below n0, which the Rayleigh fit on the bending 
   CHECK(over[0].frequency_hz == Approx(1.5).epsilon(5e-3));
   CHECK(over[0].torsional);
   CHECK(over[0].damping_ratio == Approx(2.4375 * 0.01).epsilon(1e-2));
+  // The warning says why (the fit's α/(2ω) + βω/2 at the torsional mode) and that a modal group reads the
+  // torsional modes with one ζ per mode (it did say no modal solver reads the torsion).
+  const std::string said = campaigns::campaign_warnings(*p, {}, {}).dump();
+  CHECK(said.find("its torsional mode " + std::to_string(over[0].mode) + " (1.5") != std::string::npos);
+  CHECK(said.find("damps a torsional mode at ω by α/(2ω) + βω/2") != std::string::npos);
+  CHECK(said.find("a modal group runs the torsional modes too, each with its one ζ per mode") != std::string::npos);
+  CHECK(said.find("no modal solver") == std::string::npos);
   // The example's 6 Hz torsional mode gets 0.75 ζ: not over-damped.
   const campaigns::Campaign ex = campaigns::parse_campaign(double_track({195}));
   const auto pex = campaigns::prepare(ex);
