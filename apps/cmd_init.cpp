@@ -190,7 +190,10 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
                 (dzeta > 0 ? "; Eq. (6.13)'s Δζ = " + format_number(dzeta) + " (L < 30 m) is not added, the conservative choice"
                            : "; Δζ = 0 for L ≥ 30 m (Eq. 6.13)"));
   why.push_back("element_m = " + format_number(element) + ": divides every span, at most 1 m and L/20");
-  why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, 1.5 n0, n3)");
+  why.push_back(o.GJ_Nm2 != 0 ? "trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) as moving forces on the FE model (a deck with "
+                                "torsion: why below)"
+                              : "trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, "
+                                "1.5 n0, n3)");
   const double v_max = 1.2 * o.line_speed_kmh;
   // The comfort group: the step rule of interaction (docs/interaction.md: ν = v·dt/h ≤ 0.2 at the fastest
   // speed, h the rail element) gives its dt, rounded down to 0.01 ms.
@@ -276,7 +279,17 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
   }
   if (kept > 2) bridge["rayleigh_modes"] = {1, kept};
   // A deck with torsion (issue 40): its keys as the campaign reads them (each deck's GJ and I_p on a viaduct),
-  // and the HSLM group on the FE model (a modal group loads the deck's axis only and is refused there).
+  // and the HSLM group on the FE model, as moving forces, each track loaded in turn. A modal group runs there
+  // too now (the torsional modes kept, the loads on the loaded track's line), and under this init's track
+  // model it reads the deck acceleration higher (conservative; its lumped deck neither spreads the axle loads
+  // through rail and ballast nor damps them in the track's layers) and about 20 times faster. The FE group
+  // stays the default because it is the complete one: its cases record the dynamic twist under HSLM
+  // (deck_twist_dynamic, EN 1990 A2.4.4.2.2 "from the dynamic analysis"), which a modal group does not, so
+  // that with a modal HSLM group the twist at a torsional resonance would rest on the comfort train alone;
+  // and its Rayleigh fit's damping of each torsional mode is guarded (an over-damped one is warned and the
+  // deck acceleration cannot pass). Measured on this init's 25 m example deck (1 m elements, zhai2004) with
+  // HSLM-A1 at 195 km/h, its torsional resonance: FE 1.95 m/s² and 0.53 mm/3m in 9.2 s of CPU for both
+  // tracks, modal 2.35 m/s² and no dynamic twist in 0.46 s. The printed reason says how to add the modal reading.
   const bool torsion = o.GJ_Nm2 != 0;
   if (!torsion && (o.torsional_inertia_kgm2_per_m != 0 || o.deck_width_m != 0 || !o.tracks_m.empty()))
     throw viaduct::InputError("--GJ", "missing, expected --GJ (N·m²) with --torsional-inertia, --deck-width and --tracks");
@@ -297,8 +310,12 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
     why.push_back("a deck with torsion (GJ = " + format_number(o.GJ_Nm2) +
                   " N·m², I_p = " + format_number(o.torsional_inertia_kgm2_per_m) + " kg·m²/m, " +
                   std::to_string(std::max<std::size_t>(1, o.tracks_m.size())) +
-                  " track(s), each loaded in turn): HSLM-A as moving forces on the FE model (the modal solver loads the "
-                  "deck's axis only), the deck twist static and dynamic (docs/campaign.md, \"Torsion and several tracks\")");
+                  " track(s), each loaded in turn): HSLM-A as moving forces on the FE model, whose cases record the dynamic "
+                  "twist under HSLM (a modal group does not), the deck twist static and dynamic (docs/campaign.md, "
+                  "\"Torsion and several tracks\"); slower than the modal solver, and under the track model it reads the "
+                  "deck acceleration lower than a modal group (whose lumped deck neither spreads nor damps the loads in the "
+                  "track): add {\"name\": \"hslm_modal\", \"solver\": \"modal\", \"trains\": [\"HSLM-A\"]} to "
+                  "trains for that conservative reading beside it");
   }
   // The deck's lateral bending stiffness (issue 40): on the bridge, or on every deck of a viaduct.
   if (o.EI_lateral_Nm2 < 0 || !std::isfinite(o.EI_lateral_Nm2))

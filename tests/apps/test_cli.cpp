@@ -531,6 +531,31 @@ TEST_CASE("viaduct init takes a deck with torsion and its tracks", "[apps][cli][
   CHECK(c["bridge"]["tracks"] == json::parse(R"([{"eccentricity_m": -2.35}, {"eccentricity_m": 2.35}])"));
   CHECK(c["trains"][0]["solver"] == "moving_forces");
   CHECK_FALSE(c["bridge"].contains("EI_lateral_Nm2"));
+  // Why the FE group (issue 40: the modal groups run on a deck with torsion now): its cases record the dynamic
+  // twist under HSLM, a modal group's do not; the modal group it names for the higher lumped-deck reading
+  // is a valid group of this campaign. The stale reasons are gone.
+  CHECK(ok.out.find("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) as moving forces on the FE model") != std::string::npos);
+  CHECK(ok.out.find("HSLM-A as moving forces on the FE model, whose cases record the dynamic twist under HSLM (a modal "
+                    "group does not)") != std::string::npos);
+  CHECK(ok.out.find("reads the deck acceleration lower than a modal group") != std::string::npos);
+  CHECK(ok.out.find("on the modal solver") == std::string::npos);
+  CHECK(ok.out.find("axis only") == std::string::npos);
+  const std::size_t add = ok.out.find("add {\"name\": \"hslm_modal\"");
+  REQUIRE(add != std::string::npos);
+  const std::size_t from = add + 4, to = ok.out.find('}', from);
+  json both = c;
+  both["trains"].push_back(json::parse(ok.out.substr(from, to + 1 - from)));
+  CHECK(both["trains"].back()["solver"] == "modal");
+  const Run one = viaduct("validate " + file), two = viaduct("validate " + write_json(dir, "both.json", both).string());
+  INFO(one.out << two.out << two.err);
+  REQUIRE(two.status == 0);
+  auto cases_of = [](const std::string& out) {
+    const std::size_t end = out.find(" cases"), start = out.rfind(", ", end) + 2;
+    return std::stol(out.substr(start, end - start));
+  };
+  // The modal group runs the FE group's cases again: those of all but the comfort group (its speeds on 2 tracks).
+  const long comfort = 2 * static_cast<long>(c["trains"][1]["speeds"]["kmh"].size());
+  CHECK(cases_of(two.out) - cases_of(one.out) == cases_of(one.out) - comfort);
   // The lateral bending stiffness beside them (EN 1990 A2.4.4.2.4's checks); a negative one refused at its option.
   fs::remove(file);
   const Run lateral = viaduct(base + " --deck-width 12 --tracks=-2.35,2.35 --EI-lateral 5e11");
