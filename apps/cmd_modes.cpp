@@ -30,9 +30,11 @@ bool modes_root_is_campaign(const nlohmann::json& root) {
 
 // A campaign's /bridge as MODEL.json reads it: deck_width_m and gauge_m are the campaign's keys
 // (campaigns/file/tracks.hpp, validated by parse_campaign), which no frequency reads.
-nlohmann::json modes_bridge_of(const nlohmann::json& root) {
+nlohmann::json modes_bridge_of(const nlohmann::json& root, bool& campaign_keys) {
   nlohmann::json bridge = root.at("bridge");
-  if (modes_root_is_campaign(root) && bridge.is_object()) bridge.erase("deck_width_m"), bridge.erase("gauge_m");
+  campaign_keys = false;
+  if (modes_root_is_campaign(root) && bridge.is_object())
+    for (const char* key : {"deck_width_m", "gauge_m"}) campaign_keys = bridge.erase(key) > 0 || campaign_keys;
   return bridge;
 }
 
@@ -66,8 +68,14 @@ std::vector<std::string> modes_kinds_of(const StructureModel& model, const Eigen
 nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_dir, const ModesRequest& request) {
   const JsonObject o(root, "");
   if (!o.has("bridge")) (void)o.at("bridge");  // names the missing key
-  BridgeInput bridge = parse_bridge(modes_bridge_of(root), o.pointer("bridge"), false, /*allow_torsion=*/true);
+  bool campaign_keys = false;
+  BridgeInput bridge = parse_bridge(modes_bridge_of(root, campaign_keys), o.pointer("bridge"), false, /*allow_torsion=*/true);
   const std::optional<TrackInput> track = o.has("track") ? parse_track(o.at("track"), o.pointer("track")) : std::nullopt;
+  // A campaign of a deck with torsion (issue 40), or one stating the campaign's deck keys: read as the campaign
+  // reads it (its deck width, gauge and tracks checked; a planar campaign without them as before).
+  std::optional<campaigns::Campaign> campaign;
+  if (modes_root_is_campaign(root) && (bridge.has_torsion() || campaign_keys))
+    campaign = campaigns::parse_campaign(root, base_dir);
   const bool given_includes_track = track && bridge.mass_includes_track.value_or(false);
   (void)settle_track_mass(bridge, track, o.pointer("bridge"), false);
   const StructureModel model = StructureModel::build(bridge, track);
@@ -142,8 +150,6 @@ nlohmann::json modes_json(const nlohmann::json& root, const std::string& base_di
       // modal_groups_frequencies_hz: the loaded track's n lowest (MODEL.json's loaded_track; a campaign's
       // track 0), each labelled in modal_groups_mode_kinds; modal_groups_tracks: per track what its modal
       // basis keeps, up to the EN cut-off max(30 Hz, 1.5 n0, max(n3, n3,T)) (A2.4.4.2.1(4)P [M]).
-      std::optional<campaigns::Campaign> campaign;
-      if (modes_root_is_campaign(root)) campaign = campaigns::parse_campaign(root, base_dir);
       const int n_tracks = bridge.track_eccentricity_m.empty() ? 1 : static_cast<int>(bridge.track_eccentricity_m.size());
       const int loaded = campaign ? 0 : bridge.loaded_track;
       nlohmann::json per_track = nlohmann::json::array();

@@ -279,6 +279,17 @@ TEST_CASE("viaduct modes lists the modal groups' bending and torsional modes on 
   const Run off = viaduct("modes " + write_json(dir, "off.json", campaign).string() + " -n 4");
   CHECK(off.status == 2);
   CHECK(off.err.find("input error at /bridge/tracks/0/eccentricity_m") != std::string::npos);
+  // The bare example (no track: no modal-group list) is read too, as its campaign reads it: n_T = 6 Hz; a
+  // campaign's deck width on a planar deck refused as the campaign refuses it.
+  const Run bare = viaduct("modes " + example("double_track_torsion.json") + " -n 2");
+  INFO(bare.err);
+  REQUIRE(bare.status == 0);
+  CHECK(json::parse(bare.out)["torsional_frequencies_hz"][0].get<double>() == Approx(6.0).epsilon(1e-3));
+  json flat = json::parse(slurp(example("hslm_design_check.json")));
+  flat["bridge"]["deck_width_m"] = 12.0;
+  const Run width = viaduct("modes " + write_json(dir, "flat.json", flat).string() + " -n 2");
+  CHECK(width.status == 2);
+  CHECK(width.err.find("input error at /bridge/deck_width_m") != std::string::npos);
   // A planar deck: no labels, no per-track lists (its output as before).
   const Run planar = viaduct("modes " + example("skidtrask_ice2_interaction.json") + " -n 2");
   REQUIRE(planar.status == 0);
