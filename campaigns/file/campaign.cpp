@@ -331,8 +331,12 @@ json bridge_design_data(const JsonObject& o, Campaign& c) {
     for (std::size_t d = 0; d < b.at("decks").size(); ++d) {
       if (!b.at("decks")[d].is_object()) break;  // parse_bridge names what is wrong
       std::optional<eurocode::BridgeType> type = c.bridge_type;
-      std::string source = c.damping_source;
-      read_damping_design(JsonObject(b.at("decks")[d], json_pointer_append(b.pointer("decks"), d)), type, source);
+      // The bridge's source vouches for the bridge's ratio: a deck with a ratio of its own needs its own source.
+      const json& deck = b.at("decks")[d];
+      const json bridge_zeta = bridge.contains("damping_ratio") ? bridge["damping_ratio"] : json(0.0);
+      const bool own_ratio = deck.contains("damping_ratio") && deck["damping_ratio"] != bridge_zeta;
+      std::string source = own_ratio ? std::string() : c.damping_source;
+      read_damping_design(JsonObject(deck, json_pointer_append(b.pointer("decks"), d)), type, source);
       c.deck_bridge_type.push_back(type);
       c.deck_damping_source.push_back(source);
     }
@@ -355,7 +359,8 @@ const char* parse_model_and_solvers(const JsonObject& o, const json& root, Campa
   for (std::size_t d = 0; d < c.deck_bridge_type.size(); ++d) {  // a deck's own (issue 39): where it differs
     json& deck = norm["bridge"]["decks"][d];
     if (c.deck_bridge_type[d] != c.bridge_type) deck["bridge_type"] = eurocode::to_string(*c.deck_bridge_type[d]);
-    if (c.deck_damping_source[d] != c.damping_source) deck["damping_source"] = c.deck_damping_source[d];
+    if (c.deck_damping_source[d] != c.damping_source && !c.deck_damping_source[d].empty())
+      deck["damping_source"] = c.deck_damping_source[d];
   }
   norm["track"] = track_json(c.track);
   // A section or dt_s left out is "auto" (issue 38): chosen once the bridge's frequencies are known.

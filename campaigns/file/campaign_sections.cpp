@@ -664,7 +664,11 @@ json viaduct_json(const BridgeInput& b) {
             {"rayleigh_modes", {b.rayleigh_mode_i, b.rayleigh_mode_j}},
             {"element_m", b.element_m}};
   if (b.mass_includes_track) j["mass_includes_track"] = *b.mass_includes_track;
-  torsion_json(b, j, true);
+  // The tracks beside "decks" (each deck's GJ and I_p are in the deck: parse_bridge refuses them beside).
+  if (b.has_torsion() && !b.track_eccentricity_m.empty()) {
+    j["tracks"] = json::array();
+    for (double e : b.track_eccentricity_m) j["tracks"].push_back({{"eccentricity_m", e}});
+  }
   return j;
 }
 

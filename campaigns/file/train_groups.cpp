@@ -76,7 +76,9 @@ void parse_modal_options(const JsonObject& g, bool uncertain, const Campaign& c,
                                                      fmt(max_damping_ratio) + " (0.01 means 1 %)");
   // Inherited from the bridge unless given: kept implicit with uncertain parameters, so that the
   // normalised campaign's runs still take a sampled /bridge/damping_ratio (older hashes unchanged).
-  if (m.has("damping_ratio") || !uncertain) mn["damping_ratio"] = zeta;
+  // A viaduct's decks with their own ratios (issue 39): the group inherits each deck's, kept implicit too, so
+  // that the normalised campaign re-parses to them (and hashes apart from a group that names one ratio).
+  if (m.has("damping_ratio") || (!uncertain && c.bridge.deck_damping_ratio.empty())) mn["damping_ratio"] = zeta;
   if (m.has("cutoff_hz") && m.has("n_modes"))
     throw InputError(m.pointer("n_modes"), "found both cutoff_hz and n_modes, expected one of them");
   if (m.has("cutoff_hz")) mn["cutoff_hz"] = m.number("cutoff_hz", NumberRule::positive, "Hz");

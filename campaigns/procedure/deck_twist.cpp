@@ -284,6 +284,19 @@ eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::
   return v;
 }
 
+eurocode::Verdict dynamic_twist_not_checked(const Prepared& p) {
+  eurocode::Verdict v = dynamic_twist_verdict(p, 0.0, std::nullopt);
+  v.status = eurocode::CheckStatus::not_checked;
+  v.has_value = false;
+  v.value = 0.0;
+  v.utilisation = 0.0;
+  v.note = std::string("EN 1990 A2.4.4.2.2(1) asks the twist under LM71 x Phi x alpha (deck_twist) and under HSLM: ") +
+           (has_fe_group(*p.campaign) ? "no FE or interaction case recorded a twist (their cases did not run)"
+                                      : "no FE or interaction group runs (modal groups do not record the twist); add a "
+                                        "\"moving_forces\" group of the HSLM trains");
+  return v;
+}
+
 namespace {
 
 // The worst L/600 of one deck (bare, fork supports) under LM71 x Phi x alpha on each track in turn, read

@@ -30,6 +30,9 @@ std::vector<eurocode::Verdict> torsion_verdicts(const Prepared& p);
 // 3 m under the loaded track, w + e·φ at the two rails, max over the passage and the deck: the real trains
 // and HSLM as run, neither Φ nor α), against the same t1 / t2 / t3 as deck_twist.
 eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::optional<eurocode::GoverningCase> governing);
+// The same check where no FE or interaction case recorded the twist (a campaign of modal groups only, which do
+// not record it): not_checked, naming what would make it (EN 1990 A2.4.4.2.2(1): LM71 × Φ × α and HSLM).
+eurocode::Verdict dynamic_twist_not_checked(const Prepared& p);
 
 // EN 1990 A2.4.4.2.3(1) on a deck with torsion (issue 40): the deflection "along any track" is w + e·φ under
 // the loaded track, LM71 × Φ × α on one track at a time (as the planar check loads one). Replaces the value

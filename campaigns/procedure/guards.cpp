@@ -398,6 +398,50 @@ std::optional<double> checked_peak(const Prepared& p, const Case& k, const CaseR
   return out;
 }
 
+// A case's largest deck acceleration at the sections on deck d (d < 0: every section), where it has one.
+static std::optional<std::pair<double, std::optional<double>>> deck_peak_of(const Campaign& c, const CaseResult& r, int d) {
+  std::optional<std::pair<double, std::optional<double>>> out;
+  if (r.status != "ok") return out;
+  for (const auto& [name, value] : r.metrics) {
+    const MetricLocation m = parse_metric_name(name);
+    if (m.metric != metric_name::deck_acceleration || !std::isfinite(value)) continue;
+    if (d >= 0 && !(m.x_m && deck_of(c.bridge, *m.x_m) == d)) continue;
+    if (!out || value > out->first) out = std::make_pair(value, m.x_m);
+  }
+  return out;
+}
+
+// A viaduct (issue 39): each deck's largest FE case at its own sections, rerun with the bracketing fit (the
+// campaign's largest may stand on another deck, whose damping is not this one's), read on the deck's sections;
+// a case that tops several decks runs once.
+static json deck_damping_brackets(const Prepared& q, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
+  const Campaign& c = *q.campaign;
+  json out = json::array();
+  std::map<int, CaseResult> rerun;
+  for (int d = 0; d < c.bridge.n_decks(); ++d) {
+    const CaseResult* best = nullptr;
+    double top = -1.0;
+    for (const CaseResult& r : results) {
+      if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
+      const TrainGroup& g = c.groups[static_cast<std::size_t>(cases[static_cast<std::size_t>(r.index)].group)];
+      if (g.solver == GroupSolver::modal || g.run >= 0) continue;
+      if (const auto pk = deck_peak_of(c, r, d); pk && pk->first > top) top = pk->first, best = &r;
+    }
+    if (!best) continue;
+    json e = {{"deck", d + 1}, {"case", cases[static_cast<std::size_t>(best->index)].key}, {"value", top}};
+    if (!rerun.count(best->index)) rerun.emplace(best->index, run_case(q, cases[static_cast<std::size_t>(best->index)]));
+    const CaseResult& r = rerun.at(best->index);
+    e["status"] = r.status;
+    if (r.status != "ok") e["message"] = r.message;
+    if (const auto pk = deck_peak_of(c, r, d)) {
+      e["refined_value"] = pk->first;
+      e["relative_change"] = top > 0 ? (pk->first - top) / top : 0.0;
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
 json damping_bracket_rerun(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;
   // The FE (moving-force or interaction) case with the largest deck acceleration.
@@ -432,8 +476,9 @@ json damping_bracket_rerun(const Prepared& p, const std::vector<Case>& cases, co
             {"value", top},
             {"tolerance", convergence_tolerance}};
   std::optional<double> v;
+  std::unique_ptr<Prepared> q;
   try {
-    const std::unique_ptr<Prepared> q = prepare(bracket);
+    q = prepare(bracket);
     const CaseResult r = run_case(*q, k);
     j["status"] = r.status;
     if (r.status != "ok") j["message"] = r.message;
@@ -446,6 +491,7 @@ json damping_bracket_rerun(const Prepared& p, const std::vector<Case>& cases, co
     j["refined_value"] = *v;
     j["relative_change"] = top > 0 ? (*v - top) / top : 0.0;
   }
+  if (q && c.bridge.n_decks() > 1) j["decks"] = deck_damping_brackets(*q, cases, results);
   return j;
 }
 
@@ -453,10 +499,23 @@ json damping_bracket_check(const Prepared& p, const std::vector<Case>& cases, co
                            double verdict_value, double limit, const json* rerun) {
   json j = rerun ? *rerun : damping_bracket_rerun(p, cases, results);
   if (!j.is_object()) return j;
-  const double top = j["value"].get<double>();
-  j["resolved"] = j.contains("refined_value") &&
-                  j["refined_value"].get<double>() <= std::max(top, verdict_value) * (1 + convergence_tolerance) &&
-                  !(j["refined_value"].get<double>() > limit);
+  // Within the tolerance of the larger of its case's value and `against`, and not above the limit.
+  auto resolved = [&](const json& e, double against) {
+    return e.contains("refined_value") &&
+           e["refined_value"].get<double>() <= std::max(e["value"].get<double>(), against) * (1 + convergence_tolerance) &&
+           !(e["refined_value"].get<double>() > limit);
+  };
+  j["resolved"] = resolved(j, verdict_value);
+  // A viaduct (issue 39): each deck's own largest FE case too, against its own value (the deck's verdict is its
+  // own; another deck's larger value says nothing of this deck's damping); the first deck not resolved is named.
+  if (j.contains("decks"))
+    for (json& e : j["decks"]) {
+      e["resolved"] = resolved(e, 0.0);
+      if (!e["resolved"].get<bool>() && j["resolved"].get<bool>()) {
+        j["resolved"] = false;
+        j["unresolved_deck"] = e;
+      }
+    }
   return j;
 }
 
@@ -487,14 +546,22 @@ static std::vector<double> coverage_sections(const Campaign& c) {
 json section_coverage_rerun(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;
   // Each group's case with the largest deck acceleration at the campaign's sections (sampled runs excluded:
-  // their bridge differs from run to run).
-  std::map<int, std::pair<double, const CaseResult*>> top;
+  // their bridge differs from run to run); on a viaduct each group's on every deck (issue 39: another deck's
+  // peak between its sections is its own case's, which the group's largest elsewhere does not show).
+  const int n_decks = c.bridge.n_decks() > 1 ? c.bridge.n_decks() : 0;
+  std::map<std::pair<int, int>, std::pair<double, const CaseResult*>> top;  // (group, deck or -1)
   for (const CaseResult& r : results) {
     if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
     const Case& k = cases[static_cast<std::size_t>(r.index)];
     if (c.groups[static_cast<std::size_t>(k.group)].run >= 0) continue;
-    if (const auto v = checked_peak(p, k, r, "deck_acceleration"); v && (!top.count(k.group) || *v > top[k.group].first))
-      top[k.group] = {*v, &r};
+    for (int d = n_decks > 0 ? 0 : -1; d < std::max(n_decks, 0); ++d) {
+      const std::optional<double> v = d < 0 ? checked_peak(p, k, r, "deck_acceleration") : [&]() -> std::optional<double> {
+        const auto pk = deck_peak_of(c, r, d);
+        return pk ? std::optional<double>(pk->first) : std::nullopt;
+      }();
+      const std::pair<int, int> key{k.group, d};
+      if (v && (!top.count(key) || *v > top[key].first)) top[key] = {*v, &r};
+    }
   }
   if (top.empty()) return nullptr;
   Campaign everywhere = c;
@@ -509,22 +576,21 @@ json section_coverage_rerun(const Prepared& p, const std::vector<Case>& cases, c
     j["resolved"] = false;
     return j;
   }
-  for (const auto& [group, best] : top) {
+  std::map<int, CaseResult> rerun;  // by case index: a case that tops several decks runs once
+  for (const auto& [key, best] : top) {
+    const auto [group, deck] = key;
     const Case& k = cases[static_cast<std::size_t>(best.second->index)];
     json e = {{"group", c.groups[static_cast<std::size_t>(group)].name}, {"case", k.key}, {"value", best.first}};
-    const CaseResult r = run_case(*q, k);
+    if (deck >= 0) e["deck"] = deck + 1;
+    if (!rerun.count(best.second->index)) rerun.emplace(best.second->index, run_case(*q, k));
+    const CaseResult& r = rerun.at(best.second->index);
     e["status"] = r.status;
     if (r.status != "ok") e["message"] = r.message;
-    // The largest deck acceleration over the deck and where.
-    std::optional<double> v, x;
-    for (const auto& [name, value] : r.metrics) {
-      const MetricLocation m = parse_metric_name(name);
-      if (m.metric == metric_name::deck_acceleration && std::isfinite(value) && (!v || value > *v)) v = value, x = m.x_m;
-    }
-    if (v) {
-      e["refined_value"] = *v;
-      if (x) e["x_m"] = *x;
-      e["relative_change"] = best.first > 0 ? (*v - best.first) / best.first : 0.0;
+    // The largest deck acceleration over the deck (a viaduct's: this deck's nodes) and where.
+    if (const auto pk = deck_peak_of(c, r, deck)) {
+      e["refined_value"] = pk->first;
+      if (pk->second) e["x_m"] = *pk->second;
+      e["relative_change"] = best.first > 0 ? (pk->first - best.first) / best.first : 0.0;
     }
     // Its value decides the statistic itself where the case is the smooth rail (or the modal solver's), or
     // the statistic is the maximum: above the limit there, the check fails.

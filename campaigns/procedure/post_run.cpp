@@ -97,6 +97,7 @@ static void refined_above_limit(eurocode::Verdict& v, const nlohmann::json& w, c
   gc.speed_m_per_s = w["refined_speed_kmh"].get<double>() / 3.6;
   for (const TrainGroup& g : c.groups)
     if (g.name == w.value("group", "") && has_bounds(c)) gc.variant = c.variants[static_cast<std::size_t>(g.variant)].name;
+  if (w.contains("refined_x_m")) gc.x_m = w["refined_x_m"].get<double>();  // a viaduct's deck named by it (issue 39)
   v.governing = gc;
   v.note += "; the value is the speed refinement's peak (its section is the largest of the sections recorded)";
 }
@@ -118,19 +119,26 @@ static void add_damping_check(Summary& s, const Prepared& p, const std::vector<C
     take_larger(*v, check["refined_value"].get<double>(), v->value, "damping-bracketing rerun");
     s.json["verdicts"] = eurocode::to_json(s.verdicts);
   }
+  for (const auto& e : check.value("decks", nlohmann::json::array()))  // a viaduct's decks' own (issue 39)
+    if (e.contains("refined_value") && !(e["refined_value"].get<double>() > v->limit))
+      take_larger(*v, e["refined_value"].get<double>(), v->value, "damping-bracketing rerun of deck " + e["deck"].dump());
+  s.json["verdicts"] = eurocode::to_json(s.verdicts);
   if (check.value("resolved", false)) return;
   const std::string modes = "[1, " + std::to_string(check["bracketing_rayleigh_modes"][1].get<int>()) + "]";
-  const std::string what = check.contains("refined_value")
-                               ? "reads " + format_number(check["refined_value"].get<double>(), 4) + " m/s^2 against " +
-                                     format_number(check["value"].get<double>(), 4) + " with the fit at modes " +
+  // The case not resolved: the campaign's largest, or a viaduct's deck's own largest (issue 39).
+  const nlohmann::json& e = check.contains("unresolved_deck") ? check["unresolved_deck"] : check;
+  const std::string on_deck = e.contains("deck") ? " on deck " + std::to_string(e["deck"].get<int>()) : "";
+  const std::string what = e.contains("refined_value")
+                               ? "reads " + format_number(e["refined_value"].get<double>(), 4) + " m/s^2" + on_deck +
+                                     " against " + format_number(e["value"].get<double>(), 4) + " with the fit at modes " +
                                      check["rayleigh_modes"].dump()
-                               : "gave no result (" + check.value("status", "") + ": " + check.value("message", "") + ")";
+                               : "gave no result (" + e.value("status", "") + ": " + e.value("message", "") + ")";
   v->status = eurocode::CheckStatus::unresolved;
-  v->note += "; its largest FE case " + check.value("case", "") + " with the Rayleigh damping fitted at modes " + modes +
-             " (no kept mode damped above ζ) " + what + " (summary.json damping_check)";
+  v->note += "; its largest FE case" + on_deck + " " + e.value("case", "") + " with the Rayleigh damping fitted at modes " +
+             modes + " (no kept mode damped above ζ) " + what + " (summary.json damping_check)";
   s.json["warnings"].push_back(
       {{"scope", "damping/deck_acceleration"},
-       {"message", "the FE case " + check.value("case", "") + " with bridge.rayleigh_modes " + modes + " " + what +
+       {"message", "the FE case " + e.value("case", "") + " with bridge.rayleigh_modes " + modes + " " + what +
                        ": the damping fit over-damps modes below the acceleration cut-off; set rayleigh_modes to " + modes +
                        " (EN 1991-2 6.4.6.3.1: the bridge's ζ for the modes kept) or check with the modal solver"}});
   s.record_outcome();

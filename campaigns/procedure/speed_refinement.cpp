@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -52,15 +53,28 @@ struct PeakSearch {
   double speed_m_per_s, value;
   std::string status = "ok", message;
   int reruns = 0;
+  double x_m = std::numeric_limits<double>::quiet_NaN();  // a rerun's deck acceleration peak: its section
 };
 
 namespace {
+
+// The section of a case's largest deck acceleration (NaN without one): on a viaduct it names the deck a
+// refined peak stands on (issue 39).
+double refined_peak_section_m(const CaseResult& r) {
+  double best = -1.0, x = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [name, v] : r.metrics) {
+    const MetricLocation m = parse_metric_name(name);
+    if (m.metric == metric_name::deck_acceleration && m.x_m && std::isfinite(v) && v > best) best = v, x = *m.x_m;
+  }
+  return x;
+}
 
 // A predicted resonance (value NaN: not analysed) is run at its speed first, and searched only if that
 // reaches `floor` (the local maxima's threshold).
 PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check,
                        double floor = 0.0) {
   PeakSearch s{at.speed_m_per_s, value, "ok", "", 0};
+  double last_x = std::numeric_limits<double>::quiet_NaN();
   // The case at speed x: its value, or nullopt with the status and message kept.
   auto run_at = [&](double x) -> std::optional<double> {
     Case k = at;
@@ -74,12 +88,14 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
       s.message = r.message;
       s.speed_m_per_s = x;
     }
+    last_x = check == "deck_acceleration" ? refined_peak_section_m(r) : std::numeric_limits<double>::quiet_NaN();
     return peak;
   };
   if (std::isnan(value)) {
     const auto peak = run_at(at.speed_m_per_s);
     if (!peak) return s;
     s.value = *peak;
+    s.x_m = last_x;
     if (s.value < floor) return s;
   }
   for (double step = 0.5 * std::max(at.speed_m_per_s - lo, hi - at.speed_m_per_s); step * 3.6 > 0.5 * speed_refinement_step_kmh;
@@ -90,6 +106,7 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
       if (const auto peak = run_at(x); peak && *peak > s.value) {
         s.value = *peak;
         s.speed_m_per_s = x;
+        s.x_m = last_x;
       }
     }
   }
@@ -255,6 +272,7 @@ json SpeedRefinement::result(const std::vector<RefinedCheck>& final_checks) cons
                          {"order", k.resonance->order}};
     if (s.status == "ok") {
       pt["refined_value"] = s.value;
+      if (std::isfinite(s.x_m)) pt["refined_x_m"] = s.x_m;  // a rerun's peak section (the analysed case's: absent)
       if (std::isfinite(change)) pt["relative_change"] = change;
     } else {
       pt["message"] = s.message;

@@ -749,3 +749,128 @@ TEST_CASE("A viaduct's uncertain deck: each run's sampled EI on its own deck, it
   for (const json& vd : s["verdicts"]) CHECK(vd["id"].get<std::string>().find("@u") == std::string::npos);
   REQUIRE(s.contains("uncertainty"));
 }
+
+// Issue 39, a review's findings: what a viaduct's per-deck checks must not lose.
+TEST_CASE("A viaduct's normalised campaign keeps each deck's damping: it re-parses to it and hashes apart",
+          "[campaigns][viaduct]") {
+  json v = modal_viaduct();
+  v["bridge"]["decks"][1]["damping_ratio"] = 0.03;
+  const campaigns::Campaign c = campaigns::parse_campaign(v);
+  REQUIRE(c.groups[0].modal.deck_damping_ratios == std::vector<double>{0.01, 0.03});
+  const campaigns::Campaign again = campaigns::parse_campaign(c.normalised);  // as a merge or --resume reads it
+  CHECK(again.hash == c.hash);
+  CHECK(again.groups[0].modal.deck_damping_ratios == std::vector<double>{0.01, 0.03});
+  json named = v;  // the group names one ratio for every deck: another campaign
+  named["trains"][0]["modal"] = {{"damping_ratio", 0.01}};
+  const campaigns::Campaign one = campaigns::parse_campaign(named);
+  CHECK(one.groups[0].modal.deck_damping_ratios.empty());
+  CHECK(one.hash != c.hash);
+  // The bridge's damping source vouches for the bridge's ratio, not for a deck's own other one.
+  json sourced = v;
+  sourced["bridge"]["damping_source"] = "measured, report 7 (1 %)";
+  const campaigns::Campaign s = campaigns::parse_campaign(sourced);
+  CHECK(campaigns::damping_source_of_deck(s, 0) == "measured, report 7 (1 %)");
+  CHECK(campaigns::damping_source_of_deck(s, 1).empty());
+  CHECK(campaigns::parse_campaign(s.normalised).hash == s.hash);
+  CHECK(campaigns::damping_above_table_6_6(s, nullptr, true).find("hslm deck 2") != std::string::npos);
+}
+
+TEST_CASE("A viaduct with torsion: its normalised campaign re-parses (each deck's GJ in the deck)", "[campaigns][viaduct]") {
+  json v = modal_viaduct();
+  for (int d = 0; d < 2; ++d) {
+    v["bridge"]["decks"][d]["GJ_Nm2"] = 13.5e9;
+    v["bridge"]["decks"][d]["torsional_inertia_kgm2_per_m"] = 150000;
+  }
+  v["bridge"]["tracks"] = {{{"eccentricity_m", -2.35}}, {{"eccentricity_m", 2.35}}};
+  v["bridge"]["deck_width_m"] = 12.0;
+  const campaigns::Campaign c = campaigns::parse_campaign(v);
+  CHECK_FALSE(c.normalised["bridge"].contains("GJ_Nm2"));
+  CHECK(campaigns::parse_campaign(c.normalised).hash == c.hash);
+  // Modal groups only: the HSLM twist (EN 1990 A2.4.4.2.2(1)) is not recorded, so the dynamic twist is not
+  // checked and the run cannot pass.
+  v["speeds"] = {{"kmh", {150}}};
+  const json s = campaign_test::run(v, "viaduct-torsion-modal-only");
+  const json* dyn = verdict(s, "deck_twist_dynamic");
+  REQUIRE(dyn);
+  CHECK((*dyn)["status"] == "not_checked");
+  CHECK((*dyn)["note"].get<std::string>().find("moving_forces") != std::string::npos);
+}
+
+// Each deck's own largest case rerun over its own nodes (section check), and the refined speed's deck named.
+TEST_CASE("A viaduct's post-run checks per deck: another deck's peak between sections and at a refined speed",
+          "[campaigns][viaduct][slow]") {
+  json v = modal_viaduct();                    // 25 m (EI 4e10) and 20 m decks, HSLM-A1
+  v["bridge"]["decks"][0]["EI_Nm2"] = 1.5e11;  // deck 1 stiff: deck 2 governs
+  v["speeds"] = {{"kmh", {180, 200, 215}}};
+  // The speed refinement finds deck 2's resonance at 208 km/h between the speeds analysed: the campaign fails
+  // there, and deck 2 with it (the refined peak's section names the deck), as deck 2 alone does.
+  const json s = campaign_test::run(v, "viaduct-refined-deck");
+  json alone = deck_alone_campaign(1);
+  alone["speeds"] = v["speeds"];
+  const json a = campaign_test::run(alone, "viaduct-refined-deck2-alone");
+  const json* deck2 = verdict(s, "bridge/deck2/deck_acceleration");
+  const json* ref = verdict(a, "deck_acceleration");
+  REQUIRE(deck2);
+  REQUIRE(ref);
+  INFO("deck 2 in the chain: " << (*deck2)["value"] << " " << (*deck2)["status"] << "; alone: " << (*ref)["value"] << " "
+                               << (*ref)["status"]);
+  CHECK((*ref)["status"] == "fail");
+  CHECK((*deck2)["status"] == "fail");
+  CHECK((*deck2)["value"].get<double>() == Approx((*ref)["value"].get<double>()).epsilon(5e-3));
+  const json* deck1 = verdict(s, "bridge/deck1/deck_acceleration");
+  REQUIRE(deck1);
+  CHECK((*deck1)["status"] == "unresolved");  // below the limit, its post-run checks not made
+  CHECK((*deck1)["note"].get<std::string>().find("fails on deck 2") != std::string::npos);
+  // Deck 2 read at 5 m from its start only: its own largest case is rerun over its nodes (the group's largest
+  // elsewhere would not show it), and the pass does not stand.
+  json sparse = v;
+  sparse["speeds"] = {{"kmh", {215}}};
+  sparse["outputs"] = {{"sections_m", {6.25, 12.5, 18.75, 30.1}}};
+  const json t = campaign_test::run(sparse, "viaduct-sections-deck2");
+  bool deck2_rerun = false;
+  for (const json& e : t["section_check"]["cases"]) deck2_rerun = deck2_rerun || e.value("deck", 0) == 2;
+  CHECK(deck2_rerun);
+  const json* d2 = verdict(t, "bridge/deck2/deck_acceleration");
+  REQUIRE(d2);
+  CHECK((*d2)["status"] != "pass");
+}
+
+// The damping-bracketing rerun per deck: deck 2 (20 m on 2 GN/m bearings, ζ 2 %) reads 18 % more with the fit at
+// mode 1 and the highest kept mode than at modes 1 and 2, while the campaign's largest case (deck 1) does not
+// move: the pass does not stand (as deck 2 alone, which is unresolved too).
+TEST_CASE("A viaduct's damping bracket reruns each deck's own largest FE case", "[campaigns][viaduct][slow]") {
+  const json deck1 = {{"spans_m", {25.0}}, {"EI_Nm2", 1.61e10}, {"mass_kg_per_m", 15000}, {"damping_ratio", 0.011}};
+  const json deck2 = {{"spans_m", {20.0}},
+                      {"EI_Nm2", 1.2e11},
+                      {"mass_kg_per_m", 20000},
+                      {"damping_ratio", 0.02},
+                      {"damping_source", "measured deck 2 (test)"},
+                      {"supports", {{{"x_m", 0.0}, {"vertical", 2e9}}, {{"x_m", 20.0}, {"vertical", 2e9}}}}};
+  json v = {{"schema", "viaduct-campaign/1"},
+            {"name", "bracket viaduct"},
+            {"bridge", {{"decks", {deck1, deck2}}, {"joint_gap_m", 0.1}, {"damping_ratio", 0.01}, {"element_m", 0.5}}},
+            {"outputs", {{"sections_m", {6.25, 12.5, 18.75, 35.1, 42.6, 45.1}}}},
+            {"limits",
+             {{"deck_acceleration_ballasted_ms2", {{"value", 10.0}, {"source", "test"}}},
+              {"deck_end_displacement_m", {{"value", 0.002}, {"source", "test"}}}}},
+            {"trains", {{{"name", "g"}, {"solver", "moving_forces"}, {"trains", {"HSLM-A2"}}}}},
+            {"speeds", {{"kmh", {176, 320}}}},
+            {"checks", {{"deck", "ballasted"}, {"statistic", "max"}}},
+            {"convergence", false},
+            {"speed_refinement", false}};
+  const json s = campaign_test::run(v, "viaduct-damping-bracket-decks");
+  REQUIRE(s.contains("damping_check"));
+  const json& dc = s["damping_check"];
+  REQUIRE(dc["decks"].size() == 2);
+  const json& e2 = dc["decks"][1];
+  INFO(e2.dump());
+  CHECK(e2["deck"] == 2);
+  CHECK(e2["refined_value"].get<double>() > 1.05 * e2["value"].get<double>());
+  CHECK(e2["resolved"] == false);
+  CHECK(dc["resolved"] == false);
+  const json* all = verdict(s, "deck_acceleration");
+  REQUIRE(all);
+  CHECK((*all)["status"] == "unresolved");
+  CHECK((*all)["note"].get<std::string>().find("on deck 2") != std::string::npos);
+  CHECK((*verdict(s, "bridge/deck2/deck_acceleration"))["status"] != "pass");
+}
