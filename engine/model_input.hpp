@@ -72,10 +72,7 @@ struct BridgeInput {
   }
   // The largest ratio any deck is damped at (0: an undamped bridge).
   double largest_damping_ratio() const {
-    double z = damping_ratio;
-    if (!deck_damping_ratio.empty()) z = 0.0;
-    for (double r : deck_damping_ratio) z = std::max(z, r);
-    return z;
+    return deck_damping_ratio.empty() ? damping_ratio : *std::max_element(deck_damping_ratio.begin(), deck_damping_ratio.end());
   }
   // Torsion and several tracks (issue 40). GJ_Nm2 (Saint-Venant torsional stiffness) and
   // torsional_inertia_kgm2_per_m (the deck's mass polar moment about its axis per metre), one per span,

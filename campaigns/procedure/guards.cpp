@@ -398,17 +398,31 @@ std::optional<double> checked_peak(const Prepared& p, const Case& k, const CaseR
   return out;
 }
 
-// A case's largest deck acceleration at the sections on deck d (d < 0: every section), where it has one.
-static std::optional<std::pair<double, std::optional<double>>> deck_peak_of(const Campaign& c, const CaseResult& r, int d) {
-  std::optional<std::pair<double, std::optional<double>>> out;
+std::optional<DeckAccelerationPeak> deck_acceleration_peak(const Campaign& c, const CaseResult& r, int d) {
+  std::optional<DeckAccelerationPeak> out;
   if (r.status != "ok") return out;
   for (const auto& [name, value] : r.metrics) {
     const MetricLocation m = parse_metric_name(name);
     if (m.metric != metric_name::deck_acceleration || !std::isfinite(value)) continue;
     if (d >= 0 && !(m.x_m && deck_of(c.bridge, *m.x_m) == d)) continue;
-    if (!out || value > out->first) out = std::make_pair(value, m.x_m);
+    if (!out || value > out->value) out = DeckAccelerationPeak{value, m.x_m};
   }
   return out;
+}
+
+// The FE (moving-force or interaction) nominal case with the largest deck acceleration at the sections on deck d
+// (d < 0: every section), and that value; nullptr without one.
+static std::pair<const CaseResult*, double> largest_fe_case(const Campaign& c, const std::vector<Case>& cases,
+                                                            const std::vector<CaseResult>& results, int d) {
+  const CaseResult* best = nullptr;
+  double top = -1.0;
+  for (const CaseResult& r : results) {
+    if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
+    const TrainGroup& g = c.groups[static_cast<std::size_t>(cases[static_cast<std::size_t>(r.index)].group)];
+    if (g.solver == GroupSolver::modal || g.run >= 0) continue;
+    if (const auto pk = deck_acceleration_peak(c, r, d); pk && pk->value > top) top = pk->value, best = &r;
+  }
+  return {best, top};
 }
 
 // A viaduct (issue 39): each deck's largest FE case at its own sections, rerun with the bracketing fit (the
@@ -419,23 +433,16 @@ static json deck_damping_brackets(const Prepared& q, const std::vector<Case>& ca
   json out = json::array();
   std::map<int, CaseResult> rerun;
   for (int d = 0; d < c.bridge.n_decks(); ++d) {
-    const CaseResult* best = nullptr;
-    double top = -1.0;
-    for (const CaseResult& r : results) {
-      if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
-      const TrainGroup& g = c.groups[static_cast<std::size_t>(cases[static_cast<std::size_t>(r.index)].group)];
-      if (g.solver == GroupSolver::modal || g.run >= 0) continue;
-      if (const auto pk = deck_peak_of(c, r, d); pk && pk->first > top) top = pk->first, best = &r;
-    }
+    const auto [best, top] = largest_fe_case(c, cases, results, d);
     if (!best) continue;
     json e = {{"deck", d + 1}, {"case", cases[static_cast<std::size_t>(best->index)].key}, {"value", top}};
     if (!rerun.count(best->index)) rerun.emplace(best->index, run_case(q, cases[static_cast<std::size_t>(best->index)]));
     const CaseResult& r = rerun.at(best->index);
     e["status"] = r.status;
     if (r.status != "ok") e["message"] = r.message;
-    if (const auto pk = deck_peak_of(c, r, d)) {
-      e["refined_value"] = pk->first;
-      e["relative_change"] = top > 0 ? (pk->first - top) / top : 0.0;
+    if (const auto pk = deck_acceleration_peak(c, r, d)) {
+      e["refined_value"] = pk->value;
+      e["relative_change"] = top > 0 ? (pk->value - top) / top : 0.0;
     }
     out.push_back(e);
   }
@@ -444,16 +451,7 @@ static json deck_damping_brackets(const Prepared& q, const std::vector<Case>& ca
 
 json damping_bracket_rerun(const Prepared& p, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
   const Campaign& c = *p.campaign;
-  // The FE (moving-force or interaction) case with the largest deck acceleration.
-  const CaseResult* best = nullptr;
-  double top = -1.0;
-  for (const CaseResult& r : results) {
-    if (r.index < 0 || static_cast<std::size_t>(r.index) >= cases.size()) continue;
-    const Case& k = cases[static_cast<std::size_t>(r.index)];
-    const TrainGroup& g = c.groups[static_cast<std::size_t>(k.group)];
-    if (g.solver == GroupSolver::modal || g.run >= 0) continue;
-    if (const auto v = checked_peak(p, k, r, "deck_acceleration"); v && *v > top) top = *v, best = &r;
-  }
+  const auto [best, top] = largest_fe_case(c, cases, results, -1);
   if (!best) return nullptr;
   const Case& k = cases[static_cast<std::size_t>(best->index)];
   const int variant = c.groups[static_cast<std::size_t>(k.group)].variant;
@@ -555,12 +553,9 @@ json section_coverage_rerun(const Prepared& p, const std::vector<Case>& cases, c
     const Case& k = cases[static_cast<std::size_t>(r.index)];
     if (c.groups[static_cast<std::size_t>(k.group)].run >= 0) continue;
     for (int d = n_decks > 0 ? 0 : -1; d < std::max(n_decks, 0); ++d) {
-      const std::optional<double> v = d < 0 ? checked_peak(p, k, r, "deck_acceleration") : [&]() -> std::optional<double> {
-        const auto pk = deck_peak_of(c, r, d);
-        return pk ? std::optional<double>(pk->first) : std::nullopt;
-      }();
+      const auto pk = deck_acceleration_peak(c, r, d);
       const std::pair<int, int> key{k.group, d};
-      if (v && (!top.count(key) || *v > top[key].first)) top[key] = {*v, &r};
+      if (pk && (!top.count(key) || pk->value > top[key].first)) top[key] = {pk->value, &r};
     }
   }
   if (top.empty()) return nullptr;
@@ -587,10 +582,10 @@ json section_coverage_rerun(const Prepared& p, const std::vector<Case>& cases, c
     e["status"] = r.status;
     if (r.status != "ok") e["message"] = r.message;
     // The largest deck acceleration over the deck (a viaduct's: this deck's nodes) and where.
-    if (const auto pk = deck_peak_of(c, r, deck)) {
-      e["refined_value"] = pk->first;
-      if (pk->second) e["x_m"] = *pk->second;
-      e["relative_change"] = best.first > 0 ? (pk->first - best.first) / best.first : 0.0;
+    if (const auto pk = deck_acceleration_peak(c, r, deck)) {
+      e["refined_value"] = pk->value;
+      if (pk->x_m) e["x_m"] = *pk->x_m;
+      e["relative_change"] = best.first > 0 ? (pk->value - best.first) / best.first : 0.0;
     }
     // Its value decides the statistic itself where the case is the smooth rail (or the modal solver's), or
     // the statistic is the maximum: above the limit there, the check fails.

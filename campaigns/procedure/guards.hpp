@@ -202,4 +202,12 @@ class SpeedRefinement {
 // car-body acceleration over the passenger vehicles (EN 1990 A2.4.4.3); nullopt without one.
 std::optional<double> checked_peak(const Prepared& p, const Case& k, const CaseResult& r, const std::string& check);
 
+// A case's largest deck acceleration and its section, over the sections on deck d of a viaduct (d < 0: every
+// section, checked_peak's "deck_acceleration"); nullopt without one (issue 39: a deck's own post-run reruns).
+struct DeckAccelerationPeak {
+  double value = 0.0;
+  std::optional<double> x_m;
+};
+std::optional<DeckAccelerationPeak> deck_acceleration_peak(const Campaign& c, const CaseResult& r, int d = -1);
+
 }  // namespace viaduct::campaigns

@@ -58,17 +58,6 @@ struct PeakSearch {
 
 namespace {
 
-// The section of a case's largest deck acceleration (NaN without one): on a viaduct it names the deck a
-// refined peak stands on (issue 39).
-double refined_peak_section_m(const CaseResult& r) {
-  double best = -1.0, x = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& [name, v] : r.metrics) {
-    const MetricLocation m = parse_metric_name(name);
-    if (m.metric == metric_name::deck_acceleration && m.x_m && std::isfinite(v) && v > best) best = v, x = *m.x_m;
-  }
-  return x;
-}
-
 // A predicted resonance (value NaN: not analysed) is run at its speed first, and searched only if that
 // reaches `floor` (the local maxima's threshold).
 PeakSearch search_peak(const Prepared& p, const Case& at, double value, double lo, double hi, const std::string& check,
@@ -88,7 +77,9 @@ PeakSearch search_peak(const Prepared& p, const Case& at, double value, double l
       s.message = r.message;
       s.speed_m_per_s = x;
     }
-    last_x = check == "deck_acceleration" ? refined_peak_section_m(r) : std::numeric_limits<double>::quiet_NaN();
+    // The peak's section (on a viaduct it names the deck a refined peak stands on, issue 39).
+    const auto at = check == "deck_acceleration" ? deck_acceleration_peak(*p.campaign, r) : std::nullopt;
+    last_x = at && at->x_m ? *at->x_m : std::numeric_limits<double>::quiet_NaN();
     return peak;
   };
   if (std::isnan(value)) {

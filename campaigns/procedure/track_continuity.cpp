@@ -61,6 +61,8 @@ json track_continuity_rerun(const Prepared& p, const std::vector<Case>& cases, c
     alone.outputs.sections_m.clear();
     for (double x : line) alone.outputs.sections_m.push_back(x - e.x_begin_m);
     if (static_cast<std::size_t>(d) < c.deck_n0_hz.size()) alone.deck_n0_hz = {c.deck_n0_hz[static_cast<std::size_t>(d)]};
+    for (std::vector<double>& n0s : alone.variant_deck_n0_hz)  // each variant's, this deck's (as deck_n0_hz)
+      if (static_cast<std::size_t>(d) < n0s.size()) n0s = {n0s[static_cast<std::size_t>(d)]};
     try {
       const std::unique_ptr<Prepared> q = prepare(alone);
       const CaseResult r = run_case(*q, k);
