@@ -52,6 +52,33 @@ void BM_HslmEnvelope(benchmark::State& state) {
 }
 BENCHMARK(BM_HslmEnvelope)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
+// A modal campaign's passages (issue 41): the options a campaign's modal group runs with (campaigns
+// modal_run_options: three sections, shear on one side, the reactions, one period of free vibration),
+// its run-invariant tables built once (ModalPassagePlan), HSLM-A1 … A10 × 22 speeds 150–360 km/h on one
+// thread: the case loop's arithmetic without the store.
+void BM_ModalCampaignPassages(benchmark::State& state) {
+  ModalBasisOptions bo;
+  bo.damping_ratio = 0.015;
+  const ModalBasis basis = build_modal_basis(model(), bo);
+  ModalRunOptions o;
+  o.sections_m = {5.0, 10.0, 15.0};
+  o.free_vibration_s = 1.0 / basis.n0_hz;
+  o.shear = o.reactions = true;
+  const ModalPassagePlan plan(basis, o);
+  const std::vector<EnvelopeTrain> trains = hslm_a_envelope_trains();
+  double accel = 0;
+  for (auto _ : state)
+    for (const EnvelopeTrain& t : trains)
+      for (int k = 0; k < 22; ++k) {
+        const ModalPassageResult r = plan.run(t.axles, (150.0 + 10.0 * k) / 3.6, false);
+        accel = std::max(accel, r.sections[1].max_abs_acceleration_ms2);
+        benchmark::DoNotOptimize(accel);
+      }
+  state.counters["cases"] = benchmark::Counter(220.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["peak_acc_ms2"] = accel;
+}
+BENCHMARK(BM_ModalCampaignPassages)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
 // One section's acceleration history: ICE 2 at 300 km/h over the 36 m Skidträsk deck (≈ 4.7 s of passage),
 // here a sum of the deck's first modes (3.9, 15.4, 36 Hz) and a 64 Hz one, sampled at f_s = 1/dt.
 std::vector<double> history(double fs) {

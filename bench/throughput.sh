@@ -24,11 +24,5 @@ while [ $i -le "$pairs" ]; do
   run after "$after"
   i=$((i + 1))
 done
-for f in cases.csv metrics.csv; do cmp "$work/before/$f" "$work/after/$f" && echo "$f identical"; done
-/usr/bin/python3 - "$work" <<'PY'
-import json, sys
-def load(d):
-    s = json.load(open(d + "/summary.json")); s.pop("provenance", None); return s
-print("summary.json identical (without provenance)" if load(sys.argv[1] + "/before") == load(sys.argv[1] + "/after") else "summary.json DIFFERS")
-PY
+"$here/same_outputs.sh" "$work/before" "$work/after"
 rm -rf "$work"

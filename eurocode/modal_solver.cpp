@@ -144,8 +144,12 @@ struct FieldTable {
           twist_coef[(static_cast<std::size_t>(e) * 2 + i) * n_cols + c] = beam.eccentricity_m * (*fields[c])[dof];
       }
   }
-  // out[c] += load · field_c(x), x within the beam.
-  void accumulate(double x, double load, double* out) const {
+  // Where a load at x stands: its element and the element's shape functions there.
+  struct Shape {
+    int e;
+    double xi, N0, N1, N2, N3;
+  };
+  Shape shape(double x) const {
     int e;
     if (uniform) {
       e = static_cast<int>((x - node_x.front()) / h_uniform);
@@ -156,20 +160,25 @@ struct FieldTable {
     e = std::clamp(e, 0, static_cast<int>(node_x.size()) - 2);
     const double h = node_x[e + 1] - node_x[e];
     const double xi = (x - node_x[e]) / h, xi2 = xi * xi, xi3 = xi2 * xi;
-    double N0 = 1 - 3 * xi2 + 2 * xi3, N1 = h * (xi - 2 * xi2 + xi3), N2 = 3 * xi2 - 2 * xi3, N3 = h * (xi3 - xi2);
-    if (!joint.empty() && joint[static_cast<std::size_t>(e)]) N0 = 1 - xi, N1 = 0.0, N2 = xi, N3 = 0.0;  // over a joint gap
+    if (!joint.empty() && joint[static_cast<std::size_t>(e)]) return {e, xi, 1 - xi, 0.0, xi, 0.0};  // over a joint gap
+    return {e, xi, 1 - 3 * xi2 + 2 * xi3, h * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, h * (xi3 - xi2)};
+  }
+  // out[c] += load · field_c(x), x within the beam.
+  void accumulate(double x, double load, double* out) const { accumulate(shape(x), load, out); }
+  void accumulate(const Shape& sh, double load, double* out) const {
+    const int e = sh.e;
     const double* k0 = &coef[static_cast<std::size_t>(e) * n_cols * 4];
     const double *k1 = k0 + n_cols, *k2 = k1 + n_cols, *k3 = k2 + n_cols;
-    const double a0 = load * N0, a1 = load * N1, a2 = load * N2, a3 = load * N3;
+    const double a0 = load * sh.N0, a1 = load * sh.N1, a2 = load * sh.N2, a3 = load * sh.N3;
     for (int c = 0; c < n_cols; ++c) out[c] += a0 * k0[c] + a1 * k1[c] + a2 * k2[c] + a3 * k3[c];
     if (!twist_coef.empty()) {  // the torque P·e (issue 40), φ linear in the element
       const double* t0 = &twist_coef[static_cast<std::size_t>(e) * n_cols * 2];
       const double* t1 = t0 + n_cols;
-      const double b0 = load * (1 - xi), b1 = load * xi;
+      const double b0 = load * (1 - sh.xi), b1 = load * sh.xi;
       for (int c = 0; c < n_cols; ++c) out[c] += b0 * t0[c] + b1 * t1[c];
     }
     for (const Step& s : steps)
-      if (s.element == e && xi < s.xi) out[s.col] += load;
+      if (s.element == e && sh.xi < s.xi) out[s.col] += load;
   }
   // A probe's own load share (DeckForceProbe::loads) on column col: the influence line is K⁻¹ℓ less it.
   void add_load_terms(const DeckForceProbe& p, int col) {
@@ -338,20 +347,41 @@ Prepared prepare(const ModalBasis& basis, const std::vector<double>& sections, b
 
 // Σ over the load points on the bridge (leading axle at X) of −P·field(x): the modal forces and the
 // static responses. `lo`/`hi` are the sliding window into the offset-sorted load points (X increases).
+// The window's sums also as an AVX2 clone, chosen at load time on CPUs that have it (GCC's target_clones; 7 %
+// of a modal campaign's passages, issue 41). AVX2 without FMA: each column takes the same multiplies and adds
+// in the same order in either clone, so the same bits. Not under clang (the sanitizer build: an ifunc
+// resolver runs before the sanitizers' runtime).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define VIADUCT_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VIADUCT_AVX2_CLONES
+#endif
+
 struct LoadWindow {
   std::size_t lo = 0, hi = 0;
-  void gather(const std::vector<LoadPoint>& pts, const FieldTable& t, double X, double x0, double x1, double* out) {
+  std::vector<FieldTable::Shape> shapes;  // scratch: the window's loads
+  VIADUCT_AVX2_CLONES void gather(const std::vector<LoadPoint>& pts, const FieldTable& t, double X, double x0, double x1,
+                                  double* out) {
     while (hi < pts.size() && X - pts[hi].offset_m >= x0) ++hi;
     while (lo < hi && X - pts[lo].offset_m > x1) ++lo;
     std::fill(out, out + t.n_cols, 0.0);
-    for (std::size_t j = lo; j < hi; ++j) t.accumulate(X - pts[j].offset_m, -pts[j].load_N, out);
+    // Every load's place first, then the sums in the loads' order (the same arithmetic as one load at a
+    // time): the places' divisions are independent and overlap (issue 41: one at a time, each waited on
+    // the last load's sums and two divisions, half the modal solver's time).
+    shapes.resize(hi - lo);
+    for (std::size_t j = lo; j < hi; ++j) shapes[j - lo] = t.shape(X - pts[j].offset_m);
+    for (std::size_t j = lo; j < hi; ++j) t.accumulate(shapes[j - lo], -pts[j].load_N, out);
   }
 };
 
-ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, const std::vector<LoadPoint>& pts, double v,
-                                const ModalRunOptions& o, const std::vector<double>& sections, bool keep_history) {
+// NM > 0: the basis's mode count known at compile time, so that the per-mode loops of each step unroll
+// (issue 41: with a few modes their loop overhead was most of a step); 0: any count. The same arithmetic
+// in the same order either way, so the same bits.
+template <int NM>
+ModalPassageResult run_prepared_n(const ModalBasis& basis, const Prepared& prep, const std::vector<LoadPoint>& pts, double v,
+                                  const ModalRunOptions& o, const std::vector<double>& sections, bool keep_history) {
   if (!(v > 0)) throw std::invalid_argument("modal passage: speed must be > 0");
-  const int nm = prep.n_modes, ns = prep.n_sections;
+  const int nm = NM > 0 ? NM : prep.n_modes, ns = prep.n_sections;
   double dt = o.dt_s;
   if (dt <= 0) {
     if (!(o.steps_per_period > 0)) throw std::invalid_argument("modal passage: steps_per_period must be > 0");
@@ -476,6 +506,19 @@ ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, c
   return r;
 }
 
+ModalPassageResult run_prepared(const ModalBasis& basis, const Prepared& prep, const std::vector<LoadPoint>& pts, double v,
+                                const ModalRunOptions& o, const std::vector<double>& sections, bool keep_history) {
+  switch (prep.n_modes) {
+    case 1: return run_prepared_n<1>(basis, prep, pts, v, o, sections, keep_history);
+    case 2: return run_prepared_n<2>(basis, prep, pts, v, o, sections, keep_history);
+    case 3: return run_prepared_n<3>(basis, prep, pts, v, o, sections, keep_history);
+    case 4: return run_prepared_n<4>(basis, prep, pts, v, o, sections, keep_history);
+    case 5: return run_prepared_n<5>(basis, prep, pts, v, o, sections, keep_history);
+    case 6: return run_prepared_n<6>(basis, prep, pts, v, o, sections, keep_history);
+    default: return run_prepared_n<0>(basis, prep, pts, v, o, sections, keep_history);
+  }
+}
+
 }  // namespace
 
 double acceleration_cutoff_hz(double n0_hz, double n3_hz) {
@@ -574,8 +617,21 @@ ModalBasis build_modal_basis(const StructureModel& model, const ModalBasisOption
 
 ModalPassageResult run_modal_passage(const ModalBasis& basis, const std::vector<Axle>& axles, double v,
                                      const ModalRunOptions& o) {
-  const Prepared prep = prepare(basis, o.sections_m, o.static_correction, o.shear, o.reactions, true, o.lines_m);
-  return run_prepared(basis, prep, load_points(axles, o.distribution, o.sleeper_spacing_m), v, o, o.sections_m, o.keep_history);
+  return ModalPassagePlan(basis, o).run(axles, v, o.keep_history);
+}
+
+ModalPassagePlan::ModalPassagePlan(const ModalBasis& basis, const ModalRunOptions& o)
+    : basis_(basis),
+      options_(o),
+      tables_(std::make_shared<const Prepared>(
+          prepare(basis, o.sections_m, o.static_correction, o.shear, o.reactions, true, o.lines_m))) {}
+
+ModalPassagePlan::~ModalPassagePlan() = default;
+
+ModalPassageResult ModalPassagePlan::run(const std::vector<Axle>& axles, double v, bool keep_history) const {
+  const ModalRunOptions& o = options_;
+  return run_prepared(basis_, *static_cast<const Prepared*>(tables_.get()),
+                      load_points(axles, o.distribution, o.sleeper_spacing_m), v, o, o.sections_m, keep_history);
 }
 
 std::vector<StaticPeaks> static_train_peaks(const ModalBasis& basis, const std::vector<Axle>& axles,

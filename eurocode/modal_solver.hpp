@@ -22,6 +22,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -154,6 +155,27 @@ struct ModalPassageResult {
 // One passage of `axles` (offsets >= 0 behind the leading axle) at constant speed.
 ModalPassageResult run_modal_passage(const ModalBasis& basis, const std::vector<Axle>& axles, double speed_m_per_s,
                                      const ModalRunOptions& options);
+
+// The passages' run-invariant part for one basis and one set of options — the field tables, the static
+// correction's influence lines (a factorisation of K), the shear and reaction probes, the section
+// coefficients — built once and shared, read-only from any thread, by every passage run with it. A
+// campaign's modal group holds one (issue 41: built again for every passage, it was a tenth of a modal
+// campaign's time). Refers to the basis, which must outlive it. Throws as run_modal_passage would.
+class ModalPassagePlan {
+ public:
+  ModalPassagePlan(const ModalBasis& basis, const ModalRunOptions& options);
+  ~ModalPassagePlan();
+  ModalPassagePlan(const ModalPassagePlan&) = delete;
+  ModalPassagePlan& operator=(const ModalPassagePlan&) = delete;
+  // run_modal_passage(basis, axles, v, options with keep_history) bit for bit.
+  ModalPassageResult run(const std::vector<Axle>& axles, double speed_m_per_s, bool keep_history) const;
+  const ModalRunOptions& options() const { return options_; }
+
+ private:
+  const ModalBasis& basis_;
+  ModalRunOptions options_;
+  std::shared_ptr<const void> tables_;  // the solver's own tables (modal_solver.cpp), type-erased
+};
 
 // Quasi-static response (FE influence lines, exact for the model) of the train moved across the bridge
 // in steps of step_m: peaks at each section. The y_stat of φ'dyn (EN 1991-2 6.4.6.5).

@@ -6,13 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <deque>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <queue>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "campaigns/cases/case_metrics.hpp"
+#include "campaigns/file/parallel.hpp"
 #include "engine/coupled_passage.hpp"
 #include "engine/divergence.hpp"
 #include "engine/modes.hpp"
@@ -135,7 +139,8 @@ void prepare_models(const Campaign& c, Prepared& p) {
   p.variant_fe.resize(static_cast<std::size_t>(nv));
   p.variant_bare.resize(static_cast<std::size_t>(nv));
   p.variant_cutoff_hz.assign(static_cast<std::size_t>(nv), p.acceleration_cutoff_hz);
-  for (int v = 1; v < nv; ++v) {
+  each_in_parallel(nv - 1, [&](int i) {  // a study's runs: hundreds of variants, each its own models
+    const int v = i + 1;
     try {
       p.variant_fe[v] = std::make_unique<StructureModel>(StructureModel::build(variant_bridge(c, v), variant_track(c, v)));
       p.variant_bare[v] = std::make_unique<StructureModel>(
@@ -144,7 +149,7 @@ void prepare_models(const Campaign& c, Prepared& p) {
       throw InputError("/bounds", std::string("found a bridge variant the FE engine rejects: ") + e.what());
     }
     if (!(c.outputs.acceleration_cutoff_hz > 0)) p.variant_cutoff_hz[v] = en_acceleration_cutoff_hz(c, v);
-  }
+  });
   // A deck of several tracks (issue 40): each variant's model with each further track loaded.
   if (n_tracks(c) > 1) {
     p.track_fe.resize(static_cast<std::size_t>(nv));
@@ -199,8 +204,8 @@ std::unique_ptr<TrainModel> prepare_train(const Campaign& c, const TrainGroup& g
   return mb;
 }
 
-// Group gi: its modal basis, its trains' multibody models, and the metric columns of its cases.
-void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
+// Group gi's modal basis and passage plan (none unless modal).
+void prepare_modal_group(const Campaign& c, std::size_t gi, Prepared& p) {
   const TrainGroup& g = c.groups[gi];
   const std::string gp = "/trains/" + std::to_string(g.source_index);
   if (g.solver == GroupSolver::modal) {
@@ -216,7 +221,18 @@ void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
     } catch (const std::invalid_argument& e) {
       throw InputError(gp + "/modal", std::string("found options the modal solver rejects: ") + e.what());
     }
+    try {
+      p.modal_plan[gi] = std::make_unique<eurocode::ModalPassagePlan>(*p.modal[gi], modal_run_options(c, g));
+    } catch (const std::invalid_argument&) {
+      // Left null: each case runs run_modal_passage and stores the refusal as its status, as before.
+    }
   }
+}
+
+// Group gi: its trains' multibody models and the metric columns of its cases.
+void prepare_group(const Campaign& c, std::size_t gi, Prepared& p) {
+  const TrainGroup& g = c.groups[gi];
+  const std::string gp = "/trains/" + std::to_string(g.source_index);
   p.multibody[gi].resize(g.trains.size());
   for (std::size_t ti = 0; ti < g.trains.size(); ++ti) {
     if (g.solver == GroupSolver::interaction) p.multibody[gi][ti] = prepare_train(c, g, ti, gp);
@@ -268,8 +284,11 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   p->campaign = &c;
   prepare_models(c, *p);
   p->modal.resize(c.groups.size());
+  p->modal_plan.resize(c.groups.size());
   p->multibody.resize(c.groups.size());
   p->case_columns.resize(c.groups.size());
+  // The modal bases side by side (a study's hundreds of groups), then each group's trains in order.
+  each_in_parallel(static_cast<int>(c.groups.size()), [&](int gi) { prepare_modal_group(c, static_cast<std::size_t>(gi), *p); });
   for (std::size_t gi = 0; gi < c.groups.size(); ++gi) prepare_group(c, gi, *p);
   prepare_plans(c, *p);
   return p;
@@ -497,9 +516,14 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   try {
     CaseMetrics metrics;
     if (g.solver == GroupSolver::modal) {
-      eurocode::ModalRunOptions mo = modal_run_options(c, g);
-      mo.keep_history = keep_history;
-      const auto res = eurocode::run_modal_passage(*p.modal[cs.group], train.axles, cs.speed_m_per_s, mo);
+      eurocode::ModalPassageResult res;
+      if (const auto& plan = p.modal_plan[static_cast<std::size_t>(cs.group)]) {
+        res = plan->run(train.axles, cs.speed_m_per_s, keep_history);
+      } else {
+        eurocode::ModalRunOptions mo = modal_run_options(c, g);
+        mo.keep_history = keep_history;
+        res = eurocode::run_modal_passage(*p.modal[cs.group], train.axles, cs.speed_m_per_s, mo);
+      }
       metrics = modal_metrics(p, cs, res);
       if (keep_history) r.history_csv = modal_history_csv(res, c.outputs.sections_m);
     } else {
@@ -520,13 +544,21 @@ CaseResult run_case(const Prepared& p, const Case& cs, bool keep_history) {
   return r;
 }
 
+namespace {
+
+// The class of cases that may share a block (blockable is equality of it): the group, and for interaction
+// the train and speed too.
+std::tuple<int, int, double> block_class(const Prepared& p, const Case& c) {
+  if (p.campaign->groups[c.group].solver == GroupSolver::interaction) return {c.group, c.train, c.speed_m_per_s};
+  return {c.group, -1, 0.0};
+}
+
+}  // namespace
+
 bool blockable(const Prepared& p, const Case& a, const Case& b) {
-  if (a.group != b.group) return false;
-  switch (p.campaign->groups[a.group].solver) {
-    case GroupSolver::interaction: return a.train == b.train && a.speed_m_per_s == b.speed_m_per_s;
-    case GroupSolver::moving_forces: return true;  // one model and time step: any train and speed
-    default: return false;
-  }
+  // Interaction: one step matrix per train and speed; moving forces: one model and time step, any train and
+  // speed; modal (issue 41): one basis, each case run alone in turn, stored with its block in one commit.
+  return block_class(p, a) == block_class(p, b);
 }
 
 std::vector<CaseResult> run_case_block(const Prepared& p, const std::vector<const Case*>& block, bool keep_history) {
@@ -580,20 +612,29 @@ std::vector<CaseResult> run_case_block(const Prepared& p, const std::vector<cons
 }
 
 std::vector<std::vector<const Case*>> form_blocks(const Prepared& p, const std::vector<const Case*>& todo, int block_size) {
-  std::vector<std::vector<const Case*>> blocks;
-  std::vector<bool> taken(todo.size(), false);
+  // Each class's cases in todo's order, cut every block_size; the blocks in the order of their first case
+  // (the greedy scan's blocks, found in O(n log n): a 70 000-case modal study spent seconds in the scan).
+  const std::size_t k = static_cast<std::size_t>(std::max(1, block_size));
+  std::vector<std::vector<std::size_t>> blocks;                 // indices into todo
+  std::map<std::tuple<int, int, double>, std::size_t> filling;  // a class's block being filled, in `blocks`
   for (std::size_t i = 0; i < todo.size(); ++i) {
-    if (taken[i]) continue;
-    std::vector<const Case*> b{todo[i]};
-    taken[i] = true;
-    for (std::size_t j = i + 1; j < todo.size() && static_cast<int>(b.size()) < block_size; ++j)
-      if (!taken[j] && blockable(p, *todo[i], *todo[j])) {
-        b.push_back(todo[j]);
-        taken[j] = true;
-      }
-    blocks.push_back(std::move(b));
+    const auto cls = block_class(p, *todo[i]);
+    auto it = filling.find(cls);
+    if (it == filling.end() || blocks[it->second].size() >= k) {
+      blocks.push_back({i});
+      filling[cls] = blocks.size() - 1;
+    } else {
+      blocks[it->second].push_back(i);
+    }
   }
-  return blocks;
+  std::vector<std::vector<const Case*>> out;
+  out.reserve(blocks.size());
+  for (const auto& b : blocks) {
+    std::vector<const Case*> cases;
+    for (std::size_t i : b) cases.push_back(todo[i]);
+    out.push_back(std::move(cases));
+  }
+  return out;
 }
 
 std::vector<CaseResult> run_cases_in_blocks(const Prepared& p, const std::vector<Case>& cases, bool keep_history) {
@@ -671,13 +712,72 @@ std::vector<std::vector<const Case*>> blocks_for_threads(const Prepared& prepare
   return blocks;
 }
 
-std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
-                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size) {
+namespace {
+
+// The finished blocks wait here for the store, one block stored at a time: a thread that finds the store
+// busy goes back to its cases instead of waiting its turn (issue 41: a block of 16 modal cases took about
+// 9 ms to compute and 3 ms to store, and the two threads queued behind each other's stores). Once
+// max_waiting blocks wait, a thread waits for the store and stores them, so memory stays bounded.
+class StoreQueue {
+ public:
+  StoreQueue(const StoreBlock& store, std::atomic<bool>& abort_loop, std::size_t max_waiting)
+      : store_(store), abort_loop_(abort_loop), max_waiting_(max_waiting) {}
+  void push(const std::vector<const Case*>& cases, std::vector<CaseResult>&& results) {
+    std::size_t n;
+    {
+      const std::lock_guard<std::mutex> q(queue_mutex_);
+      waiting_.emplace_back(&cases, std::move(results));
+      n = waiting_.size();
+    }
+    std::unique_lock<std::mutex> s(store_mutex_, std::defer_lock);
+    if (n > max_waiting_) s.lock();
+    else if (!s.try_lock()) return;  // another thread is storing: it takes this block too
+    store_waiting();
+  }
+  // After the loop: every block still waiting (or pushed while the last store ran) is stored.
+  std::string drain() {
+    const std::lock_guard<std::mutex> s(store_mutex_);
+    store_waiting();
+    return error_;
+  }
+
+ private:
+  void store_waiting() {  // store_mutex_ held
+    for (;;) {
+      std::pair<const std::vector<const Case*>*, std::vector<CaseResult>> next;
+      {
+        const std::lock_guard<std::mutex> q(queue_mutex_);
+        if (waiting_.empty()) return;
+        next = std::move(waiting_.front());
+        waiting_.pop_front();
+      }
+      if (!error_.empty()) continue;  // after a failed store nothing more is stored
+      try {
+        store_(*next.first, next.second);  // a block's cases together, in the block's order
+      } catch (const std::exception& e) {
+        error_ = e.what();
+        abort_loop_.store(true);
+      }
+    }
+  }
+  const StoreBlock& store_;
+  std::atomic<bool>& abort_loop_;
+  const std::size_t max_waiting_;
+  std::mutex queue_mutex_, store_mutex_;
+  std::deque<std::pair<const std::vector<const Case*>*, std::vector<CaseResult>>> waiting_;
+  std::string error_;
+};
+
+}  // namespace
+
+std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads, const StoreBlock& store,
+                          int block_size) {
   std::atomic<bool> abort_loop{false};
   bool input_error = false;
-  std::string input_error_ptr, input_error_msg, store_error;
+  std::string input_error_ptr, input_error_msg;
   const auto blocks = blocks_for_threads(prepared, todo, n_threads, block_size);
   const int n_blocks = static_cast<int>(blocks.size());
+  StoreQueue queue(store, abort_loop, 4 * static_cast<std::size_t>(std::max(1, n_threads)));
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
   for (int i = 0; i < n_blocks; ++i) {
     if (stop_requested().load() || abort_loop.load()) continue;
@@ -685,7 +785,7 @@ std::string run_case_loop(const Prepared& prepared, const std::vector<const Case
     try {
       r = run_case_block(prepared, blocks[i]);
     } catch (const InputError& e) {
-#pragma omp critical(viaduct_campaign_store)
+#pragma omp critical(viaduct_campaign_input_error)
       {
         input_error = true;
         abort_loop.store(true);
@@ -694,17 +794,9 @@ std::string run_case_loop(const Prepared& prepared, const std::vector<const Case
       }
       continue;
     }
-    // A block's cases are stored together, in the block's order.
-#pragma omp critical(viaduct_campaign_store)
-    {
-      try {
-        for (std::size_t k = 0; k < r.size() && store_error.empty(); ++k) store(*blocks[i][k], r[k]);
-      } catch (const std::exception& e) {
-        store_error = e.what();
-        abort_loop.store(true);
-      }
-    }
+    queue.push(blocks[i], std::move(r));
   }
+  const std::string store_error = queue.drain();
   if (input_error) throw InputError(input_error_ptr, input_error_msg);
   return store_error;
 }

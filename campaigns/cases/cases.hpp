@@ -29,7 +29,10 @@ struct Prepared {
   const Campaign* campaign = nullptr;
   std::unique_ptr<StructureModel> fe;    // track + bridge as given (bare when track is null)
   std::unique_ptr<StructureModel> bare;  // the deck with the track mass, no track DOFs: modal groups (modal_bridge)
-  std::vector<std::unique_ptr<eurocode::ModalBasis>> modal;         // per group; null unless modal
+  std::vector<std::unique_ptr<eurocode::ModalBasis>> modal;  // per group; null unless modal
+  // Per group: its passages' run-invariant part (modal_run_options; issue 41); null unless modal, or where
+  // the options are refused (each case then reports why, as it runs).
+  std::vector<std::unique_ptr<eurocode::ModalPassagePlan>> modal_plan;
   std::vector<std::vector<std::unique_ptr<TrainModel>>> multibody;  // [group][train]; null unless interaction
   std::vector<std::unique_ptr<psd::SynthesisPlan>> plans;           // per band set; null for smooth
   double profile_x0_m = 0.0;                                        // the rail's start (x of profile sample 0)
@@ -113,8 +116,10 @@ void order_longest_first(std::vector<const Case*>& todo);
 // case at a time; 0 takes default_block_size, halved until there are at least two blocks per thread
 // (bench/RESULTS.md: with AVX2, 16 columns per step cost least per case).
 inline constexpr int default_block_size = 16;
-std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads,
-                          const std::function<void(const Case&, const CaseResult&)>& store, int block_size = 0);
+// `store` takes a block's cases and their results (in the block's order), one call per block.
+using StoreBlock = std::function<void(const std::vector<const Case*>& cases, const std::vector<CaseResult>& results)>;
+std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads, const StoreBlock& store,
+                          int block_size = 0);
 
 // Cases that can share one time loop: interaction cases of the same group, train and speed; moving-force
 // cases of the same group (one model and time step), whatever their train and speed.

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <set>
 
 #include "campaigns/file/campaign.hpp"
+#include "campaigns/file/parallel.hpp"
 #include "campaigns/statistics/estimators.hpp"
 #include "input/json_input.hpp"
 #include "model_file/model_json.hpp"
@@ -571,11 +573,25 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
       }
   const UncertainSpec& s = c.uncertain;
   const std::size_t n_groups = c.groups.size();
+  // Each run is a campaign of its own (its modal basis for n0, its extent checks: about 15 ms), parsed side
+  // by side (issue 41: a 320-run study spent 5 s here on one core); taken in run order, so the first
+  // refused run is named whatever the thread count.
+  std::vector<Campaign> parsed(s.runs.size());
+  std::vector<std::exception_ptr> refused(s.runs.size());
+  each_in_parallel(static_cast<int>(s.runs.size()), [&](int r) {
+    const auto k = static_cast<std::size_t>(r);
+    try {
+      parsed[k] = parse_campaign(campaign_of_run(root, s, k, base_dir), base_dir);
+    } catch (...) {
+      refused[k] = std::current_exception();  // named below, in run order
+    }
+  });
   for (std::size_t r = 0; r < s.runs.size(); ++r) {
     const UncertainRun& run = s.runs[r];
     Campaign rc;
     try {
-      rc = parse_campaign(campaign_of_run(root, s, r, base_dir), base_dir);
+      if (refused[r]) std::rethrow_exception(refused[r]);
+      rc = std::move(parsed[r]);
     } catch (const InputError& e) {
       if (e.pointer().rfind("/uncertain", 0) == 0) throw;
       std::string values;
@@ -597,6 +613,8 @@ void add_uncertain_runs(Campaign& c, const json& root, const std::string& base_d
     c.variant_n0_hz.push_back(rc.n0_hz);
     c.variant_n3_hz.push_back(rc.n3_hz);
     c.variant_n3_torsion_hz.push_back(rc.variant_n3_torsion_hz.empty() ? 0.0 : rc.variant_n3_torsion_hz[0]);
+    // Its modes up to the EN cut-off (the plan's count, without building each run's basis again: issue 41).
+    c.variant_en_modes.push_back(rc.variant_en_modes.at(0));
     if (!c.variant_deck_n0_hz.empty()) c.variant_deck_n0_hz.push_back(rc.deck_n0_hz);  // a viaduct's decks (issue 39)
     const int vi = static_cast<int>(c.variants.size()) - 1;
     for (std::size_t g = 0; g < n_groups; ++g) {

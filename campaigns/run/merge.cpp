@@ -104,6 +104,7 @@ void write_merged_store(const fs::path& out, const Campaign& campaign, const std
     {
       Store store(tmp, campaign, cases.size(), false);
       for (std::size_t k = 0; k < cases.size(); ++k) store.insert(cases[k], campaign, *by_index[k]);
+      store.index_metrics();
     }  // closed: SQLite folds the WAL back into the file
     fs::rename(tmp / "results.sqlite", out / "results.sqlite");
     fs::remove_all(tmp);

@@ -34,9 +34,12 @@ constexpr double per_case_overhead_s = 5e-3;
 // per campaign (parse, models, judging, exports), then taken ×1.1 (a machine shared by five builds
 // measured them: CPU times, not wall). The plan is then 1.13–1.23× those runs (bench/RESULTS.md); the old
 // 5 ns and 5 ms per case made it 3–7× (a line's plan would have been worthless).
-constexpr double modal_s_per_mode_axle_step = 0.45e-9;
-constexpr double modal_case_s = 0.4e-3;
-constexpr double modal_case_s_per_section = 0.37e-3;
+// Refitted after the modal case loop's issue 41 work (passage tables built once per group, the store's
+// batched commits and deferred index, the solver's step): the same runs took 22.3 and 2.06 CPU-s on the
+// quiet machine, where the old constants planned 42.7 and 5.36 — the modal constants ×0.45.
+constexpr double modal_s_per_mode_axle_step = 0.2e-9;
+constexpr double modal_case_s = 0.18e-3;
+constexpr double modal_case_s_per_section = 0.17e-3;
 constexpr double campaign_overhead_s = 0.27;
 
 // Cases advanced together share the step's substitutions (issue 20). The throughput per case against one
@@ -130,7 +133,7 @@ double modes_the_run_keeps(const Campaign& c, const TrainGroup& g) {
 }
 
 TrainCost train_cost(const PlanContext& x, const TrainGroup& g, const std::vector<Axle>& axles, int vehicle_dofs,
-                     std::size_t n_band_cases, std::size_t group_cases) {
+                     std::size_t n_band_cases, std::size_t group_cases, double group_modes) {
   const Campaign& c = x.c;
   TrainCost tc;
   const double len = train_length_m(axles);
@@ -142,7 +145,7 @@ TrainCost train_cost(const PlanContext& x, const TrainGroup& g, const std::vecto
                                 ? x.cutoff_hz
                                 : en_acceleration_cutoff_hz(c, static_cast<int>(v));
     const double f_top = g.modal.cutoff_hz ? *g.modal.cutoff_hz : cutoff_v;
-    const double modes = modes_the_run_keeps(c, g);
+    const double modes = group_modes;
     tc.dofs = static_cast<int>(modes);
     tc.dt_s = 1.0 / (g.modal.steps_per_period * f_top);
     tc.per_step_s = modal_s_per_mode_axle_step * modes * (static_cast<double>(axles.size()) + x.n_sections);
@@ -223,6 +226,7 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
     const double v_min = g.speeds_m_per_s.empty() ? 1.0 : g.speeds_m_per_s.front();
     double steps_sum_per_speed = 0.0;  // Σ over speeds of 1/v, for the total
     for (double v : g.speeds_m_per_s) steps_sum_per_speed += 1.0 / v;
+    const double modes = g.solver == GroupSolver::modal ? modes_the_run_keeps(c, g) : 0.0;  // once per group
     for (const auto& t : g.trains) {
       std::vector<Axle> axles = t.axles;
       int vehicle_dofs = 0;
@@ -231,7 +235,7 @@ CampaignPlan plan_campaign(const Campaign& c, int threads, const std::string& ou
         if (axles.empty()) axles = mb.static_axle_loads();
         vehicle_dofs = mb.n_dofs();
       }
-      const TrainCost tc = train_cost(x, g, axles, vehicle_dofs, n_band_cases, gp.cases);
+      const TrainCost tc = train_cost(x, g, axles, vehicle_dofs, n_band_cases, gp.cases, modes);
       gp.dofs = tc.dofs;
       if (g.solver != GroupSolver::modal) gp.block = tc.block;
       const double steps_max = (tc.distance_m / v_min + tc.free_vibration_s) / tc.dt_s;

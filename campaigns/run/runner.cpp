@@ -208,13 +208,25 @@ double run_cases(const Prepared& prepared, const std::vector<const Case*>& todo,
   std::string store_error;
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t n_stored = 0;
-  const auto store_result = [&](const Case& c, const CaseResult& r) {
-    store.insert(c, *prepared.campaign, r);
-    progress.tick();
-    if (opt.on_case_stored) opt.on_case_stored(++n_stored, todo.size());
+  const auto store_block = [&](const std::vector<const Case*>& block, const std::vector<CaseResult>& results) {
+    std::vector<const CaseResult*> rows;
+    for (const CaseResult& r : results) rows.push_back(&r);
+    store.insert_block(block, *prepared.campaign, rows);
+    for (std::size_t k = 0; k < block.size(); ++k) {
+      progress.tick();
+      if (opt.on_case_stored) opt.on_case_stored(++n_stored, todo.size());
+    }
   };
+  const auto store_result = [&](const Case& c, const CaseResult& r) { store_block({&c}, {r}); };
   if (opt.case_loop) opt.case_loop(prepared, todo, store_result);
-  else store_error = run_case_loop(prepared, todo, n_threads, store_result, opt.block);
+  else store_error = run_case_loop(prepared, todo, n_threads, store_block, opt.block);
+  if (store_error.empty()) {
+    try {
+      store.index_metrics();  // the last batch, before anything reads the store, then the index by name
+    } catch (const std::exception& e) {
+      store_error = e.what();
+    }
+  }
   progress.finish();
   if (!store_error.empty())
     throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with " +

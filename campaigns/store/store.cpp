@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <ctime>
@@ -80,6 +81,9 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
   // WAL with synchronous=NORMAL: a committed case survives the process being killed (only an OS crash
   // can lose the last commits); one fsync per checkpoint instead of one per case.
   exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  // A batch of a modal study's cases dirties many index pages: 32 MB of page cache (SQLite's default 2 MB)
+  // keeps them from spilling to the WAL and being read back mid-batch.
+  exec("PRAGMA cache_size=-65536; PRAGMA wal_autocheckpoint=16384;");
   // The schema and the meta rows in one transaction: a run killed while it creates the store leaves a
   // file without tables (taken as new by the next run), never half a schema.
   exec("BEGIN IMMEDIATE");
@@ -118,7 +122,23 @@ Store::Store(const std::filesystem::path& dir, const Campaign& campaign, std::si
                         std::to_string(n_cases) + " cases): pass --resume to continue it, or use another folder");
 }
 
-Store::~Store() { sqlite3_close(db_); }
+Store::~Store() {
+  // Rows of finished cases still in the open batch are kept (best effort here: flush() reports failures).
+  if (batch_open_) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_close(db_);
+}
+
+void Store::flush() {
+  if (!batch_open_) return;
+  batch_open_ = false;
+  exec("COMMIT");
+  last_commit_ = std::chrono::steady_clock::now();
+}
+
+void Store::index_metrics() {
+  flush();
+  exec(metrics_index_sql);
+}
 
 std::set<std::string> Store::finished_keys() const {
   std::set<std::string> keys;
@@ -127,54 +147,88 @@ std::set<std::string> Store::finished_keys() const {
   return keys;
 }
 
-void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r) {
-  const TrainGroup& g = campaign.groups[c.group];
-  nlohmann::json m = nlohmann::json::array();
-  for (const auto& [name, value] : r.metrics) m.push_back({name, value});  // ordered; doubles round-trip exactly
-  in_transaction([&] {
-    const std::string group = g.name, train = g.trains[c.train].name;
-    const std::string band = c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name;
-    const double speed = eurocode::speed_kmh(c.speed_m_per_s);
-    const std::string metrics = m.dump();
-    const std::string sum = row_checksum(c.index, c.key, group, train, band, speed, c.realisation,
-                                         static_cast<sqlite3_int64>(c.seed), r.status, r.message, metrics, r.wall_time_s);
+void Store::insert(const Case& c, const Campaign& campaign, const CaseResult& r) { insert_block({&c}, campaign, {&r}); }
+
+void Store::insert_block(const std::vector<const Case*>& cases, const Campaign& campaign,
+                         const std::vector<const CaseResult*>& results) {
+  if (cases.size() != results.size()) throw std::logic_error("Store::insert_block: one result per case");
+  if (cases.empty()) return;
+  // A block is committed with those before it once the last commit is batch_seconds old, so slow blocks
+  // (FE, interaction) commit one by one as before and fast ones (modal: milliseconds each) a few times a
+  // second (issue 41: a commit per block of 16 modal cases still took a third of the run); a killed run
+  // loses at most that much of its finished cases. Each block is its own savepoint, so a failing block
+  // leaves the earlier ones to be committed.
+  if (!batch_open_) {
+    exec("BEGIN IMMEDIATE");
+    batch_open_ = true;
+  }
+  exec("SAVEPOINT viaduct_block");
+  try {
+    // Each statement compiled once for the block (issue 41: a modal case's row took longer to store than
+    // to compute when every case compiled its three statements and committed alone).
     Statement ins(db_, std::string("INSERT INTO cases(") + row_columns + ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    sqlite3_bind_int(ins.s, 1, c.index);
-    ins.text(2, c.key);
-    ins.text(3, group);
-    ins.text(4, train);
-    ins.text(5, band);
-    sqlite3_bind_double(ins.s, 6, speed);
-    sqlite3_bind_int(ins.s, 7, c.realisation);
-    sqlite3_bind_int64(ins.s, 8, static_cast<sqlite3_int64>(c.seed));
-    ins.text(9, r.status);
-    ins.text(10, r.message);
-    ins.text(11, metrics);
-    sqlite3_bind_double(ins.s, 12, r.wall_time_s);
-    ins.text(13, sum);
-    if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
-    // The tidy rows are derived from the case's: any left by a row removed by hand are replaced.
     Statement stale(db_, "DELETE FROM metrics WHERE case_id = ?");
-    sqlite3_bind_int(stale.s, 1, c.index);
-    if (sqlite3_step(stale.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
     Statement tidy(db_, "INSERT INTO metrics(case_id, metric, location, value, unit, checksum) VALUES (?, ?, ?, ?, ?, ?)");
-    for (const auto& [name, value] : r.metrics) {
-      const MetricName mn = split_metric(name);
-      sqlite3_reset(tidy.s);
-      sqlite3_bind_int(tidy.s, 1, c.index);
-      tidy.text(2, mn.metric);
-      tidy.text(3, mn.location);
-      if (std::isfinite(value)) sqlite3_bind_double(tidy.s, 4, value);
-      else sqlite3_bind_null(tidy.s, 4);
-      tidy.text(5, mn.unit);
-      tidy.text(6, tidy_checksum(c.index, mn.metric, mn.location, value, mn.unit));
-      if (sqlite3_step(tidy.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const Case& c = *cases[i];
+      const CaseResult& r = *results[i];
+      const TrainGroup& g = campaign.groups[c.group];
+      nlohmann::json m = nlohmann::json::array();
+      for (const auto& [name, value] : r.metrics) m.push_back({name, value});  // ordered; doubles round-trip exactly
+      const std::string group = g.name, train = g.trains[c.train].name;
+      const std::string band = c.band < 0 ? "smooth" : campaign.irregularities.band_sets[c.band].name;
+      const double speed = eurocode::speed_kmh(c.speed_m_per_s);
+      const std::string metrics = m.dump();
+      const std::string sum = row_checksum(c.index, c.key, group, train, band, speed, c.realisation,
+                                           static_cast<sqlite3_int64>(c.seed), r.status, r.message, metrics, r.wall_time_s);
+      sqlite3_reset(ins.s);
+      sqlite3_clear_bindings(ins.s);
+      sqlite3_bind_int(ins.s, 1, c.index);
+      ins.text(2, c.key);
+      ins.text(3, group);
+      ins.text(4, train);
+      ins.text(5, band);
+      sqlite3_bind_double(ins.s, 6, speed);
+      sqlite3_bind_int(ins.s, 7, c.realisation);
+      sqlite3_bind_int64(ins.s, 8, static_cast<sqlite3_int64>(c.seed));
+      ins.text(9, r.status);
+      ins.text(10, r.message);
+      ins.text(11, metrics);
+      sqlite3_bind_double(ins.s, 12, r.wall_time_s);
+      ins.text(13, sum);
+      if (sqlite3_step(ins.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+      // The tidy rows are derived from the case's: any left by a row removed by hand are replaced.
+      sqlite3_reset(stale.s);
+      sqlite3_bind_int(stale.s, 1, c.index);
+      if (sqlite3_step(stale.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+      for (const auto& [name, value] : r.metrics) {
+        const MetricName mn = split_metric(name);
+        sqlite3_reset(tidy.s);
+        sqlite3_bind_int(tidy.s, 1, c.index);
+        tidy.text(2, mn.metric);
+        tidy.text(3, mn.location);
+        if (std::isfinite(value)) sqlite3_bind_double(tidy.s, 4, value);
+        else sqlite3_bind_null(tidy.s, 4);
+        tidy.text(5, mn.unit);
+        tidy.text(6, tidy_checksum(c.index, mn.metric, mn.location, value, mn.unit));
+        if (sqlite3_step(tidy.s) != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+      }
+      if (!r.history_csv.empty()) write_history(c.key, r.history_csv);
     }
-    if (!r.history_csv.empty()) write_history(c.key, r.history_csv);
-  });
+    exec("RELEASE viaduct_block");
+  } catch (...) {
+    // Not exec(): after SQLITE_FULL SQLite may have rolled back the whole transaction already.
+    sqlite3_exec(db_, "ROLLBACK TO viaduct_block", nullptr, nullptr, nullptr);
+    sqlite3_exec(db_, "RELEASE viaduct_block", nullptr, nullptr, nullptr);
+    batch_open_ = false;
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+    throw;
+  }
+  if (std::chrono::steady_clock::now() - last_commit_ >= std::chrono::duration<double>(batch_seconds)) flush();
 }
 
 void Store::in_transaction(const std::function<void()>& body) {
+  flush();
   exec("BEGIN IMMEDIATE");
   try {
     body();
@@ -354,6 +408,7 @@ CREATE TABLE IF NOT EXISTS design_load_effects(kind TEXT NOT NULL, deck INTEGER 
 void Store::record_export(const nlohmann::json& provenance, const nlohmann::json& verdicts, const nlohmann::json& uncertainty,
                           const nlohmann::json& design_load_effects) {
   using json = nlohmann::json;
+  index_metrics();  // an export's store is always indexed by name (a resumed run's too)
   in_transaction([&] {
     Statement ins(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     for (const auto& [k, v] : std::map<std::string, std::string>{{"last_run", provenance.dump()},

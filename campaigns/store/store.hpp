@@ -17,8 +17,9 @@
 //            checksum)   at export (issue 39): summary.json's Eq. (6.15) design values per deck section and support
 //   views case_metrics (metrics with their case), envelope (max per group, train, band, metric,
 //   location, with its case and speed), governing_cases (each verdict's governing cell's cases)
-// Each finished case is committed in its own transaction (WAL journal), so a killed run loses at most
-// the cases in flight. A folder holding another campaign (different hash) is refused, never mixed.
+// Finished cases are committed in batches (WAL journal): a block of cases is committed with those before
+// it once the last commit is Store::batch_seconds old, and by flush(), so a killed run loses at most the
+// cases in flight and that much of the finished ones. A folder holding another campaign (different hash) is refused, never mixed.
 // Exports (cases.csv, summary.json) are written to a temporary file and renamed.
 // Damage (issue 18): every row carries a 64-bit FNV-1a checksum of its values, so a changed byte that
 // SQLite's structure check cannot see (a digit inside a metric) is found as well as a broken page. An
@@ -30,6 +31,7 @@
 // the store or its journals, is refused (StoreConflict) and left as it is; a new store beside a
 // summary.json that is not a campaign's is refused.
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -66,8 +68,17 @@ class Store {
   Store& operator=(const Store&) = delete;
 
   std::set<std::string> finished_keys() const;
-  // One transaction per case (thread-safe: callers serialise; the runner calls it in a critical section).
+  // A case, or a block's cases in its order, into the open batch (not thread-safe: callers serialise; the
+  // runner calls it in a critical section). Issue 41: one commit per modal case bounded a modal campaign
+  // at one core's commits. Readers through other connections see the rows once flushed.
   void insert(const Case& c, const Campaign& campaign, const CaseResult& r);
+  void insert_block(const std::vector<const Case*>& cases, const Campaign& campaign,
+                    const std::vector<const CaseResult*>& results);
+  // Commits the open batch (throws on failure); the destructor commits too, silently.
+  void flush();
+  // flush(), then the tidy metrics' index by name (built once the cases are in: store_rows.hpp).
+  void index_metrics();
+  static constexpr double batch_seconds = 0.05;
   // All stored cases, ordered by case index.
   std::vector<CaseResult> load() const;
   std::string stored_campaign() const;  // the normalised campaign as stored
@@ -87,6 +98,8 @@ class Store {
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
+  bool batch_open_ = false;
+  std::chrono::steady_clock::time_point last_commit_ = std::chrono::steady_clock::now();  // or the store's opening
   void exec(const std::string& sql) const;
   void record_uncertainty(const nlohmann::json& uncertainty);
   void record_design_load_effects(const nlohmann::json& design_load_effects);

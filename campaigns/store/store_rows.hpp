@@ -184,6 +184,10 @@ constexpr const char* row_columns =
 // The tables and views (issue 19: one name per concept — "group" as in cases.csv and summary.json).
 // cases.metrics (JSON [[name, value], …]) is the checksummed record; metrics is the same numbers in tidy
 // form (one row per case, metric and location, with its unit), written in the case's transaction.
+// The metrics' index by name (metric, location, value) is built once the cases are in (metrics_index_sql,
+// Store::index_metrics): kept up to date case by case, its pages were written again at every commit
+// (issue 41: a third of a 70 000-case modal study; built after the loop, about a second).
+constexpr const char* metrics_index_sql = "CREATE INDEX IF NOT EXISTS metrics_by_name ON metrics(metric, location, value)";
 constexpr const char* schema_sql = R"sql(
 CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS cases(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, "group" TEXT NOT NULL,
@@ -194,7 +198,6 @@ CREATE TABLE IF NOT EXISTS histories(key TEXT PRIMARY KEY, csv TEXT NOT NULL, ch
 CREATE TABLE IF NOT EXISTS metrics(case_id INTEGER NOT NULL REFERENCES cases(idx), metric TEXT NOT NULL,
   location TEXT NOT NULL, value REAL, unit TEXT NOT NULL, checksum TEXT NOT NULL, PRIMARY KEY(case_id, metric, location))
   WITHOUT ROWID;
-CREATE INDEX IF NOT EXISTS metrics_by_name ON metrics(metric, location, value);
 CREATE TABLE IF NOT EXISTS verdicts(id TEXT PRIMARY KEY, status TEXT NOT NULL, value REAL, limit_value REAL,
   unit TEXT NOT NULL, utilisation REAL, clause TEXT NOT NULL, limit_source TEXT NOT NULL, governing_cell TEXT,
   governing_speed_kmh REAL, governing_variant TEXT, governing_x_m REAL, governing_vehicle INTEGER, note TEXT NOT NULL,

@@ -409,6 +409,7 @@ std::string repair_store(const std::filesystem::path& dir, const Campaign& campa
   }
   Store fresh(dir, campaign, n_cases, true);
   for (const auto& [c, r] : kept) fresh.insert(*c, campaign, r);
+  fresh.flush();  // committed before the run's own Store opens the file
   return "repaired " + file.string() + " (" + damage + "): kept " + std::to_string(kept.size()) + " of " +
          std::to_string(expected.size()) + " cases" +
          (n_rows > kept.size()

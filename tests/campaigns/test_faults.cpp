@@ -146,10 +146,11 @@ TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writ
   campaign_test::write_file(file, faults_campaign().dump(1));
   const Whole& whole = uninterrupted(file, dir / "whole");
   const fs::path out = dir / "out";
-  // 160 kB: the store's WAL holds its schema (five tables, an index, three views, the meta rows) and
-  // about four cases (measured: 96 kB holds none, 128 kB two, 200 kB seven), then every write fails.
+  // 96 kB: the store's WAL holds its schema (five tables, three views, the meta rows) and a few cases,
+  // then every write fails. Measured since issue 41 (cases committed in batches, the metrics index built
+  // after the loop): 64–80 kB hold four cases, 96–144 kB twelve, 160 kB all 21 (the index then fails).
   const int status =
-      campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 160 * 1024));
+      campaign_test::wait_exit(campaign_test::spawn_viaduct(run_args(file, out, false), dir / "full.log", 96 * 1024));
   CHECK(status == 3);
   const std::string msg = campaign_test::read_file(dir / "full.log");
   CHECK(msg.find("viaduct: run failed: results.sqlite: ") != std::string::npos);

@@ -69,8 +69,9 @@ TEST_CASE("SIGKILL mid-campaign then --resume gives the store and exports of an 
   REQUIRE(stored_rows(whole / "results.sqlite") == n_cases);
 
   const fs::path killed = dir / "killed";
-  int killed_status = -1;  // as in the SIGTERM test: an attempt that finished before the signal is repeated
-  for (int attempt = 0; attempt < 5 && killed_status != 128 + SIGKILL; ++attempt) {
+  int killed_status = -1;  // as in the SIGTERM test: an attempt the signal missed is repeated
+  for (int attempt = 0; attempt < 5 && (killed_status != 128 + SIGKILL || stored_rows(killed / "results.sqlite") == n_cases);
+       ++attempt) {
     fs::remove_all(killed);
     killed_status = interrupt_after(file, killed, 3, SIGKILL);
   }
@@ -94,11 +95,12 @@ TEST_CASE("SIGTERM stops the run cleanly and keeps the finished cases", "[campai
   const fs::path file = dir / "campaign.json";
   campaign_test::write_file(file, slow_campaign().dump(1));
   const fs::path out = dir / "out";
-  // The signal must land mid-run: a block commits several cases at once, and on a fast machine the whole
-  // run can end inside one polling interval; such an attempt (exit 0/1, every case stored) tests nothing
-  // and is repeated in a fresh folder.
+  // The signal must land mid-run: a block commits several cases at once (and blocks finishing within
+  // Store::batch_seconds together), and on a fast machine the whole case loop can end inside one polling
+  // interval; such an attempt (exit 0/1, or the stop landing after the last case, in the post-run work:
+  // every case stored) tests nothing here and is repeated in a fresh folder.
   int status = -1;
-  for (int attempt = 0; attempt < 5 && status != 3; ++attempt) {
+  for (int attempt = 0; attempt < 5 && (status != 3 || stored_rows(out / "results.sqlite") == 26); ++attempt) {
     fs::remove_all(out);
     status = interrupt_after(file, out, 2, SIGTERM);
   }

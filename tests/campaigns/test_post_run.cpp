@@ -26,8 +26,8 @@ TEST_CASE("The post-run reruns in blocks and side by side give each check's own 
   std::vector<const Case*> todo;
   for (const Case& k : cases) todo.push_back(&k);
   std::vector<CaseResult> results(cases.size());
-  CHECK(run_case_loop(*p, todo, 2, [&](const Case& k, const CaseResult& r) {
-          results[static_cast<std::size_t>(k.index)] = r;
+  CHECK(run_case_loop(*p, todo, 2, [&](const std::vector<const Case*>& block, const std::vector<CaseResult>& r) {
+          for (std::size_t k = 0; k < block.size(); ++k) results[static_cast<std::size_t>(block[k]->index)] = r[k];
         }).empty());
   const Summary before = summarise(*p, cases, results);
 

@@ -79,7 +79,7 @@ TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics o
     std::size_t n = 0, largest = 0;
     for (const auto& b : blocks) {
       n += b.size();
-      largest = std::max(largest, b.size());
+      if (c.groups[b[0]->group].name == "ia") largest = std::max(largest, b.size());
       if (b.size() > 1)
         for (const Case* k : b) CHECK(blockable(*prepared, *b[0], *k));
     }
@@ -89,6 +89,11 @@ TEST_CASE("Any block size gives the cases.csv, summary.json and stored metrics o
     for (const auto& b : blocks)
       if (c.groups[b[0]->group].name == "forces") forces_together = std::max(forces_together, b.size());
     CHECK(forces_together == static_cast<std::size_t>(std::min(block, 2)));
+    // The modal group's 2 trains × 7 speeds share blocks too (issue 41: stored together, one commit).
+    std::size_t modal_together = 0;
+    for (const auto& b : blocks)
+      if (c.groups[b[0]->group].name == "hslm") modal_together = std::max(modal_together, b.size());
+    CHECK(modal_together == static_cast<std::size_t>(std::min(block, 14)));
     CHECK(largest == static_cast<std::size_t>(std::min(block, 9)));  // the smooth rail + 2 bands × 4 realisations per speed
     RunOptions o;
     o.output_dir = campaign_test::temp_dir("block" + std::to_string(block)).string();

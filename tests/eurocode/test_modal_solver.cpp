@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "engine/model_checks.hpp"
 #include "engine/passage.hpp"
@@ -575,4 +576,65 @@ TEST_CASE("The automatic FE step converges the band-limited deck acceleration to
     CHECK(std::abs(peak(fe_step_s(f_cut)) / ref - 1) <= 0.01);
     if (c.old_default_error > 0) CHECK(std::abs(peak(1e-3) / ref - 1) >= c.old_default_error);
   }
+}
+
+namespace {
+bool same_peaks(const ModalPassageResult& a, const ModalPassageResult& b) {
+  if (a.steps != b.steps || a.sections.size() != b.sections.size() || a.supports.size() != b.supports.size()) return false;
+  for (std::size_t s = 0; s < a.sections.size(); ++s) {
+    const ModalSectionPeaks &x = a.sections[s], &y = b.sections[s];
+    if (x.max_abs_displacement_m != y.max_abs_displacement_m || x.min_displacement_m != y.min_displacement_m ||
+        x.max_abs_acceleration_ms2 != y.max_abs_acceleration_ms2 || x.max_abs_moment_Nm != y.max_abs_moment_Nm ||
+        x.max_moment_Nm != y.max_moment_Nm || x.min_moment_Nm != y.min_moment_Nm || x.max_abs_shear_N != y.max_abs_shear_N)
+      return false;
+  }
+  for (std::size_t k = 0; k < a.supports.size(); ++k)
+    if (a.supports[k].max_reaction_N != b.supports[k].max_reaction_N ||
+        a.supports[k].min_reaction_N != b.supports[k].min_reaction_N)
+      return false;
+  return a.history.acceleration_ms2 == b.history.acceleration_ms2 && a.history.moment_Nm == b.history.moment_Nm;
+}
+}  // namespace
+
+TEST_CASE("A modal passage plan is shared: passages after others and on other threads give each passage's bits",
+          "[eurocode][modal]") {
+  // Issue 41: a campaign's modal group builds its ModalPassagePlan once and runs every case through it on
+  // every thread. Nothing of one passage may carry into the next.
+  const StructureModel m = StructureModel::build(bridge(0.01), std::nullopt);
+  const ModalBasis basis = build_modal_basis(m, ModalBasisOptions{});
+  ModalRunOptions o;
+  o.sections_m = {5.0, 10.0, 15.0};
+  o.shear = o.reactions = true;
+  o.free_vibration_s = 0.2;
+  const ModalPassagePlan plan(basis, o);
+  const auto trains = hslm_a_envelope_trains();
+  const std::vector<double> speeds = {160 / 3.6, 250 / 3.6, 330 / 3.6};
+  std::vector<ModalPassageResult> alone;  // each passage on a plan of its own, with its history
+  for (const auto& t : trains)
+    for (double v : speeds) {
+      ModalRunOptions h = o;
+      h.keep_history = true;
+      alone.push_back(run_modal_passage(basis, t.axles, v, h));
+    }
+  std::vector<ModalPassageResult> shared(alone.size());
+  const int n = static_cast<int>(alone.size());
+  auto run_every_other = [&](int first) {  // the other way round, two threads, one plan
+    for (int i = n - 1 - first; i >= 0; i -= 2) {
+      const auto k = static_cast<std::size_t>(i);
+      shared[k] = plan.run(trains[k / speeds.size()].axles, speeds[k % speeds.size()], true);
+    }
+  };
+  std::thread other(run_every_other, 1);
+  run_every_other(0);
+  other.join();
+  for (int i = 0; i < n; ++i) {
+    INFO("passage " << i);
+    CHECK(same_peaks(shared[static_cast<std::size_t>(i)], alone[static_cast<std::size_t>(i)]));
+  }
+  // Without a history the peaks are the same too.
+  const ModalPassageResult quiet = plan.run(trains[3].axles, speeds[1], false);
+  CHECK(quiet.history.acceleration_ms2.empty());
+  ModalPassageResult with = alone[3 * speeds.size() + 1];
+  with.history = {};
+  CHECK(same_peaks(quiet, with));
 }
