@@ -8,11 +8,14 @@
 #include <limits>
 #include <deque>
 #include <map>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <queue>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 #include "campaigns/cases/case_metrics.hpp"
@@ -223,7 +226,7 @@ void prepare_modal_group(const Campaign& c, std::size_t gi, Prepared& p) {
     }
     try {
       p.modal_plan[gi] = std::make_unique<eurocode::ModalPassagePlan>(*p.modal[gi], modal_run_options(c, g));
-    } catch (const std::invalid_argument&) {
+    } catch (const std::exception&) {
       // Left null: each case runs run_modal_passage and stores the refusal as its status, as before.
     }
   }
@@ -287,9 +290,20 @@ std::unique_ptr<Prepared> prepare(const Campaign& c) {
   p->modal_plan.resize(c.groups.size());
   p->multibody.resize(c.groups.size());
   p->case_columns.resize(c.groups.size());
-  // The modal bases side by side (a study's hundreds of groups), then each group's trains in order.
-  each_in_parallel(static_cast<int>(c.groups.size()), [&](int gi) { prepare_modal_group(c, static_cast<std::size_t>(gi), *p); });
-  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) prepare_group(c, gi, *p);
+  // The modal bases side by side (a study's hundreds of groups), then each group's trains in order; a
+  // group's refusal is named where the serial build would have met it (its basis before its trains).
+  std::vector<std::exception_ptr> modal_refused(c.groups.size());
+  each_in_parallel(static_cast<int>(c.groups.size()), [&](int gi) {
+    try {
+      prepare_modal_group(c, static_cast<std::size_t>(gi), *p);
+    } catch (...) {
+      modal_refused[static_cast<std::size_t>(gi)] = std::current_exception();
+    }
+  });
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
+    if (modal_refused[gi]) std::rethrow_exception(modal_refused[gi]);
+    prepare_group(c, gi, *p);
+  }
   prepare_plans(c, *p);
   return p;
 }
@@ -717,11 +731,16 @@ namespace {
 // The finished blocks wait here for the store, one block stored at a time: a thread that finds the store
 // busy goes back to its cases instead of waiting its turn (issue 41: a block of 16 modal cases took about
 // 9 ms to compute and 3 ms to store, and the two threads queued behind each other's stores). Once
-// max_waiting blocks wait, a thread waits for the store and stores them, so memory stays bounded.
+// max_waiting blocks wait, a thread waits for the store and stores them, so memory stays bounded. A
+// ticker thread hands the store an empty block every store_tick_s (StoreBlock), so that a batch the store
+// holds open is committed in time even while no block finishes (an interaction block can take minutes).
 class StoreQueue {
  public:
   StoreQueue(const StoreBlock& store, std::atomic<bool>& abort_loop, std::size_t max_waiting)
-      : store_(store), abort_loop_(abort_loop), max_waiting_(max_waiting) {}
+      : store_(store), abort_loop_(abort_loop), max_waiting_(max_waiting), ticker_([this] { tick_until_stopped(); }) {}
+  ~StoreQueue() { stop_ticker(); }
+  StoreQueue(const StoreQueue&) = delete;
+  StoreQueue& operator=(const StoreQueue&) = delete;
   void push(const std::vector<const Case*>& cases, std::vector<CaseResult>&& results) {
     std::size_t n;
     {
@@ -736,12 +755,44 @@ class StoreQueue {
   }
   // After the loop: every block still waiting (or pushed while the last store ran) is stored.
   std::string drain() {
+    stop_ticker();
     const std::lock_guard<std::mutex> s(store_mutex_);
     store_waiting();
     return error_;
   }
 
  private:
+  void stop_ticker() {
+    {
+      const std::lock_guard<std::mutex> l(tick_mutex_);
+      stopping_ = true;
+    }
+    tick_cv_.notify_all();
+    if (ticker_.joinable()) ticker_.join();
+  }
+  void tick_until_stopped() {
+    std::unique_lock<std::mutex> l(tick_mutex_);
+    while (!tick_cv_.wait_for(l, std::chrono::duration<double>(store_tick_s), [this] { return stopping_; })) {
+      l.unlock();
+      {
+        const std::unique_lock<std::mutex> s(store_mutex_, std::try_to_lock);  // busy: that store commits
+        if (s.owns_lock()) {
+          store_waiting();
+          call_store({}, {});
+        }
+      }
+      l.lock();
+    }
+  }
+  void call_store(const std::vector<const Case*>& cases, const std::vector<CaseResult>& results) {  // store_mutex_ held
+    if (!error_.empty()) return;  // after a failed store nothing more is stored
+    try {
+      store_(cases, results);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+      abort_loop_.store(true);
+    }
+  }
   void store_waiting() {  // store_mutex_ held
     for (;;) {
       std::pair<const std::vector<const Case*>*, std::vector<CaseResult>> next;
@@ -751,13 +802,7 @@ class StoreQueue {
         next = std::move(waiting_.front());
         waiting_.pop_front();
       }
-      if (!error_.empty()) continue;  // after a failed store nothing more is stored
-      try {
-        store_(*next.first, next.second);  // a block's cases together, in the block's order
-      } catch (const std::exception& e) {
-        error_ = e.what();
-        abort_loop_.store(true);
-      }
+      call_store(*next.first, next.second);  // a block's cases together, in the block's order
     }
   }
   const StoreBlock& store_;
@@ -766,6 +811,10 @@ class StoreQueue {
   std::mutex queue_mutex_, store_mutex_;
   std::deque<std::pair<const std::vector<const Case*>*, std::vector<CaseResult>>> waiting_;
   std::string error_;
+  std::mutex tick_mutex_;
+  std::condition_variable tick_cv_;
+  bool stopping_ = false;
+  std::thread ticker_;  // last: started once everything it uses is built
 };
 
 }  // namespace

@@ -116,7 +116,10 @@ void order_longest_first(std::vector<const Case*>& todo);
 // case at a time; 0 takes default_block_size, halved until there are at least two blocks per thread
 // (bench/RESULTS.md: with AVX2, 16 columns per step cost least per case).
 inline constexpr int default_block_size = 16;
-// `store` takes a block's cases and their results (in the block's order), one call per block.
+// `store` takes a block's cases and their results (in the block's order), one call per block, one call at a
+// time; and, while cases run, an empty block at least every store_tick_s: the moment to commit what is due
+// (campaigns/store/store.hpp Store::flush_if_due).
+inline constexpr double store_tick_s = 0.05;
 using StoreBlock = std::function<void(const std::vector<const Case*>& cases, const std::vector<CaseResult>& results)>;
 std::string run_case_loop(const Prepared& prepared, const std::vector<const Case*>& todo, int n_threads, const StoreBlock& store,
                           int block_size = 0);

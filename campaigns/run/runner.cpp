@@ -209,6 +209,7 @@ double run_cases(const Prepared& prepared, const std::vector<const Case*>& todo,
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t n_stored = 0;
   const auto store_block = [&](const std::vector<const Case*>& block, const std::vector<CaseResult>& results) {
+    if (block.empty()) return store.flush_if_due();  // the case loop's tick: commit what is due
     std::vector<const CaseResult*> rows;
     for (const CaseResult& r : results) rows.push_back(&r);
     store.insert_block(block, *prepared.campaign, rows);
@@ -217,7 +218,12 @@ double run_cases(const Prepared& prepared, const std::vector<const Case*>& todo,
       if (opt.on_case_stored) opt.on_case_stored(++n_stored, todo.size());
     }
   };
-  const auto store_result = [&](const Case& c, const CaseResult& r) { store_block({&c}, {r}); };
+  // The scale-out hook's cases (MPI rank 0) each committed as it arrives, as before: between arrivals rank 0
+  // may wait a long time, and no finished case waits in an open batch.
+  const auto store_result = [&](const Case& c, const CaseResult& r) {
+    store_block({&c}, {r});
+    store.flush();
+  };
   if (opt.case_loop) opt.case_loop(prepared, todo, store_result);
   else store_error = run_case_loop(prepared, todo, n_threads, store_block, opt.block);
   if (store_error.empty()) {
@@ -229,7 +235,7 @@ double run_cases(const Prepared& prepared, const std::vector<const Case*>& todo,
   }
   progress.finish();
   if (!store_error.empty())
-    throw std::runtime_error("results.sqlite: " + store_error + " (every finished case is kept; continue with " +
+    throw std::runtime_error("results.sqlite: " + store_error + " (every case stored before it is kept; continue with " +
                              steps.resume_hint + ")");
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

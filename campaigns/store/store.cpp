@@ -130,9 +130,22 @@ Store::~Store() {
 
 void Store::flush() {
   if (!batch_open_) return;
+  char* err = nullptr;
+  if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    // A COMMIT that failed may leave the transaction open: rolled back here, so that nothing (not even the
+    // destructor) takes the batch for committed.
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    batch_open_ = false;
+    throw std::runtime_error("sqlite: " + msg);
+  }
   batch_open_ = false;
-  exec("COMMIT");
   last_commit_ = std::chrono::steady_clock::now();
+}
+
+void Store::flush_if_due() {
+  if (std::chrono::steady_clock::now() - last_commit_ >= std::chrono::duration<double>(batch_seconds)) flush();
 }
 
 void Store::index_metrics() {
@@ -221,10 +234,12 @@ void Store::insert_block(const std::vector<const Case*>& cases, const Campaign& 
     sqlite3_exec(db_, "ROLLBACK TO viaduct_block", nullptr, nullptr, nullptr);
     sqlite3_exec(db_, "RELEASE viaduct_block", nullptr, nullptr, nullptr);
     batch_open_ = false;
-    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+    if (!sqlite3_get_autocommit(db_) && sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK &&
+        !sqlite3_get_autocommit(db_))
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
-  if (std::chrono::steady_clock::now() - last_commit_ >= std::chrono::duration<double>(batch_seconds)) flush();
+  flush_if_due();
 }
 
 void Store::in_transaction(const std::function<void()>& body) {

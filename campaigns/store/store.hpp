@@ -74,8 +74,11 @@ class Store {
   void insert(const Case& c, const Campaign& campaign, const CaseResult& r);
   void insert_block(const std::vector<const Case*>& cases, const Campaign& campaign,
                     const std::vector<const CaseResult*>& results);
-  // Commits the open batch (throws on failure); the destructor commits too, silently.
+  // Commits the open batch (throws on failure, the batch then rolled back); the destructor commits too,
+  // silently. flush_if_due: only when the last commit is batch_seconds old (the case loop calls it at
+  // least that often while cases run, so that no finished block waits longer).
   void flush();
+  void flush_if_due();
   // flush(), then the tidy metrics' index by name (built once the cases are in: store_rows.hpp).
   void index_metrics();
   static constexpr double batch_seconds = 0.05;

@@ -154,7 +154,7 @@ TEST_CASE("A write failure mid-run (disk full) keeps the finished cases and writ
   CHECK(status == 3);
   const std::string msg = campaign_test::read_file(dir / "full.log");
   CHECK(msg.find("viaduct: run failed: results.sqlite: ") != std::string::npos);
-  CHECK(msg.find("(every finished case is kept; continue with --resume)") != std::string::npos);
+  CHECK(msg.find("(every case stored before it is kept; continue with --resume)") != std::string::npos);
   const int kept = rows(out);
   CHECK(kept >= 1);
   CHECK(kept < n_fault_cases);
