@@ -357,8 +357,11 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
 // the CSV (docs/campaign.md, "A whole line"). The comfort speeds run from the lowest line speed of the line
 // (--line-speed and every row's line_speed_kmh) to 1.2 × the highest, so that every bridge's speed range is
 // covered; each bridge's data (EI or n0, damping, continuity, mass_includes_track) are its row's.
+// torsion_rows: the rows whose deck has torsion (GJ_Nm2): the HSLM group then runs as moving forces on the FE
+// model for every bridge, as `init` writes it for one such bridge — a modal group records no twist, so the
+// dynamic twist under HSLM (EN 1990 A2.4.4.2.2(1)) would be missing and deck_twist_dynamic incomplete.
 json line_starter(const InitOptions& o, const std::string& csv_ref, const std::vector<double>& row_speeds,
-                  std::vector<std::string>& why) {
+                  const std::vector<std::string>& torsion_rows, std::vector<std::string>& why) {
   using viaduct::format_number;
   if (!(o.line_speed_kmh >= 40 && o.line_speed_kmh <= 500))
     throw viaduct::InputError("--line-speed",
@@ -385,7 +388,19 @@ json line_starter(const InitOptions& o, const std::string& csv_ref, const std::v
   for (double v = v_low; v < v_max - 1e-9; v += 5.0) comfort_kmh.push_back(v);
   comfort_kmh.push_back(v_max);
   why.push_back("bridges: the rows of " + csv_ref + ", each run as its own campaign into DIR/bridges/<name>/");
-  why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, 1.5 n0, n3)");
+  const bool torsion = !torsion_rows.empty();
+  if (torsion) {
+    std::string names;
+    for (const std::string& n : torsion_rows) names += (names.empty() ? "" : ", ") + n;
+    why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) as moving forces on the FE model of every bridge: " + names +
+                  (torsion_rows.size() == 1 ? " has" : " have") +
+                  " a deck with torsion, whose dynamic twist under HSLM (EN 1990 A2.4.4.2.2(1)) a modal group does not "
+                  "record; slower than the modal solver, and the other bridges lose the modal reading (under the track "
+                  "model the more conservative deck acceleration): add {\"name\": \"hslm_modal\", \"solver\": \"modal\", "
+                  "\"trains\": [\"HSLM-A\"]} to trains for it beside");
+  } else {
+    why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, 1.5 n0, n3)");
+  }
   why.push_back(std::string("comfort: ") + comfort_train + " as multibody vehicles (interaction, Zhai 2004 track" +
                 (ballasted ? "" : " without ballast on the deck") + ") every 5 km/h from " + format_number(v_low) + " to 1.2 × " +
                 format_number(v_high) + " km/h (the line's lowest and highest line speeds), its " +
@@ -407,7 +422,7 @@ json line_starter(const InitOptions& o, const std::string& csv_ref, const std::v
           {"outputs", {{"vehicles", coaches}}},
           {"trains",
            json::array(
-               {{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}},
+               {{{"name", "hslm"}, {"solver", torsion ? "moving_forces" : "modal"}, {"trains", {"HSLM-A"}}},
                 {{"name", "comfort"}, {"interaction", true}, {"trains", {comfort_train}}, {"speeds", {{"kmh", comfort_kmh}}}}})},
           {"speeds", {{"eurocode", {{"max_line_speed_kmh", o.line_speed_kmh}}}}},
           {"checks",
@@ -437,10 +452,13 @@ void write_line_starter(const InitOptions& o) {
   // The rows' own line speeds, for the comfort group's speeds (the rows are read again, strictly, below).
   const json probe = {{"schema", vc::campaign_schema}, {"bridges", {{"csv", ref.string()}}}};
   std::vector<double> row_speeds;
-  for (const vc::LineBridge& b : vc::line_bridges(probe, out_dir.string()))
+  std::vector<std::string> torsion_rows;
+  for (const vc::LineBridge& b : vc::line_bridges(probe, out_dir.string())) {
     if (b.columns.contains("line_speed_kmh")) row_speeds.push_back(b.columns["line_speed_kmh"].get<double>());
+    if (b.campaign.at("bridge").contains("GJ_Nm2")) torsion_rows.push_back(b.name);  // a CSV row is one deck
+  }
   std::vector<std::string> why;
-  const json line = line_starter(o, ref.string(), row_speeds, why);
+  const json line = line_starter(o, ref.string(), row_speeds, torsion_rows, why);
   vc::RunOptions ro;
   ro.base_dir = out_dir.string();
   const std::vector<vc::LineBridge> bridges = vc::line_bridges(line, ro.base_dir);

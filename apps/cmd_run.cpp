@@ -11,6 +11,7 @@
 #include "campaigns/procedure/summarise.hpp"
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
+#include "campaigns/file/parallel.hpp"
 #include "campaigns/run/line.hpp"
 #include "campaigns/run/mpi_runner.hpp"
 #include "campaigns/run/runner.hpp"
@@ -46,6 +47,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--shard", shard, "run only shard i of N (1-based, e.g. 2/4); combine with `viaduct merge`");
   cmd->callback([] {
     viaduct::cli::run_guarded([] {
+      // --threads for every parallel part of the command: the case loop and post-run take it as an
+      // argument, the parse and prepare (campaigns/file/parallel.hpp) this, which would otherwise be every
+      // core — several runs on one node would oversubscribe it (an MPI rank sets its share, mpi_runner.cpp).
+      if (opt.threads > 0) viaduct::campaigns::parallel_threads() = opt.threads;
       const nlohmann::json root = viaduct::read_json_file(file);
       opt.base_dir = std::filesystem::path(file).parent_path().string();
       // Scale-out (docs/cluster.md): a shard, or one rank of an MPI job, or the whole run here.

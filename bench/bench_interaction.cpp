@@ -281,5 +281,5 @@ BENCHMARK_CAPTURE(growth, vehicles_7_approach_300m, 300.0, 0.2, 7)->Unit(benchma
 BENCHMARK_CAPTURE(growth, vehicles_14_approach_300m, 300.0, 0.2, 14)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(block)->ArgsProduct({{30, 180}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(kernels_sets)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(block_only)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(block_only)->Arg(1)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

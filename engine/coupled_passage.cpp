@@ -86,12 +86,44 @@ CoupledStatics coupled_static_equilibrium(const StructureModel& structure, const
 namespace {
 
 // What the cases of one block share: the models, the speed, the step and the start (issue 20).
+// Row-major copies of the matrices every case multiplies each step or each energy check (issue 41: the
+// train's M and C products were 5 % of the seed model's k = 16 step, Eigen's column-major product
+// scattering into the result). A row's entries are taken in ascending column order, which is the order in
+// which the column-major product adds them into that row: the same bits.
+using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+struct RowProducts {
+  RowMatrix train_mass, train_damping, train_stiffness, structure_mass, structure_stiffness;
+  RowProducts(const StructureModel& s, const TrainModel& t)
+      : train_mass(t.mass()),
+        train_damping(t.damping()),
+        train_stiffness(t.stiffness()),
+        structure_mass(s.mass()),
+        structure_stiffness(s.stiffness()) {
+    for (RowMatrix* m : {&train_mass, &train_damping, &train_stiffness, &structure_mass, &structure_stiffness})
+      m->makeCompressed();
+  }
+};
+
+// s + Σ_j A_ij x_j over row i's stored entries, in ascending j (RowProducts).
+inline double add_row(const RowMatrix& A, int i, const double* x, double s) {
+  const int* col = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  for (int q = A.outerIndexPtr()[i]; q < A.outerIndexPtr()[i + 1]; ++q) s += val[q] * x[col[q]];
+  return s;
+}
+// y = A x (Eigen's y.noalias() = A * x, bit for bit).
+inline void row_product(const RowMatrix& A, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  y.resize(A.rows());
+  for (int i = 0; i < A.rows(); ++i) y[i] = add_row(A, i, x.data(), 0.0);
+}
+
 struct PassageFrame {
   const StructureModel& structure;
   const TrainModel& train;
   const NewmarkRecurrence& recurrence;
   double v, dt, x_start, measured_from, measured_to;
   int steps;
+  const RowProducts& products;
 };
 
 // One interaction passage's own state and outputs, stepped by run_interaction_passages: the loads and
@@ -186,16 +218,26 @@ class InteractionCase {
     const double m0 = f_.recurrence.m0, m2 = f_.recurrence.m2, m3 = f_.recurrence.m3, am = f_.recurrence.alpha_m;
     const double c1 = f_.recurrence.c1, c4 = f_.recurrence.c4, c5 = f_.recurrence.c5;
     const auto u = state_.displacement(), w1s = state_.w1_state(), w2s = state_.w2_state();
+    // A wheel off the beam keeps only on_beam = false and its rail: its shape functions and DOFs are read
+    // nowhere (every reader asks on_beam first), so they are not copied (issue 41: most of ICE 2's 56 wheels
+    // are off the seed model's 96 m of rail at any time).
     for (int j = 0; j < nw_; ++j) {
       const WheelPlace& p = places_[j];
-      before_[j] = {p.N, p.dof, p.on_beam, p.on_beam ? dot4(p.N, p.dof, u) : 0.0, 0.0, contact_[j], motion_[j]};
+      WheelBefore& b = before_[j];
+      b.on_beam = p.on_beam;
+      if (p.on_beam) b.N = p.N, b.dof = p.dof;
+      b.rail_then = p.on_beam ? dot4(p.N, p.dof, u) : 0.0;
+      b.rail_new_place = 0.0;
+      b.contact = contact_[j];
+      b.motion = motion_[j];
     }
     // The places are the solver's (the same for every case of the block); the rail is this case's.
     const std::vector<WheelPlace>& now = solver.places();
     const double x_lead = f_.x_start + v * t;
     for (int j = 0; j < nw_; ++j) {
       WheelPlace& p = places_[j];
-      p = now[j];
+      if (now[j].on_beam) p = now[j];
+      else p.on_beam = false;
       p.r = in_.irregularity.at(x_lead - wheels_[j].offset_m);
       if (p.on_beam) before_[j].rail_new_place = dot4(p.N, p.dof, u);
     }
@@ -204,9 +246,11 @@ class InteractionCase {
     w2v_ = c1 * uv_ + c4 * vv_ + c5 * av_;
     // The wheels' terms into this case's column of F (zeroed by the driver); M w₁ + C w₂ are added
     // inside the solve.
-    bv_ = f_.train.gravity_force();
-    bv_.noalias() += f_.train.mass() * w1v_;
-    bv_.noalias() += f_.train.damping() * w2v_;
+    // bv = g + M_V w₁ + C_V w₂, each row's products in Eigen's order (RowProducts).
+    const Eigen::VectorXd& gravity = f_.train.gravity_force();
+    bv_.resize(gravity.size());
+    for (int i = 0; i < gravity.size(); ++i)
+      bv_[i] = add_row(f_.products.train_damping, i, w2v_.data(), add_row(f_.products.train_mass, i, w1v_.data(), gravity[i]));
     for (int j = 0; j < nw_; ++j) {
       const Wheel& w = wheels_[j];
       const WheelPlace& p = places_[j];
@@ -353,16 +397,14 @@ class InteractionCase {
   // Kinetic and strain energy of the present state: structure, vehicles, wheels, primary springs
   // (K_V holds ½ k z_b² of each; the rest of ½ k (z_b − z_w)² is added per wheel).
   void energies(double& kinetic, double& strain) {
-    const StructureModel& structure = f_.structure;
-    const TrainModel& train = f_.train;
     copy_state();
-    tmp_s_.noalias() = structure.mass() * vs_;
+    row_product(f_.products.structure_mass, vs_, tmp_s_);
     kinetic = 0.5 * vs_.dot(tmp_s_);
-    tmp_s_.noalias() = structure.stiffness() * us_;
+    row_product(f_.products.structure_stiffness, us_, tmp_s_);
     strain = 0.5 * us_.dot(tmp_s_);
-    tmp_v_.noalias() = train.mass() * vv_;
+    row_product(f_.products.train_mass, vv_, tmp_v_);
     kinetic += 0.5 * vv_.dot(tmp_v_);
-    tmp_v_.noalias() = train.stiffness() * uv_;
+    row_product(f_.products.train_stiffness, uv_, tmp_v_);
     strain += 0.5 * uv_.dot(tmp_v_);
     for (int j = 0; j < nw_; ++j) {
       const Wheel& w = wheels_[j];
@@ -490,8 +532,8 @@ class InteractionBlock {
     const CoupledSolver::Block blk = block();
     const IrregularityProfile smooth;
     for (int step = 1; step <= f_.steps && any_active(); ++step) {
+      clear_wheel_loads();
       solver_.place_wheels(f_.x_start + f_.v * (step * f_.dt), smooth);
-      std::fill(cols_.F.begin(), cols_.F.end(), 0.0);
       for (int c = 0; c < k_; ++c) try {
           if (active_[c]) cases_[c]->prepare(solver_, step);
         } catch (...) {
@@ -523,6 +565,16 @@ class InteractionBlock {
     out_[c].error = std::current_exception();
     active_[c] = 0;
     cols_.zero_column(c);
+  }
+  // F back to zero before the next step's loads: only the entries under the last step's wheels were written
+  // (the cases' terms and the vehicles' condensation), so only they are cleared (issue 41: the whole n × k
+  // F cleared each step was 2 % of the seed model's k = 16 step).
+  void clear_wheel_loads() {
+    for (const WheelPlace& p : solver_.places()) {
+      if (!p.on_beam) continue;
+      for (int d : p.dof)
+        if (d >= 0) std::fill_n(cols_.F.data() + static_cast<std::size_t>(d) * k_, k_, 0.0);
+    }
   }
   bool any_active() const { return std::find(active_.begin(), active_.end(), char(1)) != active_.end(); }
   CoupledSolver::Block block() {
@@ -589,6 +641,7 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
   if (recurrence.alpha_f != 0.0)  // the contact is written at t_{n+1} (check_interaction_scheme refuses it at input)
     throw std::invalid_argument(std::string("interaction: the scheme \"") + scheme_name(in.solver.family) +
                                 "\" balances the stiffness at the alpha_f point, which the wheel-rail contact is not");
+  const RowProducts products(structure, train);
   const PassageFrame frame{structure,
                            train,
                            recurrence,
@@ -597,7 +650,8 @@ std::vector<InteractionOutcome> run_interaction_passages(const StructureModel& s
                            x_start,
                            beam.x_begin() + structure.end_transition_m(),
                            beam.x_end() - structure.end_transition_m(),
-                           base.steps};
+                           base.steps,
+                           products};
   for (InteractionOutcome& o : out) o.result = base;
   InteractionBlock block(frame, inputs, keep_history, out);
   block.start();

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "campaigns/cases/case_metrics.hpp"
 #include "campaigns/procedure/dynamic_factors.hpp"
@@ -295,6 +297,44 @@ eurocode::Verdict dynamic_twist_not_checked(const Prepared& p) {
                                       : "no FE or interaction group runs (modal groups do not record the twist); add a "
                                         "\"moving_forces\" group of the HSLM trains");
   return v;
+}
+
+std::string hslm_trains_without_twist(const Campaign& c) {
+  // Each HSLM train's speeds in the FE and interaction groups (any track), then every (train, speed) of a
+  // modal group looked up among them: a train run as moving forces at one speed and modally over the range
+  // has no twist at its other speeds (its torsional resonances among them).
+  auto hslm = [](const TrainEntry& t) { return t.name.rfind("HSLM", 0) == 0; };
+  std::map<std::string, std::vector<double>> with_twist;
+  for (const TrainGroup& g : c.groups)
+    if (g.solver != GroupSolver::modal)
+      for (const TrainEntry& t : g.trains)
+        if (hslm(t)) with_twist[t.name].insert(with_twist[t.name].end(), g.speeds_m_per_s.begin(), g.speeds_m_per_s.end());
+  auto recorded = [&](const std::string& train, double v) {
+    const auto it = with_twist.find(train);
+    return it != with_twist.end() &&
+           std::any_of(it->second.begin(), it->second.end(), [v](double w) { return std::abs(w - v) <= 1e-9 * v; });
+  };
+  std::vector<std::string> missing;  // in the campaign's order
+  for (const TrainGroup& g : c.groups)
+    if (g.solver == GroupSolver::modal)
+      for (const TrainEntry& t : g.trains)
+        if (hslm(t) && std::find(missing.begin(), missing.end(), t.name) == missing.end() &&
+            std::any_of(g.speeds_m_per_s.begin(), g.speeds_m_per_s.end(), [&](double v) { return !recorded(t.name, v); }))
+          missing.push_back(t.name);
+  std::string out;
+  for (const std::string& n : missing) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+void require_hslm_twist(const Campaign& c, eurocode::Verdict& v, nlohmann::json& summary) {
+  const std::string missing = hslm_trains_without_twist(c);
+  if (missing.empty() || v.status != eurocode::CheckStatus::pass) return;
+  v.status = eurocode::CheckStatus::incomplete;
+  const std::string why = missing + " ran on the modal solver only (at some or all of its speeds), which records no " +
+                          "twist: the dynamic twist under HSLM (EN 1990 A2.4.4.2.2(1)) was not computed there; run them in a " +
+                          "\"moving_forces\" group at the same speeds";
+  v.note += "; " + why;
+  summary["warnings"].push_back({{"scope", "deck_twist_dynamic"}, {"message", "deck_twist_dynamic cannot pass: " + why}});
 }
 
 namespace {

@@ -13,7 +13,9 @@
 // Static: on each bare deck alone (fork supports, no track model: the loads stand on the deck at e), by
 // influence lines of the twist over every 3 m window from a unit load at every node.
 
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "campaigns/cases/cases.hpp"
@@ -33,6 +35,15 @@ eurocode::Verdict dynamic_twist_verdict(const Prepared& p, double twist_m, std::
 // The same check where no FE or interaction case recorded the twist (a campaign of modal groups only, which do
 // not record it): not_checked, naming what would make it (EN 1990 A2.4.4.2.2(1): LM71 × Φ × α and HSLM).
 eurocode::Verdict dynamic_twist_not_checked(const Prepared& p);
+// The HSLM trains (EN 1990 A2.4.4.2.2(1) names HSLM beside LM71) that a modal group runs at a speed no FE or
+// interaction group runs them at (modal cases record no twist): ", "-separated in the campaign's order, empty
+// when every HSLM train's speeds are run in an FE or interaction group too.
+// A dynamic twist that passes without them is incomplete: it rests on the other trains alone (a deck's
+// torsional resonance under HSLM-A1 read 0.53 mm/3m on the FE model, examples/double_track_torsion.json).
+std::string hslm_trains_without_twist(const Campaign& c);
+// deck_twist_dynamic made incomplete (with the reason, and a warning in `summary`'s "warnings") where it
+// passes and hslm_trains_without_twist names trains; a fail or not_checked is left as it is.
+void require_hslm_twist(const Campaign& c, eurocode::Verdict& v, nlohmann::json& summary);
 
 // EN 1990 A2.4.4.2.3(1) on a deck with torsion (issue 40): the deflection "along any track" is w + e·φ under
 // the loaded track, LM71 × Φ × α on one track at a time (as the planar check loads one). Replaces the value

@@ -628,9 +628,12 @@ std::vector<eurocode::Verdict> campaign_verdicts(const Prepared& p, const std::v
   // A deck with torsion (issue 40): its twist and torsional frequency, no longer beyond the model.
   const std::vector<eurocode::Verdict> torsion = torsion_verdicts(p);
   verdicts.insert(verdicts.end(), torsion.begin(), torsion.end());
-  if (!torsion.empty())  // no FE or interaction case recorded it: not checked (EN 1990 A2.4.4.2.2(1) names HSLM too)
-    verdicts.push_back(r.twist.found() ? dynamic_twist_verdict(p, r.twist.value, governing_case(p, r.twist))
-                                       : dynamic_twist_not_checked(p));
+  if (!torsion.empty()) {  // no FE or interaction case recorded it: not checked (EN 1990 A2.4.4.2.2(1) names HSLM too)
+    eurocode::Verdict twist =
+        r.twist.found() ? dynamic_twist_verdict(p, r.twist.value, governing_case(p, r.twist)) : dynamic_twist_not_checked(p);
+    require_hslm_twist(*p.campaign, twist, j);  // HSLM on the modal solver only: a pass resting on the other trains
+    verdicts.push_back(std::move(twist));
+  }
   for (const auto& v : eurocode::not_checkable_in_planar_model())
     if (torsion.empty() || v.id != "deck_twist") verdicts.push_back(v);
   lateral_verdicts(*p.campaign, verdicts, j);  // issue 40: the lateral ones, where bridge.EI_lateral_Nm2 is given

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "campaigns/file/parallel.hpp"
 #include "campaigns/run/line.hpp"
 #include "campaigns/run/shard.hpp"
 
@@ -540,6 +541,7 @@ int start_mpi_world(const RunOptions& opt, RunOptions& o, int& rank, int& size) 
       std::fprintf(stderr, "viaduct run: MPI: %d ranks share this host's %d cores: %d thread%s each (--threads overrides)\n",
                    local, cores, o.threads, o.threads == 1 ? "" : "s");
   }
+  if (o.threads > 0) parallel_threads() = o.threads;  // parse and prepare too keep to the rank's share
   if (provided < MPI_THREAD_FUNNELED) {
     if (rank == 0) std::fprintf(stderr, "viaduct: run failed: the MPI library offers no thread support (MPI_THREAD_FUNNELED)\n");
     MPI_Finalize();

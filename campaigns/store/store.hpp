@@ -43,6 +43,7 @@
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
 #include "campaigns/cases/case_result.hpp"
+#include "campaigns/cases/cases.hpp"  // store_tick_s
 
 struct sqlite3;
 
@@ -81,7 +82,9 @@ class Store {
   void flush_if_due();
   // flush(), then the tidy metrics' index by name (built once the cases are in: store_rows.hpp).
   void index_metrics();
-  static constexpr double batch_seconds = 0.05;
+  // One cadence with the case loop's ticker (campaigns/cases/cases.hpp store_tick_s, 50 ms): a batch is due
+  // as often as the loop offers to commit it.
+  static constexpr double batch_seconds = store_tick_s;
   // All stored cases, ordered by case index.
   std::vector<CaseResult> load() const;
   std::string stored_campaign() const;  // the normalised campaign as stored

@@ -300,10 +300,23 @@ TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that va
   const json l = json::parse(campaign_test::read_file(line));
   CHECK(l["bridges"]["csv"] == "bridges.csv");  // beside the line file
   CHECK(l["trains"][0]["trains"] == json::array({"HSLM-A"}));
+  CHECK(l["trains"][0]["solver"] == "modal");               // no row with torsion
   CHECK(l["trains"][1]["interaction"] == true);             // the comfort group, as for one bridge
   CHECK(l["trains"][1]["speeds"]["kmh"].front() == 160.0);  // the lowest line speed of the line (B2's)
   CHECK(l["trains"][1]["speeds"]["kmh"].back() == 240.0);   // to 1.2 × the highest
   CHECK(campaign_test::run_viaduct({"validate", line}, out / "validate.log") == 0);
+  // A row with torsion (issue 40): HSLM-A as moving forces for the line, whose FE cases record the dynamic twist
+  // under HSLM (a modal group records none: deck_twist_dynamic would be incomplete), as `init` does for one bridge.
+  campaign_test::write_file(
+      out / "torsion.csv",
+      "name,chainage_km,spans_m,n0_hz,mass_kg_per_m,mass_includes_track,bridge_type,damping_ratio,"
+      "GJ_Nm2,torsional_inertia_kgm2_per_m,deck_width_m\nB1,1.2,20,6,18000,true,prestressed_concrete,0.01,,,\n"
+      "B2,3.4,25,4,20000,true,prestressed_concrete,0.01,1.35e10,2.5e5,12\n");
+  const std::string line_t = (out / "line_torsion.json").string();
+  CHECK(campaign_test::run_viaduct({"init", "--line", (out / "torsion.csv").string(), "-o", line_t, "--line-speed", "200"},
+                                   out / "init_t.log") == 0);
+  CHECK(json::parse(campaign_test::read_file(line_t))["trains"][0]["solver"] == "moving_forces");
+  CHECK(campaign_test::read_file(out / "init_t.log").find("B2 has a deck with torsion") != std::string::npos);
   // A row without mass_includes_track (the track model needs it): named, exit 2, no file.
   campaign_test::write_file(out / "short.csv",
                             "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio\nB1,1,20,2e10,18000,0.01\n");

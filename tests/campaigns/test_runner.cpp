@@ -1,13 +1,18 @@
 // The runner, the store and the aggregates against invariants and direct computations.
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "campaigns/procedure/summarise.hpp"
 #include "campaigns/file/campaign.hpp"
 #include "campaigns/file/expansion.hpp"
+#include "campaigns/file/parallel.hpp"
 #include "campaigns/run/runner.hpp"
 #include "campaigns/store/store.hpp"
 #include "engine/build_info.hpp"
@@ -699,4 +704,27 @@ TEST_CASE("JUnit XML has one test case per verdict and failures as failures", "[
   CHECK(count("<testcase ") == static_cast<int>(s["verdicts"].size()));
   CHECK(count("<failure ") == fails);
   CHECK(status == (fails > 0 ? 1 : 0));
+}
+
+TEST_CASE("The parse and prepare's parallel loops keep to the run's threads, on any thread of the process",
+          "[campaigns][threads]") {
+  // Each index's OpenMP thread, from a loop started on a thread of its own (a line's bridges are parsed and
+  // prepared there): with one run thread every index runs on thread 0; the lowest index's error is rethrown.
+  auto threads_used = [](int n_indices) {
+    std::vector<int> tid(static_cast<std::size_t>(n_indices), -1);
+    std::thread t([&] { each_in_parallel(n_indices, [&](int i) { tid[static_cast<std::size_t>(i)] = omp_get_thread_num(); }); });
+    t.join();
+    return std::set<int>(tid.begin(), tid.end());
+  };
+  const int before = parallel_threads().load();
+  parallel_threads() = 1;
+  CHECK(threads_used(64) == std::set<int>{0});
+  parallel_threads() = 2;
+  CHECK(threads_used(64).size() <= 2);
+  parallel_threads() = before;
+  CHECK_THROWS_WITH(each_in_parallel(8,
+                                     [](int i) {
+                                       if (i >= 3) throw std::runtime_error("index " + std::to_string(i));
+                                     }),
+                    "index 3");
 }

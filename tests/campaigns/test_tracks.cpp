@@ -437,3 +437,63 @@ TEST_CASE("Modal groups on a deck with torsion: each track loaded in turn, read 
   CHECK(at(rf, "a_filtered_ms2@x=12.5") < 0.6 * at(r[2], "a_filtered_ms2@x=12.5"));
   CHECK_FALSE(campaigns::stored_metric(rf.metrics, "a_edge_filtered_ms2@x=12.5,y=6"));
 }
+
+TEST_CASE("The dynamic twist needs every HSLM train in an FE group: one run modally only leaves a pass incomplete",
+          "[campaigns][torsion][twist]") {
+  json j = double_track({195});
+  // The example's HSLM-A1 runs as moving forces, whose cases record the twist: nothing is missing.
+  CHECK(campaigns::hslm_trains_without_twist(campaigns::parse_campaign(j)).empty());
+  // HSLM-A1 also modally (recorded by its FE group) and HSLM-A2 modally only: A2's twist is not computed.
+  j["trains"].push_back({{"name", "modal"}, {"solver", "modal"}, {"trains", {"HSLM-A1", "HSLM-A2"}}});
+  const campaigns::Campaign c = campaigns::parse_campaign(j);
+  CHECK(campaigns::hslm_trains_without_twist(c) == "HSLM-A2");
+  const auto p = campaigns::prepare(c);
+  eurocode::Verdict v = campaigns::dynamic_twist_verdict(*p, 1e-3, std::nullopt);
+  REQUIRE(v.status == eurocode::CheckStatus::pass);  // 1.0 mm/3m against t2 = 3.0
+  json summary = {{"warnings", json::array()}};
+  campaigns::require_hslm_twist(c, v, summary);
+  CHECK(v.status == eurocode::CheckStatus::incomplete);
+  CHECK(v.note.find("HSLM-A2 ran on the modal solver only") != std::string::npos);
+  REQUIRE(summary["warnings"].size() == 1);
+  CHECK(summary["warnings"][0]["scope"] == "deck_twist_dynamic");
+  // A fail from the trains that did record it stays a fail.
+  eurocode::Verdict f = campaigns::dynamic_twist_verdict(*p, 3.5e-3, std::nullopt);
+  campaigns::require_hslm_twist(c, f, summary);
+  CHECK(f.status == eurocode::CheckStatus::fail);
+  CHECK(summary["warnings"].size() == 1);
+  // HSLM-A1 modally at a speed its FE group does not run (210 km/h): no twist there.
+  json other = double_track({195});
+  other["trains"].push_back({{"name", "modal"}, {"solver", "modal"}, {"trains", {"HSLM-A1"}}, {"speeds", {{"kmh", {195, 210}}}}});
+  CHECK(campaigns::hslm_trains_without_twist(campaigns::parse_campaign(other)) == "HSLM-A1");
+  other["trains"].back()["speeds"]["kmh"] = {195};
+  CHECK(campaigns::hslm_trains_without_twist(campaigns::parse_campaign(other)).empty());
+  // Real trains are not HSLM: a modal group of them leaves nothing missing.
+  json real = double_track({195});
+  real["trains"].push_back({{"name", "modal"}, {"solver", "modal"}, {"trains", {"ICE2"}}});
+  CHECK(campaigns::hslm_trains_without_twist(campaigns::parse_campaign(real)).empty());
+}
+
+// [slow]: six cases on both tracks and the post-run reruns.
+TEST_CASE("A campaign whose HSLM trains run modally only on a deck with torsion is no pass",
+          "[campaigns][torsion][twist][slow]") {
+  json j = double_track({195});
+  j["trains"].push_back({{"name", "modal"}, {"solver", "modal"}, {"trains", {"HSLM-A2"}}});
+  int status = 0;
+  const json s = campaign_test::run(j, "twist-modal-hslm", &status);
+  const json* dt = campaign_test::verdict(s, "deck_twist_dynamic");
+  REQUIRE(dt);
+  // HSLM-A1's FE cases recorded a twist below t2; HSLM-A2's modal ones none: incomplete, never a pass.
+  CHECK((*dt)["value"].get<double>() > 0.0);
+  CHECK((*dt)["status"] == "incomplete");
+  CHECK((*dt)["note"].get<std::string>().find("HSLM-A2 ran on the modal solver only") != std::string::npos);
+  // The run lists it among the checks that keep it from passing (the example is incomplete for its lateral
+  // checks anyway, and two of the ten HSLM-A leave the deck acceleration incomplete: this entry is the rule's).
+  bool listed = false;
+  for (const json& m : s["missing_checks"])
+    listed = listed || (m["check"] == "deck_twist_dynamic" && m["status"] == "incomplete");
+  CHECK(listed);
+  CHECK(status != 0);
+  bool warned = false;
+  for (const json& w : s["warnings"]) warned = warned || w["scope"] == "deck_twist_dynamic";
+  CHECK(warned);
+}
