@@ -85,7 +85,6 @@ CoupledStatics coupled_static_equilibrium(const StructureModel& structure, const
 
 namespace {
 
-// What the cases of one block share: the models, the speed, the step and the start (issue 20).
 // Row-major copies of the matrices every case multiplies each step or each energy check (issue 41: the
 // train's M and C products were 5 % of the seed model's k = 16 step, Eigen's column-major product
 // scattering into the result). A row's entries are taken in ascending column order, which is the order in
@@ -117,6 +116,7 @@ inline void row_product(const RowMatrix& A, const Eigen::VectorXd& x, Eigen::Vec
   for (int i = 0; i < A.rows(); ++i) y[i] = add_row(A, i, x.data(), 0.0);
 }
 
+// What the cases of one block share: the models, the speed, the step and the start (issue 20).
 struct PassageFrame {
   const StructureModel& structure;
   const TrainModel& train;
