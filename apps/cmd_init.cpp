@@ -357,9 +357,9 @@ json starter(const InitOptions& o, std::vector<std::string>& why) {
 // the CSV (docs/campaign.md, "A whole line"). The comfort speeds run from the lowest line speed of the line
 // (--line-speed and every row's line_speed_kmh) to 1.2 × the highest, so that every bridge's speed range is
 // covered; each bridge's data (EI or n0, damping, continuity, mass_includes_track) are its row's.
-// torsion_rows: the rows whose deck has torsion (GJ_Nm2): the HSLM group then runs as moving forces on the FE
-// model for every bridge, as `init` writes it for one such bridge — a modal group records no twist, so the
-// dynamic twist under HSLM (EN 1990 A2.4.4.2.2(1)) would be missing and deck_twist_dynamic incomplete.
+// torsion_rows: the rows whose deck has torsion (GJ_Nm2): their HSLM group runs as moving forces on the FE model,
+// as `init` writes it for one such bridge — a modal group records no twist, so the dynamic twist under HSLM
+// (EN 1990 A2.4.4.2.2(1)) would be missing and deck_twist_dynamic incomplete; the other rows' stays modal.
 json line_starter(const InitOptions& o, const std::string& csv_ref, const std::vector<double>& row_speeds,
                   const std::vector<std::string>& torsion_rows, std::vector<std::string>& why) {
   using viaduct::format_number;
@@ -392,12 +392,14 @@ json line_starter(const InitOptions& o, const std::string& csv_ref, const std::v
   if (torsion) {
     std::string names;
     for (const std::string& n : torsion_rows) names += (names.empty() ? "" : ", ") + n;
-    why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) as moving forces on the FE model of every bridge: " + names +
-                  (torsion_rows.size() == 1 ? " has" : " have") +
-                  " a deck with torsion, whose dynamic twist under HSLM (EN 1990 A2.4.4.2.2(1)) a modal group does not "
-                  "record; slower than the modal solver, and the other bridges lose the modal reading (under the track "
-                  "model the more conservative deck acceleration): add {\"name\": \"hslm_modal\", \"solver\": \"modal\", "
-                  "\"trains\": [\"HSLM-A\"]} to trains for it beside");
+    why.push_back(
+        "trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, 1.5 n0, n3), "
+        "on the bridges without torsion; as moving forces on the FE model on those with (\"for_bridges\"): " +
+        names + (torsion_rows.size() == 1 ? " has" : " have") +
+        " a deck with torsion, whose dynamic twist under HSLM (EN 1990 A2.4.4.2.2(1)) a modal group does not "
+        "record (slower than the modal solver, and under the track model it reads the deck acceleration lower: "
+        "add {\"name\": \"hslm_modal\", \"solver\": \"modal\", \"trains\": [\"HSLM-A\"], "
+        "\"for_bridges\": \"with_torsion\"} to trains for that reading beside it)");
   } else {
     why.push_back("trains: the ten HSLM-A (EN 1991-2 6.4.6.1.1) on the modal solver, modes up to max(30 Hz, 1.5 n0, n3)");
   }
@@ -409,6 +411,12 @@ json line_starter(const InitOptions& o, const std::string& csv_ref, const std::v
   why.push_back("speeds: EN 1991-2 6.4.6.2, from 40 m/s to 1.2 × the line speed (" + format_number(o.line_speed_kmh) +
                 " km/h, or a row's line_speed_kmh), refined around every resonance");
   why.push_back("the rows need mass_includes_track (with the track model) and, for several spans, continuity");
+  json trains = json::array({{{"name", "hslm"}, {"solver", "modal"}, {"trains", {"HSLM-A"}}}});
+  if (torsion) {  // a line's groups for some bridges (campaigns/run/line.cpp keep_groups_for)
+    trains[0]["for_bridges"] = "without_torsion";
+    trains.push_back({{"name", "hslm"}, {"solver", "moving_forces"}, {"trains", {"HSLM-A"}}, {"for_bridges", "with_torsion"}});
+  }
+  trains.push_back({{"name", "comfort"}, {"interaction", true}, {"trains", {comfort_train}}, {"speeds", {{"kmh", comfort_kmh}}}});
   std::string description =
       "Starter line campaign written by `viaduct init --line`: EN 1991-2 §6.4.6 dynamic check of every "
       "bridge of the line under HSLM-A, with comfort. ";
@@ -420,10 +428,7 @@ json line_starter(const InitOptions& o, const std::string& csv_ref, const std::v
           {"track", track_json},
           {"interaction_solver", {{"dt_s", dt}}},
           {"outputs", {{"vehicles", coaches}}},
-          {"trains",
-           json::array(
-               {{{"name", "hslm"}, {"solver", torsion ? "moving_forces" : "modal"}, {"trains", {"HSLM-A"}}},
-                {{"name", "comfort"}, {"interaction", true}, {"trains", {comfort_train}}, {"speeds", {{"kmh", comfort_kmh}}}}})},
+          {"trains", trains},
           {"speeds", {{"eurocode", {{"max_line_speed_kmh", o.line_speed_kmh}}}}},
           {"checks",
            {{"deck", ballasted ? "ballasted" : "direct_fastening"},

@@ -308,6 +308,30 @@ void set_line_speed(json& c, const json& kmh) {
       if (g.is_object() && g.contains("speeds")) in_speeds(g["speeds"]);
 }
 
+// A line's group for some bridges only (issue 40's torsion in a line): "for_bridges": "with_torsion" or
+// "without_torsion" keeps the group in the campaigns of the bridges whose deck has (has not) torsion, and the
+// key is taken off (a campaign alone does not know it). So a line can run HSLM as moving forces on its decks
+// with torsion, whose dynamic twist needs FE cases, and modally on the others.
+void keep_groups_for(json& c, bool torsion) {
+  if (!c.contains("trains") || !c["trains"].is_array()) return;
+  json kept = json::array();
+  for (std::size_t i = 0; i < c["trains"].size(); ++i) {
+    json g = c["trains"][i];
+    if (g.is_object() && g.contains("for_bridges")) {
+      const json& f = g["for_bridges"];
+      if (f != "with_torsion" && f != "without_torsion")
+        throw InputError(
+            "/trains/" + std::to_string(i) + "/for_bridges",
+            "found " + f.dump() + R"(, expected "with_torsion" or "without_torsion" (a line's group for some bridges))");
+      const bool keep = (f == "with_torsion") == torsion;
+      g.erase("for_bridges");
+      if (!keep) continue;
+    }
+    kept.push_back(std::move(g));
+  }
+  c["trains"] = std::move(kept);
+}
+
 struct BridgeOutcome {
   std::string outcome = "not_run";
   json governing;  // the verdict with the largest utilisation
@@ -449,6 +473,7 @@ std::vector<LineBridge> line_bridges(const json& root, const std::string& base_d
         bridge["EI_Nm2"] = ei_from_n0(bridge, n0);
       }
       c["bridge"] = bridge;
+      keep_groups_for(c, bridge.contains("GJ_Nm2"));
       if (row.contains("line_speed_kmh")) set_line_speed(c, row["line_speed_kmh"]);
     } catch (const InputError& e) {
       if (e.pointer().rfind("/bridge", 0) != 0) throw;

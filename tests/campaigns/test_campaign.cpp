@@ -126,6 +126,7 @@ TEST_CASE("docs/campaign.schema.json lists exactly the keys the parsers accept",
   accepted[""].insert("bridges");  // a line (campaigns/run/line.hpp): its table and its rows' columns
   accepted["/bridges"] = {"csv"};
   accepted["/bridges/*"] = {line_columns().begin(), line_columns().end()};
+  accepted["/trains/*"].insert("for_bridges");         // a line's group for some bridges (line.cpp keep_groups_for)
   accepted["/trains/*/speeds"] = accepted["/speeds"];  // a group's own speeds read alike
   accepted["/trains/*/speeds/eurocode"] = accepted["/speeds/eurocode"];
   // Campaigns read a deck with torsion and its tracks (issue 40), and its width and gauge beside them.

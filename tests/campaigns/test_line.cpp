@@ -305,8 +305,9 @@ TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that va
   CHECK(l["trains"][1]["speeds"]["kmh"].front() == 160.0);  // the lowest line speed of the line (B2's)
   CHECK(l["trains"][1]["speeds"]["kmh"].back() == 240.0);   // to 1.2 × the highest
   CHECK(campaign_test::run_viaduct({"validate", line}, out / "validate.log") == 0);
-  // A row with torsion (issue 40): HSLM-A as moving forces for the line, whose FE cases record the dynamic twist
-  // under HSLM (a modal group records none: deck_twist_dynamic would be incomplete), as `init` does for one bridge.
+  // A row with torsion (issue 40): its HSLM-A as moving forces, whose FE cases record the dynamic twist under HSLM
+  // (a modal group records none: deck_twist_dynamic would be incomplete), as `init` does for one bridge; the
+  // other rows' stays modal ("for_bridges", a line's group for some bridges).
   campaign_test::write_file(
       out / "torsion.csv",
       "name,chainage_km,spans_m,n0_hz,mass_kg_per_m,mass_includes_track,bridge_type,damping_ratio,"
@@ -315,8 +316,26 @@ TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that va
   const std::string line_t = (out / "line_torsion.json").string();
   CHECK(campaign_test::run_viaduct({"init", "--line", (out / "torsion.csv").string(), "-o", line_t, "--line-speed", "200"},
                                    out / "init_t.log") == 0);
-  CHECK(json::parse(campaign_test::read_file(line_t))["trains"][0]["solver"] == "moving_forces");
+  const json lt = json::parse(campaign_test::read_file(line_t));
   CHECK(campaign_test::read_file(out / "init_t.log").find("B2 has a deck with torsion") != std::string::npos);
+  const std::vector<LineBridge> tb = line_bridges(lt, out.string());
+  REQUIRE(tb.size() == 2);
+  auto solvers = [](const json& c) {
+    std::vector<std::string> s;
+    for (const json& g : c["trains"]) s.push_back(g.value("solver", g.value("interaction", false) ? "interaction" : ""));
+    CHECK_FALSE(c["trains"].dump().find("for_bridges") != std::string::npos);  // a line's key, not a campaign's
+    return s;
+  };
+  CHECK(solvers(tb[0].campaign) == std::vector<std::string>{"modal", "interaction"});          // B1: no torsion
+  CHECK(solvers(tb[1].campaign) == std::vector<std::string>{"moving_forces", "interaction"});  // B2
+  CHECK(campaign_test::run_viaduct({"validate", line_t}, out / "validate_t.log") == 0);
+  // A value for_bridges does not know: named at its pointer, exit 2.
+  json bad = lt;
+  bad["trains"][0]["for_bridges"] = "with_piers";
+  bad["bridges"]["csv"] = (out / "torsion.csv").string();
+  campaign_test::write_file(out / "bad_for.json", bad.dump(1));
+  CHECK(campaign_test::run_viaduct({"validate", (out / "bad_for.json").string()}, out / "bad_for.log") == 2);
+  CHECK(campaign_test::read_file(out / "bad_for.log").find("/trains/0/for_bridges") != std::string::npos);
   // A row without mass_includes_track (the track model needs it): named, exit 2, no file.
   campaign_test::write_file(out / "short.csv",
                             "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio\nB1,1,20,2e10,18000,0.01\n");
