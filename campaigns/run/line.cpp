@@ -275,8 +275,16 @@ double ei_from_n0(json bridge, double n0) {
 // A fault found in a bridge's own campaign named at its row: "/bridge/<column>…" is the row's column (EI
 // derived from n0_hz is n0_hz), the line speed the row's where it gave one, anything else at its pointer in the
 // shared part with the bridge named.
-[[noreturn]] void rethrow_at_row(const InputError& e, const RowPlace& place, const json& row, const std::string& name) {
-  const std::string& p = e.pointer();
+[[noreturn]] void rethrow_at_row(const InputError& e, const RowPlace& place, const json& row, const std::string& name,
+                                 const std::vector<int>& trains_index) {
+  std::string p = e.pointer();
+  if (p.rfind("/trains/", 0) == 0) {  // the bridge's group k is the line file's trains_index[k]
+    const std::size_t end = p.find('/', 8);
+    const std::string k = p.substr(8, end == std::string::npos ? std::string::npos : end - 8);
+    if (!k.empty() && std::all_of(k.begin(), k.end(), [](char ch) { return ch >= '0' && ch <= '9'; }) &&
+        std::stoul(k) < trains_index.size())
+      p = "/trains/" + std::to_string(trains_index[std::stoul(k)]) + (end == std::string::npos ? "" : p.substr(end));
+  }
   if (p == "/bridge" || p.rfind("/bridge/", 0) == 0) {
     const std::string tail = p.size() > 8 ? p.substr(8) : "";
     std::string column = tail.substr(0, tail.find('/'));
@@ -312,8 +320,10 @@ void set_line_speed(json& c, const json& kmh) {
 // "without_torsion" keeps the group in the campaigns of the bridges whose deck has (has not) torsion, and the
 // key is taken off (a campaign alone does not know it). So a line can run HSLM as moving forces on its decks
 // with torsion, whose dynamic twist needs FE cases, and modally on the others.
-void keep_groups_for(json& c, bool torsion) {
-  if (!c.contains("trains") || !c["trains"].is_array()) return;
+// Returns the line file's index of each group kept.
+std::vector<int> keep_groups_for(json& c, bool torsion) {
+  std::vector<int> index;
+  if (!c.contains("trains") || !c["trains"].is_array()) return index;
   json kept = json::array();
   for (std::size_t i = 0; i < c["trains"].size(); ++i) {
     json g = c["trains"][i];
@@ -328,8 +338,10 @@ void keep_groups_for(json& c, bool torsion) {
       if (!keep) continue;
     }
     kept.push_back(std::move(g));
+    index.push_back(static_cast<int>(i));
   }
   c["trains"] = std::move(kept);
+  return index;
 }
 
 struct BridgeOutcome {
@@ -464,6 +476,7 @@ std::vector<LineBridge> line_bridges(const json& root, const std::string& base_d
     }
     json c = shared;
     c["name"] = line_name.empty() ? name : line_name + ": " + name;
+    std::vector<int> trains_index;
     try {
       if (row.contains("n0_hz")) {
         const double n0 = row["n0_hz"].get<double>();
@@ -473,15 +486,15 @@ std::vector<LineBridge> line_bridges(const json& root, const std::string& base_d
         bridge["EI_Nm2"] = ei_from_n0(bridge, n0);
       }
       c["bridge"] = bridge;
-      keep_groups_for(c, bridge.contains("GJ_Nm2"));
+      trains_index = keep_groups_for(c, bridge.contains("GJ_Nm2"));
       if (row.contains("line_speed_kmh")) set_line_speed(c, row["line_speed_kmh"]);
     } catch (const InputError& e) {
       if (e.pointer().rfind("/bridge", 0) != 0) throw;
-      rethrow_at_row(e, place, row, name);
+      rethrow_at_row(e, place, row, name, trains_index);
     } catch (const FieldError& e) {
-      rethrow_at_row(e.input_error(""), place, row, name);
+      rethrow_at_row(e.input_error(""), place, row, name, trains_index);
     }
-    out.push_back({name, chainage, place.row(), c, row, place.csv, place.index});
+    out.push_back({name, chainage, place.row(), c, row, place.csv, place.index, trains_index});
   }
   return out;
 }
@@ -500,9 +513,9 @@ void validate_line(const std::vector<LineBridge>& bridges, const RunOptions& opt
       refuse_absurd_plan(plan_campaign(c, opt.threads, "", opt.block), opt.force);
       (void)prepare(c);  // what only the built models can tell (vehicle and wheel indices, the irregularity grid)
     } catch (const InputError& e) {
-      rethrow_at_row(e, place, row, b.name);
+      rethrow_at_row(e, place, row, b.name, b.trains_index);
     } catch (const FieldError& e) {
-      rethrow_at_row(e.input_error(""), place, row, b.name);
+      rethrow_at_row(e.input_error(""), place, row, b.name, b.trains_index);
     } catch (const std::invalid_argument& e) {
       throw InputError(place.row(), "for bridge " + quoted(b.name) + ": " + e.what());
     }
@@ -517,9 +530,9 @@ LinePlan plan_line(const json& root, const std::vector<LineBridge>& bridges, con
     try {
       plan.add(b.name, plan_campaign(parse_campaign(b.campaign, opt.base_dir), opt.threads, opt.output_dir, opt.block));
     } catch (const InputError& e) {
-      rethrow_at_row(e, place, b.columns, b.name);
+      rethrow_at_row(e, place, b.columns, b.name, b.trains_index);
     } catch (const FieldError& e) {
-      rethrow_at_row(e.input_error(""), place, b.columns, b.name);
+      rethrow_at_row(e.input_error(""), place, b.columns, b.name, b.trains_index);
     }
   }
   return plan;

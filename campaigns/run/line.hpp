@@ -33,6 +33,9 @@ struct LineBridge {
   nlohmann::json columns;   // the row's columns as given (a CSV's converted), for messages
   std::string csv;          // the CSV's name as the line file gives it; "" inline
   std::size_t index = 0;    // the row's index in the table (0-based)
+  // The line file's index of each of the campaign's groups (`for_bridges` leaves some out): a fault at
+  // "/trains/<k>…" of the bridge's campaign is named at the line file's group.
+  std::vector<int> trains_index;
 };
 
 // True for a campaign file with a table of bridges (a JSON object with "bridges").

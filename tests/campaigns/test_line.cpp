@@ -165,7 +165,7 @@ TEST_CASE("A bridge that fails a check makes the line fail, the line passes only
   const fs::path d = out / "rule";
   std::vector<LineBridge> bridges;
   for (const char* n : {"p1", "p2", "p3"}) {
-    bridges.push_back({n, 1.0, "/bridges/0", json::object(), json::object(), "", 0});
+    bridges.push_back({n, 1.0, "/bridges/0", json::object(), json::object(), "", 0, {}});
     fs::create_directories(d / "bridges" / n);
     campaign_test::write_file(d / "bridges" / n / "summary.json",
                               R"({"outcome": "pass", "verdicts": [{"id": "deck_acceleration", "status": "pass",
@@ -336,6 +336,15 @@ TEST_CASE("viaduct init --line writes a starter line campaign over a CSV that va
   campaign_test::write_file(out / "bad_for.json", bad.dump(1));
   CHECK(campaign_test::run_viaduct({"validate", (out / "bad_for.json").string()}, out / "bad_for.log") == 2);
   CHECK(campaign_test::read_file(out / "bad_for.log").find("/trains/0/for_bridges") != std::string::npos);
+  // A fault in a group after one that for_bridges left out is named at the line file's group (the comfort group,
+  // /trains/2, is B1's second group), not at the bridge's campaign's.
+  json later = lt;
+  later["trains"][2]["zzz"] = 1;
+  later["bridges"]["csv"] = (out / "torsion.csv").string();
+  campaign_test::write_file(out / "bad_later.json", later.dump(1));
+  CHECK(campaign_test::run_viaduct({"validate", (out / "bad_later.json").string()}, out / "bad_later.log") == 2);
+  INFO(campaign_test::read_file(out / "bad_later.log"));
+  CHECK(campaign_test::read_file(out / "bad_later.log").find("/trains/2/zzz") != std::string::npos);
   // A row without mass_includes_track (the track model needs it): named, exit 2, no file.
   campaign_test::write_file(out / "short.csv",
                             "name,chainage_km,spans_m,EI_Nm2,mass_kg_per_m,damping_ratio\nB1,1,20,2e10,18000,0.01\n");
